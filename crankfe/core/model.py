@@ -1,0 +1,139 @@
+"""The finite-element model built from a :class:`~crankfe.core.geometry.Crankshaft`.
+
+Plain arrays and frozen dataclasses.  Every node has 6 DOF in the order
+(ux, uy, uz, θx, θy, θz) (paper Eq. 1); global DOF of node n is ``6 n + k``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .geometry import Material
+
+__all__ = [
+    "Section",
+    "Superelement",
+    "PointMass",
+    "Spring",
+    "NamedPoint",
+    "FEModel",
+    "DOF_NAMES",
+]
+
+DOF_NAMES = ("ux", "uy", "uz", "rx", "ry", "rz")
+
+
+@dataclass(frozen=True)
+class Section:
+    """Beam cross-section properties in the element's local (x, y, z) axes.
+
+    A [m²]; Iy, Iz [m⁴] second moments about local y and z; J [m⁴] torsion
+    constant; ky, kz shear coefficients (Cowper) for shear along local y and z.
+    shape: "round" (dims = (d,)) or "rect" (dims = (b_y, b_z)).
+    """
+
+    name: str
+    shape: str
+    dims: tuple[float, ...]
+    A: float
+    Iy: float
+    Iz: float
+    J: float
+    ky: float
+    kz: float
+
+
+@dataclass(frozen=True)
+class Superelement:
+    """Stiffness and mass condensed onto a few nodes (a web), global axes.
+
+    nodes: node indices; K, M: (6 len(nodes))² matrices in global DOF order.
+    """
+
+    name: str
+    nodes: tuple[int, ...]
+    K: np.ndarray
+    M: np.ndarray
+
+
+@dataclass(frozen=True)
+class PointMass:
+    """Rigid mass attached to ``node`` with its CG at ``node + offset`` (like CONM2).
+
+    inertia: 3×3 tensor about the CG [kg m²], global axes.  ``directions`` limits the
+    translational mass to some global directions (e.g. (1,) for a reciprocating mass
+    acting along y only); None means all three.
+    """
+
+    name: str
+    node: int
+    mass: float
+    inertia: np.ndarray
+    offset: np.ndarray
+    directions: tuple[int, ...] | None = None
+
+
+@dataclass(frozen=True)
+class Spring:
+    """Linear spring + dashpot along unit ``direction`` between two points.
+
+    Point a is ``node_a + offset_a`` (rigidly carried by node_a's 6 DOF), point b is
+    ``node_b + offset_b``, or ground when node_b is -1.  Force = k δ + c δ̇ with
+    δ = (u_a - u_b)·direction.
+    """
+
+    name: str
+    node_a: int
+    offset_a: np.ndarray
+    node_b: int
+    offset_b: np.ndarray
+    direction: np.ndarray
+    k: float
+    c: float = 0.0
+
+
+@dataclass(frozen=True)
+class NamedPoint:
+    """A named node: kind is journal, pin, nose, flange, block or measurement."""
+
+    name: str
+    node: int
+    kind: str
+
+
+@dataclass(frozen=True)
+class FEModel:
+    """Nodes, beam elements, web superelements, point masses, springs, named points."""
+
+    material: Material
+    nodes: np.ndarray  # (n_nodes, 3) coordinates [m]
+    beam_nodes: np.ndarray  # (n_beams, 2) int
+    beam_section: np.ndarray  # (n_beams,) int index into sections
+    beam_orientation: np.ndarray  # (n_beams, 3) unit vector defining local y
+    sections: tuple[Section, ...]
+    superelements: tuple[Superelement, ...]
+    point_masses: tuple[PointMass, ...]
+    springs: tuple[Spring, ...]
+    named_points: tuple[NamedPoint, ...]
+    planar: bool  # all throws in the x–y plane: in-plane / out-plane split is exact
+
+    @property
+    def n_nodes(self) -> int:
+        return int(self.nodes.shape[0])
+
+    @property
+    def n_dof(self) -> int:
+        return 6 * self.n_nodes
+
+    @property
+    def n_beams(self) -> int:
+        return int(self.beam_nodes.shape[0])
+
+    def point(self, name: str) -> NamedPoint:
+        """The named point called ``name`` (KeyError if absent)."""
+        for p in self.named_points:
+            if p.name == name:
+                return p
+        raise KeyError(name)
