@@ -1,0 +1,674 @@
+"""Independent solid-FE (gmsh + CalculiX C3D10) modal reference for bare crankshafts.
+
+Usage::
+
+    python validation/solid_reference.py [names...] [--sizes 0.008 0.006 0.0045] [--modes 16]
+    python validation/solid_reference.py --cylinder      # pipeline sanity check
+
+For every geometry of :data:`validation.geometries.GEOMETRIES` the solid is built
+from the primitives (OCC cylinders and boxes fused into one volume), meshed with
+quadratic tetrahedra at several element sizes, solved free-free with ``ccx``
+(*FREQUENCY), and the elastic modes are written to ``validation/reference/<name>.json``
+with frequencies per mesh, a Richardson estimate, mode family (planar cranks) and
+cross-section descriptors (mean translation + best-fit rotation of the slices at the
+centres of the main journals and crank pins) for MAC pairing with the beam model.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import gmsh
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+HERE = Path(__file__).resolve().parent
+sys.path[:0] = [str(HERE), str(HERE.parent)]
+
+from geometries import GEOMETRIES, STEEL  # noqa: E402
+
+from crankfe.core.geometry import (  # noqa: E402
+    Crankshaft,
+    journal_spans,
+    pin_spans,
+    shaft_length,
+    unit_radial,
+    web_placements,
+)
+
+WORK = HERE / "work"
+OUT = HERE / "reference"
+N_RIGID = 6
+DEFAULT_SIZES = [0.008, 0.006, 0.0045]
+# gmsh tet10 edge order 01,12,20,30,32,31  ->  CalculiX/Abaqus C3D10 01,12,20,03,13,23
+GMSH_TO_CCX_TET10 = [0, 1, 2, 3, 4, 5, 6, 7, 9, 8]
+TET10_EDGES_CCX = [(0, 1), (1, 2), (2, 0), (0, 3), (1, 3), (2, 3)]
+
+
+@dataclass
+class Mesh:
+    """Quadratic tetrahedral mesh: node ids/coords, C3D10 connectivity (CalculiX order)."""
+
+    node_ids: np.ndarray  # (n,)
+    coords: np.ndarray  # (n, 3)
+    elems: np.ndarray  # (m, 10) node *indices* (0-based rows of coords)
+    n_volumes: int
+
+
+@dataclass
+class Slice:
+    """Cross-section slice at the axial centre of a journal or pin."""
+
+    name: str
+    x: float
+    centre: np.ndarray  # point on the part axis at x
+    nodes: np.ndarray  # node indices
+
+
+# --------------------------------------------------------------------------- geometry
+
+
+def _add_x_cylinder(x0: float, cyl_len: float, radius: float, y: float = 0.0,
+                    z: float = 0.0) -> int:
+    return gmsh.model.occ.addCylinder(x0, y, z, cyl_len, 0.0, 0.0, radius)
+
+
+def _add_web(x0: float, x1: float, web, angle: float, r: float) -> int:
+    """Web block built at angle 0 (radial = +y, tangential = +z), rotated about x."""
+    s0 = -web.counterweight_extent
+    tag = gmsh.model.occ.addBox(x0, s0, -0.5 * web.width, x1 - x0,
+                                r + web.pin_extent - s0, web.width)
+    gmsh.model.occ.rotate([(3, tag)], 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, angle)
+    return tag
+
+
+def build_crank_occ(crank: Crankshaft) -> list[int]:
+    """Add every primitive of the crankshaft to the OCC model; return volume tags."""
+    tags = []
+    if crank.nose is not None:
+        tags.append(_add_x_cylinder(0.0, crank.nose.length, crank.nose.radius))
+    for (a, b), j in zip(journal_spans(crank), crank.journals, strict=True):
+        tags.append(_add_x_cylinder(a, b - a, j.radius))
+    for (a, b), t in zip(pin_spans(crank), crank.throws, strict=True):
+        c = crank.crank_radius * unit_radial(t.angle)
+        tags.append(_add_x_cylinder(a, b - a, t.pin.radius, c[1], c[2]))
+    for wp in web_placements(crank):
+        tags.append(_add_web(wp.x0, wp.x1, wp.web, wp.angle, crank.crank_radius))
+    if crank.flange is not None:
+        x_end = journal_spans(crank)[-1][1]
+        tags.append(_add_x_cylinder(x_end, crank.flange.length, crank.flange.radius))
+    return tags
+
+
+def exact_volume(crank: Crankshaft) -> float:
+    """Volume of the primitives (they touch face to face, no overlap) [m³]."""
+    cyls = list(crank.journals) + [t.pin for t in crank.throws]
+    cyls += [c for c in (crank.nose, crank.flange) if c is not None]
+    v = sum(math.pi * c.radius**2 * c.length for c in cyls)
+    for wp in web_placements(crank):
+        w = wp.web
+        v += (wp.x1 - wp.x0) * w.width * (crank.crank_radius + w.pin_extent
+                                          + w.counterweight_extent)
+    return v
+
+
+# --------------------------------------------------------------------------- meshing
+
+
+def _fuse_all(tags: list[int]) -> None:
+    occ = gmsh.model.occ
+    if len(tags) > 1:
+        occ.fuse([(3, tags[0])], [(3, t) for t in tags[1:]])
+    occ.removeAllDuplicates()
+    occ.synchronize()
+
+
+def _set_mesh_options(h: float) -> None:
+    opt = gmsh.option.setNumber
+    opt("General.Terminal", 0)
+    opt("General.NumThreads", 2)
+    opt("Mesh.MeshSizeMax", h)
+    opt("Mesh.MeshSizeMin", 0.3 * h)
+    opt("Mesh.MeshSizeFromCurvature", 0)
+    opt("Mesh.Algorithm", 6)
+    opt("Mesh.Algorithm3D", 1)  # Delaunay: deterministic
+    opt("Mesh.ElementOrder", 2)
+    opt("Mesh.HighOrderOptimize", 0)
+
+
+def _extract_mesh() -> Mesh:
+    tags, xyz, _ = gmsh.model.mesh.getNodes()
+    coords = xyz.reshape(-1, 3)
+    lookup = np.full(int(tags.max()) + 1, -1, dtype=np.int64)
+    lookup[tags.astype(np.int64)] = np.arange(len(tags))
+    etypes, _, enodes = gmsh.model.mesh.getElements(dim=3)
+    if list(etypes) != [11]:
+        raise RuntimeError(f"expected only tet10 (gmsh type 11), got {list(etypes)}")
+    conn = lookup[enodes[0].astype(np.int64)].reshape(-1, 10)[:, GMSH_TO_CCX_TET10]
+    used = np.unique(conn)
+    remap = np.full(len(tags), -1, dtype=np.int64)
+    remap[used] = np.arange(len(used))
+    n_vol = len(gmsh.model.getEntities(3))
+    return Mesh(np.arange(1, len(used) + 1), coords[used], remap[conn], n_vol)
+
+
+def mesh_model(build, h: float) -> Mesh:
+    """Build with ``build()`` (adds OCC volumes, returns tags), fuse, mesh at size h."""
+    gmsh.initialize()
+    try:
+        gmsh.model.add("solid")
+        _set_mesh_options(h)
+        _fuse_all(build())
+        gmsh.model.mesh.generate(3)
+        return _extract_mesh()
+    finally:
+        gmsh.finalize()
+
+
+def check_tet10_ordering(mesh: Mesh) -> float:
+    """Max distance of a mid-side node from the midpoint of its CalculiX edge / edge length.
+
+    Curved boundary edges give small non-zero values; a wrong ordering gives ~0.5+.
+    """
+    c = mesh.coords[mesh.elems]
+    worst = 0.0
+    for k, (a, b) in enumerate(TET10_EDGES_CCX):
+        mid = 0.5 * (c[:, a] + c[:, b])
+        length = np.linalg.norm(c[:, a] - c[:, b], axis=1)
+        worst = max(worst, float(np.max(np.linalg.norm(c[:, 4 + k] - mid, axis=1) / length)))
+    return worst
+
+
+# 5-point degree-3 rule on the unit tetrahedron (barycentric coordinates, weights sum 1)
+_Q_PTS = np.array([[0.25] * 4] + [[0.5 if i == j else 1 / 6 for j in range(4)]
+                                   for i in range(4)])
+_Q_W = np.array([-0.8] + [0.45] * 4)
+
+
+def _tet10_dn(lam: np.ndarray) -> np.ndarray:
+    """d N / d (L1, L2, L3) for the tet10 in CalculiX order; L0 = 1 - L1 - L2 - L3."""
+    dn = np.zeros((10, 3))
+    dl = np.array([[-1, -1, -1], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
+    for i in range(4):
+        dn[i] = (4 * lam[i] - 1) * dl[i]
+    for k, (a, b) in enumerate(TET10_EDGES_CCX):
+        dn[4 + k] = 4 * (lam[a] * dl[b] + lam[b] * dl[a])
+    return dn
+
+
+def element_volumes(mesh: Mesh) -> np.ndarray:
+    """Exact volumes of the (curved) tet10 elements; raises on a non-positive Jacobian."""
+    c = mesh.coords[mesh.elems]  # (m, 10, 3)
+    vol = np.zeros(len(c))
+    for lam, w in zip(_Q_PTS, _Q_W, strict=True):
+        jac = np.einsum("enx,nd->exd", c, _tet10_dn(lam))
+        det = np.linalg.det(jac)
+        if np.any(det <= 0.0):
+            raise RuntimeError("non-positive tet10 Jacobian: node ordering or mesh broken")
+        vol += w * det / 6.0
+    return vol
+
+
+def corner_masses(mesh: Mesh, rho: float, vol: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Vertex-lumped masses: element mass split equally over its 4 corner nodes.
+
+    Returns (corner node indices, their masses [kg]); used for energy fractions only.
+    """
+    m = np.zeros(len(mesh.coords))
+    np.add.at(m, mesh.elems[:, :4].ravel(), np.repeat(rho * vol / 4.0, 4))
+    corners = np.unique(mesh.elems[:, :4])
+    return corners, m[corners]
+
+
+# --------------------------------------------------------------------------- CalculiX
+
+
+def _write_ids(f, ids: np.ndarray, per_line: int = 16) -> None:
+    for k in range(0, len(ids), per_line):
+        f.write(", ".join(str(int(i)) for i in ids[k:k + per_line]) + "\n")
+
+
+def write_inp(path: Path, mesh: Mesh, material, n_eig: int, out_nodes: np.ndarray) -> None:
+    """Free-free *FREQUENCY deck; displacements of ``out_nodes`` printed to the .dat."""
+    with open(path, "w") as f:
+        f.write("*HEADING\ncrankfe solid reference (gmsh C3D10)\n*NODE, NSET=NALL\n")
+        np.savetxt(f, np.column_stack([mesh.node_ids, mesh.coords]),
+                   fmt=["%d", "%.10e", "%.10e", "%.10e"], delimiter=", ")
+        f.write("*ELEMENT, TYPE=C3D10, ELSET=EALL\n")
+        eids = np.arange(1, len(mesh.elems) + 1)
+        np.savetxt(f, np.column_stack([eids, mesh.node_ids[mesh.elems]]), fmt="%d",
+                   delimiter=", ")
+        f.write("*NSET, NSET=NOUT\n")
+        _write_ids(f, mesh.node_ids[out_nodes])
+        f.write(f"*MATERIAL, NAME=STEEL\n*ELASTIC\n{material.E:.6e}, {material.nu}\n"
+                f"*DENSITY\n{material.rho}\n*SOLID SECTION, ELSET=EALL, MATERIAL=STEEL\n")
+        f.write(f"*STEP\n*FREQUENCY\n{n_eig}\n*NODE PRINT, NSET=NOUT\nU\n*END STEP\n")
+
+
+def run_ccx(workdir: Path, job: str = "job") -> float:
+    """Run ``ccx -i job`` in ``workdir``; return the wall time [s]."""
+    env = dict(os.environ, OMP_NUM_THREADS="2", CCX_NPROC_EQUATION_SOLVER="2")
+    t0 = time.perf_counter()
+    with open(workdir / "ccx.log", "w") as log:
+        proc = subprocess.run(["ccx", "-i", job], cwd=workdir, env=env, stdout=log,
+                              stderr=subprocess.STDOUT, check=False)
+    if proc.returncode != 0 or not (workdir / f"{job}.dat").exists():
+        raise RuntimeError(f"ccx failed (rc={proc.returncode}); see {workdir / 'ccx.log'}")
+    return time.perf_counter() - t0
+
+
+_FLOAT = r"[-+]?\d*\.?\d+(?:[eE][-+]?\d+)?"
+
+
+def parse_eigenvalues(text: str) -> np.ndarray:
+    """Eigenvalues ω² of the E I G E N V A L U E   O U T P U T block of a .dat file."""
+    start = text.index("E I G E N V A L U E   O U T P U T")
+    lines = text[start:].splitlines()[1:]
+    vals, seen = [], False
+    for ln in lines:
+        m = re.match(rf"\s*(\d+)\s+({_FLOAT})\s+({_FLOAT})\s+({_FLOAT})", ln)
+        if m:
+            vals.append(float(m.group(2)))
+            seen = True
+        elif seen and ln.strip() and not re.match(r"\s*\d", ln):
+            break
+    return np.array(vals)
+
+
+def freq_from_eig(lam: np.ndarray) -> np.ndarray:
+    """Signed frequency [Hz]: sign(λ) sqrt(|λ|) / 2π (negative λ = rigid-body round-off)."""
+    return np.sign(lam) * np.sqrt(np.abs(lam)) / (2.0 * math.pi)
+
+
+def parse_displacements(text: str, n_nodes: int) -> np.ndarray:
+    """Mode shapes from the *NODE PRINT blocks: array (modes, n_nodes, 3), file order."""
+    blocks = text.split(" displacements (vx,vy,vz)")[1:]
+    shapes = []
+    for blk in blocks:
+        body = blk.split("\n", 2)[2]
+        arr = np.fromstring(body, sep=" ", count=4 * n_nodes)
+        shapes.append(arr.reshape(n_nodes, 4)[:, 1:])
+    return np.array(shapes)
+
+
+def ccx_version() -> str:
+    """The ``ccx -v`` banner, e.g. ``Version 2.20``."""
+    out = subprocess.run(["ccx", "-v"], capture_output=True, text=True, check=False).stdout
+    m = re.search(r"Version\s+\S+", out)
+    return m.group(0) if m else out.strip()
+
+
+# --------------------------------------------------------------------------- descriptors
+
+
+def find_slices(crank: Crankshaft, coords: np.ndarray, frac: float = 0.3) -> list[Slice]:
+    """Nodes within ``frac`` × length of the axial centre of every main journal and pin."""
+    jparts = zip(journal_spans(crank), crank.journals, strict=True)
+    pparts = zip(pin_spans(crank), crank.throws, strict=True)
+    r = crank.crank_radius
+    parts = [(f"J{i + 1}", span, j.radius, np.zeros(3)) for i, (span, j) in enumerate(jparts)]
+    parts += [(f"P{i + 1}", span, t.pin.radius, r * unit_radial(t.angle))
+              for i, (span, t) in enumerate(pparts)]
+    out = []
+    for name, (a, b), radius, axis in parts:
+        xc = 0.5 * (a + b)
+        rad = np.hypot(coords[:, 1] - axis[1], coords[:, 2] - axis[2])
+        sel = (np.abs(coords[:, 0] - xc) < frac * (b - a)) & (rad <= radius * (1 + 1e-6))
+        nodes = np.flatnonzero(sel)
+        if len(nodes) < 10:
+            raise RuntimeError(f"slice {name} has only {len(nodes)} nodes")
+        out.append(Slice(name, xc, np.array([xc, axis[1], axis[2]]), nodes))
+    return out
+
+
+def rigid_fit(p: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Least-squares u ≈ t + θ × (p − c), c the centroid; returns (t, θ)."""
+    d = p - p.mean(axis=0)
+    t = u.mean(axis=0)
+    # θ × d = −[d]× θ
+    a = np.zeros((len(d), 3, 3))
+    a[:, 0, 1], a[:, 0, 2] = d[:, 2], -d[:, 1]
+    a[:, 1, 0], a[:, 1, 2] = -d[:, 2], d[:, 0]
+    a[:, 2, 0], a[:, 2, 1] = d[:, 1], -d[:, 0]
+    theta = np.linalg.lstsq(a.reshape(-1, 3), (u - t).ravel(), rcond=None)[0]
+    return t, theta
+
+
+def slice_descriptors(slices: list[Slice], coords: np.ndarray, shape_of) -> np.ndarray:
+    """(n_slices, 6) array [ux, uy, uz, θx, θy, θz] of one mode; ``shape_of(nodes)`` → u."""
+    rows = [np.concatenate(rigid_fit(coords[s.nodes], shape_of(s.nodes))) for s in slices]
+    return np.array(rows)
+
+
+def normalise_descriptor(desc: np.ndarray) -> np.ndarray:
+    """Scale so the largest-magnitude *translation* component over all slices is +1."""
+    tr = desc[:, :3].ravel()
+    return desc / tr[np.argmax(np.abs(tr))]
+
+
+def mac_vector(desc: np.ndarray, length: float) -> np.ndarray:
+    """Flattened descriptor with rotations × ``length`` so units match (for MAC)."""
+    return np.concatenate([desc[:, :3], desc[:, 3:] * length], axis=1).ravel()
+
+
+def mac_matrix(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """MAC between the rows of a and b (real vectors)."""
+    num = (a @ b.T) ** 2
+    return num / np.outer(np.sum(a * a, axis=1), np.sum(b * b, axis=1))
+
+
+def z_fraction(u: np.ndarray, m: np.ndarray) -> float:
+    """Kinetic-energy-like fraction Σ m uz² / Σ m |u|² of one mode."""
+    return float(np.sum(m * u[:, 2] ** 2) / np.sum(m[:, None] * u**2))
+
+
+def is_planar(crank: Crankshaft, tol: float = 1e-9) -> bool:
+    """All throw angles 0 or 180° (mod 360°)."""
+    return all(abs(math.sin(t.angle)) < tol for t in crank.throws)
+
+
+# --------------------------------------------------------------------------- convergence
+
+
+def _ratio(p: float, h: tuple[float, float, float]) -> float:
+    return (h[0] ** p - h[1] ** p) / (h[1] ** p - h[2] ** p)
+
+
+def richardson(f: tuple[float, float, float], h: tuple[float, float, float],
+               p_lim: tuple[float, float] = (1.0, 4.0)) -> tuple[float, float | None]:
+    """Extrapolate f(h) = f∞ + C h^p from three meshes (h coarse → fine); p clipped.
+
+    Returns (f∞, p); for non-monotone convergence returns (finest f, None).
+    """
+    d12, d23 = f[0] - f[1], f[1] - f[2]
+    if d23 == 0.0 or d12 * d23 <= 0.0:
+        return f[2], None
+    target = d12 / d23
+    lo, hi = p_lim
+    if target <= _ratio(lo, h):
+        p = lo
+    elif target >= _ratio(hi, h):
+        p = hi
+    else:
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if _ratio(mid, h) < target else (lo, mid)
+        p = 0.5 * (lo + hi)
+    c = d23 / (h[1] ** p - h[2] ** p)
+    return f[2] - c * h[2] ** p, p
+
+
+# --------------------------------------------------------------------------- one solve
+
+
+def split_rigid(freqs: np.ndarray, tol_hz: float = 1.0) -> int:
+    """Check exactly 6 rigid-body modes (|f| < tol, far below the first elastic); → 6."""
+    n_low = int(np.sum(np.abs(freqs) < tol_hz))
+    if n_low != N_RIGID or not np.all(np.abs(freqs[:N_RIGID]) < tol_hz):
+        raise RuntimeError(f"expected {N_RIGID} rigid modes below {tol_hz} Hz, got "
+                           f"{n_low}: {freqs[:8]}")
+    if freqs[N_RIGID] < 100.0 * np.max(np.abs(freqs[:N_RIGID])):
+        raise RuntimeError(f"first elastic mode {freqs[N_RIGID]} Hz not well separated")
+    return N_RIGID
+
+
+def solve(build, material, h: float, n_eig: int, workdir: Path,
+          slice_fn=None) -> dict:
+    """Mesh with size h, solve with ccx, return frequencies, shapes and mesh data."""
+    t0 = time.perf_counter()
+    mesh = mesh_model(build, h)
+    t_mesh = time.perf_counter() - t0
+    vol = element_volumes(mesh)
+    corners, m_corner = corner_masses(mesh, material.rho, vol)
+    slices = slice_fn(mesh.coords) if slice_fn else []
+    out = np.unique(np.concatenate([corners] + [s.nodes for s in slices]))
+    workdir.mkdir(parents=True, exist_ok=True)
+    write_inp(workdir / "job.inp", mesh, material, n_eig, out)
+    t_ccx = run_ccx(workdir)
+    text = (workdir / "job.dat").read_text()
+    freqs = freq_from_eig(parse_eigenvalues(text))
+    shapes = parse_displacements(text, len(out))
+    if len(freqs) < n_eig or len(shapes) != len(freqs):
+        raise RuntimeError(f"parsed {len(freqs)} eigenvalues / {len(shapes)} shapes")
+    return dict(h=h, mesh=mesh, volume=float(vol.sum()), freqs=freqs, shapes=shapes,
+                out=out, corner_pos=np.searchsorted(out, corners), m_corner=m_corner,
+                slices=slices, t_mesh=t_mesh, t_ccx=t_ccx,
+                midside_dev=check_tet10_ordering(mesh))
+
+
+def elastic_data(res: dict, length: float) -> dict:
+    """Elastic frequencies, normalised slice descriptors, MAC vectors, z-fractions."""
+    n0 = split_rigid(res["freqs"])
+    out, coords = res["out"], res["mesh"].coords
+    descs, macv, zf = [], [], []
+    for u in res["shapes"][n0:]:
+        d = slice_descriptors(res["slices"], coords,
+                              lambda nodes, u=u: u[np.searchsorted(out, nodes)])
+        d = normalise_descriptor(d)
+        descs.append(d)
+        macv.append(mac_vector(d, length))
+        zf.append(z_fraction(u[res["corner_pos"]], res["m_corner"]))
+    return dict(f=res["freqs"][n0:], rigid=res["freqs"][:n0], desc=np.array(descs),
+                macv=np.array(macv), zfrac=np.array(zf))
+
+
+# --------------------------------------------------------------------------- per geometry
+
+
+def pair_to_finest(finest: dict, other: dict) -> tuple[np.ndarray, np.ndarray]:
+    """Permutation of ``other``'s elastic modes onto the finest mesh's by MAC (Hungarian)."""
+    mac = mac_matrix(finest["macv"], other["macv"])
+    rows, cols = linear_sum_assignment(-mac)
+    order = np.full(len(finest["f"]), -1)
+    order[rows] = cols
+    return order, mac[rows, cols]
+
+
+def convergence_table(runs: list[dict], n_modes: int) -> list[dict]:
+    """Per elastic mode of the finest mesh: f per mesh (MAC paired), Richardson, change."""
+    fine = runs[-1]
+    pairs = [pair_to_finest(fine, r) for r in runs]
+    hs = tuple(r["h"] for r in runs)
+    table = []
+    for k in range(min(n_modes, len(fine["f"]))):
+        fk = [float(r["f"][order[k]]) for r, (order, _) in zip(runs, pairs, strict=True)]
+        macs = [float(mac[k]) for _, mac in pairs]
+        f_ext, p = richardson(tuple(fk[-3:]), hs[-3:]) if len(fk) >= 3 else (fk[-1], None)
+        change = (fk[-2] - fk[-1]) / fk[-1] if len(fk) >= 2 else None
+        table.append(dict(f_per_mesh=fk, mac_to_finest=macs, f_extrapolated=float(f_ext),
+                          p=p, rel_change_two_finest=change))
+    return table
+
+
+def family_of(zfrac: float) -> str:
+    """Planar crank: out-plane when z carries most of the motion, in-plane otherwise."""
+    return "out-plane" if zfrac > 0.5 else "in-plane"
+
+
+def mode_records(crank: Crankshaft, fine: dict, table: list[dict]) -> list[dict]:
+    """JSON records of the elastic modes of the finest mesh."""
+    planar = is_planar(crank)
+    recs = []
+    for k, row in enumerate(table):
+        rec = dict(mode=k + 1, f_reference=row["f_per_mesh"][-1], **row)
+        if planar:
+            rec["family"] = family_of(fine["zfrac"][k])
+        rec["z_energy_fraction"] = round(float(fine["zfrac"][k]), 5)
+        rec["slices"] = {s.name: [round(float(v), 6) for v in fine["desc"][k, i]]
+                         for i, s in enumerate(fine["slices"])}
+        recs.append(rec)
+    return recs
+
+
+def mesh_record(res: dict, rho: float) -> dict:
+    """Mesh statistics and timings of one run."""
+    return dict(h=res["h"], nodes=len(res["mesh"].coords), elements=len(res["mesh"].elems),
+                volumes_after_fuse=res["mesh"].n_volumes, volume=res["volume"],
+                mass=res["volume"] * rho, max_midside_offset=round(res["midside_dev"], 4),
+                mesh_time_s=round(res["t_mesh"], 2), ccx_time_s=round(res["t_ccx"], 2),
+                rigid_mode_freqs_hz=[round(float(f), 6) for f in res["rigid"]],
+                elastic_freqs_hz=[round(float(f), 4) for f in res["f"]])
+
+
+def run_geometry(name: str, crank: Crankshaft, sizes: list[float], n_modes: int) -> dict:
+    """All meshes of one crankshaft → the reference JSON dictionary (also written)."""
+    mat = crank.material
+    runs = []
+    for h in sorted(sizes, reverse=True):
+        res = solve(lambda: build_crank_occ(crank), mat, h, n_modes + N_RIGID + 6,
+                    WORK / f"{name}_{h:g}", lambda xyz: find_slices(crank, xyz))
+        res.update(elastic_data(res, crank.crank_radius))
+        del res["shapes"]
+        runs.append(res)
+        print(f"  {name} h={h:g}: {len(res['mesh'].coords)} nodes, "
+              f"ccx {res['t_ccx']:.0f} s, f1..4 = {np.round(res['f'][:4], 1)}", flush=True)
+    table = convergence_table(runs, n_modes)
+    v_exact = exact_volume(crank)
+    fine = runs[-1]
+    first10 = [abs(r["rel_change_two_finest"] or 0.0) for r in table[:10]]
+    doc = dict(
+        name=name, ccx_version=ccx_version(), gmsh_version=gmsh.__version__,
+        element="C3D10 (gmsh 2nd-order tets, curved boundary nodes)",
+        boundary_conditions="free-free; 6 rigid-body modes discarded",
+        planar=is_planar(crank),
+        throw_angles_deg=[round(math.degrees(t.angle), 6) for t in crank.throws],
+        geometry=dataclasses.asdict(crank), shaft_length=shaft_length(crank),
+        mesh_sizes=[r["h"] for r in runs], meshes=[mesh_record(r, mat.rho) for r in runs],
+        exact_volume=v_exact, exact_mass=v_exact * mat.rho,
+        mass_rel_error_finest=fine["volume"] / v_exact - 1.0,
+        reference_frequency_basis="finest_mesh",
+        worst_rel_change_two_finest_first10=max(first10),
+        descriptor_convention=(
+            "per slice [ux, uy, uz, thx, thy, thz]: mean translation and best-fit small "
+            "rotation (u = t + theta x (p - c)) of the nodes within 0.3 x length of the "
+            "journal/pin axial centre; mode scaled so the largest translation component "
+            "over all slices is +1; for MAC multiply rotations by crank_radius"),
+        slices=[dict(name=s.name, x=s.x, axis_point=s.centre.tolist(), n_nodes=len(s.nodes))
+                for s in fine["slices"]],
+        modes=mode_records(crank, fine, table),
+    )
+    OUT.mkdir(exist_ok=True)
+    (OUT / f"{name}.json").write_text(json.dumps(doc, indent=1))
+    return doc
+
+
+# --------------------------------------------------------------------------- cylinder check
+
+
+def timoshenko_free_free(material, d: float, length: float, n_el: int = 600) -> float:
+    """First free-free bending frequency [Hz] of a Timoshenko beam (rotary inertia + shear).
+
+    Linear elements, reduced (1-point) shear integration, consistent mass; κ (Cowper)
+    = 6(1+ν)/(7+6ν) for a solid circle.
+    """
+    from scipy.linalg import eigh
+
+    e, g, rho = material.E, material.G, material.rho
+    area, inertia = math.pi * d**2 / 4, math.pi * d**4 / 64
+    kappa = 6 * (1 + material.nu) / (7 + 6 * material.nu)
+    le = length / n_el
+    bb = np.array([0.0, -1 / le, 0.0, 1 / le])
+    bs = np.array([-1 / le, -0.5, 1 / le, -0.5])
+    ke = e * inertia * le * np.outer(bb, bb) + kappa * g * area * le * np.outer(bs, bs)
+    mm = le / 6 * np.array([[2.0, 1.0], [1.0, 2.0]])
+    me = np.zeros((4, 4))
+    me[np.ix_([0, 2], [0, 2])] = rho * area * mm
+    me[np.ix_([1, 3], [1, 3])] = rho * inertia * mm
+    n = 2 * (n_el + 1)
+    kk, mg = np.zeros((n, n)), np.zeros((n, n))
+    for i in range(n_el):
+        sl = slice(2 * i, 2 * i + 4)
+        kk[sl, sl] += ke
+        mg[sl, sl] += me
+    lam = eigh(kk, mg, eigvals_only=True, subset_by_index=[0, 2])
+    return math.sqrt(lam[2]) / (2 * math.pi)
+
+
+def closed_form_cylinder(material, d: float, length: float) -> dict:
+    """Euler–Bernoulli, Timoshenko bending; torsion and axial bar frequencies [Hz]."""
+    e, rho = material.E, material.rho
+    area, inertia = math.pi * d**2 / 4, math.pi * d**4 / 64
+    return dict(
+        bending_euler_bernoulli=4.730041**2 / (2 * math.pi * length**2)
+        * math.sqrt(e * inertia / (rho * area)),
+        bending_timoshenko=timoshenko_free_free(material, d, length),
+        torsion=math.sqrt(material.G / rho) / (2 * length),
+        axial=math.sqrt(e / rho) / (2 * length),
+    )
+
+
+def classify_cylinder_modes(res: dict) -> list[str]:
+    """'torsion' / 'axial' / 'bending' by energy fractions of the elastic modes."""
+    p = res["mesh"].coords[res["out"]][res["corner_pos"]]
+    rho_ = np.hypot(p[:, 1], p[:, 2]) + 1e-12
+    e_t = np.column_stack([np.zeros(len(p)), -p[:, 2] / rho_, p[:, 1] / rho_])
+    m = res["m_corner"]
+    kinds = []
+    for u in res["shapes"][N_RIGID:]:
+        u = u[res["corner_pos"]]
+        tot = np.sum(m[:, None] * u**2)
+        tors = np.sum(m * np.sum(u * e_t, axis=1) ** 2) / tot
+        ax = np.sum(m * u[:, 0] ** 2) / tot
+        kinds.append("torsion" if tors > 0.9 else "axial" if ax > 0.9 else "bending")
+    return kinds
+
+
+def cylinder_check(sizes: list[float], d: float = 0.05, length: float = 0.5) -> dict:
+    """Run the pipeline on a free-free steel cylinder and compare with closed form."""
+    exact = closed_form_cylinder(STEEL, d, length)
+    rows = []
+    for h in sorted(sizes, reverse=True):
+        res = solve(lambda: [_add_x_cylinder(0.0, length, 0.5 * d)], STEEL, h, 20,
+                    WORK / f"cylinder_{h:g}")
+        split_rigid(res["freqs"])
+        kinds = classify_cylinder_modes(res)
+        f = res["freqs"][N_RIGID:]
+        first = {k: float(f[kinds.index(k)]) for k in ("bending", "torsion", "axial")}
+        rows.append(dict(h=h, nodes=len(res["mesh"].coords), ccx_time_s=round(res["t_ccx"], 1),
+                         volume_rel_error=res["volume"] / (math.pi * d**2 / 4 * length) - 1,
+                         max_midside_offset=res["midside_dev"], first=first,
+                         elastic_modes=[[round(float(x), 3), k]
+                                        for x, k in zip(f, kinds, strict=True)]))
+        print(f"  cylinder h={h:g}: {first}", flush=True)
+    doc = dict(diameter=d, length=length, material=dataclasses.asdict(STEEL),
+               closed_form=exact, runs=rows, ccx_version=ccx_version())
+    OUT.mkdir(exist_ok=True)
+    (OUT / "cylinder_check.json").write_text(json.dumps(doc, indent=1))
+    return doc
+
+
+# --------------------------------------------------------------------------- CLI
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Command-line entry point."""
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("names", nargs="*", help=f"geometries (default all: {list(GEOMETRIES)})")
+    ap.add_argument("--sizes", nargs="+", type=float, default=DEFAULT_SIZES)
+    ap.add_argument("--modes", type=int, default=16, help="elastic modes to keep")
+    ap.add_argument("--cylinder", action="store_true", help="run the cylinder sanity check")
+    args = ap.parse_args(argv)
+    if args.cylinder:
+        cylinder_check(args.sizes)
+        return 0
+    for name in args.names or list(GEOMETRIES):
+        t0 = time.perf_counter()
+        doc = run_geometry(name, GEOMETRIES[name], args.sizes, args.modes)
+        print(f"{name}: {time.perf_counter() - t0:.0f} s, mass error "
+              f"{doc['mass_rel_error_finest']:.2e}, worst change (10 modes) "
+              f"{100 * doc['worst_rel_change_two_finest_first10']:.3f} %", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
