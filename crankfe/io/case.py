@@ -1,0 +1,367 @@
+"""Load a YAML case file into core objects; every input problem is one :class:`CaseError`."""
+
+from __future__ import annotations
+
+import difflib
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from pydantic import ValidationError
+
+from crankfe.core.geometry import (
+    AddedCounterweight,
+    Crankshaft,
+    Cylinder,
+    GeometryError,
+    LumpedMass,
+    Material,
+    Throw,
+    Web,
+    shaft_length,
+    validate,
+)
+from crankfe.core.modal import ModalSettings
+from crankfe.core.supports import (
+    Bearing,
+    EngineBlock,
+    MeasurementPoint,
+    MeshControl,
+    Mount,
+    Supports,
+)
+
+from . import schema as s
+from .errors import CaseError
+from .yamlsrc import KeyPath, Source, load_source
+
+__all__ = ["Case", "CaseError", "load_case"]
+
+Tensor = tuple[tuple[float, float, float], ...]
+
+
+@dataclass(frozen=True)
+class Case:
+    """A validated case: core objects plus the file they came from.
+
+    name: the file stem (names the outputs); title: the optional ``name:`` key.
+    points: the user's measurement points, or None for the core's default set.
+    """
+
+    name: str
+    title: str | None
+    path: Path
+    text: str
+    crankshaft: Crankshaft
+    supports: Supports
+    mesh: MeshControl
+    modal: ModalSettings
+    points: tuple[MeasurementPoint, ...] | None
+    spec: s.CaseSpec = field(repr=False, compare=False)
+    source: Source = field(repr=False, compare=False)
+
+    @property
+    def free(self) -> bool:
+        """True for a free-free analysis."""
+        return self.supports.kind == "free"
+
+    def locate(self, error: GeometryError) -> CaseError:
+        """Translate a core :class:`GeometryError` into a :class:`CaseError` on its YAML key."""
+        path, context = _yaml_path(error.path, self.spec)
+        return self.source.error(path, context + error.message)
+
+
+def load_case(path: str | Path) -> Case:
+    """Read, validate and convert a case file (raises :class:`CaseError`)."""
+    src = load_source(path)
+    spec = _validate_schema(src)
+    crank = _crankshaft(spec, src)
+    supports = _supports(spec, src, len(crank.journals))
+    case = Case(
+        name=Path(path).stem,
+        title=spec.name,
+        path=Path(path),
+        text=src.text,
+        crankshaft=crank,
+        supports=supports,
+        mesh=MeshControl(spec.mesh.max_element_length, spec.mesh.web_element_size),
+        modal=_modal(spec.analysis),
+        points=None,
+        spec=spec,
+        source=src,
+    )
+    try:
+        validate(crank)
+    except GeometryError as exc:
+        raise case.locate(exc) from None
+    points = _points(spec, src, shaft_length(crank))
+    return Case(**{**case.__dict__, "points": points})
+
+
+# --- schema errors -------------------------------------------------------------------
+
+
+def _validate_schema(src: Source) -> s.CaseSpec:
+    try:
+        return s.CaseSpec.model_validate(src.data)
+    except ValidationError as exc:
+        errors = [_schema_error(src, e) for e in exc.errors()]
+    errors.sort(key=lambda e: (e.message == "missing required key", e.line))
+    first = errors[0]
+    more = f" (and {len(errors) - 1} more problem{'s' * (len(errors) > 2)})" * (len(errors) > 1)
+    raise CaseError(first.file, first.line, first.key, first.message + more) from None
+
+
+def _resolve(src: Source, loc: tuple[str | int, ...]) -> KeyPath:
+    """Map a pydantic loc onto the data, dropping union tags and ``[key]`` markers."""
+    out: list[str | int] = []
+    node = src.data
+    for i, part in enumerate(loc):
+        last = i == len(loc) - 1
+        in_dict = isinstance(node, dict) and part in node
+        in_list = isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node)
+        if in_dict or in_list:
+            node = node[part]  # type: ignore[index]
+        elif not last or part == "[key]":
+            continue
+        out.append(part)
+    return tuple(out)
+
+
+def _schema_error(src: Source, err: dict) -> CaseError:  # type: ignore[type-arg]
+    path = _resolve(src, tuple(err["loc"]))
+    kind, msg = err["type"], str(err["msg"])
+    if kind == "extra_forbidden":
+        key = str(path[-1]) if path else ""
+        hint = difflib.get_close_matches(key, s.field_names(), n=1)
+        msg = f"unknown key {key!r}" + (f" (did you mean {hint[0]!r}?)" if hint else "")
+    elif kind == "missing":
+        msg = "missing required key"
+    elif kind == "union_tag_not_found":
+        msg = "missing key 'type' (free or installed)"
+    elif kind == "union_tag_invalid":
+        msg = f"type must be 'free' or 'installed', got {err['ctx'].get('tag')!r}"
+    elif "[key]" in err["loc"]:
+        msg = f"override keys are numbers 1, 2, …; got {err['input']!r}"
+    elif msg.startswith("Value error, "):
+        msg = msg.removeprefix("Value error, ")
+    elif "input" in err and not isinstance(err["input"], (dict, list)):
+        msg = f"{msg}, got {err['input']!r}"
+    return src.error(path, msg)
+
+
+# --- conversion to core objects ----------------------------------------------------------
+
+
+def _tensor(value: s.InertiaComponents | tuple, src: Source, path: KeyPath) -> Tensor:  # type: ignore[type-arg]
+    if isinstance(value, s.InertiaComponents):
+        return value.tensor()
+    rows = tuple(tuple(float(v) for v in row) for row in value)
+    for a in range(3):
+        if rows[a][a] < 0.0:
+            raise src.error(path, f"diagonal term {a + 1} must not be negative")
+        for b in range(a):
+            if abs(rows[a][b] - rows[b][a]) > 1e-12 * max(1.0, abs(rows[a][b])):
+                raise src.error(path, "the inertia tensor must be symmetric")
+    return rows  # type: ignore[return-value]
+
+
+def _check_numbers(
+    overrides: dict[int, object], n: int, what: str, src: Source, base: KeyPath
+) -> None:
+    for k in overrides:
+        if not 1 <= k <= n:
+            raise src.error(
+                (*base, "overrides", k), f"there is no {what} {k}: this crankshaft has {n} (1…{n})"
+            )
+
+
+def _cylinders(parts: s.PartsSpec, n: int, what: str, src: Source, base: KeyPath) -> list[Cylinder]:
+    _check_numbers(parts.overrides, n, what, src, base)
+    out = []
+    for k in range(1, n + 1):
+        o = parts.overrides.get(k, s.PartOverride())
+        out.append(Cylinder(o.diameter or parts.diameter, o.length or parts.length))
+    return out
+
+
+def _webs(webs: s.WebsSpec, n: int, src: Source) -> list[Web]:
+    base: KeyPath = ("crankshaft", "webs")
+    _check_numbers(webs.overrides, n, "web", src, base)
+    out = []
+    for k in range(1, n + 1):
+        o = webs.overrides.get(k, s.WebOverride())
+        out.append(
+            Web(
+                thickness=o.thickness or webs.thickness,
+                width=o.width or webs.width,
+                pin_extent=o.pin_extent or webs.pin_extent,
+                counterweight_extent=o.counterweight_extent or webs.counterweight_extent,
+            )
+        )
+    return out
+
+
+def _counterweights(c: s.CrankshaftSpec, n_webs: int, src: Source) -> dict[int, AddedCounterweight]:
+    out: dict[int, AddedCounterweight] = {}
+    for i, cw in enumerate(c.counterweights):
+        path: KeyPath = ("crankshaft", "counterweights", i)
+        if cw.web > n_webs:
+            raise src.error(
+                (*path, "web"), f"there is no web {cw.web}: this crankshaft has {n_webs}"
+            )
+        if cw.web in out:
+            raise src.error((*path, "web"), f"web {cw.web} already has a counterweight")
+        inertia = _tensor(cw.inertia, src, (*path, "inertia"))
+        out[cw.web] = AddedCounterweight(cw.mass, cw.centroid_radius, inertia)
+    return out
+
+
+def _reciprocating(c: s.CrankshaftSpec, n: int, src: Source) -> list[float]:
+    masses = c.reciprocating_mass
+    if len(masses) == 1:
+        return masses * n
+    if len(masses) != n:
+        raise src.error(
+            ("crankshaft", "reciprocating_mass"),
+            f"give one mass for all pins or one per throw ({n}), got a list of {len(masses)}",
+        )
+    return list(masses)
+
+
+def _material(m: s.MaterialSpec) -> Material:
+    nu = m.nu if m.nu is not None else m.E / (2.0 * m.G) - 1.0  # type: ignore[operator]
+    return Material(E=m.E, nu=nu, rho=m.rho)
+
+
+def _crankshaft(spec: s.CaseSpec, src: Source) -> Crankshaft:
+    c = spec.crankshaft
+    n = len(c.throw_angles)
+    journals = _cylinders(c.journals, n + 1, "journal", src, ("crankshaft", "journals"))
+    pins = _cylinders(c.pins, n, "pin", src, ("crankshaft", "pins"))
+    webs = _webs(c.webs, 2 * n, src)
+    cws = _counterweights(c, 2 * n, src)
+    recip = _reciprocating(c, n, src)
+    throws = tuple(
+        Throw(
+            angle=c.throw_angles[i],
+            pin=pins[i],
+            front_web=webs[2 * i],
+            rear_web=webs[2 * i + 1],
+            front_counterweight=cws.get(2 * i + 1),
+            rear_counterweight=cws.get(2 * i + 2),
+            reciprocating_mass=recip[i],
+        )
+        for i in range(n)
+    )
+    lumped = tuple(
+        LumpedMass(
+            name, lm.x, lm.mass, _tensor(lm.inertia, src, ("lumped_masses", name, "inertia"))
+        )
+        for name, lm in spec.lumped_masses.items()
+    )
+    nose = Cylinder(c.nose.diameter, c.nose.length) if c.nose else None
+    flange = Cylinder(c.flange.diameter, c.flange.length) if c.flange else None
+    return Crankshaft(_material(spec.material), c.crank_radius, tuple(journals), throws,
+                      nose=nose, flange=flange, lumped_masses=lumped)  # fmt: skip
+
+
+def _supports(spec: s.CaseSpec, src: Source, n_journals: int) -> Supports:
+    b = spec.boundary
+    if isinstance(b, s.FreeBoundary):
+        return Supports("free")
+    base: KeyPath = ("boundary", "bearings")
+    _check_numbers(b.bearings.overrides, n_journals, "main bearing", src, base)
+    bearings = []
+    for k in range(1, n_journals + 1):
+        o = b.bearings.overrides.get(k, s.BearingOverride())
+        values = {f: getattr(o, f) for f in ("ky", "kz", "cy", "cz", "n_sets")}
+        merged = {f: getattr(b.bearings, f) if v is None else v for f, v in values.items()}
+        bearings.append(Bearing(**merged))
+    block = None
+    if b.block is not None:
+        mounts = tuple(
+            Mount(m.position, m.kx, m.ky, m.kz, m.cx, m.cy, m.cz) for m in b.block.mounts
+        )
+        inertia = _tensor(b.block.inertia, src, ("boundary", "block", "inertia"))
+        block = EngineBlock(b.block.mass, b.block.cg, inertia, mounts)
+    return Supports("installed", tuple(bearings), block)
+
+
+def _modal(a: s.AnalysisSpec) -> ModalSettings:
+    n_modes = a.n_modes if a.n_modes is not None else (None if a.f_max is not None else 10)
+    return ModalSettings(n_modes=n_modes, f_max=a.f_max, rigid_tol=a.rigid_tol)
+
+
+def _points(spec: s.CaseSpec, src: Source, length: float) -> tuple[MeasurementPoint, ...] | None:
+    if spec.measurement_points is None:
+        return None
+    seen: set[str] = set()
+    for i, p in enumerate(spec.measurement_points):
+        path: KeyPath = ("measurement_points", i)
+        if p.name in seen:
+            raise src.error((*path, "name"), f"duplicate measurement point name {p.name!r}")
+        if p.x > length:
+            raise src.error((*path, "x"), f"{p.x:.6g} m lies beyond the shaft end ({length:.6g} m)")
+        seen.add(p.name)
+    return tuple(MeasurementPoint(p.name, p.x) for p in spec.measurement_points)
+
+
+# --- core paths → YAML paths -----------------------------------------------------------------
+
+_PART = re.compile(r"^(\w+)(?:\[(\d+)\])?$")
+
+
+def _split(core_path: str) -> list[tuple[str, int | None]]:
+    out = []
+    for token in core_path.split("."):
+        m = _PART.match(token)
+        if m is None:
+            return []
+        out.append((m.group(1), int(m.group(2)) if m.group(2) is not None else None))
+    return out
+
+
+def _override(base: KeyPath, overrides: dict[int, object], k: int, attr: str) -> KeyPath:
+    o = overrides.get(k)
+    if o is not None and getattr(o, attr, None) is not None:
+        return (*base, "overrides", k, attr)
+    return (*base, attr)
+
+
+def _yaml_path(core_path: str, spec: s.CaseSpec) -> tuple[KeyPath, str]:
+    """A core path like ``throws[1].rear_web.width`` → (YAML key path, message prefix)."""
+    parts = _split(core_path)
+    c = spec.crankshaft
+    head, idx = parts[0] if parts else ("", None)
+    attr = parts[-1][0] if len(parts) > 1 else ""
+    if head == "material":
+        use_g = attr == "nu" and spec.material.G is not None
+        return ("material", "G" if use_g else attr), ""
+    if head in ("crank_radius", "nose", "flange"):
+        return ("crankshaft", *(p[0] for p in parts)), ""
+    if head == "journals" and idx is not None and attr:
+        base: KeyPath = ("crankshaft", "journals")
+        return _override(base, c.journals.overrides, idx + 1, attr), f"journal {idx + 1}: "
+    if head == "journals" or (head == "throws" and idx is None):
+        return ("crankshaft", "throw_angles"), ""
+    if head == "lumped_masses" and idx is not None:
+        names = list(spec.lumped_masses)
+        return ("lumped_masses", names[idx], attr) if idx < len(names) else ("lumped_masses",), ""
+    if head == "throws" and idx is not None and len(parts) > 1:
+        return _throw_path(parts[1][0], attr, idx, c)
+    return ("crankshaft",), ""
+
+
+def _throw_path(part: str, attr: str, i: int, c: s.CrankshaftSpec) -> tuple[KeyPath, str]:
+    if part == "pin":
+        return _override(("crankshaft", "pins"), c.pins.overrides, i + 1, attr), f"pin {i + 1}: "
+    if part in ("front_web", "rear_web"):
+        k = 2 * i + (1 if part == "front_web" else 2)
+        return _override(("crankshaft", "webs"), c.webs.overrides, k, attr), f"web {k}: "
+    if part in ("front_counterweight", "rear_counterweight"):
+        k = 2 * i + (1 if part == "front_counterweight" else 2)
+        for j, cw in enumerate(c.counterweights):
+            if cw.web == k:
+                return ("crankshaft", "counterweights", j, attr), ""
+    return ("crankshaft", part if part == "reciprocating_mass" else "throw_angles"), ""

@@ -1,0 +1,324 @@
+"""The case-file schema (pydantic v2): every key, its dimension, default and limits.
+
+Unknown keys are errors everywhere (``extra="forbid"``).  Quantities accept plain SI
+numbers or strings with units (see :mod:`crankfe.io.units`).  ``crankfe schema`` prints
+:func:`json_schema`; ``docs/case-format.md`` is the human reference.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Annotated, Any, Literal
+
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Discriminator,
+    Field,
+    Tag,
+    WithJsonSchema,
+    model_validator,
+)
+
+from . import units as u
+
+__all__ = ["CaseSpec", "json_schema"]
+
+
+def _quantity(dim: u.Dimension, bound: str = "any") -> Any:
+    """An SI float of dimension ``dim``; ``bound`` is "any", "positive" or "nonneg"."""
+
+    def parse(value: object) -> float:
+        si = u.to_si(value, dim)
+        if bound == "positive" and si <= 0.0:
+            raise ValueError(f"must be positive, got {value!r}")
+        if bound == "nonneg" and si < 0.0:
+            raise ValueError(f"must not be negative, got {value!r}")
+        return si
+
+    unit = f" [{dim.si_unit}]" if dim.si_unit else ""
+    limit = {"positive": ", > 0", "nonneg": ", >= 0"}.get(bound, "")
+    doc = f"{dim.name}{unit}{limit}: a number or a string with units"
+    if dim == u.ANGLE:
+        doc += " (plain numbers are degrees)"
+    schema = {"anyOf": [{"type": "number"}, {"type": "string"}], "description": doc}
+    return Annotated[float, BeforeValidator(parse), WithJsonSchema(schema)]
+
+
+PosLength = _quantity(u.LENGTH, "positive")
+NonNegLength = _quantity(u.LENGTH, "nonneg")
+Coordinate = _quantity(u.LENGTH)
+Mass = _quantity(u.MASS, "nonneg")
+PosMass = _quantity(u.MASS, "positive")
+InertiaValue = _quantity(u.INERTIA, "nonneg")
+ProductOfInertia = _quantity(u.INERTIA)
+Stiffness = _quantity(u.STIFFNESS, "nonneg")
+Damping = _quantity(u.DAMPING, "nonneg")
+Modulus = _quantity(u.MODULUS, "positive")
+Density = _quantity(u.DENSITY, "positive")
+Frequency = _quantity(u.FREQUENCY, "positive")
+Angle = _quantity(u.ANGLE)
+Ratio = _quantity(u.DIMENSIONLESS)
+Point3 = tuple[Coordinate, Coordinate, Coordinate]
+
+
+def _mass_list(value: object) -> list[float]:
+    """A mass or a list of masses (one per throw) → list of SI floats."""
+    items = value if isinstance(value, list) else [value]
+    out = []
+    for i, item in enumerate(items):
+        si = u.to_si(item, u.MASS)
+        if si < 0.0:
+            raise ValueError(f"item {i + 1}: must not be negative, got {item!r}")
+        out.append(si)
+    return out
+
+
+MassPerThrow = Annotated[
+    list[float],
+    BeforeValidator(_mass_list),
+    WithJsonSchema(
+        {
+            "anyOf": [{"type": "number"}, {"type": "string"}, {"type": "array"}],
+            "description": "mass [kg] at every pin, or a list with one mass per throw",
+        }
+    ),
+]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class MaterialSpec(_Strict):
+    """Linear elastic isotropic material; give nu or G (not both)."""
+
+    E: Modulus = Field(description="Young's modulus [Pa]")
+    nu: Ratio | None = Field(None, description="Poisson's ratio [-]")
+    G: Modulus | None = Field(None, description="shear modulus [Pa], instead of nu")
+    rho: Density = Field(description="density [kg/m^3]")
+
+    @model_validator(mode="after")
+    def _nu_or_g(self) -> MaterialSpec:
+        if (self.nu is None) == (self.G is None):
+            raise ValueError("give exactly one of nu (Poisson's ratio) or G (shear modulus)")
+        return self
+
+
+class InertiaComponents(_Strict):
+    """Inertia tensor about the CG by components; products default to 0."""
+
+    Ixx: InertiaValue = 0.0
+    Iyy: InertiaValue = 0.0
+    Izz: InertiaValue = 0.0
+    Ixy: ProductOfInertia = 0.0
+    Ixz: ProductOfInertia = 0.0
+    Iyz: ProductOfInertia = 0.0
+
+    def tensor(self) -> tuple[tuple[float, float, float], ...]:
+        """The symmetric 3×3 tensor."""
+        return (
+            (self.Ixx, self.Ixy, self.Ixz),
+            (self.Ixy, self.Iyy, self.Iyz),
+            (self.Ixz, self.Iyz, self.Izz),
+        )
+
+
+Row3 = tuple[ProductOfInertia, ProductOfInertia, ProductOfInertia]
+
+
+def _inertia_kind(value: object) -> str:
+    return "matrix" if isinstance(value, (list, tuple)) else "components"
+
+
+InertiaSpec = Annotated[
+    Annotated[InertiaComponents, Tag("components")]
+    | Annotated[tuple[Row3, Row3, Row3], Tag("matrix")],
+    Discriminator(_inertia_kind),
+]
+ZERO_INERTIA = InertiaComponents()
+
+
+class CylinderSpec(_Strict):
+    """A round segment."""
+
+    diameter: PosLength
+    length: PosLength
+
+
+class PartOverride(_Strict):
+    """Per-part values that replace the common ones."""
+
+    diameter: PosLength | None = None
+    length: PosLength | None = None
+
+
+class PartsSpec(_Strict):
+    """Common journal or pin dimensions, with overrides by 1-based number."""
+
+    diameter: PosLength
+    length: PosLength
+    overrides: dict[int, PartOverride] = Field(default_factory=dict)
+
+
+class WebOverride(_Strict):
+    """Per-web values that replace the common ones."""
+
+    thickness: PosLength | None = None
+    width: PosLength | None = None
+    pin_extent: PosLength | None = None
+    counterweight_extent: PosLength | None = None
+
+
+class WebsSpec(_Strict):
+    """Rectangular webs (arms); numbered 1…2n front to rear (web 2k-1, 2k flank pin k)."""
+
+    thickness: PosLength = Field(description="axial thickness [m]")
+    width: PosLength = Field(description="tangential width [m]")
+    pin_extent: PosLength = Field(description="radial extent beyond the pin centre [m]")
+    counterweight_extent: PosLength = Field(
+        description="radial extent beyond the journal axis, opposite the pin [m]"
+    )
+    overrides: dict[int, WebOverride] = Field(default_factory=dict)
+
+
+class CounterweightSpec(_Strict):
+    """An added counterweight mass on a web (inertia in web axes: axial, radial, tangential)."""
+
+    web: int = Field(ge=1, description="web number 1…2n")
+    mass: Mass
+    centroid_radius: NonNegLength
+    inertia: InertiaSpec = ZERO_INERTIA
+
+
+class CrankshaftSpec(_Strict):
+    """An inline crankshaft: n throws, n+1 main journals, 2n webs."""
+
+    crank_radius: PosLength = Field(description="half the stroke [m]")
+    throw_angles: list[Angle] = Field(min_length=1, description="one angle per throw [deg]")
+    journals: PartsSpec
+    pins: PartsSpec
+    webs: WebsSpec
+    counterweights: list[CounterweightSpec] = Field(default_factory=list)
+    nose: CylinderSpec | None = None
+    flange: CylinderSpec | None = None
+    reciprocating_mass: MassPerThrow = Field(default_factory=lambda: [0.0])
+
+
+class LumpedMassSpec(_Strict):
+    """Pulley, damper, gear or flywheel: rigid mass with its CG on the crank axis at x."""
+
+    x: NonNegLength
+    mass: Mass
+    inertia: InertiaSpec = ZERO_INERTIA
+
+
+class MeshSpec(_Strict):
+    """Mesh control."""
+
+    max_element_length: PosLength = 0.01
+    web_element_size: PosLength | None = None
+
+
+class BearingOverride(_Strict):
+    """Per-bearing values that replace the common ones."""
+
+    ky: Stiffness | None = None
+    kz: Stiffness | None = None
+    cy: Damping | None = None
+    cz: Damping | None = None
+    n_sets: int | None = Field(None, ge=1)
+
+
+class BearingsSpec(_Strict):
+    """Main bearings (one per journal): springs and dashpots in y and z."""
+
+    ky: Stiffness
+    kz: Stiffness
+    cy: Damping = 0.0
+    cz: Damping = 0.0
+    n_sets: int = Field(3, ge=1, description="spring sets spread across the journal width")
+    overrides: dict[int, BearingOverride] = Field(default_factory=dict)
+
+
+class MountSpec(_Strict):
+    """Engine mount: a spring + dashpot in x, y and z from the block to ground."""
+
+    position: Point3
+    kx: Stiffness
+    ky: Stiffness
+    kz: Stiffness
+    cx: Damping = 0.0
+    cy: Damping = 0.0
+    cz: Damping = 0.0
+
+
+class BlockSpec(_Strict):
+    """The engine block as a rigid body on mounts."""
+
+    mass: PosMass
+    cg: Point3
+    inertia: InertiaSpec
+    mounts: list[MountSpec] = Field(min_length=1)
+
+
+class FreeBoundary(_Strict):
+    """Free-free (impact test on a sponge): 6 rigid-body modes."""
+
+    type: Literal["free"]
+
+
+class InstalledBoundary(_Strict):
+    """In the engine: bearings to ground, or to a rigid block on mounts."""
+
+    type: Literal["installed"]
+    bearings: BearingsSpec
+    block: BlockSpec | None = None
+
+
+class AnalysisSpec(_Strict):
+    """Modal analysis settings (neither n_modes nor f_max: the first 10 modes)."""
+
+    n_modes: int | None = Field(None, ge=1)
+    f_max: Frequency | None = None
+    rigid_tol: Frequency = 1.0
+
+
+class PointSpec(_Strict):
+    """A named measurement point at axial position x."""
+
+    name: str = Field(min_length=1)
+    x: NonNegLength
+
+
+class CaseSpec(_Strict):
+    """A crankfe case file."""
+
+    name: str | None = Field(None, description="free title (the case name is the file stem)")
+    description: str | None = None
+    material: MaterialSpec
+    crankshaft: CrankshaftSpec
+    lumped_masses: dict[str, LumpedMassSpec] = Field(default_factory=dict)
+    mesh: MeshSpec = MeshSpec()
+    boundary: Annotated[FreeBoundary | InstalledBoundary, Field(discriminator="type")] = (
+        FreeBoundary(type="free")
+    )
+    analysis: AnalysisSpec = AnalysisSpec()
+    measurement_points: list[PointSpec] | None = None
+
+
+def json_schema() -> str:
+    """The JSON Schema of a case file, pretty-printed."""
+    schema = CaseSpec.model_json_schema()
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["title"] = "crankfe case file"
+    return json.dumps(schema, indent=2, ensure_ascii=False)
+
+
+def field_names() -> frozenset[str]:
+    """Every key name the schema knows (for 'did you mean' hints)."""
+    names: set[str] = set()
+    for model in _Strict.__subclasses__():
+        names.update(model.model_fields)
+    return frozenset(names)

@@ -1,0 +1,121 @@
+"""YAML with a line number for every key: the source map behind one-line error messages."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .errors import CaseError
+
+__all__ = ["KeyPath", "Source", "load_source"]
+
+KeyPath = tuple[str | int, ...]
+
+
+@dataclass(frozen=True)
+class Source:
+    """A parsed YAML file: its text, plain data and the 1-based line of every key path."""
+
+    file: str
+    text: str
+    data: Any
+    lines: dict[KeyPath, int]
+
+    def line_of(self, path: KeyPath) -> int:
+        """Line of ``path``, or of its nearest ancestor that has one."""
+        for n in range(len(path), -1, -1):
+            if path[:n] in self.lines:
+                return self.lines[path[:n]]
+        return 1
+
+    def display(self, path: KeyPath) -> str:
+        """``crankfe.webs.overrides.3.width``; list indices print as ``mounts[0]``."""
+        out, node = "", self.data
+        for part in path:
+            if isinstance(node, list) and isinstance(part, int):
+                out += f"[{part}]"
+                node = node[part] if 0 <= part < len(node) else None
+            else:
+                out += ("." if out else "") + str(part)
+                node = node.get(part) if isinstance(node, dict) else None
+        return out or "(document)"
+
+    def error(self, path: KeyPath, message: str) -> CaseError:
+        """A :class:`CaseError` pointing at ``path``."""
+        return CaseError(self.file, self.line_of(path), self.display(path), message)
+
+
+class _Builder:
+    """Walks a composed YAML node tree into plain data, recording key lines."""
+
+    def __init__(self, file: str) -> None:
+        self.file = file
+        self.lines: dict[KeyPath, int] = {}
+        self.constructor = yaml.SafeLoader("")
+
+    def build(self, node: yaml.Node, path: KeyPath) -> Any:
+        if isinstance(node, yaml.MappingNode):
+            return self._mapping(node, path)
+        if isinstance(node, yaml.SequenceNode):
+            out = []
+            for i, item in enumerate(node.value):
+                self.lines.setdefault((*path, i), item.start_mark.line + 1)
+                out.append(self.build(item, (*path, i)))
+            return out
+        return self.constructor.construct_object(node, deep=True)
+
+    def _mapping(self, node: yaml.MappingNode, path: KeyPath) -> dict[Any, Any]:
+        self.constructor.flatten_mapping(node)  # YAML merge keys (<<: *anchor)
+        out: dict[Any, Any] = {}
+        for key_node, value_node in node.value:
+            line = key_node.start_mark.line + 1
+            if not isinstance(key_node, yaml.ScalarNode):
+                raise CaseError(self.file, line, "(yaml)", "a key must be a plain scalar")
+            key = self.constructor.construct_object(key_node)
+            if isinstance(key, float) or key is None or isinstance(key, bool):
+                key = key_node.value
+            if key in out:
+                where = ".".join(str(p) for p in (*path, key))
+                raise CaseError(self.file, line, where, "duplicate key")
+            self.lines[(*path, key)] = line
+            out[key] = self.build(value_node, (*path, key))
+        return out
+
+
+def load_source(path: str | Path) -> Source:
+    """Read and parse a YAML file; every failure is a one-line :class:`CaseError`."""
+    file = str(path)
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise CaseError(file, 0, "(file)", "no such file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise CaseError(file, 0, "(file)", f"cannot read: {exc}") from None
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line = mark.line + 1 if mark is not None else 0
+        raise CaseError(file, line, "(yaml)", f"not valid YAML: {exc.problem or exc}") from None
+    except yaml.YAMLError as exc:
+        raise CaseError(file, 0, "(yaml)", f"not valid YAML: {exc}") from None
+    if root is None:
+        raise CaseError(file, 0, "(document)", "the file is empty")
+    if not isinstance(root, yaml.MappingNode):
+        raise CaseError(
+            file,
+            root.start_mark.line + 1,
+            "(document)",
+            "a case file must be a YAML mapping of keys (key: value)",
+        )
+    builder = _Builder(file)
+    try:
+        data = builder.build(root, ())
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line = mark.line + 1 if mark is not None else 0
+        raise CaseError(file, line, "(yaml)", f"not valid YAML: {exc.problem or exc}") from None
+    return Source(file, text, data, builder.lines)
