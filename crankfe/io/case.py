@@ -140,7 +140,8 @@ def _schema_error(src: Source, err: dict) -> CaseError:  # type: ignore[type-arg
     elif kind == "union_tag_not_found":
         msg = "missing key 'type' (free or installed)"
     elif kind == "union_tag_invalid":
-        msg = f"type must be 'free' or 'installed', got {err['ctx'].get('tag')!r}"
+        path = (*path, "type")
+        msg = f"must be 'free' or 'installed', got {err['ctx'].get('tag')!r}"
     elif "[key]" in err["loc"]:
         msg = f"override keys are numbers 1, 2, …; got {err['input']!r}"
     elif msg.startswith("Value error, "):

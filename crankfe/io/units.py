@@ -164,7 +164,9 @@ def describe(exps: Exponents) -> str:
     """Human name of a dimension: ``a mass (kg)`` or ``a quantity in m kg``."""
     for dim in _KNOWN:
         if dim.exponents == exps:
-            return f"a {dim.name} ({dim.si_unit})" if dim.si_unit else f"a {dim.name}"
+            article = "an" if dim.name[0] in "aeiou" else "a"
+            unit = f" ({dim.si_unit})" if dim.si_unit else ""
+            return f"{article} {dim.name}{unit}"
     names = ("m", "kg", "s", "rad")
     unit = " ".join(f"{n}^{e}" if e != 1 else n for n, e in zip(names, exps, strict=True) if e != 0)
     return f"a quantity in {unit}"

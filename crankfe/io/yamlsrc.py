@@ -68,21 +68,28 @@ class _Builder:
         return self.constructor.construct_object(node, deep=True)
 
     def _mapping(self, node: yaml.MappingNode, path: KeyPath) -> dict[Any, Any]:
-        self.constructor.flatten_mapping(node)  # YAML merge keys (<<: *anchor)
+        explicit: set[Any] = set()
+        for key_node, _ in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                continue
+            key = self._key(key_node)
+            if key in explicit:
+                where = ".".join(str(p) for p in (*path, key))
+                raise CaseError(self.file, key_node.start_mark.line + 1, where, "duplicate key")
+            explicit.add(key)
+        self.constructor.flatten_mapping(node)  # YAML merge keys (<<: *anchor) come first
         out: dict[Any, Any] = {}
         for key_node, value_node in node.value:
-            line = key_node.start_mark.line + 1
-            if not isinstance(key_node, yaml.ScalarNode):
-                raise CaseError(self.file, line, "(yaml)", "a key must be a plain scalar")
-            key = self.constructor.construct_object(key_node)
-            if isinstance(key, float) or key is None or isinstance(key, bool):
-                key = key_node.value
-            if key in out:
-                where = ".".join(str(p) for p in (*path, key))
-                raise CaseError(self.file, line, where, "duplicate key")
-            self.lines[(*path, key)] = line
+            key = self._key(key_node)
+            self.lines[(*path, key)] = key_node.start_mark.line + 1
             out[key] = self.build(value_node, (*path, key))
         return out
+
+    def _key(self, node: yaml.Node) -> Any:
+        if not isinstance(node, yaml.ScalarNode):
+            raise CaseError(self.file, node.start_mark.line + 1, "(yaml)", "a key must be a scalar")
+        key = self.constructor.construct_object(node)
+        return node.value if isinstance(key, (float, bool)) or key is None else key
 
 
 def load_source(path: str | Path) -> Source:

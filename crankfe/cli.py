@@ -1,0 +1,182 @@
+"""The ``crankfe`` command line: check, modal, show, schema.
+
+Heavy modules (numpy, scipy, h5py, pydantic, yaml, rich) are imported inside the
+commands so that ``crankfe --help`` starts fast.  Exit codes: 0 success, 2 bad input
+(one line ``file:line: key: what`` on stderr), 1 analysis failure.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, NoReturn
+
+import typer
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+    from crankfe.core.model import FEModel
+    from crankfe.io.case import Case
+
+EXIT_ANALYSIS = 1
+EXIT_INPUT = 2
+
+app = typer.Typer(
+    name="crankfe",
+    help="Crankshaft vibration by 3D Timoshenko beam finite elements: modal analysis.",
+    add_completion=False,
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    rich_markup_mode=None,
+)
+
+CaseArg = Annotated[
+    Path, typer.Argument(help="YAML case file (see docs/case-format.md).", show_default=False)
+]
+OutOpt = Annotated[Path, typer.Option("--out", "-o", help="Output directory.")]
+ResultsArg = Annotated[
+    Path, typer.Argument(help="A crankfe result file (.h5).", show_default=False)
+]
+
+
+def _fail(message: str, code: int) -> NoReturn:
+    typer.echo(message, err=True)
+    raise typer.Exit(code)
+
+
+def _console() -> Console:
+    from rich.console import Console
+
+    return Console(highlight=False)
+
+
+def _load(path: Path) -> Case:
+    from crankfe.io.case import CaseError, load_case
+
+    try:
+        return load_case(path)
+    except CaseError as exc:
+        _fail(str(exc), EXIT_INPUT)
+
+
+def _build(case: Case) -> FEModel:
+    from crankfe.core.build import build_model
+    from crankfe.core.geometry import GeometryError
+
+    try:
+        return build_model(case.crankshaft, case.supports, case.mesh, case.points)
+    except GeometryError as exc:
+        _fail(str(case.locate(exc)), EXIT_INPUT)
+
+
+def _vec(v: object) -> str:
+    import numpy as np
+
+    return "(" + ", ".join(f"{x:.6g}" for x in np.asarray(v, dtype=float).ravel()) + ")"
+
+
+@app.command()
+def check(case_file: CaseArg) -> None:
+    """Validate a case file and print the model summary (no solving)."""
+    case = _load(case_file)
+    model = _build(case)
+    from crankfe.core.massprops import geometry_mass_properties, model_mass_properties
+
+    exact = geometry_mass_properties(case.crankshaft)
+    props = model_mass_properties(model)
+    con = _console()
+    con.print(f"[bold]{case.title or case.name}[/bold]  ({case_file}): valid")
+    con.print(f"  boundary        {case.supports.kind}")
+    con.print(f"  throws          {case.crankshaft.n_throws}")
+    con.print(f"  nodes           {model.n_nodes}")
+    con.print(f"  beam elements   {model.n_beams}")
+    con.print(f"  superelements   {len(model.superelements)}")
+    con.print(f"  point masses    {len(model.point_masses)}")
+    con.print(f"  springs         {len(model.springs)}")
+    con.print(f"  DOF             {model.n_dof}")
+    con.print(f"  mass            {props.mass:.6g} kg  (geometry, exact: {exact.mass:.6g} kg)")
+    con.print(f"  CG              {_vec(props.cg)} m")
+    con.print(f"  inertia at CG   {_vec(props.inertia)} kg m²")
+    kinds: dict[str, list[str]] = {}
+    for p in model.named_points:
+        kinds.setdefault(p.kind, []).append(p.name)
+    for kind, names in kinds.items():
+        con.print(f"  {kind + ' points':15} {' '.join(names)}")
+
+
+@app.command()
+def modal(case_file: CaseArg, out: OutOpt = Path("results")) -> None:
+    """Modal analysis: write OUT/<case>.h5, <case>_modes.csv and <case>_modes.md."""
+    case = _load(case_file)
+    model = _build(case)
+    from crankfe.core.modal import AnalysisError, solve_modes
+    from crankfe.io.results import write_outputs
+
+    try:
+        result = solve_modes(model, case.modal, free=case.free)
+    except AnalysisError as exc:
+        _fail(f"{case_file}: analysis failed: {exc}", EXIT_ANALYSIS)
+    files = write_outputs(out, case, model, result)
+    _print_modes(case.title or case.name, result)
+    con = _console()
+    con.print(f"wrote {files.h5}, {files.csv}, {files.markdown}")
+
+
+def _print_modes(title: str, result: object) -> None:
+    from rich.table import Table
+
+    from crankfe.io.tables import ENERGY_LABELS
+
+    r = result  # ModalResult or ResultSummary: same field names
+    table = Table(title=f"{title}: elastic modes")
+    for col in ("mode", "f [Hz]", "family", *(f"{e} %" for e in ENERGY_LABELS)):
+        table.add_column(col, justify="left" if col == "family" else "right")
+    for i, f in enumerate(r.frequencies):  # type: ignore[attr-defined]
+        energy = [f"{100 * v:.1f}" for v in r.energy_fractions[i]]  # type: ignore[attr-defined]
+        table.add_row(str(i + 1), f"{f:.1f}", r.families[i], *energy)  # type: ignore[attr-defined]
+    con = _console()
+    con.print(table)
+    n_rigid = len(r.rigid_frequencies)  # type: ignore[attr-defined]
+    if n_rigid:
+        con.print(f"{n_rigid} rigid-body modes (reported apart)")
+    con.print(f"orthogonality error {r.orthogonality_error:.2e}")  # type: ignore[attr-defined]
+
+
+@app.command()
+def show(results_file: ResultsArg) -> None:
+    """Print what a result file holds."""
+    from crankfe.io.results import read_summary
+
+    try:
+        s = read_summary(results_file)
+    except FileNotFoundError:
+        _fail(f"{results_file}:0: (file): no such file", EXIT_INPUT)
+    except (OSError, KeyError) as exc:
+        _fail(f"{results_file}:0: (file): not a crankfe result file ({exc})", EXIT_INPUT)
+    con = _console()
+    con.print(f"[bold]{s.case_title}[/bold]  case {s.case_name}, {s.analysis}")
+    con.print(f"  written by crankfe {s.crankfe_version} at {s.created_utc} (units SI)")
+    con.print(f"  model: {s.n_nodes} nodes, {s.n_beams} beam elements, "
+              f"{s.n_superelements} superelements, {s.n_point_masses} point masses, "
+              f"{s.n_springs} springs, {s.n_dof} DOF")  # fmt: skip
+    con.print(f"  mass {s.mass:.6g} kg, CG {_vec(s.cg)} m")
+    con.print(f"  named points: {' '.join(s.named_points)}")
+    _print_modes(s.case_title, s)
+    con.print("datasets: " + ", ".join(s.datasets))
+
+
+@app.command()
+def schema() -> None:
+    """Print the JSON Schema of a case file."""
+    from crankfe.io.schema import json_schema
+
+    typer.echo(json_schema())
+
+
+def main() -> None:
+    """Console-script entry point."""
+    app()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,314 @@
+"""HDF5 result files and summary tables, written atomically (temporary file, then rename).
+
+Layout of ``<case>.h5`` (all SI; frequencies in Hz)::
+
+    /                 attrs: crankfe_version, units, created_utc, case_name, case_title,
+                             case_file, case_text, analysis, dof_order
+    /model            nodes (n,3), beam_nodes (e,2), beam_section (e,), beam_orientation (e,3)
+                      attrs: E, nu, rho, planar, n_dof
+    /model/sections   name, shape, dims (s,2; NaN padded), A, Iy, Iz, J, ky, kz
+    /model/superelements   name, node_offsets, nodes (flattened); <i>/K, <i>/M
+    /model/point_masses    name, node, mass, inertia (p,3,3), offset (p,3), directions (p,3)
+    /model/springs         name, node_a, offset_a, node_b (-1 = ground), offset_b, direction, k, c
+    /model/named_points    name, node, kind, xyz (q,3)
+    /modal            frequencies, shapes (n_dof, n_modes), families, energy_fractions
+                      (attr components), effective_mass (attr components), rigid_frequencies,
+                      rigid_shapes (n_dof, n_rigid); attrs orthogonality_error, free
+    /modal/mass_properties   mass, cg, inertia
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import h5py
+import numpy as np
+
+from crankfe import __version__
+from crankfe.core.model import DOF_NAMES, FEModel
+
+from .tables import EFFECTIVE_MASS_LABELS, ENERGY_LABELS, mode_rows, modes_csv, modes_markdown
+
+if TYPE_CHECKING:
+    from crankfe.core.modal import ModalResult
+
+    from .case import Case
+
+__all__ = ["OutputFiles", "ResultSummary", "read_summary", "write_modal_h5", "write_outputs"]
+
+_STR = h5py.string_dtype()
+
+
+@dataclass(frozen=True)
+class OutputFiles:
+    """Paths of the files one ``crankfe modal`` run writes."""
+
+    h5: Path
+    csv: Path
+    markdown: Path
+
+
+@dataclass(frozen=True)
+class ResultSummary:
+    """What a result file holds (for ``crankfe show``)."""
+
+    path: Path
+    crankfe_version: str
+    created_utc: str
+    case_name: str
+    case_title: str
+    analysis: str
+    n_nodes: int
+    n_beams: int
+    n_superelements: int
+    n_point_masses: int
+    n_springs: int
+    n_dof: int
+    named_points: tuple[str, ...]
+    mass: float
+    cg: np.ndarray
+    inertia: np.ndarray
+    free: bool
+    frequencies: np.ndarray
+    families: tuple[str, ...]
+    energy_fractions: np.ndarray
+    effective_mass: np.ndarray
+    rigid_frequencies: np.ndarray
+    orthogonality_error: float
+    datasets: tuple[str, ...]
+
+
+def _strings(values: object) -> np.ndarray:
+    return np.array([str(v) for v in values], dtype=_STR)  # type: ignore[attr-defined]
+
+
+def _columns(group: h5py.Group, columns: dict[str, object]) -> None:
+    for name, data in columns.items():
+        group.create_dataset(name, data=data)
+
+
+def _write_sections(g: h5py.Group, model: FEModel) -> None:
+    secs = model.sections
+    dims = np.full((len(secs), 2), np.nan)
+    for i, sec in enumerate(secs):
+        dims[i, : len(sec.dims)] = sec.dims[:2]
+    cols: dict[str, object] = {"name": _strings(s.name for s in secs)}
+    cols["shape"] = _strings(s.shape for s in secs)
+    cols["dims"] = dims
+    for attr in ("A", "Iy", "Iz", "J", "ky", "kz"):
+        cols[attr] = np.array([getattr(s, attr) for s in secs], dtype=float)
+    _columns(g.create_group("sections"), cols)
+
+
+def _write_superelements(g: h5py.Group, model: FEModel) -> None:
+    ses = model.superelements
+    grp = g.create_group("superelements")
+    sizes = [len(se.nodes) for se in ses]
+    grp.create_dataset("name", data=_strings(se.name for se in ses))
+    grp.create_dataset("node_offsets", data=np.concatenate([[0], np.cumsum(sizes)]).astype(int))
+    flat = [n for se in ses for n in se.nodes]
+    grp.create_dataset("nodes", data=np.array(flat, dtype=int))
+    for i, se in enumerate(ses):
+        sub = grp.create_group(str(i))
+        sub.attrs["name"] = se.name
+        sub.create_dataset("K", data=np.asarray(se.K))
+        sub.create_dataset("M", data=np.asarray(se.M))
+
+
+def _write_point_masses(g: h5py.Group, model: FEModel) -> None:
+    pms = model.point_masses
+    directions = np.ones((len(pms), 3), dtype=bool)
+    for i, pm in enumerate(pms):
+        if pm.directions is not None:
+            directions[i] = [d in pm.directions for d in range(3)]
+    cols: dict[str, object] = {
+        "name": _strings(p.name for p in pms),
+        "node": np.array([p.node for p in pms], dtype=int),
+        "mass": np.array([p.mass for p in pms], dtype=float),
+        "inertia": np.array([np.asarray(p.inertia) for p in pms], dtype=float).reshape(-1, 3, 3),
+        "offset": np.array([np.asarray(p.offset) for p in pms], dtype=float).reshape(-1, 3),
+        "directions": directions,
+    }
+    _columns(g.create_group("point_masses"), cols)
+
+
+def _write_springs(g: h5py.Group, model: FEModel) -> None:
+    sps = model.springs
+
+    def vec(attr: str) -> np.ndarray:
+        return np.array([np.asarray(getattr(s, attr)) for s in sps], dtype=float).reshape(-1, 3)
+
+    cols: dict[str, object] = {
+        "name": _strings(s.name for s in sps),
+        "node_a": np.array([s.node_a for s in sps], dtype=int),
+        "node_b": np.array([s.node_b for s in sps], dtype=int),
+        "offset_a": vec("offset_a"),
+        "offset_b": vec("offset_b"),
+        "direction": vec("direction"),
+        "k": np.array([s.k for s in sps], dtype=float),
+        "c": np.array([s.c for s in sps], dtype=float),
+    }
+    _columns(g.create_group("springs"), cols)
+
+
+def _write_model(f: h5py.File, model: FEModel) -> None:
+    g = f.create_group("model")
+    g.attrs.update(E=model.material.E, nu=model.material.nu, rho=model.material.rho)
+    g.attrs.update(planar=bool(model.planar), n_dof=int(model.n_dof))
+    g.create_dataset("nodes", data=np.asarray(model.nodes, dtype=float))
+    g.create_dataset("beam_nodes", data=np.asarray(model.beam_nodes, dtype=int).reshape(-1, 2))
+    g.create_dataset("beam_section", data=np.asarray(model.beam_section, dtype=int))
+    g.create_dataset("beam_orientation", data=np.asarray(model.beam_orientation, dtype=float))
+    _write_sections(g, model)
+    _write_superelements(g, model)
+    _write_point_masses(g, model)
+    _write_springs(g, model)
+    pts = model.named_points
+    _columns(
+        g.create_group("named_points"),
+        {
+            "name": _strings(p.name for p in pts),
+            "node": np.array([p.node for p in pts], dtype=int),
+            "kind": _strings(p.kind for p in pts),
+            "xyz": np.asarray(model.nodes, dtype=float)[[p.node for p in pts]].reshape(-1, 3),
+        },
+    )
+
+
+def _as_columns(shapes: np.ndarray, n_dof: int) -> np.ndarray:
+    """Mode shapes as (n_dof, n_modes) whichever way the solver stored them."""
+    a = np.asarray(shapes, dtype=float)
+    if a.ndim == 2 and a.shape[0] != n_dof and a.shape[1] == n_dof:
+        return a.T
+    return a.reshape(n_dof, -1) if a.size == 0 else a
+
+
+def _write_modal(f: h5py.File, model: FEModel, result: ModalResult) -> None:
+    g = f.create_group("modal")
+    g.attrs.update(orthogonality_error=float(result.orthogonality_error), free=bool(result.free))
+    g.create_dataset("frequencies", data=np.asarray(result.frequencies, dtype=float))
+    g.create_dataset("shapes", data=_as_columns(result.shapes, model.n_dof))
+    g.create_dataset("families", data=_strings(result.families))
+    ef = g.create_dataset("energy_fractions", data=np.asarray(result.energy_fractions, float))
+    ef.attrs["components"] = _strings(ENERGY_LABELS)
+    em = g.create_dataset("effective_mass", data=np.asarray(result.effective_mass, float))
+    em.attrs["components"] = _strings(EFFECTIVE_MASS_LABELS)
+    em.attrs["units"] = "kg (x, y, z); kg m^2 (rx, ry, rz about the CG)"
+    g.create_dataset("rigid_frequencies", data=np.asarray(result.rigid_frequencies, float))
+    g.create_dataset("rigid_shapes", data=_as_columns(result.rigid_shapes, model.n_dof))
+    mp = g.create_group("mass_properties")
+    mp.create_dataset("mass", data=float(result.mass_properties.mass))
+    mp.create_dataset("cg", data=np.asarray(result.mass_properties.cg, dtype=float))
+    mp.create_dataset("inertia", data=np.asarray(result.mass_properties.inertia, dtype=float))
+
+
+def _write_h5_file(path: Path, case: Case, model: FEModel, result: ModalResult) -> None:
+    with h5py.File(path, "w") as f:
+        f.attrs.update(
+            crankfe_version=__version__,
+            units="SI",
+            created_utc=datetime.now(timezone.utc).isoformat(timespec="seconds"),
+            case_name=case.name,
+            case_title=case.title or case.name,
+            case_file=str(case.path),
+            case_text=case.text,
+            analysis="modal, free-free" if result.free else "modal, installed",
+            dof_order=" ".join(DOF_NAMES),
+        )
+        _write_model(f, model)
+        _write_modal(f, model, result)
+
+
+@contextlib.contextmanager
+def _staged(targets: list[Path]) -> Iterator[list[Path]]:
+    """Temporary files next to ``targets``; renamed onto them only if the block succeeds."""
+    temps: list[Path] = []
+    try:
+        for target in targets:
+            target.parent.mkdir(parents=True, exist_ok=True)
+            fd, name = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+            os.close(fd)
+            temps.append(Path(name))
+        yield temps
+        for tmp, target in zip(temps, targets, strict=True):
+            os.replace(tmp, target)
+    finally:
+        for tmp in temps:
+            tmp.unlink(missing_ok=True)
+
+
+def _atomic(path: Path, write: Callable[[Path], None]) -> None:
+    with _staged([path]) as (tmp,):
+        write(tmp)
+
+
+def write_modal_h5(path: str | Path, case: Case, model: FEModel, result: ModalResult) -> None:
+    """Write the HDF5 result file atomically."""
+    _atomic(Path(path), lambda tmp: _write_h5_file(tmp, case, model, result))
+
+
+def write_outputs(
+    out_dir: str | Path, case: Case, model: FEModel, result: ModalResult
+) -> OutputFiles:
+    """Write ``<case>.h5``, ``<case>_modes.csv`` and ``<case>_modes.md`` into ``out_dir``.
+
+    All three are staged as temporary files first: on any failure none is written.
+    """
+    out = Path(out_dir)
+    files = OutputFiles(out / f"{case.name}.h5", out / f"{case.name}_modes.csv",
+                        out / f"{case.name}_modes.md")  # fmt: skip
+    rows = mode_rows(result.frequencies, result.families, result.energy_fractions,
+                     result.effective_mass)  # fmt: skip
+    title = case.title or case.name
+    n_rigid = int(np.asarray(result.rigid_frequencies).size)
+    md = modes_markdown(title, rows, n_rigid, float(result.orthogonality_error))
+    with _staged([files.h5, files.csv, files.markdown]) as (h5_tmp, csv_tmp, md_tmp):
+        _write_h5_file(h5_tmp, case, model, result)
+        csv_tmp.write_text(modes_csv(rows), encoding="utf-8")
+        md_tmp.write_text(md, encoding="utf-8")
+    return files
+
+
+def _str_tuple(ds: h5py.Dataset) -> tuple[str, ...]:
+    return tuple(v.decode() if isinstance(v, bytes) else str(v) for v in ds[()])
+
+
+def read_summary(path: str | Path) -> ResultSummary:
+    """Read the summary of a result file (raises OSError / KeyError if it is not one)."""
+    with h5py.File(path, "r") as f:
+        a, m, r = f.attrs, f["model"], f["modal"]
+        names: list[str] = []
+        f.visit(lambda n: names.append(n) if isinstance(f[n], h5py.Dataset) else None)
+        return ResultSummary(
+            path=Path(path),
+            crankfe_version=str(a["crankfe_version"]),
+            created_utc=str(a["created_utc"]),
+            case_name=str(a["case_name"]),
+            case_title=str(a["case_title"]),
+            analysis=str(a["analysis"]),
+            n_nodes=int(m["nodes"].shape[0]),
+            n_beams=int(m["beam_nodes"].shape[0]),
+            n_superelements=int(m["superelements/name"].shape[0]),
+            n_point_masses=int(m["point_masses/name"].shape[0]),
+            n_springs=int(m["springs/name"].shape[0]),
+            n_dof=int(m.attrs["n_dof"]),
+            named_points=_str_tuple(m["named_points/name"]),
+            mass=float(r["mass_properties/mass"][()]),
+            cg=r["mass_properties/cg"][()],
+            inertia=r["mass_properties/inertia"][()],
+            free=bool(r.attrs["free"]),
+            frequencies=r["frequencies"][()],
+            families=_str_tuple(r["families"]),
+            energy_fractions=r["energy_fractions"][()],
+            effective_mass=r["effective_mass"][()],
+            rigid_frequencies=r["rigid_frequencies"][()],
+            orthogonality_error=float(r.attrs["orthogonality_error"]),
+            datasets=tuple(names),
+        )
