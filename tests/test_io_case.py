@@ -263,3 +263,17 @@ def test_several_problems_report_the_first_and_count_the_rest(tmp_path: Path) ->
     path = write(tmp_path, MINIMAL.replace("43 mm", "43 kg").replace("26 mm", "-1 mm"))
     err = error_of(path)
     assert err.key == "crankshaft.crank_radius" and err.message.endswith("(and 1 more problem)")
+
+
+def test_readme_example_is_a_valid_case(tmp_path: Path) -> None:
+    readme = (CASES.parent / "README.md").read_text(encoding="utf-8")
+    block = readme.split("A short one:\n\n```yaml\n", 1)[1].split("```", 1)[0]
+    case = load_case(write(tmp_path, block))
+    assert case.crankshaft.n_throws == 4 and case.crankshaft.lumped_masses[0].name == "flywheel"
+
+
+def test_exponent_without_dot_is_read_as_a_number(tmp_path: Path) -> None:
+    # YAML 1.1 reads 5e8 as a string; the unit parser still makes it a number
+    text = MINIMAL + "boundary: {type: installed, bearings: {ky: 5e8, kz: 5e8 N/m}}\n"
+    bearing = load_case(write(tmp_path, text)).supports.bearings[0]
+    assert (bearing.ky, bearing.kz, bearing.n_sets) == (5e8, 5e8, 3)
