@@ -351,7 +351,22 @@ def _yaml_path(core_path: str, spec: s.CaseSpec) -> tuple[KeyPath, str]:
         return ("lumped_masses", names[idx], attr) if idx < len(names) else ("lumped_masses",), ""
     if head == "throws" and idx is not None and len(parts) > 1:
         return _throw_path(parts[1][0], attr, idx, c)
-    return ("crankshaft",), ""
+    return _other_path(parts), ""
+
+
+def _other_path(parts: list[tuple[str, int | None]]) -> KeyPath:
+    """Paths outside the crankshaft: mesh, measurement points, bearings, block."""
+    if not parts:
+        return ("crankshaft",)
+    head, idx = parts[0]
+    rest = tuple(p[0] for p in parts[1:])
+    if head in ("points", "measurement_points") and idx is not None:
+        return ("measurement_points", idx, *rest)
+    if head == "mesh":
+        return ("mesh", *rest)
+    if head in ("bearings", "block"):
+        return ("boundary", head)
+    return ("crankshaft",)
 
 
 def _throw_path(part: str, attr: str, i: int, c: s.CrankshaftSpec) -> tuple[KeyPath, str]:
