@@ -39,6 +39,24 @@ ResultsArg = Annotated[
 ]
 
 
+def _version(value: bool) -> None:
+    if value:
+        from crankfe import __version__
+
+        typer.echo(f"crankfe {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: Annotated[
+        bool,
+        typer.Option("--version", callback=_version, is_eager=True, help="Print the version."),
+    ] = False,
+) -> None:
+    """Crankshaft vibration by 3D Timoshenko beam finite elements: modal analysis."""
+
+
 def _fail(message: str, code: int) -> NoReturn:
     typer.echo(message, err=True)
     raise typer.Exit(code)
@@ -106,7 +124,10 @@ def check(case_file: CaseArg) -> None:
 
 @app.command()
 def modal(case_file: CaseArg, out: OutOpt = Path("results")) -> None:
-    """Modal analysis: write OUT/<case>.h5, <case>_modes.csv and <case>_modes.md."""
+    """Modal analysis: write <case>.h5 and the mode tables into OUT.
+
+    Files: OUT/<case>.h5, OUT/<case>_modes.csv, OUT/<case>_modes.md (atomically).
+    """
     case = _load(case_file)
     model = _build(case)
     from crankfe.core.modal import AnalysisError, solve_modes
