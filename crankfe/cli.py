@@ -31,11 +31,14 @@ app = typer.Typer(
 )
 
 CaseArg = Annotated[
-    Path, typer.Argument(help="YAML case file (see docs/case-format.md).", show_default=False)
+    Path,
+    typer.Argument(
+        metavar="CASE", help="YAML case file (see docs/case-format.md).", show_default=False
+    ),
 ]
 OutOpt = Annotated[Path, typer.Option("--out", "-o", help="Output directory.")]
 ResultsArg = Annotated[
-    Path, typer.Argument(help="A crankfe result file (.h5).", show_default=False)
+    Path, typer.Argument(metavar="RESULTS", help="A crankfe result file (.h5).", show_default=False)
 ]
 
 
