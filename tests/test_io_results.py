@@ -129,3 +129,11 @@ def test_failure_keeps_the_previous_result(
         res.write_outputs(tmp_path, case, fake_model(), fake_result(5))
     assert {p.name: p.read_bytes() for p in tmp_path.iterdir()} == before
     assert files.h5.name in before
+
+
+def test_long_case_text_goes_to_a_dataset(tmp_path: Path, case: Case) -> None:
+    long_text = case.text + "#" * 70_000 + "\n"
+    long_case = Case(**{**case.__dict__, "text": long_text})
+    res.write_modal_h5(tmp_path / "l.h5", long_case, fake_model(), fake_result())
+    with h5py.File(tmp_path / "l.h5", "r") as f:
+        assert f["case_text"].asstr()[()] == long_text

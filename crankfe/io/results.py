@@ -44,6 +44,7 @@ if TYPE_CHECKING:
 __all__ = ["OutputFiles", "ResultSummary", "read_summary", "write_modal_h5", "write_outputs"]
 
 _STR = h5py.string_dtype()
+_MAX_ATTR = 60_000
 
 
 @dataclass(frozen=True)
@@ -218,10 +219,14 @@ def _write_h5_file(path: Path, case: Case, model: FEModel, result: ModalResult) 
             case_name=case.name,
             case_title=case.title or case.name,
             case_file=str(case.path),
-            case_text=case.text,
             analysis="modal, free-free" if result.free else "modal, installed",
             dof_order=" ".join(DOF_NAMES),
         )
+        if len(case.text.encode("utf-8")) < _MAX_ATTR:
+            f.attrs["case_text"] = case.text
+        else:  # HDF5 attributes are limited to 64 kB: keep long case files as a dataset
+            f.attrs["case_text"] = "(see dataset /case_text)"
+            f.create_dataset("case_text", data=case.text, dtype=_STR)
         _write_model(f, model)
         _write_modal(f, model, result)
 
