@@ -24,22 +24,23 @@ from dataclasses import dataclass, field
 import numpy as np
 
 __all__ = [
-    "Material",
-    "Cylinder",
-    "Web",
     "AddedCounterweight",
-    "Throw",
-    "LumpedMass",
     "Crankshaft",
+    "Cylinder",
     "GeometryError",
-    "validate",
+    "LumpedMass",
+    "Material",
+    "Throw",
+    "Web",
     "WebPlacement",
-    "web_placements",
+    "axis_spans",
     "journal_spans",
     "pin_spans",
     "shaft_length",
     "unit_radial",
     "unit_tangential",
+    "validate",
+    "web_placements",
 ]
 
 
@@ -214,6 +215,16 @@ def pin_spans(crank: Crankshaft) -> list[tuple[float, float]]:
     return out
 
 
+def axis_spans(crank: Crankshaft) -> list[tuple[float, float]]:
+    """Axial (start, end) of the parts on the crank axis: nose+J1, J2 … Jn, Jn+1+flange."""
+    spans = journal_spans(crank)
+    if crank.nose is not None:
+        spans[0] = (0.0, spans[0][1])
+    if crank.flange is not None:
+        spans[-1] = (spans[-1][0], spans[-1][1] + crank.flange.length)
+    return spans
+
+
 def shaft_length(crank: Crankshaft) -> float:
     """Overall length from the nose front face to the flange rear face [m]."""
     end = journal_spans(crank)[-1][1]
@@ -229,14 +240,16 @@ def web_placements(crank: Crankshaft) -> list[WebPlacement]:
         fx0 = jspans[i][1]
         fx1 = pspans[i][0]
         out.append(
-            WebPlacement(i, "front", t.front_web, t.angle, fx0, fx1, fx0, fx1,
-                         crank.journals[i], t.pin)
+            WebPlacement(
+                i, "front", t.front_web, t.angle, fx0, fx1, fx0, fx1, crank.journals[i], t.pin
+            )
         )
         rx0 = pspans[i][1]
         rx1 = jspans[i + 1][0]
         out.append(
-            WebPlacement(i, "rear", t.rear_web, t.angle, rx0, rx1, rx1, rx0,
-                         crank.journals[i + 1], t.pin)
+            WebPlacement(
+                i, "rear", t.rear_web, t.angle, rx0, rx1, rx1, rx0, crank.journals[i + 1], t.pin
+            )
         )
     return out
 
@@ -258,8 +271,9 @@ def validate(crank: Crankshaft) -> None:
         raise GeometryError("throws", "a crankshaft needs at least one throw")
     if len(crank.journals) != crank.n_throws + 1:
         raise GeometryError(
-            "journals", f"{crank.n_throws} throws need {crank.n_throws + 1} main journals, "
-            f"got {len(crank.journals)}"
+            "journals",
+            f"{crank.n_throws} throws need {crank.n_throws + 1} main journals, "
+            f"got {len(crank.journals)}",
         )
     for i, j in enumerate(crank.journals):
         _positive(f"journals[{i}].diameter", j.diameter)
@@ -279,12 +293,11 @@ def validate(crank: Crankshaft) -> None:
             raise GeometryError(
                 f"lumped_masses[{k}].x", f"{lm.x} m lies off the shaft (0 … {length:.6g} m)"
             )
-        if any(_in_span(lm.x, s) for s in pin_spans(crank)):
-            raise GeometryError(f"lumped_masses[{k}].x", "lies on a crank pin, not on the axis")
-
-
-def _in_span(x: float, span: tuple[float, float]) -> bool:
-    return span[0] < x < span[1]
+        if not any(s[0] <= lm.x <= s[1] for s in axis_spans(crank)):
+            raise GeometryError(
+                f"lumped_masses[{k}].x",
+                f"{lm.x:.6g} m is not on the nose, a main journal or the flange",
+            )
 
 
 def _validate_throw(crank: Crankshaft, i: int, t: Throw) -> None:

@@ -7,11 +7,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
 
 from .massprops import MassProperties
 from .model import FEModel
 
-__all__ = ["ModalSettings", "ModalResult", "AnalysisError", "solve_modes"]
+__all__ = ["AnalysisError", "ModalResult", "ModalSettings", "solve_modes"]
 
 ENERGY_COMPONENTS = ("y-bending", "z-bending", "torsion", "axial")
 
@@ -61,6 +63,147 @@ class ModalResult:
         return int(self.frequencies.size)
 
 
+_GROUPS = {
+    "y-bending": (1, 5),
+    "z-bending": (2, 4),
+    "torsion": (3,),
+    "axial": (0,),
+}
+_IN_PLANE = (0, 1, 5)  # ux, uy, θz: symmetric about the x–y plane
+
+
+def _eigs(
+    K: sp.csc_matrix, M: sp.csc_matrix, k: int, sigma: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """k eigenpairs of K φ = λ M φ nearest ``sigma`` (shift-invert Lanczos, ARPACK)."""
+    from scipy.sparse.linalg import eigsh
+
+    n = K.shape[0]
+    if k >= n - 1:
+        lam, vec = sla.eigh(K.toarray(), M.toarray())
+        return lam[:k], vec[:, :k]
+    v0 = np.ones(n) / np.sqrt(n)
+    lam, vec = eigsh(K, k=k, M=M, sigma=sigma, which="LM", v0=v0)
+    order = np.argsort(lam)
+    return lam[order], vec[:, order]
+
+
+def _dof_energy(shapes: np.ndarray, M: sp.csc_matrix) -> np.ndarray:
+    """(n_dof, n_modes) kinetic-energy distribution φ ∘ (M φ); columns sum to 1."""
+    return shapes * (M @ shapes)
+
+
+def _group_fractions(energy: np.ndarray, dofs: tuple[int, ...]) -> np.ndarray:
+    n = energy.shape[0] // 6
+    e = energy.reshape(n, 6, -1)
+    return e[:, list(dofs), :].sum(axis=(0, 1))
+
+
+def energy_fractions(shapes: np.ndarray, M: sp.csc_matrix) -> np.ndarray:
+    """(n_modes, 4) fractions in y-bending, z-bending, torsion, axial motion."""
+    e = _dof_energy(shapes, M)
+    frac = np.stack([_group_fractions(e, g) for g in _GROUPS.values()], axis=1)
+    return frac / frac.sum(axis=1, keepdims=True)
+
+
+def classify(
+    shapes: np.ndarray, M: sp.csc_matrix, threshold: float = 0.9
+) -> tuple[tuple[str, ...], np.ndarray]:
+    """Family by the energy in the in-plane DOF (ux, uy, θz); returns (families, fraction).
+
+    For a crank symmetric about the x–y plane the fraction is exactly 0 or 1.
+    """
+    e = _dof_energy(shapes, M)
+    f_in = _group_fractions(e, _IN_PLANE) / e.sum(axis=0)
+    fam = tuple(
+        "in-plane" if f >= threshold else "out-plane" if f <= 1 - threshold else "mixed"
+        for f in f_in
+    )
+    return fam, f_in
+
+
+def orient_degenerate(
+    lam: np.ndarray, shapes: np.ndarray, M: sp.csc_matrix, rtol: float = 1e-6
+) -> np.ndarray:
+    """Rotate each cluster of (near-)equal eigenvalues so its vectors are extremal in
+    in-plane energy (a straight shaft: one pure y-, one pure z-bending mode), then fix
+    signs: the largest-magnitude entry of every mode is positive."""
+    out = shapes.copy()
+    n = out.shape[0] // 6
+    mask = np.zeros((n, 6))
+    mask[:, list(_IN_PLANE)] = 1.0
+    mask = mask.ravel()
+    i = 0
+    while i < lam.size:
+        j = i + 1
+        while j < lam.size and abs(lam[j] - lam[i]) <= rtol * max(abs(lam[i]), 1.0):
+            j += 1
+        if j - i > 1:
+            block = out[:, i:j]
+            P = block.T @ ((M @ block) * mask[:, None])
+            w, U = np.linalg.eigh(0.5 * (P + P.T))
+            out[:, i:j] = block @ U[:, ::-1]
+        i = j
+    idx = np.argmax(np.abs(out), axis=0)
+    out *= np.sign(out[idx, np.arange(out.shape[1])])
+    return out
+
+
+def _solve_enough(K, M, settings: ModalSettings, n_rigid: int) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenpairs covering n_modes elastic modes and/or all modes below f_max."""
+    sigma = -((2.0 * np.pi * 10.0) ** 2)
+    want = settings.n_modes if settings.n_modes is not None else 10
+    k = n_rigid + want + 2
+    while True:
+        k = min(k, K.shape[0] - 1)
+        lam, vec = _eigs(K, M, k, sigma)
+        f = np.sqrt(np.abs(lam)) / (2.0 * np.pi)
+        if settings.f_max is None or f[-1] > settings.f_max or k >= K.shape[0] - 1:
+            return lam, vec
+        if settings.n_modes is not None and f.size - n_rigid > settings.n_modes:
+            return lam, vec
+        k *= 2
+
+
 def solve_modes(model: FEModel, settings: ModalSettings, free: bool) -> ModalResult:
     """Solve the free (``free=True``, expects 6 rigid modes) or installed eigenproblem."""
-    raise NotImplementedError
+    from .assembly import assemble, rigid_body_vectors
+    from .massprops import model_mass_properties
+
+    mats = assemble(model)
+    K, M = mats.K, mats.M
+    n_rigid = 6 if free else 0
+    lam, vec = _solve_enough(K, M, settings, n_rigid)
+    f = np.sign(lam) * np.sqrt(np.abs(lam)) / (2.0 * np.pi)
+    rigid = np.abs(f) < settings.rigid_tol
+    if int(rigid.sum()) != n_rigid or (n_rigid and not np.all(rigid[:n_rigid])):
+        kind = "free-free" if free else "installed"
+        raise AnalysisError(
+            f"{kind} model has {int(rigid.sum())} rigid-body modes below "
+            f"{settings.rigid_tol} Hz, expected {n_rigid}: "
+            + ("the model is not connected" if rigid.sum() > n_rigid else "check the supports")
+        )
+    keep = ~rigid
+    if settings.f_max is not None:
+        keep &= f <= settings.f_max
+    idx = np.flatnonzero(keep)
+    if settings.n_modes is not None:
+        idx = idx[: settings.n_modes]
+    shapes = orient_degenerate(lam[idx], vec[:, idx], M)
+    ortho = float(np.max(np.abs(shapes.T @ (M @ shapes) - np.eye(idx.size)), initial=0.0))
+    families, _ = classify(shapes, M)
+    mp = model_mass_properties(model)
+    R = rigid_body_vectors(model.nodes, mp.cg)
+    gamma = shapes.T @ (M @ R)
+    return ModalResult(
+        frequencies=f[idx],
+        shapes=shapes,
+        families=families,
+        energy_fractions=energy_fractions(shapes, M),
+        effective_mass=gamma**2,
+        rigid_frequencies=f[rigid],
+        rigid_shapes=vec[:, rigid],
+        orthogonality_error=ortho,
+        mass_properties=mp,
+        free=free,
+    )

@@ -13,13 +13,13 @@ import numpy as np
 from .geometry import Material
 
 __all__ = [
-    "Section",
-    "Superelement",
-    "PointMass",
-    "Spring",
-    "NamedPoint",
-    "FEModel",
     "DOF_NAMES",
+    "FEModel",
+    "NamedPoint",
+    "PointMass",
+    "Section",
+    "Spring",
+    "Superelement",
 ]
 
 DOF_NAMES = ("ux", "uy", "uz", "rx", "ry", "rz")
@@ -64,7 +64,8 @@ class PointMass:
 
     inertia: 3×3 tensor about the CG [kg m²], global axes.  ``directions`` limits the
     translational mass to some global directions (e.g. (1,) for a reciprocating mass
-    acting along y only); None means all three.
+    acting along y only); None means all three.  part: "crankshaft" (counted in the
+    shaft's mass properties), "reciprocating" or "block".
     """
 
     name: str
@@ -73,6 +74,7 @@ class PointMass:
     inertia: np.ndarray
     offset: np.ndarray
     directions: tuple[int, ...] | None = None
+    part: str = "crankshaft"
 
 
 @dataclass(frozen=True)

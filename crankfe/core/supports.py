@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-__all__ = ["Bearing", "Mount", "EngineBlock", "Supports", "MeshControl", "MeasurementPoint"]
+__all__ = ["Bearing", "EngineBlock", "MeasurementPoint", "MeshControl", "Mount", "Supports"]
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,90 @@
+"""Main bearings, engine block and mounts (paper §2 and Fig. 2) added to a model."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .geometry import GeometryError, journal_spans
+from .model import NamedPoint, PointMass, Spring
+from .supports import Supports
+
+if TYPE_CHECKING:
+    from .build import _Builder
+
+__all__ = ["add_supports"]
+
+_AXES = np.eye(3)
+
+
+def add_supports(b: _Builder, supports: Supports) -> None:
+    """Add bearing springs (to ground or block) and the block on its mounts."""
+    if supports.kind == "free":
+        return
+    if supports.kind != "installed":
+        raise GeometryError("boundary.type", f"unknown boundary {supports.kind!r}")
+    spans = journal_spans(b.crank)
+    if len(supports.bearings) != len(spans):
+        raise GeometryError(
+            "boundary.bearings",
+            f"{len(spans)} main journals need {len(spans)} bearings, got {len(supports.bearings)}",
+        )
+    block_node, cg = _add_block(b, supports)
+    for k, ((a, c), brg) in enumerate(zip(spans, supports.bearings)):
+        if brg.n_sets < 1:
+            raise GeometryError(f"boundary.bearings[{k}].n_sets", "must be at least 1")
+        for s in range(brg.n_sets):
+            x = a + (c - a) * (s + 0.5) / brg.n_sets
+            node = b.node_key[(_axis_line(b, x), round(x * 1e9))]
+            p = b.nodes[node]
+            off_b = p - cg if block_node >= 0 else np.zeros(3)
+            for axis, kk, cc in ((1, brg.ky, brg.cy), (2, brg.kz, brg.cz)):
+                b.springs.append(
+                    Spring(
+                        f"J{k + 1}_set{s + 1}_{'yz'[axis - 1]}",
+                        node,
+                        np.zeros(3),
+                        block_node,
+                        off_b,
+                        _AXES[axis],
+                        kk / brg.n_sets,
+                        cc / brg.n_sets,
+                    )
+                )
+
+
+def _axis_line(b: _Builder, x: float) -> int:
+    from .build import _line_of
+
+    return _line_of(b.crank, x)[0]  # type: ignore[index]
+
+
+def _add_block(b: _Builder, supports: Supports) -> tuple[int, np.ndarray]:
+    blk = supports.block
+    if blk is None:
+        return -1, np.zeros(3)
+    cg = np.asarray(blk.cg, dtype=float)
+    node = len(b.nodes)
+    b.nodes.append(cg.copy())
+    b.point_masses.append(
+        PointMass(
+            "block",
+            node,
+            blk.mass,
+            np.asarray(blk.inertia, dtype=float),
+            np.zeros(3),
+            None,
+            "block",
+        )
+    )
+    b.named.append(NamedPoint("block", node, "block"))
+    for k, mt in enumerate(blk.mounts):
+        off = np.asarray(mt.position, dtype=float) - cg
+        for axis, kk, cc in ((0, mt.kx, mt.cx), (1, mt.ky, mt.cy), (2, mt.kz, mt.cz)):
+            b.springs.append(
+                Spring(
+                    f"mount{k + 1}_{'xyz'[axis]}", node, off, -1, np.zeros(3), _AXES[axis], kk, cc
+                )
+            )
+    return node, cg

@@ -1,0 +1,130 @@
+"""Triquadratic (27-node Lagrange) hexahedra on a structured grid of axis-aligned boxes.
+
+Used only to build the small 3D elasticity model of each web that is condensed onto
+its interface nodes (:mod:`crankfe.core.web`).  Q2 Lagrange bricks with 3×3×3 Gauss
+quadrature are free of shear locking in bending and integrate the mass exactly, so
+the condensed web carries the exact mass, centre of gravity and inertia of the block.
+Reference: K.-J. Bathe, *Finite Element Procedures*, 2nd ed. (2014), §5.3.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+import scipy.sparse as sp
+
+__all__ = ["BoxGrid", "assemble_grid"]
+
+_GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(3)
+
+
+@dataclass(frozen=True)
+class BoxGrid:
+    """Structured grid: element edges along the three axes (sorted 1D arrays)."""
+
+    e0: np.ndarray
+    e1: np.ndarray
+    e2: np.ndarray
+
+    @property
+    def node_axes(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Node coordinates per axis: element edges plus mid-points."""
+        return tuple(_with_midpoints(e) for e in (self.e0, self.e1, self.e2))  # type: ignore[return-value]
+
+    @property
+    def shape(self) -> tuple[int, int, int]:
+        return tuple(2 * (e.size - 1) + 1 for e in (self.e0, self.e1, self.e2))  # type: ignore[return-value]
+
+    def node_coordinates(self) -> np.ndarray:
+        """(n_nodes, 3) coordinates, node index = (i0 * n1 + i1) * n2 + i2."""
+        a0, a1, a2 = self.node_axes
+        g = np.meshgrid(a0, a1, a2, indexing="ij")
+        return np.stack([c.ravel() for c in g], axis=1)
+
+
+def _with_midpoints(edges: np.ndarray) -> np.ndarray:
+    out = np.empty(2 * edges.size - 1)
+    out[0::2] = edges
+    out[1::2] = 0.5 * (edges[:-1] + edges[1:])
+    return out
+
+
+def _shape_1d(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Quadratic Lagrange shape functions on [-1, 1] (nodes -1, 0, 1) and derivatives."""
+    N = np.stack([0.5 * x * (x - 1.0), 1.0 - x * x, 0.5 * x * (x + 1.0)], axis=-1)
+    dN = np.stack([x - 0.5, -2.0 * x, x + 0.5], axis=-1)
+    return N, dN
+
+
+@lru_cache(maxsize=1)
+def _reference_integrals() -> tuple[np.ndarray, np.ndarray]:
+    """H[k, l, n, m] = Σ_g w_g ∂N_n/∂ξ_k ∂N_m/∂ξ_l and Mref[n, m] = Σ_g w_g N_n N_m."""
+    N1, dN1 = _shape_1d(_GAUSS_X)  # (3 gauss, 3 nodes)
+    w = np.einsum("a,b,c->abc", _GAUSS_W, _GAUSS_W, _GAUSS_W).ravel()
+    N = np.einsum("ai,bj,ck->abcijk", N1, N1, N1).reshape(27, 27)
+    grads = [
+        np.einsum("ai,bj,ck->abcijk", dN1, N1, N1).reshape(27, 27),
+        np.einsum("ai,bj,ck->abcijk", N1, dN1, N1).reshape(27, 27),
+        np.einsum("ai,bj,ck->abcijk", N1, N1, dN1).reshape(27, 27),
+    ]
+    H = np.array([[np.einsum("g,gn,gm->nm", w, gk, gl) for gl in grads] for gk in grads])
+    Mref = np.einsum("g,gn,gm->nm", w, N, N)
+    return H, Mref
+
+
+def _element_matrices(half: np.ndarray, lam: float, mu: float, rho: float):
+    """(n, 81, 81) stiffness and mass of boxes with half-sizes ``half`` (n, 3).
+
+    K_{ni,mj} = detJ [λ H_ij/(a_i a_j) + μ H_ji/(a_i a_j) + μ δ_ij Σ_k H_kk/a_k²].
+    DOF order inside an element: node-major, 3 components per node.
+    """
+    H, Mref = _reference_integrals()
+    det = np.prod(half, axis=1)
+    inv = 1.0 / half
+    n = half.shape[0]
+    K = np.zeros((n, 27, 3, 27, 3))
+    lap = sum(H[k, k][None] * inv[:, k, None, None] ** 2 for k in range(3))
+    for i in range(3):
+        for j in range(3):
+            s = (inv[:, i] * inv[:, j])[:, None, None]
+            block = lam * H[i, j][None] * s + mu * H[j, i][None] * s
+            if i == j:
+                block = block + mu * lap
+            K[:, :, i, :, j] = block * det[:, None, None]
+    M = np.zeros((n, 27, 3, 27, 3))
+    for i in range(3):
+        M[:, :, i, :, i] = rho * Mref[None] * det[:, None, None]
+    return K.reshape(n, 81, 81), M.reshape(n, 81, 81)
+
+
+def _element_dofs(grid: BoxGrid) -> np.ndarray:
+    """(n_elements, 81) global DOF numbers, node-major as in :func:`_element_matrices`."""
+    n0, n1, n2 = grid.shape
+    m0, m1, m2 = grid.e0.size - 1, grid.e1.size - 1, grid.e2.size - 1
+    i0, i1, i2 = np.meshgrid(np.arange(m0), np.arange(m1), np.arange(m2), indexing="ij")
+    base = np.stack([2 * i0.ravel(), 2 * i1.ravel(), 2 * i2.ravel()], axis=1)
+    loc = np.array([(a, b, c) for a in range(3) for b in range(3) for c in range(3)])
+    idx = base[:, None, :] + loc[None, :, :]
+    nodes = (idx[..., 0] * n1 + idx[..., 1]) * n2 + idx[..., 2]
+    return (3 * nodes[:, :, None] + np.arange(3)).reshape(-1, 81)
+
+
+def assemble_grid(
+    grid: BoxGrid, E: float, nu: float, rho: float
+) -> tuple[sp.csc_matrix, sp.csc_matrix]:
+    """Global stiffness and mass of the whole grid (3 DOF per node), COO → CSC."""
+    lam = E * nu / ((1.0 + nu) * (1.0 - 2.0 * nu))
+    mu = E / (2.0 * (1.0 + nu))
+    h = [0.5 * np.diff(e) for e in (grid.e0, grid.e1, grid.e2)]
+    g = np.meshgrid(*h, indexing="ij")
+    half = np.stack([c.ravel() for c in g], axis=1)
+    Ke, Me = _element_matrices(half, lam, mu, rho)
+    dofs = _element_dofs(grid)
+    rows = np.repeat(dofs, 81, axis=1).ravel()
+    cols = np.tile(dofs, (1, 81)).ravel()
+    n = 3 * int(np.prod(grid.shape))
+    K = sp.coo_matrix((Ke.ravel(), (rows, cols)), shape=(n, n)).tocsc()
+    M = sp.coo_matrix((Me.ravel(), (rows, cols)), shape=(n, n)).tocsc()
+    return K, M
