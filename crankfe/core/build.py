@@ -8,6 +8,7 @@ no volume is counted twice and the model's mass properties equal the solid's.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 
@@ -68,7 +69,7 @@ def _stations(x0: float, x1: float, required: list[float], h: float) -> np.ndarr
     """Node x positions on [x0, x1]: the required points, intervals split to ≤ h."""
     pts = sorted({x0, x1, *[x for x in required if x0 < x < x1]})
     out = [pts[0]]
-    for a, b in zip(pts[:-1], pts[1:]):
+    for a, b in itertools.pairwise(pts):
         n = max(1, math.ceil((b - a) / h - 1e-9))
         out.extend(np.linspace(a, b, n + 1)[1:])
     return np.array(out)
@@ -99,7 +100,7 @@ def _add_line(
     xs = _stations(x0, x1, required, h)
     sec = b.section(d)
     ids = [b.node(line, x, yz) for x in xs]
-    b.beams.extend((i, j, sec) for i, j in zip(ids[:-1], ids[1:]))
+    b.beams.extend((i, j, sec) for i, j in itertools.pairwise(ids))
 
 
 def _pin_yz(crank: Crankshaft, i: int) -> np.ndarray:
@@ -262,7 +263,7 @@ def build_model(
 
 
 def _axis_node(b: _Builder, x: float) -> int:
-    line, yz = _line_of(b.crank, x)  # type: ignore[misc]
+    line, _yz = _line_of(b.crank, x)  # type: ignore[misc]
     return b.node_key[(line, round(x * 1e9))]
 
 

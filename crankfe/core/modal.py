@@ -141,7 +141,7 @@ def orient_degenerate(
         if j - i > 1:
             block = out[:, i:j]
             P = block.T @ ((M @ block) * mask[:, None])
-            w, U = np.linalg.eigh(0.5 * (P + P.T))
+            _w, U = np.linalg.eigh(0.5 * (P + P.T))
             out[:, i:j] = block @ U[:, ::-1]
         i = j
     idx = np.argmax(np.abs(out), axis=0)

@@ -101,7 +101,7 @@ def _element_matrices(half: np.ndarray, lam: float, mu: float, rho: float):
 
 def _element_dofs(grid: BoxGrid) -> np.ndarray:
     """(n_elements, 81) global DOF numbers, node-major as in :func:`_element_matrices`."""
-    n0, n1, n2 = grid.shape
+    _n0, n1, n2 = grid.shape
     m0, m1, m2 = grid.e0.size - 1, grid.e1.size - 1, grid.e2.size - 1
     i0, i1, i2 = np.meshgrid(np.arange(m0), np.arange(m1), np.arange(m2), indexing="ij")
     base = np.stack([2 * i0.ravel(), 2 * i1.ravel(), 2 * i2.ravel()], axis=1)

@@ -22,6 +22,7 @@ same dimensions are then the same solid, so one condensation serves both.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -67,7 +68,7 @@ def _edges(breaks: list[float], h: float) -> np.ndarray:
             kept.append(p)
     kept[-1] = pts[-1]
     out = [kept[0]]
-    for a, b in zip(kept[:-1], kept[1:]):
+    for a, b in itertools.pairwise(kept):
         n = max(1, int(np.ceil((b - a) / h - 1e-9)))
         out.extend(np.linspace(a, b, n + 1)[1:])
     return np.array(out)
