@@ -7,6 +7,7 @@ commands so that ``crankfe --help`` starts fast.  Exit codes: 0 success, 2 bad i
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, NoReturn
 
@@ -91,9 +92,22 @@ def _build(case: Case) -> FEModel:
 
 
 def _vec(v: object) -> str:
+    """``(a, b, c)`` with round-off noise (below 1e-12 of the largest entry) shown as 0."""
     import numpy as np
 
-    return "(" + ", ".join(f"{x:.6g}" for x in np.asarray(v, dtype=float).ravel()) + ")"
+    a = np.asarray(v, dtype=float).ravel()
+    scale = float(np.max(np.abs(a))) if a.size and np.all(np.isfinite(a)) else 0.0
+    a = np.where(np.abs(a) < 1e-12 * scale, 0.0, a)
+    return "(" + ", ".join(f"{x:.6g}" for x in a) + ")"
+
+
+def _matrix(m: object) -> list[str]:
+    import numpy as np
+
+    rows = np.asarray(m, dtype=float).reshape(3, 3)
+    scale = float(np.max(np.abs(rows))) if np.all(np.isfinite(rows)) else 0.0
+    rows = np.where(np.abs(rows) < 1e-12 * scale, 0.0, rows)
+    return ["[" + "  ".join(f"{x:11.5g}" for x in row) + "]" for row in rows]
 
 
 @app.command()
@@ -117,12 +131,15 @@ def check(case_file: CaseArg) -> None:
     con.print(f"  DOF             {model.n_dof}")
     con.print(f"  mass            {props.mass:.6g} kg  (geometry, exact: {exact.mass:.6g} kg)")
     con.print(f"  CG              {_vec(props.cg)} m")
-    con.print(f"  inertia at CG   {_vec(props.inertia)} kg m²")
+    rows = _matrix(props.inertia)
+    con.print(f"  inertia at CG   {rows[0]} kg m²")
+    for row in rows[1:]:
+        con.print(f"                  {row}")
     kinds: dict[str, list[str]] = {}
     for p in model.named_points:
         kinds.setdefault(p.kind, []).append(p.name)
     for kind, names in kinds.items():
-        con.print(f"  {kind + ' points':15} {' '.join(names)}")
+        con.print(f"  {kind + ' points':15} {' '.join(names)}", soft_wrap=True)
 
 
 @app.command()
@@ -133,6 +150,8 @@ def modal(case_file: CaseArg, out: OutOpt = Path("results")) -> None:
     """
     case = _load(case_file)
     model = _build(case)
+    import numpy as np
+
     from crankfe.core.modal import AnalysisError, solve_modes
     from crankfe.io.results import write_outputs
 
@@ -140,10 +159,16 @@ def modal(case_file: CaseArg, out: OutOpt = Path("results")) -> None:
         result = solve_modes(model, case.modal, free=case.free)
     except AnalysisError as exc:
         _fail(f"{case_file}: analysis failed: {exc}", EXIT_ANALYSIS)
+    except (RuntimeError, ArithmeticError, np.linalg.LinAlgError) as exc:
+        if os.environ.get("CRANKFE_DEBUG"):
+            raise
+        what = f"{type(exc).__name__}: {exc}"
+        _fail(f"{case_file}: analysis failed: {what} (CRANKFE_DEBUG=1 for a traceback)", 1)
     files = write_outputs(out, case, model, result)
     _print_modes(case.title or case.name, result)
     con = _console()
-    con.print(f"wrote {files.h5}, {files.csv}, {files.markdown}")
+    for path in (files.h5, files.csv, files.markdown):
+        con.print(f"wrote {path}", soft_wrap=True)
 
 
 def _print_modes(title: str, result: object) -> None:
@@ -184,7 +209,7 @@ def show(results_file: ResultsArg) -> None:
               f"{s.n_superelements} superelements, {s.n_point_masses} point masses, "
               f"{s.n_springs} springs, {s.n_dof} DOF")  # fmt: skip
     con.print(f"  mass {s.mass:.6g} kg, CG {_vec(s.cg)} m")
-    con.print(f"  named points: {' '.join(s.named_points)}")
+    con.print(f"  named points: {' '.join(s.named_points)}", soft_wrap=True)
     _print_modes(s.case_title, s)
     con.print("datasets: " + ", ".join(s.datasets))
 

@@ -27,7 +27,6 @@ runner = CliRunner()
 def _core_ready() -> bool:
     try:
         from crankfe.core.build import build_model  # noqa: F401
-
         from crankfe.core.massprops import geometry_mass_properties  # noqa: F401
     except ImportError:
         return False
@@ -171,6 +170,22 @@ def test_analysis_failure_exit_1_nothing_written(
     assert not out.exists()
 
 
+def test_numerical_failure_exit_1_one_line(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import crankfe.core.modal as modal
+
+    def singular(*_: object, **__: object) -> None:
+        raise RuntimeError("Factor is exactly singular")
+
+    monkeypatch.delenv("CRANKFE_DEBUG", raising=False)
+    monkeypatch.setattr(cli, "_build", lambda case: fake_model())
+    monkeypatch.setattr(modal, "solve_modes", singular)
+    result = runner.invoke(cli.app, ["modal", str(REFERENCE), "--out", str(tmp_path / "o")])
+    assert result.exit_code == 1
+    assert result.stderr.count("\n") == 1
+    assert "analysis failed: RuntimeError: Factor is exactly singular" in result.stderr
+    assert not (tmp_path / "o").exists()
+
+
 def test_show_rejects_a_file_that_is_not_a_result(tmp_path: Path) -> None:
     bogus = tmp_path / "x.h5"
     bogus.write_text("not hdf5")
@@ -203,7 +218,9 @@ def test_modal_bundled_case(tmp_path: Path, case: Path) -> None:
     f = summary.frequencies
     assert f.size >= 1 and np.all(f > 0) and np.all(np.diff(f) >= 0)
     assert summary.free == (case == REFERENCE)
-    assert summary.rigid_frequencies.size == (6 if case == REFERENCE else 0)
-    if case == INSTALLED:
+    if case == REFERENCE:
+        assert summary.rigid_frequencies.size == 6 and f.size == 10
+        assert set(summary.families) == {"in-plane", "out-plane"}
+    else:
         assert f.max() < 2000.0
     assert summary.orthogonality_error < 1e-6

@@ -190,7 +190,7 @@ def mutate(tmp_path: Path, old: str, new: str) -> tuple[Path, str]:
         ("  nu: 0.3 ", "  G: 80 GPa\n  nu: 0.3 ", "material:", "material",
          "give exactly one of nu (Poisson's ratio) or G (shear modulus)"),
         ("x: 450 mm", "x: 110 mm", "x: 110 mm", "lumped_masses.flywheel.x",
-         "lies on a crank pin"),
+         "is not on the nose, a main journal or the flange"),
         ("x: 450 mm", "x: 470 mm", "x: 470 mm", "lumped_masses.flywheel.x", "lies off the shaft"),
         ("  crank_radius: 43 mm ", "  ", "crankshaft:", "crankshaft.crank_radius",
          "missing required key"),
