@@ -49,7 +49,8 @@ from crankfe.core.geometry import (  # noqa: E402
 WORK = HERE / "work"
 OUT = HERE / "reference"
 N_RIGID = 6
-DEFAULT_SIZES = [0.008, 0.006, 0.0045]
+# default element sizes relative to the mean web thickness (i4_reference: 10, 8, 6.5 mm)
+DEFAULT_SIZE_FACTORS = (0.53, 0.42, 0.34)
 # gmsh tet10 edge order 01,12,20,30,32,31  ->  CalculiX/Abaqus C3D10 01,12,20,03,13,23
 GMSH_TO_CCX_TET10 = [0, 1, 2, 3, 4, 5, 6, 7, 9, 8]
 TET10_EDGES_CCX = [(0, 1), (1, 2), (2, 0), (0, 3), (1, 3), (2, 3)]
@@ -138,12 +139,34 @@ def _set_mesh_options(h: float) -> None:
     opt("General.Terminal", 0)
     opt("General.NumThreads", 2)
     opt("Mesh.MeshSizeMax", h)
-    opt("Mesh.MeshSizeMin", 0.3 * h)
+    opt("Mesh.MeshSizeMin", 0.1 * h)
     opt("Mesh.MeshSizeFromCurvature", 0)
     opt("Mesh.Algorithm", 6)
     opt("Mesh.Algorithm3D", 1)  # Delaunay: deterministic
     opt("Mesh.ElementOrder", 2)
     opt("Mesh.HighOrderOptimize", 0)
+
+
+def _refine_circles(h: float, factor: float) -> None:
+    """Grade the size down to ``factor`` × h near every circular edge.
+
+    The journal/pin–web junctions and the diameter steps are re-entrant edges whose
+    stress singularity makes uniform meshes converge slowly (∝ h^~1 in frequency).
+    """
+    if factor >= 1.0:
+        return
+    curves = [t for _, t in gmsh.model.getEntities(1) if gmsh.model.getType(1, t) == "Circle"]
+    fld = gmsh.model.mesh.field
+    dist = fld.add("Distance")
+    fld.setNumbers(dist, "CurvesList", curves)
+    fld.setNumber(dist, "Sampling", 200)
+    thr = fld.add("Threshold")
+    fld.setNumber(thr, "InField", dist)
+    fld.setNumber(thr, "SizeMin", factor * h)
+    fld.setNumber(thr, "SizeMax", h)
+    fld.setNumber(thr, "DistMin", 0.5 * factor * h)
+    fld.setNumber(thr, "DistMax", 1.5 * h)
+    fld.setAsBackgroundMesh(thr)
 
 
 def _extract_mesh() -> Mesh:
@@ -162,13 +185,17 @@ def _extract_mesh() -> Mesh:
     return Mesh(np.arange(1, len(used) + 1), coords[used], remap[conn], n_vol)
 
 
-def mesh_model(build, h: float) -> Mesh:
-    """Build with ``build()`` (adds OCC volumes, returns tags), fuse, mesh at size h."""
+def mesh_model(build, h: float, refine: float = 1.0) -> Mesh:
+    """Build with ``build()`` (adds OCC volumes, returns tags), fuse, mesh at size h.
+
+    ``refine`` < 1 grades the size to refine × h at circular (re-entrant) edges.
+    """
     gmsh.initialize()
     try:
         gmsh.model.add("solid")
         _set_mesh_options(h)
         _fuse_all(build())
+        _refine_circles(h, refine)
         gmsh.model.mesh.generate(3)
         return _extract_mesh()
     finally:
@@ -423,10 +450,10 @@ def split_rigid(freqs: np.ndarray, tol_hz: float = 1.0) -> int:
 
 
 def solve(build, material, h: float, n_eig: int, workdir: Path,
-          slice_fn=None) -> dict:
+          slice_fn=None, refine: float = 1.0) -> dict:
     """Mesh with size h, solve with ccx, return frequencies, shapes and mesh data."""
     t0 = time.perf_counter()
-    mesh = mesh_model(build, h)
+    mesh = mesh_model(build, h, refine)
     t_mesh = time.perf_counter() - t0
     vol = element_volumes(mesh)
     corners, m_corner = corner_masses(mesh, material.rho, vol)
@@ -520,13 +547,14 @@ def mesh_record(res: dict, rho: float) -> dict:
                 elastic_freqs_hz=[round(float(f), 4) for f in res["f"]])
 
 
-def run_geometry(name: str, crank: Crankshaft, sizes: list[float], n_modes: int) -> dict:
+def run_geometry(name: str, crank: Crankshaft, sizes: list[float], n_modes: int,
+                 refine: float = 1.0) -> dict:
     """All meshes of one crankshaft → the reference JSON dictionary (also written)."""
     mat = crank.material
     runs = []
     for h in sorted(sizes, reverse=True):
         res = solve(lambda: build_crank_occ(crank), mat, h, n_modes + N_RIGID + 6,
-                    WORK / f"{name}_{h:g}", lambda xyz: find_slices(crank, xyz))
+                    WORK / f"{name}_{h:g}", lambda xyz: find_slices(crank, xyz), refine)
         res.update(elastic_data(res, crank.crank_radius))
         del res["shapes"]
         runs.append(res)
@@ -543,7 +571,8 @@ def run_geometry(name: str, crank: Crankshaft, sizes: list[float], n_modes: int)
         planar=is_planar(crank),
         throw_angles_deg=[round(math.degrees(t.angle), 6) for t in crank.throws],
         geometry=dataclasses.asdict(crank), shaft_length=shaft_length(crank),
-        mesh_sizes=[r["h"] for r in runs], meshes=[mesh_record(r, mat.rho) for r in runs],
+        mesh_sizes=[r["h"] for r in runs], edge_refinement=refine,
+        meshes=[mesh_record(r, mat.rho) for r in runs],
         exact_volume=v_exact, exact_mass=v_exact * mat.rho,
         mass_rel_error_finest=fine["volume"] / v_exact - 1.0,
         reference_frequency_basis="finest_mesh",
@@ -650,20 +679,31 @@ def cylinder_check(sizes: list[float], d: float = 0.05, length: float = 0.5) -> 
 # --------------------------------------------------------------------------- CLI
 
 
+def default_sizes(crank: Crankshaft) -> list[float]:
+    """Element sizes scaled with the mean web thickness, rounded to 0.1 mm."""
+    webs = [w.web.thickness for w in web_placements(crank)]
+    t_mean = sum(webs) / len(webs)
+    return [round(f * t_mean, 4) for f in DEFAULT_SIZE_FACTORS]
+
+
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("names", nargs="*", help=f"geometries (default all: {list(GEOMETRIES)})")
-    ap.add_argument("--sizes", nargs="+", type=float, default=DEFAULT_SIZES)
+    ap.add_argument("--sizes", nargs="+", type=float, default=None,
+                    help="element sizes [m] (default: DEFAULT_SIZE_FACTORS × mean web thickness)")
     ap.add_argument("--modes", type=int, default=16, help="elastic modes to keep")
+    ap.add_argument("--refine", type=float, default=1.0,
+                    help="grade size to refine*h at circular edges (1 = uniform mesh)")
     ap.add_argument("--cylinder", action="store_true", help="run the cylinder sanity check")
     args = ap.parse_args(argv)
     if args.cylinder:
-        cylinder_check(args.sizes)
+        cylinder_check(args.sizes or [0.010, 0.008, 0.0065])
         return 0
     for name in args.names or list(GEOMETRIES):
         t0 = time.perf_counter()
-        doc = run_geometry(name, GEOMETRIES[name], args.sizes, args.modes)
+        sizes = args.sizes or default_sizes(GEOMETRIES[name])
+        doc = run_geometry(name, GEOMETRIES[name], sizes, args.modes, args.refine)
         print(f"{name}: {time.perf_counter() - t0:.0f} s, mass error "
               f"{doc['mass_rel_error_finest']:.2e}, worst change (10 modes) "
               f"{100 * doc['worst_rel_change_two_finest_first10']:.3f} %", flush=True)
