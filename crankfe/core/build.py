@@ -67,7 +67,11 @@ class _Builder:
 
 def _stations(x0: float, x1: float, required: list[float], h: float) -> np.ndarray:
     """Node x positions on [x0, x1]: the required points, intervals split to ≤ h."""
-    pts = sorted({x0, x1, *[x for x in required if x0 < x < x1]})
+    pts = [x0]
+    for x in sorted(x for x in required if x0 + _TOL < x < x1 - _TOL):
+        if x - pts[-1] > _TOL:
+            pts.append(x)
+    pts.append(x1)
     out = [pts[0]]
     for a, b in itertools.pairwise(pts):
         n = max(1, math.ceil((b - a) / h - 1e-9))
@@ -75,16 +79,49 @@ def _stations(x0: float, x1: float, required: list[float], h: float) -> np.ndarr
     return np.array(out)
 
 
-def _axis_segments(crank: Crankshaft) -> list[tuple[float, float, float]]:
-    """(x0, x1, diameter) of the round parts on the crank axis, front to rear."""
-    segs = []
+def stub_lengths(crank: Crankshaft) -> list[tuple[float, float]]:
+    """(journal stub, pin stub) modelled in 3D with each web, in web_placements order.
+
+    Half the journal or pin, at most half its diameter: the 3D region ends where the
+    section is far enough from the junction for plane sections to hold.
+    """
+    return [
+        (
+            min(0.5 * wp.journal.length, 0.5 * wp.journal.diameter),
+            min(0.5 * wp.pin.length, 0.5 * wp.pin.diameter),
+        )
+        for wp in web_placements(crank)
+    ]
+
+
+def _beam_intervals(crank: Crankshaft) -> list[tuple[int, float, float, float]]:
+    """(line, x0, x1, diameter) of the beam parts: what the web stubs leave over.
+
+    A zero-length interval (x0 == x1) still gives its node, where two stubs meet.
+    """
+    stubs = stub_lengths(crank)
+    wps = web_placements(crank)
+    cut: dict[tuple[str, int, str], float] = {}
+    for wp, (lj, lp) in zip(wps, stubs):
+        k = wp.throw if wp.side == "front" else wp.throw + 1
+        cut[("J", k, "rear" if wp.side == "front" else "front")] = lj
+        cut[("P", wp.throw, wp.side)] = lp
+    out = []
     jsp = journal_spans(crank)
-    if crank.nose is not None:
-        segs.append((0.0, jsp[0][0], crank.nose.diameter))
-    segs += [(a, b, j.diameter) for (a, b), j in zip(jsp, crank.journals)]
-    if crank.flange is not None:
-        segs.append((jsp[-1][1], jsp[-1][1] + crank.flange.length, crank.flange.diameter))
-    return segs
+    for k, ((a, c), j) in enumerate(zip(jsp, crank.journals)):
+        lo = a + cut.get(("J", k, "front"), 0.0)
+        hi = c - cut.get(("J", k, "rear"), 0.0)
+        line = _line_of(crank, 0.5 * (a + c))[0]  # type: ignore[index]
+        if k == 0 and crank.nose is not None:
+            out.append((line, 0.0, a, crank.nose.diameter))
+        out.append((line, lo, hi, j.diameter))
+        if k == len(jsp) - 1 and crank.flange is not None:
+            out.append((line, c, c + crank.flange.length, crank.flange.diameter))
+    for i, (a, c) in enumerate(pin_spans(crank)):
+        lo = a + cut[("P", i, "front")]
+        hi = c - cut[("P", i, "rear")]
+        out.append((-(i + 1), lo, hi, crank.throws[i].pin.diameter))
+    return out
 
 
 def _add_line(
@@ -119,26 +156,21 @@ def _line_of(crank: Crankshaft, x: float) -> tuple[int, np.ndarray] | None:
 
 
 def default_measurement_points(crank: Crankshaft) -> tuple[MeasurementPoint, ...]:
-    """About 30 points along the shaft, like the paper's impact test (§4).
+    """Points along the shaft where the model has a node, like the paper's test (§4).
 
-    Nose front face and centre; 1/6, 1/2 and 5/6 of every journal and pin; flange
-    centre and rear face.  Named M01, M02 … front to rear.
+    Nose front face and centre, every main journal and crank pin centre, the
+    beam parts of the end journals, flange centre and rear face; named M01 … front
+    to rear.  (Inside a web's 3D region the model has no node of its own.)
     """
-    xs: list[float] = []
-    jsp = journal_spans(crank)
-    if crank.nose is not None:
-        xs += [0.0, 0.5 * jsp[0][0]]
-    parts = sorted(jsp + pin_spans(crank))
-    for a, c in parts:
-        xs += [a + (c - a) * f for f in (1 / 6, 1 / 2, 5 / 6)]
-    if crank.flange is not None:
-        xs += [jsp[-1][1] + 0.5 * crank.flange.length, jsp[-1][1] + crank.flange.length]
+    xs: list[float] = [x for _, a, c, _ in _beam_intervals(crank) for x in (a, 0.5 * (a + c), c)]
+    xs = sorted({round(x, 9) for x in xs if _line_of(crank, x) is not None})
     return tuple(MeasurementPoint(f"M{k + 1:02d}", x) for k, x in enumerate(xs))
 
 
 def _required_points(
-    crank: Crankshaft, supports: Supports, points: tuple[MeasurementPoint, ...]
+    crank: Crankshaft, points: tuple[MeasurementPoint, ...]
 ) -> dict[int, list[float]]:
+    """Axial positions that need a node of their own: centres, masses, points."""
     req: dict[int, list[float]] = {}
 
     def add(x: float, path: str) -> None:
@@ -149,10 +181,6 @@ def _required_points(
 
     for k, (a, c) in enumerate(journal_spans(crank)):
         add(0.5 * (a + c), f"journals[{k}]")
-        if supports.kind == "installed" and k < len(supports.bearings):
-            n = supports.bearings[k].n_sets
-            for s in range(n):
-                add(a + (c - a) * (s + 0.5) / n, f"bearings[{k}]")
     for i, (a, c) in enumerate(pin_spans(crank)):
         add(0.5 * (a + c), f"throws[{i}].pin")
     for k, lm in enumerate(crank.lumped_masses):
@@ -164,20 +192,12 @@ def _required_points(
 
 def _add_beams(b: _Builder, req: dict[int, list[float]], h: float) -> None:
     crank = b.crank
-    for x0, x1, d in _axis_segments(crank):
-        line = _line_of(crank, 0.5 * (x0 + x1))[0]  # type: ignore[index]
-        _add_line(b, line, x0, x1, d, np.zeros(2), req.get(line, []), h)
-    for i, (a, c) in enumerate(pin_spans(crank)):
-        _add_line(
-            b,
-            -(i + 1),
-            a,
-            c,
-            crank.throws[i].pin.diameter,
-            _pin_yz(crank, i),
-            req.get(-(i + 1), []),
-            h,
-        )
+    for line, x0, x1, d in _beam_intervals(crank):
+        yz = np.zeros(2) if line >= 0 else _pin_yz(crank, -line - 1)
+        if x1 - x0 <= _TOL:
+            b.node(line, x0, yz)
+            continue
+        _add_line(b, line, x0, x1, d, yz, req.get(line, []), h)
 
 
 def _web_size(mesh: MeshControl, crank: Crankshaft) -> float:
@@ -191,7 +211,7 @@ def _add_webs(b: _Builder, mesh: MeshControl) -> None:
     crank = b.crank
     m = crank.material
     h = _web_size(mesh, crank)
-    for k, wp in enumerate(web_placements(crank)):
+    for k, (wp, (lj, lp)) in enumerate(zip(web_placements(crank), stub_lengths(crank))):
         spec = WebSpec(
             wp.web.thickness,
             wp.web.width,
@@ -200,17 +220,21 @@ def _add_webs(b: _Builder, mesh: MeshControl) -> None:
             crank.crank_radius,
             wp.journal.radius,
             wp.pin.radius,
+            lj,
+            lp,
             h,
             m.E,
             m.nu,
             m.rho,
         )
         Kl, Ml = condensed_web(spec)
-        Q = local_frame(wp.angle, 1.0 if wp.pin_face_x > wp.journal_face_x else -1.0)
+        sense = 1.0 if wp.pin_face_x > wp.journal_face_x else -1.0
+        Q = local_frame(wp.angle, sense)
         T = np.kron(np.eye(4), Q.T)  # local = T @ global
-        line = _line_of(crank, wp.journal_face_x)[0]  # type: ignore[index]
-        na = b.node(line, wp.journal_face_x, np.zeros(2))
-        nb = b.node(-(wp.throw + 1), wp.pin_face_x, _pin_yz(crank, wp.throw))
+        xa = wp.journal_face_x - sense * lj
+        na = b.node(_line_of(crank, xa)[0], xa, np.zeros(2))  # type: ignore[index]
+        xb = wp.pin_face_x + sense * lp
+        nb = b.node(-(wp.throw + 1), xb, _pin_yz(crank, wp.throw))
         name = f"web{k + 1}"
         b.superelements.append(Superelement(name, (na, nb), T.T @ Kl @ T, T.T @ Ml @ T))
         cw = getattr(crank.throws[wp.throw], f"{wp.side}_counterweight")
@@ -238,7 +262,7 @@ def build_model(
         raise GeometryError("mesh.max_element_length", "must be a positive length")
     pts = default_measurement_points(crank) if points is None else points
     b = _Builder(crank)
-    _add_beams(b, _required_points(crank, supports, pts), mesh.max_element_length)
+    _add_beams(b, _required_points(crank, pts), mesh.max_element_length)
     _add_webs(b, mesh)
     _add_masses(b)
     _add_named(b, pts)
@@ -259,37 +283,47 @@ def build_model(
         springs=tuple(b.springs),
         named_points=tuple(b.named),
         planar=all(abs(math.sin(t.angle)) < 1e-9 for t in crank.throws),
+        expected_rigid_modes=_expected_rigid_modes(supports),
     )
 
 
+def _expected_rigid_modes(supports: Supports) -> int:
+    """Free-free: 6.  Installed on radial bearings: the spin about x stays free, and
+    the axial slide too unless some bearing has a thrust stiffness kx."""
+    if supports.kind == "free":
+        return 6
+    return 1 if any(brg.kx > 0.0 for brg in supports.bearings) else 2
+
+
+def anchor(b: _Builder, x: float) -> tuple[int, np.ndarray]:
+    """The node at axial x on its beam line, or else the nearest node on that line
+    with the rigid offset from it to the point (for springs and masses)."""
+    line, yz = _line_of(b.crank, x)  # type: ignore[misc]
+    key = (line, round(x * 1e9))
+    if key in b.node_key:
+        return b.node_key[key], np.zeros(3)
+    cands = [(abs(k[1] * 1e-9 - x), n) for k, n in b.node_key.items() if k[0] == line]
+    n = min(cands)[1]
+    return n, np.array([x, yz[0], yz[1]]) - b.nodes[n]
+
+
 def _axis_node(b: _Builder, x: float) -> int:
-    line, _yz = _line_of(b.crank, x)  # type: ignore[misc]
-    return b.node_key[(line, round(x * 1e9))]
+    return anchor(b, x)[0]
 
 
 def _add_masses(b: _Builder) -> None:
     for lm in b.crank.lumped_masses:
+        node, off = anchor(b, lm.x)
         b.point_masses.append(
-            PointMass(
-                lm.name,
-                _axis_node(b, lm.x),
-                lm.mass,
-                np.asarray(lm.inertia, dtype=float),
-                np.zeros(3),
-            )
+            PointMass(lm.name, node, lm.mass, np.asarray(lm.inertia, dtype=float), off)
         )
     for i, (a, c) in enumerate(pin_spans(b.crank)):
         m = b.crank.throws[i].reciprocating_mass
         if m > 0.0:
+            node, off = anchor(b, 0.5 * (a + c))
             b.point_masses.append(
                 PointMass(
-                    f"reciprocating{i + 1}",
-                    _axis_node(b, 0.5 * (a + c)),
-                    m,
-                    np.zeros((3, 3)),
-                    np.zeros(3),
-                    (1,),
-                    "reciprocating",
+                    f"reciprocating{i + 1}", node, m, np.zeros((3, 3)), off, (1,), "reciprocating"
                 )
             )
 

@@ -20,6 +20,8 @@ _AXES = np.eye(3)
 
 def add_supports(b: _Builder, supports: Supports) -> None:
     """Add bearing springs (to ground or block) and the block on its mounts."""
+    from .build import anchor
+
     if supports.kind == "free":
         return
     if supports.kind != "installed":
@@ -36,15 +38,17 @@ def add_supports(b: _Builder, supports: Supports) -> None:
             raise GeometryError(f"boundary.bearings[{k}].n_sets", "must be at least 1")
         for s in range(brg.n_sets):
             x = a + (c - a) * (s + 0.5) / brg.n_sets
-            node = b.node_key[(_axis_line(b, x), round(x * 1e9))]
-            p = b.nodes[node]
-            off_b = p - cg if block_node >= 0 else np.zeros(3)
-            for axis, kk, cc in ((1, brg.ky, brg.cy), (2, brg.kz, brg.cz)):
+            node, off_a = anchor(b, x)
+            off_b = np.array([x, 0.0, 0.0]) - cg if block_node >= 0 else np.zeros(3)
+            for axis, kk, cc in ((0, brg.kx, brg.cx), (1, brg.ky, brg.cy), (2, brg.kz, brg.cz)):
+                if kk == 0.0 and cc == 0.0:
+                    continue
+                name = f"J{k + 1}_set{s + 1}_{'xyz'[axis]}"
                 b.springs.append(
                     Spring(
-                        f"J{k + 1}_set{s + 1}_{'yz'[axis - 1]}",
+                        name,
                         node,
-                        np.zeros(3),
+                        off_a,
                         block_node,
                         off_b,
                         _AXES[axis],
@@ -52,12 +56,6 @@ def add_supports(b: _Builder, supports: Supports) -> None:
                         cc / brg.n_sets,
                     )
                 )
-
-
-def _axis_line(b: _Builder, x: float) -> int:
-    from .build import _line_of
-
-    return _line_of(b.crank, x)[0]  # type: ignore[index]
 
 
 def _add_block(b: _Builder, supports: Supports) -> tuple[int, np.ndarray]:

@@ -172,11 +172,11 @@ def solve_modes(model: FEModel, settings: ModalSettings, free: bool) -> ModalRes
 
     mats = assemble(model)
     K, M = mats.K, mats.M
-    n_rigid = 6 if free else 0
+    n_rigid = model.expected_rigid_modes
     lam, vec = _solve_enough(K, M, settings, n_rigid)
     f = np.sign(lam) * np.sqrt(np.abs(lam)) / (2.0 * np.pi)
     rigid = np.abs(f) < settings.rigid_tol
-    if int(rigid.sum()) != n_rigid or (n_rigid and not np.all(rigid[:n_rigid])):
+    if int(rigid.sum()) != n_rigid or not np.all(rigid[:n_rigid]):
         kind = "free-free" if free else "installed"
         raise AnalysisError(
             f"{kind} model has {int(rigid.sum())} rigid-body modes below "

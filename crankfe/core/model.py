@@ -120,6 +120,7 @@ class FEModel:
     springs: tuple[Spring, ...]
     named_points: tuple[NamedPoint, ...]
     planar: bool  # all throws in the x–y plane: in-plane / out-plane split is exact
+    expected_rigid_modes: int = 6  # free: 6; installed: spin (+ axial without thrust)
 
     @property
     def n_nodes(self) -> int:

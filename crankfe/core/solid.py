@@ -15,7 +15,7 @@ from functools import lru_cache
 import numpy as np
 import scipy.sparse as sp
 
-__all__ = ["BoxGrid", "assemble_grid"]
+__all__ = ["BoxGrid", "assemble_grid", "hex27_matrices", "shape_face9", "structured_connectivity"]
 
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(3)
 
@@ -128,3 +128,69 @@ def assemble_grid(
     K = sp.coo_matrix((Ke.ravel(), (rows, cols)), shape=(n, n)).tocsc()
     M = sp.coo_matrix((Me.ravel(), (rows, cols)), shape=(n, n)).tocsc()
     return K, M
+
+
+@lru_cache(maxsize=1)
+def _gauss_shapes() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Weights (27,), shape functions N (27 g, 27 n), derivatives dN (27 g, 27 n, 3)."""
+    N1, dN1 = _shape_1d(_GAUSS_X)
+    w = np.einsum("a,b,c->abc", _GAUSS_W, _GAUSS_W, _GAUSS_W).ravel()
+    N = np.einsum("ai,bj,ck->abcijk", N1, N1, N1).reshape(27, 27)
+    dN = np.stack(
+        [
+            np.einsum("ai,bj,ck->abcijk", dN1, N1, N1).reshape(27, 27),
+            np.einsum("ai,bj,ck->abcijk", N1, dN1, N1).reshape(27, 27),
+            np.einsum("ai,bj,ck->abcijk", N1, N1, dN1).reshape(27, 27),
+        ],
+        axis=-1,
+    )
+    return w, N, dN
+
+
+def hex27_matrices(X: np.ndarray, E: float, nu: float, rho: float) -> tuple[np.ndarray, np.ndarray]:
+    """(n, 81, 81) stiffness and mass of isoparametric 27-node bricks with nodes X (n, 27, 3).
+
+    K_{ni,mj} = Σ_g w_g |J| [λ G_ni G_mj + μ G_nj G_mi + μ δ_ij G_nk G_mk],
+    G = ∂N/∂x = (∂N/∂ξ) J⁻¹;  M_{ni,mj} = ρ δ_ij Σ_g w_g |J| N_n N_m.
+    """
+    lam = E * nu / ((1.0 + nu) * (1.0 - 2.0 * nu))
+    mu = E / (2.0 * (1.0 + nu))
+    w, N, dN = _gauss_shapes()
+    J = np.einsum("eni,gnk->egik", X, dN)
+    det = np.linalg.det(J)
+    if np.any(det <= 0.0):
+        raise ValueError("inverted or degenerate brick element in a web mesh")
+    G = np.einsum("gnk,egki->egni", dN, np.linalg.inv(J))
+    wd = w[None, :] * det
+    K = lam * np.einsum("eg,egni,egmj->enimj", wd, G, G)
+    K += mu * np.einsum("eg,egnj,egmi->enimj", wd, G, G)
+    lap = np.einsum("eg,egnk,egmk->enm", wd, G, G)
+    for i in range(3):
+        K[:, :, i, :, i] += mu * lap
+    Ms = rho * np.einsum("eg,gn,gm->enm", wd, N, N)
+    M = np.zeros_like(K)
+    for i in range(3):
+        M[:, :, i, :, i] = Ms
+    n = X.shape[0]
+    return K.reshape(n, 81, 81), M.reshape(n, 81, 81)
+
+
+def structured_connectivity(shape: tuple[int, int, int]) -> np.ndarray:
+    """(n_el, 27) node indices of the Q2 bricks of a structured node block.
+
+    ``shape`` = node counts (2 m_k + 1) per axis; node index (i0 n1 + i1) n2 + i2.
+    """
+    _n0, n1, n2 = shape
+    m = [(n - 1) // 2 for n in shape]
+    i0, i1, i2 = np.meshgrid(*[np.arange(k) for k in m], indexing="ij")
+    base = np.stack([2 * i0.ravel(), 2 * i1.ravel(), 2 * i2.ravel()], axis=1)
+    loc = np.array([(a, b, c) for a in range(3) for b in range(3) for c in range(3)])
+    idx = base[:, None, :] + loc[None, :, :]
+    return (idx[..., 0] * n1 + idx[..., 1]) * n2 + idx[..., 2]
+
+
+def shape_face9(xi: np.ndarray, eta: np.ndarray) -> np.ndarray:
+    """(n, 9) biquadratic Lagrange weights on [-1, 1]², node order (a outer, b inner)."""
+    Na, _ = _shape_1d(xi)
+    Nb, _ = _shape_1d(eta)
+    return np.einsum("pa,pb->pab", Na, Nb).reshape(-1, 9)

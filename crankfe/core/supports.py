@@ -18,6 +18,7 @@ class Bearing:
 
     n_sets: the totals are shared equally by this many spring sets spread evenly
     across the journal width (the paper uses three), so the bearing resists tilting.
+    kx, cx: axial (thrust bearing) stiffness and damping, zero for a plain bearing.
     """
 
     ky: float
@@ -25,6 +26,8 @@ class Bearing:
     cy: float = 0.0
     cz: float = 0.0
     n_sets: int = 3
+    kx: float = 0.0
+    cx: float = 0.0
 
 
 @dataclass(frozen=True)

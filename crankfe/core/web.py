@@ -30,9 +30,9 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .solid import BoxGrid, assemble_grid
+from .solid import BoxGrid, hex27_matrices, shape_face9, structured_connectivity
 
-__all__ = ["WebSpec", "condensed_web", "local_frame", "web_grid"]
+__all__ = ["WebSpec", "condensed_web", "local_frame", "web_grid", "web_mesh"]
 
 
 @dataclass(frozen=True)
@@ -40,7 +40,8 @@ class WebSpec:
     """Everything that defines a condensed web in its local frame (hashable).
 
     thickness t, width w, radial bounds s_min = −counterweight_extent and
-    s_max = r + pin_extent, crank radius r, journal and pin radii, element size h.
+    s_max = r + pin_extent, crank radius r, journal and pin radii, the lengths of
+    the journal and pin stubs modelled in 3D with the web, element size h.
     """
 
     thickness: float
@@ -50,6 +51,8 @@ class WebSpec:
     crank_radius: float
     journal_radius: float
     pin_radius: float
+    journal_stub: float
+    pin_stub: float
     element_size: float
     E: float
     nu: float
@@ -75,7 +78,7 @@ def _edges(breaks: list[float], h: float) -> np.ndarray:
 
 
 def web_grid(spec: WebSpec) -> BoxGrid:
-    """Grid whose lines pass through the edges of the journal and pin circles."""
+    """Grid of the block; its lines pass through the edges of the journal and pin."""
     h = spec.element_size
     n_t = max(2, int(np.ceil(spec.thickness / h - 1e-9)))
     e0 = np.linspace(0.0, spec.thickness, n_t + 1)
@@ -85,6 +88,40 @@ def web_grid(spec: WebSpec) -> BoxGrid:
     hw = 0.5 * spec.width
     t_breaks = [-hw, -rj, -rp, 0.0, rp, rj, hw]
     return BoxGrid(e0, _edges(s_breaks, h), _edges(t_breaks, h))
+
+
+def _disk_points(n: int) -> np.ndarray:
+    """(2n+1)² points of the unit disk: square grid blended onto the circle.
+
+    p = q + ρ² (c − q), q the square point, ρ = max(|u|, |v|), c = q ρ / |q|.
+    """
+    u = np.linspace(-1.0, 1.0, 2 * n + 1)
+    U, V = np.meshgrid(u, u, indexing="ij")
+    q = np.stack([U.ravel(), V.ravel()], axis=1)
+    rho = np.max(np.abs(q), axis=1)
+    norm = np.linalg.norm(q, axis=1)
+    c = np.zeros_like(q)
+    nz = norm > 0
+    c[nz] = q[nz] * (rho[nz] / norm[nz])[:, None]
+    return q + (rho**2)[:, None] * (c - q)
+
+
+def _stub_mesh(radius: float, centre_s: float, x0: float, x1: float, h: float):
+    """Cylinder of ``radius`` on the axis (s = centre_s, τ = 0) from ξ = x0 to x1.
+
+    Returns node coordinates (n, 3), brick connectivity, and the node indices of
+    the faces at x0 and x1.
+    """
+    n = max(2, int(np.ceil(2.0 * radius / h - 1e-9)))  # n Q2 elements across
+    n_l = max(1, int(np.ceil(abs(x1 - x0) / h - 1e-9)))
+    disk = radius * _disk_points(n)
+    xs = np.linspace(x0, x1, 2 * n_l + 1)
+    X = np.concatenate(
+        [np.column_stack([np.full(len(disk), x), disk[:, 0] + centre_s, disk[:, 1]]) for x in xs]
+    )
+    shape = (2 * n_l + 1, 2 * n + 1, 2 * n + 1)
+    per = len(disk)
+    return X, structured_connectivity(shape), np.arange(per), np.arange(per) + (len(xs) - 1) * per
 
 
 def _rigid_rows(offsets: np.ndarray) -> np.ndarray:
@@ -100,55 +137,121 @@ def _rigid_rows(offsets: np.ndarray) -> np.ndarray:
     return R
 
 
-def _patch_nodes(xyz: np.ndarray, face: float, centre_s: float, radius: float) -> np.ndarray:
-    on_face = np.isclose(xyz[:, 0], face, rtol=0.0, atol=1e-12)
-    inside = (xyz[:, 1] - centre_s) ** 2 + xyz[:, 2] ** 2 <= radius**2 * (1.0 + 1e-9)
-    return np.flatnonzero(on_face & inside)
+def _face_weights(grid: BoxGrid, face_i0: int, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Block face nodes (n, 9) and Q2 weights (n, 9) interpolating points (s, τ)."""
+    _n0, n1, n2 = grid.shape
+    cols = []
+    local = []
+    for edges, coord in ((grid.e1, pts[:, 0]), (grid.e2, pts[:, 1])):
+        e = np.clip(np.searchsorted(edges, coord, side="right") - 1, 0, edges.size - 2)
+        mid = 0.5 * (edges[e] + edges[e + 1])
+        local.append(np.clip(2.0 * (coord - mid) / (edges[e + 1] - edges[e]), -1.0, 1.0))
+        cols.append(e)
+    a = 2 * cols[0][:, None] + np.arange(3)
+    b = 2 * cols[1][:, None] + np.arange(3)
+    nodes = (face_i0 * n1 + a[:, :, None]) * n2 + b[:, None, :]
+    return nodes.reshape(-1, 9), shape_face9(local[0], local[1])
 
 
-def _tie_matrix(xyz: np.ndarray, spec: WebSpec) -> tuple[sp.csc_matrix, int]:
-    """G with u_full = G [q_A, q_B, u_free]; returns G and the free-DOF count."""
-    n_full = 3 * xyz.shape[0]
-    masters = [
-        (np.zeros(3), _patch_nodes(xyz, 0.0, 0.0, spec.journal_radius)),
-        (
-            np.array([spec.thickness, spec.crank_radius, 0.0]),
-            _patch_nodes(xyz, spec.thickness, spec.crank_radius, spec.pin_radius),
-        ),
+@dataclass(frozen=True)
+class _WebMesh:
+    X: np.ndarray
+    conn: np.ndarray
+    n_block: int
+    slaves: list[tuple[np.ndarray, np.ndarray, np.ndarray]]  # (nodes, masters (n, 9), w)
+    rigid: list[tuple[np.ndarray, np.ndarray]]  # (nodes, master position)
+    stubs: list[tuple[slice, float]]  # (elements, exact volume) of the round stubs
+
+
+def web_mesh(spec: WebSpec) -> _WebMesh:
+    """Block + journal stub + pin stub, with the stub-to-block ties and end ties."""
+    grid = web_grid(spec)
+    h = spec.element_size
+    Xb = grid.node_coordinates()
+    conn_b = structured_connectivity(grid.shape)
+    t, r = spec.thickness, spec.crank_radius
+    Xj, cj, fj_far, fj_web = _stub_mesh(spec.journal_radius, 0.0, -spec.journal_stub, 0.0, h)
+    Xp, cp, fp_web, fp_far = _stub_mesh(spec.pin_radius, r, t, t + spec.pin_stub, h)
+    nb, nj = Xb.shape[0], Xj.shape[0]
+    X = np.vstack([Xb, Xj, Xp])
+    conn = np.vstack([conn_b, cj + nb, cp + nb + nj])
+    n0 = grid.shape[0]
+    sj = _face_weights(grid, 0, Xj[fj_web, 1:])
+    sp_ = _face_weights(grid, n0 - 1, Xp[fp_web, 1:])
+    slaves = [(fj_web + nb, *sj), (fp_web + nb + nj, *sp_)]
+    rigid = [
+        (fj_far + nb, np.array([-spec.journal_stub, 0.0, 0.0])),
+        (fp_far + nb + nj, np.array([t + spec.pin_stub, r, 0.0])),
     ]
-    tied = np.zeros(xyz.shape[0], dtype=bool)
+    ne_b, ne_j = conn_b.shape[0], cj.shape[0]
+    stubs = [
+        (slice(ne_b, ne_b + ne_j), np.pi * spec.journal_radius**2 * spec.journal_stub),
+        (slice(ne_b + ne_j, conn.shape[0]), np.pi * spec.pin_radius**2 * spec.pin_stub),
+    ]
+    return _WebMesh(X, conn, nb, slaves, rigid, stubs)
+
+
+def _tie_matrix(mesh: _WebMesh) -> sp.csc_matrix:
+    """G with u_full = G [q_A, q_B, u_free] (rigid end ties, stub-to-block ties)."""
+    n_nodes = mesh.X.shape[0]
+    kind = np.zeros(n_nodes, dtype=int)  # 0 free, 1 slave, 2 rigid
+    for nodes, _, _ in mesh.slaves:
+        kind[nodes] = 1
+    for nodes, _ in mesh.rigid:
+        kind[nodes] = 2
+    free = np.flatnonzero(kind == 0)
+    col = np.full(n_nodes, -1)
+    col[free] = 12 + 3 * np.arange(free.size)
     rows, cols, vals = [], [], []
-    for m, (origin, nodes) in enumerate(masters):
-        tied[nodes] = True
-        R = _rigid_rows(xyz[nodes] - origin)
+    for m, (nodes, origin) in enumerate(mesh.rigid):
+        R = _rigid_rows(mesh.X[nodes] - origin)
         r = (3 * nodes[:, None, None] + np.arange(3)[None, :, None]).repeat(6, axis=2)
-        c = np.broadcast_to(6 * m + np.arange(6), r.shape)
         rows.append(r.ravel())
-        cols.append(c.ravel())
+        cols.append(np.broadcast_to(6 * m + np.arange(6), r.shape).ravel())
         vals.append(R.ravel())
-    free_nodes = np.flatnonzero(~tied)
-    free_dofs = (3 * free_nodes[:, None] + np.arange(3)).ravel()
-    rows.append(free_dofs)
-    cols.append(12 + np.arange(free_dofs.size))
-    vals.append(np.ones(free_dofs.size))
-    G = sp.coo_matrix(
-        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-        shape=(n_full, 12 + free_dofs.size),
-    ).tocsc()
-    return G, free_dofs.size
+    for nodes, masters, w in mesh.slaves:
+        if np.any(kind[masters] != 0):
+            raise ValueError("web mesh: a tied stub node depends on a constrained node")
+        for k in range(3):
+            rows.append(np.repeat(3 * nodes + k, 9))
+            cols.append((col[masters] + k).ravel())
+            vals.append(w.ravel())
+    fd = (3 * free[:, None] + np.arange(3)).ravel()
+    rows.append(fd)
+    cols.append((col[free][:, None] + np.arange(3)).ravel())
+    vals.append(np.ones(fd.size))
+    shape = (3 * n_nodes, 12 + 3 * free.size)
+    data = (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols)))
+    return sp.coo_matrix(data, shape=shape).tocsc()
+
+
+def _assemble(mesh: _WebMesh, spec: WebSpec) -> tuple[sp.csc_matrix, sp.csc_matrix]:
+    Ke, Me = hex27_matrices(mesh.X[mesh.conn], spec.E, spec.nu, spec.rho)
+    for elements, volume in mesh.stubs:
+        # the mapped disk's curved edges miss the circle by ~1e-4 of the area: scale the
+        # density so each stub carries the exact mass of its cylinder
+        mesh_volume = Me[elements, 0::3, 0::3].sum() / spec.rho
+        if mesh_volume > 0.0:
+            Me[elements] *= volume / mesh_volume
+    dofs = (3 * mesh.conn[:, :, None] + np.arange(3)).reshape(-1, 81)
+    rows = np.repeat(dofs, 81, axis=1).ravel()
+    cols = np.tile(dofs, (1, 81)).ravel()
+    n = 3 * mesh.X.shape[0]
+    K = sp.coo_matrix((Ke.ravel(), (rows, cols)), shape=(n, n)).tocsc()
+    M = sp.coo_matrix((Me.ravel(), (rows, cols)), shape=(n, n)).tocsc()
+    return K, M
 
 
 @lru_cache(maxsize=64)
 def condensed_web(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
     """(K, M) 12×12 in the web's local frame, DOF (u_A, θ_A, u_B, θ_B).
 
-    A: journal-face node on the crank axis, local (0, 0, 0);
-    B: pin-face node on the pin axis, local (t, r, 0).
+    A: end of the journal stub on the crank axis, local (−L_j, 0, 0);
+    B: end of the pin stub on the pin axis, local (t + L_p, r, 0).
     """
-    grid = web_grid(spec)
-    xyz = grid.node_coordinates()
-    K, M = assemble_grid(grid, spec.E, spec.nu, spec.rho)
-    G, _ = _tie_matrix(xyz, spec)
+    mesh = web_mesh(spec)
+    K, M = _assemble(mesh, spec)
+    G = _tie_matrix(mesh)
     Kr = (G.T @ K @ G).tocsc()
     Mr = (G.T @ M @ G).tocsc()
     Kff = Kr[12:, 12:]
