@@ -48,6 +48,7 @@ class _Builder:
     point_masses: list[PointMass] = field(default_factory=list)
     springs: list[Spring] = field(default_factory=list)
     named: list[NamedPoint] = field(default_factory=list)
+    generalised: list[int] = field(default_factory=list)
 
     def node(self, line: int, x: float, yz: np.ndarray) -> int:
         """Node on beam line ``line`` at axial x (merged within 1 nm)."""
@@ -211,6 +212,8 @@ def _add_webs(b: _Builder, mesh: MeshControl) -> None:
     crank = b.crank
     m = crank.material
     h = _web_size(mesh, crank)
+    if mesh.web_modes % 6:
+        raise GeometryError("mesh.web_modes", "must be a multiple of 6 (0 for Guyan)")
     for k, (wp, (lj, lp)) in enumerate(zip(web_placements(crank), stub_lengths(crank))):
         spec = WebSpec(
             wp.web.thickness,
@@ -230,13 +233,21 @@ def _add_webs(b: _Builder, mesh: MeshControl) -> None:
         Kl, Ml = condensed_web(spec)
         sense = 1.0 if wp.pin_face_x > wp.journal_face_x else -1.0
         Q = local_frame(wp.angle, sense)
-        T = np.kron(np.eye(4), Q.T)  # local = T @ global
         xa = wp.journal_face_x - sense * lj
         na = b.node(_line_of(crank, xa)[0], xa, np.zeros(2))  # type: ignore[index]
         xb = wp.pin_face_x + sense * lp
         nb = b.node(-(wp.throw + 1), xb, _pin_yz(crank, wp.throw))
+        nodes = [na, nb]
+        extra = Kl.shape[0] - 12
+        for _ in range(extra // 6):  # modal amplitudes ride on generalised "nodes"
+            nodes.append(len(b.nodes))
+            b.nodes.append(0.5 * (b.nodes[na] + b.nodes[nb]))
+            b.generalised.append(nodes[-1])
+        T = np.zeros((Kl.shape[0], Kl.shape[0]))
+        T[:12, :12] = np.kron(np.eye(4), Q.T)  # local = T @ global
+        T[12:, 12:] = np.eye(extra)
         name = f"web{k + 1}"
-        b.superelements.append(Superelement(name, (na, nb), T.T @ Kl @ T, T.T @ Ml @ T))
+        b.superelements.append(Superelement(name, tuple(nodes), T.T @ Kl @ T, T.T @ Ml @ T))
         cw = getattr(crank.throws[wp.throw], f"{wp.side}_counterweight")
         if cw is not None:
             _add_counterweight(b, name, na, wp, cw)
@@ -284,6 +295,7 @@ def build_model(
         named_points=tuple(b.named),
         planar=all(abs(math.sin(t.angle)) < 1e-9 for t in crank.throws),
         expected_rigid_modes=_expected_rigid_modes(supports),
+        generalised_nodes=tuple(b.generalised),
     )
 
 

@@ -91,6 +91,7 @@ def model_mass_properties(model, parts: tuple[str, ...] = ("crankshaft",)) -> Ma
 
     M = assemble(model, parts).M
     R = rigid_body_vectors(model.nodes, np.zeros(3))
+    R[~model.physical_dof_mask()] = 0.0
     P = R.T @ (M @ R)
     m = float(P[0, 0])
     S = P[3:, :3] / m  # = [c]×

@@ -88,9 +88,10 @@ def _eigs(
     return lam[order], vec[:, order]
 
 
-def _dof_energy(shapes: np.ndarray, M: sp.csc_matrix) -> np.ndarray:
-    """(n_dof, n_modes) kinetic-energy distribution φ ∘ (M φ); columns sum to 1."""
-    return shapes * (M @ shapes)
+def _dof_energy(shapes: np.ndarray, M: sp.csc_matrix, physical: np.ndarray) -> np.ndarray:
+    """(n_dof, n_modes) kinetic-energy distribution φ ∘ (M φ) over the physical DOF
+    (a web's modal amplitudes are left out: their energy belongs to no direction)."""
+    return shapes * (M @ shapes) * physical[:, None]
 
 
 def _group_fractions(energy: np.ndarray, dofs: tuple[int, ...]) -> np.ndarray:
@@ -99,21 +100,21 @@ def _group_fractions(energy: np.ndarray, dofs: tuple[int, ...]) -> np.ndarray:
     return e[:, list(dofs), :].sum(axis=(0, 1))
 
 
-def energy_fractions(shapes: np.ndarray, M: sp.csc_matrix) -> np.ndarray:
+def energy_fractions(shapes: np.ndarray, M: sp.csc_matrix, physical: np.ndarray) -> np.ndarray:
     """(n_modes, 4) fractions in y-bending, z-bending, torsion, axial motion."""
-    e = _dof_energy(shapes, M)
+    e = _dof_energy(shapes, M, physical)
     frac = np.stack([_group_fractions(e, g) for g in _GROUPS.values()], axis=1)
     return frac / frac.sum(axis=1, keepdims=True)
 
 
 def classify(
-    shapes: np.ndarray, M: sp.csc_matrix, threshold: float = 0.9
+    shapes: np.ndarray, M: sp.csc_matrix, physical: np.ndarray, threshold: float = 0.9
 ) -> tuple[tuple[str, ...], np.ndarray]:
     """Family by the energy in the in-plane DOF (ux, uy, θz); returns (families, fraction).
 
     For a crank symmetric about the x–y plane the fraction is exactly 0 or 1.
     """
-    e = _dof_energy(shapes, M)
+    e = _dof_energy(shapes, M, physical)
     f_in = _group_fractions(e, _IN_PLANE) / e.sum(axis=0)
     fam = tuple(
         "in-plane" if f >= threshold else "out-plane" if f <= 1 - threshold else "mixed"
@@ -123,7 +124,11 @@ def classify(
 
 
 def orient_degenerate(
-    lam: np.ndarray, shapes: np.ndarray, M: sp.csc_matrix, rtol: float = 1e-6
+    lam: np.ndarray,
+    shapes: np.ndarray,
+    M: sp.csc_matrix,
+    physical: np.ndarray,
+    rtol: float = 1e-6,
 ) -> np.ndarray:
     """Rotate each cluster of (near-)equal eigenvalues so its vectors are extremal in
     in-plane energy (a straight shaft: one pure y-, one pure z-bending mode), then fix
@@ -132,7 +137,7 @@ def orient_degenerate(
     n = out.shape[0] // 6
     mask = np.zeros((n, 6))
     mask[:, list(_IN_PLANE)] = 1.0
-    mask = mask.ravel()
+    mask = mask.ravel() * physical
     i = 0
     while i < lam.size:
         j = i + 1
@@ -189,17 +194,19 @@ def solve_modes(model: FEModel, settings: ModalSettings, free: bool) -> ModalRes
     idx = np.flatnonzero(keep)
     if settings.n_modes is not None:
         idx = idx[: settings.n_modes]
-    shapes = orient_degenerate(lam[idx], vec[:, idx], M)
+    physical = model.physical_dof_mask()
+    shapes = orient_degenerate(lam[idx], vec[:, idx], M, physical)
     ortho = float(np.max(np.abs(shapes.T @ (M @ shapes) - np.eye(idx.size)), initial=0.0))
-    families, _ = classify(shapes, M)
+    families, _ = classify(shapes, M, physical)
     mp = model_mass_properties(model)
     R = rigid_body_vectors(model.nodes, mp.cg)
+    R[~physical] = 0.0
     gamma = shapes.T @ (M @ R)
     return ModalResult(
         frequencies=f[idx],
         shapes=shapes,
         families=families,
-        energy_fractions=energy_fractions(shapes, M),
+        energy_fractions=energy_fractions(shapes, M, physical),
         effective_mass=gamma**2,
         rigid_frequencies=f[rigid],
         rigid_shapes=vec[:, rigid],

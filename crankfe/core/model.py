@@ -121,6 +121,14 @@ class FEModel:
     named_points: tuple[NamedPoint, ...]
     planar: bool  # all throws in the x–y plane: in-plane / out-plane split is exact
     expected_rigid_modes: int = 6  # free: 6; installed: spin (+ axial without thrust)
+    # nodes whose 6 DOF are a web's Craig–Bampton modal amplitudes, not displacements
+    generalised_nodes: tuple[int, ...] = ()
+
+    def physical_dof_mask(self) -> np.ndarray:
+        """(n_dof,) True for displacement/rotation DOF, False for modal amplitudes."""
+        mask = np.ones((self.n_nodes, 6), dtype=bool)
+        mask[list(self.generalised_nodes)] = False
+        return mask.ravel()
 
     @property
     def n_nodes(self) -> int:

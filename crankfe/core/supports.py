@@ -69,10 +69,12 @@ class Supports:
 @dataclass(frozen=True)
 class MeshControl:
     """max_element_length [m] of the beam elements; web_element_size [m] of the
-    3D web models condensed onto their interface nodes (None: automatic)."""
+    3D web models condensed onto their interface nodes (None: automatic);
+    web_modes: fixed-interface modes kept per web (Craig–Bampton; 0 = Guyan)."""
 
     max_element_length: float = 0.01
     web_element_size: float | None = None
+    web_modes: int = 6
 
 
 @dataclass(frozen=True)

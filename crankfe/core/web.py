@@ -57,6 +57,7 @@ class WebSpec:
     E: float
     nu: float
     rho: float
+    n_modes: int = 6
 
 
 def _edges(breaks: list[float], h: float) -> np.ndarray:
@@ -244,27 +245,53 @@ def _assemble(mesh: _WebMesh, spec: WebSpec) -> tuple[sp.csc_matrix, sp.csc_matr
 
 @lru_cache(maxsize=64)
 def condensed_web(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
-    """(K, M) 12×12 in the web's local frame, DOF (u_A, θ_A, u_B, θ_B).
+    """(K, M) of size 12 + n_modes in the web's local frame (Craig–Bampton).
 
-    A: end of the journal stub on the crank axis, local (−L_j, 0, 0);
-    B: end of the pin stub on the pin axis, local (t + L_p, r, 0).
+    DOF (u_A, θ_A, u_B, θ_B, q_1 … q_n): A, the end of the journal stub on the crank
+    axis, local (−L_j, 0, 0); B, the end of the pin stub on the pin axis, local
+    (t + L_p, r, 0); q, the amplitudes of the web's first fixed-interface modes:
+
+        u = [I 0; X Φ] [q_b; q],  X = −K_ff⁻¹ K_fb,  K_ff Φ = M_ff Φ Λ,  Φᵀ M_ff Φ = I,
+        K_cb = diag(Tᵀ K T, Λ),   M_cb = [[M_bb', M_bq], [M_qb, I]].
+
+    n_modes = 0 is Guyan's static condensation.  R. R. Craig, M. C. C. Bampton,
+    "Coupling of substructures for dynamic analyses", AIAA J. 6 (1968) 1313–1319.
     """
     mesh = web_mesh(spec)
     K, M = _assemble(mesh, spec)
     G = _tie_matrix(mesh)
     Kr = (G.T @ K @ G).tocsc()
     Mr = (G.T @ M @ G).tocsc()
-    Kff = Kr[12:, 12:]
-    Kfb = Kr[12:, :12].toarray()
-    X = -spla.splu(Kff, permc_spec="MMD_AT_PLUS_A").solve(Kfb)
+    Kff = Kr[12:, 12:].tocsc()
+    lu = spla.splu(Kff, permc_spec="MMD_AT_PLUS_A")
+    X = -lu.solve(Kr[12:, :12].toarray())
     T = np.vstack([np.eye(12), X])
     Kc = T.T @ (Kr @ T)
     Mc = T.T @ (Mr @ T)
+    if spec.n_modes > 0:
+        lam, phi = _fixed_interface_modes(Kff, Mr[12:, 12:].tocsc(), lu, spec.n_modes)
+        Mqb = phi.T @ (Mr[12:, :12] @ np.eye(12) + Mr[12:, 12:] @ X)
+        n = 12 + spec.n_modes
+        Kc = np.block(
+            [[Kc, np.zeros((12, spec.n_modes))], [np.zeros((spec.n_modes, 12)), np.diag(lam)]]
+        )
+        Mc = np.block([[Mc, Mqb.T], [Mqb, np.eye(spec.n_modes)]])
+        assert Kc.shape == (n, n)
     Kc = 0.5 * (Kc + Kc.T)
     Mc = 0.5 * (Mc + Mc.T)
     Kc.setflags(write=False)
     Mc.setflags(write=False)
     return Kc, Mc
+
+
+def _fixed_interface_modes(Kff, Mff, lu, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Lowest n eigenpairs of K_ff φ = λ M_ff φ (shift-invert at 0 with the LU of K_ff)."""
+    op = spla.LinearOperator(Kff.shape, matvec=lu.solve, dtype=float)
+    lam, phi = spla.eigsh(Kff, k=n, M=Mff, sigma=0.0, OPinv=op, which="LM")
+    order = np.argsort(lam)
+    lam, phi = lam[order], phi[:, order]
+    phi /= np.sqrt(np.einsum("ij,ij->j", phi, Mff @ phi))
+    return lam, phi
 
 
 def local_frame(angle: float, towards_pin: float) -> np.ndarray:
