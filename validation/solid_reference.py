@@ -49,6 +49,7 @@ from crankfe.core.geometry import (  # noqa: E402
 WORK = HERE / "work"
 OUT = HERE / "reference"
 N_RIGID = 6
+REUSE = False  # set by --reuse: take mesh and results from an existing work directory
 # default element sizes relative to the mean web thickness (i4_reference: 10, 8, 6.5 mm)
 DEFAULT_SIZE_FACTORS = (0.53, 0.42, 0.34)
 # gmsh tet10 edge order 01,12,20,30,32,31  ->  CalculiX/Abaqus C3D10 01,12,20,03,13,23
@@ -137,7 +138,7 @@ def _fuse_all(tags: list[int]) -> None:
 def _set_mesh_options(h: float) -> None:
     opt = gmsh.option.setNumber
     opt("General.Terminal", 0)
-    opt("General.NumThreads", 2)
+    opt("General.NumThreads", 1)  # deterministic meshes
     opt("Mesh.MeshSizeMax", h)
     opt("Mesh.MeshSizeMin", 0.1 * h)
     opt("Mesh.MeshSizeFromCurvature", 0)
@@ -438,6 +439,28 @@ def richardson(f: tuple[float, float, float], h: tuple[float, float, float],
 # --------------------------------------------------------------------------- one solve
 
 
+def read_inp_mesh(path: Path) -> Mesh:
+    """Read back the mesh of a deck written by :func:`write_inp` (ids 1..n in order)."""
+    text = path.read_text()
+    nodes = text.split("*NODE, NSET=NALL\n", 1)[1].split("*ELEMENT", 1)[0]
+    elems = text.split("ELSET=EALL\n", 1)[1].split("*NSET", 1)[0]
+    xyz = np.array(nodes.replace(",", " ").split(), dtype=float).reshape(-1, 4)
+    conn = np.array(elems.replace(",", " ").split(), dtype=np.int64).reshape(-1, 11)
+    return Mesh(xyz[:, 0].astype(np.int64), xyz[:, 1:], conn[:, 1:] - 1, 1)
+
+
+def cached_run(workdir: Path, n_eig: int) -> tuple[Mesh, float] | None:
+    """(mesh, ccx time) of a finished earlier run in ``workdir`` with n_eig modes, or None."""
+    inp, dat, log = workdir / "job.inp", workdir / "job.dat", workdir / "ccx.log"
+    if not (inp.exists() and dat.exists() and log.exists()):
+        return None
+    m = re.search(r"Total CalculiX Time:\s*(\S+)", log.read_text())
+    if not m or f"*FREQUENCY\n{n_eig}\n" not in inp.read_text():
+        return None
+    print(f"  reusing {dat}", flush=True)
+    return read_inp_mesh(inp), float(m.group(1))
+
+
 def split_rigid(freqs: np.ndarray, tol_hz: float = 1.0) -> int:
     """Check exactly 6 rigid-body modes (|f| < tol, far below the first elastic); → 6."""
     n_low = int(np.sum(np.abs(freqs) < tol_hz))
@@ -453,15 +476,19 @@ def solve(build, material, h: float, n_eig: int, workdir: Path,
           slice_fn=None, refine: float = 1.0) -> dict:
     """Mesh with size h, solve with ccx, return frequencies, shapes and mesh data."""
     t0 = time.perf_counter()
-    mesh = mesh_model(build, h, refine)
+    cached = cached_run(workdir, n_eig) if REUSE else None
+    mesh = cached[0] if cached else mesh_model(build, h, refine)
     t_mesh = time.perf_counter() - t0
     vol = element_volumes(mesh)
     corners, m_corner = corner_masses(mesh, material.rho, vol)
     slices = slice_fn(mesh.coords) if slice_fn else []
     out = np.unique(np.concatenate([corners] + [s.nodes for s in slices]))
-    workdir.mkdir(parents=True, exist_ok=True)
-    write_inp(workdir / "job.inp", mesh, material, n_eig, out)
-    t_ccx = run_ccx(workdir)
+    if cached:
+        t_ccx = cached[1]
+    else:
+        workdir.mkdir(parents=True, exist_ok=True)
+        write_inp(workdir / "job.inp", mesh, material, n_eig, out)
+        t_ccx = run_ccx(workdir)
     text = (workdir / "job.dat").read_text()
     freqs = freq_from_eig(parse_eigenvalues(text))
     shapes = parse_displacements(text, len(out))
@@ -469,7 +496,7 @@ def solve(build, material, h: float, n_eig: int, workdir: Path,
         raise RuntimeError(f"parsed {len(freqs)} eigenvalues / {len(shapes)} shapes")
     return dict(h=h, mesh=mesh, volume=float(vol.sum()), freqs=freqs, shapes=shapes,
                 out=out, corner_pos=np.searchsorted(out, corners), m_corner=m_corner,
-                slices=slices, t_mesh=t_mesh, t_ccx=t_ccx,
+                slices=slices, t_mesh=t_mesh, t_ccx=t_ccx, reused=bool(cached),
                 midside_dev=check_tet10_ordering(mesh))
 
 
@@ -542,7 +569,8 @@ def mesh_record(res: dict, rho: float) -> dict:
     return dict(h=res["h"], nodes=len(res["mesh"].coords), elements=len(res["mesh"].elems),
                 volumes_after_fuse=res["mesh"].n_volumes, volume=res["volume"],
                 mass=res["volume"] * rho, max_midside_offset=round(res["midside_dev"], 4),
-                mesh_time_s=round(res["t_mesh"], 2), ccx_time_s=round(res["t_ccx"], 2),
+                mesh_time_s=None if res["reused"] else round(res["t_mesh"], 2),
+                ccx_time_s=round(res["t_ccx"], 2),
                 rigid_mode_freqs_hz=[round(float(f), 6) for f in res["rigid"]],
                 elastic_freqs_hz=[round(float(f), 4) for f in res["f"]])
 
@@ -696,7 +724,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--refine", type=float, default=1.0,
                     help="grade size to refine*h at circular edges (1 = uniform mesh)")
     ap.add_argument("--cylinder", action="store_true", help="run the cylinder sanity check")
+    ap.add_argument("--reuse", action="store_true",
+                    help="reuse finished ccx runs (mesh read back from work/<name>_<h>/job.inp)")
     args = ap.parse_args(argv)
+    global REUSE
+    REUSE = args.reuse
     if args.cylinder:
         cylinder_check(args.sizes or [0.010, 0.008, 0.0065])
         return 0
