@@ -83,16 +83,14 @@ def _stations(x0: float, x1: float, required: list[float], h: float) -> np.ndarr
 def stub_lengths(crank: Crankshaft) -> list[tuple[float, float]]:
     """(journal stub, pin stub) modelled in 3D with each web, in web_placements order.
 
-    Half the journal or pin, at most half its diameter: the 3D region ends where the
-    section is far enough from the junction for plane sections to hold.
+    Half the shortest journal (pin) beside a web, at most half its diameter: the 3D
+    region ends where plane sections hold again.  One length for the whole crank, so
+    that webs of equal dimensions share one condensation.
     """
-    return [
-        (
-            min(0.5 * wp.journal.length, 0.5 * wp.journal.diameter),
-            min(0.5 * wp.pin.length, 0.5 * wp.pin.diameter),
-        )
-        for wp in web_placements(crank)
-    ]
+    wps = web_placements(crank)
+    lj = min(min(0.5 * wp.journal.length, 0.5 * wp.journal.diameter) for wp in wps)
+    lp = min(min(0.5 * wp.pin.length, 0.5 * wp.pin.diameter) for wp in wps)
+    return [(lj, lp)] * len(wps)
 
 
 def _beam_intervals(crank: Crankshaft) -> list[tuple[int, float, float, float]]:

@@ -162,12 +162,17 @@ def hex27_matrices(X: np.ndarray, E: float, nu: float, rho: float) -> tuple[np.n
         raise ValueError("inverted or degenerate brick element in a web mesh")
     G = np.einsum("gnk,egki->egni", dN, np.linalg.inv(J))
     wd = w[None, :] * det
-    K = lam * np.einsum("eg,egni,egmj->enimj", wd, G, G)
-    K += mu * np.einsum("eg,egnj,egmi->enimj", wd, G, G)
-    lap = np.einsum("eg,egnk,egmk->enm", wd, G, G)
+    n = X.shape[0]
+    A = G * np.sqrt(wd)[:, :, None, None]  # (e, g, n, 3)
+    Af = A.reshape(n, 27, 81)
+    B = np.matmul(Af.transpose(0, 2, 1), Af)  # Σ_g A_ni A_mj  → (e, (n,i), (m,j))
+    B5 = B.reshape(n, 27, 3, 27, 3)
+    K = lam * B5 + mu * B5.transpose(0, 1, 4, 3, 2)
+    At = A.transpose(0, 2, 1, 3).reshape(n, 27, 81)
+    lap = np.matmul(At, At.transpose(0, 2, 1))  # Σ_g,k A_nk A_mk
     for i in range(3):
         K[:, :, i, :, i] += mu * lap
-    Ms = rho * np.einsum("eg,gn,gm->enm", wd, N, N)
+    Ms = rho * np.einsum("eg,gn,gm->enm", wd, N, N, optimize=True)
     M = np.zeros_like(K)
     for i in range(3):
         M[:, :, i, :, i] = Ms
