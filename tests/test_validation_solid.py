@@ -1,0 +1,38 @@
+"""crankfe against an independent solid model of the same crankshafts.
+
+Reference: CalculiX 2.20 (C3D10 quadratic tetrahedra, gmsh meshes, free-free), run
+by ``validation/solid_reference.py``; the frequencies and families are stored in
+``validation/reference/<geometry>.json`` (regenerate with that script; see
+validation/README.md).  Target of issue #2: each of the first 10 elastic free-free
+modes within 3 % of the finest solid mesh, with the same family (planar cranks).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from validation.compare import compare, reference_names  # noqa: E402
+
+NAMES = reference_names()
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_first_ten_modes_match_solid_reference(name: str) -> None:
+    """Every one of the first 10 elastic modes within 3 % of the solid, right family."""
+    rows = compare(name)
+    assert len(rows) == 10
+    for r in rows:
+        assert abs(r.error) < 0.03, f"{name} mode {r.mode}: {100 * r.error:+.2f} %"
+        if r.family_solid is not None:
+            assert r.family_beam == r.family_solid, f"{name} mode {r.mode}"
+
+
+def test_reference_set_is_not_empty() -> None:
+    """At least two geometries of our own (issue #2 §7) are in the reference set."""
+    assert len(NAMES) >= 2, NAMES

@@ -1,0 +1,102 @@
+"""crankfe against the CalculiX solid reference: the table in the README.
+
+    python validation/compare.py            # prints the Markdown table
+    python validation/compare.py --write    # also writes validation/comparison.md
+
+Pairs modes in order and checks the family (planar cranks); reports the error
+against the finest solid mesh and against its Richardson extrapolation.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+
+from crankfe.core.build import build_model  # noqa: E402
+from crankfe.core.modal import ModalSettings, solve_modes  # noqa: E402
+from crankfe.core.supports import MeshControl, Supports  # noqa: E402
+from validation.geometries import GEOMETRIES  # noqa: E402
+
+N_MODES = 10
+
+
+@dataclass(frozen=True)
+class ModeComparison:
+    geometry: str
+    mode: int
+    family_solid: str | None
+    family_beam: str
+    f_solid: float
+    f_extrapolated: float | None
+    f_beam: float
+
+    @property
+    def error(self) -> float:
+        """Relative error of crankfe against the finest solid mesh."""
+        return self.f_beam / self.f_solid - 1.0
+
+    @property
+    def error_extrapolated(self) -> float | None:
+        if self.f_extrapolated is None:
+            return None
+        return self.f_beam / self.f_extrapolated - 1.0
+
+
+def reference_names() -> list[str]:
+    return sorted(p.stem for p in (HERE / "reference").glob("*.json") if p.stem in GEOMETRIES)
+
+
+def compare(name: str) -> list[ModeComparison]:
+    """First 10 solid modes paired with crankfe modes: within each family in order of
+    frequency for a planar crank (close in-/out-plane pairs may swap order), else in
+    order."""
+    ref = json.loads((HERE / "reference" / f"{name}.json").read_text())
+    model = build_model(GEOMETRIES[name], Supports(), MeshControl(max_element_length=0.01))
+    res = solve_modes(model, ModalSettings(n_modes=N_MODES + 4), free=True)
+    used: set[int] = set()
+    out = []
+    for k, m in enumerate(ref["modes"][:N_MODES]):
+        fam = m.get("family")
+        j = next(i for i in range(res.n_modes)
+                 if i not in used and (fam is None or res.families[i] == fam))
+        used.add(j)
+        out.append(ModeComparison(name, k + 1, fam, res.families[j], m["f_reference"],
+                                  m.get("f_extrapolated"), float(res.frequencies[j])))
+    return out
+
+
+def markdown(rows: list[ModeComparison]) -> str:
+    lines = [
+        "| geometry | mode | family (solid / crankfe) | solid Hz | crankfe Hz | error % "
+        "| error vs extrapolated % |",
+        "|---|---:|---|---:|---:|---:|---:|",
+    ]
+    for r in rows:
+        ext = "" if r.error_extrapolated is None else f"{100 * r.error_extrapolated:+.1f}"
+        fam = f"{r.family_solid or '–'} / {r.family_beam}"
+        lines.append(f"| {r.geometry} | {r.mode} | {fam} | {r.f_solid:.1f} | {r.f_beam:.1f} "
+                     f"| {100 * r.error:+.2f} | {ext} |")
+    errs = np.array([abs(r.error) for r in rows])
+    lines.append("")
+    lines.append(f"Mean |error| {100 * errs.mean():.2f} %, worst {100 * errs.max():.2f} % "
+                 f"over {len(rows)} modes of {len({r.geometry for r in rows})} geometries.")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    rows = [r for name in reference_names() for r in compare(name)]
+    text = markdown(rows)
+    print(text)
+    if "--write" in sys.argv:
+        (HERE / "comparison.md").write_text(text + "\n")
+
+
+if __name__ == "__main__":
+    main()
