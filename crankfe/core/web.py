@@ -2,18 +2,18 @@
 
 Why: a crank web is a short, wide, thick block.  A beam idealisation of it misses
 its weak-axis bending and its torsion with ends held against warping by 5–40 %
-(issue #2, and the paper's −20.8 % on its first out-plane mode).  Here each web is
-meshed as a block of triquadratic bricks (:mod:`crankfe.core.solid`); the nodes of
-the face where the main journal joins, inside the journal's circle, are tied
-rigidly to the journal's end node (NASTRAN RBE2), those inside the pin's circle on
-the opposite face to the pin's end node; the block is then condensed statically
-onto these two nodes (Guyan reduction):
+(issue #2, and the paper's −20.8 % on its first out-plane mode).  Here each web, with the
+adjoining halves of its main journal and crank pin ("stubs"), is meshed with
+triquadratic bricks (:mod:`crankfe.core.solid`).  Each stub is tied to the web face
+by the block's biquadratic interpolation; its far end (the journal or pin mid-plane)
+is tied rigidly (NASTRAN RBE2) to a beam node, A on the crank axis and B on the pin
+axis.  The solid is then reduced onto A, B and the web's first fixed-interface
+modes (Craig–Bampton, :func:`condensed_web`; Guyan when ``n_modes`` = 0).
 
-    T = [I; −K_ff⁻¹ K_fb],   K_w = Tᵀ K T,   M_w = Tᵀ M T.
-
-The condensed mass reproduces the block's exact mass, centre of gravity and inertia
-(rigid-body motions lie in the span of T).  R. J. Guyan, "Reduction of stiffness and
-mass matrices", AIAA J. 3 (1965) 380.  See docs/web-model.md.
+The condensed mass carries the exact mass and centre of gravity of the block and
+stubs (rigid-body motions lie in the span of the reduction basis; stub density
+scaled to the exact cylinder volume); the inertia is exact for the block and within
+~1e-6 for the mapped-disk stubs.  See docs/web-model.md.
 
 Local frame of a web: axis 1 from the journal face to the pin face (±x), axis 2 the
 throw's radial direction e_r, axis 3 = axis 1 × axis 2.  Front and rear webs of the
