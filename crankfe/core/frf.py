@@ -1,0 +1,205 @@
+"""Frequency response functions: direct and modal superposition.
+
+Receptance H(ω) = X/F [m/N] (or rad/N, m/(N m) …) between chosen DOF, from
+
+    [K (1 + iη) + iω (C + αM + βK) − ω² M] x = f            (direct, paper Eq. 12)
+
+solved per frequency for the excitation columns only (one sparse complex LU per
+frequency, never an inverse), or by modal superposition
+
+    H_oi(ω) = Σ_r φ_or φ_ir / (ω_r² − ω² + i(2 ζ_r ω_r ω + η ω_r²)) + R_oi
+
+with R the residual flexibility of the modes above the band at a small shift σ:
+R = [(K − σM)⁻¹ − Σ_r φ_r φ_rᵀ/(ω_r² − σ)]_oi (rigid-body modes included in the
+sum).  Mobility = iω H, accelerance = −ω² H.  Reference: D. J. Ewins, *Modal
+Testing*, 2nd ed. (2000), §2.6–2.7 (FRF forms, residual terms).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from .assembly import SystemMatrices
+from .modal import ModalResult
+from .model import DOF_NAMES, FEModel
+
+__all__ = ["Damping", "FRFResult", "dof_index", "dof_label", "frf_direct", "frf_modal"]
+
+
+@dataclass(frozen=True)
+class Damping:
+    """Damping models, combined.
+
+    modal_ratio: viscous ratio ζ for every mode (float) or per mode (tuple; the last
+    value repeats); rayleigh: (α [1/s], β [s]) with C = αM + βK; loss_factor: η of
+    structural damping K(1 + iη); discrete: include the model's dashpots (bearings,
+    mounts; non-proportional: exact in the direct method only).
+    """
+
+    modal_ratio: float | tuple[float, ...] = 0.0
+    rayleigh: tuple[float, float] | None = None
+    loss_factor: float = 0.0
+    discrete: bool = True
+
+    def ratios(self, omega_r: np.ndarray) -> np.ndarray:
+        """ζ_r of every mode: modal ratio plus the Rayleigh part α/(2ω) + βω/2."""
+        n = omega_r.size
+        if isinstance(self.modal_ratio, tuple):
+            z = np.array([self.modal_ratio[min(k, len(self.modal_ratio) - 1)] for k in range(n)])
+        else:
+            z = np.full(n, float(self.modal_ratio))
+        if self.rayleigh is not None:
+            a, b = self.rayleigh
+            with np.errstate(divide="ignore"):
+                z = z + np.where(omega_r > 0, a / (2 * omega_r) + b * omega_r / 2, 0.0)
+        return z
+
+
+@dataclass(frozen=True)
+class FRFResult:
+    """Receptance H[f, out, in] (complex) at ``frequencies`` [Hz]."""
+
+    frequencies: np.ndarray
+    receptance: np.ndarray
+    outputs: tuple[str, ...]
+    inputs: tuple[str, ...]
+    method: str
+
+    @property
+    def omega(self) -> np.ndarray:
+        return 2.0 * np.pi * self.frequencies
+
+    @property
+    def mobility(self) -> np.ndarray:
+        """iω H [m/(N s)]."""
+        return 1j * self.omega[:, None, None] * self.receptance
+
+    @property
+    def accelerance(self) -> np.ndarray:
+        """−ω² H [m/(N s²)], what an accelerometer over a force gauge measures."""
+        return -(self.omega**2)[:, None, None] * self.receptance
+
+
+def dof_index(model: FEModel, point: str, direction: str) -> int:
+    """Global DOF of a named point and a direction (ux, uy, uz, rx, ry, rz; or x, y, z)."""
+    d = direction if direction in DOF_NAMES else f"u{direction}"
+    if d not in DOF_NAMES:
+        raise KeyError(f"unknown direction {direction!r}; use one of {', '.join(DOF_NAMES)}")
+    return 6 * model.point(point).node + DOF_NAMES.index(d)
+
+
+def dof_label(model: FEModel, dof: int) -> str:
+    """'name:dir' of a DOF (the first named point on its node), else 'node N:dir'."""
+    node, k = divmod(dof, 6)
+    name = next((p.name for p in model.named_points if p.node == node), f"node {node}")
+    return f"{name}:{DOF_NAMES[k]}"
+
+
+def _damping_matrix(mats: SystemMatrices, damping: Damping) -> sp.csc_matrix:
+    C = mats.C if damping.discrete else sp.csc_matrix(mats.K.shape)
+    if damping.rayleigh is not None:
+        a, b = damping.rayleigh
+        C = C + a * mats.M + b * mats.K
+    return C.tocsc()
+
+
+def frf_direct(
+    model: FEModel,
+    mats: SystemMatrices,
+    frequencies: np.ndarray,
+    inputs: np.ndarray,
+    outputs: np.ndarray,
+    damping: Damping,
+) -> FRFResult:
+    """Exact FRF by a sparse complex solve per frequency (non-proportional damping).
+
+    Modal damping ratios have no matrix form here and are ignored (use Rayleigh or
+    a loss factor, or the modal method).
+    """
+    from scipy.sparse.linalg import splu
+
+    inputs, outputs = np.atleast_1d(inputs), np.atleast_1d(outputs)
+    K = (mats.K * (1.0 + 1j * damping.loss_factor)).tocsc()
+    C = _damping_matrix(mats, damping)
+    F = np.zeros((K.shape[0], inputs.size), dtype=complex)
+    F[inputs, np.arange(inputs.size)] = 1.0
+    H = np.empty((frequencies.size, outputs.size, inputs.size), dtype=complex)
+    for k, f in enumerate(frequencies):
+        w = 2.0 * np.pi * f
+        Z = (K - w * w * mats.M + 1j * w * C).tocsc()
+        H[k] = splu(Z).solve(F)[outputs]
+    return FRFResult(frequencies, H, _labels(model, outputs), _labels(model, inputs), "direct")
+
+
+def _labels(model: FEModel, dofs: np.ndarray) -> tuple[str, ...]:
+    return tuple(dof_label(model, int(d)) for d in dofs)
+
+
+def residual_flexibility(
+    mats: SystemMatrices,
+    modes: ModalResult,
+    inputs: np.ndarray,
+    outputs: np.ndarray,
+    shift_hz: float = 1.0,
+) -> np.ndarray:
+    """Σ_{r not kept} φ_r φ_rᵀ/(λ_r − σ) at the in/out DOF, σ = −(2π f)².
+
+    Computed as (K − σM)⁻¹ P e − Σ_kept φ_r φ_rᵀ e/(λ_r − σ), where P = 1 − M Φ₀ Φ₀ᵀ
+    removes the rigid-body modes Φ₀ from the load first (inertia relief), so that no
+    large rigid-body terms cancel.
+    """
+    from scipy.sparse.linalg import splu
+
+    sigma = -((2.0 * np.pi * shift_hz) ** 2)
+    E = np.zeros((mats.K.shape[0], inputs.size))
+    E[inputs, np.arange(inputs.size)] = 1.0
+    rig = modes.rigid_shapes
+    if rig.size:
+        E = E - mats.M @ (rig @ (rig.T @ E))
+    full = splu((mats.K - sigma * mats.M).tocsc()).solve(E)[outputs]
+    phi = modes.shapes
+    lam = (2 * np.pi * modes.frequencies) ** 2
+    kept = (phi[outputs] / (lam - sigma)) @ phi[inputs].T
+    return full - kept
+
+
+def frf_modal(
+    model: FEModel,
+    mats: SystemMatrices,
+    modes: ModalResult,
+    frequencies: np.ndarray,
+    inputs: np.ndarray,
+    outputs: np.ndarray,
+    damping: Damping,
+    residual: bool = True,
+) -> FRFResult:
+    """FRF by modal superposition of the computed modes (+ rigid-body modes, + residual).
+
+    Discrete dashpots enter as the diagonal of Φᵀ C Φ (the usual proportional
+    approximation); use :func:`frf_direct` where they matter.
+    """
+    inputs, outputs = np.atleast_1d(inputs), np.atleast_1d(outputs)
+    w = 2.0 * np.pi * frequencies
+    wr = 2.0 * np.pi * modes.frequencies
+    phi = modes.shapes
+    zeta = damping.ratios(wr)
+    if damping.discrete and mats.C.nnz:
+        cdiag = np.einsum("ij,ij->j", phi, mats.C @ phi)
+        zeta = zeta + cdiag / (2.0 * wr)
+    den = (
+        wr[None, :] ** 2
+        - w[:, None] ** 2
+        + 1j
+        * (2.0 * zeta[None, :] * wr[None, :] * w[:, None] + damping.loss_factor * wr[None, :] ** 2)
+    )
+    H = np.einsum("or,fr,ir->foi", phi[outputs], 1.0 / den, phi[inputs])
+    if modes.rigid_shapes.size:
+        rig = modes.rigid_shapes
+        H -= np.einsum("or,ir->oi", rig[outputs], rig[inputs])[None] / (w**2)[:, None, None]
+    if residual:
+        H += residual_flexibility(mats, modes, inputs, outputs)[None]
+    labels = (_labels(model, outputs), _labels(model, inputs))
+    return FRFResult(frequencies, H, *labels, "modal")
