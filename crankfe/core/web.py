@@ -192,8 +192,9 @@ def web_mesh(spec: WebSpec) -> _WebMesh:
     return _WebMesh(X, conn, nb, slaves, rigid, stubs)
 
 
-def _tie_matrix(mesh: _WebMesh) -> sp.csc_matrix:
-    """G with u_full = G [q_A, q_B, u_free] (rigid end ties, stub-to-block ties)."""
+def _tie_matrix(mesh: _WebMesh) -> tuple[sp.csc_matrix, np.ndarray]:
+    """G with u_full = G [q_A, q_B, u_free] (rigid end ties, stub-to-block ties),
+    and the free nodes in the order of their columns."""
     n_nodes = mesh.X.shape[0]
     kind = np.zeros(n_nodes, dtype=int)  # 0 free, 1 slave, 2 rigid
     for nodes, _, _ in mesh.slaves:
@@ -223,7 +224,7 @@ def _tie_matrix(mesh: _WebMesh) -> sp.csc_matrix:
     vals.append(np.ones(fd.size))
     shape = (3 * n_nodes, 12 + 3 * free.size)
     data = (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols)))
-    return sp.coo_matrix(data, shape=shape).tocsc()
+    return sp.coo_matrix(data, shape=shape).tocsc(), free
 
 
 def _assemble(mesh: _WebMesh, spec: WebSpec) -> tuple[sp.csc_matrix, sp.csc_matrix]:
@@ -243,40 +244,103 @@ def _assemble(mesh: _WebMesh, spec: WebSpec) -> tuple[sp.csc_matrix, sp.csc_matr
     return K, M
 
 
+# Mirror τ → −τ of the web's local frame: sign of each master DOF (u1 u2 u3 θ1 θ2 θ3)
+# and of each displacement component of a solid node.
+_MASTER_SIGN = np.tile([1.0, 1.0, -1.0, -1.0, -1.0, 1.0], 2)
+_NODE_SIGN = np.array([1.0, 1.0, -1.0])
+
+
+def _mirror_bases(X: np.ndarray, free: np.ndarray) -> list[tuple[np.ndarray, sp.csc_matrix]]:
+    """Orthonormal bases of the symmetric and antisymmetric subspaces of [q_b, u_free].
+
+    The web, its stubs and ties are symmetric about its τ = 0 plane, so K and M split
+    into two independent halves (in-plane-like and out-plane-like): two problems of
+    half the size instead of one.  Returns [(master DOF indices, basis)] for each.
+    """
+    key = {tuple(np.round(X[n] * 1e9).astype(np.int64)): k for k, n in enumerate(free)}
+    mirror = np.array(
+        [key[tuple(np.round(X[n] * [1e9, 1e9, -1e9]).astype(np.int64))] for n in free]
+    )
+    out = []
+    for parity in (1.0, -1.0):
+        masters = np.flatnonzero(parity == _MASTER_SIGN)
+        rows, cols, vals = list(masters), list(range(masters.size)), [1.0] * masters.size
+        c = masters.size
+        for k, m in enumerate(mirror):
+            if m < k:
+                continue
+            for comp in range(3):
+                i, j = 12 + 3 * k + comp, 12 + 3 * m + comp
+                sign = parity * _NODE_SIGN[comp]
+                if m == k:
+                    if sign > 0:
+                        rows.append(i), cols.append(c), vals.append(1.0)
+                        c += 1
+                    continue
+                rows += [i, j]
+                cols += [c, c]
+                vals += [np.sqrt(0.5), sign * np.sqrt(0.5)]
+                c += 1
+        n = 12 + 3 * free.size
+        out.append((masters, sp.csc_matrix((vals, (rows, cols)), shape=(n, c))))
+    return out
+
+
+def _reduce_half(Kr, Mr, P: sp.csc_matrix, nm: int, n_modes: int):
+    """Craig–Bampton pieces of one symmetry half with nm masters: (Kbb, Mbb, λ, M_qb)."""
+    K = (P.T @ Kr @ P).tocsc()
+    M = (P.T @ Mr @ P).tocsc()
+    Kff = K[nm:, nm:].tocsc()
+    lu = spla.splu(Kff, permc_spec="MMD_AT_PLUS_A")
+    X = -lu.solve(K[nm:, :nm].toarray())
+    T = np.vstack([np.eye(nm), X])
+    Kbb = T.T @ (K @ T)
+    Mbb = T.T @ (M @ T)
+    if n_modes == 0:
+        return Kbb, Mbb, np.zeros(0), np.zeros((0, nm))
+    Mff = M[nm:, nm:].tocsc()
+    lam, phi = _fixed_interface_modes(Kff, Mff, lu, n_modes)
+    return Kbb, Mbb, lam, phi.T @ (M[nm:, :nm] @ np.eye(nm) + Mff @ X)
+
+
 @lru_cache(maxsize=64)
 def condensed_web(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
     """(K, M) of size 12 + n_modes in the web's local frame (Craig–Bampton).
 
     DOF (u_A, θ_A, u_B, θ_B, q_1 … q_n): A, the end of the journal stub on the crank
     axis, local (−L_j, 0, 0); B, the end of the pin stub on the pin axis, local
-    (t + L_p, r, 0); q, the amplitudes of the web's first fixed-interface modes:
+    (t + L_p, r, 0); q, the amplitudes of the web's lowest fixed-interface modes:
 
         u = [I 0; X Φ] [q_b; q],  X = −K_ff⁻¹ K_fb,  K_ff Φ = M_ff Φ Λ,  Φᵀ M_ff Φ = I,
         K_cb = diag(Tᵀ K T, Λ),   M_cb = [[M_bb', M_bq], [M_qb, I]].
 
-    n_modes = 0 is Guyan's static condensation.  R. R. Craig, M. C. C. Bampton,
-    "Coupling of substructures for dynamic analyses", AIAA J. 6 (1968) 1313–1319.
+    Solved separately on the two mirror-symmetry halves of the web.  n_modes = 0 is
+    Guyan's static condensation.  R. R. Craig, M. C. C. Bampton, "Coupling of
+    substructures for dynamic analyses", AIAA J. 6 (1968) 1313–1319.
     """
     mesh = web_mesh(spec)
     K, M = _assemble(mesh, spec)
-    G = _tie_matrix(mesh)
+    G, free = _tie_matrix(mesh)
     Kr = (G.T @ K @ G).tocsc()
     Mr = (G.T @ M @ G).tocsc()
-    Kff = Kr[12:, 12:].tocsc()
-    lu = spla.splu(Kff, permc_spec="MMD_AT_PLUS_A")
-    X = -lu.solve(Kr[12:, :12].toarray())
-    T = np.vstack([np.eye(12), X])
-    Kc = T.T @ (Kr @ T)
-    Mc = T.T @ (Mr @ T)
+    Kc, Mc = np.zeros((12, 12)), np.zeros((12, 12))
+    lams, couplings = [], []
+    for masters, P in _mirror_bases(mesh.X, free):
+        Kbb, Mbb, lam, Mqb = _reduce_half(Kr, Mr, P, masters.size, spec.n_modes)
+        Kc[np.ix_(masters, masters)] = Kbb
+        Mc[np.ix_(masters, masters)] = Mbb
+        full = np.zeros((lam.size, 12))
+        full[:, masters] = Mqb
+        lams.append(lam)
+        couplings.append(full)
     if spec.n_modes > 0:
-        lam, phi = _fixed_interface_modes(Kff, Mr[12:, 12:].tocsc(), lu, spec.n_modes)
-        Mqb = phi.T @ (Mr[12:, :12] @ np.eye(12) + Mr[12:, 12:] @ X)
-        n = 12 + spec.n_modes
+        lam = np.concatenate(lams)
+        keep = np.argsort(lam)[: spec.n_modes]
+        Mqb = np.vstack(couplings)[keep]
         Kc = np.block(
-            [[Kc, np.zeros((12, spec.n_modes))], [np.zeros((spec.n_modes, 12)), np.diag(lam)]]
+            [[Kc, np.zeros((12, keep.size))], [np.zeros((keep.size, 12)), np.diag(lam[keep])]]
         )
-        Mc = np.block([[Mc, Mqb.T], [Mqb, np.eye(spec.n_modes)]])
-        assert Kc.shape == (n, n)
+        Mc = np.block([[Mc, Mqb.T], [Mqb, np.eye(keep.size)]])
     Kc = 0.5 * (Kc + Kc.T)
     Mc = 0.5 * (Mc + Mc.T)
     Kc.setflags(write=False)
@@ -287,7 +351,7 @@ def condensed_web(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
 def _fixed_interface_modes(Kff, Mff, lu, n: int) -> tuple[np.ndarray, np.ndarray]:
     """Lowest n eigenpairs of K_ff φ = λ M_ff φ (shift-invert at 0 with the LU of K_ff)."""
     op = spla.LinearOperator(Kff.shape, matvec=lu.solve, dtype=float)
-    lam, phi = spla.eigsh(Kff, k=n, M=Mff, sigma=0.0, OPinv=op, which="LM")
+    lam, phi = spla.eigsh(Kff, k=n, M=Mff, sigma=0.0, OPinv=op, which="LM", tol=1e-10)
     order = np.argsort(lam)
     lam, phi = lam[order], phi[:, order]
     phi /= np.sqrt(np.einsum("ij,ij->j", phi, Mff @ phi))
