@@ -87,8 +87,8 @@ def web_grid(spec: WebSpec) -> BoxGrid:
     s_breaks = [spec.s_min, -rj, 0.0, rj, r - rp, r, r + rp, spec.s_max]
     s_breaks = [s for s in s_breaks if spec.s_min <= s <= spec.s_max]
     hw = 0.5 * spec.width
-    t_breaks = [-hw, -rj, -rp, 0.0, rp, rj, hw]
-    return BoxGrid(e0, _edges(s_breaks, h), _edges(t_breaks, h))
+    half = _edges([0.0, rp, rj, hw], h)  # mirrored, so the grid is symmetric in τ
+    return BoxGrid(e0, _edges(s_breaks, h), np.concatenate([-half[:0:-1], half]))
 
 
 def _disk_points(n: int) -> np.ndarray:
@@ -257,10 +257,12 @@ def _mirror_bases(X: np.ndarray, free: np.ndarray) -> list[tuple[np.ndarray, sp.
     into two independent halves (in-plane-like and out-plane-like): two problems of
     half the size instead of one.  Returns [(master DOF indices, basis)] for each.
     """
-    key = {tuple(np.round(X[n] * 1e9).astype(np.int64)): k for k, n in enumerate(free)}
-    mirror = np.array(
-        [key[tuple(np.round(X[n] * [1e9, 1e9, -1e9]).astype(np.int64))] for n in free]
-    )
+    from scipy.spatial import cKDTree
+
+    pts = X[free]
+    dist, mirror = cKDTree(pts).query(pts * [1.0, 1.0, -1.0])
+    if np.any(dist > 1e-9 * np.ptp(pts, axis=0).max()):
+        raise ValueError("web mesh is not symmetric about its τ = 0 plane")
     out = []
     for parity in (1.0, -1.0):
         masters = np.flatnonzero(parity == _MASTER_SIGN)
