@@ -9,6 +9,7 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
+from crankfe.core.frf import Damping
 from crankfe.core.geometry import (
     AddedCounterweight,
     Crankshaft,
@@ -33,6 +34,7 @@ from crankfe.core.supports import (
 
 from . import schema as s
 from .errors import CaseError
+from .schema_frf import FRFSettings, damping_from_spec, frf_settings_from_spec
 from .yamlsrc import KeyPath, Source, load_source
 
 __all__ = ["Case", "CaseError", "load_case"]
@@ -46,6 +48,7 @@ class Case:
 
     name: the file stem (names the outputs); title: the optional ``name:`` key.
     points: the user's measurement points, or None for the core's default set.
+    damping: the ``damping:`` section (default: loss factor 0.02); frf: the ``frf:`` section.
     """
 
     name: str
@@ -59,6 +62,8 @@ class Case:
     points: tuple[MeasurementPoint, ...] | None
     spec: s.CaseSpec = field(repr=False, compare=False)
     source: Source = field(repr=False, compare=False)
+    damping: Damping = field(default_factory=lambda: damping_from_spec(None))
+    frf: FRFSettings = field(default_factory=FRFSettings)
 
     @property
     def free(self) -> bool:
@@ -89,6 +94,8 @@ def load_case(path: str | Path) -> Case:
         points=None,
         spec=spec,
         source=src,
+        damping=damping_from_spec(spec.damping),
+        frf=frf_settings_from_spec(spec.frf),
     )
     try:
         validate(crank)

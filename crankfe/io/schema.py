@@ -22,6 +22,7 @@ from pydantic import (
 )
 
 from . import units as u
+from .schema_frf import DampingSpec, FrfSpec
 
 __all__ = ["CaseSpec", "json_schema"]
 
@@ -306,6 +307,8 @@ class CaseSpec(_Strict):
     )
     analysis: AnalysisSpec = AnalysisSpec()
     measurement_points: list[PointSpec] | None = None
+    damping: DampingSpec | None = None
+    frf: FrfSpec | None = None
 
 
 def json_schema() -> str:
