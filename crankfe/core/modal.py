@@ -188,14 +188,19 @@ def solve_modes(model: FEModel, settings: ModalSettings, free: bool) -> ModalRes
             f"{settings.rigid_tol} Hz, expected {n_rigid}: "
             + ("the model is not connected" if rigid.sum() > n_rigid else "check the supports")
         )
+    physical = model.physical_dof_mask()
+    elastic = np.flatnonzero(~rigid)
+    # orient degenerate clusters over every computed mode, before the list is cut,
+    # so that a pair straddling the cut is still oriented
+    vec = vec.copy()
+    vec[:, elastic] = orient_degenerate(lam[elastic], vec[:, elastic], M, physical)
     keep = ~rigid
     if settings.f_max is not None:
         keep &= f <= settings.f_max
     idx = np.flatnonzero(keep)
     if settings.n_modes is not None:
         idx = idx[: settings.n_modes]
-    physical = model.physical_dof_mask()
-    shapes = orient_degenerate(lam[idx], vec[:, idx], M, physical)
+    shapes = vec[:, idx]
     ortho = float(np.max(np.abs(shapes.T @ (M @ shapes) - np.eye(idx.size)), initial=0.0))
     families, _ = classify(shapes, M, physical)
     mp = model_mass_properties(model)

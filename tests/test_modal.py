@@ -1,0 +1,140 @@
+"""Modal analysis: families, degenerate pairs, effective mass, rigid-body checks.
+
+References: the in-plane/out-plane split follows from mirror symmetry about the x–y
+plane (a planar crank's K and M commute with the reflection z → −z, so every mode is
+symmetric or antisymmetric; paper §5.1).  Effective-mass completeness: for
+mass-normalised modes Σ_r (φ_rᵀ M r_d)² = r_dᵀ M r_d for any rigid-body field r_d
+(NASTRAN Dynamic Analysis User's Guide, "modal effective mass").
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from crankfe.core.assembly import assemble
+from crankfe.core.build import build_model
+from crankfe.core.geometry import Crankshaft, Cylinder, Material, Throw, Web
+from crankfe.core.modal import AnalysisError, ModalSettings, solve_modes
+from crankfe.core.model import FEModel
+from crankfe.core.sections import round_section
+from crankfe.core.supports import Bearing, MeshControl, Supports
+
+STEEL = Material(210e9, 0.3, 7850.0)
+WEB = Web(0.015, 0.062, 0.025, 0.040)
+PIN = Cylinder(0.040, 0.022)
+JOURNAL = Cylinder(0.045, 0.020)
+
+
+def i2(angles=(0.0, 180.0)) -> Crankshaft:
+    throws = tuple(Throw(math.radians(a), PIN, WEB, WEB) for a in angles)
+    return Crankshaft(
+        STEEL,
+        0.035,
+        (JOURNAL,) * (len(throws) + 1),
+        throws,
+        Cylinder(0.030, 0.035),
+        Cylinder(0.065, 0.016),
+    )
+
+
+def shaft(n: int = 20, length: float = 0.5, parts: int = 1) -> FEModel:
+    """Straight round shaft(s) along x, ``parts`` disconnected copies."""
+    nodes, beams = [], []
+    for p in range(parts):
+        base = len(nodes)
+        nodes += [[x, 0.1 * p, 0.0] for x in np.linspace(0.0, length, n + 1)]
+        beams += [[base + i, base + i + 1] for i in range(n)]
+    beams = np.array(beams)
+    return FEModel(
+        STEEL,
+        np.array(nodes, float),
+        beams,
+        np.zeros(len(beams), int),
+        np.tile([0.0, 1.0, 0.0], (len(beams), 1)),
+        (round_section("d40", 0.04, STEEL.nu),),
+        (),
+        (),
+        (),
+        (),
+        planar=True,
+    )
+
+
+def test_degenerate_pairs_of_a_round_shaft_are_pure_y_and_pure_z() -> None:
+    """A round shaft's bending modes come in equal-frequency pairs; after orientation
+    each mode is pure y- or pure z-bending (energy fraction 1 to 1e-8)."""
+    res = solve_modes(shaft(), ModalSettings(n_modes=6), free=True)
+    bending = [k for k in range(6) if res.energy_fractions[k, 2] < 0.5]
+    assert len(bending) >= 4
+    for k in bending:
+        fy, fz = res.energy_fractions[k, :2]
+        assert max(fy, fz) == pytest.approx(1.0, abs=1e-8)
+    f = res.frequencies
+    assert f[1] == pytest.approx(f[0], rel=1e-8)
+
+
+def test_planar_crank_modes_are_exactly_in_or_out_of_plane() -> None:
+    """Planar I2: in-plane modes have no uz, θx, θy; out-plane modes no ux, uy, θz."""
+    model = build_model(i2(), Supports(), MeshControl(0.01, web_element_size=0.015))
+    res = solve_modes(model, ModalSettings(n_modes=8), free=True)
+    phys = model.physical_dof_mask().reshape(-1, 6)
+    for k, fam in enumerate(res.families):
+        v = res.shapes[:, k].reshape(-1, 6)[phys[:, 0]]
+        scale = np.abs(v).max()
+        cols = (2, 3, 4) if fam == "in-plane" else (0, 1, 5)
+        assert np.abs(v[:, cols]).max() < 1e-8 * scale, (k, fam)
+    assert set(res.families) == {"in-plane", "out-plane"}
+
+
+def test_non_planar_crank_is_not_forced_into_families() -> None:
+    """I2 at 0/90°: no mirror plane, so some mode mixes the two planes."""
+    model = build_model(i2((0.0, 90.0)), Supports(), MeshControl(0.01, web_element_size=0.015))
+    res = solve_modes(model, ModalSettings(n_modes=8), free=True)
+    assert "mixed" in res.families
+
+
+def test_effective_mass_is_complete_on_grounded_bearings() -> None:
+    """All modes of a shaft on radial bearings: Σ effective mass in y and z equals the
+    shaft mass (the spin and axial rigid modes take x and θx)."""
+    crank = i2()
+    bearings = (Bearing(1e8, 1e8, n_sets=3),) * 3
+    model = build_model(crank, Supports("installed", bearings), MeshControl(0.02, 0.015))
+    n = model.n_dof - model.expected_rigid_modes - 2
+    res = solve_modes(model, ModalSettings(n_modes=n), free=False)
+    total = res.mass_properties.mass
+    assert res.effective_mass[:, 1].sum() == pytest.approx(total, rel=1e-6)
+    assert res.effective_mass[:, 2].sum() == pytest.approx(total, rel=1e-6)
+    assert res.rigid_frequencies.size == 2
+
+
+def test_modes_are_mass_orthonormal() -> None:
+    """Φᵀ M Φ = I and Φᵀ K Φ = diag(ω²) for the returned modes."""
+    model = build_model(i2(), Supports(), MeshControl(0.01, web_element_size=0.015))
+    res = solve_modes(model, ModalSettings(n_modes=8), free=True)
+    mats = assemble(model)
+    phi = res.shapes
+    assert res.orthogonality_error < 1e-10
+    kk = phi.T @ (mats.K @ phi)
+    w2 = (2 * np.pi * res.frequencies) ** 2
+    assert np.allclose(kk, np.diag(w2), rtol=1e-8, atol=1e-8 * w2.max())
+
+
+def test_disconnected_model_fails_clearly() -> None:
+    """Two unconnected shafts have 12 rigid-body modes: the free-free run must stop
+    and say why (ARPACK may resolve only part of a 12-fold zero cluster, so the
+    message is checked for the diagnosis, not the count)."""
+    with pytest.raises(AnalysisError, match="expected 6: the model is not connected"):
+        solve_modes(shaft(parts=2), ModalSettings(n_modes=4), free=True)
+
+
+def test_f_max_returns_every_mode_below_the_limit() -> None:
+    """f_max: all elastic modes below the limit, none above (compared with n_modes)."""
+    model = shaft()
+    many = solve_modes(model, ModalSettings(n_modes=30), free=True)
+    limit = 0.5 * (many.frequencies[9] + many.frequencies[10])
+    res = solve_modes(model, ModalSettings(n_modes=None, f_max=limit), free=True)
+    assert res.n_modes == 10
+    assert np.allclose(res.frequencies, many.frequencies[:10], rtol=1e-9)
