@@ -31,10 +31,12 @@ from crankfe.core.supports import (
     Mount,
     Supports,
 )
+from crankfe.studies.loads import LoadSet
 
 from . import schema as s
 from .errors import CaseError
 from .schema_frf import FRFSettings, damping_from_spec, frf_settings_from_spec
+from .schema_loads import load_set_from_spec
 from .yamlsrc import KeyPath, Source, load_source
 
 __all__ = ["Case", "CaseError", "load_case"]
@@ -49,6 +51,7 @@ class Case:
     name: the file stem (names the outputs); title: the optional ``name:`` key.
     points: the user's measurement points, or None for the core's default set.
     damping: the ``damping:`` section (default: loss factor 0.02); frf: the ``frf:`` section.
+    load_cases: the ``load_cases:`` section (firing loads), None if absent.
     """
 
     name: str
@@ -64,6 +67,7 @@ class Case:
     source: Source = field(repr=False, compare=False)
     damping: Damping = field(default_factory=lambda: damping_from_spec(None))
     frf: FRFSettings = field(default_factory=FRFSettings)
+    load_cases: LoadSet | None = None
 
     @property
     def free(self) -> bool:
@@ -96,6 +100,7 @@ def load_case(path: str | Path) -> Case:
         source=src,
         damping=damping_from_spec(spec.damping),
         frf=frf_settings_from_spec(spec.frf),
+        load_cases=load_set_from_spec(spec.load_cases, src, Path(path).parent, crank.throws),
     )
     try:
         validate(crank)

@@ -23,6 +23,7 @@ from pydantic import (
 
 from . import units as u
 from .schema_frf import DampingSpec, FrfSpec
+from .schema_loads import LoadCasesSpec
 
 __all__ = ["CaseSpec", "json_schema"]
 
@@ -309,6 +310,7 @@ class CaseSpec(_Strict):
     measurement_points: list[PointSpec] | None = None
     damping: DampingSpec | None = None
     frf: FrfSpec | None = None
+    load_cases: LoadCasesSpec | None = None
 
 
 def json_schema() -> str:

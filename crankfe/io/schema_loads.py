@@ -1,0 +1,248 @@
+"""Case-file section ``load_cases:`` (pydantic v2) and its conversion to a
+:class:`crankfe.studies.loads.LoadSet`.  Keys are documented in ``docs/case-format.md``
+and ``docs/firing-and-sweep.md``.
+"""
+
+from __future__ import annotations
+
+import csv
+import itertools
+import math
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSchema, model_validator
+
+from crankfe.studies import loads as ld
+
+from . import units as u
+
+__all__ = ["LoadCasesSpec", "load_set_from_spec", "parse_rpm"]
+
+PRESSURE = u.Dimension("pressure", (-1, 1, -2, 0), "Pa")
+FORCE_PSD = u.Dimension("force PSD", (2, 2, -3, 0), "N^2/Hz")
+
+
+def _quantity(dim: u.Dimension, bound: str = "any") -> Any:
+    def parse(value: object) -> float:
+        si = u.to_si(value, dim)
+        if (bound == "positive" and si <= 0.0) or (bound == "nonneg" and si < 0.0):
+            raise ValueError(
+                f"must be {'positive' if bound == 'positive' else '>= 0'}, got {value!r}"
+            )
+        return si
+
+    doc = f"{dim.name} [{dim.si_unit}]: a number or a string with units"
+    schema = {"anyOf": [{"type": "number"}, {"type": "string"}], "description": doc}
+    return Annotated[float, BeforeValidator(parse), WithJsonSchema(schema)]
+
+
+def parse_rpm(value: object) -> float:
+    """Engine speed → rpm: a plain number is rpm; ``"3000 rpm"`` is read exactly (no 2π
+    round trip); ``"50 Hz"`` (rotation frequency) or ``"314 rad/s"`` are converted."""
+    if isinstance(value, str) and value.strip().endswith("rpm"):
+        number = value.strip().removesuffix("rpm").strip()
+        try:
+            rpm = float(number)
+        except ValueError:
+            raise ValueError(f"cannot read {value!r} as an engine speed") from None
+    elif isinstance(value, str):
+        _, exps, _ = u.parse_quantity(value)
+        dim = u.ANGULAR_VELOCITY if exps == u.ANGULAR_VELOCITY.exponents else u.FREQUENCY
+        si = u.to_si(value, dim)
+        rpm = 60.0 * (si / (2 * math.pi) if dim == u.ANGULAR_VELOCITY else si)
+    else:
+        rpm = u.to_si(value, u.DIMENSIONLESS)
+    if not rpm > 0.0:
+        raise ValueError(f"the engine speed must be positive, got {value!r}")
+    return rpm
+
+
+Pressure = _quantity(PRESSURE, "nonneg")
+PosLength = _quantity(u.LENGTH, "positive")
+Mass = _quantity(u.MASS, "nonneg")
+Frequency = _quantity(u.FREQUENCY, "positive")
+Psd = _quantity(FORCE_PSD, "positive")
+Angle = _quantity(u.ANGLE)
+Ratio = _quantity(u.DIMENSIONLESS)
+_SPEED_DOC = "engine speed: rpm (a number), '3000 rpm', '50 Hz' or '314 rad/s'"
+Speed = Annotated[
+    float,
+    BeforeValidator(parse_rpm),
+    WithJsonSchema({"anyOf": [{"type": "number"}, {"type": "string"}], "description": _SPEED_DOC}),
+]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class RandomSpec(_Strict):
+    """Band-limited random force PSD: flat (describing-function level or ``level``) or a table."""
+
+    type: Literal["random"] = "random"
+    f_min: Frequency = 1.0
+    f_max: Frequency = 2000.0
+    df: Frequency = 1.0
+    level: Psd | None = None
+    table: list[tuple[Frequency, float]] | None = Field(None, min_length=2)
+    table_units: Literal["relative", "N^2/Hz"] = "relative"
+
+    @model_validator(mode="after")
+    def _check(self) -> RandomSpec:
+        if self.f_max <= self.f_min:
+            raise ValueError("f_max must exceed f_min")
+        if self.level is not None and self.table is not None:
+            raise ValueError("give level or table, not both")
+        if self.table is not None and any(b[0] <= a[0] for a, b in zip(self.table, self.table[1:])):
+            raise ValueError("table frequencies must increase")
+        return self
+
+
+class InertiaForcesSpec(_Strict):
+    """Inertia forces of the reciprocating and rotating masses (harmonic excitation)."""
+
+    conrod_length: PosLength
+    rotating_mass: Mass = 0.0
+    reciprocating_mass: Mass | None = None
+
+
+class HarmonicSpec(_Strict):
+    """A cylinder-pressure trace over 720° at an engine speed: engine-order lines."""
+
+    type: Literal["harmonic"]
+    rpm: Speed
+    pressure_trace: list[tuple[float, Pressure]] | None = Field(None, min_length=4)
+    pressure_file: str | None = None
+    pressure_unit: Literal["Pa", "kPa", "bar", "MPa"] = "bar"
+    max_order: float = Field(12.0, gt=0, le=200)
+    cylinders: Literal["all"] | list[Annotated[int, Field(ge=1)]] = "all"
+    firing_order: list[int] | None = None
+    phases: list[float] | None = None
+    inertia_forces: InertiaForcesSpec | None = None
+
+    @model_validator(mode="after")
+    def _one_trace(self) -> HarmonicSpec:
+        if (self.pressure_trace is None) == (self.pressure_file is None):
+            raise ValueError("give exactly one of pressure_trace or pressure_file")
+        return self
+
+
+class LoadCaseSpec(_Strict):
+    """One load case; unset keys take the section's common values."""
+
+    direction: Literal["vertical", "lateral", "both"]
+    pin: int | None = Field(None, ge=1)
+    bore: PosLength | None = None
+    gas_pressure: Pressure | None = None
+    lateral_factor: Ratio | None = None
+    correlation: Literal["correlated", "uncorrelated"] = "correlated"
+    description: str | None = None
+
+
+class LoadCasesSpec(_Strict):
+    """Firing load cases (paper §3.2, §5.2; default LC1 vertical, LC2 lateral, LC3 both)."""
+
+    bore: PosLength
+    gas_pressure: Pressure | None = None
+    pin: int = Field(1, ge=1)
+    lateral_factor: Ratio = 1.0
+    excitation: Annotated[RandomSpec | HarmonicSpec, Field(discriminator="type")] = RandomSpec()
+    quantity: Literal["displacement", "velocity", "acceleration", "bearing_force"] = "acceleration"
+    compare_at: str = "J2"
+    method: Literal["modal", "direct"] = "modal"
+    cases: dict[str, LoadCaseSpec] | None = None
+
+
+_UNIT = {"Pa": 1.0, "kPa": 1e3, "bar": 1e5, "MPa": 1e6}
+
+
+def _is_number(text: str) -> bool:
+    """True for a CSV cell holding a number (header and comment lines are skipped)."""
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def _read_trace(h: HarmonicSpec, base: Path, src) -> tuple[tuple[float, ...], tuple[float, ...]]:  # type: ignore[no-untyped-def]
+    if h.pressure_trace is not None:
+        rows = [(a, p) for a, p in h.pressure_trace]
+    else:
+        path = base / h.pressure_file  # type: ignore[operator]
+        try:
+            with path.open(encoding="utf-8") as fh:
+                data = [r for r in csv.reader(fh) if r and _is_number(r[0])]
+            rows = [(float(r[0]), float(r[1]) * _UNIT[h.pressure_unit]) for r in data]
+        except (OSError, ValueError, IndexError) as exc:
+            key = ("load_cases", "excitation", "pressure_file")
+            raise src.error(key, f"cannot read {path}: {exc}") from None
+    angles = [a for a, _ in rows]
+    key = ("load_cases", "excitation", "pressure_file" if h.pressure_file else "pressure_trace")
+    if any(b <= a for a, b in itertools.pairwise(angles)) or angles[-1] - angles[0] > 720.0:
+        raise src.error(key, "crank angles must increase and span at most 720 degrees")
+    return tuple(angles), tuple(p for _, p in rows)
+
+
+def _excitation(spec: LoadCasesSpec, base: Path, src) -> ld.RandomSpectrum | ld.HarmonicExcitation:  # type: ignore[no-untyped-def]
+    e = spec.excitation
+    if isinstance(e, RandomSpec):
+        table = tuple((f, v) for f, v in e.table) if e.table is not None else None
+        absolute = e.table_units != "relative"
+        return ld.RandomSpectrum(e.f_min, e.f_max, e.df, e.level, table, absolute)
+    angles, pressure = _read_trace(e, base, src)
+    inertia = None
+    if e.inertia_forces is not None:
+        i = e.inertia_forces
+        inertia = ld.InertiaForces(i.conrod_length, i.rotating_mass, i.reciprocating_mass)
+    cyl = None if e.cylinders == "all" else tuple(e.cylinders)
+    return ld.HarmonicExcitation(
+        e.rpm, angles, pressure, e.max_order, cyl,
+        tuple(e.firing_order) if e.firing_order else None,
+        tuple(e.phases) if e.phases else None, inertia,
+    )  # fmt: skip
+
+
+def _pressure(spec: LoadCasesSpec, exc, src) -> float:  # type: ignore[no-untyped-def]
+    if spec.gas_pressure is not None:
+        return spec.gas_pressure
+    if isinstance(exc, ld.HarmonicExcitation):
+        return max(exc.pressure)
+    raise src.error(("load_cases", "gas_pressure"), "missing required key (random excitation)")
+
+
+def load_set_from_spec(spec: LoadCasesSpec | None, src, base: Path, throws) -> ld.LoadSet | None:  # type: ignore[no-untyped-def]
+    """Convert the ``load_cases:`` section (None if absent) for a crank with ``throws``
+    (core Throw objects); problems are CaseErrors."""
+    if spec is None:
+        return None
+    n_throws, throw_angles = len(throws), tuple(t.angle for t in throws)
+    exc = _excitation(spec, base, src)
+    p = _pressure(spec, exc, src)
+    if spec.cases is None:
+        cases = ld.default_load_cases(spec.bore, p, spec.pin)
+        cases = tuple(ld.LoadCase(c.name, c.direction, c.pin, c.bore, c.gas_pressure,
+                                 spec.lateral_factor) for c in cases)  # fmt: skip
+    else:
+        cases = tuple(_case(name, c, spec, p) for name, c in spec.cases.items())
+    for c in cases:
+        if c.pin > n_throws:
+            key = ("load_cases", "cases", c.name, "pin") if spec.cases else ("load_cases", "pin")
+            raise src.error(key, f"there is no pin {c.pin}: this crankshaft has {n_throws}")
+    loads = ld.LoadSet(cases, exc, spec.quantity, spec.compare_at, spec.method)
+    if isinstance(exc, ld.HarmonicExcitation):
+        try:
+            ld.firing_phases(exc, throw_angles)
+        except ld.LoadError as err:
+            raise src.error(("load_cases", "excitation", err.key), err.message) from None
+    return loads
+
+
+def _case(name: str, c: LoadCaseSpec, spec: LoadCasesSpec, p: float) -> ld.LoadCase:
+    return ld.LoadCase(
+        name, c.direction, c.pin or spec.pin, c.bore or spec.bore,
+        c.gas_pressure if c.gas_pressure is not None else p,
+        c.lateral_factor if c.lateral_factor is not None else spec.lateral_factor,
+        c.correlation == "correlated",
+    )  # fmt: skip

@@ -1,0 +1,346 @@
+"""Firing load cases (paper §3.2, §5.2, Table 2): gas force, force spectra, engine orders.
+
+The gas force on a piston of bore D at cylinder pressure P_g is F_g = π D² P_g / 4
+(paper §3.2).  It reaches the crank pin along the cylinder axis (vertical, global y);
+its lateral share (piston side thrust, global z) is ``lateral_factor`` · F_g.  The
+paper's load cases: LC1 vertical (in-plane), LC2 lateral (out-plane), LC3 both.
+
+Two excitations:
+
+* random (the paper's "sinusoidal random input describing function", ref. 8): a
+  band-limited force PSD S_F(f) [N²/Hz].  By default flat with the mean square of a
+  sinusoid of amplitude F_g spread evenly over the band, S_F = F_g² / (2 (f_max − f_min));
+  or a flat ``level``; or a tabulated shape (log-log interpolated), normalised to the
+  same mean square F_g²/2 unless given in N²/Hz.  For LC3 the vertical and lateral
+  components come from the same gas force: S = S_g a aᵀ with a = (1, lateral_factor)
+  (correlated), or diag(a²) S_g (uncorrelated).
+* harmonic: a cylinder-pressure trace p(θ) over 720° of crank angle, expanded in a
+  Fourier series p(θ) = Σ_k c_k e^{i k θ/2}: engine order k/2 at f = (k/2)·rpm/60 Hz.
+  Cylinder c fires φ_c later (φ_c = 720°·(its place in the firing order)/n), so its
+  lines are c_k e^{−i k φ_c/2}.  Optional inertia forces of the reciprocating mass
+  m_r r ω² (cos θ_c + λ cos 2θ_c) along y (λ = r/l) and of the rotating mass m_o r ω²
+  along the crank (y cos θ_c, z sin θ_c), θ_c = θ − φ_c.  Sign convention: +y away from
+  the crank axis at TDC; the gas force pushes the pin towards the axis (−y).
+
+Lines are stored as one-sided complex amplitudes F_n, f(t) = Re Σ_n F_n e^{i 2π f_n t},
+and as mean-square matrices S_n = ½ F_n F_nᴴ [N²] so that both excitations feed the same
+response code.  Numpy only; no I/O.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = [
+    "DIRECTIONS",
+    "ForceSpectrum",
+    "HarmonicExcitation",
+    "InertiaForces",
+    "LoadCase",
+    "LoadError",
+    "LoadSet",
+    "RandomSpectrum",
+    "default_load_cases",
+    "firing_phases",
+    "force_spectrum",
+    "gas_force",
+    "pressure_orders",
+    "rpm_to_hz",
+]
+
+DIRECTIONS = ("vertical", "lateral", "both")
+DEFAULT_FIRING_ORDERS = {1: (1,), 2: (1, 2), 3: (1, 3, 2), 4: (1, 3, 4, 2), 6: (1, 5, 3, 6, 2, 4)}
+
+
+class LoadError(ValueError):
+    """An inconsistent load definition; ``key`` names the offending setting."""
+
+    def __init__(self, key: str, message: str) -> None:
+        super().__init__(f"{key}: {message}")
+        self.key = key
+        self.message = message
+
+
+def gas_force(bore: float, pressure: float) -> float:
+    """F_g = π D² P_g / 4 [N] (paper §3.2)."""
+    return math.pi * bore**2 * pressure / 4.0
+
+
+def rpm_to_hz(rpm: float) -> float:
+    """Engine speed in revolutions per minute → rotation frequency rpm/60 [Hz]."""
+    return rpm / 60.0
+
+
+@dataclass(frozen=True)
+class RandomSpectrum:
+    """Band-limited random force spectrum on the grid f_min, f_min + df, …, f_max [Hz].
+
+    level: flat S_F [N²/Hz] (None: the describing-function level F_g²/(2 B)); table:
+    ((f, value), …) a tabulated spectrum, log-log interpolated, zero outside its range;
+    table_absolute: the values are S_F in N²/Hz (else a shape scaled to ∫S df = F_g²/2).
+    """
+
+    f_min: float = 1.0
+    f_max: float = 2000.0
+    df: float = 1.0
+    level: float | None = None
+    table: tuple[tuple[float, float], ...] | None = None
+    table_absolute: bool = False
+
+    def frequencies(self) -> np.ndarray:
+        """The analysis grid [Hz] (inclusive of f_max)."""
+        n = round((self.f_max - self.f_min) / self.df)
+        return self.f_min + self.df * np.arange(n + 1)
+
+    def psd(self, force: float) -> np.ndarray:
+        """S_g(f) [N²/Hz] of a gas force of amplitude ``force`` [N] on :meth:`frequencies`."""
+        f = self.frequencies()
+        if self.table is None:
+            level = self.level if self.level is not None else force**2 / (2 * (f[-1] - f[0]))
+            return np.full(f.size, level)
+        tf, tv = (np.array(c, dtype=float) for c in zip(*self.table))
+        pos = tv > 0
+        shape = np.exp(np.interp(np.log(f), np.log(tf[pos]), np.log(tv[pos])))
+        shape[(f < tf[0]) | (f > tf[-1])] = 0.0
+        if self.table_absolute:
+            return shape
+        return shape * (0.5 * force**2 / np.trapezoid(shape, f))
+
+
+@dataclass(frozen=True)
+class InertiaForces:
+    """Inertia forces of the crank train: conrod length l [m], rotating mass [kg] at the
+    pin (big end), reciprocating mass [kg] (None: the crankshaft's, per throw)."""
+
+    conrod_length: float
+    rotating_mass: float = 0.0
+    reciprocating_mass: float | None = None
+
+
+@dataclass(frozen=True)
+class HarmonicExcitation:
+    """Cylinder pressure p(θ) [Pa] at crank angles θ [deg] over 0…720°, at ``rpm``.
+
+    max_order: highest engine order kept; cylinders: 1-based cylinders that fire (None:
+    all); firing_order: e.g. (1, 3, 4, 2) (None: the usual one for the cylinder count);
+    phases: explicit firing phase per cylinder [deg] instead of the firing order.
+    """
+
+    rpm: float
+    crank_angle: tuple[float, ...]
+    pressure: tuple[float, ...]
+    max_order: float = 12.0
+    cylinders: tuple[int, ...] | None = None
+    firing_order: tuple[int, ...] | None = None
+    phases: tuple[float, ...] | None = None
+    inertia: InertiaForces | None = None
+    samples: int = 2880
+
+    @property
+    def frequency(self) -> float:
+        """Rotation frequency rpm/60 [Hz] (engine order 1)."""
+        return rpm_to_hz(self.rpm)
+
+
+@dataclass(frozen=True)
+class LoadCase:
+    """One load case: the gas force at crank pin ``pin`` (1-based), in ``direction``."""
+
+    name: str
+    direction: str
+    pin: int
+    bore: float
+    gas_pressure: float
+    lateral_factor: float = 1.0
+    correlated: bool = True
+
+    @property
+    def gas_force(self) -> float:
+        """F_g = π D² P_g / 4 [N]."""
+        return gas_force(self.bore, self.gas_pressure)
+
+    def components(self) -> np.ndarray:
+        """(a_y, a_z): the vertical and lateral shares of the gas force."""
+        return np.array(
+            [
+                float(self.direction != "lateral"),
+                self.lateral_factor * (self.direction != "vertical"),
+            ]
+        )
+
+
+@dataclass(frozen=True)
+class LoadSet:
+    """The load cases of a case file, their excitation and what to report.
+
+    quantity: the RMS quantity that ranks journals and load cases; compare_point: where
+    Fig. 7's load-case spectra are compared (a named point); method: "modal" (modal
+    superposition with residual flexibility) or "direct" (exact with dashpots).
+    """
+
+    cases: tuple[LoadCase, ...]
+    excitation: RandomSpectrum | HarmonicExcitation
+    quantity: str = "acceleration"
+    compare_point: str = "J2"
+    method: str = "modal"
+
+    def case(self, name: str) -> LoadCase:
+        """The load case called ``name`` (KeyError if absent)."""
+        for lc in self.cases:
+            if lc.name == name:
+                return lc
+        raise KeyError(name)
+
+
+def default_load_cases(bore: float, pressure: float, pin: int = 1) -> tuple[LoadCase, ...]:
+    """The paper's Table 2: LC1 vertical, LC2 lateral, LC3 vertical + lateral (correlated)."""
+    return tuple(
+        LoadCase(name, d, pin, bore, pressure)
+        for name, d in (("LC1", "vertical"), ("LC2", "lateral"), ("LC3", "both"))
+    )
+
+
+@dataclass(frozen=True)
+class ForceSpectrum:
+    """Force input of one load case.
+
+    kind "psd": ``cross`` (n_f, n_in, n_in) cross-spectral density [N²/Hz] on
+    ``frequencies``; kind "lines": ``cross`` the mean-square matrix ½ F Fᴴ [N²] of each
+    line, ``amplitudes`` (n_f, n_in) the complex one-sided amplitudes F_n [N], ``orders``.
+    inputs: ((pin point, direction), …) e.g. (("P1", "uy"), ("P1", "uz")).
+    """
+
+    load_case: str
+    kind: str
+    frequencies: np.ndarray
+    inputs: tuple[tuple[str, str], ...]
+    cross: np.ndarray
+    amplitudes: np.ndarray | None = None
+    orders: np.ndarray | None = None
+
+
+def _random_spectrum(lc: LoadCase, spec: RandomSpectrum) -> ForceSpectrum:
+    f = spec.frequencies()
+    sg = spec.psd(lc.gas_force)
+    a = lc.components()
+    mix = np.outer(a, a) if lc.correlated else np.diag(a**2)
+    inputs = ((f"P{lc.pin}", "uy"), (f"P{lc.pin}", "uz"))
+    return ForceSpectrum(lc.name, "psd", f, inputs, sg[:, None, None] * mix[None])
+
+
+def pressure_orders(exc: HarmonicExcitation) -> tuple[np.ndarray, np.ndarray]:
+    """(orders, one-sided complex amplitudes [Pa]) of p(θ) over 720°, orders 0.5 … max.
+
+    p(θ) = p̄ + Re Σ_k A_k e^{i k θ/2}, A_k = 2 c_k with c_k the discrete Fourier
+    coefficients of the trace sampled on ``samples`` equal steps (periodic linear
+    interpolation of the given points).  The mean p̄ (order 0, static) is left out.
+    """
+    theta = np.arange(exc.samples) * 720.0 / exc.samples
+    p = np.interp(theta, np.asarray(exc.crank_angle), np.asarray(exc.pressure), period=720.0)
+    c = np.fft.rfft(p) / exc.samples
+    k = np.arange(1, round(2 * exc.max_order) + 1)
+    return k / 2.0, 2.0 * c[k]
+
+
+def firing_phases(exc: HarmonicExcitation, throw_angles: tuple[float, ...]) -> np.ndarray:
+    """Firing phase φ_c [deg] of every cylinder, checked against the throw angles.
+
+    With the crank turning from +y towards +z, pin c (throw angle a_c) reaches top dead
+    centre at θ ≡ −a_c (mod 360°), so a firing order is consistent when φ_c ≡ −a_c.
+    """
+    n = len(throw_angles)
+    if exc.phases is not None:
+        if len(exc.phases) != n:
+            raise LoadError("phases", f"give one phase per cylinder ({n}), got {len(exc.phases)}")
+        return np.asarray(exc.phases, dtype=float)
+    order = exc.firing_order or DEFAULT_FIRING_ORDERS.get(n)
+    if order is None or sorted(order) != list(range(1, n + 1)):
+        raise LoadError("firing_order", f"give the firing order of all {n} cylinders")
+    phases = np.zeros(n)
+    for place, cyl in enumerate(order):
+        phases[cyl - 1] = 720.0 * place / n
+    a = np.degrees(np.asarray(throw_angles, dtype=float))
+    miss = (phases + a) % 360.0
+    bad = np.flatnonzero(np.minimum(miss, 360.0 - miss) > 1e-6)
+    if bad.size:
+        raise LoadError(
+            "firing_order",
+            f"{'-'.join(map(str, order))} does not match the throw angles: cylinder "
+            f"{bad[0] + 1} is not at top dead centre when it fires (give phases instead)",
+        )
+    return phases
+
+
+def _inertia_lines(
+    inertia: InertiaForces, rpm: float, radius: float, recip: float, phase: float, orders
+) -> np.ndarray:
+    """(n_orders, 2) complex y, z amplitudes [N] of one cylinder's inertia forces."""
+    w2 = (2.0 * math.pi * rpm_to_hz(rpm)) ** 2
+    m_r = inertia.reciprocating_mass if inertia.reciprocating_mass is not None else recip
+    lam = radius / inertia.conrod_length
+    out = np.zeros((orders.size, 2), dtype=complex)
+    e1 = np.exp(-1j * math.radians(phase))
+    for i, o in enumerate(orders):
+        if abs(o - 1.0) < 1e-9:
+            out[i, 0] = (m_r + inertia.rotating_mass) * radius * w2 * e1
+            out[i, 1] = -1j * inertia.rotating_mass * radius * w2 * e1
+        elif abs(o - 2.0) < 1e-9:
+            out[i, 0] = m_r * radius * w2 * lam * e1**2
+    return out
+
+
+def _harmonic_spectrum(
+    lc: LoadCase, exc: HarmonicExcitation, throw_angles: tuple[float, ...], crank: CrankInfo
+) -> ForceSpectrum:
+    orders, amp = pressure_orders(exc)
+    phases = firing_phases(exc, throw_angles)
+    area = gas_force(lc.bore, 1.0)
+    cyls = exc.cylinders or tuple(range(1, len(throw_angles) + 1))
+    a = lc.components()
+    inputs, cols = [], []
+    for c in cyls:
+        shift = np.exp(-1j * orders * 2.0 * math.pi * phases[c - 1] / 720.0)
+        scale = lc.gas_pressure / max(float(np.max(exc.pressure)), 1e-300)
+        gas = -area * scale * amp * shift
+        yz = np.stack([a[0] * gas, a[1] * gas], axis=1)
+        if exc.inertia is not None:
+            yz += _inertia_lines(exc.inertia, exc.rpm, crank.radius, crank.recip[c - 1],
+                                 phases[c - 1], orders) * (a != 0)  # fmt: skip
+        for d, col in zip(("uy", "uz"), yz.T):
+            inputs.append((f"P{c}", d))
+            cols.append(col)
+    F = np.stack(cols, axis=1)
+    cross = 0.5 * np.einsum("fi,fj->fij", F, F.conj())
+    if not lc.correlated:
+        ydir = np.array([d == "uy" for _, d in inputs])
+        cross = cross * (ydir[:, None] == ydir[None, :])
+    f = orders * exc.frequency
+    return ForceSpectrum(lc.name, "lines", f, tuple(inputs), cross, F, orders)
+
+
+@dataclass(frozen=True)
+class CrankInfo:
+    """What the load cases need from the crankshaft: crank radius [m], throw angles
+    [rad], reciprocating mass per throw [kg]."""
+
+    radius: float
+    throw_angles: tuple[float, ...]
+    recip: tuple[float, ...]
+
+
+def force_spectrum(lc: LoadCase, loads: LoadSet, crank: CrankInfo) -> ForceSpectrum:
+    """The force input of load case ``lc``.
+
+    Harmonic: the trace is scaled so that its peak equals the load case's gas pressure
+    (RMS ∝ P_g as for the random input); a trace's own peak is kept when they are equal.
+    """
+    if lc.pin < 1 or lc.pin > len(crank.throw_angles):
+        raise LoadError(
+            "pin", f"there is no pin P{lc.pin}: the crank has {len(crank.throw_angles)}"
+        )
+    if isinstance(loads.excitation, RandomSpectrum):
+        return _random_spectrum(lc, loads.excitation)
+    return _harmonic_spectrum(lc, loads.excitation, crank.throw_angles, crank)

@@ -1,0 +1,213 @@
+"""Response spectra and RMS at the main journals (paper §3.3, Eqs. 13–15, §5.3).
+
+For a force input with cross-spectral matrix S_F(f) and transfer matrix T(f) from the
+inputs to the output channels, the response cross-spectrum is S_x = T S_F Tᴴ (Bendat &
+Piersol, *Random Data*, 4th ed., §6.1); its diagonal is the auto-PSD of every channel.
+Channels at each main journal Jk, in y and z:
+
+* displacement u (receptance H), velocity iω H, acceleration −ω² H;
+* bearing force: the sum over the bearing's spring sets of k δ + c δ̇ with δ = g·q
+  (spring + dashpot), i.e. Σ_s (k_s + iω c_s) g_sᵀ H.
+
+RMS ψ = sqrt(∫ S df) (one-sided PSD in Hz; Eq. 15 with ∫_{−∞}^{∞} S(ω) dω/2π), the
+cumulative RMS sqrt(∫_0^f S df), and the zero-crossing rate (apparent frequency)
+ν₀ = sqrt(∫ f² S df / ∫ S df) (Rice; as NASTRAN's random analysis reports).  For a line
+spectrum (harmonic excitation) ψ² = Σ_n ½ |X_n|², and ν₀ uses the same sums.
+The "radial" RMS of a journal is sqrt(ψ_y² + ψ_z²), the RMS of the vector's length.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import cumulative_trapezoid
+
+from crankfe.core.assembly import spring_vector
+from crankfe.core.frf import Damping, FRFResult, dof_index, frf_direct, frf_modal
+from crankfe.core.modal import ModalResult
+from crankfe.core.model import FEModel
+
+from .loads import ForceSpectrum
+
+__all__ = [
+    "QUANTITIES",
+    "UNITS",
+    "JournalResponse",
+    "Observation",
+    "cumulative_rms",
+    "journal_observation",
+    "journal_response",
+    "response_psd",
+    "rms",
+    "zero_crossing_rate",
+]
+
+QUANTITIES = ("displacement", "velocity", "acceleration", "bearing_force")
+UNITS = {"displacement": "m", "velocity": "m/s", "acceleration": "m/s^2", "bearing_force": "N"}
+AXES = ("y", "z")
+
+
+def rms(frequencies: np.ndarray, psd: np.ndarray) -> np.ndarray:
+    """ψ = sqrt(∫ S df) over axis 0 (trapezoidal rule)."""
+    return np.sqrt(np.trapezoid(psd, frequencies, axis=0))
+
+
+def cumulative_rms(frequencies: np.ndarray, psd: np.ndarray) -> np.ndarray:
+    """sqrt(∫_{f_0}^{f} S df) at every frequency (axis 0)."""
+    return np.sqrt(cumulative_trapezoid(psd, frequencies, axis=0, initial=0.0))
+
+
+def zero_crossing_rate(frequencies: np.ndarray, psd: np.ndarray) -> np.ndarray:
+    """ν₀ = sqrt(∫ f² S df / ∫ S df) [Hz] (axis 0; NaN where the response is zero)."""
+    f2 = (frequencies**2).reshape((-1,) + (1,) * (psd.ndim - 1))
+    num = np.trapezoid(f2 * psd, frequencies, axis=0)
+    den = np.trapezoid(psd, frequencies, axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.sqrt(num / den)
+
+
+def response_psd(transfer: np.ndarray, cross: np.ndarray) -> np.ndarray:
+    """Auto-spectra diag(T S_F Tᴴ): transfer (n_f, n_ch, n_in), cross (n_f, n_in, n_in)."""
+    return np.einsum("fci,fij,fcj->fc", transfer, cross, transfer.conj()).real
+
+
+@dataclass(frozen=True)
+class Observation:
+    """Output channels as linear combinations of DOF: row c of the transfer is
+    (A0 + iω A1 − ω² A2)[c] @ H[:, dofs] (H the receptance at ``dofs``)."""
+
+    dofs: np.ndarray
+    channels: tuple[str, ...]
+    A0: np.ndarray
+    A1: np.ndarray
+    A2: np.ndarray
+
+    def transfer(self, frf: FRFResult) -> np.ndarray:
+        """(n_f, n_ch, n_in) transfer from the FRF's inputs to the channels."""
+        w = frf.omega[:, None, None]
+        A = self.A0[None] + 1j * w * self.A1[None] - w**2 * self.A2[None]
+        return A @ frf.receptance
+
+
+def _bearing_rows(model: FEModel, journal: int, col: dict[int, int], n: int):
+    """(k-row, c-row) pairs for the y and z force of bearing ``journal`` (1-based)."""
+    rows = np.zeros((2, 2, n))
+    for s in model.springs:
+        if not s.name.startswith(f"J{journal}_set"):
+            continue
+        axis = {"y": 0, "z": 1}.get(s.name.rsplit("_", 1)[-1])
+        if axis is None:
+            continue
+        g = spring_vector(s.direction, s.offset_a, s.offset_b, s.node_b < 0)
+        nodes = [s.node_a] if s.node_b < 0 else [s.node_a, s.node_b]
+        dofs = [6 * nd + k for nd in nodes for k in range(6)]
+        for d, gd in zip(dofs, g):
+            rows[0, axis, col[d]] += s.k * gd
+            rows[1, axis, col[d]] += s.c * gd
+    return rows
+
+
+def journal_observation(model: FEModel, quantity: str, journals: tuple[str, ...]) -> Observation:
+    """Channels ``Jk:y``, ``Jk:z`` of ``quantity`` at the named journals."""
+    if quantity not in QUANTITIES:
+        raise KeyError(f"unknown quantity {quantity!r}; use one of {', '.join(QUANTITIES)}")
+    direct = [dof_index(model, j, f"u{a}") for j in journals for a in AXES]
+    extra = []
+    if quantity == "bearing_force":
+        extra = [6 * nd + k for s in model.springs for nd in (s.node_a, s.node_b) if nd >= 0
+                 for k in range(6)]  # fmt: skip
+    dofs = np.array(sorted(set(direct) | set(extra)))
+    col = {int(d): i for i, d in enumerate(dofs)}
+    n, nch = dofs.size, 2 * len(journals)
+    A = [np.zeros((nch, n)) for _ in range(3)]
+    for c, d in enumerate(direct):
+        if quantity == "bearing_force":
+            k = int(journals[c // 2].removeprefix("J"))
+            A[0][c], A[1][c] = _bearing_rows(model, k, col, n)[:, c % 2]
+        else:
+            A[QUANTITIES.index(quantity)][c, col[d]] = 1.0
+    names = tuple(f"{j}:{a}" for j in journals for a in AXES)
+    return Observation(dofs, names, *A)
+
+
+@dataclass(frozen=True)
+class JournalResponse:
+    """Response of every journal to one load case, for every quantity.
+
+    psd (n_q, n_f, n_j, 2) [unit²/Hz] for kind "psd", or line mean squares [unit²] for
+    kind "lines"; rms (n_q, n_j, 3) in y, z, radial; zero_crossing (n_q, n_j, 2) [Hz];
+    cumulative (n_q, n_f, n_j, 2) the cumulative RMS.
+    """
+
+    load_case: str
+    kind: str
+    frequencies: np.ndarray
+    journals: tuple[str, ...]
+    quantities: tuple[str, ...]
+    psd: np.ndarray
+    rms: np.ndarray
+    zero_crossing: np.ndarray
+    cumulative: np.ndarray
+
+    def value(self, quantity: str, journal: str, component: str = "radial") -> float:
+        """RMS of ``quantity`` at ``journal`` in component y, z or radial."""
+        q = self.quantities.index(quantity)
+        return float(
+            self.rms[q, self.journals.index(journal), ("y", "z", "radial").index(component)]
+        )
+
+
+def _statistics(kind: str, f: np.ndarray, s: np.ndarray):
+    """(rms (n_j, 3), zero crossing (n_j, 2), cumulative (n_f, n_j, 2)) of s (n_f, n_j, 2)."""
+    if kind == "psd":
+        r, nu, cum = rms(f, s), zero_crossing_rate(f, s), cumulative_rms(f, s)
+    else:
+        ms = s.sum(axis=0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            nu = np.sqrt((f[:, None, None] ** 2 * s).sum(axis=0) / ms)
+        r, cum = np.sqrt(ms), np.sqrt(np.cumsum(s, axis=0))
+    radial = np.sqrt((r**2).sum(axis=-1, keepdims=True))
+    return np.concatenate([r, radial], axis=-1), nu, cum
+
+
+def receptance(
+    model: FEModel,
+    mats,
+    modes: ModalResult | None,
+    frequencies: np.ndarray,
+    inputs: np.ndarray,
+    outputs: np.ndarray,
+    damping: Damping,
+) -> FRFResult:
+    """Receptance by modal superposition with residual (``modes`` given) or direct."""
+    if modes is None:
+        return frf_direct(model, mats, frequencies, inputs, outputs, damping)
+    return frf_modal(model, mats, modes, frequencies, inputs, outputs, damping, residual=True)
+
+
+def journal_response(
+    model: FEModel,
+    mats,
+    modes: ModalResult | None,
+    force: ForceSpectrum,
+    damping: Damping,
+    journals: tuple[str, ...],
+    quantities: tuple[str, ...] = QUANTITIES,
+) -> JournalResponse:
+    """Response PSD (or line spectrum), RMS, ν₀ and cumulative RMS of every journal."""
+    obs = [journal_observation(model, q, journals) for q in quantities]
+    dofs = np.array(sorted(set().union(*(set(o.dofs.tolist()) for o in obs))))
+    inputs = np.array([dof_index(model, p, d) for p, d in force.inputs])
+    frf = receptance(model, mats, modes, force.frequencies, inputs, dofs, damping)
+    pos = {int(d): i for i, d in enumerate(dofs)}
+    psd = []
+    for o in obs:
+        sub = FRFResult(frf.frequencies, frf.receptance[:, [pos[int(d)] for d in o.dofs]],
+                        (), frf.inputs, frf.method)  # fmt: skip
+        psd.append(response_psd(o.transfer(sub), force.cross).reshape(-1, len(journals), 2))
+    s = np.stack(psd)
+    stats = [_statistics(force.kind, force.frequencies, si) for si in s]
+    r, nu, cum = (np.stack(x) for x in zip(*stats))
+    return JournalResponse(force.load_case, force.kind, force.frequencies, journals,
+                           tuple(quantities), s, r, nu, cum)  # fmt: skip
