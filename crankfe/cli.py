@@ -227,5 +227,7 @@ def main() -> None:
     app()
 
 
+from crankfe import cli_frf  # noqa: E402,F401
+
 if __name__ == "__main__":
     main()

@@ -1,0 +1,209 @@
+"""Commands ``frf``, ``correlate``, ``update`` and ``plot`` (registered on :data:`crankfe.cli.app`).
+
+Heavy modules are imported inside the commands (``crankfe --help`` stays fast).
+Exit codes as everywhere: 0 success, 2 bad input (one line, nothing written), 1 analysis failure.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated
+
+import typer
+
+from crankfe.cli import (
+    EXIT_ANALYSIS,
+    EXIT_INPUT,
+    CaseArg,
+    OutOpt,
+    ResultsArg,
+    _build,
+    _console,
+    _fail,
+    _load,
+    app,
+)
+
+if TYPE_CHECKING:
+    from crankfe.core.modal import ModalResult
+    from crankfe.core.model import FEModel
+    from crankfe.io.case import Case
+    from crankfe.io.testdata import TestData
+
+TestOpt = Annotated[Path, typer.Option("--test", "-t", help="Test data: .yaml, .csv, .uff/.unv.")]
+NoPlots = Annotated[bool, typer.Option("--no-plots", help="Skip the PNG/SVG figures.")]
+
+
+def _solve(case: Case, model: FEModel, n_modes: int | None = None) -> ModalResult:
+    from crankfe.core.modal import AnalysisError, ModalSettings, solve_modes
+
+    settings = case.modal if n_modes is None else ModalSettings(n_modes, None, case.modal.rigid_tol)
+    try:
+        return solve_modes(model, settings, free=case.free)
+    except (AnalysisError, RuntimeError, ArithmeticError) as exc:
+        _fail(f"{case.path}: analysis failed: {exc}", EXIT_ANALYSIS)
+
+
+@app.command()
+def frf(
+    case_file: CaseArg,
+    out: OutOpt = Path("results"),
+    method: Annotated[
+        str | None, typer.Option(help="modal | direct | auto (default: the case's frf.method).")
+    ] = None,
+    uff: Annotated[
+        bool, typer.Option("--uff", help="Also write <case>_frf.uff (55 + 58).")
+    ] = False,
+    no_plots: NoPlots = False,
+) -> None:
+    """Frequency responses: OUT/<case>_frf.h5 (/frf), _frf.csv, plots (in-plane, out-plane)."""
+    if method not in (None, "auto", "modal", "direct"):
+        _fail(f"--method: must be modal, direct or auto, got {method!r}", EXIT_INPUT)
+    case = _load(case_file)
+    model = _build(case)
+    from crankfe.io.case import CaseError
+    from crankfe.io.results_frf import write_frf_outputs
+    from crankfe.studies.frf import run_frf
+
+    try:
+        study = run_frf(case, model, method)
+    except CaseError as exc:
+        _fail(str(exc), EXIT_INPUT)
+    except ValueError as exc:
+        _fail(f"{case_file}: {exc}", EXIT_INPUT)
+    files = write_frf_outputs(out, case, model, study)
+    con = _console()
+    con.print(
+        f"FRF {study.method} ({study.method_reason}); {study.frf.frequencies.size} "
+        f"frequencies, {len(study.frf.outputs)} outputs × {len(study.frf.inputs)} inputs"
+    )
+    written = [files.h5, files.csv]
+    if uff:
+        written.append(_write_frf_uff(out / f"{case.name}_frf.uff", model, study))
+    if not no_plots:
+        written += _draw_result(files.h5, out)
+    for p in written:
+        con.print(f"wrote {p}", soft_wrap=True)
+
+
+def _write_frf_uff(path: Path, model: FEModel, study: object) -> Path:
+    """UFF 2411 (all named points), 55 (modes at the outputs), 58 (accelerance, input 1)."""
+    import numpy as np
+
+    from crankfe.io.testdata import MeasuredFRF, write_uff
+
+    r = study.frf  # type: ignore[attr-defined]
+    pts = {p.name: np.asarray(model.nodes)[p.node] for p in model.named_points}
+    acc = MeasuredFRF(r.frequencies, r.accelerance[:, :, 0], r.outputs, r.inputs[0], "accelerance")
+    modes = study.modes  # type: ignore[attr-defined]
+    write_uff(path, pts, r.outputs, modes.frequencies, _shapes_at(study), acc)
+    return path
+
+
+def _shapes_at(study: object):  # type: ignore[no-untyped-def]
+    """FE mode shapes at the FRF output DOF (rows of study.frf.outputs)."""
+    import numpy as np
+
+    from crankfe.core.model import DOF_NAMES
+
+    nodes = dict(zip(study.points, study.point_nodes))  # type: ignore[attr-defined]
+    rows = [
+        6 * nodes[lab.split(":")[0]] + DOF_NAMES.index(lab.split(":")[1])
+        for lab in study.frf.outputs
+    ]  # type: ignore[attr-defined]
+    return np.asarray(study.modes.shapes)[rows]  # type: ignore[attr-defined]
+
+
+def _draw_result(h5: Path, out: Path) -> list[Path]:
+    from crankfe.studies.drawing import draw_result
+
+    return draw_result(h5, out)
+
+
+@app.command()
+def plot(
+    results_file: ResultsArg,
+    out: Annotated[
+        Path | None,
+        typer.Option("--out", "-o", help="Output directory (default: next to the file)."),
+    ] = None,
+) -> None:
+    """Redraw the figures (mode shapes; FRFs if present) from a result file."""
+    if not results_file.is_file():
+        _fail(f"{results_file}:0: (file): no such file", EXIT_INPUT)
+    try:
+        paths = _draw_result(results_file, out or results_file.parent)
+    except (OSError, KeyError) as exc:
+        _fail(f"{results_file}:0: (file): not a crankfe result file ({exc})", EXIT_INPUT)
+    con = _console()
+    for p in paths:
+        con.print(f"wrote {p}", soft_wrap=True)
+
+
+def _read_test(case: Case, model: FEModel, path: Path) -> TestData:
+    import numpy as np
+
+    from crankfe.io.case import CaseError
+    from crankfe.io.testdata import read_test
+
+    pts = {p.name: np.asarray(model.nodes)[p.node] for p in model.named_points}
+    try:
+        return read_test(path, pts)
+    except CaseError as exc:
+        _fail(str(exc), EXIT_INPUT)
+
+
+@app.command()
+def correlate(
+    case_file: CaseArg, test: TestOpt, out: OutOpt = Path("results"), no_plots: NoPlots = False
+) -> None:
+    """Test/analysis correlation: Table-1 view, MAC and pairing; modes identified from FRFs."""
+    case = _load(case_file)
+    model = _build(case)
+    data = _read_test(case, model, test)
+    from crankfe.io.case import CaseError
+    from crankfe.studies.correlate_run import run_correlation, write_correlation
+
+    modes = _solve(case, model, max(case.modal.n_modes or 10, 2 * max(data.n_modes, 10)))
+    try:
+        res = run_correlation(model, modes, data, str(test))
+    except CaseError as exc:
+        _fail(str(exc), EXIT_INPUT)
+    for line in res.notes:
+        typer.echo(line)
+    paths = write_correlation(out, case.name, res, plots=not no_plots)
+    _console().print(res.table_markdown)
+    for p in paths:
+        _console().print(f"wrote {p}", soft_wrap=True)
+
+
+@app.command()
+def update(
+    case_file: CaseArg,
+    test: TestOpt,
+    param: Annotated[
+        list[str],
+        typer.Option(
+            "--param", "-p", help="Case key to adjust, e.g. crankshaft.webs.thickness[=0.8x:1.2x]."
+        ),
+    ],
+    out: OutOpt = Path("results"),
+    max_evals: Annotated[int, typer.Option(help="Limit on model evaluations.")] = 12,
+) -> None:
+    """Update case parameters to the test frequencies; writes <case>_updated.yaml + table."""
+    case = _load(case_file)
+    model = _build(case)
+    data = _read_test(case, model, test)
+    from crankfe.io.case import CaseError
+    from crankfe.studies.update import check_params, run_update
+    from crankfe.studies.update_report import report, write_update
+
+    try:
+        params = check_params(case, param)
+        res = run_update(case, params, data, max_nfev=max_evals, log=typer.echo)
+    except CaseError as exc:
+        _fail(str(exc), EXIT_INPUT)
+    text = report(case, res)
+    typer.echo(text)
+    for p in write_update(out, case, res, text):
+        _console().print(f"wrote {p}", soft_wrap=True)

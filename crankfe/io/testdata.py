@@ -1,0 +1,234 @@
+"""Measured (test) data: natural frequencies, families, mode shapes, FRFs.
+
+Formats (see docs/frf-and-correlation.md):
+
+* YAML: ``modes: [{mode, frequency, family?, damping?, shape?: {uy: {M01: 1.0, …}}}]``;
+* CSV: columns ``mode, frequency_Hz[, family][, damping][, <point>:<dir> …]``;
+* UFF (.uff/.unv): dataset 55 mode shapes, dataset 58 FRFs, with node coordinates
+  from dataset 15 or 2411 mapped onto crankfe's named points (nearest point within
+  ``tol``; coordinates in metres).  Also :func:`write_uff` to export crankfe's modes
+  and FRFs (2411 nodes = the named points, 55 shapes, 58 FRFs).
+
+Every input problem is a one-line :class:`~crankfe.io.errors.CaseError`.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .errors import CaseError
+from .units import FREQUENCY as _FREQ
+from .units import UnitError, to_si
+
+__all__ = ["MeasuredFRF", "TestData", "read_test", "write_uff"]
+
+FAMILIES = ("in-plane", "out-plane", "mixed")
+_DIRS = ("ux", "uy", "uz", "rx", "ry", "rz")
+
+
+@dataclass(frozen=True)
+class MeasuredFRF:
+    """Measured FRFs H[f, out] for one input; kind: accelerance, mobility or receptance."""
+
+    frequencies: np.ndarray
+    H: np.ndarray
+    outputs: tuple[str, ...]
+    input: str
+    kind: str
+
+
+@dataclass(frozen=True)
+class TestData:
+    """Test modes; shapes[dof, mode] at ``dofs`` ("point:dir"), NaN where not measured."""
+
+    source: str
+    frequencies: np.ndarray
+    families: tuple[str | None, ...]
+    damping: np.ndarray
+    dofs: tuple[str, ...] = ()
+    shapes: np.ndarray | None = None
+    frf: MeasuredFRF | None = None
+
+    @property
+    def n_modes(self) -> int:
+        return int(self.frequencies.size)
+
+
+def _err(path: Path, line: int, key: str, msg: str) -> CaseError:
+    return CaseError(str(path), line, key, msg)
+
+
+def read_test(
+    path: str | Path, points: dict[str, np.ndarray] | None = None, tol: float = 0.005
+) -> TestData:
+    """Read a test file by extension (.yaml/.yml, .csv, .uff/.unv).
+
+    points: name → xyz [m] of the model's named points (needed for UFF node mapping).
+    """
+    p = Path(path)
+    if not p.is_file():
+        raise _err(p, 0, "(file)", "no such file")
+    ext = p.suffix.lower()
+    if ext in (".yaml", ".yml"):
+        return _read_yaml(p)
+    if ext == ".csv":
+        return _read_csv(p)
+    if ext in (".uff", ".unv"):
+        from .testdata_uff import read_uff
+
+        return read_uff(p, points or {}, tol)
+    raise _err(p, 0, "(file)", f"unknown test file type {ext!r}: use .yaml, .csv, .uff or .unv")
+
+
+def _frequency(p: Path, line: int, key: str, value: object) -> float:
+    try:
+        f = to_si(value, _FREQ)
+    except (UnitError, ValueError, TypeError) as exc:
+        raise _err(p, line, key, str(exc)) from None
+    if not f > 0:
+        raise _err(p, line, key, f"must be positive, got {value!r}")
+    return f
+
+
+def _family(p: Path, line: int, key: str, value: object) -> str | None:
+    if value in (None, ""):
+        return None
+    if value not in FAMILIES:
+        raise _err(p, line, key, f"must be one of {', '.join(FAMILIES)}, got {value!r}")
+    return str(value)
+
+
+def _damping(p: Path, line: int, key: str, value: object) -> float:
+    if value in (None, ""):
+        return float("nan")
+    try:
+        z = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise _err(p, line, key, f"expected a damping ratio, got {value!r}") from None
+    if not 0 <= z < 1:
+        raise _err(p, line, key, f"damping ratio must be in [0, 1), got {value!r}")
+    return z
+
+
+def _check_order(p: Path, freqs: list[float], lines: list[int], key: str) -> None:
+    for k in range(1, len(freqs)):
+        if freqs[k] <= freqs[k - 1]:
+            raise _err(p, lines[k], key, "test frequencies must increase from mode to mode")
+
+
+def _read_yaml(p: Path) -> TestData:
+    from .yamlsrc import load_source
+
+    src = load_source(p)
+    data = src.data
+    if not isinstance(data, dict) or not isinstance(data.get("modes"), list) or not data["modes"]:
+        raise src.error(("modes",), "a test file needs a non-empty list 'modes'")
+    unknown = set(data) - {"source", "description", "modes"}
+    if unknown:
+        raise src.error((sorted(unknown)[0],), f"unknown key {sorted(unknown)[0]!r}")
+    freqs, fams, damp, lines, shape_maps = [], [], [], [], []
+    for i, m in enumerate(data["modes"]):
+        base = ("modes", i)
+        if not isinstance(m, dict) or "frequency" not in m:
+            raise src.error(base, "each mode needs at least 'frequency'")
+        bad = set(m) - {"mode", "frequency", "family", "damping", "shape"}
+        if bad:
+            k = sorted(bad)[0]
+            raise src.error((*base, k), f"unknown key {k!r}")
+        line = src.line_of((*base, "frequency"))
+        freqs.append(_frequency(p, line, src.display((*base, "frequency")), m["frequency"]))
+        fams.append(
+            _family(
+                p, src.line_of((*base, "family")), src.display((*base, "family")), m.get("family")
+            )
+        )
+        damp.append(_damping(p, line, src.display((*base, "damping")), m.get("damping")))
+        lines.append(line)
+        shape_maps.append(_shape_map(src, (*base, "shape"), m.get("shape")))
+    _check_order(p, freqs, lines, "modes")
+    dofs, shapes = _assemble_shapes(shape_maps)
+    return TestData(
+        str(data.get("source", p.name)), np.array(freqs), tuple(fams), np.array(damp), dofs, shapes
+    )
+
+
+def _shape_map(src, path: tuple, value: object) -> dict[str, float]:  # type: ignore[no-untyped-def]
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        raise src.error(path, "shape must map a direction to {point: value}")
+    out: dict[str, float] = {}
+    for d, vals in value.items():
+        if d not in _DIRS or not isinstance(vals, dict):
+            raise src.error((*path, d), f"shape keys are directions {', '.join(_DIRS)}")
+        for name, v in vals.items():
+            if not isinstance(v, (int, float)):
+                raise src.error((*path, d, name), f"expected a number, got {v!r}")
+            out[f"{name}:{d}"] = float(v)
+    return out
+
+
+def _assemble_shapes(maps: list[dict[str, float]]) -> tuple[tuple[str, ...], np.ndarray | None]:
+    dofs = tuple(dict.fromkeys(k for m in maps for k in m))
+    if not dofs:
+        return (), None
+    shapes = np.full((len(dofs), len(maps)), np.nan)
+    for j, m in enumerate(maps):
+        for k, v in m.items():
+            shapes[dofs.index(k), j] = v
+    return dofs, shapes
+
+
+def _read_csv(p: Path) -> TestData:
+    with p.open(newline="", encoding="utf-8") as fh:
+        rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
+    if len(rows) < 2:
+        raise _err(p, 1, "(file)", "a CSV test file needs a header and at least one mode")
+    head = [h.strip() for h in rows[0]]
+    if "frequency_Hz" not in head:
+        raise _err(p, 1, "frequency_Hz", "missing column 'frequency_Hz'")
+    known = {"mode", "frequency_Hz", "family", "damping"}
+    shape_cols = [h for h in head if h not in known]
+    for h in shape_cols:
+        if ":" not in h or h.split(":")[1] not in _DIRS:
+            raise _err(p, 1, h, "unknown column: shape columns are named <point>:<ux|uy|…>")
+    freqs, fams, damp, lines = [], [], [], []
+    shapes = np.full((len(shape_cols), len(rows) - 1), np.nan)
+    for j, r in enumerate(rows[1:]):
+        line = j + 2
+        if len(r) != len(head):
+            raise _err(p, line, "(row)", f"{len(r)} values for {len(head)} columns")
+        v = dict(zip(head, (c.strip() for c in r), strict=True))
+        freqs.append(_frequency(p, line, "frequency_Hz", v["frequency_Hz"]))
+        fams.append(_family(p, line, "family", v.get("family")))
+        damp.append(_damping(p, line, "damping", v.get("damping")))
+        lines.append(line)
+        for k, h in enumerate(shape_cols):
+            shapes[k, j] = float(v[h]) if v[h] else np.nan
+    _check_order(p, freqs, lines, "frequency_Hz")
+    return TestData(
+        p.name,
+        np.array(freqs),
+        tuple(fams),
+        np.array(damp),
+        tuple(shape_cols),
+        shapes if shape_cols else None,
+    )
+
+
+def write_uff(
+    path: str | Path,
+    points: dict[str, np.ndarray],
+    dofs: tuple[str, ...],
+    frequencies: np.ndarray,
+    shapes: np.ndarray | None = None,
+    frf: MeasuredFRF | None = None,
+) -> None:
+    """Export: 2411 nodes (named points, numbered 1…), 55 real mode shapes, 58 FRFs."""
+    from .testdata_uff import write_uff as _write
+
+    _write(path, points, dofs, frequencies, shapes, frf)

@@ -1,0 +1,166 @@
+"""The ``crankfe correlate`` run: test data → (identified) test modes → pairs, MAC, files."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from crankfe.core.frf import Damping, dof_index
+from crankfe.core.modal import ModalResult
+from crankfe.core.model import FEModel
+from crankfe.io.errors import CaseError
+from crankfe.io.testdata import TestData
+
+from .correlate import Pair, correlate, identify_modes, poles_to_test
+
+__all__ = ["CorrelationResult", "run_correlation", "table_markdown", "write_correlation"]
+
+
+@dataclass(frozen=True)
+class CorrelationResult:
+    """Pairs, MAC (analysis × test) or None, the test modes used, notes, sim FRF for overlay."""
+
+    pairs: tuple[Pair, ...]
+    mac: np.ndarray | None
+    test: TestData
+    modes: ModalResult
+    notes: tuple[str, ...]
+    sim_frf: np.ndarray | None
+    table_markdown: str
+
+
+def shapes_at(model: FEModel, modes: ModalResult, dofs: tuple[str, ...], file: str) -> np.ndarray:
+    """Analysis shapes at test DOF "point:dir" (CaseError for an unknown point)."""
+    rows = []
+    for d in dofs:
+        name, _, direction = d.partition(":")
+        try:
+            rows.append(dof_index(model, name, direction))
+        except KeyError:
+            raise CaseError(
+                file, 0, d, f"test DOF on {name!r}, which is not a crankfe point"
+            ) from None
+    return np.asarray(modes.shapes)[rows]
+
+
+def run_correlation(
+    model: FEModel, modes: ModalResult, test: TestData, file: str
+) -> CorrelationResult:
+    """Identify modes from FRFs if the test has no modes, then pair and build the table."""
+    notes: list[str] = []
+    sim_frf = None
+    if test.frf is not None:
+        sim_frf = _sim_frf(model, modes, test)
+    if test.n_modes == 0 and test.frf is not None:
+        f_lo, f_hi = test.frf.frequencies[[0, -1]]
+        seeds = modes.frequencies[(modes.frequencies > f_lo) & (modes.frequencies < f_hi)]
+        test = poles_to_test(identify_modes(test.frf, seeds), test.frf, test.source)
+        notes.append(
+            f"identified {test.n_modes} modes from {len(test.frf.outputs)} FRFs "
+            f"({seeds.size} FE seeds in the band)"
+        )
+        if test.n_modes < seeds.size:
+            notes.append(f"{seeds.size - test.n_modes} FE modes have no clear test peak (missing)")
+    if test.n_modes == 0:
+        raise CaseError(file, 0, "(test)", "no test modes found")
+    phi = shapes_at(model, modes, test.dofs, file) if test.shapes is not None else None
+    pairs, mac = correlate(modes.frequencies, modes.families, phi, test)
+    for p in pairs:
+        if np.isfinite(p.mac) and p.mac < 0.5:
+            notes.append(f"test mode {p.test_mode}: best MAC only {p.mac:.2f} (doubtful pair)")
+    table = table_markdown(pairs, test)
+    return CorrelationResult(tuple(pairs), mac, test, modes, tuple(notes), sim_frf, table)
+
+
+def _sim_frf(model: FEModel, modes: ModalResult, test: TestData) -> np.ndarray:
+    """Analysis FRF of the test's kind at the test DOF (modal, 0.5 % damping, no residual)."""
+    from crankfe.core.assembly import assemble
+    from crankfe.core.frf import frf_modal
+
+    frf = test.frf
+    assert frf is not None
+    name, _, d = frf.input.partition(":")
+    inp = np.array([dof_index(model, name, d)])
+    outs = np.array([dof_index(model, *o.split(":")) for o in frf.outputs])
+    res = frf_modal(
+        model,
+        assemble(model),
+        modes,
+        frf.frequencies,
+        inp,
+        outs,
+        Damping(modal_ratio=0.005),
+        residual=False,
+    )
+    return getattr(res, frf.kind)[:, :, 0]
+
+
+def table_markdown(pairs: list[Pair], test: TestData) -> str:
+    """The Table-1 view: mode, family, simulation Hz, experiment Hz, error %, MAC."""
+    lines = [
+        f"Correlation with {test.source}",
+        "",
+        "| test mode | crankfe mode | family | crankfe Hz | test Hz | error % | MAC |",
+        "|---:|---:|---|---:|---:|---:|---:|",
+    ]
+    for p in pairs:
+        mac = f"{p.mac:.3f}" if np.isfinite(p.mac) else "–"
+        lines.append(
+            f"| {p.test_mode} | {p.sim_mode} | {p.family} | {p.sim_hz:.1f} | "
+            f"{p.exp_hz:.1f} | {p.error_pct:+.2f} | {mac} |"
+        )
+    err = np.array([p.error_pct for p in pairs])
+    lines += [
+        "",
+        f"mean |error| {np.mean(np.abs(err)):.2f} %, worst {err[np.argmax(np.abs(err))]:+.2f} %",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def write_correlation(
+    out: str | Path, name: str, res: CorrelationResult, plots: bool
+) -> list[Path]:
+    """``<name>_correlation.md`` and ``.csv``; MAC and FRF-overlay figures if available."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    md, csv = out / f"{name}_correlation.md", out / f"{name}_correlation.csv"
+    md.write_text(res.table_markdown, encoding="utf-8")
+    rows = ["test_mode,sim_mode,family,sim_Hz,test_Hz,error_pct,mac"]
+    rows += [
+        f"{p.test_mode},{p.sim_mode},{p.family},{p.sim_hz:.6f},{p.exp_hz:.6f},"
+        f"{p.error_pct:.6f},{p.mac:.6f}"
+        for p in res.pairs
+    ]
+    csv.write_text("\n".join(rows) + "\n", encoding="utf-8")
+    written = [md, csv]
+    if plots:
+        written += _figures(out, name, res)
+    return written
+
+
+def _figures(out: Path, name: str, res: CorrelationResult) -> list[Path]:
+    from crankfe import plots
+
+    written: list[Path] = []
+    if res.mac is not None:
+        n = min(res.mac.shape[0], max(p.sim_mode for p in res.pairs) + 2)
+        fig = plots.plot_mac(
+            res.mac[:n],
+            [f"{j + 1}: {f:.0f} Hz" for j, f in enumerate(res.modes.frequencies[:n])],
+            [f"{j + 1}: {f:.0f} Hz" for j, f in enumerate(res.test.frequencies)],
+        )
+        written += plots.save(fig, out / f"{name}_mac")
+    frf = res.test.frf
+    if frf is not None and res.sim_frf is not None:
+        k = min(6, len(frf.outputs))
+        fig = plots.plot_frf_set(
+            frf.frequencies,
+            res.sim_frf[:, :k],
+            frf.outputs[:k],
+            f"{name}: crankfe (solid) vs test (dashed), input {frf.input}",
+            test=(frf.frequencies, frf.H[:, :k], frf.outputs[:k]),
+        )
+        written += plots.save(fig, out / f"{name}_frf_overlay")
+    return written

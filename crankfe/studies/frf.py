@@ -1,0 +1,133 @@
+"""The frequency-response study of a case: DOF selection, method choice, FRFs.
+
+Excitation and outputs come from the case's ``frf:`` section (default: force at the
+nose in y and in z — the free front end, an antinode of every free-free bending
+mode — responses at every measurement point in ux, uy, uz).  For a planar crank the
+two excitations separate the paper's Fig. 5 sets: in-plane = uy responses to the y
+force, out-plane = uz responses to the z force.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from crankfe.core.assembly import SystemMatrices, assemble
+from crankfe.core.frf import Damping, FRFResult, dof_index, frf_direct, frf_modal
+from crankfe.core.modal import ModalResult, ModalSettings, solve_modes
+from crankfe.core.model import FEModel
+from crankfe.io.case import Case, CaseError
+from crankfe.io.schema_frf import FRFSettings
+
+__all__ = ["FRFStudy", "choose_method", "plane_set", "run_frf", "select_dofs"]
+
+
+@dataclass(frozen=True)
+class FRFStudy:
+    """FRFs of a case plus what produced them.
+
+    points/directions: output point names and directions, outputs ordered point-major
+    (``out = i_point * n_dir + i_dir``); xyz: (n_points, 3) their coordinates [m].
+    """
+
+    frf: FRFResult
+    method: str
+    method_reason: str
+    damping: Damping
+    modes: ModalResult
+    points: tuple[str, ...]
+    directions: tuple[str, ...]
+    xyz: np.ndarray
+    residual: bool
+    point_nodes: tuple[int, ...] = ()
+
+
+def select_dofs(
+    case: Case, model: FEModel, s: FRFSettings
+) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
+    """(input DOF, output DOF, output point names); unknown names are CaseErrors."""
+    names = {p.name for p in model.named_points}
+    known = ", ".join(p.name for p in model.named_points)
+    for i, e in enumerate(s.excitation):
+        if e.point not in names:
+            raise _err(
+                case, ("frf", "excitation", i, "point"), f"no point {e.point!r}; known: {known}"
+            )
+    if s.outputs is None:
+        points = tuple(p.name for p in model.named_points if p.kind == "measurement")
+    else:
+        for i, name in enumerate(s.outputs):
+            if name not in names:
+                raise _err(case, ("frf", "outputs", i), f"no point {name!r}; known: {known}")
+        points = s.outputs
+    inputs = np.array([dof_index(model, e.point, e.direction) for e in s.excitation])
+    outputs = np.array([dof_index(model, p, d) for p in points for d in s.directions])
+    return inputs, outputs, points
+
+
+def _err(case: Case, path: tuple[str | int, ...], message: str) -> CaseError:
+    return case.source.error(path, message)
+
+
+def choose_method(requested: str, damping: Damping, mats: SystemMatrices) -> tuple[str, str]:
+    """(method, reason).  auto: direct if discrete dashpots act (non-proportional), else modal.
+
+    Raises ValueError for direct with modal damping ratios (they have no matrix form).
+    """
+    has_modal = np.any(np.asarray(damping.modal_ratio, dtype=float) > 0)
+    dashpots = damping.discrete and mats.C.nnz > 0 and abs(mats.C).max() > 0
+    if requested == "direct" and has_modal:
+        raise ValueError(
+            "the direct method cannot use modal damping ratios (no matrix form); "
+            "use --method modal, or Rayleigh damping or a loss factor"
+        )
+    if requested != "auto":
+        return requested, "requested"
+    if dashpots and not has_modal:
+        return "direct", "discrete dashpots (non-proportional damping): exact direct solve"
+    if dashpots:
+        return "modal", "modal damping ratios given; dashpots as diagonal modal terms (approx.)"
+    return "modal", "proportional damping: modal superposition with residual flexibility"
+
+
+def run_frf(case: Case, model: FEModel, method: str | None = None) -> FRFStudy:
+    """Modes up to ``modes_up_to × f_max``, then the FRFs by the chosen method."""
+    s = case.frf if method is None else replace(case.frf, method=method)
+    inputs, outputs, points = select_dofs(case, model, s)
+    mats = assemble(model)
+    used, reason = choose_method(s.method, case.damping, mats)
+    settings = ModalSettings(
+        n_modes=None, f_max=s.modes_up_to * s.f_max, rigid_tol=case.modal.rigid_tol
+    )
+    modes = solve_modes(model, settings, free=case.free)
+    f = s.frequencies()
+    if used == "direct":
+        res = frf_direct(model, mats, f, inputs, outputs, case.damping)
+    else:
+        res = frf_modal(model, mats, modes, f, inputs, outputs, case.damping, residual=s.residual)
+    # label by the names asked for (the core labels a node by its first named point)
+    res = replace(
+        res,
+        outputs=tuple(f"{p}:{d}" for p in points for d in s.directions),
+        inputs=tuple(f"{e.point}:{e.direction}" for e in s.excitation),
+    )
+    xyz = np.asarray(model.nodes)[[model.point(p).node for p in points]]
+    nodes = tuple(model.point(p).node for p in points)
+    return FRFStudy(
+        res, used, reason, case.damping, modes, points, s.directions, xyz, s.residual, nodes
+    )
+
+
+def plane_set(study: FRFStudy, direction: str) -> tuple[int, np.ndarray] | None:
+    """(input column, output rows) of the responses in ``direction`` to a force in it.
+
+    ``uy`` is the paper's in-plane set (Fig. 5a/b), ``uz`` the out-plane set (5c/d);
+    None if there is no excitation or no output in that direction.
+    """
+    col = next((i for i, lab in enumerate(study.frf.inputs) if lab.endswith(":" + direction)), None)
+    if col is None or direction not in study.directions:
+        return None
+    k = study.directions.index(direction)
+    rows = np.arange(len(study.points)) * len(study.directions) + k
+    return col, rows
