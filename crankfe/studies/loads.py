@@ -235,12 +235,16 @@ def pressure_orders(exc: HarmonicExcitation) -> tuple[np.ndarray, np.ndarray]:
     """(orders, one-sided complex amplitudes [Pa]) of p(θ) over 720°, orders 0.5 … max.
 
     p(θ) = p̄ + Re Σ_k A_k e^{i k θ/2}, A_k = 2 c_k with c_k the discrete Fourier
-    coefficients of the trace sampled on ``samples`` equal steps (periodic linear
-    interpolation of the given points).  The mean p̄ (order 0, static) is left out.
+    coefficients of the trace: its own samples when they are equally spaced over 0…720°
+    (exact for a band-limited trace), else ``samples`` points of its periodic linear
+    interpolation.  The mean p̄ (order 0, static) is left out.
     """
-    theta = np.arange(exc.samples) * 720.0 / exc.samples
-    p = np.interp(theta, np.asarray(exc.crank_angle), np.asarray(exc.pressure), period=720.0)
-    c = np.fft.rfft(p) / exc.samples
+    a, p = np.asarray(exc.crank_angle, dtype=float), np.asarray(exc.pressure, dtype=float)
+    uniform = np.allclose(a, np.arange(a.size) * 720.0 / a.size, rtol=0, atol=1e-9)
+    if not uniform or a.size < 4 * exc.max_order + 2:  # else the samples are used as they are
+        theta = np.arange(exc.samples) * 720.0 / exc.samples
+        p = np.interp(theta, a, p, period=720.0)
+    c = np.fft.rfft(p) / p.size
     k = np.arange(1, round(2 * exc.max_order) + 1)
     return k / 2.0, 2.0 * c[k]
 
