@@ -135,33 +135,41 @@ def _fit_band(frf: MeasuredFRF, band: np.ndarray, f0: float) -> Pole:
     return Pole(float(sol.x[0]), float(sol.x[1]), coef[0] * scale, f0)
 
 
+def _valleys(s: np.ndarray, k: int, lo: int, hi: int) -> np.ndarray:
+    """Indices from the valley left of peak k to the valley right of it, within [lo, hi]."""
+    i, j = k, k
+    while i > lo and s[i - 1] < s[i]:
+        i -= 1
+    while j < hi and s[j + 1] < s[j]:
+        j += 1
+    return np.arange(i, j + 1)
+
+
 def identify_modes(
     frf: MeasuredFRF, seeds_hz: np.ndarray, half_width: float = 0.08, prominence: float = 3.0
 ) -> list[Pole]:
     """Identify a pole near each FE seed inside the measured band.
 
-    The peak of the summed |H| within ±half_width·seed (after shifting to the
-    test peak) is fitted; a seed without a peak ``prominence`` × the band median is
-    skipped (missing pole), and poles closer than 2 ζ f to an earlier one are dropped
-    (duplicates: two seeds on one peak).
+    The highest peak of the summed |H| within ±half_width·seed is fitted between the
+    valleys on either side of it (which keeps neighbouring modes out).  A seed without a
+    peak ``prominence`` × the window median is skipped (missing pole); a pole closer
+    than 2 ζ f to one already found is dropped (duplicate: two seeds on one peak).
     """
     f, s = frf.frequencies, np.sum(np.abs(frf.H), axis=1)
-    seeds = np.sort(seeds_hz)
-    mids = np.concatenate([[0.0], 0.5 * (seeds[1:] + seeds[:-1]), [np.inf]])
     poles: list[Pole] = []
-    for n, f0 in enumerate(seeds):
-        lo, hi = max(mids[n], (1 - half_width) * f0), min(mids[n + 1], (1 + half_width) * f0)
-        band = np.flatnonzero((f >= lo) & (f <= hi))
-        if band.size < 8:
+    for f0 in np.sort(seeds_hz):
+        window = np.flatnonzero(np.abs(f - f0) <= half_width * f0)
+        if window.size < 8:
             continue
-        k = band[np.argmax(s[band])]
-        if s[k] < prominence * np.median(s[band]) or k in (band[0], band[-1]):
+        k = window[np.argmax(s[window])]
+        if s[k] < prominence * np.median(s[window]) or k in (window[0], window[-1]):
+            continue
+        band = _valleys(s, k, window[0], window[-1])
+        if band.size < 5:
             continue
         pole = _fit_band(frf, band, float(f[k]))
-        if any(
-            abs(pole.frequency - q.frequency) < 2 * max(q.damping, 1e-3) * q.frequency
-            for q in poles
-        ):
+        tol = [2 * max(q.damping, 1e-3) * q.frequency for q in poles]
+        if any(abs(pole.frequency - q.frequency) < t for q, t in zip(poles, tol)):
             continue
         poles.append(pole)
     return sorted(poles, key=lambda q: q.frequency)

@@ -185,7 +185,23 @@ def run_update(
 
 
 def check_params(case: Case, specs: list[str]) -> tuple[Parameter, ...]:
-    """Parse ``--param`` values (CaseError on a bad key)."""
+    """Parse ``--param`` values; every bound must give a valid case (CaseError otherwise)."""
     if not specs:
         raise CaseError(str(case.path), 0, "--param", "give at least one --param KEY")
-    return tuple(parameter(case, s) for s in specs)
+    params = tuple(parameter(case, s) for s in specs)
+    with tempfile.TemporaryDirectory() as td:
+        path = Path(td) / case.path.name
+        for k, p in enumerate(params):
+            for bound in (p.lower, p.upper):
+                x = np.array([q.p0 for q in params])
+                x[k] = bound
+                path.write_text(case_with(case, params, x), encoding="utf-8")
+                try:
+                    load_case(path)
+                except CaseError as exc:
+                    raise case.source.error(
+                        tuple(p.key.split(".")),
+                        f"--param {p.key}: the bound {bound:.6g} gives an invalid case "
+                        f"({exc.message}); narrow it with {p.key}=LO:HI",
+                    ) from None
+    return params

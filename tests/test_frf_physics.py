@@ -1,0 +1,144 @@
+"""FRF physics: closed-form SDOF, direct vs modal, reciprocity, residual flexibility.
+
+References: the SDOF receptance H = 1/(k − ω²m + iωc) (viscous) and 1/(k(1 + iη) − ω²m)
+(hysteretic), Ewins, *Modal Testing* (2000) §2.2; Maxwell–Betti reciprocity for the
+symmetric K, C, M of a linear FE model.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from crankfe.core.assembly import assemble
+from crankfe.core.build import build_model
+from crankfe.core.frf import Damping, dof_index, frf_direct, frf_modal
+from crankfe.core.geometry import Material
+from crankfe.core.massprops import MassProperties
+from crankfe.core.modal import ModalResult, ModalSettings, solve_modes
+from crankfe.core.model import FEModel, NamedPoint, PointMass, Spring
+from crankfe.io.case import load_case
+
+CASES = Path(__file__).resolve().parent.parent / "cases"
+M, K, C = 2.5, 4.0e6, 40.0  # kg, N/m, N s/m: f_n = 201.3 Hz, ζ = c / (2√(km)) = 0.2 %
+
+
+def sdof_model() -> FEModel:
+    """One node: mass M, springs K to ground in x, y, z; dashpot C in y."""
+    pm = PointMass("m", 0, M, np.diag([1e-3, 1e-3, 1e-3]), np.zeros(3))
+    springs = tuple(
+        Spring(f"k{d}", 0, np.zeros(3), -1, np.zeros(3), np.eye(3)[d], K, C if d == 1 else 0.0)
+        for d in range(3)
+    )
+    return FEModel(Material(210e9, 0.3, 7850.0), np.zeros((1, 3)), np.zeros((0, 2), int),
+                   np.zeros(0, int), np.zeros((0, 3)), (), (), (pm,), springs,
+                   (NamedPoint("A", 0, "measurement"),), planar=True)  # fmt: skip
+
+
+def sdof_modes() -> ModalResult:
+    """The single y mode by hand: ω_n = √(K/M), φ = e_y/√M (mass-normalised)."""
+    phi = np.zeros((6, 1))
+    phi[1, 0] = 1.0 / np.sqrt(M)
+    mp = MassProperties(M, np.zeros(3), np.eye(3))
+    return ModalResult(np.array([np.sqrt(K / M) / (2 * np.pi)]), phi, ("in-plane",),
+                       np.zeros((1, 4)), np.zeros((1, 6)), np.zeros(0), np.zeros((6, 0)), 0.0, mp,
+                       False)  # fmt: skip
+
+
+F = np.linspace(5.0, 1000.0, 400)
+W = 2 * np.pi * F
+
+
+def test_sdof_direct_viscous_and_hysteretic_match_closed_form() -> None:
+    model = sdof_model()
+    mats, i = assemble(model), np.array([1])
+    h = frf_direct(model, mats, F, i, i, Damping()).receptance[:, 0, 0]
+    np.testing.assert_allclose(h, 1.0 / (K - W**2 * M + 1j * W * C), rtol=1e-10)
+    h = frf_direct(model, mats, F, i, i, Damping(loss_factor=0.03, discrete=False)).receptance
+    np.testing.assert_allclose(h[:, 0, 0], 1.0 / (K * 1.03j + K - 1j * K - W**2 * M + 0j * W),
+                               rtol=1e-10)  # fmt: skip
+
+
+def test_sdof_modal_matches_closed_form_and_mass_line() -> None:
+    model, modes = sdof_model(), sdof_modes()
+    mats, i = assemble(model), np.array([1])
+    zeta = 0.01
+    r = frf_modal(model, mats, modes, F, i, i, Damping(modal_ratio=zeta, discrete=False), False)
+    exact = 1.0 / (K - W**2 * M + 2j * zeta * np.sqrt(K * M) * W)
+    np.testing.assert_allclose(r.receptance[:, 0, 0], exact, rtol=1e-10)
+    # accelerance = −ω² H: above resonance it tends to the mass line 1/M (Ewins §2.3)
+    np.testing.assert_allclose(r.accelerance[:, 0, 0], -(W**2) * exact, rtol=1e-12)
+    far = frf_modal(model, mats, modes, np.array([2e5]), i, i, Damping(), False)
+    assert abs(far.accelerance[0, 0, 0]) == pytest.approx(1.0 / M, rel=1e-5)
+    # the dashpot as a modal term is exact for one DOF: ζ = C / (2 M ω_n)
+    r = frf_modal(model, mats, modes, F, i, i, Damping(), False)
+    np.testing.assert_allclose(r.receptance[:, 0, 0], 1 / (K - W**2 * M + 1j * W * C), rtol=1e-10)
+
+
+@pytest.fixture(scope="module")
+def reference():
+    case = load_case(CASES / "i4_reference.yaml")
+    model = build_model(case.crankshaft, case.supports, case.mesh, case.points)
+    mats = assemble(model)
+    modes = solve_modes(model, ModalSettings(None, 4000.0), free=True)
+    return model, mats, modes
+
+
+def _dofs(model: FEModel, names: list[str], dirs: str = "yz") -> np.ndarray:
+    return np.array([dof_index(model, n, d) for n in names for d in dirs])
+
+
+GRID = np.linspace(1.0, 2000.0, 667)
+RAYLEIGH = Damping(rayleigh=(20.0, 2e-7))  # ζ ≈ 0.5 % … 0.9 % over the band
+# free-free: α M would also damp the rigid-body modes in the direct method, which the
+# modal method keeps undamped, so the free comparison uses the stiffness part only
+BETA_ONLY = Damping(rayleigh=(0.0, 6e-7))
+
+
+def _rel(a: np.ndarray, b: np.ndarray) -> float:
+    """95th percentile over frequencies of |a − b|/|b|, on the in-family FRFs (y←y, z←z)."""
+    err = []
+    for i in range(b.shape[2]):
+        for o in range(b.shape[1]):
+            if (o - i) % 2 == 0:  # outputs and inputs alternate y, z
+                err.append(np.abs(a[:, o, i] - b[:, o, i]) / np.abs(b[:, o, i]))
+    return float(np.percentile(np.concatenate(err), 95))
+
+
+def test_modal_and_direct_agree_free_rayleigh(reference) -> None:
+    model, mats, modes = reference
+    inp, out = _dofs(model, ["nose"]), _dofs(model, ["nose", "J3", "P2", "flange"])
+    d = frf_direct(model, mats, GRID, inp, out, BETA_ONLY).receptance
+    m = frf_modal(model, mats, modes, GRID, inp, out, BETA_ONLY).receptance
+    assert _rel(m, d) < 5e-3
+    # residual flexibility of the modes above 4 kHz improves the agreement
+    m0 = frf_modal(model, mats, modes, GRID, inp, out, BETA_ONLY, residual=False).receptance
+    assert _rel(m, d) < 0.5 * _rel(m0, d)
+
+
+def test_reciprocity_direct_with_dashpots() -> None:
+    """H_ij = H_ji also for the installed case's non-proportional bearing dashpots."""
+    case = load_case(CASES / "i4_installed.yaml")
+    model = build_model(case.crankshaft, case.supports, case.mesh, case.points)
+    mats = assemble(model)
+    assert mats.C.nnz > 0
+    dofs = _dofs(model, ["nose", "J2", "P3"], "yz")
+    f = np.array([150.0, 700.0, 1500.0])
+    h = frf_direct(model, mats, f, dofs, dofs, Damping(loss_factor=0.01)).receptance
+    np.testing.assert_allclose(h, np.transpose(h, (0, 2, 1)), rtol=1e-8, atol=1e-12 * abs(h).max())
+
+
+def test_modal_and_direct_agree_installed_proportional() -> None:
+    """Installed case with the dashpots off and Rayleigh damping: both methods apply."""
+    case = load_case(CASES / "i4_installed.yaml")
+    model = build_model(case.crankshaft, case.supports, case.mesh, case.points)
+    mats = assemble(model)
+    modes = solve_modes(model, ModalSettings(None, 4000.0), free=False)
+    damping = replace(RAYLEIGH, discrete=False)
+    inp, out = _dofs(model, ["P1"], "y"), _dofs(model, ["J1", "J3", "P4"], "yz")
+    d = frf_direct(model, mats, GRID[::3], inp, out, damping).receptance
+    m = frf_modal(model, mats, modes, GRID[::3], inp, out, damping).receptance
+    assert _rel(m, d) < 5e-3
