@@ -63,3 +63,12 @@ boundary:
 
 analysis:
   f_max: 2000 Hz            # all modes below 2 kHz
+
+load_cases:                 # firing loads (paper §3.2, §5.2): `crankfe firing` / `crankfe run`
+  bore: 86 mm
+  gas_pressure: 60 bar      # F_g = π D² P_g / 4 = 34.85 kN
+  pin: 1                    # force at the first crank pin, as in the paper
+  excitation: {type: random, f_min: 1 Hz, f_max: 2000 Hz, df: 1 Hz}   # flat, F_g²/2 over the band
+  quantity: acceleration    # the RMS that ranks load cases and journals
+  compare_at: J2            # where Fig. 7 compares the load-case spectra
+  # cases: default LC1 vertical, LC2 lateral, LC3 both (correlated); see docs/firing-and-sweep.md

@@ -246,3 +246,73 @@ def _case(name: str, c: LoadCaseSpec, spec: LoadCasesSpec, p: float) -> ld.LoadC
         c.lateral_factor if c.lateral_factor is not None else spec.lateral_factor,
         c.correlation == "correlated",
     )  # fmt: skip
+
+
+# --- the sweep file (crankfe sweep) ---------------------------------------------------
+
+Delta = _quantity(u.LENGTH)
+SignedMass = _quantity(u.MASS)
+Inertia = _quantity(u.INERTIA)
+
+
+class ChangeSpec(_Strict):
+    """One counterweight modification on some webs (additive).
+
+    mass / centroid_radius: a counterweight piece added to each web (negative mass
+    removes material); counterweight_extent, thickness, width: added to the web's
+    dimensions (these re-condense the web: slow).
+    """
+
+    webs: Literal["all"] | list[Annotated[int, Field(ge=1)]] = "all"
+    mass: SignedMass = 0.0
+    centroid_radius: _quantity(u.LENGTH, "nonneg") | None = None  # type: ignore[valid-type]
+    counterweight_extent: Delta = 0.0
+    thickness: Delta = 0.0
+    width: Delta = 0.0
+
+    @model_validator(mode="after")
+    def _radius(self) -> ChangeSpec:
+        if self.mass != 0.0 and self.centroid_radius is None:
+            raise ValueError("a counterweight mass needs its centroid_radius")
+        return self
+
+
+class VariantSpec(_Strict):
+    """A named variant: modifications of the base case."""
+
+    name: str = Field(min_length=1)
+    description: str | None = None
+    change: list[ChangeSpec] = Field(default_factory=list)
+
+
+class GridSpec(_Strict):
+    """Every combination of the listed values (on the same webs)."""
+
+    webs: Literal["all"] | list[Annotated[int, Field(ge=1)]] = "all"
+    mass: list[SignedMass] = Field(default_factory=lambda: [0.0])
+    centroid_radius: list[_quantity(u.LENGTH, "nonneg")] | None = None  # type: ignore[valid-type]
+    counterweight_extent: list[Delta] = Field(default_factory=lambda: [0.0])
+
+
+class LimitsSpec(_Strict):
+    """Reject variants whose unbalance exceeds these limits."""
+
+    static_unbalance: (
+        _quantity(u.Dimension("static unbalance", (1, 1, 0, 0), "kg m"), "nonneg") | None
+    ) = None  # type: ignore[valid-type]  # noqa: E501
+    couple_unbalance: Inertia | None = None
+
+
+class SweepSpec(_Strict):
+    """A counterweight sweep (paper §5.4, Figs. 9–10)."""
+
+    name: str | None = None
+    base_case: str
+    target: str = "J2"
+    load_case: str = "LC3"
+    quantity: Literal["displacement", "velocity", "acceleration", "bearing_force"] | None = None
+    component: Literal["y", "z", "radial"] = "radial"
+    limits: LimitsSpec = LimitsSpec()
+    steps: list[VariantSpec] = Field(default_factory=list)
+    variants: list[VariantSpec] = Field(default_factory=list)
+    grid: GridSpec | None = None

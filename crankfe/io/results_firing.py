@@ -1,0 +1,210 @@
+"""Firing and sweep result files.
+
+``<case>_firing.h5`` (or ``<case>.h5`` from ``crankfe run``): /model and /modal as in
+:mod:`.results`, plus (SI units, frequencies in Hz)::
+
+    /loads/<LC>        frequencies (f,), cross (f, i, i) complex [N²/Hz or N² per line],
+                       inputs (i,) "P1:uy"; amplitudes (f, i) complex [N] and orders for
+                       lines; attrs kind, direction, pin, bore, gas_pressure, gas_force,
+                       lateral_factor, correlated
+    /response/<LC>/<quantity>   psd (f, j, 2) [unit²/Hz; unit² per line for kind lines],
+                       cumulative_rms (f, j, 2), zero_crossing (j, 2) [Hz]; attrs unit
+    /rms/<quantity>    (lc, j, 3) RMS in y, z, radial; attrs load_cases, journals, unit
+    /rms               attrs quantity, compare_point, highest_load_case, highest_journal
+
+``<sweep>.h5``: /variants/<name> one group per finished variant (attrs rms, static and
+couple unbalance, status, error, seconds, description), written as each finishes.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import h5py
+import numpy as np
+
+from .results import _staged, _strings, _write_h5_file
+
+if TYPE_CHECKING:
+    from crankfe.core.modal import ModalResult
+    from crankfe.core.model import FEModel
+    from crankfe.studies.pipeline import FiringStudy
+
+    from .case import Case
+
+__all__ = ["FiringFiles", "firing_csv", "firing_markdown", "write_firing_groups",
+           "write_firing_outputs"]  # fmt: skip
+
+
+@dataclass(frozen=True)
+class FiringFiles:
+    """Paths one firing (or run) writes."""
+
+    h5: Path
+    csv: Path
+    markdown: Path
+
+
+def _write_loads(f: h5py.File, study: FiringStudy) -> None:
+    g = f.create_group("loads")
+    for lc, force in zip(study.loads.cases, study.forces):
+        sub = g.create_group(lc.name)
+        sub.attrs.update(kind=force.kind, direction=lc.direction, pin=lc.pin, bore=lc.bore,
+                         gas_pressure=lc.gas_pressure, gas_force=lc.gas_force,
+                         lateral_factor=lc.lateral_factor, correlated=lc.correlated)  # fmt: skip
+        sub.create_dataset("frequencies", data=force.frequencies)
+        sub.create_dataset("cross", data=force.cross)
+        sub.create_dataset("inputs", data=_strings(f"{p}:{d}" for p, d in force.inputs))
+        if force.amplitudes is not None:
+            sub.create_dataset("amplitudes", data=force.amplitudes)
+            sub.create_dataset("orders", data=force.orders)
+
+
+def _write_response(f: h5py.File, study: FiringStudy) -> None:
+    from crankfe.studies.response import UNITS
+
+    g = f.create_group("response")
+    g.attrs.update(method=study.method, journals=_strings(study.journals))
+    for r in study.responses:
+        lc = g.create_group(r.load_case)
+        lc.create_dataset("frequencies", data=r.frequencies)
+        for qi, q in enumerate(r.quantities):
+            sub = lc.create_group(q)
+            sub.attrs["unit"] = UNITS[q]
+            sub.create_dataset("psd", data=r.psd[qi])
+            sub.create_dataset("cumulative_rms", data=r.cumulative[qi])
+            sub.create_dataset("zero_crossing", data=r.zero_crossing[qi])
+
+
+def _write_rms(f: h5py.File, study: FiringStudy) -> None:
+    from crankfe.studies.response import UNITS
+
+    g = f.create_group("rms")
+    q = study.loads.quantity
+    g.attrs.update(quantity=q, compare_point=study.loads.compare_point,
+                   highest_load_case=study.highest_load_case(),
+                   highest_journal=study.highest_journal(),
+                   components=_strings(("y", "z", "radial")))  # fmt: skip
+    for qi, name in enumerate(study.responses[0].quantities):
+        ds = g.create_dataset(name, data=np.stack([r.rms[qi] for r in study.responses]))
+        ds.attrs.update(load_cases=_strings(study.load_case_names),
+                        journals=_strings(study.journals), unit=UNITS[name])  # fmt: skip
+
+
+def write_firing_groups(f: h5py.File, study: FiringStudy) -> None:
+    """Add /loads, /response and /rms to an open result file."""
+    _write_loads(f, study)
+    _write_response(f, study)
+    _write_rms(f, study)
+
+
+def firing_csv(study: FiringStudy) -> str:
+    """load_case, journal, quantity, rms_y, rms_z, rms_radial, nu0_y, nu0_z (full precision)."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["load_case", "journal", "quantity", "unit", "rms_y", "rms_z", "rms_radial",
+                "zero_crossing_y_Hz", "zero_crossing_z_Hz"])  # fmt: skip
+    from crankfe.studies.response import UNITS
+
+    for r in study.responses:
+        for qi, q in enumerate(r.quantities):
+            for ji, j in enumerate(r.journals):
+                w.writerow([r.load_case, j, q, UNITS[q], *map(repr, r.rms[qi, ji].tolist()),
+                            *map(repr, r.zero_crossing[qi, ji].tolist())])  # fmt: skip
+    return buf.getvalue()
+
+
+def firing_markdown(title: str, study: FiringStudy) -> str:
+    """The Fig. 8 table: radial RMS of the reported quantity per journal per load case."""
+    from crankfe.studies.response import UNITS
+
+    q = study.loads.quantity
+    table = study.rms_table()
+    lines = [f"# {title}: RMS {q} [{UNITS[q]}] at the main journals (radial)", "",
+             "| load case | " + " | ".join(study.journals) + " |",
+             "|---|" + "---:|" * len(study.journals)]  # fmt: skip
+    for lc, row in zip(study.load_case_names, table):
+        lines.append(f"| {lc} | " + " | ".join(f"{v:.4g}" for v in row) + " |")
+    hl = study.highest_load_case()
+    lines += ["", f"Highest load case (at {study.loads.compare_point}): **{hl}**; "
+              f"journal of highest RMS under {hl}: **{study.highest_journal()}** "
+              f"(method {study.method})."]  # fmt: skip
+    return "\n".join(lines) + "\n"
+
+
+def write_firing_outputs(
+    out_dir: str | Path,
+    case: Case,
+    model: FEModel,
+    modal: ModalResult,
+    study: FiringStudy,
+    stem: str | None = None,
+    extra=None,  # type: ignore[no-untyped-def]
+) -> FiringFiles:
+    """Write ``<stem>.h5`` (/model, /modal, /loads, /response, /rms, + ``extra(f)``),
+    ``<stem>_rms.csv`` and ``<stem>_rms.md`` atomically (default stem ``<case>_firing``)."""
+    out = Path(out_dir)
+    stem = stem or f"{case.name}_firing"
+    files = FiringFiles(out / f"{stem}.h5", out / f"{stem}_rms.csv", out / f"{stem}_rms.md")
+    with _staged([files.h5, files.csv, files.markdown]) as (h5_tmp, csv_tmp, md_tmp):
+        _write_h5_file(h5_tmp, case, model, modal)
+        with h5py.File(h5_tmp, "a") as f:
+            f.attrs["analysis"] = "firing response, " + ("free-free" if case.free else "installed")
+            write_firing_groups(f, study)
+            if extra is not None:
+                extra(f)
+        csv_tmp.write_text(firing_csv(study), encoding="utf-8")
+        md_tmp.write_text(firing_markdown(case.title or case.name, study), encoding="utf-8")
+    return files
+
+
+class SweepStore:
+    """The sweep's HDF5 file: one group per finished variant under /variants, each written
+    and closed as it arrives (a ``complete`` flag last, so a group cut short by an
+    interruption is ignored and recomputed)."""
+
+    FIELDS = ("rms", "static_unbalance", "couple_unbalance", "rejected", "ok", "error", "key",
+              "t_build", "t_solve", "t_response", "description")  # fmt: skip
+
+    def __init__(self, path: str | Path, attrs: dict[str, object]) -> None:
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        with h5py.File(self.path, "a") as f:
+            f.attrs.update(attrs)
+            f.require_group("variants")
+
+    def finished(self) -> dict:  # type: ignore[type-arg]
+        """name → VariantResult of every complete group."""
+        from crankfe.studies.sweep import VariantResult
+
+        out = {}
+        with h5py.File(self.path, "r") as f:
+            for g in f["variants"].values():
+                if g.attrs.get("complete", False):
+                    a = {k: g.attrs[k] for k in self.FIELDS}
+                    a = {k: (v.item() if hasattr(v, "item") else v) for k, v in a.items()}
+                    out[g.attrs["name"]] = VariantResult(name=str(g.attrs["name"]), **a)
+        return out
+
+    def write(self, r) -> None:  # type: ignore[no-untyped-def]
+        """Add (or replace) the group of variant ``r``."""
+        import hashlib
+
+        key = hashlib.sha1(r.name.encode()).hexdigest()[:12]
+        with h5py.File(self.path, "a") as f:
+            v = f["variants"]
+            if key in v:
+                del v[key]
+            g = v.create_group(key)
+            g.attrs["name"] = r.name
+            for k in self.FIELDS:
+                g.attrs[k] = getattr(r, k)
+            g.attrs["complete"] = True
+            f.flush()
+
+
+__all__ += ["SweepStore"]

@@ -1,0 +1,103 @@
+"""Firing and sweep figures (matplotlib, Agg; imported only by the commands that draw).
+
+Fig. 7: response spectra of LC3 vs LC1 and LC3 vs LC2 at the comparison journal;
+Fig. 8: RMS at every main journal per load case; Fig. 10: RMS per counterweight variant.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from crankfe.studies.pipeline import FiringStudy
+    from crankfe.studies.sweep import SweepResult
+
+__all__ = ["plot_comparison", "plot_journal_rms", "plot_sweep"]
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_comparison(study: FiringStudy, path: Path) -> Path:
+    """Fig. 7: radial response spectrum (S_y + S_z) of each load case against LC3."""
+    from crankfe.studies.response import UNITS
+
+    plt = _plt()
+    q = study.loads.quantity
+    qi = study.responses[0].quantities.index(q)
+    ji = study.journals.index(study.loads.compare_point)
+    names = study.load_case_names
+    ref = "LC3" if "LC3" in names else study.highest_load_case()
+    others = [n for n in names if n != ref] or [ref]
+    fig, axes = plt.subplots(len(others), 1, figsize=(8, 3.2 * len(others)), squeeze=False)
+    kind = study.responses[0].kind
+    for ax, other in zip(axes[:, 0], others):
+        for name, style in ((ref, "-"), (other, "--")):
+            r = study.responses[names.index(name)]
+            s = r.psd[qi][:, ji, :].sum(axis=-1)
+            if kind == "psd":
+                ax.semilogy(r.frequencies, s, style, label=name)
+            else:
+                ax.semilogy(r.frequencies, np.sqrt(s), style, marker="o", label=name)
+        unit = UNITS[q]
+        ax.set_ylabel(f"{q} PSD [({unit})²/Hz]" if kind == "psd" else f"{q} RMS per line [{unit}]")
+        ax.set_title(f"{ref} vs {other} at {study.loads.compare_point} (radial)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend()
+    axes[-1, 0].set_xlabel("frequency [Hz]")
+    fig.suptitle(f"Highest load case: {study.highest_load_case()}")
+    return _save(fig, plt, path)
+
+
+def plot_journal_rms(study: FiringStudy, path: Path) -> Path:
+    """Fig. 8: grouped bars of the radial RMS at every journal, one bar per load case."""
+    from crankfe.studies.response import UNITS
+
+    plt = _plt()
+    table = study.rms_table()
+    x = np.arange(len(study.journals))
+    width = 0.8 / max(1, table.shape[0])
+    fig, ax = plt.subplots(figsize=(8, 4))
+    for k, (name, row) in enumerate(zip(study.load_case_names, table)):
+        ax.bar(x + (k - (table.shape[0] - 1) / 2) * width, row, width, label=name)
+    ax.set_xticks(x, study.journals)
+    q = study.loads.quantity
+    ax.set_ylabel(f"RMS {q} [{UNITS[q]}]")
+    ax.set_title(f"RMS at the main journals; highest: {study.highest_journal()} "
+                 f"under {study.highest_load_case()}")  # fmt: skip
+    ax.legend()
+    ax.grid(True, axis="y", alpha=0.3)
+    return _save(fig, plt, path)
+
+
+def plot_sweep(result: SweepResult, path: Path) -> Path:
+    """Fig. 10: RMS at the target journal per variant (in sweep order), best marked."""
+    plt = _plt()
+    rows = [r for r in result.rows if r.ok]
+    fig, ax = plt.subplots(figsize=(max(6, 0.6 * len(rows) + 2), 4))
+    best = result.best
+    colors = ["tab:green" if best and r.name == best.name else
+              "tab:gray" if r.rejected else "tab:blue" for r in rows]  # fmt: skip
+    ax.bar(range(len(rows)), [r.rms for r in rows], color=colors)
+    ax.set_xticks(range(len(rows)), [r.name for r in rows], rotation=45, ha="right")
+    ax.set_ylabel(f"RMS {result.quantity} at {result.target} [{result.unit}]")
+    ax.set_title(f"{result.load_case}: best variant {best.name if best else '(none)'}")
+    ax.grid(True, axis="y", alpha=0.3)
+    return _save(fig, plt, path)
+
+
+def _save(fig, plt, path: Path) -> Path:  # type: ignore[no-untyped-def]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path

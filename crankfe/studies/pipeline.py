@@ -1,0 +1,103 @@
+"""The firing study (paper §5.2–5.3, Figs. 7–8) and the whole pipeline (``crankfe run``).
+
+Firing: for every load case, the response of every main journal (displacement,
+velocity, acceleration, bearing force; PSD or lines, RMS, ν₀); which load case loads
+the shaft most (largest RMS of ``quantity`` at the comparison journal) and which journal
+receives the most (largest RMS under that load case).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from crankfe.core.assembly import SystemMatrices, assemble
+from crankfe.core.frf import Damping
+from crankfe.core.modal import ModalResult, ModalSettings, solve_modes
+from crankfe.core.model import FEModel
+
+from .loads import CrankInfo, ForceSpectrum, LoadSet, RandomSpectrum, force_spectrum
+from .response import QUANTITIES, JournalResponse, journal_response
+
+__all__ = ["FiringStudy", "crank_info", "journal_names", "response_modes", "run_firing"]
+
+
+@dataclass(frozen=True)
+class FiringStudy:
+    """Forces and journal responses of every load case of a case."""
+
+    loads: LoadSet
+    forces: tuple[ForceSpectrum, ...]
+    responses: tuple[JournalResponse, ...]
+    journals: tuple[str, ...]
+    method: str
+    damping: Damping
+
+    @property
+    def load_case_names(self) -> tuple[str, ...]:
+        return tuple(r.load_case for r in self.responses)
+
+    def rms_table(self, quantity: str | None = None, component: str = "radial") -> np.ndarray:
+        """(n_load_cases, n_journals) RMS of ``quantity`` (default: the reported one)."""
+        q = quantity or self.loads.quantity
+        return np.array([[r.value(q, j, component) for j in self.journals] for r in self.responses])
+
+    def highest_load_case(self, quantity: str | None = None) -> str:
+        """The load case with the largest RMS at the comparison journal (Fig. 7)."""
+        col = self.journals.index(self.loads.compare_point)
+        return self.load_case_names[int(np.argmax(self.rms_table(quantity)[:, col]))]
+
+    def highest_journal(self, load_case: str | None = None, quantity: str | None = None) -> str:
+        """The journal of highest RMS under ``load_case`` (default: the highest one; Fig. 8)."""
+        lc = load_case or self.highest_load_case(quantity)
+        row = self.rms_table(quantity)[self.load_case_names.index(lc)]
+        return self.journals[int(np.argmax(row))]
+
+
+def journal_names(model: FEModel) -> tuple[str, ...]:
+    """Names of the main journals J1 … Jn+1."""
+    return tuple(p.name for p in model.named_points if p.kind == "journal")
+
+
+def crank_info(case) -> CrankInfo:  # type: ignore[no-untyped-def]
+    """What the load cases need from the case's crankshaft."""
+    t = case.crankshaft.throws
+    return CrankInfo(case.crankshaft.crank_radius, tuple(x.angle for x in t),
+                     tuple(x.reciprocating_mass for x in t))  # fmt: skip
+
+
+def band_limit(loads: LoadSet) -> float:
+    """Highest excitation frequency [Hz] of the load set."""
+    exc = loads.excitation
+    if isinstance(exc, RandomSpectrum):
+        return exc.f_max
+    return exc.max_order * exc.frequency
+
+
+def response_modes(model: FEModel, loads: LoadSet, free: bool) -> ModalResult | None:
+    """Modes up to twice the band limit (the residual takes the rest); None for direct."""
+    if loads.method == "direct":
+        return None
+    return solve_modes(model, ModalSettings(n_modes=None, f_max=2.0 * band_limit(loads)), free)
+
+
+def run_firing(
+    case,  # type: ignore[no-untyped-def]
+    model: FEModel,
+    mats: SystemMatrices | None = None,
+    modes: ModalResult | None = None,
+) -> FiringStudy:
+    """Every load case of ``case.load_cases`` on ``model`` (case.damping)."""
+    loads: LoadSet = case.load_cases
+    mats = mats if mats is not None else assemble(model)
+    if modes is None:
+        modes = response_modes(model, loads, case.free)
+    journals = journal_names(model)
+    info = crank_info(case)
+    forces = tuple(force_spectrum(lc, loads, info) for lc in loads.cases)
+    responses = tuple(
+        journal_response(model, mats, modes, f, case.damping, journals, QUANTITIES) for f in forces
+    )
+    method = "direct" if modes is None else "modal"
+    return FiringStudy(loads, forces, responses, journals, method, case.damping)
