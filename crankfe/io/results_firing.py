@@ -208,3 +208,27 @@ class SweepStore:
 
 
 __all__ += ["SweepStore"]
+
+
+def sweep_markdown(result) -> str:  # type: ignore[no-untyped-def]
+    """The ranked Fig. 10 table: variants lowest RMS first, then rejected and failed ones."""
+    base = next((r.rms for r in result.rows if r.name == "original" and r.ok), None)
+    lines = [f"# {result.plan_name}: RMS {result.quantity} at {result.target}, "
+             f"{result.load_case} [{result.unit}]", "",
+             "| rank | variant | RMS | vs original % | U static [kg m] | U couple [kg m²] "
+             "| status |",
+             "|---:|---|---:|---:|---:|---:|---|"]  # fmt: skip
+    ranked = result.ranked
+    rest = [r for r in result.rows if r not in ranked]
+    for i, r in enumerate([*ranked, *rest]):
+        rel = f"{100 * (r.rms / base - 1):+.2f}" if base and r.ok else "-"
+        status = "ok" if i < len(ranked) else "rejected" if r.ok else f"failed: {r.error}"
+        rank = str(i + 1) if i < len(ranked) else "-"
+        lines.append(f"| {rank} | {r.name} | {r.rms:.5g} | {rel} | {r.static_unbalance:.3g} | "
+                     f"{r.couple_unbalance:.3g} | {status} |")  # fmt: skip
+    best = result.best
+    lines += ["", f"Best variant: **{best.name}**." if best else "No acceptable variant."]
+    return "\n".join(lines) + "\n"
+
+
+__all__ += ["sweep_markdown"]

@@ -1,0 +1,244 @@
+"""Commands ``crankfe firing``, ``crankfe sweep`` and ``crankfe run`` (issue #4).
+
+Registered on :data:`crankfe.cli.app`; heavy modules are imported inside the commands.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from crankfe.cli import (
+    EXIT_ANALYSIS,
+    EXIT_INPUT,
+    CaseArg,
+    OutOpt,
+    _build,
+    _console,
+    _fail,
+    _load,
+    app,
+)
+
+PlotOpt = Annotated[bool, typer.Option("--plots/--no-plots", help="Write PNG figures.")]
+
+
+def _single_thread_blas() -> None:
+    """One BLAS thread per process: the matrices are small, threads only contend."""
+    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(var, "1")
+
+
+def _firing_study(case_file: Path):  # type: ignore[no-untyped-def]
+    """(case, model, modal result, firing study); input problems exit 2, numerics 1."""
+    import numpy as np
+
+    from crankfe.core.modal import AnalysisError, solve_modes
+    from crankfe.studies.loads import LoadError
+    from crankfe.studies.pipeline import journal_names, run_firing
+
+    case = _load(case_file)
+    if case.load_cases is None:
+        _fail(f"{case_file}:0: load_cases: missing: add a load_cases section "
+              "(docs/firing-and-sweep.md)", EXIT_INPUT)  # fmt: skip
+    model = _build(case)
+    if case.load_cases.compare_point not in journal_names(model):
+        key = ("load_cases", "compare_at")
+        _fail(str(case.source.error(key, "must name a main journal J1 … Jn")), EXIT_INPUT)
+    try:
+        modal = solve_modes(model, case.modal, free=case.free)
+        study = run_firing(case, model)
+    except LoadError as exc:
+        _fail(str(case.source.error(("load_cases", exc.key), exc.message)), EXIT_INPUT)
+    except (AnalysisError, ArithmeticError, np.linalg.LinAlgError) as exc:
+        _fail(f"{case_file}: analysis failed: {type(exc).__name__}: {exc}", EXIT_ANALYSIS)
+    return case, model, modal, study
+
+
+def _print_firing(title: str, study) -> None:  # type: ignore[no-untyped-def]
+    from rich.markup import escape
+    from rich.table import Table
+
+    from crankfe.studies.response import UNITS
+
+    q = study.loads.quantity
+    table = Table(title=escape(f"{title}: RMS {q} [{UNITS[q]}] at the main journals (radial)"))
+    table.add_column("load case")
+    for j in study.journals:
+        table.add_column(j, justify="right")
+    for lc, row in zip(study.load_case_names, study.rms_table()):
+        table.add_row(lc, *(f"{v:.4g}" for v in row))
+    con = _console()
+    con.print(table)
+    hl = study.highest_load_case()
+    con.print(f"highest load case at {study.loads.compare_point}: {hl}; "
+              f"journal of highest RMS under {hl}: {study.highest_journal()}"
+              f" (method {study.method})")  # fmt: skip
+
+
+def _plots(study, out: Path, stem: str) -> list[Path]:  # type: ignore[no-untyped-def]
+    from crankfe.plots_firing import plot_comparison, plot_journal_rms
+
+    return [plot_comparison(study, out / f"{stem}_fig7_load_cases.png"),
+            plot_journal_rms(study, out / f"{stem}_fig8_journal_rms.png")]  # fmt: skip
+
+
+@app.command()
+def firing(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = True) -> None:
+    """Firing load cases: response PSD and RMS at every main journal (paper Figs. 7-8).
+
+    Files: OUT/<case>_firing.h5, _rms.csv, _rms.md and PNG figures.
+    """
+    from crankfe.io.results_firing import write_firing_outputs
+
+    case, model, modal, study = _firing_study(case_file)
+    files = write_firing_outputs(out, case, model, modal, study)
+    _print_firing(case.title or case.name, study)
+    written = [files.h5, files.csv, files.markdown]
+    written += _plots(study, out, f"{case.name}_firing") if plots else []
+    for path in written:
+        _console().print(f"wrote {path}", soft_wrap=True)
+
+
+WorkersOpt = Annotated[int, typer.Option("--workers", "-j", min=1, help="Local worker processes.")]
+SchedOpt = Annotated[
+    str | None,
+    typer.Option("--scheduler", help="dask.distributed scheduler address, tcp://host:port."),
+]
+SweepArg = Annotated[
+    Path, typer.Argument(metavar="SWEEP", help="Sweep file (YAML).", show_default=False)
+]
+
+
+@app.command()
+def sweep(
+    sweep_file: SweepArg,
+    out: OutOpt = Path("results"),
+    workers: WorkersOpt = 1,
+    scheduler: SchedOpt = None,
+    plots: PlotOpt = True,
+) -> None:
+    """Counterweight sweep: RMS at the target journal per variant, ranked (paper Fig. 10).
+
+    Resumable: OUT/<sweep>.h5 holds every finished variant; a rerun skips them.
+    """
+    _single_thread_blas()
+    from crankfe.io.case import CaseError
+    from crankfe.io.results_firing import SweepStore
+    from crankfe.studies.sweep import context, load_plan
+
+    try:
+        plan = load_plan(sweep_file)
+        context(plan)
+    except CaseError as exc:
+        _fail(str(exc), EXIT_INPUT)
+    except (KeyError, ValueError) as exc:
+        _fail(f"{sweep_file}:0: load_case: {exc}", EXIT_INPUT)
+    if scheduler:
+        try:
+            import distributed  # noqa: F401
+        except ImportError:
+            _fail('--scheduler needs dask.distributed: pip install "crankfe[cluster]"', EXIT_INPUT)
+    store = SweepStore(out / f"{sweep_file.stem}.h5", {"sweep_file": str(sweep_file),
+                       "base_case": str(plan.base_case), "target": plan.target,
+                       "load_case": plan.load_case})  # fmt: skip
+    result = _run_with_progress(plan, store, workers, scheduler)
+    _report_sweep(result, out, sweep_file.stem, plots)
+    if not any(r.ok for r in result.rows):
+        raise typer.Exit(EXIT_ANALYSIS)
+
+
+def _run_with_progress(plan, store, workers: int, scheduler: str | None):  # type: ignore[no-untyped-def]
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+
+    from crankfe.studies.sweep import run_sweep
+
+    con = _console()
+    with Progress("[progress.description]{task.description}", BarColumn(), MofNCompleteColumn(),
+                  TimeElapsedColumn(), console=con, transient=True) as bar:  # fmt: skip
+        done = store.finished()
+        task = bar.add_task("variants", total=len(plan.variants))
+        kept = [v for v in plan.variants if v.name in done and done[v.name].key == v.key]
+        bar.update(task, completed=sum(1 for v in kept if done[v.name].ok))
+
+        def tick(r) -> None:  # type: ignore[no-untyped-def]
+            bar.advance(task)
+            if not r.ok:
+                con.print(f"variant {r.name} failed: {r.error}", soft_wrap=True)
+
+        return run_sweep(plan, store, workers, scheduler, tick)
+
+
+def _report_sweep(result, out: Path, stem: str, plots: bool) -> None:  # type: ignore[no-untyped-def]
+    from rich.markup import escape
+    from rich.table import Table
+
+    from crankfe.io.results_firing import sweep_markdown
+
+    table = Table(title=escape(f"{result.plan_name}: RMS {result.quantity} at {result.target}, "
+                               f"{result.load_case} [{result.unit}]"))  # fmt: skip
+    for col in ("rank", "variant", "RMS", "vs original %", "U static [kg m]", "U couple [kg m²]",
+                "status"):  # fmt: skip
+        table.add_column(col, justify="left" if col in ("variant", "status") else "right")
+    for rank, r, rel, status in _sweep_rows(result):
+        table.add_row(rank, r.name, f"{r.rms:.5g}" if r.ok else "-", rel,
+                      f"{r.static_unbalance:.3g}", f"{r.couple_unbalance:.3g}", status)  # fmt: skip
+    con = _console()
+    con.print(table)
+    best = result.best
+    con.print(f"best variant: {best.name} ({best.rms:.5g} {result.unit})" if best
+              else "no acceptable variant")  # fmt: skip
+    md = out / f"{stem}_ranking.md"
+    md.write_text(sweep_markdown(result), encoding="utf-8")
+    con.print(f"wrote {out / (stem + '.h5')}\nwrote {md}", soft_wrap=True)
+    if plots and best is not None:
+        from crankfe.plots_firing import plot_sweep
+
+        con.print(f"wrote {plot_sweep(result, out / f'{stem}_fig10_variants.png')}")
+
+
+def _sweep_rows(result):  # type: ignore[no-untyped-def]
+    """(rank, row, change vs original, status) ranked first, then rejected and failed."""
+    base = next((r.rms for r in result.rows if r.name == "original" and r.ok), None)
+    ranked = {r.name: i + 1 for i, r in enumerate(result.ranked)}
+    order = sorted(result.rows, key=lambda r: (r.name not in ranked, ranked.get(r.name, 0)))
+    for r in order:
+        rel = f"{100 * (r.rms / base - 1):+.2f}" if base and r.ok else "-"
+        status = "ok" if r.name in ranked else "rejected (unbalance)" if r.ok else "failed"
+        yield str(ranked.get(r.name, "-")), r, rel, status
+
+
+@app.command()
+def run(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = True) -> None:
+    """The whole pipeline: modal, FRF, firing load cases and RMS; one HDF5, one summary.
+
+    Files: OUT/<case>.h5 (/model /modal /frf /loads /response /rms), OUT/<case>_rms.csv,
+    OUT/<case>_rms.md, PNG figures.
+    """
+    from crankfe.io.results_firing import write_firing_outputs
+
+    case, model, modal, study = _firing_study(case_file)
+    frf_group = _frf_writer(case, model)
+    files = write_firing_outputs(out, case, model, modal, study, stem=case.name, extra=frf_group)
+    from crankfe.cli import _print_modes
+
+    _print_modes(case.title or case.name, modal)
+    _print_firing(case.title or case.name, study)
+    written = [files.h5, files.csv, files.markdown]
+    written += _plots(study, out, case.name) if plots else []
+    for path in written:
+        _console().print(f"wrote {path}", soft_wrap=True)
+
+
+def _frf_writer(case, model):  # type: ignore[no-untyped-def]
+    """A callable adding the issue-#3 /frf group (None if that code is not available)."""
+    try:
+        from crankfe.io.results_frf import _write_frf_group
+        from crankfe.studies.frf import run_frf
+    except ImportError:
+        return None
+    study = run_frf(case, model)
+    return lambda f: _write_frf_group(f, study)
