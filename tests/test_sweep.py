@@ -1,0 +1,143 @@
+"""Counterweight sweep: unbalance against hand computations, additive changes, the fast
+dense eigensolver against the core's, resumable store, failing variants, workers."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from crankfe.core.geometry import web_placements
+from crankfe.io.case import load_case
+from crankfe.io.results_firing import SweepStore
+from crankfe.studies import sweep as sw
+
+ROOT = Path(__file__).resolve().parent.parent
+INSTALLED = ROOT / "cases" / "i4_installed.yaml"
+
+
+def _web_x(crank, web: int) -> float:
+    wp = web_placements(crank)[web - 1]
+    return 0.5 * (wp.x0 + wp.x1)
+
+
+def test_unbalance_hand_computation() -> None:
+    """Symmetric 0/180/180/0 crank: U_s = U_c = 0.  A point piece m at radius ρ on web 1
+    (opposite pin 1: at y = −ρ) gives U_s = m ρ and U_c = m ρ |x_w − x_cg'| with x_cg' the
+    new CG (products about the CG; the base products vanish).  Pieces on webs 1 and 3
+    (opposite sides) are a pure couple m ρ |x_1 − x_3|."""
+    crank = load_case(INSTALLED).crankshaft
+    base = sw.unbalance(crank)
+    assert base.static < 1e-12 and base.couple < 1e-12
+    m, rho = 0.08, 0.06
+    one = sw.apply_changes(crank, (sw.Change((1,), m, rho),))
+    u = sw.unbalance(one)
+    from crankfe.core.massprops import geometry_mass_properties
+
+    mp0 = geometry_mass_properties(crank)
+    x_cg = (mp0.mass * mp0.cg[0] + m * _web_x(crank, 1)) / (mp0.mass + m)
+    assert abs(u.static - m * rho) < 1e-12
+    assert abs(u.couple - m * rho * abs(_web_x(crank, 1) - x_cg)) < 1e-12
+    pair = sw.unbalance(sw.apply_changes(crank, (sw.Change((1, 3), m, rho),)))
+    assert pair.static < 1e-12
+    assert abs(pair.couple - m * rho * abs(_web_x(crank, 1) - _web_x(crank, 3))) < 1e-12
+
+
+def test_pieces_combine_additively() -> None:
+    """Two pieces on one web = one counterweight with the summed mass, the mass-weighted
+    radius and the parallel-axis inertia; adding then removing a piece restores the web."""
+    crank = load_case(INSTALLED).crankshaft
+    two = sw.apply_changes(crank, (sw.Change((2,), 0.1, 0.05), sw.Change((2,), 0.3, 0.07)))
+    cw = two.throws[0].rear_counterweight
+    assert abs(cw.mass - 0.4) < 1e-15 and abs(cw.centroid_radius - 0.065) < 1e-15
+    expect = 0.1 * 0.015**2 + 0.3 * 0.005**2
+    assert abs(cw.inertia[0][0] - expect) < 1e-15 and cw.inertia[1][1] == 0.0
+    gone = sw.apply_changes(crank, (sw.Change((2,), 0.1, 0.05), sw.Change((2,), -0.1, 0.05)))
+    assert gone.throws[0].rear_counterweight is None
+    wider = sw.apply_changes(crank, (sw.Change((), counterweight_extent=0.005),))
+    assert all(t.front_web.counterweight_extent == pytest.approx(0.055) for t in wider.throws)
+
+
+SWEEP = """
+base_case: {base}
+target: J2
+load_case: LC3
+limits: {{static_unbalance: 1e-4 kg m}}
+steps:
+  - {{name: s1, change: [{{webs: [1, 4, 5, 8], mass: 80 g, centroid_radius: 60 mm}}]}}
+  - {{name: s2, change: [{{webs: [2, 3, 6, 7], mass: 80 g, centroid_radius: 60 mm}}]}}
+variants:
+  - {{name: lopsided, change: [{{webs: [1], mass: 80 g, centroid_radius: 60 mm}}]}}
+  - {{name: broken, change: [{{webs: [1], mass: -1 kg, centroid_radius: 60 mm}}]}}
+"""
+
+
+@pytest.fixture
+def plan(tmp_path: Path) -> sw.SweepPlan:
+    path = tmp_path / "cw.yaml"
+    path.write_text(SWEEP.format(base=INSTALLED), encoding="utf-8")
+    return sw.load_plan(path)
+
+
+def test_sweep_ranks_rejects_fails_and_resumes(plan: sw.SweepPlan, tmp_path: Path) -> None:
+    store = SweepStore(tmp_path / "cw.h5", {"sweep_file": "cw.yaml"})
+    seen: list[str] = []
+    result = sw.run_sweep(plan, store, on_result=lambda r: seen.append(r.name))
+    rows = {r.name: r for r in result.rows}
+    assert seen == ["original", "s1", "s2", "lopsided", "broken"]
+    assert not rows["broken"].ok and "must not be negative" in rows["broken"].error
+    assert rows["lopsided"].rejected and abs(rows["lopsided"].static_unbalance - 0.0048) < 1e-12
+    assert result.best is not None and result.best.name in ("original", "s1", "s2")
+    assert [r.rms for r in result.ranked] == sorted(r.rms for r in result.ranked)
+    # the cumulative step s2 holds both pieces: 8 × 80 g more than the original
+    again: list[str] = []
+    result2 = sw.run_sweep(
+        plan, SweepStore(tmp_path / "cw.h5", {}), on_result=lambda r: again.append(r.name)
+    )
+    assert again == ["broken"]  # finished variants are skipped; the failed one is retried
+    assert {r.name: r.rms for r in result2.rows if r.ok} == {
+        n: r.rms for n, r in rows.items() if r.ok
+    }
+
+
+def test_fast_eigensolver_matches_core_and_firing(plan: sw.SweepPlan) -> None:
+    """The sweep's dense eigensolver gives the core's modes, and the base variant the RMS
+    that the firing study reports at J2 under LC3."""
+    from crankfe.core.assembly import assemble
+    from crankfe.core.build import build_model
+    from crankfe.core.modal import ModalSettings, solve_modes
+    from crankfe.studies.pipeline import run_firing
+
+    ctx = sw.context(plan)
+    case = ctx.case
+    model = build_model(case.crankshaft, case.supports, case.mesh, case.points)
+    dense = sw.dense_modes(model, assemble(model), 4000.0)
+    core = solve_modes(model, ModalSettings(n_modes=None, f_max=4000.0), free=False)
+    np.testing.assert_allclose(
+        dense.frequencies, core.frequencies, rtol=1e-6
+    )  # block modes: cond(K)
+    firing = run_firing(case, model)
+    base = sw.evaluate(plan, plan.variants[0])
+    lc3 = firing.responses[firing.load_case_names.index("LC3")]
+    assert abs(base.rms / lc3.value("acceleration", "J2") - 1) < 1e-3
+
+
+def test_two_workers_give_the_same_results(plan: sw.SweepPlan, tmp_path: Path) -> None:
+    one = sw.run_sweep(plan, SweepStore(tmp_path / "a.h5", {}), workers=1)
+    two = sw.run_sweep(plan, SweepStore(tmp_path / "b.h5", {}), workers=2)
+    assert [(r.name, r.ok) for r in one.rows] == [(r.name, r.ok) for r in two.rows]
+    for a, b in zip(one.rows, two.rows):
+        assert (math.isnan(a.rms) and math.isnan(b.rms)) or a.rms == pytest.approx(b.rms, rel=1e-12)
+
+
+def test_dask_local_cluster(plan: sw.SweepPlan, tmp_path: Path) -> None:
+    distributed = pytest.importorskip(
+        "distributed", reason="dask.distributed not installed (optional extra crankfe[cluster])"
+    )
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False) as cluster:
+        res = sw.run_sweep(
+            plan, SweepStore(tmp_path / "d.h5", {}), scheduler=cluster.scheduler_address
+        )
+    assert sum(r.ok for r in res.rows) == 4
