@@ -79,7 +79,18 @@ def _print_firing(title: str, study) -> None:  # type: ignore[no-untyped-def]
               f" (method {study.method})")  # fmt: skip
 
 
+def _have_matplotlib() -> bool:
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        _console().print('plots skipped: matplotlib is not installed (pip install "crankfe[plot]")')
+        return False
+    return True
+
+
 def _plots(study, out: Path, stem: str) -> list[Path]:  # type: ignore[no-untyped-def]
+    if not _have_matplotlib():
+        return []
     from crankfe.plots_firing import plot_comparison, plot_journal_rms
 
     return [plot_comparison(study, out / f"{stem}_fig7_load_cases.png"),
@@ -194,7 +205,7 @@ def _report_sweep(result, out: Path, stem: str, plots: bool) -> None:  # type: i
     md = out / f"{stem}_ranking.md"
     md.write_text(sweep_markdown(result), encoding="utf-8")
     con.print(f"wrote {out / (stem + '.h5')}\nwrote {md}", soft_wrap=True)
-    if plots and best is not None:
+    if plots and best is not None and _have_matplotlib():
         from crankfe.plots_firing import plot_sweep
 
         con.print(f"wrote {plot_sweep(result, out / f'{stem}_fig10_variants.png')}")
