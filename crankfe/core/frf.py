@@ -166,6 +166,25 @@ def residual_flexibility(
     return full - kept
 
 
+def _rigid_terms(
+    mats: SystemMatrices,
+    rig: np.ndarray,
+    w: np.ndarray,
+    inputs: np.ndarray,
+    outputs: np.ndarray,
+    damping: Damping,
+) -> np.ndarray:
+    """Rigid-body modes: φ φᵀ / (−ω² + i c_r ω), with c_r = α + φᵀ C φ (Rayleigh mass
+    part and dashpots act on rigid motion; stiffness-proportional terms do not)."""
+    c = np.zeros(rig.shape[1])
+    if damping.rayleigh is not None:
+        c += damping.rayleigh[0]
+    if damping.discrete and mats.C.nnz:
+        c += np.einsum("ij,ij->j", rig, mats.C @ rig)
+    den = -(w**2)[:, None] + 1j * w[:, None] * c[None, :]
+    return np.einsum("or,fr,ir->foi", rig[outputs], 1.0 / den, rig[inputs])
+
+
 def frf_modal(
     model: FEModel,
     mats: SystemMatrices,
@@ -197,8 +216,7 @@ def frf_modal(
     )
     H = np.einsum("or,fr,ir->foi", phi[outputs], 1.0 / den, phi[inputs])
     if modes.rigid_shapes.size:
-        rig = modes.rigid_shapes
-        H -= np.einsum("or,ir->oi", rig[outputs], rig[inputs])[None] / (w**2)[:, None, None]
+        H += _rigid_terms(mats, modes.rigid_shapes, w, inputs, outputs, damping)
     if residual:
         H += residual_flexibility(mats, modes, inputs, outputs)[None]
     labels = (_labels(model, outputs), _labels(model, inputs))
