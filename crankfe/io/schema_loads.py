@@ -299,7 +299,7 @@ class LimitsSpec(_Strict):
 
     static_unbalance: (
         _quantity(u.Dimension("static unbalance", (1, 1, 0, 0), "kg m"), "nonneg") | None
-    ) = None  # type: ignore[valid-type]  # noqa: E501
+    ) = None  # type: ignore[valid-type]
     couple_unbalance: Inertia | None = None
 
 
