@@ -2,8 +2,11 @@
 
 Usage::
 
-    python validation/solid_reference.py [names...] [--sizes 0.008 0.006 0.0045] [--modes 16]
+    python validation/solid_reference.py [names...] [--sizes 0.010 0.008 0.0065] [--modes 16]
+                                         [--refine 1.0] [--reuse]
     python validation/solid_reference.py --cylinder      # pipeline sanity check
+
+Default sizes are DEFAULT_SIZE_FACTORS × the mean web thickness of each geometry.
 
 For every geometry of :data:`validation.geometries.GEOMETRIES` the solid is built
 from the primitives (OCC cylinders and boxes fused into one volume), meshed with
