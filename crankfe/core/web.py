@@ -81,7 +81,7 @@ def _edges(breaks: list[float], h: float) -> np.ndarray:
 def web_grid(spec: WebSpec) -> BoxGrid:
     """Grid of the block; its lines pass through the edges of the journal and pin."""
     h = spec.element_size
-    n_t = max(2, int(np.ceil(spec.thickness / h - 1e-9)))
+    n_t = max(3, int(np.ceil(spec.thickness / h - 1e-9)))
     e0 = np.linspace(0.0, spec.thickness, n_t + 1)
     r, rj, rp = spec.crank_radius, spec.journal_radius, spec.pin_radius
     s_breaks = [spec.s_min, -rj, 0.0, rj, r - rp, r, r + rp, spec.s_max]
