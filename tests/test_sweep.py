@@ -141,3 +141,22 @@ def test_dask_local_cluster(plan: sw.SweepPlan, tmp_path: Path) -> None:
             plan, SweepStore(tmp_path / "d.h5", {}), scheduler=cluster.scheduler_address
         )
     assert sum(r.ok for r in res.rows) == 4
+
+
+def test_store_survives_a_kill_during_the_hdf5_write(tmp_path: Path) -> None:
+    """Finished variants live in atomic per-variant files: a truncated (killed) HDF5
+    file or a stray temporary file loses nothing, and the next write rebuilds the HDF5."""
+    import h5py
+
+    store = SweepStore(tmp_path / "cw.h5", {"sweep_file": "cw.yaml"})
+    for k in range(3):
+        store.write(sw.VariantResult(name=f"v{k}", key=f"k{k}", ok=True, rms=float(k)))
+    (tmp_path / "cw.h5").write_bytes(b"\x89HDF half written")  # a kill mid-write
+    (tmp_path / ".cw.h5.tmp").write_bytes(b"junk")
+    again = SweepStore(tmp_path / "cw.h5", {})
+    assert sorted(again.finished()) == ["v0", "v1", "v2"]
+    again.write(sw.VariantResult(name="v3", key="k3", ok=True, rms=3.0))
+    with h5py.File(tmp_path / "cw.h5", "r") as f:
+        names = sorted(g.attrs["name"] for g in f["variants"].values())
+        assert f.attrs["sweep_file"] == "cw.yaml"
+    assert names == ["v0", "v1", "v2", "v3"]

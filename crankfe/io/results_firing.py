@@ -18,6 +18,9 @@ couple unbalance, status, error, seconds, description), written as each finishes
 
 from __future__ import annotations
 
+import json
+import os
+
 import csv
 import io
 from dataclasses import dataclass
@@ -163,48 +166,67 @@ def write_firing_outputs(
 
 
 class SweepStore:
-    """The sweep's HDF5 file: one group per finished variant under /variants, each written
-    and closed as it arrives (a ``complete`` flag last, so a group cut short by an
-    interruption is ignored and recomputed)."""
+    """A sweep's results, safe against interruption at any instant.
+
+    Each finished variant is first written as its own small JSON file in
+    ``<stem>.parts/`` (temporary file, then ``os.replace``: a file is either whole or
+    absent), then the HDF5 file ``/variants`` is rebuilt from all parts into a
+    temporary file and renamed over the old one.  A kill therefore never loses a
+    finished variant and never leaves a half-written HDF5 file; a rerun reads the
+    parts and skips what is done.
+    """
 
     FIELDS = ("rms", "static_unbalance", "couple_unbalance", "rejected", "ok", "error", "key",
               "t_build", "t_solve", "t_response", "description")  # fmt: skip
 
     def __init__(self, path: str | Path, attrs: dict[str, object]) -> None:
         self.path = Path(path)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        with h5py.File(self.path, "a") as f:
-            f.attrs.update(attrs)
-            f.require_group("variants")
+        self.parts = self.path.with_suffix(".parts")
+        self.parts.mkdir(parents=True, exist_ok=True)
+        self.attrs = {k: v for k, v in attrs.items() if v is not None}
+        attrs_file = self.parts / "_attrs.json"
+        if attrs_file.exists():
+            self.attrs = {**json.loads(attrs_file.read_text()), **self.attrs}
+        _atomic_text(attrs_file, json.dumps(self.attrs, default=str))
 
     def finished(self) -> dict:  # type: ignore[type-arg]
-        """name → VariantResult of every complete group."""
+        """name → VariantResult of every variant written so far."""
         from crankfe.studies.sweep import VariantResult
 
         out = {}
-        with h5py.File(self.path, "r") as f:
-            for g in f["variants"].values():
-                if g.attrs.get("complete", False):
-                    a = {k: g.attrs[k] for k in self.FIELDS}
-                    a = {k: (v.item() if hasattr(v, "item") else v) for k, v in a.items()}
-                    out[g.attrs["name"]] = VariantResult(name=str(g.attrs["name"]), **a)
+        for p in sorted(self.parts.glob("v_*.json")):
+            a = json.loads(p.read_text())
+            out[a["name"]] = VariantResult(**a)
         return out
 
     def write(self, r) -> None:  # type: ignore[no-untyped-def]
-        """Add (or replace) the group of variant ``r``."""
+        """Record variant ``r`` (replacing an earlier result of the same name)."""
         import hashlib
 
         key = hashlib.sha1(r.name.encode()).hexdigest()[:12]
-        with h5py.File(self.path, "a") as f:
-            v = f["variants"]
-            if key in v:
-                del v[key]
-            g = v.create_group(key)
-            g.attrs["name"] = r.name
-            for k in self.FIELDS:
-                g.attrs[k] = getattr(r, k)
-            g.attrs["complete"] = True
-            f.flush()
+        data = {"name": r.name, **{k: getattr(r, k) for k in self.FIELDS}}
+        _atomic_text(self.parts / f"v_{key}.json", json.dumps(data))
+        self._rebuild()
+
+    def _rebuild(self) -> None:
+        tmp = self.path.with_name(f".{self.path.name}.tmp")
+        with h5py.File(tmp, "w") as f:
+            f.attrs.update(
+                {k: str(v) if not isinstance(v, (int, float)) else v for k, v in self.attrs.items()}
+            )
+            v = f.create_group("variants")
+            for name, res in self.finished().items():
+                g = v.create_group(f"v{len(v):04d}")
+                g.attrs["name"] = name
+                for k in self.FIELDS:
+                    g.attrs[k] = getattr(res, k)
+        os.replace(tmp, self.path)
+
+
+def _atomic_text(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
 
 
 __all__ += ["SweepStore"]
