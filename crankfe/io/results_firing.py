@@ -18,11 +18,10 @@ couple unbalance, status, error, seconds, description), written as each finishes
 
 from __future__ import annotations
 
-import json
-import os
-
 import csv
 import io
+import json
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
