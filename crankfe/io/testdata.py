@@ -45,6 +45,8 @@ class MeasuredFRF:
 class TestData:
     """Test modes; shapes[dof, mode] at ``dofs`` ("point:dir"), NaN where not measured."""
 
+    __test__ = False  # not a pytest test class
+
     source: str
     frequencies: np.ndarray
     families: tuple[str | None, ...]
