@@ -57,8 +57,21 @@ def _root(
         bool,
         typer.Option("--version", callback=_version, is_eager=True, help="Print the version."),
     ] = False,
+    web_cache: Annotated[
+        Path | None,
+        typer.Option(
+            "--web-cache",
+            envvar="CRANKFE_WEB_CACHE",
+            help="Directory that keeps condensed web superelements between runs (off by default).",
+        ),
+    ] = None,
 ) -> None:
     """Crankshaft vibration by 3D Timoshenko beam finite elements: modal analysis."""
+    if web_cache is not None:
+        from crankfe.core.web import use_store
+        from crankfe.io.webcache import DirectoryWebStore
+
+        use_store(DirectoryWebStore(web_cache))
 
 
 def _fail(message: str, code: int) -> NoReturn:

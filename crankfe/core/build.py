@@ -27,7 +27,7 @@ from .geometry import (
 from .model import FEModel, NamedPoint, PointMass, Section, Spring, Superelement
 from .sections import round_section
 from .supports import MeasurementPoint, MeshControl, Supports
-from .web import WebSpec, condensed_web, local_frame
+from .web import WebSpec, local_frame, web_matrices
 
 __all__ = ["build_model", "default_measurement_points"]
 
@@ -228,7 +228,7 @@ def _add_webs(b: _Builder, mesh: MeshControl) -> None:
             m.nu,
             m.rho,
         )
-        Kl, Ml = condensed_web(spec)
+        Kl, Ml = web_matrices(spec)
         sense = 1.0 if wp.pin_face_x > wp.journal_face_x else -1.0
         Q = local_frame(wp.angle, sense)
         xa = wp.journal_face_x - sense * lj

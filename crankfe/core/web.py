@@ -25,6 +25,7 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Protocol
 
 import numpy as np
 import scipy.sparse as sp
@@ -32,7 +33,17 @@ import scipy.sparse.linalg as spla
 
 from .solid import BoxGrid, hex27_matrices, shape_face9, structured_connectivity
 
-__all__ = ["WebSpec", "condensed_web", "local_frame", "web_grid", "web_mesh"]
+__all__ = [
+    "WebSpec",
+    "WebStore",
+    "condensed_web",
+    "local_frame",
+    "spec_key",
+    "use_store",
+    "web_grid",
+    "web_matrices",
+    "web_mesh",
+]
 
 
 @dataclass(frozen=True)
@@ -353,11 +364,68 @@ def condensed_web(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
 def _fixed_interface_modes(Kff, Mff, lu, n: int) -> tuple[np.ndarray, np.ndarray]:
     """Lowest n eigenpairs of K_ff φ = λ M_ff φ (shift-invert at 0 with the LU of K_ff)."""
     op = spla.LinearOperator(Kff.shape, matvec=lu.solve, dtype=float)
-    lam, phi = spla.eigsh(Kff, k=n, M=Mff, sigma=0.0, OPinv=op, which="LM", tol=1e-10)
+    v0 = np.ones(Kff.shape[0])  # a fixed start: the same matrices on every run
+    lam, phi = spla.eigsh(Kff, k=n, M=Mff, sigma=0.0, OPinv=op, which="LM", tol=1e-10, v0=v0)
     order = np.argsort(lam)
     lam, phi = lam[order], phi[:, order]
     phi /= np.sqrt(np.einsum("ij,ij->j", phi, Mff @ phi))
+    idx = np.argmax(np.abs(phi), axis=0)
+    phi *= np.sign(phi[idx, np.arange(n)])  # sign convention: largest entry positive
     return lam, phi
+
+
+class WebStore(Protocol):
+    """Somewhere condensed webs are kept between runs (see crankfe.io.webcache)."""
+
+    def get(self, key: str) -> tuple[np.ndarray, np.ndarray] | None: ...
+
+    def put(self, key: str, K: np.ndarray, M: np.ndarray) -> None: ...
+
+
+_STORE: list[WebStore] = []
+
+
+def use_store(store: WebStore | None) -> None:
+    """Keep condensed webs in ``store`` (None: in this process only).  Explicit and off
+    by default; the CLI turns it on with ``--web-cache DIR``."""
+    _STORE.clear()
+    if store is not None:
+        _STORE.append(store)
+
+
+@lru_cache(maxsize=1)
+def _formulation_hash() -> str:
+    """Hash of the source of the web formulation, so a changed model never reuses
+    matrices condensed by an older one."""
+    import hashlib
+    from pathlib import Path
+
+    h = hashlib.sha256()
+    for name in ("web.py", "solid.py"):
+        h.update((Path(__file__).parent / name).read_bytes())
+    return h.hexdigest()[:16]
+
+
+def spec_key(spec: WebSpec) -> str:
+    """Stable key of a web: its exact specification and the formulation's hash."""
+    import hashlib
+
+    text = repr(tuple(float(getattr(spec, f)) for f in spec.__dataclass_fields__))
+    return hashlib.sha256(f"{_formulation_hash()}|{text}".encode()).hexdigest()[:32]
+
+
+def web_matrices(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
+    """Condensed (K, M) of a web: from the store when one is in use and has it, else
+    condensed here (and put in the store)."""
+    if not _STORE:
+        return condensed_web(spec)
+    key = spec_key(spec)
+    hit = _STORE[0].get(key)
+    if hit is not None:
+        return hit
+    K, M = condensed_web(spec)
+    _STORE[0].put(key, K, M)
+    return K, M
 
 
 def local_frame(angle: float, towards_pin: float) -> np.ndarray:
