@@ -203,6 +203,28 @@ def test_harmonic_single_order_line_rms_and_rpm_exact() -> None:
     assert abs(r.value("displacement", "J2", "y") / expect - 1) < 1e-9
 
 
+def test_gas_lines_of_an_i4_add_up_at_order_two() -> None:
+    """I4 firing 1-3-4-2 at 180° intervals: the gas-force lines of all four cylinders are
+    in phase at engine orders 2, 4 … and alternate (1, −1, −1, 1 for cylinders 1…4) at
+    order 1.  Reference: the shift theorem of Fourier series — p(θ − φ) has the order-o
+    coefficient c_o e^{−i o φ}; with φ = 0, 540, 180, 360° for cylinders 1…4, e^{−2iφ} = 1
+    and e^{−iφ} = (1, −1, −1, 1)."""
+    _case, _model, _mats, _modes, info = _installed()
+    theta = np.arange(720) * 1.0
+    p = 20e5 + 10e5 * np.cos(np.radians(theta)) + 5e5 * np.cos(2 * np.radians(theta))
+    exc = ld.HarmonicExcitation(3000.0, tuple(theta), tuple(p), max_order=2)
+    lc = ld.LoadCase("LC1", "vertical", 1, 0.086, float(p.max()))
+    force = ld.force_spectrum(lc, ld.LoadSet((lc,), exc), info)
+    cols = [force.inputs.index((f"P{c}", "uy")) for c in (1, 2, 3, 4)]
+    k1 = int(np.argmin(np.abs(force.orders - 1.0)))
+    k2 = int(np.argmin(np.abs(force.orders - 2.0)))
+    f1 = force.amplitudes[k1, cols]
+    f2 = force.amplitudes[k2, cols]
+    np.testing.assert_allclose(f2, f2[0], rtol=1e-9)
+    np.testing.assert_allclose(f1, f1[0] * np.array([1, -1, -1, 1]), rtol=1e-9)
+    assert abs(f2[0]) > 0 and abs(f1[0]) > 0
+
+
 def test_firing_phases_match_throws_and_reject_wrong_order() -> None:
     angles, p = _trace()
     throws = tuple(math.radians(a) for a in (0, 180, 180, 0))

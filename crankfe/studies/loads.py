@@ -306,7 +306,8 @@ def _harmonic_spectrum(
     a = lc.components()
     inputs, cols = [], []
     for c in cyls:
-        shift = np.exp(-1j * orders * 2.0 * math.pi * phases[c - 1] / 720.0)
+        # a cylinder firing φ crank degrees later: order o (o Ω t) delayed by o φ
+        shift = np.exp(-1j * orders * math.radians(phases[c - 1]))
         scale = lc.gas_pressure / max(float(np.max(exc.pressure)), 1e-300)
         gas = -area * scale * amp * shift
         yz = np.stack([a[0] * gas, a[1] * gas], axis=1)
