@@ -160,3 +160,20 @@ def test_store_survives_a_kill_during_the_hdf5_write(tmp_path: Path) -> None:
         names = sorted(g.attrs["name"] for g in f["variants"].values())
         assert f.attrs["sweep_file"] == "cw.yaml"
     assert names == ["v0", "v1", "v2", "v3"]
+
+
+def test_changed_target_recomputes_instead_of_reusing(tmp_path: Path) -> None:
+    """Resuming after the sweep's target (or base case, load case, quantity, limits)
+    changed must recompute every variant, not relabel the old results."""
+    path = tmp_path / "cw.yaml"
+    text = SWEEP.format(base=INSTALLED)
+    path.write_text(text, encoding="utf-8")
+    first = sw.run_sweep(sw.load_plan(path), SweepStore(tmp_path / "cw.h5", {}))
+    path.write_text(text.replace("target: J2", "target: J4"), encoding="utf-8")
+    seen: list[str] = []
+    second = sw.run_sweep(sw.load_plan(path), SweepStore(tmp_path / "cw.h5", {}),
+                          on_result=lambda r: seen.append(r.name))  # fmt: skip
+    assert seen == ["original", "s1", "s2", "lopsided", "broken"]
+    j2 = {r.name: r.rms for r in first.rows if r.ok}
+    j4 = {r.name: r.rms for r in second.rows if r.ok}
+    assert j2.keys() == j4.keys() and all(abs(j4[n] / j2[n] - 1) > 1e-6 for n in j2)

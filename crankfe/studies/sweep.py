@@ -67,11 +67,16 @@ class Variant:
     name: str
     changes: tuple[Change, ...] = ()
     description: str = ""
+    context: str = ""  # fingerprint of the base case and of what is ranked
 
     @property
     def key(self) -> str:
-        """Fingerprint of the definition (a finished result is reused only if it matches)."""
-        return repr(self.changes)
+        """Fingerprint of the definition: the changes and the plan context (base case
+        text, target, load case, quantity, component, limits).  A finished result is
+        reused only if it matches, so editing any of these recomputes the variant."""
+        import hashlib
+
+        return hashlib.sha256(f"{self.context}|{self.changes!r}".encode()).hexdigest()[:24]
 
 
 @dataclass(frozen=True)
@@ -189,9 +194,23 @@ def load_plan(path: str | Path) -> SweepPlan:
         raise src.error(("variants",), f"duplicate variant name {dup!r}")
     p = Path(path)
     lim = spec.limits
-    return SweepPlan(spec.name or p.stem, p, (p.parent / spec.base_case).resolve(), spec.target,
+    base = (p.parent / spec.base_case).resolve()
+    context = _context_fingerprint(base, spec)
+    variants = tuple(dataclasses.replace(v, context=context) for v in variants)
+    return SweepPlan(spec.name or p.stem, p, base, spec.target,
                      spec.load_case, spec.quantity, spec.component, lim.static_unbalance,
                      lim.couple_unbalance, variants)  # fmt: skip
+
+
+def _context_fingerprint(base: Path, spec) -> str:  # type: ignore[no-untyped-def]
+    """Hash of everything besides a variant's own changes that its result depends on."""
+    import hashlib
+
+    text = base.read_bytes() if base.exists() else b""
+    lim = spec.limits
+    what = (spec.target, spec.load_case, spec.quantity, spec.component,
+            lim.static_unbalance, lim.couple_unbalance)  # fmt: skip
+    return hashlib.sha256(text + repr(what).encode()).hexdigest()[:24]
 
 
 @dataclass(frozen=True)
