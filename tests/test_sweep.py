@@ -177,3 +177,26 @@ def test_changed_target_recomputes_instead_of_reusing(tmp_path: Path) -> None:
     j2 = {r.name: r.rms for r in first.rows if r.ok}
     j4 = {r.name: r.rms for r in second.rows if r.ok}
     assert j2.keys() == j4.keys() and all(abs(j4[n] / j2[n] - 1) > 1e-6 for n in j2)
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (("target: J2", "target: J9"), ":3: target: 'J9' is not a main journal (J1 … J5)"),
+        (("load_case: LC3", "load_case: LC7"), ":4: load_case: 'LC7' is not a load case"),
+        (
+            ("webs: [1, 4, 5, 8]", "webs: [1, 4, 5, 11]"),
+            ":7: steps[0].change[0].webs: web 11 does not exist (webs 1 … 8)",
+        ),
+    ],
+)
+def test_sweep_file_errors_name_the_line_and_key(tmp_path: Path, edit, message) -> None:
+    """Bad references in a sweep file are input errors (one line, file:line: key),
+    found before any variant runs."""
+    from crankfe.io.case import CaseError
+
+    path = tmp_path / "cw.yaml"
+    path.write_text(SWEEP.format(base=INSTALLED).replace(*edit), encoding="utf-8")
+    with pytest.raises(CaseError) as err:
+        sw.load_plan(path)
+    assert message in str(err.value) and "\n" not in str(err.value)

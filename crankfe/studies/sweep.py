@@ -187,6 +187,8 @@ def load_plan(path: str | Path) -> SweepPlan:
             p for p in e["loc"] if not (isinstance(p, str) and p.startswith(("function", "list[")))
         )
         raise src.error(loc, e["msg"].removeprefix("Value error, ")) from None
+    base = (Path(path).parent / spec.base_case).resolve()
+    _check_against_base(src, spec, base)
     variants = _variants(spec)
     names = [v.name for v in variants]
     dup = next((n for n in names if names.count(n) > 1), None)
@@ -194,12 +196,42 @@ def load_plan(path: str | Path) -> SweepPlan:
         raise src.error(("variants",), f"duplicate variant name {dup!r}")
     p = Path(path)
     lim = spec.limits
-    base = (p.parent / spec.base_case).resolve()
     context = _context_fingerprint(base, spec)
     variants = tuple(dataclasses.replace(v, context=context) for v in variants)
     return SweepPlan(spec.name or p.stem, p, base, spec.target,
                      spec.load_case, spec.quantity, spec.component, lim.static_unbalance,
                      lim.couple_unbalance, variants)  # fmt: skip
+
+
+def _check_against_base(src, spec, base: Path) -> None:  # type: ignore[no-untyped-def]
+    """The sweep's target, load case and web numbers must exist in its base case."""
+    from crankfe.io.case import load_case
+
+    if not base.exists():
+        raise src.error(("base_case",), f"no such file: {base}")
+    case = load_case(base)  # its own errors name the base case file and line
+    if case.load_cases is None:
+        raise src.error(("base_case",), f"{base.name} has no load_cases section")
+    journals = [f"J{k + 1}" for k in range(len(case.crankshaft.journals))]
+    if spec.target not in journals:
+        raise src.error(("target",), f"{spec.target!r} is not a main journal "
+                        f"({journals[0]} … {journals[-1]})")  # fmt: skip
+    names = [lc.name for lc in case.load_cases.cases]
+    if spec.load_case not in names:
+        raise src.error(("load_case",), f"{spec.load_case!r} is not a load case of "
+                        f"{base.name} ({', '.join(names)})")  # fmt: skip
+    n_webs = 2 * case.crankshaft.n_throws
+    for group in ("steps", "variants"):
+        for i, v in enumerate(getattr(spec, group)):
+            for j, c in enumerate(v.change):
+                bad = [w for w in ([] if c.webs == "all" else c.webs) if w > n_webs]
+                if bad:
+                    raise src.error(
+                        (group, i, "change", j, "webs"),
+                        f"web {bad[0]} does not exist (webs 1 … {n_webs})",
+                    )
+    if spec.grid is not None and spec.grid.webs != "all" and max(spec.grid.webs) > n_webs:
+        raise src.error(("grid", "webs"), f"webs are numbered 1 … {n_webs}")
 
 
 def _context_fingerprint(base: Path, spec) -> str:  # type: ignore[no-untyped-def]
