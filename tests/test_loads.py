@@ -86,10 +86,30 @@ def test_harmonic_section_and_inertia_forces_closed_form(tmp_path: Path) -> None
             HARMONIC.replace("rpm: 3000 rpm", "rpm: 3000 rpm\n    firing_order: [1, 2, 3, 4]"),
             "load_cases.excitation.firing_order",
         ),
+        (
+            "load_cases: {bore: 86 mm, gas_pressure: 60 bar, compare_at: J9}\n",
+            "load_cases.compare_at",
+        ),
+        (
+            "load_cases: {bore: 86 mm, gas_pressure: 60 bar, excitation: {type: random, "
+            "table: [[3000 Hz, 1], [5000 Hz, 2]]}}\n",
+            "load_cases.excitation",
+        ),
+        (
+            "damping: {modal_ratio: 0.02}\n"
+            "load_cases: {bore: 86 mm, gas_pressure: 60 bar, method: direct}\n",
+            "load_cases.method",
+        ),
     ],
 )
 def test_bad_load_cases_one_line(tmp_path: Path, section: str, key: str) -> None:
     with pytest.raises(CaseError) as err:
         load_case(_case(tmp_path, section))
-    assert err.value.key == key and err.value.line > 0, str(err.value)
+    assert err.value.key.startswith(key) and err.value.line > 0, str(err.value)
     assert "\n" not in str(err.value)
+
+
+def test_random_grid_ends_at_f_max() -> None:
+    """df is the largest spacing: 1 … 2000 Hz with df = 3 Hz still ends at 2000 Hz."""
+    f = ld.RandomSpectrum(1.0, 2000.0, 3.0).frequencies()
+    assert f[0] == 1.0 and f[-1] == 2000.0 and np.max(np.diff(f)) <= 3.0

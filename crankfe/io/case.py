@@ -7,6 +7,7 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
 from pydantic import ValidationError
 
 from crankfe.core.frf import Damping
@@ -80,6 +81,16 @@ class Case:
         return self.source.error(path, context + error.message)
 
 
+def _check_direct_damping(case: Case, src: Source) -> None:
+    """The direct method has no matrix form of modal damping ratios: refuse the mix."""
+    if case.load_cases is None or case.load_cases.method != "direct":
+        return
+    if np.any(np.asarray(case.damping.modal_ratio, dtype=float) > 0):
+        raise src.error(("load_cases", "method"), "the direct method cannot use modal "
+                        "damping ratios (no matrix form): use method: modal, or Rayleigh "
+                        "damping or a loss factor")  # fmt: skip
+
+
 def load_case(path: str | Path) -> Case:
     """Read, validate and convert a case file (raises :class:`CaseError`)."""
     src = load_source(path)
@@ -106,6 +117,7 @@ def load_case(path: str | Path) -> Case:
         validate(crank)
     except GeometryError as exc:
         raise case.locate(exc) from None
+    _check_direct_damping(case, src)
     points = _points(spec, src, shaft_length(crank))
     return Case(**{**case.__dict__, "points": points})
 

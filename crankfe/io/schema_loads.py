@@ -96,6 +96,15 @@ class RandomSpec(_Strict):
             raise ValueError("give level or table, not both")
         if self.table is not None and any(b[0] <= a[0] for a, b in zip(self.table, self.table[1:])):
             raise ValueError("table frequencies must increase")
+        if self.table is not None and (
+            self.table[-1][0] <= self.f_min
+            or self.table[0][0] >= self.f_max
+            or not any(v > 0 for _, v in self.table)
+        ):
+            raise ValueError(
+                f"the table gives no force between f_min = {self.f_min:g} and "
+                f"f_max = {self.f_max:g} Hz"
+            )
         return self
 
 
@@ -230,6 +239,12 @@ def load_set_from_spec(spec: LoadCasesSpec | None, src, base: Path, throws) -> l
         if c.pin > n_throws:
             key = ("load_cases", "cases", c.name, "pin") if spec.cases else ("load_cases", "pin")
             raise src.error(key, f"there is no pin {c.pin}: this crankshaft has {n_throws}")
+    journals = [f"J{k + 1}" for k in range(n_throws + 1)]
+    if spec.compare_at not in journals:
+        raise src.error(
+            ("load_cases", "compare_at"),
+            f"{spec.compare_at!r} is not a main journal ({journals[0]} … {journals[-1]})",
+        )
     loads = ld.LoadSet(cases, exc, spec.quantity, spec.compare_at, spec.method)
     if isinstance(exc, ld.HarmonicExcitation):
         try:

@@ -92,8 +92,9 @@ class RandomSpectrum:
 
     def frequencies(self) -> np.ndarray:
         """The analysis grid [Hz] (inclusive of f_max)."""
-        n = round((self.f_max - self.f_min) / self.df)
-        return self.f_min + self.df * np.arange(n + 1)
+        # df is the largest spacing: the grid always ends at f_max
+        n = max(1, math.ceil((self.f_max - self.f_min) / self.df - 1e-9))
+        return np.linspace(self.f_min, self.f_max, n + 1)
 
     def psd(self, force: float) -> np.ndarray:
         """S_g(f) [N²/Hz] of a gas force of amplitude ``force`` [N] on :meth:`frequencies`."""
