@@ -212,19 +212,14 @@ def test_model_mass_properties_equal_exact_solid(angles):
     assert np.abs(mp.inertia - ex.inertia).max() <= 1e-6 * np.abs(ex.inertia).max()
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="core: the web's round journal/pin stubs are meshed as mapped disks; their "
-    "density is rescaled to the exact cylinder mass, but the second moments stay those "
-    "of the approximate disk (≈2e-7 relative on the whole I4 at the default web mesh)",
-)
 @pytest.mark.parametrize(
     "angles", [(0.0, 180.0, 180.0, 0.0), (0.0, 120.0, 240.0)], ids=["I4", "I3"]
 )
 def test_model_inertia_equals_exact_solid_strict(angles):
     """Inertia tensor about the CG from the assembled M equals the exact solid's to
     1e-9 of the largest entry (the brief's requirement; exact for the beams, the
-    rectangular web blocks and the Guyan / Craig–Bampton basis)."""
+    rectangular web blocks and the Guyan / Craig–Bampton basis; the mapped-disk stubs'
+    second-moment defect is added back at the web's journal node)."""
     mp = model_mass_properties(crank_model(angles))
     ex = geometry_mass_properties(crank(angles))
     assert np.abs(mp.inertia - ex.inertia).max() <= 1e-9 * np.abs(ex.inertia).max()

@@ -146,11 +146,8 @@ def test_condensed_web_carries_exact_rigid_body_mass(web):
     first_fe = np.array([Sc[2, 1], Sc[0, 2], Sc[1, 0]])
     assert np.abs(first_fe - first).max() <= 1e-9 * m * spec.s_max
     assert np.abs(Sc + Sc.T).max() <= 1e-9 * m * spec.s_max
-    # inertia: the round stubs are mapped-disk meshes (mass rescaled to the exact
-    # cylinder, second moments not), so only ≈ 3e-5 at h = 19 mm (2e-6 at 9.5 mm);
-    # without stubs this would be exact (see test_brick_grid_rigid_motions_and_mass)
-    tol = 1e-4 if getattr(spec, "journal_stub", 0.0) > 0.0 else 1e-9
-    assert np.abs(P[3:, 3:] - inertia).max() <= tol * np.abs(inertia).max()
+    # inertia: exact too (the mapped-disk stubs' second-moment defect is added back)
+    assert np.abs(P[3:, 3:] - inertia).max() <= 1e-9 * np.abs(inertia).max()
 
 
 def test_condensed_web_is_cached():

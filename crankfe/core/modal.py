@@ -44,7 +44,9 @@ class ModalResult:
     families: "in-plane" (x–y: ux, uy, θz), "out-plane" (x–z: uz, θx, θy) or
     "mixed" (a non-planar crank with no clear family).
     effective_mass: (n_modes, 6) modal effective mass [kg] in x, y, z and
-    effective inertia [kg m²] about x, y, z through the model's CG.
+    effective inertia [kg m²] about x, y, z through the CG of the whole model (engine
+    block included); mass_properties: the crankshaft's own (with its rigid
+    attachments, without reciprocating masses and block).
     """
 
     frequencies: np.ndarray
@@ -204,7 +206,8 @@ def solve_modes(model: FEModel, settings: ModalSettings, free: bool) -> ModalRes
     ortho = float(np.max(np.abs(shapes.T @ (M @ shapes) - np.eye(idx.size)), initial=0.0))
     families, _ = classify(shapes, M, physical)
     mp = model_mass_properties(model)
-    R = rigid_body_vectors(model.nodes, mp.cg)
+    about = model_mass_properties(model, parts=None).cg  # whole model, block included
+    R = rigid_body_vectors(model.nodes, about)
     R[~physical] = 0.0
     gamma = shapes.T @ (M @ R)
     return ModalResult(

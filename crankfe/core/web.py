@@ -10,10 +10,11 @@ is tied rigidly (NASTRAN RBE2) to a beam node, A on the crank axis and B on the 
 axis.  The solid is then reduced onto A, B and the web's first fixed-interface
 modes (Craig–Bampton, :func:`condensed_web`; Guyan when ``n_modes`` = 0).
 
-The condensed mass carries the exact mass and centre of gravity of the block and
-stubs (rigid-body motions lie in the span of the reduction basis; stub density
-scaled to the exact cylinder volume); the inertia is exact for the block and within
-~1e-6 for the mapped-disk stubs.  See docs/web-model.md.
+The condensed mass carries the exact mass, centre of gravity and inertia of the
+block and stubs: rigid-body motions lie in the span of the reduction basis, the stub
+density is scaled to the exact cylinder volume, and the mapped disks' small
+second-moment defect (~1e-6) is added to node A's rotary inertia.  See
+docs/web-model.md.
 
 Local frame of a web: axis 1 from the journal face to the pin face (±x), axis 2 the
 throw's radial direction e_r, axis 3 = axis 1 × axis 2.  Front and rear webs of the
@@ -356,9 +357,39 @@ def condensed_web(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
         Mc = np.block([[Mc, Mqb.T], [Mqb, np.eye(keep.size)]])
     Kc = 0.5 * (Kc + Kc.T)
     Mc = 0.5 * (Mc + Mc.T)
+    Mc[3:6, 3:6] += _inertia_defect(spec, Mc)
     Kc.setflags(write=False)
     Mc.setflags(write=False)
     return Kc, Mc
+
+
+def _inertia_defect(spec: WebSpec, Mc: np.ndarray) -> np.ndarray:
+    """Exact minus condensed inertia tensor of the web and its stubs (local axes).
+
+    Mass and centre of gravity are already exact; the mapped disks' curved edges miss
+    the circles' second moments by ~1e-6.  Adding the difference (positive
+    semi-definite in practice) to node A's rotary inertia makes the rigid-body inertia
+    exact, and changes flexible motion by the same ~1e-6.
+    """
+    from .assembly import rigid_body_vectors
+    from .massprops import _box, _cylinder, combine
+
+    rho, t, r = spec.rho, spec.thickness, spec.crank_radius
+    s_len = spec.s_max - spec.s_min
+    parts = [
+        _box(rho, np.array([t, s_len, spec.width]),
+             np.array([0.5 * t, 0.5 * (spec.s_max + spec.s_min), 0.0]), np.eye(3)),
+        _cylinder(rho, spec.journal_radius, spec.journal_stub,
+                  np.array([-0.5 * spec.journal_stub, 0.0, 0.0])),
+        _cylinder(rho, spec.pin_radius, spec.pin_stub, np.array([t + 0.5 * spec.pin_stub, r, 0.0])),
+    ]  # fmt: skip
+    exact = combine(parts)
+    d = exact.cg
+    i_exact = exact.inertia + exact.mass * (d @ d * np.eye(3) - np.outer(d, d))  # about 0
+    masters = np.array([[-spec.journal_stub, 0.0, 0.0], [t + spec.pin_stub, r, 0.0]])
+    R = np.zeros((Mc.shape[0], 6))
+    R[:12] = rigid_body_vectors(masters, np.zeros(3))
+    return i_exact - (R.T @ Mc @ R)[3:, 3:]
 
 
 def _fixed_interface_modes(Kff, Mff, lu, n: int) -> tuple[np.ndarray, np.ndarray]:
