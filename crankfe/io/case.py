@@ -81,6 +81,12 @@ class Case:
         return self.source.error(path, context + error.message)
 
 
+def _tags(err: dict) -> str:  # type: ignore[type-arg]
+    """The allowed values of a tagged union's 'type' key, from pydantic's error."""
+    tags = re.findall(r"'([^']+)'", str(err.get("ctx", {}).get("expected_tags", "")))
+    return " or ".join(repr(t) for t in tags) if tags else "see docs/case-format.md"
+
+
 def _check_direct_damping(case: Case, src: Source) -> None:
     """The direct method has no matrix form of modal damping ratios: refuse the mix."""
     if case.load_cases is None or case.load_cases.method != "direct":
@@ -162,10 +168,10 @@ def _schema_error(src: Source, err: dict) -> CaseError:  # type: ignore[type-arg
     elif kind == "missing":
         msg = "missing required key"
     elif kind == "union_tag_not_found":
-        msg = "missing key 'type' (free or installed)"
+        msg = f"missing key 'type' ({_tags(err)})"
     elif kind == "union_tag_invalid":
         path = (*path, "type")
-        msg = f"must be 'free' or 'installed', got {err['ctx'].get('tag')!r}"
+        msg = f"must be {_tags(err)}, got {err['ctx'].get('tag')!r}"
     elif "[key]" in err["loc"]:
         msg = f"override keys are numbers 1, 2, …; got {err['input']!r}"
     elif msg.startswith("Value error, "):
