@@ -12,6 +12,11 @@ from crankfe.io.case import Case, CaseError, load_case
 
 CASES = Path(__file__).resolve().parent.parent / "cases"
 REFERENCE = CASES / "i4_reference.yaml"
+# the flywheel's position in the reference case (relative to the flange)
+FLYWHEEL_AT = (
+    "    on: flange                  # x measured from the flange (follows it if webs change)\n"
+    "    x: 10 mm"
+)
 INSTALLED = CASES / "i4_installed.yaml"
 
 MINIMAL = """\
@@ -189,9 +194,10 @@ def mutate(tmp_path: Path, old: str, new: str) -> tuple[Path, str]:
          "must be 'free' or 'installed', got 'fre'"),
         ("  nu: 0.3 ", "  G: 80 GPa\n  nu: 0.3 ", "material:", "material",
          "give exactly one of nu (Poisson's ratio) or G (shear modulus)"),
-        ("x: 450 mm", "x: 110 mm", "x: 110 mm", "lumped_masses.flywheel.x",
+        (FLYWHEEL_AT, "    x: 110 mm", "x: 110 mm", "lumped_masses.flywheel.x",
          "is not on the nose, a main journal or the flange"),
-        ("x: 450 mm", "x: 470 mm", "x: 470 mm", "lumped_masses.flywheel.x", "lies off the shaft"),
+        (FLYWHEEL_AT, "    x: 470 mm", "x: 470 mm", "lumped_masses.flywheel.x",
+         "lies off the shaft"),
         ("  crank_radius: 43 mm ", "  ", "crankshaft:", "crankshaft.crank_radius",
          "missing required key"),
         ("throw_angles: [0, 180, 180, 0]", "throw_angles: []", "throw_angles",
@@ -293,7 +299,7 @@ def test_core_geometry_errors_map_to_yaml_keys() -> None:
         ),
         "journals[1].length": ("crankshaft.journals.length", "length: 24 mm", "journal 2: "),
         "throws[3].pin.diameter": ("crankshaft.pins.diameter", "diameter: 48 mm", "pin 4: "),
-        "lumped_masses[2].x": ("lumped_masses.flywheel.x", "x: 450 mm", ""),
+        "lumped_masses[2].x": ("lumped_masses.flywheel.x", "x: 10 mm", ""),
         "material.E": ("material.E", "E: 210 GPa", ""),
         "mesh.max_element_length": ("mesh.max_element_length", "max_element_length", ""),
     }
@@ -304,3 +310,22 @@ def test_core_geometry_errors_map_to_yaml_keys() -> None:
             line_of(text, fragment),
             prefix + "is wrong",
         )
+
+
+def test_lumped_mass_position_relative_to_its_part(tmp_path: Path) -> None:
+    """`on: flange` measures x from the flange's front face, which moves when the webs
+    get thicker (8 webs × 1 mm): the flywheel moves with it; a bad part is one line."""
+    from crankfe.core.geometry import journal_spans
+
+    text = REFERENCE.read_text(encoding="utf-8")
+    c0 = load_case(REFERENCE)
+    fly0 = next(m for m in c0.crankshaft.lumped_masses if m.name == "flywheel")
+    assert fly0.x == pytest.approx(journal_spans(c0.crankshaft)[-1][1] + 0.010, abs=1e-12)
+    thick = tmp_path / "thick.yaml"
+    thick.write_text(text.replace("thickness: 19 mm", "thickness: 20 mm"), encoding="utf-8")
+    fly1 = next(m for m in load_case(thick).crankshaft.lumped_masses if m.name == "flywheel")
+    assert fly1.x - fly0.x == pytest.approx(0.008, abs=1e-12)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text.replace("on: flange", "on: J9"), encoding="utf-8")
+    with pytest.raises(CaseError, match=r"lumped_masses\.flywheel\.on: no part 'J9'"):
+        load_case(bad)

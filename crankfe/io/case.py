@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import difflib
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -285,16 +285,35 @@ def _crankshaft(spec: s.CaseSpec, src: Source) -> Crankshaft:
         )
         for i in range(n)
     )
-    lumped = tuple(
-        LumpedMass(
-            name, lm.x, lm.mass, _tensor(lm.inertia, src, ("lumped_masses", name, "inertia"))
-        )
-        for name, lm in spec.lumped_masses.items()
-    )
     nose = Cylinder(c.nose.diameter, c.nose.length) if c.nose else None
     flange = Cylinder(c.flange.diameter, c.flange.length) if c.flange else None
-    return Crankshaft(_material(spec.material), c.crank_radius, tuple(journals), throws,
-                      nose=nose, flange=flange, lumped_masses=lumped)  # fmt: skip
+    bare = Crankshaft(_material(spec.material), c.crank_radius, tuple(journals), throws,
+                      nose=nose, flange=flange)  # fmt: skip
+    lumped = tuple(
+        LumpedMass(
+            name, _part_start(bare, lm.on, src, name) + lm.x, lm.mass,
+            _tensor(lm.inertia, src, ("lumped_masses", name, "inertia")),
+        )
+        for name, lm in spec.lumped_masses.items()
+    )  # fmt: skip
+    return replace(bare, lumped_masses=lumped)
+
+
+def _part_start(crank: Crankshaft, part: str | None, src: Source, name: str) -> float:
+    """Axial position [m] of the front face of ``part`` (None: the shaft's front)."""
+    from crankfe.core.geometry import journal_spans
+
+    if part is None or (part == "nose" and crank.nose is not None):
+        return 0.0
+    if part == "flange" and crank.flange is not None:
+        return journal_spans(crank)[-1][1]
+    spans = journal_spans(crank)
+    m = re.fullmatch(r"J(\d+)", part)
+    if m and 1 <= int(m.group(1)) <= len(spans):
+        return spans[int(m.group(1)) - 1][0]
+    parts = ["nose"] * (crank.nose is not None) + [f"J1 … J{len(spans)}"]
+    parts += ["flange"] * (crank.flange is not None)
+    raise src.error(("lumped_masses", name, "on"), f"no part {part!r} (use {', '.join(parts)})")
 
 
 def _supports(spec: s.CaseSpec, src: Source, n_journals: int) -> Supports:

@@ -209,11 +209,17 @@ class CrankshaftSpec(_Strict):
 
 
 class LumpedMassSpec(_Strict):
-    """Pulley, damper, gear or flywheel: rigid mass with its CG on the crank axis at x."""
+    """Pulley, damper, gear or flywheel: rigid mass with its CG on the crank axis at x.
+
+    on: the part x is measured from (its front face): "nose", "flange" or a journal
+    "J1" … ; without it x is from the front of the shaft.  A position relative to its
+    part stays right when other dimensions change (e.g. in ``crankfe update``).
+    """
 
     x: NonNegLength
     mass: Mass
     inertia: InertiaSpec = ZERO_INERTIA
+    on: str | None = None
 
 
 class MeshSpec(_Strict):
