@@ -175,8 +175,10 @@ def run_update(
         after = tuple(pairs(sol.x))
     values = sol.x * np.array([p.p0 for p in params])
     sv, corr = _conditioning(sol.jac)
+    # "at a bound": within 2 % of the allowed range of either end (the optimiser stops
+    # short of an active bound by its tolerances, not exactly on it)
     at_bound = tuple(
-        bool(np.isclose(v, lo_) or np.isclose(v, hi_)) for v, lo_, hi_ in zip(sol.x, lo, hi)
+        bool(min(v - lo_, hi_ - v) <= 0.02 * (hi_ - lo_)) for v, lo_, hi_ in zip(sol.x, lo, hi)
     )
     text = case_with(case, params, values)
     return UpdateResult(
