@@ -42,7 +42,7 @@ def fake_model() -> FEModel:
 def fake_result(n_modes: int = 2) -> ModalResult:
     """An 'elastic' result on the fake model (values are arbitrary but well formed)."""
     rng = np.random.default_rng(1)
-    energy = np.tile([0.7, 0.1, 0.15, 0.05], (n_modes, 1))
+    energy = np.tile([0.7, 0.1, 0.15, 0.05, 0.0], (n_modes, 1))
     return ModalResult(
         frequencies=np.linspace(512.25, 1500.5, n_modes),
         shapes=rng.standard_normal((18, n_modes)),

@@ -51,7 +51,7 @@ def test_h5_layout_and_attributes(tmp_path: Path, case: Case) -> None:
         assert f["modal/families"].asstr()[()].tolist() == list(result.families)
         comps = f["modal/energy_fractions"].attrs["components"].tolist()
         assert [c.decode() if isinstance(c, bytes) else c for c in comps] == [
-            "y-bending", "z-bending", "torsion", "axial"
+            "y-bending", "z-bending", "torsion", "axial", "block"
         ]  # fmt: skip
         assert f["modal/effective_mass"].shape == (3, 6)
         assert f["modal/rigid_shapes"].shape == (18, 6)
@@ -95,7 +95,7 @@ def test_tables_hold_the_modes(tmp_path: Path, case: Case) -> None:
     assert float(rows[2]["meff_rz_kgm2"]) == pytest.approx(result.effective_mass[2, 5], rel=1e-6)
     md = files.markdown.read_text(encoding="utf-8")
     assert md.startswith(f"# {case.title}: elastic modes")
-    assert "| 1 | 512.2 | in-plane | 70.0 | 10.0 | 15.0 | 5.0 |" in md
+    assert "| 1 | 512.2 | in-plane | 70.0 | 10.0 | 15.0 | 5.0 | 0.0 |" in md
     assert "6 rigid-body modes" in md
 
 

@@ -10,6 +10,7 @@ mass-normalised modes Σ_r (φ_rᵀ M r_d)² = r_dᵀ M r_d for any rigid-body f
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -138,3 +139,20 @@ def test_f_max_returns_every_mode_below_the_limit() -> None:
     res = solve_modes(model, ModalSettings(n_modes=None, f_max=limit), free=True)
     assert res.n_modes == 10
     assert np.allclose(res.frequencies, many.frequencies[:10], rtol=1e-9)
+
+
+def test_block_suspension_modes_show_as_block_energy() -> None:
+    """Consistency check of the block share: the bundled block (45 kg) on its four 2e5 N/m
+    mounts has rigid-body suspension frequencies of order √(4k/m)/2π ≈ 13 Hz (the shaft
+    rides along on its stiff bearings), so the first six modes lie below 100 Hz with most
+    kinetic energy in the block, and the shaft's elastic modes (> 400 Hz) carry little."""
+    from crankfe.io.case import load_case
+
+    case = load_case(Path(__file__).resolve().parents[1] / "cases" / "i4_installed.yaml")
+    model = build_model(case.crankshaft, case.supports, case.mesh, case.points)
+    res = solve_modes(model, ModalSettings(n_modes=9), free=False)
+    assert np.allclose(res.energy_fractions.sum(axis=1), 1.0)
+    low = res.frequencies < 100.0
+    assert low.sum() == 6
+    assert np.all(res.energy_fractions[low, 4] > 0.5)
+    assert np.all(res.energy_fractions[~low, 4] < 0.1)

@@ -15,7 +15,7 @@ from .model import FEModel
 
 __all__ = ["AnalysisError", "ModalResult", "ModalSettings", "solve_modes"]
 
-ENERGY_COMPONENTS = ("y-bending", "z-bending", "torsion", "axial")
+ENERGY_COMPONENTS = ("y-bending", "z-bending", "torsion", "axial", "block")
 
 
 class AnalysisError(RuntimeError):
@@ -39,8 +39,9 @@ class ModalSettings:
 class ModalResult:
     """Elastic modes in ascending frequency, mass-normalised (φᵀ M φ = I).
 
-    energy_fractions: (n_modes, 4) kinetic-energy fractions in y-bending
-    (uy, θz), z-bending (uz, θy), torsion (θx) and axial (ux) motion.
+    energy_fractions: (n_modes, 5) kinetic-energy fractions in y-bending
+    (uy, θz), z-bending (uz, θy), torsion (θx) and axial (ux) motion of the shaft, and
+    in the engine block's motion (installed cases).
     families: "in-plane" (x–y: ux, uy, θz), "out-plane" (x–z: uz, θx, θy) or
     "mixed" (a non-planar crank with no clear family).
     effective_mass: (n_modes, 6) modal effective mass [kg] in x, y, z and
@@ -102,11 +103,25 @@ def _group_fractions(energy: np.ndarray, dofs: tuple[int, ...]) -> np.ndarray:
     return e[:, list(dofs), :].sum(axis=(0, 1))
 
 
-def energy_fractions(shapes: np.ndarray, M: sp.csc_matrix, physical: np.ndarray) -> np.ndarray:
-    """(n_modes, 4) fractions in y-bending, z-bending, torsion, axial motion."""
+def energy_fractions(
+    shapes: np.ndarray, M: sp.csc_matrix, physical: np.ndarray, block: np.ndarray | None = None
+) -> np.ndarray:
+    """(n_modes, 5) fractions in y-bending, z-bending, torsion and axial motion of the
+    shaft, and motion of the engine block (``block``: its DOF mask; a suspension mode
+    of the block on its mounts shows up there, not as shaft bending)."""
     e = _dof_energy(shapes, M, physical)
-    frac = np.stack([_group_fractions(e, g) for g in _GROUPS.values()], axis=1)
+    in_block = np.zeros(e.shape[0], dtype=bool) if block is None else block
+    shaft = e * ~in_block[:, None]
+    frac = np.stack([_group_fractions(shaft, g) for g in _GROUPS.values()], axis=1)
+    frac = np.hstack([frac, e[in_block].sum(axis=0)[:, None]])
     return frac / frac.sum(axis=1, keepdims=True)
+
+
+def _block_dofs(model: FEModel) -> np.ndarray:
+    """(n_dof,) mask of the engine block's DOF."""
+    mask = np.zeros((model.n_nodes, 6), dtype=bool)
+    mask[[pm.node for pm in model.point_masses if pm.part == "block"]] = True
+    return mask.ravel()
 
 
 def classify(
@@ -214,7 +229,7 @@ def solve_modes(model: FEModel, settings: ModalSettings, free: bool) -> ModalRes
         frequencies=f[idx],
         shapes=shapes,
         families=families,
-        energy_fractions=energy_fractions(shapes, M, physical),
+        energy_fractions=energy_fractions(shapes, M, physical, _block_dofs(model)),
         effective_mass=gamma**2,
         rigid_frequencies=f[rigid],
         rigid_shapes=vec[:, rigid],

@@ -8,6 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from crankfe.core.modal import ENERGY_COMPONENTS
+
 __all__ = [
     "EFFECTIVE_MASS_LABELS",
     "ENERGY_LABELS",
@@ -17,8 +19,8 @@ __all__ = [
     "modes_markdown",
 ]  # fmt: skip
 
-ENERGY_LABELS = ("y-bending", "z-bending", "torsion", "axial")
 EFFECTIVE_MASS_LABELS = ("x", "y", "z", "rx", "ry", "rz")
+ENERGY_LABELS = ENERGY_COMPONENTS
 
 
 @dataclass(frozen=True)
