@@ -59,11 +59,13 @@ def web_spec(element_size: float = 0.019, n_modes: int = 0) -> WebSpec:
 
 
 def interface_nodes(spec: WebSpec) -> np.ndarray:
-    """Local coordinates of the two condensation nodes: A on the crank axis at the end
-    of the journal side, B on the pin axis at the end of the pin side."""
+    """Local coordinates of the three condensation nodes: A on the crank axis at the end
+    of the journal side, B on the pin axis at the end of the pin side, W in the middle
+    of the web's end face beyond the pin (ξ = t/2, s = s_max, τ = 0)."""
     lj = getattr(spec, "journal_stub", 0.0)
     lp = getattr(spec, "pin_stub", 0.0)
-    return np.array([[-lj, 0.0, 0.0], [spec.thickness + lp, spec.crank_radius, 0.0]])
+    return np.array([[-lj, 0.0, 0.0], [spec.thickness + lp, spec.crank_radius, 0.0],
+                     [0.5 * spec.thickness, spec.s_max, 0.0]])  # fmt: skip
 
 
 def exact_parts(spec: WebSpec) -> list[tuple[float, np.ndarray, np.ndarray]]:
@@ -94,20 +96,20 @@ def exact_parts(spec: WebSpec) -> list[tuple[float, np.ndarray, np.ndarray]]:
 def web(request):
     spec = web_spec(n_modes=request.param)
     K, M = condensed_web(spec)
-    assert K.shape == M.shape == (12 + request.param, 12 + request.param)
+    assert K.shape == M.shape == (18 + request.param, 18 + request.param)
     return spec, np.asarray(K), np.asarray(M)
 
 
 def web_rigid_fields(spec: WebSpec, n: int) -> np.ndarray:
-    """(n, 6) rigid-body fields of the two interface nodes; modal amplitudes stay 0."""
+    """(n, 6) rigid-body fields of the three interface nodes; modal amplitudes stay 0."""
     R = np.zeros((n, 6))
-    R[:12] = rigid_body_vectors(interface_nodes(spec), np.zeros(3))
+    R[:18] = rigid_body_vectors(interface_nodes(spec), np.zeros(3))
     return R
 
 
 # ------------------------------------------------------------------ condensed web
 def test_condensed_web_has_six_rigid_body_modes(web):
-    """The condensed K (12×12 Guyan, or 18×18 Craig–Bampton with 6 fixed-interface
+    """The condensed K (18×18 Guyan, or 24×24 Craig–Bampton with 6 fixed-interface
     modes whose amplitudes stay 0 in a rigid motion) annihilates the six rigid-body
     fields of its two nodes
     (‖K R‖ ≤ 1e-9 ‖K‖ ‖R‖; round-off of the sparse LU of the condensation) and

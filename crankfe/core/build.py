@@ -27,7 +27,7 @@ from .geometry import (
 from .model import FEModel, NamedPoint, PointMass, Section, Spring, Superelement
 from .sections import round_section
 from .supports import MeasurementPoint, MeshControl, Supports
-from .web import WebSpec, local_frame, web_matrices
+from .web import WebSpec, local_frame, tip_point, web_matrices
 
 __all__ = ["build_model", "default_measurement_points"]
 
@@ -49,6 +49,7 @@ class _Builder:
     springs: list[Spring] = field(default_factory=list)
     named: list[NamedPoint] = field(default_factory=list)
     generalised: list[int] = field(default_factory=list)
+    web_points: list[tuple[str, int]] = field(default_factory=list)
 
     def node(self, line: int, x: float, yz: np.ndarray) -> int:
         """Node on beam line ``line`` at axial x (merged within 1 nm)."""
@@ -155,11 +156,12 @@ def _line_of(crank: Crankshaft, x: float) -> tuple[int, np.ndarray] | None:
 
 
 def default_measurement_points(crank: Crankshaft) -> tuple[MeasurementPoint, ...]:
-    """Points along the shaft where the model has a node, like the paper's test (§4).
+    """The axis part of the default measurement set (like the paper's test, §4).
 
-    Nose front face and centre, every main journal and crank pin centre, the
-    beam parts of the end journals, flange centre and rear face; named M01 … front
-    to rear.  (Inside a web's 3D region the model has no node of its own.)
+    Nose front face and centre, every main journal and crank pin centre, the beam
+    parts of the end journals, flange centre and rear face.  :func:`build_model` adds
+    every web's end-face point W and names the whole set M01 … front to rear (about 30
+    points for an I4).
     """
     xs: list[float] = [x for _, a, c, _ in _beam_intervals(crank) for x in (a, 0.5 * (a + c), c)]
     xs = sorted({round(x, 9) for x in xs if _line_of(crank, x) is not None})
@@ -227,6 +229,7 @@ def _add_webs(b: _Builder, mesh: MeshControl) -> None:
             m.E,
             m.nu,
             m.rho,
+            n_modes=mesh.web_modes,
         )
         Kl, Ml = web_matrices(spec)
         sense = 1.0 if wp.pin_face_x > wp.journal_face_x else -1.0
@@ -235,15 +238,20 @@ def _add_webs(b: _Builder, mesh: MeshControl) -> None:
         na = b.node(_line_of(crank, xa)[0], xa, np.zeros(2))  # type: ignore[index]
         xb = wp.pin_face_x + sense * lp
         nb = b.node(-(wp.throw + 1), xb, _pin_yz(crank, wp.throw))
-        nodes = [na, nb]
-        extra = Kl.shape[0] - 12
+        nw = len(b.nodes)  # observation node on the web's end face beyond the pin
+        tip = tip_point(spec)
+        b.nodes.append(np.array([wp.journal_face_x + sense * tip[0], 0.0, 0.0]) + tip[1] * Q[:, 1])
+        b.web_points.append((f"W{k + 1}", nw))
+        nodes = [na, nb, nw]
+        n_phys = 6 * len(nodes)
+        extra = Kl.shape[0] - n_phys
         for _ in range(extra // 6):  # modal amplitudes ride on generalised "nodes"
             nodes.append(len(b.nodes))
             b.nodes.append(0.5 * (b.nodes[na] + b.nodes[nb]))
             b.generalised.append(nodes[-1])
         T = np.zeros((Kl.shape[0], Kl.shape[0]))
-        T[:12, :12] = np.kron(np.eye(4), Q.T)  # local = T @ global
-        T[12:, 12:] = np.eye(extra)
+        T[:n_phys, :n_phys] = np.kron(np.eye(2 * len(nodes[:3])), Q.T)  # local = T @ global
+        T[n_phys:, n_phys:] = np.eye(extra)
         name = f"web{k + 1}"
         b.superelements.append(Superelement(name, tuple(nodes), T.T @ Kl @ T, T.T @ Ml @ T))
         cw = getattr(crank.throws[wp.throw], f"{wp.side}_counterweight")
@@ -274,7 +282,7 @@ def build_model(
     _add_beams(b, _required_points(crank, pts), mesh.max_element_length)
     _add_webs(b, mesh)
     _add_masses(b)
-    _add_named(b, pts)
+    _add_named(b, pts, points is None)
     from .installation import add_supports
 
     add_supports(b, supports)
@@ -338,7 +346,7 @@ def _add_masses(b: _Builder) -> None:
             )
 
 
-def _add_named(b: _Builder, pts: tuple[MeasurementPoint, ...]) -> None:
+def _add_named(b: _Builder, pts: tuple[MeasurementPoint, ...], default: bool) -> None:
     crank = b.crank
     for k, (a, c) in enumerate(journal_spans(crank)):
         b.named.append(NamedPoint(f"J{k + 1}", _axis_node(b, 0.5 * (a + c)), "journal"))
@@ -347,5 +355,14 @@ def _add_named(b: _Builder, pts: tuple[MeasurementPoint, ...]) -> None:
     b.named.append(NamedPoint("nose", _axis_node(b, 0.0), "nose"))
     end = axis_spans(crank)[-1][1]
     b.named.append(NamedPoint("flange", _axis_node(b, end), "flange"))
-    for p in pts:
-        b.named.append(NamedPoint(p.name, _axis_node(b, p.x), "measurement"))
+    for name, node in b.web_points:
+        b.named.append(NamedPoint(name, node, "web"))
+    if not default:
+        for p in pts:
+            b.named.append(NamedPoint(p.name, _axis_node(b, p.x), "measurement"))
+        return
+    # the default set: the axis points and every web's end-face point, front to rear
+    where = [(p.x, _axis_node(b, p.x)) for p in pts]
+    where += [(float(b.nodes[node][0]), node) for _, node in b.web_points]
+    for k, (_, node) in enumerate(sorted(where)):
+        b.named.append(NamedPoint(f"M{k + 1:02d}", node, "measurement"))

@@ -40,6 +40,7 @@ __all__ = [
     "condensed_web",
     "local_frame",
     "spec_key",
+    "tip_point",
     "use_store",
     "web_grid",
     "web_matrices",
@@ -195,6 +196,7 @@ def web_mesh(spec: WebSpec) -> _WebMesh:
     rigid = [
         (fj_far + nb, np.array([-spec.journal_stub, 0.0, 0.0])),
         (fp_far + nb + nj, np.array([t + spec.pin_stub, r, 0.0])),
+        (_tip_patch(grid, Xb), tip_point(spec)),
     ]
     ne_b, ne_j = conn_b.shape[0], cj.shape[0]
     stubs = [
@@ -204,9 +206,27 @@ def web_mesh(spec: WebSpec) -> _WebMesh:
     return _WebMesh(X, conn, nb, slaves, rigid, stubs)
 
 
+def tip_point(spec: WebSpec) -> np.ndarray:
+    """Local position of the web's observation node W: the middle of its end face
+    beyond the pin (ξ = t/2, s = s_max, τ = 0), where an accelerometer sits."""
+    return np.array([0.5 * spec.thickness, spec.s_max, 0.0])
+
+
+def _tip_patch(grid: BoxGrid, Xb: np.ndarray) -> np.ndarray:
+    """Block nodes of the end face s = s_max within half an element of τ = 0 (the
+    mid-side nodes either side): the small rigid patch (an accelerometer's footprint)
+    that carries node W."""
+    k0 = int(np.argmin(np.abs(grid.e2)))
+    lo = 0.5 * grid.e2[max(k0 - 1, 0)]
+    hi = 0.5 * grid.e2[min(k0 + 1, grid.e2.size - 1)]
+    on = np.isclose(Xb[:, 1], grid.e1[-1], rtol=0.0, atol=1e-12)
+    return np.flatnonzero(on & (Xb[:, 2] >= lo - 1e-12) & (Xb[:, 2] <= hi + 1e-12))
+
+
 def _tie_matrix(mesh: _WebMesh) -> tuple[sp.csc_matrix, np.ndarray]:
-    """G with u_full = G [q_A, q_B, u_free] (rigid end ties, stub-to-block ties),
-    and the free nodes in the order of their columns."""
+    """G with u_full = G [q_A, q_B, q_W, u_free] (rigid ties, stub-to-block ties), and
+    the free nodes in the order of their columns.  A tied stub node follows its block
+    face nodes, whether those are free or on a rigid patch."""
     n_nodes = mesh.X.shape[0]
     kind = np.zeros(n_nodes, dtype=int)  # 0 free, 1 slave, 2 rigid
     for nodes, _, _ in mesh.slaves:
@@ -214,8 +234,7 @@ def _tie_matrix(mesh: _WebMesh) -> tuple[sp.csc_matrix, np.ndarray]:
     for nodes, _ in mesh.rigid:
         kind[nodes] = 2
     free = np.flatnonzero(kind == 0)
-    col = np.full(n_nodes, -1)
-    col[free] = 12 + 3 * np.arange(free.size)
+    nm = 6 * len(mesh.rigid)
     rows, cols, vals = [], [], []
     for m, (nodes, origin) in enumerate(mesh.rigid):
         R = _rigid_rows(mesh.X[nodes] - origin)
@@ -223,20 +242,24 @@ def _tie_matrix(mesh: _WebMesh) -> tuple[sp.csc_matrix, np.ndarray]:
         rows.append(r.ravel())
         cols.append(np.broadcast_to(6 * m + np.arange(6), r.shape).ravel())
         vals.append(R.ravel())
-    for nodes, masters, w in mesh.slaves:
-        if np.any(kind[masters] != 0):
-            raise ValueError("web mesh: a tied stub node depends on a constrained node")
-        for k in range(3):
-            rows.append(np.repeat(3 * nodes + k, 9))
-            cols.append((col[masters] + k).ravel())
-            vals.append(w.ravel())
     fd = (3 * free[:, None] + np.arange(3)).ravel()
     rows.append(fd)
-    cols.append((col[free][:, None] + np.arange(3)).ravel())
+    cols.append(nm + np.arange(fd.size))
     vals.append(np.ones(fd.size))
-    shape = (3 * n_nodes, 12 + 3 * free.size)
+    shape = (3 * n_nodes, nm + 3 * free.size)
     data = (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols)))
-    return sp.coo_matrix(data, shape=shape).tocsc(), free
+    G = sp.coo_matrix(data, shape=shape).tocsr()
+    srows, scols, svals = [], [], []
+    for nodes, masters, w in mesh.slaves:
+        if np.any(kind[masters] == 1):
+            raise ValueError("web mesh: a tied stub node depends on another tied node")
+        for k in range(3):
+            srows.append(np.repeat(3 * nodes + k, 9))
+            scols.append((3 * masters + k).ravel())
+            svals.append(w.ravel())
+    S = sp.coo_matrix((np.concatenate(svals), (np.concatenate(srows), np.concatenate(scols))),
+                      shape=(3 * n_nodes, 3 * n_nodes)).tocsr()  # fmt: skip
+    return (G + S @ G).tocsc(), free
 
 
 def _assemble(mesh: _WebMesh, spec: WebSpec) -> tuple[sp.csc_matrix, sp.csc_matrix]:
@@ -258,11 +281,14 @@ def _assemble(mesh: _WebMesh, spec: WebSpec) -> tuple[sp.csc_matrix, sp.csc_matr
 
 # Mirror τ → −τ of the web's local frame: sign of each master DOF (u1 u2 u3 θ1 θ2 θ3)
 # and of each displacement component of a solid node.
-_MASTER_SIGN = np.tile([1.0, 1.0, -1.0, -1.0, -1.0, 1.0], 2)
+_MASTER_SIGN = np.array([1.0, 1.0, -1.0, -1.0, -1.0, 1.0])
+N_MASTERS = 3  # A (journal), B (pin), W (observation node on the web's end face)
 _NODE_SIGN = np.array([1.0, 1.0, -1.0])
 
 
-def _mirror_bases(X: np.ndarray, free: np.ndarray) -> list[tuple[np.ndarray, sp.csc_matrix]]:
+def _mirror_bases(
+    X: np.ndarray, free: np.ndarray, n_masters: int
+) -> list[tuple[np.ndarray, sp.csc_matrix]]:
     """Orthonormal bases of the symmetric and antisymmetric subspaces of [q_b, u_free].
 
     The web, its stubs and ties are symmetric about its τ = 0 plane, so K and M split
@@ -277,14 +303,15 @@ def _mirror_bases(X: np.ndarray, free: np.ndarray) -> list[tuple[np.ndarray, sp.
         raise ValueError("web mesh is not symmetric about its τ = 0 plane")
     out = []
     for parity in (1.0, -1.0):
-        masters = np.flatnonzero(parity == _MASTER_SIGN)
+        masters = np.flatnonzero(parity == np.tile(_MASTER_SIGN, n_masters))
+        nm = 6 * n_masters
         rows, cols, vals = list(masters), list(range(masters.size)), [1.0] * masters.size
         c = masters.size
         for k, m in enumerate(mirror):
             if m < k:
                 continue
             for comp in range(3):
-                i, j = 12 + 3 * k + comp, 12 + 3 * m + comp
+                i, j = nm + 3 * k + comp, nm + 3 * m + comp
                 sign = parity * _NODE_SIGN[comp]
                 if m == k:
                     if sign > 0:
@@ -295,7 +322,7 @@ def _mirror_bases(X: np.ndarray, free: np.ndarray) -> list[tuple[np.ndarray, sp.
                 cols += [c, c]
                 vals += [np.sqrt(0.5), sign * np.sqrt(0.5)]
                 c += 1
-        n = 12 + 3 * free.size
+        n = nm + 3 * free.size
         out.append((masters, sp.csc_matrix((vals, (rows, cols)), shape=(n, c))))
     return out
 
@@ -319,11 +346,13 @@ def _reduce_half(Kr, Mr, P: sp.csc_matrix, nm: int, n_modes: int):
 
 @lru_cache(maxsize=64)
 def condensed_web(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
-    """(K, M) of size 12 + n_modes in the web's local frame (Craig–Bampton).
+    """(K, M) of size 18 + n_modes in the web's local frame (Craig–Bampton).
 
-    DOF (u_A, θ_A, u_B, θ_B, q_1 … q_n): A, the end of the journal stub on the crank
-    axis, local (−L_j, 0, 0); B, the end of the pin stub on the pin axis, local
-    (t + L_p, r, 0); q, the amplitudes of the web's lowest fixed-interface modes:
+    DOF (u_A, θ_A, u_B, θ_B, u_W, θ_W, q_1 … q_n): A, the end of the journal stub on
+    the crank axis, local (−L_j, 0, 0); B, the end of the pin stub on the pin axis,
+    local (t + L_p, r, 0); W, an observation node on a small rigid patch of the web's
+    end face beyond the pin (:func:`tip_point`), a real node for measurement points,
+    loads and added masses; q, the amplitudes of the web's lowest fixed-interface modes:
 
         u = [I 0; X Φ] [q_b; q],  X = −K_ff⁻¹ K_fb,  K_ff Φ = M_ff Φ Λ,  Φᵀ M_ff Φ = I,
         K_cb = diag(Tᵀ K T, Λ),   M_cb = [[M_bb', M_bq], [M_qb, I]].
@@ -337,13 +366,14 @@ def condensed_web(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
     G, free = _tie_matrix(mesh)
     Kr = (G.T @ K @ G).tocsc()
     Mr = (G.T @ M @ G).tocsc()
-    Kc, Mc = np.zeros((12, 12)), np.zeros((12, 12))
+    nm = 6 * len(mesh.rigid)
+    Kc, Mc = np.zeros((nm, nm)), np.zeros((nm, nm))
     lams, couplings = [], []
-    for masters, P in _mirror_bases(mesh.X, free):
+    for masters, P in _mirror_bases(mesh.X, free, len(mesh.rigid)):
         Kbb, Mbb, lam, Mqb = _reduce_half(Kr, Mr, P, masters.size, spec.n_modes)
         Kc[np.ix_(masters, masters)] = Kbb
         Mc[np.ix_(masters, masters)] = Mbb
-        full = np.zeros((lam.size, 12))
+        full = np.zeros((lam.size, nm))
         full[:, masters] = Mqb
         lams.append(lam)
         couplings.append(full)
@@ -351,9 +381,8 @@ def condensed_web(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
         lam = np.concatenate(lams)
         keep = np.argsort(lam)[: spec.n_modes]
         Mqb = np.vstack(couplings)[keep]
-        Kc = np.block(
-            [[Kc, np.zeros((12, keep.size))], [np.zeros((keep.size, 12)), np.diag(lam[keep])]]
-        )
+        zero = np.zeros((nm, keep.size))
+        Kc = np.block([[Kc, zero], [zero.T, np.diag(lam[keep])]])
         Mc = np.block([[Mc, Mqb.T], [Mqb, np.eye(keep.size)]])
     Kc = 0.5 * (Kc + Kc.T)
     Mc = 0.5 * (Mc + Mc.T)
@@ -386,9 +415,10 @@ def _inertia_defect(spec: WebSpec, Mc: np.ndarray) -> np.ndarray:
     exact = combine(parts)
     d = exact.cg
     i_exact = exact.inertia + exact.mass * (d @ d * np.eye(3) - np.outer(d, d))  # about 0
-    masters = np.array([[-spec.journal_stub, 0.0, 0.0], [t + spec.pin_stub, r, 0.0]])
+    masters = np.array([[-spec.journal_stub, 0.0, 0.0], [t + spec.pin_stub, r, 0.0],
+                        tip_point(spec)])  # fmt: skip
     R = np.zeros((Mc.shape[0], 6))
-    R[:12] = rigid_body_vectors(masters, np.zeros(3))
+    R[: 6 * N_MASTERS] = rigid_body_vectors(masters, np.zeros(3))
     return i_exact - (R.T @ Mc @ R)[3:, 3:]
 
 
