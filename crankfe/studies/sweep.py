@@ -182,11 +182,9 @@ def load_plan(path: str | Path) -> SweepPlan:
     try:
         spec = SweepSpec.model_validate(src.data)
     except ValidationError as exc:
-        e = exc.errors()[0]
-        loc = tuple(
-            p for p in e["loc"] if not (isinstance(p, str) and p.startswith(("function", "list[")))
-        )
-        raise src.error(loc, e["msg"].removeprefix("Value error, ")) from None
+        from crankfe.io.case import _schema_error
+
+        raise _schema_error(src, exc.errors()[0]) from None
     base = (Path(path).parent / spec.base_case).resolve()
     _check_against_base(src, spec, base)
     variants = _variants(spec)
