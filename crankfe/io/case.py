@@ -142,8 +142,11 @@ def _validate_schema(src: Source) -> s.CaseSpec:
     raise CaseError(first.file, first.line, first.key, first.message + more) from None
 
 
-def _resolve(src: Source, loc: tuple[str | int, ...]) -> KeyPath:
-    """Map a pydantic loc onto the data, dropping union tags and ``[key]`` markers."""
+def _resolve(src: Source, loc: tuple[str | int, ...], keep_last: bool = True) -> KeyPath:
+    """Map a pydantic loc onto the data, dropping union tags and ``[key]`` markers.
+
+    keep_last: keep a last part that is not in the data (an unknown or missing key);
+    False for a section's own validator, whose loc may end in a union tag."""
     out: list[str | int] = []
     node = src.data
     for i, part in enumerate(loc):
@@ -152,14 +155,14 @@ def _resolve(src: Source, loc: tuple[str | int, ...]) -> KeyPath:
         in_list = isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node)
         if in_dict or in_list:
             node = node[part]  # type: ignore[index]
-        elif not last or part == "[key]":
+        elif not (last and keep_last) or part == "[key]":
             continue
         out.append(part)
     return tuple(out)
 
 
 def _schema_error(src: Source, err: dict) -> CaseError:  # type: ignore[type-arg]
-    path = _resolve(src, tuple(err["loc"]))
+    path = _resolve(src, tuple(err["loc"]), keep_last=err["type"] != "value_error")
     kind, msg = err["type"], str(err["msg"])
     if kind == "extra_forbidden":
         key = str(path[-1]) if path else ""
