@@ -182,7 +182,10 @@ def to_si(value: object, dim: Dimension) -> float:
     if isinstance(value, str):
         si, exps, has_unit = parse_quantity(value)
         if has_unit and exps != dim.exponents:
-            want = describe(dim.exponents)
+            article = "an" if dim.name[0] in "aeiou" else "a"
+            want = (
+                f"{article} {dim.name} ({dim.si_unit})" if dim.si_unit else describe(dim.exponents)
+            )
             raise UnitError(f"expected {want}, got {value!r}, which is {describe(exps)}")
         if not has_unit and dim == ANGLE:
             si = math.radians(si)
