@@ -1,9 +1,9 @@
-"""Triquadratic (27-node Lagrange) hexahedra on a structured grid of axis-aligned boxes.
+"""Triquadratic (27-node Lagrange) isoparametric hexahedra, vectorised over elements.
 
-Used only to build the small 3D elasticity model of each web that is condensed onto
-its interface nodes (:mod:`crankfe.core.web`).  Q2 Lagrange bricks with 3×3×3 Gauss
-quadrature are free of shear locking in bending and integrate the mass exactly, so
-the condensed web carries the exact mass, centre of gravity and inertia of the block.
+Used only to build the small 3D elasticity model of each web (a structured block of
+boxes plus mapped-disk cylinders) that is condensed onto its interface nodes
+(:mod:`crankfe.core.web`).  Q2 Lagrange bricks with 3×3×3 Gauss quadrature are free
+of shear locking in bending and integrate the mass of straight-sided bricks exactly.
 Reference: K.-J. Bathe, *Finite Element Procedures*, 2nd ed. (2014), §5.3.
 """
 
@@ -15,7 +15,14 @@ from functools import lru_cache
 import numpy as np
 import scipy.sparse as sp
 
-__all__ = ["BoxGrid", "assemble_grid", "hex27_matrices", "shape_face9", "structured_connectivity"]
+__all__ = [
+    "BoxGrid",
+    "assemble_bricks",
+    "assemble_grid",
+    "hex27_matrices",
+    "shape_face9",
+    "structured_connectivity",
+]
 
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(3)
 
@@ -58,76 +65,27 @@ def _shape_1d(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return N, dN
 
 
-@lru_cache(maxsize=1)
-def _reference_integrals() -> tuple[np.ndarray, np.ndarray]:
-    """H[k, l, n, m] = Σ_g w_g ∂N_n/∂ξ_k ∂N_m/∂ξ_l and Mref[n, m] = Σ_g w_g N_n N_m."""
-    N1, dN1 = _shape_1d(_GAUSS_X)  # (3 gauss, 3 nodes)
-    w = np.einsum("a,b,c->abc", _GAUSS_W, _GAUSS_W, _GAUSS_W).ravel()
-    N = np.einsum("ai,bj,ck->abcijk", N1, N1, N1).reshape(27, 27)
-    grads = [
-        np.einsum("ai,bj,ck->abcijk", dN1, N1, N1).reshape(27, 27),
-        np.einsum("ai,bj,ck->abcijk", N1, dN1, N1).reshape(27, 27),
-        np.einsum("ai,bj,ck->abcijk", N1, N1, dN1).reshape(27, 27),
-    ]
-    H = np.array([[np.einsum("g,gn,gm->nm", w, gk, gl) for gl in grads] for gk in grads])
-    Mref = np.einsum("g,gn,gm->nm", w, N, N)
-    return H, Mref
-
-
-def _element_matrices(half: np.ndarray, lam: float, mu: float, rho: float):
-    """(n, 81, 81) stiffness and mass of boxes with half-sizes ``half`` (n, 3).
-
-    K_{ni,mj} = detJ [λ H_ij/(a_i a_j) + μ H_ji/(a_i a_j) + μ δ_ij Σ_k H_kk/a_k²].
-    DOF order inside an element: node-major, 3 components per node.
-    """
-    H, Mref = _reference_integrals()
-    det = np.prod(half, axis=1)
-    inv = 1.0 / half
-    n = half.shape[0]
-    K = np.zeros((n, 27, 3, 27, 3))
-    lap = sum(H[k, k][None] * inv[:, k, None, None] ** 2 for k in range(3))
-    for i in range(3):
-        for j in range(3):
-            s = (inv[:, i] * inv[:, j])[:, None, None]
-            block = lam * H[i, j][None] * s + mu * H[j, i][None] * s
-            if i == j:
-                block = block + mu * lap
-            K[:, :, i, :, j] = block * det[:, None, None]
-    M = np.zeros((n, 27, 3, 27, 3))
-    for i in range(3):
-        M[:, :, i, :, i] = rho * Mref[None] * det[:, None, None]
-    return K.reshape(n, 81, 81), M.reshape(n, 81, 81)
-
-
-def _element_dofs(grid: BoxGrid) -> np.ndarray:
-    """(n_elements, 81) global DOF numbers, node-major as in :func:`_element_matrices`."""
-    _n0, n1, n2 = grid.shape
-    m0, m1, m2 = grid.e0.size - 1, grid.e1.size - 1, grid.e2.size - 1
-    i0, i1, i2 = np.meshgrid(np.arange(m0), np.arange(m1), np.arange(m2), indexing="ij")
-    base = np.stack([2 * i0.ravel(), 2 * i1.ravel(), 2 * i2.ravel()], axis=1)
-    loc = np.array([(a, b, c) for a in range(3) for b in range(3) for c in range(3)])
-    idx = base[:, None, :] + loc[None, :, :]
-    nodes = (idx[..., 0] * n1 + idx[..., 1]) * n2 + idx[..., 2]
-    return (3 * nodes[:, :, None] + np.arange(3)).reshape(-1, 81)
+def assemble_bricks(
+    X: np.ndarray, conn: np.ndarray, Ke: np.ndarray, Me: np.ndarray
+) -> tuple[sp.csc_matrix, sp.csc_matrix]:
+    """Global K and M (3 DOF per node) from element matrices (n_el, 81, 81), COO → CSC."""
+    dofs = (3 * conn[:, :, None] + np.arange(3)).reshape(-1, 81)
+    rows = np.repeat(dofs, 81, axis=1).ravel()
+    cols = np.tile(dofs, (1, 81)).ravel()
+    n = 3 * X.shape[0]
+    K = sp.coo_matrix((Ke.ravel(), (rows, cols)), shape=(n, n)).tocsc()
+    M = sp.coo_matrix((Me.ravel(), (rows, cols)), shape=(n, n)).tocsc()
+    return K, M
 
 
 def assemble_grid(
     grid: BoxGrid, E: float, nu: float, rho: float
 ) -> tuple[sp.csc_matrix, sp.csc_matrix]:
-    """Global stiffness and mass of the whole grid (3 DOF per node), COO → CSC."""
-    lam = E * nu / ((1.0 + nu) * (1.0 - 2.0 * nu))
-    mu = E / (2.0 * (1.0 + nu))
-    h = [0.5 * np.diff(e) for e in (grid.e0, grid.e1, grid.e2)]
-    g = np.meshgrid(*h, indexing="ij")
-    half = np.stack([c.ravel() for c in g], axis=1)
-    Ke, Me = _element_matrices(half, lam, mu, rho)
-    dofs = _element_dofs(grid)
-    rows = np.repeat(dofs, 81, axis=1).ravel()
-    cols = np.tile(dofs, (1, 81)).ravel()
-    n = 3 * int(np.prod(grid.shape))
-    K = sp.coo_matrix((Ke.ravel(), (rows, cols)), shape=(n, n)).tocsc()
-    M = sp.coo_matrix((Me.ravel(), (rows, cols)), shape=(n, n)).tocsc()
-    return K, M
+    """Global stiffness and mass of a whole structured grid of bricks."""
+    X = grid.node_coordinates()
+    conn = structured_connectivity(grid.shape)
+    Ke, Me = hex27_matrices(X[conn], E, nu, rho)
+    return assemble_bricks(X, conn, Ke, Me)
 
 
 @lru_cache(maxsize=1)

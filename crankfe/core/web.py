@@ -32,7 +32,13 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .solid import BoxGrid, hex27_matrices, shape_face9, structured_connectivity
+from .solid import (
+    BoxGrid,
+    assemble_bricks,
+    hex27_matrices,
+    shape_face9,
+    structured_connectivity,
+)
 
 __all__ = [
     "WebSpec",
@@ -270,13 +276,7 @@ def _assemble(mesh: _WebMesh, spec: WebSpec) -> tuple[sp.csc_matrix, sp.csc_matr
         mesh_volume = Me[elements, 0::3, 0::3].sum() / spec.rho
         if mesh_volume > 0.0:
             Me[elements] *= volume / mesh_volume
-    dofs = (3 * mesh.conn[:, :, None] + np.arange(3)).reshape(-1, 81)
-    rows = np.repeat(dofs, 81, axis=1).ravel()
-    cols = np.tile(dofs, (1, 81)).ravel()
-    n = 3 * mesh.X.shape[0]
-    K = sp.coo_matrix((Ke.ravel(), (rows, cols)), shape=(n, n)).tocsc()
-    M = sp.coo_matrix((Me.ravel(), (rows, cols)), shape=(n, n)).tocsc()
-    return K, M
+    return assemble_bricks(mesh.X, mesh.conn, Ke, Me)
 
 
 # Mirror τ → −τ of the web's local frame: sign of each master DOF (u1 u2 u3 θ1 θ2 θ3)
