@@ -329,7 +329,13 @@ def json_schema() -> str:
 
 def field_names() -> frozenset[str]:
     """Every key name the schema knows (for 'did you mean' hints)."""
+    import sys
+
+    from . import schema_frf, schema_loads
+
     names: set[str] = set()
-    for model in _Strict.__subclasses__():
-        names.update(model.model_fields)
+    for module in (sys.modules[__name__], schema_frf, schema_loads):
+        for obj in vars(module).values():
+            if isinstance(obj, type) and issubclass(obj, BaseModel) and obj is not BaseModel:
+                names.update(obj.model_fields)
     return frozenset(names)
