@@ -1,9 +1,12 @@
 """Geometry → finite-element model.
 
 Journals, nose and flange are round Timoshenko beams on the crank axis, pins round
-beams on their own axes; each web is a condensed 3D superelement joining the journal
-end node to the pin end node (:mod:`crankfe.core.web`).  Parts meet face to face, so
-no volume is counted twice and the model's mass properties equal the solid's.
+beams on their own axes; each web, with the adjoining half journal and half pin, is a
+condensed 3D superelement on three nodes — the journal mid-plane node, the pin
+mid-plane node and an observation node W on the web's end face — plus its modal
+amplitudes (:mod:`crankfe.core.web`).  What the stubs leave of a journal or pin stays a
+beam.  Parts meet face to face, so no volume is counted twice and the model's mass
+properties equal the solid's.
 """
 
 from __future__ import annotations
