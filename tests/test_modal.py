@@ -156,3 +156,24 @@ def test_block_suspension_modes_show_as_block_energy() -> None:
     assert low.sum() == 6
     assert np.all(res.energy_fractions[low, 4] > 0.5)
     assert np.all(res.energy_fractions[~low, 4] < 0.1)
+
+
+def test_default_measurement_set_has_a_point_on_every_web() -> None:
+    """The default set: the axis points plus every web's observation node W, named
+    M01 … in order of x; W lies in the middle of the web's end face beyond the pin
+    (x = web mid-plane, radius r + pin_extent along the throw)."""
+    crank = i2()
+    model = build_model(crank, Supports(), MeshControl(0.01, web_element_size=0.015))
+    meas = [p for p in model.named_points if p.kind == "measurement"]
+    webs = [p for p in model.named_points if p.kind == "web"]
+    assert len(webs) == 4 and len({p.node for p in meas}) == len(meas)
+    assert {p.node for p in webs} <= {p.node for p in meas}
+    xs = [model.nodes[p.node][0] for p in meas]
+    assert xs == sorted(xs) and [p.name for p in meas][:2] == ["M01", "M02"]
+    from crankfe.core.geometry import web_placements
+
+    for w, wp in zip(webs, web_placements(crank), strict=True):
+        expect_r = crank.crank_radius + wp.web.pin_extent
+        y, z = model.nodes[w.node][1:]
+        assert model.nodes[w.node][0] == pytest.approx(0.5 * (wp.x0 + wp.x1), abs=1e-12)
+        assert np.hypot(y, z) == pytest.approx(expect_r, abs=1e-12)
