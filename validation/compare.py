@@ -36,11 +36,16 @@ class ModeComparison:
     f_solid: float
     f_extrapolated: float | None
     f_beam: float
+    f_edge: float | None = None  # solid with the mesh graded at the sharp edges, if run
 
     @property
     def error(self) -> float:
         """Relative error of crankfe against the finest solid mesh."""
         return self.f_beam / self.f_solid - 1.0
+
+    @property
+    def error_edge(self) -> float | None:
+        return None if self.f_edge is None else self.f_beam / self.f_edge - 1.0
 
     @property
     def error_extrapolated(self) -> float | None:
@@ -60,33 +65,53 @@ def compare(name: str) -> list[ModeComparison]:
     ref = json.loads((HERE / "reference" / f"{name}.json").read_text())
     model = build_model(GEOMETRIES[name], Supports(), MeshControl(max_element_length=0.01))
     res = solve_modes(model, ModalSettings(n_modes=N_MODES + 4), free=True)
+    edge_file = HERE / "reference" / f"{name}.edge_refined.json"
+    edge = json.loads(edge_file.read_text())["elastic_freqs_hz"] if edge_file.exists() else None
     used: set[int] = set()
     out = []
     for k, m in enumerate(ref["modes"][:N_MODES]):
         fam = m.get("family")
-        j = next(i for i in range(res.n_modes)
-                 if i not in used and (fam is None or res.families[i] == fam))
+        j = next(
+            i
+            for i in range(res.n_modes)
+            if i not in used and (fam is None or res.families[i] == fam)
+        )
         used.add(j)
-        out.append(ModeComparison(name, k + 1, fam, res.families[j], m["f_reference"],
-                                  m.get("f_extrapolated"), float(res.frequencies[j])))
+        out.append(
+            ModeComparison(
+                name,
+                k + 1,
+                fam,
+                res.families[j],
+                m["f_reference"],
+                m.get("f_extrapolated"),
+                float(res.frequencies[j]),
+                None if edge is None else edge[k],
+            )
+        )
     return out
 
 
 def markdown(rows: list[ModeComparison]) -> str:
     lines = [
         "| geometry | mode | family (solid / crankfe) | solid Hz | crankfe Hz | error % "
-        "| error vs extrapolated % |",
-        "|---|---:|---|---:|---:|---:|---:|",
+        "| vs edge-refined solid % | vs extrapolated % |",
+        "|---|---:|---|---:|---:|---:|---:|---:|",
     ]
     for r in rows:
         ext = "" if r.error_extrapolated is None else f"{100 * r.error_extrapolated:+.1f}"
+        edge = "" if r.error_edge is None else f"{100 * r.error_edge:+.1f}"
         fam = f"{r.family_solid or '–'} / {r.family_beam}"
-        lines.append(f"| {r.geometry} | {r.mode} | {fam} | {r.f_solid:.1f} | {r.f_beam:.1f} "
-                     f"| {100 * r.error:+.2f} | {ext} |")
+        lines.append(
+            f"| {r.geometry} | {r.mode} | {fam} | {r.f_solid:.1f} | {r.f_beam:.1f} "
+            f"| {100 * r.error:+.2f} | {edge} | {ext} |"
+        )
     errs = np.array([abs(r.error) for r in rows])
     lines.append("")
-    lines.append(f"Mean |error| {100 * errs.mean():.2f} %, worst {100 * errs.max():.2f} % "
-                 f"over {len(rows)} modes of {len({r.geometry for r in rows})} geometries.")
+    lines.append(
+        f"Mean |error| {100 * errs.mean():.2f} %, worst {100 * errs.max():.2f} % "
+        f"over {len(rows)} modes of {len({r.geometry for r in rows})} geometries."
+    )
     return "\n".join(lines)
 
 
