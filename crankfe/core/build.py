@@ -205,10 +205,14 @@ def _add_beams(b: _Builder, req: dict[int, list[float]], h: float) -> None:
 
 
 def _web_size(mesh: MeshControl, crank: Crankshaft) -> float:
+    """Element size of the 3D web models: a third of the thinnest web by default.
+
+    The validation (docs/web-model.md) shows t/2 still 1–2 % stiff on small cranks;
+    t/3 costs about twice the condensation time (kept between runs by --web-cache)."""
     if mesh.web_element_size is not None:
         return mesh.web_element_size
     t_min = min(min(t.front_web.thickness, t.rear_web.thickness) for t in crank.throws)
-    return 0.5 * t_min
+    return t_min / 3.0
 
 
 def _add_webs(b: _Builder, mesh: MeshControl) -> None:
