@@ -90,7 +90,8 @@ def _write_frf_uff(path: Path, model: FEModel, study: object) -> Path:
     """UFF 2411 (all named points), 55 (modes at the outputs), 58 (accelerance, input 1)."""
     import numpy as np
 
-    from crankfe.io.testdata import MeasuredFRF, write_uff
+    from crankfe.io.testdata import MeasuredFRF
+    from crankfe.io.testdata_uff import write_uff
 
     r = study.frf  # type: ignore[attr-defined]
     pts = {p.name: np.asarray(model.nodes)[p.node] for p in model.named_points}

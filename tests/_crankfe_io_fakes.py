@@ -57,3 +57,15 @@ def fake_result(n_modes: int = 2) -> ModalResult:
         ),
         free=True,
     )
+
+
+# the smallest valid case file (an I4 with common dimensions, free-free)
+MINIMAL = """\
+material: {E: 210 GPa, nu: 0.3, rho: 7850 kg/m^3}
+crankshaft:
+  crank_radius: 43 mm
+  throw_angles: [0, 180, 180, 0]
+  journals: {diameter: 55 mm, length: 24 mm}
+  pins: {diameter: 48 mm, length: 26 mm}
+  webs: {thickness: 19 mm, width: 80 mm, pin_extent: 30 mm, counterweight_extent: 50 mm}
+"""

@@ -14,7 +14,8 @@ from crankfe.cli import app
 from crankfe.core.build import build_model
 from crankfe.core.modal import ModalSettings, solve_modes
 from crankfe.io.case import load_case
-from crankfe.io.testdata import MeasuredFRF, TestData, read_test, write_uff
+from crankfe.io.testdata import MeasuredFRF, TestData, read_test
+from crankfe.io.testdata_uff import write_uff
 from crankfe.studies.correlate import identify_modes
 from crankfe.studies.correlate_run import run_correlation
 from crankfe.studies.update import check_params, run_update

@@ -7,19 +7,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from _crankfe_io_fakes import MINIMAL
 
 from crankfe.io.case import CaseError, load_case
 from crankfe.io.schema_frf import DEFAULT_LOSS_FACTOR
-
-MINIMAL = """\
-material: {E: 210 GPa, nu: 0.3, rho: 7850 kg/m^3}
-crankshaft:
-  crank_radius: 43 mm
-  throw_angles: [0, 180, 180, 0]
-  journals: {diameter: 55 mm, length: 24 mm}
-  pins: {diameter: 48 mm, length: 26 mm}
-  webs: {thickness: 19 mm, width: 80 mm, pin_extent: 30 mm, counterweight_extent: 50 mm}
-"""
 
 
 def _case(tmp_path: Path, extra: str):

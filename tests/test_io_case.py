@@ -6,6 +6,7 @@ import math
 from pathlib import Path
 
 import pytest
+from _crankfe_io_fakes import MINIMAL
 
 from crankfe.core.geometry import journal_spans, pin_spans, shaft_length
 from crankfe.io.case import Case, CaseError, load_case
@@ -18,16 +19,6 @@ FLYWHEEL_AT = (
     "    x: 10 mm"
 )
 INSTALLED = CASES / "i4_installed.yaml"
-
-MINIMAL = """\
-material: {E: 210 GPa, nu: 0.3, rho: 7850 kg/m^3}
-crankshaft:
-  crank_radius: 43 mm
-  throw_angles: [0, 180, 180, 0]
-  journals: {diameter: 55 mm, length: 24 mm}
-  pins: {diameter: 48 mm, length: 26 mm}
-  webs: {thickness: 19 mm, width: 80 mm, pin_extent: 30 mm, counterweight_extent: 50 mm}
-"""
 
 
 def write(tmp_path: Path, text: str, name: str = "case.yaml") -> Path:

@@ -6,8 +6,8 @@ Formats (see docs/frf-and-correlation.md):
 * CSV: columns ``mode, frequency_Hz[, family][, damping][, <point>:<dir> …]``;
 * UFF (.uff/.unv): dataset 55 mode shapes, dataset 58 FRFs, with node coordinates
   from dataset 15 or 2411 mapped onto crankfe's named points (nearest point within
-  ``tol``; coordinates in metres).  Also :func:`write_uff` to export crankfe's modes
-  and FRFs (2411 nodes = the named points, 55 shapes, 58 FRFs).
+  ``tol``; coordinates in metres).  :func:`crankfe.io.testdata_uff.write_uff`
+  exports crankfe's modes and FRFs (2411 nodes = the named points, 55 shapes, 58 FRFs).
 
 Every input problem is a one-line :class:`~crankfe.io.errors.CaseError`.
 """
@@ -24,7 +24,7 @@ from .errors import CaseError
 from .units import FREQUENCY as _FREQ
 from .units import UnitError, to_si
 
-__all__ = ["MeasuredFRF", "TestData", "read_test", "write_uff"]
+__all__ = ["MeasuredFRF", "TestData", "read_test"]
 
 FAMILIES = ("in-plane", "out-plane", "mixed")
 _DIRS = ("ux", "uy", "uz", "rx", "ry", "rz")
@@ -220,17 +220,3 @@ def _read_csv(p: Path) -> TestData:
         tuple(shape_cols),
         shapes if shape_cols else None,
     )
-
-
-def write_uff(
-    path: str | Path,
-    points: dict[str, np.ndarray],
-    dofs: tuple[str, ...],
-    frequencies: np.ndarray,
-    shapes: np.ndarray | None = None,
-    frf: MeasuredFRF | None = None,
-) -> None:
-    """Export: 2411 nodes (named points, numbered 1…), 55 real mode shapes, 58 FRFs."""
-    from .testdata_uff import write_uff as _write
-
-    _write(path, points, dofs, frequencies, shapes, frf)
