@@ -70,11 +70,14 @@ class Supports:
 class MeshControl:
     """max_element_length [m] of the beam elements; web_element_size [m] of the
     3D web models condensed onto their interface nodes (None: automatic);
-    web_modes: fixed-interface modes kept per web (Craig–Bampton; 0 = Guyan)."""
+    web_modes: fixed-interface modes kept per web (Craig–Bampton; 0 = Guyan);
+    interface_degree: polynomial degree of the section fields where two webs' stubs
+    meet inside a journal or pin (1 = rigid section; see crankfe.core.interface)."""
 
     max_element_length: float = 0.01
     web_element_size: float | None = None
     web_modes: int = 6
+    interface_degree: int = 3
 
 
 @dataclass(frozen=True)

@@ -32,6 +32,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from .interface import RIGID_PARITY, extra_parity, interface_fields, n_extra
 from .solid import (
     BoxGrid,
     assemble_bricks,
@@ -77,6 +78,7 @@ class WebSpec:
     nu: float
     rho: float
     n_modes: int = 6
+    interface_degree: int = 1  # sections A and B: 1 rigid (RBE2), 2 or 3 deformable
 
 
 def _edges(breaks: list[float], h: float) -> np.ndarray:
@@ -174,13 +176,43 @@ def _face_weights(grid: BoxGrid, face_i0: int, pts: np.ndarray) -> tuple[np.ndar
 
 
 @dataclass(frozen=True)
+class _Tie:
+    """Nodes whose displacements are fields(n, 3, k) @ (master DOF at columns cols)."""
+
+    nodes: np.ndarray
+    fields: np.ndarray
+    cols: np.ndarray
+
+
+@dataclass(frozen=True)
 class _WebMesh:
     X: np.ndarray
     conn: np.ndarray
     n_block: int
     slaves: list[tuple[np.ndarray, np.ndarray, np.ndarray]]  # (nodes, masters (n, 9), w)
-    rigid: list[tuple[np.ndarray, np.ndarray]]  # (nodes, master position)
+    ties: list[_Tie]  # sections A and B, patch W
+    n_master: int  # master DOF: (u, θ) of A, B, W, then the shapes of A and B
     stubs: list[tuple[slice, float]]  # (elements, exact volume) of the round stubs
+
+
+def _master_columns(spec: WebSpec) -> list[np.ndarray]:
+    """Master DOF columns of A, B and W: [A, B, W rigid | A shapes | B shapes]."""
+    ne = n_extra(spec.interface_degree)
+    rigid = [np.arange(6 * k, 6 * k + 6) for k in range(N_MASTERS)]
+    a, b = (6 * N_MASTERS + np.arange(k * ne, (k + 1) * ne) for k in range(2))
+    return [np.concatenate([rigid[0], a]), np.concatenate([rigid[1], b]), rigid[2]]
+
+
+def master_parity(spec: WebSpec) -> np.ndarray:
+    """Mirror parity (τ → −τ) of each master DOF, in column order."""
+    psi = extra_parity(spec.interface_degree)
+    return np.concatenate([np.tile(RIGID_PARITY, N_MASTERS), psi, psi])
+
+
+def _section_tie(X: np.ndarray, nodes: np.ndarray, centre: np.ndarray, radius: float,
+                 degree: int, cols: np.ndarray) -> _Tie:  # fmt: skip
+    """Section (a stub's end face, normal to ξ) following interface A or B."""
+    return _Tie(nodes, interface_fields(X[nodes, 1:] - centre[1:], radius, degree), cols)
 
 
 def web_mesh(spec: WebSpec) -> _WebMesh:
@@ -199,17 +231,22 @@ def web_mesh(spec: WebSpec) -> _WebMesh:
     sj = _face_weights(grid, 0, Xj[fj_web, 1:])
     sp_ = _face_weights(grid, n0 - 1, Xp[fp_web, 1:])
     slaves = [(fj_web + nb, *sj), (fp_web + nb + nj, *sp_)]
-    rigid = [
-        (fj_far + nb, np.array([-spec.journal_stub, 0.0, 0.0])),
-        (fp_far + nb + nj, np.array([t + spec.pin_stub, r, 0.0])),
-        (_tip_patch(grid, Xb), tip_point(spec)),
-    ]
+    ca, cb, cw = _master_columns(spec)
+    p, tip = spec.interface_degree, _tip_patch(grid, Xb)
+    ties = [
+        _section_tie(X, fj_far + nb, np.array([-spec.journal_stub, 0.0, 0.0]),
+                     spec.journal_radius, p, ca),
+        _section_tie(X, fp_far + nb + nj, np.array([t + spec.pin_stub, r, 0.0]),
+                     spec.pin_radius, p, cb),
+        _Tie(tip, _rigid_rows(X[tip] - tip_point(spec)), cw),
+    ]  # fmt: skip
     ne_b, ne_j = conn_b.shape[0], cj.shape[0]
     stubs = [
         (slice(ne_b, ne_b + ne_j), np.pi * spec.journal_radius**2 * spec.journal_stub),
         (slice(ne_b + ne_j, conn.shape[0]), np.pi * spec.pin_radius**2 * spec.pin_stub),
     ]
-    return _WebMesh(X, conn, nb, slaves, rigid, stubs)
+    n_master = 6 * N_MASTERS + 2 * n_extra(p)
+    return _WebMesh(X, conn, nb, slaves, ties, n_master, stubs)
 
 
 def tip_point(spec: WebSpec) -> np.ndarray:
@@ -230,24 +267,24 @@ def _tip_patch(grid: BoxGrid, Xb: np.ndarray) -> np.ndarray:
 
 
 def _tie_matrix(mesh: _WebMesh) -> tuple[sp.csc_matrix, np.ndarray]:
-    """G with u_full = G [q_A, q_B, q_W, u_free] (rigid ties, stub-to-block ties), and
-    the free nodes in the order of their columns.  A tied stub node follows its block
-    face nodes, whether those are free or on a rigid patch."""
+    """G with u_full = G [q_master, u_free] (section and patch ties, stub-to-block
+    ties), and the free nodes in the order of their columns.  A tied stub node follows
+    its block face nodes, whether those are free or on a tied patch."""
     n_nodes = mesh.X.shape[0]
-    kind = np.zeros(n_nodes, dtype=int)  # 0 free, 1 slave, 2 rigid
+    kind = np.zeros(n_nodes, dtype=int)  # 0 free, 1 slave, 2 master-tied
     for nodes, _, _ in mesh.slaves:
         kind[nodes] = 1
-    for nodes, _ in mesh.rigid:
-        kind[nodes] = 2
+    for tie in mesh.ties:
+        kind[tie.nodes] = 2
     free = np.flatnonzero(kind == 0)
-    nm = 6 * len(mesh.rigid)
+    nm = mesh.n_master
     rows, cols, vals = [], [], []
-    for m, (nodes, origin) in enumerate(mesh.rigid):
-        R = _rigid_rows(mesh.X[nodes] - origin)
-        r = (3 * nodes[:, None, None] + np.arange(3)[None, :, None]).repeat(6, axis=2)
+    for tie in mesh.ties:
+        k = tie.cols.size
+        r = (3 * tie.nodes[:, None, None] + np.arange(3)[None, :, None]).repeat(k, axis=2)
         rows.append(r.ravel())
-        cols.append(np.broadcast_to(6 * m + np.arange(6), r.shape).ravel())
-        vals.append(R.ravel())
+        cols.append(np.broadcast_to(tie.cols, r.shape).ravel())
+        vals.append(tie.fields.ravel())
     fd = (3 * free[:, None] + np.arange(3)).ravel()
     rows.append(fd)
     cols.append(nm + np.arange(fd.size))
@@ -281,13 +318,12 @@ def _assemble(mesh: _WebMesh, spec: WebSpec) -> tuple[sp.csc_matrix, sp.csc_matr
 
 # Mirror τ → −τ of the web's local frame: sign of each master DOF (u1 u2 u3 θ1 θ2 θ3)
 # and of each displacement component of a solid node.
-_MASTER_SIGN = np.array([1.0, 1.0, -1.0, -1.0, -1.0, 1.0])
 N_MASTERS = 3  # A (journal), B (pin), W (observation node on the web's end face)
 _NODE_SIGN = np.array([1.0, 1.0, -1.0])
 
 
 def _mirror_bases(
-    X: np.ndarray, free: np.ndarray, n_masters: int
+    X: np.ndarray, free: np.ndarray, parity: np.ndarray
 ) -> list[tuple[np.ndarray, sp.csc_matrix]]:
     """Orthonormal bases of the symmetric and antisymmetric subspaces of [q_b, u_free].
 
@@ -302,9 +338,9 @@ def _mirror_bases(
     if np.any(dist > 1e-9 * np.ptp(pts, axis=0).max()):
         raise ValueError("web mesh is not symmetric about its τ = 0 plane")
     out = []
-    for parity in (1.0, -1.0):
-        masters = np.flatnonzero(parity == np.tile(_MASTER_SIGN, n_masters))
-        nm = 6 * n_masters
+    nm = parity.size
+    for sign_class in (1.0, -1.0):
+        masters = np.flatnonzero(parity == sign_class)
         rows, cols, vals = list(masters), list(range(masters.size)), [1.0] * masters.size
         c = masters.size
         for k, m in enumerate(mirror):
@@ -312,7 +348,7 @@ def _mirror_bases(
                 continue
             for comp in range(3):
                 i, j = nm + 3 * k + comp, nm + 3 * m + comp
-                sign = parity * _NODE_SIGN[comp]
+                sign = sign_class * _NODE_SIGN[comp]
                 if m == k:
                     if sign > 0:
                         rows.append(i), cols.append(c), vals.append(1.0)
@@ -346,13 +382,15 @@ def _reduce_half(Kr, Mr, P: sp.csc_matrix, nm: int, n_modes: int):
 
 @lru_cache(maxsize=64)
 def condensed_web(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
-    """(K, M) of size 18 + n_modes in the web's local frame (Craig–Bampton).
+    """(K, M) of size 18 + 2 n_ψ + n_modes in the web's local frame (Craig–Bampton).
 
-    DOF (u_A, θ_A, u_B, θ_B, u_W, θ_W, q_1 … q_n): A, the end of the journal stub on
-    the crank axis, local (−L_j, 0, 0); B, the end of the pin stub on the pin axis,
-    local (t + L_p, r, 0); W, an observation node on a small rigid patch of the web's
-    end face beyond the pin (:func:`tip_point`), a real node for measurement points,
-    loads and added masses; q, the amplitudes of the web's lowest fixed-interface modes:
+    DOF (u_A, θ_A, u_B, θ_B, u_W, θ_W, a_A, a_B, q_1 … q_n): A, the centre of the
+    journal stub's end section, local (−L_j, 0, 0); B, the centre of the pin stub's end
+    section, local (t + L_p, r, 0); W, an observation node on a small rigid patch of
+    the web's end face beyond the pin (:func:`tip_point`), a real node for measurement
+    points, loads and added masses; a_A, a_B, the amplitudes of the n_ψ section shapes
+    of :mod:`crankfe.core.interface` (none when ``interface_degree`` = 1, a rigid
+    section); q, the amplitudes of the web's lowest fixed-interface modes:
 
         u = [I 0; X Φ] [q_b; q],  X = −K_ff⁻¹ K_fb,  K_ff Φ = M_ff Φ Λ,  Φᵀ M_ff Φ = I,
         K_cb = diag(Tᵀ K T, Λ),   M_cb = [[M_bb', M_bq], [M_qb, I]].
@@ -366,10 +404,10 @@ def condensed_web(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
     G, free = _tie_matrix(mesh)
     Kr = (G.T @ K @ G).tocsc()
     Mr = (G.T @ M @ G).tocsc()
-    nm = 6 * len(mesh.rigid)
+    nm = mesh.n_master
     Kc, Mc = np.zeros((nm, nm)), np.zeros((nm, nm))
     lams, couplings = [], []
-    for masters, P in _mirror_bases(mesh.X, free, len(mesh.rigid)):
+    for masters, P in _mirror_bases(mesh.X, free, master_parity(spec)):
         Kbb, Mbb, lam, Mqb = _reduce_half(Kr, Mr, P, masters.size, spec.n_modes)
         Kc[np.ix_(masters, masters)] = Kbb
         Mc[np.ix_(masters, masters)] = Mbb
@@ -462,7 +500,7 @@ def _formulation_hash() -> str:
     from pathlib import Path
 
     h = hashlib.sha256()
-    for name in ("web.py", "solid.py"):
+    for name in ("web.py", "solid.py", "interface.py"):
         h.update((Path(__file__).parent / name).read_bytes())
     return h.hexdigest()[:16]
 

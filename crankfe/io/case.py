@@ -110,7 +110,11 @@ def load_case(path: str | Path) -> Case:
         text=src.text,
         crankshaft=crank,
         supports=supports,
-        mesh=MeshControl(spec.mesh.max_element_length, spec.mesh.web_element_size),
+        mesh=MeshControl(
+            spec.mesh.max_element_length,
+            spec.mesh.web_element_size,
+            interface_degree=spec.mesh.interface_degree,
+        ),
         modal=_modal(spec.analysis),
         points=None,
         spec=spec,

@@ -227,6 +227,9 @@ class MeshSpec(_Strict):
 
     max_element_length: PosLength = 0.01
     web_element_size: PosLength | None = None
+    interface_degree: Literal[1, 2, 3] = Field(
+        3, description="polynomial degree of the shared sections inside journals and pins"
+    )
 
 
 class BearingOverride(_Strict):
