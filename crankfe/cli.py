@@ -68,7 +68,7 @@ def _root(
 ) -> None:
     """Crankshaft vibration by 3D Timoshenko beam finite elements: modal analysis."""
     if web_cache is not None:
-        from crankfe.core.web import use_store
+        from crankfe.core.store import use_store
         from crankfe.io.webcache import DirectoryWebStore
 
         use_store(DirectoryWebStore(web_cache))

@@ -1,12 +1,13 @@
 """Geometry → finite-element model.
 
 Journals, nose and flange are round Timoshenko beams on the crank axis, pins round
-beams on their own axes; each web, with the adjoining half journal and half pin, is a
-condensed 3D superelement on three nodes — the journal mid-plane node, the pin
-mid-plane node and an observation node W on the web's end face — plus its modal
-amplitudes (:mod:`crankfe.core.web`).  What the stubs leave of a journal or pin stays a
-beam.  Parts meet face to face, so no volume is counted twice and the model's mass
-properties equal the solid's.
+beams on their own axes, as far as beam theory holds.  Around each web the journal
+and pin are 3D: the web with its stubs is a condensed superelement on the centre
+nodes of its journal and pin sections and an observation node W on its end face
+(:mod:`crankfe.core.web`), and short cylinder segments fill the rest of each 3D reach
+(:mod:`crankfe.core.segment`); neighbouring 3D parts share deformable sections
+(:mod:`crankfe.core.placement`, :mod:`crankfe.core.interface`).  Parts meet face to
+face, so no volume is counted twice and the model's mass properties equal the solid's.
 """
 
 from __future__ import annotations
@@ -28,10 +29,9 @@ from .geometry import (
     web_placements,
 )
 from .model import FEModel, NamedPoint, PointMass, Section, Spring, Superelement
+from .placement import add_solid_parts, solid_lengths
 from .sections import round_section
 from .supports import MeasurementPoint, MeshControl, Supports
-from .interface import SUPPORTED_DEGREES, interface_transform, n_extra
-from .web import WebSpec, local_frame, tip_point, web_matrices
 
 __all__ = ["build_model", "default_measurement_points"]
 
@@ -63,6 +63,14 @@ class _Builder:
             self.nodes.append(np.array([x, yz[0], yz[1]]))
         return self.node_key[key]
 
+    def axis_node(self, x: float) -> int:
+        """Node on the crank-axis line through axial x."""
+        return self.node(_line_of(self.crank, x)[0], x, np.zeros(2))  # type: ignore[index]
+
+    def pin_node(self, throw: int, x: float) -> int:
+        """Node on the axis of crank pin ``throw`` at axial x."""
+        return self.node(-(throw + 1), x, _pin_yz(self.crank, throw))
+
     def section(self, diameter: float) -> int:
         if diameter not in self.section_index:
             name = f"round_d{diameter * 1e3:.4g}mm"
@@ -85,34 +93,12 @@ def _stations(x0: float, x1: float, required: list[float], h: float) -> np.ndarr
     return np.array(out)
 
 
-def stub_lengths(crank: Crankshaft) -> list[tuple[float, float]]:
-    """(journal stub, pin stub) modelled in 3D with each web, in web_placements order.
-
-    The 3D region runs to the mid-plane of a journal or pin with webs on both sides
-    (where the two webs share a deformable section), over the whole of an end journal,
-    and in either case at most half the diameter from the web: there plane sections
-    hold again and a beam takes over.
-    """
-    wps = web_placements(crank)
-    webs_at: dict[tuple[str, int], int] = {}
-    for wp in wps:
-        k = wp.throw if wp.side == "front" else wp.throw + 1
-        webs_at[("J", k)] = webs_at.get(("J", k), 0) + 1
-    out = []
-    for wp in wps:
-        k = wp.throw if wp.side == "front" else wp.throw + 1
-        share = 0.5 if webs_at[("J", k)] == 2 else 1.0
-        lj = min(share * wp.journal.length, 0.5 * wp.journal.diameter)
-        out.append((lj, min(0.5 * wp.pin.length, 0.5 * wp.pin.diameter)))
-    return out
-
-
 def _beam_intervals(crank: Crankshaft) -> list[tuple[int, float, float, float]]:
-    """(line, x0, x1, diameter) of the beam parts: what the web stubs leave over.
+    """(line, x0, x1, diameter) of the beam parts: what the 3D regions leave over.
 
-    A zero-length interval (x0 == x1) still gives its node, where two stubs meet.
+    A zero-length interval (x0 == x1) still gives its node, where two 3D parts meet.
     """
-    stubs = stub_lengths(crank)
+    stubs = solid_lengths(crank)
     wps = web_placements(crank)
     cut: dict[tuple[str, int, str], float] = {}
     for wp, (lj, lp) in zip(wps, stubs):
@@ -214,143 +200,6 @@ def _add_beams(b: _Builder, req: dict[int, list[float]], h: float) -> None:
         _add_line(b, line, x0, x1, d, yz, req.get(line, []), h)
 
 
-def _web_size(mesh: MeshControl, crank: Crankshaft) -> float:
-    """Element size of the 3D web models: a third of the thinnest web by default.
-
-    The validation (docs/web-model.md) shows t/2 still 1–2 % stiff on small cranks;
-    t/3 costs about twice the condensation time (kept between runs by --web-cache)."""
-    if mesh.web_element_size is not None:
-        return mesh.web_element_size
-    t_min = min(min(t.front_web.thickness, t.rear_web.thickness) for t in crank.throws)
-    return t_min / 3.0
-
-
-@dataclass(frozen=True)
-class _PlacedWeb:
-    """A condensed web in the local frame Q, on its nodes A (journal section), B (pin
-    section) and W (end-face point)."""
-
-    name: str
-    spec: WebSpec
-    Q: np.ndarray
-    nodes: tuple[int, int, int]
-    K: np.ndarray
-    M: np.ndarray
-
-
-def _web_spec(crank: Crankshaft, wp, lj: float, lp: float, mesh: MeshControl) -> WebSpec:
-    m = crank.material
-    return WebSpec(
-        wp.web.thickness, wp.web.width, -wp.web.counterweight_extent,
-        crank.crank_radius + wp.web.pin_extent, crank.crank_radius, wp.journal.radius,
-        wp.pin.radius, lj, lp, _web_size(mesh, crank), m.E, m.nu, m.rho,
-        n_modes=mesh.web_modes, interface_degree=mesh.interface_degree,
-    )  # fmt: skip
-
-
-def _place_web(b: _Builder, k: int, wp, lj: float, lp: float, mesh: MeshControl) -> _PlacedWeb:
-    """Nodes A and B on the beam lines, a new node W, and the web's (K, M)."""
-    crank = b.crank
-    spec = _web_spec(crank, wp, lj, lp, mesh)
-    Kl, Ml = web_matrices(spec)
-    sense = 1.0 if wp.pin_face_x > wp.journal_face_x else -1.0
-    Q = local_frame(wp.angle, sense)
-    xa = wp.journal_face_x - sense * lj
-    na = b.node(_line_of(crank, xa)[0], xa, np.zeros(2))  # type: ignore[index]
-    xb = wp.pin_face_x + sense * lp
-    nb = b.node(-(wp.throw + 1), xb, _pin_yz(crank, wp.throw))
-    nw = len(b.nodes)  # observation node on the web's end face beyond the pin
-    tip = tip_point(spec)
-    b.nodes.append(np.array([wp.journal_face_x + sense * tip[0], 0.0, 0.0]) + tip[1] * Q[:, 1])
-    b.web_points.append((f"W{k + 1}", nw))
-    return _PlacedWeb(f"web{k + 1}", spec, Q, (na, nb, nw), Kl, Ml)
-
-
-def _shared_sections(b: _Builder, placed: list[_PlacedWeb]) -> set[int]:
-    """Section nodes where exactly two webs' stubs meet and no beam continues: there
-    the two webs share the section's deformation shapes (crankfe.core.interface)."""
-    count: dict[int, int] = {}
-    for pw in placed:
-        for n in pw.nodes[:2]:
-            count[n] = count.get(n, 0) + 1
-    on_beams = {n for e in b.beams for n in e[:2]}
-    return {n for n, c in count.items() if c == 2 and n not in on_beams}
-
-
-def _generalised(b: _Builder, at: np.ndarray, n_dof: int) -> list[int]:
-    """n_dof / 6 new generalised nodes (amplitudes, not displacements) placed at ``at``."""
-    out = []
-    for _ in range(n_dof // 6):
-        out.append(len(b.nodes))
-        b.nodes.append(np.array(at, dtype=float))
-        b.generalised.append(out[-1])
-    return out
-
-
-def _add_superelement(b: _Builder, pw: _PlacedWeb, shared: set[int],
-                      shapes: dict[int, list[int]]) -> None:  # fmt: skip
-    """The web in global axes.  A section's shape amplitudes ride on generalised nodes
-    shared with the other web at that section, or are held at zero (a rigid section)
-    where a beam continues; the modal amplitudes get generalised nodes of their own."""
-    p = pw.spec.interface_degree
-    ne = n_extra(p)
-    L = interface_transform(pw.Q, p)[6:, 6:]
-    keep, nodes = list(range(18)), list(pw.nodes)
-    blocks = [np.kron(np.eye(6), pw.Q.T)]
-    for k, n in enumerate(pw.nodes[:2]):
-        if n in shared and ne:
-            if n not in shapes:
-                shapes[n] = _generalised(b, b.nodes[n], ne)
-            nodes += shapes[n]
-            keep += range(18 + k * ne, 18 + (k + 1) * ne)
-            blocks.append(L)
-    n_q = pw.K.shape[0] - 18 - 2 * ne
-    keep += range(pw.K.shape[0] - n_q, pw.K.shape[0])
-    nodes += _generalised(b, 0.5 * (b.nodes[pw.nodes[0]] + b.nodes[pw.nodes[1]]), n_q)
-    blocks.append(np.eye(n_q))
-    T = _block_diag(blocks)  # local = T @ global
-    idx = np.array(keep)
-    K, M = pw.K[np.ix_(idx, idx)], pw.M[np.ix_(idx, idx)]
-    b.superelements.append(Superelement(pw.name, tuple(nodes), T.T @ K @ T, T.T @ M @ T))
-
-
-def _block_diag(blocks: list[np.ndarray]) -> np.ndarray:
-    n = sum(blk.shape[0] for blk in blocks)
-    out, i = np.zeros((n, n)), 0
-    for blk in blocks:
-        out[i : i + blk.shape[0], i : i + blk.shape[0]] = blk
-        i += blk.shape[0]
-    return out
-
-
-def _add_webs(b: _Builder, mesh: MeshControl) -> None:
-    crank = b.crank
-    if mesh.web_modes % 6:
-        raise GeometryError("mesh.web_modes", "must be a multiple of 6 (0 for Guyan)")
-    if mesh.interface_degree not in SUPPORTED_DEGREES:
-        raise GeometryError("mesh.interface_degree", f"must be one of {SUPPORTED_DEGREES}")
-    wps = web_placements(crank)
-    placed = [
-        _place_web(b, k, wp, lj, lp, mesh)
-        for k, (wp, (lj, lp)) in enumerate(zip(wps, stub_lengths(crank)))
-    ]
-    shared = _shared_sections(b, placed)
-    shapes: dict[int, list[int]] = {}
-    for pw, wp in zip(placed, wps):
-        _add_superelement(b, pw, shared, shapes)
-        cw = getattr(crank.throws[wp.throw], f"{wp.side}_counterweight")
-        if cw is not None:
-            _add_counterweight(b, pw.name, pw.nodes[0], wp, cw)
-
-
-def _add_counterweight(b: _Builder, web: str, node: int, wp, cw) -> None:
-    Q = local_frame(wp.angle, 1.0)
-    x_mid = 0.5 * (wp.x0 + wp.x1)
-    offset = np.array([x_mid, 0.0, 0.0]) - b.nodes[node] - cw.centroid_radius * Q[:, 1]
-    inertia = Q @ np.asarray(cw.inertia, dtype=float) @ Q.T
-    b.point_masses.append(PointMass(f"{web}_counterweight", node, cw.mass, inertia, offset))
-
-
 def build_model(
     crank: Crankshaft,
     supports: Supports,
@@ -364,7 +213,7 @@ def build_model(
     pts = default_measurement_points(crank) if points is None else points
     b = _Builder(crank)
     _add_beams(b, _required_points(crank, pts), mesh.max_element_length)
-    _add_webs(b, mesh)
+    add_solid_parts(b, mesh)
     _add_masses(b)
     _add_named(b, pts, points is None)
     from .installation import add_supports

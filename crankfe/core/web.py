@@ -2,13 +2,14 @@
 
 Why: a crank web is a short, wide, thick block.  A beam idealisation of it misses
 its weak-axis bending and its torsion with ends held against warping by 5–40 %
-(issue #2, and the paper's −20.8 % on its first out-plane mode).  Here each web, with the
-adjoining halves of its main journal and crank pin ("stubs"), is meshed with
-triquadratic bricks (:mod:`crankfe.core.solid`).  Each stub is tied to the web face
-by the block's biquadratic interpolation; its far end (the journal or pin mid-plane)
-is tied rigidly (NASTRAN RBE2) to a beam node, A on the crank axis and B on the pin
-axis.  The solid is then reduced onto A, B and the web's first fixed-interface
-modes (Craig–Bampton, :func:`condensed_web`; Guyan when ``n_modes`` = 0).
+(issue #2, and the paper's −20.8 % on its first out-plane mode).  Here each web, with
+short lengths of its main journal and crank pin ("stubs", :mod:`crankfe.core.placement`),
+is meshed with triquadratic bricks (:mod:`crankfe.core.solid`).  Each stub is tied to
+the web face by the block's biquadratic interpolation; its far end is a section
+following the rigid motion of a beam node (A on the crank axis, B on the pin axis)
+plus polynomial shapes (:mod:`crankfe.core.interface`).  The solid is then reduced onto
+A, B, their section shapes and the web's first fixed-interface modes (Craig–Bampton,
+:func:`condensed_web`; Guyan when ``n_modes`` = 0).
 
 The condensed mass carries the exact mass, centre of gravity and inertia of the
 block and stubs: rigid-body motions lie in the span of the reduction basis, the stub
@@ -26,7 +27,6 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Protocol
 
 import numpy as np
 import scipy.sparse as sp
@@ -43,14 +43,11 @@ from .solid import (
 
 __all__ = [
     "WebSpec",
-    "WebStore",
     "condensed_web",
     "local_frame",
-    "spec_key",
+    "stub_mesh",
     "tip_point",
-    "use_store",
     "web_grid",
-    "web_matrices",
     "web_mesh",
 ]
 
@@ -128,7 +125,7 @@ def _disk_points(n: int) -> np.ndarray:
     return q + (rho**2)[:, None] * (c - q)
 
 
-def _stub_mesh(radius: float, centre_s: float, x0: float, x1: float, h: float):
+def stub_mesh(radius: float, centre_s: float, x0: float, x1: float, h: float):
     """Cylinder of ``radius`` on the axis (s = centre_s, τ = 0) from ξ = x0 to x1.
 
     Returns node coordinates (n, 3), brick connectivity, and the node indices of
@@ -222,8 +219,8 @@ def web_mesh(spec: WebSpec) -> _WebMesh:
     Xb = grid.node_coordinates()
     conn_b = structured_connectivity(grid.shape)
     t, r = spec.thickness, spec.crank_radius
-    Xj, cj, fj_far, fj_web = _stub_mesh(spec.journal_radius, 0.0, -spec.journal_stub, 0.0, h)
-    Xp, cp, fp_web, fp_far = _stub_mesh(spec.pin_radius, r, t, t + spec.pin_stub, h)
+    Xj, cj, fj_far, fj_web = stub_mesh(spec.journal_radius, 0.0, -spec.journal_stub, 0.0, h)
+    Xp, cp, fp_web, fp_far = stub_mesh(spec.pin_radius, r, t, t + spec.pin_stub, h)
     nb, nj = Xb.shape[0], Xj.shape[0]
     X = np.vstack([Xb, Xj, Xp])
     conn = np.vstack([conn_b, cj + nb, cp + nb + nj])
@@ -471,60 +468,6 @@ def _fixed_interface_modes(Kff, Mff, lu, n: int) -> tuple[np.ndarray, np.ndarray
     idx = np.argmax(np.abs(phi), axis=0)
     phi *= np.sign(phi[idx, np.arange(n)])  # sign convention: largest entry positive
     return lam, phi
-
-
-class WebStore(Protocol):
-    """Somewhere condensed webs are kept between runs (see crankfe.io.webcache)."""
-
-    def get(self, key: str) -> tuple[np.ndarray, np.ndarray] | None: ...
-
-    def put(self, key: str, K: np.ndarray, M: np.ndarray) -> None: ...
-
-
-_STORE: list[WebStore] = []
-
-
-def use_store(store: WebStore | None) -> None:
-    """Keep condensed webs in ``store`` (None: in this process only).  Explicit and off
-    by default; the CLI turns it on with ``--web-cache DIR``."""
-    _STORE.clear()
-    if store is not None:
-        _STORE.append(store)
-
-
-@lru_cache(maxsize=1)
-def _formulation_hash() -> str:
-    """Hash of the source of the web formulation, so a changed model never reuses
-    matrices condensed by an older one."""
-    import hashlib
-    from pathlib import Path
-
-    h = hashlib.sha256()
-    for name in ("web.py", "solid.py", "interface.py"):
-        h.update((Path(__file__).parent / name).read_bytes())
-    return h.hexdigest()[:16]
-
-
-def spec_key(spec: WebSpec) -> str:
-    """Stable key of a web: its exact specification and the formulation's hash."""
-    import hashlib
-
-    text = repr(tuple(float(getattr(spec, f)) for f in spec.__dataclass_fields__))
-    return hashlib.sha256(f"{_formulation_hash()}|{text}".encode()).hexdigest()[:32]
-
-
-def web_matrices(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
-    """Condensed (K, M) of a web: from the store when one is in use and has it, else
-    condensed here (and put in the store)."""
-    if not _STORE:
-        return condensed_web(spec)
-    key = spec_key(spec)
-    hit = _STORE[0].get(key)
-    if hit is not None:
-        return hit
-    K, M = condensed_web(spec)
-    _STORE[0].put(key, K, M)
-    return K, M
 
 
 def local_frame(angle: float, towards_pin: float) -> np.ndarray:

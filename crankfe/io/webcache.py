@@ -2,7 +2,7 @@
 
 Each web is one ``<key>.npz`` file (K and M), written atomically (temporary file, then
 rename); the key hashes the web's exact specification and the source of the web
-formulation (:func:`crankfe.core.web.spec_key`), so a changed geometry, mesh or model
+formulation (:func:`crankfe.core.store.spec_key`), so a changed geometry, mesh or model
 never picks up stale matrices.  Delete the directory to clear it.
 """
 
@@ -17,7 +17,7 @@ __all__ = ["DirectoryWebStore"]
 
 
 class DirectoryWebStore:
-    """:class:`crankfe.core.web.WebStore` on a directory of .npz files."""
+    """:class:`crankfe.core.store.WebStore` on a directory of .npz files."""
 
     def __init__(self, path: str | Path) -> None:
         self.path = Path(path)

@@ -1,0 +1,219 @@
+"""The 3D parts of the model: web superelements and short journal/pin segments.
+
+Around every web, the journal and pin are 3D solid as far as beam theory fails: to
+the mid-plane of a journal or pin with webs on both sides, over the whole of an end
+journal, and never more than half a diameter from the web (:func:`solid_lengths`).
+The web's own stubs have one length per crank (the shortest of those reaches), so
+webs of equal dimensions share one condensation; what is left of each reach is a
+cylinder segment (:mod:`crankfe.core.segment`).  Neighbouring parts meet at
+deformable sections (:mod:`crankfe.core.interface`) whose shape amplitudes are shared
+generalised nodes; where a beam continues, the section is rigid.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+
+from .geometry import Crankshaft, GeometryError, journal_spans, web_placements
+from .interface import SUPPORTED_DEGREES, interface_transform, n_extra
+from .model import PointMass, Superelement
+from .segment import CylinderSpec, condensed_cylinder
+from .store import condensed
+from .supports import MeshControl
+from .web import WebSpec, condensed_web, local_frame, tip_point
+
+__all__ = ["add_solid_parts", "solid_lengths", "web_stubs"]
+
+_TOL = 1e-9
+
+
+def _journal_of(wp) -> int:
+    return wp.throw if wp.side == "front" else wp.throw + 1
+
+
+def solid_lengths(crank: Crankshaft) -> list[tuple[float, float]]:
+    """(journal reach, pin reach) of the 3D region beside each web (web_placements order)."""
+    wps = web_placements(crank)
+    webs_at: dict[int, int] = {}
+    for wp in wps:
+        webs_at[_journal_of(wp)] = webs_at.get(_journal_of(wp), 0) + 1
+    out = []
+    for wp in wps:
+        share = 0.5 if webs_at[_journal_of(wp)] == 2 else 1.0
+        lj = min(share * wp.journal.length, 0.5 * wp.journal.diameter)
+        out.append((lj, min(0.5 * wp.pin.length, 0.5 * wp.pin.diameter)))
+    return out
+
+
+def web_stubs(crank: Crankshaft) -> tuple[float, float]:
+    """Journal and pin stub lengths of every web model: the shortest reaches."""
+    reach = solid_lengths(crank)
+    return min(r[0] for r in reach), min(r[1] for r in reach)
+
+
+@dataclass(frozen=True)
+class _Part:
+    """A condensed 3D part: DOF = 6 per physical node, then n_ψ per section, then
+    modal amplitudes; T6 maps global to local for the physical DOF."""
+
+    name: str
+    K: np.ndarray
+    M: np.ndarray
+    nodes: tuple[int, ...]
+    T6: np.ndarray
+    sections: tuple[tuple[int, np.ndarray], ...]  # (node, L: global → local shapes)
+    n_modal: int
+
+
+def web_size(mesh: MeshControl, thickness: float) -> float:
+    """Element size of a 3D web model: a third of that web's thickness by default.
+
+    Each web is meshed on its own; the sections it shares with its neighbours are
+    polynomial fields, so neighbouring meshes need not match (docs/web-model.md)."""
+    return thickness / 3.0 if mesh.web_element_size is None else mesh.web_element_size
+
+
+def _web_part(b, k: int, wp, mesh: MeshControl) -> _Part:
+    """Web k on nodes A and B on the beam lines and a new observation node W."""
+    crank, m = b.crank, b.crank.material
+    lj, lp = web_stubs(crank)
+    spec = WebSpec(
+        wp.web.thickness, wp.web.width, -wp.web.counterweight_extent,
+        crank.crank_radius + wp.web.pin_extent, crank.crank_radius, wp.journal.radius,
+        wp.pin.radius, lj, lp, web_size(mesh, wp.web.thickness), m.E, m.nu, m.rho,
+        n_modes=mesh.web_modes, interface_degree=mesh.interface_degree,
+    )  # fmt: skip
+    K, M = condensed(spec, condensed_web)
+    sense = 1.0 if wp.pin_face_x > wp.journal_face_x else -1.0
+    Q = local_frame(wp.angle, sense)
+    na = b.axis_node(wp.journal_face_x - sense * lj)
+    nb = b.pin_node(wp.throw, wp.pin_face_x + sense * lp)
+    nw = len(b.nodes)
+    tip = tip_point(spec)
+    b.nodes.append(np.array([wp.journal_face_x + sense * tip[0], 0.0, 0.0]) + tip[1] * Q[:, 1])
+    b.web_points.append((f"W{k + 1}", nw))
+    L = interface_transform(Q, spec.interface_degree)[6:, 6:]
+    n_modal = K.shape[0] - 18 - 2 * L.shape[0]
+    T6 = np.kron(np.eye(6), Q.T)
+    return _Part(f"web{k + 1}", K, M, (na, nb, nw), T6, ((na, L), (nb, L)), n_modal)
+
+
+def _segment_spans(crank: Crankshaft) -> list[tuple[int, int, float, float, float, float]]:
+    """(web index, throw or −1, x0, x1, radius, web thickness) of every cylinder
+    segment: each reach beyond the web stub, split at a journal centre inside it
+    (throw −1: on the crank axis)."""
+    lj, lp = web_stubs(crank)
+    centres = [0.5 * (a + c) for a, c in journal_spans(crank)]
+    out = []
+    for k, (wp, (rj, rp)) in enumerate(zip(web_placements(crank), solid_lengths(crank))):
+        sense = 1.0 if wp.pin_face_x > wp.journal_face_x else -1.0
+        t = wp.web.thickness
+        cuts = sorted([wp.journal_face_x - sense * lj, wp.journal_face_x - sense * rj])
+        if rj - lj > _TOL:
+            c = centres[_journal_of(wp)]
+            inner = [c] if cuts[0] + _TOL < c < cuts[1] - _TOL else []
+            xs = [cuts[0], *inner, cuts[1]]
+            out += [(k, -1, a, e, wp.journal.radius, t) for a, e in itertools.pairwise(xs)]
+        if rp - lp > _TOL:
+            a, e = sorted([wp.pin_face_x + sense * lp, wp.pin_face_x + sense * rp])
+            out.append((k, wp.throw, a, e, wp.pin.radius, t))
+    return out
+
+
+def _segment_part(b, n: int, span, mesh: MeshControl) -> _Part:
+    _k, throw, x0, x1, radius, t = span
+    m = b.crank.material
+    spec = CylinderSpec(radius, x1 - x0, web_size(mesh, t), m.E, m.nu, m.rho,
+                        mesh.interface_degree)  # fmt: skip
+    K, M = condensed(spec, condensed_cylinder)
+    node = b.axis_node if throw < 0 else (lambda x: b.pin_node(throw, x))
+    n0, n1 = node(x0), node(x1)
+    eye = np.eye(n_extra(mesh.interface_degree))
+    return _Part(f"segment{n + 1}", K, M, (n0, n1), np.eye(12), ((n0, eye), (n1, eye)), 0)
+
+
+def _shared_sections(b, parts: list[_Part]) -> set[int]:
+    """Section nodes where exactly two parts meet and no beam continues: there the two
+    share the section's shapes (crankfe.core.interface); elsewhere it is rigid."""
+    count: dict[int, int] = {}
+    for part in parts:
+        for n, _ in part.sections:
+            count[n] = count.get(n, 0) + 1
+    on_beams = {n for e in b.beams for n in e[:2]}
+    return {n for n, c in count.items() if c == 2 and n not in on_beams}
+
+
+def _generalised(b, at: np.ndarray, n_dof: int) -> list[int]:
+    """n_dof / 6 new generalised nodes (amplitudes, not displacements) placed at ``at``."""
+    out = []
+    for _ in range(n_dof // 6):
+        out.append(len(b.nodes))
+        b.nodes.append(np.array(at, dtype=float))
+        b.generalised.append(out[-1])
+    return out
+
+
+def _attach(b, part: _Part, shared: set[int], shapes: dict[int, list[int]]) -> None:
+    """The part in global axes.  Shape amplitudes of a shared section ride on
+    generalised nodes common to both parts there; at a rigid section they are held at
+    zero.  Modal amplitudes get generalised nodes of their own."""
+    n6 = part.T6.shape[0]
+    keep, nodes, blocks = list(range(n6)), list(part.nodes), [part.T6]
+    start = n6
+    for n, L in part.sections:
+        ne = L.shape[0]
+        if n in shared and ne:
+            if n not in shapes:
+                shapes[n] = _generalised(b, b.nodes[n], ne)
+            nodes += shapes[n]
+            keep += range(start, start + ne)
+            blocks.append(L)
+        start += ne
+    keep += range(start, start + part.n_modal)
+    where = np.mean([b.nodes[n] for n, _ in part.sections], axis=0)
+    nodes += _generalised(b, where, part.n_modal)
+    blocks.append(np.eye(part.n_modal))
+    T = _block_diag(blocks)  # local = T @ global
+    idx = np.array(keep)
+    K, M = part.K[np.ix_(idx, idx)], part.M[np.ix_(idx, idx)]
+    b.superelements.append(Superelement(part.name, tuple(nodes), T.T @ K @ T, T.T @ M @ T))
+
+
+def _block_diag(blocks: list[np.ndarray]) -> np.ndarray:
+    n = sum(blk.shape[0] for blk in blocks)
+    out, i = np.zeros((n, n)), 0
+    for blk in blocks:
+        out[i : i + blk.shape[0], i : i + blk.shape[0]] = blk
+        i += blk.shape[0]
+    return out
+
+
+def add_solid_parts(b, mesh: MeshControl) -> None:
+    """Every web and segment, condensed and attached (after the beams are in place)."""
+    crank = b.crank
+    if mesh.web_modes % 6:
+        raise GeometryError("mesh.web_modes", "must be a multiple of 6 (0 for Guyan)")
+    if mesh.interface_degree not in SUPPORTED_DEGREES:
+        raise GeometryError("mesh.interface_degree", f"must be one of {SUPPORTED_DEGREES}")
+    wps = web_placements(crank)
+    parts = [_web_part(b, k, wp, mesh) for k, wp in enumerate(wps)]
+    parts += [_segment_part(b, n, s, mesh) for n, s in enumerate(_segment_spans(crank))]
+    shared = _shared_sections(b, parts)
+    shapes: dict[int, list[int]] = {}
+    for part in parts:
+        _attach(b, part, shared, shapes)
+    for part, wp in zip(parts, wps):
+        cw = getattr(crank.throws[wp.throw], f"{wp.side}_counterweight")
+        if cw is not None:
+            _add_counterweight(b, part.name, part.nodes[0], wp, cw)
+
+
+def _add_counterweight(b, web: str, node: int, wp, cw) -> None:
+    Q = local_frame(wp.angle, 1.0)
+    x_mid = 0.5 * (wp.x0 + wp.x1)
+    offset = np.array([x_mid, 0.0, 0.0]) - b.nodes[node] - cw.centroid_radius * Q[:, 1]
+    inertia = Q @ np.asarray(cw.inertia, dtype=float) @ Q.T
+    b.point_masses.append(PointMass(f"{web}_counterweight", node, cw.mass, inertia, offset))

@@ -1,0 +1,75 @@
+"""Condensed 3D parts kept between runs, when asked for (``crankfe --web-cache DIR``).
+
+Condensing a web takes seconds; the beam model then solves in milliseconds.  A store
+keeps the condensed (K, M) of every web and segment keyed by its exact specification
+and a hash of the source of the formulation, so a changed geometry, mesh or model
+never reuses old matrices.  Explicit and off by default (no hidden caches); within a
+process the condensation functions are also ``lru_cache``d.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from functools import lru_cache
+from typing import Any, Protocol
+
+import numpy as np
+
+__all__ = ["WebStore", "condensed", "spec_key", "use_store"]
+
+_SOURCES = ("web.py", "solid.py", "interface.py", "segment.py")
+
+
+class WebStore(Protocol):
+    """Somewhere condensed parts are kept between runs (see crankfe.io.webcache)."""
+
+    def get(self, key: str) -> tuple[np.ndarray, np.ndarray] | None: ...
+
+    def put(self, key: str, K: np.ndarray, M: np.ndarray) -> None: ...
+
+
+_STORE: list[WebStore] = []
+
+
+def use_store(store: WebStore | None) -> None:
+    """Keep condensed parts in ``store`` (None: in this process only)."""
+    _STORE.clear()
+    if store is not None:
+        _STORE.append(store)
+
+
+@lru_cache(maxsize=1)
+def _formulation_hash() -> str:
+    """Hash of the source of the 3D formulation (web, bricks, sections, segments)."""
+    import hashlib
+    from pathlib import Path
+
+    h = hashlib.sha256()
+    for name in _SOURCES:
+        h.update((Path(__file__).parent / name).read_bytes())
+    return h.hexdigest()[:16]
+
+
+def spec_key(spec: Any) -> str:
+    """Stable key of a part: its kind, exact specification and the formulation's hash."""
+    import hashlib
+
+    text = repr(tuple(float(getattr(spec, f)) for f in spec.__dataclass_fields__))
+    raw = f"{_formulation_hash()}|{type(spec).__name__}|{text}"
+    return hashlib.sha256(raw.encode()).hexdigest()[:32]
+
+
+def condensed(
+    spec: Any, condense: Callable[[Any], tuple[np.ndarray, np.ndarray]]
+) -> tuple[np.ndarray, np.ndarray]:
+    """(K, M) of a part: from the store when one is in use and has it, else
+    ``condense(spec)`` (and put in the store)."""
+    if not _STORE:
+        return condense(spec)
+    key = spec_key(spec)
+    hit = _STORE[0].get(key)
+    if hit is not None:
+        return hit
+    K, M = condense(spec)
+    _STORE[0].put(key, K, M)
+    return K, M
