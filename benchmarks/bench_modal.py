@@ -4,9 +4,10 @@ Run:  python benchmarks/bench_modal.py [--repeat N]
 
 Every figure is the median of N runs (default 5; fewer for the refined meshes).
 The model is the reference 4-cylinder crank (I4, 0/180/180/0) of the tests, free-free,
-10 elastic modes.  "build (cold)" clears the condensed-web cache first (the 3D web
-models are condensed again); "build (warm)" reuses it (functools.lru_cache on
-crankfe.core.web.condensed_web).  Refinement divides max_element_length (0.01 m)
+10 elastic modes.  "build (cold)" clears the in-process caches of the condensed 3D
+parts first (webs and cylinder segments are condensed again); "build (warm)" reuses
+them (functools.lru_cache on crankfe.core.web.condensed_web and
+crankfe.core.segment.condensed_cylinder).  Refinement divides max_element_length (0.01 m)
 by 10 and 100; the webs are unchanged.
 """
 
@@ -101,6 +102,7 @@ def main() -> None:
     from crankfe.core.build import build_model
     from crankfe.core.modal import ModalSettings, solve_modes
     from crankfe.core.supports import MeshControl, Supports
+    from crankfe.core.segment import condensed_cylinder
     from crankfe.core.web import condensed_web
 
     crank = reference_i4()
@@ -108,6 +110,7 @@ def main() -> None:
 
     def cold_build():
         condensed_web.cache_clear()
+        condensed_cylinder.cache_clear()
         return build_model(crank, Supports(), MeshControl(0.01))
 
     cold_rep = max(1, min(rep, 3))

@@ -4,7 +4,11 @@ Reference: CalculiX 2.20 (C3D10 quadratic tetrahedra, gmsh meshes, free-free), r
 by ``validation/solid_reference.py``; the frequencies and families are stored in
 ``validation/reference/<geometry>.json`` (regenerate with that script; see
 validation/README.md).  Target of issue #2: each of the first 10 elastic free-free
-modes within 3 % of the finest solid mesh, with the same family (planar cranks).
+modes within 3 % of the converged solid, with the same family (planar cranks).  The
+solid converges slowly from above (sharp web/journal edges), so the check is made
+against the best solid we have — the mesh graded at those edges where it was run
+(``<geometry>.edge_refined.json``), else the finest uniform mesh — and against the
+finest uniform mesh, an upper bound of the converged solid.
 """
 
 from __future__ import annotations
@@ -28,7 +32,8 @@ def test_first_ten_modes_match_solid_reference(name: str) -> None:
     rows = compare(name)
     assert len(rows) == 10
     for r in rows:
-        assert abs(r.error) < 0.03, f"{name} mode {r.mode}: {100 * r.error:+.2f} %"
+        assert abs(r.error_best) < 0.03, f"{name} mode {r.mode}: {100 * r.error_best:+.2f} %"
+        assert abs(r.error) < 0.03, f"{name} mode {r.mode} (uniform): {100 * r.error:+.2f} %"
         if r.family_solid is not None:
             assert r.family_beam == r.family_solid, f"{name} mode {r.mode}"
 

@@ -3,8 +3,10 @@
     python validation/compare.py            # prints the Markdown table
     python validation/compare.py --write    # also writes validation/comparison.md
 
-Pairs modes in order and checks the family (planar cranks); reports the error
-against the finest solid mesh and against its Richardson extrapolation.
+Pairs modes by family (planar cranks) or in order; reports the error against the
+best solid available (the edge-refined mesh where one was run, else the finest
+uniform mesh), against the finest uniform mesh and against its Richardson
+extrapolation.
 """
 
 from __future__ import annotations
@@ -39,8 +41,22 @@ class ModeComparison:
     f_edge: float | None = None  # solid with the mesh graded at the sharp edges, if run
 
     @property
+    def f_best(self) -> float:
+        """The best solid frequency: edge-refined where run, else the finest uniform."""
+        return self.f_solid if self.f_edge is None else self.f_edge
+
+    @property
+    def best_is_edge_refined(self) -> bool:
+        return self.f_edge is not None
+
+    @property
+    def error_best(self) -> float:
+        """Relative error of crankfe against the best solid."""
+        return self.f_beam / self.f_best - 1.0
+
+    @property
     def error(self) -> float:
-        """Relative error of crankfe against the finest solid mesh."""
+        """Relative error of crankfe against the finest uniform solid mesh."""
         return self.f_beam / self.f_solid - 1.0
 
     @property
@@ -94,23 +110,24 @@ def compare(name: str) -> list[ModeComparison]:
 
 def markdown(rows: list[ModeComparison]) -> str:
     lines = [
-        "| geometry | mode | family (solid / crankfe) | solid Hz | crankfe Hz | error % "
-        "| vs edge-refined solid % | vs extrapolated % |",
+        "| geometry | mode | family (solid / crankfe) | best solid Hz | crankfe Hz "
+        "| error % | vs finest uniform solid % | vs extrapolated % |",
         "|---|---:|---|---:|---:|---:|---:|---:|",
     ]
     for r in rows:
         ext = "" if r.error_extrapolated is None else f"{100 * r.error_extrapolated:+.1f}"
-        edge = "" if r.error_edge is None else f"{100 * r.error_edge:+.1f}"
         fam = f"{r.family_solid or '–'} / {r.family_beam}"
+        mark = "ᵉ" if r.best_is_edge_refined else ""
         lines.append(
-            f"| {r.geometry} | {r.mode} | {fam} | {r.f_solid:.1f} | {r.f_beam:.1f} "
-            f"| {100 * r.error:+.2f} | {edge} | {ext} |"
+            f"| {r.geometry} | {r.mode} | {fam} | {r.f_best:.1f}{mark} | {r.f_beam:.1f} "
+            f"| {100 * r.error_best:+.2f} | {100 * r.error:+.2f} | {ext} |"
         )
-    errs = np.array([abs(r.error) for r in rows])
+    best = np.array([r.error_best for r in rows])
     lines.append("")
     lines.append(
-        f"Mean |error| {100 * errs.mean():.2f} %, worst {100 * errs.max():.2f} % "
-        f"over {len(rows)} modes of {len({r.geometry for r in rows})} geometries."
+        f"ᵉ edge-refined solid.  Mean |error| {100 * np.abs(best).mean():.2f} %, "
+        f"range {100 * best.min():+.2f} … {100 * best.max():+.2f} % over {len(rows)} modes "
+        f"of {len({r.geometry for r in rows})} geometries."
     )
     return "\n".join(lines)
 

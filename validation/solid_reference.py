@@ -618,7 +618,12 @@ def run_geometry(name: str, crank: Crankshaft, sizes: list[float], n_modes: int,
         modes=mode_records(crank, fine, table),
     )
     OUT.mkdir(exist_ok=True)
-    (OUT / f"{name}.json").write_text(json.dumps(doc, indent=1))
+    if refine < 1.0:  # an edge-refined check: kept beside the uniform reference
+        doc.update(kind="edge-refined check", elastic_freqs_hz=fine["f"][:n_modes].tolist(),
+                   families=[m.get("family") for m in doc["modes"]])  # fmt: skip
+        (OUT / f"{name}.edge_refined.json").write_text(json.dumps(doc, indent=1))
+    else:
+        (OUT / f"{name}.json").write_text(json.dumps(doc, indent=1))
     return doc
 
 
