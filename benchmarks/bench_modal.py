@@ -101,8 +101,8 @@ def main() -> None:
     from crankfe.core.assembly import assemble
     from crankfe.core.build import build_model
     from crankfe.core.modal import ModalSettings, solve_modes
-    from crankfe.core.supports import MeshControl, Supports
     from crankfe.core.segment import condensed_cylinder
+    from crankfe.core.supports import MeshControl, Supports
     from crankfe.core.web import condensed_web
 
     crank = reference_i4()
