@@ -14,10 +14,18 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .geometry import Crankshaft, GeometryError, journal_spans, web_placements
+from .geometry import (
+    AddedCounterweight,
+    Crankshaft,
+    GeometryError,
+    WebPlacement,
+    journal_spans,
+    web_placements,
+)
 from .interface import SUPPORTED_DEGREES, interface_transform, n_extra
 from .model import PointMass, Superelement
 from .segment import CylinderSpec, condensed_cylinder
@@ -25,12 +33,15 @@ from .store import condensed
 from .supports import MeshControl
 from .web import WebSpec, condensed_web, local_frame, tip_point
 
-__all__ = ["add_solid_parts", "solid_lengths", "web_stubs"]
+if TYPE_CHECKING:
+    from .build import _Builder
+
+__all__ = ["add_solid_parts", "solid_lengths", "web_size", "web_stubs"]
 
 _TOL = 1e-9
 
 
-def _journal_of(wp) -> int:
+def _journal_of(wp: WebPlacement) -> int:
     return wp.throw if wp.side == "front" else wp.throw + 1
 
 
@@ -76,7 +87,7 @@ def web_size(mesh: MeshControl, thickness: float) -> float:
     return thickness / 3.0 if mesh.web_element_size is None else mesh.web_element_size
 
 
-def _web_part(b, k: int, wp, mesh: MeshControl) -> _Part:
+def _web_part(b: _Builder, k: int, wp: WebPlacement, mesh: MeshControl) -> _Part:
     """Web k on nodes A and B on the beam lines and a new observation node W."""
     crank, m = b.crank, b.crank.material
     lj, lp = web_stubs(crank)
@@ -101,7 +112,10 @@ def _web_part(b, k: int, wp, mesh: MeshControl) -> _Part:
     return _Part(f"web{k + 1}", K, M, (na, nb, nw), T6, ((na, L), (nb, L)), n_modal)
 
 
-def _segment_spans(crank: Crankshaft) -> list[tuple[int, int, float, float, float, float]]:
+_Span = tuple[int, int, float, float, float, float]
+
+
+def _segment_spans(crank: Crankshaft) -> list[_Span]:
     """(web index, throw or −1, x0, x1, radius, web thickness) of every cylinder
     segment: each reach beyond the web stub, split at a journal centre inside it
     (throw −1: on the crank axis)."""
@@ -123,7 +137,7 @@ def _segment_spans(crank: Crankshaft) -> list[tuple[int, int, float, float, floa
     return out
 
 
-def _segment_part(b, n: int, span, mesh: MeshControl) -> _Part:
+def _segment_part(b: _Builder, n: int, span: _Span, mesh: MeshControl) -> _Part:
     _k, throw, x0, x1, radius, t = span
     m = b.crank.material
     spec = CylinderSpec(radius, x1 - x0, web_size(mesh, t), m.E, m.nu, m.rho,
@@ -135,7 +149,7 @@ def _segment_part(b, n: int, span, mesh: MeshControl) -> _Part:
     return _Part(f"segment{n + 1}", K, M, (n0, n1), np.eye(12), ((n0, eye), (n1, eye)), 0)
 
 
-def _shared_sections(b, parts: list[_Part]) -> set[int]:
+def _shared_sections(b: _Builder, parts: list[_Part]) -> set[int]:
     """Section nodes where exactly two parts meet and no beam continues: there the two
     share the section's shapes (crankfe.core.interface); elsewhere it is rigid."""
     count: dict[int, int] = {}
@@ -146,7 +160,7 @@ def _shared_sections(b, parts: list[_Part]) -> set[int]:
     return {n for n, c in count.items() if c == 2 and n not in on_beams}
 
 
-def _generalised(b, at: np.ndarray, n_dof: int) -> list[int]:
+def _generalised(b: _Builder, at: np.ndarray, n_dof: int) -> list[int]:
     """n_dof / 6 new generalised nodes (amplitudes, not displacements) placed at ``at``."""
     out = []
     for _ in range(n_dof // 6):
@@ -156,7 +170,7 @@ def _generalised(b, at: np.ndarray, n_dof: int) -> list[int]:
     return out
 
 
-def _attach(b, part: _Part, shared: set[int], shapes: dict[int, list[int]]) -> None:
+def _attach(b: _Builder, part: _Part, shared: set[int], shapes: dict[int, list[int]]) -> None:
     """The part in global axes.  Shape amplitudes of a shared section ride on
     generalised nodes common to both parts there; at a rigid section they are held at
     zero.  Modal amplitudes get generalised nodes of their own."""
@@ -176,22 +190,15 @@ def _attach(b, part: _Part, shared: set[int], shapes: dict[int, list[int]]) -> N
     where = np.mean([b.nodes[n] for n, _ in part.sections], axis=0)
     nodes += _generalised(b, where, part.n_modal)
     blocks.append(np.eye(part.n_modal))
-    T = _block_diag(blocks)  # local = T @ global
+    from scipy.linalg import block_diag
+
+    T = block_diag(*blocks)  # local = T @ global
     idx = np.array(keep)
     K, M = part.K[np.ix_(idx, idx)], part.M[np.ix_(idx, idx)]
     b.superelements.append(Superelement(part.name, tuple(nodes), T.T @ K @ T, T.T @ M @ T))
 
 
-def _block_diag(blocks: list[np.ndarray]) -> np.ndarray:
-    n = sum(blk.shape[0] for blk in blocks)
-    out, i = np.zeros((n, n)), 0
-    for blk in blocks:
-        out[i : i + blk.shape[0], i : i + blk.shape[0]] = blk
-        i += blk.shape[0]
-    return out
-
-
-def add_solid_parts(b, mesh: MeshControl) -> None:
+def add_solid_parts(b: _Builder, mesh: MeshControl) -> None:
     """Every web and segment, condensed and attached (after the beams are in place)."""
     crank = b.crank
     if mesh.web_modes % 6:
@@ -211,7 +218,9 @@ def add_solid_parts(b, mesh: MeshControl) -> None:
             _add_counterweight(b, part.name, part.nodes[0], wp, cw)
 
 
-def _add_counterweight(b, web: str, node: int, wp, cw) -> None:
+def _add_counterweight(
+    b: _Builder, web: str, node: int, wp: WebPlacement, cw: AddedCounterweight
+) -> None:
     Q = local_frame(wp.angle, 1.0)
     x_mid = 0.5 * (wp.x0 + wp.x1)
     offset = np.array([x_mid, 0.0, 0.0]) - b.nodes[node] - cw.centroid_radius * Q[:, 1]
