@@ -23,7 +23,6 @@ from .geometry import (
     Crankshaft,
     GeometryError,
     WebPlacement,
-    journal_spans,
     web_placements,
 )
 from .interface import SUPPORTED_DEGREES, interface_transform, n_extra
@@ -36,9 +35,8 @@ from .web import WebSpec, condensed_web, local_frame, tip_point
 if TYPE_CHECKING:
     from .build import _Builder
 
-__all__ = ["add_solid_parts", "solid_lengths", "web_size", "web_stubs"]
+__all__ = ["add_solid_parts", "reach_stations", "solid_lengths", "web_size", "web_stubs"]
 
-_TOL = 1e-9
 
 
 def _journal_of(wp: WebPlacement) -> int:
@@ -60,9 +58,39 @@ def solid_lengths(crank: Crankshaft) -> list[tuple[float, float]]:
 
 
 def web_stubs(crank: Crankshaft) -> tuple[float, float]:
-    """Journal and pin stub lengths of every web model: the shortest reaches."""
+    """Common journal and pin stub lengths of the web models: the shortest reaches,
+    and no longer than half any journal, so a journal centre is never inside a web."""
     reach = solid_lengths(crank)
-    return min(r[0] for r in reach), min(r[1] for r in reach)
+    half = min(0.5 * j.length for j in crank.journals)
+    return min(min(r[0] for r in reach), half), min(r[1] for r in reach)
+
+
+def _stations_from_face(points: list[float], h: float) -> list[float]:
+    """Sorted distances from a web face where 3D parts meet: the first is the web's
+    stub, the others the ends of segments.  Points closer than h/20 are merged (the
+    later kept), so no segment is a sliver; the web then gets a stub of its own."""
+    out: list[float] = []
+    for x in sorted(points):
+        if out and x - out[-1] < 0.05 * h:
+            out[-1] = x
+        else:
+            out.append(x)
+    return out
+
+
+def reach_stations(crank: Crankshaft, mesh: MeshControl) -> list[tuple[list[float], list[float]]]:
+    """Per web: (journal stations, pin stations), distances from the web's faces.
+
+    Journal: the common stub, the journal centre if it lies inside the reach, the
+    reach; pin: the common stub and the reach (:func:`solid_lengths`)."""
+    lj, lp = web_stubs(crank)
+    out = []
+    for wp, (rj, rp) in zip(web_placements(crank), solid_lengths(crank)):
+        h = web_size(mesh, wp.web.thickness)
+        centre = 0.5 * wp.journal.length
+        js = [lj, rj] + ([centre] if lj < centre < rj else [])
+        out.append((_stations_from_face(js, h), _stations_from_face([lp, rp], h)))
+    return out
 
 
 @dataclass(frozen=True)
@@ -87,10 +115,12 @@ def web_size(mesh: MeshControl, thickness: float) -> float:
     return thickness / 3.0 if mesh.web_element_size is None else mesh.web_element_size
 
 
-def _web_part(b: _Builder, k: int, wp: WebPlacement, mesh: MeshControl) -> _Part:
+def _web_part(
+    b: _Builder, k: int, wp: WebPlacement, stubs: tuple[float, float], mesh: MeshControl
+) -> _Part:
     """Web k on nodes A and B on the beam lines and a new observation node W."""
     crank, m = b.crank, b.crank.material
-    lj, lp = web_stubs(crank)
+    lj, lp = stubs
     spec = WebSpec(
         wp.web.thickness, wp.web.width, -wp.web.counterweight_extent,
         crank.crank_radius + wp.web.pin_extent, crank.crank_radius, wp.journal.radius,
@@ -115,25 +145,19 @@ def _web_part(b: _Builder, k: int, wp: WebPlacement, mesh: MeshControl) -> _Part
 _Span = tuple[int, int, float, float, float, float]
 
 
-def _segment_spans(crank: Crankshaft) -> list[_Span]:
+def _segment_spans(crank: Crankshaft, mesh: MeshControl) -> list[_Span]:
     """(web index, throw or −1, x0, x1, radius, web thickness) of every cylinder
-    segment: each reach beyond the web stub, split at a journal centre inside it
-    (throw −1: on the crank axis)."""
-    lj, lp = web_stubs(crank)
-    centres = [0.5 * (a + c) for a, c in journal_spans(crank)]
+    segment between consecutive reach stations (throw −1: on the crank axis)."""
     out = []
-    for k, (wp, (rj, rp)) in enumerate(zip(web_placements(crank), solid_lengths(crank))):
+    for k, (wp, (js, ps)) in enumerate(zip(web_placements(crank), reach_stations(crank, mesh))):
         sense = 1.0 if wp.pin_face_x > wp.journal_face_x else -1.0
         t = wp.web.thickness
-        cuts = sorted([wp.journal_face_x - sense * lj, wp.journal_face_x - sense * rj])
-        if rj - lj > _TOL:
-            c = centres[_journal_of(wp)]
-            inner = [c] if cuts[0] + _TOL < c < cuts[1] - _TOL else []
-            xs = [cuts[0], *inner, cuts[1]]
-            out += [(k, -1, a, e, wp.journal.radius, t) for a, e in itertools.pairwise(xs)]
-        if rp - lp > _TOL:
-            a, e = sorted([wp.pin_face_x + sense * lp, wp.pin_face_x + sense * rp])
-            out.append((k, wp.throw, a, e, wp.pin.radius, t))
+        for a, e in itertools.pairwise(js):
+            x0, x1 = sorted([wp.journal_face_x - sense * a, wp.journal_face_x - sense * e])
+            out.append((k, -1, x0, x1, wp.journal.radius, t))
+        for a, e in itertools.pairwise(ps):
+            x0, x1 = sorted([wp.pin_face_x + sense * a, wp.pin_face_x + sense * e])
+            out.append((k, wp.throw, x0, x1, wp.pin.radius, t))
     return out
 
 
@@ -149,15 +173,12 @@ def _segment_part(b: _Builder, n: int, span: _Span, mesh: MeshControl) -> _Part:
     return _Part(f"segment{n + 1}", K, M, (n0, n1), np.eye(12), ((n0, eye), (n1, eye)), 0)
 
 
-def _shared_sections(b: _Builder, parts: list[_Part]) -> set[int]:
-    """Section nodes where exactly two parts meet and no beam continues: there the two
-    share the section's shapes (crankfe.core.interface); elsewhere it is rigid."""
-    count: dict[int, int] = {}
-    for part in parts:
-        for n, _ in part.sections:
-            count[n] = count.get(n, 0) + 1
+def _deformable_sections(b: _Builder, parts: list[_Part]) -> set[int]:
+    """Section nodes where no beam continues: where two parts meet they share the
+    section's shapes (crankfe.core.interface); a free end face (one part) deforms
+    freely.  Where a beam continues, the section is rigid."""
     on_beams = {n for e in b.beams for n in e[:2]}
-    return {n for n, c in count.items() if c == 2 and n not in on_beams}
+    return {n for part in parts for n, _ in part.sections if n not in on_beams}
 
 
 def _generalised(b: _Builder, at: np.ndarray, n_dof: int) -> list[int]:
@@ -170,16 +191,16 @@ def _generalised(b: _Builder, at: np.ndarray, n_dof: int) -> list[int]:
     return out
 
 
-def _attach(b: _Builder, part: _Part, shared: set[int], shapes: dict[int, list[int]]) -> None:
-    """The part in global axes.  Shape amplitudes of a shared section ride on
-    generalised nodes common to both parts there; at a rigid section they are held at
+def _attach(b: _Builder, part: _Part, deformable: set[int], shapes: dict[int, list[int]]) -> None:
+    """The part in global axes.  Shape amplitudes of a deformable section ride on
+    generalised nodes common to the parts there; at a rigid section they are held at
     zero.  Modal amplitudes get generalised nodes of their own."""
     n6 = part.T6.shape[0]
     keep, nodes, blocks = list(range(n6)), list(part.nodes), [part.T6]
     start = n6
     for n, L in part.sections:
         ne = L.shape[0]
-        if n in shared and ne:
+        if n in deformable and ne:
             if n not in shapes:
                 shapes[n] = _generalised(b, b.nodes[n], ne)
             nodes += shapes[n]
@@ -206,12 +227,16 @@ def add_solid_parts(b: _Builder, mesh: MeshControl) -> None:
     if mesh.interface_degree not in SUPPORTED_DEGREES:
         raise GeometryError("mesh.interface_degree", f"must be one of {SUPPORTED_DEGREES}")
     wps = web_placements(crank)
-    parts = [_web_part(b, k, wp, mesh) for k, wp in enumerate(wps)]
-    parts += [_segment_part(b, n, s, mesh) for n, s in enumerate(_segment_spans(crank))]
-    shared = _shared_sections(b, parts)
+    stations = reach_stations(crank, mesh)
+    parts = [
+        _web_part(b, k, wp, (js[0], ps[0]), mesh)
+        for k, (wp, (js, ps)) in enumerate(zip(wps, stations))
+    ]
+    parts += [_segment_part(b, n, s, mesh) for n, s in enumerate(_segment_spans(crank, mesh))]
+    deformable = _deformable_sections(b, parts)
     shapes: dict[int, list[int]] = {}
     for part in parts:
-        _attach(b, part, shared, shapes)
+        _attach(b, part, deformable, shapes)
     for part, wp in zip(parts, wps):
         cw = getattr(crank.throws[wp.throw], f"{wp.side}_counterweight")
         if cw is not None:

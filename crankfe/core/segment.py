@@ -1,12 +1,12 @@
 """Short round segments of a journal or pin modelled in 3D between two sections.
 
 Where a web's stub ends before the place where beam theory holds again (an end
-journal, or a journal longer than twice the crank's common stub), the rest of that
-region is a cylinder of Q2 bricks (the mesh of :func:`crankfe.core.web.stub_mesh`)
-between two deformable sections (:mod:`crankfe.core.interface`), condensed onto them
-(Guyan: its own modes lie far above the band).  With it every web of the same
-dimensions keeps one stub length and so one condensation, and no rigid section sits
-close to a web.
+journal, a journal or pin longer than the crank's shortest), the rest of that region
+is a cylinder of Q2 bricks (the mesh of :func:`crankfe.core.web.stub_mesh`) between
+two deformable sections (:mod:`crankfe.core.interface`), condensed onto them (Guyan:
+its own modes lie far above the band).  With it every web of the same dimensions
+keeps one stub length and so one condensation, and a rigid section is left only
+where a beam continues (crankfe.core.placement).
 
 Local frame = global axes; the cylinder runs along +x from section 0 to section 1.
 """
@@ -38,7 +38,9 @@ class CylinderSpec:
     interface_degree: int
 
 
-def _dof_map(spec: CylinderSpec, X: np.ndarray, faces: tuple[np.ndarray, np.ndarray]):
+def _dof_map(
+    spec: CylinderSpec, X: np.ndarray, faces: tuple[np.ndarray, np.ndarray]
+) -> tuple[list[np.ndarray], list[np.ndarray], int]:
     """Columns of the master DOF [rigid 0, rigid 1, shapes 0, shapes 1] and the rows
     (n, 3, k) of each face's tie; the remaining nodes are free."""
     p, ne = spec.interface_degree, n_extra(spec.interface_degree)
@@ -61,7 +63,6 @@ def condensed_cylinder(spec: CylinderSpec) -> tuple[np.ndarray, np.ndarray]:
     from .web import stub_mesh
 
     X, conn, f0, f1 = stub_mesh(spec.radius, 0.0, 0.0, spec.length, spec.element_size)
-    X = X[:, [0, 1, 2]]
     Ke, Me = hex27_matrices(X[conn], spec.E, spec.nu, spec.rho)
     Me *= np.pi * spec.radius**2 * spec.length / (Me[:, 0::3, 0::3].sum() / spec.rho)
     K, M = assemble_bricks(X, conn, Ke, Me)

@@ -17,7 +17,8 @@ import numpy as np
 
 __all__ = ["WebStore", "condensed", "spec_key", "use_store"]
 
-_SOURCES = ("web.py", "solid.py", "interface.py", "segment.py")
+# every module whose code shapes a condensed (K, M), the mass-property corrections too
+_SOURCES = ("web.py", "solid.py", "interface.py", "segment.py", "massprops.py", "assembly.py")
 
 
 class WebStore(Protocol):

@@ -125,7 +125,9 @@ def _disk_points(n: int) -> np.ndarray:
     return q + (rho**2)[:, None] * (c - q)
 
 
-def stub_mesh(radius: float, centre_s: float, x0: float, x1: float, h: float):
+def stub_mesh(
+    radius: float, centre_s: float, x0: float, x1: float, h: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Cylinder of ``radius`` on the axis (s = centre_s, τ = 0) from ξ = x0 to x1.
 
     Returns node coordinates (n, 3), brick connectivity, and the node indices of
