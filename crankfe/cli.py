@@ -62,7 +62,7 @@ def _root(
         typer.Option(
             "--web-cache",
             envvar="CRANKFE_WEB_CACHE",
-            help="Directory that keeps condensed web superelements between runs (off by default).",
+            help="Directory that keeps condensed webs and segments between runs (off by default).",
         ),
     ] = None,
 ) -> None:
@@ -138,7 +138,9 @@ def check(case_file: CaseArg) -> None:
     con.print(f"  throws          {case.crankshaft.n_throws}")
     con.print(f"  nodes           {model.n_nodes}")
     con.print(f"  beam elements   {model.n_beams}")
-    con.print(f"  superelements   {len(model.superelements)}")
+    n_webs = sum(se.name.startswith("web") for se in model.superelements)
+    n_seg = len(model.superelements) - n_webs
+    con.print(f"  superelements   {len(model.superelements)} ({n_webs} webs, {n_seg} segments)")
     con.print(f"  point masses    {len(model.point_masses)}")
     con.print(f"  springs         {len(model.springs)}")
     con.print(f"  DOF             {model.n_dof}")
