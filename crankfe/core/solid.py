@@ -108,6 +108,23 @@ def _gauss_shapes() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def hex27_matrices(X: np.ndarray, E: float, nu: float, rho: float) -> tuple[np.ndarray, np.ndarray]:
     """(n, 81, 81) stiffness and mass of isoparametric 27-node bricks with nodes X (n, 27, 3).
 
+    An element's matrices depend only on its node positions relative to its first
+    node, and structured grids repeat a few shapes (a web at t/3: 163 of 1278), so
+    each distinct shape (to 1e-10 of the largest extent) is integrated once.
+    """
+    rel = (X - X[:, :1, :]).reshape(X.shape[0], -1)
+    key = np.round(rel / max(float(np.abs(rel).max()), 1e-300), 10)
+    _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    K, M = _hex27_integrated(X[first], E, nu, rho)
+    inverse = inverse.ravel()
+    return K[inverse], M[inverse]
+
+
+def _hex27_integrated(
+    X: np.ndarray, E: float, nu: float, rho: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss integration (3×3×3) of the stiffness and mass of each brick X (n, 27, 3).
+
     K_{ni,mj} = Σ_g w_g |J| [λ G_ni G_mj + μ G_nj G_mi + μ δ_ij G_nk G_mk],
     G = ∂N/∂x = (∂N/∂ξ) J⁻¹;  M_{ni,mj} = ρ δ_ij Σ_g w_g |J| N_n N_m.
     """
