@@ -78,15 +78,29 @@ def test_degenerate_pairs_of_a_round_shaft_are_pure_y_and_pure_z() -> None:
 
 
 def test_planar_crank_modes_are_exactly_in_or_out_of_plane() -> None:
-    """Planar I2: in-plane modes have no uz, θx, θy; out-plane modes no ux, uy, θz."""
+    """Planar I2: K and M commute with the mirror z → −z to roundoff, and in-plane
+    modes have no uz, θx, θy, out-plane modes no ux, uy, θz.
+
+    The modes' purity is limited by roundoff in the shift-invert solve, amplified by
+    close in-/out-plane pairs (here 1718 and 1744 Hz: ~1e-8 measured, varying with the
+    order of floating-point operations), so it is held to 1e-6; a symmetry defect in
+    the model shows up at 1e-3 and more, and in the matrix check at any size."""
+    from crankfe.core.assembly import assemble
+
     model = build_model(i2(), Supports(), MeshControl(0.01, web_element_size=0.015))
+    phys = model.physical_dof_mask()
+    sign = np.tile([1.0, 1.0, -1.0, -1.0, -1.0, 1.0], model.n_nodes)[phys]
+    mats = assemble(model)
+    for A in (mats.K, mats.M):
+        Ap = A.toarray()[np.ix_(phys, phys)]
+        assert np.abs(Ap - sign[:, None] * Ap * sign[None, :]).max() < 1e-13 * np.abs(Ap).max()
     res = solve_modes(model, ModalSettings(n_modes=8), free=True)
-    phys = model.physical_dof_mask().reshape(-1, 6)
+    nodes = phys.reshape(-1, 6)[:, 0]
     for k, fam in enumerate(res.families):
-        v = res.shapes[:, k].reshape(-1, 6)[phys[:, 0]]
+        v = res.shapes[:, k].reshape(-1, 6)[nodes]
         scale = np.abs(v).max()
         cols = (2, 3, 4) if fam == "in-plane" else (0, 1, 5)
-        assert np.abs(v[:, cols]).max() < 1e-8 * scale, (k, fam)
+        assert np.abs(v[:, cols]).max() < 1e-6 * scale, (k, fam)
     assert set(res.families) == {"in-plane", "out-plane"}
 
 

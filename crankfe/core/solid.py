@@ -110,10 +110,10 @@ def hex27_matrices(X: np.ndarray, E: float, nu: float, rho: float) -> tuple[np.n
 
     An element's matrices depend only on its node positions relative to its first
     node, and structured grids repeat a few shapes (a web at t/3: 163 of 1278), so
-    each distinct shape (to 1e-10 of the largest extent) is integrated once.
+    each distinct shape (to 1e-12 of the largest extent) is integrated once.
     """
     rel = (X - X[:, :1, :]).reshape(X.shape[0], -1)
-    key = np.round(rel / max(float(np.abs(rel).max()), 1e-300), 10)
+    key = np.round(rel / max(float(np.abs(rel).max()), 1e-300), 12)
     _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
     K, M = _hex27_integrated(X[first], E, nu, rho)
     inverse = inverse.ravel()
