@@ -38,7 +38,6 @@ if TYPE_CHECKING:
 __all__ = ["add_solid_parts", "reach_stations", "solid_lengths", "web_size", "web_stubs"]
 
 
-
 def _journal_of(wp: WebPlacement) -> int:
     return wp.throw if wp.side == "front" else wp.throw + 1
 
@@ -145,11 +144,13 @@ def _web_part(
 _Span = tuple[int, int, float, float, float, float]
 
 
-def _segment_spans(crank: Crankshaft, mesh: MeshControl) -> list[_Span]:
+def _segment_spans(
+    crank: Crankshaft, stations: list[tuple[list[float], list[float]]]
+) -> list[_Span]:
     """(web index, throw or −1, x0, x1, radius, web thickness) of every cylinder
     segment between consecutive reach stations (throw −1: on the crank axis)."""
     out = []
-    for k, (wp, (js, ps)) in enumerate(zip(web_placements(crank), reach_stations(crank, mesh))):
+    for k, (wp, (js, ps)) in enumerate(zip(web_placements(crank), stations)):
         sense = 1.0 if wp.pin_face_x > wp.journal_face_x else -1.0
         t = wp.web.thickness
         for a, e in itertools.pairwise(js):
@@ -232,7 +233,8 @@ def add_solid_parts(b: _Builder, mesh: MeshControl) -> None:
         _web_part(b, k, wp, (js[0], ps[0]), mesh)
         for k, (wp, (js, ps)) in enumerate(zip(wps, stations))
     ]
-    parts += [_segment_part(b, n, s, mesh) for n, s in enumerate(_segment_spans(crank, mesh))]
+    spans = _segment_spans(crank, stations)
+    parts += [_segment_part(b, n, s, mesh) for n, s in enumerate(spans)]
     deformable = _deformable_sections(b, parts)
     shapes: dict[int, list[int]] = {}
     for part in parts:
