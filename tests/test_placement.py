@@ -72,3 +72,14 @@ def test_free_end_face_keeps_its_shapes() -> None:
         ]
         assert 6 * len(at) == ne
         assert any(set(at) <= set(se.nodes) and n in se.nodes for se in model.superelements)
+
+
+def test_journal_a_hair_longer_than_its_diameter_leaves_no_beam_sliver() -> None:
+    """Interior journal of length D + 2e-8 m: the 3D reach goes to its mid-plane
+    instead of leaving a 2e-8 m beam, and the rigid-body frequencies stay below 0.1 Hz."""
+    crank = _crank(lengths=(0.02, 0.045 + 2e-8, 0.02))
+    model = build_model(crank, Supports(), MESH)
+    lengths = np.linalg.norm(np.diff(model.nodes[model.beam_nodes], axis=1)[:, 0], axis=1)
+    assert lengths.min() > 1e-4
+    res = solve_modes(model, ModalSettings(n_modes=2), free=True)
+    assert np.all(np.abs(res.rigid_frequencies) < 0.1)

@@ -43,7 +43,9 @@ def _journal_of(wp: WebPlacement) -> int:
 
 
 def solid_lengths(crank: Crankshaft) -> list[tuple[float, float]]:
-    """(journal reach, pin reach) of the 3D region beside each web (web_placements order)."""
+    """(journal reach, pin reach) of the 3D region beside each web (web_placements order):
+    to the mid-plane of a journal with webs on both sides or the end of an end journal,
+    at most half a diameter (:func:`_reach`), and to the mid-plane of the pin."""
     wps = web_placements(crank)
     webs_at: dict[int, int] = {}
     for wp in wps:
@@ -51,9 +53,15 @@ def solid_lengths(crank: Crankshaft) -> list[tuple[float, float]]:
     out = []
     for wp in wps:
         share = 0.5 if webs_at[_journal_of(wp)] == 2 else 1.0
-        lj = min(share * wp.journal.length, 0.5 * wp.journal.diameter)
-        out.append((lj, min(0.5 * wp.pin.length, 0.5 * wp.pin.diameter)))
+        lj = _reach(share * wp.journal.length, 0.5 * wp.journal.diameter)
+        out.append((lj, _reach(0.5 * wp.pin.length, 0.5 * wp.pin.diameter)))
     return out
+
+
+def _reach(available: float, cap: float) -> float:
+    """min(available, cap), unless the beam left over would be shorter than 5 % of
+    the cap (a sliver of beam is ill-conditioned): then all that is available."""
+    return available if available < 1.05 * cap else cap
 
 
 def web_stubs(crank: Crankshaft) -> tuple[float, float]:
