@@ -16,6 +16,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -41,3 +42,13 @@ def test_first_ten_modes_match_solid_reference(name: str) -> None:
 def test_reference_set_is_not_empty() -> None:
     """At least two geometries of our own (issue #2 §7) are in the reference set."""
     assert len(NAMES) >= 2, NAMES
+
+
+def test_i2_within_3_percent_of_the_extrapolated_graded_solid() -> None:
+    """The graded I2 solids still move (0.2–0.5 % from 0.55 h to 0.4 h at the edges):
+    against their extrapolation to zero edge size with the re-entrant-corner exponent
+    (validation/edge_extrapolation.py, Williams 1952) every mode stays within 3 %."""
+    from validation.edge_extrapolation import errors_against_extrapolation
+
+    err = errors_against_extrapolation(1.09)
+    assert np.all(np.abs(err) < 0.03), np.round(100 * err, 2)
