@@ -29,7 +29,7 @@ from .geometry import (
     web_placements,
 )
 from .model import FEModel, NamedPoint, PointMass, Section, Spring, Superelement
-from .placement import add_solid_parts, solid_lengths
+from .placement import add_solid_parts, journal_of, solid_lengths
 from .sections import round_section
 from .supports import MeasurementPoint, MeshControl, Supports
 
@@ -102,7 +102,7 @@ def _beam_intervals(crank: Crankshaft) -> list[tuple[int, float, float, float]]:
     wps = web_placements(crank)
     cut: dict[tuple[str, int, str], float] = {}
     for wp, (lj, lp) in zip(wps, stubs):
-        k = wp.throw if wp.side == "front" else wp.throw + 1
+        k = journal_of(wp)
         cut[("J", k, "rear" if wp.side == "front" else "front")] = lj
         cut[("P", wp.throw, wp.side)] = lp
     out = []

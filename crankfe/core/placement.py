@@ -35,11 +35,24 @@ from .web import WebSpec, condensed_web, local_frame, tip_point
 if TYPE_CHECKING:
     from .build import _Builder
 
-__all__ = ["add_solid_parts", "reach_stations", "solid_lengths", "web_size", "web_stubs"]
+__all__ = [
+    "add_solid_parts",
+    "journal_of",
+    "reach_stations",
+    "solid_lengths",
+    "web_size",
+    "web_stubs",
+]
 
 
-def _journal_of(wp: WebPlacement) -> int:
+def journal_of(wp: WebPlacement) -> int:
+    """Index of the main journal beside a web (front web of throw i: journal i)."""
     return wp.throw if wp.side == "front" else wp.throw + 1
+
+
+def _towards_pin(wp: WebPlacement) -> float:
+    """+1 when the web runs from its journal face to its pin face along +x, else −1."""
+    return 1.0 if wp.pin_face_x > wp.journal_face_x else -1.0
 
 
 def solid_lengths(crank: Crankshaft) -> list[tuple[float, float]]:
@@ -49,10 +62,10 @@ def solid_lengths(crank: Crankshaft) -> list[tuple[float, float]]:
     wps = web_placements(crank)
     webs_at: dict[int, int] = {}
     for wp in wps:
-        webs_at[_journal_of(wp)] = webs_at.get(_journal_of(wp), 0) + 1
+        webs_at[journal_of(wp)] = webs_at.get(journal_of(wp), 0) + 1
     out = []
     for wp in wps:
-        share = 0.5 if webs_at[_journal_of(wp)] == 2 else 1.0
+        share = 0.5 if webs_at[journal_of(wp)] == 2 else 1.0
         lj = _reach(share * wp.journal.length, 0.5 * wp.journal.diameter)
         out.append((lj, _reach(0.5 * wp.pin.length, 0.5 * wp.pin.diameter)))
     return out
@@ -135,7 +148,7 @@ def _web_part(
         n_modes=mesh.web_modes, interface_degree=mesh.interface_degree,
     )  # fmt: skip
     K, M = condensed(spec, condensed_web)
-    sense = 1.0 if wp.pin_face_x > wp.journal_face_x else -1.0
+    sense = _towards_pin(wp)
     Q = local_frame(wp.angle, sense)
     na = b.axis_node(wp.journal_face_x - sense * lj)
     nb = b.pin_node(wp.throw, wp.pin_face_x + sense * lp)
@@ -159,7 +172,7 @@ def _segment_spans(
     segment between consecutive reach stations (throw −1: on the crank axis)."""
     out = []
     for k, (wp, (js, ps)) in enumerate(zip(web_placements(crank), stations)):
-        sense = 1.0 if wp.pin_face_x > wp.journal_face_x else -1.0
+        sense = _towards_pin(wp)
         t = wp.web.thickness
         for a, e in itertools.pairwise(js):
             x0, x1 = sorted([wp.journal_face_x - sense * a, wp.journal_face_x - sense * e])
