@@ -98,3 +98,20 @@ def model_mass_properties(model, parts: tuple[str, ...] = ("crankshaft",)) -> Ma
     cg = np.array([S[2, 1], S[0, 2], S[1, 0]])
     inertia = P[3:, 3:] - m * (cg @ cg * np.eye(3) - np.outer(cg, cg))
     return MassProperties(m, cg, 0.5 * (inertia + inertia.T))
+
+
+def inertia_defect(exact: MassProperties, Mc: np.ndarray, masters: np.ndarray) -> np.ndarray:
+    """Exact minus condensed inertia tensor about the origin of a condensed part.
+
+    exact: the part's exact mass properties; Mc: its condensed mass matrix, whose first
+    6 len(masters) DOF are (u, θ) of the master points ``masters`` (k, 3) and whose other
+    DOF do not move under a rigid motion.  Added to a master's rotary inertia it makes
+    the part's rigid-body inertia exact (parallel axes: I_O = I_G + m (|d|² 1 − d dᵀ)).
+    """
+    from .assembly import rigid_body_vectors
+
+    d = exact.cg
+    i_exact = exact.inertia + exact.mass * (d @ d * np.eye(3) - np.outer(d, d))
+    R = np.zeros((Mc.shape[0], 6))
+    R[: 6 * masters.shape[0]] = rigid_body_vectors(masters, np.zeros(3))
+    return i_exact - (R.T @ Mc @ R)[3:, 3:]

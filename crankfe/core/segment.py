@@ -89,12 +89,7 @@ def condensed_cylinder(spec: CylinderSpec) -> tuple[np.ndarray, np.ndarray]:
 
 def _inertia_defect(spec: CylinderSpec, Mc: np.ndarray) -> np.ndarray:
     """Exact minus condensed inertia tensor about section 0's centre."""
-    from .assembly import rigid_body_vectors
-    from .massprops import _cylinder
+    from .massprops import _cylinder, inertia_defect
 
-    ex = _cylinder(spec.rho, spec.radius, spec.length, np.array([0.5 * spec.length, 0, 0]))
-    d = ex.cg
-    i_exact = ex.inertia + ex.mass * (d @ d * np.eye(3) - np.outer(d, d))
-    R = np.zeros((Mc.shape[0], 6))
-    R[:12] = rigid_body_vectors(np.array([[0.0, 0, 0], [spec.length, 0, 0]]), np.zeros(3))
-    return i_exact - (R.T @ Mc @ R)[3:, 3:]
+    exact = _cylinder(spec.rho, spec.radius, spec.length, np.array([0.5 * spec.length, 0, 0]))
+    return inertia_defect(exact, Mc, np.array([[0.0, 0, 0], [spec.length, 0, 0]]))

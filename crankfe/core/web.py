@@ -437,8 +437,7 @@ def _inertia_defect(spec: WebSpec, Mc: np.ndarray) -> np.ndarray:
     semi-definite in practice) to node A's rotary inertia makes the rigid-body inertia
     exact, and changes flexible motion by the same ~1e-6.
     """
-    from .assembly import rigid_body_vectors
-    from .massprops import _box, _cylinder, combine
+    from .massprops import _box, _cylinder, combine, inertia_defect
 
     rho, t, r = spec.rho, spec.thickness, spec.crank_radius
     s_len = spec.s_max - spec.s_min
@@ -449,14 +448,9 @@ def _inertia_defect(spec: WebSpec, Mc: np.ndarray) -> np.ndarray:
                   np.array([-0.5 * spec.journal_stub, 0.0, 0.0])),
         _cylinder(rho, spec.pin_radius, spec.pin_stub, np.array([t + 0.5 * spec.pin_stub, r, 0.0])),
     ]  # fmt: skip
-    exact = combine(parts)
-    d = exact.cg
-    i_exact = exact.inertia + exact.mass * (d @ d * np.eye(3) - np.outer(d, d))  # about 0
     masters = np.array([[-spec.journal_stub, 0.0, 0.0], [t + spec.pin_stub, r, 0.0],
                         tip_point(spec)])  # fmt: skip
-    R = np.zeros((Mc.shape[0], 6))
-    R[: 6 * N_MASTERS] = rigid_body_vectors(masters, np.zeros(3))
-    return i_exact - (R.T @ Mc @ R)[3:, 3:]
+    return inertia_defect(combine(parts), Mc, masters)
 
 
 def _fixed_interface_modes(Kff, Mff, lu, n: int) -> tuple[np.ndarray, np.ndarray]:
