@@ -19,6 +19,7 @@ __all__ = [
     "BoxGrid",
     "assemble_bricks",
     "assemble_grid",
+    "hex27_distinct",
     "hex27_matrices",
     "shape_face9",
     "structured_connectivity",
@@ -106,18 +107,26 @@ def _gauss_shapes() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def hex27_matrices(X: np.ndarray, E: float, nu: float, rho: float) -> tuple[np.ndarray, np.ndarray]:
-    """(n, 81, 81) stiffness and mass of isoparametric 27-node bricks with nodes X (n, 27, 3).
+    """(n, 81, 81) stiffness and mass of isoparametric 27-node bricks with nodes X (n, 27, 3)."""
+    K, M, inverse = hex27_distinct(X, E, nu, rho)
+    return K[inverse], M[inverse]
+
+
+def hex27_distinct(
+    X: np.ndarray, E: float, nu: float, rho: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Stiffness and mass of each distinct brick shape, and the shape of each brick.
 
     An element's matrices depend only on its node positions relative to its first
     node, and structured grids repeat a few shapes (a web at t/3: 163 of 1278), so
-    each distinct shape (to 1e-12 of the largest extent) is integrated once.
+    each distinct shape (to 1e-12 of the largest extent) is integrated once:
+    brick e has the matrices K[inverse[e]], M[inverse[e]].
     """
     rel = (X - X[:, :1, :]).reshape(X.shape[0], -1)
     key = np.round(rel / max(float(np.abs(rel).max()), 1e-300), 12)
     _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
     K, M = _hex27_integrated(X[first], E, nu, rho)
-    inverse = inverse.ravel()
-    return K[inverse], M[inverse]
+    return K, M, inverse.ravel()
 
 
 def _hex27_integrated(

@@ -29,17 +29,11 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
+from .craig_bampton import reduce_mirrored
 from .interface import RIGID_PARITY, extra_parity, interface_fields, n_extra
-from .solid import (
-    BoxGrid,
-    assemble_bricks,
-    hex27_matrices,
-    shape_face9,
-    structured_connectivity,
-)
+from .solid import BoxGrid, hex27_distinct, shape_face9, structured_connectivity
+from .ties import Tie, tie_matrix
 
 __all__ = [
     "WebSpec",
@@ -175,21 +169,12 @@ def _face_weights(grid: BoxGrid, face_i0: int, pts: np.ndarray) -> tuple[np.ndar
 
 
 @dataclass(frozen=True)
-class _Tie:
-    """Nodes whose displacements are fields(n, 3, k) @ (master DOF at columns cols)."""
-
-    nodes: np.ndarray
-    fields: np.ndarray
-    cols: np.ndarray
-
-
-@dataclass(frozen=True)
 class _WebMesh:
     X: np.ndarray
     conn: np.ndarray
     n_block: int
     slaves: list[tuple[np.ndarray, np.ndarray, np.ndarray]]  # (nodes, masters (n, 9), w)
-    ties: list[_Tie]  # sections A and B, patch W
+    ties: list[Tie]  # sections A and B, patch W
     n_master: int  # master DOF: (u, θ) of A, B, W, then the shapes of A and B
     stubs: list[tuple[slice, float]]  # (elements, exact volume) of the round stubs
 
@@ -209,9 +194,9 @@ def master_parity(spec: WebSpec) -> np.ndarray:
 
 
 def _section_tie(X: np.ndarray, nodes: np.ndarray, centre: np.ndarray, radius: float,
-                 degree: int, cols: np.ndarray) -> _Tie:  # fmt: skip
+                 degree: int, cols: np.ndarray) -> Tie:  # fmt: skip
     """Section (a stub's end face, normal to ξ) following interface A or B."""
-    return _Tie(nodes, interface_fields(X[nodes, 1:] - centre[1:], radius, degree), cols)
+    return Tie(nodes, interface_fields(X[nodes, 1:] - centre[1:], radius, degree), cols)
 
 
 def web_mesh(spec: WebSpec) -> _WebMesh:
@@ -237,7 +222,7 @@ def web_mesh(spec: WebSpec) -> _WebMesh:
                      spec.journal_radius, p, ca),
         _section_tie(X, fp_far + nb + nj, np.array([t + spec.pin_stub, r, 0.0]),
                      spec.pin_radius, p, cb),
-        _Tie(tip, _rigid_rows(X[tip] - tip_point(spec)), cw),
+        Tie(tip, _rigid_rows(X[tip] - tip_point(spec)), cw),
     ]  # fmt: skip
     ne_b, ne_j = conn_b.shape[0], cj.shape[0]
     stubs = [
@@ -265,118 +250,21 @@ def _tip_patch(grid: BoxGrid, Xb: np.ndarray) -> np.ndarray:
     return np.flatnonzero(on & (Xb[:, 2] >= lo - 1e-12) & (Xb[:, 2] <= hi + 1e-12))
 
 
-def _tie_matrix(mesh: _WebMesh) -> tuple[sp.csc_matrix, np.ndarray]:
-    """G with u_full = G [q_master, u_free] (section and patch ties, stub-to-block
-    ties), and the free nodes in the order of their columns.  A tied stub node follows
-    its block face nodes, whether those are free or on a tied patch."""
-    n_nodes = mesh.X.shape[0]
-    kind = np.zeros(n_nodes, dtype=int)  # 0 free, 1 slave, 2 master-tied
-    for nodes, _, _ in mesh.slaves:
-        kind[nodes] = 1
-    for tie in mesh.ties:
-        kind[tie.nodes] = 2
-    free = np.flatnonzero(kind == 0)
-    nm = mesh.n_master
-    rows, cols, vals = [], [], []
-    for tie in mesh.ties:
-        k = tie.cols.size
-        r = (3 * tie.nodes[:, None, None] + np.arange(3)[None, :, None]).repeat(k, axis=2)
-        rows.append(r.ravel())
-        cols.append(np.broadcast_to(tie.cols, r.shape).ravel())
-        vals.append(tie.fields.ravel())
-    fd = (3 * free[:, None] + np.arange(3)).ravel()
-    rows.append(fd)
-    cols.append(nm + np.arange(fd.size))
-    vals.append(np.ones(fd.size))
-    shape = (3 * n_nodes, nm + 3 * free.size)
-    data = (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols)))
-    G = sp.coo_matrix(data, shape=shape).tocsr()
-    srows, scols, svals = [], [], []
-    for nodes, masters, w in mesh.slaves:
-        if np.any(kind[masters] == 1):
-            raise ValueError("web mesh: a tied stub node depends on another tied node")
-        for k in range(3):
-            srows.append(np.repeat(3 * nodes + k, 9))
-            scols.append((3 * masters + k).ravel())
-            svals.append(w.ravel())
-    S = sp.coo_matrix((np.concatenate(svals), (np.concatenate(srows), np.concatenate(scols))),
-                      shape=(3 * n_nodes, 3 * n_nodes)).tocsr()  # fmt: skip
-    return (G + S @ G).tocsc(), free
-
-
-def _assemble(mesh: _WebMesh, spec: WebSpec) -> tuple[sp.csc_matrix, sp.csc_matrix]:
-    Ke, Me = hex27_matrices(mesh.X[mesh.conn], spec.E, spec.nu, spec.rho)
+def _element_matrices(mesh: _WebMesh, spec: WebSpec) -> tuple[np.ndarray, ...]:
+    """Distinct brick matrices (K_u, M_u), the shape of each brick, and each brick's
+    density factor: the mapped disk's curved edges miss the circle by ~1e-4 of the
+    area, so each stub's density is scaled to carry the exact mass of its cylinder."""
+    K_u, M_u, inverse = hex27_distinct(mesh.X[mesh.conn], spec.E, spec.nu, spec.rho)
+    scale = np.ones(mesh.conn.shape[0])
+    volume_u = M_u[:, 0::3, 0::3].sum(axis=(1, 2)) / spec.rho
     for elements, volume in mesh.stubs:
-        # the mapped disk's curved edges miss the circle by ~1e-4 of the area: scale the
-        # density so each stub carries the exact mass of its cylinder
-        mesh_volume = Me[elements, 0::3, 0::3].sum() / spec.rho
+        mesh_volume = volume_u[inverse[elements]].sum()
         if mesh_volume > 0.0:
-            Me[elements] *= volume / mesh_volume
-    return assemble_bricks(mesh.X, mesh.conn, Ke, Me)
+            scale[elements] = volume / mesh_volume
+    return K_u, M_u, inverse, scale
 
 
-# Mirror τ → −τ of the web's local frame: sign of each master DOF (u1 u2 u3 θ1 θ2 θ3)
-# and of each displacement component of a solid node.
 N_MASTERS = 3  # A (journal), B (pin), W (observation node on the web's end face)
-_NODE_SIGN = np.array([1.0, 1.0, -1.0])
-
-
-def _mirror_bases(
-    X: np.ndarray, free: np.ndarray, parity: np.ndarray
-) -> list[tuple[np.ndarray, sp.csc_matrix]]:
-    """Orthonormal bases of the symmetric and antisymmetric subspaces of [q_b, u_free].
-
-    The web, its stubs and ties are symmetric about its τ = 0 plane, so K and M split
-    into two independent halves (in-plane-like and out-plane-like): two problems of
-    half the size instead of one.  Returns [(master DOF indices, basis)] for each.
-    """
-    from scipy.spatial import cKDTree
-
-    pts = X[free]
-    dist, mirror = cKDTree(pts).query(pts * [1.0, 1.0, -1.0])
-    if np.any(dist > 1e-9 * np.ptp(pts, axis=0).max()):
-        raise ValueError("web mesh is not symmetric about its τ = 0 plane")
-    out = []
-    nm = parity.size
-    for sign_class in (1.0, -1.0):
-        masters = np.flatnonzero(parity == sign_class)
-        rows, cols, vals = list(masters), list(range(masters.size)), [1.0] * masters.size
-        c = masters.size
-        for k, m in enumerate(mirror):
-            if m < k:
-                continue
-            for comp in range(3):
-                i, j = nm + 3 * k + comp, nm + 3 * m + comp
-                sign = sign_class * _NODE_SIGN[comp]
-                if m == k:
-                    if sign > 0:
-                        rows.append(i), cols.append(c), vals.append(1.0)
-                        c += 1
-                    continue
-                rows += [i, j]
-                cols += [c, c]
-                vals += [np.sqrt(0.5), sign * np.sqrt(0.5)]
-                c += 1
-        n = nm + 3 * free.size
-        out.append((masters, sp.csc_matrix((vals, (rows, cols)), shape=(n, c))))
-    return out
-
-
-def _reduce_half(Kr, Mr, P: sp.csc_matrix, nm: int, n_modes: int):
-    """Craig–Bampton pieces of one symmetry half with nm masters: (Kbb, Mbb, λ, M_qb)."""
-    K = (P.T @ Kr @ P).tocsc()
-    M = (P.T @ Mr @ P).tocsc()
-    Kff = K[nm:, nm:].tocsc()
-    lu = spla.splu(Kff, permc_spec="MMD_AT_PLUS_A")
-    X = -lu.solve(K[nm:, :nm].toarray())
-    T = np.vstack([np.eye(nm), X])
-    Kbb = T.T @ (K @ T)
-    Mbb = T.T @ (M @ T)
-    if n_modes == 0:
-        return Kbb, Mbb, np.zeros(0), np.zeros((0, nm))
-    Mff = M[nm:, nm:].tocsc()
-    lam, phi = _fixed_interface_modes(Kff, Mff, lu, n_modes)
-    return Kbb, Mbb, lam, phi.T @ (M[nm:, :nm] @ np.eye(nm) + Mff @ X)
 
 
 @lru_cache(maxsize=64)
@@ -399,30 +287,11 @@ def condensed_web(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
     substructures for dynamic analyses", AIAA J. 6 (1968) 1313–1319.
     """
     mesh = web_mesh(spec)
-    K, M = _assemble(mesh, spec)
-    G, free = _tie_matrix(mesh)
-    Kr = (G.T @ K @ G).tocsc()
-    Mr = (G.T @ M @ G).tocsc()
-    nm = mesh.n_master
-    Kc, Mc = np.zeros((nm, nm)), np.zeros((nm, nm))
-    lams, couplings = [], []
-    for masters, P in _mirror_bases(mesh.X, free, master_parity(spec)):
-        Kbb, Mbb, lam, Mqb = _reduce_half(Kr, Mr, P, masters.size, spec.n_modes)
-        Kc[np.ix_(masters, masters)] = Kbb
-        Mc[np.ix_(masters, masters)] = Mbb
-        full = np.zeros((lam.size, nm))
-        full[:, masters] = Mqb
-        lams.append(lam)
-        couplings.append(full)
-    if spec.n_modes > 0:
-        lam = np.concatenate(lams)
-        keep = np.argsort(lam)[: spec.n_modes]
-        Mqb = np.vstack(couplings)[keep]
-        zero = np.zeros((nm, keep.size))
-        Kc = np.block([[Kc, zero], [zero.T, np.diag(lam[keep])]])
-        Mc = np.block([[Mc, Mqb.T], [Mqb, np.eye(keep.size)]])
-    Kc = 0.5 * (Kc + Kc.T)
-    Mc = 0.5 * (Mc + Mc.T)
+    G, free = tie_matrix(mesh.X.shape[0], mesh.ties, mesh.slaves, mesh.n_master)
+    element = _element_matrices(mesh, spec)
+    Kc, Mc = reduce_mirrored(
+        mesh.X, mesh.conn, element, (G, free, master_parity(spec)), spec.n_modes
+    )
     Mc[3:6, 3:6] += _inertia_defect(spec, Mc)
     Kc.setflags(write=False)
     Mc.setflags(write=False)
@@ -451,19 +320,6 @@ def _inertia_defect(spec: WebSpec, Mc: np.ndarray) -> np.ndarray:
     masters = np.array([[-spec.journal_stub, 0.0, 0.0], [t + spec.pin_stub, r, 0.0],
                         tip_point(spec)])  # fmt: skip
     return inertia_defect(combine(parts), Mc, masters)
-
-
-def _fixed_interface_modes(Kff, Mff, lu, n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Lowest n eigenpairs of K_ff φ = λ M_ff φ (shift-invert at 0 with the LU of K_ff)."""
-    op = spla.LinearOperator(Kff.shape, matvec=lu.solve, dtype=float)
-    v0 = np.ones(Kff.shape[0])  # a fixed start: the same matrices on every run
-    lam, phi = spla.eigsh(Kff, k=n, M=Mff, sigma=0.0, OPinv=op, which="LM", tol=1e-10, v0=v0)
-    order = np.argsort(lam)
-    lam, phi = lam[order], phi[:, order]
-    phi /= np.sqrt(np.einsum("ij,ij->j", phi, Mff @ phi))
-    idx = np.argmax(np.abs(phi), axis=0)
-    phi *= np.sign(phi[idx, np.arange(n)])  # sign convention: largest entry positive
-    return lam, phi
 
 
 def local_frame(angle: float, towards_pin: float) -> np.ndarray:

@@ -1,0 +1,132 @@
+"""The two mirror-symmetry halves of a 3D part, assembled element by element.
+
+A web with its stubs (and a cylinder segment) is symmetric about its τ = 0 plane
+(local axis 3), and so are its ties.  With R the mirror (τ → −τ, u_τ → −u_τ) the
+displacements split into the symmetric (R u = u) and antisymmetric (R u = −u)
+subspaces, orthonormal bases T_s and T_a, and K, M are block-diagonal in them: two
+independent problems of half the size (in-plane-like and out-plane-like).
+
+Each half is assembled directly, without the full matrices: for a mirror pair of
+elements e, e' = R(e), T_hᵀ K_e' T_h = T_hᵀ R K_e Rᵀ T_h = T_hᵀ K_e T_h (R T_h = ±T_h),
+so only the elements with τ_centroid ≥ 0 are visited, those off the plane counted
+twice.  An element whose DOF each map to one half-DOF (a scaled entry of T_h) goes
+straight into coordinate form; the few touching tied nodes go through T_hᵀ K T_h.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+__all__ = ["MirrorHalf", "assemble_half", "element_weights", "mirror_halves"]
+
+NODE_SIGN = np.array([1.0, 1.0, -1.0])  # mirror sign of a node's (u1, u2, u3)
+
+
+@dataclass(frozen=True)
+class MirrorHalf:
+    """One symmetry half: its master DOF (indices into the part's master list),
+    T (3 n_nodes, n) with u = T q for q = [its masters, its free DOF], and the
+    position of each free DOF (for the nested-dissection ordering)."""
+
+    masters: np.ndarray
+    T: sp.csr_matrix
+    coords: np.ndarray
+
+
+def _half_basis(
+    mirror: np.ndarray, parity: np.ndarray, sign_class: float
+) -> tuple[np.ndarray, sp.csc_matrix, np.ndarray]:
+    """(masters, P, node of each free column) with [q_master, u_free] = P q_half.
+
+    Node pairs (k, m = mirror(k) > k) give (e_k ± e_m)/√2 per component, a node on the
+    plane its components of the right sign."""
+    nm, nf = parity.size, mirror.size
+    masters = np.flatnonzero(parity == sign_class)
+    k = np.repeat(np.arange(nf), 3)
+    comp = np.tile(np.arange(3), nf)
+    m = mirror[k]
+    sign = sign_class * NODE_SIGN[comp]
+    on_plane = m == k
+    keep = (m > k) | (on_plane & (sign > 0))
+    k, comp, m, sign, on_plane = k[keep], comp[keep], m[keep], sign[keep], on_plane[keep]
+    col = masters.size + np.arange(k.size)
+    pair = ~on_plane
+    h = np.sqrt(0.5)
+    rows = np.concatenate([masters, nm + 3 * k + comp, nm + 3 * m[pair] + comp[pair]])
+    cols = np.concatenate([np.arange(masters.size), col, col[pair]])
+    vals = np.concatenate([np.ones(masters.size), np.where(pair, h, 1.0), h * sign[pair]])
+    P = sp.csc_matrix((vals, (rows, cols)), shape=(nm + 3 * nf, masters.size + k.size))
+    return masters, P, k
+
+
+def mirror_halves(
+    X: np.ndarray, G: sp.spmatrix, free: np.ndarray, parity: np.ndarray
+) -> list[MirrorHalf]:
+    """The symmetric and antisymmetric halves of a part with nodes X (local frame, τ =
+    X[:, 2]), ties u = G [q_master, u_free] and master mirror parities ``parity``."""
+    from scipy.spatial import cKDTree
+
+    pts = X[free]
+    dist, mirror = cKDTree(pts).query(pts * [1.0, 1.0, -1.0])
+    if np.any(dist > 1e-9 * np.ptp(pts, axis=0).max()):
+        raise ValueError("3D part mesh is not symmetric about its τ = 0 plane")
+    out = []
+    for sign_class in (1.0, -1.0):
+        masters, P, node = _half_basis(mirror, parity, sign_class)
+        out.append(MirrorHalf(masters, (G @ P).tocsr(), pts[node]))
+    return out
+
+
+def element_weights(X: np.ndarray, conn: np.ndarray) -> np.ndarray:
+    """2 for an element off the plane on the τ > 0 side, 1 on the plane, 0 beyond."""
+    tau = X[conn, 2].mean(axis=1)
+    tol = 1e-9 * np.ptp(X, axis=0).max()
+    w = np.where(tau > tol, 2.0, np.where(tau >= -tol, 1.0, 0.0))
+    if np.count_nonzero(tau > tol) != np.count_nonzero(tau < -tol):
+        raise ValueError("3D part mesh: elements are not in mirror pairs")
+    return w
+
+
+def _coo(dofs: np.ndarray, blocks: np.ndarray, n: int) -> sp.csc_matrix:
+    """Σ_e of (81, 81) blocks at DOF rows/cols dofs (n_e, 81), in CSC."""
+    rows = np.repeat(dofs, dofs.shape[1], axis=1).ravel()
+    cols = np.tile(dofs, (1, dofs.shape[1])).ravel()
+    keep = blocks.ravel() != 0.0
+    return sp.csc_matrix((blocks.ravel()[keep], (rows[keep], cols[keep])), shape=(n, n))
+
+
+def assemble_half(
+    conn: np.ndarray,
+    weights: np.ndarray,
+    element: tuple[np.ndarray, np.ndarray, np.ndarray],
+    T: sp.csr_matrix,
+) -> sp.csc_matrix:
+    """T_hᵀ (Σ_e w_e K_e) T_h for elements conn (n_e, 27) with 3 DOF per node.
+
+    element = (K_u, inverse, scale): distinct element matrices (n_u, 81, 81), the
+    matrix of each element and a factor per element (e.g. a mass density correction).
+    """
+    K_u, inverse, scale = element
+    n = T.shape[1]
+    dofs = (3 * conn[:, :, None] + np.arange(3)).reshape(conn.shape[0], 81)
+    nnz = np.diff(T.indptr)
+    col = np.where(nnz == 1, T.indices[np.minimum(T.indptr[:-1], T.indices.size - 1)], 0)
+    coef = np.where(nnz == 1, T.data[np.minimum(T.indptr[:-1], T.data.size - 1)], 0.0)
+    simple = np.all(nnz[dofs] <= 1, axis=1)
+    out = sp.csc_matrix((n, n))
+    for sel, direct in ((simple, True), (~simple, False)):
+        e = np.flatnonzero(sel & (weights > 0.0))
+        if e.size == 0:
+            continue
+        w = weights[e] * scale[e]
+        if direct:
+            c = coef[dofs[e]]
+            blocks = K_u[inverse[e]] * (w[:, None, None] * c[:, :, None] * c[:, None, :])
+            out = out + _coo(col[dofs[e]], blocks, n)
+        else:
+            Kp = _coo(dofs[e], K_u[inverse[e]] * w[:, None, None], T.shape[0])
+            out = out + (T.T @ (Kp @ T)).tocsc()
+    return out.tocsc()

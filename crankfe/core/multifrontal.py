@@ -1,0 +1,200 @@
+"""Sparse Cholesky of the 3D parts' stiffness: geometric nested dissection, multifrontal.
+
+Why: the condensation of a web superelement needs K_ff⁻¹ applied to some 60 columns
+(the static modes) and to the shift-invert iterates of its fixed-interface modes.
+SuperLU (scipy) factorises these SPD matrices as a general LU, with a minimum-degree
+ordering and one right-hand side at a time (issue #8: 1.5 s per web half, 18 ms per
+column).  The meshes are structured and we know every DOF's position, so a *geometric*
+nested dissection (A. George, "Nested dissection of a regular finite element mesh",
+SIAM J. Numer. Anal. 10 (1973) 345–363) gives small separators, and the multifrontal
+method (I. S. Duff, J. K. Reid, ACM TOMS 9 (1983) 302–325; J. W. H. Liu, SIAM Review
+34 (1992) 82–109) turns the factorisation and the many-column solves into dense BLAS-3
+work on a few hundred fronts.
+
+Per front t with pivots p(t) (a contiguous range of the new order) and update rows u(t):
+
+    F = [A_pp  ·  ] + Σ_children U_c,    F_pp = L₁₁ L₁₁ᵀ,   L₂₁ = F_up L₁₁⁻ᵀ,
+        [A_up  0  ]                      U_t = F_uu − L₂₁ L₂₁ᵀ  (passed to the parent),
+
+only lower triangles are kept.  The matrix must be symmetric positive definite (a
+stiffness with its rigid motions held): a failed pivot raises ``np.linalg.LinAlgError``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.linalg import blas, lapack
+
+__all__ = ["CholeskyFactor", "cholesky", "nested_dissection"]
+
+_LEAF = 192  # DOF below which a region is not split further
+
+
+@dataclass(frozen=True)
+class _Front:
+    start: int  # pivots are new indices start … stop − 1
+    stop: int
+    update: np.ndarray  # sorted new indices > stop − 1 coupled to the pivots
+    children: tuple[int, ...]
+
+
+def _split(pattern: sp.csr_matrix, coords: np.ndarray) -> tuple[np.ndarray, ...] | None:
+    """Split a region in (A, B, separator) by a plane normal to its longest extent.
+
+    Candidate planes are the distinct coordinates in the middle half of that extent; the
+    separator is every vertex of B = {x ≥ c} coupled to A = {x < c} (its smallest
+    neighbour coordinate is below c), and the candidate with the smallest separator
+    wins: on a mesh, a plane of nodes on element boundaries.
+    """
+    axis = int(np.argmax(np.ptp(coords, axis=0)))
+    x = coords[:, axis]
+    lo, hi = np.quantile(x, [0.25, 0.75])
+    cands = np.unique(np.round(x[(x > lo) & (x <= hi)], 12))
+    if cands.size == 0:
+        return None
+    lowest = np.minimum.reduceat(x[pattern.indices], pattern.indptr[:-1])
+    c = cands[:, None] - 1e-12
+    sizes = np.count_nonzero((x >= c) & (lowest < c), axis=1)
+    cut = cands[int(np.argmin(sizes))] - 1e-12
+    in_a = x < cut
+    sep = ~in_a & (lowest < cut)
+    return np.flatnonzero(in_a), np.flatnonzero(~in_a & ~sep), np.flatnonzero(sep)
+
+
+def nested_dissection(
+    pattern: sp.csr_matrix, coords: np.ndarray, leaf: int
+) -> tuple[np.ndarray, list[tuple[np.ndarray, tuple[int, ...]]]]:
+    """Geometric nested dissection of the graph ``pattern`` (CSR, every vertex its own
+    neighbour) with vertex positions ``coords`` (n, 3).  Returns the tree as
+    [(vertices eliminated there, children)] in postorder (children first)."""
+    tree: list[tuple[np.ndarray, tuple[int, ...]]] = []
+
+    def visit(idx: np.ndarray, sub: sp.csr_matrix) -> int:
+        parts = _split(sub, coords[idx]) if idx.size > leaf else None
+        kids: list[int] = []
+        if parts is not None and parts[2].size < idx.size:
+            for side in parts[:2]:
+                if side.size:
+                    kids.append(visit(idx[side], sub[side][:, side]))
+            idx = idx[parts[2]]
+        tree.append((idx, tuple(kids)))
+        return len(tree) - 1
+
+    visit(np.arange(pattern.shape[0]), pattern)
+    return tree
+
+
+def _dof_tree(
+    A: sp.csr_matrix, coords: np.ndarray, leaf: int
+) -> tuple[np.ndarray, list[tuple[int, int, tuple[int, ...]]]]:
+    """Nested dissection on the mesh nodes (DOF at one position form a node), expanded to
+    DOF: the new order (perm[new] = old) and [(pivot start, stop, children)]."""
+    _, node, counts = np.unique(
+        np.round(coords, 12), axis=0, return_inverse=True, return_counts=True
+    )
+    node = node.ravel()
+    S = sp.csr_matrix((np.ones(node.size), (np.arange(node.size), node)))
+    pattern = (S.T @ (abs(A) @ S)).tocsr()
+    centres = np.zeros((counts.size, 3))
+    centres[node] = coords
+    dofs = np.split(np.argsort(node, kind="stable"), np.cumsum(counts)[:-1])
+    perm, tree, count = [], [], 0
+    for nodes, kids in nested_dissection(pattern, centres, max(1, leaf // 3)):
+        block = np.concatenate([dofs[k] for k in nodes]) if nodes.size else nodes
+        perm.append(block)
+        tree.append((count, count + block.size, kids))
+        count += block.size
+    return np.concatenate(perm), tree
+
+
+def _symbolic(lower: sp.csc_matrix, tree: list[tuple[int, int, tuple[int, ...]]]) -> list[_Front]:
+    """Update rows of every front: its pivots' rows in A plus its children's updates."""
+    fronts: list[_Front] = []
+    for start, stop, kids in tree:
+        rows = [lower.indices[lower.indptr[start] : lower.indptr[stop]]]
+        rows += [fronts[c].update for c in kids]
+        u = np.unique(np.concatenate(rows))
+        fronts.append(_Front(start, stop, u[u >= stop], kids))
+    return fronts
+
+
+@dataclass(frozen=True)
+class CholeskyFactor:
+    """P A Pᵀ = L Lᵀ held front by front; :meth:`solve` applies A⁻¹ to many columns."""
+
+    perm: np.ndarray
+    fronts: tuple[_Front, ...]
+    L11: tuple[np.ndarray, ...]
+    L21: tuple[np.ndarray, ...]
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return (self.perm.size, self.perm.size)
+
+    @property
+    def nnz(self) -> int:
+        """Entries of L (dense fronts)."""
+        return sum(a.size // 2 + b.size for a, b in zip(self.L11, self.L21))
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        """A⁻¹ b for b of shape (n,) or (n, k)."""
+        vec = b.ndim == 1
+        y = np.array(b.reshape(b.shape[0], -1)[self.perm], dtype=np.float64, order="C")
+        trsm = blas.dtrsm
+        for f, l11, l21 in zip(self.fronts, self.L11, self.L21):
+            yp = trsm(1.0, l11, y[f.start : f.stop], lower=1)
+            y[f.start : f.stop] = yp
+            if f.update.size:
+                y[f.update] -= l21 @ yp
+        for f, l11, l21 in zip(self.fronts[::-1], self.L11[::-1], self.L21[::-1]):
+            yp = y[f.start : f.stop]
+            if f.update.size:
+                yp -= l21.T @ y[f.update]
+            y[f.start : f.stop] = trsm(1.0, l11, yp, lower=1, trans_a=1)
+        x = np.empty_like(y)
+        x[self.perm] = y
+        return x[:, 0] if vec else x
+
+
+def _front_matrix(
+    lower: sp.csc_matrix, f: _Front, updates: dict[int, np.ndarray], fronts: list[_Front]
+) -> np.ndarray:
+    """Dense lower triangle of front f: A's pivot columns plus the children's updates."""
+    index = np.concatenate([np.arange(f.start, f.stop), f.update])
+    F = np.zeros((index.size, index.size), order="F")
+    a, b = lower.indptr[f.start], lower.indptr[f.stop]
+    cols = np.repeat(np.arange(f.stop - f.start), np.diff(lower.indptr[f.start : f.stop + 1]))
+    F[np.searchsorted(index, lower.indices[a:b]), cols] = lower.data[a:b]
+    for c in f.children:
+        pos = np.searchsorted(index, fronts[c].update)
+        F[np.ix_(pos, pos)] += updates.pop(c)
+    return F
+
+
+def cholesky(A: sp.spmatrix, coords: np.ndarray, leaf: int = _LEAF) -> CholeskyFactor:
+    """Multifrontal Cholesky of the SPD matrix A (n, n) whose DOF sit at ``coords`` (n, 3)."""
+    A = sp.csr_matrix(A)
+    perm, tree = _dof_tree(A, coords, leaf)
+    lower = sp.tril(A[perm][:, perm]).tocsc()
+    lower.sort_indices()
+    fronts = _symbolic(lower, tree)
+    updates: dict[int, np.ndarray] = {}
+    L11, L21 = [], []
+    for t, f in enumerate(fronts):
+        F = _front_matrix(lower, f, updates, fronts)
+        p = f.stop - f.start
+        l11, info = lapack.dpotrf(F[:p, :p], lower=1, clean=1) if p else (F[:0, :0], 0)
+        if info != 0:
+            raise np.linalg.LinAlgError("multifrontal Cholesky: matrix not positive definite")
+        l21 = blas.dtrsm(1.0, l11, F[p:, :p], side=1, lower=1, trans_a=1) if p else F[p:, :0]
+        if f.update.size:
+            U = np.asfortranarray(F[p:, p:])
+            if p:
+                U = blas.dsyrk(-1.0, l21, beta=1.0, c=U, lower=1, overwrite_c=1)
+            updates[t] = U  # lower triangle (the upper one is never read)
+        L11.append(l11)
+        L21.append(np.ascontiguousarray(l21))
+    return CholeskyFactor(perm, tuple(fronts), tuple(L11), tuple(L21))
