@@ -57,21 +57,28 @@ def _root(
         bool,
         typer.Option("--version", callback=_version, is_eager=True, help="Print the version."),
     ] = False,
-    web_cache: Annotated[
+    cache_dir: Annotated[
         Path | None,
         typer.Option(
-            "--web-cache",
-            envvar="CRANKFE_WEB_CACHE",
-            help="Directory that keeps condensed webs and segments between runs (off by default).",
+            "--cache-dir",
+            help="Directory of the cache of condensed webs and segments "
+            "[default: CRANKFE_CACHE_DIR, else the user cache directory].",
+            show_default=False,
         ),
+    ] = None,
+    no_cache: Annotated[
+        bool,
+        typer.Option("--no-cache", help="Neither read nor write the cache (CRANKFE_NO_CACHE=1)."),
+    ] = False,
+    web_cache: Annotated[
+        Path | None,
+        typer.Option("--web-cache", help="Deprecated alias of --cache-dir.", hidden=True),
     ] = None,
 ) -> None:
     """Crankshaft vibration by 3D Timoshenko beam finite elements: modal analysis."""
-    if web_cache is not None:
-        from crankfe.core.store import use_store
-        from crankfe.io.webcache import DirectoryWebStore
+    from crankfe.io.webcache import setup_cache
 
-        use_store(DirectoryWebStore(web_cache))
+    setup_cache(cache_dir, web_cache, no_cache)
 
 
 def _fail(message: str, code: int) -> NoReturn:

@@ -1,32 +1,43 @@
-"""Condensed 3D parts kept between runs, when asked for (``crankfe --web-cache DIR``).
+"""Condensed 3D parts kept between runs (the command line's cache, ``crankfe --cache-dir``).
 
 Condensing a web takes seconds; the beam model then solves in milliseconds.  A store
 keeps the condensed (K, M) of every web and segment keyed by its exact specification
 and a hash of the source of the formulation, so a changed geometry, mesh or model
-never reuses old matrices.  Explicit and off by default (no hidden caches); within a
-process the condensation functions are also ``lru_cache``d.
+never reuses old matrices.  The core keeps no store of its own: the command line
+installs one (:func:`crankfe.io.webcache.setup_cache`, on by default), a library user
+calls :func:`use_store`.  Within a process the condensation functions are also
+``lru_cache``d.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from functools import lru_cache
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
-import numpy as np
+if TYPE_CHECKING:
+    import numpy as np
 
-__all__ = ["WebStore", "condensed", "spec_key", "use_store"]
+__all__ = ["WebStore", "active_store", "condensed", "spec_key", "use_store"]
 
 # every module whose code shapes a condensed (K, M), the mass-property corrections too
 _SOURCES = ("web.py", "solid.py", "interface.py", "segment.py", "massprops.py", "assembly.py")
 
 
 class WebStore(Protocol):
-    """Somewhere condensed parts are kept between runs (see crankfe.io.webcache)."""
+    """Somewhere condensed parts are kept between runs (see crankfe.io.webcache).
 
-    def get(self, key: str) -> tuple[np.ndarray, np.ndarray] | None: ...
+    Neither method may raise: a store that cannot be read is a miss, one that cannot
+    be written keeps nothing.
+    """
 
-    def put(self, key: str, K: np.ndarray, M: np.ndarray) -> None: ...
+    def get(self, key: str) -> tuple[np.ndarray, np.ndarray] | None:
+        """The (K, M) stored under ``key``, or None."""
+        ...
+
+    def put(self, key: str, K: np.ndarray, M: np.ndarray) -> None:
+        """Keep (K, M) under ``key`` (best effort)."""
+        ...
 
 
 _STORE: list[WebStore] = []
@@ -37,6 +48,11 @@ def use_store(store: WebStore | None) -> None:
     _STORE.clear()
     if store is not None:
         _STORE.append(store)
+
+
+def active_store() -> WebStore | None:
+    """The store in use (None: in this process only)."""
+    return _STORE[0] if _STORE else None
 
 
 @lru_cache(maxsize=1)
