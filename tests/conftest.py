@@ -1,0 +1,36 @@
+"""Test-wide settings: the suite never touches the user's cache of condensed parts."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+
+import pytest
+
+_CACHE_VARIABLES = (
+    "CRANKFE_CACHE_DIR",
+    "CRANKFE_WEB_CACHE",
+    "CRANKFE_NO_CACHE",
+    "CRANKFE_CACHE_MAX_MB",
+)
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _private_part_cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
+    """Point CRANKFE_CACHE_DIR at a temporary directory for the whole session (inherited
+    by subprocesses), so no test reads or writes the real user cache; the user's other
+    cache settings are set aside."""
+    saved = {k: os.environ.pop(k, None) for k in _CACHE_VARIABLES}
+    os.environ["CRANKFE_CACHE_DIR"] = str(tmp_path_factory.mktemp("crankfe-cache"))
+    yield
+    os.environ.pop("CRANKFE_CACHE_DIR")
+    os.environ.update({k: v for k, v in saved.items() if v is not None})
+
+
+@pytest.fixture(autouse=True)
+def _no_leftover_store() -> Iterator[None]:
+    """A store installed by a command-line test does not outlive it."""
+    yield
+    from crankfe.core.store import use_store
+
+    use_store(None)
