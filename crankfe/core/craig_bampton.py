@@ -11,7 +11,7 @@ come from a block Krylov subspace of K_ff⁻¹ M_ff with Rayleigh–Ritz (block 
 without its three-term shortcut: every block is M-orthogonalised against all others),
 which needs a few block solves where ARPACK's shift-invert needs one solve per Lanczos
 vector.  Because Φ is a Ritz basis, Φᵀ K Φ = Λ and Φᵀ M Φ = I hold exactly; the
-residuals ‖K φ − λ M φ‖ ≤ 1e-6 λ ‖M φ‖ make λ correct to about 1e-12 (its error
+residuals ‖K φ − λ M φ‖ ≤ 1e-5 λ ‖M φ‖ make λ correct to about 1e-10 (its error
 is quadratic in the residual).
 """
 
@@ -24,12 +24,11 @@ import scipy.sparse as sp
 from scipy.linalg import cholesky, eigh, solve_triangular
 
 from .mirror import assemble_half, element_weights, mirror_halves
-from .multifrontal import CholeskyFactor
-from .multifrontal import cholesky as sparse_cholesky
+from .multifrontal import CholeskyFactor, factorize, ordering, permuted_lower
 
-__all__ = ["HalfReduction", "lowest_modes", "reduce_half", "reduce_mirrored"]
+__all__ = ["Blocks", "HalfReduction", "lowest_modes", "reduce_half", "reduce_mirrored"]
 
-_RESIDUAL = 1e-6
+_RESIDUAL = 1e-5
 _MAX_BLOCKS = 12
 
 
@@ -44,63 +43,94 @@ class HalfReduction:
     Mqb: np.ndarray
 
 
-def _m_orthonormal(W: np.ndarray, V: np.ndarray | None, MV: np.ndarray | None, M) -> np.ndarray:
+def _m_orthonormal(W: np.ndarray, V: np.ndarray, M: sp.spmatrix) -> np.ndarray:
     """W made M-orthonormal and M-orthogonal to the M-orthonormal V (CGS, twice)."""
     for _ in range(2):
-        if V is not None:
-            W = W - V @ (MV.T @ W)
-        C = W.T @ (M @ W)
+        MW = M @ W
+        if V.shape[1]:
+            W = W - V @ (V.T @ MW)
+            MW = M @ W
+        C = W.T @ MW
         R = cholesky(0.5 * (C + C.T), lower=False)
         W = solve_triangular(R, W.T, trans=1, lower=False).T
     return W
 
 
 def lowest_modes(
-    K: sp.spmatrix, M: sp.spmatrix, factor: CholeskyFactor, n: int, seed: int = 0
+    M: sp.spmatrix, factor: CholeskyFactor, n: int, seed: int = 0
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Lowest n eigenpairs of K φ = λ M φ (K SPD, factorised): λ ascending, Φᵀ M Φ = I.
+    """Lowest n eigenpairs of K φ = λ M φ (K SPD, given by its factor): λ ascending,
+    Φᵀ M Φ = I.
 
     Block Krylov space of K⁻¹ M from a seeded random block of 2n columns
     (reproducible, and never M-orthogonal to a mode by construction).  Raises
     ``np.linalg.LinAlgError`` if the residuals do not converge.
     """
-    K, M = sp.csr_matrix(K), sp.csr_matrix(M)
-    b = 2 * n
+    M = sp.csr_matrix(M)
+    b, N = 2 * n, M.shape[0]
     rng = np.random.default_rng(seed)
-    W = _m_orthonormal(factor.solve(M @ rng.standard_normal((K.shape[0], b))), None, None, M)
-    V, MV, KV = W, M @ W, K @ W
+    V = np.zeros((N, 0))
+    W = _m_orthonormal(factor.solve(M @ rng.standard_normal((N, b))), V, M)
+    H = np.zeros((0, 0))  # Vᵀ K V
     for _ in range(_MAX_BLOCKS):
-        W = _m_orthonormal(factor.solve(MV[:, -b:]), V, MV, M)
-        V, MV, KV = np.hstack([V, W]), np.hstack([MV, M @ W]), np.hstack([KV, K @ W])
-        lam, Y = eigh(V.T @ KV, V.T @ MV)
+        KW = factor.matvec(W)
+        H = np.block([[H, V.T @ KW], [KW.T @ V, W.T @ KW]])
+        V = np.hstack([V, W])
+        lam, Y = eigh(0.5 * (H + H.T))
         lam, Y = lam[:n], Y[:, :n]
         phi = V @ Y
-        Mphi = MV @ Y
-        res = np.linalg.norm(KV @ Y - Mphi * lam, axis=0)
+        Mphi = M @ phi
+        res = np.linalg.norm(factor.matvec(phi) - Mphi * lam, axis=0)
         if np.all(res <= _RESIDUAL * lam * np.linalg.norm(Mphi, axis=0)):
             idx = np.argmax(np.abs(phi), axis=0)
             phi *= np.sign(phi[idx, np.arange(n)])  # sign convention: largest entry positive
             return lam, phi
+        W = _m_orthonormal(factor.solve(M @ W), V, M)
     raise np.linalg.LinAlgError("fixed-interface modes did not converge")
 
 
-def reduce_half(
-    K: sp.spmatrix, M: sp.spmatrix, nm: int, coords: np.ndarray, n_modes: int
-) -> HalfReduction:
-    """Craig–Bampton pieces of one half: masters are the first nm DOF of K and M, the
-    free DOF sit at ``coords`` (n − nm, 3) for the factorisation's ordering."""
-    K, M = sp.csc_matrix(K), sp.csc_matrix(M)
-    Kff, Mff = K[nm:, nm:], M[nm:, nm:]
-    Kfb, Mfb = K[nm:, :nm].toarray(), M[nm:, :nm].toarray()
-    factor = sparse_cholesky(Kff, coords)
-    X = -factor.solve(Kfb)
-    Kbb = K[:nm, :nm].toarray() + Kfb.T @ X
-    MX = Mff @ X
-    Mbb = M[:nm, :nm].toarray() + Mfb.T @ X + X.T @ Mfb + X.T @ MX
+@dataclass(frozen=True)
+class Blocks:
+    """A symmetric matrix split at its first nm (master) DOF: ff sparse, fb and bb dense."""
+
+    ff: sp.csr_matrix
+    fb: np.ndarray
+    bb: np.ndarray
+
+    @classmethod
+    def split(cls, A: sp.spmatrix, nm: int, lower: bool = False) -> Blocks:
+        """From A, or from its lower triangle if ``lower`` (ff then is one triangle too)."""
+        A = sp.csr_matrix(A)
+        bb = A[:nm, :nm].toarray()
+        if lower:
+            bb = bb + np.tril(bb, -1).T
+        return cls(A[nm:, nm:], A[nm:, :nm].toarray(), bb)
+
+
+def _factor_free(
+    holder: list[sp.spmatrix], nm: int, coords: np.ndarray
+) -> tuple[CholeskyFactor, Blocks]:
+    """Factor of K_ff and (K_fb, K_bb) of the lower triangle of K in ``holder``, which is
+    emptied, so K can be let go before the numeric phase (the caller keeps no other
+    reference)."""
+    blocks = Blocks.split(holder.pop(), nm, lower=True)
+    perm, tree = ordering(blocks.ff, coords)
+    lower = permuted_lower(blocks.ff, perm)
+    blocks = Blocks(sp.csr_matrix((0, 0)), blocks.fb, blocks.bb)
+    return factorize(lower, perm, tree), blocks
+
+
+def reduce_half(factor: CholeskyFactor, K: Blocks, M: Blocks, n_modes: int) -> HalfReduction:
+    """Craig–Bampton pieces of one half from the factor of K_ff."""
+    X = -factor.solve(K.fb)
+    Kbb = K.bb + K.fb.T @ X
+    MX = M.ff @ X
+    Mbb = M.bb + M.fb.T @ X + X.T @ M.fb + X.T @ MX
+    nm = K.bb.shape[0]
     if n_modes == 0:
         return HalfReduction(Kbb, Mbb, np.zeros(0), np.zeros((0, nm)))
-    lam, phi = lowest_modes(Kff, Mff, factor, n_modes)
-    return HalfReduction(Kbb, Mbb, lam, phi.T @ (Mfb + MX))
+    lam, phi = lowest_modes(M.ff, factor, n_modes)
+    return HalfReduction(Kbb, Mbb, lam, phi.T @ (M.fb + MX))
 
 
 def reduce_mirrored(
@@ -124,9 +154,12 @@ def reduce_mirrored(
     Kc, Mc = np.zeros((nm, nm)), np.zeros((nm, nm))
     lams, couplings = [], []
     for half in mirror_halves(X, G, free, parity):
-        Kh = assemble_half(conn, weights, (K_u, inverse, ones), half.T)
-        Mh = assemble_half(conn, weights, (M_u, inverse, scale), half.T)
-        r = reduce_half(Kh, Mh, half.masters.size, half.coords, n_modes)
+        nh = half.masters.size
+        Mb = Blocks.split(assemble_half(conn, weights, (M_u, inverse, scale), half.T), nh)
+        stiffness = [assemble_half(conn, weights, (K_u, inverse, ones), half.T, lower=True)]
+        factor, Kb = _factor_free(stiffness, nh, half.coords)
+        r = reduce_half(factor, Kb, Mb, n_modes)
+        del factor, Kb, Mb
         ix = np.ix_(half.masters, half.masters)
         Kc[ix], Mc[ix] = r.Kbb, r.Mbb
         full = np.zeros((r.lam.size, nm))

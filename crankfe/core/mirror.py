@@ -90,12 +90,17 @@ def element_weights(X: np.ndarray, conn: np.ndarray) -> np.ndarray:
     return w
 
 
-def _coo(dofs: np.ndarray, blocks: np.ndarray, n: int) -> sp.csc_matrix:
-    """Σ_e of (81, 81) blocks at DOF rows/cols dofs (n_e, 81), in CSC."""
-    rows = np.repeat(dofs, dofs.shape[1], axis=1).ravel()
-    cols = np.tile(dofs, (1, dofs.shape[1])).ravel()
-    keep = blocks.ravel() != 0.0
-    return sp.csc_matrix((blocks.ravel()[keep], (rows[keep], cols[keep])), shape=(n, n))
+def _coo(dofs: np.ndarray, blocks: np.ndarray, n: int, lower: bool) -> sp.csc_matrix:
+    """Σ_e of (81, 81) blocks at DOF rows/cols dofs (n_e, 81), in CSC (its lower
+    triangle alone if ``lower``)."""
+    rows = np.repeat(dofs.astype(np.int32), dofs.shape[1], axis=1).ravel()
+    cols = np.tile(dofs.astype(np.int32), (1, dofs.shape[1])).ravel()
+    data = blocks.ravel()
+    keep = (data != 0.0) & (rows >= cols) if lower else data != 0.0
+    return sp.csc_matrix((data[keep], (rows[keep], cols[keep])), shape=(n, n))
+
+
+_CHUNK = 128  # elements per coordinate-form batch (bounds the transient memory)
 
 
 def assemble_half(
@@ -103,8 +108,10 @@ def assemble_half(
     weights: np.ndarray,
     element: tuple[np.ndarray, np.ndarray, np.ndarray],
     T: sp.csr_matrix,
+    lower: bool = False,
 ) -> sp.csc_matrix:
-    """T_hᵀ (Σ_e w_e K_e) T_h for elements conn (n_e, 27) with 3 DOF per node.
+    """T_hᵀ (Σ_e w_e K_e) T_h for elements conn (n_e, 27) with 3 DOF per node (its lower
+    triangle alone if ``lower``: half the memory).
 
     element = (K_u, inverse, scale): distinct element matrices (n_u, 81, 81), the
     matrix of each element and a factor per element (e.g. a mass density correction).
@@ -113,20 +120,20 @@ def assemble_half(
     n = T.shape[1]
     dofs = (3 * conn[:, :, None] + np.arange(3)).reshape(conn.shape[0], 81)
     nnz = np.diff(T.indptr)
-    col = np.where(nnz == 1, T.indices[np.minimum(T.indptr[:-1], T.indices.size - 1)], 0)
-    coef = np.where(nnz == 1, T.data[np.minimum(T.indptr[:-1], T.data.size - 1)], 0.0)
+    first = np.minimum(T.indptr[:-1], max(T.indices.size - 1, 0))
+    col = np.where(nnz == 1, T.indices[first], 0)
+    coef = np.where(nnz == 1, T.data[first], 0.0)
     simple = np.all(nnz[dofs] <= 1, axis=1)
+    w = weights * scale
     out = sp.csc_matrix((n, n))
-    for sel, direct in ((simple, True), (~simple, False)):
-        e = np.flatnonzero(sel & (weights > 0.0))
-        if e.size == 0:
-            continue
-        w = weights[e] * scale[e]
-        if direct:
-            c = coef[dofs[e]]
-            blocks = K_u[inverse[e]] * (w[:, None, None] * c[:, :, None] * c[:, None, :])
-            out = out + _coo(col[dofs[e]], blocks, n)
-        else:
-            Kp = _coo(dofs[e], K_u[inverse[e]] * w[:, None, None], T.shape[0])
-            out = out + (T.T @ (Kp @ T)).tocsc()
-    return out.tocsc()
+    direct = np.flatnonzero(simple & (weights > 0.0))
+    for e in np.array_split(direct, max(1, direct.size // _CHUNK)):
+        c = coef[dofs[e]] * np.sqrt(w[e])[:, None]
+        blocks = K_u[inverse[e]] * c[:, :, None] * c[:, None, :]
+        out = out + _coo(col[dofs[e]], blocks, n, lower)
+    tied = np.flatnonzero(~simple & (weights > 0.0))
+    if tied.size:
+        Kp = _coo(dofs[tied], K_u[inverse[tied]] * w[tied, None, None], T.shape[0], False)
+        Kt = T.T @ (Kp @ T)
+        out = out + (sp.tril(Kt) if lower else Kt).tocsc()
+    return out

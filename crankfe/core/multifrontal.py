@@ -28,7 +28,14 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.linalg import blas, lapack
 
-__all__ = ["CholeskyFactor", "cholesky", "nested_dissection"]
+__all__ = [
+    "CholeskyFactor",
+    "cholesky",
+    "factorize",
+    "nested_dissection",
+    "ordering",
+    "permuted_lower",
+]
 
 _LEAF = 192  # DOF below which a region is not split further
 
@@ -96,8 +103,11 @@ def _dof_tree(
         np.round(coords, 12), axis=0, return_inverse=True, return_counts=True
     )
     node = node.ravel()
-    S = sp.csr_matrix((np.ones(node.size), (np.arange(node.size), node)))
-    pattern = (S.T @ (abs(A) @ S)).tocsr()
+    rows = np.repeat(node.astype(np.int32), np.diff(A.indptr))
+    ones = np.ones(rows.size, dtype=np.int8)
+    pattern = sp.csr_matrix((ones, (rows, node[A.indices])), shape=(counts.size,) * 2)
+    pattern = (pattern + pattern.T).tocsr()  # A may be given by one triangle
+    del rows, ones
     centres = np.zeros((counts.size, 3))
     centres[node] = coords
     dofs = np.split(np.argsort(node, kind="stable"), np.cumsum(counts)[:-1])
@@ -129,6 +139,7 @@ class CholeskyFactor:
     fronts: tuple[_Front, ...]
     L11: tuple[np.ndarray, ...]
     L21: tuple[np.ndarray, ...]
+    lower: sp.csc_matrix  # lower triangle of P A Pᵀ, for products with A
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -138,6 +149,17 @@ class CholeskyFactor:
     def nnz(self) -> int:
         """Entries of L (dense fronts)."""
         return sum(a.size // 2 + b.size for a, b in zip(self.L11, self.L21))
+
+    def matvec(self, v: np.ndarray) -> np.ndarray:
+        """A v for v of shape (n,) or (n, k), from the stored lower triangle."""
+        y = v[self.perm]
+        out = self.lower @ y
+        out += self.lower.T @ y
+        d = self.lower.diagonal()
+        out -= d[:, None] * y if y.ndim == 2 else d * y
+        x = np.empty_like(out)
+        x[self.perm] = out
+        return x
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         """A⁻¹ b for b of shape (n,) or (n, k)."""
@@ -174,12 +196,34 @@ def _front_matrix(
     return F
 
 
-def cholesky(A: sp.spmatrix, coords: np.ndarray, leaf: int = _LEAF) -> CholeskyFactor:
-    """Multifrontal Cholesky of the SPD matrix A (n, n) whose DOF sit at ``coords`` (n, 3)."""
+def permuted_lower(A: sp.csr_matrix, perm: np.ndarray) -> sp.csc_matrix:
+    """Lower triangle of P A Pᵀ (CSC, sorted), built from A's lower triangle alone (A
+    may be given as its lower triangle)."""
     A = sp.csr_matrix(A)
-    perm, tree = _dof_tree(A, coords, leaf)
-    lower = sp.tril(A[perm][:, perm]).tocsc()
+    row = np.repeat(np.arange(A.shape[0], dtype=np.int32), np.diff(A.indptr))
+    low = A.indices <= row
+    inv = np.empty(perm.size, dtype=np.int32)
+    inv[perm] = np.arange(perm.size, dtype=np.int32)
+    r, c = inv[row[low]], inv[A.indices[low]]
+    del row
+    lower = sp.csc_matrix((A.data[low], (np.maximum(r, c), np.minimum(r, c))), shape=A.shape)
     lower.sort_indices()
+    return lower
+
+
+def ordering(
+    A: sp.spmatrix, coords: np.ndarray, leaf: int = _LEAF
+) -> tuple[np.ndarray, list[tuple[int, int, tuple[int, ...]]]]:
+    """Nested-dissection order and elimination tree of A (or its lower triangle), whose
+    DOF sit at ``coords``."""
+    return _dof_tree(sp.csr_matrix(A), coords, leaf)
+
+
+def factorize(
+    lower: sp.csc_matrix, perm: np.ndarray, tree: list[tuple[int, int, tuple[int, ...]]]
+) -> CholeskyFactor:
+    """Numeric multifrontal factorisation of ``lower`` = tril(P A Pᵀ) (see
+    :func:`permuted_lower`) along the elimination ``tree`` of :func:`ordering`."""
     fronts = _symbolic(lower, tree)
     updates: dict[int, np.ndarray] = {}
     L11, L21 = [], []
@@ -195,6 +239,13 @@ def cholesky(A: sp.spmatrix, coords: np.ndarray, leaf: int = _LEAF) -> CholeskyF
             if p:
                 U = blas.dsyrk(-1.0, l21, beta=1.0, c=U, lower=1, overwrite_c=1)
             updates[t] = U  # lower triangle (the upper one is never read)
+        del F
         L11.append(l11)
         L21.append(np.ascontiguousarray(l21))
-    return CholeskyFactor(perm, tuple(fronts), tuple(L11), tuple(L21))
+    return CholeskyFactor(perm, tuple(fronts), tuple(L11), tuple(L21), lower)
+
+
+def cholesky(A: sp.spmatrix, coords: np.ndarray, leaf: int = _LEAF) -> CholeskyFactor:
+    """Multifrontal Cholesky of the SPD matrix A (n, n) whose DOF sit at ``coords`` (n, 3)."""
+    perm, tree = ordering(A, coords, leaf)
+    return factorize(permuted_lower(A, perm), perm, tree)

@@ -21,7 +21,18 @@ if TYPE_CHECKING:
 __all__ = ["WebStore", "active_store", "condensed", "spec_key", "use_store"]
 
 # every module whose code shapes a condensed (K, M), the mass-property corrections too
-_SOURCES = ("web.py", "solid.py", "interface.py", "segment.py", "massprops.py", "assembly.py")
+_SOURCES = (
+    "web.py",
+    "solid.py",
+    "interface.py",
+    "segment.py",
+    "massprops.py",
+    "assembly.py",
+    "ties.py",
+    "mirror.py",
+    "multifrontal.py",
+    "craig_bampton.py",
+)
 
 
 class WebStore(Protocol):
