@@ -11,7 +11,14 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, NoReturn
 
-import typer
+# One BLAS thread unless the user says otherwise (set before numpy is imported): the
+# condensation's many small dense kernels, and the sweep's worker processes, run several
+# times slower with OpenBLAS's thread pool on a busy 2-core machine (measured: a 35-column
+# solve of a web half 0.1 s single-threaded, 7 s with 2 threads under load).
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import typer  # noqa: E402
 
 if TYPE_CHECKING:
     from rich.console import Console

@@ -1,9 +1,14 @@
-"""Test-wide settings: the suite never touches the user's cache of condensed parts."""
+"""Test-wide settings: one BLAS thread, and the suite never touches the user's cache of
+condensed parts."""
 
 from __future__ import annotations
 
 import os
 from collections.abc import Iterator
+
+# as the CLI does (crankfe/cli.py): one BLAS thread, set before numpy is imported
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
 import pytest
 
