@@ -10,7 +10,7 @@ from collections.abc import Iterator
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
-import pytest
+import pytest  # noqa: E402
 
 _CACHE_VARIABLES = (
     "CRANKFE_CACHE_DIR",
