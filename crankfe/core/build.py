@@ -29,8 +29,9 @@ from .geometry import (
     web_placements,
 )
 from .model import FEModel, NamedPoint, PointMass, Section, Spring, Superelement
-from .placement import add_solid_parts, journal_of, solid_lengths
+from .placement import add_solid_parts, journal_of, layout_only, solid_lengths
 from .sections import round_section
+from .store import condensed
 from .supports import MeasurementPoint, MeshControl, Supports
 
 __all__ = ["build_model", "default_measurement_points"]
@@ -205,15 +206,23 @@ def build_model(
     supports: Supports,
     mesh: MeshControl,
     points: tuple[MeasurementPoint, ...] | None = None,
+    *,
+    condense: bool = True,
 ) -> FEModel:
-    """Build the FE model (validates the geometry first; raises GeometryError)."""
+    """Build the FE model (validates the geometry first; raises GeometryError).
+
+    ``condense=False`` builds the layout only, in milliseconds: the same nodes, beams,
+    sections, superelements (names, nodes, sizes), point masses, springs and named
+    points, but no web or segment is condensed and every superelement's K and M are
+    NaN, so the model can be counted and inspected (``crankfe check``), not solved.
+    """
     validate(crank)
     if mesh.max_element_length <= 0.0:
         raise GeometryError("mesh.max_element_length", "must be a positive length")
     pts = default_measurement_points(crank) if points is None else points
     b = _Builder(crank)
     _add_beams(b, _required_points(crank, pts), mesh.max_element_length)
-    add_solid_parts(b, mesh)
+    add_solid_parts(b, mesh, condensed if condense else layout_only)
     _add_masses(b)
     _add_named(b, pts, points is None)
     from .installation import add_supports

@@ -13,8 +13,9 @@ generalised nodes; where a beam continues, the section is rigid.
 from __future__ import annotations
 
 import itertools
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -36,8 +37,11 @@ if TYPE_CHECKING:
     from .build import _Builder
 
 __all__ = [
+    "Condenser",
     "add_solid_parts",
     "journal_of",
+    "layout_only",
+    "part_dof",
     "reach_stations",
     "solid_lengths",
     "web_size",
@@ -113,6 +117,44 @@ def reach_stations(crank: Crankshaft, mesh: MeshControl) -> list[tuple[list[floa
     return out
 
 
+_Matrices = tuple[np.ndarray, np.ndarray]
+# how a part's (K, M) is obtained from its spec and its condensation function:
+# crankfe.core.store.condensed (the real build) or layout_only (no condensation)
+Condenser = Callable[[Any, Callable[[Any], _Matrices]], _Matrices]
+
+
+def part_dof(spec: WebSpec | CylinderSpec) -> int:
+    """Size of a part's condensed (K, M): 6 per physical node (web: A, B, W; segment:
+    its two section centres), the shape amplitudes of its two sections, then a web's
+    modal amplitudes (:func:`crankfe.core.web.condensed_web`,
+    :func:`crankfe.core.segment.condensed_cylinder`)."""
+    shapes = 2 * n_extra(spec.interface_degree)
+    if isinstance(spec, WebSpec):
+        return 18 + shapes + spec.n_modes
+    return 12 + shapes
+
+
+def layout_only(spec: WebSpec | CylinderSpec, _condense: Callable[[Any], _Matrices]) -> _Matrices:
+    """A :data:`Condenser` that condenses nothing: NaN (K, M) of the part's size, so
+    a model built with it has every node, DOF and part of the real one but matrices
+    that poison any analysis (``build_model(..., condense=False)``)."""
+    n = part_dof(spec)
+    K = np.full((n, n), np.nan)
+    K.setflags(write=False)
+    return K, K
+
+
+def _matrices(
+    spec: WebSpec | CylinderSpec, condense: Callable[[Any], _Matrices], condenser: Condenser
+) -> _Matrices:
+    """(K, M) of a part through ``condenser``, checked against :func:`part_dof`."""
+    K, M = condenser(spec, condense)
+    n = part_dof(spec)
+    if K.shape != (n, n) or M.shape != (n, n):
+        raise AssertionError(f"{type(spec).__name__}: (K, M) is {K.shape}, expected {(n, n)}")
+    return K, M
+
+
 @dataclass(frozen=True)
 class _Part:
     """A condensed 3D part: DOF = 6 per physical node, then n_ψ per section, then
@@ -136,7 +178,12 @@ def web_size(mesh: MeshControl, thickness: float) -> float:
 
 
 def _web_part(
-    b: _Builder, k: int, wp: WebPlacement, stubs: tuple[float, float], mesh: MeshControl
+    b: _Builder,
+    k: int,
+    wp: WebPlacement,
+    stubs: tuple[float, float],
+    mesh: MeshControl,
+    condenser: Condenser,
 ) -> _Part:
     """Web k on nodes A and B on the beam lines and a new observation node W."""
     crank, m = b.crank, b.crank.material
@@ -147,7 +194,7 @@ def _web_part(
         wp.pin.radius, lj, lp, web_size(mesh, wp.web.thickness), m.E, m.nu, m.rho,
         n_modes=mesh.web_modes, interface_degree=mesh.interface_degree,
     )  # fmt: skip
-    K, M = condensed(spec, condensed_web)
+    K, M = _matrices(spec, condensed_web, condenser)
     sense = _towards_pin(wp)
     Q = local_frame(wp.angle, sense)
     na = b.axis_node(wp.journal_face_x - sense * lj)
@@ -183,12 +230,14 @@ def _segment_spans(
     return out
 
 
-def _segment_part(b: _Builder, n: int, span: _Span, mesh: MeshControl) -> _Part:
+def _segment_part(
+    b: _Builder, n: int, span: _Span, mesh: MeshControl, condenser: Condenser
+) -> _Part:
     _k, throw, x0, x1, radius, t = span
     m = b.crank.material
     spec = CylinderSpec(radius, x1 - x0, web_size(mesh, t), m.E, m.nu, m.rho,
                         mesh.interface_degree)  # fmt: skip
-    K, M = condensed(spec, condensed_cylinder)
+    K, M = _matrices(spec, condensed_cylinder, condenser)
     node = b.axis_node if throw < 0 else (lambda x: b.pin_node(throw, x))
     n0, n1 = node(x0), node(x1)
     eye = np.eye(n_extra(mesh.interface_degree))
@@ -241,8 +290,9 @@ def _attach(b: _Builder, part: _Part, deformable: set[int], shapes: dict[int, li
     b.superelements.append(Superelement(part.name, tuple(nodes), T.T @ K @ T, T.T @ M @ T))
 
 
-def add_solid_parts(b: _Builder, mesh: MeshControl) -> None:
-    """Every web and segment, condensed and attached (after the beams are in place)."""
+def add_solid_parts(b: _Builder, mesh: MeshControl, condenser: Condenser = condensed) -> None:
+    """Every web and segment, condensed by ``condenser`` and attached (after the beams
+    are in place)."""
     crank = b.crank
     if mesh.web_modes % 6:
         raise GeometryError("mesh.web_modes", "must be a multiple of 6 (0 for Guyan)")
@@ -251,11 +301,11 @@ def add_solid_parts(b: _Builder, mesh: MeshControl) -> None:
     wps = web_placements(crank)
     stations = reach_stations(crank, mesh)
     parts = [
-        _web_part(b, k, wp, (js[0], ps[0]), mesh)
+        _web_part(b, k, wp, (js[0], ps[0]), mesh, condenser)
         for k, (wp, (js, ps)) in enumerate(zip(wps, stations))
     ]
     spans = _segment_spans(crank, stations)
-    parts += [_segment_part(b, n, s, mesh) for n, s in enumerate(spans)]
+    parts += [_segment_part(b, n, s, mesh, condenser) for n, s in enumerate(spans)]
     deformable = _deformable_sections(b, parts)
     shapes: dict[int, list[int]] = {}
     for part in parts:
