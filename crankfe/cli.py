@@ -14,8 +14,11 @@ from typing import TYPE_CHECKING, Annotated, NoReturn
 import typer
 
 if TYPE_CHECKING:
+    from collections.abc import Sequence
+
     from rich.console import Console
 
+    from crankfe.core.geometry import Throw
     from crankfe.core.model import FEModel
     from crankfe.io.case import Case
 
@@ -94,12 +97,14 @@ def _load(path: Path) -> Case:
         _fail(str(exc), EXIT_INPUT)
 
 
-def _build(case: Case) -> FEModel:
+def _build(case: Case, *, condense: bool = True) -> FEModel:
+    """The case's FE model; ``condense=False``: its layout only (no web condensed)."""
     from crankfe.core.build import build_model
     from crankfe.core.geometry import GeometryError
 
+    c = case
     try:
-        return build_model(case.crankshaft, case.supports, case.mesh, case.points)
+        return build_model(c.crankshaft, c.supports, c.mesh, c.points, condense=condense)
     except GeometryError as exc:
         _fail(str(case.locate(exc)), EXIT_INPUT)
 
@@ -125,17 +130,17 @@ def _matrix(m: object) -> list[str]:
 
 @app.command()
 def check(case_file: CaseArg) -> None:
-    """Validate a case file and print the model summary (no solving)."""
+    """Validate a case file and print the model summary (no condensing, no solving)."""
     case = _load(case_file)
-    model = _build(case)
-    from crankfe.core.massprops import geometry_mass_properties, model_mass_properties
+    model = _build(case, condense=False)  # the layout: every count of the full build
+    from crankfe.core.massprops import geometry_mass_properties
 
-    exact = geometry_mass_properties(case.crankshaft)
-    props = model_mass_properties(model)
+    crank = case.crankshaft
+    exact = geometry_mass_properties(crank)
     con = _console()
     con.print(f"[bold]{case.title or case.name}[/bold]  ({case_file}): valid")
     con.print(f"  boundary        {case.supports.kind}")
-    con.print(f"  throws          {case.crankshaft.n_throws}")
+    con.print(f"  throws          {crank.n_throws}")
     con.print(f"  nodes           {model.n_nodes}")
     con.print(f"  beam elements   {model.n_beams}")
     n_webs = sum(se.name.startswith("web") for se in model.superelements)
@@ -144,17 +149,42 @@ def check(case_file: CaseArg) -> None:
     con.print(f"  point masses    {len(model.point_masses)}")
     con.print(f"  springs         {len(model.springs)}")
     con.print(f"  DOF             {model.n_dof}")
-    con.print(f"  mass            {props.mass:.6g} kg  (geometry, exact: {exact.mass:.6g} kg)")
-    con.print(f"  CG              {_vec(props.cg)} m")
-    rows = _matrix(props.inertia)
+    con.print(f"  mass            {exact.mass:.6g} kg  (exact, geometry: {_mass_contents(model)})")
+    con.print(f"  CG              {_vec(exact.cg)} m")
+    rows = _matrix(exact.inertia)
     con.print(f"  inertia at CG   {rows[0]} kg m²")
     for row in rows[1:]:
         con.print(f"                  {row}")
+    recip = _reciprocating(crank.throws)
+    if recip:
+        con.print(f"  reciprocating   {recip}", soft_wrap=True)
     kinds: dict[str, list[str]] = {}
     for p in model.named_points:
         kinds.setdefault(p.kind, []).append(p.name)
     for kind, names in kinds.items():
         con.print(f"  {kind + ' points':15} {' '.join(names)}", soft_wrap=True)
+
+
+def _reciprocating(throws: Sequence[Throw]) -> str:
+    """The reciprocating masses at the pins, kept out of the crankshaft's mass
+    properties ('' when there are none)."""
+    at = [(f"P{i + 1}", t.reciprocating_mass) for i, t in enumerate(throws)]
+    at = [(pin, m) for pin, m in at if m > 0.0]
+    if not at:
+        return ""
+    if len({m for _, m in at}) == 1:
+        where = f"{at[0][1]:.6g} kg at " + " ".join(pin for pin, _ in at)
+    else:
+        where = ", ".join(f"{m:.6g} kg at {pin}" for pin, m in at)
+    total = sum(m for _, m in at)
+    return f"{total:.6g} kg  ({where}, along y; not in the mass, CG, inertia above)"
+
+
+def _mass_contents(model: FEModel) -> str:
+    """What the crankshaft's mass properties include: the solid and its rigid
+    attachments (lumped masses, added counterweights), as in ``geometry_mass_properties``."""
+    n = sum(p.part == "crankshaft" for p in model.point_masses)
+    return "solid" if n == 0 else f"solid + {n} attached mass{'es' if n > 1 else ''}"
 
 
 @app.command()
