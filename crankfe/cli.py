@@ -128,41 +128,59 @@ def _matrix(m: object) -> list[str]:
     return ["[" + "  ".join(f"{x:11.5g}" for x in row) + "]" for row in rows]
 
 
+# BLAS threading switches of OpenBLAS, OpenMP and MKL builds
+_BLAS_THREADS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def _one_blas_thread() -> None:
+    """One BLAS thread in this process, if numpy is not loaded yet and the user has
+    not chosen.  ``check`` does only small dense algebra (least squares with 30
+    columns), where waking BLAS worker threads costs more than they give: on a busy
+    2-CPU machine the layout build took 0.06–2 s with threads, 25 ms without."""
+    import sys
+
+    if "numpy" not in sys.modules:
+        for var in _BLAS_THREADS:
+            os.environ.setdefault(var, "1")
+
+
 @app.command()
 def check(case_file: CaseArg) -> None:
     """Validate a case file and print the model summary (no condensing, no solving)."""
+    _one_blas_thread()
     case = _load(case_file)
     model = _build(case, condense=False)  # the layout: every count of the full build
     from crankfe.core.massprops import geometry_mass_properties
 
     crank = case.crankshaft
     exact = geometry_mass_properties(crank)
-    con = _console()
-    con.print(f"[bold]{case.title or case.name}[/bold]  ({case_file}): valid")
-    con.print(f"  boundary        {case.supports.kind}")
-    con.print(f"  throws          {crank.n_throws}")
-    con.print(f"  nodes           {model.n_nodes}")
-    con.print(f"  beam elements   {model.n_beams}")
     n_webs = sum(se.name.startswith("web") for se in model.superelements)
     n_seg = len(model.superelements) - n_webs
-    con.print(f"  superelements   {len(model.superelements)} ({n_webs} webs, {n_seg} segments)")
-    con.print(f"  point masses    {len(model.point_masses)}")
-    con.print(f"  springs         {len(model.springs)}")
-    con.print(f"  DOF             {model.n_dof}")
-    con.print(f"  mass            {exact.mass:.6g} kg  (exact, geometry: {_mass_contents(model)})")
-    con.print(f"  CG              {_vec(exact.cg)} m")
     rows = _matrix(exact.inertia)
-    con.print(f"  inertia at CG   {rows[0]} kg m²")
-    for row in rows[1:]:
-        con.print(f"                  {row}")
+    title = typer.style(case.title or case.name, bold=True)  # plain unless a terminal
+    lines = [
+        f"{title}  ({case_file}): valid",
+        f"  boundary        {case.supports.kind}",
+        f"  throws          {crank.n_throws}",
+        f"  nodes           {model.n_nodes}",
+        f"  beam elements   {model.n_beams}",
+        f"  superelements   {len(model.superelements)} ({n_webs} webs, {n_seg} segments)",
+        f"  point masses    {len(model.point_masses)}",
+        f"  springs         {len(model.springs)}",
+        f"  DOF             {model.n_dof}",
+        f"  mass            {exact.mass:.6g} kg  (exact, geometry: {_mass_contents(model)})",
+        f"  CG              {_vec(exact.cg)} m",
+        f"  inertia at CG   {rows[0]} kg m²",
+        *(f"                  {row}" for row in rows[1:]),
+    ]
     recip = _reciprocating(crank.throws)
     if recip:
-        con.print(f"  reciprocating   {recip}", soft_wrap=True)
+        lines.append(f"  reciprocating   {recip}")
     kinds: dict[str, list[str]] = {}
     for p in model.named_points:
         kinds.setdefault(p.kind, []).append(p.name)
-    for kind, names in kinds.items():
-        con.print(f"  {kind + ' points':15} {' '.join(names)}", soft_wrap=True)
+    lines += [f"  {kind + ' points':15} {' '.join(names)}" for kind, names in kinds.items()]
+    typer.echo("\n".join(lines))  # not rich: its import alone is ~5 % of the budget
 
 
 def _reciprocating(throws: Sequence[Throw]) -> str:
