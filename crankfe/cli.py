@@ -102,9 +102,10 @@ def _build(case: Case, *, condense: bool = True) -> FEModel:
     from crankfe.core.build import build_model
     from crankfe.core.geometry import GeometryError
 
-    c = case
     try:
-        return build_model(c.crankshaft, c.supports, c.mesh, c.points, condense=condense)
+        return build_model(
+            case.crankshaft, case.supports, case.mesh, case.points, condense=condense
+        )
     except GeometryError as exc:
         _fail(str(case.locate(exc)), EXIT_INPUT)
 
