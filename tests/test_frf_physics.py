@@ -1,4 +1,5 @@
-"""FRF physics: closed-form SDOF, direct vs modal, reciprocity, residual flexibility.
+"""FRF physics: closed-form SDOF, direct vs modal, direct vs a refined sparse solve,
+reciprocity, residual flexibility.
 
 References: the SDOF receptance H = 1/(k − ω²m + iωc) (viscous) and 1/(k(1 + iη) − ω²m)
 (hysteretic), Ewins, *Modal Testing* (2000) §2.2; Maxwell–Betti reciprocity for the
@@ -119,11 +120,41 @@ def test_modal_and_direct_agree_free_rayleigh(reference) -> None:
     assert _rel(m, d) < 0.5 * _rel(m0, d)
 
 
-def test_reciprocity_direct_with_dashpots() -> None:
-    """H_ij = H_ji also for the installed case's non-proportional bearing dashpots."""
+@pytest.fixture(scope="module")
+def installed():
     case = load_case(CASES / "i4_installed.yaml")
     model = build_model(case.crankshaft, case.supports, case.mesh, case.points)
-    mats = assemble(model)
+    return model, assemble(model)
+
+
+def test_direct_equals_refined_sparse_solve(installed) -> None:
+    """frf_direct (all undamped modes + Woodbury on the dashpot DOF) = the sparse LU of
+    Z(ω) = K(1 + iη) + iω(C + αM + βK) − ω²M refined to its roundoff, at frequencies
+    near the mount modes, the crank's first resonances and the band's top."""
+    from scipy.sparse.linalg import splu
+
+    model, mats = installed
+    assert mats.C.nnz > 0
+    damping = Damping(loss_factor=0.01, rayleigh=(3.0, 1e-7))
+    inp, out = _dofs(model, ["nose", "P2"], "yz"), _dofs(model, ["J1", "J3", "P4", "flange"])
+    f = np.array([2.0, 18.0, 150.0, 210.0, 700.0, 1500.0, 2000.0])
+    h = frf_direct(model, mats, f, inp, out, damping).receptance
+    C = mats.C + 3.0 * mats.M + 1e-7 * mats.K
+    for k, w in enumerate(2 * np.pi * f):
+        Z = (mats.K * 1.01j + mats.K - 1j * mats.K - w * w * mats.M + 1j * w * C).tocsc()
+        rhs = np.zeros((Z.shape[0], inp.size), complex)
+        rhs[inp, np.arange(inp.size)] = 1.0
+        lu = splu(Z)
+        x = lu.solve(rhs)
+        for _ in range(3):
+            x = x + lu.solve(rhs - Z @ x)
+        ref = x[out]
+        assert np.abs(h[k] - ref).max() <= 1e-8 * np.abs(ref).max()
+
+
+def test_reciprocity_direct_with_dashpots(installed) -> None:
+    """H_ij = H_ji also for the installed case's non-proportional bearing dashpots."""
+    model, mats = installed
     assert mats.C.nnz > 0
     dofs = _dofs(model, ["nose", "J2", "P3"], "yz")
     f = np.array([150.0, 700.0, 1500.0])
@@ -131,11 +162,9 @@ def test_reciprocity_direct_with_dashpots() -> None:
     np.testing.assert_allclose(h, np.transpose(h, (0, 2, 1)), rtol=1e-8, atol=1e-12 * abs(h).max())
 
 
-def test_modal_and_direct_agree_installed_proportional() -> None:
+def test_modal_and_direct_agree_installed_proportional(installed) -> None:
     """Installed case with the dashpots off and Rayleigh damping: both methods apply."""
-    case = load_case(CASES / "i4_installed.yaml")
-    model = build_model(case.crankshaft, case.supports, case.mesh, case.points)
-    mats = assemble(model)
+    model, mats = installed
     modes = solve_modes(model, ModalSettings(None, 4000.0), free=False)
     damping = replace(RAYLEIGH, discrete=False)
     inp, out = _dofs(model, ["P1"], "y"), _dofs(model, ["J1", "J3", "P4"], "yz")

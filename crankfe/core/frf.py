@@ -4,8 +4,8 @@ Receptance H(ω) = X/F [m/N] (or rad/N, m/(N m) …) between chosen DOF, from
 
     [K (1 + iη) + iω (C + αM + βK) − ω² M] x = f            (direct, paper Eq. 12)
 
-solved per frequency for the excitation columns only (one sparse complex LU per
-frequency, never an inverse), or by modal superposition
+solved exactly for the excitation columns only (in all n undamped modes, where
+only the dashpots couple — :func:`frf_direct`), or by modal superposition
 
     H_oi(ω) = Σ_r φ_or φ_ir / (ω_r² − ω² + i(2 ζ_r ω_r ω + η ω_r²)) + R_oi
 
@@ -114,11 +114,63 @@ def frf_direct(
     outputs: np.ndarray,
     damping: Damping,
 ) -> FRFResult:
-    """Exact FRF by a sparse complex solve per frequency (non-proportional damping).
+    """Exact FRF of Z(ω) = K (1 + iη) + iω (C + αM + βK) − ω² M (non-proportional damping).
 
     Modal damping ratios have no matrix form here and are ignored (use Rayleigh or
-    a loss factor, or the modal method).
+    a loss factor, or the modal method).  Solved with *all* n undamped modes (one dense
+    eigh; Φᵀ M Φ = I, Φᵀ K Φ = Λ), in which every term but the dashpots is diagonal,
+    D(ω) = (1 + iη) Λ + iω (α + βΛ) − ω².  The dashpots act on a few DOF s only,
+    Φᵀ C Φ = U C_ss Uᵀ with U = Φ_sᵀ, so by the Woodbury identity
+
+        H_oi = Φ_o D⁻¹ Φ_iᵀ − Φ_o D⁻¹ U (1 + iω C_ss G)⁻¹ iω C_ss Uᵀ D⁻¹ Φ_iᵀ,
+        G = Uᵀ D⁻¹ U,
+
+    a p × p solve per frequency: the same numbers as a sparse LU per frequency (to
+    roundoff), some ten times faster.  Falls back to the LU per frequency when M is
+    singular.
     """
+    from scipy.linalg import LinAlgError, eigh
+
+    inputs, outputs = np.atleast_1d(inputs), np.atleast_1d(outputs)
+    # M ψ = μ (K − σM) ψ with σ = −(2π f_max)²: K − σM is positive definite and every
+    # mode in the band has |δλ/λ| ≲ ε (1 + λ/|σ|) ≤ 2ε (roundoff of the largest μ)
+    sigma = -((2.0 * np.pi * max(float(np.max(frequencies, initial=1.0)), 1.0)) ** 2)
+    try:
+        mu, psi = eigh(mats.M.toarray(), (mats.K - sigma * mats.M).toarray(), check_finite=False)
+    except LinAlgError:
+        return _frf_direct_lu(model, mats, frequencies, inputs, outputs, damping)
+    lam, phi = sigma + 1.0 / mu, psi / np.sqrt(mu)
+    a, b = damping.rayleigh if damping.rayleigh is not None else (0.0, 0.0)
+    C = mats.C.tocsc() if damping.discrete else sp.csc_matrix(mats.K.shape)
+    s = np.flatnonzero(np.diff(C.indptr) > 0)
+    Css, U = C[s][:, s].toarray(), phi[s].T
+    UU = (U[:, :, None] * U[:, None, :]).reshape(U.shape[0], -1)  # rows u_r u_rᵀ
+    po, pi = phi[outputs], phi[inputs]
+    H = np.empty((frequencies.size, outputs.size, inputs.size), dtype=complex)
+    for k in range(0, frequencies.size, 64):
+        w = 2.0 * np.pi * frequencies[k : k + 64]
+        D = (1 + 1j * damping.loss_factor) * lam + 1j * w[:, None] * (a + b * lam) - (w**2)[:, None]
+        Dpi = pi.T[None] / D[:, :, None]  # (f, n, i)
+        h = po @ Dpi
+        if s.size:
+            G = (1.0 / D @ UU).reshape(-1, s.size, s.size)
+            iwC = 1j * w[:, None, None] * Css
+            A = np.eye(s.size) + iwC @ G
+            left = po @ (U[None] / D[:, :, None])  # (f, o, p)
+            h -= left @ np.linalg.solve(A, iwC @ (U.T @ Dpi))
+        H[k : k + 64] = h
+    return FRFResult(frequencies, H, _labels(model, outputs), _labels(model, inputs), "direct")
+
+
+def _frf_direct_lu(
+    model: FEModel,
+    mats: SystemMatrices,
+    frequencies: np.ndarray,
+    inputs: np.ndarray,
+    outputs: np.ndarray,
+    damping: Damping,
+) -> FRFResult:
+    """The same FRF by a sparse complex LU per frequency (never an inverse)."""
     from scipy.sparse.linalg import splu
 
     inputs, outputs = np.atleast_1d(inputs), np.atleast_1d(outputs)
