@@ -108,13 +108,14 @@ class Blocks:
 
 
 def _factor_free(
-    holder: list[sp.spmatrix], nm: int, coords: np.ndarray
+    holder: list[sp.spmatrix], nm: int, coords: np.ndarray, nodes: list
 ) -> tuple[CholeskyFactor, Blocks]:
     """Factor of K_ff and (K_fb, K_bb) of the lower triangle of K in ``holder``, which is
     emptied, so K can be let go before the numeric phase (the caller keeps no other
-    reference)."""
+    reference).  ``nodes`` carries the nested-dissection node tree from half to half."""
     blocks = Blocks.split(holder.pop(), nm, lower=True)
-    perm, tree = ordering(blocks.ff, coords)
+    perm, tree, node_tree = ordering(blocks.ff, coords, nodes=nodes[0] if nodes else None)
+    nodes[:] = [node_tree]  # the other symmetry half has the same nodes and couplings
     lower = permuted_lower(blocks.ff, perm)
     blocks = Blocks(sp.csr_matrix((0, 0)), blocks.fb, blocks.bb)
     return factorize(lower, perm, tree), blocks
@@ -152,12 +153,12 @@ def reduce_mirrored(
     weights = element_weights(X, conn)
     ones = np.ones_like(scale)
     Kc, Mc = np.zeros((nm, nm)), np.zeros((nm, nm))
-    lams, couplings = [], []
+    lams, couplings, nodes = [], [], []
     for half in mirror_halves(X, G, free, parity):
         nh = half.masters.size
         Mb = Blocks.split(assemble_half(conn, weights, (M_u, inverse, scale), half.T), nh)
         stiffness = [assemble_half(conn, weights, (K_u, inverse, ones), half.T, lower=True)]
-        factor, Kb = _factor_free(stiffness, nh, half.coords)
+        factor, Kb = _factor_free(stiffness, nh, half.coords, nodes)
         r = reduce_half(factor, Kb, Mb, n_modes)
         del factor, Kb, Mb
         ix = np.ix_(half.masters, half.masters)

@@ -94,30 +94,36 @@ def nested_dissection(
     return tree
 
 
+NodeTree = list[tuple[np.ndarray, tuple[int, ...]]]
+
+
 def _dof_tree(
-    A: sp.csr_matrix, coords: np.ndarray, leaf: int
-) -> tuple[np.ndarray, list[tuple[int, int, tuple[int, ...]]]]:
+    A: sp.csr_matrix, coords: np.ndarray, leaf: int, nodes: NodeTree | None
+) -> tuple[np.ndarray, list[tuple[int, int, tuple[int, ...]]], NodeTree]:
     """Nested dissection on the mesh nodes (DOF at one position form a node), expanded to
-    DOF: the new order (perm[new] = old) and [(pivot start, stop, children)]."""
+    DOF: the new order (perm[new] = old), [(pivot start, stop, children)] and the node
+    tree, which a matrix on the same nodes (another symmetry half) can reuse."""
     _, node, counts = np.unique(
         np.round(coords, 12), axis=0, return_inverse=True, return_counts=True
     )
     node = node.ravel()
-    rows = np.repeat(node.astype(np.int32), np.diff(A.indptr))
-    ones = np.ones(rows.size, dtype=np.int8)
-    pattern = sp.csr_matrix((ones, (rows, node[A.indices])), shape=(counts.size,) * 2)
-    pattern = (pattern + pattern.T).tocsr()  # A may be given by one triangle
-    del rows, ones
-    centres = np.zeros((counts.size, 3))
-    centres[node] = coords
+    if nodes is None:
+        rows = np.repeat(node.astype(np.int32), np.diff(A.indptr))
+        ones = np.ones(rows.size, dtype=np.int8)
+        pattern = sp.csr_matrix((ones, (rows, node[A.indices])), shape=(counts.size,) * 2)
+        pattern = (pattern + pattern.T).tocsr()  # A may be given by one triangle
+        del rows, ones
+        centres = np.zeros((counts.size, 3))
+        centres[node] = coords
+        nodes = nested_dissection(pattern, centres, max(1, leaf // 3))
     dofs = np.split(np.argsort(node, kind="stable"), np.cumsum(counts)[:-1])
     perm, tree, count = [], [], 0
-    for nodes, kids in nested_dissection(pattern, centres, max(1, leaf // 3)):
-        block = np.concatenate([dofs[k] for k in nodes]) if nodes.size else nodes
+    for members, kids in nodes:
+        block = np.concatenate([dofs[k] for k in members]) if members.size else members
         perm.append(block)
         tree.append((count, count + block.size, kids))
         count += block.size
-    return np.concatenate(perm), tree
+    return np.concatenate(perm), tree, nodes
 
 
 def _symbolic(lower: sp.csc_matrix, tree: list[tuple[int, int, tuple[int, ...]]]) -> list[_Front]:
@@ -191,9 +197,24 @@ def _front_matrix(
     cols = np.repeat(np.arange(f.stop - f.start), np.diff(lower.indptr[f.start : f.stop + 1]))
     F[np.searchsorted(index, lower.indices[a:b]), cols] = lower.data[a:b]
     for c in f.children:
-        pos = np.searchsorted(index, fronts[c].update)
-        F[np.ix_(pos, pos)] += updates.pop(c)
+        _extend_add(F, np.searchsorted(index, fronts[c].update), updates.pop(c))
     return F
+
+
+def _extend_add(F: np.ndarray, pos: np.ndarray, U: np.ndarray) -> None:
+    """F[pos, pos] += U on the lower triangle.  A child's update rows mostly land in a
+    few contiguous runs of the parent front: then block slices (memory-speed copies)
+    replace the gather/scatter of fancy indexing."""
+    cut = np.flatnonzero(np.diff(pos) != 1) + 1
+    starts, ends = np.concatenate([[0], cut]), np.concatenate([cut, [pos.size]])
+    if starts.size**2 * 64 > pos.size**2:
+        F[np.ix_(pos, pos)] += U
+        return
+    for a, (j0, j1) in enumerate(zip(starts, ends)):
+        cj = pos[j0]
+        for i0, i1 in zip(starts[a:], ends[a:]):
+            ci = pos[i0]
+            F[ci : ci + i1 - i0, cj : cj + j1 - j0] += U[i0:i1, j0:j1]
 
 
 def permuted_lower(A: sp.csr_matrix, perm: np.ndarray) -> sp.csc_matrix:
@@ -212,11 +233,12 @@ def permuted_lower(A: sp.csr_matrix, perm: np.ndarray) -> sp.csc_matrix:
 
 
 def ordering(
-    A: sp.spmatrix, coords: np.ndarray, leaf: int = _LEAF
-) -> tuple[np.ndarray, list[tuple[int, int, tuple[int, ...]]]]:
+    A: sp.spmatrix, coords: np.ndarray, leaf: int = _LEAF, nodes: NodeTree | None = None
+) -> tuple[np.ndarray, list[tuple[int, int, tuple[int, ...]]], NodeTree]:
     """Nested-dissection order and elimination tree of A (or its lower triangle), whose
-    DOF sit at ``coords``."""
-    return _dof_tree(sp.csr_matrix(A), coords, leaf)
+    DOF sit at ``coords``, and the node tree behind them.  Given ``nodes`` (from a matrix
+    whose DOF sit at the same set of positions, coupled alike) it is reused."""
+    return _dof_tree(sp.csr_matrix(A), coords, leaf, nodes)
 
 
 def factorize(
@@ -247,5 +269,5 @@ def factorize(
 
 def cholesky(A: sp.spmatrix, coords: np.ndarray, leaf: int = _LEAF) -> CholeskyFactor:
     """Multifrontal Cholesky of the SPD matrix A (n, n) whose DOF sit at ``coords`` (n, 3)."""
-    perm, tree = ordering(A, coords, leaf)
+    perm, tree, _ = ordering(A, coords, leaf)
     return factorize(permuted_lower(A, perm), perm, tree)
