@@ -25,6 +25,7 @@ import scipy.sparse as sp
 from .assembly import SystemMatrices
 from .modal import ModalResult
 from .model import DOF_NAMES, FEModel
+from .progress import stage
 
 __all__ = ["Damping", "FRFResult", "dof_index", "dof_label", "frf_direct", "frf_modal"]
 
@@ -127,10 +128,12 @@ def frf_direct(
     F = np.zeros((K.shape[0], inputs.size), dtype=complex)
     F[inputs, np.arange(inputs.size)] = 1.0
     H = np.empty((frequencies.size, outputs.size, inputs.size), dtype=complex)
-    for k, f in enumerate(frequencies):
-        w = 2.0 * np.pi * f
-        Z = (K - w * w * mats.M + 1j * w * C).tocsc()
-        H[k] = splu(Z).solve(F)[outputs]
+    with stage("FRF", total=frequencies.size, detail="direct") as s:
+        for k, f in enumerate(frequencies):
+            w = 2.0 * np.pi * f
+            Z = (K - w * w * mats.M + 1j * w * C).tocsc()
+            H[k] = splu(Z).solve(F)[outputs]
+            s.advance()
     return FRFResult(frequencies, H, _labels(model, outputs), _labels(model, inputs), "direct")
 
 
@@ -200,24 +203,28 @@ def frf_modal(
     Discrete dashpots enter as the diagonal of Φᵀ C Φ (the usual proportional
     approximation); use :func:`frf_direct` where they matter.
     """
-    inputs, outputs = np.atleast_1d(inputs), np.atleast_1d(outputs)
-    w = 2.0 * np.pi * frequencies
-    wr = 2.0 * np.pi * modes.frequencies
-    phi = modes.shapes
-    zeta = damping.ratios(wr)
-    if damping.discrete and mats.C.nnz:
-        cdiag = np.einsum("ij,ij->j", phi, mats.C @ phi)
-        zeta = zeta + cdiag / (2.0 * wr)
-    den = (
-        wr[None, :] ** 2
-        - w[:, None] ** 2
-        + 1j
-        * (2.0 * zeta[None, :] * wr[None, :] * w[:, None] + damping.loss_factor * wr[None, :] ** 2)
-    )
-    H = np.einsum("or,fr,ir->foi", phi[outputs], 1.0 / den, phi[inputs])
-    if modes.rigid_shapes.size:
-        H += _rigid_terms(mats, modes.rigid_shapes, w, inputs, outputs, damping)
-    if residual:
-        H += residual_flexibility(mats, modes, inputs, outputs)[None]
+    with stage("FRF", detail=f"modal, {np.size(frequencies)} frequencies"):
+        inputs, outputs = np.atleast_1d(inputs), np.atleast_1d(outputs)
+        w = 2.0 * np.pi * frequencies
+        wr = 2.0 * np.pi * modes.frequencies
+        phi = modes.shapes
+        zeta = damping.ratios(wr)
+        if damping.discrete and mats.C.nnz:
+            cdiag = np.einsum("ij,ij->j", phi, mats.C @ phi)
+            zeta = zeta + cdiag / (2.0 * wr)
+        den = (
+            wr[None, :] ** 2
+            - w[:, None] ** 2
+            + 1j
+            * (
+                2.0 * zeta[None, :] * wr[None, :] * w[:, None]
+                + damping.loss_factor * wr[None, :] ** 2
+            )
+        )
+        H = np.einsum("or,fr,ir->foi", phi[outputs], 1.0 / den, phi[inputs])
+        if modes.rigid_shapes.size:
+            H += _rigid_terms(mats, modes.rigid_shapes, w, inputs, outputs, damping)
+        if residual:
+            H += residual_flexibility(mats, modes, inputs, outputs)[None]
     labels = (_labels(model, outputs), _labels(model, inputs))
     return FRFResult(frequencies, H, *labels, "modal")

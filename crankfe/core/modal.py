@@ -12,6 +12,7 @@ import scipy.sparse as sp
 
 from .massprops import MassProperties
 from .model import FEModel
+from .progress import stage
 
 __all__ = ["AnalysisError", "ModalResult", "ModalSettings", "solve_modes"]
 
@@ -192,10 +193,11 @@ def solve_modes(model: FEModel, settings: ModalSettings, free: bool) -> ModalRes
     from .assembly import assemble, rigid_body_vectors
     from .massprops import model_mass_properties
 
-    mats = assemble(model)
-    K, M = mats.K, mats.M
-    n_rigid = model.expected_rigid_modes
-    lam, vec = _solve_enough(K, M, settings, n_rigid)
+    with stage("modes", detail=f"{model.n_dof} DOF"):
+        mats = assemble(model)
+        K, M = mats.K, mats.M
+        n_rigid = model.expected_rigid_modes
+        lam, vec = _solve_enough(K, M, settings, n_rigid)
     f = np.sign(lam) * np.sqrt(np.abs(lam)) / (2.0 * np.pi)
     rigid = np.abs(f) < settings.rigid_tol
     if int(rigid.sum()) != n_rigid or not np.all(rigid[:n_rigid]):

@@ -13,8 +13,9 @@ generalised nodes; where a beam continues, the section is rigid.
 from __future__ import annotations
 
 import itertools
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -27,6 +28,7 @@ from .geometry import (
 )
 from .interface import SUPPORTED_DEGREES, interface_transform, n_extra
 from .model import PointMass, Superelement
+from .progress import stage
 from .segment import CylinderSpec, condensed_cylinder
 from .store import condensed
 from .supports import MeshControl
@@ -113,6 +115,9 @@ def reach_stations(crank: Crankshaft, mesh: MeshControl) -> list[tuple[list[floa
     return out
 
 
+_Matrices = tuple[np.ndarray, np.ndarray]  # (K, M) of a condensed part
+
+
 @dataclass(frozen=True)
 class _Part:
     """A condensed 3D part: DOF = 6 per physical node, then n_ψ per section, then
@@ -135,19 +140,27 @@ def web_size(mesh: MeshControl, thickness: float) -> float:
     return thickness / 3.0 if mesh.web_element_size is None else mesh.web_element_size
 
 
-def _web_part(
-    b: _Builder, k: int, wp: WebPlacement, stubs: tuple[float, float], mesh: MeshControl
-) -> _Part:
-    """Web k on nodes A and B on the beam lines and a new observation node W."""
-    crank, m = b.crank, b.crank.material
+def _web_spec(
+    crank: Crankshaft, wp: WebPlacement, stubs: tuple[float, float], mesh: MeshControl
+) -> WebSpec:
+    """The 3D model of the web at ``wp`` with journal and pin stubs of lengths ``stubs``."""
+    m = crank.material
     lj, lp = stubs
-    spec = WebSpec(
+    return WebSpec(
         wp.web.thickness, wp.web.width, -wp.web.counterweight_extent,
         crank.crank_radius + wp.web.pin_extent, crank.crank_radius, wp.journal.radius,
         wp.pin.radius, lj, lp, web_size(mesh, wp.web.thickness), m.E, m.nu, m.rho,
         n_modes=mesh.web_modes, interface_degree=mesh.interface_degree,
     )  # fmt: skip
-    K, M = condensed(spec, condensed_web)
+
+
+def _web_part(
+    b: _Builder, k: int, wp: WebPlacement, stubs: tuple[float, float], spec: WebSpec,
+    KM: _Matrices,
+) -> _Part:  # fmt: skip
+    """Web k on nodes A and B on the beam lines and a new observation node W."""
+    K, M = KM
+    lj, lp = stubs
     sense = _towards_pin(wp)
     Q = local_frame(wp.angle, sense)
     na = b.axis_node(wp.journal_face_x - sense * lj)
@@ -183,16 +196,51 @@ def _segment_spans(
     return out
 
 
-def _segment_part(b: _Builder, n: int, span: _Span, mesh: MeshControl) -> _Part:
-    _k, throw, x0, x1, radius, t = span
-    m = b.crank.material
-    spec = CylinderSpec(radius, x1 - x0, web_size(mesh, t), m.E, m.nu, m.rho,
+def _cylinder_spec(crank: Crankshaft, span: _Span, mesh: MeshControl) -> CylinderSpec:
+    _k, _throw, x0, x1, radius, t = span
+    m = crank.material
+    return CylinderSpec(radius, x1 - x0, web_size(mesh, t), m.E, m.nu, m.rho,
                         mesh.interface_degree)  # fmt: skip
-    K, M = condensed(spec, condensed_cylinder)
+
+
+def _segment_part(b: _Builder, n: int, span: _Span, mesh: MeshControl, KM: _Matrices) -> _Part:
+    _k, throw, x0, x1, _radius, _t = span
+    K, M = KM
     node = b.axis_node if throw < 0 else (lambda x: b.pin_node(throw, x))
     n0, n1 = node(x0), node(x1)
     eye = np.eye(n_extra(mesh.interface_degree))
     return _Part(f"segment{n + 1}", K, M, (n0, n1), np.eye(12), ((n0, eye), (n1, eye)), 0)
+
+
+def _names(names: list[str]) -> str:
+    """``web1, web3`` or, for more than three, ``web1 … web8, 8 parts``."""
+    if len(names) <= 3:
+        return ", ".join(names)
+    return f"{names[0]} … {names[-1]}, {len(names)} parts"
+
+
+def _condense_all(
+    webs: list[WebSpec], segments: list[CylinderSpec]
+) -> dict[WebSpec | CylinderSpec, _Matrices]:
+    """(K, M) of every distinct web and segment, each condensed once (equal dimensions
+    share one condensation), reported as the stage "condensing", ``web k of n (the
+    parts that use it)``.  One that a cache holds (this process's, or ``--web-cache``)
+    is reported too and passes at once: whether it is held is not known beforehand."""
+    out: dict[WebSpec | CylinderSpec, _Matrices] = {}
+    jobs: list[tuple[str, WebSpec | CylinderSpec, Callable[[Any], _Matrices]]] = []
+    for kind, specs, condense in (("web", webs, condensed_web),
+                                  ("segment", segments, condensed_cylinder)):  # fmt: skip
+        users: dict[WebSpec | CylinderSpec, list[str]] = {}
+        for n, spec in enumerate(specs):
+            users.setdefault(spec, []).append(f"{kind}{n + 1}")
+        jobs += [(f"{kind} {k + 1} of {len(users)} ({_names(names)})", spec, condense)
+                 for k, (spec, names) in enumerate(users.items())]  # fmt: skip
+    with stage("condensing", total=len(jobs)) as s:
+        for detail, spec, condense in jobs:
+            s.note(detail)
+            out[spec] = condensed(spec, condense)
+            s.advance()
+    return out
 
 
 def _deformable_sections(b: _Builder, parts: list[_Part]) -> set[int]:
@@ -250,12 +298,16 @@ def add_solid_parts(b: _Builder, mesh: MeshControl) -> None:
         raise GeometryError("mesh.interface_degree", f"must be one of {SUPPORTED_DEGREES}")
     wps = web_placements(crank)
     stations = reach_stations(crank, mesh)
-    parts = [
-        _web_part(b, k, wp, (js[0], ps[0]), mesh)
-        for k, (wp, (js, ps)) in enumerate(zip(wps, stations))
-    ]
+    stubs = [(js[0], ps[0]) for js, ps in stations]
+    webs = [_web_spec(crank, wp, st, mesh) for wp, st in zip(wps, stubs)]
     spans = _segment_spans(crank, stations)
-    parts += [_segment_part(b, n, s, mesh) for n, s in enumerate(spans)]
+    cylinders = [_cylinder_spec(crank, s, mesh) for s in spans]
+    km = _condense_all(webs, cylinders)
+    parts = [
+        _web_part(b, k, wp, st, spec, km[spec])
+        for k, (wp, st, spec) in enumerate(zip(wps, stubs, webs))
+    ]
+    parts += [_segment_part(b, n, s, mesh, km[c]) for n, (s, c) in enumerate(zip(spans, cylinders))]
     deformable = _deformable_sections(b, parts)
     shapes: dict[int, list[int]] = {}
     for part in parts:
