@@ -16,6 +16,7 @@ from crankfe.core.assembly import SystemMatrices, assemble
 from crankfe.core.frf import Damping
 from crankfe.core.modal import ModalResult, ModalSettings, solve_modes
 from crankfe.core.model import FEModel
+from crankfe.core.progress import stage
 
 from .loads import CrankInfo, ForceSpectrum, LoadSet, RandomSpectrum, force_spectrum
 from .response import QUANTITIES, JournalResponse, journal_response
@@ -95,9 +96,15 @@ def run_firing(
         modes = response_modes(model, loads, case.free)
     journals = journal_names(model)
     info = crank_info(case)
-    forces = tuple(force_spectrum(lc, loads, info) for lc in loads.cases)
-    responses = tuple(
-        journal_response(model, mats, modes, f, case.damping, journals, QUANTITIES) for f in forces
-    )
+    forces: list[ForceSpectrum] = []
+    responses: list[JournalResponse] = []
+    with stage("load case", total=len(loads.cases)) as s:
+        for lc in loads.cases:
+            s.note(lc.name)
+            forces.append(force_spectrum(lc, loads, info))
+            responses.append(
+                journal_response(model, mats, modes, forces[-1], case.damping, journals, QUANTITIES)
+            )
+            s.advance()
     method = "direct" if modes is None else "modal"
-    return FiringStudy(loads, forces, responses, journals, method, case.damping)
+    return FiringStudy(loads, tuple(forces), tuple(responses), journals, method, case.damping)

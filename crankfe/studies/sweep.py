@@ -33,6 +33,7 @@ from crankfe.core.assembly import assemble
 from crankfe.core.geometry import AddedCounterweight, Crankshaft, GeometryError
 from crankfe.core.massprops import geometry_mass_properties
 from crankfe.core.modal import ModalResult
+from crankfe.core.progress import stage
 
 from .loads import ForceSpectrum, force_spectrum
 from .pipeline import band_limit, crank_info
@@ -396,15 +397,21 @@ def run_sweep(
     on_result: Callable[[VariantResult], None] | None = None,
 ) -> SweepResult:
     """Evaluate the variants the store does not hold yet (same definition, finished ok),
-    writing each result to the store as it arrives; returns all rows in plan order."""
+    writing each result to the store as it arrives; returns all rows in plan order.
+
+    Progress: the stage "variants", done of all in the plan (those finished before
+    count as done), advanced here as each result arrives, from whichever process."""
     done = store.finished()
     todo = [v for v in plan.variants
             if not (v.name in done and done[v.name].key == v.key and done[v.name].ok)]  # fmt: skip
     context(plan)  # the base case: errors surface here, and forked workers inherit it
     stream = _dask(plan, todo, scheduler) if scheduler else _local(plan, todo, workers)
-    for r in stream:
-        store.write(r)
-        if on_result is not None:
-            on_result(r)
+    n = len(plan.variants)
+    with stage("variants", total=n, done=n - len(todo)) as s:
+        for r in stream:
+            store.write(r)
+            s.advance(detail=f"last {r.name}" + ("" if r.ok else " (failed)"))
+            if on_result is not None:
+                on_result(r)
     final = store.finished()
     return result_of(plan, tuple(final[v.name] for v in plan.variants if v.name in final))

@@ -23,6 +23,7 @@ from scipy.optimize import least_squares
 
 from crankfe.core.build import build_model
 from crankfe.core.modal import ModalSettings, solve_modes
+from crankfe.core.progress import Stage, stage
 from crankfe.io.case import Case, CaseError, load_case
 from crankfe.io.testdata import TestData
 from crankfe.io.units import UnitError, parse_quantity
@@ -117,11 +118,12 @@ def frequencies_of(case: Case, n_modes: int) -> tuple[np.ndarray, tuple[str, ...
     return res.frequencies, res.families
 
 
-def _evaluator(case: Case, params: tuple[Parameter, ...], test: TestData, tmp: Path):
+def _evaluator(case: Case, params: tuple[Parameter, ...], test: TestData, tmp: Path, s: Stage):
     count = [0]
 
     def pairs(x: np.ndarray) -> list[Pair]:
         count[0] += 1
+        s.note(f"model evaluation {count[0]}")
         path = tmp / case.path.name
         path.write_text(case_with(case, params, x * np.array([p.p0 for p in params])), "utf-8")
         f, fam = frequencies_of(load_case(path), 2 * test.n_modes)
@@ -151,8 +153,8 @@ def run_update(
     x0 = np.ones(len(params))
     lo = np.array([p.lower / p.p0 for p in params])
     hi = np.array([p.upper / p.p0 for p in params])
-    with tempfile.TemporaryDirectory() as td:
-        pairs, count = _evaluator(case, params, test, Path(td))
+    with tempfile.TemporaryDirectory() as td, stage("updating") as s:
+        pairs, count = _evaluator(case, params, test, Path(td), s)
 
         def resid(x: np.ndarray) -> np.ndarray:
             r = np.array([p.error_pct / 100.0 for p in pairs(x)])
