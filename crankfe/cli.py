@@ -53,6 +53,7 @@ def _version(value: bool) -> None:
 
 @app.callback()
 def _root(
+    ctx: typer.Context,
     version: Annotated[
         bool,
         typer.Option("--version", callback=_version, is_eager=True, help="Print the version."),
@@ -65,8 +66,21 @@ def _root(
             help="Directory that keeps condensed webs and segments between runs (off by default).",
         ),
     ] = None,
+    quiet: Annotated[
+        bool,
+        typer.Option(
+            "--quiet",
+            "-q",
+            envvar="CRANKFE_QUIET",
+            help="No progress display (shown on stderr only when it is a terminal).",
+        ),
+    ] = False,
 ) -> None:
     """Crankshaft vibration by 3D Timoshenko beam finite elements: modal analysis."""
+    from crankfe.cli_progress import terminal_progress, wanted
+
+    if wanted(quiet):
+        ctx.with_resource(terminal_progress())
     if web_cache is not None:
         from crankfe.core.store import use_store
         from crankfe.io.webcache import DirectoryWebStore
@@ -86,12 +100,16 @@ def _console() -> Console:
 
 
 def _load(path: Path) -> Case:
-    from crankfe.io.case import CaseError, load_case
+    from crankfe.core.progress import stage
 
-    try:
-        return load_case(path)
-    except CaseError as exc:
-        _fail(str(exc), EXIT_INPUT)
+    with stage("reading", detail=path.name):  # most of it: importing pydantic, numpy
+        from crankfe.io.case import CaseError, load_case
+
+        try:
+            return load_case(path)
+        except CaseError as exc:
+            error = str(exc)
+    _fail(error, EXIT_INPUT)
 
 
 def _build(case: Case) -> FEModel:

@@ -91,10 +91,16 @@ def _have_matplotlib() -> bool:
 def _plots(study, out: Path, stem: str) -> list[Path]:  # type: ignore[no-untyped-def]
     if not _have_matplotlib():
         return []
-    from crankfe.plots_firing import plot_comparison, plot_journal_rms
+    from crankfe.core.progress import stage
 
-    return [plot_comparison(study, out / f"{stem}_fig7_load_cases.png"),
-            plot_journal_rms(study, out / f"{stem}_fig8_journal_rms.png")]  # fmt: skip
+    with stage("plots", total=2) as s:
+        from crankfe.plots_firing import plot_comparison, plot_journal_rms
+
+        written = [plot_comparison(study, out / f"{stem}_fig7_load_cases.png")]
+        s.advance()
+        written.append(plot_journal_rms(study, out / f"{stem}_fig8_journal_rms.png"))
+        s.advance()
+    return written
 
 
 @app.command()
@@ -156,31 +162,21 @@ def sweep(
     store = SweepStore(out / f"{sweep_file.stem}.h5", {"sweep_file": str(sweep_file),
                        "base_case": str(plan.base_case), "target": plan.target,
                        "load_case": plan.load_case})  # fmt: skip
-    result = _run_with_progress(plan, store, workers, scheduler)
+    result = _run(plan, store, workers, scheduler)
     _report_sweep(result, out, sweep_file.stem, plots)
     if not any(r.ok for r in result.rows):
         raise typer.Exit(EXIT_ANALYSIS)
 
 
-def _run_with_progress(plan, store, workers: int, scheduler: str | None):  # type: ignore[no-untyped-def]
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
-
+def _run(plan, store, workers: int, scheduler: str | None):  # type: ignore[no-untyped-def]
+    """Run the sweep; a failed variant is reported (stdout) as it arrives."""
     from crankfe.studies.sweep import run_sweep
 
-    con = _console()
-    with Progress("[progress.description]{task.description}", BarColumn(), MofNCompleteColumn(),
-                  TimeElapsedColumn(), console=con, transient=True) as bar:  # fmt: skip
-        done = store.finished()
-        task = bar.add_task("variants", total=len(plan.variants))
-        kept = [v for v in plan.variants if v.name in done and done[v.name].key == v.key]
-        bar.update(task, completed=sum(1 for v in kept if done[v.name].ok))
+    def tell(r) -> None:  # type: ignore[no-untyped-def]
+        if not r.ok:
+            _console().print(f"variant {r.name} failed: {r.error}", soft_wrap=True)
 
-        def tick(r) -> None:  # type: ignore[no-untyped-def]
-            bar.advance(task)
-            if not r.ok:
-                con.print(f"variant {r.name} failed: {r.error}", soft_wrap=True)
-
-        return run_sweep(plan, store, workers, scheduler, tick)
+    return run_sweep(plan, store, workers, scheduler, tell)
 
 
 def _report_sweep(result, out: Path, stem: str, plots: bool) -> None:  # type: ignore[no-untyped-def]
@@ -206,9 +202,13 @@ def _report_sweep(result, out: Path, stem: str, plots: bool) -> None:  # type: i
     md.write_text(sweep_markdown(result), encoding="utf-8")
     con.print(f"wrote {out / (stem + '.h5')}\nwrote {md}", soft_wrap=True)
     if plots and best is not None and _have_matplotlib():
-        from crankfe.plots_firing import plot_sweep
+        from crankfe.core.progress import stage
 
-        con.print(f"wrote {plot_sweep(result, out / f'{stem}_fig10_variants.png')}")
+        with stage("plots"):
+            from crankfe.plots_firing import plot_sweep
+
+            png = plot_sweep(result, out / f"{stem}_fig10_variants.png")
+        con.print(f"wrote {png}")
 
 
 def _sweep_rows(result):  # type: ignore[no-untyped-def]

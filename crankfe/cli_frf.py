@@ -116,9 +116,12 @@ def _shapes_at(study: object):  # type: ignore[no-untyped-def]
 
 
 def _draw_result(h5: Path, out: Path) -> list[Path]:
-    from crankfe.studies.drawing import draw_result
+    from crankfe.core.progress import stage
 
-    return draw_result(h5, out)
+    with stage("plots"):
+        from crankfe.studies.drawing import draw_result
+
+        return draw_result(h5, out)
 
 
 @app.command()

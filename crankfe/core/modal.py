@@ -193,7 +193,7 @@ def solve_modes(model: FEModel, settings: ModalSettings, free: bool) -> ModalRes
     from .assembly import assemble, rigid_body_vectors
     from .massprops import model_mass_properties
 
-    with stage("modes", detail=f"{model.n_dof} DOF"):
+    with stage("modes", detail=f"({model.n_dof} DOF)"):
         mats = assemble(model)
         K, M = mats.K, mats.M
         n_rigid = model.expected_rigid_modes
