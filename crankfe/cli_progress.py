@@ -85,6 +85,7 @@ class RichReporter:
 
     def __init__(self) -> None:
         self._progress: Progress | None = None
+        self._off = False  # stderr turned out to be no interactive terminal (TERM=dumb …)
         self._tasks: dict[int, TaskID] = {}
         self._lock = threading.Lock()
 
@@ -94,8 +95,11 @@ class RichReporter:
 
     def begin(self, stage: Stage) -> None:
         with self._lock:
-            if self._progress is None:
+            if self._progress is None and not self._off:
                 self._progress = _make_progress()
+                self._off = not self._progress.console.is_interactive
+            if self._off or self._progress is None:
+                return
             self._tasks[id(stage)] = self._progress.add_task(
                 self._description(stage), total=stage.total, completed=stage.done,
                 done0=stage.done,
@@ -120,9 +124,9 @@ class RichReporter:
     def close(self) -> None:
         """Stop the display (stages left open by an interrupt are dropped)."""
         with self._lock:
-            self._tasks.clear()
-            if self._progress is not None:
+            if self._tasks and self._progress is not None:
                 self._progress.stop()
+            self._tasks.clear()
 
 
 @contextmanager
