@@ -143,17 +143,23 @@ def sweep(
     Resumable: OUT/<sweep>.h5 holds every finished variant; a rerun skips them.
     """
     _single_thread_blas()
-    from crankfe.io.case import CaseError
-    from crankfe.io.results_firing import SweepStore
-    from crankfe.studies.sweep import context, load_plan
+    from crankfe.core.progress import stage
 
-    try:
-        plan = load_plan(sweep_file)
-        context(plan)
-    except CaseError as exc:
-        _fail(str(exc), EXIT_INPUT)
-    except (KeyError, ValueError) as exc:
-        _fail(f"{sweep_file}:0: load_case: {exc}", EXIT_INPUT)
+    error: str | None = None
+    with stage("reading", detail=sweep_file.name):  # most of it: importing pydantic, numpy
+        from crankfe.io.case import CaseError
+        from crankfe.io.results_firing import SweepStore
+        from crankfe.studies.sweep import context, load_plan
+
+        try:
+            plan = load_plan(sweep_file)
+            context(plan)
+        except CaseError as exc:
+            error = str(exc)
+        except (KeyError, ValueError) as exc:
+            error = f"{sweep_file}:0: load_case: {exc}"
+    if error is not None:
+        _fail(error, EXIT_INPUT)
     if scheduler:
         try:
             import distributed  # noqa: F401

@@ -175,7 +175,10 @@ def correlate(
         _fail(str(exc), EXIT_INPUT)
     for line in res.notes:
         typer.echo(line)
-    paths = write_correlation(out, case.name, res, plots=not no_plots)
+    from crankfe.core.progress import stage
+
+    with stage("writing", detail="tables" if no_plots else "tables and plots"):
+        paths = write_correlation(out, case.name, res, plots=not no_plots)
     _console().print(res.table_markdown)
     for p in paths:
         _console().print(f"wrote {p}", soft_wrap=True)
