@@ -242,7 +242,7 @@ def test_sweep_counts_variants_done_of_all_in_the_parent(
     assert ev[0] == ("begin", 1, 4, "") and ev[-1][:3] == ("end", 4, 4)
     updates = [(d, x) for e, d, _t, x in ev if e == "update"]
     assert [d for d, _ in updates] == [2, 3, 4]
-    assert sorted(x for _, x in updates) == ["last b", "last c (failed)", "last d"]
+    assert sorted(x for _, x in updates) == ["(last: b)", "(last: c, failed)", "(last: d)"]
 
 
 # --- the command line --------------------------------------------------------------------

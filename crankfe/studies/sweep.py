@@ -410,7 +410,7 @@ def run_sweep(
     with stage("variants", total=n, done=n - len(todo)) as s:
         for r in stream:
             store.write(r)
-            s.advance(detail=f"last {r.name}" + ("" if r.ok else " (failed)"))
+            s.advance(detail=f"(last: {r.name}{'' if r.ok else ', failed'})")
             if on_result is not None:
                 on_result(r)
     final = store.finished()
