@@ -63,6 +63,7 @@ def _version(value: bool) -> None:
 
 @app.callback()
 def _root(
+    ctx: typer.Context,
     version: Annotated[
         bool,
         typer.Option("--version", callback=_version, is_eager=True, help="Print the version."),
@@ -84,9 +85,22 @@ def _root(
         Path | None,
         typer.Option("--web-cache", help="Deprecated alias of --cache-dir.", hidden=True),
     ] = None,
+    quiet: Annotated[
+        bool,
+        typer.Option(
+            "--quiet",
+            "-q",
+            envvar="CRANKFE_QUIET",
+            help="No progress display (shown on stderr only when it is a terminal).",
+        ),
+    ] = False,
 ) -> None:
     """Crankshaft vibration by 3D Timoshenko beam finite elements: modal analysis."""
+    from crankfe.cli_progress import terminal_progress, wanted
     from crankfe.io.webcache import setup_cache
+
+    if wanted(quiet):
+        ctx.with_resource(terminal_progress())
 
     setup_cache(cache_dir, web_cache, no_cache)
 
@@ -103,12 +117,16 @@ def _console() -> Console:
 
 
 def _load(path: Path) -> Case:
-    from crankfe.io.case import CaseError, load_case
+    from crankfe.core.progress import stage
 
-    try:
-        return load_case(path)
-    except CaseError as exc:
-        _fail(str(exc), EXIT_INPUT)
+    with stage("reading", detail=path.name):  # most of it: importing pydantic, numpy
+        from crankfe.io.case import CaseError, load_case
+
+        try:
+            return load_case(path)
+        except CaseError as exc:
+            error = str(exc)
+    _fail(error, EXIT_INPUT)
 
 
 def _build(case: Case, *, condense: bool = True) -> FEModel:

@@ -116,9 +116,12 @@ def _shapes_at(study: object):  # type: ignore[no-untyped-def]
 
 
 def _draw_result(h5: Path, out: Path) -> list[Path]:
-    from crankfe.studies.drawing import draw_result
+    from crankfe.core.progress import stage
 
-    return draw_result(h5, out)
+    with stage("plots"):
+        from crankfe.studies.drawing import draw_result
+
+        return draw_result(h5, out)
 
 
 @app.command()
@@ -172,7 +175,10 @@ def correlate(
         _fail(str(exc), EXIT_INPUT)
     for line in res.notes:
         typer.echo(line)
-    paths = write_correlation(out, case.name, res, plots=not no_plots)
+    from crankfe.core.progress import stage
+
+    with stage("writing", detail="tables" if no_plots else "tables and plots"):
+        paths = write_correlation(out, case.name, res, plots=not no_plots)
     _console().print(res.table_markdown)
     for p in paths:
         _console().print(f"wrote {p}", soft_wrap=True)

@@ -106,7 +106,6 @@ def test_full_model_mass_properties_equal_the_geometry(built: Built) -> None:
 @pytest.fixture
 def no_condensation(monkeypatch: pytest.MonkeyPatch) -> None:
     """Every way to a condensed (K, M) raises."""
-    import crankfe.core.build as build
     import crankfe.core.placement as placement
     import crankfe.core.segment as segment
     import crankfe.core.store as store
@@ -118,7 +117,7 @@ def no_condensation(monkeypatch: pytest.MonkeyPatch) -> None:
     for module, name in [
         (web, "condensed_web"), (segment, "condensed_cylinder"), (store, "condensed"),
         (placement, "condensed_web"), (placement, "condensed_cylinder"),
-        (placement, "condensed"), (build, "condensed"),
+        (placement, "condensed"),
     ]:  # fmt: skip
         monkeypatch.setattr(module, name, refuse)
 

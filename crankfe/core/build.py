@@ -31,7 +31,6 @@ from .geometry import (
 from .model import FEModel, NamedPoint, PointMass, Section, Spring, Superelement
 from .placement import add_solid_parts, journal_of, layout_only, solid_lengths
 from .sections import round_section
-from .store import condensed
 from .supports import MeasurementPoint, MeshControl, Supports
 
 __all__ = ["build_model", "default_measurement_points"]
@@ -222,7 +221,7 @@ def build_model(
     pts = default_measurement_points(crank) if points is None else points
     b = _Builder(crank)
     _add_beams(b, _required_points(crank, pts), mesh.max_element_length)
-    add_solid_parts(b, mesh, condensed if condense else layout_only)
+    add_solid_parts(b, mesh, None if condense else layout_only)
     _add_masses(b)
     _add_named(b, pts, points is None)
     from .installation import add_supports

@@ -25,6 +25,7 @@ import scipy.sparse as sp
 from .assembly import SystemMatrices
 from .modal import ModalResult
 from .model import DOF_NAMES, FEModel
+from .progress import stage
 
 __all__ = ["Damping", "FRFResult", "dof_index", "dof_label", "frf_direct", "frf_modal"]
 
@@ -140,26 +141,44 @@ def frf_direct(
     except LinAlgError:
         return _frf_direct_lu(model, mats, frequencies, inputs, outputs, damping)
     lam, phi = sigma + 1.0 / mu, psi / np.sqrt(mu)
-    a, b = damping.rayleigh if damping.rayleigh is not None else (0.0, 0.0)
     C = mats.C.tocsc() if damping.discrete else sp.csc_matrix(mats.K.shape)
     s = np.flatnonzero(np.diff(C.indptr) > 0)
-    Css, U = C[s][:, s].toarray(), phi[s].T
-    UU = (U[:, :, None] * U[:, None, :]).reshape(U.shape[0], -1)  # rows u_r u_rᵀ
-    po, pi = phi[outputs], phi[inputs]
+    terms = _SpectralTerms(lam, phi[outputs], phi[inputs], phi[s].T, C[s][:, s].toarray())
     H = np.empty((frequencies.size, outputs.size, inputs.size), dtype=complex)
-    for k in range(0, frequencies.size, 64):
-        w = 2.0 * np.pi * frequencies[k : k + 64]
-        D = (1 + 1j * damping.loss_factor) * lam + 1j * w[:, None] * (a + b * lam) - (w**2)[:, None]
-        Dpi = pi.T[None] / D[:, :, None]  # (f, n, i)
-        h = po @ Dpi
-        if s.size:
-            G = (1.0 / D @ UU).reshape(-1, s.size, s.size)
-            iwC = 1j * w[:, None, None] * Css
-            A = np.eye(s.size) + iwC @ G
-            left = po @ (U[None] / D[:, :, None])  # (f, o, p)
-            h -= left @ np.linalg.solve(A, iwC @ (U.T @ Dpi))
-        H[k : k + 64] = h
+    with stage("FRF", total=frequencies.size, detail="direct") as progress:
+        for k in range(0, frequencies.size, 64):
+            w = 2.0 * np.pi * frequencies[k : k + 64]
+            H[k : k + 64] = terms.receptance(w, damping)
+            progress.advance(w.size)
     return FRFResult(frequencies, H, _labels(model, outputs), _labels(model, inputs), "direct")
+
+
+@dataclass(frozen=True)
+class _SpectralTerms:
+    """The pieces of :func:`frf_direct`: eigenvalues λ (n,), Φ at the outputs and inputs,
+    U = Φ_sᵀ (n, p) at the dashpot DOF s and C_ss (p, p)."""
+
+    lam: np.ndarray
+    po: np.ndarray
+    pi: np.ndarray
+    U: np.ndarray
+    Css: np.ndarray
+
+    def receptance(self, w: np.ndarray, damping: Damping) -> np.ndarray:
+        """H (f, o, i) at circular frequencies w, by the Woodbury identity."""
+        a, b = damping.rayleigh if damping.rayleigh is not None else (0.0, 0.0)
+        lam, U, p = self.lam, self.U, self.U.shape[1]
+        D = (1 + 1j * damping.loss_factor) * lam + 1j * w[:, None] * (a + b * lam)
+        D -= (w**2)[:, None]
+        Dpi = self.pi.T[None] / D[:, :, None]  # (f, n, i)
+        h = self.po @ Dpi
+        if p:
+            UU = (U[:, :, None] * U[:, None, :]).reshape(U.shape[0], -1)  # rows u_r u_rᵀ
+            G = (1.0 / D @ UU).reshape(-1, p, p)
+            iwC = 1j * w[:, None, None] * self.Css
+            left = self.po @ (U[None] / D[:, :, None])  # (f, o, p)
+            h -= left @ np.linalg.solve(np.eye(p) + iwC @ G, iwC @ (U.T @ Dpi))
+        return h
 
 
 def _frf_direct_lu(
@@ -179,10 +198,12 @@ def _frf_direct_lu(
     F = np.zeros((K.shape[0], inputs.size), dtype=complex)
     F[inputs, np.arange(inputs.size)] = 1.0
     H = np.empty((frequencies.size, outputs.size, inputs.size), dtype=complex)
-    for k, f in enumerate(frequencies):
-        w = 2.0 * np.pi * f
-        Z = (K - w * w * mats.M + 1j * w * C).tocsc()
-        H[k] = splu(Z).solve(F)[outputs]
+    with stage("FRF", total=frequencies.size, detail="direct") as s:
+        for k, f in enumerate(frequencies):
+            w = 2.0 * np.pi * f
+            Z = (K - w * w * mats.M + 1j * w * C).tocsc()
+            H[k] = splu(Z).solve(F)[outputs]
+            s.advance()
     return FRFResult(frequencies, H, _labels(model, outputs), _labels(model, inputs), "direct")
 
 
@@ -252,24 +273,28 @@ def frf_modal(
     Discrete dashpots enter as the diagonal of Φᵀ C Φ (the usual proportional
     approximation); use :func:`frf_direct` where they matter.
     """
-    inputs, outputs = np.atleast_1d(inputs), np.atleast_1d(outputs)
-    w = 2.0 * np.pi * frequencies
-    wr = 2.0 * np.pi * modes.frequencies
-    phi = modes.shapes
-    zeta = damping.ratios(wr)
-    if damping.discrete and mats.C.nnz:
-        cdiag = np.einsum("ij,ij->j", phi, mats.C @ phi)
-        zeta = zeta + cdiag / (2.0 * wr)
-    den = (
-        wr[None, :] ** 2
-        - w[:, None] ** 2
-        + 1j
-        * (2.0 * zeta[None, :] * wr[None, :] * w[:, None] + damping.loss_factor * wr[None, :] ** 2)
-    )
-    H = np.einsum("or,fr,ir->foi", phi[outputs], 1.0 / den, phi[inputs])
-    if modes.rigid_shapes.size:
-        H += _rigid_terms(mats, modes.rigid_shapes, w, inputs, outputs, damping)
-    if residual:
-        H += residual_flexibility(mats, modes, inputs, outputs)[None]
+    with stage("FRF", detail=f"modal, {np.size(frequencies)} frequencies"):
+        inputs, outputs = np.atleast_1d(inputs), np.atleast_1d(outputs)
+        w = 2.0 * np.pi * frequencies
+        wr = 2.0 * np.pi * modes.frequencies
+        phi = modes.shapes
+        zeta = damping.ratios(wr)
+        if damping.discrete and mats.C.nnz:
+            cdiag = np.einsum("ij,ij->j", phi, mats.C @ phi)
+            zeta = zeta + cdiag / (2.0 * wr)
+        den = (
+            wr[None, :] ** 2
+            - w[:, None] ** 2
+            + 1j
+            * (
+                2.0 * zeta[None, :] * wr[None, :] * w[:, None]
+                + damping.loss_factor * wr[None, :] ** 2
+            )
+        )
+        H = np.einsum("or,fr,ir->foi", phi[outputs], 1.0 / den, phi[inputs])
+        if modes.rigid_shapes.size:
+            H += _rigid_terms(mats, modes.rigid_shapes, w, inputs, outputs, damping)
+        if residual:
+            H += residual_flexibility(mats, modes, inputs, outputs)[None]
     labels = (_labels(model, outputs), _labels(model, inputs))
     return FRFResult(frequencies, H, *labels, "modal")
