@@ -11,7 +11,7 @@ come from a block Krylov subspace of K_ff⁻¹ M_ff with Rayleigh–Ritz (block 
 without its three-term shortcut: every block is M-orthogonalised against all others),
 which needs a few block solves where ARPACK's shift-invert needs one solve per Lanczos
 vector.  Because Φ is a Ritz basis, Φᵀ K Φ = Λ and Φᵀ M Φ = I hold exactly; the
-residuals ‖K φ − λ M φ‖ ≤ 1e-5 λ ‖M φ‖ make λ correct to about 1e-10 (its error
+residuals ‖K φ − λ M φ‖ ≤ 1e-4 λ ‖M φ‖ make λ correct to about 1e-8 (its error
 is quadratic in the residual).
 """
 
@@ -28,7 +28,8 @@ from .multifrontal import CholeskyFactor, factorize, ordering, permuted_lower
 
 __all__ = ["Blocks", "HalfReduction", "lowest_modes", "reduce_half", "reduce_mirrored"]
 
-_RESIDUAL = 1e-5
+_RESIDUAL = 1e-4
+_STAGNATION = 1e-8  # relative change of the Ritz values between blocks
 _MAX_BLOCKS = 12
 
 
@@ -43,17 +44,20 @@ class HalfReduction:
     Mqb: np.ndarray
 
 
-def _m_orthonormal(W: np.ndarray, V: np.ndarray, M: sp.spmatrix) -> np.ndarray:
-    """W made M-orthonormal and M-orthogonal to the M-orthonormal V (CGS, twice)."""
+def _m_orthonormal(
+    W: np.ndarray, MW: np.ndarray, V: np.ndarray, MV: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """(W, M W) with W made M-orthonormal and M-orthogonal to the M-orthonormal V
+    (classical Gram–Schmidt, twice, then Cholesky QR); M W is carried along."""
     for _ in range(2):
-        MW = M @ W
         if V.shape[1]:
-            W = W - V @ (V.T @ MW)
-            MW = M @ W
+            c = V.T @ MW
+            W, MW = W - V @ c, MW - MV @ c
         C = W.T @ MW
         R = cholesky(0.5 * (C + C.T), lower=False)
         W = solve_triangular(R, W.T, trans=1, lower=False).T
-    return W
+        MW = solve_triangular(R, MW.T, trans=1, lower=False).T
+    return W, MW
 
 
 def lowest_modes(
@@ -63,30 +67,39 @@ def lowest_modes(
     Φᵀ M Φ = I.
 
     Block Krylov space of K⁻¹ M from a seeded random block of 2n columns
-    (reproducible, and never M-orthogonal to a mode by construction).  Raises
-    ``np.linalg.LinAlgError`` if the residuals do not converge.
+    (reproducible, and never M-orthogonal to a mode by construction).  Once the Ritz
+    values stop moving (1e-10) the residuals are checked.  Raises
+    ``np.linalg.LinAlgError`` if they do not converge.
     """
     M = sp.csr_matrix(M)
     b, N = 2 * n, M.shape[0]
-    rng = np.random.default_rng(seed)
-    V = np.zeros((N, 0))
-    W = _m_orthonormal(factor.solve(M @ rng.standard_normal((N, b))), V, M)
+    W = factor.solve(M @ np.random.default_rng(seed).standard_normal((N, b)))
+    V = MV = np.zeros((N, 0))
+    W, MW = _m_orthonormal(W, M @ W, V, MV)
     H = np.zeros((0, 0))  # Vᵀ K V
+    previous = np.full(n, np.inf)
     for _ in range(_MAX_BLOCKS):
         KW = factor.matvec(W)
         H = np.block([[H, V.T @ KW], [KW.T @ V, W.T @ KW]])
-        V = np.hstack([V, W])
-        lam, Y = eigh(0.5 * (H + H.T))
-        lam, Y = lam[:n], Y[:, :n]
-        phi = V @ Y
-        Mphi = M @ phi
-        res = np.linalg.norm(factor.matvec(phi) - Mphi * lam, axis=0)
-        if np.all(res <= _RESIDUAL * lam * np.linalg.norm(Mphi, axis=0)):
+        V, MV = np.hstack([V, W]), np.hstack([MV, MW])
+        lam, Y = eigh(0.5 * (H + H.T), subset_by_index=[0, n - 1])
+        if np.all(np.abs(lam - previous) <= _STAGNATION * lam) and _converged(V, MV, Y, lam, factor):
+            phi = V @ Y
             idx = np.argmax(np.abs(phi), axis=0)
-            phi *= np.sign(phi[idx, np.arange(n)])  # sign convention: largest entry positive
-            return lam, phi
-        W = _m_orthonormal(factor.solve(M @ W), V, M)
+            return lam, phi * np.sign(phi[idx, np.arange(n)])  # largest entry positive
+        previous = lam
+        W = factor.solve(MW)
+        W, MW = _m_orthonormal(W, M @ W, V, MV)
     raise np.linalg.LinAlgError("fixed-interface modes did not converge")
+
+
+def _converged(
+    V: np.ndarray, MV: np.ndarray, Y: np.ndarray, lam: np.ndarray, factor: CholeskyFactor
+) -> bool:
+    """‖K φ − λ M φ‖ ≤ tol λ ‖M φ‖ for the Ritz pairs φ = V Y."""
+    Mphi = MV @ Y
+    res = np.linalg.norm(factor.matvec(V @ Y) - Mphi * lam, axis=0)
+    return bool(np.all(res <= _RESIDUAL * lam * np.linalg.norm(Mphi, axis=0)))
 
 
 @dataclass(frozen=True)

@@ -90,17 +90,19 @@ def element_weights(X: np.ndarray, conn: np.ndarray) -> np.ndarray:
     return w
 
 
-def _coo(dofs: np.ndarray, blocks: np.ndarray, n: int, lower: bool) -> sp.csc_matrix:
-    """Σ_e of (81, 81) blocks at DOF rows/cols dofs (n_e, 81), in CSC (its lower
-    triangle alone if ``lower``)."""
+def _triplets(
+    dofs: np.ndarray, blocks: np.ndarray, lower: bool
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(rows, cols, values) of (81, 81) blocks at DOF dofs (n_e, 81), zeros dropped (and
+    the upper triangle if ``lower``)."""
     rows = np.repeat(dofs.astype(np.int32), dofs.shape[1], axis=1).ravel()
     cols = np.tile(dofs.astype(np.int32), (1, dofs.shape[1])).ravel()
     data = blocks.ravel()
     keep = (data != 0.0) & (rows >= cols) if lower else data != 0.0
-    return sp.csc_matrix((data[keep], (rows[keep], cols[keep])), shape=(n, n))
+    return rows[keep], cols[keep], data[keep]
 
 
-_CHUNK = 128  # elements per coordinate-form batch (bounds the transient memory)
+_CHUNK = 128  # elements per batch of triplets (bounds the transient memory)
 
 
 def assemble_half(
@@ -125,15 +127,19 @@ def assemble_half(
     coef = np.where(nnz == 1, T.data[first], 0.0)
     simple = np.all(nnz[dofs] <= 1, axis=1)
     w = weights * scale
-    out = sp.csc_matrix((n, n))
+    parts = []
     direct = np.flatnonzero(simple & (weights > 0.0))
     for e in np.array_split(direct, max(1, direct.size // _CHUNK)):
         c = coef[dofs[e]] * np.sqrt(w[e])[:, None]
-        blocks = K_u[inverse[e]] * c[:, :, None] * c[:, None, :]
-        out = out + _coo(col[dofs[e]], blocks, n, lower)
+        parts.append(
+            _triplets(col[dofs[e]], K_u[inverse[e]] * c[:, :, None] * c[:, None, :], lower)
+        )
     tied = np.flatnonzero(~simple & (weights > 0.0))
     if tied.size:
-        Kp = _coo(dofs[tied], K_u[inverse[tied]] * w[tied, None, None], T.shape[0], False)
-        Kt = T.T @ (Kp @ T)
-        out = out + (sp.tril(Kt) if lower else Kt).tocsc()
-    return out
+        r, c, v = _triplets(dofs[tied], K_u[inverse[tied]] * w[tied, None, None], False)
+        Kt = (T.T @ (sp.csr_matrix((v, (r, c)), shape=(T.shape[0],) * 2) @ T)).tocoo()
+        keep = Kt.row >= Kt.col if lower else slice(None)
+        parts.append((Kt.row[keep], Kt.col[keep], Kt.data[keep]))
+    rows, cols, vals = (np.concatenate(x) for x in zip(*parts))
+    del parts
+    return sp.csc_matrix((vals, (rows, cols)), shape=(n, n))

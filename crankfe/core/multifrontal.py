@@ -37,7 +37,7 @@ __all__ = [
     "permuted_lower",
 ]
 
-_LEAF = 192  # DOF below which a region is not split further
+_LEAF = 128  # DOF below which a region is not split further
 
 
 @dataclass(frozen=True)
@@ -146,6 +146,7 @@ class CholeskyFactor:
     L11: tuple[np.ndarray, ...]
     L21: tuple[np.ndarray, ...]
     lower: sp.csc_matrix  # lower triangle of P A Pᵀ, for products with A
+    diagonal: np.ndarray  # its diagonal
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -161,7 +162,7 @@ class CholeskyFactor:
         y = v[self.perm]
         out = self.lower @ y
         out += self.lower.T @ y
-        d = self.lower.diagonal()
+        d = self.diagonal
         out -= d[:, None] * y if y.ndim == 2 else d * y
         x = np.empty_like(out)
         x[self.perm] = out
@@ -171,9 +172,8 @@ class CholeskyFactor:
         """A⁻¹ b for b of shape (n,) or (n, k)."""
         vec = b.ndim == 1
         y = np.array(b.reshape(b.shape[0], -1)[self.perm], dtype=np.float64, order="C")
-        trsm = blas.dtrsm
         for f, l11, l21 in zip(self.fronts, self.L11, self.L21):
-            yp = trsm(1.0, l11, y[f.start : f.stop], lower=1)
+            yp = blas.dtrsm(1.0, l11, y[f.start : f.stop], lower=1)
             y[f.start : f.stop] = yp
             if f.update.size:
                 y[f.update] -= l21 @ yp
@@ -181,7 +181,7 @@ class CholeskyFactor:
             yp = y[f.start : f.stop]
             if f.update.size:
                 yp -= l21.T @ y[f.update]
-            y[f.start : f.stop] = trsm(1.0, l11, yp, lower=1, trans_a=1)
+            y[f.start : f.stop] = blas.dtrsm(1.0, l11, yp, lower=1, trans_a=1)
         x = np.empty_like(y)
         x[self.perm] = y
         return x[:, 0] if vec else x
@@ -247,9 +247,18 @@ def factorize(
     """Numeric multifrontal factorisation of ``lower`` = tril(P A Pᵀ) (see
     :func:`permuted_lower`) along the elimination ``tree`` of :func:`ordering`."""
     fronts = _symbolic(lower, tree)
-    updates: dict[int, np.ndarray] = {}
+    L11, L21, _ = _factor_range(lower, fronts, 0, len(fronts), {})
+    return CholeskyFactor(perm, tuple(fronts), tuple(L11), tuple(L21), lower, lower.diagonal())
+
+
+def _factor_range(
+    lower: sp.csc_matrix, fronts: list[_Front], lo: int, hi: int, updates: dict[int, np.ndarray]
+) -> tuple[list[np.ndarray], list[np.ndarray], dict[int, np.ndarray]]:
+    """Factor fronts lo … hi − 1 (a subtree in postorder, or the rest), consuming the
+    update matrices of their children from ``updates`` and leaving their own there."""
     L11, L21 = [], []
-    for t, f in enumerate(fronts):
+    for t in range(lo, hi):
+        f = fronts[t]
         F = _front_matrix(lower, f, updates, fronts)
         p = f.stop - f.start
         l11, info = lapack.dpotrf(F[:p, :p], lower=1, clean=1) if p else (F[:0, :0], 0)
@@ -264,7 +273,7 @@ def factorize(
         del F
         L11.append(l11)
         L21.append(np.ascontiguousarray(l21))
-    return CholeskyFactor(perm, tuple(fronts), tuple(L11), tuple(L21), lower)
+    return L11, L21, updates
 
 
 def cholesky(A: sp.spmatrix, coords: np.ndarray, leaf: int = _LEAF) -> CholeskyFactor:
