@@ -103,6 +103,16 @@ def _root(
         ctx.with_resource(terminal_progress())
 
     setup_cache(cache_dir, web_cache, no_cache)
+    _use_cores()
+
+
+def _use_cores() -> None:
+    """The symmetry halves of a 3D part on two processes where there are two cores
+    (CRANKFE_JOBS=1: one process)."""
+    from crankfe.core.parallel import set_workers
+
+    jobs = os.environ.get("CRANKFE_JOBS", "")
+    set_workers(int(jobs) if jobs.isdigit() else min(2, os.cpu_count() or 1))
 
 
 def _fail(message: str, code: int) -> NoReturn:

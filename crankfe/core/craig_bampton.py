@@ -23,8 +23,9 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.linalg import cholesky, eigh, solve_triangular
 
-from .mirror import assemble_half, element_weights, mirror_halves
+from .mirror import MirrorHalf, assemble_half, element_weights, mirror_halves
 from .multifrontal import CholeskyFactor, factorize, ordering, permuted_lower
+from .parallel import run_pair
 
 __all__ = ["Blocks", "HalfReduction", "lowest_modes", "reduce_half", "reduce_mirrored"]
 
@@ -83,7 +84,9 @@ def lowest_modes(
         H = np.block([[H, V.T @ KW], [KW.T @ V, W.T @ KW]])
         V, MV = np.hstack([V, W]), np.hstack([MV, MW])
         lam, Y = eigh(0.5 * (H + H.T), subset_by_index=[0, n - 1])
-        if np.all(np.abs(lam - previous) <= _STAGNATION * lam) and _converged(V, MV, Y, lam, factor):
+        if np.all(np.abs(lam - previous) <= _STAGNATION * lam) and _converged(
+            V, MV, Y, lam, factor
+        ):
             phi = V @ Y
             idx = np.argmax(np.abs(phi), axis=0)
             return lam, phi * np.sign(phi[idx, np.arange(n)])  # largest entry positive
@@ -121,14 +124,13 @@ class Blocks:
 
 
 def _factor_free(
-    holder: list[sp.spmatrix], nm: int, coords: np.ndarray, nodes: list
+    holder: list[sp.spmatrix], nm: int, coords: np.ndarray
 ) -> tuple[CholeskyFactor, Blocks]:
     """Factor of K_ff and (K_fb, K_bb) of the lower triangle of K in ``holder``, which is
     emptied, so K can be let go before the numeric phase (the caller keeps no other
-    reference).  ``nodes`` carries the nested-dissection node tree from half to half."""
+    reference)."""
     blocks = Blocks.split(holder.pop(), nm, lower=True)
-    perm, tree, node_tree = ordering(blocks.ff, coords, nodes=nodes[0] if nodes else None)
-    nodes[:] = [node_tree]  # the other symmetry half has the same nodes and couplings
+    perm, tree, _ = ordering(blocks.ff, coords)
     lower = permuted_lower(blocks.ff, perm)
     blocks = Blocks(sp.csr_matrix((0, 0)), blocks.fb, blocks.bb)
     return factorize(lower, perm, tree), blocks
@@ -155,7 +157,8 @@ def reduce_mirrored(
     n_modes: int,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Craig–Bampton (K, M) on the masters + n_modes of a mirror-symmetric part (n_modes
-    = 0: Guyan), solved on its two symmetry halves (:mod:`crankfe.core.mirror`).
+    = 0: Guyan), solved on its two symmetry halves (:mod:`crankfe.core.mirror`), on two
+    processes when :mod:`crankfe.core.parallel` allows.
 
     element = (K_u, M_u, inverse, scale): distinct brick matrices, the shape of each
     brick and its density factor; ties = (G, free,
@@ -165,15 +168,19 @@ def reduce_mirrored(
     nm = parity.size
     weights = element_weights(X, conn)
     ones = np.ones_like(scale)
-    Kc, Mc = np.zeros((nm, nm)), np.zeros((nm, nm))
-    lams, couplings, nodes = [], [], []
-    for half in mirror_halves(X, G, free, parity):
+
+    def reduce(half: MirrorHalf) -> HalfReduction:
         nh = half.masters.size
         Mb = Blocks.split(assemble_half(conn, weights, (M_u, inverse, scale), half.T), nh)
         stiffness = [assemble_half(conn, weights, (K_u, inverse, ones), half.T, lower=True)]
-        factor, Kb = _factor_free(stiffness, nh, half.coords, nodes)
-        r = reduce_half(factor, Kb, Mb, n_modes)
-        del factor, Kb, Mb
+        factor, Kb = _factor_free(stiffness, nh, half.coords)
+        return reduce_half(factor, Kb, Mb, n_modes)
+
+    halves = mirror_halves(X, G, free, parity)
+    reductions = run_pair(lambda: reduce(halves[0]), lambda: reduce(halves[1]))
+    Kc, Mc = np.zeros((nm, nm)), np.zeros((nm, nm))
+    lams, couplings = [], []
+    for half, r in zip(halves, reductions):
         ix = np.ix_(half.masters, half.masters)
         Kc[ix], Mc[ix] = r.Kbb, r.Mbb
         full = np.zeros((r.lam.size, nm))

@@ -1,0 +1,60 @@
+"""crankfe.core.parallel: the forked second piece of work gives the same result as in
+process, its exceptions reach the caller, a dead child is replaced by local work, and a
+condensed web is bit-identical either way."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import pytest
+
+from crankfe.core import parallel
+
+
+@pytest.fixture
+def two_workers():
+    parallel.set_workers(2)
+    yield
+    parallel.set_workers(1)
+
+
+def test_pair_results_and_pid(two_workers) -> None:
+    a, b = parallel.run_pair(lambda: os.getpid(), lambda: os.getpid())
+    assert a == os.getpid() and b != a  # the second ran on a child
+
+
+def test_pair_child_exception_reaches_caller(two_workers) -> None:
+    def fail() -> int:
+        raise np.linalg.LinAlgError("not positive definite")
+
+    with pytest.raises(np.linalg.LinAlgError, match="positive definite"):
+        parallel.run_pair(lambda: 1, fail)
+
+
+def test_pair_dead_child_is_replaced(two_workers) -> None:
+    parent = os.getpid()
+
+    def die_in_child() -> str:
+        if os.getpid() != parent:
+            os._exit(9)  # the child vanishes without a word
+        return "done here"
+
+    assert parallel.run_pair(lambda: 1, die_in_child) == (1, "done here")
+
+
+def test_one_worker_stays_in_process() -> None:
+    a, b = parallel.run_pair(lambda: os.getpid(), lambda: os.getpid())
+    assert a == b == os.getpid()
+
+
+def test_forked_halves_give_the_same_segment(two_workers) -> None:
+    """A cylinder segment condensed with its halves on two processes equals the
+    in-process condensation bit for bit."""
+    from crankfe.core.segment import CylinderSpec, condensed_cylinder
+
+    spec = CylinderSpec(0.02, 0.012, 0.006, 210e9, 0.3, 7850.0, 3)
+    K2, M2 = condensed_cylinder.__wrapped__(spec)
+    parallel.set_workers(1)
+    K1, M1 = condensed_cylinder.__wrapped__(spec)
+    assert np.array_equal(K1, K2) and np.array_equal(M1, M2)
