@@ -48,12 +48,13 @@ def test_one_worker_stays_in_process() -> None:
     assert a == b == os.getpid()
 
 
-def test_forked_halves_give_the_same_segment(two_workers) -> None:
+def test_forked_halves_give_the_same_segment(two_workers, monkeypatch: pytest.MonkeyPatch) -> None:
     """A cylinder segment condensed with its halves on two processes equals the
     in-process condensation bit for bit."""
     from crankfe.core.segment import CylinderSpec, condensed_cylinder
 
     spec = CylinderSpec(0.02, 0.012, 0.006, 210e9, 0.3, 7850.0, 3)
+    monkeypatch.setattr("crankfe.core.craig_bampton._FORK_DOF", 0)  # fork even this one
     K2, M2 = condensed_cylinder.__wrapped__(spec)
     parallel.set_workers(1)
     K1, M1 = condensed_cylinder.__wrapped__(spec)

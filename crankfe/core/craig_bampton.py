@@ -32,6 +32,7 @@ __all__ = ["Blocks", "HalfReduction", "lowest_modes", "reduce_half", "reduce_mir
 _RESIDUAL = 1e-4
 _STAGNATION = 1e-8  # relative change of the Ritz values between blocks
 _MAX_BLOCKS = 12
+_FORK_DOF = 8000  # halves at least this large go to two processes
 
 
 @dataclass(frozen=True)
@@ -75,18 +76,25 @@ def lowest_modes(
     M = sp.csr_matrix(M)
     b, N = 2 * n, M.shape[0]
     W = factor.solve(M @ np.random.default_rng(seed).standard_normal((N, b)))
-    V = MV = np.zeros((N, 0))
-    W, MW = _m_orthonormal(W, M @ W, V, MV)
+    # the basis V and M V in place, grown 6 blocks at a time (no copies per block)
+    room = 6 * b
+    Vs, MVs = np.empty((N, room)), np.empty((N, room))
+    W, MW = _m_orthonormal(W, M @ W, Vs[:, :0], MVs[:, :0])
     H = np.zeros((0, 0))  # Vᵀ K V
     previous = np.full(n, np.inf)
-    for _ in range(_MAX_BLOCKS):
+    for block in range(_MAX_BLOCKS):
+        m = block * b
+        if m + b > room:
+            room += 6 * b
+            Vs, MVs = (np.hstack([A, np.empty((N, 6 * b))]) for A in (Vs, MVs))
+        V, MV = Vs[:, :m], MVs[:, :m]
         KW = factor.matvec(W)
         H = np.block([[H, V.T @ KW], [KW.T @ V, W.T @ KW]])
-        V, MV = np.hstack([V, W]), np.hstack([MV, MW])
+        Vs[:, m : m + b], MVs[:, m : m + b] = W, MW
+        V, MV = Vs[:, : m + b], MVs[:, : m + b]
         lam, Y = eigh(0.5 * (H + H.T), subset_by_index=[0, n - 1])
-        if np.all(np.abs(lam - previous) <= _STAGNATION * lam) and _converged(
-            V, MV, Y, lam, factor
-        ):
+        settled = np.all(np.abs(lam - previous) <= _STAGNATION * lam)
+        if settled and _converged(V, MV, Y, lam, factor):
             phi = V @ Y
             idx = np.argmax(np.abs(phi), axis=0)
             return lam, phi * np.sign(phi[idx, np.arange(n)])  # largest entry positive
@@ -177,7 +185,10 @@ def reduce_mirrored(
         return reduce_half(factor, Kb, Mb, n_modes)
 
     halves = mirror_halves(X, G, free, parity)
-    reductions = run_pair(lambda: reduce(halves[0]), lambda: reduce(halves[1]))
+    if halves[0].T.shape[1] >= _FORK_DOF:
+        reductions = run_pair(lambda: reduce(halves[0]), lambda: reduce(halves[1]))
+    else:  # a fork costs more than a small half (a cylinder segment)
+        reductions = (reduce(halves[0]), reduce(halves[1]))
     Kc, Mc = np.zeros((nm, nm)), np.zeros((nm, nm))
     lams, couplings = [], []
     for half, r in zip(halves, reductions):
