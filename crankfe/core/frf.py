@@ -120,15 +120,15 @@ def frf_direct(
     Modal damping ratios have no matrix form here and are ignored (use Rayleigh or
     a loss factor, or the modal method).  Solved with *all* n undamped modes (one dense
     eigh; Φᵀ M Φ = I, Φᵀ K Φ = Λ), in which every term but the dashpots is diagonal,
-    D(ω) = (1 + iη) Λ + iω (α + βΛ) − ω².  The dashpots act on a few DOF s only,
-    Φᵀ C Φ = U C_ss Uᵀ with U = Φ_sᵀ, so by the Woodbury identity
+    D(ω) = (1 + iη) Λ + iω (α + βΛ) − ω².  The dashpots act on a few DOF s only and
+    have low rank: Φᵀ C Φ = B Bᵀ with B = Φ_sᵀ Q c^½ from C_ss = Q c Qᵀ, so by the
+    Woodbury identity
 
-        H_oi = Φ_o D⁻¹ Φ_iᵀ − Φ_o D⁻¹ U (1 + iω C_ss G)⁻¹ iω C_ss Uᵀ D⁻¹ Φ_iᵀ,
-        G = Uᵀ D⁻¹ U,
+        H_oi = Φ_o D⁻¹ Φ_iᵀ − Φ_o D⁻¹ B (1 + iω G)⁻¹ iω Bᵀ D⁻¹ Φ_iᵀ,   G = Bᵀ D⁻¹ B,
 
-    a p × p solve per frequency: the same numbers as a sparse LU per frequency (to
-    roundoff), some ten times faster.  Falls back to the LU per frequency when M is
-    singular.
+    an r × r solve per frequency (r = number of dashpots): the same numbers as a sparse
+    LU per frequency (to roundoff), some ten times faster.  Falls back to the LU per
+    frequency when M is singular.
     """
     from scipy.linalg import LinAlgError, eigh
 
@@ -143,7 +143,11 @@ def frf_direct(
     lam, phi = sigma + 1.0 / mu, psi / np.sqrt(mu)
     C = mats.C.tocsc() if damping.discrete else sp.csc_matrix(mats.K.shape)
     s = np.flatnonzero(np.diff(C.indptr) > 0)
-    terms = _SpectralTerms(lam, phi[outputs], phi[inputs], phi[s].T, C[s][:, s].toarray())
+    c, Q = np.linalg.eigh(C[s][:, s].toarray())  # C_ss = Q c Qᵀ, rank = number of dashpots
+    keep = c > 1e-12 * max(float(c.max(initial=0.0)), 1e-300)
+    terms = _SpectralTerms(
+        lam, phi[outputs], phi[inputs], phi[s].T @ (Q[:, keep] * np.sqrt(c[keep]))
+    )
     H = np.empty((frequencies.size, outputs.size, inputs.size), dtype=complex)
     with stage("FRF", total=frequencies.size, detail="direct") as progress:
         for k in range(0, frequencies.size, 64):
@@ -156,28 +160,28 @@ def frf_direct(
 @dataclass(frozen=True)
 class _SpectralTerms:
     """The pieces of :func:`frf_direct`: eigenvalues λ (n,), Φ at the outputs and inputs,
-    U = Φ_sᵀ (n, p) at the dashpot DOF s and C_ss (p, p)."""
+    and B (n, r) with Φᵀ C Φ = B Bᵀ (r: the rank of the dashpots)."""
 
     lam: np.ndarray
     po: np.ndarray
     pi: np.ndarray
-    U: np.ndarray
-    Css: np.ndarray
+    B: np.ndarray
 
     def receptance(self, w: np.ndarray, damping: Damping) -> np.ndarray:
-        """H (f, o, i) at circular frequencies w, by the Woodbury identity."""
+        """H (f, o, i) at circular frequencies w, by the Woodbury identity
+        (D + iω B Bᵀ)⁻¹ = D⁻¹ − D⁻¹ B (1 + iω Bᵀ D⁻¹ B)⁻¹ iω Bᵀ D⁻¹."""
         a, b = damping.rayleigh if damping.rayleigh is not None else (0.0, 0.0)
-        lam, U, p = self.lam, self.U, self.U.shape[1]
+        lam, B, r = self.lam, self.B, self.B.shape[1]
         D = (1 + 1j * damping.loss_factor) * lam + 1j * w[:, None] * (a + b * lam)
         D -= (w**2)[:, None]
         Dpi = self.pi.T[None] / D[:, :, None]  # (f, n, i)
         h = self.po @ Dpi
-        if p:
-            UU = (U[:, :, None] * U[:, None, :]).reshape(U.shape[0], -1)  # rows u_r u_rᵀ
-            G = (1.0 / D @ UU).reshape(-1, p, p)
-            iwC = 1j * w[:, None, None] * self.Css
-            left = self.po @ (U[None] / D[:, :, None])  # (f, o, p)
-            h -= left @ np.linalg.solve(np.eye(p) + iwC @ G, iwC @ (U.T @ Dpi))
+        if r:
+            BB = (B[:, :, None] * B[:, None, :]).reshape(B.shape[0], -1)  # rows b_k b_kᵀ
+            G = (1.0 / D @ BB).reshape(-1, r, r)  # Bᵀ D⁻¹ B
+            iw = 1j * w[:, None, None]
+            Z = np.linalg.solve(np.eye(r) + iw * G, iw * (B.T @ Dpi))  # (f, r, i)
+            h -= self.po @ ((B[None] / D[:, :, None]) @ Z)  # Φ_o D⁻¹ B Z
         return h
 
 
