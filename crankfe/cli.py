@@ -103,16 +103,17 @@ def _root(
         ctx.with_resource(terminal_progress())
 
     setup_cache(cache_dir, web_cache, no_cache)
-    _use_cores()
+    _use_cores(ctx)
 
 
-def _use_cores() -> None:
+def _use_cores(ctx: typer.Context) -> None:
     """The symmetry halves of a 3D part on two processes where there are two cores
-    (CRANKFE_JOBS=1: one process)."""
+    (CRANKFE_JOBS=1: one process), for this command only."""
     from crankfe.core.parallel import set_workers
 
     jobs = os.environ.get("CRANKFE_JOBS", "")
     set_workers(int(jobs) if jobs.isdigit() else min(2, os.cpu_count() or 1))
+    ctx.call_on_close(lambda: set_workers(1))
 
 
 def _fail(message: str, code: int) -> NoReturn:
