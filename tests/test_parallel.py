@@ -59,3 +59,38 @@ def test_forked_halves_give_the_same_segment(two_workers, monkeypatch: pytest.Mo
     parallel.set_workers(1)
     K1, M1 = condensed_cylinder.__wrapped__(spec)
     assert np.array_equal(K1, K2) and np.array_equal(M1, M2)
+
+
+def test_build_with_two_processes_equals_one(two_workers) -> None:
+    """A whole model built with the segments on a forked child and the web halves on two
+    processes has the same superelements, bit for bit, as one built in one process; the
+    segments condensed by the child are kept for the next build in this process."""
+    import math
+
+    from crankfe.core import store
+    from crankfe.core.build import build_model
+    from crankfe.core.geometry import Crankshaft, Cylinder, Material, Throw, Web
+    from crankfe.core.segment import condensed_cylinder
+    from crankfe.core.supports import MeshControl, Supports
+    from crankfe.core.web import condensed_web
+
+    web = Web(0.015, 0.062, 0.025, 0.040)
+    throws = tuple(Throw(math.radians(a), Cylinder(0.040, 0.022), web, web) for a in (0, 180))
+    journals = (Cylinder(0.045, 0.030), Cylinder(0.045, 0.020), Cylinder(0.045, 0.030))
+    crank = Crankshaft(Material(210e9, 0.3, 7850.0), 0.035, journals, throws)
+    mesh = MeshControl(0.01, 0.0075)
+
+    def build():
+        condensed_web.cache_clear()
+        condensed_cylinder.cache_clear()
+        store._MEMO.clear()
+        return build_model(crank, Supports(), mesh)
+
+    forked = build()
+    assert store._MEMO  # the child's segments, kept here
+    parallel.set_workers(1)
+    local = build()
+    assert len(forked.superelements) == len(local.superelements) > 2
+    for a, b in zip(forked.superelements, local.superelements):
+        assert a.name == b.name and a.nodes == b.nodes
+        assert np.array_equal(a.K, b.K) and np.array_equal(a.M, b.M)

@@ -13,6 +13,7 @@ generalised nodes; where a beam continues, the section is rigid.
 from __future__ import annotations
 
 import itertools
+import os
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -28,9 +29,10 @@ from .geometry import (
 )
 from .interface import SUPPORTED_DEGREES, interface_transform, n_extra
 from .model import PointMass, Superelement
+from .parallel import run_pair
 from .progress import stage
 from .segment import CylinderSpec, condensed_cylinder
-from .store import condensed
+from .store import condensed, remember
 from .supports import MeshControl
 from .web import WebSpec, condensed_web, local_frame, tip_point
 
@@ -274,10 +276,29 @@ def _condense_all(
         jobs += [(f"{kind} {k + 1} of {len(users)} ({_names(names)})", spec, condense)
                  for k, (spec, names) in enumerate(users.items())]  # fmt: skip
     with stage("condensing", total=len(jobs)) as s:
-        for detail, spec, condense in jobs:
-            s.note(detail)
-            out[spec] = _matrices(spec, condense, condenser)
-            s.advance()
+
+        def run(todo: list[tuple[str, Any, Callable[[Any], _Matrices]]]) -> list[_Matrices]:
+            done = []
+            for detail, spec, condense in todo:
+                s.note(detail)
+                done.append(_matrices(spec, condense, condenser))
+                s.advance()
+            return done
+
+        here = [j for j in jobs if isinstance(j[1], WebSpec)]
+        there = [j for j in jobs if not isinstance(j[1], WebSpec)]
+        if condenser is condensed and here and there:
+            # the segments on a forked child (if allowed) while the webs are condensed here
+            pid = os.getpid()
+            mine, (child, theirs) = run_pair(lambda: run(here), lambda: (os.getpid(), run(there)))
+            if child != pid:  # its stage was silent there
+                for (_, spec, _), (K, M) in zip(there, theirs):
+                    remember(spec, K, M)
+                s.advance(len(there))
+        else:
+            mine, theirs = run(here + there), []
+        for (_, spec, _), km in zip(here + there, mine + theirs):
+            out[spec] = km
     return out
 
 

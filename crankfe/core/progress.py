@@ -41,36 +41,41 @@ class Stage:
     """A step of work: ``label`` with ``done`` of ``total`` steps done (total None: not
     counted) and ``detail``, what is being done now.  Use as a context manager."""
 
-    __slots__ = ("_reporter", "detail", "done", "label", "total")
+    __slots__ = ("_pid", "_reporter", "detail", "done", "label", "total")
 
     def __init__(
         self, reporter: Reporter | None, label: str, total: int | None, done: int, detail: str
     ) -> None:
         self._reporter = reporter
+        self._pid = os.getpid()  # a stage inherited by a forked child stays silent there
         self.label, self.total, self.done, self.detail = label, total, done, detail
 
+    @property
+    def _listener(self) -> Reporter | None:
+        return self._reporter if os.getpid() == self._pid else None
+
     def __enter__(self) -> Stage:
-        if self._reporter is not None:
-            self._reporter.begin(self)
+        if (listener := self._listener) is not None:
+            listener.begin(self)
         return self
 
     def __exit__(self, *exc_info: object) -> None:
-        if self._reporter is not None:
-            self._reporter.end(self)
+        if (listener := self._listener) is not None:
+            listener.end(self)
 
     def note(self, detail: str) -> None:
         """Say what is being done now (nothing more is counted done)."""
-        if self._reporter is not None:
+        if (listener := self._listener) is not None:
             self.detail = detail
-            self._reporter.update(self)
+            listener.update(self)
 
     def advance(self, steps: int = 1, detail: str | None = None) -> None:
         """Count ``steps`` more done (and say what is being done now, if given)."""
-        if self._reporter is not None:
+        if (listener := self._listener) is not None:
             self.done += steps
             if detail is not None:
                 self.detail = detail
-            self._reporter.update(self)
+            listener.update(self)
 
 
 _SILENT = Stage(None, "", None, 0, "")  # what nobody listens to: never changes

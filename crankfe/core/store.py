@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 if TYPE_CHECKING:
     import numpy as np
 
-__all__ = ["WebStore", "active_store", "condensed", "spec_key", "use_store"]
+__all__ = ["WebStore", "active_store", "condensed", "remember", "spec_key", "use_store"]
 
 # every module whose code shapes a condensed (K, M), the mass-property corrections too
 _SOURCES = (
@@ -87,11 +87,24 @@ def spec_key(spec: Any) -> str:
     return hashlib.sha256(raw.encode()).hexdigest()[:32]
 
 
+_MEMO: dict[Any, tuple[np.ndarray, np.ndarray]] = {}  # parts condensed by a forked child
+_MEMO_SIZE = 64
+
+
+def remember(spec: Any, K: np.ndarray, M: np.ndarray) -> None:
+    """Keep a part condensed elsewhere (a forked child) for later builds in this process."""
+    if len(_MEMO) >= _MEMO_SIZE:
+        _MEMO.pop(next(iter(_MEMO)))
+    _MEMO[spec] = (K, M)
+
+
 def condensed(
     spec: Any, condense: Callable[[Any], tuple[np.ndarray, np.ndarray]]
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(K, M) of a part: from the store when one is in use and has it, else
-    ``condense(spec)`` (and put in the store)."""
+    """(K, M) of a part: from this process's memory or the store when one is in use
+    and has it, else ``condense(spec)`` (and put in the store)."""
+    if spec in _MEMO:
+        return _MEMO[spec]
     if not _STORE:
         return condense(spec)
     key = spec_key(spec)
