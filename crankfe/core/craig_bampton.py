@@ -68,13 +68,13 @@ def lowest_modes(
     """Lowest n eigenpairs of K φ = λ M φ (K SPD, given by its factor): λ ascending,
     Φᵀ M Φ = I.
 
-    Block Krylov space of K⁻¹ M from a seeded random block of 2n columns
+    Block Krylov space of K⁻¹ M from a seeded random block of n + 2 columns
     (reproducible, and never M-orthogonal to a mode by construction).  Once the Ritz
     values stop moving (1e-10) the residuals are checked.  Raises
     ``np.linalg.LinAlgError`` if they do not converge.
     """
     M = sp.csr_matrix(M)
-    b, N = 2 * n, M.shape[0]
+    b, N = n + 2, M.shape[0]
     W = factor.solve(M @ np.random.default_rng(seed).standard_normal((N, b)))
     # the basis V and M V in place, grown 6 blocks at a time (no copies per block)
     room = 6 * b
