@@ -108,11 +108,15 @@ def _dof_tree(
     )
     node = node.ravel()
     if nodes is None:
-        rows = np.repeat(node.astype(np.int32), np.diff(A.indptr))
+        # the rows of each node's first DOF suffice: a node's DOF are consecutive and an
+        # element couples all DOF of its nodes, so one triangle of them holds every pair
+        first = np.flatnonzero(np.r_[True, node[1:] != node[:-1]])
+        sub = A[first]
+        rows = np.repeat(node[first].astype(np.int32), np.diff(sub.indptr))
         ones = np.ones(rows.size, dtype=np.int8)
-        pattern = sp.csr_matrix((ones, (rows, node[A.indices])), shape=(counts.size,) * 2)
+        pattern = sp.csr_matrix((ones, (rows, node[sub.indices])), shape=(counts.size,) * 2)
         pattern = (pattern + pattern.T).tocsr()  # A may be given by one triangle
-        del rows, ones
+        del sub, rows, ones
         centres = np.zeros((counts.size, 3))
         centres[node] = coords
         nodes = nested_dissection(pattern, centres, max(1, leaf // 3))
