@@ -61,7 +61,7 @@ def test_forked_halves_give_the_same_segment(two_workers, monkeypatch: pytest.Mo
     assert np.array_equal(K1, K2) and np.array_equal(M1, M2)
 
 
-def test_build_with_two_processes_equals_one(two_workers) -> None:
+def test_build_with_two_processes_equals_one(two_workers, monkeypatch: pytest.MonkeyPatch) -> None:
     """A whole model built with the segments on a forked child and the web halves on two
     processes has the same superelements, bit for bit, as one built in one process; the
     segments condensed by the child are kept for the next build in this process."""
@@ -78,7 +78,8 @@ def test_build_with_two_processes_equals_one(two_workers) -> None:
     throws = tuple(Throw(math.radians(a), Cylinder(0.040, 0.022), web, web) for a in (0, 180))
     journals = (Cylinder(0.045, 0.030), Cylinder(0.045, 0.020), Cylinder(0.045, 0.030))
     crank = Crankshaft(Material(210e9, 0.3, 7850.0), 0.035, journals, throws)
-    mesh = MeshControl(0.01, 0.0075)
+    mesh = MeshControl(0.01, 0.01)  # a coarse web mesh: fast; its halves forked anyway
+    monkeypatch.setattr("crankfe.core.craig_bampton._FORK_DOF", 0)
 
     def build():
         condensed_web.cache_clear()
