@@ -13,14 +13,19 @@ by 10 and 100; the webs are unchanged.
 
 from __future__ import annotations
 
-import argparse
-import math
-import shutil
-import statistics
-import subprocess
-import sys
-import time
-from collections.abc import Callable
+import os
+
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")  # as the CLI does: one BLAS thread
+
+import argparse  # noqa: E402
+import math  # noqa: E402
+import shutil  # noqa: E402
+import statistics  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from collections.abc import Callable  # noqa: E402
 
 
 def median_time(fn: Callable[[], object], repeat: int) -> tuple[float, object]:
@@ -116,6 +121,12 @@ def main() -> None:
     cold_rep = max(1, min(rep, 3))
     t_cold, model = median_time(cold_build, cold_rep)
     rows.append((f"build I4, cold web cache (median of {cold_rep})", fmt(t_cold)))
+    from crankfe.core.parallel import set_workers
+
+    set_workers(2)
+    t_two, model = median_time(cold_build, cold_rep)
+    set_workers(1)
+    rows.append(("  the same, halves and segments on 2 processes", fmt(t_two)))
     t_warm, model = median_time(lambda: build_model(crank, Supports(), MeshControl(0.01)), rep)
     rows.append(("build I4, warm web cache", fmt(t_warm)))
 
