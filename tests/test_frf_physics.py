@@ -63,6 +63,23 @@ def test_sdof_direct_viscous_and_hysteretic_match_closed_form() -> None:
                                rtol=1e-10)  # fmt: skip
 
 
+def test_direct_with_a_singular_mass_falls_back_to_lu() -> None:
+    """Massless rotations held by springs (M singular: no modal basis) still give the
+    closed-form SDOF receptance, by the sparse LU per frequency."""
+    import scipy.sparse as sp
+
+    from crankfe.core.assembly import SystemMatrices
+
+    model = sdof_model()
+    mats = assemble(model)
+    rot = sp.diags([0.0, 0.0, 0.0, 1.0, 1.0, 1.0]).tocsc()
+    M0 = (mats.M - rot @ mats.M @ rot).tocsc()  # rotary inertia removed
+    singular = SystemMatrices((mats.K + 1e3 * rot).tocsc(), M0, mats.C)
+    i = np.array([1])
+    h = frf_direct(model, singular, F, i, i, Damping()).receptance[:, 0, 0]
+    np.testing.assert_allclose(h, 1.0 / (K - W**2 * M + 1j * W * C), rtol=1e-10)
+
+
 def test_sdof_modal_matches_closed_form_and_mass_line() -> None:
     model, modes = sdof_model(), sdof_modes()
     mats, i = assemble(model), np.array([1])

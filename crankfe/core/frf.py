@@ -128,7 +128,7 @@ def frf_direct(
 
     an r × r solve per frequency (r = number of dashpots): the same numbers as a sparse
     LU per frequency (to roundoff), some ten times faster.  Falls back to the LU per
-    frequency when M is singular.
+    frequency when M is singular (a massless DOF).
     """
     from scipy.linalg import LinAlgError, eigh
 
@@ -138,7 +138,9 @@ def frf_direct(
     sigma = -((2.0 * np.pi * max(float(np.max(frequencies, initial=1.0)), 1.0)) ** 2)
     try:
         mu, psi = eigh(mats.M.toarray(), (mats.K - sigma * mats.M).toarray(), check_finite=False)
-    except LinAlgError:
+    except LinAlgError:  # K − σM singular: a DOF with neither mass nor stiffness
+        return _frf_direct_lu(model, mats, frequencies, inputs, outputs, damping)
+    if mu.min() <= 1e-12 * mu.max():  # a massless DOF: no modal basis
         return _frf_direct_lu(model, mats, frequencies, inputs, outputs, damping)
     lam, phi = sigma + 1.0 / mu, psi / np.sqrt(mu)
     C = mats.C.tocsc() if damping.discrete else sp.csc_matrix(mats.K.shape)
