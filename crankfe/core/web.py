@@ -72,8 +72,9 @@ class WebSpec:
     interface_degree: int = 1  # sections A and B: 1 rigid (RBE2), 2 or 3 deformable
 
 
-def _edges(breaks: list[float], h: float) -> np.ndarray:
-    """Element edges through sorted break points, each interval split to ≤ h.
+def _edges(breaks: list[float], h: float, far: tuple[float, float] | None = None) -> np.ndarray:
+    """Element edges through sorted break points, each interval split to ≤ h (≤ FAR·h
+    for an interval outside ``far`` = (lo, hi), away from the journal and pin).
 
     Break points closer than h/4 to a kept one are merged, to avoid slivers.
     """
@@ -85,9 +86,15 @@ def _edges(breaks: list[float], h: float) -> np.ndarray:
     kept[-1] = pts[-1]
     out = [kept[0]]
     for a, b in itertools.pairwise(kept):
-        n = max(1, int(np.ceil((b - a) / h - 1e-9)))
+        outside = far is not None and (b <= far[0] + 1e-12 or a >= far[1] - 1e-12)
+        step = _FAR * h if outside else h
+        n = max(1, int(np.ceil((b - a) / step - 1e-9)))
         out.extend(np.linspace(a, b, n + 1)[1:])
     return np.array(out)
+
+
+_FAR = 2.0  # element size factor away from the journal and pin: every validation mode
+# moves by +0 … +0.045 % against the uniform mesh, for 15 % fewer nodes on the I4 web
 
 
 def web_grid(spec: WebSpec) -> BoxGrid:
@@ -99,8 +106,9 @@ def web_grid(spec: WebSpec) -> BoxGrid:
     s_breaks = [spec.s_min, -rj, 0.0, rj, r - rp, r, r + rp, spec.s_max]
     s_breaks = [s for s in s_breaks if spec.s_min <= s <= spec.s_max]
     hw = 0.5 * spec.width
-    half = _edges([0.0, rp, rj, hw], h)  # mirrored, so the grid is symmetric in τ
-    return BoxGrid(e0, _edges(s_breaks, h), np.concatenate([-half[:0:-1], half]))
+    half = _edges([0.0, rp, rj, hw], h, (-1.0, max(rp, rj)))  # mirrored: symmetric in τ
+    s_edges = _edges(s_breaks, h, (-rj, r + rp))
+    return BoxGrid(e0, s_edges, np.concatenate([-half[:0:-1], half]))
 
 
 def _disk_points(n: int) -> np.ndarray:
