@@ -106,14 +106,16 @@ def _tied_symmetric_block():
 
 def test_half_assembly_equals_projected_full_matrix() -> None:
     """Each half, assembled element by element (the τ ≥ 0 elements only), equals
-    T_hᵀ K T_h of the fully assembled stiffness and mass (T_h = G P_h)."""
+    T_hᵀ K T_h of the fully assembled stiffness and mass (T_h = G P_h); the mass also
+    from its scalar brick form."""
     X, conn, G, free, parity = _tied_symmetric_block()
     K_u, M_u, inverse = hex27_distinct(X[conn], 210e9, 0.3, 7850.0)
     w, ones = element_weights(X, conn), np.ones(conn.shape[0])
     halves = mirror_halves(X, G, free, parity)
     assert sum(h.T.shape[1] for h in halves) == G.shape[1]  # the halves span the space
-    for E_u in (K_u, M_u):
-        full = _scatter(conn, E_u[inverse], X.shape[0])
+    scalar_mass = np.ascontiguousarray(M_u[:, 0::3, 0::3])  # M = M_s ⊗ 1₃, given as M_s
+    for E_u, ref_u in ((K_u, K_u), (M_u, M_u), (scalar_mass, M_u)):
+        full = _scatter(conn, ref_u[inverse], X.shape[0])
         for h in halves:
             ref = (h.T.T @ full @ h.T).toarray()
             got = assemble_half(conn, w, (E_u, inverse, ones), h.T).toarray()

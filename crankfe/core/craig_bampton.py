@@ -168,7 +168,8 @@ def reduce_mirrored(
     = 0: Guyan), solved on its two symmetry halves (:mod:`crankfe.core.mirror`), on two
     processes when :mod:`crankfe.core.parallel` allows.
 
-    element = (K_u, M_u, inverse, scale): distinct brick matrices, the shape of each
+    element = (K_u, M_u, inverse, scale): distinct brick stiffnesses and scalar masses
+    (M_u (n_u, 27, 27), the mass being M_s ⊗ 1₃), the shape of each
     brick and its density factor; ties = (G, free,
     parity): u = G [q_master, u_free] and the masters' mirror parities."""
     K_u, M_u, inverse, scale = element

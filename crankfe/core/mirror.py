@@ -102,6 +102,15 @@ def _triplets(
     return rows[keep], cols[keep], data[keep]
 
 
+def _kron_eye3(Ms: np.ndarray) -> np.ndarray:
+    """(n, 81, 81) blocks M_s ⊗ 1₃ of scalar (n, 27, 27) ones (DOF order node, component)."""
+    n = Ms.shape[0]
+    out = np.zeros((n, 27, 3, 27, 3))
+    for i in range(3):
+        out[:, :, i, :, i] = Ms
+    return out.reshape(n, 81, 81)
+
+
 _CHUNK = 128  # elements per batch of triplets (bounds the transient memory)
 
 
@@ -115,10 +124,20 @@ def assemble_half(
     """T_hᵀ (Σ_e w_e K_e) T_h for elements conn (n_e, 27) with 3 DOF per node (its lower
     triangle alone if ``lower``: half the memory).
 
-    element = (K_u, inverse, scale): distinct element matrices (n_u, 81, 81), the
-    matrix of each element and a factor per element (e.g. a mass density correction).
+    element = (K_u, inverse, scale): distinct element matrices (n_u, 81, 81), or scalar
+    ones (n_u, 27, 27) standing for K_s ⊗ 1₃ (a brick's mass), the matrix of each element
+    and a factor per element (e.g. a mass density correction).
     """
     K_u, inverse, scale = element
+    if K_u.shape[1] == 27:  # a scalar brick mass M_s: the element matrix is M_s ⊗ 1₃
+
+        def E(k: np.ndarray) -> np.ndarray:
+            return _kron_eye3(K_u[k])
+    else:
+
+        def E(k: np.ndarray) -> np.ndarray:
+            return K_u[k]
+
     n = T.shape[1]
     dofs = (3 * conn[:, :, None] + np.arange(3)).reshape(conn.shape[0], 81)
     nnz = np.diff(T.indptr)
@@ -131,12 +150,10 @@ def assemble_half(
     direct = np.flatnonzero(simple & (weights > 0.0))
     for e in np.array_split(direct, max(1, direct.size // _CHUNK)):
         c = coef[dofs[e]] * np.sqrt(w[e])[:, None]
-        parts.append(
-            _triplets(col[dofs[e]], K_u[inverse[e]] * c[:, :, None] * c[:, None, :], lower)
-        )
+        parts.append(_triplets(col[dofs[e]], E(inverse[e]) * c[:, :, None] * c[:, None, :], lower))
     tied = np.flatnonzero(~simple & (weights > 0.0))
     if tied.size:
-        r, c, v = _triplets(dofs[tied], K_u[inverse[tied]] * w[tied, None, None], False)
+        r, c, v = _triplets(dofs[tied], E(inverse[tied]) * w[tied, None, None], False)
         Kt = (T.T @ (sp.csr_matrix((v, (r, c)), shape=(T.shape[0],) * 2) @ T)).tocoo()
         keep = Kt.row >= Kt.col if lower else slice(None)
         parts.append((Kt.row[keep], Kt.col[keep], Kt.data[keep]))

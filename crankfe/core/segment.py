@@ -71,7 +71,8 @@ def condensed_cylinder(spec: CylinderSpec) -> tuple[np.ndarray, np.ndarray]:
 
     X, conn, f0, f1 = stub_mesh(spec.radius, 0.0, 0.0, spec.length, spec.element_size)
     K_u, M_u, inverse = hex27_distinct(X[conn], spec.E, spec.nu, spec.rho)
-    mesh_volume = M_u[inverse][:, 0::3, 0::3].sum() / spec.rho
+    M_u = np.ascontiguousarray(M_u[:, 0::3, 0::3])  # scalar: M = M_s ⊗ 1₃
+    mesh_volume = M_u[inverse].sum() / spec.rho
     scale = np.full(conn.shape[0], np.pi * spec.radius**2 * spec.length / mesh_volume)
     nm = 12 + 2 * n_extra(spec.interface_degree)
     G, free = tie_matrix(X.shape[0], _ties(spec, X, (f0, f1)), [], nm)

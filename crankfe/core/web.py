@@ -259,12 +259,13 @@ def _tip_patch(grid: BoxGrid, Xb: np.ndarray) -> np.ndarray:
 
 
 def _element_matrices(mesh: _WebMesh, spec: WebSpec) -> tuple[np.ndarray, ...]:
-    """Distinct brick matrices (K_u, M_u), the shape of each brick, and each brick's
+    """Distinct brick matrices (K_u, scalar M_u), the shape of each brick, and each brick's
     density factor: the mapped disk's curved edges miss the circle by ~1e-4 of the
     area, so each stub's density is scaled to carry the exact mass of its cylinder."""
     K_u, M_u, inverse = hex27_distinct(mesh.X[mesh.conn], spec.E, spec.nu, spec.rho)
+    M_u = np.ascontiguousarray(M_u[:, 0::3, 0::3])  # scalar: M = M_s ⊗ 1₃ (1/9 the memory)
     scale = np.ones(mesh.conn.shape[0])
-    volume_u = M_u[:, 0::3, 0::3].sum(axis=(1, 2)) / spec.rho
+    volume_u = M_u.sum(axis=(1, 2)) / spec.rho
     for elements, volume in mesh.stubs:
         mesh_volume = volume_u[inverse[elements]].sum()
         if mesh_volume > 0.0:
