@@ -32,7 +32,7 @@ from .model import PointMass, Superelement
 from .parallel import run_pair
 from .progress import stage
 from .segment import CylinderSpec, condensed_cylinder
-from .store import condensed, remember
+from .store import condensed, lookup, remember
 from .supports import MeshControl
 from .web import WebSpec, condensed_web, local_frame, tip_point
 
@@ -287,6 +287,13 @@ def _condense_all(
 
         here = [j for j in jobs if isinstance(j[1], WebSpec)]
         there = [j for j in jobs if not isinstance(j[1], WebSpec)]
+        if condenser is condensed and here and there:
+            held = [(j, lookup(j[1])) for j in there]  # no child for what is cached
+            for (_, spec, _), km in held:
+                if km is not None:
+                    out[spec] = km
+                    s.advance()
+            there = [j for j, km in held if km is None]
         if condenser is condensed and here and there:
             # the segments on a forked child (if allowed) while the webs are condensed here
             pid = os.getpid()

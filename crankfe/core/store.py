@@ -18,7 +18,15 @@ from typing import TYPE_CHECKING, Any, Protocol
 if TYPE_CHECKING:
     import numpy as np
 
-__all__ = ["WebStore", "active_store", "condensed", "remember", "spec_key", "use_store"]
+__all__ = [
+    "WebStore",
+    "active_store",
+    "condensed",
+    "lookup",
+    "remember",
+    "spec_key",
+    "use_store",
+]
 
 # every module whose code shapes a condensed (K, M), the mass-property corrections too
 _SOURCES = (
@@ -98,19 +106,22 @@ def remember(spec: Any, K: np.ndarray, M: np.ndarray) -> None:
     _MEMO[spec] = (K, M)
 
 
+def lookup(spec: Any) -> tuple[np.ndarray, np.ndarray] | None:
+    """(K, M) of a part from this process's memory or the store, or None."""
+    if spec in _MEMO:
+        return _MEMO[spec]
+    return _STORE[0].get(spec_key(spec)) if _STORE else None
+
+
 def condensed(
     spec: Any, condense: Callable[[Any], tuple[np.ndarray, np.ndarray]]
 ) -> tuple[np.ndarray, np.ndarray]:
     """(K, M) of a part: from this process's memory or the store when one is in use
     and has it, else ``condense(spec)`` (and put in the store)."""
-    if spec in _MEMO:
-        return _MEMO[spec]
-    if not _STORE:
-        return condense(spec)
-    key = spec_key(spec)
-    hit = _STORE[0].get(key)
+    hit = lookup(spec)
     if hit is not None:
         return hit
     K, M = condense(spec)
-    _STORE[0].put(key, K, M)
+    if _STORE:
+        _STORE[0].put(spec_key(spec), K, M)
     return K, M
