@@ -148,8 +148,6 @@ def test_direct_equals_refined_sparse_solve(installed) -> None:
     """frf_direct (all undamped modes + Woodbury on the dashpot DOF) = the sparse LU of
     Z(ω) = K(1 + iη) + iω(C + αM + βK) − ω²M refined to its roundoff, at frequencies
     near the mount modes, the crank's first resonances and the band's top."""
-    from scipy.sparse.linalg import splu
-
     model, mats = installed
     assert mats.C.nnz > 0
     damping = Damping(loss_factor=0.01, rayleigh=(3.0, 1e-7))
@@ -158,14 +156,38 @@ def test_direct_equals_refined_sparse_solve(installed) -> None:
     h = frf_direct(model, mats, f, inp, out, damping).receptance
     C = mats.C + 3.0 * mats.M + 1e-7 * mats.K
     for k, w in enumerate(2 * np.pi * f):
-        Z = (mats.K * 1.01j + mats.K - 1j * mats.K - w * w * mats.M + 1j * w * C).tocsc()
-        rhs = np.zeros((Z.shape[0], inp.size), complex)
-        rhs[inp, np.arange(inp.size)] = 1.0
-        lu = splu(Z)
-        x = lu.solve(rhs)
-        for _ in range(3):
-            x = x + lu.solve(rhs - Z @ x)
-        ref = x[out]
+        ref = _refined(mats, w, C, inp, out, eta=0.01)
+        assert np.abs(h[k] - ref).max() <= 1e-8 * np.abs(ref).max()
+
+
+def _refined(mats, w: float, C, inp: np.ndarray, out: np.ndarray, eta: float = 0.0):
+    """Z(ω)⁻¹ at the outputs by a sparse LU with three steps of iterative refinement."""
+    from scipy.sparse.linalg import splu
+
+    Z = (mats.K * (1.0 + 1j * eta) - w * w * mats.M + 1j * w * C).tocsc()
+    rhs = np.zeros((Z.shape[0], inp.size), complex)
+    rhs[inp, np.arange(inp.size)] = 1.0
+    lu = splu(Z)
+    x = lu.solve(rhs)
+    for _ in range(3):
+        x = x + lu.solve(rhs - Z @ x)
+    return x[out]
+
+
+def test_direct_at_undamped_resonances_with_dashpots_only(installed) -> None:
+    """Dashpots the only damping, at the model's own undamped natural frequencies (and a
+    hair beside them), where the spectral form's two Woodbury terms would cancel: the
+    same response as the refined sparse solve."""
+    from crankfe.core.modal import ModalSettings, solve_modes
+
+    model, mats = installed
+    modes = solve_modes(model, ModalSettings(n_modes=4), free=False)
+    f = np.concatenate([modes.frequencies, modes.frequencies * (1 + 1e-9)])
+    inp, out = _dofs(model, ["nose"], "y"), _dofs(model, ["J2", "P3"])
+    h = frf_direct(model, mats, f, inp, out, Damping()).receptance
+    assert np.all(np.isfinite(h))
+    for k, w in enumerate(2 * np.pi * f):
+        ref = _refined(mats, w, mats.C, inp, out)
         assert np.abs(h[k] - ref).max() <= 1e-8 * np.abs(ref).max()
 
 

@@ -95,3 +95,17 @@ def test_build_with_two_processes_equals_one(two_workers, monkeypatch: pytest.Mo
     for a, b in zip(forked.superelements, local.superelements):
         assert a.name == b.name and a.nodes == b.nodes
         assert np.array_equal(a.K, b.K) and np.array_equal(a.M, b.M)
+
+
+def test_failing_parent_does_not_wait_for_a_large_child_result(two_workers) -> None:
+    """The parent's own piece fails while the child holds a result larger than a pipe
+    buffer: the error comes back at once (the child is stopped), no hang."""
+    import time
+
+    def fail() -> int:
+        raise ZeroDivisionError("here")
+
+    t = time.perf_counter()
+    with pytest.raises(ZeroDivisionError):
+        parallel.run_pair(fail, lambda: np.ones(200_000))
+    assert time.perf_counter() - t < 10.0

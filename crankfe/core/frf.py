@@ -127,8 +127,9 @@ def frf_direct(
         H_oi = Φ_o D⁻¹ Φ_iᵀ − Φ_o D⁻¹ B (1 + iω G)⁻¹ iω Bᵀ D⁻¹ Φ_iᵀ,   G = Bᵀ D⁻¹ B,
 
     an r × r solve per frequency (r = number of dashpots): the same numbers as a sparse
-    LU per frequency (to roundoff), some ten times faster.  Falls back to the LU per
-    frequency when M is singular (a massless DOF).
+    LU per frequency (to roundoff), some ten times faster.  The LU per frequency is used
+    where some |D_r| < 1e-6 max(λ_r, ω²) (at an undamped mode or ω = 0, where the two
+    Woodbury terms would cancel), and for everything when M is singular (a massless DOF).
     """
     from scipy.linalg import LinAlgError, eigh
 
@@ -151,11 +152,18 @@ def frf_direct(
         lam, phi[outputs], phi[inputs], phi[s].T @ (Q[:, keep] * np.sqrt(c[keep]))
     )
     H = np.empty((frequencies.size, outputs.size, inputs.size), dtype=complex)
+    near = terms.near_a_pole(2.0 * np.pi * frequencies, damping)
     with stage("FRF", total=frequencies.size, detail="direct") as progress:
         for k in range(0, frequencies.size, 64):
-            w = 2.0 * np.pi * frequencies[k : k + 64]
-            H[k : k + 64] = terms.receptance(w, damping)
-            progress.advance(w.size)
+            chunk = np.arange(k, min(k + 64, frequencies.size))
+            chunk = chunk[~near[chunk]]
+            if chunk.size:
+                H[chunk] = terms.receptance(2.0 * np.pi * frequencies[chunk], damping)
+            progress.advance(min(64, frequencies.size - k))
+    if np.any(near):  # the Woodbury terms would cancel there: the LU per frequency
+        H[near] = _frf_direct_lu(
+            model, mats, frequencies[near], inputs, outputs, damping
+        ).receptance
     return FRFResult(frequencies, H, _labels(model, outputs), _labels(model, inputs), "direct")
 
 
@@ -169,13 +177,30 @@ class _SpectralTerms:
     pi: np.ndarray
     B: np.ndarray
 
+    def diagonal(self, w: np.ndarray, damping: Damping) -> np.ndarray:
+        """D (f, n) = (1 + iη) λ + iω (α + βλ) − ω²: everything but the dashpots."""
+        a, b = damping.rayleigh if damping.rayleigh is not None else (0.0, 0.0)
+        lam = self.lam
+        D = (1 + 1j * damping.loss_factor) * lam + 1j * w[:, None] * (a + b * lam)
+        return D - (w**2)[:, None]
+
+    def near_a_pole(self, w: np.ndarray, damping: Damping) -> np.ndarray:
+        """Frequencies where some |D_r| < 1e-6 max(|λ_r|, ω²) (an undamped mode hit, or
+        ω = 0 with rigid modes): the two Woodbury terms, each ~1/D_r, would cancel to
+        roundoff there (the error grows as ε/|D_r|)."""
+        near = np.zeros(w.size, dtype=bool)
+        for k in range(0, w.size, 256):
+            ww = w[k : k + 256]
+            D = np.abs(self.diagonal(ww, damping))
+            scale = np.maximum(np.abs(self.lam)[None, :], (ww**2)[:, None])
+            near[k : k + 256] = np.any(1e-6 * scale >= D, axis=1) | (ww <= 0.0)
+        return near
+
     def receptance(self, w: np.ndarray, damping: Damping) -> np.ndarray:
         """H (f, o, i) at circular frequencies w, by the Woodbury identity
         (D + iω B Bᵀ)⁻¹ = D⁻¹ − D⁻¹ B (1 + iω Bᵀ D⁻¹ B)⁻¹ iω Bᵀ D⁻¹."""
-        a, b = damping.rayleigh if damping.rayleigh is not None else (0.0, 0.0)
-        lam, B, r = self.lam, self.B, self.B.shape[1]
-        D = (1 + 1j * damping.loss_factor) * lam + 1j * w[:, None] * (a + b * lam)
-        D -= (w**2)[:, None]
+        B, r = self.B, self.B.shape[1]
+        D = self.diagonal(w, damping)  # away from its zeros (near_a_pole)
         Dpi = self.pi.T[None] / D[:, :, None]  # (f, n, i)
         h = self.po @ Dpi
         if r:

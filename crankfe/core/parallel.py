@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import sys
+import warnings
 from collections.abc import Callable
 from typing import TypeVar
 
@@ -38,11 +40,22 @@ def _forkable() -> bool:
     )
 
 
-def _child(work: Callable[[], object], conn) -> None:  # type: ignore[no-untyped-def]
+def _child(work: Callable[[], object], conn, other_end) -> None:  # type: ignore[no-untyped-def]
+    """In the child: numerical work only.  Its copy of the pipe's read end is closed (so
+    a parent that gave up makes ``send`` fail instead of block), and it writes nothing
+    to the terminal: a lock of the parent's (a progress display's refresh thread, a
+    buffered stream) may have been held at the fork."""
+    other_end.close()
+    quiet = open(os.devnull, "w")  # noqa: SIM115 - lives as long as the child
+    sys.stdout = sys.stderr = quiet
+    warnings.simplefilter("ignore")
     try:
         conn.send((True, work()))
     except BaseException as exc:  # re-raised in the parent
-        conn.send((False, exc))
+        try:
+            conn.send((False, exc))
+        except Exception:  # not picklable
+            conn.send((False, RuntimeError(f"{type(exc).__name__}: {exc}")))
     finally:
         conn.close()
 
@@ -53,15 +66,20 @@ def run_pair(first: Callable[[], T], second: Callable[[], T]) -> tuple[T, T]:
         return first(), second()
     ctx = multiprocessing.get_context("fork")
     recv, send = ctx.Pipe(duplex=False)
-    child = ctx.Process(target=_child, args=(second, send), daemon=True)
+    child = ctx.Process(target=_child, args=(second, send, recv), daemon=True)
     child.start()
     send.close()
     try:
         a = first()
-        try:
-            ok, b = recv.recv()
-        except EOFError:  # the child died (killed, out of memory): do it here
-            ok, b = True, second()
+    except BaseException:
+        child.terminate()  # its result is not wanted any more
+        child.join()
+        recv.close()
+        raise
+    try:
+        ok, b = recv.recv()
+    except EOFError:  # the child died (killed, out of memory): do it here
+        ok, b = True, second()
     finally:
         recv.close()
         child.join()
