@@ -153,3 +153,30 @@ def test_mirrored_craig_bampton_equals_dense_formula() -> None:
     lam = sla.eigh(Kff, M[6:, 6:], eigvals_only=True, subset_by_index=[0, 3])
     assert np.allclose(np.diag(Kc)[6:], lam, rtol=1e-9, atol=0)
     assert np.allclose(Mc[6:, 6:], np.eye(4), atol=1e-10)
+
+
+def test_cholesky_disconnected_blocks() -> None:
+    """Two separate meshes (block-diagonal A) and a diagonal A: children with nothing to
+    pass up are fine."""
+    K, _, coords = _clamped_block((3, 3, 3))
+    A = sp.block_diag([K, K]).tocsr()
+    far = np.vstack([coords, coords + np.array([1.0, 0.0, 0.0])])
+    b = np.random.default_rng(4).standard_normal(A.shape[0])
+    ref = spla.splu(sp.csc_matrix(A)).solve(b)
+    assert np.allclose(mf.cholesky(A, far, leaf=6).solve(b), ref, rtol=1e-10, atol=0)
+    D = sp.diags(np.arange(1.0, 41.0)).tocsr()
+    x = mf.cholesky(D, np.random.default_rng(5).random((40, 3)), leaf=4).solve(np.ones(40))
+    assert np.allclose(x, 1.0 / np.arange(1.0, 41.0))
+
+
+def test_lowest_modes_of_a_small_problem() -> None:
+    """A chain far smaller than the Krylov block would need: the dense path gives
+    LAPACK's eigenpairs (the block method's Gram matrix would be singular there)."""
+    n = 12
+    K = sp.diags([2.0 * np.ones(n), -np.ones(n - 1), -np.ones(n - 1)], [0, 1, -1]).tocsr()
+    M = sp.eye(n).tocsr()
+    F = mf.cholesky(K, np.column_stack([np.arange(n), np.zeros(n), np.zeros(n)]), leaf=4)
+    lam, phi = cb.lowest_modes(M, F, 6)
+    ref = sla.eigh(K.toarray(), eigvals_only=True, subset_by_index=[0, 5])
+    assert np.allclose(lam, ref, rtol=1e-12, atol=0)
+    assert np.allclose(phi.T @ phi, np.eye(6), atol=1e-12)

@@ -70,11 +70,13 @@ def lowest_modes(
 
     Block Krylov space of K⁻¹ M from a seeded random block of n + 2 columns
     (reproducible, and never M-orthogonal to a mode by construction).  Once the Ritz
-    values stop moving (1e-10) the residuals are checked.  Raises
+    values stop moving (1e-8) the residuals are checked.  Small problems go to LAPACK.  Raises
     ``np.linalg.LinAlgError`` if they do not converge.
     """
     M = sp.csr_matrix(M)
     b, N = n + 2, M.shape[0]
+    if 20 * b >= N:  # too small for a Krylov space to pay off (or to exist): dense
+        return _dense_modes(M, factor, n)
     W = factor.solve(M @ np.random.default_rng(seed).standard_normal((N, b)))
     # the basis V and M V in place, grown 6 blocks at a time (no copies per block)
     room = 6 * b
@@ -102,6 +104,15 @@ def lowest_modes(
         W = factor.solve(MW)
         W, MW = _m_orthonormal(W, M @ W, V, MV)
     raise np.linalg.LinAlgError("fixed-interface modes did not converge")
+
+
+def _dense_modes(M: sp.spmatrix, factor: CholeskyFactor, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """The same eigenpairs of a small problem by LAPACK, K rebuilt from the factor's
+    stored triangle."""
+    K = factor.matvec(np.eye(M.shape[0]))
+    lam, phi = eigh(0.5 * (K + K.T), M.toarray(), subset_by_index=[0, n - 1])
+    idx = np.argmax(np.abs(phi), axis=0)
+    return lam, phi * np.sign(phi[idx, np.arange(n)])
 
 
 def _converged(

@@ -108,15 +108,11 @@ def _dof_tree(
     )
     node = node.ravel()
     if nodes is None:
-        # the rows of each node's first DOF suffice: a node's DOF are consecutive and an
-        # element couples all DOF of its nodes, so one triangle of them holds every pair
-        first = np.flatnonzero(np.r_[True, node[1:] != node[:-1]])
-        sub = A[first]
-        rows = np.repeat(node[first].astype(np.int32), np.diff(sub.indptr))
+        rows = np.repeat(node.astype(np.int32), np.diff(A.indptr))
         ones = np.ones(rows.size, dtype=np.int8)
-        pattern = sp.csr_matrix((ones, (rows, node[sub.indices])), shape=(counts.size,) * 2)
+        pattern = sp.csr_matrix((ones, (rows, node[A.indices])), shape=(counts.size,) * 2)
         pattern = (pattern + pattern.T).tocsr()  # A may be given by one triangle
-        del sub, rows, ones
+        del rows, ones
         centres = np.zeros((counts.size, 3))
         centres[node] = coords
         nodes = nested_dissection(pattern, centres, max(1, leaf // 3))
@@ -137,6 +133,8 @@ def _symbolic(lower: sp.csc_matrix, tree: list[tuple[int, int, tuple[int, ...]]]
         rows = [lower.indices[lower.indptr[start] : lower.indptr[stop]]]
         rows += [fronts[c].update for c in kids]
         u = np.unique(np.concatenate(rows))
+        if u.size and u[0] < start:  # a coupling the separators missed: not a valid tree
+            raise ValueError("multifrontal: the nested dissection does not separate A")
         fronts.append(_Front(start, stop, u[u >= stop], kids))
     return fronts
 
@@ -201,7 +199,8 @@ def _front_matrix(
     cols = np.repeat(np.arange(f.stop - f.start), np.diff(lower.indptr[f.start : f.stop + 1]))
     F[np.searchsorted(index, lower.indices[a:b]), cols] = lower.data[a:b]
     for c in f.children:
-        _extend_add(F, np.searchsorted(index, fronts[c].update), updates.pop(c))
+        if c in updates:  # a child coupled to nothing later (a separate block) has none
+            _extend_add(F, np.searchsorted(index, fronts[c].update), updates.pop(c))
     return F
 
 

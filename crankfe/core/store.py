@@ -103,6 +103,8 @@ def remember(spec: Any, K: np.ndarray, M: np.ndarray) -> None:
     """Keep a part condensed elsewhere (a forked child) for later builds in this process."""
     if len(_MEMO) >= _MEMO_SIZE:
         _MEMO.pop(next(iter(_MEMO)))
+    K.setflags(write=False)
+    M.setflags(write=False)
     _MEMO[spec] = (K, M)
 
 
