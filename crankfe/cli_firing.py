@@ -235,17 +235,25 @@ def run(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = True
     Files: OUT/<case>.h5 (/model /modal /frf /loads /response /rms), OUT/<case>_rms.csv,
     OUT/<case>_rms.md, PNG figures.
     """
+    from crankfe.core.parallel import run_pair
     from crankfe.io.results_firing import write_firing_outputs
 
     case, model, modal, study = _firing_study(case_file)
-    frf_group = _frf_writer(case, model)
-    files = write_firing_outputs(out, case, model, modal, study, stem=case.name, extra=frf_group)
+
+    def results():  # type: ignore[no-untyped-def]
+        frf_group = _frf_writer(case, model)
+        return write_firing_outputs(out, case, model, modal, study, stem=case.name,
+                                    extra=frf_group)  # fmt: skip
+
+    if plots and _have_matplotlib():  # the figures on a second core while the FRF runs
+        files, figures = run_pair(results, lambda: _plots(study, out, case.name))
+    else:
+        files, figures = results(), []
     from crankfe.cli import _print_modes
 
     _print_modes(case.title or case.name, modal)
     _print_firing(case.title or case.name, study)
-    written = [files.h5, files.csv, files.markdown]
-    written += _plots(study, out, case.name) if plots else []
+    written = [files.h5, files.csv, files.markdown, *figures]
     for path in written:
         _console().print(f"wrote {path}", soft_wrap=True)
 
