@@ -180,3 +180,21 @@ def test_lowest_modes_of_a_small_problem() -> None:
     ref = sla.eigh(K.toarray(), eigvals_only=True, subset_by_index=[0, 5])
     assert np.allclose(lam, ref, rtol=1e-12, atol=0)
     assert np.allclose(phi.T @ phi, np.eye(6), atol=1e-12)
+
+
+def test_cholesky_nodes_coupled_through_one_component() -> None:
+    """Nodes of 3 DOF coupled to their neighbours only through their 2nd components (a
+    node graph read from the 1st components alone would miss every edge): still exact."""
+    rng = np.random.default_rng(6)
+    nodes = 60
+    grid = np.column_stack([np.arange(nodes) % 6, np.arange(nodes) // 6, np.zeros(nodes)])
+    blocks = [sp.csr_matrix(np.eye(3) * 4.0 + 0.5) for _ in range(nodes)]
+    A = sp.block_diag(blocks).tolil()
+    for i in range(nodes):
+        for j in range(nodes):
+            if i < j and np.abs(grid[i] - grid[j]).sum() == 1:
+                A[3 * i + 1, 3 * j + 1] = A[3 * j + 1, 3 * i + 1] = -1.0
+    A = A.tocsr()
+    b = rng.standard_normal(A.shape[0])
+    x = mf.cholesky(A, np.repeat(grid, 3, axis=0), leaf=6).solve(b)
+    assert np.allclose(A @ x, b, rtol=0, atol=1e-10)
