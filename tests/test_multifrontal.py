@@ -62,7 +62,7 @@ def test_cholesky_lower_triangle_input_and_fill() -> None:
     """The lower triangle alone gives the same factor; nested dissection fills less than
     the dense factor and no more than SuperLU's minimum-degree LU (L + U)."""
     K, _, coords = _clamped_block((6, 6, 3))
-    perm, tree, _ = mf.ordering(sp.tril(K), coords)
+    perm, tree = mf.ordering(sp.tril(K), coords)
     F1 = mf.factorize(mf.permuted_lower(sp.tril(K), perm), perm, tree)
     F2 = mf.cholesky(K, coords)
     b = np.ones(K.shape[0])

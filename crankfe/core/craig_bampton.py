@@ -149,7 +149,7 @@ def _factor_free(
     emptied, so K can be let go before the numeric phase (the caller keeps no other
     reference)."""
     blocks = Blocks.split(holder.pop(), nm, lower=True)
-    perm, tree, _ = ordering(blocks.ff, coords)
+    perm, tree = ordering(blocks.ff, coords)
     lower = permuted_lower(blocks.ff, perm)
     blocks = Blocks(sp.csr_matrix((0, 0)), blocks.fb, blocks.bb)
     return factorize(lower, perm, tree), blocks

@@ -94,36 +94,30 @@ def nested_dissection(
     return tree
 
 
-NodeTree = list[tuple[np.ndarray, tuple[int, ...]]]
-
-
 def _dof_tree(
-    A: sp.csr_matrix, coords: np.ndarray, leaf: int, nodes: NodeTree | None
-) -> tuple[np.ndarray, list[tuple[int, int, tuple[int, ...]]], NodeTree]:
+    A: sp.csr_matrix, coords: np.ndarray, leaf: int
+) -> tuple[np.ndarray, list[tuple[int, int, tuple[int, ...]]]]:
     """Nested dissection on the mesh nodes (DOF at one position form a node), expanded to
-    DOF: the new order (perm[new] = old), [(pivot start, stop, children)] and the node
-    tree, which a matrix on the same nodes (another symmetry half) can reuse."""
+    DOF: the new order (perm[new] = old) and [(pivot start, stop, children)]."""
     _, node, counts = np.unique(
         np.round(coords, 12), axis=0, return_inverse=True, return_counts=True
     )
     node = node.ravel()
-    if nodes is None:
-        rows = np.repeat(node.astype(np.int32), np.diff(A.indptr))
-        ones = np.ones(rows.size, dtype=np.int8)
-        pattern = sp.csr_matrix((ones, (rows, node[A.indices])), shape=(counts.size,) * 2)
-        pattern = (pattern + pattern.T).tocsr()  # A may be given by one triangle
-        del rows, ones
-        centres = np.zeros((counts.size, 3))
-        centres[node] = coords
-        nodes = nested_dissection(pattern, centres, max(1, leaf // 3))
+    rows = np.repeat(node.astype(np.int32), np.diff(A.indptr))
+    ones = np.ones(rows.size, dtype=np.int8)
+    pattern = sp.csr_matrix((ones, (rows, node[A.indices])), shape=(counts.size,) * 2)
+    pattern = (pattern + pattern.T).tocsr()  # A may be given by one triangle
+    del rows, ones
+    centres = np.zeros((counts.size, 3))
+    centres[node] = coords
     dofs = np.split(np.argsort(node, kind="stable"), np.cumsum(counts)[:-1])
     perm, tree, count = [], [], 0
-    for members, kids in nodes:
+    for members, kids in nested_dissection(pattern, centres, max(1, leaf // 3)):
         block = np.concatenate([dofs[k] for k in members]) if members.size else members
         perm.append(block)
         tree.append((count, count + block.size, kids))
         count += block.size
-    return np.concatenate(perm), tree, nodes
+    return np.concatenate(perm), tree
 
 
 def _symbolic(lower: sp.csc_matrix, tree: list[tuple[int, int, tuple[int, ...]]]) -> list[_Front]:
@@ -236,12 +230,11 @@ def permuted_lower(A: sp.csr_matrix, perm: np.ndarray) -> sp.csc_matrix:
 
 
 def ordering(
-    A: sp.spmatrix, coords: np.ndarray, leaf: int = _LEAF, nodes: NodeTree | None = None
-) -> tuple[np.ndarray, list[tuple[int, int, tuple[int, ...]]], NodeTree]:
+    A: sp.spmatrix, coords: np.ndarray, leaf: int = _LEAF
+) -> tuple[np.ndarray, list[tuple[int, int, tuple[int, ...]]]]:
     """Nested-dissection order and elimination tree of A (or its lower triangle), whose
-    DOF sit at ``coords``, and the node tree behind them.  Given ``nodes`` (from a matrix
-    whose DOF sit at the same set of positions, coupled alike) it is reused."""
-    return _dof_tree(sp.csr_matrix(A), coords, leaf, nodes)
+    DOF sit at ``coords``."""
+    return _dof_tree(sp.csr_matrix(A), coords, leaf)
 
 
 def factorize(
@@ -281,5 +274,5 @@ def _factor_range(
 
 def cholesky(A: sp.spmatrix, coords: np.ndarray, leaf: int = _LEAF) -> CholeskyFactor:
     """Multifrontal Cholesky of the SPD matrix A (n, n) whose DOF sit at ``coords`` (n, 3)."""
-    perm, tree, _ = ordering(A, coords, leaf)
+    perm, tree = ordering(A, coords, leaf)
     return factorize(permuted_lower(A, perm), perm, tree)

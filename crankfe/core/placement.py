@@ -287,14 +287,15 @@ def _condense_all(
 
         here = [j for j in jobs if isinstance(j[1], WebSpec)]
         there = [j for j in jobs if not isinstance(j[1], WebSpec)]
-        if condenser is condensed and here and there:
-            held = [(j, lookup(j[1])) for j in there]  # no child for what is cached
+        forkable = condenser is condensed and bool(here)
+        if forkable:  # segments held already are taken here: no child for them
+            held = [(j, lookup(j[1])) for j in there]
             for (_, spec, _), km in held:
                 if km is not None:
                     out[spec] = km
                     s.advance()
             there = [j for j, km in held if km is None]
-        if condenser is condensed and here and there:
+        if forkable and there:
             # the segments on a forked child (if allowed) while the webs are condensed here
             pid = os.getpid()
             mine, (child, theirs) = run_pair(lambda: run(here), lambda: (os.getpid(), run(there)))
