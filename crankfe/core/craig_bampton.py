@@ -17,7 +17,7 @@ is quadratic in the residual).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.sparse as sp
@@ -26,6 +26,7 @@ from scipy.linalg import cholesky, eigh, solve_triangular
 from .mirror import MirrorHalf, assemble_half, element_weights, mirror_halves
 from .multifrontal import CholeskyFactor, factorize, ordering, permuted_lower
 from .parallel import run_pair
+from .reuse import Cut, KeptHalf, factorize_cut, keeps_cores, kept_half, padded, remember_half
 
 __all__ = ["Blocks", "HalfReduction", "lowest_modes", "reduce_half", "reduce_mirrored"]
 
@@ -47,19 +48,18 @@ class HalfReduction:
 
 
 def _m_orthonormal(
-    W: np.ndarray, MW: np.ndarray, V: np.ndarray, MV: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """(W, M W) with W made M-orthonormal and M-orthogonal to the M-orthonormal V
-    (classical Gram–Schmidt, twice, then Cholesky QR); M W is carried along."""
+    W: np.ndarray, MW: np.ndarray, KW: np.ndarray, V: np.ndarray, MV: np.ndarray, KV: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(W, M W, K W) with W made M-orthonormal and M-orthogonal to the M-orthonormal V
+    (classical Gram–Schmidt, twice, then Cholesky QR); M W and K W are carried along."""
     for _ in range(2):
         if V.shape[1]:
             c = V.T @ MW
-            W, MW = W - V @ c, MW - MV @ c
+            W, MW, KW = W - V @ c, MW - MV @ c, KW - KV @ c
         C = W.T @ MW
         R = cholesky(0.5 * (C + C.T), lower=False)
-        W = solve_triangular(R, W.T, trans=1, lower=False).T
-        MW = solve_triangular(R, MW.T, trans=1, lower=False).T
-    return W, MW
+        W, MW, KW = (solve_triangular(R, A.T, trans=1, lower=False).T for A in (W, MW, KW))
+    return W, MW, KW
 
 
 def lowest_modes(
@@ -69,31 +69,33 @@ def lowest_modes(
     Φᵀ M Φ = I.
 
     Block Krylov space of K⁻¹ M from a seeded random block of n + 2 columns
-    (reproducible, and never M-orthogonal to a mode by construction).  Once the Ritz
-    values stop moving (1e-8) the residuals are checked.  Small problems go to LAPACK.  Raises
+    (reproducible, and never M-orthogonal to a mode by construction).  K is never
+    applied inside the iteration: a new block W = K⁻¹ (M V_j) has K W = M V_j, carried
+    through the orthogonalisation like M W.  Once the Ritz values stop moving (1e-8)
+    the residuals are checked with K itself.  Small problems go to LAPACK.  Raises
     ``np.linalg.LinAlgError`` if they do not converge.
     """
     M = sp.csr_matrix(M)
     b, N = n + 2, M.shape[0]
     if 20 * b >= N:  # too small for a Krylov space to pay off (or to exist): dense
         return _dense_modes(M, factor, n)
-    W = factor.solve(M @ np.random.default_rng(seed).standard_normal((N, b)))
-    # the basis V and M V in place, grown 6 blocks at a time (no copies per block)
+    KW = M @ np.random.default_rng(seed).standard_normal((N, b))
+    W = factor.solve(KW)
+    # the basis V, M V and K V in place, grown 6 blocks at a time (no copies per block)
     room = 6 * b
-    Vs, MVs = np.empty((N, room)), np.empty((N, room))
-    W, MW = _m_orthonormal(W, M @ W, Vs[:, :0], MVs[:, :0])
+    Vs, MVs, KVs = np.empty((N, room)), np.empty((N, room)), np.empty((N, room))
+    W, MW, KW = _m_orthonormal(W, M @ W, KW, Vs[:, :0], MVs[:, :0], KVs[:, :0])
     H = np.zeros((0, 0))  # Vᵀ K V
     previous = np.full(n, np.inf)
     for block in range(_MAX_BLOCKS):
         m = block * b
         if m + b > room:
             room += 6 * b
-            Vs, MVs = (np.hstack([A, np.empty((N, 6 * b))]) for A in (Vs, MVs))
-        V, MV = Vs[:, :m], MVs[:, :m]
-        KW = factor.matvec(W)
+            Vs, MVs, KVs = (np.hstack([A, np.empty((N, 6 * b))]) for A in (Vs, MVs, KVs))
+        V = Vs[:, :m]
         H = np.block([[H, V.T @ KW], [KW.T @ V, W.T @ KW]])
-        Vs[:, m : m + b], MVs[:, m : m + b] = W, MW
-        V, MV = Vs[:, : m + b], MVs[:, : m + b]
+        Vs[:, m : m + b], MVs[:, m : m + b], KVs[:, m : m + b] = W, MW, KW
+        V, MV, KV = Vs[:, : m + b], MVs[:, : m + b], KVs[:, : m + b]
         lam, Y = eigh(0.5 * (H + H.T), subset_by_index=[0, n - 1])
         settled = np.all(np.abs(lam - previous) <= _STAGNATION * lam)
         if settled and _converged(V, MV, Y, lam, factor):
@@ -102,7 +104,7 @@ def lowest_modes(
             return lam, phi * np.sign(phi[idx, np.arange(n)])  # largest entry positive
         previous = lam
         W = factor.solve(MW)
-        W, MW = _m_orthonormal(W, M @ W, V, MV)
+        W, MW, KW = _m_orthonormal(W, M @ W, MW, V, MV, KV)
     raise np.linalg.LinAlgError("fixed-interface modes did not converge")
 
 
@@ -168,16 +170,77 @@ def reduce_half(factor: CholeskyFactor, K: Blocks, M: Blocks, n_modes: int) -> H
     return HalfReduction(Kbb, Mbb, lam, phi.T @ (M.fb + MX))
 
 
+@dataclass(frozen=True)
+class _Bricks:
+    """Bricks of a part: connectivity, mirror weights, distinct matrices (K_u, scalar
+    M_u), the matrix of each brick and its density factor."""
+
+    conn: np.ndarray
+    weights: np.ndarray
+    K_u: np.ndarray
+    M_u: np.ndarray
+    inverse: np.ndarray
+    scale: np.ndarray
+
+    def subset(self, keep: np.ndarray) -> _Bricks:
+        return replace(self, conn=self.conn[keep], weights=self.weights[keep],
+                       inverse=self.inverse[keep], scale=self.scale[keep])  # fmt: skip
+
+    def assemble(self, T: sp.csr_matrix) -> tuple[sp.csc_matrix, sp.csc_matrix]:
+        """(M, lower triangle of K) of one half."""
+        c, w, i = self.conn, self.weights, self.inverse
+        M = assemble_half(c, w, (self.M_u, i, self.scale), T)
+        return M, assemble_half(c, w, (self.K_u, i, np.ones_like(self.scale)), T, lower=True)
+
+
+def _reduce_plain(bricks: _Bricks, half: MirrorHalf, n_modes: int) -> HalfReduction:
+    nh = half.masters.size
+    M, K = bricks.assemble(half.T)
+    Mb = Blocks.split(M, nh)
+    factor, Kb = _factor_free([K], nh, half.coords)
+    return reduce_half(factor, Kb, Mb, n_modes)
+
+
+def _reduce_cut(
+    bricks: _Bricks, changed: np.ndarray, half: MirrorHalf, n_modes: int, cut: Cut, key: object
+) -> tuple[HalfReduction, KeptHalf | None]:
+    """One half with its core (the bricks not ``changed``) kept, or reused from the last
+    variant kept under ``key``; the changed DOF must come last in the half's numbering."""
+    nh, n = half.masters.size, half.T.shape[1]
+    below = half.coords[:, cut.axis] < cut.value
+    first = nh + (int(np.argmax(below)) if below.any() else below.size)
+    if not np.all(below[first - nh :]):  # the changed DOF are not a suffix: nothing to keep
+        return _reduce_plain(bricks, half, n_modes), None
+    previous = kept_half(key)
+    M_r, K_r = bricks.subset(changed).assemble(half.T)
+    if previous is not None and previous.n_prefix == first:
+        K_c, M_c = previous.stiffness, previous.mass
+    else:
+        previous = None
+        M_c, K_c = (A[:first, :first] for A in bricks.subset(~changed).assemble(half.T))
+    M, K = padded(M_c, n) + M_r, padded(K_c, n) + K_r
+    blocks = Blocks.split(K, nh, lower=True)
+    factor, core, _, _ = factorize_cut(
+        blocks.ff, half.coords, below, None if previous is None else previous.core
+    )
+    Kb = Blocks(sp.csr_matrix((0, 0)), blocks.fb, blocks.bb)
+    del K, blocks
+    return reduce_half(factor, Kb, Blocks.split(M, nh), n_modes), KeptHalf(core, K_c, M_c)
+
+
 def reduce_mirrored(
     X: np.ndarray,
     conn: np.ndarray,
     element: tuple[np.ndarray, ...],
     ties: tuple[sp.spmatrix, np.ndarray, np.ndarray],
     n_modes: int,
+    cut: Cut | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Craig–Bampton (K, M) on the masters + n_modes of a mirror-symmetric part (n_modes
     = 0: Guyan), solved on its two symmetry halves (:mod:`crankfe.core.mirror`), on two
-    processes when :mod:`crankfe.core.parallel` allows.
+    processes when :mod:`crankfe.core.parallel` allows.  With a ``cut`` (the nodes below
+    it numbered last), each half's unchanged core is kept and reused by the next variant
+    (:mod:`crankfe.core.reuse`) when enabled there.
 
     element = (K_u, M_u, inverse, scale): distinct brick stiffnesses and scalar masses
     (M_u (n_u, 27, 27), the mass being M_s ⊗ 1₃), the shape of each
@@ -185,22 +248,30 @@ def reduce_mirrored(
     parity): u = G [q_master, u_free] and the masters' mirror parities."""
     K_u, M_u, inverse, scale = element
     G, free, parity = ties
-    nm = parity.size
-    weights = element_weights(X, conn)
-    ones = np.ones_like(scale)
-
-    def reduce(half: MirrorHalf) -> HalfReduction:
-        nh = half.masters.size
-        Mb = Blocks.split(assemble_half(conn, weights, (M_u, inverse, scale), half.T), nh)
-        stiffness = [assemble_half(conn, weights, (K_u, inverse, ones), half.T, lower=True)]
-        factor, Kb = _factor_free(stiffness, nh, half.coords)
-        return reduce_half(factor, Kb, Mb, n_modes)
-
+    bricks = _Bricks(conn, element_weights(X, conn), K_u, M_u, inverse, scale)
     halves = mirror_halves(X, G, free, parity)
+    keeping = cut is not None and keeps_cores()
+    changed = np.any(X[conn][:, :, cut.axis] < cut.value, axis=1) if keeping else None
+
+    def reduce(h: int) -> tuple[HalfReduction, KeptHalf | None]:
+        if not keeping:
+            return _reduce_plain(bricks, halves[h], n_modes), None
+        return _reduce_cut(bricks, changed, halves[h], n_modes, cut, (cut.key, h))
+
     if halves[0].T.shape[1] >= _FORK_DOF:
-        reductions = run_pair(lambda: reduce(halves[0]), lambda: reduce(halves[1]))
+        pair = run_pair(lambda: reduce(0), lambda: reduce(1))
     else:  # a fork costs more than a small half (a cylinder segment)
-        reductions = (reduce(halves[0]), reduce(halves[1]))
+        pair = (reduce(0), reduce(1))
+    for h, (_, kept) in enumerate(pair):
+        if kept is not None:
+            remember_half((cut.key, h), kept)
+    return _assembled(halves, [r for r, _ in pair], parity.size, n_modes)
+
+
+def _assembled(
+    halves: list[MirrorHalf], reductions: list[HalfReduction], nm: int, n_modes: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """The part's (K, M): both halves' Guyan blocks and its n_modes lowest modes."""
     Kc, Mc = np.zeros((nm, nm)), np.zeros((nm, nm))
     lams, couplings = [], []
     for half, r in zip(halves, reductions):

@@ -120,10 +120,15 @@ def _dof_tree(
     return np.concatenate(perm), tree
 
 
-def _symbolic(lower: sp.csc_matrix, tree: list[tuple[int, int, tuple[int, ...]]]) -> list[_Front]:
-    """Update rows of every front: its pivots' rows in A plus its children's updates."""
-    fronts: list[_Front] = []
-    for start, stop, kids in tree:
+def _symbolic(
+    lower: sp.csc_matrix,
+    tree: list[tuple[int, int, tuple[int, ...]]],
+    known: list[_Front] | None = None,
+) -> list[_Front]:
+    """Update rows of every front: its pivots' rows in A plus its children's updates
+    (the first fronts may be ``known`` already)."""
+    fronts: list[_Front] = list(known or [])
+    for start, stop, kids in tree[len(fronts) :]:
         rows = [lower.indices[lower.indptr[start] : lower.indptr[stop]]]
         rows += [fronts[c].update for c in kids]
         u = np.unique(np.concatenate(rows))

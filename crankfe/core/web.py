@@ -25,13 +25,14 @@ same dimensions are then the same solid, so one condensation serves both.
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
 
 from .craig_bampton import reduce_mirrored
 from .interface import RIGID_PARITY, extra_parity, interface_fields, n_extra
+from .reuse import Cut
 from .solid import BoxGrid, hex27_distinct, shape_face9, structured_connectivity
 from .ties import Tie, tie_matrix
 
@@ -180,7 +181,6 @@ def _face_weights(grid: BoxGrid, face_i0: int, pts: np.ndarray) -> tuple[np.ndar
 class _WebMesh:
     X: np.ndarray
     conn: np.ndarray
-    n_block: int
     slaves: list[tuple[np.ndarray, np.ndarray, np.ndarray]]  # (nodes, masters (n, 9), w)
     ties: list[Tie]  # sections A and B, patch W
     n_master: int  # master DOF: (u, θ) of A, B, W, then the shapes of A and B
@@ -238,7 +238,18 @@ def web_mesh(spec: WebSpec) -> _WebMesh:
         (slice(ne_b + ne_j, conn.shape[0]), np.pi * spec.pin_radius**2 * spec.pin_stub),
     ]
     n_master = 6 * N_MASTERS + 2 * n_extra(p)
-    return _WebMesh(X, conn, nb, slaves, ties, n_master, stubs)
+    mesh = _WebMesh(X, conn, slaves, ties, n_master, stubs)
+    return _renumbered(mesh, np.argsort(X[:, 1] < _cut(spec).value, kind="stable"))
+
+
+def _renumbered(mesh: _WebMesh, order: np.ndarray) -> _WebMesh:
+    """The mesh with node order[k] renumbered k (here: the counterweight's nodes last,
+    so the rest is numbered alike in every counterweight variant)."""
+    new = np.empty_like(order)
+    new[order] = np.arange(order.size)
+    slaves = [(new[nodes], new[masters], w) for nodes, masters, w in mesh.slaves]
+    ties = [replace(tie, nodes=new[tie.nodes]) for tie in mesh.ties]
+    return replace(mesh, X=mesh.X[order], conn=new[mesh.conn], slaves=slaves, ties=ties)
 
 
 def tip_point(spec: WebSpec) -> np.ndarray:
@@ -299,12 +310,20 @@ def condensed_web(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
     G, free = tie_matrix(mesh.X.shape[0], mesh.ties, mesh.slaves, mesh.n_master)
     element = _element_matrices(mesh, spec)
     Kc, Mc = reduce_mirrored(
-        mesh.X, mesh.conn, element, (G, free, master_parity(spec)), spec.n_modes
+        mesh.X, mesh.conn, element, (G, free, master_parity(spec)), spec.n_modes, _cut(spec)
     )
     Mc[3:6, 3:6] += _inertia_defect(spec, Mc)
     Kc.setflags(write=False)
     Mc.setflags(write=False)
     return Kc, Mc
+
+
+def _cut(spec: WebSpec) -> Cut:
+    """The counterweight side of the journal boss (s < −r_j) is what a counterweight
+    variant changes; the rest of the web (its core) is the same for every s_min."""
+    return Cut(
+        ("web", replace(spec, s_min=0.0)), 1, -spec.journal_radius - 1e-6 * spec.element_size
+    )
 
 
 def _inertia_defect(spec: WebSpec, Mc: np.ndarray) -> np.ndarray:

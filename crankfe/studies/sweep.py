@@ -34,6 +34,7 @@ from crankfe.core.geometry import AddedCounterweight, Crankshaft, GeometryError
 from crankfe.core.massprops import geometry_mass_properties
 from crankfe.core.modal import ModalResult
 from crankfe.core.progress import stage
+from crankfe.core.reuse import keep_cores
 
 from .loads import ForceSpectrum, force_spectrum
 from .pipeline import band_limit, crank_info
@@ -367,14 +368,15 @@ def result_of(plan: SweepPlan, rows: tuple[VariantResult, ...]) -> SweepResult:
 def _local(plan: SweepPlan, todo: list[Variant], workers: int) -> Iterator[VariantResult]:
     """Results as they finish: in this process, or on ``workers`` forked processes (they
     inherit the warm caches of the parent)."""
-    if workers <= 1:
+    if workers <= 1 or len(todo) <= 1:
         yield from (evaluate(plan, v) for v in todo)
         return
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
+    yield evaluate(plan, todo[0])  # here, on all cores: the workers inherit its kept cores
     with ProcessPoolExecutor(workers, mp_context=mp.get_context("fork")) as pool:
-        futures = [pool.submit(evaluate, plan, v) for v in todo]
+        futures = [pool.submit(evaluate, plan, v) for v in todo[1:]]
         for fut in as_completed(futures):
             yield fut.result()
 
@@ -405,6 +407,8 @@ def run_sweep(
     todo = [v for v in plan.variants
             if not (v.name in done and done[v.name].key == v.key and done[v.name].ok)]  # fmt: skip
     context(plan)  # the base case: errors surface here, and forked workers inherit it
+    if any(c.changes_webs for v in todo for c in v.changes):
+        keep_cores(2)  # a web's two halves: variants refactorise only what they change
     stream = _dask(plan, todo, scheduler) if scheduler else _local(plan, todo, workers)
     n = len(plan.variants)
     with stage("variants", total=n, done=n - len(todo)) as s:
