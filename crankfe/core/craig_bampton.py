@@ -81,8 +81,9 @@ def lowest_modes(
         return _dense_modes(M, factor, n)
     KW = M @ np.random.default_rng(seed).standard_normal((N, b))
     W = factor.solve(KW)
-    # the basis V, M V and K V in place, grown 6 blocks at a time (no copies per block)
-    room = 6 * b
+    # the basis V, M V and K V in place, room for the 8 blocks a web half needs (grown
+    # 4 blocks at a time beyond): no copies per block
+    room = 8 * b
     Vs, MVs, KVs = np.empty((N, room)), np.empty((N, room)), np.empty((N, room))
     W, MW, KW = _m_orthonormal(W, M @ W, KW, Vs[:, :0], MVs[:, :0], KVs[:, :0])
     H = np.zeros((0, 0))  # Vᵀ K V
@@ -90,8 +91,8 @@ def lowest_modes(
     for block in range(_MAX_BLOCKS):
         m = block * b
         if m + b > room:
-            room += 6 * b
-            Vs, MVs, KVs = (np.hstack([A, np.empty((N, 6 * b))]) for A in (Vs, MVs, KVs))
+            room += 4 * b
+            Vs, MVs, KVs = (np.hstack([A, np.empty((N, 4 * b))]) for A in (Vs, MVs, KVs))
         V = Vs[:, :m]
         H = np.block([[H, V.T @ KW], [KW.T @ V, W.T @ KW]])
         Vs[:, m : m + b], MVs[:, m : m + b], KVs[:, m : m + b] = W, MW, KW
@@ -186,18 +187,21 @@ class _Bricks:
         return replace(self, conn=self.conn[keep], weights=self.weights[keep],
                        inverse=self.inverse[keep], scale=self.scale[keep])  # fmt: skip
 
-    def assemble(self, T: sp.csr_matrix) -> tuple[sp.csc_matrix, sp.csc_matrix]:
-        """(M, lower triangle of K) of one half."""
-        c, w, i = self.conn, self.weights, self.inverse
-        M = assemble_half(c, w, (self.M_u, i, self.scale), T)
-        return M, assemble_half(c, w, (self.K_u, i, np.ones_like(self.scale)), T, lower=True)
+    def mass(self, T: sp.csr_matrix) -> sp.csc_matrix:
+        """M of one half."""
+        return assemble_half(self.conn, self.weights, (self.M_u, self.inverse, self.scale), T)
+
+    def stiffness(self, T: sp.csr_matrix) -> sp.csc_matrix:
+        """Lower triangle of K of one half."""
+        ones = np.ones_like(self.scale)
+        return assemble_half(self.conn, self.weights, (self.K_u, self.inverse, ones), T, True)
 
 
 def _reduce_plain(bricks: _Bricks, half: MirrorHalf, n_modes: int) -> HalfReduction:
+    """One half; each assembled matrix is let go once split (peak memory)."""
     nh = half.masters.size
-    M, K = bricks.assemble(half.T)
-    Mb = Blocks.split(M, nh)
-    factor, Kb = _factor_free([K], nh, half.coords)
+    Mb = Blocks.split(bricks.mass(half.T), nh)
+    factor, Kb = _factor_free([bricks.stiffness(half.T)], nh, half.coords)
     return reduce_half(factor, Kb, Mb, n_modes)
 
 
@@ -212,13 +216,14 @@ def _reduce_cut(
     if not np.all(below[first - nh :]):  # the changed DOF are not a suffix: nothing to keep
         return _reduce_plain(bricks, half, n_modes), None
     previous = kept_half(key)
-    M_r, K_r = bricks.subset(changed).assemble(half.T)
+    changing = bricks.subset(changed)
     if previous is not None and previous.n_prefix == first:
         K_c, M_c = previous.stiffness, previous.mass
     else:
-        previous = None
-        M_c, K_c = (A[:first, :first] for A in bricks.subset(~changed).assemble(half.T))
-    M, K = padded(M_c, n) + M_r, padded(K_c, n) + K_r
+        previous, core = None, bricks.subset(~changed)
+        M_c, K_c = core.mass(half.T)[:first, :first], core.stiffness(half.T)[:first, :first]
+    M = padded(M_c, n) + changing.mass(half.T)
+    K = padded(K_c, n) + changing.stiffness(half.T)
     blocks = Blocks.split(K, nh, lower=True)
     factor, core, _, _ = factorize_cut(
         blocks.ff, half.coords, below, None if previous is None else previous.core
