@@ -38,6 +38,7 @@ _SOURCES = (
     "assembly.py",
     "ties.py",
     "mirror.py",
+    "reuse.py",
     "multifrontal.py",
     "craig_bampton.py",
 )
