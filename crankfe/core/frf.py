@@ -204,12 +204,20 @@ class _SpectralTerms:
         Dpi = self.pi.T[None] / D[:, :, None]  # (f, n, i)
         h = self.po @ Dpi
         if r:
-            BB = (B[:, :, None] * B[:, None, :]).reshape(B.shape[0], -1)  # rows b_k b_kᵀ
-            G = (1.0 / D @ BB).reshape(-1, r, r)  # Bᵀ D⁻¹ B
+            G = _b_dinv_b(B, 1.0 / D)
             iw = 1j * w[:, None, None]
             Z = np.linalg.solve(np.eye(r) + iw * G, iw * (B.T @ Dpi))  # (f, r, i)
             h -= self.po @ ((B[None] / D[:, :, None]) @ Z)  # Φ_o D⁻¹ B Z
         return h
+
+
+def _b_dinv_b(B: np.ndarray, Dinv: np.ndarray) -> np.ndarray:
+    """G (f, r, r) = Bᵀ diag(Dinv_f) B for every row f of Dinv (f, n), as one real product
+    of [Re Dinv; Im Dinv] with the rows b_k b_kᵀ (4× less work than a complex product)."""
+    f, r = Dinv.shape[0], B.shape[1]
+    BB = (B[:, :, None] * B[:, None, :]).reshape(B.shape[0], -1)
+    P = np.concatenate([Dinv.real, Dinv.imag]) @ BB
+    return (P[:f] + 1j * P[f:]).reshape(f, r, r)
 
 
 def _frf_direct_lu(
