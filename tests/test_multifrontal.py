@@ -198,3 +198,23 @@ def test_cholesky_nodes_coupled_through_one_component() -> None:
     b = rng.standard_normal(A.shape[0])
     x = mf.cholesky(A, np.repeat(grid, 3, axis=0), leaf=6).solve(b)
     assert np.allclose(A @ x, b, rtol=0, atol=1e-10)
+
+
+def test_mirror_pairs_against_brute_force() -> None:
+    """Each point's mirror image (x, y, −z), found by grouping on a grid, equals the
+    brute-force nearest image (all pairwise distances), also for values straddling a
+    grid boundary (the exact fallback) and points on the plane; no image is an error."""
+    from crankfe.core.mirror import mirror_pairs
+
+    rng = np.random.default_rng(5)
+    P = rng.random((40, 3))
+    P[1, 2] = 1.0  # z ∈ [−1, 1], x, y ∈ [0, 1]: extent 2, grouping grid 2e-6
+    P[0, 2] = 1e-6  # |z| half a grid step: its image, off by roundoff, rounds apart
+    on_plane = np.array([[0.3, 0.7, 0.0], [0.9, 0.1, 0.0]])
+    pts = np.vstack([P, P * [1.0, 1.0, -1.0], on_plane])
+    pts[40, 2] = -1e-6 * (1.0 + 1e-15)
+    image = pts * [1.0, 1.0, -1.0]
+    brute = np.argmin(((pts[None, :, :] - image[:, None, :]) ** 2).sum(axis=2), axis=1)
+    assert np.array_equal(mirror_pairs(pts), brute)
+    with pytest.raises(ValueError, match="not symmetric"):
+        mirror_pairs(rng.random((10, 3)))

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-__all__ = ["MirrorHalf", "assemble_half", "element_weights", "mirror_halves"]
+__all__ = ["MirrorHalf", "assemble_half", "element_weights", "mirror_halves", "mirror_pairs"]
 
 NODE_SIGN = np.array([1.0, 1.0, -1.0])  # mirror sign of a node's (u1, u2, u3)
 
@@ -62,17 +62,42 @@ def _half_basis(
     return masters, P, k
 
 
+def mirror_pairs(pts: np.ndarray) -> np.ndarray:
+    """Index of each point's mirror image (x, y, −z) among ``pts`` (n, 3); ValueError if
+    some point has none within 1e-9 of the extent.
+
+    Points are grouped by (x, y, |z|) on a grid of 1e-6 of the extent: a group is a
+    mirror pair, or one point on the plane.  (A value within roundoff of a grid boundary
+    would split a group: then the nearest image is searched exactly, scipy.spatial.)"""
+    extent = max(float(np.ptp(pts, axis=0).max()), 1e-300)
+    key = np.round(np.column_stack([pts[:, :2], np.abs(pts[:, 2])]) / (1e-6 * extent))
+    order = np.lexsort(key.T[::-1])
+    k = key[order]
+    start = np.concatenate([[True], np.any(k[1:] != k[:-1], axis=1)])
+    group = np.cumsum(start) - 1
+    size = np.bincount(group)[group]
+    j = np.arange(order.size)
+    first = np.flatnonzero(start)[group]  # the group's first position in ``order``
+    mirror = np.empty(pts.shape[0], dtype=np.int64)
+    mirror[order] = order[np.where(size == 2, 2 * first + 1 - j, j)]
+    gap = np.abs(pts[mirror] - pts * [1.0, 1.0, -1.0]).max(axis=1)
+    if np.all(size <= 2) and np.all(gap <= 1e-9 * extent):
+        return mirror
+    from scipy.spatial import cKDTree
+
+    dist, mirror = cKDTree(pts).query(pts * [1.0, 1.0, -1.0])
+    if np.any(dist > 1e-9 * extent):
+        raise ValueError("3D part mesh is not symmetric about its τ = 0 plane")
+    return mirror
+
+
 def mirror_halves(
     X: np.ndarray, G: sp.spmatrix, free: np.ndarray, parity: np.ndarray
 ) -> list[MirrorHalf]:
     """The symmetric and antisymmetric halves of a part with nodes X (local frame, τ =
     X[:, 2]), ties u = G [q_master, u_free] and master mirror parities ``parity``."""
-    from scipy.spatial import cKDTree
-
     pts = X[free]
-    dist, mirror = cKDTree(pts).query(pts * [1.0, 1.0, -1.0])
-    if np.any(dist > 1e-9 * np.ptp(pts, axis=0).max()):
-        raise ValueError("3D part mesh is not symmetric about its τ = 0 plane")
+    mirror = mirror_pairs(pts)
     out = []
     for sign_class in (1.0, -1.0):
         masters, P, node = _half_basis(mirror, parity, sign_class)
