@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from crankfe.core import loads as ld
 from crankfe.io.case import CaseError, load_case
 from crankfe.io.schema_loads import parse_rpm
-from crankfe.studies import loads as ld
 
 ROOT = Path(__file__).resolve().parent.parent
 REFERENCE = ROOT / "cases" / "i4_reference.yaml"

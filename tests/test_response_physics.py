@@ -10,12 +10,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from crankfe.core import loads as ld
 from crankfe.core.assembly import assemble
 from crankfe.core.frf import Damping, dof_index, frf_modal
 from crankfe.core.geometry import Material
 from crankfe.core.modal import ModalSettings, solve_modes
 from crankfe.core.model import FEModel, NamedPoint, PointMass, Spring
-from crankfe.studies import loads as ld
 from crankfe.studies.response import journal_response, rms, zero_crossing_rate
 
 ROOT = Path(__file__).resolve().parent.parent

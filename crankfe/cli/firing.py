@@ -36,8 +36,8 @@ def _firing_study(case_file: Path):  # type: ignore[no-untyped-def]
     """(case, model, modal result, firing study); input problems exit 2, numerics 1."""
     import numpy as np
 
+    from crankfe.core.loads import LoadError
     from crankfe.core.modal import AnalysisError, solve_modes
-    from crankfe.studies.loads import LoadError
     from crankfe.studies.pipeline import journal_names, run_firing
 
     case = _load(case_file)

@@ -23,6 +23,7 @@ from crankfe.core.geometry import (
     shaft_length,
     validate,
 )
+from crankfe.core.loads import LoadSet
 from crankfe.core.modal import ModalSettings
 from crankfe.core.supports import (
     Bearing,
@@ -32,7 +33,6 @@ from crankfe.core.supports import (
     Mount,
     Supports,
 )
-from crankfe.studies.loads import LoadSet
 
 from . import schema as s
 from .errors import CaseError

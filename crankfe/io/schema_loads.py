@@ -1,5 +1,5 @@
 """Case-file section ``load_cases:`` (pydantic v2) and its conversion to a
-:class:`crankfe.studies.loads.LoadSet`.  Keys are documented in ``docs/case-format.md``
+:class:`crankfe.core.loads.LoadSet`.  Keys are documented in ``docs/case-format.md``
 and ``docs/firing-and-sweep.md``.
 """
 
@@ -13,7 +13,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSchema, model_validator
 
-from crankfe.studies import loads as ld
+from crankfe.core import loads as ld
 
 from . import units as u
 

@@ -14,11 +14,11 @@ import numpy as np
 
 from crankfe.core.assembly import SystemMatrices, assemble
 from crankfe.core.frf import Damping
+from crankfe.core.loads import CrankInfo, ForceSpectrum, LoadSet, RandomSpectrum, force_spectrum
 from crankfe.core.modal import ModalResult, ModalSettings, solve_modes
 from crankfe.core.model import FEModel
 from crankfe.core.progress import stage
 
-from .loads import CrankInfo, ForceSpectrum, LoadSet, RandomSpectrum, force_spectrum
 from .response import QUANTITIES, JournalResponse, journal_response
 
 __all__ = ["FiringStudy", "crank_info", "journal_names", "response_modes", "run_firing"]

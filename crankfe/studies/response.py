@@ -25,10 +25,9 @@ from scipy.integrate import cumulative_trapezoid
 
 from crankfe.core.assembly import spring_vector
 from crankfe.core.frf import Damping, FRFResult, dof_index, frf_direct, frf_modal
+from crankfe.core.loads import ForceSpectrum
 from crankfe.core.modal import ModalResult
 from crankfe.core.model import FEModel
-
-from .loads import ForceSpectrum
 
 __all__ = [
     "QUANTITIES",

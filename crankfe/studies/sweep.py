@@ -31,11 +31,11 @@ import numpy as np
 
 from crankfe.core.assembly import assemble
 from crankfe.core.geometry import AddedCounterweight, Crankshaft, GeometryError
+from crankfe.core.loads import ForceSpectrum, force_spectrum
 from crankfe.core.massprops import geometry_mass_properties
 from crankfe.core.modal import ModalResult
 from crankfe.core.progress import stage
 
-from .loads import ForceSpectrum, force_spectrum
 from .pipeline import band_limit, crank_info
 from .response import UNITS, journal_response
 
