@@ -6,7 +6,7 @@ from __future__ import annotations
 import os
 from collections.abc import Iterator
 
-# as the CLI does (crankfe/cli.py): one BLAS thread, set before numpy is imported
+# as the CLI does (crankfe/cli/_app.py): one BLAS thread, set before numpy is imported
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 

@@ -148,7 +148,7 @@ def test_check_prints_the_full_builds_counts_without_condensing(
         assert _field(out, f"{kind} points") == names
     ex = geometry_mass_properties(built.case.crankshaft)
     assert _field(out, "mass").startswith(f"{ex.mass:.6g} kg  (exact, geometry: solid + 3 ")
-    assert _field(out, "CG") == cli._vec(ex.cg) + " m"
+    assert _field(out, "CG") == cli._app.vec(ex.cg) + " m"
     recip = [t.reciprocating_mass for t in built.case.crankshaft.throws]
     if any(recip):
         assert _field(out, "reciprocating").startswith(f"{sum(recip):.6g} kg  (0.55 kg at P1 P")

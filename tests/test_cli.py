@@ -109,11 +109,36 @@ def test_help_does_not_import_heavy_modules() -> None:
     assert proc.stdout.strip() == "[]"
 
 
+COMMANDS = ("check", "modal", "show", "schema", "firing", "sweep", "run", "frf", "plot",
+            "correlate", "update")  # fmt: skip
+
+
 def test_help_lists_the_commands() -> None:
     result = runner.invoke(cli.app, ["--help"])
     assert result.exit_code == 0
-    for command in ("check", "modal", "show", "schema"):
+    for command in COMMANDS:
         assert command in result.stdout
+    assert {c.name or c.callback.__name__ for c in cli.app.registered_commands} == set(COMMANDS)
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_every_command_has_help(command: str) -> None:
+    """``crankfe COMMAND --help`` exits 0 and shows that command's usage line."""
+    result = runner.invoke(cli.app, [command, "--help"])
+    assert result.exit_code == 0, result.output
+    assert f" {command} [OPTIONS]" in result.stdout
+
+
+@pytest.mark.parametrize("module", ["crankfe", "crankfe.cli"])
+def test_python_dash_m_runs_every_command_group(module: str) -> None:
+    """``python -m crankfe`` and ``python -m crankfe.cli`` register the firing and FRF
+    groups too (before the cli package, ``-m crankfe.cli firing --help`` said "No such
+    command": the group modules were imported at the bottom of the running module)."""
+    for command in ("firing", "update"):
+        proc = subprocess.run([sys.executable, "-m", module, command, "--help"],
+                              capture_output=True, text=True, check=False)  # fmt: skip
+        assert proc.returncode == 0, proc.stderr
+        assert f"{command} [OPTIONS]" in proc.stdout
 
 
 def test_schema_is_json_schema_forbidding_unknown_keys() -> None:
@@ -134,7 +159,7 @@ def test_schema_is_json_schema_forbidding_unknown_keys() -> None:
 def fake_core(monkeypatch: pytest.MonkeyPatch) -> None:
     import crankfe.core.modal as modal
 
-    monkeypatch.setattr(cli, "_build", lambda case: fake_model())
+    monkeypatch.setattr(cli.model, "build", lambda case: fake_model())
     monkeypatch.setattr(modal, "solve_modes", lambda model, settings, free: fake_result(3))
 
 
@@ -160,7 +185,7 @@ def test_analysis_failure_exit_1_nothing_written(
     def fail(*_: object, **__: object) -> None:
         raise modal.AnalysisError("found 5 rigid-body modes, expected 6")
 
-    monkeypatch.setattr(cli, "_build", lambda case: fake_model())
+    monkeypatch.setattr(cli.model, "build", lambda case: fake_model())
     monkeypatch.setattr(modal, "solve_modes", fail)
     out = tmp_path / "res"
     result = runner.invoke(cli.app, ["modal", str(REFERENCE), "--out", str(out)])
@@ -177,7 +202,7 @@ def test_numerical_failure_exit_1_one_line(tmp_path: Path, monkeypatch: pytest.M
         raise RuntimeError("Factor is exactly singular")
 
     monkeypatch.delenv("CRANKFE_DEBUG", raising=False)
-    monkeypatch.setattr(cli, "_build", lambda case: fake_model())
+    monkeypatch.setattr(cli.model, "build", lambda case: fake_model())
     monkeypatch.setattr(modal, "solve_modes", singular)
     result = runner.invoke(cli.app, ["modal", str(REFERENCE), "--out", str(tmp_path / "o")])
     assert result.exit_code == 1

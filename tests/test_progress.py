@@ -17,7 +17,8 @@ import pytest
 from _crankfe_io_fakes import fake_model, fake_result
 from typer.testing import CliRunner
 
-from crankfe import cli, cli_progress
+from crankfe import cli
+from crankfe.cli import progress as cli_progress
 from crankfe.core import progress
 from crankfe.core.progress import Stage, reporting, stage
 
@@ -278,7 +279,7 @@ def staged_core(monkeypatch: pytest.MonkeyPatch) -> list[object]:
             s.advance(detail="web 1 of 1 (fake)")
         return fake_model()
 
-    monkeypatch.setattr(cli, "_build", build)
+    monkeypatch.setattr(cli.model, "build", build)
     monkeypatch.setattr(modal, "solve_modes", lambda model, settings, free: fake_result(3))
     return used
 
@@ -323,7 +324,7 @@ def build(case):
         s.advance()
     return fake_model()
 
-cli._build = build
+cli.model.build = build
 modal.solve_modes = lambda model, settings, free: fake_result(3)
 sys.argv = ["crankfe", *sys.argv[1:]]
 cli.main()

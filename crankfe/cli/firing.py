@@ -1,6 +1,6 @@
 """Commands ``crankfe firing``, ``crankfe sweep`` and ``crankfe run`` (issue #4).
 
-Registered on :data:`crankfe.cli.app`; heavy modules are imported inside the commands.
+Registered on :data:`crankfe.cli._app.app`; heavy modules are imported inside the commands.
 """
 
 from __future__ import annotations
@@ -11,16 +11,16 @@ from typing import Annotated
 
 import typer
 
-from crankfe.cli import (
+from ._app import (
     EXIT_ANALYSIS,
     EXIT_INPUT,
     CaseArg,
     OutOpt,
-    _build,
-    _console,
-    _fail,
-    _load,
     app,
+    build,
+    console,
+    fail,
+    load,
 )
 
 PlotOpt = Annotated[bool, typer.Option("--plots/--no-plots", help="Write PNG figures.")]
@@ -40,21 +40,21 @@ def _firing_study(case_file: Path):  # type: ignore[no-untyped-def]
     from crankfe.core.modal import AnalysisError, solve_modes
     from crankfe.studies.pipeline import journal_names, run_firing
 
-    case = _load(case_file)
+    case = load(case_file)
     if case.load_cases is None:
-        _fail(f"{case_file}:0: load_cases: missing: add a load_cases section "
+        fail(f"{case_file}:0: load_cases: missing: add a load_cases section "
               "(docs/firing-and-sweep.md)", EXIT_INPUT)  # fmt: skip
-    model = _build(case)
+    model = build(case)
     if case.load_cases.compare_point not in journal_names(model):
         key = ("load_cases", "compare_at")
-        _fail(str(case.source.error(key, "must name a main journal J1 … Jn")), EXIT_INPUT)
+        fail(str(case.source.error(key, "must name a main journal J1 … Jn")), EXIT_INPUT)
     try:
         modal = solve_modes(model, case.modal, free=case.free)
         study = run_firing(case, model)
     except LoadError as exc:
-        _fail(str(case.source.error(("load_cases", exc.key), exc.message)), EXIT_INPUT)
+        fail(str(case.source.error(("load_cases", exc.key), exc.message)), EXIT_INPUT)
     except (AnalysisError, ArithmeticError, np.linalg.LinAlgError) as exc:
-        _fail(f"{case_file}: analysis failed: {type(exc).__name__}: {exc}", EXIT_ANALYSIS)
+        fail(f"{case_file}: analysis failed: {type(exc).__name__}: {exc}", EXIT_ANALYSIS)
     return case, model, modal, study
 
 
@@ -71,7 +71,7 @@ def _print_firing(title: str, study) -> None:  # type: ignore[no-untyped-def]
         table.add_column(j, justify="right")
     for lc, row in zip(study.load_case_names, study.rms_table()):
         table.add_row(lc, *(f"{v:.4g}" for v in row))
-    con = _console()
+    con = console()
     con.print(table)
     hl = study.highest_load_case()
     con.print(f"highest load case at {study.loads.compare_point}: {hl}; "
@@ -83,7 +83,7 @@ def _have_matplotlib() -> bool:
     try:
         import matplotlib  # noqa: F401
     except ImportError:
-        _console().print('plots skipped: matplotlib is not installed (pip install "crankfe[plot]")')
+        console().print('plots skipped: matplotlib is not installed (pip install "crankfe[plot]")')
         return False
     return True
 
@@ -117,7 +117,7 @@ def firing(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = T
     written = [files.h5, files.csv, files.markdown]
     written += _plots(study, out, f"{case.name}_firing") if plots else []
     for path in written:
-        _console().print(f"wrote {path}", soft_wrap=True)
+        console().print(f"wrote {path}", soft_wrap=True)
 
 
 WorkersOpt = Annotated[int, typer.Option("--workers", "-j", min=1, help="Local worker processes.")]
@@ -159,12 +159,12 @@ def sweep(
         except (KeyError, ValueError) as exc:
             error = f"{sweep_file}:0: load_case: {exc}"
     if error is not None:
-        _fail(error, EXIT_INPUT)
+        fail(error, EXIT_INPUT)
     if scheduler:
         try:
             import distributed  # noqa: F401
         except ImportError:
-            _fail('--scheduler needs dask.distributed: pip install "crankfe[cluster]"', EXIT_INPUT)
+            fail('--scheduler needs dask.distributed: pip install "crankfe[cluster]"', EXIT_INPUT)
     store = SweepStore(out / f"{sweep_file.stem}.h5", {"sweep_file": str(sweep_file),
                        "base_case": str(plan.base_case), "target": plan.target,
                        "load_case": plan.load_case})  # fmt: skip
@@ -180,7 +180,7 @@ def _run(plan, store, workers: int, scheduler: str | None):  # type: ignore[no-u
 
     def tell(r) -> None:  # type: ignore[no-untyped-def]
         if not r.ok:
-            _console().print(f"variant {r.name} failed: {r.error}", soft_wrap=True)
+            console().print(f"variant {r.name} failed: {r.error}", soft_wrap=True)
 
     return run_sweep(plan, store, workers, scheduler, tell)
 
@@ -199,7 +199,7 @@ def _report_sweep(result, out: Path, stem: str, plots: bool) -> None:  # type: i
     for rank, r, rel, status in _sweep_rows(result):
         table.add_row(rank, r.name, f"{r.rms:.5g}" if r.ok else "-", rel,
                       f"{r.static_unbalance:.3g}", f"{r.couple_unbalance:.3g}", status)  # fmt: skip
-    con = _console()
+    con = console()
     con.print(table)
     best = result.best
     con.print(f"best variant: {best.name} ({best.rms:.5g} {result.unit})" if best
@@ -249,13 +249,13 @@ def run(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = True
         files, figures = run_pair(results, lambda: _plots(study, out, case.name))
     else:
         files, figures = results(), []
-    from crankfe.cli import _print_modes
+    from .model import print_modes
 
-    _print_modes(case.title or case.name, modal)
+    print_modes(case.title or case.name, modal)
     _print_firing(case.title or case.name, study)
     written = [files.h5, files.csv, files.markdown, *figures]
     for path in written:
-        _console().print(f"wrote {path}", soft_wrap=True)
+        console().print(f"wrote {path}", soft_wrap=True)
 
 
 def _frf_writer(case, model):  # type: ignore[no-untyped-def]

@@ -1,4 +1,4 @@
-"""Commands ``frf``, ``correlate``, ``update`` and ``plot`` (registered on :data:`crankfe.cli.app`).
+"""Commands ``frf``, ``correlate``, ``update`` and ``plot`` (on :data:`crankfe.cli._app.app`).
 
 Heavy modules are imported inside the commands (``crankfe --help`` stays fast).
 Exit codes as everywhere: 0 success, 2 bad input (one line, nothing written), 1 analysis failure.
@@ -11,17 +11,17 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from crankfe.cli import (
+from ._app import (
     EXIT_ANALYSIS,
     EXIT_INPUT,
     CaseArg,
     OutOpt,
     ResultsArg,
-    _build,
-    _console,
-    _fail,
-    _load,
     app,
+    build,
+    console,
+    fail,
+    load,
 )
 
 if TYPE_CHECKING:
@@ -41,7 +41,7 @@ def _solve(case: Case, model: FEModel, n_modes: int | None = None) -> ModalResul
     try:
         return solve_modes(model, settings, free=case.free)
     except (AnalysisError, RuntimeError, ArithmeticError) as exc:
-        _fail(f"{case.path}: analysis failed: {exc}", EXIT_ANALYSIS)
+        fail(f"{case.path}: analysis failed: {exc}", EXIT_ANALYSIS)
 
 
 @app.command()
@@ -58,9 +58,9 @@ def frf(
 ) -> None:
     """Frequency responses: OUT/<case>_frf.h5 (/frf), _frf.csv, plots (in-plane, out-plane)."""
     if method not in (None, "auto", "modal", "direct"):
-        _fail(f"--method: must be modal, direct or auto, got {method!r}", EXIT_INPUT)
-    case = _load(case_file)
-    model = _build(case)
+        fail(f"--method: must be modal, direct or auto, got {method!r}", EXIT_INPUT)
+    case = load(case_file)
+    model = build(case)
     from crankfe.io.case import CaseError
     from crankfe.io.results_frf import write_frf_outputs
     from crankfe.studies.frf import run_frf
@@ -68,11 +68,11 @@ def frf(
     try:
         study = run_frf(case, model, method)
     except CaseError as exc:
-        _fail(str(exc), EXIT_INPUT)
+        fail(str(exc), EXIT_INPUT)
     except ValueError as exc:
-        _fail(f"{case_file}: {exc}", EXIT_INPUT)
+        fail(f"{case_file}: {exc}", EXIT_INPUT)
     files = write_frf_outputs(out, case, model, study)
-    con = _console()
+    con = console()
     con.print(
         f"FRF {study.method} ({study.method_reason}); {study.frf.frequencies.size} "
         f"frequencies, {len(study.frf.outputs)} outputs × {len(study.frf.inputs)} inputs"
@@ -134,12 +134,12 @@ def plot(
 ) -> None:
     """Redraw the figures (mode shapes; FRFs if present) from a result file."""
     if not results_file.is_file():
-        _fail(f"{results_file}:0: (file): no such file", EXIT_INPUT)
+        fail(f"{results_file}:0: (file): no such file", EXIT_INPUT)
     try:
         paths = _draw_result(results_file, out or results_file.parent)
     except (OSError, KeyError) as exc:
-        _fail(f"{results_file}:0: (file): not a crankfe result file ({exc})", EXIT_INPUT)
-    con = _console()
+        fail(f"{results_file}:0: (file): not a crankfe result file ({exc})", EXIT_INPUT)
+    con = console()
     for p in paths:
         con.print(f"wrote {p}", soft_wrap=True)
 
@@ -154,7 +154,7 @@ def _read_test(case: Case, model: FEModel, path: Path) -> TestData:
     try:
         return read_test(path, pts)
     except CaseError as exc:
-        _fail(str(exc), EXIT_INPUT)
+        fail(str(exc), EXIT_INPUT)
 
 
 @app.command()
@@ -162,8 +162,8 @@ def correlate(
     case_file: CaseArg, test: TestOpt, out: OutOpt = Path("results"), no_plots: NoPlots = False
 ) -> None:
     """Test/analysis correlation: Table-1 view, MAC and pairing; modes identified from FRFs."""
-    case = _load(case_file)
-    model = _build(case)
+    case = load(case_file)
+    model = build(case)
     data = _read_test(case, model, test)
     from crankfe.io.case import CaseError
     from crankfe.studies.correlate_run import run_correlation, write_correlation
@@ -172,16 +172,16 @@ def correlate(
     try:
         res = run_correlation(model, modes, data, str(test))
     except CaseError as exc:
-        _fail(str(exc), EXIT_INPUT)
+        fail(str(exc), EXIT_INPUT)
     for line in res.notes:
         typer.echo(line)
     from crankfe.core.progress import stage
 
     with stage("writing", detail="tables" if no_plots else "tables and plots"):
         paths = write_correlation(out, case.name, res, plots=not no_plots)
-    _console().print(res.table_markdown)
+    console().print(res.table_markdown)
     for p in paths:
-        _console().print(f"wrote {p}", soft_wrap=True)
+        console().print(f"wrote {p}", soft_wrap=True)
 
 
 @app.command()
@@ -198,8 +198,8 @@ def update(
     max_evals: Annotated[int, typer.Option(help="Limit on model evaluations.")] = 12,
 ) -> None:
     """Update case parameters to the test frequencies; writes <case>_updated.yaml + table."""
-    case = _load(case_file)
-    model = _build(case)
+    case = load(case_file)
+    model = build(case)
     data = _read_test(case, model, test)
     from crankfe.io.case import CaseError
     from crankfe.studies.update import check_params, run_update
@@ -209,8 +209,8 @@ def update(
         params = check_params(case, param)
         res = run_update(case, params, data, max_nfev=max_evals, log=typer.echo)
     except CaseError as exc:
-        _fail(str(exc), EXIT_INPUT)
+        fail(str(exc), EXIT_INPUT)
     text = report(case, res)
     typer.echo(text)
     for p in write_update(out, case, res, text):
-        _console().print(f"wrote {p}", soft_wrap=True)
+        console().print(f"wrote {p}", soft_wrap=True)

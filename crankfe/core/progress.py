@@ -12,7 +12,7 @@ By default nobody listens: :func:`stage` then returns one shared stage whose met
 do nothing (no objects made, no clock read).  :func:`reporting` installs a
 :class:`Reporter` for a block; stages nest (a load case inside a firing study, a modal
 solve inside a load case).  A forked worker process starts with no reporter: its
-parent reports what the workers return.  No terminal code here (``crankfe.cli_progress``
+parent reports what the workers return.  No terminal code here (``crankfe.cli.progress``
 draws the stages with rich).
 """
 

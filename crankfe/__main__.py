@@ -1,0 +1,5 @@
+"""``python -m crankfe``: the command line."""
+
+from crankfe.cli import main
+
+main()

@@ -1,0 +1,20 @@
+"""The ``crankfe`` command line (Typer): one module per command group.
+
+* :mod:`crankfe.cli._app`: the application, exit codes, ``load``/``build``/``fail``/``console``;
+* :mod:`crankfe.cli.model`: ``check``, ``modal``, ``show``, ``schema``;
+* :mod:`crankfe.cli.firing`: ``firing``, ``sweep``, ``run``;
+* :mod:`crankfe.cli.frf`: ``frf``, ``correlate``, ``update``, ``plot``;
+* :mod:`crankfe.cli.progress`: the progress display on a terminal.
+
+Importing the package registers every command on :data:`app`.
+"""
+
+from __future__ import annotations
+
+from . import model  # first: check, modal, show, schema lead the --help list
+
+# isort: split
+from . import firing, frf
+from ._app import EXIT_ANALYSIS, EXIT_INPUT, app, main
+
+__all__ = ["EXIT_ANALYSIS", "EXIT_INPUT", "app", "firing", "frf", "main", "model"]

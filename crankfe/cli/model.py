@@ -1,0 +1,173 @@
+"""Commands on one model: ``check``, ``modal``, ``show``, ``schema``.
+
+Registered on :data:`crankfe.cli._app.app`; heavy modules are imported inside the commands.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import typer
+
+from ._app import (
+    EXIT_ANALYSIS,
+    EXIT_INPUT,
+    CaseArg,
+    OutOpt,
+    ResultsArg,
+    app,
+    build,
+    console,
+    fail,
+    load,
+    matrix,
+    vec,
+)
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from crankfe.core.geometry import Throw
+    from crankfe.core.model import FEModel
+
+
+@app.command()
+def check(case_file: CaseArg) -> None:
+    """Validate a case file and print the model summary (no condensing, no solving)."""
+    case = load(case_file)
+    model = build(case, condense=False)  # the layout: every count of the full build
+    from crankfe.core.massprops import geometry_mass_properties
+
+    crank = case.crankshaft
+    exact = geometry_mass_properties(crank)
+    n_webs = sum(se.name.startswith("web") for se in model.superelements)
+    n_seg = len(model.superelements) - n_webs
+    rows = matrix(exact.inertia)
+    title = typer.style(case.title or case.name, bold=True)  # plain unless a terminal
+    lines = [
+        f"{title}  ({case_file}): valid",
+        f"  boundary        {case.supports.kind}",
+        f"  throws          {crank.n_throws}",
+        f"  nodes           {model.n_nodes}",
+        f"  beam elements   {model.n_beams}",
+        f"  superelements   {len(model.superelements)} ({n_webs} webs, {n_seg} segments)",
+        f"  point masses    {len(model.point_masses)}",
+        f"  springs         {len(model.springs)}",
+        f"  DOF             {model.n_dof}",
+        f"  mass            {exact.mass:.6g} kg  (exact, geometry: {_mass_contents(model)})",
+        f"  CG              {vec(exact.cg)} m",
+        f"  inertia at CG   {rows[0]} kg m²",
+        *(f"                  {row}" for row in rows[1:]),
+    ]
+    recip = _reciprocating(crank.throws)
+    if recip:
+        lines.append(f"  reciprocating   {recip}")
+    kinds: dict[str, list[str]] = {}
+    for p in model.named_points:
+        kinds.setdefault(p.kind, []).append(p.name)
+    lines += [f"  {kind + ' points':15} {' '.join(names)}" for kind, names in kinds.items()]
+    typer.echo("\n".join(lines))  # not rich: its import alone is ~5 % of the budget
+
+
+def _reciprocating(throws: Sequence[Throw]) -> str:
+    """The reciprocating masses at the pins, kept out of the crankshaft's mass
+    properties ('' when there are none)."""
+    at = [(f"P{i + 1}", t.reciprocating_mass) for i, t in enumerate(throws)]
+    at = [(pin, m) for pin, m in at if m > 0.0]
+    if not at:
+        return ""
+    if len({m for _, m in at}) == 1:
+        where = f"{at[0][1]:.6g} kg at " + " ".join(pin for pin, _ in at)
+    else:
+        where = ", ".join(f"{m:.6g} kg at {pin}" for pin, m in at)
+    total = sum(m for _, m in at)
+    return f"{total:.6g} kg  ({where}, along y; not in the mass, CG, inertia above)"
+
+
+def _mass_contents(model: FEModel) -> str:
+    """What the crankshaft's mass properties include: the solid and its rigid
+    attachments (lumped masses, added counterweights), as in ``geometry_mass_properties``."""
+    n = sum(p.part == "crankshaft" for p in model.point_masses)
+    return "solid" if n == 0 else f"solid + {n} attached mass{'es' if n > 1 else ''}"
+
+
+@app.command()
+def modal(case_file: CaseArg, out: OutOpt = Path("results")) -> None:
+    """Modal analysis: write <case>.h5 and the mode tables into OUT.
+
+    Files: OUT/<case>.h5, OUT/<case>_modes.csv, OUT/<case>_modes.md (atomically).
+    """
+    case = load(case_file)
+    model = build(case)
+    import numpy as np
+
+    from crankfe.core.modal import AnalysisError, solve_modes
+    from crankfe.io.results import write_outputs
+
+    try:
+        result = solve_modes(model, case.modal, free=case.free)
+    except AnalysisError as exc:
+        fail(f"{case_file}: analysis failed: {exc}", EXIT_ANALYSIS)
+    except (RuntimeError, ArithmeticError, np.linalg.LinAlgError) as exc:
+        if os.environ.get("CRANKFE_DEBUG"):
+            raise
+        what = f"{type(exc).__name__}: {exc}"
+        fail(f"{case_file}: analysis failed: {what} (CRANKFE_DEBUG=1 for a traceback)", 1)
+    files = write_outputs(out, case, model, result)
+    print_modes(case.title or case.name, result)
+    con = console()
+    for path in (files.h5, files.csv, files.markdown):
+        con.print(f"wrote {path}", soft_wrap=True)
+
+
+def print_modes(title: str, result: object) -> None:
+    from rich.table import Table
+
+    from crankfe.io.tables import ENERGY_LABELS
+
+    r = result  # ModalResult or ResultSummary: same field names
+    table = Table(title=f"{title}: elastic modes")
+    for col in ("mode", "f [Hz]", "family", *(f"{e} %" for e in ENERGY_LABELS)):
+        table.add_column(col, justify="left" if col == "family" else "right")
+    for i, f in enumerate(r.frequencies):  # type: ignore[attr-defined]
+        energy = [f"{100 * v:.1f}" for v in r.energy_fractions[i]]  # type: ignore[attr-defined]
+        table.add_row(str(i + 1), f"{f:.1f}", r.families[i], *energy)  # type: ignore[attr-defined]
+    con = console()
+    con.print(table)
+    n_rigid = len(r.rigid_frequencies)  # type: ignore[attr-defined]
+    if n_rigid:
+        con.print(f"{n_rigid} rigid-body modes (reported apart)")
+    con.print(f"orthogonality error {r.orthogonality_error:.2e}")  # type: ignore[attr-defined]
+
+
+@app.command()
+def show(results_file: ResultsArg) -> None:
+    """Print what a result file holds."""
+    from crankfe.io.results import read_summary
+
+    try:
+        s = read_summary(results_file)
+    except FileNotFoundError:
+        fail(f"{results_file}:0: (file): no such file", EXIT_INPUT)
+    except (OSError, KeyError) as exc:
+        fail(f"{results_file}:0: (file): not a crankfe result file ({exc})", EXIT_INPUT)
+    con = console()
+    con.print(f"[bold]{s.case_title}[/bold]  case {s.case_name}, {s.analysis}")
+    con.print(f"  written by crankfe {s.crankfe_version} at {s.created_utc} (units SI)")
+    con.print(f"  model: {s.n_nodes} nodes, {s.n_beams} beam elements, "
+              f"{s.n_superelements} superelements, {s.n_point_masses} point masses, "
+              f"{s.n_springs} springs, {s.n_dof} DOF")  # fmt: skip
+    con.print(f"  mass {s.mass:.6g} kg, CG {vec(s.cg)} m")
+    con.print(f"  named points: {' '.join(s.named_points)}", soft_wrap=True)
+    print_modes(s.case_title, s)
+    con.print("datasets: " + ", ".join(s.datasets))
+
+
+@app.command()
+def schema() -> None:
+    """Print the JSON Schema of a case file."""
+    from crankfe.io.schema import json_schema
+
+    typer.echo(json_schema())
