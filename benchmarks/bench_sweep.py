@@ -23,13 +23,14 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 
 from crankfe.io.results_firing import SweepStore  # noqa: E402
+from crankfe.io.sweep_plan import load_plan  # noqa: E402
 from crankfe.studies import sweep as sw  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
 def _plan(kind: str, n: int, offset: int = 0) -> sw.SweepPlan:
-    base = sw.load_plan(ROOT / "cases" / "counterweights.yaml")
+    base = load_plan(ROOT / "cases" / "counterweights.yaml")
     if kind == "fast":
         changes = [(sw.Change((1, 4, 5, 8), 0.01 * (k + 1), 0.06),) for k in range(n)]
     else:

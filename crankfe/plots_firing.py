@@ -29,7 +29,7 @@ def _plt():
 
 def plot_comparison(study: FiringStudy, path: Path) -> Path:
     """Fig. 7: radial response spectrum (S_y + S_z) of each load case against LC3."""
-    from crankfe.studies.response import UNITS
+    from crankfe.core.quantities import UNITS
 
     plt = _plt()
     q = study.loads.quantity
@@ -60,7 +60,7 @@ def plot_comparison(study: FiringStudy, path: Path) -> Path:
 
 def plot_journal_rms(study: FiringStudy, path: Path) -> Path:
     """Fig. 8: grouped bars of the radial RMS at every journal, one bar per load case."""
-    from crankfe.studies.response import UNITS
+    from crankfe.core.quantities import UNITS
 
     plt = _plt()
     table = study.rms_table()

@@ -12,6 +12,7 @@ import pytest
 from crankfe.core.geometry import web_placements
 from crankfe.io.case import load_case
 from crankfe.io.results_firing import SweepStore
+from crankfe.io.sweep_plan import load_plan
 from crankfe.studies import sweep as sw
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -78,7 +79,7 @@ variants:
 def plan(tmp_path: Path) -> sw.SweepPlan:
     path = tmp_path / "cw.yaml"
     path.write_text(SWEEP.format(base=INSTALLED), encoding="utf-8")
-    return sw.load_plan(path)
+    return load_plan(path)
 
 
 def test_sweep_ranks_rejects_fails_and_resumes(plan: sw.SweepPlan, tmp_path: Path) -> None:
@@ -168,10 +169,10 @@ def test_changed_target_recomputes_instead_of_reusing(tmp_path: Path) -> None:
     path = tmp_path / "cw.yaml"
     text = SWEEP.format(base=INSTALLED)
     path.write_text(text, encoding="utf-8")
-    first = sw.run_sweep(sw.load_plan(path), SweepStore(tmp_path / "cw.h5", {}))
+    first = sw.run_sweep(load_plan(path), SweepStore(tmp_path / "cw.h5", {}))
     path.write_text(text.replace("target: J2", "target: J4"), encoding="utf-8")
     seen: list[str] = []
-    second = sw.run_sweep(sw.load_plan(path), SweepStore(tmp_path / "cw.h5", {}),
+    second = sw.run_sweep(load_plan(path), SweepStore(tmp_path / "cw.h5", {}),
                           on_result=lambda r: seen.append(r.name))  # fmt: skip
     assert seen == ["original", "s1", "s2", "lopsided", "broken"]
     j2 = {r.name: r.rms for r in first.rows if r.ok}
@@ -198,5 +199,5 @@ def test_sweep_file_errors_name_the_line_and_key(tmp_path: Path, edit, message) 
     path = tmp_path / "cw.yaml"
     path.write_text(SWEEP.format(base=INSTALLED).replace(*edit), encoding="utf-8")
     with pytest.raises(CaseError) as err:
-        sw.load_plan(path)
+        load_plan(path)
     assert message in str(err.value) and "\n" not in str(err.value)

@@ -62,7 +62,7 @@ def _print_firing(title: str, study) -> None:  # type: ignore[no-untyped-def]
     from rich.markup import escape
     from rich.table import Table
 
-    from crankfe.studies.response import UNITS
+    from crankfe.core.quantities import UNITS
 
     q = study.loads.quantity
     table = Table(title=escape(f"{title}: RMS {q} [{UNITS[q]}] at the main journals (radial)"))
@@ -149,7 +149,8 @@ def sweep(
     with stage("reading", detail=sweep_file.name):  # most of it: importing pydantic, numpy
         from crankfe.io.case import CaseError
         from crankfe.io.results_firing import SweepStore
-        from crankfe.studies.sweep import context, load_plan
+        from crankfe.io.sweep_plan import load_plan
+        from crankfe.studies.sweep import context
 
         try:
             plan = load_plan(sweep_file)

@@ -40,7 +40,7 @@ from .schema_frf import FRFSettings, damping_from_spec, frf_settings_from_spec
 from .schema_loads import load_set_from_spec
 from .yamlsrc import KeyPath, Source, load_source
 
-__all__ = ["Case", "CaseError", "load_case"]
+__all__ = ["Case", "CaseError", "load_case", "schema_error"]
 
 Tensor = tuple[tuple[float, float, float], ...]
 
@@ -139,7 +139,7 @@ def _validate_schema(src: Source) -> s.CaseSpec:
     try:
         return s.CaseSpec.model_validate(src.data)
     except ValidationError as exc:
-        errors = [_schema_error(src, e) for e in exc.errors()]
+        errors = [schema_error(src, e) for e in exc.errors()]
     errors.sort(key=lambda e: (e.message == "missing required key", e.line))
     first = errors[0]
     more = f" (and {len(errors) - 1} more problem{'s' * (len(errors) > 2)})" * (len(errors) > 1)
@@ -165,7 +165,7 @@ def _resolve(src: Source, loc: tuple[str | int, ...], keep_last: bool = True) ->
     return tuple(out)
 
 
-def _schema_error(src: Source, err: dict) -> CaseError:  # type: ignore[type-arg]
+def schema_error(src: Source, err: dict) -> CaseError:  # type: ignore[type-arg]
     path = _resolve(src, tuple(err["loc"]), keep_last=err["type"] != "value_error")
     kind, msg = err["type"], str(err["msg"])
     if kind == "extra_forbidden":

@@ -67,7 +67,7 @@ def _write_loads(f: h5py.File, study: FiringStudy) -> None:
 
 
 def _write_response(f: h5py.File, study: FiringStudy) -> None:
-    from crankfe.studies.response import UNITS
+    from crankfe.core.quantities import UNITS
 
     g = f.create_group("response")
     g.attrs.update(method=study.method, journals=_strings(study.journals))
@@ -83,7 +83,7 @@ def _write_response(f: h5py.File, study: FiringStudy) -> None:
 
 
 def _write_rms(f: h5py.File, study: FiringStudy) -> None:
-    from crankfe.studies.response import UNITS
+    from crankfe.core.quantities import UNITS
 
     g = f.create_group("rms")
     q = study.loads.quantity
@@ -110,7 +110,7 @@ def firing_csv(study: FiringStudy) -> str:
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(["load_case", "journal", "quantity", "unit", "rms_y", "rms_z", "rms_radial",
                 "zero_crossing_y_Hz", "zero_crossing_z_Hz"])  # fmt: skip
-    from crankfe.studies.response import UNITS
+    from crankfe.core.quantities import UNITS
 
     for r in study.responses:
         for qi, q in enumerate(r.quantities):
@@ -122,7 +122,7 @@ def firing_csv(study: FiringStudy) -> str:
 
 def firing_markdown(title: str, study: FiringStudy) -> str:
     """The Fig. 8 table: radial RMS of the reported quantity per journal per load case."""
-    from crankfe.studies.response import UNITS
+    from crankfe.core.quantities import UNITS
 
     q = study.loads.quantity
     table = study.rms_table()
@@ -188,14 +188,12 @@ class SweepStore:
             self.attrs = {**json.loads(attrs_file.read_text()), **self.attrs}
         _atomic_text(attrs_file, json.dumps(self.attrs, default=str))
 
-    def finished(self) -> dict:  # type: ignore[type-arg]
-        """name → VariantResult of every variant written so far."""
-        from crankfe.studies.sweep import VariantResult
-
+    def finished(self) -> dict[str, dict[str, object]]:
+        """name → fields (``name`` and :attr:`FIELDS`) of every variant written so far."""
         out = {}
         for p in sorted(self.parts.glob("v_*.json")):
             a = json.loads(p.read_text())
-            out[a["name"]] = VariantResult(**a)
+            out[a["name"]] = a
         return out
 
     def write(self, r) -> None:  # type: ignore[no-untyped-def]
@@ -218,7 +216,7 @@ class SweepStore:
                 g = v.create_group(f"v{len(v):04d}")
                 g.attrs["name"] = name
                 for k in self.FIELDS:
-                    g.attrs[k] = getattr(res, k)
+                    g.attrs[k] = res[k]
         os.replace(tmp, self.path)
 
 

@@ -8,13 +8,12 @@ Keys, units and defaults are documented in ``docs/case-format.md`` and
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
-import numpy as np
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSchema, model_validator
 
 from crankfe.core.frf import Damping
+from crankfe.core.frf_settings import Excitation, FRFSettings
 
 from . import units as u
 
@@ -173,42 +172,6 @@ class FrfSpec(_Strict):
         if bad:
             raise ValueError(f"unknown direction {bad[0]!r}; use {', '.join(DIRECTIONS)}")
         return self
-
-
-@dataclass(frozen=True)
-class Excitation:
-    """A force (or moment) input at a named point, direction ux … rz."""
-
-    point: str
-    direction: str
-
-
-@dataclass(frozen=True)
-class FRFSettings:
-    """Converted ``frf:`` section; ``frequencies()`` gives the grid [Hz]."""
-
-    f_min: float = 1.0
-    f_max: float = 2000.0
-    df: float | None = None
-    n_points: int | None = None
-    spacing: str = "linear"
-    excitation: tuple[Excitation, ...] = (Excitation("nose", "uy"), Excitation("nose", "uz"))
-    outputs: tuple[str, ...] | None = None
-    directions: tuple[str, ...] = ("ux", "uy", "uz")
-    method: str = "auto"
-    modes_up_to: float = 2.0
-    residual: bool = True
-
-    def frequencies(self) -> np.ndarray:
-        """Linear grid f_min, f_min + df … ≤ f_max (df default 1 Hz), or n_points (lin/log)."""
-        if self.spacing == "log":
-            n = self.n_points or 200
-            return np.geomspace(self.f_min, self.f_max, n)
-        if self.n_points is not None:
-            return np.linspace(self.f_min, self.f_max, self.n_points)
-        df = self.df or 1.0
-        n = int(np.floor((self.f_max - self.f_min) / df + 1e-9)) + 1
-        return self.f_min + df * np.arange(n)
 
 
 def damping_from_spec(spec: DampingSpec | None) -> Damping:

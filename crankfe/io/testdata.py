@@ -15,10 +15,11 @@ Every input problem is a one-line :class:`~crankfe.io.errors.CaseError`.
 from __future__ import annotations
 
 import csv
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+from crankfe.core.testdata import MeasuredFRF, TestData
 
 from .errors import CaseError
 from .units import FREQUENCY as _FREQ
@@ -28,36 +29,6 @@ __all__ = ["MeasuredFRF", "TestData", "read_test"]
 
 FAMILIES = ("in-plane", "out-plane", "mixed")
 _DIRS = ("ux", "uy", "uz", "rx", "ry", "rz")
-
-
-@dataclass(frozen=True)
-class MeasuredFRF:
-    """Measured FRFs H[f, out] for one input; kind: accelerance, mobility or receptance."""
-
-    frequencies: np.ndarray
-    H: np.ndarray
-    outputs: tuple[str, ...]
-    input: str
-    kind: str
-
-
-@dataclass(frozen=True)
-class TestData:
-    """Test modes; shapes[dof, mode] at ``dofs`` ("point:dir"), NaN where not measured."""
-
-    __test__ = False  # not a pytest test class
-
-    source: str
-    frequencies: np.ndarray
-    families: tuple[str | None, ...]
-    damping: np.ndarray
-    dofs: tuple[str, ...] = ()
-    shapes: np.ndarray | None = None
-    frf: MeasuredFRF | None = None
-
-    @property
-    def n_modes(self) -> int:
-        return int(self.frequencies.size)
 
 
 def _err(path: Path, line: int, key: str, msg: str) -> CaseError:

@@ -10,8 +10,8 @@ import numpy as np
 from crankfe.core.frf import Damping, dof_index
 from crankfe.core.modal import ModalResult
 from crankfe.core.model import FEModel
+from crankfe.core.testdata import TestData
 from crankfe.io.errors import CaseError
-from crankfe.io.testdata import TestData
 
 from .correlate import Pair, correlate, identify_modes, poles_to_test
 

@@ -15,10 +15,10 @@ import numpy as np
 
 from crankfe.core.assembly import SystemMatrices, assemble
 from crankfe.core.frf import Damping, FRFResult, dof_index, frf_direct, frf_modal
+from crankfe.core.frf_settings import FRFSettings
 from crankfe.core.modal import ModalResult, ModalSettings, solve_modes
 from crankfe.core.model import FEModel
 from crankfe.io.case import Case, CaseError
-from crankfe.io.schema_frf import FRFSettings
 
 __all__ = ["FRFStudy", "choose_method", "plane_set", "run_frf", "select_dofs"]
 

@@ -28,6 +28,7 @@ from crankfe.core.frf import Damping, FRFResult, dof_index, frf_direct, frf_moda
 from crankfe.core.loads import ForceSpectrum
 from crankfe.core.modal import ModalResult
 from crankfe.core.model import FEModel
+from crankfe.core.quantities import QUANTITIES, UNITS
 
 __all__ = [
     "QUANTITIES",
@@ -42,8 +43,6 @@ __all__ = [
     "zero_crossing_rate",
 ]
 
-QUANTITIES = ("displacement", "velocity", "acceleration", "bearing_force")
-UNITS = {"displacement": "m", "velocity": "m/s", "acceleration": "m/s^2", "bearing_force": "N"}
 AXES = ("y", "z")
 
 

@@ -18,230 +18,35 @@ modal solve and the response.  Web dimensions changing: a few seconds per new we
 
 from __future__ import annotations
 
-import dataclasses
-import itertools
 import math
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from functools import cache
-from pathlib import Path
 
 import numpy as np
 
 from crankfe.core.assembly import assemble
-from crankfe.core.geometry import AddedCounterweight, Crankshaft, GeometryError
+from crankfe.core.geometry import GeometryError
 from crankfe.core.loads import ForceSpectrum, force_spectrum
-from crankfe.core.massprops import geometry_mass_properties
 from crankfe.core.modal import ModalResult
 from crankfe.core.progress import stage
+from crankfe.core.variants import (
+    Change,
+    SweepPlan,
+    Unbalance,
+    Variant,
+    apply_changes,
+    unbalance,
+)
 
 from .pipeline import band_limit, crank_info
 from .response import UNITS, journal_response
 
 __all__ = [
     "Change", "SweepPlan", "SweepResult", "Unbalance", "Variant", "VariantResult",
-    "apply_changes", "context", "evaluate", "load_plan", "run_sweep", "unbalance",
+    "apply_changes", "context", "evaluate", "run_sweep", "unbalance",
 ]  # fmt: skip
-
-
-@dataclass(frozen=True)
-class Change:
-    """Additive change on webs (1-based; empty = all): a counterweight piece and web deltas."""
-
-    webs: tuple[int, ...] = ()
-    mass: float = 0.0
-    centroid_radius: float = 0.0
-    counterweight_extent: float = 0.0
-    thickness: float = 0.0
-    width: float = 0.0
-
-    @property
-    def changes_webs(self) -> bool:
-        return any((self.counterweight_extent, self.thickness, self.width))
-
-
-@dataclass(frozen=True)
-class Variant:
-    """A named variant: the base case with ``changes`` applied in order."""
-
-    name: str
-    changes: tuple[Change, ...] = ()
-    description: str = ""
-    context: str = ""  # fingerprint of the base case and of what is ranked
-
-    @property
-    def key(self) -> str:
-        """Fingerprint of the definition: the changes and the plan context (base case
-        text, target, load case, quantity, component, limits).  A finished result is
-        reused only if it matches, so editing any of these recomputes the variant."""
-        import hashlib
-
-        return hashlib.sha256(f"{self.context}|{self.changes!r}".encode()).hexdigest()[:24]
-
-
-@dataclass(frozen=True)
-class Unbalance:
-    """static [kg m] and couple [kg m²] unbalance of the shaft about its axis."""
-
-    static: float
-    couple: float
-
-
-def unbalance(crank: Crankshaft) -> Unbalance:
-    """U_s = m |r_cg,yz|, U_c = sqrt(I_xy² + I_xz²) about the CG (see the module doc)."""
-    mp = geometry_mass_properties(crank)
-    return Unbalance(mp.mass * math.hypot(mp.cg[1], mp.cg[2]),
-                     math.hypot(mp.inertia[0, 1], mp.inertia[0, 2]))  # fmt: skip
-
-
-def _add_piece(cw: AddedCounterweight | None, m: float, rho: float) -> AddedCounterweight | None:
-    """Combine a point piece (m at radius ρ) with a counterweight: total mass, mass-weighted
-    centroid radius, inertia by the parallel-axis rule along the radial axis."""
-    m1, r1 = (cw.mass, cw.centroid_radius) if cw else (0.0, 0.0)
-    total = m1 + m
-    if abs(total) < 1e-12:
-        return None
-    r = (m1 * r1 + m * rho) / total
-    inertia = np.array(cw.inertia if cw else np.zeros((3, 3)), dtype=float)
-    shift = m1 * (r1 - r) ** 2 + m * (rho - r) ** 2
-    inertia[0, 0] += shift  # axial and tangential axes are perpendicular to the radial offset
-    inertia[2, 2] += shift
-    return AddedCounterweight(total, r, tuple(tuple(row) for row in inertia.tolist()))
-
-
-def apply_changes(crank: Crankshaft, changes: tuple[Change, ...]) -> Crankshaft:
-    """The crankshaft with ``changes`` applied (web numbering 1…2n front to rear)."""
-    throws = list(crank.throws)
-    n_webs = 2 * len(throws)
-    for ch in changes:
-        for w in ch.webs or range(1, n_webs + 1):
-            if not 1 <= w <= n_webs:
-                raise GeometryError(f"webs[{w}]", f"there is no web {w}: the crank has {n_webs}")
-            i, side = (w - 1) // 2, "front" if w % 2 else "rear"
-            t = throws[i]
-            web = getattr(t, f"{side}_web")
-            web = dataclasses.replace(web, thickness=web.thickness + ch.thickness,
-                                      width=web.width + ch.width,
-                                      counterweight_extent=web.counterweight_extent
-                                      + ch.counterweight_extent)  # fmt: skip
-            cw = getattr(t, f"{side}_counterweight")
-            if ch.mass:
-                cw = _add_piece(cw, ch.mass, ch.centroid_radius)
-            throws[i] = dataclasses.replace(t, **{f"{side}_web": web, f"{side}_counterweight": cw})
-    return dataclasses.replace(crank, throws=tuple(throws))
-
-
-@dataclass(frozen=True)
-class SweepPlan:
-    """What to sweep: the base case file, where and what to rank, the variants."""
-
-    name: str
-    path: Path
-    base_case: Path
-    target: str
-    load_case: str
-    quantity: str | None
-    component: str
-    max_static: float | None
-    max_couple: float | None
-    variants: tuple[Variant, ...]
-
-
-def _change(c) -> Change:  # type: ignore[no-untyped-def]
-    webs = () if c.webs == "all" else tuple(c.webs)
-    return Change(webs, c.mass, c.centroid_radius or 0.0, c.counterweight_extent, c.thickness,
-                  c.width)  # fmt: skip
-
-
-def _variants(spec) -> tuple[Variant, ...]:  # type: ignore[no-untyped-def]
-    out = [Variant("original", (), "the base case")]
-    acc: tuple[Change, ...] = ()
-    for s in spec.steps:
-        acc = acc + tuple(_change(c) for c in s.change)
-        out.append(Variant(s.name, acc, s.description or ""))
-    out += [Variant(v.name, tuple(_change(c) for c in v.change), v.description or "")
-            for v in spec.variants]  # fmt: skip
-    if spec.grid is not None:
-        g = spec.grid
-        webs = () if g.webs == "all" else tuple(g.webs)
-        for m, r, e in itertools.product(g.mass, g.centroid_radius or [0.0],
-                                         g.counterweight_extent):  # fmt: skip
-            name = f"m{m:g}_r{r * 1e3:g}mm_e{e * 1e3:+g}mm"
-            out.append(Variant(name, (Change(webs, m, r, e),), "grid point"))
-    return tuple(out)
-
-
-def load_plan(path: str | Path) -> SweepPlan:
-    """Read and validate a sweep file (raises CaseError, one line)."""
-    from pydantic import ValidationError
-
-    from crankfe.io.schema_loads import SweepSpec
-    from crankfe.io.yamlsrc import load_source
-
-    src = load_source(path)
-    try:
-        spec = SweepSpec.model_validate(src.data)
-    except ValidationError as exc:
-        from crankfe.io.case import _schema_error
-
-        raise _schema_error(src, exc.errors()[0]) from None
-    base = (Path(path).parent / spec.base_case).resolve()
-    _check_against_base(src, spec, base)
-    variants = _variants(spec)
-    names = [v.name for v in variants]
-    dup = next((n for n in names if names.count(n) > 1), None)
-    if dup is not None:
-        raise src.error(("variants",), f"duplicate variant name {dup!r}")
-    p = Path(path)
-    lim = spec.limits
-    context = _context_fingerprint(base, spec)
-    variants = tuple(dataclasses.replace(v, context=context) for v in variants)
-    return SweepPlan(spec.name or p.stem, p, base, spec.target,
-                     spec.load_case, spec.quantity, spec.component, lim.static_unbalance,
-                     lim.couple_unbalance, variants)  # fmt: skip
-
-
-def _check_against_base(src, spec, base: Path) -> None:  # type: ignore[no-untyped-def]
-    """The sweep's target, load case and web numbers must exist in its base case."""
-    from crankfe.io.case import load_case
-
-    if not base.exists():
-        raise src.error(("base_case",), f"no such file: {base}")
-    case = load_case(base)  # its own errors name the base case file and line
-    if case.load_cases is None:
-        raise src.error(("base_case",), f"{base.name} has no load_cases section")
-    journals = [f"J{k + 1}" for k in range(len(case.crankshaft.journals))]
-    if spec.target not in journals:
-        raise src.error(("target",), f"{spec.target!r} is not a main journal "
-                        f"({journals[0]} … {journals[-1]})")  # fmt: skip
-    names = [lc.name for lc in case.load_cases.cases]
-    if spec.load_case not in names:
-        raise src.error(("load_case",), f"{spec.load_case!r} is not a load case of "
-                        f"{base.name} ({', '.join(names)})")  # fmt: skip
-    n_webs = 2 * case.crankshaft.n_throws
-    for group in ("steps", "variants"):
-        for i, v in enumerate(getattr(spec, group)):
-            for j, c in enumerate(v.change):
-                bad = [w for w in ([] if c.webs == "all" else c.webs) if w > n_webs]
-                if bad:
-                    raise src.error(
-                        (group, i, "change", j, "webs"),
-                        f"web {bad[0]} does not exist (webs 1 … {n_webs})",
-                    )
-    if spec.grid is not None and spec.grid.webs != "all" and max(spec.grid.webs) > n_webs:
-        raise src.error(("grid", "webs"), f"webs are numbered 1 … {n_webs}")
-
-
-def _context_fingerprint(base: Path, spec) -> str:  # type: ignore[no-untyped-def]
-    """Hash of everything besides a variant's own changes that its result depends on."""
-    import hashlib
-
-    text = base.read_bytes() if base.exists() else b""
-    lim = spec.limits
-    what = (spec.target, spec.load_case, spec.quantity, spec.component,
-            lim.static_unbalance, lim.couple_unbalance)  # fmt: skip
-    return hashlib.sha256(text + repr(what).encode()).hexdigest()[:24]
 
 
 @dataclass(frozen=True)
@@ -319,10 +124,8 @@ class _Context:
 
 @cache
 def context(plan: SweepPlan) -> _Context:
-    """Base case and load-case force, loaded once per process (CaseError if bad)."""
-    from crankfe.io.case import load_case
-
-    case = load_case(plan.base_case)
+    """Base case and load-case force, computed once per process."""
+    case = plan.case
     if case.load_cases is None:
         raise ValueError(f"{plan.base_case}: the base case has no load_cases section")
     lc = case.load_cases.case(plan.load_case)
@@ -401,7 +204,7 @@ def run_sweep(
 
     Progress: the stage "variants", done of all in the plan (those finished before
     count as done), advanced here as each result arrives, from whichever process."""
-    done = store.finished()
+    done = {n: VariantResult(**d) for n, d in store.finished().items()}
     todo = [v for v in plan.variants
             if not (v.name in done and done[v.name].key == v.key and done[v.name].ok)]  # fmt: skip
     context(plan)  # the base case: errors surface here, and forked workers inherit it
@@ -413,5 +216,5 @@ def run_sweep(
             s.advance(detail=f"(last: {r.name}{'' if r.ok else ', failed'})")
             if on_result is not None:
                 on_result(r)
-    final = store.finished()
+    final = {n: VariantResult(**d) for n, d in store.finished().items()}
     return result_of(plan, tuple(final[v.name] for v in plan.variants if v.name in final))

@@ -1,0 +1,110 @@
+"""Reading a sweep file (``crankfe sweep``): the plan of :mod:`crankfe.studies.sweep`.
+
+The file is validated by :class:`crankfe.io.schema_loads.SweepSpec`; its target, load case
+and web numbers are checked against the base case, which the plan carries (so workers
+never read files).  Errors are one-line :class:`CaseError` naming the file, line and key.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+from pathlib import Path
+
+from pydantic import ValidationError
+
+from crankfe.core.variants import Change, SweepPlan, Variant
+
+from .case import Case, load_case, schema_error
+from .schema_loads import SweepSpec
+from .yamlsrc import load_source
+
+__all__ = ["load_plan"]
+
+
+def _change(c) -> Change:  # type: ignore[no-untyped-def]
+    webs = () if c.webs == "all" else tuple(c.webs)
+    return Change(webs, c.mass, c.centroid_radius or 0.0, c.counterweight_extent, c.thickness,
+                  c.width)  # fmt: skip
+
+
+def _variants(spec) -> tuple[Variant, ...]:  # type: ignore[no-untyped-def]
+    out = [Variant("original", (), "the base case")]
+    acc: tuple[Change, ...] = ()
+    for s in spec.steps:
+        acc = acc + tuple(_change(c) for c in s.change)
+        out.append(Variant(s.name, acc, s.description or ""))
+    out += [Variant(v.name, tuple(_change(c) for c in v.change), v.description or "")
+            for v in spec.variants]  # fmt: skip
+    if spec.grid is not None:
+        g = spec.grid
+        webs = () if g.webs == "all" else tuple(g.webs)
+        for m, r, e in itertools.product(g.mass, g.centroid_radius or [0.0],
+                                         g.counterweight_extent):  # fmt: skip
+            name = f"m{m:g}_r{r * 1e3:g}mm_e{e * 1e3:+g}mm"
+            out.append(Variant(name, (Change(webs, m, r, e),), "grid point"))
+    return tuple(out)
+
+
+def load_plan(path: str | Path) -> SweepPlan:
+    """Read and validate a sweep file (raises CaseError, one line)."""
+    src = load_source(path)
+    try:
+        spec = SweepSpec.model_validate(src.data)
+    except ValidationError as exc:
+        raise schema_error(src, exc.errors()[0]) from None
+    base = (Path(path).parent / spec.base_case).resolve()
+    case = _check_against_base(src, spec, base)
+    variants = _variants(spec)
+    names = [v.name for v in variants]
+    dup = next((n for n in names if names.count(n) > 1), None)
+    if dup is not None:
+        raise src.error(("variants",), f"duplicate variant name {dup!r}")
+    p = Path(path)
+    lim = spec.limits
+    context = _context_fingerprint(base, spec)
+    variants = tuple(dataclasses.replace(v, context=context) for v in variants)
+    return SweepPlan(spec.name or p.stem, p, base, spec.target,
+                     spec.load_case, spec.quantity, spec.component, lim.static_unbalance,
+                     lim.couple_unbalance, variants, case)  # fmt: skip
+
+
+def _check_against_base(src, spec, base: Path) -> Case:  # type: ignore[no-untyped-def]
+    """The base case, whose target, load case and web numbers the sweep must name."""
+    if not base.exists():
+        raise src.error(("base_case",), f"no such file: {base}")
+    case = load_case(base)  # its own errors name the base case file and line
+    if case.load_cases is None:
+        raise src.error(("base_case",), f"{base.name} has no load_cases section")
+    journals = [f"J{k + 1}" for k in range(len(case.crankshaft.journals))]
+    if spec.target not in journals:
+        raise src.error(("target",), f"{spec.target!r} is not a main journal "
+                        f"({journals[0]} … {journals[-1]})")  # fmt: skip
+    names = [lc.name for lc in case.load_cases.cases]
+    if spec.load_case not in names:
+        raise src.error(("load_case",), f"{spec.load_case!r} is not a load case of "
+                        f"{base.name} ({', '.join(names)})")  # fmt: skip
+    n_webs = 2 * case.crankshaft.n_throws
+    for group in ("steps", "variants"):
+        for i, v in enumerate(getattr(spec, group)):
+            for j, c in enumerate(v.change):
+                bad = [w for w in ([] if c.webs == "all" else c.webs) if w > n_webs]
+                if bad:
+                    raise src.error(
+                        (group, i, "change", j, "webs"),
+                        f"web {bad[0]} does not exist (webs 1 … {n_webs})",
+                    )
+    if spec.grid is not None and spec.grid.webs != "all" and max(spec.grid.webs) > n_webs:
+        raise src.error(("grid", "webs"), f"webs are numbered 1 … {n_webs}")
+    return case
+
+
+def _context_fingerprint(base: Path, spec) -> str:  # type: ignore[no-untyped-def]
+    """Hash of everything besides a variant's own changes that its result depends on."""
+    import hashlib
+
+    text = base.read_bytes() if base.exists() else b""
+    lim = spec.limits
+    what = (spec.target, spec.load_case, spec.quantity, spec.component,
+            lim.static_unbalance, lim.couple_unbalance)  # fmt: skip
+    return hashlib.sha256(text + repr(what).encode()).hexdigest()[:24]
