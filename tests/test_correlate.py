@@ -16,9 +16,10 @@ from crankfe.core.modal import ModalSettings, solve_modes
 from crankfe.io.case import load_case
 from crankfe.io.testdata import MeasuredFRF, TestData, read_test
 from crankfe.io.testdata_uff import write_uff
+from crankfe.io.update_case import case_with, check_params, frequencies
 from crankfe.studies.correlate import identify_modes
 from crankfe.studies.correlate_run import run_correlation
-from crankfe.studies.update import check_params, run_update
+from crankfe.studies.update import run_update
 
 CASES = Path(__file__).resolve().parent.parent / "cases"
 REF = CASES / "i4_reference.yaml"
@@ -114,12 +115,13 @@ def test_update_recovers_a_known_flywheel_mass(ref, tmp_path: Path) -> None:
     t = solve_modes(m, ModalSettings(6), free=True)
     test = TestData("synthetic", t.frequencies, t.families, np.full(6, np.nan))
     params = check_params(case, ["lumped_masses.flywheel.mass=0.5x:2x"])
-    res = run_update(case, params, test, max_nfev=8)
+    res = run_update(frequencies(case, params, 12), params, test, max_nfev=8)
     assert res.values[0] == pytest.approx(8.0, rel=0.01)
     assert max(abs(p.error_pct) for p in res.after) < 0.05
     assert max(abs(p.error_pct) for p in res.before) > 0.5
-    assert "flywheel" in res.text and load_case  # the updated text is a case file:
-    path.write_text(res.text, encoding="utf-8")
+    text = case_with(case, params, res.values)
+    assert "flywheel" in text and load_case  # the updated text is a case file:
+    path.write_text(text, encoding="utf-8")
     assert load_case(path).crankshaft.lumped_masses[-1].mass == pytest.approx(res.values[0], 1e-5)
 
 

@@ -28,6 +28,7 @@ if TYPE_CHECKING:
 
     from crankfe.core.model import FEModel
     from crankfe.io.case import Case
+    from crankfe.studies.inputs import InputError
 
 EXIT_ANALYSIS = 1
 EXIT_INPUT = 2
@@ -156,6 +157,13 @@ def build(case: Case, *, condense: bool = True) -> FEModel:
         )
     except GeometryError as exc:
         fail(str(case.locate(exc)), EXIT_INPUT)
+
+
+def study_error(case: Case, exc: InputError) -> str:
+    """The one-line input error of a study: on the case file's key, or on the other file."""
+    if exc.file is not None:
+        return f"{exc.file}:0: {'.'.join(map(str, exc.path))}: {exc.message}"
+    return str(case.source.error(exc.path, exc.message))
 
 
 def vec(v: object) -> str:

@@ -22,6 +22,7 @@ from ._app import (
     console,
     fail,
     load,
+    study_error,
 )
 
 if TYPE_CHECKING:
@@ -61,14 +62,14 @@ def frf(
         fail(f"--method: must be modal, direct or auto, got {method!r}", EXIT_INPUT)
     case = load(case_file)
     model = build(case)
-    from crankfe.io.case import CaseError
     from crankfe.io.results_frf import write_frf_outputs
     from crankfe.studies.frf import run_frf
+    from crankfe.studies.inputs import InputError
 
     try:
         study = run_frf(case, model, method)
-    except CaseError as exc:
-        fail(str(exc), EXIT_INPUT)
+    except InputError as exc:
+        fail(study_error(case, exc), EXIT_INPUT)
     except ValueError as exc:
         fail(f"{case_file}: {exc}", EXIT_INPUT)
     files = write_frf_outputs(out, case, model, study)
@@ -165,14 +166,14 @@ def correlate(
     case = load(case_file)
     model = build(case)
     data = _read_test(case, model, test)
-    from crankfe.io.case import CaseError
     from crankfe.studies.correlate_run import run_correlation, write_correlation
+    from crankfe.studies.inputs import InputError
 
     modes = _solve(case, model, max(case.modal.n_modes or 10, 2 * max(data.n_modes, 10)))
     try:
         res = run_correlation(model, modes, data, str(test))
-    except CaseError as exc:
-        fail(str(exc), EXIT_INPUT)
+    except InputError as exc:
+        fail(study_error(case, exc), EXIT_INPUT)
     for line in res.notes:
         typer.echo(line)
     from crankfe.core.progress import stage
@@ -202,15 +203,17 @@ def update(
     model = build(case)
     data = _read_test(case, model, test)
     from crankfe.io.case import CaseError
-    from crankfe.studies.update import check_params, run_update
-    from crankfe.studies.update_report import report, write_update
+    from crankfe.io.update_case import check_params, frequencies, write_update
+    from crankfe.studies.update import run_update
+    from crankfe.studies.update_report import report
 
     try:
         params = check_params(case, param)
-        res = run_update(case, params, data, max_nfev=max_evals, log=typer.echo)
+        at = frequencies(case, params, 2 * data.n_modes)
+        res = run_update(at, params, data, max_nfev=max_evals, log=typer.echo)
     except CaseError as exc:
         fail(str(exc), EXIT_INPUT)
-    text = report(case, res)
+    text = report(case.name, res)
     typer.echo(text)
-    for p in write_update(out, case, res, text):
+    for p in write_update(out, case, params, res.values, text):
         console().print(f"wrote {p}", soft_wrap=True)

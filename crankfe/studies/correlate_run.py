@@ -11,9 +11,9 @@ from crankfe.core.frf import Damping, dof_index
 from crankfe.core.modal import ModalResult
 from crankfe.core.model import FEModel
 from crankfe.core.testdata import TestData
-from crankfe.io.errors import CaseError
 
 from .correlate import Pair, correlate, identify_modes, poles_to_test
+from .inputs import InputError
 
 __all__ = ["CorrelationResult", "run_correlation", "table_markdown", "write_correlation"]
 
@@ -32,16 +32,15 @@ class CorrelationResult:
 
 
 def shapes_at(model: FEModel, modes: ModalResult, dofs: tuple[str, ...], file: str) -> np.ndarray:
-    """Analysis shapes at test DOF "point:dir" (CaseError for an unknown point)."""
+    """Analysis shapes at test DOF "point:dir" (InputError for an unknown point)."""
     rows = []
     for d in dofs:
         name, _, direction = d.partition(":")
         try:
             rows.append(dof_index(model, name, direction))
         except KeyError:
-            raise CaseError(
-                file, 0, d, f"test DOF on {name!r}, which is not a crankfe point"
-            ) from None
+            msg = f"test DOF on {name!r}, which is not a crankfe point"
+            raise InputError((d,), msg, file) from None
     return np.asarray(modes.shapes)[rows]
 
 
@@ -64,7 +63,7 @@ def run_correlation(
         if test.n_modes < seeds.size:
             notes.append(f"{seeds.size - test.n_modes} FE modes have no clear test peak (missing)")
     if test.n_modes == 0:
-        raise CaseError(file, 0, "(test)", "no test modes found")
+        raise InputError(("(test)",), "no test modes found", file)
     phi = shapes_at(model, modes, test.dofs, file) if test.shapes is not None else None
     pairs, mac = correlate(modes.frequencies, modes.families, phi, test)
     for p in pairs:

@@ -18,7 +18,8 @@ from crankfe.core.frf import Damping, FRFResult, dof_index, frf_direct, frf_moda
 from crankfe.core.frf_settings import FRFSettings
 from crankfe.core.modal import ModalResult, ModalSettings, solve_modes
 from crankfe.core.model import FEModel
-from crankfe.io.case import Case, CaseError
+
+from .inputs import CaseInputs, InputError
 
 __all__ = ["FRFStudy", "choose_method", "plane_set", "run_frf", "select_dofs"]
 
@@ -44,9 +45,9 @@ class FRFStudy:
 
 
 def select_dofs(
-    case: Case, model: FEModel, s: FRFSettings
+    case: CaseInputs, model: FEModel, s: FRFSettings
 ) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
-    """(input DOF, output DOF, output point names); unknown names are CaseErrors."""
+    """(input DOF, output DOF, output point names); unknown names are InputErrors."""
     names = {p.name for p in model.named_points}
     known = ", ".join(p.name for p in model.named_points)
     for i, e in enumerate(s.excitation):
@@ -66,8 +67,8 @@ def select_dofs(
     return inputs, outputs, points
 
 
-def _err(case: Case, path: tuple[str | int, ...], message: str) -> CaseError:
-    return case.source.error(path, message)
+def _err(case: CaseInputs, path: tuple[str | int, ...], message: str) -> InputError:
+    return InputError(path, message)
 
 
 def choose_method(requested: str, damping: Damping, mats: SystemMatrices) -> tuple[str, str]:
@@ -91,7 +92,7 @@ def choose_method(requested: str, damping: Damping, mats: SystemMatrices) -> tup
     return "modal", "proportional damping: modal superposition with residual flexibility"
 
 
-def run_frf(case: Case, model: FEModel, method: str | None = None) -> FRFStudy:
+def run_frf(case: CaseInputs, model: FEModel, method: str | None = None) -> FRFStudy:
     """Modes up to ``modes_up_to × f_max``, then the FRFs by the chosen method."""
     s = case.frf if method is None else replace(case.frf, method=method)
     inputs, outputs, points = select_dofs(case, model, s)

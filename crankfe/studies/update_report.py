@@ -2,15 +2,11 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
-
-from crankfe.io.case import Case
 
 from .update import UpdateResult
 
-__all__ = ["report", "write_update"]
+__all__ = ["report"]
 
 
 def _stats(pairs: tuple) -> str:  # type: ignore[type-arg]
@@ -18,10 +14,10 @@ def _stats(pairs: tuple) -> str:  # type: ignore[type-arg]
     return f"mean |error| {np.mean(np.abs(e)):.2f} %, worst {e[np.argmax(np.abs(e))]:+.2f} %"
 
 
-def report(case: Case, res: UpdateResult) -> str:
+def report(name: str, res: UpdateResult) -> str:
     """Markdown: the pairs before/after, parameter moves, conditioning, warnings."""
     out = [
-        f"# Model update of {case.name}",
+        f"# Model update of {name}",
         "",
         "| test mode | family | test Hz | before Hz | error % | after Hz | error % |",
         "|---:|---|---:|---:|---:|---:|---:|",
@@ -67,14 +63,3 @@ def report(case: Case, res: UpdateResult) -> str:
     if cond > 1e3:
         out.append("WARNING: ill-conditioned fit: the test cannot separate these parameters.")
     return "\n".join(out) + "\n"
-
-
-def write_update(out: str | Path, case: Case, res: UpdateResult, text: str) -> list[Path]:
-    """``<case>_updated.yaml`` (a valid case file) and ``<case>_update.md``."""
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    yml, md = out / f"{case.name}_updated.yaml", out / f"{case.name}_update.md"
-    header = "# updated by crankfe update (values in SI); see " + md.name + "\n"
-    yml.write_text(header + res.text, encoding="utf-8")
-    md.write_text(text, encoding="utf-8")
-    return [yml, md]
