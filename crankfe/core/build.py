@@ -14,69 +14,26 @@ from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass, field
 
 import numpy as np
 
+from .builder import ModelBuilder, line_of, pin_yz
 from .geometry import (
     Crankshaft,
     GeometryError,
     axis_spans,
     journal_spans,
     pin_spans,
-    unit_radial,
     validate,
     web_placements,
 )
-from .model import FEModel, NamedPoint, PointMass, Section, Spring, Superelement
+from .model import FEModel, NamedPoint, PointMass
 from .placement import add_solid_parts, journal_of, layout_only, solid_lengths
-from .sections import round_section
 from .supports import MeasurementPoint, MeshControl, Supports
 
 __all__ = ["build_model", "default_measurement_points"]
 
 _TOL = 1e-9
-
-
-@dataclass
-class _Builder:
-    """Mutable accumulator used while building; the result is a frozen FEModel."""
-
-    crank: Crankshaft
-    nodes: list[np.ndarray] = field(default_factory=list)
-    node_key: dict[tuple[int, int], int] = field(default_factory=dict)
-    beams: list[tuple[int, int, int]] = field(default_factory=list)
-    sections: list[Section] = field(default_factory=list)
-    section_index: dict[float, int] = field(default_factory=dict)
-    superelements: list[Superelement] = field(default_factory=list)
-    point_masses: list[PointMass] = field(default_factory=list)
-    springs: list[Spring] = field(default_factory=list)
-    named: list[NamedPoint] = field(default_factory=list)
-    generalised: list[int] = field(default_factory=list)
-    web_points: list[tuple[str, int]] = field(default_factory=list)
-
-    def node(self, line: int, x: float, yz: np.ndarray) -> int:
-        """Node on beam line ``line`` at axial x (merged within 1 nm)."""
-        key = (line, round(x * 1e9))
-        if key not in self.node_key:
-            self.node_key[key] = len(self.nodes)
-            self.nodes.append(np.array([x, yz[0], yz[1]]))
-        return self.node_key[key]
-
-    def axis_node(self, x: float) -> int:
-        """Node on the crank-axis line through axial x."""
-        return self.node(_line_of(self.crank, x)[0], x, np.zeros(2))  # type: ignore[index]
-
-    def pin_node(self, throw: int, x: float) -> int:
-        """Node on the axis of crank pin ``throw`` at axial x."""
-        return self.node(-(throw + 1), x, _pin_yz(self.crank, throw))
-
-    def section(self, diameter: float) -> int:
-        if diameter not in self.section_index:
-            name = f"round_d{diameter * 1e3:.4g}mm"
-            self.section_index[diameter] = len(self.sections)
-            self.sections.append(round_section(name, diameter, self.crank.material.nu))
-        return self.section_index[diameter]
 
 
 def _stations(x0: float, x1: float, required: list[float], h: float) -> np.ndarray:
@@ -110,7 +67,7 @@ def _beam_intervals(crank: Crankshaft) -> list[tuple[int, float, float, float]]:
     for k, ((a, c), j) in enumerate(zip(jsp, crank.journals)):
         lo = a + cut.get(("J", k, "front"), 0.0)
         hi = c - cut.get(("J", k, "rear"), 0.0)
-        line = _line_of(crank, 0.5 * (a + c))[0]  # type: ignore[index]
+        line = line_of(crank, 0.5 * (a + c))[0]  # type: ignore[index]
         if k == 0 and crank.nose is not None:
             out.append((line, 0.0, a, crank.nose.diameter))
         out.append((line, lo, hi, j.diameter))
@@ -124,7 +81,7 @@ def _beam_intervals(crank: Crankshaft) -> list[tuple[int, float, float, float]]:
 
 
 def _add_line(
-    b: _Builder,
+    b: ModelBuilder,
     line: int,
     x0: float,
     x1: float,
@@ -136,22 +93,8 @@ def _add_line(
     xs = _stations(x0, x1, required, h)
     sec = b.section(d)
     ids = [b.node(line, x, yz) for x in xs]
-    b.beams.extend((i, j, sec) for i, j in itertools.pairwise(ids))
-
-
-def _pin_yz(crank: Crankshaft, i: int) -> np.ndarray:
-    return crank.crank_radius * unit_radial(crank.throws[i].angle)[1:]
-
-
-def _line_of(crank: Crankshaft, x: float) -> tuple[int, np.ndarray] | None:
-    """Beam line containing axial x: axis line index k ≥ 0, or −(i+1) for pin i."""
-    for k, (a, c) in enumerate(axis_spans(crank)):
-        if a - _TOL <= x <= c + _TOL:
-            return k, np.zeros(2)
-    for i, (a, c) in enumerate(pin_spans(crank)):
-        if a - _TOL <= x <= c + _TOL:
-            return -(i + 1), _pin_yz(crank, i)
-    return None
+    for i, j in itertools.pairwise(ids):
+        b.add_beam(i, j, sec)
 
 
 def default_measurement_points(crank: Crankshaft) -> tuple[MeasurementPoint, ...]:
@@ -163,7 +106,7 @@ def default_measurement_points(crank: Crankshaft) -> tuple[MeasurementPoint, ...
     points for an I4).
     """
     xs: list[float] = [x for _, a, c, _ in _beam_intervals(crank) for x in (a, 0.5 * (a + c), c)]
-    xs = sorted({round(x, 9) for x in xs if _line_of(crank, x) is not None})
+    xs = sorted({round(x, 9) for x in xs if line_of(crank, x) is not None})
     return tuple(MeasurementPoint(f"M{k + 1:02d}", x) for k, x in enumerate(xs))
 
 
@@ -174,7 +117,7 @@ def _required_points(
     req: dict[int, list[float]] = {}
 
     def add(x: float, path: str) -> None:
-        where = _line_of(crank, x)
+        where = line_of(crank, x)
         if where is None:
             raise GeometryError(path, f"x = {x:.6g} m lies inside a web, not on a beam line")
         req.setdefault(where[0], []).append(x)
@@ -190,10 +133,10 @@ def _required_points(
     return req
 
 
-def _add_beams(b: _Builder, req: dict[int, list[float]], h: float) -> None:
+def _add_beams(b: ModelBuilder, req: dict[int, list[float]], h: float) -> None:
     crank = b.crank
     for line, x0, x1, d in _beam_intervals(crank):
-        yz = np.zeros(2) if line >= 0 else _pin_yz(crank, -line - 1)
+        yz = np.zeros(2) if line >= 0 else pin_yz(crank, -line - 1)
         if x1 - x0 <= _TOL:
             b.node(line, x0, yz)
             continue
@@ -219,7 +162,7 @@ def build_model(
     if mesh.max_element_length <= 0.0:
         raise GeometryError("mesh.max_element_length", "must be a positive length")
     pts = default_measurement_points(crank) if points is None else points
-    b = _Builder(crank)
+    b = ModelBuilder(crank)
     _add_beams(b, _required_points(crank, pts), mesh.max_element_length)
     add_solid_parts(b, mesh, None if condense else layout_only)
     _add_masses(b)
@@ -227,23 +170,7 @@ def build_model(
     from .installation import add_supports
 
     add_supports(b, supports)
-    nodes = np.array(b.nodes)
-    beams = np.array(b.beams, dtype=int).reshape(-1, 3)
-    return FEModel(
-        material=crank.material,
-        nodes=nodes,
-        beam_nodes=beams[:, :2].copy(),
-        beam_section=beams[:, 2].copy(),
-        beam_orientation=np.tile([0.0, 1.0, 0.0], (beams.shape[0], 1)),
-        sections=tuple(b.sections),
-        superelements=tuple(b.superelements),
-        point_masses=tuple(b.point_masses),
-        springs=tuple(b.springs),
-        named_points=tuple(b.named),
-        planar=all(abs(math.sin(t.angle)) < 1e-9 for t in crank.throws),
-        expected_rigid_modes=_expected_rigid_modes(supports),
-        generalised_nodes=tuple(b.generalised),
-    )
+    return b.model(_expected_rigid_modes(supports))
 
 
 def _expected_rigid_modes(supports: Supports) -> int:
@@ -254,56 +181,44 @@ def _expected_rigid_modes(supports: Supports) -> int:
     return 1 if any(brg.kx > 0.0 for brg in supports.bearings) else 2
 
 
-def anchor(b: _Builder, x: float) -> tuple[int, np.ndarray]:
-    """The node at axial x on its beam line, or else the nearest node on that line
-    with the rigid offset from it to the point (for springs and masses)."""
-    line, yz = _line_of(b.crank, x)  # type: ignore[misc]
-    key = (line, round(x * 1e9))
-    if key in b.node_key:
-        return b.node_key[key], np.zeros(3)
-    cands = [(abs(k[1] * 1e-9 - x), n) for k, n in b.node_key.items() if k[0] == line]
-    n = min(cands)[1]
-    return n, np.array([x, yz[0], yz[1]]) - b.nodes[n]
+def _axis_node(b: ModelBuilder, x: float) -> int:
+    return b.anchor(x)[0]
 
 
-def _axis_node(b: _Builder, x: float) -> int:
-    return anchor(b, x)[0]
-
-
-def _add_masses(b: _Builder) -> None:
+def _add_masses(b: ModelBuilder) -> None:
     for lm in b.crank.lumped_masses:
-        node, off = anchor(b, lm.x)
-        b.point_masses.append(
+        node, off = b.anchor(lm.x)
+        b.add_point_mass(
             PointMass(lm.name, node, lm.mass, np.asarray(lm.inertia, dtype=float), off)
         )
     for i, (a, c) in enumerate(pin_spans(b.crank)):
         m = b.crank.throws[i].reciprocating_mass
         if m > 0.0:
-            node, off = anchor(b, 0.5 * (a + c))
-            b.point_masses.append(
+            node, off = b.anchor(0.5 * (a + c))
+            b.add_point_mass(
                 PointMass(
                     f"reciprocating{i + 1}", node, m, np.zeros((3, 3)), off, (1,), "reciprocating"
                 )
             )
 
 
-def _add_named(b: _Builder, pts: tuple[MeasurementPoint, ...], default: bool) -> None:
+def _add_named(b: ModelBuilder, pts: tuple[MeasurementPoint, ...], default: bool) -> None:
     crank = b.crank
     for k, (a, c) in enumerate(journal_spans(crank)):
-        b.named.append(NamedPoint(f"J{k + 1}", _axis_node(b, 0.5 * (a + c)), "journal"))
+        b.add_named(NamedPoint(f"J{k + 1}", _axis_node(b, 0.5 * (a + c)), "journal"))
     for i, (a, c) in enumerate(pin_spans(crank)):
-        b.named.append(NamedPoint(f"P{i + 1}", _axis_node(b, 0.5 * (a + c)), "pin"))
-    b.named.append(NamedPoint("nose", _axis_node(b, 0.0), "nose"))
+        b.add_named(NamedPoint(f"P{i + 1}", _axis_node(b, 0.5 * (a + c)), "pin"))
+    b.add_named(NamedPoint("nose", _axis_node(b, 0.0), "nose"))
     end = axis_spans(crank)[-1][1]
-    b.named.append(NamedPoint("flange", _axis_node(b, end), "flange"))
+    b.add_named(NamedPoint("flange", _axis_node(b, end), "flange"))
     for name, node in b.web_points:
-        b.named.append(NamedPoint(name, node, "web"))
+        b.add_named(NamedPoint(name, node, "web"))
     if not default:
         for p in pts:
-            b.named.append(NamedPoint(p.name, _axis_node(b, p.x), "measurement"))
+            b.add_named(NamedPoint(p.name, _axis_node(b, p.x), "measurement"))
         return
     # the default set: the axis points and every web's end-face point, front to rear
     where = [(p.x, _axis_node(b, p.x)) for p in pts]
-    where += [(float(b.nodes[node][0]), node) for _, node in b.web_points]
+    where += [(float(b.position(node)[0]), node) for _, node in b.web_points]
     for k, (_, node) in enumerate(sorted(where)):
-        b.named.append(NamedPoint(f"M{k + 1:02d}", node, "measurement"))
+        b.add_named(NamedPoint(f"M{k + 1:02d}", node, "measurement"))

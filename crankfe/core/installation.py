@@ -2,26 +2,20 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
+from .builder import ModelBuilder
 from .geometry import GeometryError, journal_spans
 from .model import NamedPoint, PointMass, Spring
 from .supports import Supports
-
-if TYPE_CHECKING:
-    from .build import _Builder
 
 __all__ = ["add_supports"]
 
 _AXES = np.eye(3)
 
 
-def add_supports(b: _Builder, supports: Supports) -> None:
+def add_supports(b: ModelBuilder, supports: Supports) -> None:
     """Add bearing springs (to ground or block) and the block on its mounts."""
-    from .build import anchor
-
     if supports.kind == "free":
         return
     if supports.kind != "installed":
@@ -38,13 +32,13 @@ def add_supports(b: _Builder, supports: Supports) -> None:
             raise GeometryError(f"boundary.bearings[{k}].n_sets", "must be at least 1")
         for s in range(brg.n_sets):
             x = a + (c - a) * (s + 0.5) / brg.n_sets
-            node, off_a = anchor(b, x)
+            node, off_a = b.anchor(x)
             off_b = np.array([x, 0.0, 0.0]) - cg if block_node >= 0 else np.zeros(3)
             for axis, kk, cc in ((0, brg.kx, brg.cx), (1, brg.ky, brg.cy), (2, brg.kz, brg.cz)):
                 if kk == 0.0 and cc == 0.0:
                     continue
                 name = f"J{k + 1}_set{s + 1}_{'xyz'[axis]}"
-                b.springs.append(
+                b.add_spring(
                     Spring(
                         name,
                         node,
@@ -58,14 +52,13 @@ def add_supports(b: _Builder, supports: Supports) -> None:
                 )
 
 
-def _add_block(b: _Builder, supports: Supports) -> tuple[int, np.ndarray]:
+def _add_block(b: ModelBuilder, supports: Supports) -> tuple[int, np.ndarray]:
     blk = supports.block
     if blk is None:
         return -1, np.zeros(3)
     cg = np.asarray(blk.cg, dtype=float)
-    node = len(b.nodes)
-    b.nodes.append(cg.copy())
-    b.point_masses.append(
+    node = b.add_node(cg)
+    b.add_point_mass(
         PointMass(
             "block",
             node,
@@ -76,11 +69,11 @@ def _add_block(b: _Builder, supports: Supports) -> tuple[int, np.ndarray]:
             "block",
         )
     )
-    b.named.append(NamedPoint("block", node, "block"))
+    b.add_named(NamedPoint("block", node, "block"))
     for k, mt in enumerate(blk.mounts):
         off = np.asarray(mt.position, dtype=float) - cg
         for axis, kk, cc in ((0, mt.kx, mt.cx), (1, mt.ky, mt.cy), (2, mt.kz, mt.cz)):
-            b.springs.append(
+            b.add_spring(
                 Spring(
                     f"mount{k + 1}_{'xyz'[axis]}", node, off, -1, np.zeros(3), _AXES[axis], kk, cc
                 )

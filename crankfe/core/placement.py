@@ -37,7 +37,7 @@ from .supports import MeshControl
 from .web import WebSpec, condensed_web, local_frame, tip_point
 
 if TYPE_CHECKING:
-    from .build import _Builder
+    from .builder import ModelBuilder
 
 __all__ = [
     "Condenser",
@@ -195,7 +195,7 @@ def _web_spec(
 
 
 def _web_part(
-    b: _Builder, k: int, wp: WebPlacement, stubs: tuple[float, float], spec: WebSpec,
+    b: ModelBuilder, k: int, wp: WebPlacement, stubs: tuple[float, float], spec: WebSpec,
     KM: _Matrices,
 ) -> _Part:  # fmt: skip
     """Web k on nodes A and B on the beam lines and a new observation node W."""
@@ -205,10 +205,9 @@ def _web_part(
     Q = local_frame(wp.angle, sense)
     na = b.axis_node(wp.journal_face_x - sense * lj)
     nb = b.pin_node(wp.throw, wp.pin_face_x + sense * lp)
-    nw = len(b.nodes)
     tip = tip_point(spec)
-    b.nodes.append(np.array([wp.journal_face_x + sense * tip[0], 0.0, 0.0]) + tip[1] * Q[:, 1])
-    b.web_points.append((f"W{k + 1}", nw))
+    nw = b.add_node(np.array([wp.journal_face_x + sense * tip[0], 0.0, 0.0]) + tip[1] * Q[:, 1])
+    b.add_web_point(f"W{k + 1}", nw)
     L = interface_transform(Q, spec.interface_degree)[6:, 6:]
     n_modal = K.shape[0] - 18 - 2 * L.shape[0]
     T6 = np.kron(np.eye(6), Q.T)
@@ -243,7 +242,7 @@ def _cylinder_spec(crank: Crankshaft, span: _Span, mesh: MeshControl) -> Cylinde
                         mesh.interface_degree)  # fmt: skip
 
 
-def _segment_part(b: _Builder, n: int, span: _Span, mesh: MeshControl, KM: _Matrices) -> _Part:
+def _segment_part(b: ModelBuilder, n: int, span: _Span, mesh: MeshControl, KM: _Matrices) -> _Part:
     _k, throw, x0, x1, _radius, _t = span
     K, M = KM
     node = b.axis_node if throw < 0 else (lambda x: b.pin_node(throw, x))
@@ -310,7 +309,7 @@ def _condense_all(
     return out
 
 
-def _deformable_sections(b: _Builder, parts: list[_Part]) -> set[int]:
+def _deformable_sections(b: ModelBuilder, parts: list[_Part]) -> set[int]:
     """Section nodes where no beam continues: where two parts meet they share the
     section's shapes (crankfe.core.interface); a free end face (one part) deforms
     freely.  Where a beam continues, the section is rigid."""
@@ -318,17 +317,14 @@ def _deformable_sections(b: _Builder, parts: list[_Part]) -> set[int]:
     return {n for part in parts for n, _ in part.sections if n not in on_beams}
 
 
-def _generalised(b: _Builder, at: np.ndarray, n_dof: int) -> list[int]:
+def _generalised(b: ModelBuilder, at: np.ndarray, n_dof: int) -> list[int]:
     """n_dof / 6 new generalised nodes (amplitudes, not displacements) placed at ``at``."""
-    out = []
-    for _ in range(n_dof // 6):
-        out.append(len(b.nodes))
-        b.nodes.append(np.array(at, dtype=float))
-        b.generalised.append(out[-1])
-    return out
+    return [b.add_generalised(at) for _ in range(n_dof // 6)]
 
 
-def _attach(b: _Builder, part: _Part, deformable: set[int], shapes: dict[int, list[int]]) -> None:
+def _attach(
+    b: ModelBuilder, part: _Part, deformable: set[int], shapes: dict[int, list[int]]
+) -> None:
     """The part in global axes.  Shape amplitudes of a deformable section ride on
     generalised nodes common to the parts there; at a rigid section they are held at
     zero.  Modal amplitudes get generalised nodes of their own."""
@@ -339,13 +335,13 @@ def _attach(b: _Builder, part: _Part, deformable: set[int], shapes: dict[int, li
         ne = L.shape[0]
         if n in deformable and ne:
             if n not in shapes:
-                shapes[n] = _generalised(b, b.nodes[n], ne)
+                shapes[n] = _generalised(b, b.position(n), ne)
             nodes += shapes[n]
             keep += range(start, start + ne)
             blocks.append(L)
         start += ne
     keep += range(start, start + part.n_modal)
-    where = np.mean([b.nodes[n] for n, _ in part.sections], axis=0)
+    where = np.mean([b.position(n) for n, _ in part.sections], axis=0)
     nodes += _generalised(b, where, part.n_modal)
     blocks.append(np.eye(part.n_modal))
     from scipy.linalg import block_diag
@@ -353,10 +349,10 @@ def _attach(b: _Builder, part: _Part, deformable: set[int], shapes: dict[int, li
     T = block_diag(*blocks)  # local = T @ global
     idx = np.array(keep)
     K, M = part.K[np.ix_(idx, idx)], part.M[np.ix_(idx, idx)]
-    b.superelements.append(Superelement(part.name, tuple(nodes), T.T @ K @ T, T.T @ M @ T))
+    b.add_superelement(Superelement(part.name, tuple(nodes), T.T @ K @ T, T.T @ M @ T))
 
 
-def add_solid_parts(b: _Builder, mesh: MeshControl, condenser: Condenser | None = None) -> None:
+def add_solid_parts(b: ModelBuilder, mesh: MeshControl, condenser: Condenser | None = None) -> None:
     """Every web and segment, condensed by ``condenser`` (default: the store's
     :func:`crankfe.core.store.condensed`) and attached (after the beams are in place)."""
     crank = b.crank
@@ -387,10 +383,10 @@ def add_solid_parts(b: _Builder, mesh: MeshControl, condenser: Condenser | None 
 
 
 def _add_counterweight(
-    b: _Builder, web: str, node: int, wp: WebPlacement, cw: AddedCounterweight
+    b: ModelBuilder, web: str, node: int, wp: WebPlacement, cw: AddedCounterweight
 ) -> None:
     Q = local_frame(wp.angle, 1.0)
     x_mid = 0.5 * (wp.x0 + wp.x1)
-    offset = np.array([x_mid, 0.0, 0.0]) - b.nodes[node] - cw.centroid_radius * Q[:, 1]
+    offset = np.array([x_mid, 0.0, 0.0]) - b.position(node) - cw.centroid_radius * Q[:, 1]
     inertia = Q @ np.asarray(cw.inertia, dtype=float) @ Q.T
-    b.point_masses.append(PointMass(f"{web}_counterweight", node, cw.mass, inertia, offset))
+    b.add_point_mass(PointMass(f"{web}_counterweight", node, cw.mass, inertia, offset))
