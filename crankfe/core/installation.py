@@ -48,6 +48,8 @@ def add_supports(b: ModelBuilder, supports: Supports) -> None:
                         _AXES[axis],
                         kk / brg.n_sets,
                         cc / brg.n_sets,
+                        "bearing",
+                        k + 1,
                     )
                 )
 
@@ -75,7 +77,15 @@ def _add_block(b: ModelBuilder, supports: Supports) -> tuple[int, np.ndarray]:
         for axis, kk, cc in ((0, mt.kx, mt.cx), (1, mt.ky, mt.cy), (2, mt.kz, mt.cz)):
             b.add_spring(
                 Spring(
-                    f"mount{k + 1}_{'xyz'[axis]}", node, off, -1, np.zeros(3), _AXES[axis], kk, cc
+                    f"mount{k + 1}_{'xyz'[axis]}",
+                    node,
+                    off,
+                    -1,
+                    np.zeros(3),
+                    _AXES[axis],
+                    kk,
+                    cc,
+                    "mount",
                 )
             )
     return node, cg

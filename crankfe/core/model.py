@@ -83,7 +83,9 @@ class Spring:
 
     Point a is ``node_a + offset_a`` (rigidly carried by node_a's 6 DOF), point b is
     ``node_b + offset_b``, or ground when node_b is -1.  Force = k δ + c δ̇ with
-    δ = (u_a - u_b)·direction.
+    δ = (u_a - u_b)·direction.  ``role``: "bearing" (a main bearing of journal
+    ``journal``, 1-based: its force is that bearing's force), "mount" (engine block on
+    its mounts) or "other"; the name is only a label.
     """
 
     name: str
@@ -94,6 +96,8 @@ class Spring:
     direction: np.ndarray
     k: float
     c: float = 0.0
+    role: str = "other"
+    journal: int = 0
 
 
 @dataclass(frozen=True)

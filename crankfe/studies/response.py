@@ -89,20 +89,22 @@ class Observation:
 
 
 def _bearing_rows(model: FEModel, journal: int, col: dict[int, int], n: int):
-    """(k-row, c-row) pairs for the y and z force of bearing ``journal`` (1-based)."""
+    """(k-row, c-row) pairs for the y and z force of bearing ``journal`` (1-based): the
+    sum over its springs (role "bearing") of (k δ + c δ̇) times their direction's y, z."""
     rows = np.zeros((2, 2, n))
     for s in model.springs:
-        if not s.name.startswith(f"J{journal}_set"):
-            continue
-        axis = {"y": 0, "z": 1}.get(s.name.rsplit("_", 1)[-1])
-        if axis is None:
+        if s.role != "bearing" or s.journal != journal:
             continue
         g = spring_vector(s.direction, s.offset_a, s.offset_b, s.node_b < 0)
         nodes = [s.node_a] if s.node_b < 0 else [s.node_a, s.node_b]
         dofs = [6 * nd + k for nd in nodes for k in range(6)]
-        for d, gd in zip(dofs, g):
-            rows[0, axis, col[d]] += s.k * gd
-            rows[1, axis, col[d]] += s.c * gd
+        for axis in (0, 1):
+            share = float(np.asarray(s.direction)[axis + 1])
+            if share == 0.0:
+                continue
+            for d, gd in zip(dofs, g):
+                rows[0, axis, col[d]] += share * s.k * gd
+                rows[1, axis, col[d]] += share * s.c * gd
     return rows
 
 
@@ -119,9 +121,10 @@ def journal_observation(model: FEModel, quantity: str, journals: tuple[str, ...]
     col = {int(d): i for i, d in enumerate(dofs)}
     n, nch = dofs.size, 2 * len(journals)
     A = [np.zeros((nch, n)) for _ in range(3)]
+    order = [p.name for p in model.named_points if p.kind == "journal"]  # J1 … J(n+1)
     for c, d in enumerate(direct):
         if quantity == "bearing_force":
-            k = int(journals[c // 2].removeprefix("J"))
+            k = order.index(journals[c // 2]) + 1
             A[0][c], A[1][c] = _bearing_rows(model, k, col, n)[:, c % 2]
         else:
             A[QUANTITIES.index(quantity)][c, col[d]] = 1.0

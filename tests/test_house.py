@@ -1,0 +1,75 @@
+"""Typed parts and one-way layers (issue 11): what used to be found by parsing names."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from crankfe.core import loads as ld
+from crankfe.core.assembly import assemble
+from crankfe.core.builder import ModelBuilder
+from crankfe.core.frf import Damping
+from crankfe.core.modal import ModalSettings, solve_modes
+from crankfe.core.model import FEModel, Material, NamedPoint, PointMass, Spring
+from crankfe.studies.response import journal_response
+
+
+def _mass_on_bearing(m: float, k: float, role: str) -> FEModel:
+    """A rigid mass on one spring pair per axis (pairs at ±a keep the axes uncoupled);
+    the springs are named freely ("brg…"), and their ``role`` says what they are."""
+    a, axes, springs = 0.1, np.eye(3), []
+    for i in range(3):
+        for sgn in (1.0, -1.0):
+            kk = (k if i == 1 else 10.0 * k) / 2
+            springs.append(Spring(f"brg{i}{sgn:+.0f}", 0, sgn * a * axes[(i + 1) % 3], -1,
+                                  np.zeros(3), axes[i], kk, 0.0, role, 1))  # fmt: skip
+    return FEModel(
+        material=Material(2e11, 0.3, 7850.0), nodes=np.zeros((1, 3)),
+        beam_nodes=np.zeros((0, 2), dtype=int), beam_section=np.zeros(0, dtype=int),
+        beam_orientation=np.zeros((0, 3)), sections=(), superelements=(),
+        point_masses=(PointMass("m", 0, m, np.eye(3) * m * a**2, np.zeros(3)),),
+        springs=tuple(springs), named_points=(NamedPoint("J1", 0, "journal"), NamedPoint("P1", 0, "pin")),
+        planar=True, expected_rigid_modes=0,
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize("role", ["bearing", "other"])
+def test_bearing_force_comes_from_the_spring_role_not_its_name(role: str) -> None:
+    """A static spring's force is k·δ, so the RMS bearing force along y of a mass on
+    bearing springs (total stiffness k along y) is exactly k × the RMS y displacement
+    (Hooke's law).  The springs are not named ``J1_set…``: before springs carried a role,
+    the force was found by parsing names and came out 0.  Springs of another role carry
+    no bearing force."""
+    m, k = 2.0, 8.0e5
+    model = _mass_on_bearing(m, k, role)
+    mats = assemble(model)
+    modes = solve_modes(model, ModalSettings(n_modes=6), free=False)
+    fn = math.sqrt(k / m) / (2 * math.pi)
+    lc = ld.LoadCase("LC1", "vertical", 1, 0.086, 1.0)
+    spec = ld.RandomSpectrum(f_min=0.5 * fn, f_max=2.0 * fn, df=0.05 * fn / 20, level=3.0)
+    force = ld.force_spectrum(lc, ld.LoadSet((lc,), spec), ld.CrankInfo(0.043, (0.0,), (0.0,)))
+    r = journal_response(model, mats, modes, force, Damping(modal_ratio=0.02, discrete=False),
+                         ("J1",), ("displacement", "bearing_force"))  # fmt: skip
+    x_rms = r.value("displacement", "J1", "y")
+    f_rms = r.value("bearing_force", "J1", "y")
+    assert x_rms > 0
+    if role == "bearing":
+        assert f_rms == pytest.approx(k * x_rms, rel=1e-9)
+    else:
+        assert f_rms == 0.0
+
+
+def test_model_builder_hands_out_no_mutable_state() -> None:
+    """The builder's parts are added through methods; what it shows are tuples/copies, so
+    no caller can append behind its back (the private ``_Builder`` exposed its lists)."""
+    b = ModelBuilder(crank=None)  # type: ignore[arg-type]  # no beam lines needed here
+    n0 = b.add_node(np.array([0.0, 0.0, 0.0]))
+    n1 = b.add_node(np.array([0.1, 0.0, 0.0]))
+    b.add_beam(n0, n1, 0)
+    assert b.beams == ((0, 1, 0),) and isinstance(b.beams, tuple)
+    p = b.position(n1)
+    p[0] = 9.0
+    assert b.position(n1)[0] == 0.1
+    assert not any(hasattr(b, name) for name in ("nodes", "springs", "point_masses"))
