@@ -30,7 +30,8 @@ def _mass_on_bearing(m: float, k: float, role: str) -> FEModel:
         beam_nodes=np.zeros((0, 2), dtype=int), beam_section=np.zeros(0, dtype=int),
         beam_orientation=np.zeros((0, 3)), sections=(), superelements=(),
         point_masses=(PointMass("m", 0, m, np.eye(3) * m * a**2, np.zeros(3)),),
-        springs=tuple(springs), named_points=(NamedPoint("J1", 0, "journal"), NamedPoint("P1", 0, "pin")),
+        springs=tuple(springs),
+        named_points=(NamedPoint("J1", 0, "journal"), NamedPoint("P1", 0, "pin")),
         planar=True, expected_rigid_modes=0,
     )  # fmt: skip
 
