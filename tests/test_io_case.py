@@ -277,23 +277,30 @@ def test_exponent_without_dot_is_read_as_a_number(tmp_path: Path) -> None:
 
 
 def test_core_geometry_errors_map_to_yaml_keys() -> None:
+    """A GeometryError carries a structured key path into the core objects (a tuple, not
+    a string the reader parses back with a regex); the case maps it to the YAML key."""
     from crankfe.core.geometry import GeometryError
 
     case = load_case(REFERENCE)
     text = REFERENCE.read_text(encoding="utf-8")
     cases = {
-        "throws[1].rear_web.width": ("crankshaft.webs.width", "width: 80 mm", "web 4: "),
-        "journals[2].length": (
+        ("throws", 1, "rear_web", "width"): ("crankshaft.webs.width", "width: 80 mm", "web 4: "),
+        ("journals", 2, "length"): (
             "crankshaft.journals.overrides.3.length",
             "3: {length",
             "journal 3: ",
         ),
-        "journals[1].length": ("crankshaft.journals.length", "length: 24 mm", "journal 2: "),
-        "throws[3].pin.diameter": ("crankshaft.pins.diameter", "diameter: 48 mm", "pin 4: "),
-        "lumped_masses[2].x": ("lumped_masses.flywheel.x", "x: 10 mm", ""),
-        "material.E": ("material.E", "E: 210 GPa", ""),
-        "mesh.max_element_length": ("mesh.max_element_length", "max_element_length", ""),
+        ("journals", 1, "length"): ("crankshaft.journals.length", "length: 24 mm", "journal 2: "),
+        ("throws", 3, "pin", "diameter"): (
+            "crankshaft.pins.diameter",
+            "diameter: 48 mm",
+            "pin 4: ",
+        ),
+        ("lumped_masses", 2, "x"): ("lumped_masses.flywheel.x", "x: 10 mm", ""),
+        ("material", "E"): ("material.E", "E: 210 GPa", ""),
+        ("mesh", "max_element_length"): ("mesh.max_element_length", "max_element_length", ""),
     }
+    assert str(GeometryError(("throws", 1, "pin"), "x")) == "throws[1].pin: x"
     for core_path, (key, fragment, prefix) in cases.items():
         err = case.locate(GeometryError(core_path, "is wrong"))
         assert (err.key, err.line, err.message) == (

@@ -19,6 +19,7 @@ import numpy as np
 
 from .builder import ModelBuilder, line_of, pin_yz
 from .geometry import (
+    CorePath,
     Crankshaft,
     GeometryError,
     axis_spans,
@@ -116,20 +117,20 @@ def _required_points(
     """Axial positions that need a node of their own: centres, masses, points."""
     req: dict[int, list[float]] = {}
 
-    def add(x: float, path: str) -> None:
+    def add(x: float, path: CorePath) -> None:
         where = line_of(crank, x)
         if where is None:
             raise GeometryError(path, f"x = {x:.6g} m lies inside a web, not on a beam line")
         req.setdefault(where[0], []).append(x)
 
     for k, (a, c) in enumerate(journal_spans(crank)):
-        add(0.5 * (a + c), f"journals[{k}]")
+        add(0.5 * (a + c), ("journals", k))
     for i, (a, c) in enumerate(pin_spans(crank)):
-        add(0.5 * (a + c), f"throws[{i}].pin")
+        add(0.5 * (a + c), ("throws", i, "pin"))
     for k, lm in enumerate(crank.lumped_masses):
-        add(lm.x, f"lumped_masses[{k}].x")
+        add(lm.x, ("lumped_masses", k, "x"))
     for k, p in enumerate(points):
-        add(p.x, f"measurement_points[{k}].x")
+        add(p.x, ("measurement_points", k, "x"))
     return req
 
 
@@ -160,7 +161,7 @@ def build_model(
     """
     validate(crank)
     if mesh.max_element_length <= 0.0:
-        raise GeometryError("mesh.max_element_length", "must be a positive length")
+        raise GeometryError(("mesh", "max_element_length"), "must be a positive length")
     pts = default_measurement_points(crank) if points is None else points
     b = ModelBuilder(crank)
     _add_beams(b, _required_points(crank, pts), mesh.max_element_length)

@@ -44,12 +44,24 @@ __all__ = [
 ]
 
 
-class GeometryError(ValueError):
-    """Impossible geometry; ``path`` names the offending part (e.g. ``throws[1].pin``)."""
+CorePath = tuple[str | int, ...]
 
-    def __init__(self, path: str, message: str) -> None:
-        super().__init__(f"{path}: {message}")
-        self.path = path
+
+def dotted(path: CorePath) -> str:
+    """``("throws", 1, "pin")`` → ``throws[1].pin``."""
+    out = ""
+    for p in path:
+        out += f"[{p}]" if isinstance(p, int) else ("." if out else "") + p
+    return out
+
+
+class GeometryError(ValueError):
+    """Impossible geometry; ``path`` names the offending part as a key path into the core
+    objects, e.g. ``("throws", 1, "pin", "length")`` (``str()``: ``throws[1].pin.length: …``)."""
+
+    def __init__(self, path: CorePath, message: str) -> None:
+        super().__init__(f"{dotted(path)}: {message}")
+        self.path = tuple(path)
         self.message = message
 
 
@@ -254,7 +266,7 @@ def web_placements(crank: Crankshaft) -> list[WebPlacement]:
     return out
 
 
-def _positive(path: str, value: float) -> None:
+def _positive(path: CorePath, value: float) -> None:
     if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0.0):
         raise GeometryError(path, f"must be a positive length, got {value!r}")
 
@@ -262,82 +274,84 @@ def _positive(path: str, value: float) -> None:
 def validate(crank: Crankshaft) -> None:
     """Raise :class:`GeometryError` for impossible geometry (first problem found)."""
     m = crank.material
-    _positive("material.E", m.E)
-    _positive("material.rho", m.rho)
+    _positive(("material", "E"), m.E)
+    _positive(("material", "rho"), m.rho)
     if not (-1.0 < m.nu < 0.5):
-        raise GeometryError("material.nu", f"Poisson's ratio must lie in (-1, 0.5), got {m.nu}")
-    _positive("crank_radius", crank.crank_radius)
+        raise GeometryError(
+            ("material", "nu"), f"Poisson's ratio must lie in (-1, 0.5), got {m.nu}"
+        )
+    _positive(("crank_radius",), crank.crank_radius)
     if crank.n_throws < 1:
-        raise GeometryError("throws", "a crankshaft needs at least one throw")
+        raise GeometryError(("throws",), "a crankshaft needs at least one throw")
     if len(crank.journals) != crank.n_throws + 1:
         raise GeometryError(
-            "journals",
+            ("journals",),
             f"{crank.n_throws} throws need {crank.n_throws + 1} main journals, "
             f"got {len(crank.journals)}",
         )
     for i, j in enumerate(crank.journals):
-        _positive(f"journals[{i}].diameter", j.diameter)
-        _positive(f"journals[{i}].length", j.length)
+        _positive(("journals", i, "diameter"), j.diameter)
+        _positive(("journals", i, "length"), j.length)
     for name in ("nose", "flange"):
         c = getattr(crank, name)
         if c is not None:
-            _positive(f"{name}.diameter", c.diameter)
-            _positive(f"{name}.length", c.length)
+            _positive((name, "diameter"), c.diameter)
+            _positive((name, "length"), c.length)
     for i, t in enumerate(crank.throws):
         _validate_throw(crank, i, t)
     length = shaft_length(crank)
     for k, lm in enumerate(crank.lumped_masses):
         if lm.mass < 0.0:
-            raise GeometryError(f"lumped_masses[{k}].mass", "must not be negative")
+            raise GeometryError(("lumped_masses", k, "mass"), "must not be negative")
         if not (0.0 <= lm.x <= length):
             raise GeometryError(
-                f"lumped_masses[{k}].x", f"{lm.x} m lies off the shaft (0 … {length:.6g} m)"
+                ("lumped_masses", k, "x"), f"{lm.x} m lies off the shaft (0 … {length:.6g} m)"
             )
         if not any(s[0] <= lm.x <= s[1] for s in axis_spans(crank)):
             raise GeometryError(
-                f"lumped_masses[{k}].x",
+                ("lumped_masses", k, "x"),
                 f"{lm.x:.6g} m is not on the nose, a main journal or the flange",
             )
 
 
 def _validate_throw(crank: Crankshaft, i: int, t: Throw) -> None:
-    p = f"throws[{i}]"
+    p = ("throws", i)
     r = crank.crank_radius
-    _positive(f"{p}.pin.diameter", t.pin.diameter)
-    _positive(f"{p}.pin.length", t.pin.length)
+    _positive((*p, "pin", "diameter"), t.pin.diameter)
+    _positive((*p, "pin", "length"), t.pin.length)
     if t.reciprocating_mass < 0.0:
-        raise GeometryError(f"{p}.reciprocating_mass", "must not be negative")
+        raise GeometryError((*p, "reciprocating_mass"), "must not be negative")
     for side, web, journal in (
         ("front_web", t.front_web, crank.journals[i]),
         ("rear_web", t.rear_web, crank.journals[i + 1]),
     ):
-        w = f"{p}.{side}"
-        _positive(f"{w}.thickness", web.thickness)
-        _positive(f"{w}.width", web.width)
+        w = (*p, side)
+        _positive((*w, "thickness"), web.thickness)
+        _positive((*w, "width"), web.width)
         if web.pin_extent < t.pin.radius:
             raise GeometryError(
-                f"{w}.pin_extent",
+                (*w, "pin_extent"),
                 f"{web.pin_extent:.6g} m is less than the pin radius {t.pin.radius:.6g} m: "
                 "the pin does not reach its web",
             )
         if web.counterweight_extent < journal.radius:
             raise GeometryError(
-                f"{w}.counterweight_extent",
+                (*w, "counterweight_extent"),
                 f"{web.counterweight_extent:.6g} m is less than the journal radius "
                 f"{journal.radius:.6g} m: the web misses its journal",
             )
         half = 0.5 * web.width
         if half < max(t.pin.radius, journal.radius):
             raise GeometryError(
-                f"{w}.width",
+                (*w, "width"),
                 f"{web.width:.6g} m is narrower than the journal or pin it must cover",
             )
     for side in ("front_counterweight", "rear_counterweight"):
         cw = getattr(t, side)
         if cw is not None:
             if cw.mass < 0.0:
-                raise GeometryError(f"{p}.{side}.mass", "must not be negative")
+                raise GeometryError((*p, side, "mass"), "must not be negative")
             if cw.centroid_radius < 0.0:
-                raise GeometryError(f"{p}.{side}.centroid_radius", "must not be negative")
+                raise GeometryError((*p, side, "centroid_radius"), "must not be negative")
     if r <= 0.0:
-        raise GeometryError("crank_radius", "must be positive")
+        raise GeometryError(("crank_radius",), "must be positive")

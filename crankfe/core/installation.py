@@ -19,17 +19,17 @@ def add_supports(b: ModelBuilder, supports: Supports) -> None:
     if supports.kind == "free":
         return
     if supports.kind != "installed":
-        raise GeometryError("boundary.type", f"unknown boundary {supports.kind!r}")
+        raise GeometryError(("boundary", "type"), f"unknown boundary {supports.kind!r}")
     spans = journal_spans(b.crank)
     if len(supports.bearings) != len(spans):
         raise GeometryError(
-            "boundary.bearings",
+            ("boundary", "bearings"),
             f"{len(spans)} main journals need {len(spans)} bearings, got {len(supports.bearings)}",
         )
     block_node, cg = _add_block(b, supports)
     for k, ((a, c), brg) in enumerate(zip(spans, supports.bearings)):
         if brg.n_sets < 1:
-            raise GeometryError(f"boundary.bearings[{k}].n_sets", "must be at least 1")
+            raise GeometryError(("boundary", "bearings", k, "n_sets"), "must be at least 1")
         for s in range(brg.n_sets):
             x = a + (c - a) * (s + 0.5) / brg.n_sets
             node, off_a = b.anchor(x)

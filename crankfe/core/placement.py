@@ -357,9 +357,9 @@ def add_solid_parts(b: ModelBuilder, mesh: MeshControl, condenser: Condenser | N
     :func:`crankfe.core.store.condensed`) and attached (after the beams are in place)."""
     crank = b.crank
     if mesh.web_modes % 6:
-        raise GeometryError("mesh.web_modes", "must be a multiple of 6 (0 for Guyan)")
+        raise GeometryError(("mesh", "web_modes"), "must be a multiple of 6 (0 for Guyan)")
     if mesh.interface_degree not in SUPPORTED_DEGREES:
-        raise GeometryError("mesh.interface_degree", f"must be one of {SUPPORTED_DEGREES}")
+        raise GeometryError(("mesh", "interface_degree"), f"must be one of {SUPPORTED_DEGREES}")
     wps = web_placements(crank)
     stations = reach_stations(crank, mesh)
     stubs = [(js[0], ps[0]) for js, ps in stations]

@@ -97,7 +97,7 @@ def apply_changes(crank: Crankshaft, changes: tuple[Change, ...]) -> Crankshaft:
     for ch in changes:
         for w in ch.webs or range(1, n_webs + 1):
             if not 1 <= w <= n_webs:
-                raise GeometryError(f"webs[{w}]", f"there is no web {w}: the crank has {n_webs}")
+                raise GeometryError(("webs", w), f"there is no web {w}: the crank has {n_webs}")
             i, side = (w - 1) // 2, "front" if w % 2 else "rear"
             t = throws[i]
             web = getattr(t, f"{side}_web")

@@ -13,6 +13,7 @@ from pydantic import ValidationError
 from crankfe.core.frf import Damping
 from crankfe.core.geometry import (
     AddedCounterweight,
+    CorePath,
     Crankshaft,
     Cylinder,
     GeometryError,
@@ -366,17 +367,6 @@ def _points(spec: s.CaseSpec, src: Source, length: float) -> tuple[MeasurementPo
 
 # --- core paths → YAML paths -----------------------------------------------------------------
 
-_PART = re.compile(r"^(\w+)(?:\[(\d+)\])?$")
-
-
-def _split(core_path: str) -> list[tuple[str, int | None]]:
-    out = []
-    for token in core_path.split("."):
-        m = _PART.match(token)
-        if m is None:
-            return []
-        out.append((m.group(1), int(m.group(2)) if m.group(2) is not None else None))
-    return out
 
 
 def _override(base: KeyPath, overrides: dict[int, object], k: int, attr: str) -> KeyPath:
@@ -386,9 +376,21 @@ def _override(base: KeyPath, overrides: dict[int, object], k: int, attr: str) ->
     return (*base, attr)
 
 
-def _yaml_path(core_path: str, spec: s.CaseSpec) -> tuple[KeyPath, str]:
-    """A core path like ``throws[1].rear_web.width`` → (YAML key path, message prefix)."""
-    parts = _split(core_path)
+def _parts(core_path: CorePath) -> list[tuple[str, int | None]]:
+    """``("throws", 1, "rear_web", "width")`` → [("throws", 1), ("rear_web", None), …]."""
+    out: list[tuple[str, int | None]] = []
+    for p in core_path:
+        if isinstance(p, int) and out and out[-1][1] is None:
+            out[-1] = (out[-1][0], p)
+        elif isinstance(p, str):
+            out.append((p, None))
+    return out
+
+
+def _yaml_path(core_path: CorePath, spec: s.CaseSpec) -> tuple[KeyPath, str]:
+    """A core key path like ``("throws", 1, "rear_web", "width")`` → (YAML key path,
+    message prefix)."""
+    parts = _parts(core_path)
     c = spec.crankshaft
     head, idx = parts[0] if parts else ("", None)
     attr = parts[-1][0] if len(parts) > 1 else ""
