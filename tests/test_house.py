@@ -74,3 +74,27 @@ def test_model_builder_hands_out_no_mutable_state() -> None:
     p[0] = 9.0
     assert b.position(n1)[0] == 0.1
     assert not any(hasattr(b, name) for name in ("nodes", "springs", "point_masses"))
+
+
+def test_firing_honours_the_case_rigid_tol() -> None:
+    """A real 0.5 Hz mode (a 2 kg mass on 19.7 N/m: f = √(k/m)/2π) with the case's
+    ``rigid_tol`` at 0.1 Hz: the firing study keeps it as a mode (pipeline.py used the
+    default 1 Hz, took it for a rigid-body mode and stopped)."""
+    from types import SimpleNamespace
+
+    from crankfe.core.modal import ModalSettings as Settings
+    from crankfe.studies.pipeline import run_firing
+
+    m, fn = 2.0, 0.5
+    k = m * (2 * math.pi * fn) ** 2
+    model = _mass_on_bearing(m, k, "bearing")
+    lc = ld.LoadCase("LC1", "vertical", 1, 0.086, 1.0)
+    loads = ld.LoadSet((lc,), ld.RandomSpectrum(0.1, 5.0, 0.01), compare_point="J1")
+    throw = SimpleNamespace(angle=0.0, reciprocating_mass=0.0)
+    crank = SimpleNamespace(crank_radius=0.043, throws=(throw,))
+    case = SimpleNamespace(load_cases=loads, damping=Damping(modal_ratio=0.02, discrete=False),
+                           free=False, modal=Settings(rigid_tol=0.1), crankshaft=crank)  # fmt: skip
+    modes = solve_modes(model, Settings(n_modes=6, rigid_tol=0.1), free=False)
+    assert modes.frequencies[0] == pytest.approx(fn, rel=1e-9)
+    study = run_firing(case, model)
+    assert study.rms_table()[0, 0] > 0

@@ -145,6 +145,23 @@ def test_disconnected_model_fails_clearly() -> None:
         solve_modes(shaft(parts=2), ModalSettings(n_modes=4), free=True)
 
 
+def test_rigid_modes_are_deflated_not_found_below_a_threshold() -> None:
+    """The six rigid-body shapes of a free-free model are known (translations and
+    rotations) and deflated exactly, so no frequency threshold decides what is rigid:
+    with rigid_tol = 1e-6 Hz (far below the round-off frequencies, ~1e-4 Hz, an
+    iterative solver gives the zero modes) the result is the same as with 1 Hz.  Before,
+    modes were sorted by |f| < rigid_tol and this stopped with "0 rigid-body modes"."""
+    model = shaft()
+    tight = solve_modes(model, ModalSettings(n_modes=6, rigid_tol=1e-6), free=True)
+    loose = solve_modes(model, ModalSettings(n_modes=6, rigid_tol=1.0), free=True)
+    assert tight.rigid_shapes.shape[1] == 6
+    np.testing.assert_allclose(tight.frequencies, loose.frequencies, rtol=1e-12)
+    M = assemble(model).M
+    gram = tight.rigid_shapes.T @ (M @ tight.rigid_shapes)
+    np.testing.assert_allclose(gram, np.eye(6), atol=1e-12)  # M-orthonormal rigid basis
+    assert np.abs(tight.shapes.T @ (M @ tight.rigid_shapes)).max() < 1e-8  # deflated
+
+
 def test_f_max_returns_every_mode_below_the_limit() -> None:
     """f_max: all elastic modes below the limit, none above (compared with n_modes)."""
     model = shaft()

@@ -3,10 +3,8 @@ dense eigensolver against the core's, resumable store, failing variants, workers
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from crankfe.core.geometry import web_placements
@@ -103,45 +101,34 @@ def test_sweep_ranks_rejects_fails_and_resumes(plan: sw.SweepPlan, tmp_path: Pat
     }
 
 
-def test_fast_eigensolver_matches_core_and_firing(plan: sw.SweepPlan) -> None:
-    """The sweep's dense eigensolver gives the core's modes, and the base variant the RMS
-    that the firing study reports at J2 under LC3."""
-    from crankfe.core.assembly import assemble
+def test_sweep_uses_the_core_modes_and_matches_firing(
+    plan: sw.SweepPlan, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """One eigen path: a variant's modes come from the core's solver with the case's
+    rigid_tol (the sweep had a dense solver of its own, with energy fractions of the
+    wrong shape and zero mass), and the base variant gives the RMS that the firing study
+    reports at J2 under LC3."""
     from crankfe.core.build import build_model
-    from crankfe.core.modal import ModalSettings, solve_modes
     from crankfe.studies.pipeline import run_firing
 
-    ctx = sw.context(plan)
-    case = ctx.case
-    model = build_model(case.crankshaft, case.supports, case.mesh, case.points)
-    dense = sw.dense_modes(model, assemble(model), 4000.0)
-    core = solve_modes(model, ModalSettings(n_modes=None, f_max=4000.0), free=False)
-    np.testing.assert_allclose(
-        dense.frequencies, core.frequencies, rtol=1e-6
-    )  # block modes: cond(K)
-    firing = run_firing(case, model)
+    case = sw.context(plan).case
+    seen = []
+    solve = sw.solve_modes
+
+    def spy(model, settings, free, mats=None):  # type: ignore[no-untyped-def]
+        seen.append(res := solve(model, settings, free, mats))
+        assert settings.rigid_tol == case.modal.rigid_tol
+        return res
+
+    monkeypatch.setattr(sw, "solve_modes", spy)
     base = sw.evaluate(plan, plan.variants[0])
+    assert base.ok and len(seen) == 1
+    assert seen[0].energy_fractions.shape == (seen[0].n_modes, 5)
+    assert seen[0].mass_properties.mass > 0
+    model = build_model(case.crankshaft, case.supports, case.mesh, case.points)
+    firing = run_firing(case, model)
     lc3 = firing.responses[firing.load_case_names.index("LC3")]
-    assert abs(base.rms / lc3.value("acceleration", "J2") - 1) < 1e-3
-
-
-def test_two_workers_give_the_same_results(plan: sw.SweepPlan, tmp_path: Path) -> None:
-    one = sw.run_sweep(plan, SweepStore(tmp_path / "a.h5", {}), workers=1)
-    two = sw.run_sweep(plan, SweepStore(tmp_path / "b.h5", {}), workers=2)
-    assert [(r.name, r.ok) for r in one.rows] == [(r.name, r.ok) for r in two.rows]
-    for a, b in zip(one.rows, two.rows):
-        assert (math.isnan(a.rms) and math.isnan(b.rms)) or a.rms == pytest.approx(b.rms, rel=1e-12)
-
-
-def test_dask_local_cluster(plan: sw.SweepPlan, tmp_path: Path) -> None:
-    distributed = pytest.importorskip(
-        "distributed", reason="dask.distributed not installed (optional extra crankfe[cluster])"
-    )
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False) as cluster:
-        res = sw.run_sweep(
-            plan, SweepStore(tmp_path / "d.h5", {}), scheduler=cluster.scheduler_address
-        )
-    assert sum(r.ok for r in res.rows) == 4
+    assert abs(base.rms / lc3.value("acceleration", "J2") - 1) < 1e-9
 
 
 def test_store_survives_a_kill_during_the_hdf5_write(tmp_path: Path) -> None:

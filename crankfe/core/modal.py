@@ -1,10 +1,12 @@
-"""Modal analysis: K φ = ω² M φ by shift-invert Lanczos, rigid-body modes apart,
-mode families (in-plane / out-plane), kinetic-energy fractions, effective masses.
+"""Modal analysis: K φ = ω² M φ with the known rigid-body modes deflated exactly,
+solved densely (LAPACK); mode families (in-plane / out-plane), kinetic-energy fractions,
+effective masses.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.linalg as sla
@@ -12,9 +14,12 @@ import scipy.sparse as sp
 
 from .massprops import MassProperties
 from .model import FEModel
+
+if TYPE_CHECKING:
+    from .assembly import SystemMatrices
 from .progress import stage
 
-__all__ = ["AnalysisError", "ModalResult", "ModalSettings", "solve_modes"]
+__all__ = ["AnalysisError", "ModalResult", "ModalSettings", "rigid_shapes", "solve_modes"]
 
 ENERGY_COMPONENTS = ("y-bending", "z-bending", "torsion", "axial", "block")
 
@@ -27,8 +32,9 @@ class AnalysisError(RuntimeError):
 class ModalSettings:
     """n_modes: number of elastic modes; f_max [Hz]: all elastic modes below it.
 
-    With both set, the elastic modes below f_max, at most n_modes.  rigid_tol [Hz]:
-    modes below it count as rigid-body modes in a free-free analysis.
+    With both set, the elastic modes below f_max, at most n_modes.  rigid_tol [Hz]: the
+    rigid-body modes are known and deflated exactly; an elastic mode below rigid_tol
+    is a mechanism (unconnected part, missing support) and stops the analysis.
     """
 
     n_modes: int | None = 10
@@ -74,22 +80,6 @@ _GROUPS = {
     "axial": (0,),
 }
 _IN_PLANE = (0, 1, 5)  # ux, uy, θz: symmetric about the x–y plane
-
-
-def _eigs(
-    K: sp.csc_matrix, M: sp.csc_matrix, k: int, sigma: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """k eigenpairs of K φ = λ M φ nearest ``sigma`` (shift-invert Lanczos, ARPACK)."""
-    from scipy.sparse.linalg import eigsh
-
-    n = K.shape[0]
-    if k >= n - 1:
-        lam, vec = sla.eigh(K.toarray(), M.toarray())
-        return lam[:k], vec[:, :k]
-    v0 = np.ones(n) / np.sqrt(n)
-    lam, vec = eigsh(K, k=k, M=M, sigma=sigma, which="LM", v0=v0)
-    order = np.argsort(lam)
-    return lam[order], vec[:, order]
 
 
 def _dof_energy(shapes: np.ndarray, M: sp.csc_matrix, physical: np.ndarray) -> np.ndarray:
@@ -172,51 +162,106 @@ def orient_degenerate(
     return out
 
 
-def _solve_enough(K, M, settings: ModalSettings, n_rigid: int) -> tuple[np.ndarray, np.ndarray]:
-    """Eigenpairs covering n_modes elastic modes and/or all modes below f_max."""
-    sigma = -((2.0 * np.pi * 10.0) ** 2)
-    want = settings.n_modes if settings.n_modes is not None else 10
-    k = n_rigid + want + 2
-    while True:
-        k = min(k, K.shape[0] - 1)
-        lam, vec = _eigs(K, M, k, sigma)
-        f = np.sqrt(np.abs(lam)) / (2.0 * np.pi)
-        if settings.f_max is None or f[-1] > settings.f_max or k >= K.shape[0] - 1:
-            return lam, vec
-        if settings.n_modes is not None and f.size - n_rigid > settings.n_modes:
-            return lam, vec
-        k *= 2
+def rigid_shapes(model: FEModel) -> np.ndarray:
+    """(n_dof, r) the model's known rigid-body shapes, r = ``expected_rigid_modes``:
+    free-free (6) the unit translations and rotations; on radial bearings the spin about
+    the crank axis x, and (2) the axial slide, of the crankshaft alone (engine block and
+    generalised DOF held at 0).  K r = 0 holds for them exactly (up to round-off)."""
+    from .assembly import rigid_body_vectors
+
+    r = model.expected_rigid_modes
+    R = rigid_body_vectors(model.nodes, np.zeros(3))
+    R[~model.physical_dof_mask()] = 0.0
+    if r == 6:
+        return R
+    R[_block_dofs(model)] = 0.0
+    return R[:, {0: [], 1: [3], 2: [0, 3]}[r]]
 
 
-def solve_modes(model: FEModel, settings: ModalSettings, free: bool) -> ModalResult:
-    """Solve the free (``free=True``, expects 6 rigid modes) or installed eigenproblem."""
+def _m_orthonormal(R: np.ndarray, M: sp.csc_matrix) -> np.ndarray:
+    """An M-orthonormal basis of span(R) (Cholesky of the Gram matrix RᵀMR)."""
+    if R.shape[1] == 0:
+        return R
+    L = np.linalg.cholesky(R.T @ (M @ R))
+    return sla.solve_triangular(L, R.T, lower=True).T
+
+
+_SHIFT = -((2.0 * np.pi * 10.0) ** 2)  # σ [rad²/s²]: K − σM is positive definite
+
+
+def _deflated_eigh(
+    K: sp.csc_matrix, M: sp.csc_matrix, Q: np.ndarray, settings: ModalSettings
+) -> tuple[np.ndarray, np.ndarray]:
+    """Elastic eigenpairs (λ, mass-normalised φ) of K φ = λ M φ, the rigid shapes Q
+    (M-orthonormal, K Q = 0) deflated exactly.
+
+    Dense shift-invert: M' v = μ (K − σM) v with M' = M − (MQ)(MQ)ᵀ.  An elastic mode
+    (Qᵀ M φ = 0) keeps M'φ = Mφ, so μ = 1/(λ − σ); a rigid mode has M'q = 0, μ = 0 — it
+    is removed, not sorted out by a frequency threshold.  LAPACK ``?sygvx`` returns every
+    μ above 1/(λ_max − σ) (all modes below f_max) or the largest n (the lowest n modes),
+    none missed, and, the low modes having the largest μ, to their full relative accuracy
+    (the stiff webs make cond(K) ~1e10: plain eigh(K, M) loses ~1e-6 on the block modes)."""
+    Md = M.toarray()
+    if Q.shape[1]:
+        MQ = Md @ Q
+        Md = Md - MQ @ MQ.T
+    B = (K - _SHIFT * M).toarray()
+    n, r = B.shape[0], Q.shape[1]
+    if settings.f_max is not None:
+        low = 1.0 / ((2.0 * np.pi * settings.f_max) ** 2 - _SHIFT)
+        mu, v = sla.eigh(Md, B, subset_by_value=(low, np.inf), driver="gvx")
+    else:
+        # two more than asked: a degenerate pair straddling the cut is still oriented
+        want = min((settings.n_modes if settings.n_modes is not None else 10) + 2, n - r)
+        mu, v = sla.eigh(Md, B, subset_by_index=(n - want, n - 1), driver="gvx")
+    mu, v = mu[::-1], v[:, ::-1]  # ascending frequency
+    return 1.0 / mu + _SHIFT, v / np.sqrt(mu)
+
+
+def _check_rigid(K: sp.csc_matrix, Q: np.ndarray, lam: np.ndarray, settings: ModalSettings,
+                 free: bool) -> None:  # fmt: skip
+    """The known rigid shapes must be free (‖K Q‖ at round-off of ‖K‖, no threshold in
+    Hz), and no other mode may be: a mode below ``rigid_tol`` besides them is a
+    mechanism (an unconnected part, a missing support)."""
+    kind = "free-free" if free else "installed"
+    scale = abs(K).max() * max(float(np.abs(Q).max(initial=0.0)), 1e-300)
+    if Q.size and np.abs(K @ Q).max() > 1e-9 * scale:
+        raise AnalysisError(f"{kind} model: a rigid-body motion is restrained (K r ≠ 0): "
+                            "check the supports")  # fmt: skip
+    extra = int(np.sum(np.sqrt(np.abs(lam)) / (2.0 * np.pi) < settings.rigid_tol))
+    if extra:
+        n_rigid = Q.shape[1]
+        raise AnalysisError(
+            f"{kind} model has {n_rigid + extra} rigid-body modes below "
+            f"{settings.rigid_tol} Hz, expected {n_rigid}: "
+            + ("the model is not connected" if free else "check the supports")
+            + " (a real mode this low: lower analysis.rigid_tol)"
+        )
+
+
+def solve_modes(
+    model: FEModel, settings: ModalSettings, free: bool, mats: SystemMatrices | None = None
+) -> ModalResult:
+    """Solve the free (``free=True``, expects 6 rigid modes) or installed eigenproblem:
+    the rigid-body shapes (:func:`rigid_shapes`) deflated exactly, the elastic modes
+    by :func:`_deflated_eigh`.  ``mats``: the assembled matrices, if at hand."""
     from .assembly import assemble, rigid_body_vectors
     from .massprops import model_mass_properties
 
     with stage("modes", detail=f"({model.n_dof} DOF)"):
-        mats = assemble(model)
+        mats = assemble(model) if mats is None else mats
         K, M = mats.K, mats.M
-        n_rigid = model.expected_rigid_modes
-        lam, vec = _solve_enough(K, M, settings, n_rigid)
-    f = np.sign(lam) * np.sqrt(np.abs(lam)) / (2.0 * np.pi)
-    rigid = np.abs(f) < settings.rigid_tol
-    if int(rigid.sum()) != n_rigid or not np.all(rigid[:n_rigid]):
-        kind = "free-free" if free else "installed"
-        raise AnalysisError(
-            f"{kind} model has {int(rigid.sum())} rigid-body modes below "
-            f"{settings.rigid_tol} Hz, expected {n_rigid}: "
-            + ("the model is not connected" if rigid.sum() > n_rigid else "check the supports")
-        )
+        Q = _m_orthonormal(rigid_shapes(model), M)
+        lam_r = np.einsum("ij,ij->j", Q, K @ Q)  # Rayleigh quotients, 0 up to round-off
+        f_rigid = np.sqrt(np.abs(lam_r)) / (2.0 * np.pi)
+        lam, vec = _deflated_eigh(K, M, Q, settings)
+    _check_rigid(K, Q, lam, settings, free)
+    f = np.sqrt(np.maximum(lam, 0.0)) / (2.0 * np.pi)
     physical = model.physical_dof_mask()
-    elastic = np.flatnonzero(~rigid)
     # orient degenerate clusters over every computed mode, before the list is cut,
     # so that a pair straddling the cut is still oriented
-    vec = vec.copy()
-    vec[:, elastic] = orient_degenerate(lam[elastic], vec[:, elastic], M, physical)
-    keep = ~rigid
-    if settings.f_max is not None:
-        keep &= f <= settings.f_max
-    idx = np.flatnonzero(keep)
+    vec = orient_degenerate(lam, vec, M, physical)
+    idx = np.arange(lam.size)
     if settings.n_modes is not None:
         idx = idx[: settings.n_modes]
     shapes = vec[:, idx]
@@ -233,8 +278,8 @@ def solve_modes(model: FEModel, settings: ModalSettings, free: bool) -> ModalRes
         families=families,
         energy_fractions=energy_fractions(shapes, M, physical, _block_dofs(model)),
         effective_mass=gamma**2,
-        rigid_frequencies=f[rigid],
-        rigid_shapes=vec[:, rigid],
+        rigid_frequencies=f_rigid,
+        rigid_shapes=Q,
         orthogonality_error=ortho,
         mass_properties=mp,
         free=free,

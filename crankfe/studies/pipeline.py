@@ -76,11 +76,19 @@ def band_limit(loads: LoadSet) -> float:
     return exc.max_order * exc.frequency
 
 
-def response_modes(model: FEModel, loads: LoadSet, free: bool) -> ModalResult | None:
-    """Modes up to twice the band limit (the residual takes the rest); None for direct."""
+def response_modes(
+    model: FEModel,
+    loads: LoadSet,
+    free: bool,
+    rigid_tol: float = 1.0,
+    mats: SystemMatrices | None = None,
+) -> ModalResult | None:
+    """Modes up to twice the band limit (the residual takes the rest); None for direct.
+    ``rigid_tol``: the case's (``analysis.rigid_tol``)."""
     if loads.method == "direct":
         return None
-    return solve_modes(model, ModalSettings(n_modes=None, f_max=2.0 * band_limit(loads)), free)
+    settings = ModalSettings(n_modes=None, f_max=2.0 * band_limit(loads), rigid_tol=rigid_tol)
+    return solve_modes(model, settings, free, mats)
 
 
 def run_firing(
@@ -93,7 +101,7 @@ def run_firing(
     loads: LoadSet = case.load_cases
     mats = mats if mats is not None else assemble(model)
     if modes is None:
-        modes = response_modes(model, loads, case.free)
+        modes = response_modes(model, loads, case.free, case.modal.rigid_tol, mats)
     journals = journal_names(model)
     info = crank_info(case)
     forces: list[ForceSpectrum] = []

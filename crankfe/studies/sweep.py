@@ -29,7 +29,7 @@ import numpy as np
 from crankfe.core.assembly import assemble
 from crankfe.core.geometry import GeometryError
 from crankfe.core.loads import ForceSpectrum, force_spectrum
-from crankfe.core.modal import ModalResult
+from crankfe.core.modal import ModalSettings, solve_modes
 from crankfe.core.progress import stage
 from crankfe.core.variants import (
     Change,
@@ -88,32 +88,6 @@ class SweepResult:
         return self.ranked[0] if self.ranked else None
 
 
-def dense_modes(model, mats, f_cut: float) -> ModalResult:  # type: ignore[no-untyped-def]
-    """All modes below ``f_cut`` by a dense generalised eigensolver (LAPACK ?sygvx): for the
-    few hundred DOF of a beam model faster than shift-invert Lanczos, same eigenpairs.
-
-    Only what :func:`crankfe.core.frf.frf_modal` uses is filled (frequencies, mass-
-    normalised shapes, rigid-body shapes); rigid modes are the model's expected number.
-    """
-    import scipy.linalg as sla
-
-    from crankfe.core.massprops import MassProperties
-    from crankfe.core.modal import AnalysisError
-
-    lam, vec = sla.eigh(mats.K.toarray(), mats.M.toarray(), driver="gvx",
-                        subset_by_value=(-np.inf, (2 * np.pi * f_cut) ** 2))  # fmt: skip
-    f = np.sign(lam) * np.sqrt(np.abs(lam)) / (2 * np.pi)
-    n_rigid = model.expected_rigid_modes
-    if np.sum(np.abs(f) < 1.0) != n_rigid:
-        raise AnalysisError(f"{int(np.sum(np.abs(f) < 1.0))} rigid-body modes, expected {n_rigid}")
-    el = slice(n_rigid, None)
-    n = f[el].size
-    none = MassProperties(0.0, np.zeros(3), np.zeros((3, 3)))
-    free = model.expected_rigid_modes == 6
-    return ModalResult(f[el], vec[:, el], ("",) * n, np.zeros((n, 4)), np.zeros((n, 6)),
-                       f[:n_rigid], vec[:, :n_rigid], 0.0, none, free)  # fmt: skip
-
-
 @dataclass(frozen=True)
 class _Context:
     case: object
@@ -146,7 +120,8 @@ def evaluate(plan: SweepPlan, variant: Variant) -> VariantResult:
         model = build_model(crank, case.supports, case.mesh, case.points)  # type: ignore[attr-defined]
         t1 = time.perf_counter()
         mats = assemble(model)
-        modes = dense_modes(model, mats, 2.0 * band_limit(case.load_cases))  # type: ignore[attr-defined]
+        modes = solve_modes(model, ModalSettings(None, 2.0 * band_limit(case.load_cases),  # type: ignore[attr-defined]
+                            case.modal.rigid_tol), case.free, mats)  # type: ignore[attr-defined]  # fmt: skip
         t2 = time.perf_counter()
         r = journal_response(model, mats, modes, ctx.force, case.damping, (plan.target,),  # type: ignore[attr-defined]
                              (ctx.quantity,))  # fmt: skip
