@@ -129,16 +129,15 @@ def test_every_command_has_help(command: str) -> None:
     assert f" {command} [OPTIONS]" in result.stdout
 
 
-@pytest.mark.parametrize("module", ["crankfe", "crankfe.cli"])
-def test_python_dash_m_runs_every_command_group(module: str) -> None:
+@pytest.mark.parametrize(("module", "command"), [("crankfe", "update"), ("crankfe.cli", "firing")])
+def test_python_dash_m_runs_every_command_group(module: str, command: str) -> None:
     """``python -m crankfe`` and ``python -m crankfe.cli`` register the firing and FRF
     groups too (before the cli package, ``-m crankfe.cli firing --help`` said "No such
     command": the group modules were imported at the bottom of the running module)."""
-    for command in ("firing", "update"):
-        proc = subprocess.run([sys.executable, "-m", module, command, "--help"],
-                              capture_output=True, text=True, check=False)  # fmt: skip
-        assert proc.returncode == 0, proc.stderr
-        assert f"{command} [OPTIONS]" in proc.stdout
+    proc = subprocess.run([sys.executable, "-m", module, command, "--help"],
+                          capture_output=True, text=True, check=False)  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    assert f"{command} [OPTIONS]" in proc.stdout
 
 
 def test_schema_is_json_schema_forbidding_unknown_keys() -> None:

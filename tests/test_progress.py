@@ -4,6 +4,7 @@ sweep variants are faked or tiny: no 3D part is condensed here."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import subprocess
@@ -204,14 +205,16 @@ def test_firing_reports_each_load_case(monkeypatch: pytest.MonkeyPatch) -> None:
 
 
 class _Store:
+    """Holds plain fields per variant, as :class:`crankfe.io.results_firing.SweepStore`."""
+
     def __init__(self, finished: dict[str, object]) -> None:
-        self.rows = dict(finished)
+        self.rows = {k: dataclasses.asdict(v) for k, v in finished.items()}  # type: ignore[call-overload]
 
     def finished(self) -> dict[str, object]:
         return dict(self.rows)
 
     def write(self, r) -> None:  # type: ignore[no-untyped-def]
-        self.rows[r.name] = r
+        self.rows[r.name] = dataclasses.asdict(r)
 
 
 def _evaluate(plan, v):  # type: ignore[no-untyped-def]
