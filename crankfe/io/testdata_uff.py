@@ -1,8 +1,10 @@
-"""Universal File Format (UFF) test data via pyuff: datasets 15/2411 (nodes), 55 (mode
-shapes), 58 (FRFs).  Node coordinates [m] are mapped to crankfe's named points (nearest
-point within ``tol``); directions use UFF codes 1…6 = +X, +Y, +Z, +θX, +θY, +θZ.
-58 ordinate type 12/11/8 = acceleration/velocity/displacement → accelerance, mobility,
-receptance (SI assumed).  Reference: SDRC/Siemens "Universal File Datasets Summary".
+"""Universal File Format (UFF) test data via pyuff: datasets 164 (units), 15/2411
+(nodes), 55 (mode shapes), 58 (FRFs).  Node coordinates (in the file's 164 length unit)
+are mapped to crankfe's named points (nearest point within ``tol``); directions use UFF
+codes 1…6 = +X, +Y, +Z, +θX, +θY, +θZ.  58 ordinate type 12/11/8 = acceleration/
+velocity/displacement → accelerance, mobility, receptance, converted to SI from the
+record's unit labels or exponents and dataset 164 (:mod:`crankfe.io.uff_units`).
+Reference: SDRC/Siemens "Universal File Datasets Summary".
 """
 
 from __future__ import annotations
@@ -13,11 +15,13 @@ import numpy as np
 
 from .errors import CaseError
 from .testdata import _DIRS, MeasuredFRF, TestData
+from .uff_units import frf_to_si, length_factor
 
 __all__ = ["read_uff", "write_uff"]
 
 _KIND = {12: "accelerance", 11: "mobility", 8: "receptance"}
 _ORD = {v: k for k, v in _KIND.items()}
+_SI_LABEL = {"accelerance": "m/s^2", "mobility": "m/s", "receptance": "m"}
 
 
 def _pyuff():  # type: ignore[no-untyped-def]
@@ -39,9 +43,11 @@ def _node_names(
             str(p), 0, "(uff)", "no node coordinates (dataset 15 or 2411) to map the test DOF"
         )
     names, xyz = list(points), np.array(list(points.values())).reshape(-1, 3)
+    f_len = length_factor(p, sets)
     out: dict[int, str] = {}
     for s in nodes:
         for n, *c in zip(s["node_nums"], s["x"], s["y"], s["z"], strict=True):
+            c = [float(v) / f_len for v in c]
             d = np.linalg.norm(xyz - np.array(c), axis=1)
             k = int(np.argmin(d))
             if d[k] > tol:
@@ -70,7 +76,7 @@ def read_uff(p: Path, points: dict[str, np.ndarray], tol: float) -> TestData:
     frfs = [s for s in sets if s.get("type") == 58]
     if not modes and not frfs:
         raise CaseError(str(p), 0, "(uff)", "no mode shapes (dataset 55) or FRFs (dataset 58)")
-    frf = _frfs(p, frfs, names) if frfs else None
+    frf = _frfs(p, frfs, names, sets) if frfs else None
     if not modes:
         return TestData(p.name, np.array([]), (), np.array([]), (), None, frf)
     return _modes(p, modes, names, frf)
@@ -100,7 +106,7 @@ def _name(p: Path, names: dict[int, str], n: object) -> str:
     return names[int(n)]  # type: ignore[call-overload]
 
 
-def _frfs(p: Path, frfs: list[dict], names: dict[int, str]) -> MeasuredFRF:
+def _frfs(p: Path, frfs: list[dict], names: dict[int, str], sets: list[dict]) -> MeasuredFRF:
     refs = {(int(s["ref_node"]), int(s["ref_dir"])) for s in frfs}
     if len(refs) != 1:
         raise CaseError(
@@ -112,12 +118,14 @@ def _frfs(p: Path, frfs: list[dict], names: dict[int, str]) -> MeasuredFRF:
     f = np.asarray(frfs[0]["x"], dtype=float)
     if any(np.asarray(s["x"]).shape != f.shape or not np.allclose(s["x"], f) for s in frfs):
         raise CaseError(str(p), 0, "(uff)", "the FRFs do not share one frequency axis")
-    H = np.column_stack([np.asarray(s["data"], dtype=complex) for s in frfs])
+    kind = next(iter(kinds))
+    H = np.column_stack([np.asarray(s["data"], dtype=complex) * frf_to_si(p, k, s, kind, sets)
+                         for k, s in enumerate(frfs)])  # fmt: skip
     outs = tuple(
         f"{_name(p, names, s['rsp_node'])}:{_DIRS[abs(int(s['rsp_dir'])) - 1]}" for s in frfs
     )
     ((rn, rd),) = refs
-    return MeasuredFRF(f, H, outs, f"{_name(p, names, rn)}:{_DIRS[abs(rd) - 1]}", kinds.pop())
+    return MeasuredFRF(f, H, outs, f"{_name(p, names, rn)}:{_DIRS[abs(rd) - 1]}", kind)
 
 
 def write_uff(
@@ -132,7 +140,10 @@ def write_uff(
     pyuff = _pyuff()
     num = {name: k + 1 for k, name in enumerate(points)}
     xyz = np.array(list(points.values()), dtype=float).reshape(-1, 3)
+    si = dict(units_code=1, units_description="SI", temp_mode=2, length=1.0, force=1.0,
+              temp=1.0, temp_offset=273.15, return_full_dict=False)  # fmt: skip
     sets = [
+        pyuff.prepare_164(**si),
         pyuff.prepare_2411(
             node_nums=np.arange(1, len(points) + 1),
             def_cs=np.zeros(len(points), dtype=int),
@@ -142,7 +153,7 @@ def write_uff(
             y=xyz[:, 1],
             z=xyz[:, 2],
             return_full_dict=False,
-        )
+        ),
     ]
     if shapes is not None:
         sets += _shape_sets(pyuff, num, dofs, frequencies, shapes)
@@ -212,6 +223,8 @@ def _frf_sets(pyuff, num, frf: MeasuredFRF) -> list[dict]:  # type: ignore[no-un
                 ordinate_spec_data_type=_ORD[frf.kind],
                 abscissa_spec_data_type=18,
                 orddenom_spec_data_type=13,
+                ordinate_axis_units_lab=_SI_LABEL[frf.kind],
+                orddenom_axis_units_lab="N",
                 rsp_ent_name="crankfe",
                 ref_ent_name="crankfe",
                 data=np.asarray(frf.H[:, k], dtype=complex),
