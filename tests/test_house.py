@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -98,3 +99,49 @@ def test_firing_honours_the_case_rigid_tol() -> None:
     assert modes.frequencies[0] == pytest.approx(fn, rel=1e-9)
     study = run_firing(case, model)
     assert study.rms_table()[0, 0] > 0
+
+
+# --- update: the case rewrite and the plausibility of its result ------------------------
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_update_rewrites_an_override_keeping_every_comment(tmp_path: Path) -> None:
+    """``--param crankshaft.journals.overrides.1.length`` reaches the override of journal
+    1 (its YAML key is the integer 1; the dotted key used to be looked up as the string
+    "1" and not found) and the rewrite changes only that value: every other byte,
+    comments included, is kept, and the result reads back with the new length."""
+    from crankfe.io.case import load_case
+    from crankfe.io.update_case import case_with, parameter
+
+    case = load_case(ROOT / "cases" / "i4_reference.yaml")
+    p = parameter(case, "crankshaft.journals.overrides.1.length=0.8x:1.2x")
+    assert p.p0 == pytest.approx(0.030)
+    text = case_with(case, (p,), np.array([0.0321]))
+    old, new = case.text.splitlines(), text.splitlines()
+    changed = [i for i, (a, b) in enumerate(zip(old, new, strict=True)) if a != b]
+    assert len(changed) == 1 and "1: {length: 0.0321}" in new[changed[0]]
+    path = tmp_path / "i4_reference.yaml"
+    path.write_text(text, encoding="utf-8")
+    assert load_case(path).crankshaft.journals[0].length == pytest.approx(0.0321)
+
+
+def test_update_table_flags_implausible_values() -> None:
+    """A value at its bound or moved by more than 50 % (E +89 %) is marked "NO" in the
+    update table and warned about; a small change is "yes"."""
+    from crankfe.io.update_case import Parameter
+    from crankfe.studies.correlate import Pair
+    from crankfe.studies.update import UpdateResult
+    from crankfe.studies.update_report import report
+
+    params = (Parameter("material.E", 210e9, 105e9, 420e9), Parameter("a.b", 1.0, 0.5, 2.0))
+    pairs = (Pair(1, 1, "in-plane", 101.0, 100.0, 1.0, float("nan")),)
+    res = UpdateResult(params, np.array([396.9e9, 1.05]), pairs, pairs, np.array([1.0, 0.5]),
+                       np.eye(2), 5, (False, False), "done")  # fmt: skip
+    text = report("x", res)
+    rows = {line.split("|")[1].strip(): line for line in text.splitlines() if "| " in line}
+    assert "NO: changed +89 %" in rows["material.E"] and "| yes |" in rows["a.b"]
+    assert "WARNING: material.E changed by +89 %" in text
+    at_bound = UpdateResult(params, np.array([420e9, 1.0]), pairs, pairs, np.array([1.0, 0.5]),
+                            np.eye(2), 5, (True, False), "done")  # fmt: skip
+    assert "NO: at a bound, changed +100 %" in report("x", at_bound)

@@ -7,7 +7,6 @@ case text with those scalars replaced (:func:`case_with`), read again by
 
 from __future__ import annotations
 
-import re
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,6 +18,7 @@ from crankfe.core.modal import ModalSettings, solve_modes
 
 from .case import Case, CaseError, load_case
 from .units import UnitError, parse_quantity
+from .yamlsrc import KeyPath
 
 __all__ = ["Parameter", "case_with", "check_params", "frequencies", "parameter", "write_update"]
 
@@ -31,15 +31,23 @@ class Parameter:
     p0: float
     lower: float
     upper: float
+    path: KeyPath = ()  # the key path in the case file (integers for override numbers)
 
 
-def _lookup(case: Case, key: str) -> tuple[tuple[str, ...], object]:
+def _lookup(case: Case, key: str) -> tuple[KeyPath, object]:
+    """The key path of dotted ``key`` (``overrides.1.length``: 1 is the integer key of
+    the YAML mapping) and its value."""
     node: object = case.source.data
-    path = tuple(key.split("."))
-    for part in path:
-        if not isinstance(node, dict) or part not in node:
-            raise case.source.error(path, f"--param {key}: no such key in the case file")
-        node = node[part]
+    path: KeyPath = ()
+    for part in key.split("."):
+        if (
+            isinstance(node, dict) and part not in node and part.isdigit() and int(part) in node
+        ) or (isinstance(node, list) and part.isdigit() and int(part) < len(node)):
+            part = int(part)  # type: ignore[assignment]
+        elif not isinstance(node, dict) or part not in node:
+            raise case.source.error((*path, part), f"--param {key}: no such key in the case file")
+        path = (*path, part)
+        node = node[part]  # type: ignore[index]
     if isinstance(node, bool) or not isinstance(node, (int, float, str)):
         raise case.source.error(path, f"--param {key}: not a scalar value")
     return path, node
@@ -67,21 +75,23 @@ def parameter(case: Case, spec: str) -> Parameter:
             ) from None
         if not lo < p0 < hi:
             raise case.source.error(path, f"--param {spec}: the bounds must enclose {p0:.6g}")
-    return Parameter(key, p0, lo, hi)
+    return Parameter(key, p0, lo, hi, path)
 
 
 def case_with(case: Case, params: tuple[Parameter, ...], values: np.ndarray) -> str:
-    """The case text with each parameter's value replaced by a plain SI number."""
-    lines = case.text.splitlines(keepends=True)
+    """The case text with each parameter's value replaced by a plain SI number, written
+    at the value's recorded character span: the rest of the file (comments, layout,
+    units of the other keys) is kept byte for byte."""
+    text = case.text
+    edits = []
     for p, v in zip(params, values, strict=True):
-        path = tuple(p.key.split("."))
-        i = case.source.line_of(path) - 1
-        pat = re.compile(rf"(\b{re.escape(path[-1])}:\s*)([^,}}\n#]+?)(\s*[,}}\n#]|\s*$)")
-        new, n = pat.subn(lambda m, v=v: f"{m.group(1)}{v:.6g}{m.group(3)}", lines[i], count=1)
-        if n != 1:
-            raise case.source.error(path, f"--param {p.key}: cannot rewrite this line")
-        lines[i] = new
-    return "".join(lines)
+        span = case.source.spans.get(p.path)
+        if span is None:
+            raise case.source.error(p.path, f"--param {p.key}: cannot rewrite this value")
+        edits.append((span, f"{v:.6g}"))
+    for (a, b), new in sorted(edits, reverse=True):
+        text = text[:a] + new + text[b:]
+    return text
 
 
 def frequencies_of(case: Case, n_modes: int) -> tuple[np.ndarray, tuple[str, ...]]:
@@ -120,7 +130,7 @@ def check_params(case: Case, specs: list[str]) -> tuple[Parameter, ...]:
                     load_case(path)
                 except CaseError as exc:
                     raise case.source.error(
-                        tuple(p.key.split(".")),
+                        p.path,
                         f"--param {p.key}: the bound {bound:.6g} gives an invalid case "
                         f"({exc.message}); narrow it with {p.key}=LO:HI",
                     ) from None

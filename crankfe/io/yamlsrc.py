@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -17,12 +17,14 @@ KeyPath = tuple[str | int, ...]
 
 @dataclass(frozen=True)
 class Source:
-    """A parsed YAML file: its text, plain data and the 1-based line of every key path."""
+    """A parsed YAML file: its text, plain data, the 1-based line of every key path and
+    the character span [start, end) in ``text`` of every scalar value."""
 
     file: str
     text: str
     data: Any
     lines: dict[KeyPath, int]
+    spans: dict[KeyPath, tuple[int, int]] = field(default_factory=dict)
 
     def line_of(self, path: KeyPath) -> int:
         """Line of ``path``, or of its nearest ancestor that has one."""
@@ -54,6 +56,7 @@ class _Builder:
     def __init__(self, file: str) -> None:
         self.file = file
         self.lines: dict[KeyPath, int] = {}
+        self.spans: dict[KeyPath, tuple[int, int]] = {}
         self.constructor = yaml.SafeLoader("")
 
     def build(self, node: yaml.Node, path: KeyPath) -> Any:
@@ -65,6 +68,7 @@ class _Builder:
                 self.lines.setdefault((*path, i), item.start_mark.line + 1)
                 out.append(self.build(item, (*path, i)))
             return out
+        self.spans[path] = (node.start_mark.index, node.end_mark.index)
         return self.constructor.construct_object(node, deep=True)
 
     def _mapping(self, node: yaml.MappingNode, path: KeyPath) -> dict[Any, Any]:
@@ -125,4 +129,4 @@ def load_source(path: str | Path) -> Source:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark is not None else 0
         raise CaseError(file, line, "(yaml)", f"not valid YAML: {exc.problem or exc}") from None
-    return Source(file, text, data, builder.lines)
+    return Source(file, text, data, builder.lines, builder.spans)

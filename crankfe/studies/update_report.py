@@ -14,6 +14,19 @@ def _stats(pairs: tuple) -> str:  # type: ignore[type-arg]
     return f"mean |error| {np.mean(np.abs(e)):.2f} %, worst {e[np.argmax(np.abs(e))]:+.2f} %"
 
 
+IMPLAUSIBLE_CHANGE = 0.5  # |p/p0 − 1| above which an updated value is flagged
+
+
+def _plausible(p0: float, v: float, at_bound: bool) -> str:
+    """ "yes", or what makes the value physically implausible: it ended at a bound (the
+    fit wants it outside the allowed range) or moved by more than 50 % (a model-form
+    error absorbed by one parameter, e.g. E +89 %, rather than a parameter error)."""
+    why = ["at a bound"] if at_bound else []
+    if abs(v / p0 - 1) > IMPLAUSIBLE_CHANGE:
+        why.append(f"changed {100 * (v / p0 - 1):+.0f} %")
+    return "NO: " + ", ".join(why) if why else "yes"
+
+
 def report(name: str, res: UpdateResult) -> str:
     """Markdown: the pairs before/after, parameter moves, conditioning, warnings."""
     out = [
@@ -34,13 +47,13 @@ def report(name: str, res: UpdateResult) -> str:
         "",
         f"before: {_stats(res.before)}; after: {_stats(res.after)}",
         "",
-        "| parameter | start | updated | change % | bounds | at bound |",
+        "| parameter | start | updated | change % | bounds | plausible? |",
         "|---|---:|---:|---:|---|---|",
     ]
     for p, v, b in zip(res.params, res.values, res.at_bound, strict=True):
         out.append(
             f"| {p.key} | {p.p0:.6g} | {v:.6g} | {100 * (v / p.p0 - 1):+.1f} | "
-            f"{p.lower:.4g} … {p.upper:.4g} | {'YES' if b else 'no'} |"
+            f"{p.lower:.4g} … {p.upper:.4g} | {_plausible(p.p0, v, b)} |"
         )
     sv = res.singular_values
     cond = sv[0] / sv[-1] if sv[-1] > 0 else np.inf
@@ -59,6 +72,13 @@ def report(name: str, res: UpdateResult) -> str:
         "range; treat the update as failed for this parameter, not as a result."
         for p, b in zip(res.params, res.at_bound, strict=True)
         if b
+    ]
+    out += [
+        f"WARNING: {p.key} changed by {100 * (v / p.p0 - 1):+.0f} % (more than "
+        f"{100 * IMPLAUSIBLE_CHANGE:.0f} %): physically implausible; look for a modelling "
+        "error (boundary, mass, geometry) before accepting it."
+        for p, v in zip(res.params, res.values, strict=True)
+        if abs(v / p.p0 - 1) > IMPLAUSIBLE_CHANGE
     ]
     if cond > 1e3:
         out.append("WARNING: ill-conditioned fit: the test cannot separate these parameters.")
