@@ -15,7 +15,7 @@ CASES = Path(__file__).resolve().parent.parent / "cases"
 REFERENCE = CASES / "i4_reference.yaml"
 # the flywheel's position in the reference case (relative to the flange)
 FLYWHEEL_AT = (
-    "    on: flange                  # x measured from the flange (follows it if webs change)\n"
+    "    relative_to: flange         # x measured from the flange (follows it if webs change)\n"
     "    x: 10 mm"
 )
 INSTALLED = CASES / "i4_installed.yaml"
@@ -311,8 +311,9 @@ def test_core_geometry_errors_map_to_yaml_keys() -> None:
 
 
 def test_lumped_mass_position_relative_to_its_part(tmp_path: Path) -> None:
-    """`on: flange` measures x from the flange's front face, which moves when the webs
-    get thicker (8 webs × 1 mm): the flywheel moves with it; a bad part is one line."""
+    """`relative_to: flange` measures x from the flange's front face, which moves when
+    the webs get thicker (8 webs × 1 mm): the flywheel moves with it; a bad part is one
+    line."""
     from crankfe.core.geometry import journal_spans
 
     text = REFERENCE.read_text(encoding="utf-8")
@@ -324,6 +325,23 @@ def test_lumped_mass_position_relative_to_its_part(tmp_path: Path) -> None:
     fly1 = next(m for m in load_case(thick).crankshaft.lumped_masses if m.name == "flywheel")
     assert fly1.x - fly0.x == pytest.approx(0.008, abs=1e-12)
     bad = tmp_path / "bad.yaml"
-    bad.write_text(text.replace("on: flange", "on: J9"), encoding="utf-8")
-    with pytest.raises(CaseError, match=r"lumped_masses\.flywheel\.on: no part 'J9'"):
+    bad.write_text(text.replace("relative_to: flange", "relative_to: J9"), encoding="utf-8")
+    with pytest.raises(CaseError, match=r"lumped_masses\.flywheel\.relative_to: no part 'J9'"):
         load_case(bad)
+
+
+def test_on_is_a_deprecated_alias_of_relative_to(tmp_path: Path) -> None:
+    """`on:` (a YAML 1.1 boolean: PyYAML dumps it back as `True:`) still works, with one
+    warning line naming the file, line and key; the position is the same; giving both
+    is an error."""
+    text = REFERENCE.read_text(encoding="utf-8")
+    old = write(tmp_path, text.replace("relative_to: flange", "on: flange"), "old.yaml")
+    case, new = load_case(old), load_case(REFERENCE)
+    assert case.crankshaft.lumped_masses == new.crankshaft.lumped_masses
+    assert new.warnings == ()
+    (line,) = case.warnings
+    n = text.splitlines().index(next(t for t in text.splitlines() if "relative_to:" in t)) + 1
+    assert line.startswith(f"{old}:{n}: lumped_masses.flywheel.on: deprecated, write relative_to")
+    both = text.replace("relative_to: flange", "relative_to: flange\n    on: flange")
+    with pytest.raises(CaseError, match=r"flywheel\.on: give relative_to only"):
+        load_case(write(tmp_path, both, "both.yaml"))

@@ -140,9 +140,13 @@ def load(path: Path) -> Case:
         from crankfe.io.case import CaseError, load_case
 
         try:
-            return load_case(path)
+            case = load_case(path)
         except CaseError as exc:
             error = str(exc)
+        else:
+            for line in case.warnings:
+                typer.echo(f"warning: {line}", err=True)
+            return case
     fail(error, EXIT_INPUT)
 
 

@@ -70,6 +70,7 @@ class Case:
     damping: Damping = field(default_factory=lambda: damping_from_spec(None))
     frf: FRFSettings = field(default_factory=FRFSettings)
     load_cases: LoadSet | None = None
+    warnings: tuple[str, ...] = ()  # one line each, e.g. a deprecated key
 
     @property
     def free(self) -> bool:
@@ -123,6 +124,7 @@ def load_case(path: str | Path) -> Case:
         damping=damping_from_spec(spec.damping),
         frf=frf_settings_from_spec(spec.frf),
         load_cases=load_set_from_spec(spec.load_cases, src, Path(path).parent, crank.throws),
+        warnings=deprecations(spec, src),
     )
     try:
         validate(crank)
@@ -299,12 +301,30 @@ def _crankshaft(spec: s.CaseSpec, src: Source) -> Crankshaft:
                       nose=nose, flange=flange)  # fmt: skip
     lumped = tuple(
         LumpedMass(
-            name, _part_start(bare, lm.on, src, name) + lm.x, lm.mass,
+            name, _part_start(bare, _relative_to(lm, src, name), src, name) + lm.x, lm.mass,
             _tensor(lm.inertia, src, ("lumped_masses", name, "inertia")),
         )
         for name, lm in spec.lumped_masses.items()
     )  # fmt: skip
     return replace(bare, lumped_masses=lumped)
+
+
+def _relative_to(lm: s.LumpedMassSpec, src: Source, name: str) -> str | None:
+    """``relative_to``, or its deprecated alias ``on`` (not both)."""
+    if lm.on is not None and lm.relative_to is not None:
+        raise src.error(("lumped_masses", name, "on"), "give relative_to only (on is its "
+                        "deprecated alias)")  # fmt: skip
+    return lm.relative_to if lm.on is None else lm.on
+
+
+def deprecations(spec: s.CaseSpec, src: Source) -> tuple[str, ...]:
+    """One-line warnings for deprecated keys in the case file."""
+    return tuple(
+        f"{src.file}:{src.line_of(('lumped_masses', n, 'on'))}: lumped_masses.{n}.on: "
+        "deprecated, write relative_to: (on: is a YAML 1.1 boolean)"
+        for n, lm in spec.lumped_masses.items()
+        if lm.on is not None
+    )
 
 
 def _part_start(crank: Crankshaft, part: str | None, src: Source, name: str) -> float:
@@ -321,7 +341,8 @@ def _part_start(crank: Crankshaft, part: str | None, src: Source, name: str) -> 
         return spans[int(m.group(1)) - 1][0]
     parts = ["nose"] * (crank.nose is not None) + [f"J1 … J{len(spans)}"]
     parts += ["flange"] * (crank.flange is not None)
-    raise src.error(("lumped_masses", name, "on"), f"no part {part!r} (use {', '.join(parts)})")
+    key = "on" if ("lumped_masses", name, "on") in src.lines else "relative_to"
+    raise src.error(("lumped_masses", name, key), f"no part {part!r} (use {', '.join(parts)})")
 
 
 def _supports(spec: s.CaseSpec, src: Source, n_journals: int) -> Supports:
@@ -366,7 +387,6 @@ def _points(spec: s.CaseSpec, src: Source, length: float) -> tuple[MeasurementPo
 
 
 # --- core paths → YAML paths -----------------------------------------------------------------
-
 
 
 def _override(base: KeyPath, overrides: dict[int, object], k: int, attr: str) -> KeyPath:

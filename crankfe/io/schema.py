@@ -211,15 +211,23 @@ class CrankshaftSpec(_Strict):
 class LumpedMassSpec(_Strict):
     """Pulley, damper, gear or flywheel: rigid mass with its CG on the crank axis at x.
 
-    on: the part x is measured from (its front face): "nose", "flange" or a journal
-    "J1" … ; without it x is from the front of the shaft.  A position relative to its
-    part stays right when other dimensions change (e.g. in ``crankfe update``).
+    relative_to: the part x is measured from (its front face): "nose", "flange" or a
+    journal "J1" … ; without it x is from the front of the shaft.  A position relative
+    to its part stays right when other dimensions change (e.g. in ``crankfe update``).
+    ``on``: its deprecated alias (a YAML 1.1 boolean: PyYAML writes it back as True).
     """
 
     x: NonNegLength
     mass: Mass
     inertia: InertiaSpec = ZERO_INERTIA
-    on: str | None = None
+    relative_to: str | None = Field(
+        None, description='part x is measured from: "nose", "flange" or "J1" … "Jn"'
+    )
+    on: str | None = Field(
+        None,
+        description="deprecated alias of relative_to (a YAML 1.1 boolean key)",
+        json_schema_extra={"deprecated": True},
+    )
 
 
 class MeshSpec(_Strict):
