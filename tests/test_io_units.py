@@ -82,3 +82,26 @@ def test_bad_values_name_expected_and_got(value: object, dim: u.Dimension, fragm
 def test_parse_quantity_reports_dimension_and_unit_flag() -> None:
     assert u.parse_quantity("1 N") == (1.0, (1, 1, -2, 0), True)
     assert u.parse_quantity("3") == (3.0, (0, 0, 0, 0), False)
+
+
+@pytest.mark.parametrize("value", ["180 kg", "half a turn", True, [1], float("inf")])
+def test_every_angle_error_states_the_default(value: object) -> None:
+    """A plain-number angle is in degrees (a radian value would be silently wrong), so
+    every angle error says so and how to write radians."""
+    with pytest.raises(u.UnitError) as info:
+        u.to_si(value, u.ANGLE)
+    assert "plain numbers are degrees" in str(info.value) and "rad" in str(info.value)
+
+
+def test_firing_phases_and_pressure_trace_angles_take_units() -> None:
+    """Harmonic excitation angles (firing phases, pressure-trace crank angles) accept
+    'rad' and 'deg' like every other angle (π rad = 180°); plain numbers stay degrees."""
+    from crankfe.io.schema_loads import HarmonicSpec
+
+    spec = HarmonicSpec.model_validate({
+        "type": "harmonic", "rpm": 3000,
+        "pressure_trace": [[0, 1e5], [f"{math.pi} rad", 2e5], ["360 deg", 1e5], [540, 1e5]],
+        "phases": [0, "3.141592653589793 rad", "540 deg", 180.0],
+    })  # fmt: skip
+    assert [a for a, _ in spec.pressure_trace] == pytest.approx([0, 180, 360, 540], abs=1e-12)
+    assert spec.phases == pytest.approx([0, 180, 540, 180], abs=1e-12)

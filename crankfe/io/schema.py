@@ -43,7 +43,7 @@ def _quantity(dim: u.Dimension, bound: str = "any") -> Any:
     limit = {"positive": ", > 0", "nonneg": ", >= 0"}.get(bound, "")
     doc = f"{dim.name}{unit}{limit}: a number or a string with units"
     if dim == u.ANGLE:
-        doc += " (plain numbers are degrees)"
+        doc += f" ({u.ANGLE_DEFAULT})"
     schema = {"anyOf": [{"type": "number"}, {"type": "string"}], "description": doc}
     return Annotated[float, BeforeValidator(parse), WithJsonSchema(schema)]
 

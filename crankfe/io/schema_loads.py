@@ -64,6 +64,21 @@ Mass = _quantity(u.MASS, "nonneg")
 Frequency = _quantity(u.FREQUENCY, "positive")
 Psd = _quantity(FORCE_PSD, "positive")
 Angle = _quantity(u.ANGLE)
+
+
+def _degrees(value: object) -> float:
+    """An angle in degrees: a plain number as it is, '3.1416 rad' or '180 deg' converted."""
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return float(value)
+    return math.degrees(u.to_si(value, u.ANGLE))
+
+
+Degrees = Annotated[
+    float,
+    BeforeValidator(_degrees),
+    WithJsonSchema({"anyOf": [{"type": "number"}, {"type": "string"}],
+                    "description": f"angle [deg]: {u.ANGLE_DEFAULT}"}),
+]  # fmt: skip
 Ratio = _quantity(u.DIMENSIONLESS)
 _SPEED_DOC = "engine speed: rpm (a number), '3000 rpm', '50 Hz' or '314 rad/s'"
 Speed = Annotated[
@@ -121,13 +136,13 @@ class HarmonicSpec(_Strict):
 
     type: Literal["harmonic"]
     rpm: Speed
-    pressure_trace: list[tuple[float, Pressure]] | None = Field(None, min_length=4)
+    pressure_trace: list[tuple[Degrees, Pressure]] | None = Field(None, min_length=4)
     pressure_file: str | None = None
     pressure_unit: Literal["Pa", "kPa", "bar", "MPa"] = "bar"
     max_order: float = Field(12.0, gt=0, le=200)
     cylinders: Literal["all"] | list[Annotated[int, Field(ge=1)]] = "all"
     firing_order: list[int] | None = None
-    phases: list[float] | None = None
+    phases: list[Degrees] | None = None
     inertia_forces: InertiaForcesSpec | None = None
 
     @model_validator(mode="after")
@@ -190,7 +205,8 @@ def _read_trace(h: HarmonicSpec, base: Path, src) -> tuple[tuple[float, ...], tu
     angles = [a for a, _ in rows]
     key = ("load_cases", "excitation", "pressure_file" if h.pressure_file else "pressure_trace")
     if any(b <= a for a, b in itertools.pairwise(angles)) or angles[-1] - angles[0] > 720.0:
-        raise src.error(key, "crank angles must increase and span at most 720 degrees")
+        raise src.error(key, "crank angles must increase and span at most 720 degrees "
+                        f"({u.ANGLE_DEFAULT}; a pressure file's angles are degrees)")  # fmt: skip
     return tuple(angles), tuple(p for _, p in rows)
 
 

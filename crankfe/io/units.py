@@ -28,6 +28,7 @@ from fractions import Fraction
 
 __all__ = [
     "ANGLE",
+    "ANGLE_DEFAULT",
     "DAMPING",
     "DENSITY",
     "DIMENSIONLESS",
@@ -177,6 +178,18 @@ def to_si(value: object, dim: Dimension) -> float:
 
     Plain numbers are SI, except angles, where a plain number is in degrees.
     """
+    try:
+        return _to_si(value, dim)
+    except UnitError as exc:
+        if dim == ANGLE:
+            raise UnitError(f"{exc} ({ANGLE_DEFAULT})") from None
+        raise
+
+
+ANGLE_DEFAULT = "plain numbers are degrees; write e.g. '3.1416 rad' or '180 deg'"
+
+
+def _to_si(value: object, dim: Dimension) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
         raise UnitError(f"expected a {dim.name} (number or string with units), got {value!r}")
     if isinstance(value, str):
