@@ -46,8 +46,8 @@ def plot_comparison(study: FiringStudy, path: Path) -> Path:
             s = r.psd[qi][:, ji, :].sum(axis=-1)
             if kind == "psd":
                 ax.semilogy(r.frequencies, s, style, label=name)
-            else:
-                ax.semilogy(r.frequencies, np.sqrt(s), style, marker="o", label=name)
+            else:  # engine-order lines: stems at the orders' frequencies, not joined
+                _stems(ax, r.frequencies, np.sqrt(s), style, name)
         unit = UNITS[q]
         ax.set_ylabel(f"{q} PSD [({unit})²/Hz]" if kind == "psd" else f"{q} RMS per line [{unit}]")
         ax.set_title(f"{ref} vs {other} at {study.loads.compare_point} (radial)")
@@ -79,18 +79,56 @@ def plot_journal_rms(study: FiringStudy, path: Path) -> Path:
     return _save(fig, plt, path)
 
 
+def _stems(ax, f: np.ndarray, v: np.ndarray, style: str, name: str) -> None:  # type: ignore[no-untyped-def]
+    """Line spectrum on a log axis: a stem from the axis floor to each line's RMS."""
+    keep = v > 0
+    f, v = f[keep], v[keep]
+    floor = float(v.min()) / 10 if v.size else 1.0
+    (dots,) = ax.semilogy(f, v, "o" if style == "-" else "x", linestyle="none", label=name)
+    ax.vlines(f, floor, v, colors=dots.get_color(), linestyles="solid" if style == "-" else
+              "dashed", linewidth=1.0)  # fmt: skip
+
+
+def _wrap(name: str, width: int = 14) -> str:
+    import textwrap
+
+    return "\n".join(textwrap.wrap(name, width, break_on_hyphens=True)) or name
+
+
 def plot_sweep(result: SweepResult, path: Path) -> Path:
-    """Fig. 10: RMS at the target journal per variant (in sweep order), best marked."""
+    """Fig. 10: RMS at the target journal per variant (in sweep order), best and rejected
+    marked (legend); the original's RMS as a dashed line.  When the variants differ by a
+    few per cent the y axis starts near the smallest value (said on the axis), so that
+    the differences are visible."""
+    from matplotlib.patches import Patch
+
     plt = _plt()
     rows = [r for r in result.rows if r.ok]
-    fig, ax = plt.subplots(figsize=(max(6, 0.6 * len(rows) + 2), 4))
+    fig, ax = plt.subplots(figsize=(max(6, 0.7 * len(rows) + 2), 4.2))
     best = result.best
     colors = ["tab:green" if best and r.name == best.name else
               "tab:gray" if r.rejected else "tab:blue" for r in rows]  # fmt: skip
-    ax.bar(range(len(rows)), [r.rms for r in rows], color=colors)
-    ax.set_xticks(range(len(rows)), [r.name for r in rows], rotation=45, ha="right")
-    ax.set_ylabel(f"RMS {result.quantity} at {result.target} [{result.unit}]")
-    ax.set_title(f"{result.load_case}: best variant {best.name if best else '(none)'}")
+    values = np.array([r.rms for r in rows])
+    ax.bar(range(len(rows)), values, color=colors)
+    ax.set_xticks(range(len(rows)), [_wrap(r.name) for r in rows], rotation=45, ha="right")
+    base = next((r.rms for r in rows if r.name == "original"), None)
+    if base is not None:
+        ax.axhline(base, color="k", linestyle="--", linewidth=1.0)
+    lo, hi = float(values.min()), float(values.max())
+    if values.size and hi - lo < 0.2 * hi:
+        pad = max(hi - lo, 0.01 * hi)
+        ax.set_ylim(max(0.0, lo - 0.5 * pad), hi + 0.3 * pad)
+        ax.text(0.01, 0.98, "y axis not from 0", transform=ax.transAxes, va="top", fontsize=8)
+    ax.set_ylabel(f"RMS {result.quantity} [{result.unit}]")
+    ax.set_title(f"{result.load_case} at {result.target}: best variant "
+                 f"{best.name if best else '(none)'}")  # fmt: skip
+    handles = [Patch(color="tab:green", label="best"), Patch(color="tab:blue", label="ranked"),
+               Patch(color="tab:gray", label="rejected (unbalance limit)")]  # fmt: skip
+    if base is not None:
+        from matplotlib.lines import Line2D
+
+        handles.append(Line2D([], [], color="k", linestyle="--", label="original"))
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
     ax.grid(True, axis="y", alpha=0.3)
     return _save(fig, plt, path)
 

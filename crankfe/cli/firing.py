@@ -58,7 +58,8 @@ def _firing_study(case_file: Path):  # type: ignore[no-untyped-def]
     return case, model, modal, study
 
 
-def _print_firing(title: str, study) -> None:  # type: ignore[no-untyped-def]
+def print_firing(title: str, study) -> None:  # type: ignore[no-untyped-def]
+    """The RMS table (paper Fig. 8) and the ranking: highest load case and journal."""
     from rich.markup import escape
     from rich.table import Table
 
@@ -113,7 +114,7 @@ def firing(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = T
 
     case, model, modal, study = _firing_study(case_file)
     files = write_firing_outputs(out, case, model, modal, study)
-    _print_firing(case.title or case.name, study)
+    print_firing(case.title or case.name, study)
     written = [files.h5, files.csv, files.markdown]
     written += _plots(study, out, f"{case.name}_firing") if plots else []
     for path in written:
@@ -144,6 +145,7 @@ def sweep(
     """
     _single_thread_blas()
     from crankfe.core.progress import stage
+    from crankfe.core.quantities import UNITS
 
     error: str | None = None
     with stage("reading", detail=sweep_file.name):  # most of it: importing pydantic, numpy
@@ -166,9 +168,11 @@ def sweep(
             import distributed  # noqa: F401
         except ImportError:
             fail('--scheduler needs dask.distributed: pip install "crankfe[cluster]"', EXIT_INPUT)
+    quantity = context(plan).quantity
     store = SweepStore(out / f"{sweep_file.stem}.h5", {"sweep_file": str(sweep_file),
                        "base_case": str(plan.base_case), "target": plan.target,
-                       "load_case": plan.load_case})  # fmt: skip
+                       "load_case": plan.load_case, "plan_name": plan.name,
+                       "quantity": quantity, "unit": UNITS[quantity]})  # fmt: skip
     result = _run(plan, store, workers, scheduler)
     _report_sweep(result, out, sweep_file.stem, plots)
     if not any(r.ok for r in result.rows):
@@ -187,28 +191,14 @@ def _run(plan, store, workers: int, scheduler: str | None):  # type: ignore[no-u
 
 
 def _report_sweep(result, out: Path, stem: str, plots: bool) -> None:  # type: ignore[no-untyped-def]
-    from rich.markup import escape
-    from rich.table import Table
-
     from crankfe.io.results_firing import sweep_markdown
 
-    table = Table(title=escape(f"{result.plan_name}: RMS {result.quantity} at {result.target}, "
-                               f"{result.load_case} [{result.unit}]"))  # fmt: skip
-    for col in ("rank", "variant", "RMS", "vs original %", "U static [kg m]", "U couple [kg m²]",
-                "status"):  # fmt: skip
-        table.add_column(col, justify="left" if col in ("variant", "status") else "right")
-    for rank, r, rel, status in _sweep_rows(result):
-        table.add_row(rank, r.name, f"{r.rms:.5g}" if r.ok else "-", rel,
-                      f"{r.static_unbalance:.3g}", f"{r.couple_unbalance:.3g}", status)  # fmt: skip
-    con = console()
-    con.print(table)
-    best = result.best
-    con.print(f"best variant: {best.name} ({best.rms:.5g} {result.unit})" if best
-              else "no acceptable variant")  # fmt: skip
+    print_sweep(result)
     md = out / f"{stem}_ranking.md"
     md.write_text(sweep_markdown(result), encoding="utf-8")
+    con = console()
     con.print(f"wrote {out / (stem + '.h5')}\nwrote {md}", soft_wrap=True)
-    if plots and best is not None and _have_matplotlib():
+    if plots and result.best is not None and _have_matplotlib():
         from crankfe.core.progress import stage
 
         with stage("plots"):
@@ -218,6 +208,32 @@ def _report_sweep(result, out: Path, stem: str, plots: bool) -> None:  # type: i
         con.print(f"wrote {png}")
 
 
+def print_sweep(result) -> None:  # type: ignore[no-untyped-def]
+    """The ranking (paper Fig. 10) as a table that fits 80 columns; long names wrap."""
+    from rich.markup import escape
+    from rich.table import Table
+
+    from crankfe.io.tables import unbalance_text
+
+    table = Table(title=escape(f"{result.plan_name}: RMS {result.quantity} at {result.target}, "
+                               f"{result.load_case} [{result.unit}]"),
+                  caption=escape("Δ: vs the original; U_s static [kg m], U_c couple [kg m²] "
+                                 "unbalance"))  # fmt: skip
+    for col in ("#", "variant", "RMS", "Δ %", "U_s", "U_c", "status"):
+        left = col in ("variant", "status")
+        table.add_column(col, justify="left" if left else "right", no_wrap=col != "variant",
+                         overflow="fold", max_width=24 if col == "variant" else None)  # fmt: skip
+    for rank, r, rel, status in _sweep_rows(result):
+        table.add_row(rank, escape(r.name), f"{r.rms:.5g}" if r.ok else "-", rel,
+                      unbalance_text(r.static_unbalance), unbalance_text(r.couple_unbalance),
+                      status)  # fmt: skip
+    con = console()
+    con.print(table)
+    best = result.best
+    con.print(f"best variant: {escape(best.name)} ({best.rms:.5g} {result.unit})" if best
+              else "no acceptable variant")  # fmt: skip
+
+
 def _sweep_rows(result):  # type: ignore[no-untyped-def]
     """(rank, row, change vs original, status) ranked first, then rejected and failed."""
     base = next((r.rms for r in result.rows if r.name == "original" and r.ok), None)
@@ -225,7 +241,7 @@ def _sweep_rows(result):  # type: ignore[no-untyped-def]
     order = sorted(result.rows, key=lambda r: (r.name not in ranked, ranked.get(r.name, 0)))
     for r in order:
         rel = f"{100 * (r.rms / base - 1):+.2f}" if base and r.ok else "-"
-        status = "ok" if r.name in ranked else "rejected (unbalance)" if r.ok else "failed"
+        status = "ok" if r.name in ranked else "rejected" if r.ok else "failed"
         yield str(ranked.get(r.name, "-")), r, rel, status
 
 
@@ -253,7 +269,7 @@ def run(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = True
     from .model import print_modes
 
     print_modes(case.title or case.name, modal)
-    _print_firing(case.title or case.name, study)
+    print_firing(case.title or case.name, study)
     written = [files.h5, files.csv, files.markdown, *figures]
     for path in written:
         console().print(f"wrote {path}", soft_wrap=True)
@@ -268,3 +284,30 @@ def _frf_writer(case, model):  # type: ignore[no-untyped-def]
         return None
     study = run_frf(case, model)
     return lambda f: _write_frf_group(f, study)
+
+
+def stored_sweep(path: Path):  # type: ignore[no-untyped-def]
+    """The :class:`SweepResult` of a sweep result file (OSError/KeyError if it is none)."""
+    from crankfe.io.results_firing import read_sweep
+    from crankfe.studies.sweep import SweepResult, VariantResult
+
+    attrs, rows = read_sweep(path)
+    variants = tuple(VariantResult(**r) for r in rows)  # type: ignore[arg-type]
+    return SweepResult(str(attrs.get("plan_name", path.stem)), str(attrs.get("target", "?")),
+                       str(attrs.get("load_case", "?")), str(attrs.get("quantity", "RMS")),
+                       str(attrs.get("unit", "?")), variants)  # fmt: skip
+
+
+def firing_figures(study, out: Path, stem: str) -> list[Path]:  # type: ignore[no-untyped-def]
+    """Figs. 7 and 8 of a firing study (or of a stored one), [] without matplotlib."""
+    return _plots(study, out, stem)
+
+
+def plot_sweep_file(path: Path, out: Path) -> list[Path]:
+    """Fig. 10 of a stored sweep ([] without matplotlib or without a ranked variant)."""
+    result = stored_sweep(path)
+    if result.best is None or not _have_matplotlib():
+        return []
+    from crankfe.plots_firing import plot_sweep
+
+    return [plot_sweep(result, out / f"{path.stem}_fig10_variants.png")]

@@ -133,11 +133,23 @@ def plot(
         typer.Option("--out", "-o", help="Output directory (default: next to the file)."),
     ] = None,
 ) -> None:
-    """Redraw the figures (mode shapes; FRFs if present) from a result file."""
+    """Redraw the figures of a result file: mode shapes and FRFs; Figs. 7-8 of a firing or
+    run result; Fig. 10 of a sweep."""
     if not results_file.is_file():
         fail(f"{results_file}:0: (file): no such file", EXIT_INPUT)
+    from crankfe.io.results_firing import read_firing, result_kind
+
+    from .firing import firing_figures, plot_sweep_file
+
+    where = out or results_file.parent
     try:
-        paths = _draw_result(results_file, out or results_file.parent)
+        kind = result_kind(results_file)
+        if kind == "sweep":
+            paths = plot_sweep_file(results_file, where)
+        else:
+            paths = _draw_result(results_file, where)
+            if kind == "firing":
+                paths += firing_figures(read_firing(results_file), where, results_file.stem)
     except (OSError, KeyError) as exc:
         fail(f"{results_file}:0: (file): not a crankfe result file ({exc})", EXIT_INPUT)
     con = console()

@@ -123,17 +123,22 @@ def modal(case_file: CaseArg, out: OutOpt = Path("results")) -> None:
 
 
 def print_modes(title: str, result: object) -> None:
+    """The elastic modes as a table that fits 80 columns: frequency, family (in / out /
+    mixed) and kinetic-energy shares [%] (no block column without a block)."""
+    import numpy as np
     from rich.table import Table
 
-    from crankfe.io.tables import ENERGY_LABELS
+    from crankfe.io.tables import ENERGY_SHORT, FAMILY_SHORT, has_block
 
     r = result  # ModalResult or ResultSummary: same field names
-    table = Table(title=f"{title}: elastic modes")
-    for col in ("mode", "f [Hz]", "family", *(f"{e} %" for e in ENERGY_LABELS)):
-        table.add_column(col, justify="left" if col == "family" else "right")
+    e = np.clip(100.0 * np.asarray(r.energy_fractions), 0.0, 100.0)  # type: ignore[attr-defined]
+    n_e = 5 if has_block(r.energy_fractions) else 4  # type: ignore[attr-defined]
+    table = Table(title=f"{title}: elastic modes", caption="kinetic energy [%]")
+    for col in ("mode", "f [Hz]", "family", *ENERGY_SHORT[:n_e]):
+        table.add_column(col, justify="left" if col == "family" else "right", no_wrap=True)
     for i, f in enumerate(r.frequencies):  # type: ignore[attr-defined]
-        energy = [f"{100 * v:.1f}" for v in r.energy_fractions[i]]  # type: ignore[attr-defined]
-        table.add_row(str(i + 1), f"{f:.1f}", r.families[i], *energy)  # type: ignore[attr-defined]
+        fam = FAMILY_SHORT.get(r.families[i], r.families[i])  # type: ignore[attr-defined]
+        table.add_row(str(i + 1), f"{f:.1f}", fam, *(f"{v:.1f}" for v in e[i, :n_e]))
     con = console()
     con.print(table)
     n_rigid = len(r.rigid_frequencies)  # type: ignore[attr-defined]
@@ -144,11 +149,20 @@ def print_modes(title: str, result: object) -> None:
 
 @app.command()
 def show(results_file: ResultsArg) -> None:
-    """Print what a result file holds."""
+    """Print what a result file holds: model and modes; the RMS table and ranking of a
+    firing or run result; the ranked variants of a sweep."""
     from crankfe.io.results import read_summary
+    from crankfe.io.results_firing import read_firing, result_kind
+
+    from .firing import print_firing, print_sweep, stored_sweep
 
     try:
+        kind = result_kind(results_file)
+        if kind == "sweep":
+            print_sweep(stored_sweep(results_file))
+            return
         s = read_summary(results_file)
+        firing = read_firing(results_file) if kind == "firing" else None
     except FileNotFoundError:
         fail(f"{results_file}:0: (file): no such file", EXIT_INPUT)
     except (OSError, KeyError) as exc:
@@ -162,7 +176,10 @@ def show(results_file: ResultsArg) -> None:
     con.print(f"  mass {s.mass:.6g} kg, CG {vec(s.cg)} m")
     con.print(f"  named points: {' '.join(s.named_points)}", soft_wrap=True)
     print_modes(s.case_title, s)
-    con.print("datasets: " + ", ".join(s.datasets))
+    if firing is not None:
+        print_firing(s.case_title, firing)
+    groups = sorted({d.split("/")[0] for d in s.datasets})
+    con.print(f"groups: {', '.join(groups)} ({len(s.datasets)} datasets)", soft_wrap=True)
 
 
 @app.command()

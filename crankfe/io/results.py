@@ -273,7 +273,9 @@ def write_outputs(
                      result.effective_mass)  # fmt: skip
     title = case.title or case.name
     n_rigid = int(np.asarray(result.rigid_frequencies).size)
-    md = modes_markdown(title, rows, n_rigid, float(result.orthogonality_error))
+    mp = result.mass_properties
+    scale = (float(mp.mass), float(np.trace(np.asarray(mp.inertia))))
+    md = modes_markdown(title, rows, n_rigid, float(result.orthogonality_error), scale)
     with _staged([files.h5, files.csv, files.markdown]) as (h5_tmp, csv_tmp, md_tmp):
         _write_h5_file(h5_tmp, case, model, result)
         csv_tmp.write_text(modes_csv(rows), encoding="utf-8")

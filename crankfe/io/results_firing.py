@@ -232,6 +232,8 @@ __all__ += ["SweepStore"]
 def sweep_markdown(result) -> str:  # type: ignore[no-untyped-def]
     """The ranked Fig. 10 table: variants lowest RMS first, then rejected and failed ones."""
     base = next((r.rms for r in result.rows if r.name == "original" and r.ok), None)
+    from .tables import unbalance_text
+
     lines = [f"# {result.plan_name}: RMS {result.quantity} at {result.target}, "
              f"{result.load_case} [{result.unit}]", "",
              "| rank | variant | RMS | vs original % | U static [kg m] | U couple [kg m²] "
@@ -243,11 +245,115 @@ def sweep_markdown(result) -> str:  # type: ignore[no-untyped-def]
         rel = f"{100 * (r.rms / base - 1):+.2f}" if base and r.ok else "-"
         status = "ok" if i < len(ranked) else "rejected" if r.ok else f"failed: {r.error}"
         rank = str(i + 1) if i < len(ranked) else "-"
-        lines.append(f"| {rank} | {r.name} | {r.rms:.5g} | {rel} | {r.static_unbalance:.3g} | "
-                     f"{r.couple_unbalance:.3g} | {status} |")  # fmt: skip
+        rms = f"{r.rms:.5g}" if r.ok else "-"
+        lines.append(f"| {rank} | {r.name} | {rms} | {rel} | {unbalance_text(r.static_unbalance)}"
+                     f" | {unbalance_text(r.couple_unbalance)} | {status} |")  # fmt: skip
     best = result.best
     lines += ["", f"Best variant: **{best.name}**." if best else "No acceptable variant."]
     return "\n".join(lines) + "\n"
 
 
 __all__ += ["sweep_markdown"]
+
+
+# --- reading back: `crankfe show` and `crankfe plot` on firing, run and sweep files -------
+
+
+@dataclass(frozen=True)
+class StoredLoads:
+    """What the firing figures need of the load set."""
+
+    quantity: str
+    compare_point: str
+
+
+@dataclass(frozen=True)
+class StoredResponse:
+    """One load case's journal response as written: psd[q] (f, journal, 2)."""
+
+    load_case: str
+    kind: str
+    frequencies: np.ndarray
+    quantities: tuple[str, ...]
+    psd: tuple[np.ndarray, ...]
+
+
+@dataclass(frozen=True)
+class StoredFiring:
+    """A firing (or run) result read back, with the reading interface of the firing
+    study that the tables and Figs. 7–8 use (radial RMS, highest load case, journal)."""
+
+    loads: StoredLoads
+    journals: tuple[str, ...]
+    load_case_names: tuple[str, ...]
+    method: str
+    responses: tuple[StoredResponse, ...]
+    rms: dict[str, np.ndarray]  # quantity → (load case, journal, [y, z, radial])
+
+    def rms_table(self, quantity: str | None = None, component: str = "radial") -> np.ndarray:
+        """(n_load_cases, n_journals) RMS of ``quantity`` (default: the reported one)."""
+        k = ("y", "z", "radial").index(component)
+        return self.rms[quantity or self.loads.quantity][:, :, k]
+
+    def highest_load_case(self, quantity: str | None = None) -> str:
+        col = self.journals.index(self.loads.compare_point)
+        return self.load_case_names[int(np.argmax(self.rms_table(quantity)[:, col]))]
+
+    def highest_journal(self, load_case: str | None = None, quantity: str | None = None) -> str:
+        lc = load_case or self.highest_load_case(quantity)
+        row = self.rms_table(quantity)[self.load_case_names.index(lc)]
+        return self.journals[int(np.argmax(row))]
+
+
+def result_kind(path: str | Path) -> str:
+    """The kind of result file: ``sweep``, ``firing`` (firing or run: /rms present) or
+    ``modal`` (raises OSError if the file is not HDF5)."""
+    with h5py.File(path, "r") as f:
+        if "variants" in f and "model" not in f:
+            return "sweep"
+        return "firing" if "rms" in f else "modal"
+
+
+def read_firing(path: str | Path) -> StoredFiring:
+    """The /loads, /response and /rms groups of a firing or run result file."""
+    with h5py.File(path, "r") as f:
+        rms_g, resp_g = f["rms"], f["response"]
+        rms = {q: ds[()] for q, ds in rms_g.items()}
+        first = next(iter(rms_g.values()))
+        names = tuple(_text(v) for v in first.attrs["load_cases"])
+        journals = tuple(_text(v) for v in first.attrs["journals"])
+        responses = []
+        for lc in names:
+            g = resp_g[lc]
+            qs = tuple(k for k in g if isinstance(g[k], h5py.Group))
+            responses.append(StoredResponse(lc, _text(f["loads"][lc].attrs["kind"]),
+                                            g["frequencies"][()], qs,
+                                            tuple(g[q]["psd"][()] for q in qs)))  # fmt: skip
+        loads = StoredLoads(_text(rms_g.attrs["quantity"]), _text(rms_g.attrs["compare_point"]))
+        return StoredFiring(loads, journals, names, _text(resp_g.attrs["method"]),
+                            tuple(responses), rms)  # fmt: skip
+
+
+def read_sweep(path: str | Path) -> tuple[dict[str, object], list[dict[str, object]]]:
+    """(file attributes, one dict of fields per variant in the order written)."""
+    with h5py.File(path, "r") as f:
+        attrs = {k: _plain(v) for k, v in f.attrs.items()}
+        rows = [{"name": _text(g.attrs["name"]),
+                 **{k: _plain(g.attrs[k]) for k in SweepStore.FIELDS if k in g.attrs}}
+                for _, g in sorted(f["variants"].items())]  # fmt: skip
+    return attrs, rows
+
+
+def _text(v: object) -> str:
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def _plain(v: object) -> object:
+    if isinstance(v, bytes):
+        return v.decode()
+    if isinstance(v, np.generic):
+        return v.item()
+    return v
+
+
+__all__ += ["StoredFiring", "read_firing", "read_sweep", "result_kind"]

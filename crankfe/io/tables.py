@@ -13,14 +13,45 @@ from crankfe.core.modal import ENERGY_COMPONENTS
 __all__ = [
     "EFFECTIVE_MASS_LABELS",
     "ENERGY_LABELS",
+    "ENERGY_SHORT",
+    "FAMILY_SHORT",
     "ModeRow",
+    "has_block",
     "mode_rows",
     "modes_csv",
     "modes_markdown",
+    "noise_to_zero",
+    "unbalance_text",
 ]  # fmt: skip
 
 EFFECTIVE_MASS_LABELS = ("x", "y", "z", "rx", "ry", "rz")
 ENERGY_LABELS = ENERGY_COMPONENTS
+ENERGY_SHORT = ("y-bend", "z-bend", "tors.", "axial", "block")  # terminal headers
+FAMILY_SHORT = {"in-plane": "in", "out-plane": "out", "mixed": "mixed"}
+NOISE = 1e-9  # relative to the scale of a quantity: below it a value is round-off
+
+
+def noise_to_zero(values: np.ndarray, scale: float, rel: float = NOISE) -> np.ndarray:
+    """``values`` with entries below ``rel · scale`` in magnitude (round-off, e.g. the
+    effective masses of a free-free model's elastic modes, 1e-23 kg) set to exactly 0."""
+    a = np.asarray(values, dtype=float)
+    return np.where(np.abs(a) < rel * scale, 0.0, a)
+
+
+UNBALANCE_NOISE = 1e-9  # [kg m], [kg m²]: 4 orders below ISO 21940-11 grade G 0.4 on 10 kg
+
+
+def unbalance_text(u: float) -> str:
+    """An unbalance for a table: round-off (below 1e-9 kg m or kg m²) as 0, NaN as -."""
+    if u != u:  # NaN: the variant failed
+        return "-"
+    return "0" if abs(u) < UNBALANCE_NOISE else f"{u:.3g}"
+
+
+def has_block(energy_fractions: np.ndarray) -> bool:
+    """Whether the model has an engine block (its energy share is exactly 0 otherwise)."""
+    e = np.asarray(energy_fractions, dtype=float).reshape(-1, len(ENERGY_LABELS))
+    return bool(np.any(e[:, -1] != 0.0))
 
 
 @dataclass(frozen=True)
@@ -74,9 +105,19 @@ def modes_csv(rows: tuple[ModeRow, ...]) -> str:
     return buf.getvalue()
 
 
-def modes_markdown(title: str, rows: tuple[ModeRow, ...], rigid: int, orthogonality: float) -> str:
-    """The mode table as a Markdown document."""
-    head = ["Mode", "f [Hz]", "Family", *(f"{e} [%]" for e in ENERGY_LABELS)]
+def modes_markdown(
+    title: str,
+    rows: tuple[ModeRow, ...],
+    rigid: int,
+    orthogonality: float,
+    scale: tuple[float, float] | None = None,
+) -> str:
+    """The mode table as a Markdown document.  ``scale``: (mass [kg], inertia [kg m²]) of
+    the model; effective masses below 1e-9 of them print as 0.  No block column without
+    a block."""
+    block = any(r.energy_percent[-1] != 0.0 for r in rows)
+    labels = ENERGY_LABELS if block else ENERGY_LABELS[:-1]
+    head = ["Mode", "f [Hz]", "Family", *(f"{e} [%]" for e in labels)]
     head += [f"m_eff {d} [kg]" for d in EFFECTIVE_MASS_LABELS[:3]]
     head += [f"I_eff {d[1]} [kg m²]" for d in EFFECTIVE_MASS_LABELS[3:]]
     lines = [f"# {title}: elastic modes", ""]
@@ -86,7 +127,11 @@ def modes_markdown(title: str, rows: tuple[ModeRow, ...], rigid: int, orthogonal
     lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         cells = [str(r.mode), f"{r.frequency:.1f}", r.family]
-        cells += [f"{v:.1f}" for v in r.energy_percent]
-        cells += [f"{v:.3g}" for v in r.effective_mass]
+        cells += [f"{max(v, 0.0):.1f}" for v in r.energy_percent[: len(labels)]]
+        meff = np.asarray(r.effective_mass)
+        if scale is not None:
+            meff = np.concatenate([noise_to_zero(meff[:3], scale[0]),
+                                   noise_to_zero(meff[3:], scale[1])])  # fmt: skip
+        cells += ["0" if v == 0.0 else f"{v:.3g}" for v in meff]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
