@@ -6,6 +6,7 @@ import json
 import re
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -160,6 +161,28 @@ def fake_core(monkeypatch: pytest.MonkeyPatch) -> None:
 
     monkeypatch.setattr(cli.model, "build", lambda case: fake_model())
     monkeypatch.setattr(modal, "solve_modes", lambda model, settings, free: fake_result(3))
+
+
+def test_mode_table_fits_80_columns_without_noise_or_empty_block(
+    tmp_path: Path, fake_core: None, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """On an 80-column terminal the mode table fits (before: 'out-pla…', 'y-bendi…'), a
+    model without a block has no block column, round-off energy (−1e-17) prints 0.0."""
+    import crankfe.core.modal as modal
+
+    res = fake_result(3)
+    noisy = res.energy_fractions.copy()
+    noisy[:, 1] = -1e-17
+    monkeypatch.setattr(modal, "solve_modes", lambda model, settings, free: replace(
+        res, energy_fractions=noisy))  # fmt: skip
+    result = runner.invoke(cli.app, ["modal", str(REFERENCE), "--out", str(tmp_path)],
+                           env={"COLUMNS": "80"})  # fmt: skip
+    assert result.exit_code == 0, result.output
+    lines = [t for t in result.stdout.splitlines() if not t.startswith("wrote ")]  # paths
+    assert max(len(line) for line in lines) <= 80
+    assert "…" not in result.stdout and "-0.0" not in result.stdout
+    header = next(line for line in lines if "mode" in line and "f [Hz]" in line)
+    assert "y-bend" in header and "block" not in header
 
 
 def test_modal_writes_outputs_and_show_reads_them(tmp_path: Path, fake_core: None) -> None:

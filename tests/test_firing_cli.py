@@ -47,6 +47,16 @@ def test_firing_writes_groups_tables_and_names_the_highest(tmp_path: Path) -> No
         assert f["loads/LC3"].attrs["gas_force"] == np.pi * 0.086**2 * 60e5 / 4
     assert (out / "small_firing_rms.csv").read_text().count("\n") == 1 + 3 * 4 * 5
     assert (out / "small_firing_fig8_journal_rms.png").stat().st_size > 10_000
+    # show and plot read the firing file back: RMS table, ranking, Figs. 7 and 8
+    shown = runner.invoke(cli.app, ["show", str(out / "small_firing.h5")])
+    assert shown.exit_code == 0, shown.output
+    table = next(line for line in shown.stdout.splitlines() if "LC3" in line)
+    assert f"{rms[2, 0, 2]:.4g}" in table and "highest load case at J2: LC3" in shown.stdout
+    again = tmp_path / "again"
+    drawn = runner.invoke(cli.app, ["plot", str(out / "small_firing.h5"), "--out", str(again)])
+    assert drawn.exit_code == 0, drawn.output
+    for fig in ("fig7_load_cases", "fig8_journal_rms"):
+        assert (again / f"small_firing_{fig}.png").stat().st_size > 10_000
 
 
 def test_missing_or_bad_load_cases_exit_2_nothing_written(tmp_path: Path) -> None:

@@ -188,3 +188,30 @@ def test_sweep_file_errors_name_the_line_and_key(tmp_path: Path, edit, message) 
     with pytest.raises(CaseError) as err:
         load_plan(path)
     assert message in str(err.value) and "\n" not in str(err.value)
+
+
+def test_show_and_plot_read_a_sweep_file(tmp_path: Path) -> None:
+    """``crankfe show`` prints the ranked variants of a sweep result and ``crankfe plot``
+    redraws its Fig. 10 (both used to say "not a crankfe result file"); round-off
+    unbalance (1e-17 kg m) prints as 0."""
+    from typer.testing import CliRunner
+
+    from crankfe import cli
+
+    attrs = {"plan_name": "cw", "target": "J2", "load_case": "LC3",
+             "quantity": "acceleration", "unit": "m/s^2"}  # fmt: skip
+    store = SweepStore(tmp_path / "cw.h5", attrs)
+    rows = [sw.VariantResult("original", "k0", True, 100.0, 1e-17, 2e-18),
+            sw.VariantResult("s1", "k1", True, 97.0, 3e-17, 1e-18),
+            sw.VariantResult("lopsided", "k2", True, 90.0, 4.8e-3, 9.7e-4, True)]  # fmt: skip
+    for r in rows:
+        store.write(r)
+    runner = CliRunner()
+    shown = runner.invoke(cli.app, ["show", str(tmp_path / "cw.h5")], env={"COLUMNS": "80"})
+    assert shown.exit_code == 0, shown.output
+    assert "best variant: s1 (97 m/s^2)" in shown.stdout and "-3.00" in shown.stdout
+    s1 = next(line for line in shown.stdout.splitlines() if " s1 " in line)
+    assert "e-17" not in shown.stdout and "│      0 │" in s1
+    drawn = runner.invoke(cli.app, ["plot", str(tmp_path / "cw.h5"), "--out", str(tmp_path)])
+    assert drawn.exit_code == 0, drawn.output
+    assert (tmp_path / "cw_fig10_variants.png").stat().st_size > 10_000
