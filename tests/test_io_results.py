@@ -95,7 +95,8 @@ def test_tables_hold_the_modes(tmp_path: Path, case: Case) -> None:
     assert float(rows[2]["meff_rz_kgm2"]) == pytest.approx(result.effective_mass[2, 5], rel=1e-6)
     md = files.markdown.read_text(encoding="utf-8")
     assert md.startswith(f"# {case.title}: elastic modes")
-    assert "| 1 | 512.2 | in-plane | 70.0 | 10.0 | 15.0 | 5.0 | 0.0 |" in md
+    assert "| 1 | 512.2 | in-plane | 70.0 | 10.0 | 15.0 | 5.0 | " in md  # no block: no column
+    assert "block" not in md
     assert "6 rigid-body modes" in md
 
 
@@ -137,3 +138,18 @@ def test_long_case_text_goes_to_a_dataset(tmp_path: Path, case: Case) -> None:
     res.write_modal_h5(tmp_path / "l.h5", long_case, fake_model(), fake_result())
     with h5py.File(tmp_path / "l.h5", "r") as f:
         assert f["case_text"].asstr()[()] == long_text
+
+
+def test_markdown_prints_round_off_effective_masses_as_zero() -> None:
+    """Free-free, the elastic modes' effective masses are round-off (the rigid modes hold
+    all of the mass, Σ over all modes = the mass): 1e-23 kg prints 0, a real 3.2 kg stays;
+    a model without a block has no block column."""
+    from crankfe.io.tables import mode_rows, modes_markdown
+
+    energy = np.array([[0.9, 0.0, 0.0, 0.1, 0.0]])
+    meff = np.array([[1e-23, 3.2, 4e-30, 1e-25, 2e-20, 0.05]])
+    rows = mode_rows(np.array([206.3]), ("in-plane",), energy, meff)
+    text = modes_markdown("t", rows, 6, 1e-15, scale=(11.5, 0.6))
+    row = text.splitlines()[-1]
+    assert row == "| 1 | 206.3 | in-plane | 90.0 | 0.0 | 0.0 | 10.0 | 0 | 3.2 | 0 | 0 | 0 | 0.05 |"
+    assert "block" not in text
