@@ -30,7 +30,8 @@ def _small(tmp_path: Path, extra: str = "") -> Path:
 
 def test_firing_writes_groups_tables_and_names_the_highest(tmp_path: Path) -> None:
     out = tmp_path / "out"
-    res = runner.invoke(cli.app, ["firing", str(_small(tmp_path)), "--out", str(out)])
+    res = runner.invoke(cli.app, ["firing", str(_small(tmp_path)), "--out", str(out),
+                                  "--no-plots"])  # fmt: skip  # drawn by `plot` below
     assert res.exit_code == 0, res.output
     assert "highest load case at J2: LC" in res.stdout
     with h5py.File(out / "small_firing.h5") as f:
@@ -46,7 +47,6 @@ def test_firing_writes_groups_tables_and_names_the_highest(tmp_path: Path) -> No
         np.testing.assert_allclose(cum[-1], rms[2, :, :2])
         assert f["loads/LC3"].attrs["gas_force"] == np.pi * 0.086**2 * 60e5 / 4
     assert (out / "small_firing_rms.csv").read_text().count("\n") == 1 + 3 * 4 * 5
-    assert (out / "small_firing_fig8_journal_rms.png").stat().st_size > 10_000
     # show and plot read the firing file back: RMS table, ranking, Figs. 7 and 8
     shown = runner.invoke(cli.app, ["show", str(out / "small_firing.h5")])
     assert shown.exit_code == 0, shown.output
