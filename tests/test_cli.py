@@ -6,6 +6,7 @@ import json
 import re
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -109,11 +110,35 @@ def test_help_does_not_import_heavy_modules() -> None:
     assert proc.stdout.strip() == "[]"
 
 
+COMMANDS = ("check", "modal", "show", "schema", "firing", "sweep", "run", "frf", "plot",
+            "correlate", "update")  # fmt: skip
+
+
 def test_help_lists_the_commands() -> None:
     result = runner.invoke(cli.app, ["--help"])
     assert result.exit_code == 0
-    for command in ("check", "modal", "show", "schema"):
+    for command in COMMANDS:
         assert command in result.stdout
+    assert {c.name or c.callback.__name__ for c in cli.app.registered_commands} == set(COMMANDS)
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_every_command_has_help(command: str) -> None:
+    """``crankfe COMMAND --help`` exits 0 and shows that command's usage line."""
+    result = runner.invoke(cli.app, [command, "--help"])
+    assert result.exit_code == 0, result.output
+    assert f" {command} [OPTIONS]" in result.stdout
+
+
+@pytest.mark.parametrize(("module", "command"), [("crankfe", "update"), ("crankfe.cli", "firing")])
+def test_python_dash_m_runs_every_command_group(module: str, command: str) -> None:
+    """``python -m crankfe`` and ``python -m crankfe.cli`` register the firing and FRF
+    groups too (before the cli package, ``-m crankfe.cli firing --help`` said "No such
+    command": the group modules were imported at the bottom of the running module)."""
+    proc = subprocess.run([sys.executable, "-m", module, command, "--help"],
+                          capture_output=True, text=True, check=False)  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    assert f"{command} [OPTIONS]" in proc.stdout
 
 
 def test_schema_is_json_schema_forbidding_unknown_keys() -> None:
@@ -134,8 +159,30 @@ def test_schema_is_json_schema_forbidding_unknown_keys() -> None:
 def fake_core(monkeypatch: pytest.MonkeyPatch) -> None:
     import crankfe.core.modal as modal
 
-    monkeypatch.setattr(cli, "_build", lambda case: fake_model())
+    monkeypatch.setattr(cli.model, "build", lambda case: fake_model())
     monkeypatch.setattr(modal, "solve_modes", lambda model, settings, free: fake_result(3))
+
+
+def test_mode_table_fits_80_columns_without_noise_or_empty_block(
+    tmp_path: Path, fake_core: None, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """On an 80-column terminal the mode table fits (before: 'out-pla…', 'y-bendi…'), a
+    model without a block has no block column, round-off energy (−1e-17) prints 0.0."""
+    import crankfe.core.modal as modal
+
+    res = fake_result(3)
+    noisy = res.energy_fractions.copy()
+    noisy[:, 1] = -1e-17
+    monkeypatch.setattr(modal, "solve_modes", lambda model, settings, free: replace(
+        res, energy_fractions=noisy))  # fmt: skip
+    result = runner.invoke(cli.app, ["modal", str(REFERENCE), "--out", str(tmp_path)],
+                           env={"COLUMNS": "80"})  # fmt: skip
+    assert result.exit_code == 0, result.output
+    lines = [t for t in result.stdout.splitlines() if not t.startswith("wrote ")]  # paths
+    assert max(len(line) for line in lines) <= 80
+    assert "…" not in result.stdout and "-0.0" not in result.stdout
+    header = next(line for line in lines if "mode" in line and "f [Hz]" in line)
+    assert "y-bend" in header and "block" not in header
 
 
 def test_modal_writes_outputs_and_show_reads_them(tmp_path: Path, fake_core: None) -> None:
@@ -160,7 +207,7 @@ def test_analysis_failure_exit_1_nothing_written(
     def fail(*_: object, **__: object) -> None:
         raise modal.AnalysisError("found 5 rigid-body modes, expected 6")
 
-    monkeypatch.setattr(cli, "_build", lambda case: fake_model())
+    monkeypatch.setattr(cli.model, "build", lambda case: fake_model())
     monkeypatch.setattr(modal, "solve_modes", fail)
     out = tmp_path / "res"
     result = runner.invoke(cli.app, ["modal", str(REFERENCE), "--out", str(out)])
@@ -177,7 +224,7 @@ def test_numerical_failure_exit_1_one_line(tmp_path: Path, monkeypatch: pytest.M
         raise RuntimeError("Factor is exactly singular")
 
     monkeypatch.delenv("CRANKFE_DEBUG", raising=False)
-    monkeypatch.setattr(cli, "_build", lambda case: fake_model())
+    monkeypatch.setattr(cli.model, "build", lambda case: fake_model())
     monkeypatch.setattr(modal, "solve_modes", singular)
     result = runner.invoke(cli.app, ["modal", str(REFERENCE), "--out", str(tmp_path / "o")])
     assert result.exit_code == 1

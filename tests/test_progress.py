@@ -4,6 +4,7 @@ sweep variants are faked or tiny: no 3D part is condensed here."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import subprocess
@@ -17,7 +18,8 @@ import pytest
 from _crankfe_io_fakes import fake_model, fake_result
 from typer.testing import CliRunner
 
-from crankfe import cli, cli_progress
+from crankfe import cli
+from crankfe.cli import progress as cli_progress
 from crankfe.core import progress
 from crankfe.core.progress import Stage, reporting, stage
 
@@ -203,14 +205,16 @@ def test_firing_reports_each_load_case(monkeypatch: pytest.MonkeyPatch) -> None:
 
 
 class _Store:
+    """Holds plain fields per variant, as :class:`crankfe.io.results_firing.SweepStore`."""
+
     def __init__(self, finished: dict[str, object]) -> None:
-        self.rows = dict(finished)
+        self.rows = {k: dataclasses.asdict(v) for k, v in finished.items()}  # type: ignore[call-overload]
 
     def finished(self) -> dict[str, object]:
         return dict(self.rows)
 
     def write(self, r) -> None:  # type: ignore[no-untyped-def]
-        self.rows[r.name] = r
+        self.rows[r.name] = dataclasses.asdict(r)
 
 
 def _evaluate(plan, v):  # type: ignore[no-untyped-def]
@@ -278,7 +282,7 @@ def staged_core(monkeypatch: pytest.MonkeyPatch) -> list[object]:
             s.advance(detail="web 1 of 1 (fake)")
         return fake_model()
 
-    monkeypatch.setattr(cli, "_build", build)
+    monkeypatch.setattr(cli.model, "build", build)
     monkeypatch.setattr(modal, "solve_modes", lambda model, settings, free: fake_result(3))
     return used
 
@@ -323,7 +327,7 @@ def build(case):
         s.advance()
     return fake_model()
 
-cli._build = build
+cli.model.build = build
 modal.solve_modes = lambda model, settings, free: fake_result(3)
 sys.argv = ["crankfe", *sys.argv[1:]]
 cli.main()

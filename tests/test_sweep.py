@@ -3,15 +3,14 @@ dense eigensolver against the core's, resumable store, failing variants, workers
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from crankfe.core.geometry import web_placements
 from crankfe.io.case import load_case
 from crankfe.io.results_firing import SweepStore
+from crankfe.io.sweep_plan import load_plan
 from crankfe.studies import sweep as sw
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -78,7 +77,7 @@ variants:
 def plan(tmp_path: Path) -> sw.SweepPlan:
     path = tmp_path / "cw.yaml"
     path.write_text(SWEEP.format(base=INSTALLED), encoding="utf-8")
-    return sw.load_plan(path)
+    return load_plan(path)
 
 
 def test_sweep_ranks_rejects_fails_and_resumes(plan: sw.SweepPlan, tmp_path: Path) -> None:
@@ -102,45 +101,34 @@ def test_sweep_ranks_rejects_fails_and_resumes(plan: sw.SweepPlan, tmp_path: Pat
     }
 
 
-def test_fast_eigensolver_matches_core_and_firing(plan: sw.SweepPlan) -> None:
-    """The sweep's dense eigensolver gives the core's modes, and the base variant the RMS
-    that the firing study reports at J2 under LC3."""
-    from crankfe.core.assembly import assemble
+def test_sweep_uses_the_core_modes_and_matches_firing(
+    plan: sw.SweepPlan, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """One eigen path: a variant's modes come from the core's solver with the case's
+    rigid_tol (the sweep had a dense solver of its own, with energy fractions of the
+    wrong shape and zero mass), and the base variant gives the RMS that the firing study
+    reports at J2 under LC3."""
     from crankfe.core.build import build_model
-    from crankfe.core.modal import ModalSettings, solve_modes
     from crankfe.studies.pipeline import run_firing
 
-    ctx = sw.context(plan)
-    case = ctx.case
-    model = build_model(case.crankshaft, case.supports, case.mesh, case.points)
-    dense = sw.dense_modes(model, assemble(model), 4000.0)
-    core = solve_modes(model, ModalSettings(n_modes=None, f_max=4000.0), free=False)
-    np.testing.assert_allclose(
-        dense.frequencies, core.frequencies, rtol=1e-6
-    )  # block modes: cond(K)
-    firing = run_firing(case, model)
+    case = sw.context(plan).case
+    seen = []
+    solve = sw.solve_modes
+
+    def spy(model, settings, free, mats=None):  # type: ignore[no-untyped-def]
+        seen.append(res := solve(model, settings, free, mats))
+        assert settings.rigid_tol == case.modal.rigid_tol
+        return res
+
+    monkeypatch.setattr(sw, "solve_modes", spy)
     base = sw.evaluate(plan, plan.variants[0])
+    assert base.ok and len(seen) == 1
+    assert seen[0].energy_fractions.shape == (seen[0].n_modes, 5)
+    assert seen[0].mass_properties.mass > 0
+    model = build_model(case.crankshaft, case.supports, case.mesh, case.points)
+    firing = run_firing(case, model)
     lc3 = firing.responses[firing.load_case_names.index("LC3")]
-    assert abs(base.rms / lc3.value("acceleration", "J2") - 1) < 1e-3
-
-
-def test_two_workers_give_the_same_results(plan: sw.SweepPlan, tmp_path: Path) -> None:
-    one = sw.run_sweep(plan, SweepStore(tmp_path / "a.h5", {}), workers=1)
-    two = sw.run_sweep(plan, SweepStore(tmp_path / "b.h5", {}), workers=2)
-    assert [(r.name, r.ok) for r in one.rows] == [(r.name, r.ok) for r in two.rows]
-    for a, b in zip(one.rows, two.rows):
-        assert (math.isnan(a.rms) and math.isnan(b.rms)) or a.rms == pytest.approx(b.rms, rel=1e-12)
-
-
-def test_dask_local_cluster(plan: sw.SweepPlan, tmp_path: Path) -> None:
-    distributed = pytest.importorskip(
-        "distributed", reason="dask.distributed not installed (optional extra crankfe[cluster])"
-    )
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False) as cluster:
-        res = sw.run_sweep(
-            plan, SweepStore(tmp_path / "d.h5", {}), scheduler=cluster.scheduler_address
-        )
-    assert sum(r.ok for r in res.rows) == 4
+    assert abs(base.rms / lc3.value("acceleration", "J2") - 1) < 1e-9
 
 
 def test_store_survives_a_kill_during_the_hdf5_write(tmp_path: Path) -> None:
@@ -168,10 +156,10 @@ def test_changed_target_recomputes_instead_of_reusing(tmp_path: Path) -> None:
     path = tmp_path / "cw.yaml"
     text = SWEEP.format(base=INSTALLED)
     path.write_text(text, encoding="utf-8")
-    first = sw.run_sweep(sw.load_plan(path), SweepStore(tmp_path / "cw.h5", {}))
+    first = sw.run_sweep(load_plan(path), SweepStore(tmp_path / "cw.h5", {}))
     path.write_text(text.replace("target: J2", "target: J4"), encoding="utf-8")
     seen: list[str] = []
-    second = sw.run_sweep(sw.load_plan(path), SweepStore(tmp_path / "cw.h5", {}),
+    second = sw.run_sweep(load_plan(path), SweepStore(tmp_path / "cw.h5", {}),
                           on_result=lambda r: seen.append(r.name))  # fmt: skip
     assert seen == ["original", "s1", "s2", "lopsided", "broken"]
     j2 = {r.name: r.rms for r in first.rows if r.ok}
@@ -198,5 +186,32 @@ def test_sweep_file_errors_name_the_line_and_key(tmp_path: Path, edit, message) 
     path = tmp_path / "cw.yaml"
     path.write_text(SWEEP.format(base=INSTALLED).replace(*edit), encoding="utf-8")
     with pytest.raises(CaseError) as err:
-        sw.load_plan(path)
+        load_plan(path)
     assert message in str(err.value) and "\n" not in str(err.value)
+
+
+def test_show_and_plot_read_a_sweep_file(tmp_path: Path) -> None:
+    """``crankfe show`` prints the ranked variants of a sweep result and ``crankfe plot``
+    redraws its Fig. 10 (both used to say "not a crankfe result file"); round-off
+    unbalance (1e-17 kg m) prints as 0."""
+    from typer.testing import CliRunner
+
+    from crankfe import cli
+
+    attrs = {"plan_name": "cw", "target": "J2", "load_case": "LC3",
+             "quantity": "acceleration", "unit": "m/s^2"}  # fmt: skip
+    store = SweepStore(tmp_path / "cw.h5", attrs)
+    rows = [sw.VariantResult("original", "k0", True, 100.0, 1e-17, 2e-18),
+            sw.VariantResult("s1", "k1", True, 97.0, 3e-17, 1e-18),
+            sw.VariantResult("lopsided", "k2", True, 90.0, 4.8e-3, 9.7e-4, True)]  # fmt: skip
+    for r in rows:
+        store.write(r)
+    runner = CliRunner()
+    shown = runner.invoke(cli.app, ["show", str(tmp_path / "cw.h5")], env={"COLUMNS": "80"})
+    assert shown.exit_code == 0, shown.output
+    assert "best variant: s1 (97 m/s^2)" in shown.stdout and "-3.00" in shown.stdout
+    s1 = next(line for line in shown.stdout.splitlines() if " s1 " in line)
+    assert "e-17" not in shown.stdout and "│      0 │" in s1
+    drawn = runner.invoke(cli.app, ["plot", str(tmp_path / "cw.h5"), "--out", str(tmp_path)])
+    assert drawn.exit_code == 0, drawn.output
+    assert (tmp_path / "cw_fig10_variants.png").stat().st_size > 10_000

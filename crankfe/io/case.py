@@ -13,6 +13,7 @@ from pydantic import ValidationError
 from crankfe.core.frf import Damping
 from crankfe.core.geometry import (
     AddedCounterweight,
+    CorePath,
     Crankshaft,
     Cylinder,
     GeometryError,
@@ -23,6 +24,7 @@ from crankfe.core.geometry import (
     shaft_length,
     validate,
 )
+from crankfe.core.loads import LoadSet
 from crankfe.core.modal import ModalSettings
 from crankfe.core.supports import (
     Bearing,
@@ -32,7 +34,6 @@ from crankfe.core.supports import (
     Mount,
     Supports,
 )
-from crankfe.studies.loads import LoadSet
 
 from . import schema as s
 from .errors import CaseError
@@ -40,7 +41,7 @@ from .schema_frf import FRFSettings, damping_from_spec, frf_settings_from_spec
 from .schema_loads import load_set_from_spec
 from .yamlsrc import KeyPath, Source, load_source
 
-__all__ = ["Case", "CaseError", "load_case"]
+__all__ = ["Case", "CaseError", "load_case", "schema_error"]
 
 Tensor = tuple[tuple[float, float, float], ...]
 
@@ -69,6 +70,7 @@ class Case:
     damping: Damping = field(default_factory=lambda: damping_from_spec(None))
     frf: FRFSettings = field(default_factory=FRFSettings)
     load_cases: LoadSet | None = None
+    warnings: tuple[str, ...] = ()  # one line each, e.g. a deprecated key
 
     @property
     def free(self) -> bool:
@@ -122,6 +124,7 @@ def load_case(path: str | Path) -> Case:
         damping=damping_from_spec(spec.damping),
         frf=frf_settings_from_spec(spec.frf),
         load_cases=load_set_from_spec(spec.load_cases, src, Path(path).parent, crank.throws),
+        warnings=deprecations(spec, src),
     )
     try:
         validate(crank)
@@ -139,7 +142,7 @@ def _validate_schema(src: Source) -> s.CaseSpec:
     try:
         return s.CaseSpec.model_validate(src.data)
     except ValidationError as exc:
-        errors = [_schema_error(src, e) for e in exc.errors()]
+        errors = [schema_error(src, e) for e in exc.errors()]
     errors.sort(key=lambda e: (e.message == "missing required key", e.line))
     first = errors[0]
     more = f" (and {len(errors) - 1} more problem{'s' * (len(errors) > 2)})" * (len(errors) > 1)
@@ -165,7 +168,7 @@ def _resolve(src: Source, loc: tuple[str | int, ...], keep_last: bool = True) ->
     return tuple(out)
 
 
-def _schema_error(src: Source, err: dict) -> CaseError:  # type: ignore[type-arg]
+def schema_error(src: Source, err: dict) -> CaseError:  # type: ignore[type-arg]
     path = _resolve(src, tuple(err["loc"]), keep_last=err["type"] != "value_error")
     kind, msg = err["type"], str(err["msg"])
     if kind == "extra_forbidden":
@@ -298,12 +301,30 @@ def _crankshaft(spec: s.CaseSpec, src: Source) -> Crankshaft:
                       nose=nose, flange=flange)  # fmt: skip
     lumped = tuple(
         LumpedMass(
-            name, _part_start(bare, lm.on, src, name) + lm.x, lm.mass,
+            name, _part_start(bare, _relative_to(lm, src, name), src, name) + lm.x, lm.mass,
             _tensor(lm.inertia, src, ("lumped_masses", name, "inertia")),
         )
         for name, lm in spec.lumped_masses.items()
     )  # fmt: skip
     return replace(bare, lumped_masses=lumped)
+
+
+def _relative_to(lm: s.LumpedMassSpec, src: Source, name: str) -> str | None:
+    """``relative_to``, or its deprecated alias ``on`` (not both)."""
+    if lm.on is not None and lm.relative_to is not None:
+        raise src.error(("lumped_masses", name, "on"), "give relative_to only (on is its "
+                        "deprecated alias)")  # fmt: skip
+    return lm.relative_to if lm.on is None else lm.on
+
+
+def deprecations(spec: s.CaseSpec, src: Source) -> tuple[str, ...]:
+    """One-line warnings for deprecated keys in the case file."""
+    return tuple(
+        f"{src.file}:{src.line_of(('lumped_masses', n, 'on'))}: lumped_masses.{n}.on: "
+        "deprecated, write relative_to: (on: is a YAML 1.1 boolean)"
+        for n, lm in spec.lumped_masses.items()
+        if lm.on is not None
+    )
 
 
 def _part_start(crank: Crankshaft, part: str | None, src: Source, name: str) -> float:
@@ -320,7 +341,8 @@ def _part_start(crank: Crankshaft, part: str | None, src: Source, name: str) -> 
         return spans[int(m.group(1)) - 1][0]
     parts = ["nose"] * (crank.nose is not None) + [f"J1 … J{len(spans)}"]
     parts += ["flange"] * (crank.flange is not None)
-    raise src.error(("lumped_masses", name, "on"), f"no part {part!r} (use {', '.join(parts)})")
+    key = "on" if ("lumped_masses", name, "on") in src.lines else "relative_to"
+    raise src.error(("lumped_masses", name, key), f"no part {part!r} (use {', '.join(parts)})")
 
 
 def _supports(spec: s.CaseSpec, src: Source, n_journals: int) -> Supports:
@@ -366,18 +388,6 @@ def _points(spec: s.CaseSpec, src: Source, length: float) -> tuple[MeasurementPo
 
 # --- core paths → YAML paths -----------------------------------------------------------------
 
-_PART = re.compile(r"^(\w+)(?:\[(\d+)\])?$")
-
-
-def _split(core_path: str) -> list[tuple[str, int | None]]:
-    out = []
-    for token in core_path.split("."):
-        m = _PART.match(token)
-        if m is None:
-            return []
-        out.append((m.group(1), int(m.group(2)) if m.group(2) is not None else None))
-    return out
-
 
 def _override(base: KeyPath, overrides: dict[int, object], k: int, attr: str) -> KeyPath:
     o = overrides.get(k)
@@ -386,9 +396,21 @@ def _override(base: KeyPath, overrides: dict[int, object], k: int, attr: str) ->
     return (*base, attr)
 
 
-def _yaml_path(core_path: str, spec: s.CaseSpec) -> tuple[KeyPath, str]:
-    """A core path like ``throws[1].rear_web.width`` → (YAML key path, message prefix)."""
-    parts = _split(core_path)
+def _parts(core_path: CorePath) -> list[tuple[str, int | None]]:
+    """``("throws", 1, "rear_web", "width")`` → [("throws", 1), ("rear_web", None), …]."""
+    out: list[tuple[str, int | None]] = []
+    for p in core_path:
+        if isinstance(p, int) and out and out[-1][1] is None:
+            out[-1] = (out[-1][0], p)
+        elif isinstance(p, str):
+            out.append((p, None))
+    return out
+
+
+def _yaml_path(core_path: CorePath, spec: s.CaseSpec) -> tuple[KeyPath, str]:
+    """A core key path like ``("throws", 1, "rear_web", "width")`` → (YAML key path,
+    message prefix)."""
+    parts = _parts(core_path)
     c = spec.crankshaft
     head, idx = parts[0] if parts else ("", None)
     attr = parts[-1][0] if len(parts) > 1 else ""

@@ -1,6 +1,6 @@
 """Commands ``crankfe firing``, ``crankfe sweep`` and ``crankfe run`` (issue #4).
 
-Registered on :data:`crankfe.cli.app`; heavy modules are imported inside the commands.
+Registered on :data:`crankfe.cli._app.app`; heavy modules are imported inside the commands.
 """
 
 from __future__ import annotations
@@ -11,16 +11,16 @@ from typing import Annotated
 
 import typer
 
-from crankfe.cli import (
+from ._app import (
     EXIT_ANALYSIS,
     EXIT_INPUT,
     CaseArg,
     OutOpt,
-    _build,
-    _console,
-    _fail,
-    _load,
     app,
+    build,
+    console,
+    fail,
+    load,
 )
 
 PlotOpt = Annotated[bool, typer.Option("--plots/--no-plots", help="Write PNG figures.")]
@@ -36,33 +36,34 @@ def _firing_study(case_file: Path):  # type: ignore[no-untyped-def]
     """(case, model, modal result, firing study); input problems exit 2, numerics 1."""
     import numpy as np
 
+    from crankfe.core.loads import LoadError
     from crankfe.core.modal import AnalysisError, solve_modes
-    from crankfe.studies.loads import LoadError
     from crankfe.studies.pipeline import journal_names, run_firing
 
-    case = _load(case_file)
+    case = load(case_file)
     if case.load_cases is None:
-        _fail(f"{case_file}:0: load_cases: missing: add a load_cases section "
+        fail(f"{case_file}:0: load_cases: missing: add a load_cases section "
               "(docs/firing-and-sweep.md)", EXIT_INPUT)  # fmt: skip
-    model = _build(case)
+    model = build(case)
     if case.load_cases.compare_point not in journal_names(model):
         key = ("load_cases", "compare_at")
-        _fail(str(case.source.error(key, "must name a main journal J1 … Jn")), EXIT_INPUT)
+        fail(str(case.source.error(key, "must name a main journal J1 … Jn")), EXIT_INPUT)
     try:
         modal = solve_modes(model, case.modal, free=case.free)
         study = run_firing(case, model)
     except LoadError as exc:
-        _fail(str(case.source.error(("load_cases", exc.key), exc.message)), EXIT_INPUT)
+        fail(str(case.source.error(("load_cases", exc.key), exc.message)), EXIT_INPUT)
     except (AnalysisError, ArithmeticError, np.linalg.LinAlgError) as exc:
-        _fail(f"{case_file}: analysis failed: {type(exc).__name__}: {exc}", EXIT_ANALYSIS)
+        fail(f"{case_file}: analysis failed: {type(exc).__name__}: {exc}", EXIT_ANALYSIS)
     return case, model, modal, study
 
 
-def _print_firing(title: str, study) -> None:  # type: ignore[no-untyped-def]
+def print_firing(title: str, study) -> None:  # type: ignore[no-untyped-def]
+    """The RMS table (paper Fig. 8) and the ranking: highest load case and journal."""
     from rich.markup import escape
     from rich.table import Table
 
-    from crankfe.studies.response import UNITS
+    from crankfe.core.quantities import UNITS
 
     q = study.loads.quantity
     table = Table(title=escape(f"{title}: RMS {q} [{UNITS[q]}] at the main journals (radial)"))
@@ -71,7 +72,7 @@ def _print_firing(title: str, study) -> None:  # type: ignore[no-untyped-def]
         table.add_column(j, justify="right")
     for lc, row in zip(study.load_case_names, study.rms_table()):
         table.add_row(lc, *(f"{v:.4g}" for v in row))
-    con = _console()
+    con = console()
     con.print(table)
     hl = study.highest_load_case()
     con.print(f"highest load case at {study.loads.compare_point}: {hl}; "
@@ -83,7 +84,7 @@ def _have_matplotlib() -> bool:
     try:
         import matplotlib  # noqa: F401
     except ImportError:
-        _console().print('plots skipped: matplotlib is not installed (pip install "crankfe[plot]")')
+        console().print('plots skipped: matplotlib is not installed (pip install "crankfe[plot]")')
         return False
     return True
 
@@ -113,11 +114,11 @@ def firing(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = T
 
     case, model, modal, study = _firing_study(case_file)
     files = write_firing_outputs(out, case, model, modal, study)
-    _print_firing(case.title or case.name, study)
+    print_firing(case.title or case.name, study)
     written = [files.h5, files.csv, files.markdown]
     written += _plots(study, out, f"{case.name}_firing") if plots else []
     for path in written:
-        _console().print(f"wrote {path}", soft_wrap=True)
+        console().print(f"wrote {path}", soft_wrap=True)
 
 
 WorkersOpt = Annotated[int, typer.Option("--workers", "-j", min=1, help="Local worker processes.")]
@@ -144,12 +145,14 @@ def sweep(
     """
     _single_thread_blas()
     from crankfe.core.progress import stage
+    from crankfe.core.quantities import UNITS
 
     error: str | None = None
     with stage("reading", detail=sweep_file.name):  # most of it: importing pydantic, numpy
         from crankfe.io.case import CaseError
         from crankfe.io.results_firing import SweepStore
-        from crankfe.studies.sweep import context, load_plan
+        from crankfe.io.sweep_plan import load_plan
+        from crankfe.studies.sweep import context
 
         try:
             plan = load_plan(sweep_file)
@@ -159,15 +162,17 @@ def sweep(
         except (KeyError, ValueError) as exc:
             error = f"{sweep_file}:0: load_case: {exc}"
     if error is not None:
-        _fail(error, EXIT_INPUT)
+        fail(error, EXIT_INPUT)
     if scheduler:
         try:
             import distributed  # noqa: F401
         except ImportError:
-            _fail('--scheduler needs dask.distributed: pip install "crankfe[cluster]"', EXIT_INPUT)
+            fail('--scheduler needs dask.distributed: pip install "crankfe[cluster]"', EXIT_INPUT)
+    quantity = context(plan).quantity
     store = SweepStore(out / f"{sweep_file.stem}.h5", {"sweep_file": str(sweep_file),
                        "base_case": str(plan.base_case), "target": plan.target,
-                       "load_case": plan.load_case})  # fmt: skip
+                       "load_case": plan.load_case, "plan_name": plan.name,
+                       "quantity": quantity, "unit": UNITS[quantity]})  # fmt: skip
     result = _run(plan, store, workers, scheduler)
     _report_sweep(result, out, sweep_file.stem, plots)
     if not any(r.ok for r in result.rows):
@@ -180,34 +185,20 @@ def _run(plan, store, workers: int, scheduler: str | None):  # type: ignore[no-u
 
     def tell(r) -> None:  # type: ignore[no-untyped-def]
         if not r.ok:
-            _console().print(f"variant {r.name} failed: {r.error}", soft_wrap=True)
+            console().print(f"variant {r.name} failed: {r.error}", soft_wrap=True)
 
     return run_sweep(plan, store, workers, scheduler, tell)
 
 
 def _report_sweep(result, out: Path, stem: str, plots: bool) -> None:  # type: ignore[no-untyped-def]
-    from rich.markup import escape
-    from rich.table import Table
-
     from crankfe.io.results_firing import sweep_markdown
 
-    table = Table(title=escape(f"{result.plan_name}: RMS {result.quantity} at {result.target}, "
-                               f"{result.load_case} [{result.unit}]"))  # fmt: skip
-    for col in ("rank", "variant", "RMS", "vs original %", "U static [kg m]", "U couple [kg m²]",
-                "status"):  # fmt: skip
-        table.add_column(col, justify="left" if col in ("variant", "status") else "right")
-    for rank, r, rel, status in _sweep_rows(result):
-        table.add_row(rank, r.name, f"{r.rms:.5g}" if r.ok else "-", rel,
-                      f"{r.static_unbalance:.3g}", f"{r.couple_unbalance:.3g}", status)  # fmt: skip
-    con = _console()
-    con.print(table)
-    best = result.best
-    con.print(f"best variant: {best.name} ({best.rms:.5g} {result.unit})" if best
-              else "no acceptable variant")  # fmt: skip
+    print_sweep(result)
     md = out / f"{stem}_ranking.md"
     md.write_text(sweep_markdown(result), encoding="utf-8")
+    con = console()
     con.print(f"wrote {out / (stem + '.h5')}\nwrote {md}", soft_wrap=True)
-    if plots and best is not None and _have_matplotlib():
+    if plots and result.best is not None and _have_matplotlib():
         from crankfe.core.progress import stage
 
         with stage("plots"):
@@ -217,6 +208,32 @@ def _report_sweep(result, out: Path, stem: str, plots: bool) -> None:  # type: i
         con.print(f"wrote {png}")
 
 
+def print_sweep(result) -> None:  # type: ignore[no-untyped-def]
+    """The ranking (paper Fig. 10) as a table that fits 80 columns; long names wrap."""
+    from rich.markup import escape
+    from rich.table import Table
+
+    from crankfe.io.tables import unbalance_text
+
+    table = Table(title=escape(f"{result.plan_name}: RMS {result.quantity} at {result.target}, "
+                               f"{result.load_case} [{result.unit}]"),
+                  caption=escape("Δ: vs the original; U_s static [kg m], U_c couple [kg m²] "
+                                 "unbalance"))  # fmt: skip
+    for col in ("#", "variant", "RMS", "Δ %", "U_s", "U_c", "status"):
+        left = col in ("variant", "status")
+        table.add_column(col, justify="left" if left else "right", no_wrap=col != "variant",
+                         overflow="fold", max_width=24 if col == "variant" else None)  # fmt: skip
+    for rank, r, rel, status in _sweep_rows(result):
+        table.add_row(rank, escape(r.name), f"{r.rms:.5g}" if r.ok else "-", rel,
+                      unbalance_text(r.static_unbalance), unbalance_text(r.couple_unbalance),
+                      status)  # fmt: skip
+    con = console()
+    con.print(table)
+    best = result.best
+    con.print(f"best variant: {escape(best.name)} ({best.rms:.5g} {result.unit})" if best
+              else "no acceptable variant")  # fmt: skip
+
+
 def _sweep_rows(result):  # type: ignore[no-untyped-def]
     """(rank, row, change vs original, status) ranked first, then rejected and failed."""
     base = next((r.rms for r in result.rows if r.name == "original" and r.ok), None)
@@ -224,7 +241,7 @@ def _sweep_rows(result):  # type: ignore[no-untyped-def]
     order = sorted(result.rows, key=lambda r: (r.name not in ranked, ranked.get(r.name, 0)))
     for r in order:
         rel = f"{100 * (r.rms / base - 1):+.2f}" if base and r.ok else "-"
-        status = "ok" if r.name in ranked else "rejected (unbalance)" if r.ok else "failed"
+        status = "ok" if r.name in ranked else "rejected" if r.ok else "failed"
         yield str(ranked.get(r.name, "-")), r, rel, status
 
 
@@ -249,13 +266,13 @@ def run(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = True
         files, figures = run_pair(results, lambda: _plots(study, out, case.name))
     else:
         files, figures = results(), []
-    from crankfe.cli import _print_modes
+    from .model import print_modes
 
-    _print_modes(case.title or case.name, modal)
-    _print_firing(case.title or case.name, study)
+    print_modes(case.title or case.name, modal)
+    print_firing(case.title or case.name, study)
     written = [files.h5, files.csv, files.markdown, *figures]
     for path in written:
-        _console().print(f"wrote {path}", soft_wrap=True)
+        console().print(f"wrote {path}", soft_wrap=True)
 
 
 def _frf_writer(case, model):  # type: ignore[no-untyped-def]
@@ -267,3 +284,30 @@ def _frf_writer(case, model):  # type: ignore[no-untyped-def]
         return None
     study = run_frf(case, model)
     return lambda f: _write_frf_group(f, study)
+
+
+def stored_sweep(path: Path):  # type: ignore[no-untyped-def]
+    """The :class:`SweepResult` of a sweep result file (OSError/KeyError if it is none)."""
+    from crankfe.io.results_firing import read_sweep
+    from crankfe.studies.sweep import SweepResult, VariantResult
+
+    attrs, rows = read_sweep(path)
+    variants = tuple(VariantResult(**r) for r in rows)  # type: ignore[arg-type]
+    return SweepResult(str(attrs.get("plan_name", path.stem)), str(attrs.get("target", "?")),
+                       str(attrs.get("load_case", "?")), str(attrs.get("quantity", "RMS")),
+                       str(attrs.get("unit", "?")), variants)  # fmt: skip
+
+
+def firing_figures(study, out: Path, stem: str) -> list[Path]:  # type: ignore[no-untyped-def]
+    """Figs. 7 and 8 of a firing study (or of a stored one), [] without matplotlib."""
+    return _plots(study, out, stem)
+
+
+def plot_sweep_file(path: Path, out: Path) -> list[Path]:
+    """Fig. 10 of a stored sweep ([] without matplotlib or without a ranked variant)."""
+    result = stored_sweep(path)
+    if result.best is None or not _have_matplotlib():
+        return []
+    from crankfe.plots_firing import plot_sweep
+
+    return [plot_sweep(result, out / f"{path.stem}_fig10_variants.png")]

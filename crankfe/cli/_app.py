@@ -1,0 +1,195 @@
+"""The Typer application of ``crankfe``, its exit codes and the helpers every command uses.
+
+The commands live in one module per group (:mod:`crankfe.cli.model`,
+:mod:`crankfe.cli.firing`, :mod:`crankfe.cli.frf`), registered on :data:`app` when the
+package :mod:`crankfe.cli` is imported.  Heavy modules (numpy, scipy, h5py, pydantic,
+yaml, rich) are imported inside the commands so that ``crankfe --help`` starts fast.
+Exit codes: 0 success, 2 bad input (one line ``file:line: key: what`` on stderr),
+1 analysis failure.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, NoReturn
+
+# One BLAS thread unless the user says otherwise (set before numpy is imported): the
+# condensation's many small dense kernels, and the sweep's worker processes, run several
+# times slower with OpenBLAS's thread pool on a busy 2-core machine (measured: a 35-column
+# solve of a web half 0.1 s single-threaded, 7 s with 2 threads under load).
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import typer  # noqa: E402
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+    from crankfe.core.model import FEModel
+    from crankfe.io.case import Case
+    from crankfe.studies.inputs import InputError
+
+EXIT_ANALYSIS = 1
+EXIT_INPUT = 2
+
+app = typer.Typer(
+    name="crankfe",
+    help="Crankshaft vibration by 3D Timoshenko beam finite elements: modal analysis, "
+    "frequency responses, firing response, counterweight sweeps.",
+    add_completion=False,
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    rich_markup_mode=None,
+)
+
+CaseArg = Annotated[
+    Path,
+    typer.Argument(
+        metavar="CASE", help="YAML case file (see docs/case-format.md).", show_default=False
+    ),
+]
+OutOpt = Annotated[Path, typer.Option("--out", "-o", help="Output directory.")]
+ResultsArg = Annotated[
+    Path, typer.Argument(metavar="RESULTS", help="A crankfe result file (.h5).", show_default=False)
+]
+
+
+def _version(value: bool) -> None:
+    if value:
+        from crankfe import __version__
+
+        typer.echo(f"crankfe {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    ctx: typer.Context,
+    version: Annotated[
+        bool,
+        typer.Option("--version", callback=_version, is_eager=True, help="Print the version."),
+    ] = False,
+    cache_dir: Annotated[
+        Path | None,
+        typer.Option(
+            "--cache-dir",
+            help="Directory of the cache of condensed webs and segments "
+            "[default: CRANKFE_CACHE_DIR, else the user cache directory].",
+            show_default=False,
+        ),
+    ] = None,
+    no_cache: Annotated[
+        bool,
+        typer.Option("--no-cache", help="Neither read nor write the cache (CRANKFE_NO_CACHE=1)."),
+    ] = False,
+    web_cache: Annotated[
+        Path | None,
+        typer.Option("--web-cache", help="Deprecated alias of --cache-dir.", hidden=True),
+    ] = None,
+    quiet: Annotated[
+        bool,
+        typer.Option(
+            "--quiet",
+            "-q",
+            envvar="CRANKFE_QUIET",
+            help="No progress display (shown on stderr only when it is a terminal).",
+        ),
+    ] = False,
+) -> None:
+    """Crankshaft vibration by 3D Timoshenko beam finite elements: modal analysis, FRF,
+    firing response, counterweight sweeps."""
+    from crankfe.cli.progress import terminal_progress, wanted
+    from crankfe.io.webcache import setup_cache
+
+    if wanted(quiet):
+        ctx.with_resource(terminal_progress())
+
+    setup_cache(cache_dir, web_cache, no_cache)
+    _use_cores(ctx)
+
+
+def _use_cores(ctx: typer.Context) -> None:
+    """The symmetry halves of a 3D part on two processes where there are two cores
+    (CRANKFE_JOBS=1: one process), for this command only."""
+    from crankfe.core.parallel import set_workers
+
+    jobs = os.environ.get("CRANKFE_JOBS", "")
+    set_workers(int(jobs) if jobs.isdigit() else min(2, os.cpu_count() or 1))
+    ctx.call_on_close(lambda: set_workers(1))
+
+
+def fail(message: str, code: int) -> NoReturn:
+    """Print ``message`` on stderr and exit with ``code``."""
+    typer.echo(message, err=True)
+    raise typer.Exit(code)
+
+
+def console() -> Console:
+    """A rich console for stdout (no highlighting)."""
+    from rich.console import Console
+
+    return Console(highlight=False)
+
+
+def load(path: Path) -> Case:
+    """The case file ``path``; bad input exits 2 with its one-line error."""
+    from crankfe.core.progress import stage
+
+    with stage("reading", detail=path.name):  # most of it: importing pydantic, numpy
+        from crankfe.io.case import CaseError, load_case
+
+        try:
+            case = load_case(path)
+        except CaseError as exc:
+            error = str(exc)
+        else:
+            for line in case.warnings:
+                typer.echo(f"warning: {line}", err=True)
+            return case
+    fail(error, EXIT_INPUT)
+
+
+def build(case: Case, *, condense: bool = True) -> FEModel:
+    """The case's FE model; ``condense=False``: its layout only (no web condensed)."""
+    from crankfe.core.build import build_model
+    from crankfe.core.geometry import GeometryError
+
+    try:
+        return build_model(
+            case.crankshaft, case.supports, case.mesh, case.points, condense=condense
+        )
+    except GeometryError as exc:
+        fail(str(case.locate(exc)), EXIT_INPUT)
+
+
+def study_error(case: Case, exc: InputError) -> str:
+    """The one-line input error of a study: on the case file's key, or on the other file."""
+    if exc.file is not None:
+        return f"{exc.file}:0: {'.'.join(map(str, exc.path))}: {exc.message}"
+    return str(case.source.error(exc.path, exc.message))
+
+
+def vec(v: object) -> str:
+    """``(a, b, c)`` with round-off noise (below 1e-12 of the largest entry) shown as 0."""
+    import numpy as np
+
+    a = np.asarray(v, dtype=float).ravel()
+    scale = float(np.max(np.abs(a))) if a.size and np.all(np.isfinite(a)) else 0.0
+    a = np.where(np.abs(a) < 1e-12 * scale, 0.0, a)
+    return "(" + ", ".join(f"{x:.6g}" for x in a) + ")"
+
+
+def matrix(m: object) -> list[str]:
+    """A 3×3 matrix as three text rows, round-off noise (below 1e-12 of the largest) as 0."""
+    import numpy as np
+
+    rows = np.asarray(m, dtype=float).reshape(3, 3)
+    scale = float(np.max(np.abs(rows))) if np.all(np.isfinite(rows)) else 0.0
+    rows = np.where(np.abs(rows) < 1e-12 * scale, 0.0, rows)
+    return ["[" + "  ".join(f"{x:11.5g}" for x in row) + "]" for row in rows]
+
+
+def main() -> None:
+    """Console-script entry point."""
+    app()
