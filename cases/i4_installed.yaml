@@ -69,6 +69,7 @@ load_cases:                 # firing loads (paper §3.2, §5.2): `crankfe firing
   bore: 86 mm
   gas_pressure: 60 bar      # F_g = π D² P_g / 4 = 34.85 kN
   pin: 1                    # force at the first crank pin, as in the paper
+  conrod_length: 143 mm     # piston-pin height: where the block takes the side thrust
   excitation: {type: random, f_min: 1 Hz, f_max: 2000 Hz, df: 1 Hz}   # flat, F_g²/2 over the band
   quantity: acceleration    # the RMS that ranks load cases and journals
   compare_at: J2            # where Fig. 7 compares the load-case spectra

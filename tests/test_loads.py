@@ -63,10 +63,12 @@ def test_harmonic_section_and_inertia_forces_closed_form(tmp_path: Path) -> None
     f = ld.force_spectrum(lc, ld.LoadSet((lc,), exc), info)
     w2 = (2 * math.pi * 50.0) ** 2
     o1, o2 = list(f.orders).index(1.0), list(f.orders).index(2.0)
-    ry, rz = f.amplitudes[o1, 0::2], f.amplitudes[o1, 1::2]  # pins 1…4
+    col_y = [f.inputs.index((f"P{c}", "uy")) for c in range(1, 5)]
+    col_z = [f.inputs.index((f"P{c}", "uz")) for c in range(1, 5)]
+    ry, rz = f.amplitudes[o1, col_y], f.amplitudes[o1, col_z]  # pins 1…4
     np.testing.assert_allclose(np.abs(ry), (0.55 + 0.4) * 0.043 * w2, rtol=1e-12)
     np.testing.assert_allclose(np.abs(rz), 0.4 * 0.043 * w2, rtol=1e-12)
-    np.testing.assert_allclose(np.abs(f.amplitudes[o2, 0::2]), 0.55 * 0.043 * w2 * 0.043 / 0.129)
+    np.testing.assert_allclose(np.abs(f.amplitudes[o2, col_y]), 0.55 * 0.043 * w2 * 0.043 / 0.129)
     phase = np.angle(ry / ry[0], deg=True) % 360
     np.testing.assert_allclose(phase, [0, 180, 180, 0], atol=1e-9)  # −(0, 540, 180, 360) mod 360
     assert f.frequencies[1] == 50.0

@@ -160,6 +160,7 @@ class LoadCasesSpec(_Strict):
     quantity: Literal["displacement", "velocity", "acceleration", "bearing_force"] = "acceleration"
     compare_at: str = "J2"
     method: Literal["modal", "direct"] = "modal"
+    conrod_length: PosLength | None = None
     cases: dict[str, LoadCaseSpec] | None = None
 
 
@@ -245,7 +246,8 @@ def load_set_from_spec(spec: LoadCasesSpec | None, src, base: Path, throws) -> l
             ("load_cases", "compare_at"),
             f"{spec.compare_at!r} is not a main journal ({journals[0]} … {journals[-1]})",
         )
-    loads = ld.LoadSet(cases, exc, spec.quantity, spec.compare_at, spec.method)
+    loads = ld.LoadSet(cases, exc, spec.quantity, spec.compare_at, spec.method,
+                       spec.conrod_length)  # fmt: skip
     if isinstance(exc, ld.HarmonicExcitation):
         try:
             ld.firing_phases(exc, throw_angles)

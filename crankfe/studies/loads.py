@@ -34,6 +34,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from crankfe.core import gasloads as gl
+
 __all__ = [
     "DIRECTIONS",
     "ForceSpectrum",
@@ -179,7 +181,9 @@ class LoadSet:
 
     quantity: the RMS quantity that ranks journals and load cases; compare_point: where
     Fig. 7's load-case spectra are compared (a named point); method: "modal" (modal
-    superposition with residual flexibility) or "direct" (exact with dashpots).
+    superposition with residual flexibility) or "direct" (exact with dashpots);
+    conrod_length: l [m] for the side thrust and the piston-pin height (None: the
+    inertia forces' one, if any).
     """
 
     cases: tuple[LoadCase, ...]
@@ -187,6 +191,7 @@ class LoadSet:
     quantity: str = "acceleration"
     compare_point: str = "J2"
     method: str = "modal"
+    conrod_length: float | None = None
 
     def case(self, name: str) -> LoadCase:
         """The load case called ``name`` (KeyError if absent)."""
@@ -223,13 +228,69 @@ class ForceSpectrum:
     orders: np.ndarray | None = None
 
 
-def _random_spectrum(lc: LoadCase, spec: RandomSpectrum) -> ForceSpectrum:
+def _random_spectrum(lc: LoadCase, loads: LoadSet, crank: CrankInfo) -> ForceSpectrum:
+    """S = S_g Σ v vᵀ: v the load per newton of gas force on every input (the pin and,
+    internal loads, the block), one v (correlated) or one per component (uncorrelated)."""
+    spec = loads.excitation
+    assert isinstance(spec, RandomSpectrum)
     f = spec.frequencies()
     sg = spec.psd(lc.gas_force)
     a = lc.components()
-    mix = np.outer(a, a) if lc.correlated else np.diag(a**2)
-    inputs = ((f"P{lc.pin}", "uy"), (f"P{lc.pin}", "uz"))
+    c = lc.pin
+    y_p = _piston_height(loads, crank, c, crank.throw_angles[c - 1])
+    inputs, vert = _internal_columns(crank, c, -a[0], 0.0, y_p, loads)
+    lat = _internal_columns(crank, c, 0.0, -a[1], y_p, loads)[1]
+    v, w = vert.reshape(1, -1), lat.reshape(1, -1)
+    mix = (v + w).T @ (v + w) if lc.correlated else v.T @ v + w.T @ w
     return ForceSpectrum(lc.name, "psd", f, inputs, sg[:, None, None] * mix[None])
+
+
+def conrod_length(loads: LoadSet) -> float | None:
+    """The conrod length l [m]: ``load_cases.conrod_length``, else the inertia forces'."""
+    if loads.conrod_length is not None:
+        return loads.conrod_length
+    exc = loads.excitation
+    if isinstance(exc, HarmonicExcitation) and exc.inertia is not None:
+        return exc.inertia.conrod_length
+    return None
+
+
+def _piston_height(loads: LoadSet, crank: CrankInfo, pin: int, theta):  # type: ignore[no-untyped-def]
+    """Piston-pin height y_p(θ) of cylinder ``pin`` (None without a conrod length)."""
+    ell = conrod_length(loads)
+    if ell is None:
+        return None
+    if ell <= crank.radius:
+        raise LoadError("conrod_length", f"must exceed the crank radius {crank.radius:g} m")
+    return gl.piston_height(crank.radius, ell, np.asarray(theta, dtype=float))
+
+
+def _internal_columns(crank: CrankInfo, pin: int, fy, fz, y_p, loads: LoadSet):  # type: ignore[no-untyped-def]
+    """(inputs, (…, n_in) loads) of a pin force (F_y, F_z) of cylinder ``pin``: the pin
+    force (with its line of action through the piston pin when y_p is known) and, with
+    an engine block, its reaction on the block (crankfe.core.gasloads)."""
+    p = f"P{pin}"
+    if y_p is None:
+        if crank.block_cg is not None and np.any(np.asarray(fz) != 0):
+            raise LoadError("conrod_length", "needed for the side thrust's reaction on the "
+                            "engine block (piston-pin height): give load_cases.conrod_length")  # fmt: skip
+        y_p = 0.0
+        cols = np.stack(np.broadcast_arrays(fy, fz), axis=-1)
+        inputs = [(p, "uy"), (p, "uz")]
+    else:
+        a = crank.throw_angles[pin - 1]
+        y0, z0 = crank.radius * math.cos(a), crank.radius * math.sin(a)
+        cols = gl.pin_load(np.asarray(fy), np.asarray(fz), (y0, z0), y_p)
+        inputs = [(p, d) for d in gl.PIN_DIRECTIONS]
+    if crank.block_cg is not None:
+        x_c = crank.pin_x[pin - 1]
+        reaction = gl.block_reaction(np.asarray(fy), np.asarray(fz), x_c, np.asarray(y_p),
+                                     np.asarray(crank.block_cg))  # fmt: skip
+        lead = np.broadcast_shapes(cols.shape[:-1], reaction.shape[:-1])
+        cols = np.concatenate([np.broadcast_to(cols, lead + cols.shape[-1:]),
+                               np.broadcast_to(reaction, lead + (5,))], axis=-1)  # fmt: skip
+        inputs += [("block", d) for d in gl.BLOCK_DIRECTIONS]
+    return tuple(inputs), cols
 
 
 def pressure_orders(exc: HarmonicExcitation) -> tuple[np.ndarray, np.ndarray]:
@@ -240,11 +301,7 @@ def pressure_orders(exc: HarmonicExcitation) -> tuple[np.ndarray, np.ndarray]:
     (exact for a band-limited trace), else ``samples`` points of its periodic linear
     interpolation.  The mean p̄ (order 0, static) is left out.
     """
-    a, p = np.asarray(exc.crank_angle, dtype=float), np.asarray(exc.pressure, dtype=float)
-    uniform = np.allclose(a, np.arange(a.size) * 720.0 / a.size, rtol=0, atol=1e-9)
-    if not uniform or a.size < 4 * exc.max_order + 2:  # else the samples are used as they are
-        theta = np.arange(exc.samples) * 720.0 / exc.samples
-        p = np.interp(theta, a, p, period=720.0)
+    _, p = _uniform_trace(exc)
     c = np.fft.rfft(p) / p.size
     k = np.arange(1, round(2 * exc.max_order) + 1)
     return k / 2.0, 2.0 * c[k]
@@ -297,44 +354,74 @@ def _inertia_lines(
     return out
 
 
-def _harmonic_spectrum(
-    lc: LoadCase, exc: HarmonicExcitation, throw_angles: tuple[float, ...], crank: CrankInfo
-) -> ForceSpectrum:
-    orders, amp = pressure_orders(exc)
-    phases = firing_phases(exc, throw_angles)
-    area = gas_force(lc.bore, 1.0)
-    cyls = exc.cylinders or tuple(range(1, len(throw_angles) + 1))
+def _uniform_trace(exc: HarmonicExcitation) -> tuple[np.ndarray, np.ndarray]:
+    """(θ [deg], p [Pa]) equally spaced over 0…720°: the trace's own samples when they
+    are (and resolve max_order), else ``samples`` points of its periodic interpolation."""
+    a, p = np.asarray(exc.crank_angle, dtype=float), np.asarray(exc.pressure, dtype=float)
+    uniform = np.allclose(a, np.arange(a.size) * 720.0 / a.size, rtol=0, atol=1e-9)
+    if uniform and a.size >= 4 * exc.max_order + 2:
+        return a, p
+    theta = np.arange(exc.samples) * 720.0 / exc.samples
+    return theta, np.interp(theta, a, p, period=720.0)
+
+
+def _order_lines(series: np.ndarray, orders: np.ndarray) -> np.ndarray:
+    """One-sided complex amplitudes 2 c_k at ``orders`` of series (N, …) over 720°."""
+    c = np.fft.rfft(series, axis=0) / series.shape[0]
+    return 2.0 * c[np.round(2 * orders).astype(int)]
+
+
+def _harmonic_spectrum(lc: LoadCase, loads: LoadSet, crank: CrankInfo) -> ForceSpectrum:
+    """Engine-order lines of every firing cylinder: the gas force F_g(θ_c) on its pin
+    (side thrust F_g tan β from the conrod when its length is known, else the lateral
+    share), its reactions on the block, and the inertia forces (external, at the pin)."""
+    exc = loads.excitation
+    assert isinstance(exc, HarmonicExcitation)
+    orders, _ = pressure_orders(exc)
+    phases = firing_phases(exc, crank.throw_angles)
+    theta, p = _uniform_trace(exc)
+    th = np.radians(theta)
+    fg = gas_force(lc.bore, 1.0) * lc.gas_pressure / max(float(np.max(exc.pressure)), 1e-300) * p
     a = lc.components()
-    inputs, cols = [], []
-    for c in cyls:
-        # a cylinder firing φ crank degrees later: order o (o Ω t) delayed by o φ
-        shift = np.exp(-1j * orders * math.radians(phases[c - 1]))
-        scale = lc.gas_pressure / max(float(np.max(exc.pressure)), 1e-300)
-        gas = -area * scale * amp * shift
-        yz = np.stack([a[0] * gas, a[1] * gas], axis=1)
+    parts: tuple[dict, dict] = ({}, {})  # vertical, lateral: input -> lines
+    for c in exc.cylinders or tuple(range(1, len(crank.throw_angles) + 1)):
+        y_p = _piston_height(loads, crank, c, th)
+        side = -a[1] * fg if y_p is None else a[1] * fg * gl.conrod_tan(
+            crank.radius, conrod_length(loads) or 0.0, th)  # fmt: skip
+        shift = np.exp(-1j * orders * math.radians(phases[c - 1]))[:, None]
+        for part, fy, fz in zip(parts, (-a[0] * fg, 0.0 * fg), (0.0 * fg, side)):
+            inputs, cols = _internal_columns(crank, c, fy, fz, y_p, loads)
+            for inp, line in zip(inputs, (_order_lines(cols, orders) * shift).T):
+                part[inp] = part.get(inp, 0.0) + line
         if exc.inertia is not None:
-            yz += _inertia_lines(exc.inertia, exc.rpm, crank.radius, crank.recip[c - 1],
-                                 phases[c - 1], orders) * (a != 0)  # fmt: skip
-        for d, col in zip(("uy", "uz"), yz.T):
-            inputs.append((f"P{c}", d))
-            cols.append(col)
-    F = np.stack(cols, axis=1)
-    cross = 0.5 * np.einsum("fi,fj->fij", F, F.conj())
-    if not lc.correlated:
-        ydir = np.array([d == "uy" for _, d in inputs])
-        cross = cross * (ydir[:, None] == ydir[None, :])
+            yz = _inertia_lines(exc.inertia, exc.rpm, crank.radius, crank.recip[c - 1],
+                                phases[c - 1], orders) * (a != 0)  # fmt: skip
+            for part, d, col in zip(parts, ("uy", "uz"), yz.T):
+                part[(f"P{c}", d)] = part.get((f"P{c}", d), 0.0) + col
+    inputs = tuple(dict.fromkeys([*parts[0], *parts[1]]))
+    zero = np.zeros(orders.size, dtype=complex)
+    Fv, Fl = (np.stack([pt.get(i, zero) for i in inputs], axis=1) for pt in parts)
+    F = Fv + Fl
+    if lc.correlated:
+        cross = 0.5 * np.einsum("fi,fj->fij", F, F.conj())
+    else:
+        cross = 0.5 * (np.einsum("fi,fj->fij", Fv, Fv.conj())
+                       + np.einsum("fi,fj->fij", Fl, Fl.conj()))  # fmt: skip
     f = orders * exc.frequency
-    return ForceSpectrum(lc.name, "lines", f, tuple(inputs), cross, F, orders)
+    return ForceSpectrum(lc.name, "lines", f, inputs, cross, F, orders)
 
 
 @dataclass(frozen=True)
 class CrankInfo:
     """What the load cases need from the crankshaft: crank radius [m], throw angles
-    [rad], reciprocating mass per throw [kg]."""
+    [rad], reciprocating mass per throw [kg]; the pins' axial stations [m] and the engine
+    block's CG [m] (None: bearings to ground, which take the gas load)."""
 
     radius: float
     throw_angles: tuple[float, ...]
     recip: tuple[float, ...]
+    pin_x: tuple[float, ...] = ()
+    block_cg: tuple[float, float, float] | None = None
 
 
 def force_spectrum(lc: LoadCase, loads: LoadSet, crank: CrankInfo) -> ForceSpectrum:
@@ -348,5 +435,5 @@ def force_spectrum(lc: LoadCase, loads: LoadSet, crank: CrankInfo) -> ForceSpect
             "pin", f"there is no pin P{lc.pin}: the crank has {len(crank.throw_angles)}"
         )
     if isinstance(loads.excitation, RandomSpectrum):
-        return _random_spectrum(lc, loads.excitation)
-    return _harmonic_spectrum(lc, loads.excitation, crank.throw_angles, crank)
+        return _random_spectrum(lc, loads, crank)
+    return _harmonic_spectrum(lc, loads, crank)

@@ -63,9 +63,14 @@ def journal_names(model: FEModel) -> tuple[str, ...]:
 
 def crank_info(case) -> CrankInfo:  # type: ignore[no-untyped-def]
     """What the load cases need from the case's crankshaft."""
+    from crankfe.core.geometry import pin_spans
+
     t = case.crankshaft.throws
+    block = case.supports.block
+    cg = None if block is None else tuple(float(v) for v in block.cg)
+    pin_x = tuple(0.5 * (a + b) for a, b in pin_spans(case.crankshaft))
     return CrankInfo(case.crankshaft.crank_radius, tuple(x.angle for x in t),
-                     tuple(x.reciprocating_mass for x in t))  # fmt: skip
+                     tuple(x.reciprocating_mass for x in t), pin_x, cg)  # fmt: skip
 
 
 def band_limit(loads: LoadSet) -> float:
