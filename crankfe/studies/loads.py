@@ -272,8 +272,11 @@ def _internal_columns(crank: CrankInfo, pin: int, fy, fz, y_p, loads: LoadSet): 
     p = f"P{pin}"
     if y_p is None:
         if crank.block_cg is not None and np.any(np.asarray(fz) != 0):
-            raise LoadError("conrod_length", "needed for the side thrust's reaction on the "
-                            "engine block (piston-pin height): give load_cases.conrod_length")  # fmt: skip
+            raise LoadError(
+                "conrod_length",
+                "needed for the side thrust's reaction on the engine block (piston-pin "
+                "height): give load_cases.conrod_length",
+            )
         y_p = 0.0
         cols = np.stack(np.broadcast_arrays(fy, fz), axis=-1)
         inputs = [(p, "uy"), (p, "uz")]
@@ -288,7 +291,7 @@ def _internal_columns(crank: CrankInfo, pin: int, fy, fz, y_p, loads: LoadSet): 
                                      np.asarray(crank.block_cg))  # fmt: skip
         lead = np.broadcast_shapes(cols.shape[:-1], reaction.shape[:-1])
         cols = np.concatenate([np.broadcast_to(cols, lead + cols.shape[-1:]),
-                               np.broadcast_to(reaction, lead + (5,))], axis=-1)  # fmt: skip
+                               np.broadcast_to(reaction, (*lead, 5))], axis=-1)  # fmt: skip
         inputs += [("block", d) for d in gl.BLOCK_DIRECTIONS]
     return tuple(inputs), cols
 
