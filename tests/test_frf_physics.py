@@ -144,6 +144,12 @@ def installed():
     return model, assemble(model)
 
 
+@pytest.fixture(scope="module")
+def installed_modes(installed):
+    model, _ = installed
+    return solve_modes(model, ModalSettings(None, 4000.0), free=False)
+
+
 def test_direct_equals_refined_sparse_solve(installed) -> None:
     """frf_direct (all undamped modes + Woodbury on the dashpot DOF) = the sparse LU of
     Z(ω) = K(1 + iη) + iω(C + αM + βK) − ω²M refined to its roundoff, at frequencies
@@ -201,12 +207,84 @@ def test_reciprocity_direct_with_dashpots(installed) -> None:
     np.testing.assert_allclose(h, np.transpose(h, (0, 2, 1)), rtol=1e-8, atol=1e-12 * abs(h).max())
 
 
-def test_modal_and_direct_agree_installed_proportional(installed) -> None:
+def test_modal_and_direct_agree_installed_proportional(installed, installed_modes) -> None:
     """Installed case with the dashpots off and Rayleigh damping: both methods apply."""
     model, mats = installed
-    modes = solve_modes(model, ModalSettings(None, 4000.0), free=False)
+    modes = installed_modes
     damping = replace(RAYLEIGH, discrete=False)
     inp, out = _dofs(model, ["P1"], "y"), _dofs(model, ["J1", "J3", "P4"], "yz")
     d = frf_direct(model, mats, GRID[::3], inp, out, damping).receptance
     m = frf_modal(model, mats, modes, GRID[::3], inp, out, damping).receptance
     assert _rel(m, d) < 5e-3
+
+
+def _skew_body() -> FEModel:
+    """A rigid body (one node, 6 DOF) on nine springs, dashpots on one side only: the
+    damping couples its modes (non-proportional), every mode elastic."""
+    pm = PointMass("m", 0, 3.0, np.diag([0.02, 0.03, 0.04]), np.zeros(3))
+    springs = []
+    for d in range(3):
+        for k, off in enumerate((0.1, -0.1, 0.05)):
+            pos = np.roll(np.array([off, 0.0, 0.0]), d + 1)
+            stiff, c = (1.0 + 0.3 * k + 0.2 * d) * 1e6, 300.0 if k == 0 else 0.0
+            springs.append(Spring(f"s{d}{k}", 0, pos, -1, np.zeros(3), np.eye(3)[d], stiff, c))
+    return FEModel(Material(210e9, 0.3, 7850.0), np.zeros((1, 3)), np.zeros((0, 2), int),
+                   np.zeros(0, int), np.zeros((0, 3)), (), (), (pm,), tuple(springs),
+                   (NamedPoint("A", 0, "measurement"),), planar=False,
+                   expected_rigid_modes=0)  # fmt: skip
+
+
+def test_coupled_modal_damping_is_exact_with_all_modes() -> None:
+    from scipy.linalg import eigh
+
+    """With every mode kept, Ψ [diag(d) + iω Ψᵀ C Ψ]⁻¹ Ψᵀ is Z(ω)⁻¹ itself (Ψ square
+    and M-orthonormal, from a dense eigh): the coupled modal FRF equals the direct one
+    to roundoff, at and between the resonances; the diagonal of Ψᵀ C Ψ alone does not."""
+    model = _skew_body()
+    mats = assemble(model)
+    lam, phi = eigh(mats.K.toarray(), mats.M.toarray())  # all six, M-orthonormal
+    mp = MassProperties(3.0, np.zeros(3), np.eye(3))
+    zero = np.zeros
+    modes = ModalResult(np.sqrt(lam) / (2 * np.pi), phi, ("",) * 6, zero((6, 4)), zero((6, 6)),
+                        zero(0), zero((6, 0)), 0.0, mp, False)  # fmt: skip
+    f = np.concatenate([modes.frequencies, np.linspace(20.0, 200.0, 7)])
+    dofs = np.arange(6)
+    damping = Damping(loss_factor=0.01)
+    d = frf_direct(model, mats, f, dofs, dofs, damping).receptance
+    m = frf_modal(model, mats, modes, f, dofs, dofs, damping, residual=False).receptance
+    diag = frf_modal(model, mats, modes, f, dofs, dofs, damping, False, coupled=False)
+    assert np.abs(m - d).max() <= 1e-9 * np.abs(d).max()
+    assert np.abs(diag.receptance - d).max() > 1e-3 * np.abs(d).max()
+
+
+def test_coupled_modal_against_direct_at_resonances_with_dashpots(installed, installed_modes):
+    """Bundled installed I4, bearing and mount dashpots on, the case's loss factor: at
+    every natural frequency below 2 kHz (mount modes 17–32 Hz, crank modes 451–1904 Hz)
+    the modal FRF P1 → J1…J5 (modes to 4 kHz, coupled Ψᵀ C Ψ, residual) is within 0.5 %
+    of the direct one (relative to the largest journal response of the input), where the
+    diagonal of Ψᵀ C Ψ is off by more than 5 %; and the LC3 random acceleration RMS
+    at every journal within 0.5 % (issue 10 measured 0.26 % at J3 for LC1)."""
+    from crankfe.studies import loads as ld
+    from crankfe.studies.pipeline import crank_info
+    from crankfe.studies.response import journal_response
+
+    model, mats = installed
+    modes = installed_modes
+    case = load_case(CASES / "i4_installed.yaml")
+    f = modes.frequencies[modes.frequencies < 2000.0]
+    inp, out = _dofs(model, ["P1"], "yz"), _dofs(model, ["J1", "J2", "J3", "J4", "J5"], "yz")
+    d = frf_direct(model, mats, f, inp, out, case.damping).receptance
+    scale = np.abs(d).max(axis=1)
+    for coupled, lo, hi in ((True, 0.0, 5e-3), (False, 5e-2, np.inf)):
+        m = frf_modal(model, mats, modes, f, inp, out, case.damping, coupled=coupled).receptance
+        err = float((np.abs(m - d).max(axis=1) / scale).max())
+        print(f"coupled={coupled}: max error at the resonances {err:.2%}")
+        assert lo < err < hi
+    loads = replace(case.load_cases, excitation=ld.RandomSpectrum(1.0, 2000.0, 4.0))
+    force = ld.force_spectrum(loads.case("LC3"), loads, crank_info(case))
+    journals = ("J1", "J2", "J3", "J4", "J5")
+    rd = journal_response(model, mats, None, force, case.damping, journals, ("acceleration",))
+    rm = journal_response(model, mats, modes, force, case.damping, journals, ("acceleration",))
+    err = rm.rms[0, :, 2] / rd.rms[0, :, 2] - 1
+    print("LC3 acceleration RMS, modal/direct − 1:", np.round(err * 100, 3), "%")
+    assert np.abs(err).max() < 5e-3

@@ -298,34 +298,87 @@ def frf_modal(
     outputs: np.ndarray,
     damping: Damping,
     residual: bool = True,
+    coupled: bool = True,
 ) -> FRFResult:
     """FRF by modal superposition of the computed modes (+ rigid-body modes, + residual).
 
-    Discrete dashpots enter as the diagonal of Φᵀ C Φ (the usual proportional
-    approximation); use :func:`frf_direct` where they matter.
+    Discrete dashpots enter as the whole reduced matrix C_r = Ψᵀ C Ψ over the kept modes
+    Ψ (rigid and elastic; ``coupled``, the default): per frequency the small dense solve
+
+        H = Ψ_o [diag(d_r(ω)) + iω C_r]⁻¹ Ψ_iᵀ,
+        d_r = (1 + iη) ω_r² − ω² + 2 i ζ_r ω_r ω   (rigid: −ω² + iω α),
+
+    with ζ_r the modal and Rayleigh ratios.  ``coupled=False`` keeps only the diagonal
+    of C_r (the proportional approximation).  Without dashpots both are the same sum of
+    single-mode terms.  Reference: Ewins (2000) §2.6; for the reduced non-proportional
+    form, Craig & Kurdila, *Fundamentals of Structural Dynamics*, 2nd ed. (2006), §14.
     """
     with stage("FRF", detail=f"modal, {np.size(frequencies)} frequencies"):
         inputs, outputs = np.atleast_1d(inputs), np.atleast_1d(outputs)
         w = 2.0 * np.pi * frequencies
-        wr = 2.0 * np.pi * modes.frequencies
-        phi = modes.shapes
-        zeta = damping.ratios(wr)
-        if damping.discrete and mats.C.nnz:
-            cdiag = np.einsum("ij,ij->j", phi, mats.C @ phi)
-            zeta = zeta + cdiag / (2.0 * wr)
-        den = (
-            wr[None, :] ** 2
-            - w[:, None] ** 2
-            + 1j
-            * (
-                2.0 * zeta[None, :] * wr[None, :] * w[:, None]
-                + damping.loss_factor * wr[None, :] ** 2
-            )
-        )
-        H = np.einsum("or,fr,ir->foi", phi[outputs], 1.0 / den, phi[inputs])
-        if modes.rigid_shapes.size:
-            H += _rigid_terms(mats, modes.rigid_shapes, w, inputs, outputs, damping)
+        if coupled and damping.discrete and mats.C.nnz:
+            H = _coupled_sum(mats, modes, w, inputs, outputs, damping)
+        else:
+            H = _diagonal_sum(mats, modes, w, inputs, outputs, damping)
         if residual:
             H += residual_flexibility(mats, modes, inputs, outputs)[None]
     labels = (_labels(model, outputs), _labels(model, inputs))
     return FRFResult(frequencies, H, *labels, "modal")
+
+
+def _diagonal_sum(
+    mats: SystemMatrices,
+    modes: ModalResult,
+    w: np.ndarray,
+    inputs: np.ndarray,
+    outputs: np.ndarray,
+    damping: Damping,
+) -> np.ndarray:
+    """Σ_r φ_or φ_ir / (ω_r² − ω² + i(2 ζ_r ω_r ω + η ω_r²)), dashpots as diag Φᵀ C Φ."""
+    wr = 2.0 * np.pi * modes.frequencies
+    phi = modes.shapes
+    zeta = damping.ratios(wr)
+    if damping.discrete and mats.C.nnz:
+        cdiag = np.einsum("ij,ij->j", phi, mats.C @ phi)
+        zeta = zeta + cdiag / (2.0 * wr)
+    den = (
+        wr[None, :] ** 2
+        - w[:, None] ** 2
+        + 1j
+        * (2.0 * zeta[None, :] * wr[None, :] * w[:, None] + damping.loss_factor * wr[None, :] ** 2)
+    )
+    H = np.einsum("or,fr,ir->foi", phi[outputs], 1.0 / den, phi[inputs])
+    if modes.rigid_shapes.size:
+        H += _rigid_terms(mats, modes.rigid_shapes, w, inputs, outputs, damping)
+    return H
+
+
+def _coupled_sum(
+    mats: SystemMatrices,
+    modes: ModalResult,
+    w: np.ndarray,
+    inputs: np.ndarray,
+    outputs: np.ndarray,
+    damping: Damping,
+) -> np.ndarray:
+    """Ψ_o [diag(d(ω)) + iω Ψᵀ C Ψ]⁻¹ Ψ_iᵀ over rigid + elastic modes, 64 frequencies
+    per batched dense solve."""
+    rig = modes.rigid_shapes.reshape(modes.shapes.shape[0], -1)
+    psi = np.hstack([rig, modes.shapes])
+    n0 = rig.shape[1]
+    wr = 2.0 * np.pi * modes.frequencies
+    Cr = psi.T @ (mats.C @ psi)
+    Cr = 0.5 * (Cr + Cr.T)
+    alpha = damping.rayleigh[0] if damping.rayleigh is not None else 0.0
+    lam = np.concatenate([np.zeros(n0), (1.0 + 1j * damping.loss_factor) * wr**2])
+    visc = np.concatenate([np.full(n0, alpha), 2.0 * damping.ratios(wr) * wr])
+    po, pi = psi[outputs], psi[inputs]
+    H = np.empty((w.size, outputs.size, inputs.size), dtype=complex)
+    idx = np.arange(psi.shape[1])
+    for k in range(0, w.size, 64):
+        ww = w[k : k + 64, None, None]
+        Z = 1j * ww * Cr[None]
+        Z[:, idx, idx] += lam - ww[:, :, 0] ** 2 + 1j * ww[:, :, 0] * visc
+        q = np.linalg.solve(Z, np.broadcast_to(pi.T.astype(complex), (Z.shape[0], *pi.T.shape)))
+        H[k : k + 64] = po @ q
+    return H
