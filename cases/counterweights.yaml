@@ -11,7 +11,7 @@ name: Counterweight steps, installed I4
 base_case: i4_installed.yaml      # relative to this file
 target: J2                        # the journal the paper found most loaded
 load_case: LC3
-quantity: acceleration            # default: the base case's load_cases.quantity
+quantity: relative_acceleration   # default: the base case's load_cases.quantity
 limits:                           # reject unbalanced variants
   static_unbalance: 1e-4 kg m     # ~ ISO 21940-11 G 6.3 for a 10 kg rotor at 6000 rpm
   couple_unbalance: 2e-5 kg m^2   # the static limit times half the bearing span

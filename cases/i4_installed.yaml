@@ -71,6 +71,6 @@ load_cases:                 # firing loads (paper §3.2, §5.2): `crankfe firing
   pin: 1                    # force at the first crank pin, as in the paper
   conrod_length: 143 mm     # piston-pin height: where the block takes the side thrust
   excitation: {type: random, f_min: 1 Hz, f_max: 2000 Hz, df: 1 Hz}   # flat, F_g²/2 over the band
-  quantity: acceleration    # the RMS that ranks load cases and journals
+  quantity: relative_acceleration   # ranks load cases and journals (journal minus block)
   compare_at: J2            # where Fig. 7 compares the load-case spectra
   # cases: default LC1 vertical, LC2 lateral, LC3 both (correlated); see docs/firing-and-sweep.md

@@ -73,6 +73,7 @@ def _print_firing(title: str, study) -> None:  # type: ignore[no-untyped-def]
         table.add_row(lc, *(f"{v:.4g}" for v in row))
     con = _console()
     con.print(table)
+    con.print(f"excitation: {study.excitation}; frame: {study.frame()}")
     hl = study.highest_load_case()
     con.print(f"highest load case at {study.loads.compare_point}: {hl}; "
               f"journal of highest RMS under {hl}: {study.highest_journal()}"

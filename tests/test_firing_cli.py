@@ -45,7 +45,7 @@ def test_firing_writes_groups_tables_and_names_the_highest(tmp_path: Path) -> No
         np.testing.assert_allclose(cum[-1], np.sqrt(np.trapezoid(psd, freq, axis=0)))
         np.testing.assert_allclose(cum[-1], rms[2, :, :2])
         assert f["loads/LC3"].attrs["gas_force"] == np.pi * 0.086**2 * 60e5 / 4
-    assert (out / "small_firing_rms.csv").read_text().count("\n") == 1 + 3 * 4 * 5
+    assert (out / "small_firing_rms.csv").read_text().count("\n") == 1 + 3 * 7 * 5
     assert (out / "small_firing_fig8_journal_rms.png").stat().st_size > 10_000
 
 

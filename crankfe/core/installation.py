@@ -54,6 +54,7 @@ def add_supports(b: _Builder, supports: Supports) -> None:
                         _AXES[axis],
                         kk / brg.n_sets,
                         cc / brg.n_sets,
+                        f"J{k + 1}",
                     )
                 )
 

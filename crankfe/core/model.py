@@ -83,7 +83,8 @@ class Spring:
 
     Point a is ``node_a + offset_a`` (rigidly carried by node_a's 6 DOF), point b is
     ``node_b + offset_b``, or ground when node_b is -1.  Force = k δ + c δ̇ with
-    δ = (u_a - u_b)·direction.
+    δ = (u_a - u_b)·direction.  A main-bearing spring names its ``journal``: point a is
+    on that journal, point b on the block (or ground).
     """
 
     name: str
@@ -94,6 +95,7 @@ class Spring:
     direction: np.ndarray
     k: float
     c: float = 0.0
+    journal: str = ""  # the main journal ("J2") whose bearing this spring belongs to
 
 
 @dataclass(frozen=True)

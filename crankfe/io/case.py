@@ -121,7 +121,9 @@ def load_case(path: str | Path) -> Case:
         source=src,
         damping=damping_from_spec(spec.damping),
         frf=frf_settings_from_spec(spec.frf),
-        load_cases=load_set_from_spec(spec.load_cases, src, Path(path).parent, crank.throws),
+        load_cases=load_set_from_spec(
+            spec.load_cases, src, Path(path).parent, crank.throws, supports.block is not None
+        ),
     )
     try:
         validate(crank)

@@ -9,8 +9,10 @@
                        lateral_factor, correlated
     /response/<LC>/<quantity>   psd (f, j, 2) [unit²/Hz; unit² per line for kind lines],
                        cumulative_rms (f, j, 2), zero_crossing (j, 2) [Hz]; attrs unit
-    /rms/<quantity>    (lc, j, 3) RMS in y, z, radial; attrs load_cases, journals, unit
-    /rms               attrs quantity, compare_point, highest_load_case, highest_journal
+    /rms/<quantity>    (lc, j, 3) RMS in y, z, radial; attrs load_cases, journals, unit,
+                       frame (absolute, relative to the block, or bearing)
+    /rms               attrs quantity, compare_point, highest_load_case, highest_journal,
+                       excitation (what the input means), frame
 
 ``<sweep>.h5``: /variants/<name> one group per finished variant (attrs rms, static and
 couple unbalance, status, error, seconds, description), written as each finishes.
@@ -76,7 +78,7 @@ def _write_response(f: h5py.File, study: FiringStudy) -> None:
         lc.create_dataset("frequencies", data=r.frequencies)
         for qi, q in enumerate(r.quantities):
             sub = lc.create_group(q)
-            sub.attrs["unit"] = UNITS[q]
+            sub.attrs.update(unit=UNITS[q], frame=study.frame(q))
             sub.create_dataset("psd", data=r.psd[qi])
             sub.create_dataset("cumulative_rms", data=r.cumulative[qi])
             sub.create_dataset("zero_crossing", data=r.zero_crossing[qi])
@@ -88,13 +90,15 @@ def _write_rms(f: h5py.File, study: FiringStudy) -> None:
     g = f.create_group("rms")
     q = study.loads.quantity
     g.attrs.update(quantity=q, compare_point=study.loads.compare_point,
+                   excitation=study.excitation, frame=study.frame(),
                    highest_load_case=study.highest_load_case(),
                    highest_journal=study.highest_journal(),
                    components=_strings(("y", "z", "radial")))  # fmt: skip
     for qi, name in enumerate(study.responses[0].quantities):
         ds = g.create_dataset(name, data=np.stack([r.rms[qi] for r in study.responses]))
         ds.attrs.update(load_cases=_strings(study.load_case_names),
-                        journals=_strings(study.journals), unit=UNITS[name])  # fmt: skip
+                        journals=_strings(study.journals), unit=UNITS[name],
+                        frame=study.frame(name))  # fmt: skip
 
 
 def write_firing_groups(f: h5py.File, study: FiringStudy) -> None:
@@ -105,18 +109,20 @@ def write_firing_groups(f: h5py.File, study: FiringStudy) -> None:
 
 
 def firing_csv(study: FiringStudy) -> str:
-    """load_case, journal, quantity, rms_y, rms_z, rms_radial, nu0_y, nu0_z (full precision)."""
+    """load_case, journal, quantity, rms_y, rms_z, rms_radial, nu0_y, nu0_z (full
+    precision), the quantity's reference frame and the excitation."""
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(["load_case", "journal", "quantity", "unit", "rms_y", "rms_z", "rms_radial",
-                "zero_crossing_y_Hz", "zero_crossing_z_Hz"])  # fmt: skip
+                "zero_crossing_y_Hz", "zero_crossing_z_Hz", "frame", "excitation"])  # fmt: skip
     from crankfe.studies.response import UNITS
 
     for r in study.responses:
         for qi, q in enumerate(r.quantities):
             for ji, j in enumerate(r.journals):
                 w.writerow([r.load_case, j, q, UNITS[q], *map(repr, r.rms[qi, ji].tolist()),
-                            *map(repr, r.zero_crossing[qi, ji].tolist())])  # fmt: skip
+                            *map(repr, r.zero_crossing[qi, ji].tolist()),
+                            study.frame(q), study.excitation])  # fmt: skip
     return buf.getvalue()
 
 
@@ -127,6 +133,7 @@ def firing_markdown(title: str, study: FiringStudy) -> str:
     q = study.loads.quantity
     table = study.rms_table()
     lines = [f"# {title}: RMS {q} [{UNITS[q]}] at the main journals (radial)", "",
+             f"Excitation: {study.excitation}.  Frame: {study.frame()}.", "",
              "| load case | " + " | ".join(study.journals) + " |",
              "|---|" + "---:|" * len(study.journals)]  # fmt: skip
     for lc, row in zip(study.load_case_names, table):

@@ -73,6 +73,12 @@ Speed = Annotated[
 ]
 
 
+Quantity = Literal[
+    "displacement", "velocity", "acceleration",
+    "relative_displacement", "relative_velocity", "relative_acceleration", "bearing_force",
+]  # fmt: skip
+
+
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
@@ -157,7 +163,7 @@ class LoadCasesSpec(_Strict):
     pin: int = Field(1, ge=1)
     lateral_factor: Ratio = 1.0
     excitation: Annotated[RandomSpec | HarmonicSpec, Field(discriminator="type")] = RandomSpec()
-    quantity: Literal["displacement", "velocity", "acceleration", "bearing_force"] = "acceleration"
+    quantity: Quantity | None = None  # default: relative_acceleration on a block, else acceleration
     compare_at: str = "J2"
     method: Literal["modal", "direct"] = "modal"
     conrod_length: PosLength | None = None
@@ -222,9 +228,12 @@ def _pressure(spec: LoadCasesSpec, exc, src) -> float:  # type: ignore[no-untype
     raise src.error(("load_cases", "gas_pressure"), "missing required key (random excitation)")
 
 
-def load_set_from_spec(spec: LoadCasesSpec | None, src, base: Path, throws) -> ld.LoadSet | None:  # type: ignore[no-untyped-def]
+def load_set_from_spec(  # type: ignore[no-untyped-def]
+    spec: LoadCasesSpec | None, src, base: Path, throws, block: bool = False
+) -> ld.LoadSet | None:
     """Convert the ``load_cases:`` section (None if absent) for a crank with ``throws``
-    (core Throw objects); problems are CaseErrors."""
+    (core Throw objects); ``block``: the bearings sit in an engine block (the default
+    quantity is then the journals' motion relative to it).  Problems are CaseErrors."""
     if spec is None:
         return None
     n_throws, throw_angles = len(throws), tuple(t.angle for t in throws)
@@ -246,7 +255,8 @@ def load_set_from_spec(spec: LoadCasesSpec | None, src, base: Path, throws) -> l
             ("load_cases", "compare_at"),
             f"{spec.compare_at!r} is not a main journal ({journals[0]} … {journals[-1]})",
         )
-    loads = ld.LoadSet(cases, exc, spec.quantity, spec.compare_at, spec.method,
+    quantity = spec.quantity or ("relative_acceleration" if block else "acceleration")
+    loads = ld.LoadSet(cases, exc, quantity, spec.compare_at, spec.method,
                        spec.conrod_length)  # fmt: skip
     if isinstance(exc, ld.HarmonicExcitation):
         try:
@@ -327,7 +337,7 @@ class SweepSpec(_Strict):
     base_case: str
     target: str = "J2"
     load_case: str = "LC3"
-    quantity: Literal["displacement", "velocity", "acceleration", "bearing_force"] | None = None
+    quantity: Quantity | None = None
     component: Literal["y", "z", "radial"] = "radial"
     limits: LimitsSpec = LimitsSpec()
     steps: list[VariantSpec] = Field(default_factory=list)

@@ -87,7 +87,7 @@ def choose_method(requested: str, damping: Damping, mats: SystemMatrices) -> tup
     if dashpots and not has_modal:
         return "direct", "discrete dashpots (non-proportional damping): exact direct solve"
     if dashpots:
-        return "modal", "modal damping ratios given; dashpots as diagonal modal terms (approx.)"
+        return "modal", "modal damping ratios given; dashpots coupled through the reduced ΦᵀCΦ"
     return "modal", "proportional damping: modal superposition with residual flexibility"
 
 

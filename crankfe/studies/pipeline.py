@@ -18,10 +18,24 @@ from crankfe.core.modal import ModalResult, ModalSettings, solve_modes
 from crankfe.core.model import FEModel
 from crankfe.core.progress import stage
 
-from .loads import CrankInfo, ForceSpectrum, LoadSet, RandomSpectrum, force_spectrum
-from .response import QUANTITIES, JournalResponse, journal_response
+from .loads import (
+    CrankInfo,
+    ForceSpectrum,
+    HarmonicExcitation,
+    LoadSet,
+    RandomSpectrum,
+    force_spectrum,
+)
+from .response import FRAMES, QUANTITIES, JournalResponse, journal_response
 
-__all__ = ["FiringStudy", "crank_info", "journal_names", "response_modes", "run_firing"]
+__all__ = [
+    "FiringStudy",
+    "crank_info",
+    "describe_excitation",
+    "journal_names",
+    "response_modes",
+    "run_firing",
+]
 
 
 @dataclass(frozen=True)
@@ -49,11 +63,32 @@ class FiringStudy:
         col = self.journals.index(self.loads.compare_point)
         return self.load_case_names[int(np.argmax(self.rms_table(quantity)[:, col]))]
 
+    @property
+    def excitation(self) -> str:
+        """What the input means, for every table and figure (:func:`describe_excitation`)."""
+        return describe_excitation(self.loads.excitation)
+
+    def frame(self, quantity: str | None = None) -> str:
+        """The reference frame of ``quantity`` (default: the reported one)."""
+        return FRAMES[quantity or self.loads.quantity]
+
     def highest_journal(self, load_case: str | None = None, quantity: str | None = None) -> str:
         """The journal of highest RMS under ``load_case`` (default: the highest one; Fig. 8)."""
         lc = load_case or self.highest_load_case(quantity)
         row = self.rms_table(quantity)[self.load_case_names.index(lc)]
         return self.journals[int(np.argmax(row))]
+
+
+def describe_excitation(exc: RandomSpectrum | HarmonicExcitation) -> str:
+    """'flat random band 1–2000 Hz (comparative)' or 'pressure trace at 3000 rpm, …'."""
+    if isinstance(exc, HarmonicExcitation):
+        return f"pressure trace at {exc.rpm:g} rpm, engine orders 0.5–{exc.max_order:g}"
+    band = f"{exc.f_min:g}–{exc.f_max:g} Hz"
+    if exc.table is not None:
+        unit = "N²/Hz" if exc.table_absolute else "shape scaled to F_g²/2"
+        return f"random PSD table over {band} ({unit})"
+    level = "F_g²/2 spread evenly" if exc.level is None else f"{exc.level:g} N²/Hz"
+    return f"flat random band {band}, {level} (comparative)"
 
 
 def journal_names(model: FEModel) -> tuple[str, ...]:

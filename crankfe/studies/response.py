@@ -5,7 +5,10 @@ inputs to the output channels, the response cross-spectrum is S_x = T S_F Tᴴ (
 Piersol, *Random Data*, 4th ed., §6.1); its diagonal is the auto-PSD of every channel.
 Channels at each main journal Jk, in y and z:
 
-* displacement u (receptance H), velocity iω H, acceleration −ω² H;
+* displacement u (receptance H), velocity iω H, acceleration −ω² H: absolute (inertial);
+* the same relative to the bearing: u_J − (u_b + θ_b × d), the journal minus the point
+  of the rigid block under it (node b, d from b to the journal; the bearing's spring
+  pairing, ``Spring.journal``); to ground the relative motion is the absolute one;
 * bearing force: the sum over the bearing's spring sets of k δ + c δ̇ with δ = g·q
   (spring + dashpot), i.e. Σ_s (k_s + iω c_s) g_sᵀ H.
 
@@ -31,10 +34,14 @@ from crankfe.core.model import FEModel
 from .loads import ForceSpectrum
 
 __all__ = [
+    "FRAMES",
+    "KINEMATIC",
     "QUANTITIES",
+    "RELATIVE",
     "UNITS",
     "JournalResponse",
     "Observation",
+    "block_point",
     "cumulative_rms",
     "journal_observation",
     "journal_response",
@@ -43,8 +50,14 @@ __all__ = [
     "zero_crossing_rate",
 ]
 
-QUANTITIES = ("displacement", "velocity", "acceleration", "bearing_force")
+KINEMATIC = ("displacement", "velocity", "acceleration")
+RELATIVE = tuple(f"relative_{q}" for q in KINEMATIC)
+QUANTITIES = (*KINEMATIC, *RELATIVE, "bearing_force")
 UNITS = {"displacement": "m", "velocity": "m/s", "acceleration": "m/s^2", "bearing_force": "N"}
+UNITS |= {f"relative_{q}": UNITS[q] for q in KINEMATIC}
+FRAMES = {q: "absolute (inertial frame)" for q in KINEMATIC}
+FRAMES |= {q: "relative: journal minus its bearing's point on the block" for q in RELATIVE}
+FRAMES["bearing_force"] = "bearing: spring + dashpot force between journal and block"
 AXES = ("y", "z")
 
 
@@ -90,14 +103,17 @@ class Observation:
         return A @ frf.receptance
 
 
-def _bearing_rows(model: FEModel, journal: int, col: dict[int, int], n: int):
-    """(k-row, c-row) pairs for the y and z force of bearing ``journal`` (1-based)."""
+def _bearing_springs(model: FEModel, journal: str):  # type: ignore[no-untyped-def]
+    """The springs of the main bearing at ``journal`` (typed: Spring.journal)."""
+    return [s for s in model.springs if s.journal == journal]
+
+
+def _bearing_rows(model: FEModel, journal: str, col: dict[int, int], n: int):
+    """(k-row, c-row) pairs for the y and z force of the bearing at ``journal``."""
     rows = np.zeros((2, 2, n))
-    for s in model.springs:
-        if not s.name.startswith(f"J{journal}_set"):
-            continue
-        axis = {"y": 0, "z": 1}.get(s.name.rsplit("_", 1)[-1])
-        if axis is None:
+    for s in _bearing_springs(model, journal):
+        axis = {1: 0, 2: 1}.get(int(np.argmax(np.abs(s.direction))))
+        if axis is None or abs(abs(s.direction[axis + 1]) - 1.0) > 1e-12:
             continue
         g = spring_vector(s.direction, s.offset_a, s.offset_b, s.node_b < 0)
         nodes = [s.node_a] if s.node_b < 0 else [s.node_a, s.node_b]
@@ -105,6 +121,34 @@ def _bearing_rows(model: FEModel, journal: int, col: dict[int, int], n: int):
         for d, gd in zip(dofs, g):
             rows[0, axis, col[d]] += s.k * gd
             rows[1, axis, col[d]] += s.c * gd
+    return rows
+
+
+def block_point(model: FEModel, journal: str) -> tuple[int, np.ndarray] | None:
+    """(block node, d = journal node − block node) of the bearing at ``journal``; None
+    when it goes to ground (or there is no bearing): the relative motion is the absolute."""
+    springs = [s for s in _bearing_springs(model, journal) if s.node_b >= 0]
+    if not springs:
+        return None
+    node = springs[0].node_b
+    return node, model.nodes[model.point(journal).node] - model.nodes[node]
+
+
+def _relative_rows(model: FEModel, journal: str, col: dict[int, int], n: int) -> np.ndarray:
+    """(2, n) rows u_J − (u_b + θ_b × d) in y and z: the journal's motion relative to the
+    block point under it (the block rigid, d from its node to the journal)."""
+    rows = np.zeros((2, n))
+    node = model.point(journal).node
+    rows[0, col[6 * node + 1]] = rows[1, col[6 * node + 2]] = 1.0
+    bp = block_point(model, journal)
+    if bp is None:
+        return rows
+    b, d = bp
+    # (θ × d)_y = θ_z d_x − θ_x d_z,  (θ × d)_z = θ_x d_y − θ_y d_x
+    rotation = (((1, 1.0), (5, d[0]), (3, -d[2])), ((2, 1.0), (3, d[1]), (4, -d[0])))
+    for r, terms in enumerate(rotation):
+        for k, v in terms:
+            rows[r, col[6 * b + k]] -= v
     return rows
 
 
@@ -117,16 +161,21 @@ def journal_observation(model: FEModel, quantity: str, journals: tuple[str, ...]
     if quantity == "bearing_force":
         extra = [6 * nd + k for s in model.springs for nd in (s.node_a, s.node_b) if nd >= 0
                  for k in range(6)]  # fmt: skip
+    elif quantity in RELATIVE:
+        bps = [block_point(model, j) for j in journals]
+        extra = [6 * bp[0] + k for bp in bps if bp is not None for k in range(6)]
     dofs = np.array(sorted(set(direct) | set(extra)))
     col = {int(d): i for i, d in enumerate(dofs)}
     n, nch = dofs.size, 2 * len(journals)
     A = [np.zeros((nch, n)) for _ in range(3)]
     for c, d in enumerate(direct):
+        j = journals[c // 2]
         if quantity == "bearing_force":
-            k = int(journals[c // 2].removeprefix("J"))
-            A[0][c], A[1][c] = _bearing_rows(model, k, col, n)[:, c % 2]
+            A[0][c], A[1][c] = _bearing_rows(model, j, col, n)[:, c % 2]
+        elif quantity in RELATIVE:
+            A[RELATIVE.index(quantity)][c] = _relative_rows(model, j, col, n)[c % 2]
         else:
-            A[QUANTITIES.index(quantity)][c, col[d]] = 1.0
+            A[KINEMATIC.index(quantity)][c, col[d]] = 1.0
     names = tuple(f"{j}:{a}" for j in journals for a in AXES)
     return Observation(dofs, names, *A)
 
