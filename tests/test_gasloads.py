@@ -9,18 +9,15 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from functools import cache
-from pathlib import Path
 
 import numpy as np
 import pytest
+from _coarse_engine import coarse_engine
 
-from crankfe.core.assembly import assemble
 from crankfe.core.frf import Damping, dof_index, frf_direct
 from crankfe.studies import loads as ld
 from crankfe.studies.pipeline import crank_info
 
-ROOT = Path(__file__).resolve().parent.parent
 R, ELL, BORE = 0.043, 0.143, 0.086
 CG = (0.22, 0.12, 0.0)
 
@@ -71,24 +68,6 @@ def test_reaction_torque_is_the_slider_crank_gas_torque() -> None:
         np.testing.assert_allclose(s[("block", d)], -s[("P1", d)], atol=1e-9 * scale)
 
 
-@cache
-def _free_engine():
-    """The bundled installed I4 on zero mounts (a free engine), coarse Guyan webs."""
-    from crankfe.core.build import build_model
-    from crankfe.io.case import load_case
-
-    case = load_case(ROOT / "cases" / "i4_installed.yaml")
-    block = case.supports.block
-    mounts = tuple(dataclasses.replace(m, kx=0.0, ky=0.0, kz=0.0, cx=0.0, cy=0.0, cz=0.0)
-                   for m in block.mounts)  # fmt: skip
-    supports = dataclasses.replace(case.supports, block=dataclasses.replace(block, mounts=mounts))
-    case = dataclasses.replace(case, supports=supports)
-    mesh = dataclasses.replace(case.mesh, web_element_size=0.02, max_element_length=0.03,
-                               web_modes=0)  # fmt: skip
-    model = build_model(case.crankshaft, supports, mesh, case.points)
-    return case, model, assemble(model)
-
-
 def _rigid_vectors(model) -> np.ndarray:  # type: ignore[no-untyped-def]
     """(n_dof, 6): u = t + ω × p, θ = ω at every node (translations, rotations); the
     webs' generalised section-field amplitudes stay zero in a rigid motion."""
@@ -105,11 +84,12 @@ def _rigid_vectors(model) -> np.ndarray:  # type: ignore[no-untyped-def]
 
 @pytest.mark.parametrize("excitation", ["random", "harmonic"])
 def test_free_engine_under_gas_load_has_no_rigid_body_response(excitation: str) -> None:
-    """On zero mounts, shaft + block under the gas load alone (reactions on): the six
-    rigid-body modes of the whole engine take no load, ψᵀ f = 0, so the momentum
-    ψᵀ M x of the response is zero at every line (Newton); without the reactions it is
-    not.  LC3 (vertical + lateral, correlated), at the paper's pin 1."""
-    case, model, mats = _free_engine()
+    """On zero mounts (the bundled installed I4, coarse webs), shaft + block under the
+    gas load alone (reactions on): the six rigid-body modes of the whole engine take no
+    load, ψᵀ f = 0, so the momentum ψᵀ M x of the response is zero at every line
+    (Newton); without the reactions it is not.  LC3 (vertical + lateral, correlated),
+    at the paper's pin 1."""
+    case, model, mats = coarse_engine()
     psi = _rigid_vectors(model)
     assert np.max(np.abs(mats.K @ psi)) < 1e-6 * abs(mats.K).max()  # the engine is free
     th, p = _trace()
