@@ -121,7 +121,7 @@ def test_fast_eigensolver_matches_core_and_firing(plan: sw.SweepPlan) -> None:
     firing = run_firing(case, model)
     base = sw.evaluate(plan, plan.variants[0])
     lc3 = firing.responses[firing.load_case_names.index("LC3")]
-    assert abs(base.rms / lc3.value("acceleration", "J2") - 1) < 1e-3
+    assert abs(base.rms / lc3.value(ctx.quantity, "J2") - 1) < 1e-3
 
 
 def test_two_workers_give_the_same_results(plan: sw.SweepPlan, tmp_path: Path) -> None:
