@@ -317,7 +317,8 @@ def main() -> None:
     app()
 
 
-import crankfe.cli_firing  # noqa: E402,F401
+import crankfe.cli_firing  # noqa: E402
+import crankfe.cli_runup  # noqa: E402,F401
 from crankfe import cli_frf  # noqa: E402,F401
 
 if __name__ == "__main__":

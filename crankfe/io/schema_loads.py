@@ -155,6 +155,29 @@ class LoadCaseSpec(_Strict):
     description: str | None = None
 
 
+class SpeedRangeSpec(_Strict):
+    """Engine speeds from … to by step (each a speed: rpm, '3000 rpm', '50 Hz')."""
+
+    from_: Speed = Field(alias="from")
+    to: Speed
+    step: Speed
+
+    @model_validator(mode="after")
+    def _order(self) -> SpeedRangeSpec:
+        if self.to < self.from_:
+            raise ValueError("'to' must not be below 'from'")
+        if (self.to - self.from_) / self.step > 100_000:
+            raise ValueError("more than 100 000 speeds: use a larger step")
+        return self
+
+
+class RunupSpec(_Strict):
+    """``crankfe runup``: harmonic response at every speed of ``rpm``."""
+
+    rpm: SpeedRangeSpec
+    load_case: str | None = None
+
+
 class LoadCasesSpec(_Strict):
     """Firing load cases (paper §3.2, §5.2; default LC1 vertical, LC2 lateral, LC3 both)."""
 
@@ -167,6 +190,7 @@ class LoadCasesSpec(_Strict):
     compare_at: str = "J2"
     method: Literal["modal", "direct"] = "modal"
     conrod_length: PosLength | None = None
+    runup: RunupSpec | None = None
     cases: dict[str, LoadCaseSpec] | None = None
 
 
@@ -256,14 +280,30 @@ def load_set_from_spec(  # type: ignore[no-untyped-def]
             f"{spec.compare_at!r} is not a main journal ({journals[0]} … {journals[-1]})",
         )
     quantity = spec.quantity or ("relative_acceleration" if block else "acceleration")
+    runup = _runup(spec, cases, exc, src)
     loads = ld.LoadSet(cases, exc, quantity, spec.compare_at, spec.method,
-                       spec.conrod_length)  # fmt: skip
+                       spec.conrod_length, runup)  # fmt: skip
     if isinstance(exc, ld.HarmonicExcitation):
         try:
             ld.firing_phases(exc, throw_angles)
         except ld.LoadError as err:
             raise src.error(("load_cases", "excitation", err.key), err.message) from None
     return loads
+
+
+def _runup(spec: LoadCasesSpec, cases, exc, src) -> ld.Runup | None:  # type: ignore[no-untyped-def]
+    """The run-up speeds, checked: a pressure trace to run up with, a known load case."""
+    r = spec.runup
+    if r is None:
+        return None
+    if not isinstance(exc, ld.HarmonicExcitation):
+        raise src.error(("load_cases", "runup"), "a run-up needs a pressure trace: "
+                        "load_cases.excitation of type harmonic")  # fmt: skip
+    names = [c.name for c in cases]
+    if r.load_case is not None and r.load_case not in names:
+        raise src.error(("load_cases", "runup", "load_case"),
+                        f"no load case {r.load_case!r} (have {', '.join(names)})")  # fmt: skip
+    return ld.Runup(r.rpm.from_, r.rpm.to, r.rpm.step, r.load_case)
 
 
 def _case(name: str, c: LoadCaseSpec, spec: LoadCasesSpec, p: float) -> ld.LoadCase:

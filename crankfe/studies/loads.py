@@ -45,6 +45,7 @@ __all__ = [
     "LoadError",
     "LoadSet",
     "RandomSpectrum",
+    "Runup",
     "default_load_cases",
     "firing_phases",
     "force_spectrum",
@@ -176,6 +177,22 @@ class LoadCase:
 
 
 @dataclass(frozen=True)
+class Runup:
+    """Engine speeds of a run-up [rpm], start … stop by step (inclusive), and the load
+    case it runs (None: LC3 if there is one, else the first)."""
+
+    start: float
+    stop: float
+    step: float
+    load_case: str | None = None
+
+    def speeds(self) -> np.ndarray:
+        """start, start + step, … ≤ stop (stop itself when it falls on the grid)."""
+        n = math.floor((self.stop - self.start) / self.step + 1e-9)
+        return self.start + self.step * np.arange(n + 1)
+
+
+@dataclass(frozen=True)
 class LoadSet:
     """The load cases of a case file, their excitation and what to report.
 
@@ -183,7 +200,7 @@ class LoadSet:
     Fig. 7's load-case spectra are compared (a named point); method: "modal" (modal
     superposition with residual flexibility) or "direct" (exact with dashpots);
     conrod_length: l [m] for the side thrust and the piston-pin height (None: the
-    inertia forces' one, if any).
+    inertia forces' one, if any); runup: the speeds of ``crankfe runup``.
     """
 
     cases: tuple[LoadCase, ...]
@@ -192,6 +209,7 @@ class LoadSet:
     compare_point: str = "J2"
     method: str = "modal"
     conrod_length: float | None = None
+    runup: Runup | None = None
 
     def case(self, name: str) -> LoadCase:
         """The load case called ``name`` (KeyError if absent)."""

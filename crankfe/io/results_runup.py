@@ -1,0 +1,137 @@
+"""Run-up result files (``crankfe runup``).
+
+``<case>_runup.h5``: /model and /modal as in :mod:`.results`, plus (SI, Hz, rpm)::
+
+    /runup             rpm (r,), orders (o,); attrs load_case, excitation, quantity,
+                       journals, peak_journal, peak_rpm, peak_rms
+    /runup/rms/<quantity>        (r, j, 3) RMS in y, z, radial; attrs unit, frame
+    /runup/orders_rms/<quantity> (r, o, j, 3) each order's RMS (order cuts); attrs unit, frame
+    /runup/campbell    natural_frequencies (m,), families (m,); critical speeds as columns
+                       mode, frequency, family, order, rpm
+
+``<case>_runup_rms.csv``: rpm, journal, quantity, unit, rms_y, rms_z, rms_radial, frame;
+``<case>_critical_speeds.csv``: mode, frequency_Hz, family, order, rpm;
+``<case>_runup.md``: the peak of every journal and the critical speeds.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import h5py
+import numpy as np
+
+from .results import _staged, _strings, _write_h5_file
+
+if TYPE_CHECKING:
+    from crankfe.core.modal import ModalResult
+    from crankfe.core.model import FEModel
+    from crankfe.studies.runup import RunupStudy
+
+    from .case import Case
+
+__all__ = ["RunupFiles", "runup_csv", "runup_markdown", "write_runup_outputs"]
+
+
+@dataclass(frozen=True)
+class RunupFiles:
+    """Paths one run-up writes."""
+
+    h5: Path
+    csv: Path
+    critical_csv: Path
+    markdown: Path
+
+
+def _write_runup(f: h5py.File, s: RunupStudy) -> None:
+    from crankfe.studies.response import FRAMES, UNITS
+
+    g = f.create_group("runup")
+    j, rpm, v = s.peak()
+    g.attrs.update(load_case=s.load_case, excitation=s.excitation, quantity=s.quantity,
+                   journals=_strings(s.journals), components=_strings(("y", "z", "radial")),
+                   peak_journal=j, peak_rpm=rpm, peak_rms=v)  # fmt: skip
+    g.create_dataset("rpm", data=s.rpm)
+    g.create_dataset("orders", data=s.orders)
+    for name, data in (("rms", s.rms), ("orders_rms", s.order_rms)):
+        sub = g.create_group(name)
+        for qi, q in enumerate(s.quantities):
+            ds = sub.create_dataset(q, data=data[qi])
+            ds.attrs.update(unit=UNITS[q], frame=FRAMES[q])
+    c = g.create_group("campbell")
+    c.create_dataset("natural_frequencies", data=s.natural_frequencies)
+    c.create_dataset("families", data=_strings(s.families))
+    crit = s.critical
+    c.create_dataset("mode", data=np.array([x.mode for x in crit], dtype=int))
+    c.create_dataset("frequency", data=np.array([x.frequency for x in crit], dtype=float))
+    c.create_dataset("family", data=_strings(x.family for x in crit))
+    c.create_dataset("order", data=np.array([x.order for x in crit], dtype=float))
+    c.create_dataset("rpm", data=np.array([x.rpm for x in crit], dtype=float))
+
+
+def runup_csv(s: RunupStudy) -> str:
+    """rpm, journal, quantity, unit, rms_y, rms_z, rms_radial, frame (full precision)."""
+    from crankfe.studies.response import FRAMES, UNITS
+
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["rpm", "journal", "quantity", "unit", "rms_y", "rms_z", "rms_radial", "frame"])
+    for qi, q in enumerate(s.quantities):
+        for ri, n in enumerate(s.rpm):
+            for ji, j in enumerate(s.journals):
+                w.writerow([repr(float(n)), j, q, UNITS[q], *map(repr, s.rms[qi, ri, ji].tolist()),
+                            FRAMES[q]])  # fmt: skip
+    return buf.getvalue()
+
+
+def critical_csv(s: RunupStudy) -> str:
+    """mode, frequency_Hz, family, order, rpm of every crossing in the speed range."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["mode", "frequency_Hz", "family", "order", "rpm"])
+    for c in s.critical:
+        w.writerow([c.mode, repr(c.frequency), c.family, repr(c.order), repr(c.rpm)])
+    return buf.getvalue()
+
+
+def runup_markdown(title: str, s: RunupStudy) -> str:
+    """Peak RMS per journal (ranking quantity) and the critical speeds."""
+    from crankfe.studies.response import FRAMES, UNITS
+
+    q = s.quantity
+    t = s.table()
+    lines = [f"# {title}: run-up {s.rpm[0]:g}–{s.rpm[-1]:g} rpm, {s.load_case}", "",
+             f"Excitation: {s.excitation}.  Frame: {FRAMES[q]}.", "",
+             f"| journal | peak RMS {q} [{UNITS[q]}] | at rpm |", "|---|---:|---:|"]  # fmt: skip
+    for ji, j in enumerate(s.journals):
+        r = int(np.argmax(t[:, ji]))
+        lines.append(f"| {j} | {t[r, ji]:.4g} | {s.rpm[r]:g} |")
+    lines += ["", "Critical speeds (engine order k meets mode f_n at 60 f_n / k):", "",
+              "| rpm | order | mode | f_n [Hz] | family |",
+              "|---:|---:|---:|---:|---|"]  # fmt: skip
+    lines += [f"| {c.rpm:.0f} | {c.order:g} | {c.mode} | {c.frequency:.1f} | {c.family} |"
+              for c in s.critical]  # fmt: skip
+    return "\n".join(lines) + "\n"
+
+
+def write_runup_outputs(
+    out_dir: str | Path, case: Case, model: FEModel, modal: ModalResult, s: RunupStudy
+) -> RunupFiles:
+    """Write the four files atomically (all or none)."""
+    out = Path(out_dir)
+    stem = f"{case.name}_runup"
+    files = RunupFiles(out / f"{stem}.h5", out / f"{stem}_rms.csv",
+                       out / f"{case.name}_critical_speeds.csv", out / f"{stem}.md")  # fmt: skip
+    with _staged([files.h5, files.csv, files.critical_csv, files.markdown]) as tmp:
+        _write_h5_file(tmp[0], case, model, modal)
+        with h5py.File(tmp[0], "a") as f:
+            f.attrs["analysis"] = "run-up, " + ("free-free" if case.free else "installed")
+            _write_runup(f, s)
+        tmp[1].write_text(runup_csv(s), encoding="utf-8")
+        tmp[2].write_text(critical_csv(s), encoding="utf-8")
+        tmp[3].write_text(runup_markdown(case.title or case.name, s), encoding="utf-8")
+    return files

@@ -1,0 +1,189 @@
+"""Run-up: the harmonic response at every engine speed, order cuts, Campbell diagram.
+
+At speed n [rpm] engine order k excites f = k n / 60 with the pressure trace's line
+F_gas,k (the same trace at every speed, scaled as for ``crankfe firing``) plus the inertia
+forces, whose lines grow as ω² (F_in,k(n) = (n / n₀)² F_in,k(n₀)).  The response of every
+journal channel c to order k is X_ck(n) = T_c(f) · F_k(n) (T from the FRF, as in
+:mod:`.response`), its mean square ½ |X_ck|², and the RMS at speed n is
+ψ(n) = sqrt(Σ_k ½ |X_ck(n)|²) (the lines have distinct frequencies).  An uncorrelated
+LC3 is its vertical and lateral parts, whose mean squares add.  The modes come from the
+installed model once; the FRF is evaluated at all n_speeds × n_orders line frequencies
+in chunks.  Critical speeds: :mod:`crankfe.core.campbell`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from crankfe.core.campbell import CriticalSpeed, critical_speeds
+from crankfe.core.frf import dof_index
+from crankfe.core.modal import ModalResult
+from crankfe.core.model import FEModel
+from crankfe.core.progress import stage
+
+from .loads import HarmonicExcitation, LoadCase, LoadSet, Runup, force_spectrum, pressure_orders
+from .response import QUANTITIES, Observation, journal_observation, receptance
+
+__all__ = ["RunupStudy", "run_runup", "runup_load_case", "runup_modes"]
+
+_REF_RPM = 1000.0
+_CHUNK = 512
+
+
+@dataclass(frozen=True)
+class RunupStudy:
+    """Run-up results.
+
+    rpm (n_r,); orders (n_o,); rms (n_q, n_r, n_j, 3) in y, z, radial; order_rms
+    (n_q, n_r, n_o, n_j, 3) each order's RMS ½|X|² (its "order cut"); natural
+    frequencies [Hz] and families of the installed modes; the critical speeds.
+    """
+
+    load_case: str
+    excitation: str
+    quantity: str
+    rpm: np.ndarray
+    orders: np.ndarray
+    journals: tuple[str, ...]
+    quantities: tuple[str, ...]
+    rms: np.ndarray
+    order_rms: np.ndarray
+    natural_frequencies: np.ndarray
+    families: tuple[str, ...]
+    critical: tuple[CriticalSpeed, ...]
+
+    def table(self, quantity: str | None = None, component: str = "radial") -> np.ndarray:
+        """(n_r, n_j) RMS of ``quantity`` (default: the ranking one) against speed."""
+        q = self.quantities.index(quantity or self.quantity)
+        return self.rms[q, :, :, ("y", "z", "radial").index(component)]
+
+    def peak(self, quantity: str | None = None) -> tuple[str, float, float]:
+        """(journal, rpm, RMS) of the largest radial RMS over the run-up."""
+        t = self.table(quantity)
+        r, j = np.unravel_index(int(np.argmax(t)), t.shape)
+        return self.journals[j], float(self.rpm[r]), float(t[r, j])
+
+    def dominant_crossing(self) -> CriticalSpeed | None:
+        """The critical speed behind the peak: of the order that dominates there, the
+        crossing nearest the peak's speed (None if that order crosses no mode)."""
+        j, rpm, _ = self.peak()
+        q, ji = self.quantities.index(self.quantity), self.journals.index(j)
+        r = int(np.argmin(np.abs(self.rpm - rpm)))
+        order = float(self.orders[int(np.argmax(self.order_rms[q, r, :, ji, 2]))])
+        mine = [c for c in self.critical if c.order == order]
+        return min(mine, key=lambda c: abs(c.rpm - rpm)) if mine else None
+
+
+def runup_load_case(loads: LoadSet) -> LoadCase:
+    """The run-up's load case: ``runup.load_case``, else LC3 if present, else the first."""
+    name = loads.runup.load_case if loads.runup is not None else None
+    if name is None:
+        name = "LC3" if any(c.name == "LC3" for c in loads.cases) else loads.cases[0].name
+    return loads.case(name)
+
+
+def _parts(lc: LoadCase) -> tuple[LoadCase, ...]:
+    """Correlated pieces whose mean squares add: the case, or its two uncorrelated parts."""
+    if lc.correlated or lc.direction != "both":
+        return (lc,)
+    return tuple(replace(lc, direction=d, correlated=True) for d in ("vertical", "lateral"))
+
+
+def _lines(lc: LoadCase, loads: LoadSet, crank) -> tuple[tuple, np.ndarray, np.ndarray]:  # type: ignore[no-untyped-def]
+    """(inputs, gas lines (n_o, n_in), inertia lines at _REF_RPM (n_o, n_in)) of ``lc``."""
+    exc = loads.excitation
+    assert isinstance(exc, HarmonicExcitation)
+    gas = force_spectrum(lc, replace(loads, excitation=replace(exc, inertia=None)), crank)
+    inputs = list(gas.inputs)
+    if exc.inertia is None:
+        return tuple(inputs), gas.amplitudes, np.zeros_like(gas.amplitudes)
+    ref = replace(loads, excitation=replace(exc, rpm=_REF_RPM))
+    iner = force_spectrum(replace(lc, gas_pressure=0.0), ref, crank)
+    inputs += [i for i in iner.inputs if i not in inputs]
+    g = np.zeros((gas.orders.size, len(inputs)), dtype=complex)
+    h = np.zeros_like(g)
+    g[:, [inputs.index(i) for i in gas.inputs]] = gas.amplitudes
+    h[:, [inputs.index(i) for i in iner.inputs]] = iner.amplitudes
+    return tuple(inputs), g, h
+
+
+def _channel_ms(
+    obs: list[Observation], dofs: np.ndarray, x: np.ndarray, w: np.ndarray
+) -> list[np.ndarray]:
+    """½ |A(ω) x|² (n_f, n_ch) per observation, x (n_f, n_dofs) the DOF responses."""
+    pos = {int(d): i for i, d in enumerate(dofs)}
+    out = []
+    for o in obs:
+        xs = x[:, [pos[int(d)] for d in o.dofs]]
+        xc = xs @ o.A0.T + 1j * w[:, None] * (xs @ o.A1.T) - (w**2)[:, None] * (xs @ o.A2.T)
+        out.append(0.5 * np.abs(xc) ** 2)
+    return out
+
+
+def _mean_squares(model, mats, modes, damping, parts, loads, crank, rpm, obs, dofs):  # type: ignore[no-untyped-def]
+    """(n_q, n_r·n_o, n_ch) mean squares of every channel at every line, parts added."""
+    orders = pressure_orders(loads.excitation)[0]
+    f = (orders[None, :] * rpm[:, None] / 60.0).ravel()
+    scale = ((rpm / _REF_RPM) ** 2)[:, None, None]
+    ms = np.zeros((len(obs), f.size, obs[0].A0.shape[0]))
+    with stage("run-up", total=len(parts) * f.size, detail=f"{rpm.size} speeds") as s:
+        for part in parts:
+            inputs, g, h = _lines(part, loads, crank)
+            F = (g[None] + scale * h[None]).reshape(f.size, -1)
+            cols = np.array([dof_index(model, p, d) for p, d in inputs])
+            for k in range(0, f.size, _CHUNK):
+                sl = slice(k, min(k + _CHUNK, f.size))
+                H = receptance(model, mats, modes, f[sl], cols, dofs, damping).receptance
+                x = np.einsum("fdi,fi->fd", H, F[sl])
+                for q, m in enumerate(_channel_ms(obs, dofs, x, 2 * np.pi * f[sl])):
+                    ms[q, sl] += m
+                s.advance(sl.stop - sl.start)
+    return orders, ms
+
+
+def runup_modes(model: FEModel, loads: LoadSet, free: bool) -> ModalResult:
+    """The installed modes up to twice the highest line, k_max · rpm_max / 60."""
+    from crankfe.core.modal import ModalSettings, solve_modes
+
+    exc, runup = loads.excitation, loads.runup
+    assert isinstance(exc, HarmonicExcitation) and runup is not None
+    f_top = exc.max_order * float(runup.speeds()[-1]) / 60.0
+    return solve_modes(model, ModalSettings(n_modes=None, f_max=2.0 * f_top), free)
+
+
+def run_runup(
+    case,  # type: ignore[no-untyped-def]
+    model: FEModel,
+    mats=None,  # type: ignore[no-untyped-def]
+    modes: ModalResult | None = None,
+) -> RunupStudy:
+    """The run-up of ``case.load_cases`` (its ``runup`` speeds) on ``model``: modal FRFs
+    (or direct with ``method: direct``), the modes also giving the Campbell diagram."""
+    from crankfe.core.assembly import assemble
+
+    from .pipeline import crank_info, journal_names
+
+    loads: LoadSet = case.load_cases
+    runup: Runup = loads.runup
+    exc = loads.excitation
+    assert isinstance(exc, HarmonicExcitation)
+    mats = mats if mats is not None else assemble(model)
+    modes = modes if modes is not None else runup_modes(model, loads, case.free)
+    lc = runup_load_case(loads)
+    rpm = runup.speeds()
+    journals = journal_names(model)
+    obs = [journal_observation(model, q, journals) for q in QUANTITIES]
+    dofs = np.array(sorted(set().union(*(set(o.dofs.tolist()) for o in obs))))
+    frf_modes = None if loads.method == "direct" else modes
+    orders, ms = _mean_squares(model, mats, frf_modes, case.damping, _parts(lc), loads,
+                               crank_info(case), rpm, obs, dofs)  # fmt: skip
+    ms = ms.reshape(len(obs), rpm.size, orders.size, len(journals), 2)
+    order_ms = np.concatenate([ms, ms.sum(axis=-1, keepdims=True)], axis=-1)
+    crit = critical_speeds(modes.frequencies, modes.families, orders, (rpm[0], rpm[-1]))
+    label = (f"pressure trace at every speed, engine orders 0.5–{exc.max_order:g}"
+             + (", inertia forces ∝ ω²" if exc.inertia is not None else ""))  # fmt: skip
+    return RunupStudy(lc.name, label, loads.quantity, rpm, orders, journals, QUANTITIES,
+                      np.sqrt(order_ms.sum(axis=2)), np.sqrt(order_ms), modes.frequencies,
+                      tuple(modes.families), crit)  # fmt: skip
