@@ -54,7 +54,7 @@ def plot_comparison(study: FiringStudy, path: Path) -> Path:
         ax.grid(True, which="both", alpha=0.3)
         ax.legend()
     axes[-1, 0].set_xlabel("frequency [Hz]")
-    fig.suptitle(f"Highest load case: {study.highest_load_case()}\n{study.excitation}; "
+    fig.suptitle(f"Highest load case: {study.highest_load_case()}\n{study.excitation}\n"
                  f"{study.frame()}", fontsize=9)  # fmt: skip
     return _save(fig, plt, path)
 
@@ -74,7 +74,7 @@ def plot_journal_rms(study: FiringStudy, path: Path) -> Path:
     q = study.loads.quantity
     ax.set_ylabel(f"RMS {q} [{UNITS[q]}]")
     ax.set_title(f"RMS at the main journals; highest: {study.highest_journal()} "
-                 f"under {study.highest_load_case()}\n{study.excitation}; {study.frame()}",
+                 f"under {study.highest_load_case()}\n{study.excitation}\n{study.frame()}",
                  fontsize=9)  # fmt: skip
     ax.legend()
     ax.grid(True, axis="y", alpha=0.3)

@@ -19,7 +19,7 @@ __all__ = ["plot_campbell", "plot_order_cuts", "plot_runup_rms", "plot_waterfall
 def _subtitle(s: RunupStudy) -> str:
     from crankfe.studies.response import FRAMES
 
-    return f"{s.load_case}; {s.excitation}; {FRAMES[s.quantity]}"
+    return f"{s.load_case}; {s.excitation}\n{FRAMES[s.quantity]}"
 
 
 def plot_runup_rms(s: RunupStudy, path: Path) -> Path:
