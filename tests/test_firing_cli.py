@@ -39,6 +39,10 @@ def test_firing_writes_groups_tables_and_names_the_highest(tmp_path: Path) -> No
         assert rms.shape == (3, 5, 3)
         np.testing.assert_allclose(rms[..., 2] ** 2, rms[..., 0] ** 2 + rms[..., 1] ** 2)
         assert f["rms"].attrs["highest_load_case"] == "LC3"
+        assert f["rms"].attrs["excitation"].startswith("flat random band 1–2000 Hz")
+        assert f["rms"].attrs["quantity"] == "relative_acceleration"  # a block: relative
+        assert f["rms/relative_acceleration"].attrs["frame"].startswith("relative")
+        assert f["rms/acceleration"].attrs["frame"].startswith("absolute")
         psd = f["response/LC3/acceleration/psd"][()]
         freq = f["response/LC3/frequencies"][()]
         cum = f["response/LC3/acceleration/cumulative_rms"][()]
