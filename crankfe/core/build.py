@@ -280,11 +280,25 @@ def _add_masses(b: _Builder) -> None:
         m = b.crank.throws[i].reciprocating_mass
         if m > 0.0:
             node, off = anchor(b, 0.5 * (a + c))
-            b.point_masses.append(
-                PointMass(
-                    f"reciprocating{i + 1}", node, m, np.zeros((3, 3)), off, (1,), "reciprocating"
+            for name, mass, d in _reciprocating_parts(b.crank.bank_angle, m, i):
+                b.point_masses.append(
+                    PointMass(name, node, mass, np.zeros((3, 3)), off, (d,), "reciprocating")
                 )
-            )
+
+
+def _reciprocating_parts(bank: float | None, m: float, i: int) -> list[tuple[str, float, int]]:
+    """(name, mass, global direction) of the reciprocating masses at pin i.
+
+    Inline: m along y.  V: a piston m on each bank axis e_± = (cos α, ±sin α), α = bank/2;
+    its kinetic energy ½ m (e·u̇)² summed over both gives m (e₊e₊ᵀ + e₋e₋ᵀ) =
+    diag(2m cos²α, 2m sin²α) in (y, z): two directional masses.
+    """
+    if bank is None:
+        return [(f"reciprocating{i + 1}", m, 1)]
+    alpha = 0.5 * bank
+    parts = [(f"reciprocating{i + 1}_y", 2 * m * np.cos(alpha) ** 2, 1),
+             (f"reciprocating{i + 1}_z", 2 * m * np.sin(alpha) ** 2, 2)]  # fmt: skip
+    return [p for p in parts if p[1] > 1e-12 * m]
 
 
 def _add_named(b: _Builder, pts: tuple[MeasurementPoint, ...], default: bool) -> None:

@@ -63,12 +63,18 @@ def gas_torque(force: np.ndarray, radius: float, conrod: float, theta: np.ndarra
 
 
 def pin_load(
-    fy: np.ndarray, fz: np.ndarray, pin_yz: tuple[float, float], y_piston: np.ndarray
+    fy: np.ndarray,
+    fz: np.ndarray,
+    pin_yz: tuple[float, float],
+    y_piston: np.ndarray,
+    gamma: float = 0.0,
 ) -> np.ndarray:
     """(…, 3) load (F_y, F_z, M_x) at the pin node (y₀, z₀) whose torque about the crank
-    axis, y₀ F_z − z₀ F_y + M_x, is that of a line of action through (y_p, 0): y_p F_z."""
+    axis, y₀ F_z − z₀ F_y + M_x, is that of a line of action through the piston pin at
+    y_p along the cylinder axis (at γ from +y): y_p F_l, F_l = −F_y sin γ + F_z cos γ."""
     y0, z0 = pin_yz
-    mx = (y_piston - y0) * fz + z0 * fy
+    f_l = -np.asarray(fy) * np.sin(gamma) + np.asarray(fz) * np.cos(gamma)
+    mx = y_piston * f_l - y0 * fz + z0 * fy
     return np.stack(np.broadcast_arrays(fy, fz, mx), axis=-1)
 
 
@@ -78,11 +84,14 @@ def block_reaction(
     x_cyl: float,
     y_piston: np.ndarray,
     cg: np.ndarray,
+    gamma: float = 0.0,
 ) -> np.ndarray:
     """(…, 5) reaction (F_y, F_z, M_x, M_y, M_z) at the block's CG of a pin force
-    (F_y, F_z): −(F_y, F_z) at the piston pin (x_c, y_p, 0), moments d × R about the CG."""
-    dx, dz = x_cyl - cg[0], -cg[2]
-    dy = y_piston - cg[1]
+    (F_y, F_z): −(F_y, F_z) at the piston pin (x_c, y_p cos γ, y_p sin γ), moments d × R
+    about the CG."""
+    dx = x_cyl - cg[0]
+    dy = np.asarray(y_piston) * np.cos(gamma) - cg[1]
+    dz = np.asarray(y_piston) * np.sin(gamma) - cg[2]
     ry, rz = -np.asarray(fy), -np.asarray(fz)
     # d × R with R = (0, R_y, R_z): (d_y R_z − d_z R_y, −d_x R_z, d_x R_y)
     out = (ry, rz, dy * rz - dz * ry, -dx * rz, dx * ry)

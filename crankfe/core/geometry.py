@@ -143,7 +143,12 @@ class LumpedMass:
 
 @dataclass(frozen=True)
 class Crankshaft:
-    """An inline crankshaft with ``len(throws)`` throws and ``len(throws)+1`` mains."""
+    """A crankshaft with ``len(throws)`` throws and ``len(throws)+1`` mains.
+
+    bank_angle: None for an inline engine (one cylinder per throw along +y); for a V
+    engine two cylinders share each pin, their axes at ±bank_angle/2 from +y (odd
+    cylinders at +bank/2, towards +z; ``crankfe.studies.loads``).
+    """
 
     material: Material
     crank_radius: float
@@ -152,6 +157,7 @@ class Crankshaft:
     nose: Cylinder | None = None
     flange: Cylinder | None = None
     lumped_masses: tuple[LumpedMass, ...] = field(default_factory=tuple)
+    bank_angle: float | None = None  # V engine: angle between the banks [rad]; None inline
 
     @property
     def n_throws(self) -> int:

@@ -122,7 +122,12 @@ def load_case(path: str | Path) -> Case:
         damping=damping_from_spec(spec.damping),
         frf=frf_settings_from_spec(spec.frf),
         load_cases=load_set_from_spec(
-            spec.load_cases, src, Path(path).parent, crank.throws, supports.block is not None
+            spec.load_cases,
+            src,
+            Path(path).parent,
+            crank.throws,
+            supports.block is not None,
+            crank.bank_angle,
         ),
     )
     try:
@@ -297,7 +302,7 @@ def _crankshaft(spec: s.CaseSpec, src: Source) -> Crankshaft:
     nose = Cylinder(c.nose.diameter, c.nose.length) if c.nose else None
     flange = Cylinder(c.flange.diameter, c.flange.length) if c.flange else None
     bare = Crankshaft(_material(spec.material), c.crank_radius, tuple(journals), throws,
-                      nose=nose, flange=flange)  # fmt: skip
+                      nose=nose, flange=flange, bank_angle=spec.engine.bank_angle)  # fmt: skip
     lumped = tuple(
         LumpedMass(
             name, _part_start(bare, lm.on, src, name) + lm.x, lm.mass,

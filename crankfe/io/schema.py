@@ -23,7 +23,7 @@ from pydantic import (
 
 from . import units as u
 from .schema_frf import DampingSpec, FrfSpec
-from .schema_loads import LoadCasesSpec
+from .schema_loads import EngineSpec, LoadCasesSpec
 
 __all__ = ["CaseSpec", "json_schema"]
 
@@ -320,6 +320,7 @@ class CaseSpec(_Strict):
     damping: DampingSpec | None = None
     frf: FrfSpec | None = None
     load_cases: LoadCasesSpec | None = None
+    engine: EngineSpec = EngineSpec()
 
 
 def json_schema() -> str:

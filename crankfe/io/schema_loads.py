@@ -17,7 +17,7 @@ from crankfe.studies import loads as ld
 
 from . import units as u
 
-__all__ = ["LoadCasesSpec", "load_set_from_spec", "parse_rpm"]
+__all__ = ["EngineSpec", "LoadCasesSpec", "load_set_from_spec", "parse_rpm"]
 
 PRESSURE = u.Dimension("pressure", (-1, 1, -2, 0), "Pa")
 FORCE_PSD = u.Dimension("force PSD", (2, 2, -3, 0), "N^2/Hz")
@@ -155,6 +155,23 @@ class LoadCaseSpec(_Strict):
     description: str | None = None
 
 
+class EngineSpec(_Strict):
+    """The engine layout: inline (one cylinder per throw) or V (two per pin)."""
+
+    layout: Literal["inline", "V"] = "inline"
+    bank_angle: Angle | None = None
+
+    @model_validator(mode="after")
+    def _bank(self) -> EngineSpec:
+        if self.layout == "inline" and self.bank_angle is not None:
+            raise ValueError("bank_angle is for layout: V")
+        if self.layout == "V" and self.bank_angle is None:
+            raise ValueError("layout V needs bank_angle (e.g. 90 deg)")
+        if self.bank_angle is not None and not 0.0 <= self.bank_angle < math.pi:
+            raise ValueError("bank_angle must be in [0, 180) degrees")
+        return self
+
+
 class SpeedRangeSpec(_Strict):
     """Engine speeds from … to by step (each a speed: rpm, '3000 rpm', '50 Hz')."""
 
@@ -253,11 +270,17 @@ def _pressure(spec: LoadCasesSpec, exc, src) -> float:  # type: ignore[no-untype
 
 
 def load_set_from_spec(  # type: ignore[no-untyped-def]
-    spec: LoadCasesSpec | None, src, base: Path, throws, block: bool = False
+    spec: LoadCasesSpec | None,
+    src,
+    base: Path,
+    throws,
+    block: bool = False,
+    bank_angle: float | None = None,
 ) -> ld.LoadSet | None:
     """Convert the ``load_cases:`` section (None if absent) for a crank with ``throws``
     (core Throw objects); ``block``: the bearings sit in an engine block (the default
-    quantity is then the journals' motion relative to it).  Problems are CaseErrors."""
+    quantity is then the journals' motion relative to it); ``bank_angle``: a V engine's
+    (None: inline).  Problems are CaseErrors."""
     if spec is None:
         return None
     n_throws, throw_angles = len(throws), tuple(t.angle for t in throws)
@@ -285,7 +308,7 @@ def load_set_from_spec(  # type: ignore[no-untyped-def]
                        spec.conrod_length, runup)  # fmt: skip
     if isinstance(exc, ld.HarmonicExcitation):
         try:
-            ld.firing_phases(exc, throw_angles)
+            ld.firing_phases(exc, throw_angles, bank_angle)
         except ld.LoadError as err:
             raise src.error(("load_cases", "excitation", err.key), err.message) from None
     return loads

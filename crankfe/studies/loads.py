@@ -46,6 +46,7 @@ __all__ = [
     "LoadSet",
     "RandomSpectrum",
     "Runup",
+    "cylinder_layout",
     "default_load_cases",
     "firing_phases",
     "force_spectrum",
@@ -255,9 +256,10 @@ def _random_spectrum(lc: LoadCase, loads: LoadSet, crank: CrankInfo) -> ForceSpe
     sg = spec.psd(lc.gas_force)
     a = lc.components()
     c = lc.pin
-    y_p = _piston_height(loads, crank, c, crank.throw_angles[c - 1])
-    inputs, vert = _internal_columns(crank, c, -a[0], 0.0, y_p, loads)
-    lat = _internal_columns(crank, c, 0.0, -a[1], y_p, loads)[1]
+    gamma = 0.0 if crank.bank_angle is None else 0.5 * crank.bank_angle  # V: its odd cylinder
+    y_p = _piston_height(loads, crank, c, crank.throw_angles[c - 1] - gamma)
+    inputs, vert = _internal_columns(crank, c, *_to_global(-a[0], 0.0, gamma), y_p, loads, gamma)
+    lat = _internal_columns(crank, c, *_to_global(0.0, -a[1], gamma), y_p, loads, gamma)[1]
     v, w = vert.reshape(1, -1), lat.reshape(1, -1)
     mix = (v + w).T @ (v + w) if lc.correlated else v.T @ v + w.T @ w
     return ForceSpectrum(lc.name, "psd", f, inputs, sg[:, None, None] * mix[None])
@@ -283,13 +285,21 @@ def _piston_height(loads: LoadSet, crank: CrankInfo, pin: int, theta):  # type: 
     return gl.piston_height(crank.radius, ell, np.asarray(theta, dtype=float))
 
 
-def _internal_columns(crank: CrankInfo, pin: int, fy, fz, y_p, loads: LoadSet):  # type: ignore[no-untyped-def]
-    """(inputs, (…, n_in) loads) of a pin force (F_y, F_z) of cylinder ``pin``: the pin
-    force (with its line of action through the piston pin when y_p is known) and, with
-    an engine block, its reaction on the block (crankfe.core.gasloads)."""
+def _to_global(fa, fl, gamma: float):  # type: ignore[no-untyped-def]
+    """(F_y, F_z) of a force along a cylinder axis at γ (fa) and across it (fl)."""
+    c, s = math.cos(gamma), math.sin(gamma)
+    return fa * c - fl * s, fa * s + fl * c
+
+
+def _internal_columns(crank: CrankInfo, pin: int, fy, fz, y_p, loads: LoadSet, gamma=0.0):  # type: ignore[no-untyped-def]
+    """(inputs, (…, n_in) loads) of a pin force (F_y, F_z) of the cylinder at ``pin``
+    with its axis at γ: the pin force (with its line of action through the piston pin
+    when y_p is known) and, with an engine block, its reaction on the block
+    (crankfe.core.gasloads)."""
     p = f"P{pin}"
     if y_p is None:
-        if crank.block_cg is not None and np.any(np.asarray(fz) != 0):
+        f_l = -np.asarray(fy) * math.sin(gamma) + np.asarray(fz) * math.cos(gamma)
+        if crank.block_cg is not None and np.any(f_l != 0):
             raise LoadError(
                 "conrod_length",
                 "needed for the side thrust's reaction on the engine block (piston-pin "
@@ -301,12 +311,12 @@ def _internal_columns(crank: CrankInfo, pin: int, fy, fz, y_p, loads: LoadSet): 
     else:
         a = crank.throw_angles[pin - 1]
         y0, z0 = crank.radius * math.cos(a), crank.radius * math.sin(a)
-        cols = gl.pin_load(np.asarray(fy), np.asarray(fz), (y0, z0), y_p)
+        cols = gl.pin_load(np.asarray(fy), np.asarray(fz), (y0, z0), y_p, gamma)
         inputs = [(p, d) for d in gl.PIN_DIRECTIONS]
     if crank.block_cg is not None:
         x_c = crank.pin_x[pin - 1]
         reaction = gl.block_reaction(np.asarray(fy), np.asarray(fz), x_c, np.asarray(y_p),
-                                     np.asarray(crank.block_cg))  # fmt: skip
+                                     np.asarray(crank.block_cg), gamma)  # fmt: skip
         lead = np.broadcast_shapes(cols.shape[:-1], reaction.shape[:-1])
         cols = np.concatenate([np.broadcast_to(cols, lead + cols.shape[-1:]),
                                np.broadcast_to(reaction, (*lead, 5))], axis=-1)  # fmt: skip
@@ -328,25 +338,46 @@ def pressure_orders(exc: HarmonicExcitation) -> tuple[np.ndarray, np.ndarray]:
     return k / 2.0, 2.0 * c[k]
 
 
-def firing_phases(exc: HarmonicExcitation, throw_angles: tuple[float, ...]) -> np.ndarray:
-    """Firing phase φ_c [deg] of every cylinder, checked against the throw angles.
+def cylinder_layout(
+    throw_angles: tuple[float, ...], bank_angle: float | None = None
+) -> tuple[tuple[int, float], ...]:
+    """(pin, bank axis angle γ [rad] from +y towards +z) of every cylinder, 1-based pins.
 
-    With the crank turning from +y towards +z, pin c (throw angle a_c) reaches top dead
-    centre at θ ≡ −a_c (mod 360°), so a firing order is consistent when φ_c ≡ −a_c.
+    Inline: cylinder c on pin c, γ = 0.  V: cylinders 2t − 1 and 2t on pin t, at
+    γ = +bank/2 (odd) and −bank/2 (even).
     """
-    n = len(throw_angles)
+    if bank_angle is None:
+        return tuple((t + 1, 0.0) for t in range(len(throw_angles)))
+    h = 0.5 * bank_angle
+    return tuple((t + 1, g) for t in range(len(throw_angles)) for g in (h, -h))
+
+
+def firing_phases(
+    exc: HarmonicExcitation, throw_angles: tuple[float, ...], bank_angle: float | None = None
+) -> np.ndarray:
+    """Firing phase φ_c [deg] of every cylinder, checked against the throws and banks.
+
+    With the crank turning from +y towards +z, cylinder c (pin at throw angle a, bank
+    axis at γ) is at top dead centre at θ ≡ γ − a (mod 360°), so a firing order is
+    consistent when φ_c ≡ γ_c − a_c.  Inline (γ = 0) the first cylinder of the order
+    fires at θ = 0; a V's at its own top dead centre.
+    """
+    layout = cylinder_layout(throw_angles, bank_angle)
+    n = len(layout)
     if exc.phases is not None:
         if len(exc.phases) != n:
             raise LoadError("phases", f"give one phase per cylinder ({n}), got {len(exc.phases)}")
         return np.asarray(exc.phases, dtype=float)
-    order = exc.firing_order or DEFAULT_FIRING_ORDERS.get(n)
+    default = DEFAULT_FIRING_ORDERS.get(n) if bank_angle is None else None
+    order = exc.firing_order or default
     if order is None or sorted(order) != list(range(1, n + 1)):
         raise LoadError("firing_order", f"give the firing order of all {n} cylinders")
+    tdc = np.array([math.degrees(g - throw_angles[pin - 1]) for pin, g in layout]) % 360.0
+    first = 0.0 if bank_angle is None else float(tdc[order[0] - 1])
     phases = np.zeros(n)
     for place, cyl in enumerate(order):
-        phases[cyl - 1] = 720.0 * place / n
-    a = np.degrees(np.asarray(throw_angles, dtype=float))
-    miss = (phases + a) % 360.0
+        phases[cyl - 1] = first + 720.0 * place / n
+    miss = (phases - tdc) % 360.0
     bad = np.flatnonzero(np.minimum(miss, 360.0 - miss) > 1e-6)
     if bad.size:
         raise LoadError(
@@ -360,7 +391,8 @@ def firing_phases(exc: HarmonicExcitation, throw_angles: tuple[float, ...]) -> n
 def _inertia_lines(
     inertia: InertiaForces, rpm: float, radius: float, recip: float, phase: float, orders
 ) -> np.ndarray:
-    """(n_orders, 2) complex y, z amplitudes [N] of one cylinder's inertia forces."""
+    """(n_orders, 2) complex amplitudes [N] of one cylinder's inertia forces along its
+    cylinder axis and across it (inline: y, z)."""
     w2 = (2.0 * math.pi * rpm_to_hz(rpm)) ** 2
     m_r = inertia.reciprocating_mass if inertia.reciprocating_mass is not None else recip
     lam = radius / inertia.conrod_length
@@ -399,26 +431,32 @@ def _harmonic_spectrum(lc: LoadCase, loads: LoadSet, crank: CrankInfo) -> ForceS
     exc = loads.excitation
     assert isinstance(exc, HarmonicExcitation)
     orders, _ = pressure_orders(exc)
-    phases = firing_phases(exc, crank.throw_angles)
+    phases = firing_phases(exc, crank.throw_angles, crank.bank_angle)
     theta, p = _uniform_trace(exc)
     th = np.radians(theta)
     fg = gas_force(lc.bore, 1.0) * lc.gas_pressure / max(float(np.max(exc.pressure)), 1e-300) * p
     a = lc.components()
     parts: tuple[dict, dict] = ({}, {})  # vertical, lateral: input -> lines
-    for c in exc.cylinders or tuple(range(1, len(crank.throw_angles) + 1)):
-        y_p = _piston_height(loads, crank, c, th)
+    layout = cylinder_layout(crank.throw_angles, crank.bank_angle)
+    for c in exc.cylinders or tuple(range(1, len(layout) + 1)):
+        if c > len(layout):
+            raise LoadError("cylinders", f"there is no cylinder {c}: the engine has {len(layout)}")
+        pin, gamma = layout[c - 1]
+        y_p = _piston_height(loads, crank, pin, th)
         side = -a[1] * fg if y_p is None else a[1] * fg * gl.conrod_tan(
             crank.radius, conrod_length(loads) or 0.0, th)  # fmt: skip
         shift = np.exp(-1j * orders * math.radians(phases[c - 1]))[:, None]
-        for part, fy, fz in zip(parts, (-a[0] * fg, 0.0 * fg), (0.0 * fg, side)):
-            inputs, cols = _internal_columns(crank, c, fy, fz, y_p, loads)
+        for part, fa, fl in zip(parts, (-a[0] * fg, 0.0 * fg), (0.0 * fg, side)):
+            fy, fz = _to_global(fa, fl, gamma)
+            inputs, cols = _internal_columns(crank, pin, fy, fz, y_p, loads, gamma)
             for inp, line in zip(inputs, (_order_lines(cols, orders) * shift).T):
                 part[inp] = part.get(inp, 0.0) + line
         if exc.inertia is not None:
-            yz = _inertia_lines(exc.inertia, exc.rpm, crank.radius, crank.recip[c - 1],
+            al = _inertia_lines(exc.inertia, exc.rpm, crank.radius, crank.recip[pin - 1],
                                 phases[c - 1], orders) * (a != 0)  # fmt: skip
-            for part, d, col in zip(parts, ("uy", "uz"), yz.T):
-                part[(f"P{c}", d)] = part.get((f"P{c}", d), 0.0) + col
+            for part, fa, fl in ((parts[0], al[:, 0], 0.0), (parts[1], 0.0, al[:, 1])):
+                for d, v in zip(("uy", "uz"), _to_global(fa, fl, gamma)):
+                    part[(f"P{pin}", d)] = part.get((f"P{pin}", d), 0.0) + v
     inputs = tuple(dict.fromkeys([*parts[0], *parts[1]]))
     zero = np.zeros(orders.size, dtype=complex)
     Fv, Fl = (np.stack([pt.get(i, zero) for i in inputs], axis=1) for pt in parts)
@@ -435,14 +473,16 @@ def _harmonic_spectrum(lc: LoadCase, loads: LoadSet, crank: CrankInfo) -> ForceS
 @dataclass(frozen=True)
 class CrankInfo:
     """What the load cases need from the crankshaft: crank radius [m], throw angles
-    [rad], reciprocating mass per throw [kg]; the pins' axial stations [m] and the engine
-    block's CG [m] (None: bearings to ground, which take the gas load)."""
+    [rad], reciprocating mass per cylinder [kg]; the pins' axial stations [m], the engine
+    block's CG [m] (None: bearings to ground, which take the gas load), the V's bank
+    angle [rad] (None: inline)."""
 
     radius: float
     throw_angles: tuple[float, ...]
     recip: tuple[float, ...]
     pin_x: tuple[float, ...] = ()
     block_cg: tuple[float, float, float] | None = None
+    bank_angle: float | None = None
 
 
 def force_spectrum(lc: LoadCase, loads: LoadSet, crank: CrankInfo) -> ForceSpectrum:

@@ -105,7 +105,8 @@ def crank_info(case) -> CrankInfo:  # type: ignore[no-untyped-def]
     cg = None if block is None else tuple(float(v) for v in block.cg)
     pin_x = tuple(0.5 * (a + b) for a, b in pin_spans(case.crankshaft))
     return CrankInfo(case.crankshaft.crank_radius, tuple(x.angle for x in t),
-                     tuple(x.reciprocating_mass for x in t), pin_x, cg)  # fmt: skip
+                     tuple(x.reciprocating_mass for x in t), pin_x, cg,
+                     case.crankshaft.bank_angle)  # fmt: skip
 
 
 def band_limit(loads: LoadSet) -> float:
