@@ -82,7 +82,8 @@ class FiringStudy:
 def describe_excitation(exc: RandomSpectrum | HarmonicExcitation) -> str:
     """'flat random band 1–2000 Hz (comparative)' or 'pressure trace at 3000 rpm, …'."""
     if isinstance(exc, HarmonicExcitation):
-        return f"pressure trace at {exc.rpm:g} rpm, engine orders 0.5–{exc.max_order:g}"
+        extra = ", inertia forces" if exc.inertia is not None else ""
+        return f"pressure trace at {exc.rpm:g} rpm, engine orders 0.5–{exc.max_order:g}{extra}"
     band = f"{exc.f_min:g}–{exc.f_max:g} Hz"
     if exc.table is not None:
         unit = "N²/Hz" if exc.table_absolute else "shape scaled to F_g²/2"
