@@ -203,6 +203,7 @@ def _report_sweep(result, out: Path, stem: str, plots: bool) -> None:  # type: i
     con = _console()
     con.print(table)
     best = result.best
+    con.print(f"excitation: {result.excitation}; frame: {result.frame}", soft_wrap=True)
     con.print(f"best variant: {best.name} ({best.rms:.5g} {result.unit})" if best
               else "no acceptable variant")  # fmt: skip
     md = out / f"{stem}_ranking.md"

@@ -92,7 +92,8 @@ def plot_sweep(result: SweepResult, path: Path) -> Path:
     ax.bar(range(len(rows)), [r.rms for r in rows], color=colors)
     ax.set_xticks(range(len(rows)), [r.name for r in rows], rotation=45, ha="right")
     ax.set_ylabel(f"RMS {result.quantity} at {result.target} [{result.unit}]")
-    ax.set_title(f"{result.load_case}: best variant {best.name if best else '(none)'}")
+    ax.set_title(f"{result.load_case}: best variant {best.name if best else '(none)'}\n"
+                 f"{result.excitation}\n{result.frame}", fontsize=9)  # fmt: skip
     ax.grid(True, axis="y", alpha=0.3)
     return _save(fig, plt, path)
 

@@ -243,6 +243,7 @@ def sweep_markdown(result) -> str:  # type: ignore[no-untyped-def]
     base = next((r.rms for r in result.rows if r.name == "original" and r.ok), None)
     lines = [f"# {result.plan_name}: RMS {result.quantity} at {result.target}, "
              f"{result.load_case} [{result.unit}]", "",
+             f"Excitation: {result.excitation}.  Frame: {result.frame}.", "",
              "| rank | variant | RMS | vs original % | U static [kg m] | U couple [kg m²] "
              "| status |",
              "|---:|---|---:|---:|---:|---:|---|"]  # fmt: skip

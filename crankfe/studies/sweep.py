@@ -272,6 +272,14 @@ class SweepResult:
     quantity: str
     unit: str
     rows: tuple[VariantResult, ...]
+    excitation: str = ""  # what the input means (describe_excitation)
+
+    @property
+    def frame(self) -> str:
+        """The quantity's reference frame (absolute, relative to the block, bearing)."""
+        from .response import FRAMES
+
+        return FRAMES[self.quantity]
 
     @property
     def ranked(self) -> tuple[VariantResult, ...]:
@@ -360,8 +368,12 @@ def evaluate(plan: SweepPlan, variant: Variant) -> VariantResult:
 
 
 def result_of(plan: SweepPlan, rows: tuple[VariantResult, ...]) -> SweepResult:
-    q = context(plan).quantity
-    return SweepResult(plan.name, plan.target, plan.load_case, q, UNITS[q], rows)
+    from .pipeline import describe_excitation
+
+    ctx = context(plan)
+    q = ctx.quantity
+    exc = describe_excitation(ctx.case.load_cases.excitation)  # type: ignore[attr-defined]
+    return SweepResult(plan.name, plan.target, plan.load_case, q, UNITS[q], rows, exc)
 
 
 def _local(plan: SweepPlan, todo: list[Variant], workers: int) -> Iterator[VariantResult]:
