@@ -1,11 +1,16 @@
 """Command ``crankfe runup`` (issue 10): harmonic response over a range of engine speeds.
 
-Registered on :data:`crankfe.cli.app`; heavy modules are imported inside the command.
+Registered on :data:`crankfe.cli.app`; heavy modules are imported inside the command, and
+so is ``crankfe.cli_firing`` (``python -m crankfe.cli`` imports both while ``crankfe.cli``
+is still initialising).
 """
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Annotated
+
+import typer
 
 from crankfe.cli import (
     EXIT_ANALYSIS,
@@ -18,7 +23,8 @@ from crankfe.cli import (
     _load,
     app,
 )
-from crankfe.cli_firing import PlotOpt, _have_matplotlib, _single_thread_blas
+
+PlotOpt = Annotated[bool, typer.Option("--plots/--no-plots", help="Write PNG figures.")]
 
 
 def _runup_study(case_file: Path):  # type: ignore[no-untyped-def]
@@ -73,6 +79,8 @@ def _print_runup(title: str, s) -> None:  # type: ignore[no-untyped-def]
 
 
 def _runup_plots(s, out: Path, stem: str) -> list[Path]:  # type: ignore[no-untyped-def]
+    from crankfe.cli_firing import _have_matplotlib
+
     if not _have_matplotlib():
         return []
     from crankfe.core.progress import stage
@@ -97,6 +105,8 @@ def runup(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = Tr
     Files: OUT/<case>_runup.h5 (/runup), _runup_rms.csv, _critical_speeds.csv, _runup.md,
     PNG figures.
     """
+    from crankfe.cli_firing import _single_thread_blas
+
     _single_thread_blas()
     from crankfe.io.results_runup import write_runup_outputs
 
