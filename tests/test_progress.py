@@ -231,7 +231,8 @@ def test_sweep_counts_variants_done_of_all_in_the_parent(
     plan = sw.SweepPlan("p", Path("p.yaml"), Path("b.yaml"), "J2", "LC3", None, "radial",
                         None, None, tuple(sw.Variant(n) for n in "abcd"))  # fmt: skip
 
-    monkeypatch.setattr(sw, "context", lambda plan: SimpleNamespace(quantity="acceleration"))
+    fake = SimpleNamespace(quantity="acceleration", excitation="flat random band (test)")
+    monkeypatch.setattr(sw, "context", lambda plan: fake)
     monkeypatch.setattr(sw, "evaluate", _evaluate)
     store = _Store({"a": _evaluate(plan, plan.variants[0])})
     rec = Recorder()

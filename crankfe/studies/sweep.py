@@ -36,7 +36,7 @@ from crankfe.core.modal import ModalResult
 from crankfe.core.progress import stage
 
 from .loads import ForceSpectrum, force_spectrum
-from .pipeline import band_limit, crank_info
+from .pipeline import band_limit, crank_info, describe_excitation
 from .response import UNITS, journal_response
 
 __all__ = [
@@ -323,6 +323,7 @@ class _Context:
     force: ForceSpectrum
     quantity: str
     plan: SweepPlan
+    excitation: str = ""
 
 
 @cache
@@ -335,7 +336,8 @@ def context(plan: SweepPlan) -> _Context:
         raise ValueError(f"{plan.base_case}: the base case has no load_cases section")
     lc = case.load_cases.case(plan.load_case)
     force = force_spectrum(lc, case.load_cases, crank_info(case))
-    return _Context(case, force, plan.quantity or case.load_cases.quantity, plan)
+    return _Context(case, force, plan.quantity or case.load_cases.quantity, plan,
+                    describe_excitation(case.load_cases.excitation))  # fmt: skip
 
 
 def evaluate(plan: SweepPlan, variant: Variant) -> VariantResult:
@@ -368,12 +370,9 @@ def evaluate(plan: SweepPlan, variant: Variant) -> VariantResult:
 
 
 def result_of(plan: SweepPlan, rows: tuple[VariantResult, ...]) -> SweepResult:
-    from .pipeline import describe_excitation
-
     ctx = context(plan)
     q = ctx.quantity
-    exc = describe_excitation(ctx.case.load_cases.excitation)  # type: ignore[attr-defined]
-    return SweepResult(plan.name, plan.target, plan.load_case, q, UNITS[q], rows, exc)
+    return SweepResult(plan.name, plan.target, plan.load_case, q, UNITS[q], rows, ctx.excitation)
 
 
 def _local(plan: SweepPlan, todo: list[Variant], workers: int) -> Iterator[VariantResult]:
