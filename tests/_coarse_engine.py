@@ -26,7 +26,7 @@ def coarse_engine(block: bool = True):  # type: ignore[no-untyped-def]
     blk = dataclasses.replace(blk, mounts=tuple(dataclasses.replace(m, **zero) for m in blk.mounts))
     supports = dataclasses.replace(case.supports, bearings=brg, block=blk if block else None)
     case = dataclasses.replace(case, supports=supports)
-    mesh = dataclasses.replace(case.mesh, web_element_size=0.02, max_element_length=0.03,
+    mesh = dataclasses.replace(case.mesh, web_element_size=0.03, max_element_length=0.03,
                                web_modes=0)  # fmt: skip
     model = build_model(case.crankshaft, supports, mesh, case.points)
     return case, model, assemble(model)

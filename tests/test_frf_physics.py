@@ -280,7 +280,7 @@ def test_coupled_modal_against_direct_at_resonances_with_dashpots(installed, ins
         err = float((np.abs(m - d).max(axis=1) / scale).max())
         print(f"coupled={coupled}: max error at the resonances {err:.2%}")
         assert lo < err < hi
-    loads = replace(case.load_cases, excitation=ld.RandomSpectrum(1.0, 2000.0, 4.0))
+    loads = replace(case.load_cases, excitation=ld.RandomSpectrum(1.0, 2000.0, 8.0))
     force = ld.force_spectrum(loads.case("LC3"), loads, crank_info(case))
     journals = ("J1", "J2", "J3", "J4", "J5")
     rd = journal_response(model, mats, None, force, case.damping, journals, ("acceleration",))
