@@ -37,6 +37,7 @@ __all__ = [
     "block_reaction",
     "conrod_tan",
     "gas_torque",
+    "internal_load",
     "pin_load",
     "piston_height",
 ]
@@ -96,3 +97,32 @@ def block_reaction(
     # d × R with R = (0, R_y, R_z): (d_y R_z − d_z R_y, −d_x R_z, d_x R_y)
     out = (ry, rz, dy * rz - dz * ry, -dx * rz, dx * ry)
     return np.stack(np.broadcast_arrays(*out), axis=-1)
+
+
+def internal_load(
+    fy: np.ndarray,
+    fz: np.ndarray,
+    pin_yz: tuple[float, float],
+    y_piston: np.ndarray | None,
+    x_cyl: float,
+    cg: tuple[float, float, float] | None,
+    gamma: float = 0.0,
+) -> tuple[list[tuple[str, str]], np.ndarray]:
+    """(("pin" | "block", direction) …, (…, n) loads) of a pin force (F_y, F_z): at the pin
+    (uy, uz; with rx when the piston-pin height is known, :func:`pin_load`) and, with a
+    block (CG ``cg``), its reaction there (:func:`block_reaction`)."""
+    fy, fz = np.asarray(fy), np.asarray(fz)
+    if y_piston is None:
+        cols = np.stack(np.broadcast_arrays(fy, fz), axis=-1)
+        dirs = [("pin", "uy"), ("pin", "uz")]
+        y_piston = np.zeros(())
+    else:
+        cols = pin_load(fy, fz, pin_yz, y_piston, gamma)
+        dirs = [("pin", d) for d in PIN_DIRECTIONS]
+    if cg is not None:
+        reaction = block_reaction(fy, fz, x_cyl, np.asarray(y_piston), np.asarray(cg), gamma)
+        lead = np.broadcast_shapes(cols.shape[:-1], reaction.shape[:-1])
+        cols = np.concatenate([np.broadcast_to(cols, (*lead, cols.shape[-1])),
+                               np.broadcast_to(reaction, (*lead, 5))], axis=-1)  # fmt: skip
+        dirs += [("block", d) for d in BLOCK_DIRECTIONS]
+    return dirs, cols

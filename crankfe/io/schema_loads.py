@@ -306,12 +306,17 @@ def load_set_from_spec(  # type: ignore[no-untyped-def]
     runup = _runup(spec, cases, exc, src)
     loads = ld.LoadSet(cases, exc, quantity, spec.compare_at, spec.method,
                        spec.conrod_length, runup)  # fmt: skip
+    _check_firing(exc, throw_angles, bank_angle, src)
+    return loads
+
+
+def _check_firing(exc, throw_angles, bank_angle: float | None, src) -> None:  # type: ignore[no-untyped-def]
+    """A harmonic excitation's firing order against the throws (and banks)."""
     if isinstance(exc, ld.HarmonicExcitation):
         try:
             ld.firing_phases(exc, throw_angles, bank_angle)
         except ld.LoadError as err:
             raise src.error(("load_cases", "excitation", err.key), err.message) from None
-    return loads
 
 
 def _runup(spec: LoadCasesSpec, cases, exc, src) -> ld.Runup | None:  # type: ignore[no-untyped-def]

@@ -296,7 +296,6 @@ def _internal_columns(crank: CrankInfo, pin: int, fy, fz, y_p, loads: LoadSet, g
     with its axis at γ: the pin force (with its line of action through the piston pin
     when y_p is known) and, with an engine block, its reaction on the block
     (crankfe.core.gasloads)."""
-    p = f"P{pin}"
     if y_p is None:
         f_l = -np.asarray(fy) * math.sin(gamma) + np.asarray(fz) * math.cos(gamma)
         if crank.block_cg is not None and np.any(f_l != 0):
@@ -305,23 +304,11 @@ def _internal_columns(crank: CrankInfo, pin: int, fy, fz, y_p, loads: LoadSet, g
                 "needed for the side thrust's reaction on the engine block (piston-pin "
                 "height): give load_cases.conrod_length",
             )
-        y_p = 0.0
-        cols = np.stack(np.broadcast_arrays(fy, fz), axis=-1)
-        inputs = [(p, "uy"), (p, "uz")]
-    else:
-        a = crank.throw_angles[pin - 1]
-        y0, z0 = crank.radius * math.cos(a), crank.radius * math.sin(a)
-        cols = gl.pin_load(np.asarray(fy), np.asarray(fz), (y0, z0), y_p, gamma)
-        inputs = [(p, d) for d in gl.PIN_DIRECTIONS]
-    if crank.block_cg is not None:
-        x_c = crank.pin_x[pin - 1]
-        reaction = gl.block_reaction(np.asarray(fy), np.asarray(fz), x_c, np.asarray(y_p),
-                                     np.asarray(crank.block_cg), gamma)  # fmt: skip
-        lead = np.broadcast_shapes(cols.shape[:-1], reaction.shape[:-1])
-        cols = np.concatenate([np.broadcast_to(cols, lead + cols.shape[-1:]),
-                               np.broadcast_to(reaction, (*lead, 5))], axis=-1)  # fmt: skip
-        inputs += [("block", d) for d in gl.BLOCK_DIRECTIONS]
-    return tuple(inputs), cols
+    a = crank.throw_angles[pin - 1]
+    pin_yz = (crank.radius * math.cos(a), crank.radius * math.sin(a))
+    x_c = crank.pin_x[pin - 1] if crank.block_cg is not None else 0.0
+    dirs, cols = gl.internal_load(fy, fz, pin_yz, y_p, x_c, crank.block_cg, gamma)
+    return tuple((f"P{pin}" if part == "pin" else "block", d) for part, d in dirs), cols
 
 
 def pressure_orders(exc: HarmonicExcitation) -> tuple[np.ndarray, np.ndarray]:
@@ -457,6 +444,12 @@ def _harmonic_spectrum(lc: LoadCase, loads: LoadSet, crank: CrankInfo) -> ForceS
             for part, fa, fl in ((parts[0], al[:, 0], 0.0), (parts[1], 0.0, al[:, 1])):
                 for d, v in zip(("uy", "uz"), _to_global(fa, fl, gamma)):
                     part[(f"P{pin}", d)] = part.get((f"P{pin}", d), 0.0) + v
+    return _line_spectrum(lc, parts, orders, orders * exc.frequency)
+
+
+def _line_spectrum(lc: LoadCase, parts: tuple[dict, dict], orders, f) -> ForceSpectrum:  # type: ignore[no-untyped-def]
+    """The lines of the vertical and lateral parts: ½ F Fᴴ with F = F_v + F_l
+    (correlated) or ½ (F_v F_vᴴ + F_l F_lᴴ)."""
     inputs = tuple(dict.fromkeys([*parts[0], *parts[1]]))
     zero = np.zeros(orders.size, dtype=complex)
     Fv, Fl = (np.stack([pt.get(i, zero) for i in inputs], axis=1) for pt in parts)
@@ -466,7 +459,6 @@ def _harmonic_spectrum(lc: LoadCase, loads: LoadSet, crank: CrankInfo) -> ForceS
     else:
         cross = 0.5 * (np.einsum("fi,fj->fij", Fv, Fv.conj())
                        + np.einsum("fi,fj->fij", Fl, Fl.conj()))  # fmt: skip
-    f = orders * exc.frequency
     return ForceSpectrum(lc.name, "lines", f, inputs, cross, F, orders)
 
 
