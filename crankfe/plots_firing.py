@@ -54,7 +54,8 @@ def plot_comparison(study: FiringStudy, path: Path) -> Path:
         ax.grid(True, which="both", alpha=0.3)
         ax.legend()
     axes[-1, 0].set_xlabel("frequency [Hz]")
-    fig.suptitle(f"Highest load case: {study.highest_load_case()}")
+    fig.suptitle(f"Highest load case: {study.highest_load_case()}\n{study.excitation}\n"
+                 f"{study.frame()}", fontsize=9)  # fmt: skip
     return _save(fig, plt, path)
 
 
@@ -73,7 +74,8 @@ def plot_journal_rms(study: FiringStudy, path: Path) -> Path:
     q = study.loads.quantity
     ax.set_ylabel(f"RMS {q} [{UNITS[q]}]")
     ax.set_title(f"RMS at the main journals; highest: {study.highest_journal()} "
-                 f"under {study.highest_load_case()}")  # fmt: skip
+                 f"under {study.highest_load_case()}\n{study.excitation}\n{study.frame()}",
+                 fontsize=9)  # fmt: skip
     ax.legend()
     ax.grid(True, axis="y", alpha=0.3)
     return _save(fig, plt, path)
@@ -121,7 +123,8 @@ def plot_sweep(result: SweepResult, path: Path) -> Path:
         ax.text(0.01, 0.98, "y axis not from 0", transform=ax.transAxes, va="top", fontsize=8)
     ax.set_ylabel(f"RMS {result.quantity} [{result.unit}]")
     ax.set_title(f"{result.load_case} at {result.target}: best variant "
-                 f"{best.name if best else '(none)'}")  # fmt: skip
+                 f"{best.name if best else '(none)'}\n{result.excitation}\n{result.frame}",
+                 fontsize=9)  # fmt: skip
     handles = [Patch(color="tab:green", label="best"), Patch(color="tab:blue", label="ranked"),
                Patch(color="tab:gray", label="rejected (unbalance limit)")]  # fmt: skip
     if base is not None:

@@ -111,7 +111,7 @@ def test_help_does_not_import_heavy_modules() -> None:
 
 
 COMMANDS = ("check", "modal", "show", "schema", "firing", "sweep", "run", "frf", "plot",
-            "correlate", "update")  # fmt: skip
+            "correlate", "update", "runup")  # fmt: skip
 
 
 def test_help_lists_the_commands() -> None:

@@ -37,21 +37,26 @@ def test_firing_writes_groups_tables_and_names_the_highest(tmp_path: Path) -> No
     with h5py.File(out / "small_firing.h5") as f:
         assert {"model", "modal", "loads", "response", "rms"} <= set(f)
         rms = f["rms/acceleration"][()]
+        reported = f["rms/relative_acceleration"][()]  # what the tables show
         assert rms.shape == (3, 5, 3)
         np.testing.assert_allclose(rms[..., 2] ** 2, rms[..., 0] ** 2 + rms[..., 1] ** 2)
         assert f["rms"].attrs["highest_load_case"] == "LC3"
+        assert f["rms"].attrs["excitation"].startswith("flat random band 1–2000 Hz")
+        assert f["rms"].attrs["quantity"] == "relative_acceleration"  # a block: relative
+        assert f["rms/relative_acceleration"].attrs["frame"].startswith("relative")
+        assert f["rms/acceleration"].attrs["frame"].startswith("absolute")
         psd = f["response/LC3/acceleration/psd"][()]
         freq = f["response/LC3/frequencies"][()]
         cum = f["response/LC3/acceleration/cumulative_rms"][()]
         np.testing.assert_allclose(cum[-1], np.sqrt(np.trapezoid(psd, freq, axis=0)))
         np.testing.assert_allclose(cum[-1], rms[2, :, :2])
         assert f["loads/LC3"].attrs["gas_force"] == np.pi * 0.086**2 * 60e5 / 4
-    assert (out / "small_firing_rms.csv").read_text().count("\n") == 1 + 3 * 4 * 5
+    assert (out / "small_firing_rms.csv").read_text().count("\n") == 1 + 3 * 7 * 5
     # show and plot read the firing file back: RMS table, ranking, Figs. 7 and 8
     shown = runner.invoke(cli.app, ["show", str(out / "small_firing.h5")])
     assert shown.exit_code == 0, shown.output
     table = next(line for line in shown.stdout.splitlines() if "LC3" in line)
-    assert f"{rms[2, 0, 2]:.4g}" in table and "highest load case at J2: LC3" in shown.stdout
+    assert f"{reported[2, 0, 2]:.4g}" in table and "highest load case at J2: LC3" in shown.stdout
     again = tmp_path / "again"
     drawn = runner.invoke(cli.app, ["plot", str(out / "small_firing.h5"), "--out", str(again)])
     assert drawn.exit_code == 0, drawn.output

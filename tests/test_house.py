@@ -77,7 +77,7 @@ def test_model_builder_hands_out_no_mutable_state() -> None:
     assert not any(hasattr(b, name) for name in ("nodes", "springs", "point_masses"))
 
 
-def test_firing_honours_the_case_rigid_tol() -> None:
+def test_firing_honours_the_case_rigid_tol(monkeypatch) -> None:
     """A real 0.5 Hz mode (a 2 kg mass on 19.7 N/m: f = √(k/m)/2π) with the case's
     ``rigid_tol`` at 0.1 Hz: the firing study keeps it as a mode (pipeline.py used the
     default 1 Hz, took it for a rigid-body mode and stopped)."""
@@ -97,6 +97,10 @@ def test_firing_honours_the_case_rigid_tol() -> None:
                            free=False, modal=Settings(rigid_tol=0.1), crankshaft=crank)  # fmt: skip
     modes = solve_modes(model, Settings(n_modes=6, rigid_tol=0.1), free=False)
     assert modes.frequencies[0] == pytest.approx(fn, rel=1e-9)
+    import crankfe.studies.pipeline as pipeline
+
+    info = ld.CrankInfo(0.043, (0.0,), (0.0,), (0.0,))  # one pin at x = 0, to ground
+    monkeypatch.setattr(pipeline, "crank_info", lambda _case: info)
     study = run_firing(case, model)
     assert study.rms_table()[0, 0] > 0
 

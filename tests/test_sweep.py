@@ -3,6 +3,7 @@ dense eigensolver against the core's, resumable store, failing variants, workers
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import pytest
@@ -128,7 +129,26 @@ def test_sweep_uses_the_core_modes_and_matches_firing(
     model = build_model(case.crankshaft, case.supports, case.mesh, case.points)
     firing = run_firing(case, model)
     lc3 = firing.responses[firing.load_case_names.index("LC3")]
-    assert abs(base.rms / lc3.value("acceleration", "J2") - 1) < 1e-9
+    assert abs(base.rms / lc3.value(sw.context(plan).quantity, "J2") - 1) < 1e-9
+
+
+def test_two_workers_give_the_same_results(plan: sw.SweepPlan, tmp_path: Path) -> None:
+    one = sw.run_sweep(plan, SweepStore(tmp_path / "a.h5", {}), workers=1)
+    two = sw.run_sweep(plan, SweepStore(tmp_path / "b.h5", {}), workers=2)
+    assert [(r.name, r.ok) for r in one.rows] == [(r.name, r.ok) for r in two.rows]
+    for a, b in zip(one.rows, two.rows):
+        assert (math.isnan(a.rms) and math.isnan(b.rms)) or a.rms == pytest.approx(b.rms, rel=1e-12)
+
+
+def test_dask_local_cluster(plan: sw.SweepPlan, tmp_path: Path) -> None:
+    distributed = pytest.importorskip(
+        "distributed", reason="dask.distributed not installed (optional extra crankfe[cluster])"
+    )
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False) as cluster:
+        res = sw.run_sweep(
+            plan, SweepStore(tmp_path / "d.h5", {}), scheduler=cluster.scheduler_address
+        )
+    assert sum(r.ok for r in res.rows) == 4
 
 
 def test_store_survives_a_kill_during_the_hdf5_write(tmp_path: Path) -> None:

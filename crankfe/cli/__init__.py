@@ -4,6 +4,7 @@
 * :mod:`crankfe.cli.model`: ``check``, ``modal``, ``show``, ``schema``;
 * :mod:`crankfe.cli.firing`: ``firing``, ``sweep``, ``run``;
 * :mod:`crankfe.cli.frf`: ``frf``, ``correlate``, ``update``, ``plot``;
+* :mod:`crankfe.cli.runup`: ``runup``;
 * :mod:`crankfe.cli.progress`: the progress display on a terminal.
 
 Importing the package registers every command on :data:`app`.
@@ -14,7 +15,7 @@ from __future__ import annotations
 from . import model  # first: check, modal, show, schema lead the --help list
 
 # isort: split
-from . import firing, frf
+from . import firing, frf, runup
 from ._app import EXIT_ANALYSIS, EXIT_INPUT, app, main
 
-__all__ = ["EXIT_ANALYSIS", "EXIT_INPUT", "app", "firing", "frf", "main", "model"]
+__all__ = ["EXIT_ANALYSIS", "EXIT_INPUT", "app", "firing", "frf", "main", "model", "runup"]

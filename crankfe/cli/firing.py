@@ -74,6 +74,7 @@ def print_firing(title: str, study) -> None:  # type: ignore[no-untyped-def]
         table.add_row(lc, *(f"{v:.4g}" for v in row))
     con = console()
     con.print(table)
+    con.print(f"excitation: {study.excitation}; frame: {study.frame()}")
     hl = study.highest_load_case()
     con.print(f"highest load case at {study.loads.compare_point}: {hl}; "
               f"journal of highest RMS under {hl}: {study.highest_journal()}"
@@ -229,6 +230,7 @@ def print_sweep(result) -> None:  # type: ignore[no-untyped-def]
                       status)  # fmt: skip
     con = console()
     con.print(table)
+    con.print(escape(f"excitation: {result.excitation}; frame: {result.frame}"), soft_wrap=True)
     best = result.best
     con.print(f"best variant: {escape(best.name)} ({best.rms:.5g} {result.unit})" if best
               else "no acceptable variant")  # fmt: skip

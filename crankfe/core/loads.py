@@ -34,6 +34,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from crankfe.core import gasloads as gl
+
 __all__ = [
     "DIRECTIONS",
     "ForceSpectrum",
@@ -43,6 +45,8 @@ __all__ = [
     "LoadError",
     "LoadSet",
     "RandomSpectrum",
+    "Runup",
+    "cylinder_layout",
     "default_load_cases",
     "firing_phases",
     "force_spectrum",
@@ -174,12 +178,30 @@ class LoadCase:
 
 
 @dataclass(frozen=True)
+class Runup:
+    """Engine speeds of a run-up [rpm], start … stop by step (inclusive), and the load
+    case it runs (None: LC3 if there is one, else the first)."""
+
+    start: float
+    stop: float
+    step: float
+    load_case: str | None = None
+
+    def speeds(self) -> np.ndarray:
+        """start, start + step, … ≤ stop (stop itself when it falls on the grid)."""
+        n = math.floor((self.stop - self.start) / self.step + 1e-9)
+        return self.start + self.step * np.arange(n + 1)
+
+
+@dataclass(frozen=True)
 class LoadSet:
     """The load cases of a case file, their excitation and what to report.
 
     quantity: the RMS quantity that ranks journals and load cases; compare_point: where
     Fig. 7's load-case spectra are compared (a named point); method: "modal" (modal
-    superposition with residual flexibility) or "direct" (exact with dashpots).
+    superposition with residual flexibility) or "direct" (exact with dashpots);
+    conrod_length: l [m] for the side thrust and the piston-pin height (None: the
+    inertia forces' one, if any); runup: the speeds of ``crankfe runup``.
     """
 
     cases: tuple[LoadCase, ...]
@@ -187,6 +209,8 @@ class LoadSet:
     quantity: str = "acceleration"
     compare_point: str = "J2"
     method: str = "modal"
+    conrod_length: float | None = None
+    runup: Runup | None = None
 
     def case(self, name: str) -> LoadCase:
         """The load case called ``name`` (KeyError if absent)."""
@@ -223,13 +247,68 @@ class ForceSpectrum:
     orders: np.ndarray | None = None
 
 
-def _random_spectrum(lc: LoadCase, spec: RandomSpectrum) -> ForceSpectrum:
+def _random_spectrum(lc: LoadCase, loads: LoadSet, crank: CrankInfo) -> ForceSpectrum:
+    """S = S_g Σ v vᵀ: v the load per newton of gas force on every input (the pin and,
+    internal loads, the block), one v (correlated) or one per component (uncorrelated)."""
+    spec = loads.excitation
+    assert isinstance(spec, RandomSpectrum)
     f = spec.frequencies()
     sg = spec.psd(lc.gas_force)
     a = lc.components()
-    mix = np.outer(a, a) if lc.correlated else np.diag(a**2)
-    inputs = ((f"P{lc.pin}", "uy"), (f"P{lc.pin}", "uz"))
+    c = lc.pin
+    gamma = 0.0 if crank.bank_angle is None else 0.5 * crank.bank_angle  # V: its odd cylinder
+    y_p = _piston_height(loads, crank, c, crank.throw_angles[c - 1] - gamma)
+    inputs, vert = _internal_columns(crank, c, *_to_global(-a[0], 0.0, gamma), y_p, loads, gamma)
+    lat = _internal_columns(crank, c, *_to_global(0.0, -a[1], gamma), y_p, loads, gamma)[1]
+    v, w = vert.reshape(1, -1), lat.reshape(1, -1)
+    mix = (v + w).T @ (v + w) if lc.correlated else v.T @ v + w.T @ w
     return ForceSpectrum(lc.name, "psd", f, inputs, sg[:, None, None] * mix[None])
+
+
+def conrod_length(loads: LoadSet) -> float | None:
+    """The conrod length l [m]: ``load_cases.conrod_length``, else the inertia forces'."""
+    if loads.conrod_length is not None:
+        return loads.conrod_length
+    exc = loads.excitation
+    if isinstance(exc, HarmonicExcitation) and exc.inertia is not None:
+        return exc.inertia.conrod_length
+    return None
+
+
+def _piston_height(loads: LoadSet, crank: CrankInfo, pin: int, theta):  # type: ignore[no-untyped-def]
+    """Piston-pin height y_p(θ) of cylinder ``pin`` (None without a conrod length)."""
+    ell = conrod_length(loads)
+    if ell is None:
+        return None
+    if ell <= crank.radius:
+        raise LoadError("conrod_length", f"must exceed the crank radius {crank.radius:g} m")
+    return gl.piston_height(crank.radius, ell, np.asarray(theta, dtype=float))
+
+
+def _to_global(fa, fl, gamma: float):  # type: ignore[no-untyped-def]
+    """(F_y, F_z) of a force along a cylinder axis at γ (fa) and across it (fl)."""
+    c, s = math.cos(gamma), math.sin(gamma)
+    return fa * c - fl * s, fa * s + fl * c
+
+
+def _internal_columns(crank: CrankInfo, pin: int, fy, fz, y_p, loads: LoadSet, gamma=0.0):  # type: ignore[no-untyped-def]
+    """(inputs, (…, n_in) loads) of a pin force (F_y, F_z) of the cylinder at ``pin``
+    with its axis at γ: the pin force (with its line of action through the piston pin
+    when y_p is known) and, with an engine block, its reaction on the block
+    (crankfe.core.gasloads)."""
+    if y_p is None:
+        f_l = -np.asarray(fy) * math.sin(gamma) + np.asarray(fz) * math.cos(gamma)
+        if crank.block_cg is not None and np.any(f_l != 0):
+            raise LoadError(
+                "conrod_length",
+                "needed for the side thrust's reaction on the engine block (piston-pin "
+                "height): give load_cases.conrod_length",
+            )
+    a = crank.throw_angles[pin - 1]
+    pin_yz = (crank.radius * math.cos(a), crank.radius * math.sin(a))
+    x_c = crank.pin_x[pin - 1] if crank.block_cg is not None else 0.0
+    dirs, cols = gl.internal_load(fy, fz, pin_yz, y_p, x_c, crank.block_cg, gamma)
+    return tuple((f"P{pin}" if part == "pin" else "block", d) for part, d in dirs), cols
 
 
 def pressure_orders(exc: HarmonicExcitation) -> tuple[np.ndarray, np.ndarray]:
@@ -240,35 +319,52 @@ def pressure_orders(exc: HarmonicExcitation) -> tuple[np.ndarray, np.ndarray]:
     (exact for a band-limited trace), else ``samples`` points of its periodic linear
     interpolation.  The mean p̄ (order 0, static) is left out.
     """
-    a, p = np.asarray(exc.crank_angle, dtype=float), np.asarray(exc.pressure, dtype=float)
-    uniform = np.allclose(a, np.arange(a.size) * 720.0 / a.size, rtol=0, atol=1e-9)
-    if not uniform or a.size < 4 * exc.max_order + 2:  # else the samples are used as they are
-        theta = np.arange(exc.samples) * 720.0 / exc.samples
-        p = np.interp(theta, a, p, period=720.0)
+    _, p = _uniform_trace(exc)
     c = np.fft.rfft(p) / p.size
     k = np.arange(1, round(2 * exc.max_order) + 1)
     return k / 2.0, 2.0 * c[k]
 
 
-def firing_phases(exc: HarmonicExcitation, throw_angles: tuple[float, ...]) -> np.ndarray:
-    """Firing phase φ_c [deg] of every cylinder, checked against the throw angles.
+def cylinder_layout(
+    throw_angles: tuple[float, ...], bank_angle: float | None = None
+) -> tuple[tuple[int, float], ...]:
+    """(pin, bank axis angle γ [rad] from +y towards +z) of every cylinder, 1-based pins.
 
-    With the crank turning from +y towards +z, pin c (throw angle a_c) reaches top dead
-    centre at θ ≡ −a_c (mod 360°), so a firing order is consistent when φ_c ≡ −a_c.
+    Inline: cylinder c on pin c, γ = 0.  V: cylinders 2t − 1 and 2t on pin t, at
+    γ = +bank/2 (odd) and −bank/2 (even).
     """
-    n = len(throw_angles)
+    if bank_angle is None:
+        return tuple((t + 1, 0.0) for t in range(len(throw_angles)))
+    h = 0.5 * bank_angle
+    return tuple((t + 1, g) for t in range(len(throw_angles)) for g in (h, -h))
+
+
+def firing_phases(
+    exc: HarmonicExcitation, throw_angles: tuple[float, ...], bank_angle: float | None = None
+) -> np.ndarray:
+    """Firing phase φ_c [deg] of every cylinder, checked against the throws and banks.
+
+    With the crank turning from +y towards +z, cylinder c (pin at throw angle a, bank
+    axis at γ) is at top dead centre at θ ≡ γ − a (mod 360°), so a firing order is
+    consistent when φ_c ≡ γ_c − a_c.  Inline (γ = 0) the first cylinder of the order
+    fires at θ = 0; a V's at its own top dead centre.
+    """
+    layout = cylinder_layout(throw_angles, bank_angle)
+    n = len(layout)
     if exc.phases is not None:
         if len(exc.phases) != n:
             raise LoadError("phases", f"give one phase per cylinder ({n}), got {len(exc.phases)}")
         return np.asarray(exc.phases, dtype=float)
-    order = exc.firing_order or DEFAULT_FIRING_ORDERS.get(n)
+    default = DEFAULT_FIRING_ORDERS.get(n) if bank_angle is None else None
+    order = exc.firing_order or default
     if order is None or sorted(order) != list(range(1, n + 1)):
         raise LoadError("firing_order", f"give the firing order of all {n} cylinders")
+    tdc = np.array([math.degrees(g - throw_angles[pin - 1]) for pin, g in layout]) % 360.0
+    first = 0.0 if bank_angle is None else float(tdc[order[0] - 1])
     phases = np.zeros(n)
     for place, cyl in enumerate(order):
-        phases[cyl - 1] = 720.0 * place / n
-    a = np.degrees(np.asarray(throw_angles, dtype=float))
-    miss = (phases + a) % 360.0
+        phases[cyl - 1] = first + 720.0 * place / n
+    miss = (phases - tdc) % 360.0
     bad = np.flatnonzero(np.minimum(miss, 360.0 - miss) > 1e-6)
     if bad.size:
         raise LoadError(
@@ -282,7 +378,8 @@ def firing_phases(exc: HarmonicExcitation, throw_angles: tuple[float, ...]) -> n
 def _inertia_lines(
     inertia: InertiaForces, rpm: float, radius: float, recip: float, phase: float, orders
 ) -> np.ndarray:
-    """(n_orders, 2) complex y, z amplitudes [N] of one cylinder's inertia forces."""
+    """(n_orders, 2) complex amplitudes [N] of one cylinder's inertia forces along its
+    cylinder axis and across it (inline: y, z)."""
     w2 = (2.0 * math.pi * rpm_to_hz(rpm)) ** 2
     m_r = inertia.reciprocating_mass if inertia.reciprocating_mass is not None else recip
     lam = radius / inertia.conrod_length
@@ -297,44 +394,87 @@ def _inertia_lines(
     return out
 
 
-def _harmonic_spectrum(
-    lc: LoadCase, exc: HarmonicExcitation, throw_angles: tuple[float, ...], crank: CrankInfo
-) -> ForceSpectrum:
-    orders, amp = pressure_orders(exc)
-    phases = firing_phases(exc, throw_angles)
-    area = gas_force(lc.bore, 1.0)
-    cyls = exc.cylinders or tuple(range(1, len(throw_angles) + 1))
+def _uniform_trace(exc: HarmonicExcitation) -> tuple[np.ndarray, np.ndarray]:
+    """(θ [deg], p [Pa]) equally spaced over 0…720°: the trace's own samples when they
+    are (and resolve max_order), else ``samples`` points of its periodic interpolation."""
+    a, p = np.asarray(exc.crank_angle, dtype=float), np.asarray(exc.pressure, dtype=float)
+    uniform = np.allclose(a, np.arange(a.size) * 720.0 / a.size, rtol=0, atol=1e-9)
+    if uniform and a.size >= 4 * exc.max_order + 2:
+        return a, p
+    theta = np.arange(exc.samples) * 720.0 / exc.samples
+    return theta, np.interp(theta, a, p, period=720.0)
+
+
+def _order_lines(series: np.ndarray, orders: np.ndarray) -> np.ndarray:
+    """One-sided complex amplitudes 2 c_k at ``orders`` of series (N, …) over 720°."""
+    c = np.fft.rfft(series, axis=0) / series.shape[0]
+    return 2.0 * c[np.round(2 * orders).astype(int)]
+
+
+def _harmonic_spectrum(lc: LoadCase, loads: LoadSet, crank: CrankInfo) -> ForceSpectrum:
+    """Engine-order lines of every firing cylinder: the gas force F_g(θ_c) on its pin
+    (side thrust F_g tan β from the conrod when its length is known, else the lateral
+    share), its reactions on the block, and the inertia forces (external, at the pin)."""
+    exc = loads.excitation
+    assert isinstance(exc, HarmonicExcitation)
+    orders, _ = pressure_orders(exc)
+    phases = firing_phases(exc, crank.throw_angles, crank.bank_angle)
+    theta, p = _uniform_trace(exc)
+    th = np.radians(theta)
+    fg = gas_force(lc.bore, 1.0) * lc.gas_pressure / max(float(np.max(exc.pressure)), 1e-300) * p
     a = lc.components()
-    inputs, cols = [], []
-    for c in cyls:
-        # a cylinder firing φ crank degrees later: order o (o Ω t) delayed by o φ
-        shift = np.exp(-1j * orders * math.radians(phases[c - 1]))
-        scale = lc.gas_pressure / max(float(np.max(exc.pressure)), 1e-300)
-        gas = -area * scale * amp * shift
-        yz = np.stack([a[0] * gas, a[1] * gas], axis=1)
+    parts: tuple[dict, dict] = ({}, {})  # vertical, lateral: input -> lines
+    layout = cylinder_layout(crank.throw_angles, crank.bank_angle)
+    for c in exc.cylinders or tuple(range(1, len(layout) + 1)):
+        if c > len(layout):
+            raise LoadError("cylinders", f"there is no cylinder {c}: the engine has {len(layout)}")
+        pin, gamma = layout[c - 1]
+        y_p = _piston_height(loads, crank, pin, th)
+        side = -a[1] * fg if y_p is None else a[1] * fg * gl.conrod_tan(
+            crank.radius, conrod_length(loads) or 0.0, th)  # fmt: skip
+        shift = np.exp(-1j * orders * math.radians(phases[c - 1]))[:, None]
+        for part, fa, fl in zip(parts, (-a[0] * fg, 0.0 * fg), (0.0 * fg, side)):
+            fy, fz = _to_global(fa, fl, gamma)
+            inputs, cols = _internal_columns(crank, pin, fy, fz, y_p, loads, gamma)
+            for inp, line in zip(inputs, (_order_lines(cols, orders) * shift).T):
+                part[inp] = part.get(inp, 0.0) + line
         if exc.inertia is not None:
-            yz += _inertia_lines(exc.inertia, exc.rpm, crank.radius, crank.recip[c - 1],
-                                 phases[c - 1], orders) * (a != 0)  # fmt: skip
-        for d, col in zip(("uy", "uz"), yz.T):
-            inputs.append((f"P{c}", d))
-            cols.append(col)
-    F = np.stack(cols, axis=1)
-    cross = 0.5 * np.einsum("fi,fj->fij", F, F.conj())
-    if not lc.correlated:
-        ydir = np.array([d == "uy" for _, d in inputs])
-        cross = cross * (ydir[:, None] == ydir[None, :])
-    f = orders * exc.frequency
-    return ForceSpectrum(lc.name, "lines", f, tuple(inputs), cross, F, orders)
+            al = _inertia_lines(exc.inertia, exc.rpm, crank.radius, crank.recip[pin - 1],
+                                phases[c - 1], orders) * (a != 0)  # fmt: skip
+            for part, fa, fl in ((parts[0], al[:, 0], 0.0), (parts[1], 0.0, al[:, 1])):
+                for d, v in zip(("uy", "uz"), _to_global(fa, fl, gamma)):
+                    part[(f"P{pin}", d)] = part.get((f"P{pin}", d), 0.0) + v
+    return _line_spectrum(lc, parts, orders, orders * exc.frequency)
+
+
+def _line_spectrum(lc: LoadCase, parts: tuple[dict, dict], orders, f) -> ForceSpectrum:  # type: ignore[no-untyped-def]
+    """The lines of the vertical and lateral parts: ½ F Fᴴ with F = F_v + F_l
+    (correlated) or ½ (F_v F_vᴴ + F_l F_lᴴ)."""
+    inputs = tuple(dict.fromkeys([*parts[0], *parts[1]]))
+    zero = np.zeros(orders.size, dtype=complex)
+    Fv, Fl = (np.stack([pt.get(i, zero) for i in inputs], axis=1) for pt in parts)
+    F = Fv + Fl
+    if lc.correlated:
+        cross = 0.5 * np.einsum("fi,fj->fij", F, F.conj())
+    else:
+        cross = 0.5 * (np.einsum("fi,fj->fij", Fv, Fv.conj())
+                       + np.einsum("fi,fj->fij", Fl, Fl.conj()))  # fmt: skip
+    return ForceSpectrum(lc.name, "lines", f, inputs, cross, F, orders)
 
 
 @dataclass(frozen=True)
 class CrankInfo:
     """What the load cases need from the crankshaft: crank radius [m], throw angles
-    [rad], reciprocating mass per throw [kg]."""
+    [rad], reciprocating mass per cylinder [kg]; the pins' axial stations [m], the engine
+    block's CG [m] (None: bearings to ground, which take the gas load), the V's bank
+    angle [rad] (None: inline)."""
 
     radius: float
     throw_angles: tuple[float, ...]
     recip: tuple[float, ...]
+    pin_x: tuple[float, ...] = ()
+    block_cg: tuple[float, float, float] | None = None
+    bank_angle: float | None = None
 
 
 def force_spectrum(lc: LoadCase, loads: LoadSet, crank: CrankInfo) -> ForceSpectrum:
@@ -348,5 +488,5 @@ def force_spectrum(lc: LoadCase, loads: LoadSet, crank: CrankInfo) -> ForceSpect
             "pin", f"there is no pin P{lc.pin}: the crank has {len(crank.throw_angles)}"
         )
     if isinstance(loads.excitation, RandomSpectrum):
-        return _random_spectrum(lc, loads.excitation)
-    return _harmonic_spectrum(lc, loads.excitation, crank.throw_angles, crank)
+        return _random_spectrum(lc, loads, crank)
+    return _harmonic_spectrum(lc, loads, crank)

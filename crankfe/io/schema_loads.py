@@ -17,7 +17,7 @@ from crankfe.core import loads as ld
 
 from . import units as u
 
-__all__ = ["LoadCasesSpec", "load_set_from_spec", "parse_rpm"]
+__all__ = ["EngineSpec", "LoadCasesSpec", "load_set_from_spec", "parse_rpm"]
 
 PRESSURE = u.Dimension("pressure", (-1, 1, -2, 0), "Pa")
 FORCE_PSD = u.Dimension("force PSD", (2, 2, -3, 0), "N^2/Hz")
@@ -86,6 +86,12 @@ Speed = Annotated[
     BeforeValidator(parse_rpm),
     WithJsonSchema({"anyOf": [{"type": "number"}, {"type": "string"}], "description": _SPEED_DOC}),
 ]
+
+
+Quantity = Literal[
+    "displacement", "velocity", "acceleration",
+    "relative_displacement", "relative_velocity", "relative_acceleration", "bearing_force",
+]  # fmt: skip
 
 
 class _Strict(BaseModel):
@@ -164,6 +170,46 @@ class LoadCaseSpec(_Strict):
     description: str | None = None
 
 
+class EngineSpec(_Strict):
+    """The engine layout: inline (one cylinder per throw) or V (two per pin)."""
+
+    layout: Literal["inline", "V"] = "inline"
+    bank_angle: Angle | None = None
+
+    @model_validator(mode="after")
+    def _bank(self) -> EngineSpec:
+        if self.layout == "inline" and self.bank_angle is not None:
+            raise ValueError("bank_angle is for layout: V")
+        if self.layout == "V" and self.bank_angle is None:
+            raise ValueError("layout V needs bank_angle (e.g. 90 deg)")
+        if self.bank_angle is not None and not 0.0 <= self.bank_angle < math.pi:
+            raise ValueError("bank_angle must be in [0, 180) degrees")
+        return self
+
+
+class SpeedRangeSpec(_Strict):
+    """Engine speeds from … to by step (each a speed: rpm, '3000 rpm', '50 Hz')."""
+
+    from_: Speed = Field(alias="from")
+    to: Speed
+    step: Speed
+
+    @model_validator(mode="after")
+    def _order(self) -> SpeedRangeSpec:
+        if self.to < self.from_:
+            raise ValueError("'to' must not be below 'from'")
+        if (self.to - self.from_) / self.step > 100_000:
+            raise ValueError("more than 100 000 speeds: use a larger step")
+        return self
+
+
+class RunupSpec(_Strict):
+    """``crankfe runup``: harmonic response at every speed of ``rpm``."""
+
+    rpm: SpeedRangeSpec
+    load_case: str | None = None
+
+
 class LoadCasesSpec(_Strict):
     """Firing load cases (paper §3.2, §5.2; default LC1 vertical, LC2 lateral, LC3 both)."""
 
@@ -172,9 +218,11 @@ class LoadCasesSpec(_Strict):
     pin: int = Field(1, ge=1)
     lateral_factor: Ratio = 1.0
     excitation: Annotated[RandomSpec | HarmonicSpec, Field(discriminator="type")] = RandomSpec()
-    quantity: Literal["displacement", "velocity", "acceleration", "bearing_force"] = "acceleration"
+    quantity: Quantity | None = None  # default: relative_acceleration on a block, else acceleration
     compare_at: str = "J2"
     method: Literal["modal", "direct"] = "modal"
+    conrod_length: PosLength | None = None
+    runup: RunupSpec | None = None
     cases: dict[str, LoadCaseSpec] | None = None
 
 
@@ -237,9 +285,18 @@ def _pressure(spec: LoadCasesSpec, exc, src) -> float:  # type: ignore[no-untype
     raise src.error(("load_cases", "gas_pressure"), "missing required key (random excitation)")
 
 
-def load_set_from_spec(spec: LoadCasesSpec | None, src, base: Path, throws) -> ld.LoadSet | None:  # type: ignore[no-untyped-def]
+def load_set_from_spec(  # type: ignore[no-untyped-def]
+    spec: LoadCasesSpec | None,
+    src,
+    base: Path,
+    throws,
+    block: bool = False,
+    bank_angle: float | None = None,
+) -> ld.LoadSet | None:
     """Convert the ``load_cases:`` section (None if absent) for a crank with ``throws``
-    (core Throw objects); problems are CaseErrors."""
+    (core Throw objects); ``block``: the bearings sit in an engine block (the default
+    quantity is then the journals' motion relative to it); ``bank_angle``: a V engine's
+    (None: inline).  Problems are CaseErrors."""
     if spec is None:
         return None
     n_throws, throw_angles = len(throws), tuple(t.angle for t in throws)
@@ -261,13 +318,36 @@ def load_set_from_spec(spec: LoadCasesSpec | None, src, base: Path, throws) -> l
             ("load_cases", "compare_at"),
             f"{spec.compare_at!r} is not a main journal ({journals[0]} … {journals[-1]})",
         )
-    loads = ld.LoadSet(cases, exc, spec.quantity, spec.compare_at, spec.method)
+    quantity = spec.quantity or ("relative_acceleration" if block else "acceleration")
+    runup = _runup(spec, cases, exc, src)
+    loads = ld.LoadSet(cases, exc, quantity, spec.compare_at, spec.method,
+                       spec.conrod_length, runup)  # fmt: skip
+    _check_firing(exc, throw_angles, bank_angle, src)
+    return loads
+
+
+def _check_firing(exc, throw_angles, bank_angle: float | None, src) -> None:  # type: ignore[no-untyped-def]
+    """A harmonic excitation's firing order against the throws (and banks)."""
     if isinstance(exc, ld.HarmonicExcitation):
         try:
-            ld.firing_phases(exc, throw_angles)
+            ld.firing_phases(exc, throw_angles, bank_angle)
         except ld.LoadError as err:
             raise src.error(("load_cases", "excitation", err.key), err.message) from None
-    return loads
+
+
+def _runup(spec: LoadCasesSpec, cases, exc, src) -> ld.Runup | None:  # type: ignore[no-untyped-def]
+    """The run-up speeds, checked: a pressure trace to run up with, a known load case."""
+    r = spec.runup
+    if r is None:
+        return None
+    if not isinstance(exc, ld.HarmonicExcitation):
+        raise src.error(("load_cases", "runup"), "a run-up needs a pressure trace: "
+                        "load_cases.excitation of type harmonic")  # fmt: skip
+    names = [c.name for c in cases]
+    if r.load_case is not None and r.load_case not in names:
+        raise src.error(("load_cases", "runup", "load_case"),
+                        f"no load case {r.load_case!r} (have {', '.join(names)})")  # fmt: skip
+    return ld.Runup(r.rpm.from_, r.rpm.to, r.rpm.step, r.load_case)
 
 
 def _case(name: str, c: LoadCaseSpec, spec: LoadCasesSpec, p: float) -> ld.LoadCase:
@@ -341,7 +421,7 @@ class SweepSpec(_Strict):
     base_case: str
     target: str = "J2"
     load_case: str = "LC3"
-    quantity: Literal["displacement", "velocity", "acceleration", "bearing_force"] | None = None
+    quantity: Quantity | None = None
     component: Literal["y", "z", "radial"] = "radial"
     limits: LimitsSpec = LimitsSpec()
     steps: list[VariantSpec] = Field(default_factory=list)

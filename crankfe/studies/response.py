@@ -5,7 +5,10 @@ inputs to the output channels, the response cross-spectrum is S_x = T S_F Tᴴ (
 Piersol, *Random Data*, 4th ed., §6.1); its diagonal is the auto-PSD of every channel.
 Channels at each main journal Jk, in y and z:
 
-* displacement u (receptance H), velocity iω H, acceleration −ω² H;
+* displacement u (receptance H), velocity iω H, acceleration −ω² H: absolute (inertial);
+* the same relative to the bearing: u_J − (u_b + θ_b × d), the journal minus the point
+  of the rigid block under it (node b, d from b to the journal; the bearing's springs,
+  ``Spring.role`` and ``Spring.journal``); to ground the relative motion is the absolute one;
 * bearing force: the sum over the bearing's spring sets of k δ + c δ̇ with δ = g·q
   (spring + dashpot), i.e. Σ_s (k_s + iω c_s) g_sᵀ H.
 
@@ -28,13 +31,17 @@ from crankfe.core.frf import Damping, FRFResult, dof_index, frf_direct, frf_moda
 from crankfe.core.loads import ForceSpectrum
 from crankfe.core.modal import ModalResult
 from crankfe.core.model import FEModel
-from crankfe.core.quantities import QUANTITIES, UNITS
+from crankfe.core.quantities import FRAMES, KINEMATIC, QUANTITIES, RELATIVE, UNITS
 
 __all__ = [
+    "FRAMES",
+    "KINEMATIC",
     "QUANTITIES",
+    "RELATIVE",
     "UNITS",
     "JournalResponse",
     "Observation",
+    "block_point",
     "cumulative_rms",
     "journal_observation",
     "journal_response",
@@ -88,13 +95,19 @@ class Observation:
         return A @ frf.receptance
 
 
-def _bearing_rows(model: FEModel, journal: int, col: dict[int, int], n: int):
-    """(k-row, c-row) pairs for the y and z force of bearing ``journal`` (1-based): the
-    sum over its springs (role "bearing") of (k δ + c δ̇) times their direction's y, z."""
+def _bearing_springs(model: FEModel, journal: str):  # type: ignore[no-untyped-def]
+    """The springs of the main bearing at ``journal`` (typed: role "bearing" and the
+    journal's number, 1-based in the order of the journals)."""
+    order = [p.name for p in model.named_points if p.kind == "journal"]  # J1 … J(n+1)
+    k = order.index(journal) + 1
+    return [s for s in model.springs if s.role == "bearing" and s.journal == k]
+
+
+def _bearing_rows(model: FEModel, journal: str, col: dict[int, int], n: int):
+    """(k-row, c-row) pairs for the y and z force of the bearing at ``journal``: the sum
+    over its springs of (k δ + c δ̇) times their direction's y, z."""
     rows = np.zeros((2, 2, n))
-    for s in model.springs:
-        if s.role != "bearing" or s.journal != journal:
-            continue
+    for s in _bearing_springs(model, journal):
         g = spring_vector(s.direction, s.offset_a, s.offset_b, s.node_b < 0)
         nodes = [s.node_a] if s.node_b < 0 else [s.node_a, s.node_b]
         dofs = [6 * nd + k for nd in nodes for k in range(6)]
@@ -108,6 +121,34 @@ def _bearing_rows(model: FEModel, journal: int, col: dict[int, int], n: int):
     return rows
 
 
+def block_point(model: FEModel, journal: str) -> tuple[int, np.ndarray] | None:
+    """(block node, d = journal node − block node) of the bearing at ``journal``; None
+    when it goes to ground (or there is no bearing): the relative motion is the absolute."""
+    springs = [s for s in _bearing_springs(model, journal) if s.node_b >= 0]
+    if not springs:
+        return None
+    node = springs[0].node_b
+    return node, model.nodes[model.point(journal).node] - model.nodes[node]
+
+
+def _relative_rows(model: FEModel, journal: str, col: dict[int, int], n: int) -> np.ndarray:
+    """(2, n) rows u_J − (u_b + θ_b × d) in y and z: the journal's motion relative to the
+    block point under it (the block rigid, d from its node to the journal)."""
+    rows = np.zeros((2, n))
+    node = model.point(journal).node
+    rows[0, col[6 * node + 1]] = rows[1, col[6 * node + 2]] = 1.0
+    bp = block_point(model, journal)
+    if bp is None:
+        return rows
+    b, d = bp
+    # (θ × d)_y = θ_z d_x − θ_x d_z,  (θ × d)_z = θ_x d_y − θ_y d_x
+    rotation = (((1, 1.0), (5, d[0]), (3, -d[2])), ((2, 1.0), (3, d[1]), (4, -d[0])))
+    for r, terms in enumerate(rotation):
+        for k, v in terms:
+            rows[r, col[6 * b + k]] -= v
+    return rows
+
+
 def journal_observation(model: FEModel, quantity: str, journals: tuple[str, ...]) -> Observation:
     """Channels ``Jk:y``, ``Jk:z`` of ``quantity`` at the named journals."""
     if quantity not in QUANTITIES:
@@ -117,17 +158,21 @@ def journal_observation(model: FEModel, quantity: str, journals: tuple[str, ...]
     if quantity == "bearing_force":
         extra = [6 * nd + k for s in model.springs for nd in (s.node_a, s.node_b) if nd >= 0
                  for k in range(6)]  # fmt: skip
+    elif quantity in RELATIVE:
+        bps = [block_point(model, j) for j in journals]
+        extra = [6 * bp[0] + k for bp in bps if bp is not None for k in range(6)]
     dofs = np.array(sorted(set(direct) | set(extra)))
     col = {int(d): i for i, d in enumerate(dofs)}
     n, nch = dofs.size, 2 * len(journals)
     A = [np.zeros((nch, n)) for _ in range(3)]
-    order = [p.name for p in model.named_points if p.kind == "journal"]  # J1 … J(n+1)
     for c, d in enumerate(direct):
+        j = journals[c // 2]
         if quantity == "bearing_force":
-            k = order.index(journals[c // 2]) + 1
-            A[0][c], A[1][c] = _bearing_rows(model, k, col, n)[:, c % 2]
+            A[0][c], A[1][c] = _bearing_rows(model, j, col, n)[:, c % 2]
+        elif quantity in RELATIVE:
+            A[RELATIVE.index(quantity)][c] = _relative_rows(model, j, col, n)[c % 2]
         else:
-            A[QUANTITIES.index(quantity)][c, col[d]] = 1.0
+            A[KINEMATIC.index(quantity)][c, col[d]] = 1.0
     names = tuple(f"{j}:{a}" for j in journals for a in AXES)
     return Observation(dofs, names, *A)
 

@@ -43,7 +43,7 @@ from crankfe.core.variants import (
     unbalance,
 )
 
-from .pipeline import band_limit, crank_info
+from .pipeline import band_limit, crank_info, describe_excitation
 from .response import UNITS, journal_response
 
 __all__ = [
@@ -80,6 +80,14 @@ class SweepResult:
     quantity: str
     unit: str
     rows: tuple[VariantResult, ...]
+    excitation: str = ""  # what the input means (describe_excitation)
+
+    @property
+    def frame(self) -> str:
+        """The quantity's reference frame (absolute, relative to the block, bearing)."""
+        from .response import FRAMES
+
+        return FRAMES[self.quantity]
 
     @property
     def ranked(self) -> tuple[VariantResult, ...]:
@@ -97,6 +105,7 @@ class _Context:
     force: ForceSpectrum
     quantity: str
     plan: SweepPlan
+    excitation: str = ""
 
 
 @cache
@@ -107,7 +116,8 @@ def context(plan: SweepPlan) -> _Context:
         raise ValueError(f"{plan.base_case}: the base case has no load_cases section")
     lc = case.load_cases.case(plan.load_case)
     force = force_spectrum(lc, case.load_cases, crank_info(case))
-    return _Context(case, force, plan.quantity or case.load_cases.quantity, plan)
+    return _Context(case, force, plan.quantity or case.load_cases.quantity, plan,
+                    describe_excitation(case.load_cases.excitation))  # fmt: skip
 
 
 def evaluate(plan: SweepPlan, variant: Variant) -> VariantResult:
@@ -141,8 +151,9 @@ def evaluate(plan: SweepPlan, variant: Variant) -> VariantResult:
 
 
 def result_of(plan: SweepPlan, rows: tuple[VariantResult, ...]) -> SweepResult:
-    q = context(plan).quantity
-    return SweepResult(plan.name, plan.target, plan.load_case, q, UNITS[q], rows)
+    ctx = context(plan)
+    q = ctx.quantity
+    return SweepResult(plan.name, plan.target, plan.load_case, q, UNITS[q], rows, ctx.excitation)
 
 
 def _local(plan: SweepPlan, todo: list[Variant], workers: int) -> Iterator[VariantResult]:
