@@ -133,8 +133,8 @@ def print_modes(title: str, result: object) -> None:
     r = result  # ModalResult or ResultSummary: same field names
     e = np.clip(100.0 * np.asarray(r.energy_fractions), 0.0, 100.0)  # type: ignore[attr-defined]
     n_e = 5 if has_block(r.energy_fractions) else 4  # type: ignore[attr-defined]
-    table = Table(title=f"{title}: elastic modes",
-                  caption="family: in = in-plane, out = out-plane; kinetic energy shares %")  # fmt: skip
+    caption = "family: in = in-plane, out = out-plane; kinetic energy shares %"
+    table = Table(title=f"{title}: elastic modes", caption=caption)
     for col in ("mode", "f [Hz]", "family", *ENERGY_SHORT[:n_e]):
         table.add_column(col, justify="left" if col == "family" else "right", no_wrap=True)
     for i, f in enumerate(r.frequencies):  # type: ignore[attr-defined]

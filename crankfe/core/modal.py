@@ -245,7 +245,7 @@ def solve_modes(
     """Solve the free (``free=True``, expects 6 rigid modes) or installed eigenproblem:
     the rigid-body shapes (:func:`rigid_shapes`) deflated exactly, the elastic modes
     by :func:`_deflated_eigh`.  ``mats``: the assembled matrices, if at hand."""
-    from .assembly import assemble, rigid_body_vectors
+    from .assembly import assemble
     from .massprops import model_mass_properties
 
     with stage("modes", detail=f"({model.n_dof} DOF)"):
@@ -267,20 +267,26 @@ def solve_modes(
     shapes = vec[:, idx]
     ortho = float(np.max(np.abs(shapes.T @ (M @ shapes) - np.eye(idx.size)), initial=0.0))
     families, _ = classify(shapes, M, physical)
-    mp = model_mass_properties(model)
-    about = model_mass_properties(model, parts=None).cg  # whole model, block included
-    R = rigid_body_vectors(model.nodes, about)
-    R[~physical] = 0.0
-    gamma = shapes.T @ (M @ R)
     return ModalResult(
         frequencies=f[idx],
         shapes=shapes,
         families=families,
         energy_fractions=energy_fractions(shapes, M, physical, _block_dofs(model)),
-        effective_mass=gamma**2,
+        effective_mass=_effective_mass(model, shapes, M, physical),
         rigid_frequencies=f_rigid,
         rigid_shapes=Q,
         orthogonality_error=ortho,
-        mass_properties=mp,
+        mass_properties=model_mass_properties(model),
         free=free,
     )
+
+
+def _effective_mass(model: FEModel, shapes: np.ndarray, M: sp.csc_matrix, physical: np.ndarray):  # type: ignore[no-untyped-def]
+    """(n_modes, 6) Γ² with Γ = Φᵀ M R, R the rigid fields about the whole model's CG."""
+    from .assembly import rigid_body_vectors
+    from .massprops import model_mass_properties
+
+    about = model_mass_properties(model, parts=None).cg  # whole model, block included
+    R = rigid_body_vectors(model.nodes, about)
+    R[~physical] = 0.0
+    return (shapes.T @ (M @ R)) ** 2

@@ -67,7 +67,13 @@ def report(name: str, res: UpdateResult) -> str:
         "```",
         f"{res.n_evaluations} model evaluations; optimiser: {res.message}",
     ]
-    out += [
+    out += _warnings(res, cond)
+    return "\n".join(out) + "\n"
+
+
+def _warnings(res: UpdateResult, cond: float) -> list[str]:
+    """Values at a bound, values moved by more than 50 %, an ill-conditioned fit."""
+    out = [
         f"WARNING: {p.key} ended at a bound: the fit wants it outside the physically set "
         "range; treat the update as failed for this parameter, not as a result."
         for p, b in zip(res.params, res.at_bound, strict=True)
@@ -82,4 +88,4 @@ def report(name: str, res: UpdateResult) -> str:
     ]
     if cond > 1e3:
         out.append("WARNING: ill-conditioned fit: the test cannot separate these parameters.")
-    return "\n".join(out) + "\n"
+    return out
