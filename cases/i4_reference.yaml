@@ -80,6 +80,6 @@ analysis:
   n_modes: 10                   # the first 10 elastic modes
   # f_max: 2000 Hz              # or: all modes below a frequency
 
-# measurement_points:           # default: crankfe's built-in set of about 30 points
+# measurement_points:           # default: crankfe's built-in set (25 points on this shaft)
 #   - {name: pulley_face, x: 5 mm}
 #   - {name: J2_centre, x: 156 mm}
