@@ -187,6 +187,12 @@ def test_block_suspension_modes_show_as_block_energy() -> None:
     assert low.sum() == 6
     assert np.all(res.energy_fractions[low, 4] > 0.5)
     assert np.all(res.energy_fractions[~low, 4] < 0.1)
+    # the shaft's own mass properties: the block and the reciprocating masses left out
+    from crankfe.core.massprops import model_mass_properties
+
+    own = model_mass_properties(model)
+    assert res.mass_properties.mass == pytest.approx(own.mass, rel=1e-12)
+    np.testing.assert_allclose(res.mass_properties.inertia, own.inertia, rtol=1e-10, atol=1e-12)
 
 
 def test_default_measurement_set_has_a_point_on_every_web() -> None:

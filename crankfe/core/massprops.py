@@ -82,14 +82,17 @@ def geometry_mass_properties(crank) -> MassProperties:
     return combine(parts)
 
 
-def model_mass_properties(model, parts: tuple[str, ...] = ("crankshaft",)) -> MassProperties:
+def model_mass_properties(
+    model, parts: tuple[str, ...] | None = ("crankshaft",), M=None
+) -> MassProperties:
     """Mass properties of a model from its assembled mass matrix (rigid-body energy).
 
     With R the rigid-body fields about the origin, Rᵀ M R = [[m 1, −m [c]×], [m [c]×, I_O]].
+    ``M``: that mass matrix (``assemble(model, parts).M``) if at hand.
     """
     from .assembly import assemble, rigid_body_vectors
 
-    M = assemble(model, parts).M
+    M = assemble(model, parts).M if M is None else M
     R = rigid_body_vectors(model.nodes, np.zeros(3))
     R[~model.physical_dof_mask()] = 0.0
     P = R.T @ (M @ R)

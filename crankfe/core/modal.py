@@ -276,9 +276,29 @@ def solve_modes(
         rigid_frequencies=f_rigid,
         rigid_shapes=Q,
         orthogonality_error=ortho,
-        mass_properties=model_mass_properties(model),
+        mass_properties=model_mass_properties(model, M=_shaft_mass(model, M)),
         free=free,
     )
+
+
+def _shaft_mass(model: FEModel, M: sp.csc_matrix) -> sp.csc_matrix:
+    """M without the point masses that are not the crankshaft's (reciprocating masses,
+    engine block): ``assemble(model, ("crankshaft",)).M`` without a second assembly."""
+    from .assembly import node_dofs, point_mass_matrix
+
+    rows, cols, vals = [], [], []
+    for pm in model.point_masses:
+        if pm.part != "crankshaft":
+            d = node_dofs(np.array([[pm.node]]))[0]
+            block = point_mass_matrix(pm.mass, pm.inertia, pm.offset, pm.directions)
+            rows.append(np.repeat(d, d.size))
+            cols.append(np.tile(d, d.size))
+            vals.append(block.ravel())
+    if not rows:
+        return M
+    other = sp.coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                          shape=M.shape)  # fmt: skip
+    return (M - other).tocsc()
 
 
 def _effective_mass(model: FEModel, shapes: np.ndarray, M: sp.csc_matrix, physical: np.ndarray):  # type: ignore[no-untyped-def]
@@ -286,7 +306,7 @@ def _effective_mass(model: FEModel, shapes: np.ndarray, M: sp.csc_matrix, physic
     from .assembly import rigid_body_vectors
     from .massprops import model_mass_properties
 
-    about = model_mass_properties(model, parts=None).cg  # whole model, block included
+    about = model_mass_properties(model, parts=None, M=M).cg  # whole model, block included
     R = rigid_body_vectors(model.nodes, about)
     R[~physical] = 0.0
     return (shapes.T @ (M @ R)) ** 2
