@@ -271,3 +271,12 @@ def test_modal_bundled_case(tmp_path: Path, case: Path) -> None:
     else:
         assert f.max() < 2000.0
     assert summary.orthogonality_error < 1e-6
+
+
+def test_deprecated_on_key_warns_in_one_line_and_runs(tmp_path: Path) -> None:
+    """`on:` still works (exit 0), with one warning line on stderr naming file, line, key."""
+    path = mutated(tmp_path, "relative_to: flange", "on: flange")
+    result = runner.invoke(cli.app, ["check", str(path)])
+    assert result.exit_code == 0, result.output
+    (line,) = result.stderr.splitlines()
+    assert line.startswith(f"warning: {path}:") and "lumped_masses.flywheel.on: deprecated" in line
