@@ -157,6 +157,8 @@ def sweep(
         try:
             plan = load_plan(sweep_file)
             context(plan)
+            for line in plan.case.warnings:
+                typer.echo(f"warning: {line}", err=True)
         except CaseError as exc:
             error = str(exc)
         except (KeyError, ValueError) as exc:
