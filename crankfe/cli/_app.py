@@ -20,6 +20,8 @@ from typing import TYPE_CHECKING, Annotated, NoReturn
 # solve of a web half 0.1 s single-threaded, 7 s with 2 threads under load).
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
+# crankfe uses no pydantic plugin: skip their entry-point scan (~10 ms of every start)
+os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
 
 import typer  # noqa: E402
 
