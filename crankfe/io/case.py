@@ -36,6 +36,7 @@ from crankfe.studies.loads import LoadSet
 
 from . import schema as s
 from .errors import CaseError
+from .schema_base import check_booleans
 from .schema_frf import FRFSettings, damping_from_spec, frf_settings_from_spec
 from .schema_loads import load_set_from_spec
 from .yamlsrc import KeyPath, Source, load_source
@@ -136,6 +137,7 @@ def load_case(path: str | Path) -> Case:
 
 
 def _validate_schema(src: Source) -> s.CaseSpec:
+    check_booleans(src)
     try:
         return s.CaseSpec.model_validate(src.data)
     except ValidationError as exc:

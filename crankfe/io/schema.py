@@ -13,7 +13,6 @@ from typing import Annotated, Any, Literal
 from pydantic import (
     BaseModel,
     BeforeValidator,
-    ConfigDict,
     Discriminator,
     Field,
     Tag,
@@ -22,6 +21,7 @@ from pydantic import (
 )
 
 from . import units as u
+from .schema_base import StrictModel
 from .schema_frf import DampingSpec, FrfSpec
 from .schema_loads import LoadCasesSpec
 
@@ -89,8 +89,8 @@ MassPerThrow = Annotated[
 ]
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+class _Strict(StrictModel):
+    """Unknown keys, booleans for numbers and non-finite floats are errors."""
 
 
 class MaterialSpec(_Strict):

@@ -12,11 +12,12 @@ from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSchema, model_validator
+from pydantic import BeforeValidator, Field, WithJsonSchema, model_validator
 
 from crankfe.core.frf import Damping
 
 from . import units as u
+from .schema_base import StrictModel
 
 __all__ = [
     "DEFAULT_LOSS_FACTOR",
@@ -49,8 +50,8 @@ def _quantity(dim: u.Dimension, positive: bool) -> Any:
     return Annotated[float, BeforeValidator(parse), WithJsonSchema(schema)]
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+class _Strict(StrictModel):
+    """Unknown keys, booleans for numbers and non-finite floats are errors."""
 
 
 Frequency = _quantity(u.FREQUENCY, True)

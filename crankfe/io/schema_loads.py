@@ -11,11 +11,12 @@ import math
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSchema, model_validator
+from pydantic import BeforeValidator, Field, WithJsonSchema, model_validator
 
 from crankfe.studies import loads as ld
 
 from . import units as u
+from .schema_base import StrictModel
 
 __all__ = ["LoadCasesSpec", "load_set_from_spec", "parse_rpm"]
 
@@ -53,6 +54,8 @@ def parse_rpm(value: object) -> float:
         rpm = 60.0 * (si / (2 * math.pi) if dim == u.ANGULAR_VELOCITY else si)
     else:
         rpm = u.to_si(value, u.DIMENSIONLESS)
+    if not math.isfinite(rpm):
+        raise ValueError(f"the engine speed must be a finite number, got {value!r}")
     if not rpm > 0.0:
         raise ValueError(f"the engine speed must be positive, got {value!r}")
     return rpm
@@ -73,8 +76,8 @@ Speed = Annotated[
 ]
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+class _Strict(StrictModel):
+    """Unknown keys, booleans for numbers and non-finite floats are errors."""
 
 
 class RandomSpec(_Strict):

@@ -154,10 +154,28 @@ def parse_quantity(text: str) -> tuple[float, Exponents, bool]:
     if match is None:
         raise UnitError(f"{text!r} is not a number with an optional unit")
     number, unit = match.groups()
+    _check_size(number, text)
     factor, exps = _unit_expression(unit)
-    if isinstance(factor, Fraction):
-        return float(Fraction(number) * factor), exps, bool(unit)
-    return float(number) * factor, exps, bool(unit)
+    try:
+        if isinstance(factor, Fraction):
+            si = float(Fraction(number) * factor)
+        else:
+            si = float(number) * factor
+    except OverflowError:
+        si = math.inf
+    if not math.isfinite(si):
+        raise UnitError(f"{text!r} is too large (not a finite number in SI units)")
+    return si, exps, bool(unit)
+
+
+def _check_size(number: str, text: str) -> None:
+    """Refuse, before any exact arithmetic, a mantissa of more than 40 digits or a
+    decimal exponent beyond ±400 (``1e999999999`` would take minutes as a fraction)."""
+    mantissa, _, exponent = number.lower().partition("e")
+    if len(mantissa.replace(".", "").lstrip("+-0")) > 40:
+        raise UnitError(f"{text[:60]!r}: a number of more than 40 digits")
+    if exponent and (len(exponent.lstrip("+-")) > 4 or abs(int(exponent)) > 400):
+        raise UnitError(f"{text[:60]!r} is out of range (decimal exponent beyond ±400)")
 
 
 def describe(exps: Exponents) -> str:

@@ -9,6 +9,7 @@ from typing import Any
 import yaml
 
 from .errors import CaseError
+from .yaml_guard import Budget, YamlLimitError, compose, merged_size
 
 __all__ = ["KeyPath", "Source", "load_source"]
 
@@ -55,8 +56,10 @@ class _Builder:
         self.file = file
         self.lines: dict[KeyPath, int] = {}
         self.constructor = yaml.SafeLoader("")
+        self.budget = Budget()
 
     def build(self, node: yaml.Node, path: KeyPath) -> Any:
+        self.budget.visit(node, len(path))  # aliases expand here: count and bound them
         if isinstance(node, yaml.MappingNode):
             return self._mapping(node, path)
         if isinstance(node, yaml.SequenceNode):
@@ -77,6 +80,7 @@ class _Builder:
                 where = ".".join(str(p) for p in (*path, key))
                 raise CaseError(self.file, key_node.start_mark.line + 1, where, "duplicate key")
             explicit.add(key)
+        merged_size(node, node.start_mark.line + 1)  # bounded before flattening
         self.constructor.flatten_mapping(node)  # YAML merge keys (<<: *anchor) come first
         out: dict[Any, Any] = {}
         for key_node, value_node in node.value:
@@ -88,6 +92,7 @@ class _Builder:
     def _key(self, node: yaml.Node) -> Any:
         if not isinstance(node, yaml.ScalarNode):
             raise CaseError(self.file, node.start_mark.line + 1, "(yaml)", "a key must be a scalar")
+        self.budget.visit(node, 0)
         key = self.constructor.construct_object(node)
         return node.value if isinstance(key, (float, bool)) or key is None else key
 
@@ -102,7 +107,9 @@ def load_source(path: str | Path) -> Source:
     except (OSError, UnicodeDecodeError) as exc:
         raise CaseError(file, 0, "(file)", f"cannot read: {exc}") from None
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        root = compose(text)
+    except YamlLimitError as exc:
+        raise CaseError(file, exc.line, "(yaml)", str(exc)) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark is not None else 0
@@ -121,6 +128,8 @@ def load_source(path: str | Path) -> Source:
     builder = _Builder(file)
     try:
         data = builder.build(root, ())
+    except YamlLimitError as exc:
+        raise CaseError(file, exc.line, "(yaml)", str(exc)) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark is not None else 0

@@ -176,10 +176,12 @@ def load_plan(path: str | Path) -> SweepPlan:
     """Read and validate a sweep file (raises CaseError, one line)."""
     from pydantic import ValidationError
 
+    from crankfe.io.schema_base import check_booleans
     from crankfe.io.schema_loads import SweepSpec
     from crankfe.io.yamlsrc import load_source
 
     src = load_source(path)
+    check_booleans(src)
     try:
         spec = SweepSpec.model_validate(src.data)
     except ValidationError as exc:

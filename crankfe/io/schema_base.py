@@ -1,0 +1,64 @@
+"""The base of every case-file schema model: unknown keys, booleans given for numbers
+and non-finite floats are errors.
+
+Pydantic's lax mode reads ``true`` as the integer 1 and accepts ``.inf``/``.nan`` for a
+float; a case file never means either (``n_modes: true`` is a typo, not one mode).
+"""
+
+from __future__ import annotations
+
+import typing
+from typing import TYPE_CHECKING
+
+from pydantic import BaseModel, ConfigDict
+
+if TYPE_CHECKING:
+    from .yamlsrc import KeyPath, Source
+
+__all__ = ["StrictModel", "check_booleans"]
+
+
+def _takes_bool(annotation: object) -> bool:
+    """True if a field's type admits a boolean (``bool``, ``bool | None``, ``Literal[True]``)."""
+    if annotation is bool:
+        return True
+    if typing.get_origin(annotation) is typing.Literal:
+        return any(isinstance(a, bool) for a in typing.get_args(annotation))
+    return any(_takes_bool(a) for a in typing.get_args(annotation))
+
+
+class StrictModel(BaseModel):
+    """Frozen, unknown keys forbidden, no inf/nan floats (booleans: :func:`check_booleans`)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+def _bool_keys() -> frozenset[str]:
+    """Names of the schema keys that take true/false (every loaded StrictModel subclass)."""
+    out: set[str] = set()
+    todo = list(StrictModel.__subclasses__())
+    while todo:
+        cls = todo.pop()
+        todo += cls.__subclasses__()
+        out.update(n for n, f in cls.model_fields.items() if _takes_bool(f.annotation))
+    return frozenset(out)
+
+
+def check_booleans(src: Source) -> None:
+    """Refuse true/false (also YAML 1.1's yes/no/on/off) anywhere but under a key that takes
+    a boolean: pydantic would read ``n_modes: true`` as 1 and ``f_max: yes`` as 1.0."""
+    allowed = _bool_keys()
+
+    def walk(node: object, path: KeyPath, key: object) -> None:
+        if isinstance(node, dict):
+            for k, v in node.items():
+                walk(v, (*path, k), k)
+        elif isinstance(node, list):
+            for i, v in enumerate(node):
+                walk(v, (*path, i), key)
+        elif isinstance(node, bool) and key not in allowed:
+            word = str(node).lower()
+            raise src.error(path, f"expected a number or text, got {word}: true/false (and "
+                            "yes/no, on/off) are not numbers; quote text")  # fmt: skip
+
+    walk(src.data, (), None)
