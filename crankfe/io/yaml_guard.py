@@ -13,7 +13,13 @@ from __future__ import annotations
 import yaml
 
 __all__ = [
-    "MAX_DEPTH", "MAX_NODES", "MAX_NUMBER_DIGITS", "Budget", "YamlLimitError", "compose", "merged_size",
+    "MAX_DEPTH",
+    "MAX_NODES",
+    "MAX_NUMBER_DIGITS",
+    "Budget",
+    "YamlLimitError",
+    "compose",
+    "merged_size",
 ]
 
 MAX_DEPTH = 64  # nesting of mappings and sequences
@@ -90,7 +96,9 @@ def merged_size(node: yaml.MappingNode, line: int, memo: dict[int, int] | None =
         items = value.value if isinstance(value, yaml.SequenceNode) else [value]
         total += sum(merged_size(v, line, memo) for v in items if isinstance(v, yaml.MappingNode))
         if total > MAX_NODES:
-            raise YamlLimitError(line, f"the merge keys (<<) expand to more than {MAX_NODES} values")
+            raise YamlLimitError(
+                line, f"the merge keys (<<) expand to more than {MAX_NODES} values"
+            )
     memo[id(node)] = total
     return total
 
@@ -101,4 +109,6 @@ def _check_number(node: yaml.ScalarNode, line: int) -> None:
     if node.tag == _INT_TAG:
         digits = sum(c.isdigit() for c in node.value)
         if digits > MAX_NUMBER_DIGITS:
-            raise YamlLimitError(line, f"an integer of {digits} digits (at most {MAX_NUMBER_DIGITS})")
+            raise YamlLimitError(
+                line, f"an integer of {digits} digits (at most {MAX_NUMBER_DIGITS})"
+            )
