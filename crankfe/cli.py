@@ -121,10 +121,21 @@ def _fail(message: str, code: int) -> NoReturn:
     raise typer.Exit(code)
 
 
+def _check_out(out: Path) -> None:
+    """Exit 2 before any work if ``--out`` cannot be the output directory."""
+    from crankfe.io.outpath import out_problem
+
+    problem = out_problem(out)
+    if problem is not None:
+        _fail(f"{out}:0: --out: {problem}", EXIT_INPUT)
+
+
 def _console() -> Console:
+    """The console of results and tables: markup off, so user text (a case ``name:``, a
+    variant name with ``[/]`` or ``[bold]``) prints as written, never as rich markup."""
     from rich.console import Console
 
-    return Console(highlight=False)
+    return Console(highlight=False, markup=False)
 
 
 def _load(path: Path) -> Case:
@@ -238,6 +249,7 @@ def modal(case_file: CaseArg, out: OutOpt = Path("results")) -> None:
 
     Files: OUT/<case>.h5, OUT/<case>_modes.csv, OUT/<case>_modes.md (atomically).
     """
+    _check_out(out)
     case = _load(case_file)
     model = _build(case)
     import numpy as np
@@ -293,7 +305,9 @@ def show(results_file: ResultsArg) -> None:
     except (OSError, KeyError) as exc:
         _fail(f"{results_file}:0: (file): not a crankfe result file ({exc})", EXIT_INPUT)
     con = _console()
-    con.print(f"[bold]{s.case_title}[/bold]  case {s.case_name}, {s.analysis}")
+    from rich.text import Text
+
+    con.print(Text.assemble((s.case_title, "bold"), f"  case {s.case_name}, {s.analysis}"))
     con.print(f"  written by crankfe {s.crankfe_version} at {s.created_utc} (units SI)")
     con.print(f"  model: {s.n_nodes} nodes, {s.n_beams} beam elements, "
               f"{s.n_superelements} superelements, {s.n_point_masses} point masses, "

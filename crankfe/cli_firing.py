@@ -17,6 +17,7 @@ from crankfe.cli import (
     CaseArg,
     OutOpt,
     _build,
+    _check_out,
     _console,
     _fail,
     _load,
@@ -59,13 +60,12 @@ def _firing_study(case_file: Path):  # type: ignore[no-untyped-def]
 
 
 def _print_firing(title: str, study) -> None:  # type: ignore[no-untyped-def]
-    from rich.markup import escape
     from rich.table import Table
 
     from crankfe.studies.response import UNITS
 
     q = study.loads.quantity
-    table = Table(title=escape(f"{title}: RMS {q} [{UNITS[q]}] at the main journals (radial)"))
+    table = Table(title=f"{title}: RMS {q} [{UNITS[q]}] at the main journals (radial)")
     table.add_column("load case")
     for j in study.journals:
         table.add_column(j, justify="right")
@@ -111,6 +111,7 @@ def firing(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = T
     """
     from crankfe.io.results_firing import write_firing_outputs
 
+    _check_out(out)
     case, model, modal, study = _firing_study(case_file)
     files = write_firing_outputs(out, case, model, modal, study)
     _print_firing(case.title or case.name, study)
@@ -143,6 +144,7 @@ def sweep(
     Resumable: OUT/<sweep>.h5 holds every finished variant; a rerun skips them.
     """
     _single_thread_blas()
+    _check_out(out)
     from crankfe.core.progress import stage
 
     error: str | None = None
@@ -186,13 +188,12 @@ def _run(plan, store, workers: int, scheduler: str | None):  # type: ignore[no-u
 
 
 def _report_sweep(result, out: Path, stem: str, plots: bool) -> None:  # type: ignore[no-untyped-def]
-    from rich.markup import escape
     from rich.table import Table
 
     from crankfe.io.results_firing import sweep_markdown
 
-    table = Table(title=escape(f"{result.plan_name}: RMS {result.quantity} at {result.target}, "
-                               f"{result.load_case} [{result.unit}]"))  # fmt: skip
+    table = Table(title=f"{result.plan_name}: RMS {result.quantity} at {result.target}, "
+                  f"{result.load_case} [{result.unit}]")  # fmt: skip (markup off: _console)
     for col in ("rank", "variant", "RMS", "vs original %", "U static [kg m]", "U couple [kg m²]",
                 "status"):  # fmt: skip
         table.add_column(col, justify="left" if col in ("variant", "status") else "right")
@@ -205,7 +206,9 @@ def _report_sweep(result, out: Path, stem: str, plots: bool) -> None:  # type: i
     con.print(f"best variant: {best.name} ({best.rms:.5g} {result.unit})" if best
               else "no acceptable variant")  # fmt: skip
     md = out / f"{stem}_ranking.md"
-    md.write_text(sweep_markdown(result), encoding="utf-8")
+    from crankfe.core.atomic import write_text
+
+    write_text(md, sweep_markdown(result))
     con.print(f"wrote {out / (stem + '.h5')}\nwrote {md}", soft_wrap=True)
     if plots and best is not None and _have_matplotlib():
         from crankfe.core.progress import stage
@@ -238,6 +241,7 @@ def run(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = True
     from crankfe.core.parallel import run_pair
     from crankfe.io.results_firing import write_firing_outputs
 
+    _check_out(out)
     case, model, modal, study = _firing_study(case_file)
 
     def results():  # type: ignore[no-untyped-def]

@@ -18,6 +18,7 @@ from crankfe.cli import (
     OutOpt,
     ResultsArg,
     _build,
+    _check_out,
     _console,
     _fail,
     _load,
@@ -59,6 +60,7 @@ def frf(
     """Frequency responses: OUT/<case>_frf.h5 (/frf), _frf.csv, plots (in-plane, out-plane)."""
     if method not in (None, "auto", "modal", "direct"):
         _fail(f"--method: must be modal, direct or auto, got {method!r}", EXIT_INPUT)
+    _check_out(out)
     case = _load(case_file)
     model = _build(case)
     from crankfe.io.case import CaseError
@@ -135,6 +137,7 @@ def plot(
     """Redraw the figures (mode shapes; FRFs if present) from a result file."""
     if not results_file.is_file():
         _fail(f"{results_file}:0: (file): no such file", EXIT_INPUT)
+    _check_out(out or results_file.parent)
     try:
         paths = _draw_result(results_file, out or results_file.parent)
     except (OSError, KeyError) as exc:
@@ -162,6 +165,7 @@ def correlate(
     case_file: CaseArg, test: TestOpt, out: OutOpt = Path("results"), no_plots: NoPlots = False
 ) -> None:
     """Test/analysis correlation: Table-1 view, MAC and pairing; modes identified from FRFs."""
+    _check_out(out)
     case = _load(case_file)
     model = _build(case)
     data = _read_test(case, model, test)
@@ -198,6 +202,7 @@ def update(
     max_evals: Annotated[int, typer.Option(help="Limit on model evaluations.")] = 12,
 ) -> None:
     """Update case parameters to the test frequencies; writes <case>_updated.yaml + table."""
+    _check_out(out)
     case = _load(case_file)
     model = _build(case)
     data = _read_test(case, model, test)

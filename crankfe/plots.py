@@ -22,11 +22,15 @@ __all__ = ["plot_frf_set", "plot_mac", "plot_mode_shapes", "save"]
 
 def save(fig: plt.Figure, base: Path) -> tuple[Path, Path]:
     """Write ``base.png`` and ``base.svg``; close the figure."""
-    base.parent.mkdir(parents=True, exist_ok=True)
+    from crankfe.core.atomic import staged
+
     png, svg = base.with_suffix(".png"), base.with_suffix(".svg")
-    fig.savefig(png, dpi=150)
-    fig.savefig(svg)
-    plt.close(fig)
+    try:
+        for path, dpi in ((png, 150), (svg, None)):
+            with staged(path) as tmp:  # an interrupt never leaves a truncated figure
+                fig.savefig(tmp, dpi=dpi, format=path.suffix[1:])
+    finally:
+        plt.close(fig)
     return png, svg
 
 

@@ -96,8 +96,12 @@ def plot_sweep(result: SweepResult, path: Path) -> Path:
 
 
 def _save(fig, plt, path: Path) -> Path:  # type: ignore[no-untyped-def]
-    path.parent.mkdir(parents=True, exist_ok=True)
+    from crankfe.core.atomic import staged
+
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    try:
+        with staged(path) as tmp:  # an interrupt never leaves a truncated figure
+            fig.savefig(tmp, dpi=120, format=path.suffix[1:])
+    finally:
+        plt.close(fig)
     return path

@@ -32,6 +32,7 @@ import h5py
 import numpy as np
 
 from crankfe import __version__
+from crankfe.core.atomic import finish
 from crankfe.core.model import DOF_NAMES, FEModel
 
 from .tables import EFFECTIVE_MASS_LABELS, ENERGY_LABELS, mode_rows, modes_csv, modes_markdown
@@ -243,7 +244,7 @@ def _staged(targets: list[Path]) -> Iterator[list[Path]]:
             temps.append(Path(name))
         yield temps
         for tmp, target in zip(temps, targets, strict=True):
-            os.replace(tmp, target)
+            finish(tmp, target)  # the umask's mode (mkstemp alone gives 0600), then rename
     finally:
         for tmp in temps:
             tmp.unlink(missing_ok=True)

@@ -21,13 +21,14 @@ from __future__ import annotations
 import csv
 import io
 import json
-import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import h5py
 import numpy as np
+
+from crankfe.core.atomic import finish
 
 from .results import _staged, _strings, _write_h5_file
 
@@ -219,13 +220,13 @@ class SweepStore:
                 g.attrs["name"] = name
                 for k in self.FIELDS:
                     g.attrs[k] = getattr(res, k)
-        os.replace(tmp, self.path)
+        finish(tmp, self.path)
 
 
 def _atomic_text(path: Path, text: str) -> None:
     tmp = path.with_name(f".{path.name}.tmp")
     tmp.write_text(text)
-    os.replace(tmp, path)
+    finish(tmp, path)
 
 
 __all__ += ["SweepStore"]

@@ -126,14 +126,16 @@ def write_correlation(
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     md, csv = out / f"{name}_correlation.md", out / f"{name}_correlation.csv"
-    md.write_text(res.table_markdown, encoding="utf-8")
+    from crankfe.core.atomic import write_text
+
+    write_text(md, res.table_markdown)
     rows = ["test_mode,sim_mode,family,sim_Hz,test_Hz,error_pct,mac"]
     rows += [
         f"{p.test_mode},{p.sim_mode},{p.family},{p.sim_hz:.6f},{p.exp_hz:.6f},"
         f"{p.error_pct:.6f},{p.mac:.6f}"
         for p in res.pairs
     ]
-    csv.write_text("\n".join(rows) + "\n", encoding="utf-8")
+    write_text(csv, "\n".join(rows) + "\n")
     written = [md, csv]
     if plots:
         written += _figures(out, name, res)

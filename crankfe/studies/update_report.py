@@ -75,6 +75,8 @@ def write_update(out: str | Path, case: Case, res: UpdateResult, text: str) -> l
     out.mkdir(parents=True, exist_ok=True)
     yml, md = out / f"{case.name}_updated.yaml", out / f"{case.name}_update.md"
     header = "# updated by crankfe update (values in SI); see " + md.name + "\n"
-    yml.write_text(header + res.text, encoding="utf-8")
-    md.write_text(text, encoding="utf-8")
+    from crankfe.core.atomic import write_text
+
+    write_text(yml, header + res.text)
+    write_text(md, text)
     return [yml, md]
