@@ -155,13 +155,18 @@ def _build(case: Case, *, condense: bool = True) -> FEModel:
     """The case's FE model; ``condense=False``: its layout only (no web condensed)."""
     from crankfe.core.build import build_model
     from crankfe.core.geometry import GeometryError
+    from crankfe.io.bounds import modes_problem
 
     try:
-        return build_model(
+        model = build_model(
             case.crankshaft, case.supports, case.mesh, case.points, condense=condense
         )
     except GeometryError as exc:
         _fail(str(case.locate(exc)), EXIT_INPUT)
+    too_many = modes_problem(case.modal.n_modes, model.n_dof, model.expected_rigid_modes)
+    if too_many is not None:
+        _fail(str(case.source.error(("analysis", "n_modes"), too_many)), EXIT_INPUT)
+    return model
 
 
 def _vec(v: object) -> str:

@@ -35,6 +35,7 @@ from crankfe.core.supports import (
 from crankfe.studies.loads import LoadSet
 
 from . import schema as s
+from .bounds import case_problem
 from .errors import CaseError
 from .schema_base import check_booleans
 from .schema_frf import FRFSettings, damping_from_spec, frf_settings_from_spec
@@ -128,6 +129,9 @@ def load_case(path: str | Path) -> Case:
         validate(crank)
     except GeometryError as exc:
         raise case.locate(exc) from None
+    too_big = case_problem(case)  # sizes that set array lengths: before any allocation
+    if too_big is not None:
+        raise too_big
     _check_direct_damping(case, src)
     points = _points(spec, src, shaft_length(crank))
     return Case(**{**case.__dict__, "points": points})

@@ -1,0 +1,146 @@
+"""Upper bounds on every input size that sets an array's length, checked from an estimate
+*before* anything is allocated; each refusal says what the input would need and how to
+get under the bound.
+
+Estimates (upper bounds of what the builders create):
+
+* beam elements: shaft length / ``max_element_length``;
+* nodes of one web's 3D model (27-node bricks of size h, :func:`crankfe.core.web.web_grid`
+  and ``stub_mesh``): block (2⌈t/h⌉+1)(2⌈s/h⌉+1)(2⌈w/h⌉+1) with s the radial span, plus
+  the journal and pin stubs (2⌈2r/h⌉+1)²(2⌈l/h⌉+1); the graded mesh has fewer;
+* frequency lines: (f_max − f_min)/df + 1 of a load case or an FRF, and for the FRF
+  lines × outputs × inputs × 16 bytes × 3 (receptance, mobility, accelerance).
+
+The bounds are far above the bundled cases (I4: 12 beam elements, ~9 000 nodes per web,
+2 000 lines) and far below what exhausts a workstation.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+from crankfe.core.geometry import Crankshaft
+from crankfe.core.placement import solid_lengths, web_placements, web_size
+from crankfe.core.supports import MeshControl
+
+if TYPE_CHECKING:
+    from .case import Case
+    from .errors import CaseError
+
+__all__ = [
+    "MAX_BEAM_ELEMENTS", "MAX_FREQUENCIES", "MAX_FRF_BYTES", "MAX_WEB_NODES",
+    "case_problem", "frequency_problem", "frf_bytes_problem", "mesh_problem", "modes_problem",
+]  # fmt: skip
+
+MAX_BEAM_ELEMENTS = 5_000
+MAX_WEB_NODES = 60_000  # per web (DOF = 3 × nodes); the I4 reference web has ~9 000
+MAX_FREQUENCIES = 200_000
+MAX_FRF_BYTES = 2 * 1024**3
+
+
+def _n(length: float, h: float) -> float:
+    """Quadratic-element node lines along ``length`` at element size ``h`` (float: no overflow)."""
+    return 2.0 * math.ceil(min(length / h, 1e15)) + 1.0
+
+
+def web_nodes(crank: Crankshaft, mesh: MeshControl) -> list[float]:
+    """Estimated nodes of each web's 3D model (block + journal and pin stubs)."""
+    out = []
+    for wp, (lj, lp) in zip(web_placements(crank), solid_lengths(crank), strict=True):
+        w = wp.web
+        h = web_size(mesh, w.thickness)
+        span = w.counterweight_extent + crank.crank_radius + w.pin_extent
+        block = _n(w.thickness, h) * _n(span, h) * _n(w.width, h)
+        stubs = sum(
+            _n(c.diameter, h) ** 2 * _n(ln, h) for c, ln in ((wp.journal, lj), (wp.pin, lp))
+        )
+        out.append(block + stubs)
+    return out
+
+
+def _round_up(x: float) -> str:
+    """``x`` rounded up to two significant digits, in mm when below 1 m."""
+    e = math.floor(math.log10(x)) - 1
+    v = math.ceil(x / 10.0**e) * 10.0**e
+    return f"{v * 1e3:.3g} mm" if v < 1.0 else f"{v:.3g} m"
+
+
+def mesh_problem(crank: Crankshaft, mesh: MeshControl) -> tuple[str, str] | None:
+    """(mesh key, message) if the mesh would exceed a bound, else None."""
+    from crankfe.core.geometry import shaft_length
+
+    length = shaft_length(crank)
+    n_beam = length / mesh.max_element_length
+    if n_beam > MAX_BEAM_ELEMENTS:
+        need = _round_up(length / MAX_BEAM_ELEMENTS)
+        return "max_element_length", (
+            f"gives {n_beam:.3g} beam elements on a {length:.4g} m shaft; the bound is "
+            f"{MAX_BEAM_ELEMENTS}: use max_element_length >= {need}")  # fmt: skip
+    nodes = web_nodes(crank, mesh)
+    k = max(range(len(nodes)), key=nodes.__getitem__)
+    if nodes[k] > MAX_WEB_NODES:
+        h = web_size(mesh, web_placements(crank)[k].web.thickness)
+        need = _round_up(h * (nodes[k] / MAX_WEB_NODES) ** (1.0 / 3.0))
+        how = f"use web_element_size >= {need}"
+        if mesh.web_element_size is None:
+            how = f"set mesh.web_element_size >= {need}, or check the web dimensions"
+        return "web_element_size", (
+            f"the 3D model of web {k + 1} would need about {nodes[k]:.3g} nodes "
+            f"(element size {h * 1e3:.4g} mm); the bound is {MAX_WEB_NODES}: {how}")  # fmt: skip
+    return None
+
+
+def frequency_problem(f_min: float, f_max: float, df: float) -> str | None:
+    """A message if the grid f_min : df : f_max has more than :data:`MAX_FREQUENCIES` lines."""
+    n = (f_max - f_min) / df + 1.0
+    if n > MAX_FREQUENCIES:
+        need = (f_max - f_min) / (MAX_FREQUENCIES - 1)
+        return (f"gives {n:.3g} frequency lines from {f_min:g} to {f_max:g} Hz; the bound is "
+                f"{MAX_FREQUENCIES}: use df >= {need:.3g} Hz")  # fmt: skip
+    return None
+
+
+def frf_bytes_problem(n_freq: float, n_outputs: int, n_inputs: int) -> str | None:
+    """A message if the FRF arrays (3 complex kinds) would exceed :data:`MAX_FRF_BYTES`."""
+    size = n_freq * n_outputs * n_inputs * 16.0 * 3.0
+    if size > MAX_FRF_BYTES:
+        return (f"{n_freq:.3g} frequencies × {n_outputs} outputs × {n_inputs} inputs need "
+                f"{size / 1024**3:.3g} GiB of FRFs; the bound is {MAX_FRF_BYTES / 1024**3:g} "
+                "GiB: use fewer frequencies (df, n_points) or outputs")  # fmt: skip
+    return None
+
+
+def modes_problem(n_modes: int | None, n_dof: int, n_rigid: int) -> str | None:
+    """A message if ``n_modes`` asks for more elastic modes than the model has."""
+    if n_modes is not None and n_modes > n_dof - n_rigid:
+        return (f"{n_modes} modes asked, but this model has {n_dof} DOF and so at most "
+                f"{n_dof - n_rigid} elastic modes: ask for fewer (or use f_max)")  # fmt: skip
+    return None
+
+
+def case_problem(case: Case) -> CaseError | None:
+    """The first size bound a loaded case exceeds (mesh, load-case lines, FRF), or None."""
+    src = case.source
+    mesh = mesh_problem(case.crankshaft, case.mesh)
+    if mesh is not None:
+        return src.error(("mesh", mesh[0]), mesh[1])
+    loads = case.load_cases
+    exc = getattr(loads, "excitation", None)
+    if exc is not None and hasattr(exc, "df"):
+        msg = frequency_problem(exc.f_min, exc.f_max, exc.df)
+        if msg is not None:
+            return src.error(("load_cases", "excitation", "df"), msg)
+    return _frf_problem(case)
+
+
+def _frf_problem(case: Case) -> CaseError | None:
+    s = case.frf
+    key = "n_points" if s.n_points is not None else "df"
+    n = float(s.n_points) if s.n_points is not None else (s.f_max - s.f_min) / (s.df or 1.0) + 1
+    msg = (f"gives {n:.3g} frequency lines; the bound is {MAX_FREQUENCIES}: use fewer"
+           if n > MAX_FREQUENCIES else None)  # fmt: skip
+    if msg is None:
+        n_points = len(s.outputs) if s.outputs is not None else 64  # the default set: ~40
+        msg = frf_bytes_problem(n, n_points * len(s.directions), len(s.excitation))
+    return None if msg is None else case.source.error(("frf", key), msg)
