@@ -5,7 +5,6 @@ and ``docs/firing-and-sweep.md``.
 
 from __future__ import annotations
 
-import csv
 import itertools
 import math
 from pathlib import Path
@@ -97,6 +96,9 @@ class RandomSpec(_Strict):
             raise ValueError("f_max must exceed f_min")
         if self.level is not None and self.table is not None:
             raise ValueError("give level or table, not both")
+        if self.table is not None and any(v < 0.0 for _, v in self.table):
+            k = next(i for i, (_, v) in enumerate(self.table) if v < 0.0)
+            raise ValueError(f"table row {k + 1}: a PSD value must not be negative")
         if self.table is not None and any(b[0] <= a[0] for a, b in zip(self.table, self.table[1:])):
             raise ValueError("table frequencies must increase")
         if self.table is not None and (
@@ -178,18 +180,34 @@ def _is_number(text: str) -> bool:
     return True
 
 
+def _read_pressure_file(path: Path, unit: float) -> list[tuple[float, float]]:
+    """(crank angle [deg], pressure [Pa]) rows of a CSV file; a first cell that is no
+    number marks a header or comment line; errors are ``file:line: column: what``."""
+    from .errors import CaseError
+    from .sidefile import number, read_rows
+
+    rows = []
+    for line, cells in read_rows(path):
+        if not _is_number(cells[0]):
+            continue
+        if len(cells) < 2:
+            raise CaseError(str(path), line, "(row)", "expected two columns: angle, pressure")
+        angle = number(path, line, "column 1 (angle)", cells[0])
+        p = number(path, line, "column 2 (pressure)", cells[1]) * unit
+        if p < 0.0:
+            raise CaseError(str(path), line, "column 2 (pressure)", "must not be negative")
+        rows.append((angle, p))
+    if len(rows) < 4:
+        raise CaseError(str(path), 0, "(file)", f"{len(rows)} numeric rows (angle, pressure): "
+                        "a pressure trace needs at least 4")  # fmt: skip
+    return rows
+
+
 def _read_trace(h: HarmonicSpec, base: Path, src) -> tuple[tuple[float, ...], tuple[float, ...]]:  # type: ignore[no-untyped-def]
     if h.pressure_trace is not None:
         rows = [(a, p) for a, p in h.pressure_trace]
     else:
-        path = base / h.pressure_file  # type: ignore[operator]
-        try:
-            with path.open(encoding="utf-8") as fh:
-                data = [r for r in csv.reader(fh) if r and _is_number(r[0])]
-            rows = [(float(r[0]), float(r[1]) * _UNIT[h.pressure_unit]) for r in data]
-        except (OSError, ValueError, IndexError) as exc:
-            key = ("load_cases", "excitation", "pressure_file")
-            raise src.error(key, f"cannot read {path}: {exc}") from None
+        rows = _read_pressure_file(base / h.pressure_file, _UNIT[h.pressure_unit])  # type: ignore[operator]
     angles = [a for a, _ in rows]
     key = ("load_cases", "excitation", "pressure_file" if h.pressure_file else "pressure_trace")
     if any(b <= a for a, b in itertools.pairwise(angles)) or angles[-1] - angles[0] > 720.0:

@@ -14,7 +14,6 @@ Every input problem is a one-line :class:`~crankfe.io.errors.CaseError`.
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -186,31 +185,32 @@ def _assemble_shapes(maps: list[dict[str, float]]) -> tuple[tuple[str, ...], np.
 
 
 def _read_csv(p: Path) -> TestData:
-    with p.open(newline="", encoding="utf-8") as fh:
-        rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
+    from .sidefile import number, read_rows
+
+    numbered = [(i, r) for i, r in read_rows(p) if not r[0].startswith("#")]
+    rows = [r for _, r in numbered]
     if len(rows) < 2:
         raise _err(p, 1, "(file)", "a CSV test file needs a header and at least one mode")
-    head = [h.strip() for h in rows[0]]
+    head_line, head = numbered[0]
     if "frequency_Hz" not in head:
-        raise _err(p, 1, "frequency_Hz", "missing column 'frequency_Hz'")
+        raise _err(p, head_line, "frequency_Hz", "missing column 'frequency_Hz'")
     known = {"mode", "frequency_Hz", "family", "damping"}
     shape_cols = [h for h in head if h not in known]
     for h in shape_cols:
         if ":" not in h or h.split(":")[1] not in _DIRS:
-            raise _err(p, 1, h, "unknown column: shape columns are named <point>:<ux|uy|…>")
+            raise _err(p, head_line, h, "unknown column: shape columns are named <point>:<ux|uy|…>")
     freqs, fams, damp, lines = [], [], [], []
     shapes = np.full((len(shape_cols), len(rows) - 1), np.nan)
-    for j, r in enumerate(rows[1:]):
-        line = j + 2
+    for j, (line, r) in enumerate(numbered[1:]):
         if len(r) != len(head):
             raise _err(p, line, "(row)", f"{len(r)} values for {len(head)} columns")
-        v = dict(zip(head, (c.strip() for c in r), strict=True))
+        v = dict(zip(head, r, strict=True))
         freqs.append(_frequency(p, line, "frequency_Hz", v["frequency_Hz"]))
         fams.append(_family(p, line, "family", v.get("family")))
         damp.append(_damping(p, line, "damping", v.get("damping")))
         lines.append(line)
         for k, h in enumerate(shape_cols):
-            shapes[k, j] = float(v[h]) if v[h] else np.nan
+            shapes[k, j] = number(p, line, h, v[h]) if v[h] else np.nan
     _check_order(p, freqs, lines, "frequency_Hz")
     return TestData(
         p.name,

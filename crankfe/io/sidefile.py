@@ -1,0 +1,61 @@
+"""Side files (a ``pressure_file``, a test CSV): read as UTF-8 text (a BOM and CRLF line
+ends are fine), split into CSV rows that keep their 1-based line numbers, every problem a
+one-line :class:`CaseError` ``file:line: column: what is wrong``."""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+from .errors import CaseError
+
+__all__ = ["MAX_SIDE_FILE_BYTES", "number", "read_rows"]
+
+MAX_SIDE_FILE_BYTES = 64 * 1024**2
+
+
+def _text(path: Path) -> str:
+    try:
+        size = path.stat().st_size
+        if size > MAX_SIDE_FILE_BYTES:
+            raise CaseError(str(path), 0, "(file)", f"{size / 1024**2:.0f} MB: larger than the "
+                            f"bound of {MAX_SIDE_FILE_BYTES // 1024**2} MB")  # fmt: skip
+        data = path.read_bytes()
+    except FileNotFoundError:
+        raise CaseError(str(path), 0, "(file)", "no such file") from None
+    except OSError as exc:
+        raise CaseError(str(path), 0, "(file)", f"cannot read: {exc.strerror or exc}") from None
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = data[: exc.start].count(b"\n") + 1
+        byte = data[exc.start]
+        raise CaseError(str(path), line, "(file)", f"byte 0x{byte:02x} is not UTF-8 text: "
+                        "save the file as UTF-8") from None  # fmt: skip
+
+
+def read_rows(path: str | Path) -> list[tuple[int, list[str]]]:
+    """(line number, cells) of every non-empty CSV row of ``path``; cells are stripped."""
+    p = Path(path)
+    out = []
+    for i, line in enumerate(_text(p).splitlines(), start=1):
+        if not line.strip():
+            continue
+        try:
+            cells = next(csv.reader([line]))
+        except csv.Error as exc:
+            raise CaseError(str(p), i, "(row)", f"not a CSV row: {exc}") from None
+        out.append((i, [c.strip() for c in cells]))
+    return out
+
+
+def number(path: str | Path, line: int, column: str, text: str) -> float:
+    """The finite float in a cell, else a :class:`CaseError` at ``path:line``."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise CaseError(str(path), line, column, f"expected a number, got {text[:40]!r}") from None
+    if not math.isfinite(value):
+        raise CaseError(str(path), line, column, f"must be a finite number, got {text[:40]!r}")
+    return value
