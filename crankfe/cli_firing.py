@@ -151,11 +151,14 @@ def sweep(
     with stage("reading", detail=sweep_file.name):  # most of it: importing pydantic, numpy
         from crankfe.io.case import CaseError
         from crankfe.io.results_firing import SweepStore
+        from crankfe.io.sweep_check import plan_problem
         from crankfe.studies.sweep import context, load_plan
 
         try:
             plan = load_plan(sweep_file)
-            context(plan)
+            problem = plan_problem(plan, context(plan).case)  # every variant, before any
+            if problem is not None:
+                raise problem
         except CaseError as exc:
             error = str(exc)
         except (KeyError, ValueError) as exc:

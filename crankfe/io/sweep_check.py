@@ -1,0 +1,76 @@
+"""Every variant of a sweep checked before the first is computed: its geometry (the base
+case with the variant's changes, :func:`crankfe.core.geometry.validate`) and its mesh
+size (:func:`crankfe.io.bounds.mesh_problem`); an error names the variant's YAML key.
+A sweep with nothing to compare with the original is an error too."""
+
+from __future__ import annotations
+
+import re
+from typing import TYPE_CHECKING
+
+from crankfe.core.geometry import GeometryError, validate
+
+from .bounds import mesh_problem
+from .errors import CaseError
+from .yamlsrc import KeyPath, Source, load_source
+
+if TYPE_CHECKING:
+    from crankfe.studies.sweep import SweepPlan
+
+__all__ = ["plan_problem"]
+
+_WEB = re.compile(r"^throws\[(\d+)\]\.(front|rear)_(web|counterweight)\.(\w+)$")
+
+
+def _entries(src: Source) -> list[KeyPath]:
+    """The YAML key of each variant in plan order (``original`` first: the base case)."""
+    data = src.data if isinstance(src.data, dict) else {}
+    keys: list[KeyPath] = [("base_case",)]
+    for group in ("steps", "variants"):
+        keys += [(group, i) for i in range(len(data.get(group) or []))]
+    return keys
+
+
+def _where(entry: KeyPath, src: Source, core_path: str) -> tuple[KeyPath, str]:
+    """(YAML key, 'web k: ') of a geometry error of the variant at ``entry``."""
+    m = _WEB.match(core_path)
+    if m is None:
+        return (*entry, "change"), ""
+    web = 2 * int(m.group(1)) + (1 if m.group(2) == "front" else 2)
+    attr = m.group(4)
+    node = src.data
+    for part in entry:
+        node = node[part] if isinstance(node, (dict, list)) else None
+    if entry == ("grid",):
+        return (
+            ("grid", attr) if isinstance(node, dict) and attr in node else entry
+        ), f"web {web}: "
+    changes = node.get("change") if isinstance(node, dict) else None
+    if isinstance(changes, list):
+        for j in range(len(changes) - 1, -1, -1):
+            if isinstance(changes[j], dict) and attr in changes[j]:
+                return (*entry, "change", j, attr), f"web {web}: "
+    return (*entry, "change"), f"web {web}: "
+
+
+def plan_problem(plan: SweepPlan, base: object) -> CaseError | None:
+    """The first problem of the sweep ``plan`` on the loaded base case ``base``, or None."""
+    from crankfe.studies.sweep import apply_changes
+
+    src = load_source(plan.path)
+    if len(plan.variants) <= 1:
+        return src.error(("steps",), "the sweep has no steps, variants or grid: nothing to "
+                         "compare with the original")  # fmt: skip
+    entries = _entries(src)
+    for k, variant in enumerate(plan.variants):
+        entry = entries[k] if k < len(entries) else ("grid",)
+        try:
+            crank = apply_changes(base.crankshaft, variant.changes)  # type: ignore[attr-defined]
+            validate(crank)
+        except GeometryError as exc:
+            key, prefix = _where(entry, src, exc.path)
+            return src.error(key, f"variant {variant.name!r}: {prefix}{exc.message}")
+        too_big = mesh_problem(crank, base.mesh)  # type: ignore[attr-defined]
+        if too_big is not None:
+            return src.error(entry, f"variant {variant.name!r}: mesh.{too_big[0]} {too_big[1]}")
+    return None
