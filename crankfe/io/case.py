@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import difflib
 import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -165,19 +164,27 @@ def _resolve(src: Source, loc: tuple[str | int, ...], keep_last: bool = True) ->
         in_list = isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node)
         if in_dict or in_list:
             node = node[part]  # type: ignore[index]
-        elif not (last and keep_last) or part == "[key]":
+        elif not (last and keep_last) or part == "[key]" or _internal(part):
             continue
         out.append(part)
     return tuple(out)
 
 
-def _schema_error(src: Source, err: dict) -> CaseError:  # type: ignore[type-arg]
+def _internal(part: object) -> bool:
+    """A pydantic loc part naming a type, not a key: ``literal['all']``, ``list[int]``."""
+    return isinstance(part, str) and "[" in part and part.endswith("]")
+
+
+def _schema_error(src: Source, err: dict, root: type | None = None) -> CaseError:  # type: ignore[type-arg]
+    """One pydantic error as a CaseError; ``root``: the schema model (default CaseSpec)."""
+    from .suggest import keys_at, suggestion
+
     path = _resolve(src, tuple(err["loc"]), keep_last=err["type"] != "value_error")
     kind, msg = err["type"], str(err["msg"])
     if kind == "extra_forbidden":
         key = str(path[-1]) if path else ""
-        hint = difflib.get_close_matches(key, s.field_names(), n=1)
-        msg = f"unknown key {key!r}" + (f" (did you mean {hint[0]!r}?)" if hint else "")
+        hint = suggestion(key, keys_at(root or s.CaseSpec, tuple(err["loc"])))
+        msg = f"unknown key {key!r}" + (f" (did you mean {hint}?)" if hint else "")
     elif kind == "missing":
         msg = "missing required key"
     elif kind == "union_tag_not_found":

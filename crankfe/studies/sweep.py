@@ -187,7 +187,7 @@ def load_plan(path: str | Path) -> SweepPlan:
     except ValidationError as exc:
         from crankfe.io.case import _schema_error
 
-        raise _schema_error(src, exc.errors()[0]) from None
+        raise _schema_error(src, exc.errors()[0], SweepSpec) from None
     base = (Path(path).parent / spec.base_case).resolve()
     _check_against_base(src, spec, base)
     variants = _variants(spec)
