@@ -332,8 +332,10 @@ def schema() -> None:
 
 
 def main() -> None:
-    """Console-script entry point."""
-    app()
+    """Console-script entry point (Ctrl-C: exit 130 and what was kept, crankfe.cli_interrupt)."""
+    from crankfe.cli_interrupt import run
+
+    run(app)
 
 
 import crankfe.cli_firing  # noqa: E402,F401

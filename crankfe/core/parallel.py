@@ -17,6 +17,8 @@ import warnings
 from collections.abc import Callable
 from typing import TypeVar
 
+from .orphan import die_with_parent
+
 __all__ = ["run_pair", "set_workers", "workers"]
 
 T = TypeVar("T")
@@ -40,12 +42,13 @@ def _forkable() -> bool:
     )
 
 
-def _child(work: Callable[[], object], conn, other_end) -> None:  # type: ignore[no-untyped-def]
+def _child(work: Callable[[], object], conn, other_end, parent: int) -> None:  # type: ignore[no-untyped-def]
     """In the child: numerical work only.  Its copy of the pipe's read end is closed (so
     a parent that gave up makes ``send`` fail instead of block), and it writes nothing
     to the terminal: a lock of the parent's (a progress display's refresh thread, a
     buffered stream) may have been held at the fork."""
     other_end.close()
+    die_with_parent(parent)
     quiet = open(os.devnull, "w")  # noqa: SIM115 - lives as long as the child
     sys.stdout = sys.stderr = quiet
     warnings.simplefilter("ignore")
@@ -66,7 +69,7 @@ def run_pair(first: Callable[[], T], second: Callable[[], T]) -> tuple[T, T]:
         return first(), second()
     ctx = multiprocessing.get_context("fork")
     recv, send = ctx.Pipe(duplex=False)
-    child = ctx.Process(target=_child, args=(second, send, recv), daemon=True)
+    child = ctx.Process(target=_child, args=(second, send, recv, os.getpid()), daemon=True)
     child.start()
     send.close()
     try:

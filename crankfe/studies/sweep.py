@@ -372,10 +372,11 @@ def _local(plan: SweepPlan, todo: list[Variant], workers: int) -> Iterator[Varia
     if workers <= 1:
         yield from (evaluate(plan, v) for v in todo)
         return
-    import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor, as_completed
+    from concurrent.futures import as_completed
 
-    with ProcessPoolExecutor(workers, mp_context=mp.get_context("fork")) as pool:
+    from crankfe.core.orphan import worker_pool
+
+    with worker_pool(workers) as pool:  # workers die with this process (kill -9, Ctrl-C)
         futures = [pool.submit(evaluate, plan, v) for v in todo]
         for fut in as_completed(futures):
             yield fut.result()
