@@ -195,8 +195,8 @@ def _report_sweep(result, out: Path, stem: str, plots: bool) -> None:  # type: i
 
     from crankfe.io.results_firing import sweep_markdown
 
-    table = Table(title=f"{result.plan_name}: RMS {result.quantity} at {result.target}, "
-                  f"{result.load_case} [{result.unit}]")  # fmt: skip (markup off: _console)
+    title = f"{result.plan_name}: RMS {result.quantity} at {result.target}, {result.load_case}"
+    table = Table(title=f"{title} [{result.unit}]")  # printed as written: markup is off
     for col in ("rank", "variant", "RMS", "vs original %", "U static [kg m]", "U couple [kg m²]",
                 "status"):  # fmt: skip
         table.add_column(col, justify="left" if col in ("variant", "status") else "right")

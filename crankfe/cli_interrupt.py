@@ -50,11 +50,17 @@ def kept_line() -> str:
 
 def run(app: Callable[..., object], args: Sequence[str] | None = None) -> NoReturn:
     """Run the typer ``app`` (it exits); on Ctrl-C print :func:`kept_line` and exit 130."""
-    if threading.current_thread() is threading.main_thread():
-        signal.signal(signal.SIGINT, _raise)
+    from crankfe.core.atomic import forget
+
+    forget()
+    main = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGINT, _raise) if main else None
     try:
         app(args=list(args) if args is not None else None, prog_name="crankfe")
     except Interrupted:
         print(kept_line(), file=sys.stderr, flush=True)
         sys.exit(EXIT_INTERRUPTED)
+    finally:
+        if main:
+            signal.signal(signal.SIGINT, previous)
     sys.exit(0)

@@ -15,7 +15,7 @@ import secrets
 from collections.abc import Iterator
 from pathlib import Path
 
-__all__ = ["file_mode", "finish", "kept", "record", "staged", "temp_name", "write_text"]
+__all__ = ["file_mode", "finish", "forget", "kept", "record", "staged", "temp_name", "write_text"]
 
 _KEPT: list[Path] = []
 
@@ -57,6 +57,11 @@ def record(path: Path) -> None:
     """Note a finished output file (for the interrupt message)."""
     if Path(path) not in _KEPT:
         _KEPT.append(Path(path))
+
+
+def forget() -> None:
+    """Start a new record (a new command in the same process)."""
+    _KEPT.clear()
 
 
 def kept() -> list[Path]:

@@ -192,10 +192,10 @@ def _read_pressure_file(path: Path, unit: float) -> list[tuple[float, float]]:
             continue
         if len(cells) < 2:
             raise CaseError(str(path), line, "(row)", "expected two columns: angle, pressure")
-        angle = number(path, line, "column 1 (angle)", cells[0])
-        p = number(path, line, "column 2 (pressure)", cells[1]) * unit
+        angle = number(path, line, "angle", cells[0])
+        p = number(path, line, "pressure", cells[1]) * unit
         if p < 0.0:
-            raise CaseError(str(path), line, "column 2 (pressure)", "must not be negative")
+            raise CaseError(str(path), line, "pressure", "must not be negative")
         rows.append((angle, p))
     if len(rows) < 4:
         raise CaseError(str(path), 0, "(file)", f"{len(rows)} numeric rows (angle, pressure): "
