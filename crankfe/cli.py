@@ -117,7 +117,8 @@ def _use_cores(ctx: typer.Context) -> None:
 
 
 def _fail(message: str, code: int) -> NoReturn:
-    typer.echo(message, err=True)
+    """Print ``message`` as one line on stderr (whitespace and line breaks collapsed)."""
+    typer.echo(" ".join(message.split()), err=True)
     raise typer.Exit(code)
 
 
@@ -303,6 +304,8 @@ def show(results_file: ResultsArg) -> None:
     """Print what a result file holds."""
     from crankfe.io.results import read_summary
 
+    if results_file.is_dir():
+        _fail(f"{results_file}:0: (file): is a directory, not a result file", EXIT_INPUT)
     try:
         s = read_summary(results_file)
     except FileNotFoundError:

@@ -138,7 +138,10 @@ def plot(
     if not results_file.is_file():
         _fail(f"{results_file}:0: (file): no such file", EXIT_INPUT)
     _check_out(out or results_file.parent)
+    from crankfe.io.results import read_summary
+
     try:
+        read_summary(results_file)  # a result file? (before matplotlib is imported)
         paths = _draw_result(results_file, out or results_file.parent)
     except (OSError, KeyError) as exc:
         _fail(f"{results_file}:0: (file): not a crankfe result file ({exc})", EXIT_INPUT)

@@ -23,17 +23,22 @@ __all__ = [
 ]
 
 MAX_DEPTH = 64  # nesting of mappings and sequences
-MAX_NODES = 200_000  # nodes visited while building, aliases expanded
+MAX_NODES = 50_000  # nodes visited while building, aliases expanded (a case: ~300)
 MAX_NUMBER_DIGITS = 40  # digits of a plain YAML integer (a float has 17 significant)
 
 _INT_TAG = "tag:yaml.org,2002:int"
+_PLAIN = {
+    yaml.MappingNode: ("tag:yaml.org,2002:map",),
+    yaml.SequenceNode: ("tag:yaml.org,2002:seq",),
+}  # collections: plain mappings and lists only (no !!python/…, !!omap, !!set, !custom)
 
 
 class YamlLimitError(ValueError):
     """A document over one of the limits; ``line`` is 1-based (0: unknown)."""
 
-    def __init__(self, line: int, message: str) -> None:
+    def __init__(self, line: int, message: str, path: tuple[object, ...] | None = None) -> None:
         self.line = line
+        self.path = path  # the key path, when known
         super().__init__(message)
 
 
@@ -53,8 +58,29 @@ class _BoundedComposer(yaml.SafeLoader):
             self._depth -= 1
 
 
+def _check_depth(text: str, loader: type) -> None:
+    """Refuse nesting deeper than :data:`MAX_DEPTH` from the event stream (libyaml's C
+    composer, used next, recurses without a Python-level bound)."""
+    depth = 0
+    for event in yaml.parse(text, Loader=loader):
+        if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+            depth += 1
+            if depth > MAX_DEPTH:
+                raise YamlLimitError(event.start_mark.line + 1,
+                                     f"nested deeper than {MAX_DEPTH} levels")  # fmt: skip
+        elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+            depth -= 1
+
+
 def compose(text: str) -> yaml.Node | None:
-    """The node graph of ``text`` (one document), depth-bounded; YAML errors as PyYAML's."""
+    """The node graph of ``text`` (one document), depth-bounded; YAML errors as PyYAML's.
+
+    With libyaml (``yaml.CSafeLoader``, ~20× faster) the depth is checked on the event
+    stream first; without it the pure-Python composer counts depth as it recurses."""
+    fast = getattr(yaml, "CSafeLoader", None)
+    if fast is not None:
+        _check_depth(text, fast)
+        return yaml.compose(text, Loader=fast)
     loader = _BoundedComposer(text)
     try:
         return loader.get_single_node()
@@ -68,17 +94,19 @@ class Budget:
     def __init__(self) -> None:
         self.visited = 0
 
-    def visit(self, node: yaml.Node, depth: int) -> None:
-        """Account for one visit of ``node`` at ``depth``; raise :class:`YamlLimitError` if over."""
+    def visit(self, node: yaml.Node, path: tuple[object, ...]) -> None:
+        """Account for one visit of ``node`` at ``path``; raise :class:`YamlLimitError` if over."""
         self.visited += 1
-        line = node.start_mark.line + 1
+        line, depth = node.start_mark.line + 1, len(path)
+        if node.tag not in _PLAIN.get(type(node), (node.tag,)):
+            raise YamlLimitError(line, f"the tag {node.tag!r} is not allowed in a case file")
         if depth > MAX_DEPTH:
             raise YamlLimitError(line, f"nested deeper than {MAX_DEPTH} levels (an alias that "
                             "refers to itself?)")  # fmt: skip
         if self.visited > MAX_NODES:
             raise YamlLimitError(line, f"the aliases expand to more than {MAX_NODES} values")
         if isinstance(node, yaml.ScalarNode):
-            _check_number(node, line)
+            _check_number(node, line, path)
 
 
 def merged_size(node: yaml.MappingNode, line: int, memo: dict[int, int] | None = None) -> int:
@@ -103,12 +131,12 @@ def merged_size(node: yaml.MappingNode, line: int, memo: dict[int, int] | None =
     return total
 
 
-def _check_number(node: yaml.ScalarNode, line: int) -> None:
+def _check_number(node: yaml.ScalarNode, line: int, path: tuple[object, ...]) -> None:
     """Refuse an integer of more than :data:`MAX_NUMBER_DIGITS` digits before Python
     converts it (its time grows with the digits; beyond 4300 it raises ValueError)."""
     if node.tag == _INT_TAG:
         digits = sum(c.isdigit() for c in node.value)
         if digits > MAX_NUMBER_DIGITS:
             raise YamlLimitError(
-                line, f"an integer of {digits} digits (at most {MAX_NUMBER_DIGITS})"
+                line, f"an integer of {digits} digits (at most {MAX_NUMBER_DIGITS})", path
             )

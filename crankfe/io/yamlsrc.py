@@ -59,7 +59,7 @@ class _Builder:
         self.budget = Budget()
 
     def build(self, node: yaml.Node, path: KeyPath) -> Any:
-        self.budget.visit(node, len(path))  # aliases expand here: count and bound them
+        self.budget.visit(node, path)  # aliases expand here: count and bound them
         if isinstance(node, yaml.MappingNode):
             return self._mapping(node, path)
         if isinstance(node, yaml.SequenceNode):
@@ -92,9 +92,23 @@ class _Builder:
     def _key(self, node: yaml.Node) -> Any:
         if not isinstance(node, yaml.ScalarNode):
             raise CaseError(self.file, node.start_mark.line + 1, "(yaml)", "a key must be a scalar")
-        self.budget.visit(node, 0)
+        self.budget.visit(node, ())
         key = self.constructor.construct_object(node)
         return node.value if isinstance(key, (float, bool)) or key is None else key
+
+
+def _shown(root: yaml.Node, path: tuple[object, ...]) -> str:
+    """``path`` displayed as :meth:`Source.display` does, from the node tree."""
+    out, node = "", root
+    for part in path:
+        if isinstance(node, yaml.SequenceNode) and isinstance(part, int):
+            out += f"[{part}]"
+            node = node.value[part] if 0 <= part < len(node.value) else None
+        else:
+            out += ("." if out else "") + str(part)
+            pairs = node.value if isinstance(node, yaml.MappingNode) else []
+            node = next((v for k, v in pairs if k.value == str(part)), None)
+    return out or "(document)"
 
 
 def load_source(path: str | Path) -> Source:
@@ -129,7 +143,8 @@ def load_source(path: str | Path) -> Source:
     try:
         data = builder.build(root, ())
     except YamlLimitError as exc:
-        raise CaseError(file, exc.line, "(yaml)", str(exc)) from None
+        key = _shown(root, exc.path) if exc.path else "(yaml)"
+        raise CaseError(file, exc.line, key, str(exc)) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark is not None else 0
