@@ -150,13 +150,17 @@ def plot(
         con.print(f"wrote {p}", soft_wrap=True)
 
 
-def _read_test(case: Case, model: FEModel, path: Path) -> TestData:
+def _read_test(case: Case, model: FEModel | None, path: Path) -> TestData | None:
+    """The test data (UFF needs the model's named points: None until ``model`` is given)."""
+    if model is None and path.suffix.lower() in (".uff", ".unv"):
+        return None
     import numpy as np
 
     from crankfe.io.case import CaseError
     from crankfe.io.testdata import read_test
 
-    pts = {p.name: np.asarray(model.nodes)[p.node] for p in model.named_points}
+    pts = {} if model is None else {p.name: np.asarray(model.nodes)[p.node]
+                                    for p in model.named_points}  # fmt: skip
     try:
         return read_test(path, pts)
     except CaseError as exc:
@@ -170,8 +174,10 @@ def correlate(
     """Test/analysis correlation: Table-1 view, MAC and pairing; modes identified from FRFs."""
     _check_out(out)
     case = _load(case_file)
+    data = _read_test(case, None, test)  # a bad test file fails before the build
     model = _build(case)
-    data = _read_test(case, model, test)
+    data = data or _read_test(case, model, test)
+    assert data is not None
     from crankfe.io.case import CaseError
     from crankfe.studies.correlate_run import run_correlation, write_correlation
 
@@ -207,8 +213,10 @@ def update(
     """Update case parameters to the test frequencies; writes <case>_updated.yaml + table."""
     _check_out(out)
     case = _load(case_file)
+    data = _read_test(case, None, test)  # a bad test file fails before the build
     model = _build(case)
-    data = _read_test(case, model, test)
+    data = data or _read_test(case, model, test)
+    assert data is not None
     from crankfe.io.case import CaseError
     from crankfe.studies.update import check_params, run_update
     from crankfe.studies.update_report import report, write_update

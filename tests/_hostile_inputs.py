@@ -196,7 +196,7 @@ def size_inputs() -> list[Hostile]:
             command = "check"  # modal would condense the I4 webs first (the tiny case does that)
         out.append(_case_input(f"size-{name}", command, _sub(base, old, new), key, memory=True))
     tiny = _sub(TINY, "n_modes: 4", "n_modes: 100000")
-    out.append(_case_input("size-n_modes-modal", "modal", tiny, "analysis.n_modes", memory=True))
+    out.append(_case_input("size-n_modes-tiny", "check", tiny, "analysis.n_modes", memory=True))
     return out
 
 

@@ -26,16 +26,20 @@ REFERENCE = ROOT / "cases" / "i4_reference.yaml"
 
 _ORPHANS = """
 import os, sys, time
-from crankfe.studies import sweep
-if sys.argv[1] == "poll":  # the portable parent check alone, without prctl
-    sys.platform = "portable"
 
-def slow(plan, variant):
+def slow(*_):
     print(os.getpid(), flush=True)
     time.sleep(60)
 
-sweep.evaluate = slow  # the workers inherit it (fork)
-list(sweep._local(None, ["a", "b"], 2))
+if sys.argv[1] == "sweep":  # the sweep's own pool: crankfe.studies.sweep._local
+    from crankfe.studies import sweep
+    sweep.evaluate = slow  # the workers inherit it (fork)
+    list(sweep._local(None, ["a", "b"], 2))
+else:  # the portable parent check alone, without prctl
+    from crankfe.core import orphan
+    sys.platform = "portable"
+    with orphan.worker_pool(2) as pool:
+        [f.result() for f in [pool.submit(slow), pool.submit(slow)]]
 """
 
 
@@ -49,25 +53,26 @@ def _alive(pid: int) -> bool:
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
-@pytest.mark.parametrize("how", ["prctl", "poll"])
-def test_sweep_workers_die_with_a_killed_parent(how: str) -> None:
+def test_sweep_workers_die_with_a_killed_parent() -> None:
     """kill -9 of a process running sweep workers (crankfe.studies.sweep._local, 2 workers):
     both workers are gone within 3 s (before: alive minutes later, 100-150 MB each).
-    'poll' disables the Linux death signal and checks the portable getppid() poll."""
-    proc = subprocess.Popen([sys.executable, "-c", _ORPHANS, how], stdout=subprocess.PIPE,
-                            text=True, cwd=ROOT)  # fmt: skip
+    Beside it, the worker pool with the Linux death signal disabled (the getppid() poll)."""
+    procs = [subprocess.Popen([sys.executable, "-c", _ORPHANS, how], stdout=subprocess.PIPE,
+                              text=True, cwd=ROOT) for how in ("sweep", "poll")]  # fmt: skip
     try:
-        workers = [int(proc.stdout.readline()) for _ in range(2)]  # type: ignore[union-attr]
-        assert all(_alive(p) for p in workers)
-        proc.send_signal(signal.SIGKILL)
-        proc.wait(timeout=5)
+        workers = [int(p.stdout.readline()) for p in procs for _ in range(2)]  # type: ignore[union-attr]
+        assert all(_alive(w) for w in workers)
+        for p in procs:
+            p.send_signal(signal.SIGKILL)
+            p.wait(timeout=5)
         deadline = time.monotonic() + 3.0
-        while any(_alive(p) for p in workers) and time.monotonic() < deadline:
+        while any(_alive(w) for w in workers) and time.monotonic() < deadline:
             time.sleep(0.05)
-        assert not any(_alive(p) for p in workers), "orphaned sweep workers"
+        assert [w for w in workers if _alive(w)] == [], "orphaned sweep workers"
     finally:
-        proc.kill()
-        proc.wait()
+        for p in procs:
+            p.kill()
+            p.wait()
 
 
 @pytest.fixture

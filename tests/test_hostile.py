@@ -15,6 +15,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -24,7 +25,7 @@ BATTERY = battery()
 TESTS = Path(__file__).resolve().parent
 
 
-def test_battery_is_large_and_covers_every_command() -> None:
+def test_battery_is_large_and_covers_every_command(limited: subprocess.Popen[str]) -> None:
     """The issue's 'Done when': at least 150 inputs, every command that reads input."""
     assert len(BATTERY) >= 150
     assert len({h.id for h in BATTERY}) == len(BATTERY)
@@ -33,12 +34,22 @@ def test_battery_is_large_and_covers_every_command() -> None:
                         "update", "show", "plot"}  # fmt: skip
 
 
-@pytest.mark.parametrize("h", BATTERY, ids=lambda h: h.id)
-def test_hostile_input(h, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
-    """Exit 2 and one located line (bad input) or exit 0 (valid hostile input); see above."""
-    result, seconds = run_one(h, tmp_path)
-    problem = verdict(h, tmp_path, result, seconds)
-    assert problem is None, problem
+GROUPS = sorted({h.id.split("-")[0] for h in BATTERY})
+
+
+@pytest.mark.parametrize("group", GROUPS)
+def test_hostile_inputs(group: str, tmp_path: Path) -> None:
+    """Exit 2 and one located line (bad input) or exit 0 (valid hostile input), see above;
+    one test per group of inputs (a few ms each), reporting every input that fails."""
+    problems = {}
+    for h in (h for h in BATTERY if h.id.split("-")[0] == group):
+        d = tmp_path / h.id
+        d.mkdir()
+        result, seconds = run_one(h, d)
+        problem = verdict(h, d, result, seconds)
+        if problem is not None:
+            problems[h.id] = problem
+    assert problems == {}
 
 
 _UNDER_LIMIT = """
@@ -59,11 +70,20 @@ print(json.dumps(bad))
 """
 
 
-def test_allocation_classes_under_a_memory_limit() -> None:
+@pytest.fixture(scope="module")
+def limited() -> Iterator[subprocess.Popen[str]]:
+    """The memory-limited run, started once and running beside the in-process inputs."""
+    proc = subprocess.Popen([sys.executable, "-c", _UNDER_LIMIT, str(TESTS)], text=True,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)  # fmt: skip
+    yield proc
+    proc.kill()
+    proc.communicate()
+
+
+def test_allocation_classes_under_a_memory_limit(limited: subprocess.Popen[str]) -> None:
     """Every size input, in a process limited to 1.5 GiB of address space: exit 2 before
     any allocation (before the fix: MemoryError, 'Unable to allocate 10.9 TiB')."""
-    proc = subprocess.run([sys.executable, "-c", _UNDER_LIMIT, str(TESTS)], capture_output=True,
-                          text=True, timeout=120, check=False)  # fmt: skip
-    assert proc.returncode == 0, proc.stderr[-2000:]
-    assert json.loads(proc.stdout.strip().splitlines()[-1]) == {}
+    out, err = limited.communicate(timeout=120)
+    assert limited.returncode == 0, err[-2000:]
+    assert json.loads(out.strip().splitlines()[-1]) == {}
     assert sum(h.memory for h in BATTERY) >= 8

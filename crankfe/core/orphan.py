@@ -26,7 +26,7 @@ from concurrent.futures import ProcessPoolExecutor
 
 __all__ = ["POLL_S", "die_with_parent", "worker_pool"]
 
-POLL_S = 0.5
+POLL_S = 0.25
 _PR_SET_PDEATHSIG = 1
 
 
