@@ -56,6 +56,8 @@ def _firing_study(case_file: Path):  # type: ignore[no-untyped-def]
         _fail(str(case.source.error(("load_cases", exc.key), exc.message)), EXIT_INPUT)
     except (AnalysisError, ArithmeticError, np.linalg.LinAlgError) as exc:
         _fail(f"{case_file}: analysis failed: {type(exc).__name__}: {exc}", EXIT_ANALYSIS)
+    if not np.all(np.isfinite(study.rms_table())):  # never a ranking of nan or inf
+        _fail(f"{case_file}: analysis failed: the RMS table is not finite", EXIT_ANALYSIS)
     return case, model, modal, study
 
 

@@ -184,3 +184,32 @@ def test_results_and_figures_follow_the_umask(
         os.umask(old)
     for path in (files.h5, files.csv, files.markdown, png):
         assert path.stat().st_mode & 0o777 == 0o666 & ~mask, path
+
+
+def test_non_finite_rms_is_an_analysis_failure(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A firing study whose RMS table holds nan is exit 1 and one line, no ranking printed and
+    nothing written (before: a table of nan and 'highest load case at J2: LC1')."""
+    import numpy as np
+    from _hostile_inputs import TINY
+    from typer.testing import CliRunner
+
+    import crankfe.cli_firing as cf
+    import crankfe.core.modal as modal
+    import crankfe.studies.pipeline as pipeline
+
+    class Study:
+        def rms_table(self) -> np.ndarray:
+            return np.array([[1.0, np.nan]])
+
+    case = tmp_path / "tiny.yaml"
+    case.write_text(TINY, encoding="utf-8")
+    monkeypatch.setattr(cf, "_build", lambda case: fake_model())
+    monkeypatch.setattr(modal, "solve_modes", lambda model, settings, free: fake_result(2))
+    monkeypatch.setattr(pipeline, "run_firing", lambda case, model: Study())
+    out = tmp_path / "out"
+    result = CliRunner().invoke(cli.app, ["firing", str(case), "--out", str(out), "--no-plots"])
+    assert result.exit_code == 1 and result.stdout == ""
+    assert result.stderr == f"{case}: analysis failed: the RMS table is not finite\n"
+    assert not out.exists()

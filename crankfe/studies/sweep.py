@@ -354,11 +354,15 @@ def evaluate(plan: SweepPlan, variant: Variant) -> VariantResult:
         return VariantResult(variant.name, variant.key, False, error=f"{type(exc).__name__}: {exc}",
                              description=variant.description)  # fmt: skip
     t3 = time.perf_counter()
+    rms = r.value(ctx.quantity, plan.target, plan.component)
+    if not math.isfinite(rms):  # a non-finite result is a failure, never ranked
+        return VariantResult(variant.name, variant.key, False, error=f"non-finite RMS {rms}",
+                             description=variant.description)  # fmt: skip
     rejected = (plan.max_static is not None and u.static > plan.max_static) or (
         plan.max_couple is not None and u.couple > plan.max_couple)  # fmt: skip
-    return VariantResult(variant.name, variant.key, True, r.value(ctx.quantity, plan.target,
-                         plan.component), u.static, u.couple, bool(rejected), "", t1 - t0,
-                         t2 - t1, t3 - t2, variant.description)  # fmt: skip
+    return VariantResult(variant.name, variant.key, True, rms, u.static, u.couple,
+                         bool(rejected), "", t1 - t0, t2 - t1, t3 - t2,
+                         variant.description)  # fmt: skip
 
 
 def result_of(plan: SweepPlan, rows: tuple[VariantResult, ...]) -> SweepResult:
