@@ -146,6 +146,9 @@ def sweep(
     Resumable: OUT/<sweep>.h5 holds every finished variant; a rerun skips them.
     """
     _single_thread_blas()
+    if workers > max(64, 4 * (os.cpu_count() or 1)):
+        _fail(f"{sweep_file}:0: --workers: at most {max(64, 4 * (os.cpu_count() or 1))} processes, "
+              f"got {workers}", EXIT_INPUT)  # fmt: skip
     _check_out(out)
     from crankfe.core.progress import stage
 

@@ -195,6 +195,22 @@ def size_inputs() -> list[Hostile]:
         if name.startswith("n_modes"):
             command = "check"  # modal would condense the I4 webs first (the tiny case does that)
         out.append(_case_input(f"size-{name}", command, _sub(base, old, new), key, memory=True))
+    counts = [
+        ("throws-1000", REFERENCE, "throw_angles: [0, 180, 180, 0]",
+         "throw_angles: [" + ", ".join(["0"] * 1000) + "]", "crankshaft.throw_angles"),
+        ("points-2000", REFERENCE, "# measurement_points:", "measurement_points: ["
+         + ", ".join(f"{{name: p{i}, x: 1 mm}}" for i in range(2000)) + "]\n#",
+         "measurement_points"),
+        ("n_sets-1e6", INSTALLED, "n_sets: 3 ", "n_sets: 1000000 ", "boundary.bearings.n_sets"),
+        ("load-cases-200", INSTALLED, "  compare_at: J2", "  compare_at: J2\n  cases: {"
+         + ", ".join(f"L{i}: {{direction: both}}" for i in range(200)) + "}",
+         "load_cases.cases"),
+    ]  # fmt: skip
+    for name, base, old, new, key in counts:
+        out.append(_case_input(f"size-{name}", "check", _sub(base, old, new), key, memory=True))
+    sweep = str(CASES / "counterweights.yaml")
+    out.append(Hostile("size-workers-1e4", ("sweep", sweep, "-j", "10000", "--out", "{d}/out"),
+                       {}, 2, sweep, "--workers", memory=True))  # fmt: skip
     tiny = _sub(TINY, "n_modes: 4", "n_modes: 100000")
     out.append(_case_input("size-n_modes-tiny", "check", tiny, "analysis.n_modes", memory=True))
     return out

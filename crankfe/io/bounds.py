@@ -119,9 +119,33 @@ def modes_problem(n_modes: int | None, n_dof: int, n_rigid: int) -> str | None:
     return None
 
 
+MAX_THROWS = 24
+MAX_POINTS = 1_000  # measurement points: each adds a beam node
+MAX_SPRING_SETS = 100
+MAX_LOAD_CASES = 100
+
+
+def _count_problem(case: Case) -> CaseError | None:
+    """Counts that multiply the model or the work: throws, points, spring sets, load cases."""
+    n_sets = max((b.n_sets for b in case.supports.bearings), default=1)
+    loads = case.load_cases.cases if case.load_cases is not None else ()
+    for key, n, bound in (
+        (("crankshaft", "throw_angles"), case.crankshaft.n_throws, MAX_THROWS),
+        (("measurement_points",), len(case.points or ()), MAX_POINTS),
+        (("boundary", "bearings", "n_sets"), n_sets, MAX_SPRING_SETS),
+        (("load_cases", "cases"), len(loads), MAX_LOAD_CASES),
+    ):
+        if n > bound:
+            return case.source.error(key, f"{n} given; the bound is {bound}")
+    return None
+
+
 def case_problem(case: Case) -> CaseError | None:
-    """The first size bound a loaded case exceeds (mesh, load-case lines, FRF), or None."""
+    """The first size bound a loaded case exceeds (counts, mesh, load-case lines, FRF)."""
     src = case.source
+    counts = _count_problem(case)
+    if counts is not None:
+        return counts
     mesh = mesh_problem(case.crankshaft, case.mesh)
     if mesh is not None:
         return src.error(("mesh", mesh[0]), mesh[1])

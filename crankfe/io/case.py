@@ -128,12 +128,13 @@ def load_case(path: str | Path) -> Case:
         validate(crank)
     except GeometryError as exc:
         raise case.locate(exc) from None
+    _check_direct_damping(case, src)
+    points = _points(spec, src, shaft_length(crank))
+    case = Case(**{**case.__dict__, "points": points})
     too_big = case_problem(case)  # sizes that set array lengths: before any allocation
     if too_big is not None:
         raise too_big
-    _check_direct_damping(case, src)
-    points = _points(spec, src, shaft_length(crank))
-    return Case(**{**case.__dict__, "points": points})
+    return case
 
 
 # --- schema errors -------------------------------------------------------------------
