@@ -8,6 +8,7 @@ allocation classes) in a memory-limited subprocess.
 from __future__ import annotations
 
 import itertools
+import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -420,10 +421,34 @@ def test_file_inputs() -> list[Hostile]:
     return out
 
 
+FIFO, SPARSE = b"\0fifo", b"\0sparse"  # file contents made specially by materialise()
+
+
+def file_kind_inputs() -> list[Hostile]:
+    """Case, sweep and side files that are no regular files, or too large."""
+    out = []
+    harmonic = "excitation: {type: harmonic, rpm: 3000, pressure_file: p.csv}"
+    for (kind, content), command in zip(
+        (("fifo", FIFO), ("sparse-20MB", SPARSE)), ("check", "modal"), strict=True
+    ):
+        out.append(_case_input(f"file-case-{kind}", command, content, "(file)"))
+        out.append(Hostile(f"file-sweep-{kind}", ("sweep", "{d}/sw.yaml", "--out", "{d}/out"),
+                           {"sw.yaml": content}, 2, "sw.yaml", "(file)"))  # fmt: skip
+        files = {"case.yaml": _sub(INSTALLED, _RANDOM, harmonic), "p.csv": content}
+        out.append(Hostile(f"file-pressure-{kind}", ("firing", "{d}/case.yaml", "--out",
+                           "{d}/out"), files, 2, "p.csv",
+                           "(file)" if content == FIFO else "(row)"))  # fmt: skip  # NULs: a row
+    out.append(Hostile("file-case-device", ("check", "/dev/zero"), {}, 2, "/dev/zero", "(file)"))
+    out.append(Hostile("file-case-directory", ("modal", "{d}"), {}, 2, "{d}", "(file)"))
+    out.append(Hostile("file-case-missing", ("run", "{d}/no.yaml"), {}, 2, "no.yaml", "(file)"))
+    return out
+
+
 def battery() -> list[Hostile]:
     """Every input of the battery."""
     return [*value_inputs(), *yaml_inputs(), *size_inputs(), *load_inputs(), *valid_inputs(),
-            *out_inputs(), *sweep_inputs(), *result_inputs(), *test_file_inputs()]  # fmt: skip
+            *out_inputs(), *sweep_inputs(), *result_inputs(), *test_file_inputs(),
+            *file_kind_inputs()]  # fmt: skip
 
 
 # --- running one input and judging it ------------------------------------------------------
@@ -435,8 +460,13 @@ TIME_LIMIT_S = 10.0
 def materialise(h: Hostile, d: Path) -> list[str]:
     """Write ``h``'s files into ``d``; its command line with {d} filled in."""
     for name, content in h.files.items():
-        data = content.encode("utf-8") if isinstance(content, str) else content
-        (d / name).write_bytes(data)
+        if content == FIFO:
+            os.mkfifo(d / name)  # reading it would block for ever
+        elif content == SPARSE:
+            with open(d / name, "wb") as fh:  # 20 MB of NUL bytes, no disk used
+                fh.truncate(20 * 1024**2)
+        else:
+            (d / name).write_bytes(content.encode("utf-8") if isinstance(content, str) else content)
     return [a.replace("{d}", str(d)) for a in h.args]
 
 

@@ -6,21 +6,32 @@ from __future__ import annotations
 
 import csv
 import math
+import stat
 from pathlib import Path
 
 from .errors import CaseError
 
-__all__ = ["MAX_SIDE_FILE_BYTES", "number", "read_rows"]
+__all__ = ["MAX_SIDE_FILE_BYTES", "check_regular", "number", "read_rows"]
 
 MAX_SIDE_FILE_BYTES = 64 * 1024**2
 
 
+def check_regular(path: Path, max_bytes: int) -> None:
+    """A regular file of at most ``max_bytes``, else a CaseError (a FIFO or /dev/zero would
+    block or never end).  Raises FileNotFoundError / OSError as ``os.stat`` does."""
+    info = path.stat()
+    if stat.S_ISDIR(info.st_mode):
+        raise CaseError(str(path), 0, "(file)", "is a directory, not a file")
+    if not stat.S_ISREG(info.st_mode):
+        raise CaseError(str(path), 0, "(file)", "not a regular file (a pipe or a device?)")
+    if info.st_size > max_bytes:
+        raise CaseError(str(path), 0, "(file)", f"{info.st_size / 1024**2:.0f} MB: larger "
+                        f"than the bound of {max_bytes // 1024**2} MB")  # fmt: skip
+
+
 def _text(path: Path) -> str:
     try:
-        size = path.stat().st_size
-        if size > MAX_SIDE_FILE_BYTES:
-            raise CaseError(str(path), 0, "(file)", f"{size / 1024**2:.0f} MB: larger than the "
-                            f"bound of {MAX_SIDE_FILE_BYTES // 1024**2} MB")  # fmt: skip
+        check_regular(path, MAX_SIDE_FILE_BYTES)
         data = path.read_bytes()
     except FileNotFoundError:
         raise CaseError(str(path), 0, "(file)", "no such file") from None

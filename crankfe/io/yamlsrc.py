@@ -9,11 +9,13 @@ from typing import Any
 import yaml
 
 from .errors import CaseError
+from .sidefile import check_regular
 from .yaml_guard import Budget, YamlLimitError, compose, merged_size
 
 __all__ = ["KeyPath", "Source", "load_source"]
 
 KeyPath = tuple[str | int, ...]
+MAX_YAML_BYTES = 16 * 1024**2  # a case file is a few kB
 
 
 @dataclass(frozen=True)
@@ -115,6 +117,7 @@ def load_source(path: str | Path) -> Source:
     """Read and parse a YAML file; every failure is a one-line :class:`CaseError`."""
     file = str(path)
     try:
+        check_regular(Path(path), MAX_YAML_BYTES)
         text = Path(path).read_text(encoding="utf-8")
     except FileNotFoundError:
         raise CaseError(file, 0, "(file)", "no such file") from None
