@@ -304,8 +304,8 @@ def show(results_file: ResultsArg) -> None:
     """Print what a result file holds."""
     from crankfe.io.results import read_summary
 
-    if results_file.is_dir():
-        _fail(f"{results_file}:0: (file): is a directory, not a result file", EXIT_INPUT)
+    if results_file.exists() and not results_file.is_file():  # a directory, pipe, device
+        _fail(f"{results_file}:0: (file): not a regular file", EXIT_INPUT)
     try:
         s = read_summary(results_file)
     except FileNotFoundError:

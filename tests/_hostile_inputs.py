@@ -394,6 +394,8 @@ def result_inputs() -> list[Hostile]:
         out.append(Hostile(f"{command}-{name}", (command, "{d}/r.h5", *extra), files, 2,
                            "r.h5", "(file)"))  # fmt: skip
     out += [Hostile(f"{c}-directory", (c, "{d}"), {}, 2, "{d}", "(file)") for c in ("show", "plot")]
+    out += [Hostile(f"{c}-fifo", (c, "{d}/r.h5"), {"r.h5": FIFO}, 2, "r.h5", "(file)")
+            for c in ("show", "plot")]  # fmt: skip
     return out
 
 
