@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import signal
 import sys
 import warnings
 from collections.abc import Callable
@@ -42,6 +43,10 @@ def _forkable() -> bool:
     )
 
 
+def _unwind(signum: int, frame: object) -> None:
+    raise SystemExit(128 + signum)
+
+
 def _child(work: Callable[[], object], conn, other_end, parent: int) -> None:  # type: ignore[no-untyped-def]
     """In the child: numerical work only.  Its copy of the pipe's read end is closed (so
     a parent that gave up makes ``send`` fail instead of block), and it writes nothing
@@ -49,6 +54,7 @@ def _child(work: Callable[[], object], conn, other_end, parent: int) -> None:  #
     buffered stream) may have been held at the fork."""
     other_end.close()
     die_with_parent(parent)
+    signal.signal(signal.SIGTERM, _unwind)  # terminate(): finally blocks remove temp files
     quiet = open(os.devnull, "w")  # noqa: SIM115 - lives as long as the child
     sys.stdout = sys.stderr = quiet
     warnings.simplefilter("ignore")
