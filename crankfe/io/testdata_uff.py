@@ -148,8 +148,10 @@ def write_uff(
         sets += _shape_sets(pyuff, num, dofs, frequencies, shapes)
     if frf is not None:
         sets += _frf_sets(pyuff, num, frf)
-    Path(path).unlink(missing_ok=True)
-    pyuff.UFF(str(path)).write_sets(sets, mode="add")
+    from crankfe.core.atomic import staged
+
+    with staged(Path(path)) as tmp:  # whole or absent, umask's mode (as every output)
+        pyuff.UFF(str(tmp)).write_sets(sets, mode="add")
 
 
 def _shape_sets(pyuff, num, dofs, frequencies, shapes) -> list[dict]:  # type: ignore[no-untyped-def]
