@@ -28,7 +28,7 @@ _ORPHANS = """
 import os, sys, time
 
 def slow(*_):
-    print(os.getpid(), flush=True)
+    os.write(1, f"{os.getpid()}\\n".encode())  # one write: the two workers' lines stay apart
     time.sleep(60)
 
 if sys.argv[1] == "sweep":  # the sweep's own pool: crankfe.studies.sweep._local
