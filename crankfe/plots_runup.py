@@ -17,14 +17,14 @@ __all__ = ["plot_campbell", "plot_order_cuts", "plot_runup_rms", "plot_waterfall
 
 
 def _subtitle(s: RunupStudy) -> str:
-    from crankfe.studies.response import FRAMES
+    from crankfe.core.quantities import FRAMES
 
     return f"{s.load_case}; {s.excitation}\n{FRAMES[s.quantity]}"
 
 
 def plot_runup_rms(s: RunupStudy, path: Path) -> Path:
     """Radial RMS of the ranking quantity at every journal against engine speed."""
-    from crankfe.studies.response import UNITS
+    from crankfe.core.quantities import UNITS
 
     plt = _plt()
     fig, ax = plt.subplots(figsize=(8, 4))
@@ -40,7 +40,7 @@ def plot_runup_rms(s: RunupStudy, path: Path) -> Path:
 
 def plot_order_cuts(s: RunupStudy, path: Path, n_orders: int = 6) -> Path:
     """The largest orders' RMS against speed at the journal of the run-up's peak."""
-    from crankfe.studies.response import UNITS
+    from crankfe.core.quantities import UNITS
 
     plt = _plt()
     q = s.quantities.index(s.quantity)
@@ -89,7 +89,7 @@ def plot_waterfall(s: RunupStudy, path: Path) -> Path:
     """Colour map of every order line's RMS at (speed, frequency k · rpm / 60)."""
     from matplotlib.colors import LogNorm
 
-    from crankfe.studies.response import UNITS
+    from crankfe.core.quantities import UNITS
 
     plt = _plt()
     q = s.quantities.index(s.quantity)

@@ -122,16 +122,28 @@ def _use_cores(ctx: typer.Context) -> None:
 
 
 def fail(message: str, code: int) -> NoReturn:
-    """Print ``message`` on stderr and exit with ``code``."""
-    typer.echo(message, err=True)
+    """Print ``message`` as one line on stderr (whitespace and line breaks collapsed) and
+    exit with ``code``."""
+    typer.echo(" ".join(message.split()), err=True)
     raise typer.Exit(code)
 
 
+def check_out(out: Path) -> None:
+    """Exit 2 before any work if ``--out`` cannot be the output directory."""
+    from crankfe.io.outpath import out_problem
+
+    problem = out_problem(out)
+    if problem is not None:
+        fail(f"{out}:0: --out: {problem}", EXIT_INPUT)
+
+
 def console() -> Console:
-    """A rich console for stdout (no highlighting)."""
+    """The console of results and tables (stdout): no highlighting, and markup off, so
+    user text (a case ``name:``, a variant name with ``[/]`` or ``[bold]``) prints as
+    written, never as rich markup."""
     from rich.console import Console
 
-    return Console(highlight=False)
+    return Console(highlight=False, markup=False)
 
 
 def load(path: Path) -> Case:
@@ -156,13 +168,18 @@ def build(case: Case, *, condense: bool = True) -> FEModel:
     """The case's FE model; ``condense=False``: its layout only (no web condensed)."""
     from crankfe.core.build import build_model
     from crankfe.core.geometry import GeometryError
+    from crankfe.io.bounds import modes_problem
 
     try:
-        return build_model(
+        model = build_model(
             case.crankshaft, case.supports, case.mesh, case.points, condense=condense
         )
     except GeometryError as exc:
         fail(str(case.locate(exc)), EXIT_INPUT)
+    too_many = modes_problem(case.modal.n_modes, model.n_dof, model.expected_rigid_modes)
+    if too_many is not None:
+        fail(str(case.source.error(("analysis", "n_modes"), too_many)), EXIT_INPUT)
+    return model
 
 
 def study_error(case: Case, exc: InputError) -> str:
@@ -193,5 +210,7 @@ def matrix(m: object) -> list[str]:
 
 
 def main() -> None:
-    """Console-script entry point."""
-    app()
+    """Console-script entry point (Ctrl-C: exit 130 and what was kept, crankfe.cli.interrupt)."""
+    from crankfe.cli.interrupt import run
+
+    run(app)

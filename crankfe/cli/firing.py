@@ -18,6 +18,7 @@ from ._app import (
     OutOpt,
     app,
     build,
+    check_out,
     console,
     fail,
     load,
@@ -55,18 +56,19 @@ def _firing_study(case_file: Path):  # type: ignore[no-untyped-def]
         fail(str(case.source.error(("load_cases", exc.key), exc.message)), EXIT_INPUT)
     except (AnalysisError, ArithmeticError, np.linalg.LinAlgError) as exc:
         fail(f"{case_file}: analysis failed: {type(exc).__name__}: {exc}", EXIT_ANALYSIS)
+    if not np.all(np.isfinite(study.rms_table())):  # never a ranking of nan or inf
+        fail(f"{case_file}: analysis failed: the RMS table is not finite", EXIT_ANALYSIS)
     return case, model, modal, study
 
 
 def print_firing(title: str, study) -> None:  # type: ignore[no-untyped-def]
     """The RMS table (paper Fig. 8) and the ranking: highest load case and journal."""
-    from rich.markup import escape
     from rich.table import Table
 
     from crankfe.core.quantities import UNITS
 
     q = study.loads.quantity
-    table = Table(title=escape(f"{title}: RMS {q} [{UNITS[q]}] at the main journals (radial)"))
+    table = Table(title=f"{title}: RMS {q} [{UNITS[q]}] at the main journals (radial)")
     table.add_column("load case")
     for j in study.journals:
         table.add_column(j, justify="right")
@@ -113,6 +115,7 @@ def firing(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = T
     """
     from crankfe.io.results_firing import write_firing_outputs
 
+    check_out(out)
     case, model, modal, study = _firing_study(case_file)
     files = write_firing_outputs(out, case, model, modal, study)
     print_firing(case.title or case.name, study)
@@ -145,6 +148,10 @@ def sweep(
     Resumable: OUT/<sweep>.h5 holds every finished variant; a rerun skips them.
     """
     _single_thread_blas()
+    if workers > max(64, 4 * (os.cpu_count() or 1)):
+        fail(f"{sweep_file}:0: --workers: at most {max(64, 4 * (os.cpu_count() or 1))} processes, "
+              f"got {workers}", EXIT_INPUT)  # fmt: skip
+    check_out(out)
     from crankfe.core.progress import stage
     from crankfe.core.quantities import UNITS
 
@@ -152,6 +159,7 @@ def sweep(
     with stage("reading", detail=sweep_file.name):  # most of it: importing pydantic, numpy
         from crankfe.io.case import CaseError
         from crankfe.io.results_firing import SweepStore
+        from crankfe.io.sweep_check import plan_problem
         from crankfe.io.sweep_plan import load_plan
         from crankfe.studies.sweep import context
 
@@ -160,6 +168,9 @@ def sweep(
             context(plan)
             for line in plan.case.warnings:
                 typer.echo(f"warning: {line}", err=True)
+            problem = plan_problem(plan, plan.case)  # every variant, before any
+            if problem is not None:
+                raise problem
         except CaseError as exc:
             error = str(exc)
         except (KeyError, ValueError) as exc:
@@ -194,11 +205,12 @@ def _run(plan, store, workers: int, scheduler: str | None):  # type: ignore[no-u
 
 
 def _report_sweep(result, out: Path, stem: str, plots: bool) -> None:  # type: ignore[no-untyped-def]
+    from crankfe.core.atomic import write_text
     from crankfe.io.results_firing import sweep_markdown
 
     print_sweep(result)
     md = out / f"{stem}_ranking.md"
-    md.write_text(sweep_markdown(result), encoding="utf-8")
+    write_text(md, sweep_markdown(result))
     con = console()
     con.print(f"wrote {out / (stem + '.h5')}\nwrote {md}", soft_wrap=True)
     if plots and result.best is not None and _have_matplotlib():
@@ -213,28 +225,27 @@ def _report_sweep(result, out: Path, stem: str, plots: bool) -> None:  # type: i
 
 def print_sweep(result) -> None:  # type: ignore[no-untyped-def]
     """The ranking (paper Fig. 10) as a table that fits 80 columns; long names wrap."""
-    from rich.markup import escape
     from rich.table import Table
 
     from crankfe.io.tables import unbalance_text
 
-    table = Table(title=escape(f"{result.plan_name}: RMS {result.quantity} at {result.target}, "
-                               f"{result.load_case} [{result.unit}]"),
-                  caption=escape("Δ: vs the original; U_s static [kg m], U_c couple [kg m²] "
-                                 "unbalance"))  # fmt: skip
+    table = Table(title=f"{result.plan_name}: RMS {result.quantity} at {result.target}, "
+                        f"{result.load_case} [{result.unit}]",
+                  caption="Δ: vs the original; U_s static [kg m], U_c couple [kg m²] "
+                          "unbalance")  # fmt: skip
     for col in ("#", "variant", "RMS", "Δ %", "U_s", "U_c", "status"):
         left = col in ("variant", "status")
         table.add_column(col, justify="left" if left else "right", no_wrap=col != "variant",
                          overflow="fold", max_width=24 if col == "variant" else None)  # fmt: skip
     for rank, r, rel, status in _sweep_rows(result):
-        table.add_row(rank, escape(r.name), f"{r.rms:.5g}" if r.ok else "-", rel,
+        table.add_row(rank, r.name, f"{r.rms:.5g}" if r.ok else "-", rel,
                       unbalance_text(r.static_unbalance), unbalance_text(r.couple_unbalance),
                       status)  # fmt: skip
     con = console()
     con.print(table)
-    con.print(escape(f"excitation: {result.excitation}; frame: {result.frame}"), soft_wrap=True)
+    con.print(f"excitation: {result.excitation}; frame: {result.frame}", soft_wrap=True)
     best = result.best
-    con.print(f"best variant: {escape(best.name)} ({best.rms:.5g} {result.unit})" if best
+    con.print(f"best variant: {best.name} ({best.rms:.5g} {result.unit})" if best
               else "no acceptable variant")  # fmt: skip
 
 
@@ -259,6 +270,7 @@ def run(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = True
     from crankfe.core.parallel import run_pair
     from crankfe.io.results_firing import write_firing_outputs
 
+    check_out(out)
     case, model, modal, study = _firing_study(case_file)
 
     def results():  # type: ignore[no-untyped-def]

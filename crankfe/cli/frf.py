@@ -19,6 +19,7 @@ from ._app import (
     ResultsArg,
     app,
     build,
+    check_out,
     console,
     fail,
     load,
@@ -60,6 +61,7 @@ def frf(
     """Frequency responses: OUT/<case>_frf.h5 (/frf), _frf.csv, plots (in-plane, out-plane)."""
     if method not in (None, "auto", "modal", "direct"):
         fail(f"--method: must be modal, direct or auto, got {method!r}", EXIT_INPUT)
+    check_out(out)
     case = load(case_file)
     model = build(case)
     from crankfe.io.results_frf import write_frf_outputs
@@ -137,16 +139,19 @@ def plot(
     run result; Fig. 10 of a sweep."""
     if not results_file.is_file():
         fail(f"{results_file}:0: (file): no such file", EXIT_INPUT)
+    where = out or results_file.parent
+    check_out(where)
+    from crankfe.io.results import read_summary
     from crankfe.io.results_firing import read_firing, result_kind
 
     from .firing import firing_figures, plot_sweep_file
 
-    where = out or results_file.parent
     try:
         kind = result_kind(results_file)
         if kind == "sweep":
             paths = plot_sweep_file(results_file, where)
         else:
+            read_summary(results_file)  # a result file? (before matplotlib is imported)
             paths = _draw_result(results_file, where)
             if kind == "firing":
                 paths += firing_figures(read_firing(results_file), where, results_file.stem)
@@ -157,13 +162,17 @@ def plot(
         con.print(f"wrote {p}", soft_wrap=True)
 
 
-def _read_test(case: Case, model: FEModel, path: Path) -> TestData:
+def _read_test(case: Case, model: FEModel | None, path: Path) -> TestData | None:
+    """The test data (UFF needs the model's named points: None until ``model`` is given)."""
+    if model is None and path.suffix.lower() in (".uff", ".unv"):
+        return None
     import numpy as np
 
     from crankfe.io.case import CaseError
     from crankfe.io.testdata import read_test
 
-    pts = {p.name: np.asarray(model.nodes)[p.node] for p in model.named_points}
+    pts = {} if model is None else {p.name: np.asarray(model.nodes)[p.node]
+                                    for p in model.named_points}  # fmt: skip
     try:
         return read_test(path, pts)
     except CaseError as exc:
@@ -175,9 +184,12 @@ def correlate(
     case_file: CaseArg, test: TestOpt, out: OutOpt = Path("results"), no_plots: NoPlots = False
 ) -> None:
     """Test/analysis correlation: Table-1 view, MAC and pairing; modes identified from FRFs."""
+    check_out(out)
     case = load(case_file)
+    data = _read_test(case, None, test)  # a bad test file fails before the build
     model = build(case)
-    data = _read_test(case, model, test)
+    data = data or _read_test(case, model, test)
+    assert data is not None
     from crankfe.studies.correlate_run import run_correlation, write_correlation
     from crankfe.studies.inputs import InputError
 
@@ -211,9 +223,12 @@ def update(
     max_evals: Annotated[int, typer.Option(help="Limit on model evaluations.")] = 12,
 ) -> None:
     """Update case parameters to the test frequencies; writes <case>_updated.yaml + table."""
+    check_out(out)
     case = load(case_file)
+    data = _read_test(case, None, test)  # a bad test file fails before the build
     model = build(case)
-    data = _read_test(case, model, test)
+    data = data or _read_test(case, model, test)
+    assert data is not None
     from crankfe.io.case import CaseError
     from crankfe.io.update_case import check_params, frequencies, write_update
     from crankfe.studies.update import run_update

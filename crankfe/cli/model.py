@@ -19,6 +19,7 @@ from ._app import (
     ResultsArg,
     app,
     build,
+    check_out,
     console,
     fail,
     load,
@@ -99,6 +100,7 @@ def modal(case_file: CaseArg, out: OutOpt = Path("results")) -> None:
 
     Files: OUT/<case>.h5, OUT/<case>_modes.csv, OUT/<case>_modes.md (atomically).
     """
+    check_out(out)
     case = load(case_file)
     model = build(case)
     import numpy as np
@@ -157,6 +159,8 @@ def show(results_file: ResultsArg) -> None:
 
     from .firing import print_firing, print_sweep, stored_sweep
 
+    if results_file.exists() and not results_file.is_file():  # a directory, pipe, device
+        fail(f"{results_file}:0: (file): not a regular file", EXIT_INPUT)
     try:
         kind = result_kind(results_file)
         if kind == "sweep":
@@ -169,7 +173,9 @@ def show(results_file: ResultsArg) -> None:
     except (OSError, KeyError) as exc:
         fail(f"{results_file}:0: (file): not a crankfe result file ({exc})", EXIT_INPUT)
     con = console()
-    con.print(f"[bold]{s.case_title}[/bold]  case {s.case_name}, {s.analysis}")
+    from rich.text import Text
+
+    con.print(Text.assemble((s.case_title, "bold"), f"  case {s.case_name}, {s.analysis}"))
     con.print(f"  written by crankfe {s.crankfe_version} at {s.created_utc} (units SI)")
     con.print(f"  model: {s.n_nodes} nodes, {s.n_beams} beam elements, "
               f"{s.n_superelements} superelements, {s.n_point_masses} point masses, "

@@ -10,7 +10,18 @@ from typing import Annotated
 
 import typer
 
-from ._app import EXIT_ANALYSIS, EXIT_INPUT, CaseArg, OutOpt, app, build, console, fail, load
+from ._app import (
+    EXIT_ANALYSIS,
+    EXIT_INPUT,
+    CaseArg,
+    OutOpt,
+    app,
+    build,
+    check_out,
+    console,
+    fail,
+    load,
+)
 
 PlotOpt = Annotated[bool, typer.Option("--plots/--no-plots", help="Write PNG figures.")]
 
@@ -40,17 +51,16 @@ def _runup_study(case_file: Path):  # type: ignore[no-untyped-def]
 
 
 def _print_runup(title: str, s) -> None:  # type: ignore[no-untyped-def]
-    from rich.markup import escape
     from rich.table import Table
 
-    from crankfe.studies.response import FRAMES, UNITS
+    from crankfe.core.quantities import FRAMES, UNITS
 
     q = s.quantity
     t = s.table()
-    table = Table(title=escape(f"{title}: run-up {s.rpm[0]:g}–{s.rpm[-1]:g} rpm ({s.rpm.size} "
-                               f"speeds × {s.orders.size} orders), {s.load_case}"))  # fmt: skip
+    table = Table(title=f"{title}: run-up {s.rpm[0]:g}–{s.rpm[-1]:g} rpm ({s.rpm.size} "
+                        f"speeds × {s.orders.size} orders), {s.load_case}")  # fmt: skip
     for col in ("journal", f"peak RMS {q} [{UNITS[q]}]", "at rpm"):
-        table.add_column(escape(col), justify="left" if col == "journal" else "right")
+        table.add_column(col, justify="left" if col == "journal" else "right")
     for ji, j in enumerate(s.journals):
         r = int(t[:, ji].argmax())
         table.add_row(j, f"{t[r, ji]:.4g}", f"{s.rpm[r]:g}")
@@ -96,6 +106,7 @@ def runup(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = Tr
     from crankfe.cli.firing import _single_thread_blas
 
     _single_thread_blas()
+    check_out(out)
     from crankfe.io.results_runup import write_runup_outputs
 
     case, model, modes, study = _runup_study(case_file)

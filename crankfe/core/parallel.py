@@ -12,10 +12,13 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import signal
 import sys
 import warnings
 from collections.abc import Callable
 from typing import TypeVar
+
+from .orphan import die_with_parent
 
 __all__ = ["run_pair", "set_workers", "workers"]
 
@@ -40,12 +43,18 @@ def _forkable() -> bool:
     )
 
 
-def _child(work: Callable[[], object], conn, other_end) -> None:  # type: ignore[no-untyped-def]
+def _unwind(signum: int, frame: object) -> None:
+    raise SystemExit(128 + signum)
+
+
+def _child(work: Callable[[], object], conn, other_end, parent: int) -> None:  # type: ignore[no-untyped-def]
     """In the child: numerical work only.  Its copy of the pipe's read end is closed (so
     a parent that gave up makes ``send`` fail instead of block), and it writes nothing
     to the terminal: a lock of the parent's (a progress display's refresh thread, a
     buffered stream) may have been held at the fork."""
     other_end.close()
+    die_with_parent(parent)
+    signal.signal(signal.SIGTERM, _unwind)  # terminate(): finally blocks remove temp files
     quiet = open(os.devnull, "w")  # noqa: SIM115 - lives as long as the child
     sys.stdout = sys.stderr = quiet
     warnings.simplefilter("ignore")
@@ -66,7 +75,7 @@ def run_pair(first: Callable[[], T], second: Callable[[], T]) -> tuple[T, T]:
         return first(), second()
     ctx = multiprocessing.get_context("fork")
     recv, send = ctx.Pipe(duplex=False)
-    child = ctx.Process(target=_child, args=(second, send, recv), daemon=True)
+    child = ctx.Process(target=_child, args=(second, send, recv, os.getpid()), daemon=True)
     child.start()
     send.close()
     try:

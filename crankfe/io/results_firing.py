@@ -23,13 +23,14 @@ from __future__ import annotations
 import csv
 import io
 import json
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import h5py
 import numpy as np
+
+from crankfe.core.atomic import finish
 
 from .results import _staged, _strings, _write_h5_file
 
@@ -224,13 +225,13 @@ class SweepStore:
                 g.attrs["name"] = name
                 for k in self.FIELDS:
                     g.attrs[k] = res[k]
-        os.replace(tmp, self.path)
+        finish(tmp, self.path)
 
 
 def _atomic_text(path: Path, text: str) -> None:
     tmp = path.with_name(f".{path.name}.tmp")
     tmp.write_text(text)
-    os.replace(tmp, path)
+    finish(tmp, path)
 
 
 __all__ += ["SweepStore"]

@@ -16,6 +16,7 @@ from pydantic import ValidationError
 from crankfe.core.variants import Change, SweepPlan, Variant
 
 from .case import Case, load_case, schema_error
+from .schema_base import check_booleans
 from .schema_loads import SweepSpec
 from .yamlsrc import load_source
 
@@ -49,10 +50,11 @@ def _variants(spec) -> tuple[Variant, ...]:  # type: ignore[no-untyped-def]
 def load_plan(path: str | Path) -> SweepPlan:
     """Read and validate a sweep file (raises CaseError, one line)."""
     src = load_source(path)
+    check_booleans(src)
     try:
         spec = SweepSpec.model_validate(src.data)
     except ValidationError as exc:
-        raise schema_error(src, exc.errors()[0]) from None
+        raise schema_error(src, exc.errors()[0], SweepSpec) from None
     base = (Path(path).parent / spec.base_case).resolve()
     case = _check_against_base(src, spec, base)
     variants = _variants(spec)

@@ -143,6 +143,8 @@ def write_update(out: str | Path, case: Case, params, values, text: str) -> list
     out.mkdir(parents=True, exist_ok=True)
     yml, md = out / f"{case.name}_updated.yaml", out / f"{case.name}_update.md"
     header = "# updated by crankfe update (values in SI); see " + md.name + "\n"
-    yml.write_text(header + case_with(case, params, values), encoding="utf-8")
-    md.write_text(text, encoding="utf-8")
+    from crankfe.core.atomic import write_text
+
+    write_text(yml, header + case_with(case, params, values))
+    write_text(md, text)
     return [yml, md]

@@ -9,10 +9,13 @@ from typing import Any
 import yaml
 
 from .errors import CaseError
+from .sidefile import check_regular
+from .yaml_guard import Budget, YamlLimitError, compose, merged_size
 
 __all__ = ["KeyPath", "Source", "load_source"]
 
 KeyPath = tuple[str | int, ...]
+MAX_YAML_BYTES = 16 * 1024**2  # a case file is a few kB
 
 
 @dataclass(frozen=True)
@@ -58,8 +61,10 @@ class _Builder:
         self.lines: dict[KeyPath, int] = {}
         self.spans: dict[KeyPath, tuple[int, int]] = {}
         self.constructor = yaml.SafeLoader("")
+        self.budget = Budget()
 
     def build(self, node: yaml.Node, path: KeyPath) -> Any:
+        self.budget.visit(node, path)  # aliases expand here: count and bound them
         if isinstance(node, yaml.MappingNode):
             return self._mapping(node, path)
         if isinstance(node, yaml.SequenceNode):
@@ -81,6 +86,7 @@ class _Builder:
                 where = ".".join(str(p) for p in (*path, key))
                 raise CaseError(self.file, key_node.start_mark.line + 1, where, "duplicate key")
             explicit.add(key)
+        merged_size(node, node.start_mark.line + 1)  # bounded before flattening
         self.constructor.flatten_mapping(node)  # YAML merge keys (<<: *anchor) come first
         out: dict[Any, Any] = {}
         for key_node, value_node in node.value:
@@ -92,21 +98,39 @@ class _Builder:
     def _key(self, node: yaml.Node) -> Any:
         if not isinstance(node, yaml.ScalarNode):
             raise CaseError(self.file, node.start_mark.line + 1, "(yaml)", "a key must be a scalar")
+        self.budget.visit(node, ())
         key = self.constructor.construct_object(node)
         return node.value if isinstance(key, (float, bool)) or key is None else key
+
+
+def _shown(root: yaml.Node, path: tuple[object, ...]) -> str:
+    """``path`` displayed as :meth:`Source.display` does, from the node tree."""
+    out, node = "", root
+    for part in path:
+        if isinstance(node, yaml.SequenceNode) and isinstance(part, int):
+            out += f"[{part}]"
+            node = node.value[part] if 0 <= part < len(node.value) else None
+        else:
+            out += ("." if out else "") + str(part)
+            pairs = node.value if isinstance(node, yaml.MappingNode) else []
+            node = next((v for k, v in pairs if k.value == str(part)), None)
+    return out or "(document)"
 
 
 def load_source(path: str | Path) -> Source:
     """Read and parse a YAML file; every failure is a one-line :class:`CaseError`."""
     file = str(path)
     try:
+        check_regular(Path(path), MAX_YAML_BYTES)
         text = Path(path).read_text(encoding="utf-8")
     except FileNotFoundError:
         raise CaseError(file, 0, "(file)", "no such file") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise CaseError(file, 0, "(file)", f"cannot read: {exc}") from None
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        root = compose(text)
+    except YamlLimitError as exc:
+        raise CaseError(file, exc.line, "(yaml)", str(exc)) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark is not None else 0
@@ -125,6 +149,9 @@ def load_source(path: str | Path) -> Source:
     builder = _Builder(file)
     try:
         data = builder.build(root, ())
+    except YamlLimitError as exc:
+        key = _shown(root, exc.path) if exc.path else "(yaml)"
+        raise CaseError(file, exc.line, key, str(exc)) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark is not None else 0

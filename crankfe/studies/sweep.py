@@ -143,11 +143,15 @@ def evaluate(plan: SweepPlan, variant: Variant) -> VariantResult:
         return VariantResult(variant.name, variant.key, False, error=f"{type(exc).__name__}: {exc}",
                              description=variant.description)  # fmt: skip
     t3 = time.perf_counter()
+    rms = r.value(ctx.quantity, plan.target, plan.component)
+    if not math.isfinite(rms):  # a non-finite result is a failure, never ranked
+        return VariantResult(variant.name, variant.key, False, error=f"non-finite RMS {rms}",
+                             description=variant.description)  # fmt: skip
     rejected = (plan.max_static is not None and u.static > plan.max_static) or (
         plan.max_couple is not None and u.couple > plan.max_couple)  # fmt: skip
-    return VariantResult(variant.name, variant.key, True, r.value(ctx.quantity, plan.target,
-                         plan.component), u.static, u.couple, bool(rejected), "", t1 - t0,
-                         t2 - t1, t3 - t2, variant.description)  # fmt: skip
+    return VariantResult(variant.name, variant.key, True, rms, u.static, u.couple,
+                         bool(rejected), "", t1 - t0, t2 - t1, t3 - t2,
+                         variant.description)  # fmt: skip
 
 
 def result_of(plan: SweepPlan, rows: tuple[VariantResult, ...]) -> SweepResult:
@@ -162,11 +166,12 @@ def _local(plan: SweepPlan, todo: list[Variant], workers: int) -> Iterator[Varia
     if workers <= 1 or len(todo) <= 1:
         yield from (evaluate(plan, v) for v in todo)
         return
-    import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor, as_completed
+    from concurrent.futures import as_completed
+
+    from crankfe.core.orphan import worker_pool
 
     yield evaluate(plan, todo[0])  # here, on all cores: the workers inherit its kept cores
-    with ProcessPoolExecutor(workers, mp_context=mp.get_context("fork")) as pool:
+    with worker_pool(workers) as pool:  # workers die with this process (kill -9, Ctrl-C)
         futures = [pool.submit(evaluate, plan, v) for v in todo[1:]]
         for fut in as_completed(futures):
             yield fut.result()
