@@ -179,17 +179,24 @@ def _read_test(case: Case, model: FEModel | None, path: Path) -> TestData | None
         fail(str(exc), EXIT_INPUT)
 
 
+def _case_and_test(case_file: Path, test: Path, out: Path) -> tuple[Case, FEModel, TestData]:
+    """The case, its model and the test data; --out and a bad test file fail before the
+    build."""
+    check_out(out)
+    case = load(case_file)
+    data = _read_test(case, None, test)
+    model = build(case)
+    data = data or _read_test(case, model, test)
+    assert data is not None
+    return case, model, data
+
+
 @app.command()
 def correlate(
     case_file: CaseArg, test: TestOpt, out: OutOpt = Path("results"), no_plots: NoPlots = False
 ) -> None:
     """Test/analysis correlation: Table-1 view, MAC and pairing; modes identified from FRFs."""
-    check_out(out)
-    case = load(case_file)
-    data = _read_test(case, None, test)  # a bad test file fails before the build
-    model = build(case)
-    data = data or _read_test(case, model, test)
-    assert data is not None
+    case, model, data = _case_and_test(case_file, test, out)
     from crankfe.studies.correlate_run import run_correlation, write_correlation
     from crankfe.studies.inputs import InputError
 
@@ -223,12 +230,7 @@ def update(
     max_evals: Annotated[int, typer.Option(help="Limit on model evaluations.")] = 12,
 ) -> None:
     """Update case parameters to the test frequencies; writes <case>_updated.yaml + table."""
-    check_out(out)
-    case = load(case_file)
-    data = _read_test(case, None, test)  # a bad test file fails before the build
-    model = build(case)
-    data = data or _read_test(case, model, test)
-    assert data is not None
+    case, _, data = _case_and_test(case_file, test, out)  # the model: for UFF point names
     from crankfe.io.case import CaseError
     from crankfe.io.update_case import check_params, frequencies, write_update
     from crankfe.studies.update import run_update
