@@ -128,9 +128,19 @@ _MERGES = "a: &a {x1: 1, x2: 2, x3: 3, x4: 4, x5: 5, x6: 6, x7: 7, x8: 8, x9: 9,
             for a, b in itertools.pairwise("abcdefgh"))
 )  # fmt: skip
 
+
+def _merges_deduplicated() -> bool:
+    """PyYAML ≥ 6.0.5 flattens each merged mapping once, keeping the first of equal keys:
+    the merge "laughs" then hold 10 values each, no bomb, and the file fails on its first
+    unknown key instead of on the expansion bound (both: exit 2, one located line)."""
+    import yaml
+
+    return tuple(int(p) for p in yaml.__version__.split(".")[:3]) >= (6, 0, 5)
+
+
 YAML_TEXTS: dict[str, tuple[str | bytes, str]] = {
     "billion-laughs": (REFERENCE + _LAUGHS, "(yaml)"),
-    "merge-laughs": (REFERENCE + _MERGES, "(yaml)"),
+    "merge-laughs": (REFERENCE + _MERGES, "a" if _merges_deduplicated() else "(yaml)"),
     "self-alias": (REFERENCE + "x: &x\n  y: *x\n", "(yaml)"),
     "self-alias-list": (REFERENCE + "x: &x [*x]\n", "(yaml)"),
     "line-separator": (_sub(REFERENCE, "# Young's modulus", "# Young's\u2028modulus"), "(yaml)"),
