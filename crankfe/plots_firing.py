@@ -49,8 +49,9 @@ def plot_comparison(study: FiringStudy, path: Path) -> Path:
             else:  # engine-order lines: stems at the orders' frequencies, not joined
                 _stems(ax, r.frequencies, np.sqrt(s), style, name)
         unit = UNITS[q]
-        ax.set_ylabel(f"{q} PSD [({unit})²/Hz]" if kind == "psd" else f"{q} RMS per line [{unit}]")
-        ax.set_title(f"{ref} vs {other} at {study.loads.compare_point} (radial)")
+        # the quantity in the title: "relative_acceleration PSD [...]" overran the axes
+        ax.set_ylabel(f"PSD [({unit})²/Hz]" if kind == "psd" else f"RMS per line [{unit}]")
+        ax.set_title(f"{ref} vs {other}: {q} at {study.loads.compare_point} (radial)")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend()
     axes[-1, 0].set_xlabel("frequency [Hz]")
