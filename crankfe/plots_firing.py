@@ -57,7 +57,7 @@ def plot_comparison(study: FiringStudy, path: Path) -> Path:
     axes[-1, 0].set_xlabel("frequency [Hz]")
     fig.suptitle(f"Highest load case: {study.highest_load_case()}\n{study.excitation}\n"
                  f"{study.frame()}", fontsize=9)  # fmt: skip
-    return _save(fig, plt, path)
+    return _save(fig, plt, path, _margins(fig, top=0.95))
 
 
 def plot_journal_rms(study: FiringStudy, path: Path) -> Path:
@@ -79,7 +79,8 @@ def plot_journal_rms(study: FiringStudy, path: Path) -> Path:
                  fontsize=9)  # fmt: skip
     ax.legend()
     ax.grid(True, axis="y", alpha=0.3)
-    return _save(fig, plt, path)
+    margins = _margins(fig, top=0.6, bottom=0.4)
+    return _save(fig, plt, path, margins | {"left": 0.12})
 
 
 def _stems(ax, f: np.ndarray, v: np.ndarray, style: str, name: str) -> None:  # type: ignore[no-untyped-def]
@@ -137,10 +138,26 @@ def plot_sweep(result: SweepResult, path: Path) -> Path:
     return _save(fig, plt, path)
 
 
-def _save(fig, plt, path: Path) -> Path:  # type: ignore[no-untyped-def]
+def _margins(fig, top: float, bottom: float = 0.55, hspace: float = 0.8) -> dict[str, float]:  # type: ignore[no-untyped-def]
+    """subplots_adjust margins from sizes in inches: ``top`` above the first axes (title
+    lines), ``bottom`` below the last (tick labels, x label), ``hspace`` between axes
+    (the next title, tick labels).  Fixed margins instead of tight_layout, which draws
+    the whole figure once more to measure it (0.1–0.15 s a figure)."""
+    h = fig.get_figheight()
+    n = len(fig.axes)
+    axes_h = (h - top - bottom - (n - 1) * hspace) / max(n, 1)
+    return {"left": 0.1, "right": 0.98, "top": 1.0 - top / h, "bottom": bottom / h,
+            "hspace": hspace / axes_h if n > 1 else 0.2}  # fmt: skip
+
+
+def _save(fig, plt, path: Path, margins: dict[str, float] | None = None) -> Path:  # type: ignore[no-untyped-def]
+    """Write ``fig`` atomically; laid out by ``margins`` (:func:`_margins`) or tight_layout."""
     from crankfe.core.atomic import staged
 
-    fig.tight_layout()
+    if margins is None:
+        fig.tight_layout()
+    else:
+        fig.subplots_adjust(**margins)
     try:
         with staged(path) as tmp:  # an interrupt never leaves a truncated figure
             fig.savefig(tmp, dpi=120, format=path.suffix[1:])
