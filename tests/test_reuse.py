@@ -45,16 +45,16 @@ def test_core_reused_only_where_it_is_the_same() -> None:
     """A longer changed region reuses the kept core and solves exactly; a change inside
     the core is detected (values compared) and refactorised, still exact."""
     A0, X0 = _block(2)
-    F0, kept, reused0, _ = reuse.factorize_cut(sp.tril(A0), X0, X0[:, 0] < -1e-9)
+    F0, kept, reused0 = reuse.factorize_cut(sp.tril(A0), X0, X0[:, 0] < -1e-9)
     assert not reused0 and _solves(F0, A0) < 1e-10
     A1, X1 = _block(4)
-    F1, _, reused1, _ = reuse.factorize_cut(sp.tril(A1), X1, X1[:, 0] < -1e-9, kept)
+    F1, _, reused1 = reuse.factorize_cut(sp.tril(A1), X1, X1[:, 0] < -1e-9, kept)
     assert reused1 and _solves(F1, A1) < 1e-10
     A2 = A1.tolil()
     inside = int(np.flatnonzero(X1[:, 0] > 0.015)[0])
     A2[inside, inside] *= 1.5
     A2 = sp.csr_matrix(A2)
-    F2, _, reused2, _ = reuse.factorize_cut(sp.tril(A2), X1, X1[:, 0] < -1e-9, kept)
+    F2, _, reused2 = reuse.factorize_cut(sp.tril(A2), X1, X1[:, 0] < -1e-9, kept)
     assert not reused2 and _solves(F2, A2) < 1e-10
 
 

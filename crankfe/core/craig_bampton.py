@@ -225,7 +225,7 @@ def _reduce_cut(
     M = padded(M_c, n) + changing.mass(half.T)
     K = padded(K_c, n) + changing.stiffness(half.T)
     blocks = Blocks.split(K, nh, lower=True)
-    factor, core, _, _ = factorize_cut(
+    factor, core, _ = factorize_cut(
         blocks.ff, half.coords, below, None if previous is None else previous.core
     )
     Kb = Blocks(sp.csr_matrix((0, 0)), blocks.fb, blocks.bb)

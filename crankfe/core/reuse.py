@@ -136,10 +136,10 @@ def factorize_cut(
     changed: np.ndarray,
     kept: KeptCore | None = None,
     leaf: int = 128,
-) -> tuple[CholeskyFactor, KeptCore, bool, np.ndarray]:
+) -> tuple[CholeskyFactor, KeptCore, bool]:
     """Cholesky factor of the SPD A (or its lower triangle) ordered [core | changed |
     separator], reusing ``kept`` if its core is this matrix's; returns (factor, the
-    core to keep, whether it was reused, the core and separator DOF in order)."""
+    core to keep, whether it was reused)."""
     A = sp.csr_matrix(A)
     n = A.shape[0]
     sep = _separator(A, changed)
@@ -177,7 +177,7 @@ def factorize_cut(
                      updates.get(k - 1), cols, shift)  # fmt: skip
     a, b, _ = _factor_range(lower, fronts, k, len(fronts), updates)
     factor = CholeskyFactor(perm, tuple(fronts), (*L11, *a), (*L21, *b), lower, lower.diagonal())
-    return factor, kept, reused, near
+    return factor, kept, reused
 
 
 def _keep(

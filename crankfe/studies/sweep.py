@@ -187,6 +187,9 @@ def _dask(plan: SweepPlan, todo: list[Variant], scheduler: str) -> Iterator[Vari
             yield fut.result()
 
 
+_KEPT_HALVES = 8
+
+
 def run_sweep(
     plan: SweepPlan,
     store,  # type: ignore[no-untyped-def]
@@ -204,14 +207,18 @@ def run_sweep(
             if not (v.name in done and done[v.name].key == v.key and done[v.name].ok)]  # fmt: skip
     context(plan)  # the base case: errors surface here, and forked workers inherit it
     if any(c.changes_webs for v in todo for c in v.changes):
-        keep_cores(2)  # a web's two halves: variants refactorise only what they change
+        # the two halves of up to 4 distinct webs: variants refactorise only what changed
+        keep_cores(_KEPT_HALVES)
     stream = _dask(plan, todo, scheduler) if scheduler else _local(plan, todo, workers)
     n = len(plan.variants)
-    with stage("variants", total=n, done=n - len(todo)) as s:
-        for r in stream:
-            store.write(r)
-            s.advance(detail=f"(last: {r.name}{'' if r.ok else ', failed'})")
-            if on_result is not None:
-                on_result(r)
+    try:
+        with stage("variants", total=n, done=n - len(todo)) as s:
+            for r in stream:
+                store.write(r)
+                s.advance(detail=f"(last: {r.name}{'' if r.ok else ', failed'})")
+                if on_result is not None:
+                    on_result(r)
+    finally:
+        keep_cores(0)  # ~60 MB a half: not beyond the sweep
     final = {n: VariantResult(**d) for n, d in store.finished().items()}
     return result_of(plan, tuple(final[v.name] for v in plan.variants if v.name in final))
