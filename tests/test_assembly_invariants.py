@@ -91,10 +91,10 @@ def straight_rect(n: int = 12, L: float = 0.8) -> FEModel:
 def physical_rigid_fields(model: FEModel, about: np.ndarray) -> np.ndarray:
     """Rigid-body fields of the model; zero on generalised (modal-amplitude) DOF, e.g.
     the Craig–Bampton web modes, which do not move in a rigid motion."""
-    R = rigid_body_vectors(model.nodes, about)
-    mask = getattr(model, "physical_dof_mask", None)
-    if mask is not None:
-        R[~mask()] = 0.0
+    R = np.zeros((model.n_dof, 6))
+    phys = np.flatnonzero(~model.dofmap.generalised)
+    first = model.dofmap.start[phys]
+    R[(first[:, None] + np.arange(6)).ravel()] = rigid_body_vectors(model.nodes[phys], about)
     return R
 
 

@@ -72,14 +72,17 @@ def _rigid_vectors(model) -> np.ndarray:  # type: ignore[no-untyped-def]
     """(n_dof, 6): u = t + ω × p, θ = ω at every node (translations, rotations); the
     webs' generalised section-field amplitudes stay zero in a rigid motion."""
     n = model.n_nodes
-    out = np.zeros((n, 6, 6))
+    per_node = np.zeros((n, 6, 6))
     for k in range(3):
-        out[:, k, k] = 1.0
+        per_node[:, k, k] = 1.0
         e = np.eye(3)[k]
-        out[:, :3, 3 + k] = np.cross(e, model.nodes)
-        out[:, 3 + k, 3 + k] = 1.0
-    out[list(model.generalised_nodes)] = 0.0
-    return out.reshape(6 * n, 6)
+        per_node[:, :3, 3 + k] = np.cross(e, model.nodes)
+        per_node[:, 3 + k, 3 + k] = 1.0
+    out = np.zeros((model.n_dof, 6))
+    phys = np.flatnonzero(~model.dofmap.generalised)
+    first = model.dofmap.start[phys]
+    out[(first[:, None] + np.arange(6)).ravel()] = per_node[phys].reshape(-1, 6)
+    return out
 
 
 @pytest.mark.parametrize("excitation", ["random", "harmonic"])

@@ -89,15 +89,14 @@ def test_planar_crank_modes_are_exactly_in_or_out_of_plane() -> None:
 
     model = build_model(i2(), Supports(), MeshControl(0.01, web_element_size=0.015))
     phys = model.physical_dof_mask()
-    sign = np.tile([1.0, 1.0, -1.0, -1.0, -1.0, 1.0], model.n_nodes)[phys]
+    sign = np.tile([1.0, 1.0, -1.0, -1.0, -1.0, 1.0], int(phys.sum()) // 6)
     mats = assemble(model)
     for A in (mats.K, mats.M):
         Ap = A.toarray()[np.ix_(phys, phys)]
         assert np.abs(Ap - sign[:, None] * Ap * sign[None, :]).max() < 1e-13 * np.abs(Ap).max()
     res = solve_modes(model, ModalSettings(n_modes=8), free=True)
-    nodes = phys.reshape(-1, 6)[:, 0]
     for k, fam in enumerate(res.families):
-        v = res.shapes[:, k].reshape(-1, 6)[nodes]
+        v = res.shapes[phys, k].reshape(-1, 6)  # the displacement nodes, 6 DOF each
         scale = np.abs(v).max()
         cols = (2, 3, 4) if fam == "in-plane" else (0, 1, 5)
         assert np.abs(v[:, cols]).max() < 1e-6 * scale, (k, fam)

@@ -70,7 +70,7 @@ def test_free_end_face_keeps_its_shapes() -> None:
             for g in model.generalised_nodes
             if np.allclose(model.nodes[g], model.nodes[n], atol=1e-12)
         ]
-        assert 6 * len(at) == ne
+        assert len(at) == 1 and model.dofmap.sizes[at[0]] == ne  # one entity of ne amplitudes
         assert any(set(at) <= set(se.nodes) and n in se.nodes for se in model.superelements)
 
 

@@ -110,10 +110,9 @@ def _shapes_at(study: object):  # type: ignore[no-untyped-def]
 
     from crankfe.core.model import DOF_NAMES
 
-    nodes = dict(zip(study.points, study.point_nodes))  # type: ignore[attr-defined]
+    first = dict(zip(study.points, study.point_dofs))  # type: ignore[attr-defined]
     rows = [
-        6 * nodes[lab.split(":")[0]] + DOF_NAMES.index(lab.split(":")[1])
-        for lab in study.frf.outputs
+        first[lab.split(":")[0]] + DOF_NAMES.index(lab.split(":")[1]) for lab in study.frf.outputs
     ]  # type: ignore[attr-defined]
     return np.asarray(study.modes.shapes)[rows]  # type: ignore[attr-defined]
 

@@ -16,7 +16,14 @@ import scipy.sparse as sp
 from .beam import local_matrices, rotation_matrices
 from .model import FEModel
 
-__all__ = ["SystemMatrices", "assemble", "rigid_body_vectors", "skew"]
+__all__ = [
+    "SystemMatrices",
+    "assemble",
+    "node_dofs",
+    "rigid_body_fields",
+    "rigid_body_vectors",
+    "skew",
+]
 
 
 @dataclass(frozen=True)
@@ -53,10 +60,9 @@ class _Triplets:
         return sp.coo_matrix(data, shape=(n, n)).tocsc()
 
 
-def node_dofs(nodes: np.ndarray) -> np.ndarray:
-    """(n, 6 k) global DOF numbers of node groups (n, k)."""
-    nodes = np.atleast_2d(nodes)
-    return (6 * nodes[:, :, None] + np.arange(6)).reshape(nodes.shape[0], -1)
+def node_dofs(model: FEModel, nodes: np.ndarray) -> np.ndarray:
+    """(n, 6 k) global DOF numbers of groups (n, k) of displacement nodes."""
+    return model.dofmap.node_dofs(np.atleast_2d(nodes))
 
 
 def beam_matrices(model: FEModel) -> tuple[np.ndarray, np.ndarray]:
@@ -108,27 +114,37 @@ def assemble(model: FEModel, parts: tuple[str, ...] | None = None) -> SystemMatr
     (e.g. ("crankshaft",) for the shaft's own mass properties)."""
     n = model.n_dof
     k, m, c = _Triplets(), _Triplets(), _Triplets()
+    dm = model.dofmap
     if model.n_beams:
         Kb, Mb = beam_matrices(model)
-        d = node_dofs(model.beam_nodes)
+        d = node_dofs(model, model.beam_nodes)
         k.add(d, Kb)
         m.add(d, Mb)
     for se in model.superelements:
-        d = node_dofs(np.array([se.nodes]))
+        d = dm.dofs(se.nodes)[None]  # its displacement nodes and its amplitudes
         k.add(d, se.K[None])
         m.add(d, se.M[None])
     for pm in model.point_masses:
         if parts is None or pm.part in parts:
             Mn = point_mass_matrix(pm.mass, pm.inertia, pm.offset, pm.directions)
-            m.add(node_dofs(np.array([[pm.node]])), Mn[None])
+            m.add(node_dofs(model, [[pm.node]]), Mn[None])
     for s in model.springs:
         grounded = s.node_b < 0
         g = spring_vector(s.direction, s.offset_a, s.offset_b, grounded)
         nodes = [s.node_a] if grounded else [s.node_a, s.node_b]
-        d = node_dofs(np.array([nodes]))
+        d = node_dofs(model, [nodes])
         k.add(d, (s.k * np.outer(g, g))[None])
         c.add(d, (s.c * np.outer(g, g))[None])
     return SystemMatrices(k.matrix(n), m.matrix(n), c.matrix(n))
+
+
+def rigid_body_fields(model: FEModel, about: np.ndarray) -> np.ndarray:
+    """(n_dof, 6) the rigid-body fields of :func:`rigid_body_vectors` on the model's
+    displacement nodes, zero on its amplitudes (a rigid motion does not deform a part)."""
+    R = np.zeros((model.n_dof, 6))
+    phys = np.flatnonzero(~model.dofmap.generalised)
+    R[node_dofs(model, phys[:, None]).ravel()] = rigid_body_vectors(model.nodes[phys], about)
+    return R
 
 
 def rigid_body_vectors(nodes: np.ndarray, about: np.ndarray) -> np.ndarray:

@@ -53,6 +53,7 @@ class ModelBuilder:
         self._springs: list[Spring] = []
         self._named: list[NamedPoint] = []
         self._generalised: list[int] = []
+        self._generalised_sizes: list[int] = []
         self._web_points: list[tuple[str, int]] = []
 
     # --- nodes -----------------------------------------------------------------------
@@ -76,10 +77,12 @@ class ModelBuilder:
         self._nodes.append(np.array(xyz, dtype=float))
         return len(self._nodes) - 1
 
-    def add_generalised(self, at: np.ndarray) -> int:
-        """A new generalised node (6 modal amplitudes, not displacements) drawn at ``at``."""
+    def add_generalised(self, at: np.ndarray, size: int) -> int:
+        """A new generalised node of ``size`` amplitudes (a part's modes or a section's
+        shapes, not displacements), drawn at ``at``."""
         n = self.add_node(at)
         self._generalised.append(n)
+        self._generalised_sizes.append(int(size))
         return n
 
     def position(self, node: int) -> np.ndarray:
@@ -152,4 +155,5 @@ class ModelBuilder:
             planar=all(abs(math.sin(t.angle)) < 1e-9 for t in self.crank.throws),
             expected_rigid_modes=expected_rigid_modes,
             generalised_nodes=tuple(self._generalised),
+            generalised_sizes=tuple(self._generalised_sizes),
         )

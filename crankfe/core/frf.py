@@ -89,7 +89,7 @@ def dof_index(model: FEModel, point: str, direction: str) -> int:
     d = direction if direction in DOF_NAMES else f"u{direction}"
     if d not in DOF_NAMES:
         raise KeyError(f"unknown direction {direction!r}; use one of {', '.join(DOF_NAMES)}")
-    return 6 * model.point(point).node + DOF_NAMES.index(d)
+    return model.dofmap.dof(model.point(point).node, DOF_NAMES.index(d))
 
 
 def dof_label(model: FEModel, dof: int) -> str:

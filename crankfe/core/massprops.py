@@ -90,11 +90,10 @@ def model_mass_properties(
     With R the rigid-body fields about the origin, Rᵀ M R = [[m 1, −m [c]×], [m [c]×, I_O]].
     ``M``: that mass matrix (``assemble(model, parts).M``) if at hand.
     """
-    from .assembly import assemble, rigid_body_vectors
+    from .assembly import assemble, rigid_body_fields
 
     M = assemble(model, parts).M if M is None else M
-    R = rigid_body_vectors(model.nodes, np.zeros(3))
-    R[~model.physical_dof_mask()] = 0.0
+    R = rigid_body_fields(model, np.zeros(3))
     P = R.T @ (M @ R)
     m = float(P[0, 0])
     S = P[3:, :3] / m  # = [c]×

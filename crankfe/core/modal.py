@@ -88,42 +88,44 @@ def _dof_energy(shapes: np.ndarray, M: sp.csc_matrix, physical: np.ndarray) -> n
     return shapes * (M @ shapes) * physical[:, None]
 
 
-def _group_fractions(energy: np.ndarray, dofs: tuple[int, ...]) -> np.ndarray:
-    n = energy.shape[0] // 6
-    e = energy.reshape(n, 6, -1)
-    return e[:, list(dofs), :].sum(axis=(0, 1))
+def _group_fractions(
+    energy: np.ndarray, component: np.ndarray, dofs: tuple[int, ...]
+) -> np.ndarray:
+    """Energy (n_dof, n_modes) summed over the DOF whose component (0 … 5: ux … θz;
+    −1: an amplitude, :meth:`DofMap.component`) is one of ``dofs``."""
+    return energy[np.isin(component, dofs)].sum(axis=0)
 
 
 def energy_fractions(
-    shapes: np.ndarray, M: sp.csc_matrix, physical: np.ndarray, block: np.ndarray | None = None
+    shapes: np.ndarray, M: sp.csc_matrix, component: np.ndarray, block: np.ndarray | None = None
 ) -> np.ndarray:
     """(n_modes, 5) fractions in y-bending, z-bending, torsion and axial motion of the
     shaft, and motion of the engine block (``block``: its DOF mask; a suspension mode
-    of the block on its mounts shows up there, not as shaft bending)."""
-    e = _dof_energy(shapes, M, physical)
+    of the block on its mounts shows up there, not as shaft bending).  ``component``:
+    :meth:`crankfe.core.dofmap.DofMap.component`."""
+    e = _dof_energy(shapes, M, component >= 0)
     in_block = np.zeros(e.shape[0], dtype=bool) if block is None else block
     shaft = e * ~in_block[:, None]
-    frac = np.stack([_group_fractions(shaft, g) for g in _GROUPS.values()], axis=1)
+    frac = np.stack([_group_fractions(shaft, component, g) for g in _GROUPS.values()], axis=1)
     frac = np.hstack([frac, e[in_block].sum(axis=0)[:, None]])
     return frac / frac.sum(axis=1, keepdims=True)
 
 
 def _block_dofs(model: FEModel) -> np.ndarray:
     """(n_dof,) mask of the engine block's DOF."""
-    mask = np.zeros((model.n_nodes, 6), dtype=bool)
-    mask[[pm.node for pm in model.point_masses if pm.part == "block"]] = True
-    return mask.ravel()
+    return model.dofmap.node_mask([pm.node for pm in model.point_masses if pm.part == "block"])
 
 
 def classify(
-    shapes: np.ndarray, M: sp.csc_matrix, physical: np.ndarray, threshold: float = 0.9
+    shapes: np.ndarray, M: sp.csc_matrix, component: np.ndarray, threshold: float = 0.9
 ) -> tuple[tuple[str, ...], np.ndarray]:
     """Family by the energy in the in-plane DOF (ux, uy, θz); returns (families, fraction).
 
     For a crank symmetric about the x–y plane the fraction is exactly 0 or 1.
+    ``component``: :meth:`crankfe.core.dofmap.DofMap.component`.
     """
-    e = _dof_energy(shapes, M, physical)
-    f_in = _group_fractions(e, _IN_PLANE) / e.sum(axis=0)
+    e = _dof_energy(shapes, M, component >= 0)
+    f_in = _group_fractions(e, component, _IN_PLANE) / e.sum(axis=0)
     fam = tuple(
         "in-plane" if f >= threshold else "out-plane" if f <= 1 - threshold else "mixed"
         for f in f_in
@@ -135,17 +137,14 @@ def orient_degenerate(
     lam: np.ndarray,
     shapes: np.ndarray,
     M: sp.csc_matrix,
-    physical: np.ndarray,
+    component: np.ndarray,
     rtol: float = 1e-6,
 ) -> np.ndarray:
     """Rotate each cluster of (near-)equal eigenvalues so its vectors are extremal in
     in-plane energy (a straight shaft: one pure y-, one pure z-bending mode), then fix
     signs: the largest-magnitude entry of every mode is positive."""
     out = shapes.copy()
-    n = out.shape[0] // 6
-    mask = np.zeros((n, 6))
-    mask[:, list(_IN_PLANE)] = 1.0
-    mask = mask.ravel() * physical
+    mask = np.isin(component, _IN_PLANE).astype(float)
     i = 0
     while i < lam.size:
         j = i + 1
@@ -167,11 +166,10 @@ def rigid_shapes(model: FEModel) -> np.ndarray:
     free-free (6) the unit translations and rotations; on radial bearings the spin about
     the crank axis x, and (2) the axial slide, of the crankshaft alone (engine block and
     generalised DOF held at 0).  K r = 0 holds for them exactly (up to round-off)."""
-    from .assembly import rigid_body_vectors
+    from .assembly import rigid_body_fields
 
     r = model.expected_rigid_modes
-    R = rigid_body_vectors(model.nodes, np.zeros(3))
-    R[~model.physical_dof_mask()] = 0.0
+    R = rigid_body_fields(model, np.zeros(3))
     if r == 6:
         return R
     R[_block_dofs(model)] = 0.0
@@ -257,22 +255,22 @@ def solve_modes(
         lam, vec = _deflated_eigh(K, M, Q, settings)
     _check_rigid(K, Q, lam, settings, free)
     f = np.sqrt(np.maximum(lam, 0.0)) / (2.0 * np.pi)
-    physical = model.physical_dof_mask()
+    component = model.dofmap.component()
     # orient degenerate clusters over every computed mode, before the list is cut,
     # so that a pair straddling the cut is still oriented
-    vec = orient_degenerate(lam, vec, M, physical)
+    vec = orient_degenerate(lam, vec, M, component)
     idx = np.arange(lam.size)
     if settings.n_modes is not None:
         idx = idx[: settings.n_modes]
     shapes = vec[:, idx]
     ortho = float(np.max(np.abs(shapes.T @ (M @ shapes) - np.eye(idx.size)), initial=0.0))
-    families, _ = classify(shapes, M, physical)
+    families, _ = classify(shapes, M, component)
     return ModalResult(
         frequencies=f[idx],
         shapes=shapes,
         families=families,
-        energy_fractions=energy_fractions(shapes, M, physical, _block_dofs(model)),
-        effective_mass=_effective_mass(model, shapes, M, physical),
+        energy_fractions=energy_fractions(shapes, M, component, _block_dofs(model)),
+        effective_mass=_effective_mass(model, shapes, M),
         rigid_frequencies=f_rigid,
         rigid_shapes=Q,
         orthogonality_error=ortho,
@@ -289,7 +287,7 @@ def _shaft_mass(model: FEModel, M: sp.csc_matrix) -> sp.csc_matrix:
     rows, cols, vals = [], [], []
     for pm in model.point_masses:
         if pm.part != "crankshaft":
-            d = node_dofs(np.array([[pm.node]]))[0]
+            d = node_dofs(model, [[pm.node]])[0]
             block = point_mass_matrix(pm.mass, pm.inertia, pm.offset, pm.directions)
             rows.append(np.repeat(d, d.size))
             cols.append(np.tile(d, d.size))
@@ -301,12 +299,11 @@ def _shaft_mass(model: FEModel, M: sp.csc_matrix) -> sp.csc_matrix:
     return (M - other).tocsc()
 
 
-def _effective_mass(model: FEModel, shapes: np.ndarray, M: sp.csc_matrix, physical: np.ndarray):  # type: ignore[no-untyped-def]
+def _effective_mass(model: FEModel, shapes: np.ndarray, M: sp.csc_matrix):  # type: ignore[no-untyped-def]
     """(n_modes, 6) Γ² with Γ = Φᵀ M R, R the rigid fields about the whole model's CG."""
-    from .assembly import rigid_body_vectors
+    from .assembly import rigid_body_fields
     from .massprops import model_mass_properties
 
     about = model_mass_properties(model, parts=None, M=M).cg  # whole model, block included
-    R = rigid_body_vectors(model.nodes, about)
-    R[~physical] = 0.0
+    R = rigid_body_fields(model, about)
     return (shapes.T @ (M @ R)) ** 2

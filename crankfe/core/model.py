@@ -7,9 +7,11 @@ Plain arrays and frozen dataclasses.  Every node has 6 DOF in the order
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
+from .dofmap import DOF_PER_NODE, DofMap
 from .geometry import Material
 
 __all__ = [
@@ -49,7 +51,9 @@ class Section:
 class Superelement:
     """Stiffness and mass condensed onto a few nodes (a web), global axes.
 
-    nodes: node indices; K, M: (6 len(nodes))² matrices in global DOF order.
+    nodes: node indices (displacement nodes, then the generalised nodes of its section
+    shapes and modes); K, M: matrices over the DOF of those nodes in the map's order
+    (``FEModel.dofmap.dofs(nodes)``: 6 a displacement node, its amplitudes a generalised one).
     """
 
     name: str
@@ -126,14 +130,20 @@ class FEModel:
     named_points: tuple[NamedPoint, ...]
     planar: bool  # all throws in the x–y plane: in-plane / out-plane split is exact
     expected_rigid_modes: int = 6  # free: 6; installed: spin (+ axial without thrust)
-    # nodes whose 6 DOF are a web's Craig–Bampton modal amplitudes, not displacements
+    # nodes whose DOF are amplitudes (a web's Craig–Bampton modes, a section's shapes),
+    # not displacements, and how many each has (empty: 6 each)
     generalised_nodes: tuple[int, ...] = ()
+    generalised_sizes: tuple[int, ...] = ()
+
+    @cached_property
+    def dofmap(self) -> DofMap:
+        """Where every node's DOF are (:mod:`crankfe.core.dofmap`)."""
+        sizes = self.generalised_sizes or (DOF_PER_NODE,) * len(self.generalised_nodes)
+        return DofMap.of(self.n_nodes, dict(zip(self.generalised_nodes, sizes)))
 
     def physical_dof_mask(self) -> np.ndarray:
         """(n_dof,) True for displacement/rotation DOF, False for modal amplitudes."""
-        mask = np.ones((self.n_nodes, 6), dtype=bool)
-        mask[list(self.generalised_nodes)] = False
-        return mask.ravel()
+        return self.dofmap.physical()
 
     @property
     def n_nodes(self) -> int:
@@ -141,7 +151,7 @@ class FEModel:
 
     @property
     def n_dof(self) -> int:
-        return 6 * self.n_nodes
+        return self.dofmap.n_dof
 
     @property
     def n_beams(self) -> int:

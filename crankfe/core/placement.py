@@ -318,8 +318,8 @@ def _deformable_sections(b: ModelBuilder, parts: list[_Part]) -> set[int]:
 
 
 def _generalised(b: ModelBuilder, at: np.ndarray, n_dof: int) -> list[int]:
-    """n_dof / 6 new generalised nodes (amplitudes, not displacements) placed at ``at``."""
-    return [b.add_generalised(at) for _ in range(n_dof // 6)]
+    """One new generalised node of n_dof amplitudes placed at ``at`` (none for 0)."""
+    return [b.add_generalised(at, n_dof)] if n_dof else []
 
 
 def _attach(
@@ -356,8 +356,6 @@ def add_solid_parts(b: ModelBuilder, mesh: MeshControl, condenser: Condenser | N
     """Every web and segment, condensed by ``condenser`` (default: the store's
     :func:`crankfe.core.store.condensed`) and attached (after the beams are in place)."""
     crank = b.crank
-    if mesh.web_modes % 6:
-        raise GeometryError(("mesh", "web_modes"), "must be a multiple of 6 (0 for Guyan)")
     if mesh.interface_degree not in SUPPORTED_DEGREES:
         raise GeometryError(("mesh", "interface_degree"), f"must be one of {SUPPORTED_DEGREES}")
     wps = web_placements(crank)

@@ -4,7 +4,9 @@ Layout of ``<case>.h5`` (all SI; frequencies in Hz)::
 
     /                 attrs: crankfe_version, units, created_utc, case_name, case_title,
                              case_file, case_text, analysis, dof_order
-    /model            nodes (n,3), beam_nodes (e,2), beam_section (e,), beam_orientation (e,3)
+    /model            nodes (n,3), dof_start (n,), dof_size (n,) (node n's DOF: dof_start[n] …,
+                      6 for a displacement node, its count of amplitudes for a generalised
+                      node), beam_nodes (e,2), beam_section (e,), beam_orientation (e,3)
                       attrs: E, nu, rho, planar, n_dof
     /model/sections   name, shape, dims (s,2; NaN padded), A, Iy, Iz, J, ky, kz
     /model/superelements   name, node_offsets, nodes (flattened); <i>/K, <i>/M
@@ -165,6 +167,8 @@ def _write_model(f: h5py.File, model: FEModel) -> None:
     g.attrs.update(E=model.material.E, nu=model.material.nu, rho=model.material.rho)
     g.attrs.update(planar=bool(model.planar), n_dof=int(model.n_dof))
     g.create_dataset("nodes", data=np.asarray(model.nodes, dtype=float))
+    g.create_dataset("dof_start", data=model.dofmap.start[:-1].astype(int))  # first DOF of a node
+    g.create_dataset("dof_size", data=model.dofmap.sizes.astype(int))
     g.create_dataset("beam_nodes", data=np.asarray(model.beam_nodes, dtype=int).reshape(-1, 2))
     g.create_dataset("beam_section", data=np.asarray(model.beam_section, dtype=int))
     g.create_dataset("beam_orientation", data=np.asarray(model.beam_orientation, dtype=float))

@@ -14,9 +14,12 @@ def _strs(ds: h5py.Dataset) -> list[str]:
     return [v.decode() if isinstance(v, bytes) else str(v) for v in ds[()]]
 
 
-def shapes_along_shaft(shapes: np.ndarray, families: list[str], nodes: np.ndarray) -> np.ndarray:
-    """uy of in-plane modes, uz of out-plane modes (the larger for 'mixed') at ``nodes``."""
-    uy, uz = shapes[6 * nodes + 1], shapes[6 * nodes + 2]
+def shapes_along_shaft(
+    shapes: np.ndarray, families: list[str], first_dof: np.ndarray
+) -> np.ndarray:
+    """uy of in-plane modes, uz of out-plane modes (the larger for 'mixed') at the nodes
+    whose first DOF (ux) are ``first_dof``."""
+    uy, uz = shapes[first_dof + 1], shapes[first_dof + 2]
     pick = []
     for j, fam in enumerate(families):
         use_y = fam == "in-plane" or (
@@ -40,7 +43,12 @@ def draw_result(h5: str | Path, out: str | Path) -> list[Path]:
         x = m["xyz"][()][sel, 0]
         fam = _strs(r["families"])[:10]
         freqs = r["frequencies"][()][:10]
-        shp = shapes_along_shaft(r["shapes"][()][:, :10], fam, nodes[sel])
+        start = (
+            f["model/dof_start"][()]
+            if "dof_start" in f["model"]
+            else 6 * np.arange(nodes.max() + 1)
+        )
+        shp = shapes_along_shaft(r["shapes"][()][:, :10], fam, start[nodes[sel]])
         titles = [f"mode {j + 1}: {fz:.1f} Hz, {fm}" for j, (fz, fm) in enumerate(zip(freqs, fam))]
         written += plots.save(plots.plot_mode_shapes(x, shp, titles), out / f"{stem}_mode_shapes")
         if "frf" in f:

@@ -41,7 +41,7 @@ class FRFStudy:
     directions: tuple[str, ...]
     xyz: np.ndarray
     residual: bool
-    point_nodes: tuple[int, ...] = ()
+    point_dofs: tuple[int, ...] = ()  # the first DOF (ux) of each output point
 
 
 def select_dofs(
@@ -114,9 +114,9 @@ def run_frf(case: CaseInputs, model: FEModel, method: str | None = None) -> FRFS
         inputs=tuple(f"{e.point}:{e.direction}" for e in s.excitation),
     )
     xyz = np.asarray(model.nodes)[[model.point(p).node for p in points]]
-    nodes = tuple(model.point(p).node for p in points)
+    first = tuple(model.dofmap.dof(model.point(p).node, 0) for p in points)
     return FRFStudy(
-        res, used, reason, case.damping, modes, points, s.directions, xyz, s.residual, nodes
+        res, used, reason, case.damping, modes, points, s.directions, xyz, s.residual, first
     )
 
 

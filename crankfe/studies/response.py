@@ -110,7 +110,7 @@ def _bearing_rows(model: FEModel, journal: str, col: dict[int, int], n: int):
     for s in _bearing_springs(model, journal):
         g = spring_vector(s.direction, s.offset_a, s.offset_b, s.node_b < 0)
         nodes = [s.node_a] if s.node_b < 0 else [s.node_a, s.node_b]
-        dofs = [6 * nd + k for nd in nodes for k in range(6)]
+        dofs = model.dofmap.node_dofs([nodes])[0]
         for axis in (0, 1):
             share = float(np.asarray(s.direction)[axis + 1])
             if share == 0.0:
@@ -136,7 +136,8 @@ def _relative_rows(model: FEModel, journal: str, col: dict[int, int], n: int) ->
     block point under it (the block rigid, d from its node to the journal)."""
     rows = np.zeros((2, n))
     node = model.point(journal).node
-    rows[0, col[6 * node + 1]] = rows[1, col[6 * node + 2]] = 1.0
+    dm = model.dofmap
+    rows[0, col[dm.dof(node, 1)]] = rows[1, col[dm.dof(node, 2)]] = 1.0
     bp = block_point(model, journal)
     if bp is None:
         return rows
@@ -145,7 +146,7 @@ def _relative_rows(model: FEModel, journal: str, col: dict[int, int], n: int) ->
     rotation = (((1, 1.0), (5, d[0]), (3, -d[2])), ((2, 1.0), (3, d[1]), (4, -d[0])))
     for r, terms in enumerate(rotation):
         for k, v in terms:
-            rows[r, col[6 * b + k]] -= v
+            rows[r, col[dm.dof(b, k)]] -= v
     return rows
 
 
@@ -156,11 +157,11 @@ def journal_observation(model: FEModel, quantity: str, journals: tuple[str, ...]
     direct = [dof_index(model, j, f"u{a}") for j in journals for a in AXES]
     extra = []
     if quantity == "bearing_force":
-        extra = [6 * nd + k for s in model.springs for nd in (s.node_a, s.node_b) if nd >= 0
-                 for k in range(6)]  # fmt: skip
+        ends = [nd for s in model.springs for nd in (s.node_a, s.node_b) if nd >= 0]
+        extra = [int(d) for d in model.dofmap.dofs(ends)]
     elif quantity in RELATIVE:
         bps = [block_point(model, j) for j in journals]
-        extra = [6 * bp[0] + k for bp in bps if bp is not None for k in range(6)]
+        extra = [int(d) for bp in bps if bp is not None for d in model.dofmap.dofs([bp[0]])]
     dofs = np.array(sorted(set(direct) | set(extra)))
     col = {int(d): i for i, d in enumerate(dofs)}
     n, nch = dofs.size, 2 * len(journals)
