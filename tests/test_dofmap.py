@@ -8,12 +8,12 @@ enlarging the trial space can only lower each eigenvalue) for the web-mode count
 from __future__ import annotations
 
 import numpy as np
+from test_modal import i2  # tests/ is on sys.path (no package), as for _hostile_inputs
 
 from crankfe.core.build import build_model
 from crankfe.core.dofmap import DofMap
 from crankfe.core.modal import ModalSettings, solve_modes
 from crankfe.core.supports import MeshControl, Supports
-from tests.test_modal import i2
 
 
 def test_map_numbers_nodes_of_any_size() -> None:
