@@ -185,7 +185,7 @@ def _web_spec(
 ) -> WebSpec:
     """The 3D model of the web at ``wp`` with journal and pin stubs of lengths ``stubs``."""
     m = crank.material
-    lj, lp = stubs
+    lj, lp = (_metres(v) for v in stubs)
     return WebSpec(
         wp.web.thickness, wp.web.width, -wp.web.counterweight_extent,
         crank.crank_radius + wp.web.pin_extent, crank.crank_radius, wp.journal.radius,
@@ -238,8 +238,15 @@ def _segment_spans(
 def _cylinder_spec(crank: Crankshaft, span: _Span, mesh: MeshControl) -> CylinderSpec:
     _k, _throw, x0, x1, radius, t = span
     m = crank.material
-    return CylinderSpec(radius, x1 - x0, web_size(mesh, t), m.E, m.nu, m.rho,
+    return CylinderSpec(radius, _metres(x1 - x0), web_size(mesh, t), m.E, m.nu, m.rho,
                         mesh.interface_degree)  # fmt: skip
+
+
+def _metres(length: float) -> float:
+    """A length computed as a difference of stations, to 1e-12 m: segments (and stubs)
+    equal but for round-off (12.499999999999997 and 12.500000000000011 mm) then share
+    one condensation."""
+    return round(length, 12)
 
 
 def _segment_part(b: ModelBuilder, n: int, span: _Span, mesh: MeshControl, KM: _Matrices) -> _Part:
