@@ -200,14 +200,14 @@ class _SpectralTerms:
         """H (f, o, i) at circular frequencies w, by the Woodbury identity
         (D + iω B Bᵀ)⁻¹ = D⁻¹ − D⁻¹ B (1 + iω Bᵀ D⁻¹ B)⁻¹ iω Bᵀ D⁻¹."""
         B, r = self.B, self.B.shape[1]
-        D = self.diagonal(w, damping)  # away from its zeros (near_a_pole)
-        Dpi = self.pi.T[None] / D[:, :, None]  # (f, n, i)
+        Dinv = 1.0 / self.diagonal(w, damping)  # away from its zeros (near_a_pole)
+        Dpi = self.pi.T[None] * Dinv[:, :, None]  # (f, n, i)
         h = self.po @ Dpi
         if r:
-            G = _b_dinv_b(B, 1.0 / D)
+            G = _b_dinv_b(B, Dinv)
             iw = 1j * w[:, None, None]
             Z = np.linalg.solve(np.eye(r) + iw * G, iw * (B.T @ Dpi))  # (f, r, i)
-            h -= self.po @ ((B[None] / D[:, :, None]) @ Z)  # Φ_o D⁻¹ B Z
+            h -= self.po @ (Dinv[:, :, None] * (B @ Z))  # Φ_o D⁻¹ (B Z): no (f, n, r) array
         return h
 
 
