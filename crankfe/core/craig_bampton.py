@@ -48,18 +48,19 @@ class HalfReduction:
 
 
 def _m_orthonormal(
-    W: np.ndarray, MW: np.ndarray, KW: np.ndarray, V: np.ndarray, MV: np.ndarray, KV: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(W, M W, K W) with W made M-orthonormal and M-orthogonal to the M-orthonormal V
-    (classical Gram–Schmidt, twice, then Cholesky QR); M W and K W are carried along."""
+    W: np.ndarray, MW: np.ndarray, V: np.ndarray, MV: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """(W, M W) with W made M-orthonormal and M-orthogonal to the M-orthonormal V
+    (classical Gram–Schmidt, twice, then Cholesky QR); M W is carried along."""
     for _ in range(2):
         if V.shape[1]:
             c = V.T @ MW
-            W, MW, KW = W - V @ c, MW - MV @ c, KW - KV @ c
+            W, MW = W - V @ c, MW - MV @ c
         C = W.T @ MW
         R = cholesky(0.5 * (C + C.T), lower=False)
-        W, MW, KW = (solve_triangular(R, A.T, trans=1, lower=False).T for A in (W, MW, KW))
-    return W, MW, KW
+        W = solve_triangular(R, W.T, trans=1, lower=False).T
+        MW = solve_triangular(R, MW.T, trans=1, lower=False).T
+    return W, MW
 
 
 def lowest_modes(
@@ -69,34 +70,32 @@ def lowest_modes(
     Φᵀ M Φ = I.
 
     Block Krylov space of K⁻¹ M from a seeded random block of n + 2 columns
-    (reproducible, and never M-orthogonal to a mode by construction).  K is never
-    applied inside the iteration: a new block W = K⁻¹ (M V_j) has K W = M V_j, carried
-    through the orthogonalisation like M W.  Once the Ritz values stop moving (1e-8)
-    the residuals are checked with K itself.  Small problems go to LAPACK.  Raises
+    (reproducible, and never M-orthogonal to a mode by construction).  Once the Ritz
+    values stop moving (1e-8) the residuals are checked.  Small problems go to LAPACK.  Raises
     ``np.linalg.LinAlgError`` if they do not converge.
     """
     M = sp.csr_matrix(M)
     b, N = n + 2, M.shape[0]
     if 20 * b >= N:  # too small for a Krylov space to pay off (or to exist): dense
         return _dense_modes(M, factor, n)
-    KW = M @ np.random.default_rng(seed).standard_normal((N, b))
-    W = factor.solve(KW)
-    # the basis V, M V and K V in place, room for the 8 blocks a web half needs (grown
-    # 4 blocks at a time beyond): no copies per block
+    W = factor.solve(M @ np.random.default_rng(seed).standard_normal((N, b)))
+    # the basis V and M V in place, room for the 8 blocks a web half needs (grown 4
+    # blocks at a time beyond): no copies per block
     room = 8 * b
-    Vs, MVs, KVs = np.empty((N, room)), np.empty((N, room)), np.empty((N, room))
-    W, MW, KW = _m_orthonormal(W, M @ W, KW, Vs[:, :0], MVs[:, :0], KVs[:, :0])
+    Vs, MVs = np.empty((N, room)), np.empty((N, room))
+    W, MW = _m_orthonormal(W, M @ W, Vs[:, :0], MVs[:, :0])
     H = np.zeros((0, 0))  # Vᵀ K V
     previous = np.full(n, np.inf)
     for block in range(_MAX_BLOCKS):
         m = block * b
         if m + b > room:
             room += 4 * b
-            Vs, MVs, KVs = (np.hstack([A, np.empty((N, 4 * b))]) for A in (Vs, MVs, KVs))
-        V = Vs[:, :m]
+            Vs, MVs = (np.hstack([A, np.empty((N, 4 * b))]) for A in (Vs, MVs))
+        V, MV = Vs[:, :m], MVs[:, :m]
+        KW = factor.matvec(W)
         H = np.block([[H, V.T @ KW], [KW.T @ V, W.T @ KW]])
-        Vs[:, m : m + b], MVs[:, m : m + b], KVs[:, m : m + b] = W, MW, KW
-        V, MV, KV = Vs[:, : m + b], MVs[:, : m + b], KVs[:, : m + b]
+        Vs[:, m : m + b], MVs[:, m : m + b] = W, MW
+        V, MV = Vs[:, : m + b], MVs[:, : m + b]
         lam, Y = eigh(0.5 * (H + H.T), subset_by_index=[0, n - 1])
         settled = np.all(np.abs(lam - previous) <= _STAGNATION * lam)
         if settled and _converged(V, MV, Y, lam, factor):
@@ -105,7 +104,7 @@ def lowest_modes(
             return lam, phi * np.sign(phi[idx, np.arange(n)])  # largest entry positive
         previous = lam
         W = factor.solve(MW)
-        W, MW, KW = _m_orthonormal(W, M @ W, MW, V, MV, KV)
+        W, MW = _m_orthonormal(W, M @ W, V, MV)
     raise np.linalg.LinAlgError("fixed-interface modes did not converge")
 
 
@@ -209,7 +208,12 @@ def _reduce_cut(
     bricks: _Bricks, changed: np.ndarray, half: MirrorHalf, n_modes: int, cut: Cut, key: object
 ) -> tuple[HalfReduction, KeptHalf | None]:
     """One half with its core (the bricks not ``changed``) kept, or reused from the last
-    variant kept under ``key``; the changed DOF must come last in the half's numbering."""
+    variant kept under ``key``; the changed DOF must come last in the half's numbering.
+
+    The core's assembled K and M are reused on the strength of ``key`` (every dimension,
+    material and mesh setting but the counterweight's) and of the same DOF count before
+    the counterweight; :func:`reuse.factorize_cut` then checks the core DOF positions.
+    A reused factor is exact: ``tests/test_reuse.py`` compares with a fresh condensation."""
     nh, n = half.masters.size, half.T.shape[1]
     below = half.coords[:, cut.axis] < cut.value
     first = nh + (int(np.argmax(below)) if below.any() else below.size)

@@ -12,9 +12,12 @@ s], s the core DOF coupled to the changed region, the matrix and its Cholesky fa
 and the elimination of c is a subtree of the multifrontal tree
 (:mod:`crankfe.core.multifrontal`) whose fronts depend on the core's columns [A_cc; A_cs]
 alone.  :class:`KeptCore` holds those fronts and the core's update −L_sc L_scᵀ to the
-separator; a later matrix reuses them when its core columns have the same pattern and
-values equal to round-off (checked, never assumed), so a variant factorises only its
-changed region and the separator.  A. George, "Nested dissection of a regular finite
+separator; a later matrix reuses them when its core DOF sit at the same positions and
+its core columns have the same pattern and values equal to round-off, so a variant
+factorises only its changed region and the separator.  (When the caller also reuses the
+core's assembled matrices, as :func:`crankfe.core.craig_bampton.reduce_mirrored` does,
+the values check is of those matrices against themselves: what vouches for them is the
+key they were kept under.)  A. George, "Nested dissection of a regular finite
 element mesh", SIAM J. Numer. Anal. 10 (1973) 345–363 (the dissection by a plane);
 J. W. H. Liu, "The multifrontal method for sparse matrix solution", SIAM Review 34 (1992)
 82–109 (fronts and update matrices).
