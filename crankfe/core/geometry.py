@@ -23,7 +23,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .webshape import FanWeb, OutlineWeb
+
 __all__ = [
+    "AnyWeb",
     "AddedCounterweight",
     "Crankshaft",
     "Cylinder",
@@ -108,6 +111,9 @@ class Web:
     counterweight_extent: float
 
 
+AnyWeb = Web | FanWeb | OutlineWeb  # a rectangular block, a fan web or any outline
+
+
 @dataclass(frozen=True)
 class AddedCounterweight:
     """Counterweight as an added rigid mass on a web (like NASTRAN CONM2).
@@ -132,8 +138,8 @@ class Throw:
 
     angle: float
     pin: Cylinder
-    front_web: Web
-    rear_web: Web
+    front_web: AnyWeb
+    rear_web: AnyWeb
     front_counterweight: AddedCounterweight | None = None
     rear_counterweight: AddedCounterweight | None = None
     reciprocating_mass: float = 0.0
@@ -196,7 +202,7 @@ class WebPlacement:
 
     throw: int
     side: str  # "front" | "rear"
-    web: Web
+    web: AnyWeb
     angle: float
     x0: float
     x1: float
