@@ -33,6 +33,7 @@ from pathlib import Path
 
 import gmsh
 import numpy as np
+from scipy.integrate import quad
 from scipy.optimize import linear_sum_assignment
 
 HERE = Path(__file__).resolve().parent
@@ -48,6 +49,7 @@ from crankfe.core.geometry import (  # noqa: E402
     unit_radial,
     web_placements,
 )
+from crankfe.core.webshape import FanWeb  # noqa: E402
 
 WORK = HERE / "work"
 OUT = HERE / "reference"
@@ -88,13 +90,44 @@ def _add_x_cylinder(x0: float, cyl_len: float, radius: float, y: float = 0.0,
     return gmsh.model.occ.addCylinder(x0, y, z, cyl_len, 0.0, 0.0, radius)
 
 
-def _add_web(x0: float, x1: float, web, angle: float, r: float) -> int:
-    """Web block built at angle 0 (radial = +y, tangential = +z), rotated about x."""
-    s0 = -web.counterweight_extent
-    tag = gmsh.model.occ.addBox(x0, s0, -0.5 * web.width, x1 - x0,
-                                r + web.pin_extent - s0, web.width)
-    gmsh.model.occ.rotate([(3, tag)], 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, angle)
-    return tag
+def _add_web(x0: float, x1: float, web, angle: float, r: float) -> list[int]:
+    """Web built at angle 0 (radial = +y, tangential = +z), rotated about x.
+
+    A rectangular :class:`Web` is one box; a :class:`FanWeb` is its parts (they overlap
+    and are fused with everything else later).
+    """
+    if isinstance(web, FanWeb):
+        tags = _add_fan_web_parts(x0, x1, web, r)
+    else:
+        s0 = -web.counterweight_extent
+        tags = [gmsh.model.occ.addBox(x0, s0, -0.5 * web.width, x1 - x0,
+                                      r + web.pin_extent - s0, web.width)]
+    gmsh.model.occ.rotate([(3, t) for t in tags], 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, angle)
+    return tags
+
+
+def _add_fan_web_parts(x0: float, x1: float, web: FanWeb, r: float) -> list[int]:
+    """Fan web at angle 0: arm box s ∈ [0, r], |τ| ≤ arm_width/2; pin boss and journal
+    boss cylinders; the counterweight sector about the axis, centred on −s (−y), its
+    thickness centred on the web's mid-plane."""
+    occ = gmsh.model.occ
+    t = x1 - x0
+    w = web.arm_width
+    tags = [occ.addBox(x0, 0.0, -0.5 * w, t, r, w),
+            _add_x_cylinder(x0, t, web.pin_boss_radius, r, 0.0),
+            _add_x_cylinder(x0, t, web.journal_boss_radius)]
+    cw = web.counterweight
+    if cw is not None:
+        tc = t if cw.thickness is None else cw.thickness
+        xc = 0.5 * (x0 + x1) - 0.5 * tc
+        sector = occ.addCylinder(xc, 0.0, 0.0, tc, 0.0, 0.0, cw.radius, angle=2 * cw.half_angle)
+        # OCC picks the sector's start direction itself: turn its bisector onto −y
+        _, cy, cz = occ.getCenterOfMass(3, sector)
+        if math.hypot(cy, cz) < 1e-3 * cw.radius:
+            raise RuntimeError("counterweight sector centroid on the axis")
+        occ.rotate([(3, sector)], 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, math.pi - math.atan2(cz, cy))
+        tags.append(sector)
+    return tags
 
 
 def build_crank_occ(crank: Crankshaft) -> list[int]:
@@ -108,23 +141,112 @@ def build_crank_occ(crank: Crankshaft) -> list[int]:
         c = crank.crank_radius * unit_radial(t.angle)
         tags.append(_add_x_cylinder(a, b - a, t.pin.radius, c[1], c[2]))
     for wp in web_placements(crank):
-        tags.append(_add_web(wp.x0, wp.x1, wp.web, wp.angle, crank.crank_radius))
+        tags.extend(_add_web(wp.x0, wp.x1, wp.web, wp.angle, crank.crank_radius))
     if crank.flange is not None:
         x_end = journal_spans(crank)[-1][1]
         tags.append(_add_x_cylinder(x_end, crank.flange.length, crank.flange.radius))
     return tags
 
 
+def _union_length(intervals: list[tuple[float, float]]) -> float:
+    """Total length of a union of closed intervals (empty ones, lo ≥ hi, ignored)."""
+    total, end = 0.0, -math.inf
+    for lo, hi in sorted(iv for iv in intervals if iv[1] > iv[0]):
+        if hi > end:
+            total += hi - max(lo, end)
+            end = hi
+    return total
+
+
+def fan_web_area(web: FanWeb, r: float, with_counterweight: bool = True) -> float:
+    """Area of a fan web's outline in the (s, τ) plane [m²], independently of crankfe.
+
+    Every part is convex (the sector too, as its half-angle is ≤ 90°), so at each τ it
+    covers one interval of s; the union's length is integrated over τ (adaptive
+    quadrature, break points at the parts' τ limits).
+    """
+    cw = web.counterweight if with_counterweight else None
+    if cw is not None and not 0.0 < cw.half_angle <= 0.5 * math.pi:
+        raise ValueError("counterweight half-angle must lie in (0, 90°]")
+    rp, rj, hw = web.pin_boss_radius, web.journal_boss_radius, 0.5 * web.arm_width
+
+    def disk(c: float, rad: float, tau: float) -> tuple[float, float]:
+        if abs(tau) >= rad:
+            return (0.0, 0.0)
+        d = math.sqrt(rad * rad - tau * tau)
+        return (c - d, c + d)
+
+    def length(tau: float) -> float:
+        iv = [disk(r, rp, tau), disk(0.0, rj, tau)]
+        if abs(tau) <= hw:
+            iv.append((0.0, r))
+        if cw is not None and abs(tau) < cw.radius:
+            # polar angle φ from −s: s = −ρ cos φ, τ = ρ sin φ, |φ| ≤ half_angle, ρ ≤ R
+            far = -math.sqrt(cw.radius**2 - tau * tau)
+            near = -abs(tau) / math.tan(cw.half_angle) if cw.half_angle < 0.5 * math.pi else 0.0
+            iv.append((far, near))
+        return _union_length(iv)
+
+    reach = [rp, rj, hw] + ([cw.radius, cw.radius * math.sin(cw.half_angle)] if cw else [])
+    top = max(reach)
+    pts = sorted({p for p in reach if p < top})
+    area, err = quad(length, 0.0, top, points=pts or None, limit=500,
+                     epsabs=0.0, epsrel=1e-12)
+    if err > 1e-9 * area:
+        raise RuntimeError(f"fan web area quadrature error {err:.2e} of {area:.6e}")
+    return 2.0 * area  # symmetric in τ
+
+
+def web_volume(web, thickness_span: float, r: float) -> float:
+    """Volume of one web [m³] (closed form for a block, quadrature for a fan web)."""
+    if isinstance(web, FanWeb):
+        full = fan_web_area(web, r, with_counterweight=False)
+        cw = web.counterweight
+        if cw is None:
+            return thickness_span * full
+        tc = thickness_span if cw.thickness is None else cw.thickness
+        if tc > thickness_span:
+            raise NotImplementedError("counterweight thicker than its web")
+        return thickness_span * full + tc * (fan_web_area(web, r) - full)
+    return thickness_span * web.width * (r + web.pin_extent + web.counterweight_extent)
+
+
+def occ_web_volume(wp, r: float) -> float:
+    """The same web's volume from OpenCASCADE (its parts fused alone, ``getMass``)."""
+    gmsh.initialize()
+    try:
+        gmsh.option.setNumber("General.Terminal", 0)
+        gmsh.model.add("web")
+        tags = _add_web(wp.x0, wp.x1, wp.web, wp.angle, r)
+        _fuse_all(tags)
+        vols = gmsh.model.getEntities(3)
+        return sum(gmsh.model.occ.getMass(3, t) for _, t in vols)
+    finally:
+        gmsh.finalize()
+
+
 def exact_volume(crank: Crankshaft) -> float:
-    """Volume of the primitives (they touch face to face, no overlap) [m³]."""
+    """Volume of the primitives [m³]: journals, pins, nose and flange touch the webs
+    face to face (no overlap); each web's own volume from :func:`web_volume`."""
     cyls = list(crank.journals) + [t.pin for t in crank.throws]
     cyls += [c for c in (crank.nose, crank.flange) if c is not None]
     v = sum(math.pi * c.radius**2 * c.length for c in cyls)
     for wp in web_placements(crank):
-        w = wp.web
-        v += (wp.x1 - wp.x0) * w.width * (crank.crank_radius + w.pin_extent
-                                          + w.counterweight_extent)
+        v += web_volume(wp.web, wp.x1 - wp.x0, crank.crank_radius)
     return v
+
+
+def web_records(crank: Crankshaft) -> list[dict]:
+    """Per web: kind, axial span, volume by quadrature / closed form and by OCC."""
+    out = []
+    for wp in web_placements(crank):
+        v = web_volume(wp.web, wp.x1 - wp.x0, crank.crank_radius)
+        v_occ = occ_web_volume(wp, crank.crank_radius)
+        if abs(v_occ / v - 1.0) > 1e-6:
+            raise RuntimeError(f"web {wp.throw} {wp.side}: volume {v:.9e} vs OCC {v_occ:.9e}")
+        out.append(dict(throw=wp.throw, side=wp.side, kind=type(wp.web).__name__,
+                        x0=wp.x0, x1=wp.x1, volume=v, volume_occ=v_occ))
+    return out
 
 
 # --------------------------------------------------------------------------- meshing
@@ -199,6 +321,9 @@ def mesh_model(build, h: float, refine: float = 1.0) -> Mesh:
         gmsh.model.add("solid")
         _set_mesh_options(h)
         _fuse_all(build())
+        n_vol = len(gmsh.model.getEntities(3))
+        if n_vol != 1:
+            raise RuntimeError(f"the fused solid has {n_vol} volumes, expected 1")
         _refine_circles(h, refine)
         gmsh.model.mesh.generate(3)
         return _extract_mesh()
@@ -403,6 +528,29 @@ def z_fraction(u: np.ndarray, m: np.ndarray) -> float:
     return float(np.sum(m * u[:, 2] ** 2) / np.sum(m[:, None] * u**2))
 
 
+def mirror_map(p: np.ndarray, k: int = 4) -> tuple[np.ndarray, np.ndarray]:
+    """Interpolation of a nodal field at the mirror images (x, y, −z) of the nodes p:
+    (indices (n, k), inverse-distance weights (n, k)) of the k nearest nodes."""
+    from scipy.spatial import cKDTree
+
+    dist, idx = cKDTree(p).query(p * np.array([1.0, 1.0, -1.0]), k=k)
+    w = 1.0 / np.maximum(dist, 1e-9 * np.max(np.ptp(p, axis=0)))
+    return idx, w / w.sum(axis=1, keepdims=True)
+
+
+def symmetric_fraction(u: np.ndarray, m: np.ndarray, mirror: tuple[np.ndarray, np.ndarray]
+                       ) -> float:
+    """Fraction of a mode that is symmetric about the x–y plane (u(x, y, −z) =
+    (ux, uy, −uz)(x, y, z)): Σ m |S|² / Σ m (|S|² + |A|²), S, A = (u ± R u∘mirror) / 2,
+    R = diag(1, 1, −1).  1 for an in-plane mode, 0 for an out-plane one (planar crank,
+    solid symmetric about z = 0); the mesh is not, so the image is interpolated."""
+    idx, w = mirror
+    um = np.einsum("nk,nkd->nd", w, u[idx]) * np.array([1.0, 1.0, -1.0])
+    sym = np.sum(m[:, None] * (u + um) ** 2)
+    anti = np.sum(m[:, None] * (u - um) ** 2)
+    return float(sym / (sym + anti))
+
+
 def is_planar(crank: Crankshaft, tol: float = 1e-9) -> bool:
     """All throw angles 0 or 180° (mod 360°)."""
     return all(abs(math.sin(t.angle)) < tol for t in crank.throws)
@@ -507,7 +655,8 @@ def elastic_data(res: dict, length: float) -> dict:
     """Elastic frequencies, normalised slice descriptors, MAC vectors, z-fractions."""
     n0 = split_rigid(res["freqs"])
     out, coords = res["out"], res["mesh"].coords
-    descs, macv, zf = [], [], []
+    descs, macv, zf, sf = [], [], [], []
+    mirror = mirror_map(coords[out][res["corner_pos"]])
     for u in res["shapes"][n0:]:
         d = slice_descriptors(res["slices"], coords,
                               lambda nodes, u=u: u[np.searchsorted(out, nodes)])
@@ -515,8 +664,9 @@ def elastic_data(res: dict, length: float) -> dict:
         descs.append(d)
         macv.append(mac_vector(d, length))
         zf.append(z_fraction(u[res["corner_pos"]], res["m_corner"]))
+        sf.append(symmetric_fraction(u[res["corner_pos"]], res["m_corner"], mirror))
     return dict(f=res["freqs"][n0:], rigid=res["freqs"][:n0], desc=np.array(descs),
-                macv=np.array(macv), zfrac=np.array(zf))
+                macv=np.array(macv), zfrac=np.array(zf), symfrac=np.array(sf))
 
 
 # --------------------------------------------------------------------------- per geometry
@@ -547,9 +697,18 @@ def convergence_table(runs: list[dict], n_modes: int) -> list[dict]:
     return table
 
 
-def family_of(zfrac: float) -> str:
-    """Planar crank: out-plane when z carries most of the motion, in-plane otherwise."""
-    return "out-plane" if zfrac > 0.5 else "in-plane"
+def family_of(symfrac: float) -> str:
+    """Planar crank: in-plane when the mode is symmetric about the x–y plane (as
+    crankfe's ux, uy, θz), out-plane when antisymmetric.  A fraction between 0.1 and
+    0.9 (two near-equal modes mixed by the unsymmetric mesh) is warned about.
+
+    (The z-energy fraction, the criterion before fan webs, is still recorded: it
+    agrees for rectangular webs but not for fan-web modes in which the counterweights
+    move mostly in x and y while the shaft moves out of plane.)"""
+    if 0.1 < symfrac < 0.9:
+        print(f"  warning: mode neither symmetric nor antisymmetric ({symfrac:.3f})",
+              flush=True)
+    return "in-plane" if symfrac > 0.5 else "out-plane"
 
 
 def mode_records(crank: Crankshaft, fine: dict, table: list[dict]) -> list[dict]:
@@ -559,7 +718,8 @@ def mode_records(crank: Crankshaft, fine: dict, table: list[dict]) -> list[dict]
     for k, row in enumerate(table):
         rec = dict(mode=k + 1, f_reference=row["f_per_mesh"][-1], **row)
         if planar:
-            rec["family"] = family_of(fine["zfrac"][k])
+            rec["family"] = family_of(fine["symfrac"][k])
+            rec["symmetric_fraction"] = round(float(fine["symfrac"][k]), 5)
         rec["z_energy_fraction"] = round(float(fine["zfrac"][k]), 5)
         rec["slices"] = {s.name: [round(float(v), 6) for v in fine["desc"][k, i]]
                          for i, s in enumerate(fine["slices"])}
@@ -600,11 +760,19 @@ def run_geometry(name: str, crank: Crankshaft, sizes: list[float], n_modes: int,
         element="C3D10 (gmsh 2nd-order tets, curved boundary nodes)",
         boundary_conditions="free-free; 6 rigid-body modes discarded",
         planar=is_planar(crank),
+        family_basis=("planar cranks: symmetric_fraction (mirror parity about z = 0, "
+                      "image interpolated from the 4 nearest corner nodes) > 0.5 in-plane, "
+                      "< 0.5 out-plane; z_energy_fraction recorded for information"),
         throw_angles_deg=[round(math.degrees(t.angle), 6) for t in crank.throws],
         geometry=dataclasses.asdict(crank), shaft_length=shaft_length(crank),
         mesh_sizes=[r["h"] for r in runs], edge_refinement=refine,
         meshes=[mesh_record(r, mat.rho) for r in runs],
         exact_volume=v_exact, exact_mass=v_exact * mat.rho,
+        exact_volume_method=(
+            "cylinders pi r^2 L; rectangular webs closed form; fan webs: thickness x area "
+            "of the union of arm, bosses and sector, integrated over tau (scipy quad), "
+            "checked against OpenCASCADE getMass of each web built alone (webs[].volume_occ)"),
+        webs=web_records(crank),
         mass_rel_error_finest=fine["volume"] / v_exact - 1.0,
         reference_frequency_basis="finest_mesh",
         worst_rel_change_two_finest_first10=max(first10),
