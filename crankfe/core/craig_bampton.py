@@ -23,7 +23,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.linalg import cholesky, eigh, solve_triangular
 
-from .mirror import MirrorHalf, assemble_half, element_weights, mirror_halves
+from .mirror import MirrorHalf, assemble_half, element_weights, mirror_halves, whole_part
 from .multifrontal import CholeskyFactor, factorize, ordering, permuted_lower
 from .parallel import run_pair
 from .reuse import Cut, KeptHalf, factorize_cut, keeps_cores, kept_half, padded, remember_half
@@ -215,7 +215,7 @@ def _reduce_cut(
     the counterweight; :func:`reuse.factorize_cut` then checks the core DOF positions.
     A reused factor is exact: ``tests/test_reuse.py`` compares with a fresh condensation."""
     nh, n = half.masters.size, half.T.shape[1]
-    below = half.coords[:, cut.axis] < cut.value
+    below = cut.below(half.coords)
     first = nh + (int(np.argmax(below)) if below.any() else below.size)
     if not np.all(below[first - nh :]):  # the changed DOF are not a suffix: nothing to keep
         return _reduce_plain(bricks, half, n_modes), None
@@ -244,10 +244,12 @@ def reduce_mirrored(
     ties: tuple[sp.spmatrix, np.ndarray, np.ndarray],
     n_modes: int,
     cut: Cut | None = None,
+    mirrored: bool = True,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Craig–Bampton (K, M) on the masters + n_modes of a mirror-symmetric part (n_modes
     = 0: Guyan), solved on its two symmetry halves (:mod:`crankfe.core.mirror`), on two
-    processes when :mod:`crankfe.core.parallel` allows.  With a ``cut`` (the nodes below
+    processes when :mod:`crankfe.core.parallel` allows; a part that is not symmetric
+    (``mirrored`` False) is solved whole.  With a ``cut`` (the nodes below
     it numbered last), each half's unchanged core is kept and reused by the next variant
     (:mod:`crankfe.core.reuse`) when enabled there.
 
@@ -257,17 +259,20 @@ def reduce_mirrored(
     parity): u = G [q_master, u_free] and the masters' mirror parities."""
     K_u, M_u, inverse, scale = element
     G, free, parity = ties
-    bricks = _Bricks(conn, element_weights(X, conn), K_u, M_u, inverse, scale)
-    halves = mirror_halves(X, G, free, parity)
+    weights = element_weights(X, conn) if mirrored else np.ones(conn.shape[0])
+    bricks = _Bricks(conn, weights, K_u, M_u, inverse, scale)
+    halves = mirror_halves(X, G, free, parity) if mirrored else [whole_part(X, G, free, parity)]
     keeping = cut is not None and keeps_cores()
-    changed = np.any(X[conn][:, :, cut.axis] < cut.value, axis=1) if keeping else None
+    changed = np.any(cut.below(X[conn]), axis=1) if keeping else None
 
     def reduce(h: int) -> tuple[HalfReduction, KeptHalf | None]:
         if not keeping:
             return _reduce_plain(bricks, halves[h], n_modes), None
         return _reduce_cut(bricks, changed, halves[h], n_modes, cut, (cut.key, h))
 
-    if halves[0].T.shape[1] >= _FORK_DOF:
+    if len(halves) == 1:
+        pair = (reduce(0),)
+    elif halves[0].T.shape[1] >= _FORK_DOF:
         pair = run_pair(lambda: reduce(0), lambda: reduce(1))
     else:  # a fork costs more than a small half (a cylinder segment)
         pair = (reduce(0), reduce(1))

@@ -26,8 +26,8 @@ import numpy as np
 from .webshape import FanWeb, OutlineWeb
 
 __all__ = [
-    "AnyWeb",
     "AddedCounterweight",
+    "AnyWeb",
     "Crankshaft",
     "Cylinder",
     "GeometryError",
@@ -326,6 +326,24 @@ def validate(crank: Crankshaft) -> None:
             )
 
 
+def _validate_shaped(
+    path: CorePath, web: FanWeb | OutlineWeb, r: float, journal_radius: float, pin_radius: float
+) -> None:
+    """A fan or outline web's checks (:func:`crankfe.core.webregion.check_web`), with
+    its dimensions positive; errors carry the web's key path."""
+    from .webregion import check_web
+
+    if isinstance(web, FanWeb):
+        for name in ("arm_width", "pin_boss_radius", "journal_boss_radius"):
+            _positive((*path, name), getattr(web, name))
+        if web.counterweight is not None:
+            _positive((*path, "counterweight", "radius"), web.counterweight.radius)
+    try:
+        check_web(web, r, journal_radius, pin_radius)
+    except GeometryError as err:
+        raise GeometryError((*path, *err.path), err.message) from None
+
+
 def _validate_throw(crank: Crankshaft, i: int, t: Throw) -> None:
     p = ("throws", i)
     r = crank.crank_radius
@@ -339,6 +357,9 @@ def _validate_throw(crank: Crankshaft, i: int, t: Throw) -> None:
     ):
         w = (*p, side)
         _positive((*w, "thickness"), web.thickness)
+        if not isinstance(web, Web):
+            _validate_shaped(w, web, r, journal.radius, t.pin.radius)
+            continue
         _positive((*w, "width"), web.width)
         if web.pin_extent < t.pin.radius:
             raise GeometryError(

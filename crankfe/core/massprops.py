@@ -67,12 +67,8 @@ def geometry_mass_properties(crank) -> MassProperties:
         centre = np.array([0.5 * (a + c), 0, 0]) + r * unit_radial(t.angle)
         parts.append(_cylinder(rho, t.pin.radius, c - a, centre))
     for wp in web_placements(crank):
-        w = wp.web
+        parts.append(placed_web_mass_properties(wp, r, rho))
         Q = local_frame(wp.angle, 1.0)
-        s_mid = 0.5 * (r + w.pin_extent - w.counterweight_extent)
-        centre = np.array([0.5 * (wp.x0 + wp.x1), 0, 0]) + s_mid * Q[:, 1]
-        dims = np.array([w.thickness, r + w.pin_extent + w.counterweight_extent, w.width])
-        parts.append(_box(rho, dims, centre, Q))
         cw = getattr(crank.throws[wp.throw], f"{wp.side}_counterweight")
         if cw is not None:
             c_cw = np.array([0.5 * (wp.x0 + wp.x1), 0, 0]) - cw.centroid_radius * Q[:, 1]
@@ -80,6 +76,20 @@ def geometry_mass_properties(crank) -> MassProperties:
     for lm in crank.lumped_masses:
         parts.append(MassProperties(lm.mass, np.array([lm.x, 0, 0]), np.asarray(lm.inertia)))
     return combine(parts)
+
+
+def placed_web_mass_properties(wp, r: float, rho: float) -> MassProperties:
+    """Exact mass properties of the web at placement ``wp`` in global axes, any shape
+    (:func:`crankfe.core.webregion.web_local_mass_properties`): local (ξ, s, τ) maps to
+    x = x_journal_face + sense ξ along the axis, s along e_r, τ along e_t = e_x × e_r."""
+    from .geometry import unit_radial, unit_tangential
+    from .webregion import web_local_mass_properties
+
+    local = web_local_mass_properties(wp.web, r, rho)
+    sense = 1.0 if wp.pin_face_x > wp.journal_face_x else -1.0
+    A = np.column_stack([[sense, 0.0, 0.0], unit_radial(wp.angle), unit_tangential(wp.angle)])
+    cg = np.array([wp.journal_face_x, 0.0, 0.0]) + A @ local.cg
+    return MassProperties(local.mass, cg, A @ local.inertia @ A.T)
 
 
 def model_mass_properties(

@@ -20,7 +20,14 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-__all__ = ["MirrorHalf", "assemble_half", "element_weights", "mirror_halves", "mirror_pairs"]
+__all__ = [
+    "MirrorHalf",
+    "assemble_half",
+    "element_weights",
+    "mirror_halves",
+    "mirror_pairs",
+    "whole_part",
+]
 
 NODE_SIGN = np.array([1.0, 1.0, -1.0])  # mirror sign of a node's (u1, u2, u3)
 
@@ -103,6 +110,12 @@ def mirror_halves(
         masters, P, node = _half_basis(mirror, parity, sign_class)
         out.append(MirrorHalf(masters, (G @ P).tocsr(), pts[node]))
     return out
+
+
+def whole_part(X: np.ndarray, G: sp.spmatrix, free: np.ndarray, parity: np.ndarray) -> MirrorHalf:
+    """A part that is not mirror-symmetric as one "half": every master, u = G q."""
+    coords = np.repeat(X[free], 3, axis=0)
+    return MirrorHalf(np.arange(parity.size), sp.csr_matrix(G), coords)
 
 
 def element_weights(X: np.ndarray, conn: np.ndarray) -> np.ndarray:

@@ -24,6 +24,7 @@ from .geometry import (
     AddedCounterweight,
     Crankshaft,
     GeometryError,
+    Web,
     WebPlacement,
     web_placements,
 )
@@ -183,14 +184,31 @@ def web_size(mesh: MeshControl, thickness: float) -> float:
 def _web_spec(
     crank: Crankshaft, wp: WebPlacement, stubs: tuple[float, float], mesh: MeshControl
 ) -> WebSpec:
-    """The 3D model of the web at ``wp`` with journal and pin stubs of lengths ``stubs``."""
-    m = crank.material
+    """The 3D model of the web at ``wp`` with journal and pin stubs of lengths ``stubs``
+    (a fan or outline web: its bounding box in width, s_min, s_max, and its shape)."""
+    m, web, r = crank.material, wp.web, crank.crank_radius
     lj, lp = (_metres(v) for v in stubs)
+    if isinstance(web, Web):
+        width, s_min, s_max, shape = web.width, -web.counterweight_extent, r + web.pin_extent, None
+    else:
+        from .region import Region
+        from .webregion import mirrored_outline, web_layers
+        from .webshape import OutlineWeb
+
+        if isinstance(web, OutlineWeb) and _towards_pin(wp) < 0:
+            web = mirrored_outline(web)  # the web's local τ is −e_t on a rear web
+        pieces = tuple(p for layer in web_layers(web, r) for p in layer.region.pieces)
+        lo, hi = Region(pieces).bounds()
+        width, s_min, s_max, shape = (
+            2.0 * float(max(-lo[1], hi[1])),
+            float(lo[0]),
+            float(hi[0]),
+            web,
+        )
     return WebSpec(
-        wp.web.thickness, wp.web.width, -wp.web.counterweight_extent,
-        crank.crank_radius + wp.web.pin_extent, crank.crank_radius, wp.journal.radius,
-        wp.pin.radius, lj, lp, web_size(mesh, wp.web.thickness), m.E, m.nu, m.rho,
-        n_modes=mesh.web_modes, interface_degree=mesh.interface_degree,
+        web.thickness, width, s_min, s_max, r, wp.journal.radius,
+        wp.pin.radius, lj, lp, web_size(mesh, web.thickness), m.E, m.nu, m.rho,
+        n_modes=mesh.web_modes, interface_degree=mesh.interface_degree, shape=shape,
     )  # fmt: skip
 
 

@@ -201,12 +201,22 @@ def _keep(
 
 @dataclass(frozen=True)
 class Cut:
-    """Where a part changes between the variants of a study: DOF with coordinate ``axis``
-    below ``value``; ``key`` names what is the same in all of them (the core)."""
+    """Where a part changes between the variants of a study: points with coordinate
+    ``axis`` below ``value`` and, if ``radius`` > 0, farther than ``radius`` from the
+    part's axis 0 (a fan web's counterweight side outside its journal boss); ``key``
+    names what is the same in all of them (the core)."""
 
     key: object
     axis: int
     value: float
+    radius: float = 0.0
+
+    def below(self, points: np.ndarray) -> np.ndarray:
+        """Whether each point (..., 3) lies in the changing part."""
+        out = points[..., self.axis] < self.value
+        if self.radius > 0.0:
+            out &= np.hypot(points[..., 1], points[..., 2]) > self.radius
+        return out
 
 
 @dataclass(frozen=True)

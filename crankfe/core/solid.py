@@ -21,6 +21,7 @@ __all__ = [
     "assemble_grid",
     "hex27_distinct",
     "hex27_matrices",
+    "hex27_quadrature",
     "shape_face9",
     "structured_connectivity",
 ]
@@ -162,6 +163,39 @@ def _hex27_integrated(
         M[:, :, i, :, i] = Ms
     n = X.shape[0]
     return K.reshape(n, 81, 81), M.reshape(n, 81, 81)
+
+
+def hex27_quadrature(
+    X: np.ndarray, ref: np.ndarray, w: np.ndarray, E: float, nu: float, rho: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Stiffness (n, 81, 81) and scalar mass (n, 27, 27) of bricks X (n, 27, 3) by a
+    quadrature of their own: points ``ref`` (n, g, 3) in [−1, 1]³, weights w (n, g)
+    (zero weights pad); the formulas of :func:`_hex27_integrated`."""
+    lam = E * nu / ((1.0 + nu) * (1.0 - 2.0 * nu))
+    mu = E / (2.0 * (1.0 + nu))
+    N1, dN1 = zip(*(_shape_1d(ref[..., k]) for k in range(3)))  # each (n, g, 3)
+    N = np.einsum("egi,egj,egk->egijk", *N1).reshape(*w.shape, 27)
+    dN = np.stack([np.einsum("egi,egj,egk->egijk", dN1[0], N1[1], N1[2]),
+                   np.einsum("egi,egj,egk->egijk", N1[0], dN1[1], N1[2]),
+                   np.einsum("egi,egj,egk->egijk", N1[0], N1[1], dN1[2])],
+                  axis=-1).reshape(*w.shape, 27, 3)  # fmt: skip
+    J = np.einsum("eni,egnk->egik", X, dN)
+    det = np.linalg.det(J)
+    if np.any(det <= 0.0):
+        raise ValueError("inverted or degenerate brick element in a web mesh")
+    G = np.einsum("egnk,egki->egni", dN, np.linalg.inv(J))
+    wd = w * det
+    n, g = w.shape
+    A = G * np.sqrt(wd)[:, :, None, None]
+    Af = A.reshape(n, g, 81)
+    B5 = np.matmul(Af.transpose(0, 2, 1), Af).reshape(n, 27, 3, 27, 3)
+    K = lam * B5 + mu * B5.transpose(0, 1, 4, 3, 2)
+    At = A.transpose(0, 2, 1, 3).reshape(n, 27, 3 * g)
+    lap = np.matmul(At, At.transpose(0, 2, 1))
+    for i in range(3):
+        K[:, :, i, :, i] += mu * lap
+    Ms = rho * np.einsum("eg,egn,egm->enm", wd, N, N, optimize=True)
+    return K.reshape(n, 81, 81), Ms
 
 
 def structured_connectivity(shape: tuple[int, int, int]) -> np.ndarray:

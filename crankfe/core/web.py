@@ -35,6 +35,7 @@ from .interface import RIGID_PARITY, extra_parity, interface_fields, n_extra
 from .reuse import Cut
 from .solid import BoxGrid, hex27_distinct, shape_face9, structured_connectivity
 from .ties import Tie, tie_matrix
+from .webshape import FanWeb, OutlineWeb
 
 __all__ = [
     "WebSpec",
@@ -71,6 +72,7 @@ class WebSpec:
     rho: float
     n_modes: int = 6
     interface_degree: int = 1  # sections A and B: 1 rigid (RBE2), 2 or 3 deformable
+    shape: FanWeb | OutlineWeb | None = None  # None: the block (width, s_min, s_max)
 
 
 def _edges(breaks: list[float], h: float, far: tuple[float, float] | None = None) -> np.ndarray:
@@ -99,7 +101,12 @@ _FAR = 2.0  # element size factor away from the journal and pin: every validatio
 
 
 def web_grid(spec: WebSpec) -> BoxGrid:
-    """Grid of the block; its lines pass through the edges of the journal and pin."""
+    """Grid of the block; its lines pass through the edges of the journal and pin
+    (a shaped web's: :func:`crankfe.core.webshaped.shaped_grid`)."""
+    if spec.shape is not None:
+        from .webshaped import shaped_grid
+
+        return shaped_grid(spec)
     h = spec.element_size
     n_t = max(3, int(np.ceil(spec.thickness / h - 1e-9)))
     e0 = np.linspace(0.0, spec.thickness, n_t + 1)
@@ -185,6 +192,7 @@ class _WebMesh:
     ties: list[Tie]  # sections A and B, patch W
     n_master: int  # master DOF: (u, θ) of A, B, W, then the shapes of A and B
     stubs: list[tuple[slice, float]]  # (elements, exact volume) of the round stubs
+    cut: object = None  # a shaped web's cut bricks (webshaped.ShapedBricks), else None
 
 
 def _master_columns(spec: WebSpec) -> list[np.ndarray]:
@@ -213,6 +221,11 @@ def web_mesh(spec: WebSpec) -> _WebMesh:
     h = spec.element_size
     Xb = grid.node_coordinates()
     conn_b = structured_connectivity(grid.shape)
+    shaped = None
+    if spec.shape is not None:
+        from .webshaped import shaped_bricks
+
+        shaped = shaped_bricks(spec, grid)
     t, r = spec.thickness, spec.crank_radius
     Xj, cj, fj_far, fj_web = stub_mesh(spec.journal_radius, 0.0, -spec.journal_stub, 0.0, h)
     Xp, cp, fp_web, fp_far = stub_mesh(spec.pin_radius, r, t, t + spec.pin_stub, h)
@@ -224,7 +237,7 @@ def web_mesh(spec: WebSpec) -> _WebMesh:
     sp_ = _face_weights(grid, n0 - 1, Xp[fp_web, 1:])
     slaves = [(fj_web + nb, *sj), (fp_web + nb + nj, *sp_)]
     ca, cb, cw = _master_columns(spec)
-    p, tip = spec.interface_degree, _tip_patch(grid, Xb)
+    p, tip = spec.interface_degree, _tip_patch(grid, Xb, float(tip_point(spec)[1]))
     ties = [
         _section_tie(X, fj_far + nb, np.array([-spec.journal_stub, 0.0, 0.0]),
                      spec.journal_radius, p, ca),
@@ -239,7 +252,35 @@ def web_mesh(spec: WebSpec) -> _WebMesh:
     ]
     n_master = 6 * N_MASTERS + 2 * n_extra(p)
     mesh = _WebMesh(X, conn, slaves, ties, n_master, stubs)
-    return _renumbered(mesh, np.argsort(X[:, 1] < _cut(spec).value, kind="stable"))
+    if shaped is not None:
+        mesh = _material_only(mesh, shaped, ne_b)
+    cut = _cut(spec)
+    order = (
+        np.arange(mesh.X.shape[0]) if cut is None else np.argsort(cut.below(mesh.X), kind="stable")
+    )
+    return _renumbered(mesh, order)
+
+
+def _material_only(mesh: _WebMesh, shaped: object, n_block: int) -> _WebMesh:
+    """A shaped web's mesh without the grid's empty bricks and the nodes only they
+    held; the cut bricks renumbered to their new positions."""
+    from .webshaped import ShapedBricks
+
+    assert isinstance(shaped, ShapedBricks)
+    keep = np.concatenate([shaped.keep, np.ones(mesh.conn.shape[0] - n_block, dtype=bool)])
+    position = np.cumsum(keep) - 1
+    conn = mesh.conn[keep]
+    used = np.zeros(mesh.X.shape[0], dtype=bool)
+    used[conn.ravel()] = True
+    for tie in mesh.ties:
+        used[tie.nodes] = True
+    new = np.cumsum(used) - 1
+    slaves = [(new[nodes], new[masters], w) for nodes, masters, w in mesh.slaves]
+    ties = [replace(tie, nodes=new[tie.nodes]) for tie in mesh.ties]
+    n_removed = n_block - int(keep[:n_block].sum())
+    stubs = [(slice(e.start - n_removed, e.stop - n_removed), v) for e, v in mesh.stubs]
+    cut = replace(shaped, cut=position[shaped.cut])
+    return _WebMesh(mesh.X[used], new[conn], slaves, ties, mesh.n_master, stubs, cut)
 
 
 def _renumbered(mesh: _WebMesh, order: np.ndarray) -> _WebMesh:
@@ -254,27 +295,42 @@ def _renumbered(mesh: _WebMesh, order: np.ndarray) -> _WebMesh:
 
 def tip_point(spec: WebSpec) -> np.ndarray:
     """Local position of the web's observation node W: the middle of its end face
-    beyond the pin (ξ = t/2, s = s_max, τ = 0), where an accelerometer sits."""
-    return np.array([0.5 * spec.thickness, spec.s_max, 0.0])
+    beyond the pin (ξ = t/2, s = s_max, τ = 0; a shaped web's end on the throw line),
+    where an accelerometer sits."""
+    if spec.shape is None:
+        return np.array([0.5 * spec.thickness, spec.s_max, 0.0])
+    from .webregion import web_tip
+
+    return np.array([0.5 * spec.thickness, web_tip(spec.shape, spec.crank_radius), 0.0])
 
 
-def _tip_patch(grid: BoxGrid, Xb: np.ndarray) -> np.ndarray:
+def _tip_patch(grid: BoxGrid, Xb: np.ndarray, s_tip: float) -> np.ndarray:
     """Block nodes of the end face s = s_max within half an element of τ = 0 (the
     mid-side nodes either side): the small rigid patch (an accelerometer's footprint)
     that carries node W."""
     k0 = int(np.argmin(np.abs(grid.e2)))
     lo = 0.5 * grid.e2[max(k0 - 1, 0)]
     hi = 0.5 * grid.e2[min(k0 + 1, grid.e2.size - 1)]
-    on = np.isclose(Xb[:, 1], grid.e1[-1], rtol=0.0, atol=1e-12)
+    on = np.isclose(Xb[:, 1], s_tip, rtol=0.0, atol=1e-12)
     return np.flatnonzero(on & (Xb[:, 2] >= lo - 1e-12) & (Xb[:, 2] <= hi + 1e-12))
 
 
 def _element_matrices(mesh: _WebMesh, spec: WebSpec) -> tuple[np.ndarray, ...]:
     """Distinct brick matrices (K_u, scalar M_u), the shape of each brick, and each brick's
     density factor: the mapped disk's curved edges miss the circle by ~1e-4 of the
-    area, so each stub's density is scaled to carry the exact mass of its cylinder."""
+    area, so each stub's density is scaled to carry the exact mass of its cylinder.
+    A shaped web's cut bricks each have matrices of their own (:mod:`crankfe.core.
+    webshaped`)."""
     K_u, M_u, inverse = hex27_distinct(mesh.X[mesh.conn], spec.E, spec.nu, spec.rho)
     M_u = np.ascontiguousarray(M_u[:, 0::3, 0::3])  # scalar: M = M_s ⊗ 1₃ (1/9 the memory)
+    if mesh.cut is not None and mesh.cut.cut.size:
+        from .webshaped import cut_matrices
+
+        cut = mesh.cut
+        K_c, M_c = cut_matrices(mesh.X[mesh.conn[cut.cut]], cut, spec.E, spec.nu, spec.rho)
+        inverse = inverse.copy()
+        inverse[cut.cut] = K_u.shape[0] + np.arange(cut.cut.size)
+        K_u, M_u = np.concatenate([K_u, K_c]), np.concatenate([M_u, M_c])
     scale = np.ones(mesh.conn.shape[0])
     volume_u = M_u.sum(axis=(1, 2)) / spec.rho
     for elements, volume in mesh.stubs:
@@ -310,7 +366,13 @@ def condensed_web(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
     G, free = tie_matrix(mesh.X.shape[0], mesh.ties, mesh.slaves, mesh.n_master)
     element = _element_matrices(mesh, spec)
     Kc, Mc = reduce_mirrored(
-        mesh.X, mesh.conn, element, (G, free, master_parity(spec)), spec.n_modes, _cut(spec)
+        mesh.X,
+        mesh.conn,
+        element,
+        (G, free, master_parity(spec)),
+        spec.n_modes,
+        _cut(spec),
+        mirrored=_symmetric(spec),
     )
     Mc[3:6, 3:6] += _inertia_defect(spec, Mc)
     Kc.setflags(write=False)
@@ -318,12 +380,49 @@ def condensed_web(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
     return Kc, Mc
 
 
-def _cut(spec: WebSpec) -> Cut:
+def _symmetric(spec: WebSpec) -> bool:
+    if spec.shape is None:
+        return True
+    from .webshaped import symmetric
+
+    return symmetric(spec)
+
+
+def _cut(spec: WebSpec) -> Cut | None:
     """The counterweight side of the journal boss (s < −r_j) is what a counterweight
-    variant changes; the rest of the web (its core) is the same for every s_min."""
-    return Cut(
-        ("web", replace(spec, s_min=0.0)), 1, -spec.journal_radius - 1e-6 * spec.element_size
-    )
+    variant changes; the rest of the web (its core) is the same for every s_min.  A fan
+    web's counterweight zone is s < 0 outside the journal boss; an outline has none."""
+    if spec.shape is None:
+        return Cut(
+            ("web", replace(spec, s_min=0.0)), 1, -spec.journal_radius - 1e-6 * spec.element_size
+        )
+    if isinstance(spec.shape, FanWeb):
+        from .webshaped import fan_cut_key
+
+        return Cut(fan_cut_key(spec), 1, 0.0, spec.shape.journal_boss_radius * (1.0 + 1e-9))
+    return None
+
+
+def _exact_parts(spec: WebSpec) -> list:
+    """Exact mass properties (local axes) of the web's block or shape and its stubs."""
+    from .massprops import MassProperties, _box, _cylinder
+
+    rho, t, r = spec.rho, spec.thickness, spec.crank_radius
+    if spec.shape is None:
+        s_len = spec.s_max - spec.s_min
+        centre = np.array([0.5 * t, 0.5 * (spec.s_max + spec.s_min), 0.0])
+        web = _box(rho, np.array([t, s_len, spec.width]), centre, np.eye(3))
+    else:
+        from .webregion import web_local_mass_properties
+
+        mp = web_local_mass_properties(spec.shape, r, rho)
+        web = MassProperties(mp.mass, mp.cg, mp.inertia)
+    return [
+        web,
+        _cylinder(rho, spec.journal_radius, spec.journal_stub,
+                  np.array([-0.5 * spec.journal_stub, 0.0, 0.0])),
+        _cylinder(rho, spec.pin_radius, spec.pin_stub, np.array([t + 0.5 * spec.pin_stub, r, 0.0])),
+    ]  # fmt: skip
 
 
 def _inertia_defect(spec: WebSpec, Mc: np.ndarray) -> np.ndarray:
@@ -334,20 +433,12 @@ def _inertia_defect(spec: WebSpec, Mc: np.ndarray) -> np.ndarray:
     semi-definite in practice) to node A's rotary inertia makes the rigid-body inertia
     exact, and changes flexible motion by the same ~1e-6.
     """
-    from .massprops import _box, _cylinder, combine, inertia_defect
+    from .massprops import combine, inertia_defect
 
-    rho, t, r = spec.rho, spec.thickness, spec.crank_radius
-    s_len = spec.s_max - spec.s_min
-    parts = [
-        _box(rho, np.array([t, s_len, spec.width]),
-             np.array([0.5 * t, 0.5 * (spec.s_max + spec.s_min), 0.0]), np.eye(3)),
-        _cylinder(rho, spec.journal_radius, spec.journal_stub,
-                  np.array([-0.5 * spec.journal_stub, 0.0, 0.0])),
-        _cylinder(rho, spec.pin_radius, spec.pin_stub, np.array([t + 0.5 * spec.pin_stub, r, 0.0])),
-    ]  # fmt: skip
+    t, r = spec.thickness, spec.crank_radius
     masters = np.array([[-spec.journal_stub, 0.0, 0.0], [t + spec.pin_stub, r, 0.0],
                         tip_point(spec)])  # fmt: skip
-    return inertia_defect(combine(parts), Mc, masters)
+    return inertia_defect(combine(_exact_parts(spec)), Mc, masters)
 
 
 def local_frame(angle: float, towards_pin: float) -> np.ndarray:
