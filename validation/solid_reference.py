@@ -55,6 +55,7 @@ WORK = HERE / "work"
 OUT = HERE / "reference"
 N_RIGID = 6
 REUSE = False  # set by --reuse: take mesh and results from an existing work directory
+REFINE_AT = "circles"  # set by --refine-at: which circular edges --refine grades
 # default element sizes relative to the mean web thickness (i4_reference: 10, 8, 6.5 mm)
 DEFAULT_SIZE_FACTORS = (0.53, 0.42, 0.34)
 # gmsh tet10 edge order 01,12,20,30,32,31  ->  CalculiX/Abaqus C3D10 01,12,20,03,13,23
@@ -70,6 +71,7 @@ class Mesh:
     coords: np.ndarray  # (n, 3)
     elems: np.ndarray  # (m, 10) node *indices* (0-based rows of coords)
     n_volumes: int
+    n_graded_curves: int | None = None  # circular curves graded by --refine
 
 
 @dataclass
@@ -273,15 +275,64 @@ def _set_mesh_options(h: float) -> None:
     opt("Mesh.HighOrderOptimize", 0)
 
 
-def _refine_circles(h: float, factor: float) -> None:
-    """Grade the size down to ``factor`` × h near every circular edge.
+def _circle_of(tag: int) -> tuple[float, np.ndarray, float]:
+    """(x, centre (y, z), radius) of a circular curve normal to x, from three points."""
+    lo, hi = gmsh.model.getParametrizationBounds(1, tag)
+    u = np.linspace(lo[0], hi[0], 3) if hi[0] - lo[0] < 2 * math.pi - 1e-9 else \
+        np.array([0.0, 2.0, 4.0])
+    p = np.array(gmsh.model.getValue(1, tag, list(u))).reshape(-1, 3)
+    if np.ptp(p[:, 0]) > 1e-9:
+        return math.nan, np.full(2, math.nan), math.nan
+    a, b, c = p[:, 1:]
+    d = 2.0 * (a[0] * (b[1] - c[1]) + b[0] * (c[1] - a[1]) + c[0] * (a[1] - b[1]))
+    sq = [q @ q for q in (a, b, c)]
+    cen = np.array([sq[0] * (b[1] - c[1]) + sq[1] * (c[1] - a[1]) + sq[2] * (a[1] - b[1]),
+                    sq[0] * (c[0] - b[0]) + sq[1] * (a[0] - c[0]) + sq[2] * (b[0] - a[0])]) / d
+    return float(p[0, 0]), cen, float(np.linalg.norm(a - cen))
+
+
+def junction_selector(crank: Crankshaft):
+    """Predicate on circular curves: True for the re-entrant circles only, i.e. those
+    of a journal, pin or nose radius about their own axis (journal/pin–web junctions,
+    nose and flange steps) and, for fan webs with a thinner counterweight, the journal
+    boss arcs at the counterweight's faces (the steps from the boss to the
+    counterweight).  Leaves out the convex boss, counterweight and flange rims."""
+    tol = 1e-6
+    on_axis = {round(c.radius, 9) for c in crank.journals}
+    if crank.nose is not None:
+        on_axis.add(round(crank.nose.radius, 9))
+    pins = [(crank.crank_radius * unit_radial(t.angle)[1:], t.pin.radius) for t in crank.throws]
+    steps = []  # (x0, x1, boss radius) of webs whose counterweight is thinner
+    for wp in web_placements(crank):
+        cw = getattr(wp.web, "counterweight", None)
+        if cw is not None and cw.thickness is not None and cw.thickness < wp.x1 - wp.x0:
+            steps.append((wp.x0, wp.x1, wp.web.journal_boss_radius))
+
+    def select(tag: int) -> bool:
+        x, cen, rad = _circle_of(tag)
+        if not math.isfinite(rad):
+            return False
+        if np.linalg.norm(cen) < tol:
+            if any(abs(rad - ra) < tol for ra in on_axis):
+                return True
+            return any(x0 + tol < x < x1 - tol and abs(rad - rb) < tol for x0, x1, rb in steps)
+        return any(np.linalg.norm(cen - pc) < tol and abs(rad - rp) < tol for pc, rp in pins)
+
+    return select
+
+
+def _refine_circles(h: float, factor: float, select=None) -> int:
+    """Grade the size down to ``factor`` × h near every circular edge (or those for
+    which ``select(tag)`` is true); returns the number of curves graded.
 
     The journal/pin–web junctions and the diameter steps are re-entrant edges whose
     stress singularity makes uniform meshes converge slowly (∝ h^~1 in frequency).
     """
     if factor >= 1.0:
-        return
+        return 0
     curves = [t for _, t in gmsh.model.getEntities(1) if gmsh.model.getType(1, t) == "Circle"]
+    if select is not None:
+        curves = [t for t in curves if select(t)]
     fld = gmsh.model.mesh.field
     dist = fld.add("Distance")
     fld.setNumbers(dist, "CurvesList", curves)
@@ -293,6 +344,7 @@ def _refine_circles(h: float, factor: float) -> None:
     fld.setNumber(thr, "DistMin", 0.5 * factor * h)
     fld.setNumber(thr, "DistMax", 1.5 * h)
     fld.setAsBackgroundMesh(thr)
+    return len(curves)
 
 
 def _extract_mesh() -> Mesh:
@@ -311,10 +363,11 @@ def _extract_mesh() -> Mesh:
     return Mesh(np.arange(1, len(used) + 1), coords[used], remap[conn], n_vol)
 
 
-def mesh_model(build, h: float, refine: float = 1.0) -> Mesh:
+def mesh_model(build, h: float, refine: float = 1.0, select=None) -> Mesh:
     """Build with ``build()`` (adds OCC volumes, returns tags), fuse, mesh at size h.
 
-    ``refine`` < 1 grades the size to refine × h at circular (re-entrant) edges.
+    ``refine`` < 1 grades the size to refine × h at circular (re-entrant) edges
+    (those ``select`` accepts, if given: :func:`junction_selector`).
     """
     gmsh.initialize()
     try:
@@ -324,9 +377,11 @@ def mesh_model(build, h: float, refine: float = 1.0) -> Mesh:
         n_vol = len(gmsh.model.getEntities(3))
         if n_vol != 1:
             raise RuntimeError(f"the fused solid has {n_vol} volumes, expected 1")
-        _refine_circles(h, refine)
+        n_graded = _refine_circles(h, refine, select)
         gmsh.model.mesh.generate(3)
-        return _extract_mesh()
+        mesh = _extract_mesh()
+        mesh.n_graded_curves = n_graded
+        return mesh
     finally:
         gmsh.finalize()
 
@@ -624,11 +679,11 @@ def split_rigid(freqs: np.ndarray, tol_hz: float = 1.0) -> int:
 
 
 def solve(build, material, h: float, n_eig: int, workdir: Path,
-          slice_fn=None, refine: float = 1.0) -> dict:
+          slice_fn=None, refine: float = 1.0, select=None) -> dict:
     """Mesh with size h, solve with ccx, return frequencies, shapes and mesh data."""
     t0 = time.perf_counter()
     cached = cached_run(workdir, n_eig) if REUSE else None
-    mesh = cached[0] if cached else mesh_model(build, h, refine)
+    mesh = cached[0] if cached else mesh_model(build, h, refine, select)
     t_mesh = time.perf_counter() - t0
     vol = element_volumes(mesh)
     corners, m_corner = corner_masses(mesh, material.rho, vol)
@@ -731,6 +786,7 @@ def mesh_record(res: dict, rho: float) -> dict:
     """Mesh statistics and timings of one run."""
     return dict(h=res["h"], nodes=len(res["mesh"].coords), elements=len(res["mesh"].elems),
                 volumes_after_fuse=res["mesh"].n_volumes, volume=res["volume"],
+                graded_curves=res["mesh"].n_graded_curves,
                 mass=res["volume"] * rho, max_midside_offset=round(res["midside_dev"], 4),
                 mesh_time_s=None if res["reused"] else round(res["t_mesh"], 2),
                 ccx_time_s=round(res["t_ccx"], 2),
@@ -743,9 +799,11 @@ def run_geometry(name: str, crank: Crankshaft, sizes: list[float], n_modes: int,
     """All meshes of one crankshaft → the reference JSON dictionary (also written)."""
     mat = crank.material
     runs = []
+    select = junction_selector(crank) if refine < 1.0 and REFINE_AT == "junctions" else None
     for h in sorted(sizes, reverse=True):
+        tag = f"{name}_{h:g}" if refine >= 1.0 else f"{name}_{h:g}_r{refine:g}_{REFINE_AT}"
         res = solve(lambda: build_crank_occ(crank), mat, h, n_modes + N_RIGID + 6,
-                    WORK / f"{name}_{h:g}", lambda xyz: find_slices(crank, xyz), refine)
+                    WORK / tag, lambda xyz: find_slices(crank, xyz), refine, select)
         res.update(elastic_data(res, crank.crank_radius))
         del res["shapes"]
         runs.append(res)
@@ -766,6 +824,9 @@ def run_geometry(name: str, crank: Crankshaft, sizes: list[float], n_modes: int,
         throw_angles_deg=[round(math.degrees(t.angle), 6) for t in crank.throws],
         geometry=dataclasses.asdict(crank), shaft_length=shaft_length(crank),
         mesh_sizes=[r["h"] for r in runs], edge_refinement=refine,
+        edge_refinement_curves=None if refine >= 1.0 else (
+            "all circular edges" if REFINE_AT == "circles" else
+            "re-entrant circles only (junction_selector)"),
         meshes=[mesh_record(r, mat.rho) for r in runs],
         exact_volume=v_exact, exact_mass=v_exact * mat.rho,
         exact_volume_method=(
@@ -899,12 +960,17 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--modes", type=int, default=16, help="elastic modes to keep")
     ap.add_argument("--refine", type=float, default=1.0,
                     help="grade size to refine*h at circular edges (1 = uniform mesh)")
+    ap.add_argument("--refine-at", choices=("circles", "junctions"), default="circles",
+                    help="with --refine: grade at every circular edge (default) or at the "
+                         "re-entrant ones only (journal/pin-web junctions, diameter and "
+                         "counterweight steps; leaves out convex boss and rim circles)")
     ap.add_argument("--cylinder", action="store_true", help="run the cylinder sanity check")
     ap.add_argument("--reuse", action="store_true",
                     help="reuse finished ccx runs (mesh read back from work/<name>_<h>/job.inp)")
     args = ap.parse_args(argv)
-    global REUSE
+    global REUSE, REFINE_AT
     REUSE = args.reuse
+    REFINE_AT = args.refine_at
     if args.cylinder:
         cylinder_check(args.sizes or [0.010, 0.008, 0.0065])
         return 0
