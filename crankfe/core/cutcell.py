@@ -20,7 +20,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .region import Line, Region, crossings, side, split_piece
+from .region import Line, Region, _piece_extremes, crossings, side, split_piece
 
 __all__ = ["CellQuadrature", "cut_cells"]
 
@@ -145,32 +145,36 @@ def _candidates(n_sub: int) -> np.ndarray:
 
 
 def _fit(
-    region: Region, box: tuple[float, ...], target: np.ndarray
+    region: Region, box: tuple[float, ...], pieces: list, target: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Positive in-plane quadrature of box ∩ region matching ``target`` (Legendre)."""
+    """Positive in-plane quadrature of box ∩ region matching ``target`` (Legendre), its
+    points chosen among Gauss points of sub-cells of the cut part's bounding box."""
     x0, x1, y0, y1 = box
+    c, h = np.array([0.5 * (x0 + x1), 0.5 * (y0 + y1)]), np.array([0.5 * (x1 - x0), 0.5 * (y1 - y0)])
+    ext = np.vstack([_piece_extremes(p) for p in pieces])
+    lo = np.clip((ext.min(axis=0) - c) / h, -1.0, 1.0)
+    hi = np.clip((ext.max(axis=0) - c) / h, -1.0, 1.0)
     b = target.ravel()
-    best: tuple[np.ndarray, np.ndarray] | None = None
+    best: tuple[np.ndarray, np.ndarray, float] | None = None
     for n_sub in (4, 8, 16):
-        ref = _candidates(n_sub)
-        phys = np.column_stack(
-            [
-                0.5 * (x0 + x1) + 0.5 * (x1 - x0) * ref[:, 0],
-                0.5 * (y0 + y1) + 0.5 * (y1 - y0) * ref[:, 1],
-            ]
-        )
-        ref = ref[region.contains(phys)]
+        ref = 0.5 * (lo + hi) + 0.5 * (hi - lo) * _candidates(n_sub)
+        ref = ref[region.contains(c + h * ref)]
         if ref.shape[0] == 0:
             continue
         A = _basis(ref)
         w = nnls(A, b)
         keep = w > 0.0
-        best = (ref[keep], w[keep])
-        if np.abs(A @ w - b).max() <= 1e-13 * 4.0:
+        w[keep] = np.linalg.lstsq(A[:, keep], b, rcond=None)[0]  # polish the passive set
+        if np.any(w[keep] <= 0.0):
+            w = nnls(A, b)
+        residual = float(np.abs(A @ w - b).max())
+        if best is None or residual < best[2]:
+            best = (ref[w > 0.0], w[w > 0.0], residual)
+        if residual <= 1e-13 * 4.0:
             break
     if best is None:  # a sliver with no candidate inside: its centre, its area
-        best = (np.zeros((1, 2)), np.array([b[0]]))
-    return best
+        return np.zeros((1, 2)), np.array([b[0]])
+    return best[0], best[1]
 
 
 def cut_cells(region: Region, s_edges: np.ndarray, t_edges: np.ndarray) -> CellQuadrature:
@@ -202,7 +206,7 @@ def cut_cells(region: Region, s_edges: np.ndarray, t_edges: np.ndarray) -> CellQ
             state[k] = 1
             continue
         state[k] = 2
-        p, w = _fit(region, box, _legendre_moments(mono))
+        p, w = _fit(region, box, pieces, _legendre_moments(mono))
         cut.append(k)
         pts.append(p)
         wts.append(w)

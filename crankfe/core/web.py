@@ -399,7 +399,8 @@ def _cut(spec: WebSpec) -> Cut | None:
     if isinstance(spec.shape, FanWeb):
         from .webshaped import fan_cut_key
 
-        return Cut(fan_cut_key(spec), 1, 0.0, spec.shape.journal_boss_radius * (1.0 + 1e-9))
+        rjb = spec.shape.journal_boss_radius * (1.0 + 1e-9)
+        return Cut(fan_cut_key(spec), 1, 1e-6 * spec.element_size, rjb)  # s ≤ 0: see webshaped
     return None
 
 

@@ -1,0 +1,123 @@
+"""Shaped webs condensed by finite cells (crankfe.core.webshaped, issue #9).
+
+References: the rectangular block's own condensation (an outline that is a rectangle
+is the same solid), the exact mass properties of the shapes (tests/test_shapes.py
+checks those against an independent integration), and the same part condensed by
+another path (mirror halves against the whole part; a kept core against a fresh one).
+Accuracy against solids is in validation/ (CalculiX, README table).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from crankfe.core import reuse, web
+from crankfe.core.assembly import rigid_body_vectors
+from crankfe.core.parallel import set_workers
+from crankfe.core.webshape import FanCounterweight, FanWeb, OutlineVertex, OutlineWeb
+
+R, RJ, RP = 0.03, 0.02, 0.015
+# a small web (h = t/2) so each condensation takes a fraction of a second
+BASE = web.WebSpec(0.015, 0.045, -0.03, 0.05, R, RJ, RP, 0.008, 0.008, 0.0075,
+                   210e9, 0.3, 7850.0, n_modes=4)  # fmt: skip
+FAN = FanWeb(0.015, 0.034, 0.022, 0.027, FanCounterweight(0.055, math.radians(60), 0.011))
+
+
+def _shaped(shape) -> web.WebSpec:
+    return dataclasses.replace(BASE, shape=shape)
+
+
+@pytest.fixture
+def one_process():
+    set_workers(1)
+    yield
+    set_workers(1)
+    reuse.keep_cores(0)
+
+
+def _close(A: np.ndarray, B: np.ndarray, tol: float) -> bool:
+    return float(np.abs(A - B).max()) <= tol * float(np.abs(B).max())
+
+
+def test_rectangular_outline_is_the_block(one_process) -> None:
+    """An outline tracing the block's rectangle condenses to the block's K and M (same
+    grid, no cut cells; only the node order differs)."""
+    hw = 0.5 * BASE.width
+    corners = [(BASE.s_min, -hw), (BASE.s_max, -hw), (BASE.s_max, hw), (BASE.s_min, hw)]
+    outline = OutlineWeb(BASE.thickness, tuple(OutlineVertex(c) for c in corners))
+    K0, M0 = web.condensed_web.__wrapped__(BASE)
+    K1, M1 = web.condensed_web.__wrapped__(_shaped(outline))
+    assert _close(K1, K0, 1e-10) and _close(M1, M0, 1e-9)
+
+
+def _rigid_mass(spec: web.WebSpec, Mc: np.ndarray) -> np.ndarray:
+    masters = np.array([[-spec.journal_stub, 0.0, 0.0],
+                        [spec.thickness + spec.pin_stub, spec.crank_radius, 0.0],
+                        web.tip_point(spec)])  # fmt: skip
+    Rb = np.zeros((Mc.shape[0], 6))
+    Rb[:18] = rigid_body_vectors(masters, np.zeros(3))
+    return Rb.T @ Mc @ Rb
+
+
+def test_fan_web_carries_its_exact_mass_properties(one_process) -> None:
+    """The condensed fan web (cut cells, thinner counterweight) moves as a rigid body
+    with the exact mass, first moments and inertia of its shape and stubs
+    (crankfe.core.webregion, closed forms) to 1e-9: the cut-cell quadrature is exact
+    for the mass integrand."""
+    from crankfe.core.massprops import combine
+
+    spec = _shaped(FAN)
+    _, Mc = web.condensed_web.__wrapped__(spec)
+    exact = combine(web._exact_parts(spec))
+    P = _rigid_mass(spec, Mc)
+    assert P[0, 0] == pytest.approx(exact.mass, rel=1e-9)
+    S = P[3:, :3] / P[0, 0]  # = [c]× (crankfe.core.massprops.model_mass_properties)
+    cg = np.array([S[2, 1], S[0, 2], S[1, 0]])
+    assert np.allclose(cg, exact.cg, rtol=0.0, atol=1e-9 * spec.s_max)
+    d = exact.cg
+    i_o = exact.inertia + exact.mass * (d @ d * np.eye(3) - np.outer(d, d))
+    assert _close(P[3:, 3:], i_o, 1e-9)
+
+
+def test_whole_part_equals_mirror_halves(one_process, monkeypatch) -> None:
+    """The path for webs without mirror symmetry (solved whole), applied to a symmetric
+    fan web, gives the mirror halves' K, M to 1e-9 (same Craig–Bampton reduction)."""
+    from crankfe.core import webshaped
+
+    spec = _shaped(FAN)
+    K0, M0 = web.condensed_web.__wrapped__(spec)
+    monkeypatch.setattr(webshaped, "symmetric", lambda s: False)
+    K1, M1 = web.condensed_web.__wrapped__(spec)
+    n = K0.shape[0] - spec.n_modes  # the interface block; modes may differ in sign
+    assert _close(K1[:n, :n], K0[:n, :n], 1e-9) and _close(M1[:n, :n], M0[:n, :n], 1e-9)
+    assert np.allclose(np.diag(K1)[n:], np.diag(K0)[n:], rtol=1e-8)
+
+
+def test_fan_counterweight_variants_reuse_the_core(one_process, monkeypatch) -> None:
+    """Counterweight radius and half-angle variants (≤ 90°) of a fan web reuse the
+    kept core in both halves and equal fresh condensations to 1e-12; a half-angle over
+    90° reaches past s = 0 and is condensed afresh (still exact)."""
+    from crankfe.core import craig_bampton
+
+    used: list[bool] = []
+
+    def spy(*args, **kwargs):
+        out = reuse.factorize_cut(*args, **kwargs)
+        used.append(out[2])
+        return out
+
+    monkeypatch.setattr(craig_bampton, "factorize_cut", spy)
+    cw = FAN.counterweight
+    variants = [dataclasses.replace(FAN, counterweight=dataclasses.replace(cw, radius=0.06)),
+                dataclasses.replace(FAN, counterweight=dataclasses.replace(cw, half_angle=1.4))]  # fmt: skip
+    fresh = [web.condensed_web.__wrapped__(_shaped(v)) for v in variants]
+    reuse.keep_cores(2)
+    web.condensed_web.__wrapped__(_shaped(FAN))
+    for v, (K_ref, M_ref) in zip(variants, fresh):
+        K, M = web.condensed_web.__wrapped__(_shaped(v))
+        assert _close(K, K_ref, 1e-12) and _close(M, M_ref, 1e-12)
+    assert used == [False, False, True, True, True, True]
