@@ -121,3 +121,27 @@ def test_fan_counterweight_variants_reuse_the_core(one_process, monkeypatch) -> 
         K, M = web.condensed_web.__wrapped__(_shaped(v))
         assert _close(K, K_ref, 1e-12) and _close(M, M_ref, 1e-12)
     assert used == [False, False, True, True, True, True]
+
+
+def test_model_of_shaped_webs_has_the_exact_mass_properties(one_process) -> None:
+    """A one-throw crank at 30° with an asymmetric outline as its front web and the
+    same outline as its rear web, plus a fan web crank: the assembled model's mass,
+    CG and inertia (rigid-body energy of M) equal the exact solid's
+    (geometry_mass_properties: journals, pin, closed-form web shapes) to 1e-9.  A rear
+    web's local τ is −e_t, so this fails unless its outline is mirrored into it."""
+    from crankfe.core.build import build_model
+    from crankfe.core.geometry import Crankshaft, Cylinder, Material, Throw
+    from crankfe.core.massprops import geometry_mass_properties, model_mass_properties
+    from crankfe.core.supports import MeshControl, Supports
+
+    skew = OutlineWeb(0.015, (OutlineVertex((-0.03, -0.025)), OutlineVertex((0.052, -0.02)),
+                              OutlineVertex((0.052, 0.03), radius=0.05), OutlineVertex((-0.01, 0.04)),
+                              OutlineVertex((-0.03, 0.02), through=(-0.035, 0.0))))  # fmt: skip
+    for front, rear in ((skew, skew), (FAN, dataclasses.replace(FAN, counterweight=None))):
+        crank = Crankshaft(Material(210e9, 0.3, 7850.0), R, (Cylinder(2 * RJ, 0.02),) * 2,
+                           (Throw(math.radians(30.0), Cylinder(2 * RP, 0.02), front, rear),))  # fmt: skip
+        model = build_model(crank, Supports(), MeshControl(0.01, web_element_size=0.0075))
+        mp, ex = model_mass_properties(model), geometry_mass_properties(crank)
+        assert mp.mass == pytest.approx(ex.mass, rel=1e-9)
+        assert np.abs(mp.cg - ex.cg).max() <= 1e-9 * 0.1
+        assert np.abs(mp.inertia - ex.inertia).max() <= 1e-9 * np.abs(ex.inertia).max()
