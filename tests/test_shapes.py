@@ -160,9 +160,11 @@ def test_contains_matches_primitive_tests() -> None:
                disk((0.0, 0.0), 0.040)]  # fmt: skip
     u = union(regions)
     pts = np.random.default_rng(1).uniform(-0.09, 0.09, (20000, 2))
-    ref = ((np.abs(pts[:, 1]) < 0.03) & (pts[:, 0] > 0) & (pts[:, 0] < R_CRANK)) | (
-        np.hypot(pts[:, 0] - R_CRANK, pts[:, 1]) < 0.033
-    ) | (np.hypot(pts[:, 0], pts[:, 1]) < 0.040)
+    ref = (
+        ((np.abs(pts[:, 1]) < 0.03) & (pts[:, 0] > 0) & (pts[:, 0] < R_CRANK))
+        | (np.hypot(pts[:, 0] - R_CRANK, pts[:, 1]) < 0.033)
+        | (np.hypot(pts[:, 0], pts[:, 1]) < 0.040)
+    )
     clear = u.distance(pts) > 1e-9
     assert np.array_equal(u.contains(pts)[clear], ref[clear])
 
@@ -216,9 +218,13 @@ def test_bad_fan_shapes_are_errors(change: dict, key: str) -> None:
 
 def test_bad_outlines_are_errors() -> None:
     """A self-crossing outline and one that misses the pin section are errors."""
-    bow = tuple(OutlineVertex(p) for p in [(-0.05, -0.04), (0.08, 0.04), (0.08, -0.04), (-0.05, 0.04)])
+    bow = tuple(
+        OutlineVertex(p) for p in [(-0.05, -0.04), (0.08, 0.04), (0.08, -0.04), (-0.05, 0.04)]
+    )
     with pytest.raises(GeometryError, match="crosses itself"):
         check_web(OutlineWeb(0.02, bow), R_CRANK, 0.0275, 0.024)
-    short = tuple(OutlineVertex(p) for p in [(-0.05, -0.04), (0.05, -0.04), (0.05, 0.04), (-0.05, 0.04)])
+    short = tuple(
+        OutlineVertex(p) for p in [(-0.05, -0.04), (0.05, -0.04), (0.05, 0.04), (-0.05, 0.04)]
+    )
     with pytest.raises(GeometryError, match="pin section"):
         check_web(OutlineWeb(0.02, short), R_CRANK, 0.0275, 0.024)

@@ -150,7 +150,10 @@ def _fit(
     """Positive in-plane quadrature of box ∩ region matching ``target`` (Legendre), its
     points chosen among Gauss points of sub-cells of the cut part's bounding box."""
     x0, x1, y0, y1 = box
-    c, h = np.array([0.5 * (x0 + x1), 0.5 * (y0 + y1)]), np.array([0.5 * (x1 - x0), 0.5 * (y1 - y0)])
+    c, h = (
+        np.array([0.5 * (x0 + x1), 0.5 * (y0 + y1)]),
+        np.array([0.5 * (x1 - x0), 0.5 * (y1 - y0)]),
+    )
     ext = np.vstack([_piece_extremes(p) for p in pieces])
     lo = np.clip((ext.min(axis=0) - c) / h, -1.0, 1.0)
     hi = np.clip((ext.max(axis=0) - c) / h, -1.0, 1.0)

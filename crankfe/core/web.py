@@ -327,9 +327,9 @@ def _element_matrices(mesh: _WebMesh, spec: WebSpec) -> tuple[np.ndarray, ...]:
         from .webshaped import cut_matrices
 
         cut = mesh.cut
-        K_c, M_c = cut_matrices(mesh.X[mesh.conn[cut.cut]], cut, spec.E, spec.nu, spec.rho)
+        K_c, M_c, of_cut = cut_matrices(mesh.X[mesh.conn[cut.cut]], cut, spec.E, spec.nu, spec.rho)
         inverse = inverse.copy()
-        inverse[cut.cut] = K_u.shape[0] + np.arange(cut.cut.size)
+        inverse[cut.cut] = K_u.shape[0] + of_cut
         K_u, M_u = np.concatenate([K_u, K_c]), np.concatenate([M_u, M_c])
     scale = np.ones(mesh.conn.shape[0])
     volume_u = M_u.sum(axis=(1, 2)) / spec.rho

@@ -134,7 +134,12 @@ def shaped_bricks(spec: WebSpec, grid: BoxGrid) -> ShapedBricks:
     mid = 0.5 * (grid.e0[:-1] + grid.e0[1:])
     of_layer = [next(k for k, lay in enumerate(layers) if lay.z0 <= z <= lay.z1) for z in mid]
     mirrored = symmetric(spec)
-    cells = {k: _cells(layers[k].region, grid, mirrored) for k in sorted(set(of_layer))}
+    by_region: dict[int, CellQuadrature] = {}  # layers of one region (a fan's outer two)
+    for k in sorted(set(of_layer)):
+        region = layers[k].region
+        if id(region) not in by_region:
+            by_region[id(region)] = _cells(region, grid, mirrored)
+    cells = {k: by_region[id(layers[k].region)] for k in set(of_layer)}
     gx, gw = np.polynomial.legendre.leggauss(3)
     keep = np.zeros(m0 * m1 * m2, dtype=bool)
     cut, pts, wts = [], [], []
@@ -157,16 +162,23 @@ def shaped_bricks(spec: WebSpec, grid: BoxGrid) -> ShapedBricks:
 
 def cut_matrices(
     X: np.ndarray, bricks: ShapedBricks, E: float, nu: float, rho: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """(K, scalar M) of the cut bricks with nodes X (n, 27, 3): their quadrature, plus
-    :data:`ALPHA` times the whole brick's stiffness (3 × 3 × 3 Gauss)."""
-    K, M = hex27_quadrature(X, bricks.points, bricks.weights, E, nu, rho)
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Distinct (K, scalar M) of the cut bricks with nodes X (n, 27, 3), and the matrix
+    of each: their quadrature, plus :data:`ALPHA` times the whole brick's stiffness
+    (3 × 3 × 3 Gauss).  Bricks of the same shape and quadrature (a cell's bricks of
+    equal thickness) are integrated once."""
+    rel = (X - X[:, :1, :]).reshape(X.shape[0], -1)
+    key = np.column_stack([rel, bricks.points.reshape(X.shape[0], -1), bricks.weights])
+    key = np.round(key / max(float(np.abs(key).max()), 1e-300), 12)
+    _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    Xu = X[first]
+    K, M = hex27_quadrature(Xu, bricks.points[first], bricks.weights[first], E, nu, rho)
     x, w = np.polynomial.legendre.leggauss(3)
     full = np.stack(np.meshgrid(x, x, x, indexing="ij"), axis=-1).reshape(1, 27, 3)
     wf = np.einsum("a,b,c->abc", w, w, w).reshape(1, 27)
-    n = X.shape[0]
-    K_full, _ = hex27_quadrature(X, np.repeat(full, n, 0), np.repeat(wf, n, 0), E, nu, rho)
-    return K + ALPHA * K_full, M
+    n = Xu.shape[0]
+    K_full, _ = hex27_quadrature(Xu, np.repeat(full, n, 0), np.repeat(wf, n, 0), E, nu, rho)
+    return K + ALPHA * K_full, M, inverse.ravel()
 
 
 def fan_cut_key(spec: WebSpec) -> object:
