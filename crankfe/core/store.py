@@ -41,6 +41,10 @@ _SOURCES = (
     "reuse.py",
     "multifrontal.py",
     "craig_bampton.py",
+    "region.py",
+    "cutcell.py",
+    "webregion.py",
+    "webshaped.py",
 )
 
 
@@ -91,7 +95,10 @@ def spec_key(spec: Any) -> str:
     """Stable key of a part: its kind, exact specification and the formulation's hash."""
     import hashlib
 
-    text = repr(tuple(float(getattr(spec, f)) for f in spec.__dataclass_fields__))
+    values = [getattr(spec, f) for f in spec.__dataclass_fields__]
+    # numbers as floats; a web's shape (a frozen dataclass of floats) by its exact repr
+    text = repr(tuple(float(v) if isinstance(v, int | float) else repr(v)
+                      for v in values if v is not None))  # fmt: skip
     raw = f"{_formulation_hash()}|{type(spec).__name__}|{text}"
     return hashlib.sha256(raw.encode()).hexdigest()[:32]
 
