@@ -124,6 +124,7 @@ def draw_crank(crank: Crankshaft, base: Path, title: str = "") -> tuple[Path, Pa
     fig = plot_crank(crank, title)
     png, svg = base.with_suffix(".png"), base.with_suffix(".svg")
     try:
+        base.parent.mkdir(parents=True, exist_ok=True)
         for path, dpi in ((png, 130), (svg, None)):
             with staged(path) as tmp:  # an interrupt never leaves a truncated figure
                 fig.savefig(tmp, dpi=dpi, format=path.suffix[1:])
@@ -306,7 +307,8 @@ def _web_panel(ax: Axes, d: DistinctWeb, crank: Crankshaft) -> None:
         f"mass {mp.mass:.4g} kg, CG s {cg[0]} mm, τ {cg[1]} mm",
     ]
     for la in partial:
-        lines.append(f"dashed: {MM * (la.z1 - la.z0):.3g} mm thick layer")
+        what = "counterweight layer" if isinstance(web, FanWeb) else "layer"
+        lines.append(f"dashed: {what}, {MM * (la.z1 - la.z0):.3g} mm thick")
     ax.set_title("\n".join(lines), fontsize=8)
     ax.set_xlabel("τ tangential [mm]", fontsize=7)
     ax.set_ylabel("s radial [mm]", fontsize=7)
@@ -342,8 +344,8 @@ def _centres(ax: Axes, d: DistinctWeb, r: float, box: tuple[np.ndarray, np.ndarr
         c = MM * rad * 1.15
         ax.plot([-c, c], [MM * s, MM * s], color="0.3", lw=0.5, ls="-.")
         ax.text(
-            0.45 * MM * rad,
-            MM * s + 0.3 * MM * rad,
+            -0.45 * MM * rad,
+            MM * s + (0.35 if name == "P" else -0.35) * MM * rad,  # clear of the leaders
             f"{name} Ø{2 * MM * rad:.3g}",
             fontsize=6.5,
             ha="center",
@@ -444,7 +446,7 @@ def _rect_dimensions(ax: Axes, web: Web, r: float) -> None:
     """Pin extent beyond the pin centre and counterweight extent beyond the axis."""
     x = MM * 0.5 * web.width + 7.0
     top, bottom = MM * (r + web.pin_extent), -MM * web.counterweight_extent
-    for y in (MM * r, 0.0):
+    for y in (top, MM * r, 0.0, bottom):
         ax.plot([0, x + 2], [y, y], color=_DIM, lw=0.4, ls=":")
     _dim(
         ax,

@@ -1,4 +1,4 @@
-"""Commands on one model: ``check``, ``modal``, ``show``, ``schema``.
+"""Commands on one model: ``check``, ``draw``, ``modal``, ``show``, ``schema``.
 
 Registered on :data:`crankfe.cli._app.app`; heavy modules are imported inside the commands.
 """
@@ -70,6 +70,29 @@ def check(case_file: CaseArg) -> None:
         kinds.setdefault(p.kind, []).append(p.name)
     lines += [f"  {kind + ' points':15} {' '.join(names)}" for kind, names in kinds.items()]
     typer.echo("\n".join(lines))  # not rich: its import alone is ~5 % of the budget
+
+
+@app.command()
+def draw(case_file: CaseArg, out: OutOpt = Path("results")) -> None:
+    """Draw the crank as modelled: side view and each distinct web, dimensioned.
+
+    Files: OUT/<case>_crank.png and OUT/<case>_crank.svg (atomically; nothing is solved).
+    """
+    check_out(out)
+    case = load(case_file)
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        fail('draw needs matplotlib: pip install "crankfe[plot]"', EXIT_ANALYSIS)
+    from crankfe.core.progress import stage
+
+    with stage("drawing", detail=case_file.name):
+        from crankfe.plots_shapes import draw_crank
+
+        files = draw_crank(case.crankshaft, out / f"{case.name}_crank", case.title or case.name)
+    con = console()
+    for path in files:
+        con.print(f"wrote {path}", soft_wrap=True)
 
 
 def _reciprocating(throws: Sequence[Throw]) -> str:
