@@ -63,7 +63,7 @@ BAD_INPUTS = {
 }  # fmt: skip
 
 
-@pytest.mark.parametrize("command", ["check", "modal"])
+@pytest.mark.parametrize("command", ["check", "modal", "draw"])
 @pytest.mark.parametrize("problem", sorted(BAD_INPUTS))
 def test_bad_input_one_line_exit_2_nothing_written(
     tmp_path: Path, command: str, problem: str
@@ -71,7 +71,7 @@ def test_bad_input_one_line_exit_2_nothing_written(
     old, new, key = BAD_INPUTS[problem]
     path = mutated(tmp_path, old, new)
     out = tmp_path / "out"
-    args = [command, str(path)] + (["--out", str(out)] if command == "modal" else [])
+    args = [command, str(path)] + (["--out", str(out)] if command != "check" else [])
     result = runner.invoke(cli.app, args)
     assert result.exit_code == 2, result.output
     match = ONE_LINE.match(result.stderr)
@@ -81,7 +81,7 @@ def test_bad_input_one_line_exit_2_nothing_written(
     assert not out.exists()
 
 
-@pytest.mark.parametrize("command", ["check", "modal"])
+@pytest.mark.parametrize("command", ["check", "modal", "draw"])
 def test_missing_file_exit_2(tmp_path: Path, command: str) -> None:
     result = runner.invoke(cli.app, [command, str(tmp_path / "nope.yaml")])
     assert result.exit_code == 2
@@ -110,8 +110,8 @@ def test_help_does_not_import_heavy_modules() -> None:
     assert proc.stdout.strip() == "[]"
 
 
-COMMANDS = ("check", "modal", "show", "schema", "firing", "sweep", "run", "frf", "plot",
-            "correlate", "update", "runup")  # fmt: skip
+COMMANDS = ("check", "draw", "modal", "show", "schema", "firing", "sweep", "run", "frf",
+            "plot", "correlate", "update", "runup")  # fmt: skip
 
 
 def test_help_lists_the_commands() -> None:
