@@ -228,7 +228,7 @@ def _side_view(ax: Axes, crank: Crankshaft) -> None:
     ax.set_aspect("equal", adjustable="box")
     ax.set_xlabel("x along the crank axis [mm] (front: nose)")
     ax.set_ylabel("y [mm]")
-    ax.set_title("Side view (y up: throw 1 at top dead centre; z projected)", fontsize=9)
+    ax.set_title("Side view from +z (y up: throw 1 at top dead centre)", fontsize=9)
 
 
 def _side_webs(ax: Axes, crank: Crankshaft) -> None:
@@ -260,8 +260,10 @@ def _side_masses(ax: Axes, crank: Crankshaft) -> None:
     for wp in web_placements(crank):
         cw = getattr(crank.throws[wp.throw], f"{wp.side}_counterweight")
         if cw is not None:
-            y = -MM * cw.centroid_radius * math.cos(wp.angle)
-            ax.plot([MM * 0.5 * (wp.x0 + wp.x1)], [y], marker="X", ms=6, color=_DIM, zorder=5)
+            x, y = MM * 0.5 * (wp.x0 + wp.x1), -MM * cw.centroid_radius * math.cos(wp.angle)
+            ax.plot([x], [y], marker="X", ms=6, color=_DIM, zorder=5)
+            ax.text(x, y - 3.0, f"+{cw.mass:.3g} kg", ha="center", va="top", fontsize=6,
+                    color=_DIM, zorder=5)  # fmt: skip
 
 
 # ---------------------------------------------------------------- web panels
@@ -301,7 +303,7 @@ def _web_panel(ax: Axes, d: DistinctWeb, crank: Crankshaft) -> None:
     _dimensions(ax, web, full, box, r)
     mp = web_local_mass_properties(web, r, crank.material.rho)
     cg = [_mm(v, float(np.max(box[1] - box[0]))) for v in mp.cg[1:]]  # round-off: 0
-    lines = [
+    lines = [  # one line each: what, mass and CG, a partial layer
         f"web{'s' if len(d.numbers) > 1 else ''} {', '.join(map(str, d.numbers))}: "
         f"{_kind(web)}, t {MM * web.thickness:.3g} mm",
         f"mass {mp.mass:.4g} kg, CG s {cg[0]} mm, τ {cg[1]} mm",
@@ -310,7 +312,7 @@ def _web_panel(ax: Axes, d: DistinctWeb, crank: Crankshaft) -> None:
         what = "counterweight layer" if isinstance(web, FanWeb) else "layer"
         lines.append(f"dashed: {what}, {MM * (la.z1 - la.z0):.3g} mm thick")
     ax.set_title("\n".join(lines), fontsize=8)
-    ax.set_xlabel("τ tangential [mm]", fontsize=7)
+    ax.set_xlabel("τ tangential [mm], seen from the nose", fontsize=7)
     ax.set_ylabel("s radial [mm]", fontsize=7)
     ax.tick_params(labelsize=6.5)
 

@@ -146,3 +146,18 @@ def test_outline_web_gets_its_own_panel(reference: Crankshaft) -> None:
     assert len(titles) == 3
     assert titles[1].startswith("webs 1, 8: outline")
     assert titles[2].startswith("webs 2, 3, 4, 5, 6, 7: rectangle")
+
+
+def test_side_view_marks_lumped_and_added_masses(reference: Crankshaft) -> None:
+    """Every lumped mass is labelled with its name and mass; an added counterweight
+    with its mass at its centroid opposite the pin."""
+    from crankfe.core.geometry import AddedCounterweight
+
+    t0 = replace(reference.throws[0], front_counterweight=AddedCounterweight(0.4, 0.05))
+    crank = replace(reference, throws=(t0, *reference.throws[1:]))
+    fig = plot_crank(crank)
+    texts = {t.get_text(): t.get_position() for t in fig.axes[0].texts}
+    _close(fig)
+    for lm in crank.lumped_masses:
+        assert f"{lm.name} {lm.mass:.3g} kg" in texts
+    assert texts["+0.4 kg"][1] == pytest.approx(-53.0)  # 3 mm under the marker at −50 mm
