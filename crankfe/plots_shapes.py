@@ -217,7 +217,7 @@ def _side_view(ax: Axes, crank: Crankshaft) -> None:
     for k, ((a, b), t) in enumerate(zip(pin_spans(crank), crank.throws)):
         y = crank.crank_radius * math.cos(t.angle)
         _rect(ax, a, b, y - t.pin.radius, y + t.pin.radius)
-        label = f"P{k + 1}\n{math.degrees(t.angle) % 360:.0f}°"
+        label = f"P{k + 1}\n{round(math.degrees(t.angle), 6) % 360:.4g}°"
         ax.text(MM * (a + b) / 2, MM * y, label, ha="center", va="center", fontsize=6.5)
     _side_webs(ax, crank)
     _side_masses(ax, crank)
@@ -283,7 +283,7 @@ def _kind(web: AnyWeb) -> str:
 def _panel_box(d: DistinctWeb, r: float) -> tuple[float, float, float, float]:
     """The box (X0, X1, Y0, Y1) [mm, screen] a web's drawing and dimensions need."""
     layers = web_layers(d.web, r)
-    (S0, T0), (S1, T1) = MM * _bounds(layers)[0], MM * _bounds(layers)[1]
+    (S0, T0), (S1, T1) = (MM * corner for corner in _bounds(layers))
     lo, hi = layers[0].region.bounds()
     left = min(T0, -MM * max(-lo[1], hi[1])) - 16.0  # the crank radius's dimension
     return (left, T1 + 16.0, S0 - 14.0, S1 + 8.0)
@@ -405,7 +405,7 @@ def _dimensions(
         _fan_dimensions(ax, web, r)
     elif isinstance(web, Web):
         _rect_dimensions(ax, web, r)
-    _bounding_dimensions(ax, *box, below=not isinstance(web, OutlineWeb))
+    _bounding_dimensions(ax, *box, height=isinstance(web, OutlineWeb))
 
 
 def _fan_dimensions(ax: Axes, web: FanWeb, r: float) -> None:
@@ -461,12 +461,12 @@ def _rect_dimensions(ax: Axes, web: Web, r: float) -> None:
     _dim(ax, (x, 0), (x, bottom), f"{-bottom:.3g}", (x, 0.5 * bottom), rotation=90)
 
 
-def _bounding_dimensions(ax: Axes, lo: np.ndarray, hi: np.ndarray, below: bool) -> None:
-    """Overall width (τ) under the shape; for an outline also its s extent on the right."""
+def _bounding_dimensions(ax: Axes, lo: np.ndarray, hi: np.ndarray, height: bool) -> None:
+    """Overall width (τ) under the shape; with ``height`` its s extent on the right."""
     y = MM * lo[0] - 7.0
     X0, X1 = MM * lo[1], MM * hi[1]
     _dim(ax, (X0, y), (X1, y), f"{X1 - X0:.3g}", (0.5 * (X0 + X1), y))
-    if not below:
+    if height:
         x = X1 + 7.0
         _dim(
             ax,
