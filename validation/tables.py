@@ -15,13 +15,15 @@ REF = Path(__file__).resolve().parent / "reference"
 def geometry_table(doc: dict, n_modes: int = 10) -> str:
     """Markdown table of the first elastic modes of one geometry."""
     hs = doc["mesh_sizes"]
-    head = ["mode", "f_ref [Hz]", "family", "z-energy"]
+    parity = any("symmetric_fraction" in m for m in doc["modes"])
+    head = ["mode", "f_ref [Hz]", "family"] + (["symmetric"] if parity else []) + ["z-energy"]
     head += [f"f(h={1000 * h:.1f} mm)" for h in hs] + ["Richardson", "p", "change %"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for m in doc["modes"][:n_modes]:
         p = f"{m['p']:.2f}" if m["p"] is not None else "–"
-        row = [str(m["mode"]), f"{m['f_reference']:.1f}", m.get("family", "–"),
-               f"{m['z_energy_fraction']:.3f}"]
+        row = [str(m["mode"]), f"{m['f_reference']:.1f}", m.get("family", "–")]
+        row += [f"{m['symmetric_fraction']:.3f}"] if parity else []
+        row += [f"{m['z_energy_fraction']:.3f}"]
         row += [f"{f:.1f}" for f in m["f_per_mesh"]]
         row += [f"{m['f_extrapolated']:.1f}", p, f"{100 * m['rel_change_two_finest']:.2f}"]
         lines.append("| " + " | ".join(row) + " |")
@@ -43,7 +45,7 @@ def main() -> None:
     """Print all tables."""
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 10
     for path in sorted(REF.glob("*.json")):
-        if path.stem == "cylinder_check":
+        if path.stem == "cylinder_check" or "." in path.stem:  # edge-refined: one mesh
             continue
         doc = json.loads(path.read_text())
         angles = ", ".join(f"{a:g}" for a in doc["throw_angles_deg"])
