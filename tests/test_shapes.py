@@ -75,7 +75,7 @@ def _sliced(parts, s_lo: float, s_hi: float, breaks: list[float]) -> np.ndarray:
             return s**j * _union_power([iv for p in parts for iv in p(s)], k)
 
         pts = sorted(b for b in breaks if s_lo < b < s_hi)
-        out.append(quad(f, s_lo, s_hi, points=pts, limit=400, epsabs=0.0, epsrel=1e-13)[0])
+        out.append(quad(f, s_lo, s_hi, points=pts, limit=400, epsabs=0.0, epsrel=1e-11)[0])
     return np.array(out)
 
 
