@@ -58,16 +58,11 @@ def _mirror_symmetric(region: Region) -> bool:
     return bool(np.all(np.min([_distance(p, mirrored)[0] for p in region.pieces], axis=0) <= tol))
 
 
-def _thickness_edges(spec: WebSpec, layers: tuple[Layer, ...]) -> np.ndarray:
-    from .web import _edges
-
+def _thickness_edges(spec: WebSpec) -> np.ndarray:
+    """Uniform through the thickness, as a block's: a thinner counterweight's faces are
+    resolved by the cut bricks' quadrature, not by grid lines."""
     t = spec.thickness
-    if len(layers) == 1:
-        return np.linspace(0.0, t, max(3, math.ceil(t / spec.element_size - 1e-9)) + 1)
-    return _edges(
-        sorted({0.0, t, *(x for lay in layers for x in (lay.z0, lay.z1))}),
-        min(spec.element_size, t / 3.0),
-    )
+    return np.linspace(0.0, t, max(3, math.ceil(t / spec.element_size - 1e-9)) + 1)
 
 
 def shaped_grid(spec: WebSpec) -> BoxGrid:
@@ -98,7 +93,7 @@ def shaped_grid(spec: WebSpec) -> BoxGrid:
         else:
             tb = [x for x in (-rp, -rj, 0.0, rj, rp) if lo[1] < x < hi[1]]
             t_edges = _edges(sorted({lo[1], hi[1], *tb}), h, (-far, far))
-    return BoxGrid(_thickness_edges(spec, layers), s_edges, t_edges)
+    return BoxGrid(_thickness_edges(spec), s_edges, t_edges)
 
 
 @dataclass(frozen=True)
@@ -126,38 +121,86 @@ def _cells(region: Region, grid: BoxGrid, mirrored: bool) -> CellQuadrature:
     return CellQuadrature(state, cut, pts, np.concatenate([q.weights, q.weights]))
 
 
+def _row_segments(z0: float, z1: float, layers: tuple[Layer, ...]) -> list[tuple[float, float, int]]:
+    """The layers a brick row [z0, z1] of the grid crosses: (ζ_a, ζ_b, layer) with ζ the
+    row's reference coordinate in [−1, 1]."""
+    out = []
+    for k, lay in enumerate(layers):
+        a, b = max(z0, lay.z0), min(z1, lay.z1)
+        if b - a > 1e-12 * (z1 - z0):
+            out.append((2.0 * (a - z0) / (z1 - z0) - 1.0, 2.0 * (b - z0) / (z1 - z0) - 1.0, k))
+    return out
+
+
+_G3 = np.polynomial.legendre.leggauss(3)
+_WHOLE = (
+    np.stack(np.meshgrid(_G3[0], _G3[0], indexing="ij"), axis=-1).reshape(9, 2),
+    np.outer(_G3[1], _G3[1]).ravel(),
+)  # 3 × 3 Gauss: exact for degree 5 per coordinate over a whole cell
+
+
+def _brick_rule(segments: list, cells: list[CellQuadrature], where: list[np.ndarray], c: int):
+    """Quadrature (points (g, 3), weights) of brick cell ``c`` of a row: for each layer
+    segment [ζ_a, ζ_b] the layer's in-plane rule (whole cell, or fitted cut part) × 3
+    Gauss points on the segment."""
+    pts, wts = [], []
+    for (a, b, _), q, pos in zip(segments, cells, where):
+        state = q.state.flat[c]
+        if state == 0:
+            continue
+        if state == 1:
+            p2, w2 = _WHOLE
+        else:
+            k = pos[c]
+            p2, w2 = q.points[k], q.weights[k]
+        z = a + 0.5 * (b - a) * (_G3[0] + 1.0)
+        wz = 0.5 * (b - a) * _G3[1]
+        P = np.empty((3, p2.shape[0], 3))
+        P[..., 0] = z[:, None]
+        P[..., 1:] = p2[None]
+        pts.append(P.reshape(-1, 3))
+        wts.append((wz[:, None] * w2[None]).ravel())
+    return np.concatenate(pts), np.concatenate(wts)
+
+
 def shaped_bricks(spec: WebSpec, grid: BoxGrid) -> ShapedBricks:
-    """Which bricks of the grid hold material, and the quadrature of the cut ones (the
-    in-plane fit of their layer × 3 Gauss points through the brick's thickness)."""
+    """Which bricks of the grid hold material, and the quadrature of the cut ones.
+
+    A brick is whole if its cell is inside the outline in every layer it crosses, and
+    cut otherwise: its rule is each crossed layer's in-plane rule × 3 Gauss points on
+    that layer's part of the brick (a thinner counterweight's faces need no grid line:
+    the rule is exact for the brick's polynomials through its thickness too)."""
     layers = web_layers(spec.shape, spec.crank_radius)
     m0, m1, m2 = (e.size - 1 for e in (grid.e0, grid.e1, grid.e2))
-    mid = 0.5 * (grid.e0[:-1] + grid.e0[1:])
-    of_layer = [next(k for k, lay in enumerate(layers) if lay.z0 <= z <= lay.z1) for z in mid]
     mirrored = symmetric(spec)
     by_region: dict[int, CellQuadrature] = {}  # layers of one region (a fan's outer two)
-    for k in sorted(set(of_layer)):
-        region = layers[k].region
-        if id(region) not in by_region:
-            by_region[id(region)] = _cells(region, grid, mirrored)
-    cells = {k: by_region[id(layers[k].region)] for k in set(of_layer)}
-    gx, gw = np.polynomial.legendre.leggauss(3)
+    for lay in layers:
+        if id(lay.region) not in by_region:
+            by_region[id(lay.region)] = _cells(lay.region, grid, mirrored)
     keep = np.zeros(m0 * m1 * m2, dtype=bool)
     cut, pts, wts = [], [], []
-    for i0, k in enumerate(of_layer):
-        q = cells[k]
-        base = i0 * m1 * m2
-        keep[base : base + m1 * m2] = q.state.ravel() > 0
-        n, g = q.weights.shape
-        P = np.empty((n, 3, g, 3))
-        P[..., 0] = gx[None, :, None]
-        P[..., 1:] = q.points[:, None, :, :]
-        cut.append(base + q.cut)
-        pts.append(P.reshape(n, 3 * g, 3))
-        wts.append((gw[None, :, None] * q.weights[:, None, :]).reshape(n, 3 * g))
-    g = max(p.shape[1] for p in pts)
-    pts = [np.pad(p, ((0, 0), (0, g - p.shape[1]), (0, 0))) for p in pts]
-    wts = [np.pad(w, ((0, 0), (0, g - w.shape[1]))) for w in wts]
-    return ShapedBricks(keep, np.concatenate(cut), np.concatenate(pts), np.concatenate(wts))
+    for i0 in range(m0):
+        segments = _row_segments(grid.e0[i0], grid.e0[i0 + 1], layers)
+        cells = [by_region[id(layers[k].region)] for _, _, k in segments]
+        where = []
+        for q in cells:
+            pos = np.full(m1 * m2, -1)
+            pos[q.cut] = np.arange(q.cut.size)
+            where.append(pos)
+        states = np.stack([q.state.ravel() for q in cells])
+        kept = states.max(axis=0) > 0
+        keep[i0 * m1 * m2 : (i0 + 1) * m1 * m2] = kept
+        for c in np.flatnonzero(kept & ~np.all(states == 1, axis=0)):
+            p, w = _brick_rule(segments, cells, where, int(c))
+            cut.append(i0 * m1 * m2 + int(c))
+            pts.append(p)
+            wts.append(w)
+    g = max((w.size for w in wts), default=1)
+    P = np.zeros((len(cut), g, 3))
+    W = np.zeros((len(cut), g))
+    for n, (p, w) in enumerate(zip(pts, wts)):
+        P[n, : w.size], W[n, : w.size] = p, w
+    return ShapedBricks(keep, np.array(cut, dtype=np.int64), P, W)
 
 
 def cut_matrices(
@@ -182,12 +225,12 @@ def cut_matrices(
 
 
 def fan_cut_key(spec: WebSpec) -> object:
-    """What the part of a fan web outside its counterweight zone depends on: the spec with
-    the counterweight reduced to its thickness (a half-angle over 90° reaches past
-    s = 0, so then the whole counterweight counts)."""
+    """What the part of a fan web outside its counterweight zone depends on: the spec
+    without its counterweight (a half-angle over 90° reaches past s = 0, so then the
+    whole counterweight counts)."""
     shape = spec.shape
     assert isinstance(shape, FanWeb)
     cw = shape.counterweight
     if cw is not None and cw.half_angle <= 0.5 * math.pi:
-        shape = replace(shape, counterweight=FanCounterweight(0.0, 0.0, cw.thickness))
+        shape = replace(shape, counterweight=FanCounterweight(0.0, 0.0))
     return ("web", replace(spec, shape=shape, s_min=0.0, width=0.0))
