@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
-from crankfe.core.geometry import Crankshaft
+from crankfe.core.geometry import AnyWeb, Crankshaft, Web
 from crankfe.core.placement import solid_lengths, web_placements, web_size
 from crankfe.core.supports import MeshControl
 
@@ -44,14 +44,26 @@ def _n(length: float, h: float) -> float:
     return 2.0 * math.ceil(min(length / h, 1e15)) + 1.0
 
 
+def _web_box(web: AnyWeb, r: float) -> tuple[float, float]:
+    """(radial span, tangential width) of a web's block: a fan or outline web's bounding
+    box, which its 3D model's grid covers."""
+    if isinstance(web, Web):
+        return web.counterweight_extent + r + web.pin_extent, web.width
+    from crankfe.core.region import Region
+    from crankfe.core.webregion import web_layers
+
+    lo, hi = Region(tuple(p for la in web_layers(web, r) for p in la.region.pieces)).bounds()
+    return float(hi[0] - lo[0]), 2.0 * float(max(-lo[1], hi[1]))
+
+
 def web_nodes(crank: Crankshaft, mesh: MeshControl) -> list[float]:
     """Estimated nodes of each web's 3D model (block + journal and pin stubs)."""
     out = []
     for wp, (lj, lp) in zip(web_placements(crank), solid_lengths(crank), strict=True):
         w = wp.web
         h = web_size(mesh, w.thickness)
-        span = w.counterweight_extent + crank.crank_radius + w.pin_extent
-        block = _n(w.thickness, h) * _n(span, h) * _n(w.width, h)
+        span, width = _web_box(w, crank.crank_radius)
+        block = _n(w.thickness, h) * _n(span, h) * _n(width, h)
         stubs = sum(
             _n(c.diameter, h) ** 2 * _n(ln, h) for c, ln in ((wp.journal, lj), (wp.pin, lp))
         )

@@ -19,7 +19,6 @@ from crankfe.core.geometry import (
     LumpedMass,
     Material,
     Throw,
-    Web,
     shaft_length,
     validate,
 )
@@ -36,6 +35,7 @@ from crankfe.core.supports import (
 
 from . import schema as s
 from .bounds import case_problem
+from .case_webs import build_webs, web_yaml_path
 from .errors import CaseError
 from .schema_base import check_booleans
 from .schema_frf import FRFSettings, damping_from_spec, frf_settings_from_spec
@@ -80,7 +80,7 @@ class Case:
 
     def locate(self, error: GeometryError) -> CaseError:
         """Translate a core :class:`GeometryError` into a :class:`CaseError` on its YAML key."""
-        path, context = _yaml_path(error.path, self.spec)
+        path, context = _yaml_path(error.path, self.spec, self.source)
         return self.source.error(path, context + error.message)
 
 
@@ -247,23 +247,6 @@ def _cylinders(parts: s.PartsSpec, n: int, what: str, src: Source, base: KeyPath
     return out
 
 
-def _webs(webs: s.WebsSpec, n: int, src: Source) -> list[Web]:
-    base: KeyPath = ("crankshaft", "webs")
-    _check_numbers(webs.overrides, n, "web", src, base)
-    out = []
-    for k in range(1, n + 1):
-        o = webs.overrides.get(k, s.WebOverride())
-        out.append(
-            Web(
-                thickness=o.thickness or webs.thickness,
-                width=o.width or webs.width,
-                pin_extent=o.pin_extent or webs.pin_extent,
-                counterweight_extent=o.counterweight_extent or webs.counterweight_extent,
-            )
-        )
-    return out
-
-
 def _counterweights(c: s.CrankshaftSpec, n_webs: int, src: Source) -> dict[int, AddedCounterweight]:
     out: dict[int, AddedCounterweight] = {}
     for i, cw in enumerate(c.counterweights):
@@ -301,7 +284,8 @@ def _crankshaft(spec: s.CaseSpec, src: Source) -> Crankshaft:
     n = len(c.throw_angles)
     journals = _cylinders(c.journals, n + 1, "journal", src, ("crankshaft", "journals"))
     pins = _cylinders(c.pins, n, "pin", src, ("crankshaft", "pins"))
-    webs = _webs(c.webs, 2 * n, src)
+    _check_numbers(c.webs.overrides, 2 * n, "web", src, ("crankshaft", "webs"))
+    webs = build_webs(c.webs, 2 * n, src)
     cws = _counterweights(c, 2 * n, src)
     recip = _reciprocating(c, n, src)
     throws = tuple(
@@ -428,7 +412,7 @@ def _parts(core_path: CorePath) -> list[tuple[str, int | None]]:
     return out
 
 
-def _yaml_path(core_path: CorePath, spec: s.CaseSpec) -> tuple[KeyPath, str]:
+def _yaml_path(core_path: CorePath, spec: s.CaseSpec, src: Source) -> tuple[KeyPath, str]:
     """A core key path like ``("throws", 1, "rear_web", "width")`` → (YAML key path,
     message prefix)."""
     parts = _parts(core_path)
@@ -449,7 +433,11 @@ def _yaml_path(core_path: CorePath, spec: s.CaseSpec) -> tuple[KeyPath, str]:
         names = list(spec.lumped_masses)
         return ("lumped_masses", names[idx], attr) if idx < len(names) else ("lumped_masses",), ""
     if head == "throws" and idx is not None and len(parts) > 1:
-        return _throw_path(parts[1][0], attr, idx, c)
+        side = parts[1][0]
+        if side in ("front_web", "rear_web"):
+            k = 2 * idx + (1 if side == "front_web" else 2)
+            return web_yaml_path(c.webs, k, tuple(core_path[3:]), src), f"web {k}: "
+        return _throw_path(side, attr, idx, c)
     return _other_path(parts), ""
 
 
@@ -471,9 +459,6 @@ def _other_path(parts: list[tuple[str, int | None]]) -> KeyPath:
 def _throw_path(part: str, attr: str, i: int, c: s.CrankshaftSpec) -> tuple[KeyPath, str]:
     if part == "pin":
         return _override(("crankshaft", "pins"), c.pins.overrides, i + 1, attr), f"pin {i + 1}: "
-    if part in ("front_web", "rear_web"):
-        k = 2 * i + (1 if part == "front_web" else 2)
-        return _override(("crankshaft", "webs"), c.webs.overrides, k, attr), f"web {k}: "
     if part in ("front_counterweight", "rear_counterweight"):
         k = 2 * i + (1 if part == "front_counterweight" else 2)
         for j, cw in enumerate(c.counterweights):

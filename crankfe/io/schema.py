@@ -164,24 +164,107 @@ class PartsSpec(_Strict):
     overrides: dict[int, PartOverride] = Field(default_factory=dict)
 
 
-class WebOverride(_Strict):
-    """Per-web values that replace the common ones."""
-
-    thickness: PosLength | None = None
-    width: PosLength | None = None
-    pin_extent: PosLength | None = None
-    counterweight_extent: PosLength | None = None
+def _nonzero_length(value: object) -> float:
+    si = u.to_si(value, u.LENGTH)
+    if si == 0.0:
+        raise ValueError("an arc's radius must not be zero (> 0 turns left, < 0 right)")
+    return si
 
 
-class WebsSpec(_Strict):
-    """Rectangular webs (arms); numbered 1…2n front to rear (web 2k-1, 2k flank pin k)."""
+ArcRadius = Annotated[
+    float,
+    BeforeValidator(_nonzero_length),
+    WithJsonSchema({"anyOf": [{"type": "number"}, {"type": "string"}],
+                    "description": "length [m], != 0: > 0 the arc turns left "
+                    "(counter-clockwise), < 0 right; the shorter arc of that radius"}),
+]  # fmt: skip
+Point2 = tuple[Coordinate, Coordinate]
 
-    thickness: PosLength = Field(description="axial thickness [m]")
-    width: PosLength = Field(description="tangential width [m]")
-    pin_extent: PosLength = Field(description="radial extent beyond the pin centre [m]")
-    counterweight_extent: PosLength = Field(
-        description="radial extent beyond the journal axis, opposite the pin [m]"
+
+class FanCounterweightSpec(_Strict):
+    """A fan web's counterweight: a circular sector about the crank axis, centred on the
+    direction opposite the pin."""
+
+    radius: PosLength | None = Field(None, description="radius from the crank axis [m]")
+    half_angle: Angle | None = Field(None, description="half the sector's angle [deg]")
+    thickness: PosLength | None = Field(
+        None, description="axial thickness [m], centred on the web's mid-plane (default: the web's)"
     )
+
+
+def _counterweight_kind(value: object) -> str:
+    return "sector" if isinstance(value, dict) else "none"
+
+
+CounterweightShape = Annotated[
+    Annotated[FanCounterweightSpec, Tag("sector")] | Annotated[Literal["none"], Tag("none")],
+    Discriminator(_counterweight_kind),
+]
+
+
+class OutlineArcSpec(_Strict):
+    """A corner of an outline whose edge to the next corner is straight (``point`` only)
+    or a circular arc: through a point, or of a radius."""
+
+    point: Point2 = Field(description="the corner [s, tau] [m] in the throw's frame")
+    through: Point2 | None = Field(None, description="a point [s, tau] the arc passes through")
+    radius: ArcRadius | None = None
+
+
+def _corner_kind(value: object) -> str:
+    return "corner" if isinstance(value, dict) else "point"
+
+
+OutlineItem = Annotated[
+    Annotated[OutlineArcSpec, Tag("corner")] | Annotated[Point2, Tag("point")],
+    Discriminator(_corner_kind),
+]
+WEB_SHAPES = ("rectangle", "fan", "outline")
+SHAPE_KEYS: dict[str, tuple[str, ...]] = {
+    "rectangle": ("thickness", "width", "pin_extent", "counterweight_extent"),
+    "fan": ("thickness", "arm_width", "pin_boss_radius", "journal_boss_radius", "counterweight"),
+    "outline": ("thickness", "outline"),
+}
+
+
+class WebOverride(_Strict):
+    """One web's keys: the shape and its dimensions (every key optional here; which keys
+    a shape needs is checked when the webs are built, :mod:`crankfe.io.case_webs`)."""
+
+    shape: Literal["rectangle", "fan", "outline"] | None = Field(
+        None, description="rectangle (default), fan or outline"
+    )
+    thickness: PosLength | None = Field(None, description="axial thickness [m] (every shape)")
+    width: PosLength | None = Field(None, description="rectangle: tangential width [m]")
+    pin_extent: PosLength | None = Field(
+        None, description="rectangle: radial extent beyond the pin centre [m]"
+    )
+    counterweight_extent: PosLength | None = Field(
+        None, description="rectangle: radial extent beyond the journal axis, opposite the pin [m]"
+    )
+    arm_width: PosLength | None = Field(
+        None, description="fan: width of the arm from the crank axis to the pin centre [m]"
+    )
+    pin_boss_radius: PosLength | None = Field(
+        None, description="fan: radius of the boss about the pin centre [m]"
+    )
+    journal_boss_radius: PosLength | None = Field(
+        None, description="fan: radius of the boss about the crank axis [m]"
+    )
+    counterweight: CounterweightShape | None = Field(
+        None, description="fan: {radius, half_angle, thickness} or none (no counterweight)"
+    )
+    outline: list[OutlineItem] | None = Field(
+        None,
+        description="outline: corners [s, tau] in order, or {point, through} / {point, radius} "
+        "for an arc to the next corner",
+    )
+
+
+class WebsSpec(WebOverride):
+    """Webs (arms), numbered 1…2n front to rear (web 2k-1, 2k flank pin k): the keys of
+    their shape common to all, and per-web overrides (which may change the shape)."""
+
     overrides: dict[int, WebOverride] = Field(default_factory=dict)
 
 
