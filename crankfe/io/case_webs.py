@@ -53,6 +53,10 @@ def _foreign_key(keys: set[str], shape: str) -> str | None:
     return bad[0] if bad else None
 
 
+def _a(shape: str) -> str:
+    return f"an {shape}" if shape[0] in "aeiou" else f"a {shape}"
+
+
 def _owner(key: str) -> str:
     return next(sh for sh, keys in s.SHAPE_KEYS.items() if key in keys)
 
@@ -73,7 +77,7 @@ def _resolve(webs: s.WebsSpec, k: int, src: Source) -> _Resolved:
     bad = _foreign_key(_given(o), shape)
     if bad is not None:
         hint = "" if o.shape else f"; add shape: {_owner(bad)} to change its shape"  # type: ignore[union-attr]
-        raise src.error((*here, bad), f"web {k}: {bad!r} is not a key of a {shape} web "
+        raise src.error((*here, bad), f"web {k}: {bad!r} is not a key of {_a(shape)} web "
                         f"({', '.join(s.SHAPE_KEYS[shape])}){hint}")  # fmt: skip
     values: dict[str, object] = {}
     paths: dict[str, KeyPath] = {}
@@ -82,11 +86,13 @@ def _resolve(webs: s.WebsSpec, k: int, src: Source) -> _Resolved:
             values[key], paths[key] = getattr(o, key), (*here, key)
         elif key in _given(webs):
             values[key], paths[key] = getattr(webs, key), (*BASE, key)
-    for key in s.SHAPE_KEYS[shape]:
-        if key not in values and key != "counterweight":
-            where = (*here, key) if o is not None and o.shape is not None else (*BASE, key)
-            raise src.error(where, f"missing required key (web {k}: a {shape} web needs "
-                            f"{', '.join(s.SHAPE_KEYS[shape])})")  # fmt: skip
+    needed = [key for key in s.SHAPE_KEYS[shape] if key != "counterweight"]
+    for key in needed:
+        if key not in values:
+            own = o is not None and o.shape is not None
+            what = f"web {k} is {_a(shape)} web" if own else f"{shape} webs"
+            raise src.error((*here, key) if own else (*BASE, key), f"missing required key "
+                            f"({what}: {', '.join(needed)})")  # fmt: skip
     return _Resolved(shape, values, paths)
 
 
@@ -112,7 +118,8 @@ def _counterweight(
         return None, paths
     for key in ("radius", "half_angle"):
         if values.get(key) is None:
-            raise src.error((*paths[""], key), f"missing required key (web {k}: a fan "
+            who = f"web {k}: " if "overrides" in paths[""] else ""
+            raise src.error((*paths[""], key), f"missing required key ({who}a fan "
                             "counterweight needs radius and half_angle)")  # fmt: skip
     cw = FanCounterweight(values["radius"], values["half_angle"], values.get("thickness"))  # type: ignore[arg-type]
     return cw, paths

@@ -196,8 +196,17 @@ def _counterweight_kind(value: object) -> str:
     return "sector" if isinstance(value, dict) else "none"
 
 
+def _none_word(value: object) -> str:
+    if value != "none":
+        raise ValueError(f"give a mapping {{radius, half_angle, thickness}} or none, got {value!r}")
+    return "none"
+
+
+NoCounterweight = Annotated[
+    str, BeforeValidator(_none_word), WithJsonSchema({"const": "none"})
+]
 CounterweightShape = Annotated[
-    Annotated[FanCounterweightSpec, Tag("sector")] | Annotated[Literal["none"], Tag("none")],
+    Annotated[FanCounterweightSpec, Tag("sector")] | Annotated[NoCounterweight, Tag("none")],
     Discriminator(_counterweight_kind),
 ]
 
