@@ -30,7 +30,7 @@ from ._app import (
 if TYPE_CHECKING:
     from collections.abc import Sequence
 
-    from crankfe.core.geometry import Throw
+    from crankfe.core.geometry import AnyWeb, Crankshaft, Throw
     from crankfe.core.model import FEModel
 
 
@@ -62,6 +62,7 @@ def check(case_file: CaseArg) -> None:
         f"  inertia at CG   {rows[0]} kg m²",
         *(f"                  {row}" for row in rows[1:]),
     ]
+    lines += _web_lines(crank, exact.mass, float(exact.cg[0]))
     recip = _reciprocating(crank.throws)
     if recip:
         lines.append(f"  reciprocating   {recip}")
@@ -70,6 +71,49 @@ def check(case_file: CaseArg) -> None:
         kinds.setdefault(p.kind, []).append(p.name)
     lines += [f"  {kind + ' points':15} {' '.join(names)}" for kind, names in kinds.items()]
     typer.echo("\n".join(lines))  # not rich: its import alone is ~5 % of the budget
+
+
+def _shape(web: AnyWeb) -> str:
+    """A web's shape in a few words: ``rectangle``, ``fan, cw 85 mm ±70°``, ``outline, 6 edges``."""
+    import math
+
+    from crankfe.core.webshape import FanWeb, OutlineWeb
+
+    if isinstance(web, FanWeb):
+        cw = web.counterweight
+        if cw is None:
+            return "fan, no cw"
+        return f"fan, cw {cw.radius * 1e3:.4g} mm ±{math.degrees(cw.half_angle):.4g}°"
+    if isinstance(web, OutlineWeb):
+        return f"outline, {len(web.vertices)} edges"
+    return "rectangle"
+
+
+def _web_lines(crank: Crankshaft, mass: float, x_cg: float) -> list[str]:
+    """Per web: shape and exact mass properties (mass, axial and radial CG, static
+    unbalance m·s_cg along its throw, its couple m·s_cg·(x − x_cg) about the shaft's CG),
+    then the shaft's static and couple unbalance."""
+    from crankfe.core.geometry import web_placements
+    from crankfe.core.massprops import placed_web_mass_properties
+    from crankfe.core.variants import unbalance
+    from crankfe.core.webregion import web_local_mass_properties
+
+    r, rho = crank.crank_radius, crank.material.rho
+    out = [f"  {'webs':15} {'shape':24} {'mass kg':>8} {'x_cg mm':>8} {'s_cg mm':>8} "
+           f"{'m·s_cg kg m':>12} {'couple kg m²':>13}"]  # fmt: skip
+    for k, wp in enumerate(web_placements(crank)):
+        local = web_local_mass_properties(wp.web, r, rho)
+        x = float(placed_web_mass_properties(wp, r, rho).cg[0])
+        ms = local.mass * float(local.cg[1])
+        out.append(f"  {'':15} {f'{k + 1} {_shape(wp.web)}':24} {local.mass:8.4f} "
+                   f"{x * 1e3:8.2f} {local.cg[1] * 1e3:8.2f} {ms:12.4e} "
+                   f"{ms * (x - x_cg):13.4e}")  # fmt: skip
+    u = unbalance(crank)
+    tiny = 1e-12 * mass * r  # the round-off of a balanced shaft
+    static, couple = (v if abs(v) > tiny else 0.0 for v in (u.static, u.couple))
+    out.append(f"  {'unbalance':15} static {static:.3g} kg m, couple {couple:.3g} kg m² "
+               "(of the shaft, about its CG)")  # fmt: skip
+    return out
 
 
 def _reciprocating(throws: Sequence[Throw]) -> str:

@@ -91,7 +91,9 @@ def spec_key(spec: Any) -> str:
     """Stable key of a part: its kind, exact specification and the formulation's hash."""
     import hashlib
 
-    text = repr(tuple(float(getattr(spec, f)) for f in spec.__dataclass_fields__))
+    values = (getattr(spec, f) for f in spec.__dataclass_fields__)
+    # numbers as floats; a web's shape (None, FanWeb, OutlineWeb: frozen, exact reprs) as is
+    text = repr(tuple(float(v) if isinstance(v, (int, float)) else v for v in values))
     raw = f"{_formulation_hash()}|{type(spec).__name__}|{text}"
     return hashlib.sha256(raw.encode()).hexdigest()[:32]
 

@@ -1,8 +1,10 @@
 """Counterweight variants of a crankshaft (paper §5.4, Fig. 9) and their unbalance.
 
 A :class:`Change` adds a counterweight piece (mass m at centroid radius ρ) to some webs
-and/or changes a web's counterweight extent, thickness or width; a :class:`Variant` is a
-named list of changes; a :class:`SweepPlan` what :mod:`crankfe.studies.sweep` ranks.
+and/or changes a web's counterweight extent, thickness or width, or a fan web's
+counterweight (:class:`SectorChange`: radius, half-angle, thickness set or changed, the
+sector added or removed); a :class:`Variant` is a named list of changes; a
+:class:`SweepPlan` what :mod:`crankfe.studies.sweep` ranks.
 
 Unbalance of the rigid shaft turning about x (ISO 21940-2 terms): static unbalance
 U_s = m |r_cg,yz| [kg m]; couple unbalance U_c = sqrt(I_xy² + I_xz²) [kg m²] with I the
@@ -19,15 +21,35 @@ from typing import Any
 
 import numpy as np
 
-from .geometry import AddedCounterweight, Crankshaft, GeometryError
-from .massprops import geometry_mass_properties
+from .geometry import AddedCounterweight, AnyWeb, CorePath, Crankshaft, GeometryError, Web
+from .massprops import MassProperties, geometry_mass_properties
+from .webshape import FanCounterweight, FanWeb
 
-__all__ = ["Change", "SweepPlan", "Unbalance", "Variant", "apply_changes", "unbalance"]
+__all__ = [
+    "Change", "SectorChange", "SweepPlan", "Unbalance", "Variant", "apply_changes",
+    "unbalance", "unbalance_of",
+]  # fmt: skip
 
 
 @dataclass(frozen=True)
+class SectorChange:
+    """A fan web's counterweight changed: each dimension set (radius [m], half_angle
+    [rad], thickness [m]; None keeps it) and then changed by its ``*_change``;
+    ``remove``: no counterweight.  A web without one gains it: radius and half_angle set."""
+
+    radius: float | None = None
+    half_angle: float | None = None
+    thickness: float | None = None
+    radius_change: float = 0.0
+    half_angle_change: float = 0.0
+    thickness_change: float = 0.0
+    remove: bool = False
+
+
+@dataclass(frozen=True, repr=False)
 class Change:
-    """Additive change on webs (1-based; empty = all): a counterweight piece and web deltas."""
+    """Change on webs (1-based; empty = all): a counterweight piece, web deltas and a fan
+    counterweight's change."""
 
     webs: tuple[int, ...] = ()
     mass: float = 0.0
@@ -35,10 +57,19 @@ class Change:
     counterweight_extent: float = 0.0
     thickness: float = 0.0
     width: float = 0.0
+    counterweight: SectorChange | None = None
 
     @property
     def changes_webs(self) -> bool:
-        return any((self.counterweight_extent, self.thickness, self.width))
+        return any((self.counterweight_extent, self.thickness, self.width,
+                    self.counterweight is not None))  # fmt: skip
+
+    def __repr__(self) -> str:
+        """The dataclass repr, without ``counterweight`` when None: the repr is part of a
+        variant's key (:attr:`Variant.key`), which so stays that of earlier versions."""
+        names = [f.name for f in dataclasses.fields(self)]
+        shown = [n for n in names if n != "counterweight" or self.counterweight is not None]
+        return f"Change({', '.join(f'{n}={getattr(self, n)!r}' for n in shown)})"
 
 
 @dataclass(frozen=True)
@@ -70,7 +101,11 @@ class Unbalance:
 
 def unbalance(crank: Crankshaft) -> Unbalance:
     """U_s = m |r_cg,yz|, U_c = sqrt(I_xy² + I_xz²) about the CG (see the module doc)."""
-    mp = geometry_mass_properties(crank)
+    return unbalance_of(geometry_mass_properties(crank))
+
+
+def unbalance_of(mp: MassProperties) -> Unbalance:
+    """The unbalance of a body of mass properties ``mp`` turning about x."""
     return Unbalance(mp.mass * math.hypot(mp.cg[1], mp.cg[2]),
                      math.hypot(mp.inertia[0, 1], mp.inertia[0, 2]))  # fmt: skip
 
@@ -90,6 +125,48 @@ def _add_piece(cw: AddedCounterweight | None, m: float, rho: float) -> AddedCoun
     return AddedCounterweight(total, r, tuple(tuple(row) for row in inertia.tolist()))
 
 
+def _sector(web: FanWeb, c: SectorChange, path: CorePath) -> FanCounterweight | None:
+    """The fan web's counterweight after ``c``."""
+    if c.remove:
+        return None
+    cw = web.counterweight
+    radius = c.radius if c.radius is not None else (cw.radius if cw else None)
+    half = c.half_angle if c.half_angle is not None else (cw.half_angle if cw else None)
+    if radius is None or half is None:
+        raise GeometryError((*path, "counterweight"), "has no counterweight: give its radius "
+                            "and half_angle to add one")  # fmt: skip
+    thickness = c.thickness if c.thickness is not None else (cw.thickness if cw else None)
+    if c.thickness_change:
+        thickness = (web.thickness if thickness is None else thickness) + c.thickness_change
+    return FanCounterweight(radius + c.radius_change, half + c.half_angle_change, thickness)
+
+
+def _changed_web(web: AnyWeb, ch: Change, path: CorePath) -> AnyWeb:
+    """A web with the deltas and counterweight change of ``ch``; a change that does not
+    apply to the web's shape is a :class:`GeometryError` at the change's key."""
+    if isinstance(web, Web):
+        if ch.counterweight is not None:
+            raise GeometryError((*path, "counterweight"), "not a fan web (a rectangle): only "
+                                "a fan web has a counterweight radius, half-angle and "
+                                "thickness")  # fmt: skip
+        return dataclasses.replace(web, thickness=web.thickness + ch.thickness,
+                                   width=web.width + ch.width,
+                                   counterweight_extent=web.counterweight_extent
+                                   + ch.counterweight_extent)  # fmt: skip
+    for name in ("width", "counterweight_extent"):
+        if getattr(ch, name):
+            kind = "a fan" if isinstance(web, FanWeb) else "an outline"
+            raise GeometryError((*path, name), f"not a rectangular web ({kind} web): {name} "
+                                "applies to rectangular webs only")  # fmt: skip
+    if isinstance(web, FanWeb) and ch.counterweight is not None:
+        web = dataclasses.replace(web, counterweight=_sector(web, ch.counterweight, path))
+    elif ch.counterweight is not None:
+        raise GeometryError((*path, "counterweight"), "not a fan web (an outline): only a "
+                            "fan web has a counterweight radius, half-angle and "
+                            "thickness")  # fmt: skip
+    return dataclasses.replace(web, thickness=web.thickness + ch.thickness)
+
+
 def apply_changes(crank: Crankshaft, changes: tuple[Change, ...]) -> Crankshaft:
     """The crankshaft with ``changes`` applied (web numbering 1…2n front to rear)."""
     throws = list(crank.throws)
@@ -100,11 +177,7 @@ def apply_changes(crank: Crankshaft, changes: tuple[Change, ...]) -> Crankshaft:
                 raise GeometryError(("webs", w), f"there is no web {w}: the crank has {n_webs}")
             i, side = (w - 1) // 2, "front" if w % 2 else "rear"
             t = throws[i]
-            web = getattr(t, f"{side}_web")
-            web = dataclasses.replace(web, thickness=web.thickness + ch.thickness,
-                                      width=web.width + ch.width,
-                                      counterweight_extent=web.counterweight_extent
-                                      + ch.counterweight_extent)  # fmt: skip
+            web = _changed_web(getattr(t, f"{side}_web"), ch, ("throws", i, f"{side}_web"))
             cw = getattr(t, f"{side}_counterweight")
             if ch.mass:
                 cw = _add_piece(cw, ch.mass, ch.centroid_radius)

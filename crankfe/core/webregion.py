@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -42,6 +43,7 @@ class Layer:
     region: Region
 
 
+@lru_cache(maxsize=64)  # the union costs ~50 ms; webs are frozen, and equal webs share it
 def fan_regions(web: FanWeb, r: float) -> tuple[Region, Region]:
     """(without counterweight, with it) of a fan web on a crank of radius r."""
     hw = 0.5 * web.arm_width

@@ -175,11 +175,9 @@ def _in_outline(src: Source, path: KeyPath, rest: tuple[object, ...]) -> KeyPath
         node = node.get(part) if isinstance(node, dict) else None
     out: list[str | int] = []
     for part in rest:
-        if isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
-            node = node[part]
-        elif isinstance(node, dict) and part in node:
-            node = node[part]
-        else:
+        in_list = isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node)
+        if not (in_list or (isinstance(node, dict) and part in node)):
             break
+        node = node[part]  # type: ignore[index]
         out.append(part)  # type: ignore[arg-type]
     return tuple(out)

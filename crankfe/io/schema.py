@@ -202,9 +202,7 @@ def _none_word(value: object) -> str:
     return "none"
 
 
-NoCounterweight = Annotated[
-    str, BeforeValidator(_none_word), WithJsonSchema({"const": "none"})
-]
+NoCounterweight = Annotated[str, BeforeValidator(_none_word), WithJsonSchema({"const": "none"})]
 CounterweightShape = Annotated[
     Annotated[FanCounterweightSpec, Tag("sector")] | Annotated[NoCounterweight, Tag("none")],
     Discriminator(_counterweight_kind),

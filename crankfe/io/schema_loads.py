@@ -387,12 +387,46 @@ SignedMass = _quantity(u.MASS)
 Inertia = _quantity(u.INERTIA)
 
 
+class SectorChangeSpec(_Strict):
+    """A fan web's counterweight: dimensions set (radius, half_angle, thickness) and/or
+    changed (``*_change``, added after setting)."""
+
+    radius: PosLength | None = None
+    half_angle: Angle | None = None
+    thickness: PosLength | None = None
+    radius_change: Delta = 0.0
+    half_angle_change: Angle = 0.0
+    thickness_change: Delta = 0.0
+
+
+def _none_word(value: object) -> object:
+    if not isinstance(value, dict) and value != "none":
+        raise ValueError(
+            f"give a mapping (radius, half_angle, thickness, *_change) or none, got {value!r}"
+        )
+    return value
+
+
+SectorChangeOrNone = Annotated[
+    SectorChangeSpec | Literal["none"],
+    BeforeValidator(_none_word),
+    WithJsonSchema(
+        {
+            "anyOf": [{"type": "object"}, {"const": "none"}],
+            "description": "fan counterweight: {radius, half_angle, thickness, radius_change, "
+            "half_angle_change, thickness_change} or none (removed)",
+        }
+    ),
+]
+
+
 class ChangeSpec(_Strict):
-    """One counterweight modification on some webs (additive).
+    """One counterweight modification on some webs.
 
     mass / centroid_radius: a counterweight piece added to each web (negative mass
     removes material); counterweight_extent, thickness, width: added to the web's
-    dimensions (these re-condense the web: slow).
+    dimensions (these re-condense the web: slow); counterweight: a fan web's counterweight
+    set, changed or removed (re-condenses the web).
     """
 
     webs: Literal["all"] | list[Annotated[int, Field(ge=1)]] = "all"
@@ -401,6 +435,7 @@ class ChangeSpec(_Strict):
     counterweight_extent: Delta = 0.0
     thickness: Delta = 0.0
     width: Delta = 0.0
+    counterweight: SectorChangeOrNone | None = None
 
     @model_validator(mode="after")
     def _radius(self) -> ChangeSpec:

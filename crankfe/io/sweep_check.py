@@ -32,8 +32,9 @@ def _entries(src: Source) -> list[KeyPath]:
 
 def _where(entry: KeyPath, src: Source, core_path: tuple) -> tuple[KeyPath, str]:  # type: ignore[type-arg]
     """(YAML key, 'web k: ') of a geometry error (its core key path, e.g. ``("throws", 1,
-    "front_web", "counterweight_extent")``) of the variant at ``entry``."""
-    if not (len(core_path) == 4 and core_path[0] == "throws" and core_path[2] in _PARTS):
+    "front_web", "counterweight_extent")`` or ``(…, "counterweight", "radius")``) of the
+    variant at ``entry``: the last change of the variant that sets that key."""
+    if not (len(core_path) >= 4 and core_path[0] == "throws" and core_path[2] in _PARTS):
         return (*entry, "change"), ""
     web = 2 * int(core_path[1]) + (1 if core_path[2].startswith("front") else 2)
     attr = str(core_path[3])
@@ -48,8 +49,18 @@ def _where(entry: KeyPath, src: Source, core_path: tuple) -> tuple[KeyPath, str]
     if isinstance(changes, list):
         for j in range(len(changes) - 1, -1, -1):
             if isinstance(changes[j], dict) and attr in changes[j]:
-                return (*entry, "change", j, attr), f"web {web}: "
+                sub = _sub_key(changes[j][attr], core_path[4:])
+                return (*entry, "change", j, attr, *sub), f"web {web}: "
     return (*entry, "change"), f"web {web}: "
+
+
+def _sub_key(value: object, rest: tuple) -> KeyPath:  # type: ignore[type-arg]
+    """Inside a change's ``counterweight:`` mapping, the key of ``rest[0]`` ("radius"):
+    the key itself or its ``*_change`` (the last written)."""
+    if not rest or not isinstance(value, dict):
+        return ()
+    keys = [k for k in value if k in (rest[0], f"{rest[0]}_change")]
+    return (keys[-1],) if keys else ()
 
 
 def plan_problem(plan: SweepPlan, base: object) -> CaseError | None:

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
-from crankfe.core.variants import Change, SweepPlan, Variant
+from crankfe.core.variants import Change, SectorChange, SweepPlan, Variant
 
 from .case import Case, load_case, schema_error
 from .schema_base import check_booleans
@@ -23,10 +23,20 @@ from .yamlsrc import load_source
 __all__ = ["load_plan"]
 
 
+def _sector(cw) -> SectorChange | None:  # type: ignore[no-untyped-def]
+    """A fan counterweight's change (``counterweight:`` of a change), None if absent."""
+    if cw is None:
+        return None
+    if cw == "none":
+        return SectorChange(remove=True)
+    return SectorChange(cw.radius, cw.half_angle, cw.thickness, cw.radius_change,
+                        cw.half_angle_change, cw.thickness_change)  # fmt: skip
+
+
 def _change(c) -> Change:  # type: ignore[no-untyped-def]
     webs = () if c.webs == "all" else tuple(c.webs)
     return Change(webs, c.mass, c.centroid_radius or 0.0, c.counterweight_extent, c.thickness,
-                  c.width)  # fmt: skip
+                  c.width, _sector(c.counterweight))  # fmt: skip
 
 
 def _variants(spec) -> tuple[Variant, ...]:  # type: ignore[no-untyped-def]
