@@ -193,7 +193,7 @@ class FanCounterweightSpec(_Strict):
 
 
 def _counterweight_kind(value: object) -> str:
-    return "sector" if isinstance(value, dict) else "none"
+    return "cw[sector]" if isinstance(value, dict) else "cw[none]"
 
 
 def _none_word(value: object) -> str:
@@ -204,7 +204,7 @@ def _none_word(value: object) -> str:
 
 NoCounterweight = Annotated[str, BeforeValidator(_none_word), WithJsonSchema({"const": "none"})]
 CounterweightShape = Annotated[
-    Annotated[FanCounterweightSpec, Tag("sector")] | Annotated[NoCounterweight, Tag("none")],
+    Annotated[FanCounterweightSpec, Tag("cw[sector]")] | Annotated[NoCounterweight, Tag("cw[none]")],
     Discriminator(_counterweight_kind),
 ]
 
@@ -219,11 +219,11 @@ class OutlineArcSpec(_Strict):
 
 
 def _corner_kind(value: object) -> str:
-    return "corner" if isinstance(value, dict) else "point"
+    return "corner[arc]" if isinstance(value, dict) else "corner[point]"
 
 
 OutlineItem = Annotated[
-    Annotated[OutlineArcSpec, Tag("corner")] | Annotated[Point2, Tag("point")],
+    Annotated[OutlineArcSpec, Tag("corner[arc]")] | Annotated[Point2, Tag("corner[point]")],
     Discriminator(_corner_kind),
 ]
 WEB_SHAPES = ("rectangle", "fan", "outline")
