@@ -123,7 +123,9 @@ def test_overrides_change_a_shape_or_its_counterweight(tmp_path: Path) -> None:
     """An override's counterweight keys replace the common ones one by one; a shape
     change inherits only the keys of the new shape (thickness); `none` and null remove
     the counterweight."""
-    webs = minimal(tmp_path, """\
+    webs = minimal(
+        tmp_path,
+        """\
     shape: fan
     thickness: 19 mm
     arm_width: 60 mm
@@ -134,7 +136,8 @@ def test_overrides_change_a_shape_or_its_counterweight(tmp_path: Path) -> None:
       1: {counterweight: {radius: 90 mm}}
       2: {counterweight: none}
       3: {counterweight: null, thickness: 20 mm}
-      4: {shape: rectangle, width: 80 mm, pin_extent: 30 mm, counterweight_extent: 50 mm}""")
+      4: {shape: rectangle, width: 80 mm, pin_extent: 30 mm, counterweight_extent: 50 mm}""",
+    )
     assert webs[0].counterweight == FanCounterweight(0.090, math.radians(70), 0.015)
     assert webs[1] == ARM
     assert webs[2] == FanWeb(0.020, 0.060, 0.033, 0.040, None)
@@ -144,7 +147,9 @@ def test_overrides_change_a_shape_or_its_counterweight(tmp_path: Path) -> None:
 def test_outline_points_and_arcs(tmp_path: Path) -> None:
     """Plain [s, τ] corners are straight edges; {point, through} and {point, radius} arcs;
     the square outline weighs what the equal rectangle weighs."""
-    webs = minimal(tmp_path, """\
+    webs = minimal(
+        tmp_path,
+        """\
     shape: outline
     thickness: 19 mm
     outline:
@@ -158,7 +163,8 @@ def test_outline_points_and_arcs(tmp_path: Path) -> None:
           - {point: [0 mm, -40 mm], through: [-40 mm, 0 mm]}
           - [0 mm, 40 mm]
           - {point: [43 mm, 33 mm], radius: -33 mm}
-          - [43 mm, -33 mm]""")
+          - [43 mm, -33 mm]""",
+    )
     square = webs[0]
     assert square.vertices[1] == OutlineVertex((0.073, -0.040))
     rect = Web(0.019, 0.080, 0.030, 0.050)
@@ -284,9 +290,9 @@ def test_bad_shape_exits_2_in_one_line(tmp_path: Path) -> None:
 def test_core_paths_inside_a_web_map_to_yaml_keys(tmp_path: Path) -> None:
     """A GeometryError inside a shaped web points at the key that set the value: the
     common key, the override's, inside counterweight or an outline's corner."""
+    arc = _SQUARE.replace("[73 mm, 40 mm]", "{point: [73 mm, 40 mm], radius: 70 mm}")
     path, text = mutate(tmp_path, "      3: {counterweight: none}",
-                        "      3: {shape: outline, outline: " + _SQUARE.replace(
-                            "[73 mm, 40 mm]", "{point: [73 mm, 40 mm], radius: 70 mm}") + "}")  # fmt: skip
+                        "      3: {shape: outline, outline: " + arc + "}")  # fmt: skip
     case = load_case(path)
     where = {
         ("throws", 0, "front_web", "counterweight", "radius"): (

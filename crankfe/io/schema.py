@@ -204,7 +204,8 @@ def _none_word(value: object) -> str:
 
 NoCounterweight = Annotated[str, BeforeValidator(_none_word), WithJsonSchema({"const": "none"})]
 CounterweightShape = Annotated[
-    Annotated[FanCounterweightSpec, Tag("cw[sector]")] | Annotated[NoCounterweight, Tag("cw[none]")],
+    Annotated[FanCounterweightSpec, Tag("cw[sector]")]
+    | Annotated[NoCounterweight, Tag("cw[none]")],
     Discriminator(_counterweight_kind),
 ]
 
