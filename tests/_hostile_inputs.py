@@ -18,6 +18,8 @@ CASES = ROOT / "cases"
 REFERENCE = (CASES / "i4_reference.yaml").read_text(encoding="utf-8")
 INSTALLED = (CASES / "i4_installed.yaml").read_text(encoding="utf-8")
 SWEEP = (CASES / "counterweights.yaml").read_text(encoding="utf-8")
+FAN = (CASES / "i4_fan.yaml").read_text(encoding="utf-8")
+FAN_SWEEP = (CASES / "counterweights_fan.yaml").read_text(encoding="utf-8")
 TEST_MODES = CASES / "paper_table1.yaml"
 
 # a one-throw crank with a coarse web mesh: for inputs that must get past the build
@@ -115,6 +117,60 @@ def value_inputs() -> list[Hostile]:
             continue
         text = _sub(REFERENCE, old, tmpl.format(v=v))
         out.append(_case_input(f"value-{kname}-{vname}", next(commands), text, key))
+    return out
+
+
+# --- web shapes (issue 9): every value on the fan keys, and bad structures ------------------
+
+SHAPE_KEYS = {  # (text to replace, template with {v}, key path)
+    "arm_width": ("arm_width: 60 mm ", "arm_width: {v} ", "crankshaft.webs.arm_width"),
+    "half_angle": ("half_angle: 70 ", "half_angle: {v} ", "crankshaft.webs.counterweight.half_angle"),
+    "override-radius": ("2: {counterweight: none}", "2: {counterweight: {radius: {v}}}",
+                        "crankshaft.webs.overrides.2.counterweight.radius"),
+}  # fmt: skip
+_OUTLINE = "2: {shape: outline, outline: {v}}"
+SHAPE_TEXTS = {  # name → (replaced, replacement, key path)
+    "fan-typo": ("shape: fan ", "shape: fans ", "crankshaft.webs.shape"),
+    "shape-list": ("shape: fan ", "shape: [fan] ", "crankshaft.webs.shape"),
+    "foreign-key": ("arm_width: 60 mm ", "width: 60 mm ", "crankshaft.webs.width"),
+    "cw-word": ("2: {counterweight: none}", "2: {counterweight: nothing}",
+                "crankshaft.webs.overrides.2.counterweight"),
+    "cw-list": ("2: {counterweight: none}", "2: {counterweight: [85 mm, 70]}",
+                "crankshaft.webs.overrides.2.counterweight"),
+    "outline-missing": ("2: {counterweight: none}", "2: {shape: outline}",
+                        "crankshaft.webs.overrides.2.outline"),
+    "outline-scalar": ("2: {counterweight: none}", _OUTLINE.replace("{v}", "5 mm"),
+                       "crankshaft.webs.overrides.2.outline"),
+    "outline-empty": ("2: {counterweight: none}", _OUTLINE.replace("{v}", "[]"),
+                      "crankshaft.webs.overrides.2.outline"),
+    "outline-crossed": ("2: {counterweight: none}", _OUTLINE.replace(
+        "{v}", "[[-40 mm, -40 mm], [80 mm, 40 mm], [80 mm, -40 mm], [-40 mm, 40 mm]]"),
+        "crankshaft.webs.overrides.2.outline"),
+    "outline-inf": ("2: {counterweight: none}", _OUTLINE.replace(
+        "{v}", "[[-40 mm, -40 mm], [.inf, 0], [-40 mm, 40 mm]]"),
+        "crankshaft.webs.overrides.2.outline[1][0]"),
+    "outline-huge-radius": ("2: {counterweight: none}", _OUTLINE.replace(
+        "{v}", "[[-40 mm, -40 mm], [80 mm, -40 mm], {point: [80 mm, 40 mm], radius: 1e300 m},"
+        " [-40 mm, 40 mm]]"), "crankshaft.webs.overrides.2.outline[2].radius"),
+    "outline-huge-point": ("2: {counterweight: none}", _OUTLINE.replace(
+        "{v}", "[[-40 mm, -40 mm], [1e300 m, 0], [-40 mm, 40 mm]]"),
+        "crankshaft.webs.overrides.2.outline[1]"),
+    "fan-huge-boss": ("pin_boss_radius: 33 mm", "pin_boss_radius: 1e300 m",
+                      "crankshaft.webs.pin_boss_radius"),
+    "fan-huge-crank": ("crank_radius: 43 mm", "crank_radius: 1e300 m", "crankshaft.crank_radius"),
+}  # fmt: skip
+
+
+def shape_inputs() -> list[Hostile]:
+    commands = itertools.cycle(CASE_COMMANDS)
+    out = []
+    for (kname, (old, tmpl, key)), (vname, v) in itertools.product(
+        SHAPE_KEYS.items(), VALUES.items()
+    ):
+        text = _sub(FAN, old, tmpl.replace("{v}", v))
+        out.append(_case_input(f"shape-{kname}-{vname}", next(commands), text, key))
+    for name, (old, new, key) in SHAPE_TEXTS.items():
+        out.append(_case_input(f"shape-{name}", next(commands), _sub(FAN, old, new), key))
     return out
 
 
@@ -373,7 +429,29 @@ SWEEPS: dict[str, tuple[str, str]] = {
     "bool-mass": (_sub(_SWEEP, "mass: [40 g, 120 g, 160 g]", "mass: [true]"), "grid.mass[0]"),
     "laughs": (_SWEEP + _LAUGHS, "(yaml)"),
     "no-base": (_sub(_SWEEP, str(CASES / "i4_installed.yaml"), "nowhere.yaml"), "base_case"),
+    "cw-on-rectangle": (_sub(_SWEEP, "change: [{counterweight_extent: 5 mm}]",
+                             "change: [{counterweight: {radius: 90 mm}}]"),
+                        "variants[0].change[0].counterweight"),
 }  # fmt: skip
+_FAN_SWEEP = _sub(FAN_SWEEP, "base_case: i4_fan_installed.yaml",
+                  f"base_case: {CASES / 'i4_fan_installed.yaml'}")  # fmt: skip
+_FAN_CHANGE = "change: [{webs: [1, 4, 5, 8], counterweight: {radius_change: 5 mm}}]"
+SWEEPS.update({
+    "fan-radius-short": (_sub(_FAN_SWEEP, _FAN_CHANGE, _FAN_CHANGE.replace("5 mm", "-50 mm")),
+                         "steps[0].change[0].counterweight.radius_change"),
+    "fan-radius-inf": (_sub(_FAN_SWEEP, _FAN_CHANGE, _FAN_CHANGE.replace("5 mm", ".inf")),
+                       "steps[0].change[0].counterweight.radius_change"),
+    "fan-angle-360": (_sub(_FAN_SWEEP, "{half_angle_change: 10}", "{half_angle_change: 360}"),
+                      "steps[1].change[0].counterweight.half_angle_change"),
+    "fan-add-no-angle": (_sub(_FAN_SWEEP, "radius: 85 mm, half_angle: 70, thickness: 15 mm",
+                              "radius: 85 mm"), "steps[2].change[0].counterweight"),
+    "fan-radius-huge": (_sub(_FAN_SWEEP, _FAN_CHANGE, _FAN_CHANGE.replace("5 mm", "1e300 m")),
+                        "steps[0].change[0].counterweight.radius_change"),
+    "fan-width": (_sub(_FAN_SWEEP, _FAN_CHANGE, "change: [{webs: [1], width: 5 mm}]"),
+                  "steps[0].change[0].width"),
+    "fan-typo": (_sub(_FAN_SWEEP, "radius_change: 5 mm", "radius_chnge: 5 mm"),
+                 "steps[0].change[0].counterweight.radius_chnge"),
+})  # fmt: skip
 
 
 def sweep_inputs() -> list[Hostile]:
@@ -458,7 +536,7 @@ def file_kind_inputs() -> list[Hostile]:
 
 def battery() -> list[Hostile]:
     """Every input of the battery."""
-    return [*value_inputs(), *yaml_inputs(), *size_inputs(), *load_inputs(), *valid_inputs(),
+    return [*value_inputs(), *shape_inputs(), *yaml_inputs(), *size_inputs(), *load_inputs(), *valid_inputs(),
             *out_inputs(), *sweep_inputs(), *result_inputs(), *test_file_inputs(),
             *file_kind_inputs()]  # fmt: skip
 

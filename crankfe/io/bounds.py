@@ -20,9 +20,10 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
-from crankfe.core.geometry import AnyWeb, Crankshaft, Web
+from crankfe.core.geometry import AnyWeb, Crankshaft, GeometryError, Web
 from crankfe.core.placement import solid_lengths, web_placements, web_size
 from crankfe.core.supports import MeshControl
+from crankfe.core.webshape import FanWeb, OutlineWeb
 
 if TYPE_CHECKING:
     from .case import Case
@@ -30,7 +31,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "MAX_BEAM_ELEMENTS", "MAX_FREQUENCIES", "MAX_FRF_BYTES", "MAX_WEB_NODES",
-    "case_problem", "frequency_problem", "frf_bytes_problem", "mesh_problem", "modes_problem",
+    "case_problem", "check_web_scale", "frequency_problem", "frf_bytes_problem", "mesh_problem", "modes_problem",
 ]  # fmt: skip
 
 MAX_BEAM_ELEMENTS = 5_000
@@ -42,6 +43,43 @@ MAX_FRF_BYTES = 2 * 1024**3
 def _n(length: float, h: float) -> float:
     """Quadratic-element node lines along ``length`` at element size ``h`` (float: no overflow)."""
     return 2.0 * math.ceil(min(length / h, 1e15)) + 1.0
+
+
+WEB_SCALE = 100.0  # a shaped web's lengths: at most this many crank radii (meshable: ~30)
+ARC_SCALE = 1e6  # an arc's radius: at most this many crank radii (else: a straight edge)
+
+
+def _bounded(path: tuple[object, ...], value: float, limit: float, hint: str) -> None:
+    if abs(value) > limit:
+        raise GeometryError(path, f"{abs(value):.3g} m is more than {limit:.3g} m ({hint})")  # type: ignore[arg-type]
+
+
+def check_web_scale(crank: Crankshaft) -> None:
+    """Raise :class:`GeometryError` for a fan or outline web length beyond
+    :data:`WEB_SCALE` crank radii (an arc's radius: :data:`ARC_SCALE`; the crank radius:
+    WEB_SCALE pin radii): far beyond any meshable web, and refused before the plane
+    geometry squares it (1e300 m overflows)."""
+    r = crank.crank_radius
+    big, hint = WEB_SCALE * r, f"{WEB_SCALE:g} crank radii: check the units"
+    for wp in web_placements(crank):
+        w, path = wp.web, ("throws", wp.throw, f"{wp.side}_web")
+        if not isinstance(w, Web):  # the crank radius is a length of the web's plane too
+            _bounded(("crank_radius",), r, WEB_SCALE * wp.pin.radius,
+                     f"{WEB_SCALE:g} pin radii: check the units")  # fmt: skip
+        if isinstance(w, FanWeb):
+            for key in ("arm_width", "pin_boss_radius", "journal_boss_radius"):
+                _bounded((*path, key), getattr(w, key), big, hint)
+            if w.counterweight is not None:
+                _bounded((*path, "counterweight", "radius"), w.counterweight.radius, big, hint)
+        if not isinstance(w, OutlineWeb):
+            continue
+        for i, v in enumerate(w.vertices):
+            for key, point in (("point", v.point), ("through", v.through)):
+                for x in point or ():
+                    _bounded((*path, "vertices", i, key), x, big, hint)
+            if v.radius is not None:
+                _bounded((*path, "vertices", i, "radius"), v.radius, ARC_SCALE * r,
+                         f"{ARC_SCALE:g} crank radii: make the edge straight")  # fmt: skip
 
 
 def _web_box(web: AnyWeb, r: float) -> tuple[float, float]:

@@ -34,7 +34,7 @@ from crankfe.core.supports import (
 )
 
 from . import schema as s
-from .bounds import case_problem
+from .bounds import case_problem, check_web_scale
 from .case_webs import build_webs, web_yaml_path
 from .errors import CaseError
 from .schema_base import check_booleans
@@ -135,6 +135,7 @@ def load_case(path: str | Path) -> Case:
         warnings=deprecations(spec, src),
     )
     try:
+        check_web_scale(crank)  # before the plane geometry of validate squares a length
         validate(crank)
     except GeometryError as exc:
         raise case.locate(exc) from None

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 
 from crankfe.core.geometry import GeometryError, validate
 
-from .bounds import mesh_problem
+from .bounds import check_web_scale, mesh_problem
 from .errors import CaseError
 from .yamlsrc import KeyPath, Source, load_source
 
@@ -76,6 +76,7 @@ def plan_problem(plan: SweepPlan, base: object) -> CaseError | None:
         entry = entries[k] if k < len(entries) else ("grid",)
         try:
             crank = apply_changes(base.crankshaft, variant.changes)  # type: ignore[attr-defined]
+            check_web_scale(crank)
             validate(crank)
         except GeometryError as exc:
             key, prefix = _where(entry, src, exc.path)
