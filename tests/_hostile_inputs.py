@@ -124,7 +124,8 @@ def value_inputs() -> list[Hostile]:
 
 SHAPE_KEYS = {  # (text to replace, template with {v}, key path)
     "arm_width": ("arm_width: 60 mm ", "arm_width: {v} ", "crankshaft.webs.arm_width"),
-    "half_angle": ("half_angle: 70 ", "half_angle: {v} ", "crankshaft.webs.counterweight.half_angle"),
+    "half_angle": ("half_angle: 70 ", "half_angle: {v} ",
+                   "crankshaft.webs.counterweight.half_angle"),
     "override-radius": ("2: {counterweight: none}", "2: {counterweight: {radius: {v}}}",
                         "crankshaft.webs.overrides.2.counterweight.radius"),
 }  # fmt: skip
@@ -536,9 +537,9 @@ def file_kind_inputs() -> list[Hostile]:
 
 def battery() -> list[Hostile]:
     """Every input of the battery."""
-    return [*value_inputs(), *shape_inputs(), *yaml_inputs(), *size_inputs(), *load_inputs(), *valid_inputs(),
-            *out_inputs(), *sweep_inputs(), *result_inputs(), *test_file_inputs(),
-            *file_kind_inputs()]  # fmt: skip
+    return [*value_inputs(), *shape_inputs(), *yaml_inputs(), *size_inputs(), *load_inputs(),
+            *valid_inputs(), *out_inputs(), *sweep_inputs(), *result_inputs(),
+            *test_file_inputs(), *file_kind_inputs()]  # fmt: skip
 
 
 # --- running one input and judging it ------------------------------------------------------

@@ -31,7 +31,8 @@ if TYPE_CHECKING:
 
 __all__ = [
     "MAX_BEAM_ELEMENTS", "MAX_FREQUENCIES", "MAX_FRF_BYTES", "MAX_WEB_NODES",
-    "case_problem", "check_web_scale", "frequency_problem", "frf_bytes_problem", "mesh_problem", "modes_problem",
+    "case_problem", "check_web_scale", "frequency_problem", "frf_bytes_problem",
+    "mesh_problem", "modes_problem",
 ]  # fmt: skip
 
 MAX_BEAM_ELEMENTS = 5_000
