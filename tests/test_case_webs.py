@@ -484,3 +484,13 @@ def test_shape_change_on_a_rectangular_web_is_an_error(tmp_path: Path) -> None:
     assert result.stderr.count("\n") == 1 and not (tmp_path / "out").exists()
     assert "sw.yaml:" in result.stderr and "variants[0].change[0].counterweight: variant " \
         "'extent+5mm': web 1: not a fan web (a rectangle)" in result.stderr  # fmt: skip
+
+
+def test_docs_web_shapes_example_is_valid(tmp_path: Path) -> None:
+    doc = (ROOT / "docs" / "case-format.md").read_text(encoding="utf-8")
+    block = doc.split("```yaml\nwebs:\n  shape: fan\n", 1)[1].split("```", 1)[0]
+    webs = minimal(tmp_path, "    shape: fan\n" + "".join(
+        "  " + line + "\n" for line in block.splitlines()))  # fmt: skip
+    assert webs[0] == FULL and webs[1] == ARM
+    assert webs[2].counterweight == FanCounterweight(0.090, math.radians(70), 0.015)
+    assert isinstance(webs[3], OutlineWeb) and webs[3].thickness == 0.019
