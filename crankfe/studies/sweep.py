@@ -1,8 +1,9 @@
 """Counterweight sweep (paper §5.4, Figs. 9–10): variants of the base case ranked by the
 RMS at a target journal under one load case, with their static and couple unbalance.
 
-Variants are named lists of additive changes (a counterweight piece of mass m at centroid
-radius ρ added to some webs; deltas of a web's counterweight extent, thickness or width);
+Variants are named lists of changes (a counterweight piece of mass m at centroid radius ρ
+added to some webs; deltas of a web's counterweight extent, thickness or width; a fan web's
+sector counterweight set, changed, added or removed, :class:`crankfe.core.variants.SectorChange`);
 ``steps`` accumulate (step k = base + changes of steps 1…k, the paper's Fig. 9), ``variants``
 stand alone, ``grid`` is the cartesian product of values.
 
