@@ -110,8 +110,12 @@ def nnls(A: np.ndarray, b: np.ndarray, tol: float = 1e-14) -> np.ndarray:
     passive = np.zeros(n, dtype=bool)
     x = np.zeros(n)
     scale = tol * max(float(np.abs(A).max()) * float(np.abs(b).max()), 1e-300)
+    goal = 1e-14 * max(float(np.abs(b).max()), 1e-300)
     for _ in range(3 * n):
-        w = A.T @ (b - A @ x)
+        r = b - A @ x
+        if np.abs(r).max() <= goal:  # exact to round-off: more points only churn
+            break
+        w = A.T @ r
         w[passive] = -np.inf
         if passive.all() or w.max() <= scale:
             break
@@ -173,7 +177,7 @@ def _fit(
         residual = float(np.abs(A @ w - b).max())
         if best is None or residual < best[2]:
             best = (ref[w > 0.0], w[w > 0.0], residual)
-        if residual <= 1e-13 * 4.0:
+        if residual <= 1e-10 * 4.0:  # 1e-10 of a whole cell: exact for our purposes
             break
     if best is None:  # a sliver with no candidate inside: its centre, its area
         return np.zeros((1, 2)), np.array([b[0]])

@@ -21,6 +21,7 @@ Coordinates are (s, τ) of a web's plane, written (x, y) here.  Numpy only.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 from functools import cached_property
@@ -386,7 +387,7 @@ def split_piece(p: Piece, us: list[float]) -> list[Piece]:
         if u - edges[-1] > 1e-9:
             edges.append(u)
     edges.append(1.0)
-    return [p.part(a, b) for a, b in zip(edges[:-1], edges[1:])]
+    return [p.part(a, b) for a, b in itertools.pairwise(edges)]
 
 
 def side(point: np.ndarray, tangent: np.ndarray, region: Region, tol: float) -> str:

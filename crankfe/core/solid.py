@@ -174,16 +174,20 @@ def hex27_quadrature(
     lam = E * nu / ((1.0 + nu) * (1.0 - 2.0 * nu))
     mu = E / (2.0 * (1.0 + nu))
     N1, dN1 = zip(*(_shape_1d(ref[..., k]) for k in range(3)))  # each (n, g, 3)
-    N = np.einsum("egi,egj,egk->egijk", *N1).reshape(*w.shape, 27)
-    dN = np.stack([np.einsum("egi,egj,egk->egijk", dN1[0], N1[1], N1[2]),
-                   np.einsum("egi,egj,egk->egijk", N1[0], dN1[1], N1[2]),
-                   np.einsum("egi,egj,egk->egijk", N1[0], N1[1], dN1[2])],
-                  axis=-1).reshape(*w.shape, 27, 3)  # fmt: skip
-    J = np.einsum("eni,egnk->egik", X, dN)
+
+    def outer(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+        return (a[..., :, None, None] * b[..., None, :, None] * c[..., None, None, :]).reshape(
+            *w.shape, 27
+        )
+
+    N = outer(*N1)
+    dN = np.stack([outer(dN1[0], N1[1], N1[2]), outer(N1[0], dN1[1], N1[2]),
+                   outer(N1[0], N1[1], dN1[2])], axis=-1)  # fmt: skip
+    J = np.matmul(dN.transpose(0, 1, 3, 2), X[:, None]).swapaxes(-1, -2)  # J_ik = Σ X_ni dN_nk
     det = np.linalg.det(J)
     if np.any(det <= 0.0):
         raise ValueError("inverted or degenerate brick element in a web mesh")
-    G = np.einsum("egnk,egki->egni", dN, np.linalg.inv(J))
+    G = np.matmul(dN, np.linalg.inv(J))
     wd = w * det
     n, g = w.shape
     A = G * np.sqrt(wd)[:, :, None, None]
@@ -194,7 +198,7 @@ def hex27_quadrature(
     lap = np.matmul(At, At.transpose(0, 2, 1))
     for i in range(3):
         K[:, :, i, :, i] += mu * lap
-    Ms = rho * np.einsum("eg,egn,egm->enm", wd, N, N, optimize=True)
+    Ms = rho * np.matmul((N * wd[..., None]).transpose(0, 2, 1), N)
     return K.reshape(n, 81, 81), Ms
 
 

@@ -321,15 +321,18 @@ def _element_matrices(mesh: _WebMesh, spec: WebSpec) -> tuple[np.ndarray, ...]:
     area, so each stub's density is scaled to carry the exact mass of its cylinder.
     A shaped web's cut bricks each have matrices of their own (:mod:`crankfe.core.
     webshaped`)."""
-    K_u, M_u, inverse = hex27_distinct(mesh.X[mesh.conn], spec.E, spec.nu, spec.rho)
+    cut = mesh.cut.cut if mesh.cut is not None else np.zeros(0, dtype=np.int64)
+    whole = np.ones(mesh.conn.shape[0], dtype=bool)
+    whole[cut] = False
+    K_u, M_u, of_whole = hex27_distinct(mesh.X[mesh.conn[whole]], spec.E, spec.nu, spec.rho)
     M_u = np.ascontiguousarray(M_u[:, 0::3, 0::3])  # scalar: M = M_s ⊗ 1₃ (1/9 the memory)
-    if mesh.cut is not None and mesh.cut.cut.size:
+    inverse = np.empty(mesh.conn.shape[0], dtype=np.int64)
+    inverse[whole] = of_whole
+    if cut.size:
         from .webshaped import cut_matrices
 
-        cut = mesh.cut
-        K_c, M_c, of_cut = cut_matrices(mesh.X[mesh.conn[cut.cut]], cut, spec.E, spec.nu, spec.rho)
-        inverse = inverse.copy()
-        inverse[cut.cut] = K_u.shape[0] + of_cut
+        K_c, M_c, of_cut = cut_matrices(mesh.X[mesh.conn[cut]], mesh.cut, spec.E, spec.nu, spec.rho)
+        inverse[cut] = K_u.shape[0] + of_cut
         K_u, M_u = np.concatenate([K_u, K_c]), np.concatenate([M_u, M_c])
     scale = np.ones(mesh.conn.shape[0])
     volume_u = M_u.sum(axis=(1, 2)) / spec.rho

@@ -121,7 +121,9 @@ def _cells(region: Region, grid: BoxGrid, mirrored: bool) -> CellQuadrature:
     return CellQuadrature(state, cut, pts, np.concatenate([q.weights, q.weights]))
 
 
-def _row_segments(z0: float, z1: float, layers: tuple[Layer, ...]) -> list[tuple[float, float, int]]:
+def _row_segments(
+    z0: float, z1: float, layers: tuple[Layer, ...]
+) -> list[tuple[float, float, int]]:
     """The layers a brick row [z0, z1] of the grid crosses: (ζ_a, ζ_b, layer) with ζ the
     row's reference coordinate in [−1, 1]."""
     out = []
@@ -215,13 +217,30 @@ def cut_matrices(
     key = np.round(key / max(float(np.abs(key).max()), 1e-300), 12)
     _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
     Xu = X[first]
-    K, M = hex27_quadrature(Xu, bricks.points[first], bricks.weights[first], E, nu, rho)
+    K, M = _by_rule_size(Xu, bricks.points[first], bricks.weights[first], (E, nu, rho))
     x, w = np.polynomial.legendre.leggauss(3)
     full = np.stack(np.meshgrid(x, x, x, indexing="ij"), axis=-1).reshape(1, 27, 3)
     wf = np.einsum("a,b,c->abc", w, w, w).reshape(1, 27)
     n = Xu.shape[0]
     K_full, _ = hex27_quadrature(Xu, np.repeat(full, n, 0), np.repeat(wf, n, 0), E, nu, rho)
     return K + ALPHA * K_full, M, inverse.ravel()
+
+
+def _by_rule_size(
+    X: np.ndarray, points: np.ndarray, weights: np.ndarray, material: tuple[float, float, float]
+) -> tuple[np.ndarray, np.ndarray]:
+    """hex27_quadrature on groups of bricks with rules of similar length (the padding of
+    a short rule to the longest costs as much as real points)."""
+    n_pts = np.count_nonzero(weights, axis=1)
+    K = np.empty((X.shape[0], 81, 81))
+    M = np.empty((X.shape[0], 27, 27))
+    for g in np.unique(-(-n_pts // 27) * 27):  # rule lengths rounded up to 27
+        group = np.flatnonzero(-(-n_pts // 27) * 27 == g)
+        order = np.argsort(-weights[group], axis=1, kind="stable")[:, :g]  # nonzero first
+        P = np.take_along_axis(points[group], order[:, :, None], axis=1)
+        W = np.take_along_axis(weights[group], order, axis=1)
+        K[group], M[group] = hex27_quadrature(X[group], P, W, *material)
+    return K, M
 
 
 def fan_cut_key(spec: WebSpec) -> object:
