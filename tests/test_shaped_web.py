@@ -112,8 +112,8 @@ def test_fan_counterweight_variants_reuse_the_core(one_process, monkeypatch) -> 
 
     monkeypatch.setattr(craig_bampton, "factorize_cut", spy)
     cw = FAN.counterweight
-    variants = [dataclasses.replace(FAN, counterweight=dataclasses.replace(cw, radius=0.06)),
-                dataclasses.replace(FAN, counterweight=dataclasses.replace(cw, half_angle=1.4))]  # fmt: skip
+    variants = [dataclasses.replace(FAN, counterweight=dataclasses.replace(cw, **change))
+                for change in ({"radius": 0.06}, {"half_angle": 1.4})]  # fmt: skip
     fresh = [web.condensed_web.__wrapped__(_shaped(v)) for v in variants]
     reuse.keep_cores(2)
     web.condensed_web.__wrapped__(_shaped(FAN))
@@ -134,12 +134,13 @@ def test_model_of_shaped_webs_has_the_exact_mass_properties(one_process) -> None
     from crankfe.core.massprops import geometry_mass_properties, model_mass_properties
     from crankfe.core.supports import MeshControl, Supports
 
-    skew = OutlineWeb(0.015, (OutlineVertex((-0.03, -0.025)), OutlineVertex((0.052, -0.02)),
-                              OutlineVertex((0.052, 0.03), radius=0.05), OutlineVertex((-0.01, 0.04)),
-                              OutlineVertex((-0.03, 0.02), through=(-0.035, 0.0))))  # fmt: skip
+    skew = OutlineWeb(0.015, (
+        OutlineVertex((-0.03, -0.025)), OutlineVertex((0.052, -0.02)),
+        OutlineVertex((0.052, 0.03), radius=0.05), OutlineVertex((-0.01, 0.04)),
+        OutlineVertex((-0.03, 0.02), through=(-0.035, 0.0))))  # fmt: skip
     for front, rear in ((skew, skew), (FAN, dataclasses.replace(FAN, counterweight=None))):
-        crank = Crankshaft(Material(210e9, 0.3, 7850.0), R, (Cylinder(2 * RJ, 0.02),) * 2,
-                           (Throw(math.radians(30.0), Cylinder(2 * RP, 0.02), front, rear),))  # fmt: skip
+        throw = Throw(math.radians(30.0), Cylinder(2 * RP, 0.02), front, rear)
+        crank = Crankshaft(Material(210e9, 0.3, 7850.0), R, (Cylinder(2 * RJ, 0.02),) * 2, (throw,))
         model = build_model(crank, Supports(), MeshControl(0.01, web_element_size=0.0075))
         mp, ex = model_mass_properties(model), geometry_mass_properties(crank)
         assert mp.mass == pytest.approx(ex.mass, rel=1e-9)

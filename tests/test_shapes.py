@@ -140,7 +140,8 @@ def test_outline_with_arcs_moments_match_slicing() -> None:
     and whose near end bulges through a point: the same as the union of a rectangle,
     a circular cap and a segment, sliced independently."""
     vs = (OutlineVertex((-0.05, -0.04)), OutlineVertex((0.073, -0.04), radius=0.04),
-          OutlineVertex((0.073, 0.04)), OutlineVertex((-0.05, 0.04), through=(-0.07, 0.0)))  # fmt: skip
+          OutlineVertex((0.073, 0.04)),
+          OutlineVertex((-0.05, 0.04), through=(-0.07, 0.0)))  # fmt: skip
     region = outline_region(vs)
     # far cap: the arc of radius 0.04 through (0.073, ±0.04) is a half disk about (0.073, 0)
     # near cap: the circle through (-0.05, ±0.04) and (-0.07, 0) has its centre on τ = 0
@@ -178,7 +179,6 @@ def test_cut_cells_integrate_moments_exactly() -> None:
     q = cut_cells(region, s_e, t_e)
     assert q.cut.size > 20 and np.all(q.weights >= 0.0)
     tot = np.zeros(6)
-    S0, S1 = np.meshgrid(s_e[:-1], s_e[1:], indexing="ij")
     for i, j in zip(*np.nonzero(q.state == 1)):
         a, b, c, d = s_e[i], s_e[i + 1], t_e[j], t_e[j + 1]
         A = (b - a) * (d - c)
