@@ -74,6 +74,31 @@ def reference_names() -> list[str]:
     return sorted(p.stem for p in (HERE / "reference").glob("*.json") if p.stem in GEOMETRIES)
 
 
+def edge_refined_frequencies(name: str, ref: dict) -> list[float] | None:
+    """The edge-refined solid's frequencies in the order of the uniform reference's
+    modes: within each family in order of frequency (near-equal in- and out-plane modes
+    swap order under edge refinement, e.g. i4_fan8 modes 4/5), else in order."""
+    path = HERE / "reference" / f"{name}.edge_refined.json"
+    if not path.exists():
+        return None
+    doc = json.loads(path.read_text())
+    freqs, fams = doc["elastic_freqs_hz"], doc.get("families") or [None] * len(
+        doc["elastic_freqs_hz"]
+    )
+    out, used = [], set()
+    for m in ref["modes"][: len(freqs)]:
+        fam = m.get("family")
+        j = next(
+            (i for i in range(len(freqs)) if i not in used and (fam is None or fams[i] == fam)),
+            None,
+        )
+        if j is None:
+            break
+        used.add(j)
+        out.append(freqs[j])
+    return out
+
+
 def compare(name: str) -> list[ModeComparison]:
     """First 10 solid modes paired with crankfe modes: within each family in order of
     frequency for a planar crank (close in-/out-plane pairs may swap order), else in
@@ -81,8 +106,7 @@ def compare(name: str) -> list[ModeComparison]:
     ref = json.loads((HERE / "reference" / f"{name}.json").read_text())
     model = build_model(GEOMETRIES[name], Supports(), MeshControl(max_element_length=0.01))
     res = solve_modes(model, ModalSettings(n_modes=N_MODES + 4), free=True)
-    edge_file = HERE / "reference" / f"{name}.edge_refined.json"
-    edge = json.loads(edge_file.read_text())["elastic_freqs_hz"] if edge_file.exists() else None
+    edge = edge_refined_frequencies(name, ref)
     used: set[int] = set()
     out = []
     for k, m in enumerate(ref["modes"][:N_MODES]):
