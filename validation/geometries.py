@@ -9,7 +9,6 @@ on some webs, a sector counterweight.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 from crankfe.core.geometry import (
@@ -44,17 +43,6 @@ def _crank(
     return crank
 
 
-def _fan_stand_in(web: FanWeb) -> Web:
-    """The rectangular block around a fan web (its bounding box in the throw's frame)."""
-    reach = [web.arm_width / 2, web.pin_boss_radius, web.journal_boss_radius]
-    cw_extent = web.journal_boss_radius
-    if web.counterweight is not None:
-        cw = web.counterweight
-        reach.append(cw.radius * math.sin(min(cw.half_angle, math.pi / 2)))
-        cw_extent = max(cw_extent, cw.radius)
-    return Web(web.thickness, 2 * max(reach), web.pin_boss_radius, cw_extent)
-
-
 def _check_fan_webs(crank: Crankshaft) -> None:
     """Our own checks of the fan webs: positive sizes, bosses covering journal and pin
     faces, a convex (≤ 90° half-angle) counterweight no thicker than its web."""
@@ -82,19 +70,8 @@ def _check_fan_webs(crank: Crankshaft) -> None:
 
 
 def _validate_fan(crank: Crankshaft) -> Crankshaft:
-    """``validate``; where it does not know fan webs yet (it reads rectangular-web
-    attributes), validate the crank with each fan web replaced by its bounding block
-    (everything but the web shapes) and check the fan webs here."""
-    try:
-        validate(crank)
-    except AttributeError:
-        def stand_in(w):
-            return _fan_stand_in(w) if isinstance(w, FanWeb) else w
-
-        throws = tuple(dataclasses.replace(t, front_web=stand_in(t.front_web),
-                                           rear_web=stand_in(t.rear_web))
-                       for t in crank.throws)
-        validate(dataclasses.replace(crank, throws=throws))
+    """crankfe's ``validate`` and our own checks of the fan webs."""
+    validate(crank)
     _check_fan_webs(crank)
     return crank
 

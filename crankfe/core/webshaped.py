@@ -34,7 +34,7 @@ if TYPE_CHECKING:
 __all__ = ["ALPHA", "ShapedBricks", "fan_cut_key", "shaped_bricks", "shaped_grid", "symmetric"]
 
 ALPHA = 1e-6  # fictitious stiffness of a cut brick's void, relative to the material's
-_FAR = 2.0
+_FAR = 3.0  # element size factor in a fan's counterweight zone: the I4 fan cranks move by ≤ 0.004 %
 
 
 def _uniform(a: float, b: float, step: float) -> np.ndarray:
