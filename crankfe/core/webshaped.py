@@ -80,8 +80,11 @@ def shaped_grid(spec: WebSpec) -> BoxGrid:
         core = _edges([-rjb, -rj, 0.0, rj, r - rp, r, r + rp, max(hi[0], tip)], h, (-rj, r + rp))
         s_edges = np.concatenate([_uniform(lo[0], -rjb, _FAR * h), core]) if lo[0] < -rjb else core
         half_core = _edges(sorted({0.0, rp, rj, hw, rpb, rjb}), h, (-1.0, max(rp, rj)))
-        beyond = _uniform(half_core[-1], hi[1], _FAR * h)[1:] if hi[1] > half_core[-1] else []
-        half = np.concatenate([half_core, beyond, [hi[1]] if len(beyond) else []])
+        if hi[1] > half_core[-1] * (1.0 + 1e-12):  # the counterweight reaches wider
+            beyond = _uniform(half_core[-1], hi[1], _FAR * h)[1:]
+            half = np.concatenate([half_core, beyond, [hi[1]]])
+        else:
+            half = half_core
         t_edges = np.concatenate([-half[:0:-1], half])
     else:
         breaks = [x for x in (-rj, 0.0, rj, r - rp, r, r + rp, tip) if lo[0] < x < hi[0]]
@@ -110,6 +113,21 @@ class ShapedBricks:
 def _cells(region: Region, grid: BoxGrid, mirrored: bool) -> CellQuadrature:
     """In-plane cells of one layer; for a mirror-symmetric shape only the τ ≥ 0 half is
     clipped and fitted, the other half is its mirror image."""
+    q = _half_or_whole(region, grid, mirrored)
+    _check_area(q, region, grid)
+    return q
+
+
+def _check_area(q: CellQuadrature, region: Region, grid: BoxGrid) -> None:
+    """The cells' material adds up to the region's area (the grid covers the shape)."""
+    area = np.outer(np.diff(grid.e1), np.diff(grid.e2))
+    total = area[q.state == 1].sum() + (q.weights.sum(axis=1) / 4.0 * area.flat[q.cut]).sum()
+    exact = region.moments().area
+    if abs(total - exact) > 1e-8 * exact:
+        raise AssertionError(f"web grid misses part of the shape: {total:.9g} of {exact:.9g} m²")
+
+
+def _half_or_whole(region: Region, grid: BoxGrid, mirrored: bool) -> CellQuadrature:
     if not mirrored:
         return cut_cells(region, grid.e1, grid.e2)
     m2 = grid.e2.size - 1
