@@ -79,7 +79,7 @@ def shaped_grid(spec: WebSpec) -> BoxGrid:
         rjb, rpb, hw = shape.journal_boss_radius, shape.pin_boss_radius, 0.5 * shape.arm_width
         core = _edges([-rjb, -rj, 0.0, rj, r - rp, r, r + rp, max(hi[0], tip)], h, (-rj, r + rp))
         s_edges = np.concatenate([_uniform(lo[0], -rjb, _FAR * h), core]) if lo[0] < -rjb else core
-        half_core = _edges(sorted({0.0, rp, rj, hw, rpb, rjb}), h, (-1.0, max(rp, rj)))
+        half_core = _edges(sorted({0.0, rp, rj, max(hw, rpb, rjb)}), h, (-1.0, max(rp, rj)))
         if hi[1] > half_core[-1] * (1.0 + 1e-12):  # the counterweight reaches wider
             beyond = _uniform(half_core[-1], hi[1], _FAR * h)[1:]
             half = np.concatenate([half_core, beyond, [hi[1]]])
