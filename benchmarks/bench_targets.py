@@ -1,6 +1,6 @@
 """The issue-#8 targets, each as a ratio to the import floor measured in the same run.
 
-    python benchmarks/bench_targets.py [--repeat 3] [--workers 2]
+    python benchmarks/bench_targets.py [--repeat 3] [--workers 2] [--fan]
 
 Floor: ``python -c "import numpy, scipy.sparse.linalg, h5py"`` (median).  Every crankfe
 command runs as a fresh process (the console script), "cold" with an empty cache
@@ -13,6 +13,10 @@ busy machine every figure, the floor included, is slower.
 
 Targets (issue #8): cold modal ≤ 6×, check ≤ 2×, cold run ≤ 12×, sweep ≥ 1 variant/s,
 warm modal ≤ 2×, peak memory ≤ 250 MB.
+
+``--fan``: the same figures on the fan-web cases (issue #9: cases/i4_fan.yaml,
+cases/i4_fan_installed.yaml), the sweep stepping the radius of the four fan
+counterweights (webs 1, 4, 5, 8) by 1 … 6 mm.
 """
 
 from __future__ import annotations
@@ -73,13 +77,20 @@ def median(
     return statistics.median(times), peak
 
 
-def sweep_file(folder: Path) -> Path:
-    variants = "\n".join(
-        f"  - name: extent+{k}mm\n    change: [{{counterweight_extent: {k} mm}}]"
-        for k in range(1, 7)
-    )
+def sweep_file(folder: Path, fan: bool = False) -> Path:
+    if fan:
+        variants = "\n".join(
+            f"  - name: radius+{k}mm\n    change: [{{webs: [1, 4, 5, 8], "
+            f"counterweight: {{radius_change: {k} mm}}}}]"
+            for k in range(1, 7)
+        )
+    else:
+        variants = "\n".join(
+            f"  - name: extent+{k}mm\n    change: [{{counterweight_extent: {k} mm}}]"
+            for k in range(1, 7)
+        )
     path = folder / "extent_sweep.yaml"
-    base = ROOT / "cases" / "i4_installed.yaml"
+    base = ROOT / "cases" / ("i4_fan_installed.yaml" if fan else "i4_installed.yaml")
     path.write_text(SWEEP.format(base=base, variants=variants))
     return path
 
@@ -88,12 +99,14 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3, help="runs per figure (median)")
     ap.add_argument("--workers", type=int, default=2, help="sweep worker processes")
+    ap.add_argument("--fan", action="store_true", help="the fan-web cases (issue #9)")
     args = ap.parse_args()
     rep = max(1, args.repeat)
     tmp = Path(tempfile.mkdtemp(prefix="crankfe-bench-"))
     env = {**os.environ, "CRANKFE_CACHE_DIR": str(tmp / "cache")}
     cli = crankfe()
-    ref, installed = ROOT / "cases" / "i4_reference.yaml", ROOT / "cases" / "i4_installed.yaml"
+    stem = ("i4_fan", "i4_fan_installed") if args.fan else ("i4_reference", "i4_installed")
+    ref, installed = (ROOT / "cases" / f"{name}.yaml" for name in stem)
     print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs; median of {rep}")
 
     floor, _ = median(FLOOR, env, max(rep, 5), False)
@@ -103,15 +116,15 @@ def main() -> None:
         rows.append((label, seconds, seconds / floor, target))
 
     t_check, _ = median([*cli, "check", str(ref)], env, rep, True)
-    add("crankfe check cases/i4_reference.yaml", t_check, "<= 2x")
+    add(f"crankfe check cases/{ref.name}", t_check, "<= 2x")
     modal = [*cli, "modal", str(ref), "--out", str(tmp / "out")]
     t_cold, rss = median(modal, env, rep, True)
     add("crankfe modal, cold (empty cache)", t_cold, "<= 6x")
     t_warm, _ = median(modal, env, rep, False)
     add("crankfe modal, warm cache", t_warm, "<= 2x")
     t_run, _ = median([*cli, "run", str(installed), "--out", str(tmp / "out")], env, 1, True)
-    add("crankfe run cases/i4_installed.yaml, cold", t_run, "<= 12x")
-    sweep = [*cli, "sweep", str(sweep_file(tmp)), "--out", str(tmp / "sweep"),
+    add(f"crankfe run cases/{installed.name}, cold", t_run, "<= 12x")
+    sweep = [*cli, "sweep", str(sweep_file(tmp, args.fan)), "--out", str(tmp / "sweep"),
              "--workers", str(args.workers)]  # fmt: skip
     shutil.rmtree(tmp / "sweep", ignore_errors=True)
     t_sweep, _ = median(sweep, env, 1, True)
