@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from functools import lru_cache
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -112,10 +113,35 @@ class ShapedBricks:
 
 def _cells(region: Region, grid: BoxGrid, mirrored: bool) -> CellQuadrature:
     """In-plane cells of one layer; for a mirror-symmetric shape only the τ ≥ 0 half is
-    clipped and fitted, the other half is its mirror image."""
-    q = _half_or_whole(region, grid, mirrored)
-    _check_area(q, region, grid)
-    return q
+    clipped and fitted, the other half is its mirror image.  Only the cells over the
+    region's bounding box are looked at (the rest are empty), and that result is kept:
+    a fan web's layers without its counterweight are the same in every counterweight
+    variant, and in the plain arms of the same crank."""
+    lo, hi = region.bounds()
+    tol = 1e-9 * region.extent
+    i0 = max(int(np.searchsorted(grid.e1, lo[0] + tol, side="right")) - 1, 0)
+    i1 = min(int(np.searchsorted(grid.e1, hi[0] - tol, side="left")), grid.e1.size - 1)
+    j0 = max(int(np.searchsorted(grid.e2, lo[1] + tol, side="right")) - 1, 0)
+    j1 = min(int(np.searchsorted(grid.e2, hi[1] - tol, side="left")), grid.e2.size - 1)
+    if mirrored:  # keep the sub-grid symmetric
+        j0 = min(j0, grid.e2.size - 1 - j1)
+        j1 = grid.e2.size - 1 - j0
+    sub = BoxGrid(grid.e0, grid.e1[i0 : i1 + 1], grid.e2[j0 : j1 + 1])
+    q = _sub_cells(region, tuple(sub.e1), tuple(sub.e2), mirrored)
+    _check_area(q, region, sub)
+    m1, m2 = grid.e1.size - 1, grid.e2.size - 1
+    state = np.zeros((m1, m2), dtype=q.state.dtype)
+    state[i0:i1, j0:j1] = q.state
+    a, b = np.divmod(q.cut, j1 - j0)
+    return CellQuadrature(state, (a + i0) * m2 + b + j0, q.points, q.weights)
+
+
+@lru_cache(maxsize=16)
+def _sub_cells(
+    region: Region, e1: tuple[float, ...], e2: tuple[float, ...], mirrored: bool
+) -> CellQuadrature:
+    grid = BoxGrid(np.zeros(2), np.array(e1), np.array(e2))
+    return _half_or_whole(region, grid, mirrored)
 
 
 def _check_area(q: CellQuadrature, region: Region, grid: BoxGrid) -> None:
