@@ -25,6 +25,7 @@ import numpy as np
 
 from .cutcell import CellQuadrature, cut_cells
 from .region import Region, _distance
+from .reuse import keeps_cores
 from .solid import BoxGrid, hex27_quadrature
 from .webregion import Layer, web_layers, web_tip
 from .webshape import FanCounterweight, FanWeb, OutlineWeb
@@ -260,14 +261,39 @@ def cut_matrices(
     key = np.column_stack([rel, bricks.points.reshape(X.shape[0], -1), bricks.weights])
     key = np.round(key / max(float(np.abs(key).max()), 1e-300), 12)
     _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
-    Xu = X[first]
-    K, M = _by_rule_size(Xu, bricks.points[first], bricks.weights[first], (E, nu, rho))
+    if not keeps_cores():
+        _KEPT_BRICKS.clear()  # kept only while a sweep runs
+    names = [key[i].tobytes() + np.array([E, nu, rho]).tobytes() for i in first]
+    todo = [k for k, name in enumerate(names) if name not in _KEPT_BRICKS]
+    K = np.empty((first.size, 81, 81))
+    M = np.empty((first.size, 27, 27))
+    for k, name in enumerate(names):
+        if name in _KEPT_BRICKS:
+            K[k], M[k] = _KEPT_BRICKS[name]
+    if todo:
+        K[todo], M[todo] = _integrated(X[first[todo]], bricks, first[todo], (E, nu, rho))
+    if keeps_cores():  # a sweep: the next variant's core cut bricks are the same
+        while len(_KEPT_BRICKS) > _KEPT_LIMIT:
+            _KEPT_BRICKS.pop(next(iter(_KEPT_BRICKS)))
+        _KEPT_BRICKS.update({names[k]: (K[k], M[k]) for k in todo})
+    return K, M, inverse.ravel()
+
+
+_KEPT_BRICKS: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
+_KEPT_LIMIT = 1024  # ~60 MB; filled only while a sweep keeps cores (crankfe.core.reuse)
+
+
+def _integrated(
+    X: np.ndarray, bricks: ShapedBricks, which: np.ndarray, material: tuple[float, float, float]
+) -> tuple[np.ndarray, np.ndarray]:
+    """(K + ALPHA K_whole, scalar M) of cut bricks X (n, 27, 3), rule ``which``."""
+    K, M = _by_rule_size(X, bricks.points[which], bricks.weights[which], material)
     x, w = np.polynomial.legendre.leggauss(3)
     full = np.stack(np.meshgrid(x, x, x, indexing="ij"), axis=-1).reshape(1, 27, 3)
     wf = np.einsum("a,b,c->abc", w, w, w).reshape(1, 27)
-    n = Xu.shape[0]
-    K_full, _ = hex27_quadrature(Xu, np.repeat(full, n, 0), np.repeat(wf, n, 0), E, nu, rho)
-    return K + ALPHA * K_full, M, inverse.ravel()
+    n = X.shape[0]
+    K_full, _ = hex27_quadrature(X, np.repeat(full, n, 0), np.repeat(wf, n, 0), *material)
+    return K + ALPHA * K_full, M
 
 
 def _by_rule_size(
