@@ -14,6 +14,7 @@ from __future__ import annotations
 import json
 import sys
 from dataclasses import dataclass
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -99,7 +100,8 @@ def edge_refined_frequencies(name: str, ref: dict) -> list[float] | None:
     return out
 
 
-def compare(name: str) -> list[ModeComparison]:
+@cache  # the tests ask for a geometry more than once
+def compare(name: str) -> tuple[ModeComparison, ...]:
     """First 10 solid modes paired with crankfe modes: within each family in order of
     frequency for a planar crank (close in-/out-plane pairs may swap order), else in
     order."""
@@ -129,7 +131,7 @@ def compare(name: str) -> list[ModeComparison]:
                 None if edge is None else edge[k],
             )
         )
-    return out
+    return tuple(out)
 
 
 def markdown(rows: list[ModeComparison]) -> str:
