@@ -83,8 +83,9 @@ def edge_refined_frequencies(name: str, ref: dict) -> list[float] | None:
     if not path.exists():
         return None
     doc = json.loads(path.read_text())
-    freqs, fams = doc["elastic_freqs_hz"], doc.get("families") or [None] * len(
-        doc["elastic_freqs_hz"]
+    freqs, fams = (
+        doc["elastic_freqs_hz"],
+        doc.get("families") or [None] * len(doc["elastic_freqs_hz"]),
     )
     out, used = [], set()
     for m in ref["modes"][: len(freqs)]:

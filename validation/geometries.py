@@ -81,25 +81,44 @@ def _i4_fan(webs: tuple[tuple[FanWeb, FanWeb], ...]) -> Crankshaft:
     webs per throw."""
     journals = tuple(Cylinder(0.055, L) for L in (0.030, 0.024, 0.026, 0.024, 0.030))
     pin = Cylinder(0.048, 0.026)
-    throws = tuple(Throw(math.radians(a), pin, front, rear)
-                   for a, (front, rear) in zip((0, 180, 180, 0), webs, strict=True))
-    return _validate_fan(Crankshaft(STEEL, 0.043, journals, throws,
-                                    nose=Cylinder(0.038, 0.050), flange=Cylinder(0.085, 0.020)))
+    throws = tuple(
+        Throw(math.radians(a), pin, front, rear)
+        for a, (front, rear) in zip((0, 180, 180, 0), webs, strict=True)
+    )
+    return _validate_fan(
+        Crankshaft(
+            STEEL,
+            0.043,
+            journals,
+            throws,
+            nose=Cylinder(0.038, 0.050),
+            flange=Cylinder(0.085, 0.020),
+        )
+    )
 
 
 def _i4_fan8() -> Crankshaft:
     """All 8 webs fan webs with a 130° counterweight of the web's thickness."""
-    web = FanWeb(thickness=0.019, arm_width=0.060, pin_boss_radius=0.033,
-                 journal_boss_radius=0.040,
-                 counterweight=FanCounterweight(radius=0.078, half_angle=math.radians(65)))
+    web = FanWeb(
+        thickness=0.019,
+        arm_width=0.060,
+        pin_boss_radius=0.033,
+        journal_boss_radius=0.040,
+        counterweight=FanCounterweight(radius=0.078, half_angle=math.radians(65)),
+    )
     return _i4_fan(((web, web),) * 4)
 
 
 def _i4_fan4() -> Crankshaft:
     """Counterweights (140°, 15 mm thick on a 19 mm web) on webs 1, 4, 5, 8 only
     (throw 0 front, throw 1 rear, throw 2 front, throw 3 rear); plain arms on 2, 3, 6, 7."""
-    cw = FanWeb(0.019, 0.060, 0.033, 0.040,
-                FanCounterweight(radius=0.085, half_angle=math.radians(70), thickness=0.015))
+    cw = FanWeb(
+        0.019,
+        0.060,
+        0.033,
+        0.040,
+        FanCounterweight(radius=0.085, half_angle=math.radians(70), thickness=0.015),
+    )
     arm = FanWeb(0.019, 0.060, 0.033, 0.040, counterweight=None)
     return _i4_fan(((cw, arm), (arm, cw), (cw, arm), (arm, cw)))
 
@@ -107,29 +126,57 @@ def _i4_fan4() -> Crankshaft:
 def _i4_reference() -> Crankshaft:
     journals = tuple(Cylinder(0.055, L) for L in (0.030, 0.024, 0.026, 0.024, 0.030))
     web = Web(thickness=0.019, width=0.080, pin_extent=0.030, counterweight_extent=0.050)
-    return _crank(0.043, journals, Cylinder(0.048, 0.026), (0, 180, 180, 0), web,
-                  Cylinder(0.038, 0.050), Cylinder(0.085, 0.020))
+    return _crank(
+        0.043,
+        journals,
+        Cylinder(0.048, 0.026),
+        (0, 180, 180, 0),
+        web,
+        Cylinder(0.038, 0.050),
+        Cylinder(0.085, 0.020),
+    )
 
 
 def _i3_inline() -> Crankshaft:
     journals = tuple(Cylinder(0.050, L) for L in (0.026, 0.022, 0.022, 0.026))
     web = Web(thickness=0.017, width=0.072, pin_extent=0.028, counterweight_extent=0.045)
-    return _crank(0.040, journals, Cylinder(0.045, 0.024), (0, 120, 240), web,
-                  Cylinder(0.034, 0.040), Cylinder(0.075, 0.018))
+    return _crank(
+        0.040,
+        journals,
+        Cylinder(0.045, 0.024),
+        (0, 120, 240),
+        web,
+        Cylinder(0.034, 0.040),
+        Cylinder(0.075, 0.018),
+    )
 
 
 def _i4_diesel() -> Crankshaft:
     journals = tuple(Cylinder(0.065, 0.030) for _ in range(5))
     web = Web(thickness=0.024, width=0.095, pin_extent=0.034, counterweight_extent=0.058)
-    return _crank(0.048, journals, Cylinder(0.056, 0.032), (0, 180, 180, 0), web,
-                  Cylinder(0.045, 0.060), Cylinder(0.100, 0.024))
+    return _crank(
+        0.048,
+        journals,
+        Cylinder(0.056, 0.032),
+        (0, 180, 180, 0),
+        web,
+        Cylinder(0.045, 0.060),
+        Cylinder(0.100, 0.024),
+    )
 
 
 def _i2_twin() -> Crankshaft:
     journals = tuple(Cylinder(0.045, 0.020) for _ in range(3))
     web = Web(thickness=0.015, width=0.062, pin_extent=0.025, counterweight_extent=0.040)
-    return _crank(0.035, journals, Cylinder(0.040, 0.022), (0, 180), web,
-                  Cylinder(0.030, 0.035), Cylinder(0.065, 0.016))
+    return _crank(
+        0.035,
+        journals,
+        Cylinder(0.040, 0.022),
+        (0, 180),
+        web,
+        Cylinder(0.030, 0.035),
+        Cylinder(0.065, 0.016),
+    )
 
 
 def _i4_mixed_webs() -> Crankshaft:
@@ -137,8 +184,15 @@ def _i4_mixed_webs() -> Crankshaft:
     journals = tuple(Cylinder(0.055, L) for L in (0.030, 0.024, 0.026, 0.024, 0.030))
     front = Web(thickness=0.023, width=0.088, pin_extent=0.032, counterweight_extent=0.056)
     rear = Web(thickness=0.016, width=0.070, pin_extent=0.028, counterweight_extent=0.040)
-    return _crank(0.043, journals, Cylinder(0.048, 0.026), (0, 180, 180, 0), (front, rear),
-                  Cylinder(0.038, 0.050), Cylinder(0.085, 0.020))
+    return _crank(
+        0.043,
+        journals,
+        Cylinder(0.048, 0.026),
+        (0, 180, 180, 0),
+        (front, rear),
+        Cylinder(0.038, 0.050),
+        Cylinder(0.085, 0.020),
+    )
 
 
 GEOMETRIES: dict[str, Crankshaft] = {

@@ -87,8 +87,9 @@ class Slice:
 # --------------------------------------------------------------------------- geometry
 
 
-def _add_x_cylinder(x0: float, cyl_len: float, radius: float, y: float = 0.0,
-                    z: float = 0.0) -> int:
+def _add_x_cylinder(
+    x0: float, cyl_len: float, radius: float, y: float = 0.0, z: float = 0.0
+) -> int:
     return gmsh.model.occ.addCylinder(x0, y, z, cyl_len, 0.0, 0.0, radius)
 
 
@@ -102,8 +103,11 @@ def _add_web(x0: float, x1: float, web, angle: float, r: float) -> list[int]:
         tags = _add_fan_web_parts(x0, x1, web, r)
     else:
         s0 = -web.counterweight_extent
-        tags = [gmsh.model.occ.addBox(x0, s0, -0.5 * web.width, x1 - x0,
-                                      r + web.pin_extent - s0, web.width)]
+        tags = [
+            gmsh.model.occ.addBox(
+                x0, s0, -0.5 * web.width, x1 - x0, r + web.pin_extent - s0, web.width
+            )
+        ]
     gmsh.model.occ.rotate([(3, t) for t in tags], 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, angle)
     return tags
 
@@ -115,9 +119,11 @@ def _add_fan_web_parts(x0: float, x1: float, web: FanWeb, r: float) -> list[int]
     occ = gmsh.model.occ
     t = x1 - x0
     w = web.arm_width
-    tags = [occ.addBox(x0, 0.0, -0.5 * w, t, r, w),
-            _add_x_cylinder(x0, t, web.pin_boss_radius, r, 0.0),
-            _add_x_cylinder(x0, t, web.journal_boss_radius)]
+    tags = [
+        occ.addBox(x0, 0.0, -0.5 * w, t, r, w),
+        _add_x_cylinder(x0, t, web.pin_boss_radius, r, 0.0),
+        _add_x_cylinder(x0, t, web.journal_boss_radius),
+    ]
     cw = web.counterweight
     if cw is not None:
         tc = t if cw.thickness is None else cw.thickness
@@ -192,8 +198,7 @@ def fan_web_area(web: FanWeb, r: float, with_counterweight: bool = True) -> floa
     reach = [rp, rj, hw] + ([cw.radius, cw.radius * math.sin(cw.half_angle)] if cw else [])
     top = max(reach)
     pts = sorted({p for p in reach if p < top})
-    area, err = quad(length, 0.0, top, points=pts or None, limit=500,
-                     epsabs=0.0, epsrel=1e-12)
+    area, err = quad(length, 0.0, top, points=pts or None, limit=500, epsabs=0.0, epsrel=1e-12)
     if err > 1e-9 * area:
         raise RuntimeError(f"fan web area quadrature error {err:.2e} of {area:.6e}")
     return 2.0 * area  # symmetric in τ
@@ -246,8 +251,17 @@ def web_records(crank: Crankshaft) -> list[dict]:
         v_occ = occ_web_volume(wp, crank.crank_radius)
         if abs(v_occ / v - 1.0) > 1e-6:
             raise RuntimeError(f"web {wp.throw} {wp.side}: volume {v:.9e} vs OCC {v_occ:.9e}")
-        out.append(dict(throw=wp.throw, side=wp.side, kind=type(wp.web).__name__,
-                        x0=wp.x0, x1=wp.x1, volume=v, volume_occ=v_occ))
+        out.append(
+            dict(
+                throw=wp.throw,
+                side=wp.side,
+                kind=type(wp.web).__name__,
+                x0=wp.x0,
+                x1=wp.x1,
+                volume=v,
+                volume_occ=v_occ,
+            )
+        )
     return out
 
 
@@ -278,16 +292,26 @@ def _set_mesh_options(h: float) -> None:
 def _circle_of(tag: int) -> tuple[float, np.ndarray, float]:
     """(x, centre (y, z), radius) of a circular curve normal to x, from three points."""
     lo, hi = gmsh.model.getParametrizationBounds(1, tag)
-    u = np.linspace(lo[0], hi[0], 3) if hi[0] - lo[0] < 2 * math.pi - 1e-9 else \
-        np.array([0.0, 2.0, 4.0])
+    u = (
+        np.linspace(lo[0], hi[0], 3)
+        if hi[0] - lo[0] < 2 * math.pi - 1e-9
+        else np.array([0.0, 2.0, 4.0])
+    )
     p = np.array(gmsh.model.getValue(1, tag, list(u))).reshape(-1, 3)
     if np.ptp(p[:, 0]) > 1e-9:
         return math.nan, np.full(2, math.nan), math.nan
     a, b, c = p[:, 1:]
     d = 2.0 * (a[0] * (b[1] - c[1]) + b[0] * (c[1] - a[1]) + c[0] * (a[1] - b[1]))
     sq = [q @ q for q in (a, b, c)]
-    cen = np.array([sq[0] * (b[1] - c[1]) + sq[1] * (c[1] - a[1]) + sq[2] * (a[1] - b[1]),
-                    sq[0] * (c[0] - b[0]) + sq[1] * (a[0] - c[0]) + sq[2] * (b[0] - a[0])]) / d
+    cen = (
+        np.array(
+            [
+                sq[0] * (b[1] - c[1]) + sq[1] * (c[1] - a[1]) + sq[2] * (a[1] - b[1]),
+                sq[0] * (c[0] - b[0]) + sq[1] * (a[0] - c[0]) + sq[2] * (b[0] - a[0]),
+            ]
+        )
+        / d
+    )
     return float(p[0, 0]), cen, float(np.linalg.norm(a - cen))
 
 
@@ -401,8 +425,7 @@ def check_tet10_ordering(mesh: Mesh) -> float:
 
 
 # 5-point degree-3 rule on the unit tetrahedron (barycentric coordinates, weights sum 1)
-_Q_PTS = np.array([[0.25] * 4] + [[0.5 if i == j else 1 / 6 for j in range(4)]
-                                   for i in range(4)])
+_Q_PTS = np.array([[0.25] * 4] + [[0.5 if i == j else 1 / 6 for j in range(4)] for i in range(4)])
 _Q_W = np.array([-0.8] + [0.45] * 4)
 
 
@@ -446,23 +469,28 @@ def corner_masses(mesh: Mesh, rho: float, vol: np.ndarray) -> tuple[np.ndarray, 
 
 def _write_ids(f, ids: np.ndarray, per_line: int = 16) -> None:
     for k in range(0, len(ids), per_line):
-        f.write(", ".join(str(int(i)) for i in ids[k:k + per_line]) + "\n")
+        f.write(", ".join(str(int(i)) for i in ids[k : k + per_line]) + "\n")
 
 
 def write_inp(path: Path, mesh: Mesh, material, n_eig: int, out_nodes: np.ndarray) -> None:
     """Free-free *FREQUENCY deck; displacements of ``out_nodes`` printed to the .dat."""
     with open(path, "w") as f:
         f.write("*HEADING\ncrankfe solid reference (gmsh C3D10)\n*NODE, NSET=NALL\n")
-        np.savetxt(f, np.column_stack([mesh.node_ids, mesh.coords]),
-                   fmt=["%d", "%.10e", "%.10e", "%.10e"], delimiter=", ")
+        np.savetxt(
+            f,
+            np.column_stack([mesh.node_ids, mesh.coords]),
+            fmt=["%d", "%.10e", "%.10e", "%.10e"],
+            delimiter=", ",
+        )
         f.write("*ELEMENT, TYPE=C3D10, ELSET=EALL\n")
         eids = np.arange(1, len(mesh.elems) + 1)
-        np.savetxt(f, np.column_stack([eids, mesh.node_ids[mesh.elems]]), fmt="%d",
-                   delimiter=", ")
+        np.savetxt(f, np.column_stack([eids, mesh.node_ids[mesh.elems]]), fmt="%d", delimiter=", ")
         f.write("*NSET, NSET=NOUT\n")
         _write_ids(f, mesh.node_ids[out_nodes])
-        f.write(f"*MATERIAL, NAME=STEEL\n*ELASTIC\n{material.E:.6e}, {material.nu}\n"
-                f"*DENSITY\n{material.rho}\n*SOLID SECTION, ELSET=EALL, MATERIAL=STEEL\n")
+        f.write(
+            f"*MATERIAL, NAME=STEEL\n*ELASTIC\n{material.E:.6e}, {material.nu}\n"
+            f"*DENSITY\n{material.rho}\n*SOLID SECTION, ELSET=EALL, MATERIAL=STEEL\n"
+        )
         f.write(f"*STEP\n*FREQUENCY\n{n_eig}\n*NODE PRINT, NSET=NOUT\nU\n*END STEP\n")
 
 
@@ -471,8 +499,14 @@ def run_ccx(workdir: Path, job: str = "job") -> float:
     env = dict(os.environ, OMP_NUM_THREADS="2", CCX_NPROC_EQUATION_SOLVER="2")
     t0 = time.perf_counter()
     with open(workdir / "ccx.log", "w") as log:
-        proc = subprocess.run(["ccx", "-i", job], cwd=workdir, env=env, stdout=log,
-                              stderr=subprocess.STDOUT, check=False)
+        proc = subprocess.run(
+            ["ccx", "-i", job],
+            cwd=workdir,
+            env=env,
+            stdout=log,
+            stderr=subprocess.STDOUT,
+            check=False,
+        )
     if proc.returncode != 0 or not (workdir / f"{job}.dat").exists():
         raise RuntimeError(f"ccx failed (rc={proc.returncode}); see {workdir / 'ccx.log'}")
     return time.perf_counter() - t0
@@ -528,8 +562,10 @@ def find_slices(crank: Crankshaft, coords: np.ndarray, frac: float = 0.3) -> lis
     pparts = zip(pin_spans(crank), crank.throws, strict=True)
     r = crank.crank_radius
     parts = [(f"J{i + 1}", span, j.radius, np.zeros(3)) for i, (span, j) in enumerate(jparts)]
-    parts += [(f"P{i + 1}", span, t.pin.radius, r * unit_radial(t.angle))
-              for i, (span, t) in enumerate(pparts)]
+    parts += [
+        (f"P{i + 1}", span, t.pin.radius, r * unit_radial(t.angle))
+        for i, (span, t) in enumerate(pparts)
+    ]
     out = []
     for name, (a, b), radius, axis in parts:
         xc = 0.5 * (a + b)
@@ -593,8 +629,9 @@ def mirror_map(p: np.ndarray, k: int = 4) -> tuple[np.ndarray, np.ndarray]:
     return idx, w / w.sum(axis=1, keepdims=True)
 
 
-def symmetric_fraction(u: np.ndarray, m: np.ndarray, mirror: tuple[np.ndarray, np.ndarray]
-                       ) -> float:
+def symmetric_fraction(
+    u: np.ndarray, m: np.ndarray, mirror: tuple[np.ndarray, np.ndarray]
+) -> float:
     """Fraction of a mode that is symmetric about the x–y plane (u(x, y, −z) =
     (ux, uy, −uz)(x, y, z)): Σ m |S|² / Σ m (|S|² + |A|²), S, A = (u ± R u∘mirror) / 2,
     R = diag(1, 1, −1).  1 for an in-plane mode, 0 for an out-plane one (planar crank,
@@ -618,8 +655,11 @@ def _ratio(p: float, h: tuple[float, float, float]) -> float:
     return (h[0] ** p - h[1] ** p) / (h[1] ** p - h[2] ** p)
 
 
-def richardson(f: tuple[float, float, float], h: tuple[float, float, float],
-               p_lim: tuple[float, float] = (1.0, 4.0)) -> tuple[float, float | None]:
+def richardson(
+    f: tuple[float, float, float],
+    h: tuple[float, float, float],
+    p_lim: tuple[float, float] = (1.0, 4.0),
+) -> tuple[float, float | None]:
     """Extrapolate f(h) = f∞ + C h^p from three meshes (h coarse → fine); p clipped.
 
     Returns (f∞, p); for non-monotone convergence returns (finest f, None).
@@ -671,15 +711,24 @@ def split_rigid(freqs: np.ndarray, tol_hz: float = 1.0) -> int:
     """Check exactly 6 rigid-body modes (|f| < tol, far below the first elastic); → 6."""
     n_low = int(np.sum(np.abs(freqs) < tol_hz))
     if n_low != N_RIGID or not np.all(np.abs(freqs[:N_RIGID]) < tol_hz):
-        raise RuntimeError(f"expected {N_RIGID} rigid modes below {tol_hz} Hz, got "
-                           f"{n_low}: {freqs[:8]}")
+        raise RuntimeError(
+            f"expected {N_RIGID} rigid modes below {tol_hz} Hz, got {n_low}: {freqs[:8]}"
+        )
     if freqs[N_RIGID] < 100.0 * np.max(np.abs(freqs[:N_RIGID])):
         raise RuntimeError(f"first elastic mode {freqs[N_RIGID]} Hz not well separated")
     return N_RIGID
 
 
-def solve(build, material, h: float, n_eig: int, workdir: Path,
-          slice_fn=None, refine: float = 1.0, select=None) -> dict:
+def solve(
+    build,
+    material,
+    h: float,
+    n_eig: int,
+    workdir: Path,
+    slice_fn=None,
+    refine: float = 1.0,
+    select=None,
+) -> dict:
     """Mesh with size h, solve with ccx, return frequencies, shapes and mesh data."""
     t0 = time.perf_counter()
     cached = cached_run(workdir, n_eig) if REUSE else None
@@ -700,10 +749,21 @@ def solve(build, material, h: float, n_eig: int, workdir: Path,
     shapes = parse_displacements(text, len(out))
     if len(freqs) < n_eig or len(shapes) != len(freqs):
         raise RuntimeError(f"parsed {len(freqs)} eigenvalues / {len(shapes)} shapes")
-    return dict(h=h, mesh=mesh, volume=float(vol.sum()), freqs=freqs, shapes=shapes,
-                out=out, corner_pos=np.searchsorted(out, corners), m_corner=m_corner,
-                slices=slices, t_mesh=t_mesh, t_ccx=t_ccx, reused=bool(cached),
-                midside_dev=check_tet10_ordering(mesh))
+    return dict(
+        h=h,
+        mesh=mesh,
+        volume=float(vol.sum()),
+        freqs=freqs,
+        shapes=shapes,
+        out=out,
+        corner_pos=np.searchsorted(out, corners),
+        m_corner=m_corner,
+        slices=slices,
+        t_mesh=t_mesh,
+        t_ccx=t_ccx,
+        reused=bool(cached),
+        midside_dev=check_tet10_ordering(mesh),
+    )
 
 
 def elastic_data(res: dict, length: float) -> dict:
@@ -713,15 +773,22 @@ def elastic_data(res: dict, length: float) -> dict:
     descs, macv, zf, sf = [], [], [], []
     mirror = mirror_map(coords[out][res["corner_pos"]])
     for u in res["shapes"][n0:]:
-        d = slice_descriptors(res["slices"], coords,
-                              lambda nodes, u=u: u[np.searchsorted(out, nodes)])
+        d = slice_descriptors(
+            res["slices"], coords, lambda nodes, u=u: u[np.searchsorted(out, nodes)]
+        )
         d = normalise_descriptor(d)
         descs.append(d)
         macv.append(mac_vector(d, length))
         zf.append(z_fraction(u[res["corner_pos"]], res["m_corner"]))
         sf.append(symmetric_fraction(u[res["corner_pos"]], res["m_corner"], mirror))
-    return dict(f=res["freqs"][n0:], rigid=res["freqs"][:n0], desc=np.array(descs),
-                macv=np.array(macv), zfrac=np.array(zf), symfrac=np.array(sf))
+    return dict(
+        f=res["freqs"][n0:],
+        rigid=res["freqs"][:n0],
+        desc=np.array(descs),
+        macv=np.array(macv),
+        zfrac=np.array(zf),
+        symfrac=np.array(sf),
+    )
 
 
 # --------------------------------------------------------------------------- per geometry
@@ -747,8 +814,15 @@ def convergence_table(runs: list[dict], n_modes: int) -> list[dict]:
         macs = [float(mac[k]) for _, mac in pairs]
         f_ext, p = richardson(tuple(fk[-3:]), hs[-3:]) if len(fk) >= 3 else (fk[-1], None)
         change = (fk[-2] - fk[-1]) / fk[-1] if len(fk) >= 2 else None
-        table.append(dict(f_per_mesh=fk, mac_to_finest=macs, f_extrapolated=float(f_ext),
-                          p=p, rel_change_two_finest=change))
+        table.append(
+            dict(
+                f_per_mesh=fk,
+                mac_to_finest=macs,
+                f_extrapolated=float(f_ext),
+                p=p,
+                rel_change_two_finest=change,
+            )
+        )
     return table
 
 
@@ -761,8 +835,7 @@ def family_of(symfrac: float) -> str:
     agrees for rectangular webs but not for fan-web modes in which the counterweights
     move mostly in x and y while the shaft moves out of plane.)"""
     if 0.1 < symfrac < 0.9:
-        print(f"  warning: mode neither symmetric nor antisymmetric ({symfrac:.3f})",
-              flush=True)
+        print(f"  warning: mode neither symmetric nor antisymmetric ({symfrac:.3f})", flush=True)
     return "in-plane" if symfrac > 0.5 else "out-plane"
 
 
@@ -776,63 +849,95 @@ def mode_records(crank: Crankshaft, fine: dict, table: list[dict]) -> list[dict]
             rec["family"] = family_of(fine["symfrac"][k])
             rec["symmetric_fraction"] = round(float(fine["symfrac"][k]), 5)
         rec["z_energy_fraction"] = round(float(fine["zfrac"][k]), 5)
-        rec["slices"] = {s.name: [round(float(v), 6) for v in fine["desc"][k, i]]
-                         for i, s in enumerate(fine["slices"])}
+        rec["slices"] = {
+            s.name: [round(float(v), 6) for v in fine["desc"][k, i]]
+            for i, s in enumerate(fine["slices"])
+        }
         recs.append(rec)
     return recs
 
 
 def mesh_record(res: dict, rho: float) -> dict:
     """Mesh statistics and timings of one run."""
-    return dict(h=res["h"], nodes=len(res["mesh"].coords), elements=len(res["mesh"].elems),
-                volumes_after_fuse=res["mesh"].n_volumes, volume=res["volume"],
-                graded_curves=res["mesh"].n_graded_curves,
-                mass=res["volume"] * rho, max_midside_offset=round(res["midside_dev"], 4),
-                mesh_time_s=None if res["reused"] else round(res["t_mesh"], 2),
-                ccx_time_s=round(res["t_ccx"], 2),
-                rigid_mode_freqs_hz=[round(float(f), 6) for f in res["rigid"]],
-                elastic_freqs_hz=[round(float(f), 4) for f in res["f"]])
+    return dict(
+        h=res["h"],
+        nodes=len(res["mesh"].coords),
+        elements=len(res["mesh"].elems),
+        volumes_after_fuse=res["mesh"].n_volumes,
+        volume=res["volume"],
+        graded_curves=res["mesh"].n_graded_curves,
+        mass=res["volume"] * rho,
+        max_midside_offset=round(res["midside_dev"], 4),
+        mesh_time_s=None if res["reused"] else round(res["t_mesh"], 2),
+        ccx_time_s=round(res["t_ccx"], 2),
+        rigid_mode_freqs_hz=[round(float(f), 6) for f in res["rigid"]],
+        elastic_freqs_hz=[round(float(f), 4) for f in res["f"]],
+    )
 
 
-def run_geometry(name: str, crank: Crankshaft, sizes: list[float], n_modes: int,
-                 refine: float = 1.0) -> dict:
+def run_geometry(
+    name: str, crank: Crankshaft, sizes: list[float], n_modes: int, refine: float = 1.0
+) -> dict:
     """All meshes of one crankshaft → the reference JSON dictionary (also written)."""
     mat = crank.material
     runs = []
     select = junction_selector(crank) if refine < 1.0 and REFINE_AT == "junctions" else None
     for h in sorted(sizes, reverse=True):
         tag = f"{name}_{h:g}" if refine >= 1.0 else f"{name}_{h:g}_r{refine:g}_{REFINE_AT}"
-        res = solve(lambda: build_crank_occ(crank), mat, h, n_modes + N_RIGID + 6,
-                    WORK / tag, lambda xyz: find_slices(crank, xyz), refine, select)
+        res = solve(
+            lambda: build_crank_occ(crank),
+            mat,
+            h,
+            n_modes + N_RIGID + 6,
+            WORK / tag,
+            lambda xyz: find_slices(crank, xyz),
+            refine,
+            select,
+        )
         res.update(elastic_data(res, crank.crank_radius))
         del res["shapes"]
         runs.append(res)
-        print(f"  {name} h={h:g}: {len(res['mesh'].coords)} nodes, "
-              f"ccx {res['t_ccx']:.0f} s, f1..4 = {np.round(res['f'][:4], 1)}", flush=True)
+        print(
+            f"  {name} h={h:g}: {len(res['mesh'].coords)} nodes, "
+            f"ccx {res['t_ccx']:.0f} s, f1..4 = {np.round(res['f'][:4], 1)}",
+            flush=True,
+        )
     table = convergence_table(runs, n_modes)
     v_exact = exact_volume(crank)
     fine = runs[-1]
     first10 = [abs(r["rel_change_two_finest"] or 0.0) for r in table[:10]]
     doc = dict(
-        name=name, ccx_version=ccx_version(), gmsh_version=gmsh.__version__,
+        name=name,
+        ccx_version=ccx_version(),
+        gmsh_version=gmsh.__version__,
         element="C3D10 (gmsh 2nd-order tets, curved boundary nodes)",
         boundary_conditions="free-free; 6 rigid-body modes discarded",
         planar=is_planar(crank),
-        family_basis=("planar cranks: symmetric_fraction (mirror parity about z = 0, "
-                      "image interpolated from the 4 nearest corner nodes) > 0.5 in-plane, "
-                      "< 0.5 out-plane; z_energy_fraction recorded for information"),
+        family_basis=(
+            "planar cranks: symmetric_fraction (mirror parity about z = 0, "
+            "image interpolated from the 4 nearest corner nodes) > 0.5 in-plane, "
+            "< 0.5 out-plane; z_energy_fraction recorded for information"
+        ),
         throw_angles_deg=[round(math.degrees(t.angle), 6) for t in crank.throws],
-        geometry=dataclasses.asdict(crank), shaft_length=shaft_length(crank),
-        mesh_sizes=[r["h"] for r in runs], edge_refinement=refine,
-        edge_refinement_curves=None if refine >= 1.0 else (
-            "all circular edges" if REFINE_AT == "circles" else
-            "re-entrant circles only (junction_selector)"),
+        geometry=dataclasses.asdict(crank),
+        shaft_length=shaft_length(crank),
+        mesh_sizes=[r["h"] for r in runs],
+        edge_refinement=refine,
+        edge_refinement_curves=None
+        if refine >= 1.0
+        else (
+            "all circular edges"
+            if REFINE_AT == "circles"
+            else "re-entrant circles only (junction_selector)"
+        ),
         meshes=[mesh_record(r, mat.rho) for r in runs],
-        exact_volume=v_exact, exact_mass=v_exact * mat.rho,
+        exact_volume=v_exact,
+        exact_mass=v_exact * mat.rho,
         exact_volume_method=(
             "cylinders pi r^2 L; rectangular webs closed form; fan webs: thickness x area "
             "of the union of arm, bosses and sector, integrated over tau (scipy quad), "
-            "checked against OpenCASCADE getMass of each web built alone (webs[].volume_occ)"),
+            "checked against OpenCASCADE getMass of each web built alone (webs[].volume_occ)"
+        ),
         webs=web_records(crank),
         mass_rel_error_finest=fine["volume"] / v_exact - 1.0,
         reference_frequency_basis="finest_mesh",
@@ -841,9 +946,12 @@ def run_geometry(name: str, crank: Crankshaft, sizes: list[float], n_modes: int,
             "per slice [ux, uy, uz, thx, thy, thz]: mean translation and best-fit small "
             "rotation (u = t + theta x (p - c)) of the nodes within 0.3 x length of the "
             "journal/pin axial centre; mode scaled so the largest translation component "
-            "over all slices is +1; for MAC multiply rotations by crank_radius"),
-        slices=[dict(name=s.name, x=s.x, axis_point=s.centre.tolist(), n_nodes=len(s.nodes))
-                for s in fine["slices"]],
+            "over all slices is +1; for MAC multiply rotations by crank_radius"
+        ),
+        slices=[
+            dict(name=s.name, x=s.x, axis_point=s.centre.tolist(), n_nodes=len(s.nodes))
+            for s in fine["slices"]
+        ],
         modes=mode_records(crank, fine, table),
     )
     OUT.mkdir(exist_ok=True)
@@ -893,7 +1001,8 @@ def closed_form_cylinder(material, d: float, length: float) -> dict:
     e, rho = material.E, material.rho
     area, inertia = math.pi * d**2 / 4, math.pi * d**4 / 64
     return dict(
-        bending_euler_bernoulli=4.730041**2 / (2 * math.pi * length**2)
+        bending_euler_bernoulli=4.730041**2
+        / (2 * math.pi * length**2)
         * math.sqrt(e * inertia / (rho * area)),
         bending_timoshenko=timoshenko_free_free(material, d, length),
         torsion=math.sqrt(material.G / rho) / (2 * length),
@@ -922,20 +1031,33 @@ def cylinder_check(sizes: list[float], d: float = 0.05, length: float = 0.5) -> 
     exact = closed_form_cylinder(STEEL, d, length)
     rows = []
     for h in sorted(sizes, reverse=True):
-        res = solve(lambda: [_add_x_cylinder(0.0, length, 0.5 * d)], STEEL, h, 20,
-                    WORK / f"cylinder_{h:g}")
+        res = solve(
+            lambda: [_add_x_cylinder(0.0, length, 0.5 * d)], STEEL, h, 20, WORK / f"cylinder_{h:g}"
+        )
         split_rigid(res["freqs"])
         kinds = classify_cylinder_modes(res)
         f = res["freqs"][N_RIGID:]
         first = {k: float(f[kinds.index(k)]) for k in ("bending", "torsion", "axial")}
-        rows.append(dict(h=h, nodes=len(res["mesh"].coords), ccx_time_s=round(res["t_ccx"], 1),
-                         volume_rel_error=res["volume"] / (math.pi * d**2 / 4 * length) - 1,
-                         max_midside_offset=res["midside_dev"], first=first,
-                         elastic_modes=[[round(float(x), 3), k]
-                                        for x, k in zip(f, kinds, strict=True)]))
+        rows.append(
+            dict(
+                h=h,
+                nodes=len(res["mesh"].coords),
+                ccx_time_s=round(res["t_ccx"], 1),
+                volume_rel_error=res["volume"] / (math.pi * d**2 / 4 * length) - 1,
+                max_midside_offset=res["midside_dev"],
+                first=first,
+                elastic_modes=[[round(float(x), 3), k] for x, k in zip(f, kinds, strict=True)],
+            )
+        )
         print(f"  cylinder h={h:g}: {first}", flush=True)
-    doc = dict(diameter=d, length=length, material=dataclasses.asdict(STEEL),
-               closed_form=exact, runs=rows, ccx_version=ccx_version())
+    doc = dict(
+        diameter=d,
+        length=length,
+        material=dataclasses.asdict(STEEL),
+        closed_form=exact,
+        runs=rows,
+        ccx_version=ccx_version(),
+    )
     OUT.mkdir(exist_ok=True)
     (OUT / "cylinder_check.json").write_text(json.dumps(doc, indent=1))
     return doc
@@ -955,18 +1077,34 @@ def main(argv: list[str] | None = None) -> int:
     """Command-line entry point."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("names", nargs="*", help=f"geometries (default all: {list(GEOMETRIES)})")
-    ap.add_argument("--sizes", nargs="+", type=float, default=None,
-                    help="element sizes [m] (default: DEFAULT_SIZE_FACTORS × mean web thickness)")
+    ap.add_argument(
+        "--sizes",
+        nargs="+",
+        type=float,
+        default=None,
+        help="element sizes [m] (default: DEFAULT_SIZE_FACTORS × mean web thickness)",
+    )
     ap.add_argument("--modes", type=int, default=16, help="elastic modes to keep")
-    ap.add_argument("--refine", type=float, default=1.0,
-                    help="grade size to refine*h at circular edges (1 = uniform mesh)")
-    ap.add_argument("--refine-at", choices=("circles", "junctions"), default="circles",
-                    help="with --refine: grade at every circular edge (default) or at the "
-                         "re-entrant ones only (journal/pin-web junctions, diameter and "
-                         "counterweight steps; leaves out convex boss and rim circles)")
+    ap.add_argument(
+        "--refine",
+        type=float,
+        default=1.0,
+        help="grade size to refine*h at circular edges (1 = uniform mesh)",
+    )
+    ap.add_argument(
+        "--refine-at",
+        choices=("circles", "junctions"),
+        default="circles",
+        help="with --refine: grade at every circular edge (default) or at the "
+        "re-entrant ones only (journal/pin-web junctions, diameter and "
+        "counterweight steps; leaves out convex boss and rim circles)",
+    )
     ap.add_argument("--cylinder", action="store_true", help="run the cylinder sanity check")
-    ap.add_argument("--reuse", action="store_true",
-                    help="reuse finished ccx runs (mesh read back from work/<name>_<h>/job.inp)")
+    ap.add_argument(
+        "--reuse",
+        action="store_true",
+        help="reuse finished ccx runs (mesh read back from work/<name>_<h>/job.inp)",
+    )
     args = ap.parse_args(argv)
     global REUSE, REFINE_AT
     REUSE = args.reuse
@@ -978,9 +1116,12 @@ def main(argv: list[str] | None = None) -> int:
         t0 = time.perf_counter()
         sizes = args.sizes or default_sizes(GEOMETRIES[name])
         doc = run_geometry(name, GEOMETRIES[name], sizes, args.modes, args.refine)
-        print(f"{name}: {time.perf_counter() - t0:.0f} s, mass error "
-              f"{doc['mass_rel_error_finest']:.2e}, worst change (10 modes) "
-              f"{100 * doc['worst_rel_change_two_finest_first10']:.3f} %", flush=True)
+        print(
+            f"{name}: {time.perf_counter() - t0:.0f} s, mass error "
+            f"{doc['mass_rel_error_finest']:.2e}, worst change (10 modes) "
+            f"{100 * doc['worst_rel_change_two_finest_first10']:.3f} %",
+            flush=True,
+        )
     return 0
 
 

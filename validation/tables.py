@@ -33,12 +33,15 @@ def geometry_table(doc: dict, n_modes: int = 10) -> str:
 def summary(doc: dict) -> str:
     """One-paragraph mesh / mass summary of one geometry."""
     mesh = doc["meshes"]
-    counts = ", ".join(f"{m['nodes']} nodes/{m['elements']} el ({m['ccx_time_s']:.0f} s ccx)"
-                       for m in mesh)
-    return (f"mass {doc['exact_mass']:.4f} kg exact, mesh error "
-            f"{100 * doc['mass_rel_error_finest']:+.4f} %; meshes: {counts}; worst change "
-            f"between the two finest meshes (first 10 modes) "
-            f"{100 * doc['worst_rel_change_two_finest_first10']:.2f} %")
+    counts = ", ".join(
+        f"{m['nodes']} nodes/{m['elements']} el ({m['ccx_time_s']:.0f} s ccx)" for m in mesh
+    )
+    return (
+        f"mass {doc['exact_mass']:.4f} kg exact, mesh error "
+        f"{100 * doc['mass_rel_error_finest']:+.4f} %; meshes: {counts}; worst change "
+        f"between the two finest meshes (first 10 modes) "
+        f"{100 * doc['worst_rel_change_two_finest_first10']:.2f} %"
+    )
 
 
 def main() -> None:
