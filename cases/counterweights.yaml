@@ -6,6 +6,8 @@
 # its static and couple unbalance.  Webs are numbered 1..8 front to rear; on this
 # 0/180/180/0 crank the counterweight sides of webs 1, 4, 5, 8 (and of 2, 3, 6, 7)
 # balance each other, statically and as couples.  See docs/firing-and-sweep.md.
+# Shape steps of fan counterweights (radius, half-angle, thickness; paper Fig. 9) need a
+# base case with fan webs: see counterweights_fan.yaml.
 
 name: Counterweight steps, installed I4
 base_case: i4_installed.yaml      # relative to this file
