@@ -66,10 +66,8 @@ def one_process():
     reuse.keep_cores(0)
 
 
-def test_web_variant_with_kept_core_equals_fresh_condensation(one_process, monkeypatch) -> None:
-    """condensed_web of counterweight variants (s_min changed) with the base web's core
-    kept (and reused: both halves, every variant) equals the same variants condensed
-    from scratch (to 1e-12)."""
+def reuse_spy(monkeypatch) -> list[bool]:
+    """Whether each half factorised from now on reused a kept core (appended in order)."""
     from crankfe.core import craig_bampton
 
     used: list[bool] = []
@@ -80,6 +78,14 @@ def test_web_variant_with_kept_core_equals_fresh_condensation(one_process, monke
         return out
 
     monkeypatch.setattr(craig_bampton, "factorize_cut", spy)
+    return used
+
+
+def test_web_variant_with_kept_core_equals_fresh_condensation(one_process, monkeypatch) -> None:
+    """condensed_web of counterweight variants (s_min changed) with the base web's core
+    kept (and reused: both halves, every variant) equals the same variants condensed
+    from scratch (to 1e-12)."""
+    used = reuse_spy(monkeypatch)
     spec = web.WebSpec(0.015, 0.045, -0.03, 0.05, 0.03, 0.02, 0.015, 0.008, 0.008, 0.01,
                        210e9, 0.3, 7850.0, n_modes=4, interface_degree=2)  # fmt: skip
     variants = [dataclasses.replace(spec, s_min=spec.s_min - d) for d in (0.015,)]

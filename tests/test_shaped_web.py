@@ -14,11 +14,13 @@ import math
 
 import numpy as np
 import pytest
+from test_reuse import one_process, reuse_spy  # noqa: F401  (a fixture and a helper)
 
 from crankfe.core import reuse, web
 from crankfe.core.assembly import rigid_body_vectors
-from crankfe.core.parallel import set_workers
 from crankfe.core.webshape import FanCounterweight, FanWeb, OutlineVertex, OutlineWeb
+
+pytestmark = pytest.mark.usefixtures("one_process")  # one process; no core kept after
 
 R, RJ, RP = 0.03, 0.02, 0.015
 # a small web (h = t/2) so each condensation takes a fraction of a second
@@ -31,19 +33,11 @@ def _shaped(shape) -> web.WebSpec:
     return dataclasses.replace(BASE, shape=shape)
 
 
-@pytest.fixture
-def one_process():
-    set_workers(1)
-    yield
-    set_workers(1)
-    reuse.keep_cores(0)
-
-
 def _close(A: np.ndarray, B: np.ndarray, tol: float) -> bool:
     return float(np.abs(A - B).max()) <= tol * float(np.abs(B).max())
 
 
-def test_rectangular_outline_is_the_block(one_process) -> None:
+def test_rectangular_outline_is_the_block() -> None:
     """An outline tracing the block's rectangle condenses to the block's K and M (same
     grid, no cut cells; only the node order differs)."""
     hw = 0.5 * BASE.width
@@ -63,7 +57,7 @@ def _rigid_mass(spec: web.WebSpec, Mc: np.ndarray) -> np.ndarray:
     return Rb.T @ Mc @ Rb
 
 
-def test_fan_web_carries_its_exact_mass_properties(one_process) -> None:
+def test_fan_web_carries_its_exact_mass_properties() -> None:
     """The condensed fan web (cut cells, thinner counterweight) moves as a rigid body
     with the exact mass, first moments and inertia of its shape and stubs
     (crankfe.core.webregion, closed forms) to 1e-9: the cut-cell quadrature is exact
@@ -83,7 +77,7 @@ def test_fan_web_carries_its_exact_mass_properties(one_process) -> None:
     assert _close(P[3:, 3:], i_o, 1e-9)
 
 
-def test_whole_part_equals_mirror_halves(one_process, monkeypatch) -> None:
+def test_whole_part_equals_mirror_halves(monkeypatch) -> None:
     """The path for webs without mirror symmetry (solved whole), applied to a symmetric
     fan web, gives the mirror halves' K, M to 1e-9 (same Craig–Bampton reduction)."""
     from crankfe.core import webshaped
@@ -97,19 +91,10 @@ def test_whole_part_equals_mirror_halves(one_process, monkeypatch) -> None:
     assert np.allclose(np.diag(K1)[n:], np.diag(K0)[n:], rtol=1e-8)
 
 
-def test_fan_counterweight_variants_reuse_the_core(one_process, monkeypatch) -> None:
+def test_fan_counterweight_variants_reuse_the_core(monkeypatch) -> None:
     """A variant of a fan web's counterweight radius and half-angle (≤ 90°) reuses the
     kept core in both halves and equals a fresh condensation to 1e-12."""
-    from crankfe.core import craig_bampton
-
-    used: list[bool] = []
-
-    def spy(*args, **kwargs):
-        out = reuse.factorize_cut(*args, **kwargs)
-        used.append(out[2])
-        return out
-
-    monkeypatch.setattr(craig_bampton, "factorize_cut", spy)
+    used = reuse_spy(monkeypatch)
     cw = FAN.counterweight
     variants = [
         dataclasses.replace(FAN, counterweight=dataclasses.replace(cw, radius=0.06, half_angle=1.4))
@@ -123,7 +108,7 @@ def test_fan_counterweight_variants_reuse_the_core(one_process, monkeypatch) -> 
     assert used == [False, False, True, True]
 
 
-def test_model_of_shaped_webs_has_the_exact_mass_properties(one_process) -> None:
+def test_model_of_shaped_webs_has_the_exact_mass_properties() -> None:
     """A one-throw crank at 30° with an asymmetric outline as its front web and the
     same outline as its rear web: the assembled model's mass,
     CG and inertia (rigid-body energy of M) equal the exact solid's
