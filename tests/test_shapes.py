@@ -11,10 +11,11 @@ breakpoints where the slices change.  Nothing of the Green's-theorem code is use
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
-from scipy.integrate import quad
+from scipy.integrate import IntegrationWarning, quad
 
 from crankfe.core.cutcell import cut_cells
 from crankfe.core.geometry import GeometryError
@@ -75,7 +76,9 @@ def _sliced(parts, s_lo: float, s_hi: float, breaks: list[float]) -> np.ndarray:
             return s**j * _union_power([iv for p in parts for iv in p(s)], k)
 
         pts = sorted(b for b in breaks if s_lo < b < s_hi)
-        out.append(quad(f, s_lo, s_hi, points=pts, limit=400, epsabs=0.0, epsrel=1e-11)[0])
+        with warnings.catch_warnings():  # QUADPACK warns near round-off; the asserts judge
+            warnings.simplefilter("ignore", IntegrationWarning)
+            out.append(quad(f, s_lo, s_hi, points=pts, limit=400, epsabs=0.0, epsrel=1e-11)[0])
     return np.array(out)
 
 
