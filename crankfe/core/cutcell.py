@@ -221,9 +221,14 @@ def cut_cells(region: Region, s_edges: np.ndarray, t_edges: np.ndarray) -> CellQ
 
 
 def _packed(state: np.ndarray, cut: list, pts: list, wts: list) -> CellQuadrature:
+    return CellQuadrature(state, np.array(cut, dtype=np.int64), *padded_rules(pts, wts, 2))
+
+
+def padded_rules(pts: list, wts: list, dim: int) -> tuple[np.ndarray, np.ndarray]:
+    """Quadrature rules of different lengths as arrays (n, k, dim), (n, k), zero-padded."""
     k = max((w.size for w in wts), default=1)
-    P = np.zeros((len(cut), k, 2))
-    W = np.zeros((len(cut), k))
+    P = np.zeros((len(wts), k, dim))
+    W = np.zeros((len(wts), k))
     for n, (p, w) in enumerate(zip(pts, wts)):
         P[n, : w.size], W[n, : w.size] = p, w
-    return CellQuadrature(state, np.array(cut, dtype=np.int64), P, W)
+    return P, W

@@ -191,14 +191,12 @@ def _web_spec(
     if isinstance(web, Web):
         width, s_min, s_max, shape = web.width, -web.counterweight_extent, r + web.pin_extent, None
     else:
-        from .region import Region
-        from .webregion import mirrored_outline, web_layers
+        from .webregion import mirrored_outline, web_bounds
         from .webshape import OutlineWeb
 
         if isinstance(web, OutlineWeb) and _towards_pin(wp) < 0:
             web = mirrored_outline(web)  # the web's local τ is −e_t on a rear web
-        pieces = tuple(p for layer in web_layers(web, r) for p in layer.region.pieces)
-        lo, hi = Region(pieces).bounds()
+        lo, hi = web_bounds(web, r)
         width, s_min, s_max, shape = (
             2.0 * float(max(-lo[1], hi[1])),
             float(lo[0]),

@@ -28,6 +28,7 @@ __all__ = [
     "check_web",
     "mirrored_outline",
     "outline_region",
+    "web_bounds",
     "web_layers",
     "web_local_mass_properties",
     "web_tip",
@@ -101,6 +102,11 @@ def web_local_mass_properties(
     second = rho * (P - V * np.outer(cg, cg))  # about the CG
     inertia = np.trace(second) * np.eye(3) - second
     return MassProperties(rho * V, cg, inertia)
+
+
+def web_bounds(web: Web | FanWeb | OutlineWeb, r: float) -> tuple[np.ndarray, np.ndarray]:
+    """(min, max) corners (s, τ) of the box around all of a web's layers."""
+    return Region(tuple(p for lay in web_layers(web, r) for p in lay.region.pieces)).bounds()
 
 
 def web_tip(web: Web | FanWeb | OutlineWeb, r: float) -> float:

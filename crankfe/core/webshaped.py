@@ -23,11 +23,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .cutcell import CellQuadrature, cut_cells
+from .cutcell import CellQuadrature, cut_cells, padded_rules
 from .region import Region, _distance
 from .reuse import keeps_cores
 from .solid import BoxGrid, hex27_quadrature
-from .webregion import Layer, web_layers, web_tip
+from .webregion import Layer, web_bounds, web_layers, web_tip
 from .webshape import FanCounterweight, FanWeb, OutlineWeb
 
 if TYPE_CHECKING:
@@ -74,8 +74,7 @@ def shaped_grid(spec: WebSpec) -> BoxGrid:
 
     h, r, rj, rp = spec.element_size, spec.crank_radius, spec.journal_radius, spec.pin_radius
     shape = spec.shape
-    layers = web_layers(shape, r)
-    lo, hi = Region(tuple(p for lay in layers for p in lay.region.pieces)).bounds()
+    lo, hi = web_bounds(shape, r)
     tip = web_tip(shape, r)
     if isinstance(shape, FanWeb):
         rjb, rpb, hw = shape.journal_boss_radius, shape.pin_boss_radius, 0.5 * shape.arm_width
@@ -242,12 +241,7 @@ def shaped_bricks(spec: WebSpec, grid: BoxGrid) -> ShapedBricks:
             cut.append(i0 * m1 * m2 + int(c))
             pts.append(p)
             wts.append(w)
-    g = max((w.size for w in wts), default=1)
-    P = np.zeros((len(cut), g, 3))
-    W = np.zeros((len(cut), g))
-    for n, (p, w) in enumerate(zip(pts, wts)):
-        P[n, : w.size], W[n, : w.size] = p, w
-    return ShapedBricks(keep, np.array(cut, dtype=np.int64), P, W)
+    return ShapedBricks(keep, np.array(cut, dtype=np.int64), *padded_rules(pts, wts, 3))
 
 
 def cut_matrices(

@@ -88,10 +88,9 @@ def _web_box(web: AnyWeb, r: float) -> tuple[float, float]:
     box, which its 3D model's grid covers."""
     if isinstance(web, Web):
         return web.counterweight_extent + r + web.pin_extent, web.width
-    from crankfe.core.region import Region
-    from crankfe.core.webregion import web_layers
+    from crankfe.core.webregion import web_bounds
 
-    lo, hi = Region(tuple(p for la in web_layers(web, r) for p in la.region.pieces)).bounds()
+    lo, hi = web_bounds(web, r)
     return float(hi[0] - lo[0]), 2.0 * float(max(-lo[1], hi[1]))
 
 
