@@ -29,7 +29,10 @@ def test_map_numbers_nodes_of_any_size() -> None:
 
 def test_any_number_of_web_modes() -> None:
     """4, 7 and 9 fixed-interface modes per web (not multiples of 6): the model has
-    exactly that many amplitudes per web, and each frequency falls as modes are added."""
+    exactly that many amplitudes per web, and each frequency falls as modes are added
+    (Rayleigh–Ritz on a larger basis), up to 1e-8: the web modes are Ritz vectors of
+    Krylov spaces of another block size each, converged to 1e-4 in λ (a basis not
+    exactly nested; crankfe.core.craig_bampton)."""
     crank = i2()
     freqs = []
     for n in (4, 7, 9):
@@ -40,5 +43,5 @@ def test_any_number_of_web_modes() -> None:
         assert sizes == [n] * len(webs)
         freqs.append(solve_modes(model, ModalSettings(n_modes=6), free=True).frequencies)
     f4, f7, f9 = freqs
-    assert np.all(f7 <= f4 * (1 + 1e-12)) and np.all(f9 <= f7 * (1 + 1e-12))
+    assert np.all(f7 <= f4 * (1 + 1e-8)) and np.all(f9 <= f7 * (1 + 1e-8))
     assert np.all(f4 > f9)  # the modes do change the result

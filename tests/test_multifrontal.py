@@ -79,12 +79,19 @@ def test_cholesky_rejects_indefinite() -> None:
 
 
 def test_lowest_modes_match_dense_eigh() -> None:
-    """Block Krylov Rayleigh–Ritz = LAPACK's generalized eigenpairs; Φᵀ M Φ = I exactly."""
+    """Block Krylov Rayleigh–Ritz against LAPACK's generalized eigenpairs: the residuals
+    ‖K φ − λ M φ‖ / (λ ‖M φ‖) are below the 1e-2 the solver stops at (computed here from
+    K and M, not from the factor); the Ritz values are upper bounds of the exact ones
+    (Poincaré, Rayleigh–Ritz) and within 1e-4 of them (error quadratic in the residual);
+    Φᵀ M Φ = I and Φᵀ K Φ = Λ exactly."""
     K, M, coords = _clamped_block()
     F = mf.cholesky(K, coords)
     lam, phi = cb.lowest_modes(M, F, 6)
     ref = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True, subset_by_index=[0, 5])
-    assert np.allclose(lam, ref, rtol=1e-9, atol=0)
+    Mphi = M @ phi
+    res = np.linalg.norm(K @ phi - Mphi * lam, axis=0) / (lam * np.linalg.norm(Mphi, axis=0))
+    assert res.max() <= 1e-2
+    assert np.all(lam >= ref * (1 - 1e-12)) and np.all(lam <= ref * (1 + 1e-4))
     assert np.allclose(phi.T @ (M @ phi), np.eye(6), atol=1e-10)
     assert np.allclose(phi.T @ (K @ phi), np.diag(lam), rtol=0, atol=1e-9 * lam.max())
 
@@ -137,7 +144,8 @@ def _scatter(conn: np.ndarray, Ke: np.ndarray, n_nodes: int) -> sp.csr_matrix:
 
 def test_mirrored_craig_bampton_equals_dense_formula() -> None:
     """reduce_mirrored (halves, multifrontal, Krylov) = Craig–Bampton done densely on the
-    whole tied block: the same Guyan K_bb, M_bb and fixed-interface eigenvalues."""
+    whole tied block: the same Guyan K_bb, M_bb, and the fixed-interface eigenvalues
+    to the Krylov solver's tolerance."""
     X, conn, G, free, parity = _tied_symmetric_block()
     K_u, M_u, inverse = hex27_distinct(X[conn], 210e9, 0.3, 7850.0)
     scale = np.ones(conn.shape[0])
@@ -151,7 +159,10 @@ def test_mirrored_craig_bampton_equals_dense_formula() -> None:
     assert np.allclose(Kc[:6, :6], T.T @ K @ T, rtol=0, atol=1e-9 * np.abs(Kc).max())
     assert np.allclose(Mc[:6, :6], T.T @ M @ T, rtol=0, atol=1e-9 * np.abs(Mc[:6, :6]).max())
     lam = sla.eigh(Kff, M[6:, 6:], eigvals_only=True, subset_by_index=[0, 3])
-    assert np.allclose(np.diag(Kc)[6:], lam, rtol=1e-9, atol=0)
+    # fixed-interface modes: Ritz values, upper bounds within 1e-4 (the solver stops at
+    # relative residuals of 1e-2; see test_lowest_modes_match_dense_eigh)
+    ritz = np.diag(Kc)[6:]
+    assert np.all(ritz >= lam * (1 - 1e-12)) and np.all(ritz <= lam * (1 + 1e-4))
     assert np.allclose(Mc[6:, 6:], np.eye(4), atol=1e-10)
 
 

@@ -16,7 +16,7 @@ from crankfe.core.frf import Damping, dof_index, frf_modal
 from crankfe.core.geometry import Material
 from crankfe.core.modal import ModalSettings, solve_modes
 from crankfe.core.model import FEModel, NamedPoint, PointMass, Spring
-from crankfe.studies.response import journal_response, rms, zero_crossing_rate
+from crankfe.studies.response import cumulative_rms, journal_response, rms, zero_crossing_rate
 
 ROOT = Path(__file__).resolve().parent.parent
 JOURNALS = ("J1", "J2", "J3", "J4", "J5")
@@ -245,3 +245,17 @@ def test_gas_force_and_describing_function_level() -> None:
     assert abs(np.trapezoid(s, spec.frequencies()) - 0.5e6) < 1e-6
     tab = ld.RandomSpectrum(10.0, 1010.0, 0.5, table=((10.0, 1.0), (100.0, 10.0), (1010.0, 0.1)))
     assert abs(np.trapezoid(tab.psd(1000.0), tab.frequencies()) - 0.5e6) < 1e-6
+
+
+def test_cumulative_rms_is_the_running_integral() -> None:
+    """sqrt(∫_{f0}^{f} S df) in closed form for a PSD linear in f on an uneven grid (the
+    trapezoidal rule is exact there): S = a + b f gives a (f − f0) + b (f² − f0²)/2; the
+    last value is :func:`rms`; a trailing axis (journals) is integrated column by column."""
+    f = np.sort(np.random.default_rng(3).uniform(1.0, 2000.0, 300))
+    a, b = np.array([2.0, 0.5]), np.array([1e-3, 4e-3])
+    S = a + b * f[:, None]
+    exact = np.sqrt(a * (f[:, None] - f[0]) + 0.5 * b * (f[:, None] ** 2 - f[0] ** 2))
+    got = cumulative_rms(f, S)
+    assert got.shape == S.shape and np.all(got[0] == 0.0)
+    assert np.allclose(got, exact, rtol=1e-12, atol=0)
+    assert np.allclose(got[-1], rms(f, S), rtol=1e-14, atol=0)

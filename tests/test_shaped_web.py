@@ -39,13 +39,17 @@ def _close(A: np.ndarray, B: np.ndarray, tol: float) -> bool:
 
 def test_rectangular_outline_is_the_block() -> None:
     """An outline tracing the block's rectangle condenses to the block's K and M (same
-    grid, no cut cells; only the node order differs)."""
+    grid, no cut cells; only the node order differs): the interface (Guyan) block to
+    1e-10; the fixed-interface modes, Ritz values of Krylov spaces started from another
+    numbering, to the solver's 1e-4 (crankfe.core.craig_bampton)."""
     hw = 0.5 * BASE.width
     corners = [(BASE.s_min, -hw), (BASE.s_max, -hw), (BASE.s_max, hw), (BASE.s_min, hw)]
     outline = OutlineWeb(BASE.thickness, tuple(OutlineVertex(c) for c in corners))
     K0, M0 = web.condensed_web.__wrapped__(BASE)
     K1, M1 = web.condensed_web.__wrapped__(_shaped(outline))
-    assert _close(K1, K0, 1e-10) and _close(M1, M0, 1e-9)
+    n = K0.shape[0] - BASE.n_modes
+    assert _close(K1[:n, :n], K0[:n, :n], 1e-10) and _close(M1[:n, :n], M0[:n, :n], 1e-9)
+    assert np.allclose(np.diag(K1)[n:], np.diag(K0)[n:], rtol=1e-4, atol=0)
 
 
 def _rigid_mass(spec: web.WebSpec, Mc: np.ndarray) -> np.ndarray:
@@ -79,7 +83,8 @@ def test_fan_web_carries_its_exact_mass_properties() -> None:
 
 def test_whole_part_equals_mirror_halves(monkeypatch) -> None:
     """The path for webs without mirror symmetry (solved whole), applied to a symmetric
-    fan web, gives the mirror halves' K, M to 1e-9 (same Craig–Bampton reduction)."""
+    fan web, gives the mirror halves' K, M to 1e-9 (same Craig–Bampton reduction) and
+    their fixed-interface eigenvalues to the Krylov solver's 1e-4."""
     from crankfe.core import webshaped
 
     spec = _shaped(FAN)
@@ -88,7 +93,7 @@ def test_whole_part_equals_mirror_halves(monkeypatch) -> None:
     K1, M1 = web.condensed_web.__wrapped__(spec)
     n = K0.shape[0] - spec.n_modes  # the interface block; modes may differ in sign
     assert _close(K1[:n, :n], K0[:n, :n], 1e-9) and _close(M1[:n, :n], M0[:n, :n], 1e-9)
-    assert np.allclose(np.diag(K1)[n:], np.diag(K0)[n:], rtol=1e-8)
+    assert np.allclose(np.diag(K1)[n:], np.diag(K0)[n:], rtol=1e-4)
 
 
 def test_fan_counterweight_variants_reuse_the_core(monkeypatch) -> None:

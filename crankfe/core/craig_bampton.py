@@ -10,9 +10,14 @@ the static modes X are one solve with all master columns, and the fixed-interfac
 come from a block Krylov subspace of K_ff⁻¹ M_ff with Rayleigh–Ritz (block Lanczos
 without its three-term shortcut: every block is M-orthogonalised against all others),
 which needs a few block solves where ARPACK's shift-invert needs one solve per Lanczos
-vector.  Because Φ is a Ritz basis, Φᵀ K Φ = Λ and Φᵀ M Φ = I hold exactly; the
-residuals ‖K φ − λ M φ‖ ≤ 1e-4 λ ‖M φ‖ make λ correct to about 1e-8 (its error
-is quadratic in the residual).
+vector.  Because Φ is a Ritz basis, Φᵀ K Φ = Λ and Φᵀ M Φ = I hold exactly, and the
+reduction is a Rayleigh–Ritz projection onto span[T, Φ] whatever Φ's accuracy: what
+matters is that the span holds the part's low modes, not that each φ is converged.  The
+blocks stop once ‖K φ − λ M φ‖ ≤ 1e-2 λ ‖M φ‖ for every kept φ (λ then within about 1e-4,
+its error being quadratic in the residual).  Measured on the seven validation cranks
+(issue #8, session 6): stopping there instead of at 1e-4 with the Ritz values settled to
+1e-8 takes 5 blocks instead of 7 and moves no free-free mode by more than 1e-6 %;
+stopping at 5e-2 (4 blocks) by 4e-5 %.
 """
 
 from __future__ import annotations
@@ -30,8 +35,7 @@ from .reuse import Cut, KeptHalf, factorize_cut, keeps_cores, kept_half, padded,
 
 __all__ = ["Blocks", "HalfReduction", "lowest_modes", "reduce_half", "reduce_mirrored"]
 
-_RESIDUAL = 1e-4
-_STAGNATION = 1e-8  # relative change of the Ritz values between blocks
+_RESIDUAL = 1e-2  # relative residual of the kept Ritz pairs (module docstring)
 _MAX_BLOCKS = 12
 _FORK_DOF = 8000  # halves at least this large go to two processes
 
@@ -70,9 +74,9 @@ def lowest_modes(
     Φᵀ M Φ = I.
 
     Block Krylov space of K⁻¹ M from a seeded random block of n + 2 columns
-    (reproducible, and never M-orthogonal to a mode by construction).  Once the Ritz
-    values stop moving (1e-8) the residuals are checked.  Small problems go to LAPACK.  Raises
-    ``np.linalg.LinAlgError`` if they do not converge.
+    (reproducible, and never M-orthogonal to a mode by construction), grown until the
+    residuals of the n lowest Ritz pairs are below ``_RESIDUAL``.  Small problems go to
+    LAPACK.  Raises ``np.linalg.LinAlgError`` if they do not converge.
     """
     M = sp.csr_matrix(M)
     b, N = n + 2, M.shape[0]
@@ -85,7 +89,6 @@ def lowest_modes(
     Vs, MVs = np.empty((N, room)), np.empty((N, room))
     W, MW = _m_orthonormal(W, M @ W, Vs[:, :0], MVs[:, :0])
     H = np.zeros((0, 0))  # Vᵀ K V
-    previous = np.full(n, np.inf)
     for block in range(_MAX_BLOCKS):
         m = block * b
         if m + b > room:
@@ -97,12 +100,10 @@ def lowest_modes(
         Vs[:, m : m + b], MVs[:, m : m + b] = W, MW
         V, MV = Vs[:, : m + b], MVs[:, : m + b]
         lam, Y = eigh(0.5 * (H + H.T), subset_by_index=[0, n - 1])
-        settled = np.all(np.abs(lam - previous) <= _STAGNATION * lam)
-        if settled and _converged(V, MV, Y, lam, factor):
+        if _converged(V, MV, Y, lam, factor):
             phi = V @ Y
             idx = np.argmax(np.abs(phi), axis=0)
             return lam, phi * np.sign(phi[idx, np.arange(n)])  # largest entry positive
-        previous = lam
         W = factor.solve(MW)
         W, MW = _m_orthonormal(W, M @ W, V, MV)
     raise np.linalg.LinAlgError("fixed-interface modes did not converge")

@@ -24,7 +24,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import cumulative_trapezoid
 
 from crankfe.core.assembly import spring_vector
 from crankfe.core.frf import Damping, FRFResult, dof_index, frf_direct, frf_modal
@@ -59,8 +58,11 @@ def rms(frequencies: np.ndarray, psd: np.ndarray) -> np.ndarray:
 
 
 def cumulative_rms(frequencies: np.ndarray, psd: np.ndarray) -> np.ndarray:
-    """sqrt(∫_{f_0}^{f} S df) at every frequency (axis 0)."""
-    return np.sqrt(cumulative_trapezoid(psd, frequencies, axis=0, initial=0.0))
+    """sqrt(∫_{f_0}^{f} S df) at every frequency (axis 0; trapezoidal rule, the same as
+    :func:`rms` at the last one).  Written out: ``scipy.integrate`` costs 0.2 s to import."""
+    df = np.diff(frequencies).reshape((-1,) + (1,) * (psd.ndim - 1))
+    steps = 0.5 * df * (psd[1:] + psd[:-1])
+    return np.sqrt(np.concatenate([np.zeros_like(psd[:1]), np.cumsum(steps, axis=0)]))
 
 
 def zero_crossing_rate(frequencies: np.ndarray, psd: np.ndarray) -> np.ndarray:
