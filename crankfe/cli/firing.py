@@ -84,12 +84,39 @@ def print_firing(title: str, study) -> None:  # type: ignore[no-untyped-def]
 
 
 def _have_matplotlib() -> bool:
-    try:
-        import matplotlib  # noqa: F401
-    except ImportError:
+    """Whether matplotlib is installed (found, not imported: its import costs 0.15 s)."""
+    from importlib.util import find_spec
+
+    if find_spec("matplotlib") is None:
         console().print('plots skipped: matplotlib is not installed (pip install "crankfe[plot]")')
         return False
     return True
+
+
+def _warm_plots() -> None:
+    """Import what the figures need (0.5–0.6 s) and the modules of the results they are
+    sent (unpickling them would import those then), in :class:`Prepared`'s child."""
+    import crankfe.plots_firing
+    import crankfe.studies.pipeline
+    import crankfe.studies.sweep  # noqa: F401
+
+    crankfe.plots_firing._plt()
+
+
+def _figures(draw: bool):  # type: ignore[no-untyped-def]
+    """The process that will draw the figures, importing matplotlib from now on, on the
+    core that is idle while this one reads and starts (here, later, if there is none)."""
+    from crankfe.core.parallel import Prepared
+
+    return Prepared(_warm_plots, enabled=draw)
+
+
+def _drawn(drawing) -> list[Path]:  # type: ignore[no-untyped-def]
+    """The figures started on ``drawing``, waited for as the "plots" stage."""
+    from crankfe.core.progress import stage
+
+    with stage("plots"):
+        return drawing.result()  # type: ignore[no-any-return]
 
 
 def _plots(study, out: Path, stem: str) -> list[Path]:  # type: ignore[no-untyped-def]
@@ -116,11 +143,14 @@ def firing(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = T
     from crankfe.io.results_firing import write_firing_outputs
 
     check_out(out)
-    case, model, modal, study = _firing_study(case_file)
-    files = write_firing_outputs(out, case, model, modal, study)
-    print_firing(case.title or case.name, study)
-    written = [files.h5, files.csv, files.markdown]
-    written += _plots(study, out, f"{case.name}_firing") if plots else []
+    draw = plots and _have_matplotlib()
+    with _figures(draw) as drawing:
+        case, model, modal, study = _firing_study(case_file)
+        if draw:
+            drawing.start(_plots, study, out, f"{case.name}_firing")
+        files = write_firing_outputs(out, case, model, modal, study)
+        print_firing(case.title or case.name, study)
+        written = [files.h5, files.csv, files.markdown, *(_drawn(drawing) if draw else [])]
     for path in written:
         console().print(f"wrote {path}", soft_wrap=True)
 
@@ -152,6 +182,14 @@ def sweep(
         fail(f"{sweep_file}:0: --workers: at most {max(64, 4 * (os.cpu_count() or 1))} processes, "
               f"got {workers}", EXIT_INPUT)  # fmt: skip
     check_out(out)
+    draw = plots and _have_matplotlib()
+    with _figures(draw) as drawing:
+        _sweep(sweep_file, out, workers, scheduler, drawing if draw else None)
+
+
+def _sweep(sweep_file: Path, out: Path, workers: int, scheduler: str | None, drawing) -> None:  # type: ignore[no-untyped-def]
+    """The sweep command once its options are checked; Fig. 10 on ``drawing`` (None: no
+    figure)."""
     from crankfe.core.progress import stage
     from crankfe.core.quantities import UNITS
 
@@ -188,7 +226,7 @@ def sweep(
                        "load_case": plan.load_case, "plan_name": plan.name,
                        "quantity": quantity, "unit": UNITS[quantity]})  # fmt: skip
     result = _run(plan, store, workers, scheduler)
-    _report_sweep(result, out, sweep_file.stem, plots)
+    _report_sweep(result, out, sweep_file.stem, drawing)
     if not any(r.ok for r in result.rows):
         raise typer.Exit(EXIT_ANALYSIS)
 
@@ -204,7 +242,7 @@ def _run(plan, store, workers: int, scheduler: str | None):  # type: ignore[no-u
     return run_sweep(plan, store, workers, scheduler, tell)
 
 
-def _report_sweep(result, out: Path, stem: str, plots: bool) -> None:  # type: ignore[no-untyped-def]
+def _report_sweep(result, out: Path, stem: str, drawing) -> None:  # type: ignore[no-untyped-def]
     from crankfe.core.atomic import write_text
     from crankfe.io.results_firing import sweep_markdown
 
@@ -213,14 +251,11 @@ def _report_sweep(result, out: Path, stem: str, plots: bool) -> None:  # type: i
     write_text(md, sweep_markdown(result))
     con = console()
     con.print(f"wrote {out / (stem + '.h5')}\nwrote {md}", soft_wrap=True)
-    if plots and result.best is not None and _have_matplotlib():
-        from crankfe.core.progress import stage
+    if drawing is not None and result.best is not None:
+        from crankfe.plots_firing import plot_sweep
 
-        with stage("plots"):
-            from crankfe.plots_firing import plot_sweep
-
-            png = plot_sweep(result, out / f"{stem}_fig10_variants.png")
-        con.print(f"wrote {png}")
+        drawing.start(plot_sweep, result, out / f"{stem}_fig10_variants.png")
+        con.print(f"wrote {_drawn(drawing)}")
 
 
 def print_sweep(result) -> None:  # type: ignore[no-untyped-def]
@@ -267,21 +302,18 @@ def run(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = True
     Files: OUT/<case>.h5 (/model /modal /frf /loads /response /rms), OUT/<case>_rms.csv,
     OUT/<case>_rms.md, PNG figures.
     """
-    from crankfe.core.parallel import run_pair
     from crankfe.io.results_firing import write_firing_outputs
 
     check_out(out)
-    case, model, modal, study = _firing_study(case_file)
-
-    def results():  # type: ignore[no-untyped-def]
+    draw = plots and _have_matplotlib()
+    with _figures(draw) as drawing:  # the figures on a second core while the FRF runs
+        case, model, modal, study = _firing_study(case_file)
+        if draw:
+            drawing.start(_plots, study, out, case.name)
         frf_group = _frf_writer(case, model)
-        return write_firing_outputs(out, case, model, modal, study, stem=case.name,
-                                    extra=frf_group)  # fmt: skip
-
-    if plots and _have_matplotlib():  # the figures on a second core while the FRF runs
-        files, figures = run_pair(results, lambda: _plots(study, out, case.name))
-    else:
-        files, figures = results(), []
+        files = write_firing_outputs(out, case, model, modal, study, stem=case.name,
+                                     extra=frf_group)  # fmt: skip
+        figures = _drawn(drawing) if draw else []
     from .model import print_modes
 
     print_modes(case.title or case.name, modal)

@@ -10,6 +10,7 @@ pieces itself); a child that dies is replaced by computing its piece here.
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import os
 import signal
@@ -20,7 +21,7 @@ from typing import TypeVar
 
 from .orphan import die_with_parent
 
-__all__ = ["run_pair", "set_workers", "workers"]
+__all__ = ["Prepared", "run_pair", "set_workers", "workers"]
 
 T = TypeVar("T")
 _WORKERS = [1]
@@ -47,17 +48,21 @@ def _unwind(signum: int, frame: object) -> None:
     raise SystemExit(128 + signum)
 
 
-def _child(work: Callable[[], object], conn, other_end, parent: int) -> None:  # type: ignore[no-untyped-def]
-    """In the child: numerical work only.  Its copy of the pipe's read end is closed (so
-    a parent that gave up makes ``send`` fail instead of block), and it writes nothing
-    to the terminal: a lock of the parent's (a progress display's refresh thread, a
-    buffered stream) may have been held at the fork."""
+def _detach(other_end, parent: int) -> None:  # type: ignore[no-untyped-def]
+    """In a child: close its copy of the parent's pipe end (so a parent that gave up makes
+    ``send`` fail instead of block), die with the parent, and write nothing to the
+    terminal: a lock of the parent's (a progress display's refresh thread, a buffered
+    stream) may have been held at the fork."""
     other_end.close()
     die_with_parent(parent)
     signal.signal(signal.SIGTERM, _unwind)  # terminate(): finally blocks remove temp files
     quiet = open(os.devnull, "w")  # noqa: SIM115 - lives as long as the child
     sys.stdout = sys.stderr = quiet
     warnings.simplefilter("ignore")
+
+
+def _answer(work: Callable[[], object], conn) -> None:  # type: ignore[no-untyped-def]
+    """Send (True, work()) or (False, its exception) on ``conn``, then close it."""
     try:
         conn.send((True, work()))
     except BaseException as exc:  # re-raised in the parent
@@ -67,6 +72,91 @@ def _child(work: Callable[[], object], conn, other_end, parent: int) -> None:  #
             conn.send((False, RuntimeError(f"{type(exc).__name__}: {exc}")))
     finally:
         conn.close()
+
+
+def _child(work: Callable[[], object], conn, other_end, parent: int) -> None:  # type: ignore[no-untyped-def]
+    """In the child of :func:`run_pair`: numerical work only."""
+    _detach(other_end, parent)
+    _answer(work, conn)
+
+
+def _prepared_child(warm: Callable[[], object], conn, other_end, parent: int) -> None:  # type: ignore[no-untyped-def]
+    """In the child of :class:`Prepared`: ``warm()``, then the one piece of work the
+    parent sends (nothing sent: the parent gave up)."""
+    _detach(other_end, parent)
+    with contextlib.suppress(Exception):  # the work itself will fail and say why
+        warm()
+    try:
+        fn, args = conn.recv()
+    except (EOFError, OSError):
+        return
+    _answer(lambda: fn(*args), conn)
+
+
+class Prepared:
+    """One piece of later work on a child forked now, which runs ``warm()`` first (an
+    import, on the core that is idle while this process reads its input and starts).
+
+    ``start(fn, *args)`` sends the work (pickled), ``result()`` waits for its value; with
+    no second worker (:func:`set_workers`), or if the child died or the work cannot be
+    pickled, the work runs here in ``result()``.  Use as a context manager: leaving it
+    stops the child."""
+
+    def __init__(self, warm: Callable[[], object], enabled: bool = True) -> None:
+        self._work: tuple[Callable[..., object], tuple[object, ...]] | None = None
+        self._sent = False
+        self._child, self._conn = None, None
+        if enabled and _forkable():
+            ctx = multiprocessing.get_context("fork")
+            self._conn, child_end = ctx.Pipe()
+            self._child = ctx.Process(target=_prepared_child,
+                                      args=(warm, child_end, self._conn, os.getpid()),
+                                      daemon=True)  # fmt: skip
+            self._child.start()
+            child_end.close()
+
+    def __enter__(self) -> Prepared:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def start(self, fn: Callable[..., object], *args: object) -> None:
+        self._work = (fn, args)
+        if self._conn is not None:
+            try:
+                self._conn.send(self._work)
+                self._sent = True
+            except Exception:  # not picklable, or the child is gone: done here
+                self.close()
+
+    def result(self) -> object:
+        """The value of the started work (its exception re-raised)."""
+        assert self._work is not None, "start() first"
+        fn, args = self._work
+        if not (self._sent and self._conn is not None):
+            return fn(*args)
+        try:
+            ok, value = self._conn.recv()
+        except (EOFError, OSError):  # the child died: do it here
+            ok, value = True, fn(*args)
+        finally:
+            self.close()
+        if not ok:
+            raise value  # type: ignore[misc]
+        return value
+
+    def close(self) -> None:
+        """Stop the child (done, or no longer wanted) and close the pipe."""
+        child, conn = self._child, self._conn
+        self._child, self._conn, self._sent = None, None, False
+        if child is not None:
+            child.join(timeout=1.0)  # it exits once it has answered
+            if child.is_alive():
+                child.terminate()
+                child.join()
+        if conn is not None:
+            conn.close()
 
 
 def run_pair(first: Callable[[], T], second: Callable[[], T]) -> tuple[T, T]:
