@@ -24,9 +24,16 @@ _CACHE_VARIABLES = (
 def _private_part_cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
     """Point CRANKFE_CACHE_DIR at a temporary directory for the whole session (inherited
     by subprocesses), so no test reads or writes the real user cache; the user's other
-    cache settings are set aside."""
+    cache settings are set aside.  The xdist workers of a session share the directory
+    (the cache is safe for concurrent writers: crankfe.io.webcache), so a part one of
+    them condensed for a command-line test is read by the other."""
     saved = {k: os.environ.pop(k, None) for k in _CACHE_VARIABLES}
-    os.environ["CRANKFE_CACHE_DIR"] = str(tmp_path_factory.mktemp("crankfe-cache"))
+    if os.environ.get("PYTEST_XDIST_WORKER"):  # the session's root, shared by its workers
+        folder = tmp_path_factory.getbasetemp().parent / "crankfe-cache"
+        folder.mkdir(exist_ok=True)
+    else:
+        folder = tmp_path_factory.mktemp("crankfe-cache")
+    os.environ["CRANKFE_CACHE_DIR"] = str(folder)
     yield
     os.environ.pop("CRANKFE_CACHE_DIR")
     os.environ.update({k: v for k, v in saved.items() if v is not None})

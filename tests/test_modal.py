@@ -9,6 +9,7 @@ mass-normalised modes Σ_r (φ_rᵀ M r_d)² = r_dᵀ M r_d for any rigid-body f
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -179,7 +180,8 @@ def test_block_suspension_modes_show_as_block_energy() -> None:
     from crankfe.io.case import load_case
 
     case = load_case(Path(__file__).resolve().parents[1] / "cases" / "i4_installed.yaml")
-    model = build_model(case.crankshaft, case.supports, case.mesh, case.points)
+    mesh = dataclasses.replace(case.mesh, web_element_size=0.019)  # one brick through t
+    model = build_model(case.crankshaft, case.supports, mesh, case.points)
     res = solve_modes(model, ModalSettings(n_modes=9), free=False)
     assert np.allclose(res.energy_fractions.sum(axis=1), 1.0)
     low = res.frequencies < 100.0

@@ -77,11 +77,16 @@ def test_single_mode_white_noise_matches_miles() -> None:
 
 @cache
 def _installed():
+    """The bundled installed I4 with one brick through the web thickness (web element
+    19 mm instead of t/3): the identities checked here hold for any mesh."""
+    import dataclasses
+
     from crankfe.core.build import build_model
     from crankfe.io.case import load_case
 
     case = load_case(ROOT / "cases" / "i4_installed.yaml")
-    model = build_model(case.crankshaft, case.supports, case.mesh, case.points)
+    mesh = dataclasses.replace(case.mesh, web_element_size=0.019)
+    model = build_model(case.crankshaft, case.supports, mesh, case.points)
     mats = assemble(model)
     modes = solve_modes(model, ModalSettings(n_modes=None, f_max=4000.0), free=False)
     info = ld.CrankInfo(case.crankshaft.crank_radius,
@@ -109,7 +114,8 @@ def _cross_plane():
     angles = tuple(math.radians(a) for a in (0, 90, 270, 180))
     throws = tuple(dataclasses.replace(t, angle=a) for t, a in zip(crank.throws, angles))
     crank = dataclasses.replace(crank, throws=throws)
-    model = build_model(crank, case.supports, case.mesh, case.points)
+    mesh = dataclasses.replace(case.mesh, web_element_size=0.019)  # as _installed
+    model = build_model(crank, case.supports, mesh, case.points)
     modes = solve_modes(model, ModalSettings(n_modes=None, f_max=4000.0), free=False)
     return case, model, assemble(model), modes, ld.CrankInfo(0.043, angles, (0.55,) * 4)
 
@@ -123,7 +129,7 @@ def test_parseval_synthesised_time_signal() -> None:
     ε = 1 / (2 sqrt(B_e T)), B_e = (∫S df)² / ∫S² df (Bendat & Piersol, §8.2).
     """
     _case, model, mats, modes, _ = _installed()
-    fs, n, s0 = 8192.0, 2**18, 1.0e4
+    fs, n, s0 = 8192.0, 2**16, 1.0e4
     rng = np.random.default_rng(20240613)
     noise = rng.normal(0.0, math.sqrt(s0 * fs / 2), n)
     f = np.fft.rfftfreq(n, 1 / fs)

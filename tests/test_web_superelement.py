@@ -162,6 +162,25 @@ def test_condensed_web_is_cached():
     assert not a[0].flags.writeable
 
 
+def test_material_scaling_equals_a_condensation_in_that_material():
+    """crankfe.core.matscale: a web condensed in steel and scaled to aluminium (E 70 GPa,
+    ρ 2700 kg/m³, ν kept) equals the web condensed in aluminium directly, K and M to
+    1e-10 of their largest entry: an independent check of the scaling law K_bb ∝ E,
+    M_bb ∝ ρ, Λ ∝ E/ρ, M_qb ∝ √ρ (Craig & Bampton 1968, with Φᵀ M Φ = I).  (A whole
+    model in another E scales its frequencies by √E: tests/test_correlate.py.)"""
+    from crankfe.core.matscale import at_reference, scaled
+
+    alu = dataclasses.replace(web_spec(n_modes=6), E=70e9, rho=2700.0)
+    direct = condensed_web.__wrapped__(alu)
+    ref = condensed_web(at_reference(alu))
+    K, M = scaled(*ref, alu.n_modes, alu.E, alu.rho)
+    for a, b in ((K, direct[0]), (M, direct[1])):
+        assert np.abs(a - b).max() <= 1e-10 * np.abs(b).max()
+    n = 18
+    assert np.allclose(np.diag(K)[n:], np.diag(ref[0])[n:] * (70e9 / 210e9) / (2700 / 7850.0))
+    assert np.array_equal(np.diag(M)[n:], np.ones(alu.n_modes))
+
+
 # ---------------------------------------------------------------------- brick grid
 def grid_rigid_fields(X: np.ndarray) -> np.ndarray:
     """(3 n, 6) translations and infinitesimal rotations u = θ × x of the grid nodes."""

@@ -98,7 +98,7 @@ def _warm_plots() -> None:
     sent (unpickling them would import those then), in :class:`Prepared`'s child."""
     import crankfe.plots_firing
     import crankfe.studies.pipeline
-    import crankfe.studies.sweep  # noqa: F401
+    import crankfe.studies.sweep
 
     crankfe.plots_firing._plt()
 

@@ -136,25 +136,26 @@ class Prepared:
         fn, args = self._work
         if not (self._sent and self._conn is not None):
             return fn(*args)
+        answered = False
         try:
             ok, value = self._conn.recv()
+            answered = True
         except (EOFError, OSError):  # the child died: do it here
             ok, value = True, fn(*args)
         finally:
-            self.close()
+            self.close(answered)
         if not ok:
             raise value  # type: ignore[misc]
         return value
 
-    def close(self) -> None:
-        """Stop the child (done, or no longer wanted) and close the pipe."""
+    def close(self, answered: bool = False) -> None:
+        """Stop the child (it exits by itself once it has ``answered``) and close the pipe."""
         child, conn = self._child, self._conn
         self._child, self._conn, self._sent = None, None, False
         if child is not None:
-            child.join(timeout=1.0)  # it exits once it has answered
-            if child.is_alive():
+            if not answered:
                 child.terminate()
-                child.join()
+            child.join()
         if conn is not None:
             conn.close()
 

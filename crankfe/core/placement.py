@@ -29,6 +29,7 @@ from .geometry import (
     web_placements,
 )
 from .interface import SUPPORTED_DEGREES, interface_transform, n_extra
+from .matscale import at_reference, scaled
 from .model import PointMass, Superelement
 from .parallel import run_pair
 from .progress import stage
@@ -332,6 +333,22 @@ def _condense_all(
     return out
 
 
+def _condensed_parts(
+    webs: list[WebSpec], segments: list[CylinderSpec], condenser: Condenser
+) -> dict[WebSpec | CylinderSpec, _Matrices]:
+    """(K, M) of every web and segment: each condensed in the reference material
+    (:mod:`crankfe.core.matscale`, so parts that differ in E or ρ alone are condensed
+    once) and scaled to its own."""
+    km = _condense_all([at_reference(w) for w in webs],
+                       [at_reference(c) for c in segments], condenser)  # fmt: skip
+    out: dict[WebSpec | CylinderSpec, _Matrices] = {}
+    for spec in (*webs, *segments):
+        K, M = km[at_reference(spec)]
+        n_modal = spec.n_modes if isinstance(spec, WebSpec) else 0
+        out[spec] = scaled(K, M, n_modal, spec.E, spec.rho)
+    return out
+
+
 def _deformable_sections(b: ModelBuilder, parts: list[_Part]) -> set[int]:
     """Section nodes where no beam continues: where two parts meet they share the
     section's shapes (crankfe.core.interface); a free end face (one part) deforms
@@ -387,7 +404,7 @@ def add_solid_parts(b: ModelBuilder, mesh: MeshControl, condenser: Condenser | N
     webs = [_web_spec(crank, wp, st, mesh) for wp, st in zip(wps, stubs)]
     spans = _segment_spans(crank, stations)
     cylinders = [_cylinder_spec(crank, s, mesh) for s in spans]
-    km = _condense_all(webs, cylinders, condensed if condenser is None else condenser)
+    km = _condensed_parts(webs, cylinders, condensed if condenser is None else condenser)
     parts = [
         _web_part(b, k, wp, st, spec, km[spec])
         for k, (wp, st, spec) in enumerate(zip(wps, stubs, webs))
