@@ -150,12 +150,17 @@ class Prepared:
 
     def close(self, answered: bool = False) -> None:
         """Stop the child (it exits by itself once it has ``answered``) and close the pipe."""
-        child, conn = self._child, self._conn
+        child, conn, sent = self._child, self._conn, self._sent
         self._child, self._conn, self._sent = None, None, False
         if child is not None:
-            if not answered:
+            if not sent:  # only warming up or waiting: nothing of its own to clean up
+                child.kill()
+            elif not answered:  # SIGTERM: a figure being written removes its temp file
                 child.terminate()
-            child.join()
+            child.join(timeout=2.0)
+            if child.is_alive():  # a SIGTERM before the child's own handler (it inherits
+                child.kill()  # the parent's, which may not exit)
+                child.join()
         if conn is not None:
             conn.close()
 
