@@ -83,24 +83,24 @@ def lowest_modes(
     if 20 * b >= N:  # too small for a Krylov space to pay off (or to exist): dense
         return _dense_modes(M, factor, n)
     W = factor.solve(M @ np.random.default_rng(seed).standard_normal((N, b)))
-    # the basis V and M V in place, room for the 8 blocks a web half needs (grown 4
-    # blocks at a time beyond): no copies per block
-    room = 8 * b
-    Vs, MVs = np.empty((N, room)), np.empty((N, room))
+    # the basis V, M V and K V in place, room for the 6 blocks a web half needs (grown
+    # 4 blocks at a time beyond): no copies per block, and K φ = (K V) Y for the
+    # residuals without another product with K
+    room = 6 * b
+    Vs, MVs, KVs = np.empty((N, room)), np.empty((N, room)), np.empty((N, room))
     W, MW = _m_orthonormal(W, M @ W, Vs[:, :0], MVs[:, :0])
     H = np.zeros((0, 0))  # Vᵀ K V
     for block in range(_MAX_BLOCKS):
         m = block * b
         if m + b > room:
             room += 4 * b
-            Vs, MVs = (np.hstack([A, np.empty((N, 4 * b))]) for A in (Vs, MVs))
-        V, MV = Vs[:, :m], MVs[:, :m]
+            Vs, MVs, KVs = (np.hstack([A, np.empty((N, 4 * b))]) for A in (Vs, MVs, KVs))
         KW = factor.matvec(W)
-        H = np.block([[H, V.T @ KW], [KW.T @ V, W.T @ KW]])
-        Vs[:, m : m + b], MVs[:, m : m + b] = W, MW
-        V, MV = Vs[:, : m + b], MVs[:, : m + b]
+        H = np.block([[H, Vs[:, :m].T @ KW], [KW.T @ Vs[:, :m], W.T @ KW]])
+        Vs[:, m : m + b], MVs[:, m : m + b], KVs[:, m : m + b] = W, MW, KW
+        V, MV, KV = Vs[:, : m + b], MVs[:, : m + b], KVs[:, : m + b]
         lam, Y = eigh(0.5 * (H + H.T), subset_by_index=[0, n - 1])
-        if _converged(V, MV, Y, lam, factor):
+        if _converged(MV @ Y, KV @ Y, lam):
             phi = V @ Y
             idx = np.argmax(np.abs(phi), axis=0)
             return lam, phi * np.sign(phi[idx, np.arange(n)])  # largest entry positive
@@ -118,12 +118,9 @@ def _dense_modes(M: sp.spmatrix, factor: CholeskyFactor, n: int) -> tuple[np.nda
     return lam, phi * np.sign(phi[idx, np.arange(n)])
 
 
-def _converged(
-    V: np.ndarray, MV: np.ndarray, Y: np.ndarray, lam: np.ndarray, factor: CholeskyFactor
-) -> bool:
-    """‖K φ − λ M φ‖ ≤ tol λ ‖M φ‖ for the Ritz pairs φ = V Y."""
-    Mphi = MV @ Y
-    res = np.linalg.norm(factor.matvec(V @ Y) - Mphi * lam, axis=0)
+def _converged(Mphi: np.ndarray, Kphi: np.ndarray, lam: np.ndarray) -> bool:
+    """‖K φ − λ M φ‖ ≤ tol λ ‖M φ‖ for the Ritz pairs (λ, φ), given M φ and K φ."""
+    res = np.linalg.norm(Kphi - Mphi * lam, axis=0)
     return bool(np.all(res <= _RESIDUAL * lam * np.linalg.norm(Mphi, axis=0)))
 
 
