@@ -18,7 +18,6 @@ from functools import lru_cache
 
 import numpy as np
 
-from .craig_bampton import reduce_mirrored
 from .interface import RIGID_PARITY, extra_parity, interface_fields, n_extra
 from .solid import hex27_distinct
 from .ties import Tie, tie_matrix
@@ -77,6 +76,8 @@ def condensed_cylinder(spec: CylinderSpec) -> tuple[np.ndarray, np.ndarray]:
     nm = 12 + 2 * n_extra(spec.interface_degree)
     G, free = tie_matrix(X.shape[0], _ties(spec, X, (f0, f1)), [], nm)
     element = (K_u, M_u, inverse, scale)
+    from .craig_bampton import reduce_mirrored  # here: `crankfe check` condenses nothing
+
     Kc, Mc = reduce_mirrored(X, conn, element, (G, free, _parity(spec)), 0)
     Mc[3:6, 3:6] += _inertia_defect(spec, Mc)
     Kc.setflags(write=False)

@@ -27,15 +27,17 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass, replace
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .craig_bampton import reduce_mirrored
 from .interface import RIGID_PARITY, extra_parity, interface_fields, n_extra
-from .reuse import Cut
 from .solid import BoxGrid, hex27_distinct, shape_face9, structured_connectivity
 from .ties import Tie, tie_matrix
 from .webshape import FanWeb, OutlineWeb
+
+if TYPE_CHECKING:
+    from .reuse import Cut
 
 __all__ = [
     "WebSpec",
@@ -365,6 +367,8 @@ def condensed_web(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
     Guyan's static condensation.  R. R. Craig, M. C. C. Bampton, "Coupling of
     substructures for dynamic analyses", AIAA J. 6 (1968) 1313–1319.
     """
+    from .craig_bampton import reduce_mirrored  # here: `crankfe check` condenses nothing
+
     mesh = web_mesh(spec)
     G, free = tie_matrix(mesh.X.shape[0], mesh.ties, mesh.slaves, mesh.n_master)
     element = _element_matrices(mesh, spec)
@@ -395,6 +399,8 @@ def _cut(spec: WebSpec) -> Cut | None:
     """The counterweight side of the journal boss (s < −r_j) is what a counterweight
     variant changes; the rest of the web (its core) is the same for every s_min.  A fan
     web's counterweight zone is s < 0 outside the journal boss; an outline has none."""
+    from .reuse import Cut
+
     if spec.shape is None:
         return Cut(
             ("web", replace(spec, s_min=0.0)), 1, -spec.journal_radius - 1e-6 * spec.element_size

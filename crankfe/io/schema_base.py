@@ -30,7 +30,7 @@ def _takes_bool(annotation: object) -> bool:
 class StrictModel(BaseModel):
     """Frozen, unknown keys forbidden, no inf/nan floats (booleans: :func:`check_booleans`)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, defer_build=True)
 
 
 def _bool_keys() -> frozenset[str]:
