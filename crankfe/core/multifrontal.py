@@ -112,12 +112,35 @@ def _dof_tree(
     centres[node] = coords
     dofs = np.split(np.argsort(node, kind="stable"), np.cumsum(counts)[:-1])
     perm, tree, count = [], [], 0
-    for members, kids in nested_dissection(pattern, centres, max(1, leaf // 3)):
+    for members, kids in _node_dissection(pattern, centres, max(1, leaf // 3)):
         block = np.concatenate([dofs[k] for k in members]) if members.size else members
         perm.append(block)
         tree.append((count, count + block.size, kids))
         count += block.size
     return np.concatenate(perm), tree
+
+
+_DISSECTIONS: dict[bytes, list[tuple[np.ndarray, tuple[int, ...]]]] = {}
+
+
+def _node_dissection(
+    pattern: sp.csr_matrix, centres: np.ndarray, leaf: int
+) -> list[tuple[np.ndarray, tuple[int, ...]]]:
+    """:func:`nested_dissection` of a node graph, the last two kept by a digest of the
+    graph and positions: the two mirror halves of a part have the same nodes and node
+    graph (only the DOF on the mirror plane differ), so a part solved in one process
+    dissects it once."""
+    import hashlib
+
+    h = hashlib.sha1(np.ascontiguousarray(centres).tobytes())
+    for a in (pattern.indptr, pattern.indices):
+        h.update(np.ascontiguousarray(a, dtype=np.int64).tobytes())
+    key = h.digest() + leaf.to_bytes(4, "little")
+    if key not in _DISSECTIONS:
+        while len(_DISSECTIONS) >= 2:
+            _DISSECTIONS.pop(next(iter(_DISSECTIONS)))
+        _DISSECTIONS[key] = nested_dissection(pattern, centres, leaf)
+    return _DISSECTIONS[key]
 
 
 def _symbolic(
