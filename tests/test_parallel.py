@@ -109,3 +109,66 @@ def test_failing_parent_does_not_wait_for_a_large_child_result(two_workers) -> N
     with pytest.raises(ZeroDivisionError):
         parallel.run_pair(fail, lambda: np.ones(200_000))
     assert time.perf_counter() - t < 10.0
+
+
+# -------------------------------------------------- Prepared (the figures' process)
+_WARMED: list[int] = []
+
+
+def _warm() -> None:
+    _WARMED.append(os.getpid())
+
+
+def _pid_and_warmed(x: int) -> tuple[int, int, list[int]]:
+    return x, os.getpid(), list(_WARMED)
+
+
+def _raise(message: str) -> None:
+    raise ValueError(message)
+
+
+def _die_if_child(parent: int) -> str:
+    if os.getpid() != parent:
+        os._exit(9)
+    return "done here"
+
+
+def test_prepared_work_runs_on_the_warmed_child(two_workers) -> None:
+    """The work (a module function and its pickled arguments) runs on the child forked
+    at construction, after ``warm`` ran there, and its value comes back."""
+    with parallel.Prepared(_warm) as p:
+        p.start(_pid_and_warmed, 7)
+        x, pid, warmed = p.result()
+    assert x == 7 and pid != os.getpid() and warmed == [pid]
+    assert _WARMED == []  # nothing warmed here
+
+
+def test_prepared_exception_reaches_caller_and_dead_child_is_replaced(two_workers) -> None:
+    with parallel.Prepared(_warm) as p:
+        p.start(_raise, "no figure")
+        with pytest.raises(ValueError, match="no figure"):
+            p.result()
+    with parallel.Prepared(_warm) as p:
+        p.start(_die_if_child, os.getpid())
+        assert p.result() == "done here"
+
+
+def test_prepared_unused_child_is_stopped(two_workers) -> None:
+    """A child never sent work (the command failed first) is stopped on leaving the
+    block, also when this process has a SIGTERM handler of its own that the child may
+    inherit before it installs its own (pytest's workers do)."""
+    import signal
+
+    previous = signal.signal(signal.SIGTERM, lambda *_: None)  # a handler that does not exit
+    try:
+        with parallel.Prepared(_warm) as p:
+            child = p._child
+        assert child is not None and not child.is_alive()
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def test_prepared_with_one_worker_runs_here() -> None:
+    with parallel.Prepared(_warm) as p:
+        p.start(_pid_and_warmed, 1)
+        assert p.result() == (1, os.getpid(), [])
