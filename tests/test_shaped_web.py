@@ -40,8 +40,9 @@ def _close(A: np.ndarray, B: np.ndarray, tol: float) -> bool:
 def test_rectangular_outline_is_the_block() -> None:
     """An outline tracing the block's rectangle condenses to the block's K and M (same
     grid, no cut cells; only the node order differs): the interface (Guyan) block to
-    1e-10; the fixed-interface modes, Ritz values of Krylov spaces started from another
-    numbering, to the solver's 1e-4 (crankfe.core.craig_bampton)."""
+    1e-10; the fixed-interface modes, Ritz vectors of Krylov spaces started from another
+    numbering, to the solver's tolerance: Λ to 1e-4 (crankfe.core.craig_bampton), their
+    mass coupling to the interface to 1e-5."""
     hw = 0.5 * BASE.width
     corners = [(BASE.s_min, -hw), (BASE.s_max, -hw), (BASE.s_max, hw), (BASE.s_min, hw)]
     outline = OutlineWeb(BASE.thickness, tuple(OutlineVertex(c) for c in corners))
@@ -50,6 +51,10 @@ def test_rectangular_outline_is_the_block() -> None:
     n = K0.shape[0] - BASE.n_modes
     assert _close(K1[:n, :n], K0[:n, :n], 1e-10) and _close(M1[:n, :n], M0[:n, :n], 1e-9)
     assert np.allclose(np.diag(K1)[n:], np.diag(K0)[n:], rtol=1e-4, atol=0)
+    # the modes' mass coupling to the interface, free of the modes' signs and of their
+    # mixing within the kept set: Σ_k m_k m_kᵀ (measured 4.5e-7 apart)
+    G0, G1 = (M[n:, :n].T @ M[n:, :n] for M in (M0, M1))
+    assert _close(G1, G0, 1e-5)
 
 
 def _rigid_mass(spec: web.WebSpec, Mc: np.ndarray) -> np.ndarray:

@@ -166,8 +166,9 @@ def test_material_scaling_equals_a_condensation_in_that_material():
     """crankfe.core.matscale: a web condensed in steel and scaled to aluminium (E 70 GPa,
     ρ 2700 kg/m³, ν kept) equals the web condensed in aluminium directly, K and M to
     1e-10 of their largest entry: an independent check of the scaling law K_bb ∝ E,
-    M_bb ∝ ρ, Λ ∝ E/ρ, M_qb ∝ √ρ (Craig & Bampton 1968, with Φᵀ M Φ = I).  (A whole
-    model in another E scales its frequencies by √E: tests/test_correlate.py.)"""
+    M_bb ∝ ρ, Λ ∝ E/ρ, M_qb ∝ √ρ (Craig & Bampton 1968, with Φᵀ M Φ = I); and so does a
+    cylinder segment (Guyan).  (A whole model in another E scales its frequencies by √E:
+    tests/test_correlate.py.)"""
     from crankfe.core.matscale import at_reference, scaled
 
     alu = dataclasses.replace(web_spec(n_modes=6), E=70e9, rho=2700.0)
@@ -176,9 +177,14 @@ def test_material_scaling_equals_a_condensation_in_that_material():
     K, M = scaled(*ref, alu.n_modes, alu.E, alu.rho)
     for a, b in ((K, direct[0]), (M, direct[1])):
         assert np.abs(a - b).max() <= 1e-10 * np.abs(b).max()
-    n = 18
-    assert np.allclose(np.diag(K)[n:], np.diag(ref[0])[n:] * (70e9 / 210e9) / (2700 / 7850.0))
-    assert np.array_equal(np.diag(M)[n:], np.ones(alu.n_modes))
+    # a cylinder segment (Guyan, no modes) the same way
+    from crankfe.core.segment import CylinderSpec, condensed_cylinder
+
+    seg = CylinderSpec(0.0275, 0.0125, 0.0063, 70e9, NU, 2700.0, 3)
+    direct = condensed_cylinder.__wrapped__(seg)
+    K, M = scaled(*condensed_cylinder(at_reference(seg)), 0, seg.E, seg.rho)
+    for a, b in ((K, direct[0]), (M, direct[1])):
+        assert np.abs(a - b).max() <= 1e-10 * np.abs(b).max()
 
 
 # ---------------------------------------------------------------------- brick grid

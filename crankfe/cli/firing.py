@@ -83,13 +83,21 @@ def print_firing(title: str, study) -> None:  # type: ignore[no-untyped-def]
               f" (method {study.method})")  # fmt: skip
 
 
-def _have_matplotlib() -> bool:
-    """Whether matplotlib is installed (found, not imported: its import costs 0.15 s)."""
+def _have_matplotlib(importing: bool = True) -> bool:
+    """Whether matplotlib is there: imported (an install that fails to import counts as
+    missing), or, if not ``importing``, only found: its import (0.15 s) is then left to
+    the process that draws, and :func:`_drawn` reports a failure."""
     from importlib.util import find_spec
 
     if find_spec("matplotlib") is None:
         console().print('plots skipped: matplotlib is not installed (pip install "crankfe[plot]")')
         return False
+    if importing:
+        try:
+            import matplotlib  # noqa: F401
+        except ImportError as exc:
+            skip_plots(exc)
+            return False
     return True
 
 
@@ -112,16 +120,33 @@ def _figures(draw: bool):  # type: ignore[no-untyped-def]
 
 
 def _drawn(drawing) -> list[Path]:  # type: ignore[no-untyped-def]
-    """The figures started on ``drawing``, waited for as the "plots" stage."""
+    """The figures started on ``drawing`` (waited for as the "plots" stage when a child
+    draws them), recorded here as written (the interrupt message lists them); a
+    matplotlib that is installed but cannot be imported skips them, as a missing one."""
+    from crankfe.core.atomic import record
     from crankfe.core.progress import stage
 
-    with stage("plots"):
-        return drawing.result()  # type: ignore[no-any-return]
+    try:
+        if drawing.remote:
+            with stage("plots"):
+                paths = drawing.result()
+        else:
+            paths = drawing.result()
+    except ImportError as exc:
+        return skip_plots(exc)
+    for path in paths:
+        record(path)
+    return paths  # type: ignore[no-any-return]
+
+
+def skip_plots(exc: ImportError) -> list[Path]:
+    """No figures: matplotlib is installed but its import fails (said on stdout)."""
+    console().print(f"plots skipped: matplotlib cannot be imported: {exc}", soft_wrap=True)
+    return []
 
 
 def _plots(study, out: Path, stem: str) -> list[Path]:  # type: ignore[no-untyped-def]
-    if not _have_matplotlib():
-        return []
+    """Figs. 7 and 8 (the caller has checked that matplotlib is there)."""
     from crankfe.core.progress import stage
 
     with stage("plots", total=2) as s:
@@ -143,7 +168,7 @@ def firing(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = T
     from crankfe.io.results_firing import write_firing_outputs
 
     check_out(out)
-    draw = plots and _have_matplotlib()
+    draw = plots and _have_matplotlib(importing=False)
     with _figures(draw) as drawing:
         case, model, modal, study = _firing_study(case_file)
         if draw:
@@ -182,7 +207,7 @@ def sweep(
         fail(f"{sweep_file}:0: --workers: at most {max(64, 4 * (os.cpu_count() or 1))} processes, "
               f"got {workers}", EXIT_INPUT)  # fmt: skip
     check_out(out)
-    draw = plots and _have_matplotlib()
+    draw = plots and _have_matplotlib(importing=False)
     with _figures(draw) as drawing:
         _sweep(sweep_file, out, workers, scheduler, drawing if draw else None)
 
@@ -305,7 +330,7 @@ def run(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = True
     from crankfe.io.results_firing import write_firing_outputs
 
     check_out(out)
-    draw = plots and _have_matplotlib()
+    draw = plots and _have_matplotlib(importing=False)
     with _figures(draw) as drawing:  # the figures on a second core while the FRF runs
         case, model, modal, study = _firing_study(case_file)
         if draw:
@@ -348,7 +373,7 @@ def stored_sweep(path: Path):  # type: ignore[no-untyped-def]
 
 def firing_figures(study, out: Path, stem: str) -> list[Path]:  # type: ignore[no-untyped-def]
     """Figs. 7 and 8 of a firing study (or of a stored one), [] without matplotlib."""
-    return _plots(study, out, stem)
+    return _plots(study, out, stem) if _have_matplotlib() else []
 
 
 def plot_sweep_file(path: Path, out: Path) -> list[Path]:

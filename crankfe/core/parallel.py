@@ -115,6 +115,11 @@ class Prepared:
             self._child.start()
             child_end.close()
 
+    @property
+    def remote(self) -> bool:
+        """Whether the work goes to the child (else it runs here in ``result()``)."""
+        return self._child is not None
+
     def __enter__(self) -> Prepared:
         return self
 
