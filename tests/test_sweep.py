@@ -235,3 +235,25 @@ def test_show_and_plot_read_a_sweep_file(tmp_path: Path) -> None:
     drawn = runner.invoke(cli.app, ["plot", str(tmp_path / "cw.h5"), "--out", str(tmp_path)])
     assert drawn.exit_code == 0, drawn.output
     assert (tmp_path / "cw_fig10_variants.png").stat().st_size > 10_000
+
+
+def test_sweep_command_writes_ranking_and_fig10(tmp_path: Path) -> None:
+    """`crankfe sweep` end to end with its figure: the ranking file and Fig. 10 (drawn by
+    the child that imports matplotlib while the plan is read, or here with one worker),
+    each reported as written; the added-mass variants of SWEEP but the broken one (no
+    web is condensed again)."""
+    from typer.testing import CliRunner
+
+    from crankfe import cli
+
+    broken = "  - {{name: broken, change: [{{webs: [1], mass: -1 kg, centroid_radius: 60 mm}}]}}\n"
+    assert broken in SWEEP  # the command checks every variant first: leave that one out
+    path = tmp_path / "cw.yaml"
+    path.write_text(SWEEP.replace(broken, "").format(base=INSTALLED), encoding="utf-8")
+    out = tmp_path / "out"
+    res = CliRunner().invoke(cli.app, ["sweep", str(path), "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    png = out / "cw_fig10_variants.png"
+    assert png.stat().st_size > 10_000 and f"wrote {png}" in res.stdout
+    assert f"wrote {out / 'cw_ranking.md'}" in res.stdout
+    assert "best variant: " in res.stdout

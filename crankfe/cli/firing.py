@@ -277,10 +277,16 @@ def _report_sweep(result, out: Path, stem: str, drawing) -> None:  # type: ignor
     con = console()
     con.print(f"wrote {out / (stem + '.h5')}\nwrote {md}", soft_wrap=True)
     if drawing is not None and result.best is not None:
-        from crankfe.plots_firing import plot_sweep
+        drawing.start(_sweep_figure, result, out / f"{stem}_fig10_variants.png")
+        for png in _drawn(drawing):
+            con.print(f"wrote {png}", soft_wrap=True)
 
-        drawing.start(plot_sweep, result, out / f"{stem}_fig10_variants.png")
-        con.print(f"wrote {_drawn(drawing)}")
+
+def _sweep_figure(result, path: Path) -> list[Path]:  # type: ignore[no-untyped-def]
+    """[Fig. 10] of a sweep (the list :func:`_drawn` takes)."""
+    from crankfe.plots_firing import plot_sweep
+
+    return [plot_sweep(result, path)]
 
 
 def print_sweep(result) -> None:  # type: ignore[no-untyped-def]
