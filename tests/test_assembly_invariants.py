@@ -52,9 +52,10 @@ I3 = crank((0.0, 120.0, 240.0))
 
 @functools.lru_cache(maxsize=4)
 def crank_model(angles_deg: tuple[float, ...]) -> FEModel:
-    """Default mesh (10 mm beams, automatic web size); webs are condensed once per
-    process (lru_cache in condensed_web: all webs here share one spec)."""
-    return build_model(crank(angles_deg), Supports(), MeshControl(0.01))
+    """10 mm beams and one brick through the web thickness (19 mm; the default is t/3):
+    the invariants checked here hold for any mesh.  Webs are condensed once per process
+    (lru_cache in condensed_web: all webs here share one spec)."""
+    return build_model(crank(angles_deg), Supports(), MeshControl(0.01, web_element_size=0.019))
 
 
 def beam_model(nodes: np.ndarray, ref: np.ndarray, sections: tuple[Section, ...]) -> FEModel:
@@ -208,7 +209,7 @@ def test_model_mass_properties_equal_exact_solid(angles):
     assert np.abs(ex.cg[1:]).max() <= 1e-12 * length
     assert np.abs(mp.cg[1:]).max() <= 1e-9 * length
     # inertia: see the strict test below; here the level the round-stub meshes reach
-    # (measured 2e-7 I4, 3e-7 I3 at the default web mesh)
+    # (measured 2e-7 I4, 3e-7 I3 at the default web mesh, session 2)
     assert np.abs(mp.inertia - ex.inertia).max() <= 1e-6 * np.abs(ex.inertia).max()
 
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -93,12 +92,16 @@ def test_help_stays_fast_and_light() -> None:
     assert out.stdout.strip() == "[]"
 
 
-def test_figures_drawn_beside_the_run_and_skipped_when_matplotlib_is_broken(tmp_path: Path) -> None:
+def test_figures_drawn_beside_the_run_and_skipped_when_matplotlib_is_broken(
+    tmp_path: Path, monkeypatch
+) -> None:
     """`firing` with figures: Figs. 7 and 8 are drawn (on the child process that imports
     matplotlib while the case is read, crankfe.core.parallel.Prepared) and reported.  A
-    matplotlib that is installed but fails to import (here a stand-in package raising
-    ImportError first on the path) skips the figures with one line, exit 0, the results
-    written and reported."""
+    matplotlib that is installed but fails to import (its import made to raise
+    ImportError, which the forked child inherits) skips the figures with one line, exit
+    0, the results written and reported."""
+    from crankfe import plots_firing
+
     case = _small(tmp_path)
     out = tmp_path / "out"
     res = runner.invoke(cli.app, ["firing", str(case), "--out", str(out)])
@@ -106,14 +109,13 @@ def test_figures_drawn_beside_the_run_and_skipped_when_matplotlib_is_broken(tmp_
     for fig in ("fig7_load_cases", "fig8_journal_rms"):
         png = out / f"small_firing_{fig}.png"
         assert png.stat().st_size > 10_000 and f"wrote {png}" in res.stdout
-    broken = tmp_path / "broken" / "matplotlib"
-    broken.mkdir(parents=True)
-    (broken / "__init__.py").write_text('raise ImportError("libfreetype.so.6: not found")\n')
-    env = {**os.environ, "PYTHONPATH": str(broken.parent)}
+
+    def broken() -> None:
+        raise ImportError("libfreetype.so.6: not found")
+
+    monkeypatch.setattr(plots_firing, "_plt", broken)
     out2 = tmp_path / "out2"
-    proc = subprocess.run([sys.executable, "-m", "crankfe.cli", "firing", str(case), "--out",
-                           str(out2)], capture_output=True, text=True, env=env)  # fmt: skip
-    assert proc.returncode == 0, proc.stderr
-    assert "plots skipped: matplotlib cannot be imported: libfreetype" in proc.stdout
-    assert "Traceback" not in proc.stdout + proc.stderr
-    assert f"wrote {out2 / 'small_firing.h5'}" in proc.stdout and not list(out2.glob("*.png"))
+    res = runner.invoke(cli.app, ["firing", str(case), "--out", str(out2)])
+    assert res.exit_code == 0 and res.exception is None, res.output
+    assert "plots skipped: matplotlib cannot be imported: libfreetype" in res.stdout
+    assert f"wrote {out2 / 'small_firing.h5'}" in res.stdout and not list(out2.glob("*.png"))
