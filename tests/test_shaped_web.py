@@ -101,19 +101,27 @@ def test_whole_part_equals_mirror_halves(monkeypatch) -> None:
     assert np.allclose(np.diag(K1)[n:], np.diag(K0)[n:], rtol=1e-4)
 
 
-def test_fan_counterweight_variants_reuse_the_core(monkeypatch) -> None:
+@pytest.mark.parametrize("h", [0.0075, 0.015], ids=["h=t/2", "h=t"])
+def test_fan_counterweight_variants_reuse_the_core(monkeypatch, h: float) -> None:
     """A variant of a fan web's counterweight radius and half-angle (≤ 90°) reuses the
-    kept core in both halves and equals a fresh condensation to 1e-12."""
+    kept core in both halves and equals a fresh condensation to 1e-12.  At h = t the
+    counterweight's grid meets the core's with hanging nodes tied to counterweight nodes:
+    the bricks holding them belong to what changes (they once stayed in the kept core,
+    off by 5e-4)."""
     used = reuse_spy(monkeypatch)
     cw = FAN.counterweight
     variants = [
         dataclasses.replace(FAN, counterweight=dataclasses.replace(cw, radius=0.06, half_angle=1.4))
     ]
-    fresh = [web.condensed_web.__wrapped__(_shaped(v)) for v in variants]
+
+    def spec(shape) -> web.WebSpec:
+        return dataclasses.replace(BASE, shape=shape, element_size=h)
+
+    fresh = [web.condensed_web.__wrapped__(spec(v)) for v in variants]
     reuse.keep_cores(2)
-    web.condensed_web.__wrapped__(_shaped(FAN))
+    web.condensed_web.__wrapped__(spec(FAN))
     for v, (K_ref, M_ref) in zip(variants, fresh):
-        K, M = web.condensed_web.__wrapped__(_shaped(v))
+        K, M = web.condensed_web.__wrapped__(spec(v))
         assert _close(K, K_ref, 1e-12) and _close(M, M_ref, 1e-12)
     assert used == [False, False, True, True]
 

@@ -208,21 +208,26 @@ def _reduce_cut(
     """One half with its core (the bricks not ``changed``) kept, or reused from the last
     variant kept under ``key``; the changed DOF must come last in the half's numbering.
 
-    The core's assembled K and M are reused on the strength of ``key`` (every dimension,
-    material and mesh setting but the counterweight's) and of the same DOF count before
-    the counterweight; :func:`reuse.factorize_cut` then checks the core DOF positions.
+    The core is every brick that reaches no changed DOF (through the half's ties too).
+    Its assembled K and M are reused under ``key`` (every dimension, material and mesh
+    setting but the counterweight's) when the DOF count before the counterweight and the
+    core's bricks (:func:`_signature`) are the same; :func:`reuse.factorize_cut` then
+    checks the core DOF positions and columns.
     A reused factor is exact: ``tests/test_reuse.py`` compares with a fresh condensation."""
     nh, n = half.masters.size, half.T.shape[1]
     below = cut.below(half.coords)
     first = nh + (int(np.argmax(below)) if below.any() else below.size)
     if not np.all(below[first - nh :]):  # the changed DOF are not a suffix: nothing to keep
         return _reduce_plain(bricks, half, n_modes), None
+    changed = changed | _reaching(bricks, half.T, first)
+    core = bricks.subset(~changed)
+    signature = _signature(core, half.coords[: first - nh])
     previous = kept_half(key)
     changing = bricks.subset(changed)
-    if previous is not None and previous.n_prefix == first:
+    if previous is not None and previous.n_prefix == first and previous.signature == signature:
         K_c, M_c = previous.stiffness, previous.mass
     else:
-        previous, core = None, bricks.subset(~changed)
+        previous = None
         M_c, K_c = core.mass(half.T)[:first, :first], core.stiffness(half.T)[:first, :first]
     M = padded(M_c, n) + changing.mass(half.T)
     K = padded(K_c, n) + changing.stiffness(half.T)
@@ -232,7 +237,30 @@ def _reduce_cut(
     )
     Kb = Blocks(sp.csr_matrix((0, 0)), blocks.fb, blocks.bb)
     del K, blocks
-    return reduce_half(factor, Kb, Blocks.split(M, nh), n_modes), KeptHalf(core, K_c, M_c)
+    reduction = reduce_half(factor, Kb, Blocks.split(M, nh), n_modes)
+    return reduction, KeptHalf(core, K_c, M_c, signature)
+
+
+def _reaching(bricks: _Bricks, T: sp.csr_matrix, first: int) -> np.ndarray:
+    """Bricks with a DOF that reaches a changed DOF (index ≥ ``first`` of the half) through
+    the half's map T: besides those with a node in the changed part, a brick whose node
+    is tied (a hanging node where the counterweight's grid meets the core's) to one."""
+    reach = np.diff(sp.csr_matrix(T)[:, first:].indptr) > 0  # part DOF feeding the suffix
+    dofs = 3 * bricks.conn[:, :, None] + np.arange(3)
+    return np.any(reach[dofs.reshape(bricks.conn.shape[0], -1)], axis=1)
+
+
+def _signature(bricks: _Bricks, coords: np.ndarray) -> bytes:
+    """Digest of the core: its bricks' nodes, mirror weights and density factors, and the
+    positions ``coords`` of the DOF before the counterweight (a kept core's assembled
+    matrices are reused only for the very same bricks on the very same nodes; their
+    element matrices follow from those and the key it was kept under)."""
+    import hashlib
+
+    h = hashlib.sha1(np.ascontiguousarray(bricks.conn).tobytes())
+    for a in (bricks.weights, bricks.scale, np.round(coords, 12)):
+        h.update(np.ascontiguousarray(a).tobytes())
+    return h.digest()
 
 
 def reduce_mirrored(
@@ -261,7 +289,7 @@ def reduce_mirrored(
     bricks = _Bricks(conn, weights, K_u, M_u, inverse, scale)
     halves = mirror_halves(X, G, free, parity) if mirrored else [whole_part(X, G, free, parity)]
     keeping = cut is not None and keeps_cores()
-    changed = np.any(cut.below(X[conn]), axis=1) if keeping else None
+    changed = cut.touches(X[conn]) if keeping else None
 
     def reduce(h: int) -> tuple[HalfReduction, KeptHalf | None]:
         if not keeping:

@@ -218,6 +218,24 @@ class Cut:
             out &= np.hypot(points[..., 1], points[..., 2]) > self.radius
         return out
 
+    def touches(self, elements: np.ndarray) -> np.ndarray:
+        """Whether each element (its nodes, (n_e, k, 3)) reaches into the changing part.
+
+        A node there, or, with a radius, a point of the element's box on the changing
+        side of the plane farther than the radius from the axis: a brick across the
+        plane whose nodes all lie inside the circle or on the plane's other side can
+        still reach out there (its corner on the plane), and its integration over the
+        part's shape then depends on what changes."""
+        out = np.any(self.below(elements), axis=1)
+        if self.radius > 0.0:
+            a, b = self.axis, 3 - self.axis  # the in-plane axes 1 and 2
+            lo, hi = elements.min(axis=1), elements.max(axis=1)
+            near_side = np.minimum(hi[:, a], self.value)
+            far_a = np.maximum(np.abs(lo[:, a]), np.abs(near_side))
+            far_b = np.maximum(np.abs(lo[:, b]), np.abs(hi[:, b]))
+            out |= (lo[:, a] < self.value) & (np.hypot(far_a, far_b) > self.radius)
+        return out
+
 
 @dataclass(frozen=True)
 class KeptHalf:
@@ -228,6 +246,7 @@ class KeptHalf:
     core: KeptCore
     stiffness: sp.csc_matrix
     mass: sp.csc_matrix
+    signature: bytes = b""  # of the core's bricks (crankfe.core.craig_bampton._signature)
 
     @property
     def n_prefix(self) -> int:
