@@ -20,15 +20,15 @@ import numpy as np
 __all__ = ["plot_frf_set", "plot_mac", "plot_mode_shapes", "save"]
 
 
-def save(fig: plt.Figure, base: Path) -> tuple[Path, Path]:
-    """Write ``base.png`` and ``base.svg``; close the figure."""
+def save(fig: plt.Figure, base: Path, dpi: int = 150) -> tuple[Path, Path]:
+    """Write ``base.png`` (at ``dpi``) and ``base.svg``, each atomically; close the figure."""
     from crankfe.core.atomic import staged
 
     png, svg = base.with_suffix(".png"), base.with_suffix(".svg")
     try:
-        for path, dpi in ((png, 150), (svg, None)):
+        for path, res in ((png, dpi), (svg, None)):
             with staged(path) as tmp:  # an interrupt never leaves a truncated figure
-                fig.savefig(tmp, dpi=dpi, format=path.suffix[1:])
+                fig.savefig(tmp, dpi=res, format=path.suffix[1:])
     finally:
         plt.close(fig)
     return png, svg

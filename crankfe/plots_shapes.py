@@ -118,19 +118,9 @@ def _same_scale(fig: Figure, panels: list[Axes], boxes: list[tuple[float, ...]])
 
 def draw_crank(crank: Crankshaft, base: Path, title: str = "") -> tuple[Path, Path]:
     """Write ``base.png`` and ``base.svg`` of :func:`plot_crank`, each atomically."""
-    from crankfe.core.atomic import staged
+    from crankfe.plots import save
 
-    plt = _plt()
-    fig = plot_crank(crank, title)
-    png, svg = base.with_suffix(".png"), base.with_suffix(".svg")
-    try:
-        base.parent.mkdir(parents=True, exist_ok=True)
-        for path, dpi in ((png, 130), (svg, None)):
-            with staged(path) as tmp:  # an interrupt never leaves a truncated figure
-                fig.savefig(tmp, dpi=dpi, format=path.suffix[1:])
-    finally:
-        plt.close(fig)
-    return png, svg
+    return save(plot_crank(crank, title), base, dpi=130)
 
 
 # ---------------------------------------------------------------- geometry helpers
