@@ -1,11 +1,15 @@
-"""Reuse of an unchanged core between counterweight variants (crankfe.core.reuse).
+"""Counterweight variants coupled to a kept, reduced core (crankfe.core.twolevel, .reuse).
 
-The reference is always the same matrix factorised or condensed from scratch, by the
-plain path (nested dissection of the whole matrix, :func:`crankfe.core.multifrontal.cholesky`,
-and :func:`crankfe.core.web.condensed_web` with nothing kept), checked in turn against
-SuperLU and dense formulas in tests/test_multifrontal.py.  Block elimination: G. H. Golub,
-C. F. Van Loan, *Matrix Computations*, 4th ed., §4.2 (the Cholesky factor of a leading
-block does not depend on the rest of the matrix).
+The reference is always the same web condensed directly (:func:`crankfe.core.web.
+condensed_web` with nothing kept: the whole half factorised, checked in turn against
+SuperLU and dense formulas in tests/test_multifrontal.py), its fixed-interface modes
+converged tightly.  What theory says of the two-level reduction (Craig–Bampton of the
+core onto masters + separator, then of the half): the static modes of the half lie in
+the span of the core's constraint modes, so the Guyan blocks are exact (to round-off);
+the fixed-interface modes are a Rayleigh–Ritz projection, so each eigenvalue bounds the
+exact one from above (Courant–Fischer; B. N. Parlett, *The Symmetric Eigenvalue
+Problem*, SIAM 1998, §11.4).  J. K. Bennighof, R. B. Lehoucq, SIAM J. Sci. Comput. 25
+(2004) 2084–2106 (multilevel substructuring).
 """
 
 from __future__ import annotations
@@ -14,48 +18,13 @@ import dataclasses
 
 import numpy as np
 import pytest
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
+from scipy.linalg import eigh
 
-from crankfe.core import reuse, web
+from crankfe.core import craig_bampton, reuse, twolevel, web
 from crankfe.core.parallel import set_workers
-from crankfe.core.solid import BoxGrid, assemble_grid
 
-
-def _block(n_below: int, seed: int = 0):
-    """Q2 brick block on x ∈ [−0.01 n_below/2, 0.03], clamped at x = 0.03: its part
-    x < 0 (n_below elements long) is what a variant changes."""
-    below = np.linspace(-0.005 * n_below, 0.0, n_below + 1)[:-1]
-    grid = BoxGrid(np.concatenate([below, np.linspace(0.0, 0.03, 4)]),
-                   np.linspace(0.0, 0.02, 3), np.linspace(0.0, 0.01, 2))  # fmt: skip
-    K, _ = assemble_grid(grid, 210e9, 0.3, 7850.0)
-    X = grid.node_coordinates()
-    free = np.flatnonzero(X[:, 0] < 0.03 - 1e-12)
-    dofs = (3 * free[:, None] + np.arange(3)).ravel()
-    return sp.csr_matrix(K[dofs][:, dofs]), np.repeat(X[free], 3, axis=0)
-
-
-def _solves(F, A: sp.csr_matrix) -> float:
-    B = np.random.default_rng(4).standard_normal((A.shape[0], 3))
-    ref = spla.splu(sp.csc_matrix(A)).solve(B)
-    return float(np.abs(F.solve(B) - ref).max() / np.abs(ref).max())
-
-
-def test_core_reused_only_where_it_is_the_same() -> None:
-    """A longer changed region reuses the kept core and solves exactly; a change inside
-    the core is detected (values compared) and refactorised, still exact."""
-    A0, X0 = _block(2)
-    F0, kept, reused0 = reuse.factorize_cut(sp.tril(A0), X0, X0[:, 0] < -1e-9)
-    assert not reused0 and _solves(F0, A0) < 1e-10
-    A1, X1 = _block(4)
-    F1, _, reused1 = reuse.factorize_cut(sp.tril(A1), X1, X1[:, 0] < -1e-9, kept)
-    assert reused1 and _solves(F1, A1) < 1e-10
-    A2 = A1.tolil()
-    inside = int(np.flatnonzero(X1[:, 0] > 0.015)[0])
-    A2[inside, inside] *= 1.5
-    A2 = sp.csr_matrix(A2)
-    F2, _, reused2 = reuse.factorize_cut(sp.tril(A2), X1, X1[:, 0] < -1e-9, kept)
-    assert not reused2 and _solves(F2, A2) < 1e-10
+SPEC = web.WebSpec(0.015, 0.045, -0.03, 0.05, 0.03, 0.02, 0.015, 0.008, 0.008, 0.01,
+                   210e9, 0.3, 7850.0, n_modes=4, interface_degree=2)  # fmt: skip
 
 
 @pytest.fixture
@@ -67,34 +36,110 @@ def one_process():
 
 
 def reuse_spy(monkeypatch) -> list[bool]:
-    """Whether each half factorised from now on reused a kept core (appended in order)."""
-    from crankfe.core import craig_bampton
-
+    """Whether each half condensed from now on was coupled to a core kept by an earlier
+    variant (True) or to one reduced for it (False), in order."""
     used: list[bool] = []
+    fresh: list[bool] = []
+    reduce_core, couple = twolevel.reduce_core, twolevel.couple
 
-    def spy(*args, **kwargs):
-        out = reuse.factorize_cut(*args, **kwargs)
-        used.append(out[2])
-        return out
+    def spy_core(*args, **kwargs):
+        fresh.append(True)
+        return reduce_core(*args, **kwargs)
 
-    monkeypatch.setattr(craig_bampton, "factorize_cut", spy)
+    def spy_couple(*args, **kwargs):
+        used.append(not fresh)
+        fresh.clear()
+        return couple(*args, **kwargs)
+
+    monkeypatch.setattr(twolevel, "reduce_core", spy_core)
+    monkeypatch.setattr(twolevel, "couple", spy_couple)
     return used
 
 
-def test_web_variant_with_kept_core_equals_fresh_condensation(one_process, monkeypatch) -> None:
-    """condensed_web of counterweight variants (s_min changed) with the base web's core
-    kept (and reused: both halves, every variant) equals the same variants condensed
-    from scratch (to 1e-12)."""
+def _tight(monkeypatch, spec: web.WebSpec) -> tuple[np.ndarray, np.ndarray]:
+    """The direct condensation with its fixed-interface modes converged to 1e-9."""
+    with monkeypatch.context() as m:
+        m.setattr(craig_bampton, "_RESIDUAL", 1e-9)
+        return web.condensed_web.__wrapped__(spec)
+
+
+def _close(A: np.ndarray, B: np.ndarray, tol: float) -> bool:
+    return bool(np.abs(A - B).max() <= tol * np.abs(B).max())
+
+
+def _free_free(K: np.ndarray, M: np.ndarray) -> np.ndarray:
+    return eigh(K, M, eigvals_only=True)[6:]
+
+
+def assert_matches_direct(
+    K: np.ndarray, M: np.ndarray, K_ref: np.ndarray, M_ref: np.ndarray, n_modes: int
+) -> None:
+    """The Guyan blocks equal the direct condensation's to 1e-10, each fixed-interface
+    eigenvalue bounds the direct (tightly converged) one from above and lies within 1e-6
+    of it, and the superelement's free-free eigenvalues are within 1e-6."""
+    nb = K.shape[0] - n_modes
+    assert _close(K[:nb, :nb], K_ref[:nb, :nb], 1e-10)
+    assert _close(M[:nb, :nb], M_ref[:nb, :nb], 1e-10)
+    lam, lam_ref = np.diag(K)[nb:], np.diag(K_ref)[nb:]
+    assert np.all(lam >= lam_ref * (1.0 - 1e-12))
+    assert np.all(lam <= lam_ref * (1.0 + 1e-6))
+    ff, ff_ref = _free_free(K, M), _free_free(K_ref, M_ref)
+    assert np.abs(ff / ff_ref - 1.0).max() <= 1e-6
+
+
+def test_variant_coupled_to_kept_core_matches_direct_condensation(one_process, monkeypatch) -> None:
+    """condensed_web of a counterweight variant (s_min 15 mm longer) coupled to the core
+    kept from the base web: both halves reuse it; the Guyan blocks equal the direct
+    condensation's to 1e-10, each fixed-interface eigenvalue bounds the direct one from
+    above and lies within 1e-6 of it, and the superelement's free-free eigenvalues (its
+    flexible modes, the 4 fixed-interface modes coupled in) are within 1e-6."""
     used = reuse_spy(monkeypatch)
-    spec = web.WebSpec(0.015, 0.045, -0.03, 0.05, 0.03, 0.02, 0.015, 0.008, 0.008, 0.01,
-                       210e9, 0.3, 7850.0, n_modes=4, interface_degree=2)  # fmt: skip
-    variants = [dataclasses.replace(spec, s_min=spec.s_min - d) for d in (0.015,)]
-    fresh = [web.condensed_web.__wrapped__(v) for v in variants]
+    variant = dataclasses.replace(SPEC, s_min=SPEC.s_min - 0.015)
+    K_ref, M_ref = _tight(monkeypatch, variant)
     reuse.keep_cores(2)
-    web.condensed_web.__wrapped__(spec)
-    assert len(reuse._KEPT) == 2 and used == [False, False]
-    for v, (K_ref, M_ref) in zip(variants, fresh):
-        K, M = web.condensed_web.__wrapped__(v)
-        assert np.abs(K - K_ref).max() <= 1e-12 * np.abs(K_ref).max()
-        assert np.abs(M - M_ref).max() <= 1e-12 * np.abs(M_ref).max()
-    assert used[2:] == [True] * 2
+    web.condensed_web.__wrapped__(SPEC)
+    K, M = web.condensed_web.__wrapped__(variant)
+    assert used == [False, False, True, True]
+    assert_matches_direct(K, M, K_ref, M_ref, SPEC.n_modes)
+
+
+def test_no_core_is_kept_unless_asked(one_process, monkeypatch) -> None:
+    """With keeping off (every command but a sweep) a web is condensed directly: no core
+    is reduced, nothing is kept, and the result is the direct condensation itself."""
+    used = reuse_spy(monkeypatch)
+    K0, M0 = web.condensed_web.__wrapped__(SPEC)
+    assert used == [] and not reuse._KEPT
+    K1, M1 = web.condensed_web.__wrapped__(SPEC)
+    assert np.array_equal(K0, K1) and np.array_equal(M0, M1)
+
+
+def test_kept_core_serves_only_separators_inside_its_boundary(one_process) -> None:
+    """A kept core is coupled only to changed bricks that touch its boundary (masters and
+    separator) and nothing of its interior, with the same DOF before the counterweight."""
+    reuse.keep_cores(2)
+    web.condensed_web.__wrapped__(SPEC)
+    kept = next(iter(reuse._KEPT.values())).core
+    S = kept.boundary[kept.n_masters :]
+    assert kept.serves(S, kept.n_prefix) and kept.serves(S[:5], kept.n_prefix)
+    assert not kept.serves(S, kept.n_prefix + 3)
+    assert not kept.serves(np.append(S, kept.interior[0]), kept.n_prefix)
+
+
+def test_sweep_results_are_kept_apart_from_direct_ones(one_process) -> None:
+    """A web condensed while cores are kept (coupled: equal to a direct condensation to
+    ~1e-7, not bit for bit) is stored under a key of its own and forgotten by the
+    in-process cache when keeping ends, so a later command gets the direct result
+    whatever ran before; a segment (no cut, always direct) keeps its key."""
+    from crankfe.core import store
+    from crankfe.core.segment import CylinderSpec
+
+    segment = CylinderSpec(0.02, 0.03, 0.006, 210e9, 0.3, 7850.0, 2)
+    direct_key, segment_key = store.spec_key(SPEC), store.spec_key(segment)
+    K_direct, _ = web.condensed_web(SPEC)
+    reuse.keep_cores(2)
+    assert store.spec_key(SPEC) != direct_key and store.spec_key(segment) == segment_key
+    K_coupled, _ = web.condensed_web(SPEC)
+    assert not np.array_equal(K_coupled, K_direct)
+    reuse.keep_cores(0)
+    assert store.spec_key(SPEC) == direct_key
+    assert np.array_equal(web.condensed_web(SPEC)[0], K_direct)

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 import pytest
-from test_reuse import one_process, reuse_spy  # noqa: F401  (a fixture and a helper)
+from test_reuse import _tight, assert_matches_direct, one_process, reuse_spy  # noqa: F401
 
 from crankfe.core import reuse, web
 from crankfe.core.assembly import rigid_body_vectors
@@ -101,29 +101,29 @@ def test_whole_part_equals_mirror_halves(monkeypatch) -> None:
     assert np.allclose(np.diag(K1)[n:], np.diag(K0)[n:], rtol=1e-4)
 
 
+@pytest.mark.usefixtures("one_process")
 @pytest.mark.parametrize("h", [0.0075, 0.015], ids=["h=t/2", "h=t"])
 def test_fan_counterweight_variants_reuse_the_core(monkeypatch, h: float) -> None:
-    """A variant of a fan web's counterweight radius and half-angle (≤ 90°) reuses the
-    kept core in both halves and equals a fresh condensation to 1e-12.  At h = t the
+    """A variant of a fan web's counterweight radius and half-angle (≤ 90°) is coupled to
+    the core kept from the base fan web in both halves and matches a direct condensation
+    (Guyan blocks to 1e-10, modes to 1e-6: tests/test_reuse.py).  At h = t the
     counterweight's grid meets the core's with hanging nodes tied to counterweight nodes:
     the bricks holding them belong to what changes (they once stayed in the kept core,
     off by 5e-4)."""
     used = reuse_spy(monkeypatch)
     cw = FAN.counterweight
-    variants = [
-        dataclasses.replace(FAN, counterweight=dataclasses.replace(cw, radius=0.06, half_angle=1.4))
-    ]
+    changed = dataclasses.replace(cw, radius=0.06, half_angle=1.4)
+    variant = dataclasses.replace(FAN, counterweight=changed)
 
     def spec(shape) -> web.WebSpec:
         return dataclasses.replace(BASE, shape=shape, element_size=h)
 
-    fresh = [web.condensed_web.__wrapped__(spec(v)) for v in variants]
+    K_ref, M_ref = _tight(monkeypatch, spec(variant))
     reuse.keep_cores(2)
     web.condensed_web.__wrapped__(spec(FAN))
-    for v, (K_ref, M_ref) in zip(variants, fresh):
-        K, M = web.condensed_web.__wrapped__(spec(v))
-        assert _close(K, K_ref, 1e-12) and _close(M, M_ref, 1e-12)
+    K, M = web.condensed_web.__wrapped__(spec(variant))
     assert used == [False, False, True, True]
+    assert_matches_direct(K, M, K_ref, M_ref, BASE.n_modes)
 
 
 def test_model_of_shaped_webs_has_the_exact_mass_properties() -> None:

@@ -31,7 +31,7 @@ from scipy.linalg import cholesky, eigh, solve_triangular
 from .mirror import MirrorHalf, assemble_half, element_weights, mirror_halves, whole_part
 from .multifrontal import CholeskyFactor, factorize, ordering, permuted_lower
 from .parallel import run_pair
-from .reuse import Cut, KeptHalf, factorize_cut, keeps_cores, kept_half, padded, remember_half
+from .reuse import Cut, KeptHalf, keeps_cores, kept_half, remember_half
 
 __all__ = ["Blocks", "HalfReduction", "lowest_modes", "reduce_half", "reduce_mirrored"]
 
@@ -205,40 +205,35 @@ def _reduce_plain(bricks: _Bricks, half: MirrorHalf, n_modes: int) -> HalfReduct
 def _reduce_cut(
     bricks: _Bricks, changed: np.ndarray, half: MirrorHalf, n_modes: int, cut: Cut, key: object
 ) -> tuple[HalfReduction, KeptHalf | None]:
-    """One half with its core (the bricks not ``changed``) kept, or reused from the last
-    variant kept under ``key``; the changed DOF must come last in the half's numbering.
+    """One half coupled to its core reduced (:mod:`crankfe.core.twolevel`), the one kept
+    under ``key`` by an earlier variant or a new one; the changed DOF must come last in
+    the half's numbering.
 
     The core is every brick that reaches no changed DOF (through the half's ties too).
-    Its assembled K and M are reused under ``key`` (every dimension, material and mesh
-    setting but the counterweight's) when the DOF count before the counterweight and the
-    core's bricks (:func:`_signature`) are the same; :func:`reuse.factorize_cut` then
-    checks the core DOF positions and columns.
-    A reused factor is exact: ``tests/test_reuse.py`` compares with a fresh condensation."""
-    nh, n = half.masters.size, half.T.shape[1]
+    A kept core serves when the DOF count before the counterweight and the core's bricks
+    (:func:`_signature`) are the same and the changed bricks touch no DOF of its
+    interior.  ``tests/test_reuse.py`` compares with a direct condensation."""
+    from .twolevel import couple, reduce_core, separator
+
+    nh = half.masters.size
     below = cut.below(half.coords)
     first = nh + (int(np.argmax(below)) if below.any() else below.size)
     if not np.all(below[first - nh :]):  # the changed DOF are not a suffix: nothing to keep
         return _reduce_plain(bricks, half, n_modes), None
     changed = changed | _reaching(bricks, half.T, first)
-    core = bricks.subset(~changed)
+    core, changing = bricks.subset(~changed), bricks.subset(changed)
     signature = _signature(core, half.coords[: first - nh])
+    K_x, M_x = changing.stiffness(half.T), changing.mass(half.T)
+    S = separator(K_x, nh, first)
     previous = kept_half(key)
-    changing = bricks.subset(changed)
-    if previous is not None and previous.n_prefix == first and previous.signature == signature:
-        K_c, M_c = previous.stiffness, previous.mass
+    if previous is not None and previous.signature == signature and previous.core.serves(S, first):
+        reduced = previous.core
     else:
-        previous = None
-        M_c, K_c = core.mass(half.T)[:first, :first], core.stiffness(half.T)[:first, :first]
-    M = padded(M_c, n) + changing.mass(half.T)
-    K = padded(K_c, n) + changing.stiffness(half.T)
-    blocks = Blocks.split(K, nh, lower=True)
-    factor, core, _ = factorize_cut(
-        blocks.ff, half.coords, below, None if previous is None else previous.core
-    )
-    Kb = Blocks(sp.csr_matrix((0, 0)), blocks.fb, blocks.bb)
-    del K, blocks
-    reduction = reduce_half(factor, Kb, Blocks.split(M, nh), n_modes)
-    return reduction, KeptHalf(core, K_c, M_c, signature)
+        K_c, M_c = core.stiffness(half.T)[:first, :first], core.mass(half.T)[:first, :first]
+        reduced = reduce_core(K_c, M_c, nh, S, half.coords)
+    K, M, factor = couple(reduced, K_x, M_x, half.coords)
+    reduction = reduce_half(factor, Blocks.split(K, nh), Blocks.split(M, nh), n_modes)
+    return reduction, KeptHalf(reduced, signature)
 
 
 def _reaching(bricks: _Bricks, T: sp.csr_matrix, first: int) -> np.ndarray:
@@ -276,8 +271,9 @@ def reduce_mirrored(
     = 0: Guyan), solved on its two symmetry halves (:mod:`crankfe.core.mirror`), on two
     processes when :mod:`crankfe.core.parallel` allows; a part that is not symmetric
     (``mirrored`` False) is solved whole.  With a ``cut`` (the nodes below
-    it numbered last), each half's unchanged core is kept and reused by the next variant
-    (:mod:`crankfe.core.reuse`) when enabled there.
+    it numbered last) and keeping on (:func:`crankfe.core.reuse.keep_cores`, a sweep),
+    each half's unchanged core is reduced once, kept, and every variant's changed bricks
+    are coupled to it (:mod:`crankfe.core.twolevel`).
 
     element = (K_u, M_u, inverse, scale): distinct brick stiffnesses and scalar masses
     (M_u (n_u, 27, 27), the mass being M_s ⊗ 1₃), the shape of each

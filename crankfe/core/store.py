@@ -39,6 +39,7 @@ _SOURCES = (
     "ties.py",
     "mirror.py",
     "reuse.py",
+    "twolevel.py",
     "multifrontal.py",
     "craig_bampton.py",
     "region.py",
@@ -99,8 +100,22 @@ def spec_key(spec: Any) -> str:
     # numbers as floats; a web's shape (a frozen dataclass of floats) by its exact repr
     text = repr(tuple(float(v) if isinstance(v, int | float) else repr(v)
                       for v in values if v is not None))  # fmt: skip
-    raw = f"{_formulation_hash()}|{type(spec).__name__}|{text}"
+    raw = f"{_formulation_hash()}|{type(spec).__name__}|{text}{_method(spec)}"
     return hashlib.sha256(raw.encode()).hexdigest()[:32]
+
+
+def _method(spec: Any) -> str:
+    """ "|coupled" for a web condensed in a sweep (coupled to a kept core,
+    :mod:`crankfe.core.twolevel`: its modes equal a direct condensation's to ~1e-7, not
+    bit for bit), kept apart so that a later command's result never depends on
+    whether a sweep ran before."""
+    from .reuse import keeps_cores
+
+    if not keeps_cores():
+        return ""
+    from .web import WebSpec, sweep_cut
+
+    return "|coupled" if isinstance(spec, WebSpec) and sweep_cut(spec) is not None else ""
 
 
 _MEMO: dict[Any, tuple[np.ndarray, np.ndarray]] = {}  # parts condensed by a forked child
@@ -113,13 +128,13 @@ def remember(spec: Any, K: np.ndarray, M: np.ndarray) -> None:
         _MEMO.pop(next(iter(_MEMO)))
     K.setflags(write=False)
     M.setflags(write=False)
-    _MEMO[spec] = (K, M)
+    _MEMO[(spec, _method(spec))] = (K, M)
 
 
 def lookup(spec: Any) -> tuple[np.ndarray, np.ndarray] | None:
     """(K, M) of a part from this process's memory or the store, or None."""
-    if spec in _MEMO:
-        return _MEMO[spec]
+    if (spec, _method(spec)) in _MEMO:
+        return _MEMO[(spec, _method(spec))]
     return _STORE[0].get(spec_key(spec)) if _STORE else None
 
 

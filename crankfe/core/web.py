@@ -387,12 +387,30 @@ def condensed_web(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
     return Kc, Mc
 
 
+def _forget_condensed() -> None:
+    condensed_web.cache_clear()
+
+
+def _register() -> None:
+    from .reuse import on_keeping_change
+
+    on_keeping_change(_forget_condensed)
+
+
+_register()  # a web condensed in a sweep (coupled to a kept core) is not reused outside it
+
+
 def _symmetric(spec: WebSpec) -> bool:
     if spec.shape is None:
         return True
     from .webshaped import symmetric
 
     return symmetric(spec)
+
+
+def sweep_cut(spec: WebSpec) -> Cut | None:
+    """Where counterweight variants change this web (None: a part they do not vary)."""
+    return _cut(spec)
 
 
 def _cut(spec: WebSpec) -> Cut | None:

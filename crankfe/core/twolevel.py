@@ -1,0 +1,202 @@
+"""Counterweight variants coupled to the reduced, unchanged core of a part (issue #8 §2).
+
+A counterweight variant changes a web half only beyond a cut (:class:`crankfe.core.reuse.Cut`);
+the rest of it, the core, is the same in every variant.  Its DOF split into the masters
+b, the core's interior I (DOF of core bricks alone), the separator S (core DOF that the
+changing bricks touch too) and the rest R (DOF of the changing bricks alone).  The core
+is reduced once onto B = b ∪ S, with the interior's motion
+
+    u_I = Ψ u_B + V q,   Ψ = −K_II⁻¹ K_IB,   Vᵀ K_II V = Λ,   Vᵀ M_II V = I,
+    K̂ = diag(K_BB + K_IBᵀ Ψ, Λ),
+    M̂ = [[M_BB + M_IBᵀ Ψ + Ψᵀ M_IB + Ψᵀ M_II Ψ,  Cᵀ], [C, I]],   C = Vᵀ (M_IB + M_II Ψ),
+
+and every variant adds its changing bricks' K and M on [b, S, R] to (K̂, M̂) and is
+condensed onto b by the ordinary Craig–Bampton reduction
+(:func:`crankfe.core.craig_bampton.reduce_half`) of that small system: some 2 000 DOF
+where the half has 15 000.  This is automated multilevel substructuring with two levels
+(J. K. Bennighof, R. B. Lehoucq, "An automated multilevel substructuring method for
+eigenspace computation in linear elastodynamics", SIAM J. Sci. Comput. 25 (2004)
+2084–2106), the core's basis being Ψ plus Ritz vectors rather than its own eigenvectors.
+
+What is exact: a static mode of the half satisfies K_II u_I = −K_IB u_B in the core, so it
+lies in span Ψ, and the Guyan blocks K_bb, M_bb of every variant equal a direct
+condensation to round-off.  What is approximate: the fixed-interface modes are a
+Rayleigh–Ritz projection onto span[Ψ, V, R].  V is (1) the first Krylov block of the
+boundary shapes' inertia, K_II⁻¹ (M_IB + M_II Ψ): the first-order dynamic correction of
+every motion of B, and (2) a block Krylov space of K_II⁻¹ M_II from a seeded random block
+(the core's own low modes), made M-orthonormal and diagonalised.  Measured on the I4 web
+(issue #8, session 7; both halves, extent −0.5 and −4 mm): the half's fixed-interface
+eigenvalues within 1e-6 of a tightly converged direct condensation and its modes' mass
+coupling within 1e-6; basis (1) alone is off by 4e-2, (2) is what makes it 1e-6.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.linalg import eigh
+
+from .multifrontal import CholeskyFactor, cholesky, factorize, ordering, permuted_lower
+
+__all__ = ["ReducedCore", "couple", "reduce_core", "separator"]
+
+_RANDOM = 32  # columns of the random start block (the core's own low modes)
+_BLOCKS = 3  # its Krylov blocks
+_DEPENDENT = 1e-12  # basis directions below this M-norm (relative) are dropped
+
+
+@dataclass(frozen=True)
+class ReducedCore:
+    """A part's core reduced onto its masters and separator.
+
+    boundary: the half's DOF kept explicit, its n_masters masters first, then S;
+    interior: the half's DOF eliminated (I); K, M: (K̂, M̂) on [boundary, q]; n_prefix: the
+    DOF count before the changing region (the same in every variant)."""
+
+    boundary: np.ndarray
+    n_masters: int
+    interior: np.ndarray
+    K: np.ndarray
+    M: np.ndarray
+    n_prefix: int
+
+    def serves(self, S: np.ndarray, n_prefix: int) -> bool:
+        """Whether a variant whose changing bricks touch the core DOF ``S`` can be coupled
+        to this core: the same prefix and S within the boundary (touching I would need
+        the core's interior)."""
+        if n_prefix != self.n_prefix:
+            return False
+        return bool(np.isin(S, self.boundary[self.n_masters :], assume_unique=True).all())
+
+
+def separator(K_changing: sp.spmatrix, n_masters: int, n_prefix: int) -> np.ndarray:
+    """Free DOF before ``n_prefix`` (the core's numbering) that the changing bricks'
+    matrix touches: the separator S."""
+    A = sp.coo_matrix(K_changing)
+    touched = np.zeros(A.shape[0], dtype=bool)
+    touched[A.row[A.data != 0]] = True
+    touched[A.col[A.data != 0]] = True
+    dofs = np.flatnonzero(touched[:n_prefix])
+    return dofs[dofs >= n_masters]
+
+
+def _full(lower: sp.spmatrix) -> sp.csr_matrix:
+    """The symmetric matrix of a lower triangle."""
+    L = sp.csr_matrix(lower)
+    return (L + L.T - sp.diags(L.diagonal())).tocsr()
+
+
+def reduce_core(
+    K_lower: sp.spmatrix, M: sp.spmatrix, n_masters: int, S: np.ndarray, coords: np.ndarray
+) -> ReducedCore:
+    """(K̂, M̂) of the core (module docstring) from its assembled matrices (K's lower
+    triangle, M) on the first n_prefix DOF of the half, the masters first; ``coords``:
+    the position of each free DOF (the nested dissection of K_II)."""
+    K, M = _full(K_lower), sp.csr_matrix(M)
+    n = K.shape[0]
+    boundary = np.concatenate([np.arange(n_masters), S])
+    inner = np.ones(n, dtype=bool)
+    inner[boundary] = False
+    inner &= np.diff(K.indptr) > 0  # DOF of changing bricks alone (R) are not the core's
+    interior = np.flatnonzero(inner)
+    K_I, M_I = K[interior], M[interior]
+    K_II, K_IB = K_I[:, interior], K_I[:, boundary]
+    M_II, M_IB = M_I[:, interior], M_I[:, boundary]
+    factor = cholesky(sp.tril(K_II).tocsr(), coords[interior - n_masters])
+    Psi = -factor.solve(K_IB.toarray())
+    inertia = M_II @ Psi + M_IB.toarray()
+    K_BB = K[boundary][:, boundary].toarray() + (K_IB.T @ Psi)
+    M_BB = M[boundary][:, boundary].toarray() + (M_IB.T @ Psi) + Psi.T @ inertia
+    lam, C = _ritz_basis(factor, M_II, inertia)
+    nb = boundary.size
+    K_hat = np.zeros((nb + lam.size,) * 2)
+    K_hat[:nb, :nb] = 0.5 * (K_BB + K_BB.T)
+    K_hat[nb:, nb:] = np.diag(lam)
+    M_hat = np.block([[0.5 * (M_BB + M_BB.T), C.T], [C, np.eye(lam.size)]])
+    return ReducedCore(boundary, n_masters, interior, K_hat, M_hat, n)
+
+
+def _ritz_basis(
+    factor: CholeskyFactor, M: sp.csr_matrix, inertia: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """(Λ, C = Vᵀ inertia) of the basis V with Vᵀ K V = Λ, Vᵀ M V = I on
+    span[K⁻¹ inertia, Krylov(K⁻¹ M, random)].
+
+    Every column is a solve, K x = w, so K V is known without a product with K; V itself
+    is never formed, only its Gram matrices (the core's interior motion is not needed)."""
+    rights = [inertia, M @ np.random.default_rng(0).standard_normal((M.shape[0], _RANDOM))]
+    V, KV, MV, scales = [], [], [], []
+    for j in range(_BLOCKS + 1):
+        W = rights[j] if j < 2 else MV[-1]
+        X = factor.solve(W)
+        norm = np.linalg.norm(X, axis=0)  # 0: a boundary DOF no interior DOF is coupled to
+        scales.append(np.divide(1.0, norm, out=np.zeros_like(norm), where=norm > 0.0))
+        V.append(X * scales[-1])
+        KV.append(W * scales[-1])
+        MV.append(M @ V[-1])
+    Vs = np.hstack(V)
+    G, H = Vs.T @ np.hstack(MV), Vs.T @ np.hstack(KV)
+    w, U = np.linalg.eigh(0.5 * (G + G.T))
+    keep = w > _DEPENDENT * w.max()
+    A = U[:, keep] / np.sqrt(w[keep])
+    lam, Y = eigh(A.T @ (0.5 * (H + H.T)) @ A)
+    # Vᵀ inertia = Vᵀ K X₁ = H[:, block 1] / scale₁ (X₁ = K⁻¹ inertia; 0 where it is 0)
+    H1, s1 = H[:, : inertia.shape[1]], scales[0]
+    return lam, (A @ Y).T @ np.divide(H1, s1, out=np.zeros_like(H1), where=s1 > 0.0)
+
+
+def couple(
+    core: ReducedCore, K_lower: sp.spmatrix, M: sp.spmatrix, coords: np.ndarray
+) -> tuple[sp.csr_matrix, sp.csr_matrix, CholeskyFactor]:
+    """(K, M) of the half reduced to [b | R | S | q] with the changing bricks' matrices
+    (K's lower triangle, M: the half's numbering, n DOF) added to the core's, and the
+    Cholesky factor of its free block [R | S | q]; ``coords``: positions of the half's
+    free DOF (the nested dissection of R)."""
+    n = K_lower.shape[0]
+    nm, nb = core.n_masters, core.boundary.size
+    rest = np.ones(n, dtype=bool)
+    rest[core.boundary] = False
+    rest[core.interior] = False
+    R = np.flatnonzero(rest)
+    nR, nq = R.size, core.K.shape[0] - nb
+    N = nm + nR + (nb - nm) + nq
+    where = np.full(n, -1)
+    where[core.boundary[:nm]] = np.arange(nm)
+    where[R] = nm + np.arange(nR)
+    where[core.boundary[nm:]] = nm + nR + np.arange(nb - nm)
+    hat = np.concatenate([where[core.boundary], nm + nR + (nb - nm) + np.arange(nq)])
+    K = _embedded(core.K, hat, _full(K_lower), where, N)
+    M_red = _embedded(core.M, hat, sp.csr_matrix(M), where, N)
+    factor = _free_factor(K, nm, nR, coords[R - nm])
+    return K, M_red, factor
+
+
+def _embedded(
+    dense: np.ndarray, hat: np.ndarray, changing: sp.csr_matrix, where: np.ndarray, N: int
+) -> sp.csr_matrix:
+    """The core's dense (K̂ or M̂) at rows/columns ``hat`` plus the changing bricks'
+    matrix renumbered by ``where`` (which must cover every DOF it touches)."""
+    A = changing.tocoo()
+    r, c = where[A.row], where[A.col]
+    if (r < 0).any() or (c < 0).any():
+        raise ValueError("twolevel: the changing bricks reach the core's interior")
+    rows = np.concatenate([np.repeat(hat, hat.size), r])
+    cols = np.concatenate([np.tile(hat, hat.size), c])
+    return sp.csr_matrix((np.concatenate([dense.ravel(), A.data]), (rows, cols)), shape=(N, N))
+
+
+def _free_factor(K: sp.csr_matrix, nm: int, nR: int, coords_R: np.ndarray) -> CholeskyFactor:
+    """Multifrontal Cholesky of K's free block [R | D = S ∪ q]: R by nested dissection,
+    D (dense) the root front."""
+    ff = K[nm:, nm:].tocsr()
+    nD = ff.shape[0] - nR
+    if nR:
+        perm_R, tree = ordering(sp.tril(ff[:nR, :nR]).tocsr(), coords_R)
+    else:
+        perm_R, tree = np.zeros(0, dtype=np.int64), []
+    children = set(range(len(tree))) - {c for _, _, kids in tree for c in kids}
+    tree = [*tree, (nR, nR + nD, tuple(sorted(children)))]
+    perm = np.concatenate([perm_R, nR + np.arange(nD)])
+    return factorize(permuted_lower(ff, perm), perm, tree)
