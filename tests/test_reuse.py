@@ -18,10 +18,13 @@ import dataclasses
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 from scipy.linalg import eigh
 
 from crankfe.core import craig_bampton, reuse, twolevel, web
 from crankfe.core.parallel import set_workers
+from crankfe.core.solid import BoxGrid, assemble_grid
 
 SPEC = web.WebSpec(0.015, 0.045, -0.03, 0.05, 0.03, 0.02, 0.015, 0.008, 0.008, 0.01,
                    210e9, 0.3, 7850.0, n_modes=4, interface_degree=2)  # fmt: skip
@@ -36,11 +39,17 @@ def one_process():
 
 
 def reuse_spy(monkeypatch) -> list[bool]:
-    """Whether each half condensed from now on was coupled to a core kept by an earlier
-    variant (True) or to one reduced for it (False), in order."""
+    """Whether each half condensed from now on reused a core kept by an earlier variant
+    (True) or kept a new one (False), in order: coupled to a reduced core, or
+    factorised with a factored one's fronts."""
     used: list[bool] = []
     fresh: list[bool] = []
-    reduce_core, couple = twolevel.reduce_core, twolevel.couple
+    reduce_core, couple, factorize_cut = twolevel.reduce_core, twolevel.couple, reuse.factorize_cut
+
+    def spy_factor(*args, **kwargs):
+        out = factorize_cut(*args, **kwargs)
+        used.append(out[2])
+        return out
 
     def spy_core(*args, **kwargs):
         fresh.append(True)
@@ -53,6 +62,7 @@ def reuse_spy(monkeypatch) -> list[bool]:
 
     monkeypatch.setattr(twolevel, "reduce_core", spy_core)
     monkeypatch.setattr(twolevel, "couple", spy_couple)
+    monkeypatch.setattr(craig_bampton, "factorize_cut", spy_factor)
     return used
 
 
@@ -123,6 +133,57 @@ def test_kept_core_serves_only_separators_inside_its_boundary(one_process) -> No
     assert kept.serves(S, kept.n_prefix) and kept.serves(S[:5], kept.n_prefix)
     assert not kept.serves(S, kept.n_prefix + 3)
     assert not kept.serves(np.append(S, kept.interior[0]), kept.n_prefix)
+
+
+def _block(n_below: int, seed: int = 0):
+    """Q2 brick block on x ∈ [−0.01 n_below/2, 0.03], clamped at x = 0.03: its part
+    x < 0 (n_below elements long) is what a variant changes."""
+    below = np.linspace(-0.005 * n_below, 0.0, n_below + 1)[:-1]
+    grid = BoxGrid(np.concatenate([below, np.linspace(0.0, 0.03, 4)]),
+                   np.linspace(0.0, 0.02, 3), np.linspace(0.0, 0.01, 2))  # fmt: skip
+    K, _ = assemble_grid(grid, 210e9, 0.3, 7850.0)
+    X = grid.node_coordinates()
+    free = np.flatnonzero(X[:, 0] < 0.03 - 1e-12)
+    dofs = (3 * free[:, None] + np.arange(3)).ravel()
+    return sp.csr_matrix(K[dofs][:, dofs]), np.repeat(X[free], 3, axis=0)
+
+
+def _solves(F, A: sp.csr_matrix) -> float:
+    B = np.random.default_rng(4).standard_normal((A.shape[0], 3))
+    ref = spla.splu(sp.csc_matrix(A)).solve(B)
+    return float(np.abs(F.solve(B) - ref).max() / np.abs(ref).max())
+
+
+def test_core_reused_only_where_it_is_the_same() -> None:
+    """A longer changed region reuses the kept core and solves exactly; a change inside
+    the core is detected (values compared) and refactorised, still exact."""
+    A0, X0 = _block(2)
+    F0, kept, reused0 = reuse.factorize_cut(sp.tril(A0), X0, X0[:, 0] < -1e-9)
+    assert not reused0 and _solves(F0, A0) < 1e-10
+    A1, X1 = _block(4)
+    F1, _, reused1 = reuse.factorize_cut(sp.tril(A1), X1, X1[:, 0] < -1e-9, kept)
+    assert reused1 and _solves(F1, A1) < 1e-10
+    A2 = A1.tolil()
+    inside = int(np.flatnonzero(X1[:, 0] > 0.015)[0])
+    A2[inside, inside] *= 1.5
+    A2 = sp.csr_matrix(A2)
+    F2, _, reused2 = reuse.factorize_cut(sp.tril(A2), X1, X1[:, 0] < -1e-9, kept)
+    assert not reused2 and _solves(F2, A2) < 1e-10
+
+
+def test_variant_with_factored_core_equals_direct_condensation(one_process, monkeypatch) -> None:
+    """A core kept factored (the path of a large boundary, forced here) is reused by
+    both halves of the variant, whose condensation then equals a direct one to 1e-12:
+    the factor is the same matrix's."""
+    used = reuse_spy(monkeypatch)
+    monkeypatch.setattr(craig_bampton, "_REDUCED_MAX_BOUNDARY", 0)
+    variant = dataclasses.replace(SPEC, s_min=SPEC.s_min - 0.015)
+    K_ref, M_ref = web.condensed_web.__wrapped__(variant)
+    reuse.keep_cores(2)
+    web.condensed_web.__wrapped__(SPEC)
+    K, M = web.condensed_web.__wrapped__(variant)
+    assert used == [False, False, True, True]
+    assert _close(K, K_ref, 1e-12) and _close(M, M_ref, 1e-12)
 
 
 def test_sweep_results_are_kept_apart_from_direct_ones(one_process) -> None:

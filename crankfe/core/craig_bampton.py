@@ -31,13 +31,31 @@ from scipy.linalg import cholesky, eigh, solve_triangular
 from .mirror import MirrorHalf, assemble_half, element_weights, mirror_halves, whole_part
 from .multifrontal import CholeskyFactor, factorize, ordering, permuted_lower
 from .parallel import run_pair
-from .reuse import Cut, KeptHalf, keeps_cores, kept_half, remember_half
+from .reuse import (
+    Cut,
+    KeptFactor,
+    KeptHalf,
+    KeptReduced,
+    factorize_cut,
+    keeps_cores,
+    kept_half,
+    padded,
+    remember_half,
+)
 
 __all__ = ["Blocks", "HalfReduction", "lowest_modes", "reduce_half", "reduce_mirrored"]
 
 _RESIDUAL = 1e-2  # relative residual of the kept Ritz pairs (module docstring)
 _MAX_BLOCKS = 12
 _FORK_DOF = 8000  # halves at least this large go to two processes
+# A core with at most this many boundary DOF (masters + separator) is kept reduced
+# (crankfe.core.twolevel), a larger one factored.  Measured (issue #8, session 7, one
+# process): the I4 web's halves, 301 and 290 boundary DOF: the reduced core costs
+# 0.8 s more than a direct condensation of the half, and each variant then 0.5 s less
+# than with the factored core (even after 2 variants); the fan web of
+# cases/i4_fan.yaml, 833 and 808: 4.3 s more, and the fan sweep of 6 variants took
+# 19.8 s instead of 12.7 s.
+_REDUCED_MAX_BOUNDARY = 500
 
 
 @dataclass(frozen=True)
@@ -68,15 +86,15 @@ def _m_orthonormal(
 
 
 def lowest_modes(
-    M: sp.spmatrix, factor: CholeskyFactor, n: int, seed: int = 0
+    M: sp.spmatrix, factor: CholeskyFactor, n: int, seed: int = 0, residual: float | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
     """Lowest n eigenpairs of K φ = λ M φ (K SPD, given by its factor): λ ascending,
     Φᵀ M Φ = I.
 
     Block Krylov space of K⁻¹ M from a seeded random block of n + 2 columns
     (reproducible, and never M-orthogonal to a mode by construction), grown until the
-    residuals of the n lowest Ritz pairs are below ``_RESIDUAL``.  Small problems go to
-    LAPACK.  Raises ``np.linalg.LinAlgError`` if they do not converge.
+    residuals of the n lowest Ritz pairs are below ``residual`` (default ``_RESIDUAL``).
+    Small problems go to LAPACK.  Raises ``np.linalg.LinAlgError`` if they do not converge.
     """
     M = sp.csr_matrix(M)
     b, N = n + 2, M.shape[0]
@@ -100,7 +118,7 @@ def lowest_modes(
         Vs[:, m : m + b], MVs[:, m : m + b], KVs[:, m : m + b] = W, MW, KW
         V, MV, KV = Vs[:, : m + b], MVs[:, : m + b], KVs[:, : m + b]
         lam, Y = eigh(0.5 * (H + H.T), subset_by_index=[0, n - 1])
-        if _converged(MV @ Y, KV @ Y, lam):
+        if _converged(MV @ Y, KV @ Y, lam, _RESIDUAL if residual is None else residual):
             phi = V @ Y
             idx = np.argmax(np.abs(phi), axis=0)
             return lam, phi * np.sign(phi[idx, np.arange(n)])  # largest entry positive
@@ -118,10 +136,10 @@ def _dense_modes(M: sp.spmatrix, factor: CholeskyFactor, n: int) -> tuple[np.nda
     return lam, phi * np.sign(phi[idx, np.arange(n)])
 
 
-def _converged(Mphi: np.ndarray, Kphi: np.ndarray, lam: np.ndarray) -> bool:
+def _converged(Mphi: np.ndarray, Kphi: np.ndarray, lam: np.ndarray, tol: float) -> bool:
     """‖K φ − λ M φ‖ ≤ tol λ ‖M φ‖ for the Ritz pairs (λ, φ), given M φ and K φ."""
     res = np.linalg.norm(Kphi - Mphi * lam, axis=0)
-    return bool(np.all(res <= _RESIDUAL * lam * np.linalg.norm(Mphi, axis=0)))
+    return bool(np.all(res <= tol * lam * np.linalg.norm(Mphi, axis=0)))
 
 
 @dataclass(frozen=True)
@@ -155,8 +173,10 @@ def _factor_free(
     return factorize(lower, perm, tree), blocks
 
 
-def reduce_half(factor: CholeskyFactor, K: Blocks, M: Blocks, n_modes: int) -> HalfReduction:
-    """Craig–Bampton pieces of one half from the factor of K_ff."""
+def reduce_half(
+    factor: CholeskyFactor, K: Blocks, M: Blocks, n_modes: int, residual: float | None = None
+) -> HalfReduction:
+    """Craig–Bampton pieces of one half from the factor of K_ff (modes to ``residual``)."""
     X = -factor.solve(K.fb)
     Kbb = K.bb + K.fb.T @ X
     MX = M.ff @ X
@@ -164,7 +184,7 @@ def reduce_half(factor: CholeskyFactor, K: Blocks, M: Blocks, n_modes: int) -> H
     nm = K.bb.shape[0]
     if n_modes == 0:
         return HalfReduction(Kbb, Mbb, np.zeros(0), np.zeros((0, nm)))
-    lam, phi = lowest_modes(M.ff, factor, n_modes)
+    lam, phi = lowest_modes(M.ff, factor, n_modes, residual=residual)
     return HalfReduction(Kbb, Mbb, lam, phi.T @ (M.fb + MX))
 
 
@@ -205,15 +225,17 @@ def _reduce_plain(bricks: _Bricks, half: MirrorHalf, n_modes: int) -> HalfReduct
 def _reduce_cut(
     bricks: _Bricks, changed: np.ndarray, half: MirrorHalf, n_modes: int, cut: Cut, key: object
 ) -> tuple[HalfReduction, KeptHalf | None]:
-    """One half coupled to its core reduced (:mod:`crankfe.core.twolevel`), the one kept
-    under ``key`` by an earlier variant or a new one; the changed DOF must come last in
-    the half's numbering.
+    """One half with its core (the bricks not ``changed``) kept, or reused from the
+    variant that kept one under ``key``; the changed DOF must come last in the half's
+    numbering.  A small boundary keeps the core reduced (:func:`_coupled`), a large
+    one factored (:func:`_refactored`); see :mod:`crankfe.core.reuse`.
 
     The core is every brick that reaches no changed DOF (through the half's ties too).
-    A kept core serves when the DOF count before the counterweight and the core's bricks
-    (:func:`_signature`) are the same and the changed bricks touch no DOF of its
-    interior.  ``tests/test_reuse.py`` compares with a direct condensation."""
-    from .twolevel import couple, reduce_core, separator
+    A kept core serves when the DOF count before the counterweight and the core's
+    bricks (:func:`_signature`) are the same (and, reduced, when the changed bricks
+    touch no DOF of its interior).  ``tests/test_reuse.py`` compares with a direct
+    condensation."""
+    from .twolevel import separator
 
     nh = half.masters.size
     below = cut.below(half.coords)
@@ -223,17 +245,58 @@ def _reduce_cut(
     changed = changed | _reaching(bricks, half.T, first)
     core, changing = bricks.subset(~changed), bricks.subset(changed)
     signature = _signature(core, half.coords[: first - nh])
-    K_x, M_x = changing.stiffness(half.T), changing.mass(half.T)
+    K_x = changing.stiffness(half.T)
     S = separator(K_x, nh, first)
     previous = kept_half(key)
-    if previous is not None and previous.signature == signature and previous.core.serves(S, first):
-        reduced = previous.core
-    else:
+    if previous is not None and previous.signature != signature:
+        previous = None
+    if isinstance(previous, KeptReduced) and previous.core.serves(S, first):
+        return _coupled(previous, changing, K_x, half, n_modes)
+    if isinstance(previous, KeptFactor) and previous.n_prefix == first:
+        return _refactored(previous, changing, K_x, half, below, n_modes)
+    if nh + S.size <= _REDUCED_MAX_BOUNDARY:
+        from .twolevel import reduce_core
+
         K_c, M_c = core.stiffness(half.T)[:first, :first], core.mass(half.T)[:first, :first]
-        reduced = reduce_core(K_c, M_c, nh, S, half.coords)
-    K, M, factor = couple(reduced, K_x, M_x, half.coords)
-    reduction = reduce_half(factor, Blocks.split(K, nh), Blocks.split(M, nh), n_modes)
-    return reduction, KeptHalf(reduced, signature)
+        kept = KeptReduced(reduce_core(K_c, M_c, nh, S, half.coords), signature)
+        return _coupled(kept, changing, K_x, half, n_modes)
+    K_c, M_c = core.stiffness(half.T)[:first, :first], core.mass(half.T)[:first, :first]
+    factored = KeptFactor(None, K_c, M_c, signature)
+    return _refactored(factored, changing, K_x, half, below, n_modes)
+
+
+def _coupled(
+    kept: KeptReduced, changing: _Bricks, K_x: sp.csc_matrix, half: MirrorHalf, n_modes: int
+) -> tuple[HalfReduction, KeptHalf]:
+    """The half: its changed bricks coupled to the reduced core (modes of the coupled
+    system, small, converged to 1e-4 at little cost)."""
+    from .twolevel import couple
+
+    nh = half.masters.size
+    K, M, factor = couple(kept.core, K_x, changing.mass(half.T), half.coords)
+    return reduce_half(factor, Blocks.split(K, nh), Blocks.split(M, nh), n_modes, 1e-4), kept
+
+
+def _refactored(
+    kept: KeptFactor,
+    changing: _Bricks,
+    K_x: sp.csc_matrix,
+    half: MirrorHalf,
+    below: np.ndarray,
+    n_modes: int,
+) -> tuple[HalfReduction, KeptHalf]:
+    """The half factorised with the kept core's fronts where they still hold
+    (:func:`crankfe.core.reuse.factorize_cut`; ``kept.core`` None: a first variant),
+    exact."""
+    nh, n = half.masters.size, half.T.shape[1]
+    M = padded(kept.mass, n) + changing.mass(half.T)
+    K = padded(kept.stiffness, n) + K_x
+    blocks = Blocks.split(K, nh, lower=True)
+    factor, core, _ = factorize_cut(blocks.ff, half.coords, below, kept.core)
+    Kb = Blocks(sp.csr_matrix((0, 0)), blocks.fb, blocks.bb)
+    del K, blocks
+    reduction = reduce_half(factor, Kb, Blocks.split(M, nh), n_modes)
+    return reduction, replace(kept, core=core)
 
 
 def _reaching(bricks: _Bricks, T: sp.csr_matrix, first: int) -> np.ndarray:

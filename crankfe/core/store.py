@@ -105,17 +105,16 @@ def spec_key(spec: Any) -> str:
 
 
 def _method(spec: Any) -> str:
-    """ "|coupled" for a web condensed in a sweep (coupled to a kept core,
-    :mod:`crankfe.core.twolevel`: its modes equal a direct condensation's to ~1e-7, not
-    bit for bit), kept apart so that a later command's result never depends on
-    whether a sweep ran before."""
+    """ "|swept" for a web condensed in a sweep (with a kept core, which, kept reduced,
+    gives modes equal to a direct condensation's to ~1e-7, not bit for bit), kept apart
+    so that a later command's result never depends on whether a sweep ran before."""
     from .reuse import keeps_cores
 
     if not keeps_cores():
         return ""
     from .web import WebSpec, sweep_cut
 
-    return "|coupled" if isinstance(spec, WebSpec) and sweep_cut(spec) is not None else ""
+    return "|swept" if isinstance(spec, WebSpec) and sweep_cut(spec) is not None else ""
 
 
 _MEMO: dict[Any, tuple[np.ndarray, np.ndarray]] = {}  # parts condensed by a forked child

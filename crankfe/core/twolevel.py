@@ -52,14 +52,15 @@ class ReducedCore:
     """A part's core reduced onto its masters and separator.
 
     boundary: the half's DOF kept explicit, its n_masters masters first, then S;
-    interior: the half's DOF eliminated (I); K, M: (K̂, M̂) on [boundary, q]; n_prefix: the
-    DOF count before the changing region (the same in every variant)."""
+    interior: the half's DOF eliminated (I); K, M: (K̂, M̂) on [boundary, q] (dense blocks
+    held as CSR, the leading block of every variant's); n_prefix: the DOF count before
+    the changing region (the same in every variant)."""
 
     boundary: np.ndarray
     n_masters: int
     interior: np.ndarray
-    K: np.ndarray
-    M: np.ndarray
+    K: sp.csr_matrix
+    M: sp.csr_matrix
     n_prefix: int
 
     def serves(self, S: np.ndarray, n_prefix: int) -> bool:
@@ -115,7 +116,7 @@ def reduce_core(
     K_hat[:nb, :nb] = 0.5 * (K_BB + K_BB.T)
     K_hat[nb:, nb:] = np.diag(lam)
     M_hat = np.block([[0.5 * (M_BB + M_BB.T), C.T], [C, np.eye(lam.size)]])
-    return ReducedCore(boundary, n_masters, interior, K_hat, M_hat, n)
+    return ReducedCore(boundary, n_masters, interior, sp.csr_matrix(K_hat), sp.csr_matrix(M_hat), n)
 
 
 def _ritz_basis(
@@ -126,77 +127,91 @@ def _ritz_basis(
 
     Every column is a solve, K x = w, so K V is known without a product with K; V itself
     is never formed, only its Gram matrices (the core's interior motion is not needed)."""
-    rights = [inertia, M @ np.random.default_rng(0).standard_normal((M.shape[0], _RANDOM))]
-    V, KV, MV, scales = [], [], [], []
-    for j in range(_BLOCKS + 1):
-        W = rights[j] if j < 2 else MV[-1]
+    X = factor.solve(inertia)
+    s0 = _inverse_norms(X)
+    V0, KV0 = X * s0, inertia * s0
+    MV0 = M @ V0
+    W = M @ np.random.default_rng(0).standard_normal((M.shape[0], _RANDOM))
+    blocks: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+    for _ in range(_BLOCKS):
         X = factor.solve(W)
-        norm = np.linalg.norm(X, axis=0)  # 0: a boundary DOF no interior DOF is coupled to
-        scales.append(np.divide(1.0, norm, out=np.zeros_like(norm), where=norm > 0.0))
-        V.append(X * scales[-1])
-        KV.append(W * scales[-1])
-        MV.append(M @ V[-1])
-    Vs = np.hstack(V)
-    G, H = Vs.T @ np.hstack(MV), Vs.T @ np.hstack(KV)
-    w, U = np.linalg.eigh(0.5 * (G + G.T))
+        s = _inverse_norms(X)
+        V = X * s
+        blocks.append((V, W * s, M @ V))
+        W = blocks[-1][2]
+    Vr, KVr, MVr = (np.hstack(parts) for parts in zip(*blocks))
+    G = _gram(V0, Vr, MV0, MVr)
+    H = _gram(V0, Vr, KV0, KVr)
+    w, U = np.linalg.eigh(G)
     keep = w > _DEPENDENT * w.max()
     A = U[:, keep] / np.sqrt(w[keep])
-    lam, Y = eigh(A.T @ (0.5 * (H + H.T)) @ A)
-    # Vᵀ inertia = Vᵀ K X₁ = H[:, block 1] / scale₁ (X₁ = K⁻¹ inertia; 0 where it is 0)
-    H1, s1 = H[:, : inertia.shape[1]], scales[0]
-    return lam, (A @ Y).T @ np.divide(H1, s1, out=np.zeros_like(H1), where=s1 > 0.0)
+    lam, Y = eigh(A.T @ H @ A)
+    # Vᵀ inertia = Vᵀ K X₀ = H[:, block 0] / s₀ (X₀ = K⁻¹ inertia; 0 where it is 0)
+    H0 = H[:, : inertia.shape[1]]
+    return lam, (A @ Y).T @ np.divide(H0, s0, out=np.zeros_like(H0), where=s0 > 0.0)
+
+
+def _inverse_norms(X: np.ndarray) -> np.ndarray:
+    """1 / ‖column‖, 0 for a zero column (a boundary DOF no interior DOF is coupled to)."""
+    norm = np.linalg.norm(X, axis=0)
+    return np.divide(1.0, norm, out=np.zeros_like(norm), where=norm > 0.0)
+
+
+def _gram(V0: np.ndarray, Vr: np.ndarray, AV0: np.ndarray, AVr: np.ndarray) -> np.ndarray:
+    """[V0 Vr]ᵀ A [V0 Vr] (A symmetric) from the products A V: its three distinct blocks."""
+    G00, G0r, Grr = V0.T @ AV0, V0.T @ AVr, Vr.T @ AVr
+    G = np.block([[G00, G0r], [G0r.T, Grr]])
+    return 0.5 * (G + G.T)
 
 
 def couple(
     core: ReducedCore, K_lower: sp.spmatrix, M: sp.spmatrix, coords: np.ndarray
 ) -> tuple[sp.csr_matrix, sp.csr_matrix, CholeskyFactor]:
-    """(K, M) of the half reduced to [b | R | S | q] with the changing bricks' matrices
+    """(K, M) of the half reduced to [b | S | q | R] with the changing bricks' matrices
     (K's lower triangle, M: the half's numbering, n DOF) added to the core's, and the
-    Cholesky factor of its free block [R | S | q]; ``coords``: positions of the half's
+    Cholesky factor of its free block [S | q | R]; ``coords``: positions of the half's
     free DOF (the nested dissection of R)."""
     n = K_lower.shape[0]
-    nm, nb = core.n_masters, core.boundary.size
+    nm, nh = core.n_masters, core.K.shape[0]
     rest = np.ones(n, dtype=bool)
     rest[core.boundary] = False
     rest[core.interior] = False
     R = np.flatnonzero(rest)
-    nR, nq = R.size, core.K.shape[0] - nb
-    N = nm + nR + (nb - nm) + nq
+    N = nh + R.size
     where = np.full(n, -1)
-    where[core.boundary[:nm]] = np.arange(nm)
-    where[R] = nm + np.arange(nR)
-    where[core.boundary[nm:]] = nm + nR + np.arange(nb - nm)
-    hat = np.concatenate([where[core.boundary], nm + nR + (nb - nm) + np.arange(nq)])
-    K = _embedded(core.K, hat, _full(K_lower), where, N)
-    M_red = _embedded(core.M, hat, sp.csr_matrix(M), where, N)
-    factor = _free_factor(K, nm, nR, coords[R - nm])
-    return K, M_red, factor
+    where[core.boundary] = np.arange(core.boundary.size)
+    where[R] = nh + np.arange(R.size)
+    K = _leading(core.K, N) + _renumbered(_full(K_lower), where, N)
+    M_red = _leading(core.M, N) + _renumbered(sp.csr_matrix(M), where, N)
+    return K, M_red, _free_factor(K, nm, nh - nm, coords[R - nm])
 
 
-def _embedded(
-    dense: np.ndarray, hat: np.ndarray, changing: sp.csr_matrix, where: np.ndarray, N: int
-) -> sp.csr_matrix:
-    """The core's dense (K̂ or M̂) at rows/columns ``hat`` plus the changing bricks'
-    matrix renumbered by ``where`` (which must cover every DOF it touches)."""
-    A = changing.tocoo()
+def _leading(A: sp.csr_matrix, N: int) -> sp.csr_matrix:
+    """A (m, m) as the leading block of an (N, N) matrix."""
+    indptr = np.concatenate([A.indptr, np.full(N - A.shape[0], A.indptr[-1], A.indptr.dtype)])
+    return sp.csr_matrix((A.data, A.indices, indptr), shape=(N, N))
+
+
+def _renumbered(A: sp.csr_matrix, where: np.ndarray, N: int) -> sp.csr_matrix:
+    """The changing bricks' matrix renumbered by ``where`` (which must cover every DOF
+    it touches)."""
+    A = A.tocoo()
     r, c = where[A.row], where[A.col]
     if (r < 0).any() or (c < 0).any():
         raise ValueError("twolevel: the changing bricks reach the core's interior")
-    rows = np.concatenate([np.repeat(hat, hat.size), r])
-    cols = np.concatenate([np.tile(hat, hat.size), c])
-    return sp.csr_matrix((np.concatenate([dense.ravel(), A.data]), (rows, cols)), shape=(N, N))
+    return sp.csr_matrix((A.data, (r, c)), shape=(N, N))
 
 
-def _free_factor(K: sp.csr_matrix, nm: int, nR: int, coords_R: np.ndarray) -> CholeskyFactor:
-    """Multifrontal Cholesky of K's free block [R | D = S ∪ q]: R by nested dissection,
-    D (dense) the root front."""
+def _free_factor(K: sp.csr_matrix, nm: int, nD: int, coords_R: np.ndarray) -> CholeskyFactor:
+    """Multifrontal Cholesky of K's free block [D = S ∪ q | R]: R by nested dissection,
+    first, then D (dense) as the root front."""
     ff = K[nm:, nm:].tocsr()
-    nD = ff.shape[0] - nR
+    nR = ff.shape[0] - nD
     if nR:
-        perm_R, tree = ordering(sp.tril(ff[:nR, :nR]).tocsr(), coords_R)
+        perm_R, tree = ordering(sp.tril(ff[nD:, nD:]).tocsr(), coords_R)
     else:
         perm_R, tree = np.zeros(0, dtype=np.int64), []
     children = set(range(len(tree))) - {c for _, _, kids in tree for c in kids}
     tree = [*tree, (nR, nR + nD, tuple(sorted(children)))]
-    perm = np.concatenate([perm_R, nR + np.arange(nD)])
+    perm = np.concatenate([nD + perm_R, np.arange(nD)])
     return factorize(permuted_lower(ff, perm), perm, tree)
