@@ -52,9 +52,9 @@ _FORK_DOF = 8000  # halves at least this large go to two processes
 # (crankfe.core.twolevel), a larger one factored.  Measured (issue #8, session 7, one
 # process): the I4 web's halves, 301 and 290 boundary DOF: the reduced core costs
 # 0.8 s more than a direct condensation of the half, and each variant then 0.5 s less
-# than with the factored core (even after 2 variants); the fan web of
-# cases/i4_fan.yaml, 833 and 808: 4.3 s more, and the fan sweep of 6 variants took
-# 19.8 s instead of 12.7 s.
+# than with the factored core (ahead after 2 variants); the fan web of
+# cases/i4_fan.yaml, 833 and 808: 7.5 s a half against 1.6 s direct, its variants no
+# cheaper, and the fan sweep of 6 variants took 19.8 s instead of 12.7 s.
 _REDUCED_MAX_BOUNDARY = 500
 
 
