@@ -102,20 +102,24 @@ def _have_matplotlib(importing: bool = True) -> bool:
 
 
 def _warm_plots() -> None:
-    """Import what the figures need (0.5–0.6 s) and the modules of the results they are
-    sent (unpickling them would import those then), in :class:`Prepared`'s child."""
+    """Import what the figures need (matplotlib: 0.4 s), in :class:`Prepared`'s child."""
     import crankfe.plots_firing
-    import crankfe.studies.pipeline
-    import crankfe.studies.sweep
 
     crankfe.plots_firing._plt()
 
 
 def _figures(draw: bool):  # type: ignore[no-untyped-def]
     """The process that will draw the figures, importing matplotlib from now on, on the
-    core that is idle while this one reads and starts (here, later, if there is none)."""
+    core that is idle while this one reads and starts (here, later, if there is none).
+
+    The modules of the results it is sent (unpickling them would import those), which
+    this process needs too, are imported first (0.3 s: NumPy, SciPy), so that the child
+    inherits them instead of importing them a second time."""
     from crankfe.core.parallel import Prepared
 
+    if draw:
+        import crankfe.studies.pipeline  # noqa: F401
+        import crankfe.studies.sweep  # noqa: F401
     return Prepared(_warm_plots, enabled=draw)
 
 
