@@ -113,16 +113,6 @@ def test_variant_coupled_to_kept_core_matches_direct_condensation(one_process, m
     assert_matches_direct(K, M, K_ref, M_ref, SPEC.n_modes)
 
 
-def test_no_core_is_kept_unless_asked(one_process, monkeypatch) -> None:
-    """With keeping off (every command but a sweep) a web is condensed directly: no core
-    is reduced, nothing is kept, and the result is the direct condensation itself."""
-    used = reuse_spy(monkeypatch)
-    K0, M0 = web.condensed_web.__wrapped__(SPEC)
-    assert used == [] and not reuse._KEPT
-    K1, M1 = web.condensed_web.__wrapped__(SPEC)
-    assert np.array_equal(K0, K1) and np.array_equal(M0, M1)
-
-
 def test_kept_core_serves_only_separators_inside_its_boundary(one_process) -> None:
     """A kept core is coupled only to changed bricks that touch its boundary (masters and
     separator) and nothing of its interior, with the same DOF before the counterweight."""
@@ -186,21 +176,24 @@ def test_variant_with_factored_core_equals_direct_condensation(one_process, monk
     assert _close(K, K_ref, 1e-12) and _close(M, M_ref, 1e-12)
 
 
-def test_sweep_results_are_kept_apart_from_direct_ones(one_process) -> None:
-    """A web condensed while cores are kept (coupled: equal to a direct condensation to
-    ~1e-7, not bit for bit) is stored under a key of its own and forgotten by the
-    in-process cache when keeping ends, so a later command gets the direct result
-    whatever ran before; a segment (no cut, always direct) keeps its key."""
+def test_sweep_results_are_kept_apart_from_direct_ones(one_process, monkeypatch) -> None:
+    """With keeping off (every command but a sweep) a web is condensed directly: no core
+    is reduced or kept.  A web condensed while cores are kept (coupled: equal to a
+    direct condensation to ~1e-7, not bit for bit) is stored under a key of its own and
+    forgotten by the in-process cache when keeping ends, so a later command gets the
+    direct result whatever ran before; a segment (no cut, always direct) keeps its key."""
     from crankfe.core import store
     from crankfe.core.segment import CylinderSpec
 
+    used = reuse_spy(monkeypatch)
     segment = CylinderSpec(0.02, 0.03, 0.006, 210e9, 0.3, 7850.0, 2)
     direct_key, segment_key = store.spec_key(SPEC), store.spec_key(segment)
     K_direct, _ = web.condensed_web(SPEC)
+    assert used == [] and not reuse._KEPT
     reuse.keep_cores(2)
     assert store.spec_key(SPEC) != direct_key and store.spec_key(segment) == segment_key
     K_coupled, _ = web.condensed_web(SPEC)
-    assert not np.array_equal(K_coupled, K_direct)
+    assert used == [False, False] and not np.array_equal(K_coupled, K_direct)
     reuse.keep_cores(0)
     assert store.spec_key(SPEC) == direct_key
     assert np.array_equal(web.condensed_web(SPEC)[0], K_direct)

@@ -104,12 +104,14 @@ def test_whole_part_equals_mirror_halves(monkeypatch) -> None:
 @pytest.mark.usefixtures("one_process")
 @pytest.mark.parametrize("h", [0.0075, 0.015], ids=["h=t/2", "h=t"])
 def test_fan_counterweight_variants_reuse_the_core(monkeypatch, h: float) -> None:
-    """A variant of a fan web's counterweight radius and half-angle (≤ 90°) is coupled to
-    the core kept from the base fan web in both halves and matches a direct condensation
-    (Guyan blocks to 1e-10, modes to 1e-6: tests/test_reuse.py).  At h = t the
-    counterweight's grid meets the core's with hanging nodes tied to counterweight nodes:
-    the bricks holding them belong to what changes (they once stayed in the kept core,
-    off by 5e-4)."""
+    """A variant of a fan web's counterweight radius and half-angle (≤ 90°) reuses the
+    core kept from the base fan web in both halves.  At h = t/2 the core's boundary
+    (masters and separator) has more than 500 DOF: it is kept factored and the variant
+    equals a direct condensation to 1e-12; at h = t (446) it is kept reduced and the
+    variant matches a tightly converged direct one (Guyan blocks to 1e-10, modes to 1e-6:
+    tests/test_reuse.py).  At h = t the counterweight's grid meets the core's with
+    hanging nodes tied to counterweight nodes: the bricks holding them belong to what
+    changes (they once stayed in the kept core, off by 5e-4)."""
     used = reuse_spy(monkeypatch)
     cw = FAN.counterweight
     changed = dataclasses.replace(cw, radius=0.06, half_angle=1.4)
@@ -118,12 +120,18 @@ def test_fan_counterweight_variants_reuse_the_core(monkeypatch, h: float) -> Non
     def spec(shape) -> web.WebSpec:
         return dataclasses.replace(BASE, shape=shape, element_size=h)
 
-    K_ref, M_ref = _tight(monkeypatch, spec(variant))
+    coupled = h == 0.015
+    K_ref, M_ref = (_tight(monkeypatch, spec(variant)) if coupled
+                    else web.condensed_web.__wrapped__(spec(variant)))  # fmt: skip
     reuse.keep_cores(2)
     web.condensed_web.__wrapped__(spec(FAN))
+    assert all(isinstance(k, reuse.KeptReduced) == coupled for k in reuse._KEPT.values())
     K, M = web.condensed_web.__wrapped__(spec(variant))
     assert used == [False, False, True, True]
-    assert_matches_direct(K, M, K_ref, M_ref, BASE.n_modes)
+    if coupled:
+        assert_matches_direct(K, M, K_ref, M_ref, BASE.n_modes)
+    else:
+        assert _close(K, K_ref, 1e-12) and _close(M, M_ref, 1e-12)
 
 
 def test_model_of_shaped_webs_has_the_exact_mass_properties() -> None:
