@@ -1,6 +1,10 @@
 """A counterweight variant of the I4 web with the unchanged core kept (crankfe.core.reuse)
 against the same web condensed from scratch, on one process (issue #8 §2).
 
+The I4 web's core is kept reduced (crankfe.core.twolevel: its boundary is small), the fan
+web's factored; ``--factored`` keeps the I4 web's factored too (the other form, for
+comparison).
+
     python benchmarks/bench_reuse.py [--repeat 3] [--fan]
 
 ``--fan``: the fan web of cases/i4_fan.yaml (webs 1, 4, 5, 8: 15 mm counterweight of
@@ -27,7 +31,7 @@ import time  # noqa: E402
 
 import numpy as np  # noqa: E402
 
-from crankfe.core import reuse, web  # noqa: E402
+from crankfe.core import craig_bampton, reuse, web  # noqa: E402
 from crankfe.core.parallel import set_workers  # noqa: E402
 from crankfe.core.webshape import FanCounterweight, FanWeb  # noqa: E402
 
@@ -65,8 +69,11 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--fan", action="store_true", help="the fan web of cases/i4_fan.yaml")
+    ap.add_argument("--factored", action="store_true", help="keep every core factored")
     args = ap.parse_args()
     set_workers(1)
+    if args.factored:
+        craig_bampton._REDUCED_MAX_BOUNDARY = 0
     condense = web.condensed_web.__wrapped__
     floor = statistics.median(
         _timed(lambda: subprocess.run([sys.executable, "-c",
@@ -78,9 +85,11 @@ def main() -> None:
     reuse.keep_cores(2)
     base = _timed(lambda: condense(spec))
     kept = [_timed(lambda v=v: condense(v)) for v in variants]
+    kind = type(next(iter(reuse._KEPT.values()))).__name__
     reuse.keep_cores(0)
     variant = statistics.median(kept)
     what = "fan web (i4_fan)" if args.fan else "I4 reference web"
+    what += f", core kept as {kind}"
     print(f"{what}; load average {os.getloadavg()[0]:.2f}; one process; median of {args.repeat}")
     print(f"{'':44s}{'seconds':>9} {'x floor':>8}")
     rows = (("import floor", floor), ("web from scratch", scratch),
