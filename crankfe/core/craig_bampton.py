@@ -50,9 +50,9 @@ _MAX_BLOCKS = 12
 _FORK_DOF = 8000  # halves at least this large go to two processes
 # A core with at most this many boundary DOF (masters + separator) is kept reduced
 # (crankfe.core.twolevel), a larger one factored.  Measured (issue #8, session 7, one
-# process): the I4 web's halves, 301 and 290 boundary DOF: the reduced core costs
-# 0.8 s more than a direct condensation of the half, and each variant then 0.5 s less
-# than with the factored core (ahead after 2 variants); the fan web of
+# process, benchmarks/bench_reuse.py): the I4 web's halves, 301 and 290 boundary DOF:
+# the base web with reduced cores 4.9 s, factored 2.7 s; a variant 0.28 s against
+# 1.20 s (the reduced cores ahead from the third variant); the fan web of
 # cases/i4_fan.yaml, 833 and 808: 7.5 s a half against 1.6 s direct, its variants no
 # cheaper, and the fan sweep of 6 variants took 19.8 s instead of 12.7 s.
 _REDUCED_MAX_BOUNDARY = 500
