@@ -118,7 +118,7 @@ def _figures(draw: bool):  # type: ignore[no-untyped-def]
     from crankfe.core.parallel import Prepared
 
     if draw:
-        import crankfe.studies.pipeline  # noqa: F401
+        import crankfe.studies.pipeline
         import crankfe.studies.sweep  # noqa: F401
     return Prepared(_warm_plots, enabled=draw)
 

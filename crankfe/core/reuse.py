@@ -38,16 +38,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 import scipy.sparse as sp
 
-from .multifrontal import (
-    CholeskyFactor,
-    _factor_range,
-    _Front,
-    _symbolic,
-    ordering,
-    permuted_lower,
-)
-
-if TYPE_CHECKING:
+if TYPE_CHECKING:  # the factorisation is imported where it is used: this module is
+    # imported with every web (crankfe.core.web registers a cache that keeping clears)
+    from .multifrontal import CholeskyFactor, _Front
     from .twolevel import ReducedCore
 
 __all__ = [
@@ -107,6 +100,8 @@ def _subtree(
     """Nested-dissection order (positions in ``idx``) and tree of A restricted to idx."""
     if idx.size == 0:
         return idx, []
+    from .multifrontal import ordering
+
     return ordering(A[idx][:, idx], coords[idx], leaf)
 
 
@@ -159,6 +154,7 @@ def factorize_cut(
     """Cholesky factor of the SPD A (or its lower triangle) ordered [core | changed |
     separator], reusing ``kept`` if its core is this matrix's; returns (factor, the
     core to keep, whether it was reused)."""
+    from .multifrontal import CholeskyFactor, _factor_range, _symbolic, permuted_lower
     A = sp.csr_matrix(A)
     n = A.shape[0]
     sep = _separator(A, changed)
