@@ -155,6 +155,7 @@ def factorize_cut(
     separator], reusing ``kept`` if its core is this matrix's; returns (factor, the
     core to keep, whether it was reused)."""
     from .multifrontal import CholeskyFactor, _factor_range, _symbolic, permuted_lower
+
     A = sp.csr_matrix(A)
     n = A.shape[0]
     sep = _separator(A, changed)
