@@ -257,3 +257,34 @@ def test_sweep_command_writes_ranking_and_fig10(tmp_path: Path) -> None:
     assert png.stat().st_size > 10_000 and f"wrote {png}" in res.stdout
     assert f"wrote {out / 'cw_ranking.md'}" in res.stdout
     assert "best variant: " in res.stdout
+
+
+def test_geometry_variants_coupled_to_kept_cores_match_direct_builds(
+    plan: sw.SweepPlan, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A sweep with a counterweight-extent variant (every web 4 mm longer; coarse web
+    mesh, t) keeps the webs' cores reduced and couples the original and the variant to them
+    (crankfe.core.twolevel); its RMS at J2 under LC3 equals that of the same variant
+    built directly, with nothing kept, to 1e-6 (the coupled modes are a Rayleigh–Ritz
+    projection of the direct ones: tests/test_reuse.py)."""
+    import dataclasses
+
+    from crankfe.core import craig_bampton, reuse
+
+    case = sw.context(plan).case
+    coarse = dataclasses.replace(case, mesh=dataclasses.replace(case.mesh, web_element_size=0.019))
+    longer = sw.Change((), counterweight_extent=0.004)
+    variants = (sw.Variant("original"), sw.Variant("extent+4mm", (longer,)))
+    swept = dataclasses.replace(plan, variants=variants, case=coarse, name="extent")
+    kinds: list[str] = []
+    remember = craig_bampton.remember_half
+    monkeypatch.setattr(craig_bampton, "remember_half", lambda k, h: (
+        kinds.append(type(h).__name__), remember(k, h)))  # fmt: skip
+    result = sw.run_sweep(swept, SweepStore(tmp_path / "extent.h5", {}))
+    assert kinds and set(kinds) == {"KeptReduced"}
+    assert not reuse.keeps_cores()  # keeping ends with the sweep
+    for row, variant in zip(result.rows, variants):
+        direct = sw.evaluate(swept, variant)
+        assert row.ok and direct.ok
+        assert abs(row.rms / direct.rms - 1.0) < 1e-6
+    assert abs(result.rows[1].rms / result.rows[0].rms - 1.0) > 1e-3  # the variants differ
