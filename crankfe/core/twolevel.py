@@ -25,9 +25,13 @@ Rayleigh–Ritz projection onto span[Ψ, V, R].  V is (1) the first Krylov block
 boundary shapes' inertia, K_II⁻¹ (M_IB + M_II Ψ): the first-order dynamic correction of
 every motion of B, and (2) a block Krylov space of K_II⁻¹ M_II from a seeded random block
 (the core's own low modes), made M-orthonormal and diagonalised.  Measured on the I4 web
-(issue #8, session 7; both halves, extent −0.5 and −4 mm): the half's fixed-interface
-eigenvalues within 1e-6 of a tightly converged direct condensation and its modes' mass
-coupling within 1e-6; basis (1) alone is off by 4e-2, (2) is what makes it 1e-6.
+(issue #8, session 7; variants 0, −0.5 and −4 mm; reference: a direct condensation whose
+modes are converged to a residual of 1e-9): the fixed-interface eigenvalues within 5e-8
+and the superelement's free-free frequencies within 2.1e-7, where the production direct
+condensation is within 1.6e-7.  Basis (1) alone left the half's eigenvalues 4e-2 off;
+(2) alone (48 columns) the free-free frequencies 3e-4 off, and so did a random sketch of
+(1) in 32–64 columns (0.5–2e-4).  When the boundary is large this costs more than it
+saves (:mod:`crankfe.core.reuse` keeps such a core factored instead).
 """
 
 from __future__ import annotations
