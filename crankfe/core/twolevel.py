@@ -99,20 +99,24 @@ def reduce_core(
     """(K̂, M̂) of the core (module docstring) from its assembled matrices (K's lower
     triangle, M) on the first n_prefix DOF of the half, the masters first; ``coords``:
     the position of each free DOF (the nested dissection of K_II)."""
-    K, M = _full(K_lower), sp.csr_matrix(M)
-    n = K.shape[0]
-    boundary = np.concatenate([np.arange(n_masters), S])
+    L, M = sp.csr_matrix(K_lower), sp.csr_matrix(M)
+    n = L.shape[0]
+    boundary = np.concatenate([np.arange(n_masters), S])  # ascending: masters come first
     inner = np.ones(n, dtype=bool)
     inner[boundary] = False
-    inner &= np.diff(K.indptr) > 0  # DOF of changing bricks alone (R) are not the core's
+    inner &= np.diff(L.indptr) > 0  # a core DOF has its diagonal; R's have none here
     interior = np.flatnonzero(inner)
-    K_I, M_I = K[interior], M[interior]
-    K_II, K_IB = K_I[:, interior], K_I[:, boundary]
+    L_I, L_B, M_I = L[interior], L[boundary], M[interior]
+    # K from its lower triangle L: K_IB = L_IB + L_BIᵀ; a block on ascending DOF of L
+    # is the lower triangle of K's block
+    K_IB = (L_I[:, boundary] + L_B[:, interior].T).toarray()
     M_II, M_IB = M_I[:, interior], M_I[:, boundary]
-    factor = cholesky(sp.tril(K_II).tocsr(), coords[interior - n_masters])
-    Psi = -factor.solve(K_IB.toarray())
-    inertia = M_II @ Psi + M_IB.toarray()
-    K_BB = K[boundary][:, boundary].toarray() + (K_IB.T @ Psi)
+    factor = cholesky(L_I[:, interior], coords[interior - n_masters])
+    Psi = factor.solve(K_IB)
+    Psi *= -1.0
+    inertia = M_II @ Psi
+    inertia += M_IB.toarray()
+    K_BB = _full(L_B[:, boundary]).toarray() + K_IB.T @ Psi
     M_BB = M[boundary][:, boundary].toarray() + (M_IB.T @ Psi) + Psi.T @ inertia
     lam, C = _ritz_basis(factor, M_II, inertia)
     nb = boundary.size
