@@ -31,15 +31,14 @@ its boundary (the reduced core costs two solves with that many columns).
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import sys
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
 
-if TYPE_CHECKING:  # the factorisation is imported where it is used: this module is
-    # imported with every web (crankfe.core.web registers a cache that keeping clears)
+if TYPE_CHECKING:  # the factorisation is imported where it is used
     from .multifrontal import CholeskyFactor, _Front
     from .twolevel import ReducedCore
 
@@ -53,7 +52,6 @@ __all__ = [
     "keep_cores",
     "keeps_cores",
     "kept_half",
-    "on_keeping_change",
     "padded",
     "remember_half",
 ]
@@ -289,15 +287,6 @@ _KEPT: dict[object, KeptHalf] = {}
 _LIMIT = [0]
 
 
-_ON_CHANGE: list[Callable[[], None]] = []
-
-
-def on_keeping_change(fn: Callable[[], None]) -> None:
-    """Call ``fn`` whenever keeping is turned on or off (a cache of condensed parts
-    holds results of one kind only)."""
-    _ON_CHANGE.append(fn)
-
-
 def keep_cores(n: int) -> None:
     """Keep the cores of the last ``n`` cut part halves (0, the default: none; a reduced
     web half's holds some 10 MB, a factored one 60 MB).  While on, the parts that have a
@@ -305,8 +294,16 @@ def keep_cores(n: int) -> None:
     was = keeps_cores()
     _LIMIT[0] = max(0, int(n))
     if keeps_cores() != was:
-        for fn in _ON_CHANGE:
-            fn()
+        _forget_condensed_webs()
+
+
+def _forget_condensed_webs() -> None:
+    """Clear the in-process cache of condensed webs (if that module is loaded: this one
+    must not import it, every web import would load the factorisation): a web condensed
+    while cores are kept is not reused once they are not, nor the other way."""
+    web = sys.modules.get(f"{__package__}.web")
+    if web is not None:
+        web.condensed_web.cache_clear()
     while len(_KEPT) > _LIMIT[0]:
         _KEPT.pop(next(iter(_KEPT)))
 

@@ -387,19 +387,6 @@ def condensed_web(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
     return Kc, Mc
 
 
-def _forget_condensed() -> None:
-    condensed_web.cache_clear()
-
-
-def _register() -> None:
-    from .reuse import on_keeping_change
-
-    on_keeping_change(_forget_condensed)
-
-
-_register()  # a web condensed in a sweep (coupled to a kept core) is not reused outside it
-
-
 def _symmetric(spec: WebSpec) -> bool:
     if spec.shape is None:
         return True
