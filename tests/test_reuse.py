@@ -197,3 +197,13 @@ def test_sweep_results_are_kept_apart_from_direct_ones(one_process, monkeypatch)
     reuse.keep_cores(0)
     assert store.spec_key(SPEC) == direct_key
     assert np.array_equal(web.condensed_web(SPEC)[0], K_direct)
+
+
+def test_cores_kept_factored_when_asked(one_process) -> None:
+    """keep_cores(n, reduced=False) (a sweep whose geometries rarely share a core) keeps
+    even a small boundary's core factored."""
+    reuse.keep_cores(2, reduced=False)
+    web.condensed_web.__wrapped__(SPEC)
+    assert reuse._KEPT and all(isinstance(k, reuse.KeptFactor) for k in reuse._KEPT.values())
+    reuse.keep_cores(2)
+    assert reuse.keeps_reduced()

@@ -262,9 +262,9 @@ def test_sweep_command_writes_ranking_and_fig10(tmp_path: Path) -> None:
 def test_geometry_variants_coupled_to_kept_cores_match_direct_builds(
     plan: sw.SweepPlan, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """A sweep with a counterweight-extent variant (every web 4 mm longer; coarse web
-    mesh, t) keeps the webs' cores reduced and couples the original and the variant to them
-    (crankfe.core.twolevel); its RMS at J2 under LC3 equals that of the same variant
+    """A sweep with counterweight-extent variants (every web 2 and 4 mm longer; coarse web
+    mesh, t) keeps the webs' cores reduced and couples the original and the variants to
+    them (crankfe.core.twolevel); its RMS at J2 under LC3 equals that of the same variant
     built directly, with nothing kept, to 1e-6 (the coupled modes are a Rayleigh–Ritz
     projection of the direct ones: tests/test_reuse.py)."""
     import dataclasses
@@ -273,8 +273,9 @@ def test_geometry_variants_coupled_to_kept_cores_match_direct_builds(
 
     case = sw.context(plan).case
     coarse = dataclasses.replace(case, mesh=dataclasses.replace(case.mesh, web_element_size=0.019))
-    longer = sw.Change((), counterweight_extent=0.004)
-    variants = (sw.Variant("original"), sw.Variant("extent+4mm", (longer,)))
+    longer = [sw.Variant(f"extent+{d}mm", (sw.Change((), counterweight_extent=d * 1e-3),))
+              for d in (2, 4)]  # fmt: skip
+    variants = (sw.Variant("original"), *longer)  # three geometries share the cores
     swept = dataclasses.replace(plan, variants=variants, case=coarse, name="extent")
     kinds: list[str] = []
     remember = craig_bampton.remember_half
@@ -283,8 +284,22 @@ def test_geometry_variants_coupled_to_kept_cores_match_direct_builds(
     result = sw.run_sweep(swept, SweepStore(tmp_path / "extent.h5", {}))
     assert kinds and set(kinds) == {"KeptReduced"}
     assert not reuse.keeps_cores()  # keeping ends with the sweep
-    for row, variant in zip(result.rows, variants):
+    for row, variant in zip(result.rows[::2], variants[::2]):
         direct = sw.evaluate(swept, variant)
         assert row.ok and direct.ok
         assert abs(row.rms / direct.rms - 1.0) < 1e-6
-    assert abs(result.rows[1].rms / result.rows[0].rms - 1.0) > 1e-3  # the variants differ
+    assert abs(result.rows[2].rms / result.rows[0].rms - 1.0) > 1e-3  # the variants differ
+
+
+def test_cores_are_kept_reduced_only_when_enough_geometries_share_them() -> None:
+    """A reduced core pays off from its third use: the base geometry (every variant that
+    changes no web) and each variant that changes only the counterweight's extent count;
+    a thickness change makes a web of its own and does not."""
+    extent = [sw.Variant(f"e{k}", (sw.Change((), counterweight_extent=0.001 * k),)) for k in (1, 2)]
+    thick = [sw.Variant(f"t{k}", (sw.Change((), thickness=0.001 * k),)) for k in (1, 2)]
+    mass = sw.Variant("m", (sw.Change((1, 4), mass=0.08, centroid_radius=0.06),))
+    base = sw.Variant("original")
+    assert sw._share_cores([base, *extent])
+    assert not sw._share_cores([base, *thick]) and not sw._share_cores([base, mass, extent[0]])
+    e3 = sw.Variant("e3", (sw.Change((), counterweight_extent=0.003),))
+    assert sw._share_cores([*extent, e3])

@@ -38,6 +38,7 @@ from .reuse import (
     KeptReduced,
     factorize_cut,
     keeps_cores,
+    keeps_reduced,
     kept_half,
     padded,
     remember_half,
@@ -254,7 +255,7 @@ def _reduce_cut(
         return _coupled(previous, changing, K_x, half, n_modes)
     if isinstance(previous, KeptFactor) and previous.n_prefix == first:
         return _refactored(previous, changing, K_x, half, below, n_modes)
-    if nh + S.size <= _REDUCED_MAX_BOUNDARY:
+    if keeps_reduced() and nh + S.size <= _REDUCED_MAX_BOUNDARY:
         from .twolevel import reduce_core
 
         K_c, M_c = core.stiffness(half.T)[:first, :first], core.mass(half.T)[:first, :first]

@@ -51,6 +51,7 @@ __all__ = [
     "factorize_cut",
     "keep_cores",
     "keeps_cores",
+    "keeps_reduced",
     "kept_half",
     "padded",
     "remember_half",
@@ -285,14 +286,18 @@ def padded(A: sp.csc_matrix, n: int) -> sp.csc_matrix:
 
 _KEPT: dict[object, KeptHalf] = {}
 _LIMIT = [0]
+_REDUCED = [True]
 
 
-def keep_cores(n: int) -> None:
+def keep_cores(n: int, reduced: bool = True) -> None:
     """Keep the cores of the last ``n`` cut part halves (0, the default: none; a reduced
     web half's holds some 10 MB, a factored one 60 MB).  While on, the parts that have a
-    cut are condensed with their kept cores (module docstring)."""
+    cut are condensed with their kept cores (module docstring); ``reduced`` False keeps
+    every core factored (a study whose variants rarely share a core: a reduced core
+    pays off from its third use, a factored one costs what a direct condensation does)."""
     was = keeps_cores()
     _LIMIT[0] = max(0, int(n))
+    _REDUCED[0] = bool(reduced)
     if keeps_cores() != was:
         _forget_condensed_webs()
 
@@ -310,6 +315,11 @@ def _forget_condensed_webs() -> None:
 
 def keeps_cores() -> bool:
     return _LIMIT[0] > 0
+
+
+def keeps_reduced() -> bool:
+    """Whether a new core with a small boundary is kept reduced (else factored)."""
+    return _REDUCED[0]
 
 
 def kept_half(key: object) -> KeptHalf | None:

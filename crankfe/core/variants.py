@@ -64,6 +64,18 @@ class Change:
         return any((self.counterweight_extent, self.thickness, self.width,
                     self.counterweight is not None))  # fmt: skip
 
+    @property
+    def keeps_web_cores(self) -> bool:
+        """Whether the webs it changes keep their cores (the web but its counterweight
+        side, :func:`crankfe.core.web.sweep_cut`): a change of the counterweight's
+        extent, or of a fan counterweight's radius or half-angle.  A thickness or width
+        changes the whole web."""
+        sector = self.counterweight
+        cw_thickness = sector is not None and (
+            sector.thickness is not None or sector.thickness_change != 0.0 or sector.remove
+        )
+        return not (self.thickness or self.width or cw_thickness)
+
     def __repr__(self) -> str:
         """The dataclass repr, without ``counterweight`` when None: the repr is part of a
         variant's key (:attr:`Variant.key`), which so stays that of earlier versions."""

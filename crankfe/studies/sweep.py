@@ -189,6 +189,18 @@ def _dask(plan: SweepPlan, todo: list[Variant], scheduler: str) -> Iterator[Vari
 
 
 _KEPT_HALVES = 8
+_SHARED_USES = 3  # a reduced core pays off from its third use (docs/web-model.md)
+
+
+def _share_cores(todo: list[Variant]) -> bool:
+    """Whether enough web geometries to evaluate share the base webs' cores for the
+    cores to be kept reduced rather than factored: each variant that changes webs only
+    on their counterweight side (extent, a fan's sector) is one, the base geometry
+    (every variant that changes no web, e.g. added masses, uses it) one more."""
+    sharing = sum(any(c.changes_webs for c in v.changes)
+                  and all(c.keeps_web_cores for c in v.changes) for v in todo)  # fmt: skip
+    base = any(not any(c.changes_webs for c in v.changes) for v in todo)
+    return sharing + base >= _SHARED_USES
 
 
 def run_sweep(
@@ -208,8 +220,8 @@ def run_sweep(
             if not (v.name in done and done[v.name].key == v.key and done[v.name].ok)]  # fmt: skip
     context(plan)  # the base case: errors surface here, and forked workers inherit it
     if any(c.changes_webs for v in todo for c in v.changes):
-        # the two halves of up to 4 distinct webs: variants refactorise only what changed
-        keep_cores(_KEPT_HALVES)
+        # the two halves of up to 4 distinct webs: variants redo only what changed
+        keep_cores(_KEPT_HALVES, reduced=_share_cores(todo))
     stream = _dask(plan, todo, scheduler) if scheduler else _local(plan, todo, workers)
     n = len(plan.variants)
     try:
@@ -220,6 +232,6 @@ def run_sweep(
                 if on_result is not None:
                     on_result(r)
     finally:
-        keep_cores(0)  # ~60 MB a half: not beyond the sweep
+        keep_cores(0)  # up to 60 MB a half: not beyond the sweep
     final = {n: VariantResult(**d) for n, d in store.finished().items()}
     return result_of(plan, tuple(final[v.name] for v in plan.variants if v.name in final))
