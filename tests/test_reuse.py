@@ -199,11 +199,15 @@ def test_sweep_results_are_kept_apart_from_direct_ones(one_process, monkeypatch)
     assert np.array_equal(web.condensed_web(SPEC)[0], K_direct)
 
 
-def test_cores_kept_factored_when_asked(one_process) -> None:
-    """keep_cores(n, reduced=False) (a sweep whose geometries rarely share a core) keeps
-    even a small boundary's core factored."""
-    reuse.keep_cores(2, reduced=False)
+@pytest.mark.parametrize("study, variant", [(False, True), (True, False)])
+def test_cores_kept_factored_when_not_shared(one_process, study: bool, variant: bool) -> None:
+    """A small boundary's core is kept factored when the study's geometries rarely share
+    cores (keep_cores(n, reduced=False)) or when the variant has a core of its own (a
+    thickness change: sharing_variant(False)); keep_cores resets the variant's say."""
+    reuse.keep_cores(2, reduced=study)
+    reuse.sharing_variant(variant)
     web.condensed_web.__wrapped__(SPEC)
     assert reuse._KEPT and all(isinstance(k, reuse.KeptFactor) for k in reuse._KEPT.values())
+    reuse.keep_cores(0)
     reuse.keep_cores(2)
     assert reuse.keeps_reduced()

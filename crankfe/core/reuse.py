@@ -55,6 +55,7 @@ __all__ = [
     "kept_half",
     "padded",
     "remember_half",
+    "sharing_variant",
 ]
 
 
@@ -286,7 +287,7 @@ def padded(A: sp.csc_matrix, n: int) -> sp.csc_matrix:
 
 _KEPT: dict[object, KeptHalf] = {}
 _LIMIT = [0]
-_REDUCED = [True]
+_REDUCED = [True, True]  # the study's choice, the current variant's
 
 
 def keep_cores(n: int, reduced: bool = True) -> None:
@@ -297,7 +298,7 @@ def keep_cores(n: int, reduced: bool = True) -> None:
     pays off from its third use, a factored one costs what a direct condensation does)."""
     was = keeps_cores()
     _LIMIT[0] = max(0, int(n))
-    _REDUCED[0] = bool(reduced)
+    _REDUCED[:] = [bool(reduced), True]
     if keeps_cores() != was:
         _forget_condensed_webs()
 
@@ -319,7 +320,13 @@ def keeps_cores() -> bool:
 
 def keeps_reduced() -> bool:
     """Whether a new core with a small boundary is kept reduced (else factored)."""
-    return _REDUCED[0]
+    return _REDUCED[0] and _REDUCED[1]
+
+
+def sharing_variant(shares: bool) -> None:
+    """Say whether the variant about to be condensed keeps the base webs' cores (a web
+    whose thickness changes has a core of its own, used once: kept factored)."""
+    _REDUCED[1] = bool(shares)
 
 
 def kept_half(key: object) -> KeptHalf | None:

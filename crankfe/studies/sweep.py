@@ -34,7 +34,7 @@ from crankfe.core.geometry import GeometryError
 from crankfe.core.loads import ForceSpectrum, force_spectrum
 from crankfe.core.modal import ModalSettings, solve_modes
 from crankfe.core.progress import stage
-from crankfe.core.reuse import keep_cores
+from crankfe.core.reuse import keep_cores, sharing_variant
 from crankfe.core.variants import (
     Change,
     SweepPlan,
@@ -129,6 +129,7 @@ def evaluate(plan: SweepPlan, variant: Variant) -> VariantResult:
     ctx = context(plan)
     case = ctx.case
     t0 = time.perf_counter()
+    sharing_variant(all(c.keeps_web_cores for c in variant.changes))
     try:
         crank = apply_changes(case.crankshaft, variant.changes)  # type: ignore[attr-defined]
         model = build_model(crank, case.supports, case.mesh, case.points)  # type: ignore[attr-defined]
