@@ -118,8 +118,7 @@ def _figures(draw: bool):  # type: ignore[no-untyped-def]
     from crankfe.core.parallel import Prepared
 
     if draw:
-        import crankfe.studies.pipeline
-        import crankfe.studies.sweep  # noqa: F401
+        from crankfe.studies import pipeline, sweep  # noqa: F401  (the child inherits them)
     return Prepared(_warm_plots, enabled=draw)
 
 

@@ -255,15 +255,13 @@ def _reduce_cut(
         return _coupled(previous, changing, K_x, half, n_modes)
     if isinstance(previous, KeptFactor) and previous.n_prefix == first:
         return _refactored(previous, changing, K_x, half, below, n_modes)
+    K_c, M_c = core.stiffness(half.T)[:first, :first], core.mass(half.T)[:first, :first]
     if keeps_reduced() and nh + S.size <= _REDUCED_MAX_BOUNDARY:
         from .twolevel import reduce_core
 
-        K_c, M_c = core.stiffness(half.T)[:first, :first], core.mass(half.T)[:first, :first]
         kept = KeptReduced(reduce_core(K_c, M_c, nh, S, half.coords), signature)
         return _coupled(kept, changing, K_x, half, n_modes)
-    K_c, M_c = core.stiffness(half.T)[:first, :first], core.mass(half.T)[:first, :first]
-    factored = KeptFactor(None, K_c, M_c, signature)
-    return _refactored(factored, changing, K_x, half, below, n_modes)
+    return _refactored(KeptFactor(None, K_c, M_c, signature), changing, K_x, half, below, n_modes)
 
 
 def _coupled(

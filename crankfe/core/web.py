@@ -256,7 +256,7 @@ def web_mesh(spec: WebSpec) -> _WebMesh:
     mesh = _WebMesh(X, conn, slaves, ties, n_master, stubs)
     if shaped is not None:
         mesh = _material_only(mesh, shaped, ne_b)
-    cut = _cut(spec)
+    cut = sweep_cut(spec)
     order = (
         np.arange(mesh.X.shape[0]) if cut is None else np.argsort(cut.below(mesh.X), kind="stable")
     )
@@ -378,7 +378,7 @@ def condensed_web(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
         element,
         (G, free, master_parity(spec)),
         spec.n_modes,
-        _cut(spec),
+        sweep_cut(spec),
         mirrored=_symmetric(spec),
     )
     Mc[3:6, 3:6] += _inertia_defect(spec, Mc)
@@ -396,12 +396,9 @@ def _symmetric(spec: WebSpec) -> bool:
 
 
 def sweep_cut(spec: WebSpec) -> Cut | None:
-    """Where counterweight variants change this web (None: a part they do not vary)."""
-    return _cut(spec)
+    """Where counterweight variants change this web (None: a part they do not vary).
 
-
-def _cut(spec: WebSpec) -> Cut | None:
-    """The counterweight side of the journal boss (s < −r_j) is what a counterweight
+    The counterweight side of the journal boss (s < −r_j) is what a counterweight
     variant changes; the rest of the web (its core) is the same for every s_min.  A fan
     web's counterweight zone is s < 0 outside the journal boss; an outline has none."""
     from .reuse import Cut
