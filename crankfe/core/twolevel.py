@@ -180,18 +180,18 @@ def couple(
     Cholesky factor of its free block [S | q | R]; ``coords``: positions of the half's
     free DOF (the nested dissection of R)."""
     n = K_lower.shape[0]
-    nm, nh = core.n_masters, core.K.shape[0]
+    nm, n_core = core.n_masters, core.K.shape[0]  # the core's coordinates: [b | S | q]
     rest = np.ones(n, dtype=bool)
     rest[core.boundary] = False
     rest[core.interior] = False
     R = np.flatnonzero(rest)
-    N = nh + R.size
+    N = n_core + R.size
     where = np.full(n, -1)
     where[core.boundary] = np.arange(core.boundary.size)
-    where[R] = nh + np.arange(R.size)
+    where[R] = n_core + np.arange(R.size)
     K = _leading(core.K, N) + _renumbered(_full(K_lower), where, N)
     M_red = _leading(core.M, N) + _renumbered(sp.csr_matrix(M), where, N)
-    return K, M_red, _free_factor(K, nm, nh - nm, coords[R - nm])
+    return K, M_red, _free_factor(K, nm, n_core - nm, coords[R - nm])
 
 
 def _leading(A: sp.csr_matrix, N: int) -> sp.csr_matrix:
