@@ -26,7 +26,9 @@ cut part then keeps its core in one of two forms:
   matrices).
 
 Which form a core takes is chosen by :mod:`crankfe.core.craig_bampton` from the size of
-its boundary (the reduced core costs two solves with that many columns).
+its boundary (the reduced core costs two solves with that many columns), and by the
+study: :func:`keep_cores` ``reduced`` (whether enough geometries share the cores) and
+:func:`sharing_variant` (whether the variant being condensed shares them).
 """
 
 from __future__ import annotations
