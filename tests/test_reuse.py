@@ -203,11 +203,27 @@ def test_sweep_results_are_kept_apart_from_direct_ones(one_process, monkeypatch)
 def test_cores_kept_factored_when_not_shared(one_process, study: bool, variant: bool) -> None:
     """A small boundary's core is kept factored when the study's geometries rarely share
     cores (keep_cores(n, reduced=False)) or when the variant has a core of its own (a
-    thickness change: sharing_variant(False)); keep_cores resets the variant's say."""
-    reuse.keep_cores(2, reduced=study)
+    thickness change: sharing_variant(False)), for every web condensed after the say,
+    not only the first (keeping a half once reset it); keep_cores resets the variant's
+    say."""
+    reuse.keep_cores(4, reduced=study)
     reuse.sharing_variant(variant)
-    web.condensed_web.__wrapped__(SPEC)
-    assert reuse._KEPT and all(isinstance(k, reuse.KeptFactor) for k in reuse._KEPT.values())
+    for spec in (SPEC, dataclasses.replace(SPEC, thickness=SPEC.thickness + 0.002)):
+        web.condensed_web.__wrapped__(spec)
+    kept = list(reuse._KEPT.values())
+    assert len(kept) == 4 and all(isinstance(k, reuse.KeptFactor) for k in kept)
     reuse.keep_cores(0)
     reuse.keep_cores(2)
     assert reuse.keeps_reduced()
+
+
+def test_kept_halves_are_bounded_oldest_first(one_process) -> None:
+    """keep_cores(n) keeps the last n halves remembered: an older one is dropped as a
+    newer one comes, and the study's say outlives the keeping of halves."""
+    reuse.keep_cores(2, reduced=False)
+    halves = [reuse.KeptReduced(None, bytes([k])) for k in range(3)]  # type: ignore[arg-type]
+    for k, half in enumerate(halves):
+        reuse.remember_half(("web", k), half)
+    assert list(reuse._KEPT) == [("web", 1), ("web", 2)]
+    assert reuse.kept_half(("web", 0)) is None and reuse.kept_half(("web", 2)) is halves[2]
+    assert not reuse.keeps_reduced()

@@ -301,8 +301,15 @@ def keep_cores(n: int, reduced: bool = True) -> None:
     was = keeps_cores()
     _LIMIT[0] = max(0, int(n))
     _REDUCED[:] = [bool(reduced), True]
+    _trim()
     if keeps_cores() != was:
         _forget_condensed_webs()
+
+
+def _trim() -> None:
+    """Drop the oldest kept halves beyond the limit."""
+    while len(_KEPT) > _LIMIT[0]:
+        _KEPT.pop(next(iter(_KEPT)))
 
 
 def _forget_condensed_webs() -> None:
@@ -312,8 +319,6 @@ def _forget_condensed_webs() -> None:
     web = sys.modules.get(f"{__package__}.web")
     if web is not None:
         web.condensed_web.cache_clear()
-    while len(_KEPT) > _LIMIT[0]:
-        _KEPT.pop(next(iter(_KEPT)))
 
 
 def keeps_cores() -> bool:
@@ -341,4 +346,4 @@ def remember_half(key: object, half: KeptHalf) -> None:
         return
     _KEPT.pop(key, None)
     _KEPT[key] = half
-    keep_cores(_LIMIT[0])
+    _trim()  # not keep_cores: that would reset the study's and the variant's say
