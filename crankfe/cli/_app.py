@@ -209,8 +209,25 @@ def matrix(m: object) -> list[str]:
     return ["[" + "  ".join(f"{x:11.5g}" for x in row) + "]" for row in rows]
 
 
+#: First-generation threshold of the cyclic collector in the command-line process.  A
+#: command allocates ~10^5 container objects while importing (pydantic, typer, the
+#: schema), and the default 700 ran ~170 collections, 40 ms of a warm ``modal``.
+GC_THRESHOLD_GEN0 = 10_000
+
+
 def main() -> None:
-    """Console-script entry point (Ctrl-C: exit 130 and what was kept, crankfe.cli.interrupt)."""
+    """Console-script entry point (Ctrl-C: exit 130 and what was kept, crankfe.cli.interrupt).
+
+    The cyclic collector runs less often (:data:`GC_THRESHOLD_GEN0`; numeric work frees
+    its arrays by reference count) and is frozen on the way out: the interpreter's
+    final collections over every imported module's objects took 0.1 s of each command.
+    Objects are still released; only the cycle search at exit is skipped."""
+    import gc
+
     from crankfe.cli.interrupt import run
 
-    run(app)
+    gc.set_threshold(GC_THRESHOLD_GEN0, *gc.get_threshold()[1:])
+    try:
+        run(app)
+    finally:
+        gc.freeze()
