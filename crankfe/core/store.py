@@ -11,6 +11,7 @@ calls :func:`use_store`.  Within a process the condensation functions are also
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable
 from functools import lru_cache
 from typing import TYPE_CHECKING, Any, Protocol
@@ -108,9 +109,8 @@ def _method(spec: Any) -> str:
     """ "|swept" for a web condensed in a sweep (with a kept core, which, kept reduced,
     gives modes equal to a direct condensation's to ~1e-7, not bit for bit), kept apart
     so that a later command's result never depends on whether a sweep ran before."""
-    from .reuse import keeps_cores
-
-    if not keeps_cores():
+    reuse = sys.modules.get("crankfe.core.reuse")  # not imported: nothing keeps cores
+    if reuse is None or not reuse.keeps_cores():
         return ""
     from .web import WebSpec, sweep_cut
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from pydantic import ValidationError
@@ -22,7 +23,6 @@ from crankfe.core.geometry import (
     shaft_length,
     validate,
 )
-from crankfe.core.loads import LoadSet
 from crankfe.core.modal import ModalSettings
 from crankfe.core.supports import (
     Bearing,
@@ -41,6 +41,9 @@ from .schema_base import check_booleans
 from .schema_frf import FRFSettings, damping_from_spec, frf_settings_from_spec
 from .schema_loads import load_set_from_spec
 from .yamlsrc import KeyPath, Source, load_source
+
+if TYPE_CHECKING:
+    from crankfe.core.loads import LoadSet
 
 __all__ = ["Case", "CaseError", "load_case", "schema_error"]
 

@@ -8,14 +8,15 @@ from __future__ import annotations
 import itertools
 import math
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 from pydantic import BeforeValidator, Field, WithJsonSchema, model_validator
 
-from crankfe.core import loads as ld
-
 from . import units as u
 from .schema_base import StrictModel
+
+if TYPE_CHECKING:  # imported where used: a case without load cases never needs it
+    from crankfe.core import loads as ld
 
 __all__ = ["EngineSpec", "LoadCasesSpec", "load_set_from_spec", "parse_rpm"]
 
@@ -280,6 +281,8 @@ def _read_trace(h: HarmonicSpec, base: Path, src) -> tuple[tuple[float, ...], tu
 
 
 def _excitation(spec: LoadCasesSpec, base: Path, src) -> ld.RandomSpectrum | ld.HarmonicExcitation:  # type: ignore[no-untyped-def]
+    from crankfe.core import loads as ld
+
     e = spec.excitation
     if isinstance(e, RandomSpec):
         table = tuple((f, v) for f, v in e.table) if e.table is not None else None
@@ -299,6 +302,8 @@ def _excitation(spec: LoadCasesSpec, base: Path, src) -> ld.RandomSpectrum | ld.
 
 
 def _pressure(spec: LoadCasesSpec, exc, src) -> float:  # type: ignore[no-untyped-def]
+    from crankfe.core import loads as ld
+
     if spec.gas_pressure is not None:
         return spec.gas_pressure
     if isinstance(exc, ld.HarmonicExcitation):
@@ -320,6 +325,8 @@ def load_set_from_spec(  # type: ignore[no-untyped-def]
     (None: inline).  Problems are CaseErrors."""
     if spec is None:
         return None
+    from crankfe.core import loads as ld
+
     n_throws, throw_angles = len(throws), tuple(t.angle for t in throws)
     exc = _excitation(spec, base, src)
     p = _pressure(spec, exc, src)
@@ -349,6 +356,8 @@ def load_set_from_spec(  # type: ignore[no-untyped-def]
 
 def _check_firing(exc, throw_angles, bank_angle: float | None, src) -> None:  # type: ignore[no-untyped-def]
     """A harmonic excitation's firing order against the throws (and banks)."""
+    from crankfe.core import loads as ld
+
     if isinstance(exc, ld.HarmonicExcitation):
         try:
             ld.firing_phases(exc, throw_angles, bank_angle)
@@ -358,6 +367,8 @@ def _check_firing(exc, throw_angles, bank_angle: float | None, src) -> None:  # 
 
 def _runup(spec: LoadCasesSpec, cases, exc, src) -> ld.Runup | None:  # type: ignore[no-untyped-def]
     """The run-up speeds, checked: a pressure trace to run up with, a known load case."""
+    from crankfe.core import loads as ld
+
     r = spec.runup
     if r is None:
         return None
@@ -372,6 +383,8 @@ def _runup(spec: LoadCasesSpec, cases, exc, src) -> ld.Runup | None:  # type: ig
 
 
 def _case(name: str, c: LoadCaseSpec, spec: LoadCasesSpec, p: float) -> ld.LoadCase:
+    from crankfe.core import loads as ld
+
     return ld.LoadCase(
         name, c.direction, c.pin or spec.pin, c.bore or spec.bore,
         c.gas_pressure if c.gas_pressure is not None else p,
