@@ -221,7 +221,9 @@ def main() -> None:
     The cyclic collector runs less often (:data:`GC_THRESHOLD_GEN0`; numeric work frees
     its arrays by reference count) and is frozen on the way out: the interpreter's
     final collections over every imported module's objects took 0.1 s of each command.
-    Objects are still released; only the cycle search at exit is skipped."""
+    Atexit handlers still run and every file is closed by its ``with``; what is skipped
+    is the cycle search, so cyclic garbage left at exit is not finalised (crankfe holds
+    nothing there that needs it)."""
     import gc
 
     from crankfe.cli.interrupt import run

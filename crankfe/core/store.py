@@ -109,7 +109,7 @@ def _method(spec: Any) -> str:
     """ "|swept" for a web condensed in a sweep (with a kept core, which, kept reduced,
     gives modes equal to a direct condensation's to ~1e-7, not bit for bit), kept apart
     so that a later command's result never depends on whether a sweep ran before."""
-    reuse = sys.modules.get("crankfe.core.reuse")  # not imported: nothing keeps cores
+    reuse = sys.modules.get(f"{__package__}.reuse")  # not imported: nothing keeps cores
     if reuse is None or not reuse.keeps_cores():
         return ""
     from .web import WebSpec, sweep_cut

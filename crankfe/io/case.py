@@ -42,7 +42,7 @@ from .schema_frf import FRFSettings, damping_from_spec, frf_settings_from_spec
 from .schema_loads import load_set_from_spec
 from .yamlsrc import KeyPath, Source, load_source
 
-if TYPE_CHECKING:
+if TYPE_CHECKING:  # a case without load cases never imports crankfe.core.loads
     from crankfe.core.loads import LoadSet
 
 __all__ = ["Case", "CaseError", "load_case", "schema_error"]
