@@ -7,9 +7,11 @@ command runs as a fresh process (the console script), "cold" with an empty cache
 directory of its own (CRANKFE_CACHE_DIR), "warm" after a first run filled it.  The
 geometry sweep is 6 variants of cases/i4_installed.yaml, each changing every web's
 counterweight extent (new web geometry: a condensation per variant), cold; its rate
-counts the 6 variants over the whole command's wall time.  Peak memory is the maximum
-resident set of the cold ``crankfe modal`` process.  The load average is printed: on a
-busy machine every figure, the floor included, is slower.
+counts the 6 variants over the whole command's wall time; a second sweep of 6 other
+variants of the same webs then runs on the cache the first left (its reduced web
+cores).  Peak memory is the maximum resident set of the cold ``crankfe modal`` process.
+The load average is printed: on a busy machine every figure, the floor included, is
+slower.
 
 Targets (issue #8): cold modal ≤ 6×, check ≤ 2×, cold run ≤ 12×, sweep ≥ 1 variant/s,
 warm modal ≤ 2×, peak memory ≤ 250 MB.
@@ -77,19 +79,20 @@ def median(
     return statistics.median(times), peak
 
 
-def sweep_file(folder: Path, fan: bool = False) -> Path:
+def sweep_file(folder: Path, fan: bool = False, first: int = 1) -> Path:
+    """The 6-variant sweep file, steps ``first`` … ``first`` + 5 mm."""
+    steps = range(first, first + 6)
     if fan:
         variants = "\n".join(
             f"  - name: radius+{k}mm\n    change: [{{webs: [1, 4, 5, 8], "
             f"counterweight: {{radius_change: {k} mm}}}}]"
-            for k in range(1, 7)
+            for k in steps
         )
     else:
         variants = "\n".join(
-            f"  - name: extent+{k}mm\n    change: [{{counterweight_extent: {k} mm}}]"
-            for k in range(1, 7)
+            f"  - name: extent+{k}mm\n    change: [{{counterweight_extent: {k} mm}}]" for k in steps
         )
-    path = folder / "extent_sweep.yaml"
+    path = folder / f"extent_sweep_{first}.yaml"
     base = ROOT / "cases" / ("i4_fan_installed.yaml" if fan else "i4_installed.yaml")
     path.write_text(SWEEP.format(base=base, variants=variants))
     return path
@@ -128,6 +131,10 @@ def main() -> None:
              "--workers", str(args.workers)]  # fmt: skip
     shutil.rmtree(tmp / "sweep", ignore_errors=True)
     t_sweep, _ = median(sweep, env, 1, True)
+    # 6 other variants of the same webs, the cache as the first sweep left it
+    again = [*cli, "sweep", str(sweep_file(tmp, args.fan, 7)), "--out", str(tmp / "sweep2"),
+             "--workers", str(args.workers)]  # fmt: skip
+    t_again, _ = median(again, env, 1, False)
 
     width = max(len(r[0]) for r in rows) + 2
     print(f"{'':{width}}{'seconds':>9} {'x floor':>8}  target")
@@ -135,6 +142,8 @@ def main() -> None:
         print(f"{label:<{width}}{seconds:9.2f} {ratio:8.2f}  {target}")
     print(f"{'geometry sweep, 6 variants, cold, ' + str(args.workers) + ' workers':<{width}}"
           f"{t_sweep:9.2f} {6 / t_sweep:8.2f}  variants/s (>= 1)")  # fmt: skip
+    print(f"{'  then 6 new variants of the same webs, warm cache':<{width}}"
+          f"{t_again:9.2f} {6 / t_again:8.2f}  variants/s")  # fmt: skip
     print(f"{'peak memory, cold crankfe modal':<{width}}{rss / 1024:9.0f} MB        (<= 250 MB)")
     print(f"load average after {os.getloadavg()[0]:.2f}")
     shutil.rmtree(tmp, ignore_errors=True)

@@ -227,3 +227,56 @@ def test_kept_halves_are_bounded_oldest_first(one_process) -> None:
     assert list(reuse._KEPT) == [("web", 1), ("web", 2)]
     assert reuse.kept_half(("web", 0)) is None and reuse.kept_half(("web", 2)) is halves[2]
     assert not reuse.keeps_reduced()
+
+
+def test_reduced_cores_persist_in_the_store_exactly(one_process, monkeypatch, tmp_path) -> None:
+    """A reduced core kept in the persistent store (crankfe.io.webcache) by one sweep
+    serves the next process's variants without a reduction, and the variant is then bit
+    for bit what it is with the core computed afresh (the store returns the very arrays,
+    checksummed: ReducedCore.to_arrays / from_arrays give every field back exactly)."""
+    from crankfe.core import store
+    from crankfe.io.webcache import DirectoryWebStore
+
+    variant = dataclasses.replace(SPEC, s_min=SPEC.s_min - 0.015)
+    store.use_store(DirectoryWebStore(tmp_path / "cache"))
+    try:
+        reuse.keep_cores(2)
+        web.condensed_web.__wrapped__(SPEC)  # reduces both cores: into the store
+        core = next(iter(reuse._KEPT.values())).core
+        K_fresh, M_fresh = web.condensed_web.__wrapped__(variant)  # coupled to them
+        assert len(list((tmp_path / "cache").glob("*.npz"))) == 2  # one core per half
+        reuse.keep_cores(0)  # "the next process": nothing kept in memory
+        used = reuse_spy(monkeypatch)
+        monkeypatch.setattr(twolevel, "reduce_core", lambda *a: pytest.fail("reduced again"))
+        reuse.keep_cores(2)
+        K, M = web.condensed_web.__wrapped__(variant)
+    finally:
+        store.use_store(None)
+    assert used == [True, True]  # both halves coupled to a core not reduced here
+    assert np.array_equal(K, K_fresh) and np.array_equal(M, M_fresh)
+    back = twolevel.ReducedCore.from_arrays(core.to_arrays())
+    assert set(core.to_arrays()) == set(twolevel.ReducedCore.NAMES)
+    assert (back.n_masters, back.n_prefix) == (core.n_masters, core.n_prefix)
+    assert np.array_equal(back.boundary, core.boundary)
+    assert np.array_equal(back.interior, core.interior)
+    assert (back.K != core.K).nnz == 0 and (back.M != core.M).nnz == 0
+
+
+def test_a_store_of_pairs_only_keeps_no_arrays() -> None:
+    """A library user's store with get/put of (K, M) only: named arrays (a reduced core)
+    are neither kept nor asked for, and nothing fails."""
+    from crankfe.core import store
+
+    class PairsOnly:
+        def get(self, key):
+            return None
+
+        def put(self, key, K, M) -> None:
+            raise AssertionError("a named-array entry put as a pair")
+
+    store.use_store(PairsOnly())
+    try:
+        store.keep_arrays("reduced-core", ("web", 1), {"a": np.ones(3)})
+        assert store.stored_arrays("reduced-core", ("web", 1), ("a",)) is None
+    finally:
+        store.use_store(None)

@@ -158,6 +158,25 @@ def test_flipped_byte_is_recomputed(web_store: DirectoryWebStore, where: str) ->
     _recomputed(web_store, spec)
 
 
+def test_named_arrays_only_as_stored_and_checksummed(web_store: DirectoryWebStore) -> None:
+    """An entry of named arrays (a sweep's reduced core): read back exactly and read-only
+    under the names it was written with; asked for other names, or with a flipped
+    byte, a miss (and deleted), never a partial or damaged hit."""
+    named = {"boundary": np.arange(7), "K_data": np.linspace(0.0, 1.0, 11)}
+    web_store.put_arrays("ab" * 16, named)
+    hit = web_store.get_arrays("ab" * 16, ("boundary", "K_data"))
+    assert hit is not None and not hit["K_data"].flags.writeable
+    assert all(np.array_equal(hit[n], a) for n, a in named.items())
+    assert web_store.get_arrays("ab" * 16, ("boundary",)) is None
+    assert not web_store.file("ab" * 16).exists()
+    web_store.put_arrays("cd" * 16, named)
+    data = bytearray(web_store.file("cd" * 16).read_bytes())
+    at = data.index(named["K_data"].tobytes()) + 40
+    data[at] ^= 0x01
+    web_store.file("cd" * 16).write_bytes(bytes(data))
+    assert web_store.get_arrays("cd" * 16, ("boundary", "K_data")) is None
+
+
 @pytest.mark.parametrize("keep", [0.0, 0.5, 0.99])
 def test_truncated_entry_is_recomputed(web_store: DirectoryWebStore, keep: float) -> None:
     spec = FakeSpec(2.0)

@@ -23,6 +23,7 @@ stopping at 5e-2 (4 blocks) by 4e-5 %.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
@@ -43,6 +44,9 @@ from .reuse import (
     padded,
     remember_half,
 )
+
+if TYPE_CHECKING:
+    from .twolevel import ReducedCore
 
 __all__ = ["Blocks", "HalfReduction", "lowest_modes", "reduce_half", "reduce_mirrored"]
 
@@ -257,11 +261,33 @@ def _reduce_cut(
         return _refactored(previous, changing, K_x, half, below, n_modes)
     K_c, M_c = core.stiffness(half.T)[:first, :first], core.mass(half.T)[:first, :first]
     if keeps_reduced() and nh + S.size <= _REDUCED_MAX_BOUNDARY:
-        from .twolevel import reduce_core
-
-        kept = KeptReduced(reduce_core(K_c, M_c, nh, S, half.coords), signature)
+        core_id = (repr(key), signature, S, first)
+        kept = KeptReduced(_reduced_core(K_c, M_c, nh, S, half.coords, core_id), signature)
         return _coupled(kept, changing, K_x, half, n_modes)
     return _refactored(KeptFactor(None, K_c, M_c, signature), changing, K_x, half, below, n_modes)
+
+
+def _reduced_core(
+    K_c: sp.csc_matrix,
+    M_c: sp.csc_matrix,
+    n_masters: int,
+    S: np.ndarray,
+    coords: np.ndarray,
+    core_id: tuple[object, ...],
+) -> ReducedCore:
+    """The core reduced onto the masters and S (:func:`crankfe.core.twolevel.reduce_core`),
+    or, exactly, the arrays an earlier process computed for the same ``core_id`` (part
+    half, core bricks' digest, S, prefix) and kept in the persistent store: a second
+    sweep over the same webs skips the reductions (~2.5 s a half)."""
+    from .store import keep_arrays, stored_arrays
+    from .twolevel import ReducedCore, reduce_core
+
+    hit = stored_arrays("reduced-core", core_id, ReducedCore.NAMES)
+    if hit is not None:
+        return ReducedCore.from_arrays(hit)
+    core = reduce_core(K_c, M_c, n_masters, S, coords)
+    keep_arrays("reduced-core", core_id, core.to_arrays())
+    return core
 
 
 def _coupled(

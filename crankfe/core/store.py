@@ -12,7 +12,7 @@ calls :func:`use_store`.  Within a process the condensation functions are also
 from __future__ import annotations
 
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from functools import lru_cache
 from typing import TYPE_CHECKING, Any, Protocol
 
@@ -20,12 +20,15 @@ if TYPE_CHECKING:
     import numpy as np
 
 __all__ = [
+    "ArrayStore",
     "WebStore",
     "active_store",
     "condensed",
+    "keep_arrays",
     "lookup",
     "remember",
     "spec_key",
+    "stored_arrays",
     "use_store",
 ]
 
@@ -63,6 +66,19 @@ class WebStore(Protocol):
 
     def put(self, key: str, K: np.ndarray, M: np.ndarray) -> None:
         """Keep (K, M) under ``key`` (best effort)."""
+        ...
+
+
+class ArrayStore(WebStore, Protocol):
+    """A store that also keeps named arrays (a sweep's reduced web cores,
+    :func:`stored_arrays`); neither method may raise."""
+
+    def get_arrays(self, key: str, names: tuple[str, ...]) -> dict[str, np.ndarray] | None:
+        """Exactly the arrays ``names`` stored under ``key``, or None."""
+        ...
+
+    def put_arrays(self, key: str, named: Mapping[str, np.ndarray]) -> None:
+        """Keep the arrays ``named`` under ``key`` (best effort)."""
         ...
 
 
@@ -149,3 +165,29 @@ def condensed(
     if _STORE:
         _STORE[0].put(spec_key(spec), K, M)
     return K, M
+
+
+def arrays_key(kind: str, parts: tuple[Any, ...]) -> str:
+    """Stable key of named arrays of ``kind`` identified by ``parts`` (reprs of numbers,
+    strings and tuples; bytes and arrays by their content) and the formulation's hash."""
+    import hashlib
+
+    h = hashlib.sha256(f"{_formulation_hash()}|{kind}".encode())
+    for p in parts:
+        raw = p.tobytes() if hasattr(p, "tobytes") else p if isinstance(p, bytes) else repr(p)
+        h.update(b"|" + (raw if isinstance(raw, bytes) else raw.encode()))
+    return h.hexdigest()[:32]
+
+
+def stored_arrays(kind: str, parts: tuple[Any, ...], names: tuple[str, ...]) -> dict | None:  # type: ignore[type-arg]
+    """The arrays ``names`` kept by :func:`keep_arrays` under (kind, parts) in the store
+    in use, or None (no store, a store that keeps only (K, M), a miss)."""
+    get = getattr(_STORE[0], "get_arrays", None) if _STORE else None
+    return get(arrays_key(kind, parts), names) if get is not None else None
+
+
+def keep_arrays(kind: str, parts: tuple[Any, ...], named: Mapping[str, np.ndarray]) -> None:
+    """Keep ``named`` in the store in use, if it keeps named arrays (best effort)."""
+    put = getattr(_STORE[0], "put_arrays", None) if _STORE else None
+    if put is not None:
+        put(arrays_key(kind, parts), named)

@@ -67,6 +67,30 @@ class ReducedCore:
     M: sp.csr_matrix
     n_prefix: int
 
+    #: the arrays of :meth:`to_arrays` (a persistent store keeps them)
+    NAMES = ("boundary", "interior", "sizes", "K_data", "K_indices", "K_indptr", "M_data",
+             "M_indices", "M_indptr")  # fmt: skip
+
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        """Every field as an array (CSR matrices by their three arrays)."""
+        sizes = np.array([self.n_masters, self.n_prefix, self.K.shape[0]], dtype=np.int64)
+        out = {"boundary": self.boundary, "interior": self.interior, "sizes": sizes}
+        for name, A in (("K", self.K), ("M", self.M)):
+            out |= {f"{name}_data": A.data, f"{name}_indices": A.indices,
+                    f"{name}_indptr": A.indptr}  # fmt: skip
+        return out
+
+    @classmethod
+    def from_arrays(cls, a: dict[str, np.ndarray]) -> ReducedCore:
+        """The core of :meth:`to_arrays`, exactly."""
+        n_masters, n_prefix, n = (int(v) for v in a["sizes"])
+
+        def csr(name: str) -> sp.csr_matrix:
+            parts = (a[f"{name}_data"], a[f"{name}_indices"], a[f"{name}_indptr"])
+            return sp.csr_matrix(parts, shape=(n, n))
+
+        return cls(a["boundary"], n_masters, a["interior"], csr("K"), csr("M"), n_prefix)
+
     def serves(self, S: np.ndarray, n_prefix: int) -> bool:
         """Whether a variant whose changing bricks touch the core DOF ``S`` can be coupled
         to this core: the same prefix and S within the boundary (touching I would need

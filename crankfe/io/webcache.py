@@ -7,7 +7,9 @@ Location: ``--cache-dir DIR``, else ``CRANKFE_CACHE_DIR``, else the user cache d
 environment.
 
 Each part is one ``<key>-v2.npz`` file: K, M and a JSON record of the format version,
-the key and each array's dtype, shape and sha256.  The key hashes the part's exact
+the key and each array's dtype, shape and sha256.  A sweep's reduced web cores
+(:func:`crankfe.core.store.stored_arrays`) are entries of the same kind holding their
+own named arrays.  The key hashes the part's exact
 specification and the source of the formulation
 (:func:`crankfe.core.store.spec_key`).  An entry that cannot be read, is truncated,
 comes from another format version or fails its checksum is deleted and computed again,
@@ -72,8 +74,9 @@ def _unlink(path: Path | str) -> None:
         os.unlink(path)
 
 
-def _decode(data: bytes, key: str) -> tuple[np.ndarray, np.ndarray] | None:
-    """(K, M) of an entry's bytes, or None unless every check passes."""
+def _decode(data: bytes, key: str, names: tuple[str, ...]) -> dict[str, np.ndarray] | None:
+    """The arrays ``names`` (exactly those) of an entry's bytes, or None unless every
+    check passes."""
     import numpy as np
 
     try:
@@ -81,18 +84,20 @@ def _decode(data: bytes, key: str) -> tuple[np.ndarray, np.ndarray] | None:
             record = json.loads(str(z["record"][()]))
             if record["format"] != FORMAT or record["key"] != key:
                 return None
-            out = []
-            for name in _NAMES:
+            if sorted(record["arrays"]) != sorted(names):
+                return None
+            out = {}
+            for name in names:
                 a, want = z[name], record["arrays"][name]
                 if a.dtype.str != want["dtype"] or list(a.shape) != want["shape"]:
                     return None
                 if _digest(a) != want["sha256"]:
                     return None
                 a.setflags(write=False)
-                out.append(a)
+                out[name] = a
     except Exception:  # truncated or damaged zip, missing member, bad record, ...
         return None
-    return out[0], out[1]
+    return out
 
 
 class DirectoryWebStore:
@@ -127,12 +132,22 @@ class DirectoryWebStore:
 
     def get(self, key: str) -> tuple[np.ndarray, np.ndarray] | None:
         """The stored (K, M), read-only; None if absent or not valid (then deleted)."""
+        hit = self.get_arrays(key, _NAMES)
+        return None if hit is None else (hit["K"], hit["M"])
+
+    def put(self, key: str, K: np.ndarray, M: np.ndarray) -> None:
+        """Write the entry atomically, then evict down to the bound; never raises."""
+        self.put_arrays(key, {"K": K, "M": M})
+
+    def get_arrays(self, key: str, names: tuple[str, ...]) -> dict[str, np.ndarray] | None:
+        """The arrays ``names`` stored under ``key``, read-only; None if absent or not
+        valid (then deleted)."""
         file = self.file(key)
         try:
             data = file.read_bytes()
         except OSError:  # absent (a miss), or unreadable: compute
             return None
-        hit = _decode(data, key)
+        hit = _decode(data, key, names)
         if hit is None:
             _unlink(file)
             return None
@@ -140,15 +155,16 @@ class DirectoryWebStore:
             os.utime(file)  # most recently used
         return hit
 
-    def put(self, key: str, K: np.ndarray, M: np.ndarray) -> None:
-        """Write the entry atomically, then evict down to the bound; never raises."""
+    def put_arrays(self, key: str, named: Mapping[str, np.ndarray]) -> None:
+        """Write the entry of the arrays ``named`` atomically, then evict down to the
+        bound; never raises."""
         if not self._writable:
             return
         import numpy as np
 
         file = self.file(key)
         tmp = self.path / f".{file.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp"
-        arrays = {"K": np.asarray(K), "M": np.asarray(M)}
+        arrays = {n: np.asarray(a) for n, a in named.items()}
         record = {
             "format": FORMAT,
             "key": key,
