@@ -133,14 +133,15 @@ def reduce_core(
     L_I, L_B, M_I = L[interior], L[boundary], M[interior]
     # K from its lower triangle L: K_IB = L_IB + L_BIᵀ; a block on ascending DOF of L
     # is the lower triangle of K's block
-    K_IB = (L_I[:, boundary] + L_B[:, interior].T).toarray()
+    K_IB_sparse = (L_I[:, boundary] + L_B[:, interior].T).tocsr()  # rows next to B only
+    K_IB = K_IB_sparse.toarray()  # the solve's right side
     M_II, M_IB = M_I[:, interior], M_I[:, boundary]
     factor = cholesky(L_I[:, interior], coords[interior - n_masters])
     Psi = factor.solve(K_IB)
     Psi *= -1.0
     inertia = M_II @ Psi
     inertia += M_IB.toarray()
-    K_BB = _full(L_B[:, boundary]).toarray() + K_IB.T @ Psi
+    K_BB = _full(L_B[:, boundary]).toarray() + K_IB_sparse.T @ Psi  # dense: 10× slower
     M_BB = M[boundary][:, boundary].toarray() + (M_IB.T @ Psi) + Psi.T @ inertia
     lam, C = _ritz_basis(factor, M_II, inertia)
     nb = boundary.size
