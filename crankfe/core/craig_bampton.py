@@ -278,7 +278,7 @@ def _reduced_core(
     """The core reduced onto the masters and S (:func:`crankfe.core.twolevel.reduce_core`),
     or, exactly, the arrays an earlier process computed for the same ``core_id`` (part
     half, core bricks' digest, S, prefix) and kept in the persistent store: a second
-    sweep over the same webs skips the reductions (~2.5 s a half)."""
+    sweep over the same webs skips the reductions (~2.2 s a half)."""
     from .store import keep_arrays, stored_arrays
     from .twolevel import ReducedCore, reduce_core
 

@@ -168,14 +168,20 @@ def condensed(
 
 
 def arrays_key(kind: str, parts: tuple[Any, ...]) -> str:
-    """Stable key of named arrays of ``kind`` identified by ``parts`` (reprs of numbers,
-    strings and tuples; bytes and arrays by their content) and the formulation's hash."""
+    """Stable key of named arrays of ``kind`` identified by ``parts`` (bytes as they are,
+    arrays by dtype, shape and content, anything else by its repr) and the formulation's
+    hash."""
     import hashlib
 
     h = hashlib.sha256(f"{_formulation_hash()}|{kind}".encode())
     for p in parts:
-        raw = p.tobytes() if hasattr(p, "tobytes") else p if isinstance(p, bytes) else repr(p)
-        h.update(b"|" + (raw if isinstance(raw, bytes) else raw.encode()))
+        if isinstance(p, bytes):
+            raw = p
+        elif hasattr(p, "dtype"):  # an array
+            raw = f"{p.dtype.str}{p.shape}".encode() + p.tobytes()
+        else:
+            raw = repr(p).encode()
+        h.update(b"|" + raw)
     return h.hexdigest()[:32]
 
 
