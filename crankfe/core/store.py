@@ -185,7 +185,9 @@ def arrays_key(kind: str, parts: tuple[Any, ...]) -> str:
     return h.hexdigest()[:32]
 
 
-def stored_arrays(kind: str, parts: tuple[Any, ...], names: tuple[str, ...]) -> dict | None:  # type: ignore[type-arg]
+def stored_arrays(
+    kind: str, parts: tuple[Any, ...], names: tuple[str, ...]
+) -> dict[str, np.ndarray] | None:
     """The arrays ``names`` kept by :func:`keep_arrays` under (kind, parts) in the store
     in use, or None (no store, a store that keeps only (K, M), a miss)."""
     get = getattr(_STORE[0], "get_arrays", None) if _STORE else None
