@@ -231,9 +231,11 @@ def test_kept_halves_are_bounded_oldest_first(one_process) -> None:
 
 def test_reduced_cores_persist_in_the_store_exactly(one_process, monkeypatch, tmp_path) -> None:
     """A reduced core kept in the persistent store (crankfe.io.webcache) by one sweep
-    serves the next process's variants without a reduction, and the variant is then bit
-    for bit what it is with the core computed afresh (the store returns the very arrays,
-    checksummed: ReducedCore.to_arrays / from_arrays give every field back exactly)."""
+    serves the next process's variants without a reduction, also in a sweep with too
+    few variants to reduce cores itself (keep_cores(reduced=False)), and the variant is
+    then bit for bit what it is with the core computed afresh (the store returns the
+    very arrays, checksummed: ReducedCore.to_arrays / from_arrays give every field back
+    exactly)."""
     from crankfe.core import store
     from crankfe.io.webcache import DirectoryWebStore
 
@@ -248,11 +250,12 @@ def test_reduced_cores_persist_in_the_store_exactly(one_process, monkeypatch, tm
         reuse.keep_cores(0)  # "the next process": nothing kept in memory
         used = reuse_spy(monkeypatch)
         monkeypatch.setattr(twolevel, "reduce_core", lambda *a: pytest.fail("reduced again"))
-        reuse.keep_cores(2)
+        reuse.keep_cores(2, reduced=False)
         K, M = web.condensed_web.__wrapped__(variant)
     finally:
         store.use_store(None)
-    assert used == [True, True]  # both halves coupled to a core not reduced here
+    assert used == [True, True]  # both halves coupled to a core not reduced here, none
+    # factorised (reuse_spy would have recorded factorize_cut)
     assert np.array_equal(K, K_fresh) and np.array_equal(M, M_fresh)
     back = twolevel.ReducedCore.from_arrays(core.to_arrays())
     assert set(core.to_arrays()) == set(twolevel.ReducedCore.NAMES)

@@ -259,15 +259,31 @@ def _reduce_cut(
         return _coupled(previous, changing, K_x, half, n_modes)
     if isinstance(previous, KeptFactor) and previous.n_prefix == first:
         return _refactored(previous, changing, K_x, half, below, n_modes)
+    small = nh + S.size <= _REDUCED_MAX_BOUNDARY
+    core_id = (repr(key), signature, S, first)  # a reduced core's key in the store
+    stored = _stored_core(core_id) if small else None
+    if stored is not None:  # an earlier sweep's: used whatever this one chose (exact)
+        return _coupled(KeptReduced(stored, signature), changing, K_x, half, n_modes)
     K_c, M_c = core.stiffness(half.T)[:first, :first], core.mass(half.T)[:first, :first]
-    if keeps_reduced() and nh + S.size <= _REDUCED_MAX_BOUNDARY:
-        core_id = (repr(key), signature, S, first)
-        kept = KeptReduced(_reduced_core(K_c, M_c, nh, S, half.coords, core_id), signature)
+    if small and keeps_reduced():
+        kept = KeptReduced(_new_core(K_c, M_c, nh, S, half.coords, core_id), signature)
         return _coupled(kept, changing, K_x, half, n_modes)
     return _refactored(KeptFactor(None, K_c, M_c, signature), changing, K_x, half, below, n_modes)
 
 
-def _reduced_core(
+def _stored_core(core_id: tuple[object, ...]) -> ReducedCore | None:
+    """The reduced core an earlier process kept in the persistent store under
+    ``core_id`` (part half, core bricks' digest, S, prefix), exactly its arrays; None
+    without a store or entry.  A sweep over webs an earlier sweep reduced skips the
+    reductions (~2.2 s a half), even with too few variants to reduce cores itself."""
+    from .store import stored_arrays
+    from .twolevel import ReducedCore
+
+    hit = stored_arrays("reduced-core", core_id, ReducedCore.NAMES)
+    return None if hit is None else ReducedCore.from_arrays(hit)
+
+
+def _new_core(
     K_c: sp.csc_matrix,
     M_c: sp.csc_matrix,
     n_masters: int,
@@ -276,15 +292,10 @@ def _reduced_core(
     core_id: tuple[object, ...],
 ) -> ReducedCore:
     """The core reduced onto the masters and S (:func:`crankfe.core.twolevel.reduce_core`),
-    or, exactly, the arrays an earlier process computed for the same ``core_id`` (part
-    half, core bricks' digest, S, prefix) and kept in the persistent store: a second
-    sweep over the same webs skips the reductions (~2.2 s a half)."""
-    from .store import keep_arrays, stored_arrays
-    from .twolevel import ReducedCore, reduce_core
+    and kept in the persistent store (if any) for :func:`_stored_core`."""
+    from .store import keep_arrays
+    from .twolevel import reduce_core
 
-    hit = stored_arrays("reduced-core", core_id, ReducedCore.NAMES)
-    if hit is not None:
-        return ReducedCore.from_arrays(hit)
     core = reduce_core(K_c, M_c, n_masters, S, coords)
     keep_arrays("reduced-core", core_id, core.to_arrays())
     return core
