@@ -240,6 +240,9 @@ def test_reduced_cores_persist_in_the_store_exactly(one_process, monkeypatch, tm
     from crankfe.io.webcache import DirectoryWebStore
 
     variant = dataclasses.replace(SPEC, s_min=SPEC.s_min - 0.015)
+    ids: list[tuple] = []
+    new_core = craig_bampton._new_core
+    monkeypatch.setattr(craig_bampton, "_new_core", lambda *a: ids.append(a[-1]) or new_core(*a))
     store.use_store(DirectoryWebStore(tmp_path / "cache"))
     try:
         reuse.keep_cores(2)
@@ -252,6 +255,18 @@ def test_reduced_cores_persist_in_the_store_exactly(one_process, monkeypatch, tm
         monkeypatch.setattr(twolevel, "reduce_core", lambda *a: pytest.fail("reduced again"))
         reuse.keep_cores(2, reduced=False)
         K, M = web.condensed_web.__wrapped__(variant)
+        # a core is found only under its own key: not another material's, half, S, prefix
+        half, S, first = ids[0], ids[0][2], ids[0][3]
+        assert half[0] == repr((web.sweep_cut(SPEC).key, 0)) and len(ids) == 2
+        assert all(craig_bampton._stored_core(i) is not None for i in ids)
+        aluminium = repr((web.sweep_cut(dataclasses.replace(SPEC, E=70e9)).key, 0))
+        for wrong in (
+            (aluminium, *half[1:]),
+            (ids[1][0], *half[1:]),
+            (half[0], half[1], S[:-1], first),
+            (half[0], half[1], S, first + 1),
+        ):
+            assert craig_bampton._stored_core(wrong) is None
     finally:
         store.use_store(None)
     assert used == [True, True]  # both halves coupled to a core not reduced here, none

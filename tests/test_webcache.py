@@ -175,6 +175,28 @@ def test_named_arrays_only_as_stored_and_checksummed(web_store: DirectoryWebStor
     data[at] ^= 0x01
     web_store.file("cd" * 16).write_bytes(bytes(data))
     assert web_store.get_arrays("cd" * 16, ("boundary", "K_data")) is None
+    for reserved in ("record", "file", "allow_pickle", "a/b"):  # np.savez's, the record's
+        with pytest.raises(ValueError, match="reserved"):
+            web_store.put_arrays("ef" * 16, {reserved: np.ones(2)})
+    K, M = _matrices(FakeSpec(2.0))
+    web_store.put("ef" * 16, K, M)  # the cache still works
+    assert web_store.get("ef" * 16) is not None
+
+
+def test_a_write_stopped_midway_leaves_no_temporary_file(
+    web_store: DirectoryWebStore, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A worker process stopped while it writes an entry (SystemExit from terminate)
+    leaves neither the entry nor its temporary file, and the exit goes on."""
+
+    def stopped(*args, **kwargs):
+        raise SystemExit(1)
+
+    web_store.put("ab" * 16, *_matrices(FakeSpec(3.0)))  # the directory exists
+    monkeypatch.setattr(np, "savez", stopped)
+    with pytest.raises(SystemExit):
+        web_store.put("cd" * 16, *_matrices(FakeSpec(2.0)))
+    assert sorted(p.name for p in web_store.path.iterdir()) == [web_store.file("ab" * 16).name]
 
 
 @pytest.mark.parametrize("keep", [0.0, 0.5, 0.99])

@@ -233,7 +233,9 @@ def _reduce_cut(
     """One half with its core (the bricks not ``changed``) kept, or reused from the
     variant that kept one under ``key``; the changed DOF must come last in the half's
     numbering.  A small boundary keeps the core reduced (:func:`_coupled`), a large
-    one factored (:func:`_refactored`); see :mod:`crankfe.core.reuse`.
+    one factored (:func:`_refactored`); see :mod:`crankfe.core.reuse`.  A small one
+    that an earlier process reduced is read from the persistent store
+    (:func:`_stored_core`) before anything is assembled.
 
     The core is every brick that reaches no changed DOF (through the half's ties too).
     A kept core serves when the DOF count before the counterweight and the core's
@@ -262,7 +264,7 @@ def _reduce_cut(
     small = nh + S.size <= _REDUCED_MAX_BOUNDARY
     core_id = (repr(key), signature, S, first)  # a reduced core's key in the store
     stored = _stored_core(core_id) if small else None
-    if stored is not None:  # an earlier sweep's: used whatever this one chose (exact)
+    if stored is not None:  # an earlier sweep's, whatever this one chose: see _stored_core
         return _coupled(KeptReduced(stored, signature), changing, K_x, half, n_modes)
     K_c, M_c = core.stiffness(half.T)[:first, :first], core.mass(half.T)[:first, :first]
     if small and keeps_reduced():
@@ -275,7 +277,10 @@ def _stored_core(core_id: tuple[object, ...]) -> ReducedCore | None:
     """The reduced core an earlier process kept in the persistent store under
     ``core_id`` (part half, core bricks' digest, S, prefix), exactly its arrays; None
     without a store or entry.  A sweep over webs an earlier sweep reduced skips the
-    reductions (~2.2 s a half), even with too few variants to reduce cores itself."""
+    reductions (~2.2 s a half), even with too few variants to reduce cores itself; its
+    variants are then coupled to a reduced core, not factored, so its results can differ
+    at the reduced form's accuracy (~1e-7) from those on an empty cache, as a resumed
+    sweep's already could (fewer variants left, another form chosen)."""
     from .store import stored_arrays
     from .twolevel import ReducedCore
 

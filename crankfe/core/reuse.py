@@ -28,7 +28,9 @@ cut part then keeps its core in one of two forms:
 Which form a core takes is chosen by :mod:`crankfe.core.craig_bampton` from the size of
 its boundary (the reduced core costs two solves with that many columns), and by the
 study: :func:`keep_cores` ``reduced`` (whether enough geometries share the cores) and
-:func:`sharing_variant` (whether the variant being condensed shares them).
+:func:`sharing_variant` (whether the variant being condensed shares them).  A reduced
+core that an earlier sweep left in the persistent store is used whatever the study
+chose (:func:`crankfe.core.craig_bampton._stored_core`).
 """
 
 from __future__ import annotations
@@ -296,8 +298,9 @@ def keep_cores(n: int, reduced: bool = True) -> None:
     """Keep the cores of the last ``n`` cut part halves (0, the default: none; a reduced
     web half's holds some 10 MB, a factored one 60 MB).  While on, the parts that have a
     cut are condensed with their kept cores (module docstring); ``reduced`` False keeps
-    every core factored (a study whose variants rarely share a core: a reduced core
-    pays off from its third use, a factored one costs what a direct condensation does)."""
+    every new core factored (a study whose variants rarely share a core: a reduced core
+    pays off from its third use, a factored one costs what a direct condensation does;
+    a reduced core in the persistent store is still used)."""
     was = keeps_cores()
     _LIMIT[0] = max(0, int(n))
     _REDUCED[:] = [bool(reduced), True]

@@ -9,9 +9,9 @@ environment.
 Each part is one ``<key>-v2.npz`` file: K, M and a JSON record of the format version,
 the key and each array's dtype, shape and sha256.  A sweep's reduced web cores
 (:func:`crankfe.core.store.stored_arrays`) are entries of the same kind holding their
-own named arrays.  The key hashes the part's exact
-specification and the source of the formulation
-(:func:`crankfe.core.store.spec_key`).  An entry that cannot be read, is truncated,
+own named arrays.  The key hashes the part's exact specification and the source of the
+formulation (:func:`crankfe.core.store.spec_key`; a core's:
+:func:`crankfe.core.store.arrays_key`).  An entry that cannot be read, is truncated,
 comes from another format version or fails its checksum is deleted and computed again,
 never used.  Entries are written to a temporary name in the same directory and
 renamed, so processes filling the same entry at once are safe.  A hit touches the
@@ -54,6 +54,7 @@ __all__ = [
 FORMAT = 2  # version of the entry layout; in every file name and record
 DEFAULT_MAX_MB = 2048.0
 _NAMES = ("K", "M")
+_RESERVED = frozenset({"record", "file", "allow_pickle"})  # the record; np.savez's own
 _ENTRY = re.compile(r"^[0-9a-f]{32}(-v\d+)?\.npz$")  # this format, others, and v1 files
 _TMP = re.compile(r"^\.[0-9a-f]{32}.*\.tmp$")
 _STALE_TMP_S = 3600.0  # temporary files older than this were left by a killed process
@@ -157,7 +158,10 @@ class DirectoryWebStore:
 
     def put_arrays(self, key: str, named: Mapping[str, np.ndarray]) -> None:
         """Write the entry of the arrays ``named`` atomically, then evict down to the
-        bound; never raises."""
+        bound; never raises but for a name ``np.savez`` cannot store (a ValueError, a
+        programming error: not a cache failure)."""
+        if _RESERVED & set(named) or any("/" in n for n in named):
+            raise ValueError(f"array names {sorted(named)}: {sorted(_RESERVED)}, '/' reserved")
         if not self._writable:
             return
         import numpy as np
@@ -185,6 +189,9 @@ class DirectoryWebStore:
             what = f"{type(exc).__name__}: {exc}"
             self.warn_once(f"cache {self.path} not writable ({what}); running without it")
             return
+        except BaseException:  # a worker stopped mid-write (SystemExit): no temp file left
+            _unlink(tmp)
+            raise
         self.evict(keep=file.name)
 
     def evict(self, keep: str = "") -> None:
