@@ -256,15 +256,15 @@ def test_reduced_cores_persist_in_the_store_exactly(one_process, monkeypatch, tm
         reuse.keep_cores(2, reduced=False)
         K, M = web.condensed_web.__wrapped__(variant)
         # a core is found only under its own key: not another material's, half, S, prefix
-        half, S, first = ids[0], ids[0][2], ids[0][3]
-        assert half[0] == repr((web.sweep_cut(SPEC).key, 0)) and len(ids) == 2
+        id0, S, first = ids[0], ids[0][2], ids[0][3]  # (half's key, digest, S, prefix)
+        assert id0[0] == repr((web.sweep_cut(SPEC).key, 0)) and len(ids) == 2
         assert all(craig_bampton._stored_core(i) is not None for i in ids)
         aluminium = repr((web.sweep_cut(dataclasses.replace(SPEC, E=70e9)).key, 0))
         for wrong in (
-            (aluminium, *half[1:]),
-            (ids[1][0], *half[1:]),
-            (half[0], half[1], S[:-1], first),
-            (half[0], half[1], S, first + 1),
+            (aluminium, *id0[1:]),
+            (ids[1][0], *id0[1:]),  # the other half's key
+            (id0[0], id0[1], S[:-1], first),
+            (id0[0], id0[1], S, first + 1),
         ):
             assert craig_bampton._stored_core(wrong) is None
     finally:
