@@ -12,10 +12,10 @@ from pathlib import Path
 
 import numpy as np
 
-from crankfe.core.assembly import assemble
-from crankfe.core.build import build_model
-from crankfe.core.frf import Damping, dof_index, frf_direct, frf_modal
-from crankfe.core.modal import ModalSettings, solve_modes
+from crankfe.core.dynamics.frf import Damping, dof_index, frf_direct, frf_modal
+from crankfe.core.dynamics.modal import ModalSettings, solve_modes
+from crankfe.core.model.assembly import assemble
+from crankfe.core.model.build import build_model
 from crankfe.io.case import load_case
 
 

@@ -6,8 +6,8 @@ Every figure is the median of N runs (default 5; fewer for the refined meshes).
 The model is the reference 4-cylinder crank (I4, 0/180/180/0) of the tests, free-free,
 10 elastic modes.  "build (cold)" clears the in-process caches of the condensed 3D
 parts first (webs and cylinder segments are condensed again); "build (warm)" reuses
-them (functools.lru_cache on crankfe.core.web.condensed_web and
-crankfe.core.segment.condensed_cylinder).  Refinement divides max_element_length (0.01 m)
+them (functools.lru_cache on crankfe.core.reduction.web.condensed_web and
+crankfe.core.reduction.segment.condensed_cylinder).  Refinement divides max_element_length (0.01 m)
 by 10 and 100; the webs are unchanged.
 """
 
@@ -55,7 +55,7 @@ def cli_command() -> list[str] | None:
 
 
 def reference_i4():
-    from crankfe.core.geometry import Crankshaft, Cylinder, Material, Throw, Web
+    from crankfe.core.geometry.geometry import Crankshaft, Cylinder, Material, Throw, Web
 
     web = Web(0.019, 0.080, 0.030, 0.050)
     pin = Cylinder(0.048, 0.026)
@@ -98,17 +98,19 @@ def main() -> None:
         t_cli, _ = median_time(lambda: run([*cmd, "--help"]), rep)
         label = "crankfe --help" if len(cmd) == 1 else "python -m crankfe --help"
         rows.append((label, fmt(t_cli)))
-    t_imp, _ = median_time(lambda: run([sys.executable, "-c", "import crankfe.core.build"]), rep)
-    rows.append(("import crankfe.core.build (subprocess)", fmt(t_imp)))
+    t_imp, _ = median_time(
+        lambda: run([sys.executable, "-c", "import crankfe.core.model.build"]), rep
+    )
+    rows.append(("import crankfe.core.model.build (subprocess)", fmt(t_imp)))
     rows.append(("  of which the import itself", fmt(t_imp - t_py)))
 
     # --- reference model -------------------------------------------------------------
-    from crankfe.core.assembly import assemble
-    from crankfe.core.build import build_model
-    from crankfe.core.modal import ModalSettings, solve_modes
-    from crankfe.core.segment import condensed_cylinder
-    from crankfe.core.supports import MeshControl, Supports
-    from crankfe.core.web import condensed_web
+    from crankfe.core.dynamics.modal import ModalSettings, solve_modes
+    from crankfe.core.model.assembly import assemble
+    from crankfe.core.model.build import build_model
+    from crankfe.core.model.supports import MeshControl, Supports
+    from crankfe.core.reduction.segment import condensed_cylinder
+    from crankfe.core.reduction.web import condensed_web
 
     crank = reference_i4()
     settings = ModalSettings(n_modes=10)
@@ -121,7 +123,7 @@ def main() -> None:
     cold_rep = max(1, min(rep, 3))
     t_cold, model = median_time(cold_build, cold_rep)
     rows.append((f"build I4, cold web cache (median of {cold_rep})", fmt(t_cold)))
-    from crankfe.core.parallel import set_workers
+    from crankfe.core.runtime.parallel import set_workers
 
     set_workers(2)
     t_two, model = median_time(cold_build, cold_rep)

@@ -1,7 +1,7 @@
-"""A counterweight variant of the I4 web with the unchanged core kept (crankfe.core.reuse)
+"""A counterweight variant of the I4 web with the unchanged core kept (crankfe.core.reduction.reuse)
 against the same web condensed from scratch, on one process (issue #8 §2).
 
-The I4 web's core is kept reduced (crankfe.core.twolevel: its boundary is small), the fan
+The I4 web's core is kept reduced (crankfe.core.reduction.twolevel: its boundary is small), the fan
 web's factored; ``--factored`` keeps the I4 web's factored too (the other form, for
 comparison).
 
@@ -32,8 +32,8 @@ import time  # noqa: E402
 import numpy as np  # noqa: E402
 
 from crankfe.core import craig_bampton, reuse, web  # noqa: E402
-from crankfe.core.parallel import set_workers  # noqa: E402
-from crankfe.core.webshape import FanCounterweight, FanWeb  # noqa: E402
+from crankfe.core.geometry.webshape import FanCounterweight, FanWeb  # noqa: E402
+from crankfe.core.runtime.parallel import set_workers  # noqa: E402
 
 # the web of cases/i4_reference.yaml at its default mesh (t/3)
 SPEC = web.WebSpec(0.019, 0.08, -0.05, 0.073, 0.043, 0.0275, 0.024, 0.012, 0.013, 0.019 / 3,

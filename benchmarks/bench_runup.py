@@ -41,9 +41,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3, help="timed run-ups (median)")
     args = ap.parse_args()
-    from crankfe.core.assembly import assemble
-    from crankfe.core.build import build_model
-    from crankfe.core.loads import Runup
+    from crankfe.core.dynamics.loads import Runup
+    from crankfe.core.model.assembly import assemble
+    from crankfe.core.model.build import build_model
     from crankfe.io.case import load_case
     from crankfe.studies.runup import run_runup, runup_modes
 

@@ -22,7 +22,7 @@ __all__ = ["plot_frf_set", "plot_mac", "plot_mode_shapes", "save"]
 
 def save(fig: plt.Figure, base: Path, dpi: int = 150) -> tuple[Path, Path]:
     """Write ``base.png`` (at ``dpi``) and ``base.svg``, each atomically; close the figure."""
-    from crankfe.core.atomic import staged
+    from crankfe.core.runtime.atomic import staged
 
     png, svg = base.with_suffix(".png"), base.with_suffix(".svg")
     try:

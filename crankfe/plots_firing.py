@@ -18,7 +18,7 @@ if TYPE_CHECKING:
 __all__ = ["plot_comparison", "plot_journal_rms", "plot_sweep"]
 
 
-def _plt():
+def pyplot():
     import matplotlib
 
     matplotlib.use("Agg")
@@ -29,9 +29,9 @@ def _plt():
 
 def plot_comparison(study: FiringStudy, path: Path) -> Path:
     """Fig. 7: radial response spectrum (S_y + S_z) of each load case against LC3."""
-    from crankfe.core.quantities import UNITS
+    from crankfe.core.dynamics.quantities import UNITS
 
-    plt = _plt()
+    plt = pyplot()
     q = study.loads.quantity
     qi = study.responses[0].quantities.index(q)
     ji = study.journals.index(study.loads.compare_point)
@@ -57,14 +57,14 @@ def plot_comparison(study: FiringStudy, path: Path) -> Path:
     axes[-1, 0].set_xlabel("frequency [Hz]")
     fig.suptitle(f"Highest load case: {study.highest_load_case()}\n{study.excitation}\n"
                  f"{study.frame()}", fontsize=9)  # fmt: skip
-    return _save(fig, plt, path, _margins(fig, top=0.95))
+    return save_figure(fig, plt, path, _margins(fig, top=0.95))
 
 
 def plot_journal_rms(study: FiringStudy, path: Path) -> Path:
     """Fig. 8: grouped bars of the radial RMS at every journal, one bar per load case."""
-    from crankfe.core.quantities import UNITS
+    from crankfe.core.dynamics.quantities import UNITS
 
-    plt = _plt()
+    plt = pyplot()
     table = study.rms_table()
     x = np.arange(len(study.journals))
     width = 0.8 / max(1, table.shape[0])
@@ -80,7 +80,7 @@ def plot_journal_rms(study: FiringStudy, path: Path) -> Path:
     ax.legend()
     ax.grid(True, axis="y", alpha=0.3)
     margins = _margins(fig, top=0.6, bottom=0.4)
-    return _save(fig, plt, path, margins | {"left": 0.12})
+    return save_figure(fig, plt, path, margins | {"left": 0.12})
 
 
 def _stems(ax, f: np.ndarray, v: np.ndarray, style: str, name: str) -> None:  # type: ignore[no-untyped-def]
@@ -106,7 +106,7 @@ def plot_sweep(result: SweepResult, path: Path) -> Path:
     the differences are visible."""
     from matplotlib.patches import Patch
 
-    plt = _plt()
+    plt = pyplot()
     rows = [r for r in result.rows if r.ok]
     fig, ax = plt.subplots(figsize=(max(6, 0.7 * len(rows) + 2), 4.2))
     best = result.best
@@ -135,7 +135,7 @@ def plot_sweep(result: SweepResult, path: Path) -> Path:
         handles.append(Line2D([], [], color="k", linestyle="--", label="original"))
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
     ax.grid(True, axis="y", alpha=0.3)
-    return _save(fig, plt, path)
+    return save_figure(fig, plt, path)
 
 
 def _margins(fig, top: float, bottom: float = 0.55, hspace: float = 0.8) -> dict[str, float]:  # type: ignore[no-untyped-def]
@@ -150,9 +150,9 @@ def _margins(fig, top: float, bottom: float = 0.55, hspace: float = 0.8) -> dict
             "hspace": hspace / axes_h if n > 1 else 0.2}  # fmt: skip
 
 
-def _save(fig, plt, path: Path, margins: dict[str, float] | None = None) -> Path:  # type: ignore[no-untyped-def]
+def save_figure(fig, plt, path: Path, margins: dict[str, float] | None = None) -> Path:  # type: ignore[no-untyped-def]
     """Write ``fig`` atomically; laid out by ``margins`` (:func:`_margins`) or tight_layout."""
-    from crankfe.core.atomic import staged
+    from crankfe.core.runtime.atomic import staged
 
     if margins is None:
         fig.tight_layout()

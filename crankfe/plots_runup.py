@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from crankfe.plots_firing import _plt, _save
+from crankfe.plots_firing import pyplot, save_figure
 
 if TYPE_CHECKING:
     from crankfe.studies.runup import RunupStudy
@@ -17,16 +17,16 @@ __all__ = ["plot_campbell", "plot_order_cuts", "plot_runup_rms", "plot_waterfall
 
 
 def _subtitle(s: RunupStudy) -> str:
-    from crankfe.core.quantities import FRAMES
+    from crankfe.core.dynamics.quantities import FRAMES
 
     return f"{s.load_case}; {s.excitation}\n{FRAMES[s.quantity]}"
 
 
 def plot_runup_rms(s: RunupStudy, path: Path) -> Path:
     """Radial RMS of the ranking quantity at every journal against engine speed."""
-    from crankfe.core.quantities import UNITS
+    from crankfe.core.dynamics.quantities import UNITS
 
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4))
     for ji, j in enumerate(s.journals):
         ax.semilogy(s.rpm, s.table()[:, ji], label=j)
@@ -35,14 +35,14 @@ def plot_runup_rms(s: RunupStudy, path: Path) -> Path:
     ax.set_title(f"Run-up: journal RMS\n{_subtitle(s)}", fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
-    return _save(fig, plt, path)
+    return save_figure(fig, plt, path)
 
 
 def plot_order_cuts(s: RunupStudy, path: Path, n_orders: int = 6) -> Path:
     """The largest orders' RMS against speed at the journal of the run-up's peak."""
-    from crankfe.core.quantities import UNITS
+    from crankfe.core.dynamics.quantities import UNITS
 
-    plt = _plt()
+    plt = pyplot()
     q = s.quantities.index(s.quantity)
     j = s.journals.index(s.peak()[0])
     cuts = s.order_rms[q, :, :, j, 2]  # (r, o)
@@ -55,14 +55,14 @@ def plot_order_cuts(s: RunupStudy, path: Path, n_orders: int = 6) -> Path:
     ax.set_title(f"Order cuts at {s.journals[j]}\n{_subtitle(s)}", fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
-    return _save(fig, plt, path)
+    return save_figure(fig, plt, path)
 
 
 def plot_campbell(s: RunupStudy, path: Path) -> Path:
     """Natural frequencies (by family) against speed, engine-order lines, crossings."""
-    from crankfe.core.campbell import order_lines
+    from crankfe.core.dynamics.campbell import order_lines
 
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 5))
     f_top = float(s.orders.max() * s.rpm[-1] / 60.0)
     for fo in order_lines(s.orders, s.rpm[[0, -1]]):
@@ -82,16 +82,16 @@ def plot_campbell(s: RunupStudy, path: Path) -> Path:
     ax.set_ylabel("frequency [Hz]")
     ax.set_title(f"Campbell diagram: orders {s.orders.min():g}–{s.orders.max():g}, "
                  f"{len(s.critical)} critical speeds (dots)", fontsize=9)  # fmt: skip
-    return _save(fig, plt, path)
+    return save_figure(fig, plt, path)
 
 
 def plot_waterfall(s: RunupStudy, path: Path) -> Path:
     """Colour map of every order line's RMS at (speed, frequency k · rpm / 60)."""
     from matplotlib.colors import LogNorm
 
-    from crankfe.core.quantities import UNITS
+    from crankfe.core.dynamics.quantities import UNITS
 
-    plt = _plt()
+    plt = pyplot()
     q = s.quantities.index(s.quantity)
     j = s.journals.index(s.peak()[0])
     amp = s.order_rms[q, :, :, j, 2]
@@ -104,4 +104,4 @@ def plot_waterfall(s: RunupStudy, path: Path) -> Path:
     ax.set_xlabel("engine speed [rpm]")
     ax.set_ylabel("frequency [Hz]")
     ax.set_title(f"Waterfall at {s.journals[j]}\n{_subtitle(s)}", fontsize=9)
-    return _save(fig, plt, path)
+    return save_figure(fig, plt, path)

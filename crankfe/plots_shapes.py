@@ -17,16 +17,16 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from crankfe.core.geometry import Crankshaft, Web, web_placements
-from crankfe.core.webregion import Layer, web_layers, web_local_mass_properties
-from crankfe.core.webshape import FanWeb, OutlineWeb
+from crankfe.core.geometry.geometry import Crankshaft, Web, web_placements
+from crankfe.core.geometry.webregion import Layer, web_layers, web_local_mass_properties
+from crankfe.core.geometry.webshape import FanWeb, OutlineWeb
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-    from crankfe.core.geometry import AnyWeb
-    from crankfe.core.region import Region
+    from crankfe.core.geometry.geometry import AnyWeb
+    from crankfe.core.geometry.region import Region
 
 __all__ = ["DistinctWeb", "distinct_webs", "draw_crank", "plot_crank"]
 
@@ -170,7 +170,7 @@ def _shaft_radius(crank: Crankshaft) -> float:
 def _side_limits(crank: Crankshaft) -> tuple[float, float, float, float]:
     """x and y limits [mm] of the side view: the shaft, web numbers above, the lumped
     masses' labels below."""
-    from crankfe.core.geometry import shaft_length
+    from crankfe.core.geometry.geometry import shaft_length
 
     L, R = MM * shaft_length(crank), MM * _shaft_radius(crank)
     return -0.02 * L, 1.02 * L, -R - 20.0, R + 10.0
@@ -194,7 +194,7 @@ def _rect(ax: Axes, x0: float, x1: float, y0: float, y1: float, **kw: object) ->
 
 def _side_view(ax: Axes, crank: Crankshaft) -> None:
     """Journals, nose, flange, pins, webs (axial × projected radial extent), masses."""
-    from crankfe.core.geometry import journal_spans, pin_spans, shaft_length
+    from crankfe.core.geometry.geometry import journal_spans, pin_spans, shaft_length
 
     jsp, length = journal_spans(crank), shaft_length(crank)
     if crank.nose is not None:

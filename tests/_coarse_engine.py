@@ -8,7 +8,7 @@ import dataclasses
 from functools import cache
 from pathlib import Path
 
-from crankfe.core.assembly import assemble
+from crankfe.core.model.assembly import assemble
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -16,7 +16,7 @@ ROOT = Path(__file__).resolve().parent.parent
 @cache
 def coarse_engine(block: bool = True):  # type: ignore[no-untyped-def]
     """(case, model, matrices) of the variant."""
-    from crankfe.core.build import build_model
+    from crankfe.core.model.build import build_model
     from crankfe.io.case import load_case
 
     case = load_case(ROOT / "cases" / "i4_installed.yaml")

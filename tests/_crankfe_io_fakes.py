@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from crankfe.core.geometry import Material
-from crankfe.core.massprops import MassProperties
-from crankfe.core.modal import ModalResult
-from crankfe.core.model import FEModel, NamedPoint, PointMass, Section, Spring, Superelement
+from crankfe.core.dynamics.modal import ModalResult
+from crankfe.core.geometry.geometry import Material
+from crankfe.core.geometry.massprops import MassProperties
+from crankfe.core.model.model import FEModel, NamedPoint, PointMass, Section, Spring, Superelement
 
 STEEL = Material(E=210e9, nu=0.3, rho=7850.0)
 

@@ -43,6 +43,6 @@ def _private_part_cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[No
 def _no_leftover_store() -> Iterator[None]:
     """A store installed by a command-line test does not outlive it."""
     yield
-    from crankfe.core.store import use_store
+    from crankfe.core.reduction.store import use_store
 
     use_store(None)

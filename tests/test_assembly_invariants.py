@@ -19,14 +19,15 @@ import numpy as np
 import pytest
 import scipy.linalg as sla
 
-from crankfe.core.assembly import assemble, rigid_body_vectors
-from crankfe.core.build import build_model
-from crankfe.core.geometry import Crankshaft, Cylinder, Material, Throw, Web
-from crankfe.core.massprops import geometry_mass_properties, model_mass_properties
-from crankfe.core.modal import ModalSettings, solve_modes
-from crankfe.core.model import FEModel, Section
-from crankfe.core.sections import rect_section, round_section
-from crankfe.core.supports import MeshControl, Supports
+from crankfe.core.dynamics.modal import ModalSettings, solve_modes
+from crankfe.core.geometry.crankmass import geometry_mass_properties
+from crankfe.core.geometry.geometry import Crankshaft, Cylinder, Material, Throw, Web
+from crankfe.core.geometry.massprops import rigid_body_vectors
+from crankfe.core.geometry.sections import rect_section, round_section
+from crankfe.core.model.assembly import assemble, model_mass_properties
+from crankfe.core.model.build import build_model
+from crankfe.core.model.model import FEModel, Section
+from crankfe.core.model.supports import MeshControl, Supports
 
 STEEL = Material(210e9, 0.3, 7850.0)
 RECT = rect_section("rect_40x20", 0.04, 0.02, STEEL.nu)

@@ -29,11 +29,11 @@ import numpy as np
 import pytest
 import scipy.linalg as sla
 
-from crankfe.core.assembly import assemble
-from crankfe.core.geometry import Material
-from crankfe.core.modal import ModalSettings, solve_modes
-from crankfe.core.model import FEModel, Section
-from crankfe.core.sections import rect_section, round_section
+from crankfe.core.dynamics.modal import ModalSettings, solve_modes
+from crankfe.core.geometry.geometry import Material
+from crankfe.core.geometry.sections import rect_section, round_section
+from crankfe.core.model.assembly import assemble
+from crankfe.core.model.model import FEModel, Section
 
 STEEL = Material(210e9, 0.3, 7850.0)
 ROUND = round_section("round_d50", 0.05, STEEL.nu)
@@ -300,7 +300,7 @@ def test_bending_matrices_equal_integrated_interdependent_interpolation(phi):
     with γ = −EI ψ''/(kGA) (homogeneous Timoshenko equilibrium), fitted to (w, ψ) at
     both nodes; derived here independently of crankfe.  Φ = 12EI/(kGA L²) from 0
     (Euler–Bernoulli) to 170.  Tolerance 1e-12 relative (round-off)."""
-    from crankfe.core.beam import bending_mass, bending_stiffness
+    from crankfe.core.elements.beam import bending_mass, bending_stiffness
 
     L, EI, rhoA, rhoI = 0.037, 2.1e3, 1.7, 0.013
     g = 0.5 * phi * L**2  # 6 EI / kGA:  γ = −g a3 for w = a0 + a1 x + a2 x² + a3 x³

@@ -13,9 +13,9 @@ import pytest
 from typer.testing import CliRunner
 
 from crankfe import cli
-from crankfe.core.geometry import GeometryError, Web
-from crankfe.core.webregion import web_local_mass_properties
-from crankfe.core.webshape import FanCounterweight, FanWeb, OutlineVertex, OutlineWeb
+from crankfe.core.geometry.geometry import GeometryError, Web
+from crankfe.core.geometry.webregion import web_local_mass_properties
+from crankfe.core.geometry.webshape import FanCounterweight, FanWeb, OutlineVertex, OutlineWeb
 from crankfe.io.case import CaseError, load_case
 from crankfe.io.schema import json_schema
 
@@ -318,8 +318,8 @@ def test_core_paths_inside_a_web_map_to_yaml_keys(tmp_path: Path) -> None:
 
 
 def test_check_prints_each_webs_shape_and_exact_mass_properties() -> None:
-    from crankfe.core.geometry import web_placements
-    from crankfe.core.massprops import geometry_mass_properties, placed_web_mass_properties
+    from crankfe.core.geometry.crankmass import geometry_mass_properties, placed_web_mass_properties
+    from crankfe.core.geometry.geometry import web_placements
 
     result = runner.invoke(cli.app, ["check", str(FAN)])
     assert result.exit_code == 0, result.output
@@ -348,8 +348,8 @@ def test_check_prints_each_webs_shape_and_exact_mass_properties() -> None:
 def test_cache_key_of_a_shaped_web() -> None:
     """The persistent cache keys a part by its fields: a web's shape (None, or a frozen
     FanWeb) is part of the key."""
-    from crankfe.core.store import spec_key
-    from crankfe.core.web import WebSpec
+    from crankfe.core.reduction.store import spec_key
+    from crankfe.core.reduction.web import WebSpec
 
     base = (0.019, 0.12, -0.085, 0.076, 0.043, 0.0275, 0.024, 0.01, 0.01, 0.006, 2e11, 0.3, 7850)
     keys = {spec_key(WebSpec(*base, shape=s)) for s in (None, ARM, FULL)}
@@ -363,7 +363,7 @@ SWEEP_FAN = CASES / "counterweights_fan.yaml"
 
 
 def test_sector_changes_set_change_add_and_remove() -> None:
-    from crankfe.core.variants import Change, SectorChange, apply_changes
+    from crankfe.core.model.variants import Change, SectorChange, apply_changes
 
     crank = load_case(FAN).crankshaft
     grown = apply_changes(crank, (
@@ -383,7 +383,7 @@ def test_sector_changes_set_change_add_and_remove() -> None:
 
 
 def test_change_repr_and_so_variant_keys_stay_those_of_earlier_versions() -> None:
-    from crankfe.core.variants import Change, SectorChange
+    from crankfe.core.model.variants import Change, SectorChange
 
     assert repr(Change((1, 4), 0.08, 0.06)) == (
         "Change(webs=(1, 4), mass=0.08, centroid_radius=0.06, counterweight_extent=0.0, "
@@ -395,8 +395,8 @@ def test_change_repr_and_so_variant_keys_stay_those_of_earlier_versions() -> Non
 
 
 def test_bundled_fan_sweep_steps_the_shapes_and_the_one_sided_is_unbalanced() -> None:
-    from crankfe.core.geometry import web_placements
-    from crankfe.core.variants import apply_changes, unbalance
+    from crankfe.core.geometry.geometry import web_placements
+    from crankfe.core.model.variants import apply_changes, unbalance
     from crankfe.io.sweep_check import plan_problem
     from crankfe.io.sweep_plan import load_plan
 

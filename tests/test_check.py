@@ -3,7 +3,7 @@ condensation, and mass properties from the geometry that equal the full model's.
 
 The full builds (several seconds each: every web and segment condensed) run once per
 case file (module-scoped fixture); the layout build (``build_model(..., condense=False)``)
-runs the same placement code with :func:`crankfe.core.placement.layout_only` in place of
+runs the same placement code with :func:`crankfe.core.model.placement.layout_only` in place of
 the condensation."""
 
 from __future__ import annotations
@@ -18,11 +18,12 @@ import pytest
 from typer.testing import CliRunner
 
 from crankfe import cli
-from crankfe.core.build import build_model
-from crankfe.core.geometry import Crankshaft, Cylinder, Material, Throw, Web
-from crankfe.core.massprops import geometry_mass_properties, model_mass_properties
-from crankfe.core.model import FEModel
-from crankfe.core.supports import MeshControl, Supports
+from crankfe.core.geometry.crankmass import geometry_mass_properties
+from crankfe.core.geometry.geometry import Crankshaft, Cylinder, Material, Throw, Web
+from crankfe.core.model.assembly import model_mass_properties
+from crankfe.core.model.build import build_model
+from crankfe.core.model.model import FEModel
+from crankfe.core.model.supports import MeshControl, Supports
 from crankfe.io.case import Case, load_case
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -106,10 +107,10 @@ def test_full_model_mass_properties_equal_the_geometry(built: Built) -> None:
 @pytest.fixture
 def no_condensation(monkeypatch: pytest.MonkeyPatch) -> None:
     """Every way to a condensed (K, M) raises."""
-    import crankfe.core.placement as placement
-    import crankfe.core.segment as segment
-    import crankfe.core.store as store
-    import crankfe.core.web as web
+    import crankfe.core.model.placement as placement
+    import crankfe.core.reduction.segment as segment
+    import crankfe.core.reduction.store as store
+    import crankfe.core.reduction.web as web
 
     def refuse(*_: object, **__: object) -> None:
         raise AssertionError("check condensed a part")
@@ -165,7 +166,7 @@ WEB = Web(0.015, 0.062, 0.025, 0.040)
 def small_crank() -> Crankshaft:
     """Two throws, one with an added counterweight; end journals longer than the cap,
     so segments are made too."""
-    from crankfe.core.geometry import AddedCounterweight
+    from crankfe.core.geometry.geometry import AddedCounterweight
 
     cw = AddedCounterweight(0.3, 0.03)
     pin = Cylinder(0.040, 0.022)

@@ -27,15 +27,15 @@ runner = CliRunner()
 
 def _core_ready() -> bool:
     try:
-        from crankfe.core.build import build_model  # noqa: F401
-        from crankfe.core.massprops import geometry_mass_properties  # noqa: F401
+        from crankfe.core.geometry.massprops import geometry_mass_properties  # noqa: F401
+        from crankfe.core.model.build import build_model  # noqa: F401
     except ImportError:
         return False
     return True
 
 
 needs_core = pytest.mark.skipif(
-    not _core_ready(), reason="numerical core (crankfe.core.build) is not importable yet"
+    not _core_ready(), reason="numerical core (crankfe.core.model.build) is not importable yet"
 )
 
 
@@ -157,7 +157,7 @@ def test_schema_is_json_schema_forbidding_unknown_keys() -> None:
 
 @pytest.fixture
 def fake_core(monkeypatch: pytest.MonkeyPatch) -> None:
-    import crankfe.core.modal as modal
+    import crankfe.core.dynamics.modal as modal
 
     monkeypatch.setattr(cli.model, "build", lambda case: fake_model())
     monkeypatch.setattr(modal, "solve_modes", lambda model, settings, free: fake_result(3))
@@ -168,7 +168,7 @@ def test_mode_table_fits_80_columns_without_noise_or_empty_block(
 ) -> None:
     """On an 80-column terminal the mode table fits (before: 'out-pla…', 'y-bendi…'), a
     model without a block has no block column, round-off energy (−1e-17) prints 0.0."""
-    import crankfe.core.modal as modal
+    import crankfe.core.dynamics.modal as modal
 
     res = fake_result(3)
     noisy = res.energy_fractions.copy()
@@ -202,7 +202,7 @@ def test_modal_writes_outputs_and_show_reads_them(tmp_path: Path, fake_core: Non
 def test_analysis_failure_exit_1_nothing_written(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    import crankfe.core.modal as modal
+    import crankfe.core.dynamics.modal as modal
 
     def fail(*_: object, **__: object) -> None:
         raise modal.AnalysisError("found 5 rigid-body modes, expected 6")
@@ -218,7 +218,7 @@ def test_analysis_failure_exit_1_nothing_written(
 
 
 def test_numerical_failure_exit_1_one_line(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    import crankfe.core.modal as modal
+    import crankfe.core.dynamics.modal as modal
 
     def singular(*_: object, **__: object) -> None:
         raise RuntimeError("Factor is exactly singular")

@@ -11,8 +11,8 @@ import pytest
 from typer.testing import CliRunner
 
 from crankfe.cli import app
-from crankfe.core.build import build_model
-from crankfe.core.modal import ModalSettings, solve_modes
+from crankfe.core.dynamics.modal import ModalSettings, solve_modes
+from crankfe.core.model.build import build_model
 from crankfe.io.case import load_case
 from crankfe.io.testdata import MeasuredFRF, TestData, read_test
 from crankfe.io.testdata_uff import write_uff

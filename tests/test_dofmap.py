@@ -1,4 +1,4 @@
-"""The DOF map (crankfe.core.dofmap): nodes of 6 displacement DOF and generalised nodes
+"""The DOF map (crankfe.core.model.dofmap): nodes of 6 displacement DOF and generalised nodes
 of any number of amplitudes, so a web may keep any number of Craig–Bampton modes.
 
 References: the map's arithmetic by hand; Rayleigh–Ritz monotonicity (Courant–Fischer:
@@ -10,10 +10,10 @@ from __future__ import annotations
 import numpy as np
 from test_modal import i2  # tests/ is on sys.path (no package), as for _hostile_inputs
 
-from crankfe.core.build import build_model
-from crankfe.core.dofmap import DofMap
-from crankfe.core.modal import ModalSettings, solve_modes
-from crankfe.core.supports import MeshControl, Supports
+from crankfe.core.dynamics.modal import ModalSettings, solve_modes
+from crankfe.core.model.build import build_model
+from crankfe.core.model.dofmap import DofMap
+from crankfe.core.model.supports import MeshControl, Supports
 
 
 def test_map_numbers_nodes_of_any_size() -> None:
@@ -32,7 +32,7 @@ def test_any_number_of_web_modes() -> None:
     exactly that many amplitudes per web, and each frequency falls as modes are added
     (Rayleigh–Ritz on a larger basis), up to 1e-8: the web modes are Ritz vectors of
     Krylov spaces of another block size each, converged to 1e-4 in λ (a basis not
-    exactly nested; crankfe.core.craig_bampton)."""
+    exactly nested; crankfe.core.reduction.craig_bampton)."""
     crank = i2()
     freqs = []
     for n in (4, 7, 9):

@@ -15,9 +15,9 @@ import pytest
 from typer.testing import CliRunner
 
 from crankfe import cli
-from crankfe.core.geometry import Crankshaft
-from crankfe.core.webregion import web_local_mass_properties
-from crankfe.core.webshape import (
+from crankfe.core.geometry.geometry import Crankshaft
+from crankfe.core.geometry.webregion import web_local_mass_properties
+from crankfe.core.geometry.webshape import (
     FanCounterweight,
     FanWeb,
     OutlineVertex,
@@ -151,7 +151,7 @@ def test_outline_web_gets_its_own_panel(reference: Crankshaft) -> None:
 def test_side_view_marks_lumped_and_added_masses(reference: Crankshaft) -> None:
     """Every lumped mass is labelled with its name and mass; an added counterweight
     with its mass at its centroid opposite the pin."""
-    from crankfe.core.geometry import AddedCounterweight
+    from crankfe.core.geometry.geometry import AddedCounterweight
 
     t0 = replace(reference.throws[0], front_counterweight=AddedCounterweight(0.4, 0.05))
     crank = replace(reference, throws=(t0, *reference.throws[1:]))

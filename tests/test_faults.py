@@ -40,7 +40,7 @@ if sys.argv[1] == "sweep":  # the sweep's own pool: crankfe.studies.sweep._local
     sweep.evaluate = slow  # the workers inherit it (fork)
     list(sweep._local(None, ["a", "b", "c"], 2))
 else:  # the portable parent check alone, without prctl
-    from crankfe.core import orphan
+    from crankfe.core.runtime import orphan
     sys.platform = "portable"
     with orphan.worker_pool(2) as pool:
         [f.result() for f in [pool.submit(slow), pool.submit(slow)]]
@@ -81,7 +81,7 @@ def test_sweep_workers_die_with_a_killed_parent() -> None:
 
 @pytest.fixture
 def fake_core(monkeypatch: pytest.MonkeyPatch) -> None:
-    import crankfe.core.modal as modal
+    import crankfe.core.dynamics.modal as modal
 
     monkeypatch.setattr(cli.model, "build", lambda case: fake_model())
     monkeypatch.setattr(modal, "solve_modes", lambda model, settings, free: fake_result(3))
@@ -153,13 +153,13 @@ def test_ctrl_c_while_a_figure_is_written_leaves_no_truncated_png(tmp_path: Path
     """An interrupt inside savefig: no file under the final name, no temporary left, the
     figure closed (before: a truncated 124-byte PNG under its final name)."""
     from crankfe.cli.interrupt import Interrupted, _raise
-    from crankfe.plots_firing import _save
+    from crankfe.plots_firing import save_figure
 
     previous = signal.signal(signal.SIGINT, _raise)
     plt = _Plt()
     try:
         with pytest.raises(Interrupted):
-            _save(_Figure(), plt, tmp_path / "fig7.png")
+            save_figure(_Figure(), plt, tmp_path / "fig7.png")
     finally:
         signal.signal(signal.SIGINT, previous)
     assert list(tmp_path.iterdir()) == [] and plt.closed == 1
@@ -174,7 +174,7 @@ def test_results_and_figures_follow_the_umask(
     umask)."""
     from crankfe.io.case import load_case
     from crankfe.io.results import write_outputs
-    from crankfe.plots_firing import _save
+    from crankfe.plots_firing import save_figure
 
     class Quiet(_Figure):
         def savefig(self, path: Path, **_: object) -> None:
@@ -183,7 +183,7 @@ def test_results_and_figures_follow_the_umask(
     old = os.umask(mask)
     try:
         files = write_outputs(tmp_path, load_case(REFERENCE), fake_model(), fake_result(2))
-        png = _save(Quiet(), _Plt(), tmp_path / "f.png")
+        png = save_figure(Quiet(), _Plt(), tmp_path / "f.png")
     finally:
         os.umask(old)
     for path in (files.h5, files.csv, files.markdown, png):
@@ -200,7 +200,7 @@ def test_non_finite_rms_is_an_analysis_failure(
     from typer.testing import CliRunner
 
     import crankfe.cli.firing as cf
-    import crankfe.core.modal as modal
+    import crankfe.core.dynamics.modal as modal
     import crankfe.studies.pipeline as pipeline
 
     class Study:

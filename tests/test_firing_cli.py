@@ -96,7 +96,7 @@ def test_figures_drawn_beside_the_run_and_skipped_when_matplotlib_is_broken(
     tmp_path: Path, monkeypatch
 ) -> None:
     """`firing` with figures: Figs. 7 and 8 are drawn (on the child process that imports
-    matplotlib while the case is read, crankfe.core.parallel.Prepared) and reported.  A
+    matplotlib while the case is read, crankfe.core.runtime.parallel.Prepared) and reported.  A
     matplotlib that is installed but fails to import (its import made to raise
     ImportError, which the forked child inherits) skips the figures with one line, exit
     0, the results written and reported."""
@@ -113,7 +113,7 @@ def test_figures_drawn_beside_the_run_and_skipped_when_matplotlib_is_broken(
     def broken() -> None:
         raise ImportError("libfreetype.so.6: not found")
 
-    monkeypatch.setattr(plots_firing, "_plt", broken)
+    monkeypatch.setattr(plots_firing, "pyplot", broken)
     out2 = tmp_path / "out2"
     res = runner.invoke(cli.app, ["firing", str(case), "--out", str(out2)])
     assert res.exit_code == 0 and res.exception is None, res.output

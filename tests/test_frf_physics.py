@@ -14,13 +14,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from crankfe.core.assembly import assemble
-from crankfe.core.build import build_model
-from crankfe.core.frf import Damping, dof_index, frf_direct, frf_modal
-from crankfe.core.geometry import Material
-from crankfe.core.massprops import MassProperties
-from crankfe.core.modal import ModalResult, ModalSettings, solve_modes
-from crankfe.core.model import FEModel, NamedPoint, PointMass, Spring
+from crankfe.core.dynamics.frf import Damping, dof_index, frf_direct, frf_modal
+from crankfe.core.dynamics.modal import ModalResult, ModalSettings, solve_modes
+from crankfe.core.geometry.geometry import Material
+from crankfe.core.geometry.massprops import MassProperties
+from crankfe.core.model.assembly import assemble
+from crankfe.core.model.build import build_model
+from crankfe.core.model.model import FEModel, NamedPoint, PointMass, Spring
 from crankfe.io.case import load_case
 
 CASES = Path(__file__).resolve().parent.parent / "cases"
@@ -68,7 +68,7 @@ def test_direct_with_a_singular_mass_falls_back_to_lu() -> None:
     closed-form SDOF receptance, by the sparse LU per frequency."""
     import scipy.sparse as sp
 
-    from crankfe.core.assembly import SystemMatrices
+    from crankfe.core.model.assembly import SystemMatrices
 
     model = sdof_model()
     mats = assemble(model)
@@ -184,7 +184,7 @@ def test_direct_at_undamped_resonances_with_dashpots_only(installed) -> None:
     """Dashpots the only damping, at the model's own undamped natural frequencies (and a
     hair beside them), where the spectral form's two Woodbury terms would cancel: the
     same response as the refined sparse solve."""
-    from crankfe.core.modal import ModalSettings, solve_modes
+    from crankfe.core.dynamics.modal import ModalSettings, solve_modes
 
     model, mats = installed
     modes = solve_modes(model, ModalSettings(n_modes=4), free=False)
@@ -264,7 +264,7 @@ def test_coupled_modal_against_direct_at_resonances_with_dashpots(installed, ins
     of the direct one (relative to the largest journal response of the input), where the
     diagonal of Ψᵀ C Ψ is off by more than 5 %; and the LC3 random acceleration RMS
     at every journal within 0.5 % (issue 10 measured 0.26 % at J3 for LC1)."""
-    from crankfe.core import loads as ld
+    from crankfe.core.dynamics import loads as ld
     from crankfe.studies.pipeline import crank_info
     from crankfe.studies.response import journal_response
 

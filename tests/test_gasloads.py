@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 from _coarse_engine import coarse_engine
 
-from crankfe.core import loads as ld
-from crankfe.core.frf import Damping, dof_index, frf_direct
+from crankfe.core.dynamics import loads as ld
+from crankfe.core.dynamics.frf import Damping, dof_index, frf_direct
 from crankfe.studies.pipeline import crank_info
 
 R, ELL, BORE = 0.043, 0.143, 0.086
@@ -55,7 +55,7 @@ def test_reaction_torque_is_the_slider_crank_gas_torque() -> None:
     # block: moment about the CG + cg × R gives the moment about the crank axis (x)
     t_block = s[("block", "rx")] + CG[1] * s[("block", "uz")] - CG[2] * s[("block", "uy")]
     t_shaft = R * s[("P1", "uz")] + s[("P1", "rx")]  # pin node at (y, z) = (r, 0)
-    # closed form, written out independently of crankfe.core.gasloads
+    # closed form, written out independently of crankfe.core.dynamics.gasloads
     fg = math.pi * BORE**2 / 4 * (np.interp(np.degrees(theta), *_trace(), period=720.0))
     beta = np.arcsin(R / ELL * np.sin(theta))
     torque = fg * R * np.sin(theta + beta) / np.cos(beta)

@@ -1,4 +1,4 @@
-"""Deformable section interfaces (crankfe.core.interface) and what they do to the model.
+"""Deformable section interfaces (crankfe.core.elements.interface) and what they do to the model.
 
 References: the section fields are Legendre-type orthogonal polynomials on the disk
 (L² inner product, exact Gauss–Legendre × trapezoid quadrature); the monotonicity
@@ -14,17 +14,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from crankfe.core.build import build_model
-from crankfe.core.interface import (
+from crankfe.core.dynamics.modal import ModalSettings, solve_modes
+from crankfe.core.elements.interface import (
     _disk_quadrature,
     extra_parity,
     interface_fields,
     interface_transform,
     n_extra,
 )
-from crankfe.core.modal import ModalSettings, solve_modes
-from crankfe.core.supports import MeshControl, Supports
-from crankfe.core.web import local_frame
+from crankfe.core.geometry.geometry import local_frame
+from crankfe.core.model.build import build_model
+from crankfe.core.model.supports import MeshControl, Supports
 
 
 @pytest.mark.parametrize("degree", [2, 3])

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 from _crankfe_io_fakes import MINIMAL
 
-from crankfe.core.geometry import journal_spans, pin_spans, shaft_length
+from crankfe.core.geometry.geometry import journal_spans, pin_spans, shaft_length
 from crankfe.io.case import Case, CaseError, load_case
 
 CASES = Path(__file__).resolve().parent.parent / "cases"
@@ -279,7 +279,7 @@ def test_exponent_without_dot_is_read_as_a_number(tmp_path: Path) -> None:
 def test_core_geometry_errors_map_to_yaml_keys() -> None:
     """A GeometryError carries a structured key path into the core objects (a tuple, not
     a string the reader parses back with a regex); the case maps it to the YAML key."""
-    from crankfe.core.geometry import GeometryError
+    from crankfe.core.geometry.geometry import GeometryError
 
     case = load_case(REFERENCE)
     text = REFERENCE.read_text(encoding="utf-8")
@@ -314,7 +314,7 @@ def test_lumped_mass_position_relative_to_its_part(tmp_path: Path) -> None:
     """`relative_to: flange` measures x from the flange's front face, which moves when
     the webs get thicker (8 webs × 1 mm): the flywheel moves with it; a bad part is one
     line."""
-    from crankfe.core.geometry import journal_spans
+    from crankfe.core.geometry.geometry import journal_spans
 
     text = REFERENCE.read_text(encoding="utf-8")
     c0 = load_case(REFERENCE)

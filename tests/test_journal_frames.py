@@ -1,6 +1,6 @@
 """Journal motion relative to the block (issue 10, item 3), checked against an
 independent path: a bearing spring's force is k times the relative displacement of
-its two ends (Hooke's law on the spring as assembled, crankfe.core.assembly), so with
+its two ends (Hooke's law on the spring as assembled, crankfe.core.model.assembly), so with
 one undamped spring set per bearing at the journal's centre the bearing-force RMS is
 k × the relative-displacement RMS; with bearings to ground relative = absolute."""
 
@@ -11,8 +11,8 @@ import dataclasses
 import numpy as np
 from _coarse_engine import coarse_engine
 
-from crankfe.core import loads as ld
-from crankfe.core.frf import Damping
+from crankfe.core.dynamics import loads as ld
+from crankfe.core.dynamics.frf import Damping
 from crankfe.studies.pipeline import crank_info, describe_excitation
 from crankfe.studies.response import journal_response
 

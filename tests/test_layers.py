@@ -19,4 +19,4 @@ def test_import_linter_contracts_are_kept(capsys: pytest.CaptureFixture[str]) ->
                              no_logo=True)  # fmt: skip
     out = capsys.readouterr().out
     assert code == 0, out[-4000:]
-    assert "2 kept, 0 broken" in out
+    assert "3 kept, 0 broken" in out

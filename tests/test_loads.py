@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from crankfe.core import loads as ld
+from crankfe.core.dynamics import loads as ld
 from crankfe.io.case import CaseError, load_case
 from crankfe.io.schema_loads import parse_rpm
 

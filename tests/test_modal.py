@@ -16,13 +16,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from crankfe.core.assembly import assemble
-from crankfe.core.build import build_model
-from crankfe.core.geometry import Crankshaft, Cylinder, Material, Throw, Web
-from crankfe.core.modal import AnalysisError, ModalSettings, solve_modes
-from crankfe.core.model import FEModel
-from crankfe.core.sections import round_section
-from crankfe.core.supports import Bearing, MeshControl, Supports
+from crankfe.core.dynamics.modal import AnalysisError, ModalSettings, solve_modes
+from crankfe.core.geometry.geometry import Crankshaft, Cylinder, Material, Throw, Web
+from crankfe.core.geometry.sections import round_section
+from crankfe.core.model.assembly import assemble
+from crankfe.core.model.build import build_model
+from crankfe.core.model.model import FEModel
+from crankfe.core.model.supports import Bearing, MeshControl, Supports
 
 STEEL = Material(210e9, 0.3, 7850.0)
 WEB = Web(0.015, 0.062, 0.025, 0.040)
@@ -86,7 +86,7 @@ def test_planar_crank_modes_are_exactly_in_or_out_of_plane() -> None:
     close in-/out-plane pairs (here 1718 and 1744 Hz: ~1e-8 measured, varying with the
     order of floating-point operations), so it is held to 1e-6; a symmetry defect in
     the model shows up at 1e-3 and more, and in the matrix check at any size."""
-    from crankfe.core.assembly import assemble
+    from crankfe.core.model.assembly import assemble
 
     model = build_model(i2(), Supports(), MeshControl(0.01, web_element_size=0.015))
     phys = model.physical_dof_mask()
@@ -189,7 +189,7 @@ def test_block_suspension_modes_show_as_block_energy() -> None:
     assert np.all(res.energy_fractions[low, 4] > 0.5)
     assert np.all(res.energy_fractions[~low, 4] < 0.1)
     # the shaft's own mass properties: the block and the reciprocating masses left out
-    from crankfe.core.massprops import model_mass_properties
+    from crankfe.core.model.assembly import model_mass_properties
 
     own = model_mass_properties(model)
     assert res.mass_properties.mass == pytest.approx(own.mass, rel=1e-12)
@@ -208,7 +208,7 @@ def test_default_measurement_set_has_a_point_on_every_web() -> None:
     assert {p.node for p in webs} <= {p.node for p in meas}
     xs = [model.nodes[p.node][0] for p in meas]
     assert xs == sorted(xs) and [p.name for p in meas][:2] == ["M01", "M02"]
-    from crankfe.core.geometry import web_placements
+    from crankfe.core.geometry.geometry import web_placements
 
     for w, wp in zip(webs, web_placements(crank), strict=True):
         expect_r = crank.crank_radius + wp.web.pin_extent

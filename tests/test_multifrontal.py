@@ -1,11 +1,11 @@
 """The condensation's linear algebra against independent references.
 
-- multifrontal Cholesky (crankfe.core.multifrontal) against SciPy's SuperLU solve and a
+- multifrontal Cholesky (crankfe.core.reduction.multifrontal) against SciPy's SuperLU solve and a
   dense Cholesky, on a Q2 brick mesh and on a random SPD matrix with random positions
   (the ordering is only geometric: it must stay exact when the geometry says nothing);
-- the block-Krylov fixed-interface modes (crankfe.core.craig_bampton.lowest_modes)
+- the block-Krylov fixed-interface modes (crankfe.core.reduction.craig_bampton.lowest_modes)
   against LAPACK's dense generalized eigensolver;
-- the half-by-half assembly (crankfe.core.mirror) against Pᵀ K P of the fully assembled
+- the half-by-half assembly (crankfe.core.elements.mirror) against Pᵀ K P of the fully assembled
   matrix (the definition of the symmetry halves), on a mirror-symmetric mesh with ties;
 - a whole web condensation (Craig–Bampton) against the textbook formula evaluated
   densely on a small web.
@@ -19,10 +19,15 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from crankfe.core import craig_bampton as cb
-from crankfe.core import multifrontal as mf
-from crankfe.core.mirror import assemble_half, element_weights, mirror_halves
-from crankfe.core.solid import BoxGrid, assemble_grid, hex27_distinct, structured_connectivity
+from crankfe.core.elements.mirror import assemble_half, element_weights, mirror_halves
+from crankfe.core.elements.solid import (
+    BoxGrid,
+    assemble_grid,
+    hex27_distinct,
+    structured_connectivity,
+)
+from crankfe.core.reduction import craig_bampton as cb
+from crankfe.core.reduction import multifrontal as mf
 
 
 def _clamped_block(n: tuple[int, int, int] = (4, 5, 3)):
@@ -98,9 +103,9 @@ def test_lowest_modes_match_dense_eigh() -> None:
 
 def _tied_symmetric_block():
     """A block symmetric about z = 0 whose x = 0 face nodes follow a rigid master node."""
-    from crankfe.core.interface import RIGID_PARITY
-    from crankfe.core.ties import Tie, tie_matrix
-    from crankfe.core.web import _rigid_rows
+    from crankfe.core.elements.interface import RIGID_PARITY
+    from crankfe.core.elements.ties import Tie, tie_matrix
+    from crankfe.core.reduction.web import _rigid_rows
 
     grid = BoxGrid(np.linspace(0, 0.03, 4), np.linspace(0, 0.02, 3), np.linspace(-0.02, 0.02, 5))
     X = grid.node_coordinates()
@@ -215,7 +220,7 @@ def test_mirror_pairs_against_brute_force() -> None:
     """Each point's mirror image (x, y, −z), found by grouping on a grid, equals the
     brute-force nearest image (all pairwise distances), also for values straddling a
     grid boundary (the exact fallback) and points on the plane; no image is an error."""
-    from crankfe.core.mirror import mirror_pairs
+    from crankfe.core.elements.mirror import mirror_pairs
 
     rng = np.random.default_rng(5)
     P = rng.random((40, 3))

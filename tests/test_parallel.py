@@ -1,4 +1,4 @@
-"""crankfe.core.parallel: the forked second piece of work gives the same result as in
+"""crankfe.core.runtime.parallel: the forked second piece of work gives the same result as in
 process, its exceptions reach the caller, a dead child is replaced by local work, and a
 condensed web is bit-identical either way."""
 
@@ -9,7 +9,7 @@ import os
 import numpy as np
 import pytest
 
-from crankfe.core import parallel
+from crankfe.core.runtime import parallel
 
 
 @pytest.fixture
@@ -51,10 +51,10 @@ def test_one_worker_stays_in_process() -> None:
 def test_forked_halves_give_the_same_segment(two_workers, monkeypatch: pytest.MonkeyPatch) -> None:
     """A cylinder segment condensed with its halves on two processes equals the
     in-process condensation bit for bit."""
-    from crankfe.core.segment import CylinderSpec, condensed_cylinder
+    from crankfe.core.reduction.segment import CylinderSpec, condensed_cylinder
 
     spec = CylinderSpec(0.02, 0.012, 0.006, 210e9, 0.3, 7850.0, 3)
-    monkeypatch.setattr("crankfe.core.craig_bampton._FORK_DOF", 0)  # fork even this one
+    monkeypatch.setattr("crankfe.core.reduction.craig_bampton._FORK_DOF", 0)  # fork even this one
     K2, M2 = condensed_cylinder.__wrapped__(spec)
     parallel.set_workers(1)
     K1, M1 = condensed_cylinder.__wrapped__(spec)
@@ -67,19 +67,19 @@ def test_build_with_two_processes_equals_one(two_workers, monkeypatch: pytest.Mo
     segments condensed by the child are kept for the next build in this process."""
     import math
 
-    from crankfe.core import store
-    from crankfe.core.build import build_model
-    from crankfe.core.geometry import Crankshaft, Cylinder, Material, Throw, Web
-    from crankfe.core.segment import condensed_cylinder
-    from crankfe.core.supports import MeshControl, Supports
-    from crankfe.core.web import condensed_web
+    from crankfe.core.geometry.geometry import Crankshaft, Cylinder, Material, Throw, Web
+    from crankfe.core.model.build import build_model
+    from crankfe.core.model.supports import MeshControl, Supports
+    from crankfe.core.reduction import store
+    from crankfe.core.reduction.segment import condensed_cylinder
+    from crankfe.core.reduction.web import condensed_web
 
     web = Web(0.015, 0.062, 0.025, 0.040)
     throws = tuple(Throw(math.radians(a), Cylinder(0.040, 0.022), web, web) for a in (0, 180))
     journals = (Cylinder(0.045, 0.030), Cylinder(0.045, 0.020), Cylinder(0.045, 0.030))
     crank = Crankshaft(Material(210e9, 0.3, 7850.0), 0.035, journals, throws)
     mesh = MeshControl(0.01, 0.01)  # a coarse web mesh: fast; its halves forked anyway
-    monkeypatch.setattr("crankfe.core.craig_bampton._FORK_DOF", 0)
+    monkeypatch.setattr("crankfe.core.reduction.craig_bampton._FORK_DOF", 0)
 
     def build():
         condensed_web.cache_clear()

@@ -15,7 +15,7 @@ generalised DOF at 0):
 * the beam, point mass and spring assembled in a rotated frame (nodes, orientation,
   offsets, directions and inertia rotated by Q) give T K Tᵀ and T M Tᵀ, T = diag(Q, Q, …):
   frame indifference.  (Webs and segments are condensed in their local frame and placed by
-  exactly such a T, crankfe.core.placement.)
+  exactly such a T, crankfe.core.model.placement.)
 
 References: K.-J. Bathe, *Finite Element Procedures*, 2nd ed. (2014), §4.3 (rigid-body
 modes, symmetry); the web's exact mass parts from tests/test_web_superelement.py.
@@ -33,12 +33,13 @@ import scipy.linalg as sla
 from scipy.spatial.transform import Rotation
 from test_web_superelement import exact_parts, web_rigid_fields, web_spec
 
-from crankfe.core.assembly import assemble, rigid_body_vectors
-from crankfe.core.geometry import Material
-from crankfe.core.model import FEModel, PointMass, Spring
-from crankfe.core.sections import round_section
-from crankfe.core.segment import CylinderSpec, condensed_cylinder
-from crankfe.core.web import condensed_web
+from crankfe.core.geometry.geometry import Material
+from crankfe.core.geometry.massprops import rigid_body_vectors
+from crankfe.core.geometry.sections import round_section
+from crankfe.core.model.assembly import assemble
+from crankfe.core.model.model import FEModel, PointMass, Spring
+from crankfe.core.reduction.segment import CylinderSpec, condensed_cylinder
+from crankfe.core.reduction.web import condensed_web
 
 STEEL = Material(210e9, 0.3, 7850.0)
 R_BEAM, L_BEAM = 0.025, 0.2
@@ -66,7 +67,7 @@ def _rigid_mass(parts: list[tuple[float, np.ndarray, np.ndarray]]) -> np.ndarray
     return out
 
 
-def _cylinder(r: float, length: float, c: np.ndarray, axis: np.ndarray):  # type: ignore[no-untyped-def]
+def cylinder_properties(r: float, length: float, c: np.ndarray, axis: np.ndarray):  # type: ignore[no-untyped-def]
     """(mass, CG, inertia about the CG) of a solid steel cylinder along unit ``axis``."""
     m = STEEL.rho * math.pi * r**2 * length
     a = np.asarray(axis) / np.linalg.norm(axis)
@@ -93,7 +94,7 @@ def _beam(Qf: np.ndarray | None = None) -> tuple[FEModel, list]:  # type: ignore
     start = Qf @ np.array([0.1, -0.05, 0.02])
     nodes = [start + s * L_BEAM * axis for s in np.linspace(0, 1, 5)]
     model = _model(nodes, [(i, i + 1) for i in range(4)], orient=Qf @ np.array([0, 0, 1.0]))
-    return model, [_cylinder(R_BEAM, L_BEAM, start + 0.5 * L_BEAM * axis, axis)]
+    return model, [cylinder_properties(R_BEAM, L_BEAM, start + 0.5 * L_BEAM * axis, axis)]
 
 
 def _point_mass(Qf: np.ndarray | None = None) -> tuple[FEModel, list]:  # type: ignore[type-arg]
@@ -127,7 +128,7 @@ def _segment() -> Part:
     K, M = condensed_cylinder(spec)
     R = np.zeros((K.shape[0], 6))
     R[:12] = rigid_body_vectors(np.array([[0.0, 0, 0], [spec.length, 0, 0]]), np.zeros(3))
-    exact = [_cylinder(spec.radius, spec.length, np.array([0.5 * spec.length, 0, 0]),
+    exact = [cylinder_properties(spec.radius, spec.length, np.array([0.5 * spec.length, 0, 0]),
                        np.array([1.0, 0, 0]))]  # fmt: skip
     return Part(np.asarray(K), np.asarray(M), R, _rigid_mass(exact), True)
 

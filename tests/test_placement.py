@@ -1,4 +1,4 @@
-"""Where the 3D parts go (crankfe.core.placement): bookkeeping that the physics tests
+"""Where the 3D parts go (crankfe.core.model.placement): bookkeeping that the physics tests
 rely on.  Found in review (session 2): a journal centre hidden inside a web stub moved
 the bearing by a rigid lever and changed installed frequencies by up to 4.5 %; a
 nanometre segment made K ill-conditioned; a free end face was held rigid."""
@@ -9,12 +9,12 @@ import math
 
 import numpy as np
 
-from crankfe.core.build import build_model
-from crankfe.core.geometry import Crankshaft, Cylinder, Material, Throw, Web, journal_spans
-from crankfe.core.interface import n_extra
-from crankfe.core.modal import ModalSettings, solve_modes
-from crankfe.core.placement import reach_stations, web_size
-from crankfe.core.supports import MeshControl, Supports
+from crankfe.core.dynamics.modal import ModalSettings, solve_modes
+from crankfe.core.elements.interface import n_extra
+from crankfe.core.geometry.geometry import Crankshaft, Cylinder, Material, Throw, Web, journal_spans
+from crankfe.core.model.build import build_model
+from crankfe.core.model.placement import reach_stations, web_size
+from crankfe.core.model.supports import MeshControl, Supports
 
 STEEL = Material(210e9, 0.3, 7850.0)
 WEB = Web(0.015, 0.062, 0.025, 0.040)

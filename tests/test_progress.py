@@ -20,8 +20,8 @@ from typer.testing import CliRunner
 
 from crankfe import cli
 from crankfe.cli import progress as cli_progress
-from crankfe.core import progress
-from crankfe.core.progress import Stage, reporting, stage
+from crankfe.core.runtime import progress
+from crankfe.core.runtime.progress import Stage, reporting, stage
 
 ROOT = Path(__file__).resolve().parent.parent
 REFERENCE = ROOT / "cases" / "i4_reference.yaml"
@@ -105,9 +105,9 @@ def test_a_forked_child_reports_nothing() -> None:
 
 def _fake_condensation(monkeypatch: pytest.MonkeyPatch) -> list[object]:
     """Replace condensation by identity matrices of the right size; returns the specs."""
-    import crankfe.core.placement as placement
-    from crankfe.core.interface import n_extra
-    from crankfe.core.web import WebSpec
+    import crankfe.core.model.placement as placement
+    from crankfe.core.elements.interface import n_extra
+    from crankfe.core.reduction.web import WebSpec
 
     seen: list[object] = []
 
@@ -124,9 +124,9 @@ def _fake_condensation(monkeypatch: pytest.MonkeyPatch) -> list[object]:
 def test_condensing_reports_each_distinct_part_once(monkeypatch: pytest.MonkeyPatch) -> None:
     """Two cranks with their own web thickness: two distinct webs (web1 web2, web3 web4),
     each condensed and reported once; then the distinct segments."""
-    from crankfe.core.build import build_model
-    from crankfe.core.geometry import Crankshaft, Cylinder, Material, Throw, Web
-    from crankfe.core.supports import MeshControl, Supports
+    from crankfe.core.geometry.geometry import Crankshaft, Cylinder, Material, Throw, Web
+    from crankfe.core.model.build import build_model
+    from crankfe.core.model.supports import MeshControl, Supports
 
     seen = _fake_condensation(monkeypatch)
     throws = tuple(
@@ -154,12 +154,12 @@ def test_condensing_reports_each_distinct_part_once(monkeypatch: pytest.MonkeyPa
 def test_modes_and_frf_stages() -> None:
     """A free steel shaft (beams only): the eigen-solve is the stage "modes"; a direct FRF
     advances per batch of frequencies, a modal one is one stage."""
-    from crankfe.core.assembly import assemble
-    from crankfe.core.frf import Damping, frf_direct, frf_modal
-    from crankfe.core.geometry import Material
-    from crankfe.core.modal import ModalSettings, solve_modes
-    from crankfe.core.model import FEModel
-    from crankfe.core.sections import round_section
+    from crankfe.core.dynamics.frf import Damping, frf_direct, frf_modal
+    from crankfe.core.dynamics.modal import ModalSettings, solve_modes
+    from crankfe.core.geometry.geometry import Material
+    from crankfe.core.geometry.sections import round_section
+    from crankfe.core.model.assembly import assemble
+    from crankfe.core.model.model import FEModel
 
     steel = Material(210e9, 0.3, 7850.0)
     n = 10
@@ -273,7 +273,7 @@ def test_progress_is_wanted_on_a_terminal_only() -> None:
 def staged_core(monkeypatch: pytest.MonkeyPatch) -> list[object]:
     """modal without the core: a fake build that opens a stage, a fake eigen-solve;
     returns the reporter in use at build time, per run."""
-    import crankfe.core.modal as modal
+    import crankfe.core.dynamics.modal as modal
 
     used: list[object] = []
 
@@ -317,9 +317,9 @@ def test_piped_or_quiet_the_output_is_unchanged(
 SCRIPT = """
 import sys, time
 from _crankfe_io_fakes import fake_model, fake_result
-import crankfe.core.modal as modal
+import crankfe.core.dynamics.modal as modal
 from crankfe import cli
-from crankfe.core.progress import stage
+from crankfe.core.runtime.progress import stage
 
 def build(case):
     with stage("condensing", total=1) as s:

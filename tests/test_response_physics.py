@@ -10,12 +10,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from crankfe.core import loads as ld
-from crankfe.core.assembly import assemble
-from crankfe.core.frf import Damping, dof_index, frf_modal
-from crankfe.core.geometry import Material
-from crankfe.core.modal import ModalSettings, solve_modes
-from crankfe.core.model import FEModel, NamedPoint, PointMass, Spring
+from crankfe.core.dynamics import loads as ld
+from crankfe.core.dynamics.frf import Damping, dof_index, frf_modal
+from crankfe.core.dynamics.modal import ModalSettings, solve_modes
+from crankfe.core.geometry.geometry import Material
+from crankfe.core.model.assembly import assemble
+from crankfe.core.model.model import FEModel, NamedPoint, PointMass, Spring
 from crankfe.studies.response import cumulative_rms, journal_response, rms, zero_crossing_rate
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -81,7 +81,7 @@ def _installed():
     19 mm instead of t/3): the identities checked here hold for any mesh."""
     import dataclasses
 
-    from crankfe.core.build import build_model
+    from crankfe.core.model.build import build_model
     from crankfe.io.case import load_case
 
     case = load_case(ROOT / "cases" / "i4_installed.yaml")
@@ -107,7 +107,7 @@ def _cross_plane():
     """The installed I4 with throws at 0/90/270/180°: y and z responses couple."""
     import dataclasses
 
-    from crankfe.core.build import build_model
+    from crankfe.core.model.build import build_model
 
     case, *_ = _installed()
     crank = case.crankshaft
@@ -201,7 +201,7 @@ def test_harmonic_single_order_line_rms_and_rpm_exact() -> None:
     np.testing.assert_allclose(amps[2], big, rtol=1e-9)
     assert np.all(np.delete(amps, 2) < 1e-9 * big)
     r = journal_response(model, mats, None, force, case.damping, ("J2",), ("displacement",))
-    from crankfe.core.frf import frf_direct
+    from crankfe.core.dynamics.frf import frf_direct
 
     h = frf_direct(model, mats, np.array([75.0]), [dof_index(model, "P1", "uy")],
                    [dof_index(model, "J2", "uy")], case.damping)  # fmt: skip

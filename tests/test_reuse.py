@@ -1,6 +1,6 @@
-"""Counterweight variants coupled to a kept, reduced core (crankfe.core.twolevel, .reuse).
+"""Counterweight variants coupled to a kept, reduced core (crankfe.core.reduction.twolevel, .reuse).
 
-The reference is always the same web condensed directly (:func:`crankfe.core.web.
+The reference is always the same web condensed directly (:func:`crankfe.core.reduction.web.
 condensed_web` with nothing kept: the whole half factorised, checked in turn against
 SuperLU and dense formulas in tests/test_multifrontal.py), its fixed-interface modes
 converged tightly.  What theory says of the two-level reduction (Craig–Bampton of the
@@ -22,9 +22,9 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.linalg import eigh
 
-from crankfe.core import craig_bampton, reuse, twolevel, web
-from crankfe.core.parallel import set_workers
-from crankfe.core.solid import BoxGrid, assemble_grid
+from crankfe.core.elements.solid import BoxGrid, assemble_grid
+from crankfe.core.reduction import craig_bampton, reuse, twolevel, web
+from crankfe.core.runtime.parallel import set_workers
 
 SPEC = web.WebSpec(0.015, 0.045, -0.03, 0.05, 0.03, 0.02, 0.015, 0.008, 0.008, 0.01,
                    210e9, 0.3, 7850.0, n_modes=4, interface_degree=2)  # fmt: skip
@@ -182,8 +182,8 @@ def test_sweep_results_are_kept_apart_from_direct_ones(one_process, monkeypatch)
     direct condensation to ~1e-7, not bit for bit) is stored under a key of its own and
     forgotten by the in-process cache when keeping ends, so a later command gets the
     direct result whatever ran before; a segment (no cut, always direct) keeps its key."""
-    from crankfe.core import store
-    from crankfe.core.segment import CylinderSpec
+    from crankfe.core.reduction import store
+    from crankfe.core.reduction.segment import CylinderSpec
 
     used = reuse_spy(monkeypatch)
     segment = CylinderSpec(0.02, 0.03, 0.006, 210e9, 0.3, 7850.0, 2)
@@ -236,7 +236,7 @@ def test_reduced_cores_persist_in_the_store_exactly(one_process, monkeypatch, tm
     then bit for bit what it is with the core computed afresh (the store returns the
     very arrays, checksummed: ReducedCore.to_arrays / from_arrays give every field back
     exactly)."""
-    from crankfe.core import store
+    from crankfe.core.reduction import store
     from crankfe.io.webcache import DirectoryWebStore
 
     variant = dataclasses.replace(SPEC, s_min=SPEC.s_min - 0.015)
@@ -283,7 +283,7 @@ def test_reduced_cores_persist_in_the_store_exactly(one_process, monkeypatch, tm
 def test_a_store_of_pairs_only_keeps_no_arrays() -> None:
     """A library user's store with get/put of (K, M) only: named arrays (a reduced core)
     are neither kept nor asked for, and nothing fails."""
-    from crankfe.core import store
+    from crankfe.core.reduction import store
 
     class PairsOnly:
         def get(self, key):

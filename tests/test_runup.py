@@ -13,11 +13,11 @@ import numpy as np
 from _coarse_engine import coarse_engine
 from test_response_physics import _oscillator
 
-from crankfe.core import loads as ld
-from crankfe.core.assembly import assemble
-from crankfe.core.campbell import critical_speeds
-from crankfe.core.frf import Damping
-from crankfe.core.modal import ModalSettings, solve_modes
+from crankfe.core.dynamics import loads as ld
+from crankfe.core.dynamics.campbell import critical_speeds
+from crankfe.core.dynamics.frf import Damping
+from crankfe.core.dynamics.modal import ModalSettings, solve_modes
+from crankfe.core.model.assembly import assemble
 from crankfe.studies import runup as ru
 from crankfe.studies.pipeline import crank_info
 from crankfe.studies.response import journal_observation, journal_response

@@ -1,4 +1,4 @@
-"""The condensed 3D cylinder segment (crankfe.core.segment) against exact elasticity.
+"""The condensed 3D cylinder segment (crankfe.core.reduction.segment) against exact elasticity.
 
 A cylinder held at the rigid part of one end section (shapes free) and loaded at
 the other by a resultant force or moment carries Saint-Venant's exact solutions:
@@ -15,8 +15,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from crankfe.core.massprops import _cylinder
-from crankfe.core.segment import CylinderSpec, condensed_cylinder
+from crankfe.core.geometry.massprops import cylinder_properties
+from crankfe.core.reduction.segment import CylinderSpec, condensed_cylinder
 
 E, NU, RHO = 210e9, 0.3, 7850.0
 R, L = 0.025, 0.05
@@ -62,13 +62,13 @@ def test_rigid_sections_are_stiffer_in_tension() -> None:
 
 def test_mass_properties_are_exact() -> None:
     """Rigid-body mass matrix about section 0 equals the exact cylinder's."""
-    from crankfe.core.assembly import rigid_body_vectors
+    from crankfe.core.geometry.massprops import rigid_body_vectors
 
     _, M = condensed_cylinder(SPEC)
     Rb = np.zeros((M.shape[0], 6))
     Rb[:12] = rigid_body_vectors(np.array([[0.0, 0, 0], [L, 0, 0]]), np.zeros(3))
     m6 = Rb.T @ M @ Rb
-    ex = _cylinder(RHO, R, L, np.array([0.5 * L, 0, 0]))
+    ex = cylinder_properties(RHO, R, L, np.array([0.5 * L, 0, 0]))
     assert m6[0, 0] == pytest.approx(ex.mass, rel=1e-9)
     d = ex.cg
     i_exact = ex.inertia + ex.mass * (d @ d * np.eye(3) - np.outer(d, d))

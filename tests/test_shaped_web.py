@@ -1,4 +1,4 @@
-"""Shaped webs condensed by finite cells (crankfe.core.webshaped, issue #9).
+"""Shaped webs condensed by finite cells (crankfe.core.reduction.webshaped, issue #9).
 
 References: the rectangular block's own condensation (an outline that is a rectangle
 is the same solid), the exact mass properties of the shapes (tests/test_shapes.py
@@ -16,9 +16,9 @@ import numpy as np
 import pytest
 from test_reuse import _tight, assert_matches_direct, one_process, reuse_spy  # noqa: F401
 
-from crankfe.core import reuse, web
-from crankfe.core.assembly import rigid_body_vectors
-from crankfe.core.webshape import FanCounterweight, FanWeb, OutlineVertex, OutlineWeb
+from crankfe.core.geometry.massprops import rigid_body_vectors
+from crankfe.core.geometry.webshape import FanCounterweight, FanWeb, OutlineVertex, OutlineWeb
+from crankfe.core.reduction import reuse, web
 
 pytestmark = pytest.mark.usefixtures("one_process")  # one process; no core kept after
 
@@ -41,7 +41,7 @@ def test_rectangular_outline_is_the_block() -> None:
     """An outline tracing the block's rectangle condenses to the block's K and M (same
     grid, no cut cells; only the node order differs): the interface (Guyan) block to
     1e-10; the fixed-interface modes, Ritz vectors of Krylov spaces started from another
-    numbering, to the solver's tolerance: Λ to 1e-4 (crankfe.core.craig_bampton), their
+    numbering, to the solver's tolerance: Λ to 1e-4 (crankfe.core.reduction.craig_bampton), their
     mass coupling to the interface to 1e-5."""
     hw = 0.5 * BASE.width
     corners = [(BASE.s_min, -hw), (BASE.s_max, -hw), (BASE.s_max, hw), (BASE.s_min, hw)]
@@ -69,16 +69,16 @@ def _rigid_mass(spec: web.WebSpec, Mc: np.ndarray) -> np.ndarray:
 def test_fan_web_carries_its_exact_mass_properties() -> None:
     """The condensed fan web (cut cells, thinner counterweight) moves as a rigid body
     with the exact mass, first moments and inertia of its shape and stubs
-    (crankfe.core.webregion, closed forms) to 1e-9: the cut-cell quadrature is exact
+    (crankfe.core.geometry.webregion, closed forms) to 1e-9: the cut-cell quadrature is exact
     for the mass integrand."""
-    from crankfe.core.massprops import combine
+    from crankfe.core.geometry.massprops import combine
 
     spec = _shaped(FAN)
     _, Mc = web.condensed_web.__wrapped__(spec)
     exact = combine(web._exact_parts(spec))
     P = _rigid_mass(spec, Mc)
     assert P[0, 0] == pytest.approx(exact.mass, rel=1e-9)
-    S = P[3:, :3] / P[0, 0]  # = [c]× (crankfe.core.massprops.model_mass_properties)
+    S = P[3:, :3] / P[0, 0]  # = [c]× (crankfe.core.geometry.massprops.model_mass_properties)
     cg = np.array([S[2, 1], S[0, 2], S[1, 0]])
     assert np.allclose(cg, exact.cg, rtol=0.0, atol=1e-9 * spec.s_max)
     d = exact.cg
@@ -90,7 +90,7 @@ def test_whole_part_equals_mirror_halves(monkeypatch) -> None:
     """The path for webs without mirror symmetry (solved whole), applied to a symmetric
     fan web, gives the mirror halves' K, M to 1e-9 (same Craig–Bampton reduction) and
     their fixed-interface eigenvalues to the Krylov solver's 1e-4."""
-    from crankfe.core import webshaped
+    from crankfe.core.reduction import webshaped
 
     spec = _shaped(FAN)
     K0, M0 = web.condensed_web.__wrapped__(spec)
@@ -140,10 +140,11 @@ def test_model_of_shaped_webs_has_the_exact_mass_properties() -> None:
     CG and inertia (rigid-body energy of M) equal the exact solid's
     (geometry_mass_properties: journals, pin, closed-form web shapes) to 1e-9.  A rear
     web's local τ is −e_t, so this fails unless its outline is mirrored into it."""
-    from crankfe.core.build import build_model
-    from crankfe.core.geometry import Crankshaft, Cylinder, Material, Throw
-    from crankfe.core.massprops import geometry_mass_properties, model_mass_properties
-    from crankfe.core.supports import MeshControl, Supports
+    from crankfe.core.geometry.crankmass import geometry_mass_properties
+    from crankfe.core.geometry.geometry import Crankshaft, Cylinder, Material, Throw
+    from crankfe.core.model.assembly import model_mass_properties
+    from crankfe.core.model.build import build_model
+    from crankfe.core.model.supports import MeshControl, Supports
 
     skew = OutlineWeb(0.015, (
         OutlineVertex((-0.03, -0.025)), OutlineVertex((0.052, -0.02)),

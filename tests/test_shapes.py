@@ -1,6 +1,6 @@
 """Web shapes (issue #9): regions, exact mass properties and cut-cell quadrature.
 
-The closed forms of :mod:`crankfe.core.region` (chord polygon + circular segments) are
+The closed forms of :mod:`crankfe.core.geometry.region` (chord polygon + circular segments) are
 checked against an independent integration written here: the region sliced at each s
 into τ-intervals found from the primitives' own equations (a disk's chord, a sector's
 rays and arc, a rectangle's sides), ∫ τ^k over the union of the intervals in closed
@@ -17,16 +17,16 @@ import numpy as np
 import pytest
 from scipy.integrate import IntegrationWarning, quad
 
-from crankfe.core.cutcell import cut_cells
-from crankfe.core.geometry import GeometryError
-from crankfe.core.region import disk, rectangle, union
-from crankfe.core.webregion import (
+from crankfe.core.elements.cutcell import cut_cells
+from crankfe.core.geometry.geometry import GeometryError
+from crankfe.core.geometry.region import disk, rectangle, union
+from crankfe.core.geometry.webregion import (
     check_web,
     fan_regions,
     outline_region,
     web_local_mass_properties,
 )
-from crankfe.core.webshape import FanCounterweight, FanWeb, OutlineVertex, OutlineWeb
+from crankfe.core.geometry.webshape import FanCounterweight, FanWeb, OutlineVertex, OutlineWeb
 
 R_CRANK = 0.043
 FAN = FanWeb(0.019, 0.060, 0.033, 0.040, FanCounterweight(0.085, math.radians(70), 0.015))

@@ -1,4 +1,4 @@
-"""The 27-node brick (crankfe.core.solid): rigid-body null space, exact mass of a
+"""The 27-node brick (crankfe.core.elements.solid): rigid-body null space, exact mass of a
 parallelepiped, and the shape deduplication of hex27_matrices (translated copies get
 the matrices of their own integration).  Reference: K.-J. Bathe, Finite Element
 Procedures (2014), §5.3 — an isoparametric element represents rigid motions exactly.
@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from crankfe.core.solid import _hex27_integrated, hex27_matrices
+from crankfe.core.elements.solid import _hex27_integrated, hex27_matrices
 
 E, NU, RHO = 210e9, 0.3, 7850.0
 

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from crankfe.core.geometry import web_placements
+from crankfe.core.geometry.geometry import web_placements
 from crankfe.io.case import load_case
 from crankfe.io.results_firing import SweepStore
 from crankfe.io.sweep_plan import load_plan
@@ -34,7 +34,7 @@ def test_unbalance_hand_computation() -> None:
     m, rho = 0.08, 0.06
     one = sw.apply_changes(crank, (sw.Change((1,), m, rho),))
     u = sw.unbalance(one)
-    from crankfe.core.massprops import geometry_mass_properties
+    from crankfe.core.geometry.crankmass import geometry_mass_properties
 
     mp0 = geometry_mass_properties(crank)
     x_cg = (mp0.mass * mp0.cg[0] + m * _web_x(crank, 1)) / (mp0.mass + m)
@@ -109,7 +109,7 @@ def test_sweep_uses_the_core_modes_and_matches_firing(
     rigid_tol (the sweep had a dense solver of its own, with energy fractions of the
     wrong shape and zero mass), and the base variant gives the RMS that the firing study
     reports at J2 under LC3."""
-    from crankfe.core.build import build_model
+    from crankfe.core.model.build import build_model
     from crankfe.studies.pipeline import run_firing
 
     case = sw.context(plan).case
@@ -264,12 +264,12 @@ def test_geometry_variants_coupled_to_kept_cores_match_direct_builds(
 ) -> None:
     """A sweep with counterweight-extent variants (every web 2 and 4 mm longer; coarse web
     mesh, t) keeps the webs' cores reduced and couples the original and the variants to
-    them (crankfe.core.twolevel); its RMS at J2 under LC3 equals that of the same variant
+    them (crankfe.core.reduction.twolevel); its RMS at J2 under LC3 equals that of the same variant
     built directly, with nothing kept, to 1e-6 (the coupled modes are a Rayleigh–Ritz
     projection of the direct ones: tests/test_reuse.py)."""
     import dataclasses
 
-    from crankfe.core import craig_bampton, reuse
+    from crankfe.core.reduction import craig_bampton, reuse
 
     case = sw.context(plan).case
     coarse = dataclasses.replace(case, mesh=dataclasses.replace(case.mesh, web_element_size=0.019))

@@ -15,9 +15,9 @@ import pytest
 from _coarse_engine import coarse_engine
 from test_gasloads import _rigid_vectors
 
-from crankfe.core import loads as ld
-from crankfe.core.build import _reciprocating_parts
-from crankfe.core.frf import dof_index
+from crankfe.core.dynamics import loads as ld
+from crankfe.core.dynamics.frf import dof_index
+from crankfe.core.model.build import _reciprocating_parts
 from crankfe.studies.pipeline import crank_info
 
 THROWS = tuple(math.radians(a) for a in (0.0, 180.0, 180.0, 0.0))

@@ -19,9 +19,9 @@ import pytest
 import scipy.linalg as sla
 from scipy.sparse.linalg import eigsh
 
-from crankfe.core.assembly import rigid_body_vectors
-from crankfe.core.solid import BoxGrid, assemble_grid
-from crankfe.core.web import WebSpec, condensed_web
+from crankfe.core.elements.solid import BoxGrid, assemble_grid
+from crankfe.core.geometry.massprops import rigid_body_vectors
+from crankfe.core.reduction.web import WebSpec, condensed_web
 
 E, NU, RHO = 210e9, 0.3, 7850.0
 
@@ -163,13 +163,13 @@ def test_condensed_web_is_cached():
 
 
 def test_material_scaling_equals_a_condensation_in_that_material():
-    """crankfe.core.matscale: a web condensed in steel and scaled to aluminium (E 70 GPa,
+    """crankfe.core.reduction.matscale: a web condensed in steel and scaled to aluminium (E 70 GPa,
     ρ 2700 kg/m³, ν kept) equals the web condensed in aluminium directly, K and M to
     1e-10 of their largest entry: an independent check of the scaling law K_bb ∝ E,
     M_bb ∝ ρ, Λ ∝ E/ρ, M_qb ∝ √ρ (Craig & Bampton 1968, with Φᵀ M Φ = I); and so does a
     cylinder segment (Guyan).  (A whole model in another E scales its frequencies by √E:
     tests/test_correlate.py.)"""
-    from crankfe.core.matscale import at_reference, scaled
+    from crankfe.core.reduction.matscale import at_reference, scaled
 
     alu = dataclasses.replace(web_spec(n_modes=6), E=70e9, rho=2700.0)
     direct = condensed_web.__wrapped__(alu)
@@ -178,7 +178,7 @@ def test_material_scaling_equals_a_condensation_in_that_material():
     for a, b in ((K, direct[0]), (M, direct[1])):
         assert np.abs(a - b).max() <= 1e-10 * np.abs(b).max()
     # a cylinder segment (Guyan, no modes) the same way
-    from crankfe.core.segment import CylinderSpec, condensed_cylinder
+    from crankfe.core.reduction.segment import CylinderSpec, condensed_cylinder
 
     seg = CylinderSpec(0.0275, 0.0125, 0.0063, 70e9, NU, 2700.0, 3)
     direct = condensed_cylinder.__wrapped__(seg)

@@ -21,7 +21,7 @@ import pytest
 from typer.testing import CliRunner
 
 from crankfe import cli
-from crankfe.core import segment, store, web
+from crankfe.core.reduction import segment, store, web
 from crankfe.io import webcache
 from crankfe.io.webcache import FORMAT, DirectoryWebStore, resolve_cache_dir, setup_cache
 

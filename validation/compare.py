@@ -22,9 +22,9 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from crankfe.core.build import build_model  # noqa: E402
-from crankfe.core.modal import ModalSettings, solve_modes  # noqa: E402
-from crankfe.core.supports import MeshControl, Supports  # noqa: E402
+from crankfe.core.dynamics.modal import ModalSettings, solve_modes  # noqa: E402
+from crankfe.core.model.build import build_model  # noqa: E402
+from crankfe.core.model.supports import MeshControl, Supports  # noqa: E402
 from validation.geometries import GEOMETRIES  # noqa: E402
 
 N_MODES = 10

@@ -3,7 +3,7 @@
 Every geometry is steel, has no lumped masses, no added counterweights and no
 reciprocating masses: the solid model (``solid_reference.py``) meshes exactly the
 primitives described here.  ``i4_fan8`` and ``i4_fan4`` have fan webs
-(:class:`crankfe.core.webshape.FanWeb`, issue 9): arm, pin and journal bosses and,
+(:class:`crankfe.core.geometry.webshape.FanWeb`, issue 9): arm, pin and journal bosses and,
 on some webs, a sector counterweight.
 """
 
@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 
-from crankfe.core.geometry import (
+from crankfe.core.geometry.geometry import (
     Crankshaft,
     Cylinder,
     GeometryError,
@@ -21,7 +21,7 @@ from crankfe.core.geometry import (
     validate,
     web_placements,
 )
-from crankfe.core.webshape import FanCounterweight, FanWeb
+from crankfe.core.geometry.webshape import FanCounterweight, FanWeb
 
 STEEL = Material(E=210e9, nu=0.3, rho=7850.0)
 

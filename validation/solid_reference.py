@@ -41,7 +41,7 @@ sys.path[:0] = [str(HERE), str(HERE.parent)]
 
 from geometries import GEOMETRIES, STEEL  # noqa: E402
 
-from crankfe.core.geometry import (  # noqa: E402
+from crankfe.core.geometry.geometry import (  # noqa: E402
     Crankshaft,
     journal_spans,
     pin_spans,
@@ -49,7 +49,7 @@ from crankfe.core.geometry import (  # noqa: E402
     unit_radial,
     web_placements,
 )
-from crankfe.core.webshape import FanWeb  # noqa: E402
+from crankfe.core.geometry.webshape import FanWeb  # noqa: E402
 
 WORK = HERE / "work"
 OUT = HERE / "reference"

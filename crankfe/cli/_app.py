@@ -28,7 +28,7 @@ import typer  # noqa: E402
 if TYPE_CHECKING:
     from rich.console import Console
 
-    from crankfe.core.model import FEModel
+    from crankfe.core.model.model import FEModel
     from crankfe.io.case import Case
     from crankfe.studies.inputs import InputError
 
@@ -114,7 +114,7 @@ def _root(
 def _use_cores(ctx: typer.Context) -> None:
     """The symmetry halves of a 3D part on two processes where there are two cores
     (CRANKFE_JOBS=1: one process), for this command only."""
-    from crankfe.core.parallel import set_workers
+    from crankfe.core.runtime.parallel import set_workers
 
     jobs = os.environ.get("CRANKFE_JOBS", "")
     set_workers(int(jobs) if jobs.isdigit() else min(2, os.cpu_count() or 1))
@@ -148,7 +148,7 @@ def console() -> Console:
 
 def load(path: Path) -> Case:
     """The case file ``path``; bad input exits 2 with its one-line error."""
-    from crankfe.core.progress import stage
+    from crankfe.core.runtime.progress import stage
 
     with stage("reading", detail=path.name):  # most of it: importing pydantic, numpy
         from crankfe.io.case import CaseError, load_case
@@ -166,8 +166,8 @@ def load(path: Path) -> Case:
 
 def build(case: Case, *, condense: bool = True) -> FEModel:
     """The case's FE model; ``condense=False``: its layout only (no web condensed)."""
-    from crankfe.core.build import build_model
-    from crankfe.core.geometry import GeometryError
+    from crankfe.core.geometry.geometry import GeometryError
+    from crankfe.core.model.build import build_model
     from crankfe.io.bounds import modes_problem
 
     try:

@@ -27,7 +27,7 @@ from ._app import (
 PlotOpt = Annotated[bool, typer.Option("--plots/--no-plots", help="Write PNG figures.")]
 
 
-def _single_thread_blas() -> None:
+def single_thread_blas() -> None:
     """One BLAS thread per process: the matrices are small, threads only contend."""
     for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ.setdefault(var, "1")
@@ -37,8 +37,8 @@ def _firing_study(case_file: Path):  # type: ignore[no-untyped-def]
     """(case, model, modal result, firing study); input problems exit 2, numerics 1."""
     import numpy as np
 
-    from crankfe.core.loads import LoadError
-    from crankfe.core.modal import AnalysisError, solve_modes
+    from crankfe.core.dynamics.loads import LoadError
+    from crankfe.core.dynamics.modal import AnalysisError, solve_modes
     from crankfe.studies.pipeline import journal_names, run_firing
 
     case = load(case_file)
@@ -65,7 +65,7 @@ def print_firing(title: str, study) -> None:  # type: ignore[no-untyped-def]
     """The RMS table (paper Fig. 8) and the ranking: highest load case and journal."""
     from rich.table import Table
 
-    from crankfe.core.quantities import UNITS
+    from crankfe.core.dynamics.quantities import UNITS
 
     q = study.loads.quantity
     table = Table(title=f"{title}: RMS {q} [{UNITS[q]}] at the main journals (radial)")
@@ -83,7 +83,7 @@ def print_firing(title: str, study) -> None:  # type: ignore[no-untyped-def]
               f" (method {study.method})")  # fmt: skip
 
 
-def _have_matplotlib(importing: bool = True) -> bool:
+def have_matplotlib(importing: bool = True) -> bool:
     """Whether matplotlib is there: imported (an install that fails to import counts as
     missing), or, if not ``importing``, only found: its import (0.15 s) is then left to
     the process that draws, and :func:`_drawn` reports a failure."""
@@ -105,7 +105,7 @@ def _warm_plots() -> None:
     """Import what the figures need (matplotlib: 0.4 s), in :class:`Prepared`'s child."""
     import crankfe.plots_firing
 
-    crankfe.plots_firing._plt()
+    crankfe.plots_firing.pyplot()
 
 
 def _figures(draw: bool):  # type: ignore[no-untyped-def]
@@ -115,7 +115,7 @@ def _figures(draw: bool):  # type: ignore[no-untyped-def]
     The modules of the results it is sent (unpickling them would import those), which
     this process needs too, are imported first (0.3 s: NumPy, SciPy), so that the child
     inherits them instead of importing them a second time."""
-    from crankfe.core.parallel import Prepared
+    from crankfe.core.runtime.parallel import Prepared
 
     if draw:
         from crankfe.studies import pipeline, sweep  # noqa: F401  (the child inherits them)
@@ -126,8 +126,8 @@ def _drawn(drawing) -> list[Path]:  # type: ignore[no-untyped-def]
     """The figures started on ``drawing`` (waited for as the "plots" stage when a child
     draws them), recorded here as written (the interrupt message lists them); a
     matplotlib that is installed but cannot be imported skips them, as a missing one."""
-    from crankfe.core.atomic import record
-    from crankfe.core.progress import stage
+    from crankfe.core.runtime.atomic import record
+    from crankfe.core.runtime.progress import stage
 
     try:
         if drawing.remote:
@@ -150,7 +150,7 @@ def skip_plots(exc: ImportError) -> list[Path]:
 
 def _plots(study, out: Path, stem: str) -> list[Path]:  # type: ignore[no-untyped-def]
     """Figs. 7 and 8 (the caller has checked that matplotlib is there)."""
-    from crankfe.core.progress import stage
+    from crankfe.core.runtime.progress import stage
 
     with stage("plots", total=2) as s:
         from crankfe.plots_firing import plot_comparison, plot_journal_rms
@@ -171,7 +171,7 @@ def firing(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = T
     from crankfe.io.results_firing import write_firing_outputs
 
     check_out(out)
-    draw = plots and _have_matplotlib(importing=False)
+    draw = plots and have_matplotlib(importing=False)
     with _figures(draw) as drawing:
         case, model, modal, study = _firing_study(case_file)
         if draw:
@@ -205,12 +205,12 @@ def sweep(
 
     Resumable: OUT/<sweep>.h5 holds every finished variant; a rerun skips them.
     """
-    _single_thread_blas()
+    single_thread_blas()
     if workers > max(64, 4 * (os.cpu_count() or 1)):
         fail(f"{sweep_file}:0: --workers: at most {max(64, 4 * (os.cpu_count() or 1))} processes, "
               f"got {workers}", EXIT_INPUT)  # fmt: skip
     check_out(out)
-    draw = plots and _have_matplotlib(importing=False)
+    draw = plots and have_matplotlib(importing=False)
     with _figures(draw) as drawing:
         _sweep(sweep_file, out, workers, scheduler, drawing if draw else None)
 
@@ -218,8 +218,8 @@ def sweep(
 def _sweep(sweep_file: Path, out: Path, workers: int, scheduler: str | None, drawing) -> None:  # type: ignore[no-untyped-def]
     """The sweep command once its options are checked; Fig. 10 on ``drawing`` (None: no
     figure)."""
-    from crankfe.core.progress import stage
-    from crankfe.core.quantities import UNITS
+    from crankfe.core.dynamics.quantities import UNITS
+    from crankfe.core.runtime.progress import stage
 
     error: str | None = None
     with stage("reading", detail=sweep_file.name):  # most of it: importing pydantic, numpy
@@ -271,7 +271,7 @@ def _run(plan, store, workers: int, scheduler: str | None):  # type: ignore[no-u
 
 
 def _report_sweep(result, out: Path, stem: str, drawing) -> None:  # type: ignore[no-untyped-def]
-    from crankfe.core.atomic import write_text
+    from crankfe.core.runtime.atomic import write_text
     from crankfe.io.results_firing import sweep_markdown
 
     print_sweep(result)
@@ -339,7 +339,7 @@ def run(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = True
     from crankfe.io.results_firing import write_firing_outputs
 
     check_out(out)
-    draw = plots and _have_matplotlib(importing=False)
+    draw = plots and have_matplotlib(importing=False)
     with _figures(draw) as drawing:  # the figures on a second core while the FRF runs
         case, model, modal, study = _firing_study(case_file)
         if draw:
@@ -360,12 +360,12 @@ def run(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = True
 def _frf_writer(case, model):  # type: ignore[no-untyped-def]
     """A callable adding the issue-#3 /frf group (None if that code is not available)."""
     try:
-        from crankfe.io.results_frf import _write_frf_group
+        from crankfe.io.results_frf import write_frf_group
         from crankfe.studies.frf import run_frf
     except ImportError:
         return None
     study = run_frf(case, model)
-    return lambda f: _write_frf_group(f, study)
+    return lambda f: write_frf_group(f, study)
 
 
 def stored_sweep(path: Path):  # type: ignore[no-untyped-def]
@@ -382,13 +382,13 @@ def stored_sweep(path: Path):  # type: ignore[no-untyped-def]
 
 def firing_figures(study, out: Path, stem: str) -> list[Path]:  # type: ignore[no-untyped-def]
     """Figs. 7 and 8 of a firing study (or of a stored one), [] without matplotlib."""
-    return _plots(study, out, stem) if _have_matplotlib() else []
+    return _plots(study, out, stem) if have_matplotlib() else []
 
 
 def plot_sweep_file(path: Path, out: Path) -> list[Path]:
     """Fig. 10 of a stored sweep ([] without matplotlib or without a ranked variant)."""
     result = stored_sweep(path)
-    if result.best is None or not _have_matplotlib():
+    if result.best is None or not have_matplotlib():
         return []
     from crankfe.plots_firing import plot_sweep
 

@@ -27,8 +27,8 @@ from ._app import (
 )
 
 if TYPE_CHECKING:
-    from crankfe.core.modal import ModalResult
-    from crankfe.core.model import FEModel
+    from crankfe.core.dynamics.modal import ModalResult
+    from crankfe.core.model.model import FEModel
     from crankfe.io.case import Case
     from crankfe.io.testdata import TestData
 
@@ -37,7 +37,7 @@ NoPlots = Annotated[bool, typer.Option("--no-plots", help="Skip the PNG/SVG figu
 
 
 def _solve(case: Case, model: FEModel, n_modes: int | None = None) -> ModalResult:
-    from crankfe.core.modal import AnalysisError, ModalSettings, solve_modes
+    from crankfe.core.dynamics.modal import AnalysisError, ModalSettings, solve_modes
 
     settings = case.modal if n_modes is None else ModalSettings(n_modes, None, case.modal.rigid_tol)
     try:
@@ -108,7 +108,7 @@ def _shapes_at(study: object):  # type: ignore[no-untyped-def]
     """FE mode shapes at the FRF output DOF (rows of study.frf.outputs)."""
     import numpy as np
 
-    from crankfe.core.model import DOF_NAMES
+    from crankfe.core.model.model import DOF_NAMES
 
     first = dict(zip(study.points, study.point_dofs))  # type: ignore[attr-defined]
     rows = [
@@ -118,7 +118,7 @@ def _shapes_at(study: object):  # type: ignore[no-untyped-def]
 
 
 def _draw_result(h5: Path, out: Path) -> list[Path]:
-    from crankfe.core.progress import stage
+    from crankfe.core.runtime.progress import stage
 
     with stage("plots"):
         from crankfe.studies.drawing import draw_result
@@ -206,7 +206,7 @@ def correlate(
         fail(study_error(case, exc), EXIT_INPUT)
     for line in res.notes:
         typer.echo(line)
-    from crankfe.core.progress import stage
+    from crankfe.core.runtime.progress import stage
 
     with stage("writing", detail="tables" if no_plots else "tables and plots"):
         paths = write_correlation(out, case.name, res, plots=not no_plots)

@@ -2,7 +2,7 @@
 
 SIGINT raises :class:`Interrupted` (a BaseException that click does not turn into
 "Aborted!" and exit 1).  Every output is written under a temporary name and renamed
-when whole (:mod:`crankfe.core.atomic`), so what exists after an interrupt is complete;
+when whole (:mod:`crankfe.core.runtime.atomic`), so what exists after an interrupt is complete;
 the line lists it.  Sweep workers ignore SIGINT and are stopped by the parent.
 """
 
@@ -30,7 +30,7 @@ def _raise(signum: int, frame: object) -> None:
 
 def kept_line() -> str:
     """One line: the complete files this run wrote before the interrupt."""
-    from crankfe.core.atomic import kept
+    from crankfe.core.runtime.atomic import kept
 
     files = kept()
     parts = [p for p in files if p.parent.suffix == ".parts" and p.name.startswith("v_")]
@@ -50,7 +50,7 @@ def kept_line() -> str:
 
 def run(app: Callable[..., object], args: Sequence[str] | None = None) -> NoReturn:
     """Run the typer ``app`` (it exits); on Ctrl-C print :func:`kept_line` and exit 130."""
-    from crankfe.core.atomic import forget
+    from crankfe.core.runtime.atomic import forget
 
     forget()
     main = threading.current_thread() is threading.main_thread()

@@ -30,8 +30,8 @@ from ._app import (
 if TYPE_CHECKING:
     from collections.abc import Sequence
 
-    from crankfe.core.geometry import AnyWeb, Crankshaft, Throw
-    from crankfe.core.model import FEModel
+    from crankfe.core.geometry.geometry import AnyWeb, Crankshaft, Throw
+    from crankfe.core.model.model import FEModel
 
 
 @app.command()
@@ -39,7 +39,7 @@ def check(case_file: CaseArg) -> None:
     """Validate a case file and print the model summary (no condensing, no solving)."""
     case = load(case_file)
     model = build(case, condense=False)  # the layout: every count of the full build
-    from crankfe.core.massprops import geometry_mass_properties
+    from crankfe.core.geometry.crankmass import geometry_mass_properties
 
     crank = case.crankshaft
     exact = geometry_mass_properties(crank)
@@ -85,7 +85,7 @@ def draw(case_file: CaseArg, out: OutOpt = Path("results")) -> None:
         import matplotlib  # noqa: F401
     except ImportError:
         fail('draw needs matplotlib: pip install "crankfe[plot]"', EXIT_ANALYSIS)
-    from crankfe.core.progress import stage
+    from crankfe.core.runtime.progress import stage
 
     with stage("drawing", detail=case_file.name):
         from crankfe.plots_shapes import draw_crank
@@ -100,7 +100,7 @@ def _shape(web: AnyWeb) -> str:
     """A web's shape in a few words: ``rectangle``, ``fan, cw 85 mm ±70°``, ``outline, 6 edges``."""
     import math
 
-    from crankfe.core.webshape import FanWeb, OutlineWeb
+    from crankfe.core.geometry.webshape import FanWeb, OutlineWeb
 
     if isinstance(web, FanWeb):
         cw = web.counterweight
@@ -116,10 +116,10 @@ def _web_lines(crank: Crankshaft, mass: float, x_cg: float) -> list[str]:
     """Per web: shape and exact mass properties (mass, axial and radial CG, static
     unbalance m·s_cg along its throw, its couple m·s_cg·(x − x_cg) about the shaft's CG),
     then the shaft's static and couple unbalance."""
-    from crankfe.core.geometry import web_placements
-    from crankfe.core.massprops import placed_web_mass_properties
-    from crankfe.core.variants import unbalance
-    from crankfe.core.webregion import web_local_mass_properties
+    from crankfe.core.geometry.crankmass import placed_web_mass_properties
+    from crankfe.core.geometry.geometry import web_placements
+    from crankfe.core.geometry.webregion import web_local_mass_properties
+    from crankfe.core.model.variants import unbalance
 
     r, rho = crank.crank_radius, crank.material.rho
     out = [f"  {'webs':15} {'shape':24} {'mass kg':>8} {'x_cg mm':>8} {'s_cg mm':>8} "
@@ -172,7 +172,7 @@ def modal(case_file: CaseArg, out: OutOpt = Path("results")) -> None:
     model = build(case)
     import numpy as np
 
-    from crankfe.core.modal import AnalysisError, solve_modes
+    from crankfe.core.dynamics.modal import AnalysisError, solve_modes
     from crankfe.io.results import write_outputs
 
     try:

@@ -1,4 +1,4 @@
-"""Progress on a terminal: the stages of :mod:`crankfe.core.progress` drawn by rich on stderr.
+"""Progress on a terminal: the stages of :mod:`crankfe.core.runtime.progress` drawn by rich on stderr.
 
 One row per open stage (spinner, what, bar, done/total, elapsed, ETA), transient: the
 rows vanish when their stage ends, so nothing of them stays on the screen or in a file.
@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, TextIO
 if TYPE_CHECKING:
     from rich.progress import Progress, TaskID
 
-    from crankfe.core.progress import Stage
+    from crankfe.core.runtime.progress import Stage
 
 __all__ = ["RichReporter", "terminal_progress", "wanted"]
 
@@ -81,7 +81,7 @@ def _make_progress() -> Progress:
 
 
 class RichReporter:
-    """A :class:`crankfe.core.progress.Reporter` drawing open stages as rich progress rows."""
+    """A :class:`crankfe.core.runtime.progress.Reporter` drawing open stages as rich progress rows."""
 
     def __init__(self) -> None:
         self._progress: Progress | None = None
@@ -132,7 +132,7 @@ class RichReporter:
 @contextmanager
 def terminal_progress() -> Iterator[RichReporter]:
     """Draw the stages opened in this block on the terminal (stderr)."""
-    from crankfe.core.progress import reporting
+    from crankfe.core.runtime.progress import reporting
 
     reporter = RichReporter()
     try:

@@ -30,8 +30,8 @@ def _runup_study(case_file: Path):  # type: ignore[no-untyped-def]
     """(case, model, modes, run-up study); input problems exit 2, numerics 1."""
     import numpy as np
 
-    from crankfe.core.loads import LoadError
-    from crankfe.core.modal import AnalysisError
+    from crankfe.core.dynamics.loads import LoadError
+    from crankfe.core.dynamics.modal import AnalysisError
     from crankfe.studies.runup import run_runup, runup_modes
 
     case = load(case_file)
@@ -53,7 +53,7 @@ def _runup_study(case_file: Path):  # type: ignore[no-untyped-def]
 def _print_runup(title: str, s) -> None:  # type: ignore[no-untyped-def]
     from rich.table import Table
 
-    from crankfe.core.quantities import FRAMES, UNITS
+    from crankfe.core.dynamics.quantities import FRAMES, UNITS
 
     q = s.quantity
     t = s.table()
@@ -77,11 +77,11 @@ def _print_runup(title: str, s) -> None:  # type: ignore[no-untyped-def]
 
 
 def _runup_plots(s, out: Path, stem: str) -> list[Path]:  # type: ignore[no-untyped-def]
-    from crankfe.cli.firing import _have_matplotlib
+    from crankfe.cli.firing import have_matplotlib
 
-    if not _have_matplotlib():
+    if not have_matplotlib():
         return []
-    from crankfe.core.progress import stage
+    from crankfe.core.runtime.progress import stage
 
     names = ("rms", "order_cuts", "campbell", "waterfall")
     written = []
@@ -103,9 +103,9 @@ def runup(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = Tr
     Files: OUT/<case>_runup.h5 (/runup), _runup_rms.csv, _critical_speeds.csv, _runup.md,
     PNG figures.
     """
-    from crankfe.cli.firing import _single_thread_blas
+    from crankfe.cli.firing import single_thread_blas
 
-    _single_thread_blas()
+    single_thread_blas()
     check_out(out)
     from crankfe.io.results_runup import write_runup_outputs
 

@@ -5,7 +5,7 @@ get under the bound.
 Estimates (upper bounds of what the builders create):
 
 * beam elements: shaft length / ``max_element_length``;
-* nodes of one web's 3D model (27-node bricks of size h, :func:`crankfe.core.web.web_grid`
+* nodes of one web's 3D model (27-node bricks of size h, :func:`crankfe.core.reduction.web.web_grid`
   and ``stub_mesh``): block (2⌈t/h⌉+1)(2⌈s/h⌉+1)(2⌈w/h⌉+1) with s the radial span, plus
   the journal and pin stubs (2⌈2r/h⌉+1)²(2⌈l/h⌉+1); the graded mesh has fewer;
 * frequency lines: (f_max − f_min)/df + 1 of a load case or an FRF, and for the FRF
@@ -20,10 +20,10 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
-from crankfe.core.geometry import AnyWeb, Crankshaft, GeometryError, Web
-from crankfe.core.placement import solid_lengths, web_placements, web_size
-from crankfe.core.supports import MeshControl
-from crankfe.core.webshape import FanWeb, OutlineWeb
+from crankfe.core.geometry.geometry import AnyWeb, Crankshaft, GeometryError, Web
+from crankfe.core.geometry.webshape import FanWeb, OutlineWeb
+from crankfe.core.model.placement import solid_lengths, web_placements, web_size
+from crankfe.core.model.supports import MeshControl
 
 if TYPE_CHECKING:
     from .case import Case
@@ -88,7 +88,7 @@ def _web_box(web: AnyWeb, r: float) -> tuple[float, float]:
     box, which its 3D model's grid covers."""
     if isinstance(web, Web):
         return web.counterweight_extent + r + web.pin_extent, web.width
-    from crankfe.core.webregion import web_bounds
+    from crankfe.core.geometry.webregion import web_bounds
 
     lo, hi = web_bounds(web, r)
     return float(hi[0] - lo[0]), 2.0 * float(max(-lo[1], hi[1]))
@@ -118,7 +118,7 @@ def _round_up(x: float) -> str:
 
 def mesh_problem(crank: Crankshaft, mesh: MeshControl) -> tuple[str, str] | None:
     """(mesh key, message) if the mesh would exceed a bound, else None."""
-    from crankfe.core.geometry import shaft_length
+    from crankfe.core.geometry.geometry import shaft_length
 
     length = shaft_length(crank)
     n_beam = length / mesh.max_element_length

@@ -10,8 +10,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 from pydantic import ValidationError
 
-from crankfe.core.frf import Damping
-from crankfe.core.geometry import (
+from crankfe.core.dynamics.frf import Damping
+from crankfe.core.dynamics.modal import ModalSettings
+from crankfe.core.geometry.geometry import (
     AddedCounterweight,
     CorePath,
     Crankshaft,
@@ -23,8 +24,7 @@ from crankfe.core.geometry import (
     shaft_length,
     validate,
 )
-from crankfe.core.modal import ModalSettings
-from crankfe.core.supports import (
+from crankfe.core.model.supports import (
     Bearing,
     EngineBlock,
     MeasurementPoint,
@@ -42,8 +42,8 @@ from .schema_frf import FRFSettings, damping_from_spec, frf_settings_from_spec
 from .schema_loads import load_set_from_spec
 from .yamlsrc import KeyPath, Source, load_source
 
-if TYPE_CHECKING:  # a case without load cases never imports crankfe.core.loads
-    from crankfe.core.loads import LoadSet
+if TYPE_CHECKING:  # a case without load cases never imports crankfe.core.dynamics.loads
+    from crankfe.core.dynamics.loads import LoadSet
 
 __all__ = ["Case", "CaseError", "load_case", "schema_error"]
 
@@ -338,7 +338,7 @@ def deprecations(spec: s.CaseSpec, src: Source) -> tuple[str, ...]:
 
 def _part_start(crank: Crankshaft, part: str | None, src: Source, name: str) -> float:
     """Axial position [m] of the front face of ``part`` (None: the shaft's front)."""
-    from crankfe.core.geometry import journal_spans
+    from crankfe.core.geometry.geometry import journal_spans
 
     if part is None or (part == "nose" and crank.nose is not None):
         return 0.0

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from crankfe.core.geometry import AnyWeb, Web
-from crankfe.core.webshape import FanCounterweight, FanWeb, OutlineVertex, OutlineWeb
+from crankfe.core.geometry.geometry import AnyWeb, Web
+from crankfe.core.geometry.webshape import FanCounterweight, FanWeb, OutlineVertex, OutlineWeb
 
 from . import schema as s
 from .yamlsrc import KeyPath, Source

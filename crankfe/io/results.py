@@ -34,13 +34,13 @@ import h5py
 import numpy as np
 
 from crankfe import __version__
-from crankfe.core.atomic import finish
-from crankfe.core.model import DOF_NAMES, FEModel
+from crankfe.core.model.model import DOF_NAMES, FEModel
+from crankfe.core.runtime.atomic import finish
 
 from .tables import EFFECTIVE_MASS_LABELS, ENERGY_LABELS, mode_rows, modes_csv, modes_markdown
 
 if TYPE_CHECKING:
-    from crankfe.core.modal import ModalResult
+    from crankfe.core.dynamics.modal import ModalResult
 
     from .case import Case
 
@@ -89,7 +89,7 @@ class ResultSummary:
     datasets: tuple[str, ...]
 
 
-def _strings(values: object) -> np.ndarray:
+def h5_strings(values: object) -> np.ndarray:
     return np.array([str(v) for v in values], dtype=_STR)  # type: ignore[attr-defined]
 
 
@@ -103,8 +103,8 @@ def _write_sections(g: h5py.Group, model: FEModel) -> None:
     dims = np.full((len(secs), 2), np.nan)
     for i, sec in enumerate(secs):
         dims[i, : len(sec.dims)] = sec.dims[:2]
-    cols: dict[str, object] = {"name": _strings(s.name for s in secs)}
-    cols["shape"] = _strings(s.shape for s in secs)
+    cols: dict[str, object] = {"name": h5_strings(s.name for s in secs)}
+    cols["shape"] = h5_strings(s.shape for s in secs)
     cols["dims"] = dims
     for attr in ("A", "Iy", "Iz", "J", "ky", "kz"):
         cols[attr] = np.array([getattr(s, attr) for s in secs], dtype=float)
@@ -115,7 +115,7 @@ def _write_superelements(g: h5py.Group, model: FEModel) -> None:
     ses = model.superelements
     grp = g.create_group("superelements")
     sizes = [len(se.nodes) for se in ses]
-    grp.create_dataset("name", data=_strings(se.name for se in ses))
+    grp.create_dataset("name", data=h5_strings(se.name for se in ses))
     grp.create_dataset("node_offsets", data=np.concatenate([[0], np.cumsum(sizes)]).astype(int))
     flat = [n for se in ses for n in se.nodes]
     grp.create_dataset("nodes", data=np.array(flat, dtype=int))
@@ -133,7 +133,7 @@ def _write_point_masses(g: h5py.Group, model: FEModel) -> None:
         if pm.directions is not None:
             directions[i] = [d in pm.directions for d in range(3)]
     cols: dict[str, object] = {
-        "name": _strings(p.name for p in pms),
+        "name": h5_strings(p.name for p in pms),
         "node": np.array([p.node for p in pms], dtype=int),
         "mass": np.array([p.mass for p in pms], dtype=float),
         "inertia": np.array([np.asarray(p.inertia) for p in pms], dtype=float).reshape(-1, 3, 3),
@@ -150,7 +150,7 @@ def _write_springs(g: h5py.Group, model: FEModel) -> None:
         return np.array([np.asarray(getattr(s, attr)) for s in sps], dtype=float).reshape(-1, 3)
 
     cols: dict[str, object] = {
-        "name": _strings(s.name for s in sps),
+        "name": h5_strings(s.name for s in sps),
         "node_a": np.array([s.node_a for s in sps], dtype=int),
         "node_b": np.array([s.node_b for s in sps], dtype=int),
         "offset_a": vec("offset_a"),
@@ -180,9 +180,9 @@ def _write_model(f: h5py.File, model: FEModel) -> None:
     _columns(
         g.create_group("named_points"),
         {
-            "name": _strings(p.name for p in pts),
+            "name": h5_strings(p.name for p in pts),
             "node": np.array([p.node for p in pts], dtype=int),
-            "kind": _strings(p.kind for p in pts),
+            "kind": h5_strings(p.kind for p in pts),
             "xyz": np.asarray(model.nodes, dtype=float)[[p.node for p in pts]].reshape(-1, 3),
         },
     )
@@ -201,11 +201,11 @@ def _write_modal(f: h5py.File, model: FEModel, result: ModalResult) -> None:
     g.attrs.update(orthogonality_error=float(result.orthogonality_error), free=bool(result.free))
     g.create_dataset("frequencies", data=np.asarray(result.frequencies, dtype=float))
     g.create_dataset("shapes", data=_as_columns(result.shapes, model.n_dof))
-    g.create_dataset("families", data=_strings(result.families))
+    g.create_dataset("families", data=h5_strings(result.families))
     ef = g.create_dataset("energy_fractions", data=np.asarray(result.energy_fractions, float))
-    ef.attrs["components"] = _strings(ENERGY_LABELS)
+    ef.attrs["components"] = h5_strings(ENERGY_LABELS)
     em = g.create_dataset("effective_mass", data=np.asarray(result.effective_mass, float))
-    em.attrs["components"] = _strings(EFFECTIVE_MASS_LABELS)
+    em.attrs["components"] = h5_strings(EFFECTIVE_MASS_LABELS)
     em.attrs["units"] = "kg (x, y, z); kg m^2 (rx, ry, rz about the CG)"
     g.create_dataset("rigid_frequencies", data=np.asarray(result.rigid_frequencies, float))
     g.create_dataset("rigid_shapes", data=_as_columns(result.rigid_shapes, model.n_dof))
@@ -215,7 +215,7 @@ def _write_modal(f: h5py.File, model: FEModel, result: ModalResult) -> None:
     mp.create_dataset("inertia", data=np.asarray(result.mass_properties.inertia, dtype=float))
 
 
-def _write_h5_file(path: Path, case: Case, model: FEModel, result: ModalResult) -> None:
+def write_h5_file(path: Path, case: Case, model: FEModel, result: ModalResult) -> None:
     with h5py.File(path, "w") as f:
         f.attrs.update(
             crankfe_version=__version__,
@@ -237,7 +237,7 @@ def _write_h5_file(path: Path, case: Case, model: FEModel, result: ModalResult) 
 
 
 @contextlib.contextmanager
-def _staged(targets: list[Path]) -> Iterator[list[Path]]:
+def staged(targets: list[Path]) -> Iterator[list[Path]]:
     """Temporary files next to ``targets``; renamed onto them only if the block succeeds."""
     temps: list[Path] = []
     try:
@@ -255,13 +255,13 @@ def _staged(targets: list[Path]) -> Iterator[list[Path]]:
 
 
 def _atomic(path: Path, write: Callable[[Path], None]) -> None:
-    with _staged([path]) as (tmp,):
+    with staged([path]) as (tmp,):
         write(tmp)
 
 
 def write_modal_h5(path: str | Path, case: Case, model: FEModel, result: ModalResult) -> None:
     """Write the HDF5 result file atomically."""
-    _atomic(Path(path), lambda tmp: _write_h5_file(tmp, case, model, result))
+    _atomic(Path(path), lambda tmp: write_h5_file(tmp, case, model, result))
 
 
 def write_outputs(
@@ -281,8 +281,8 @@ def write_outputs(
     mp = result.mass_properties
     scale = (float(mp.mass), float(np.trace(np.asarray(mp.inertia))))
     md = modes_markdown(title, rows, n_rigid, float(result.orthogonality_error), scale)
-    with _staged([files.h5, files.csv, files.markdown]) as (h5_tmp, csv_tmp, md_tmp):
-        _write_h5_file(h5_tmp, case, model, result)
+    with staged([files.h5, files.csv, files.markdown]) as (h5_tmp, csv_tmp, md_tmp):
+        write_h5_file(h5_tmp, case, model, result)
         csv_tmp.write_text(modes_csv(rows), encoding="utf-8")
         md_tmp.write_text(md, encoding="utf-8")
     return files

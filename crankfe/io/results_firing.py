@@ -30,13 +30,13 @@ from typing import TYPE_CHECKING
 import h5py
 import numpy as np
 
-from crankfe.core.atomic import finish
+from crankfe.core.runtime.atomic import finish
 
-from .results import _staged, _strings, _write_h5_file
+from .results import h5_strings, staged, write_h5_file
 
 if TYPE_CHECKING:
-    from crankfe.core.modal import ModalResult
-    from crankfe.core.model import FEModel
+    from crankfe.core.dynamics.modal import ModalResult
+    from crankfe.core.model.model import FEModel
     from crankfe.studies.pipeline import FiringStudy
 
     from .case import Case
@@ -63,17 +63,17 @@ def _write_loads(f: h5py.File, study: FiringStudy) -> None:
                          lateral_factor=lc.lateral_factor, correlated=lc.correlated)  # fmt: skip
         sub.create_dataset("frequencies", data=force.frequencies)
         sub.create_dataset("cross", data=force.cross)
-        sub.create_dataset("inputs", data=_strings(f"{p}:{d}" for p, d in force.inputs))
+        sub.create_dataset("inputs", data=h5_strings(f"{p}:{d}" for p, d in force.inputs))
         if force.amplitudes is not None:
             sub.create_dataset("amplitudes", data=force.amplitudes)
             sub.create_dataset("orders", data=force.orders)
 
 
 def _write_response(f: h5py.File, study: FiringStudy) -> None:
-    from crankfe.core.quantities import UNITS
+    from crankfe.core.dynamics.quantities import UNITS
 
     g = f.create_group("response")
-    g.attrs.update(method=study.method, journals=_strings(study.journals))
+    g.attrs.update(method=study.method, journals=h5_strings(study.journals))
     for r in study.responses:
         lc = g.create_group(r.load_case)
         lc.create_dataset("frequencies", data=r.frequencies)
@@ -86,7 +86,7 @@ def _write_response(f: h5py.File, study: FiringStudy) -> None:
 
 
 def _write_rms(f: h5py.File, study: FiringStudy) -> None:
-    from crankfe.core.quantities import UNITS
+    from crankfe.core.dynamics.quantities import UNITS
 
     g = f.create_group("rms")
     q = study.loads.quantity
@@ -94,11 +94,11 @@ def _write_rms(f: h5py.File, study: FiringStudy) -> None:
                    excitation=study.excitation, frame=study.frame(),
                    highest_load_case=study.highest_load_case(),
                    highest_journal=study.highest_journal(),
-                   components=_strings(("y", "z", "radial")))  # fmt: skip
+                   components=h5_strings(("y", "z", "radial")))  # fmt: skip
     for qi, name in enumerate(study.responses[0].quantities):
         ds = g.create_dataset(name, data=np.stack([r.rms[qi] for r in study.responses]))
-        ds.attrs.update(load_cases=_strings(study.load_case_names),
-                        journals=_strings(study.journals), unit=UNITS[name],
+        ds.attrs.update(load_cases=h5_strings(study.load_case_names),
+                        journals=h5_strings(study.journals), unit=UNITS[name],
                         frame=study.frame(name))  # fmt: skip
 
 
@@ -116,7 +116,7 @@ def firing_csv(study: FiringStudy) -> str:
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(["load_case", "journal", "quantity", "unit", "rms_y", "rms_z", "rms_radial",
                 "zero_crossing_y_Hz", "zero_crossing_z_Hz", "frame", "excitation"])  # fmt: skip
-    from crankfe.core.quantities import UNITS
+    from crankfe.core.dynamics.quantities import UNITS
 
     for r in study.responses:
         for qi, q in enumerate(r.quantities):
@@ -129,7 +129,7 @@ def firing_csv(study: FiringStudy) -> str:
 
 def firing_markdown(title: str, study: FiringStudy) -> str:
     """The Fig. 8 table: radial RMS of the reported quantity per journal per load case."""
-    from crankfe.core.quantities import UNITS
+    from crankfe.core.dynamics.quantities import UNITS
 
     q = study.loads.quantity
     table = study.rms_table()
@@ -160,8 +160,8 @@ def write_firing_outputs(
     out = Path(out_dir)
     stem = stem or f"{case.name}_firing"
     files = FiringFiles(out / f"{stem}.h5", out / f"{stem}_rms.csv", out / f"{stem}_rms.md")
-    with _staged([files.h5, files.csv, files.markdown]) as (h5_tmp, csv_tmp, md_tmp):
-        _write_h5_file(h5_tmp, case, model, modal)
+    with staged([files.h5, files.csv, files.markdown]) as (h5_tmp, csv_tmp, md_tmp):
+        write_h5_file(h5_tmp, case, model, modal)
         with h5py.File(h5_tmp, "a") as f:
             f.attrs["analysis"] = "firing response, " + ("free-free" if case.free else "installed")
             write_firing_groups(f, study)

@@ -22,10 +22,10 @@ from typing import TYPE_CHECKING
 import h5py
 import numpy as np
 
-from .results import _staged, _strings, _write_h5_file
+from .results import h5_strings, staged, write_h5_file
 
 if TYPE_CHECKING:
-    from crankfe.core.model import FEModel
+    from crankfe.core.model.model import FEModel
     from crankfe.studies.frf import FRFStudy
 
     from .case import Case
@@ -57,7 +57,7 @@ class FRFData:
     method: str
 
 
-def _write_frf_group(f: h5py.File, study: FRFStudy) -> None:
+def write_frf_group(f: h5py.File, study: FRFStudy) -> None:
     g = f.create_group("frf")
     r = study.frf
     g.create_dataset("frequencies", data=r.frequencies)
@@ -69,10 +69,10 @@ def _write_frf_group(f: h5py.File, study: FRFStudy) -> None:
         ds = g.create_dataset(name, data=data, compression="gzip", compression_opts=4)
         ds.attrs["units"] = UNITS[name] + " (rad/N, m/(N m), rad/(N m) for rotations)"
         ds.attrs["axes"] = "frequency, output, input"
-    g.create_dataset("outputs", data=_strings(r.outputs))
-    g.create_dataset("inputs", data=_strings(r.inputs))
-    g.create_dataset("points", data=_strings(study.points))
-    g.create_dataset("directions", data=_strings(study.directions))
+    g.create_dataset("outputs", data=h5_strings(r.outputs))
+    g.create_dataset("inputs", data=h5_strings(r.inputs))
+    g.create_dataset("points", data=h5_strings(study.points))
+    g.create_dataset("directions", data=h5_strings(study.directions))
     g.create_dataset("xyz", data=np.asarray(study.xyz, dtype=float))
     d = study.damping
     alpha, beta = d.rayleigh if d.rayleigh is not None else (0.0, 0.0)
@@ -109,11 +109,11 @@ def write_frf_outputs(out_dir: str | Path, case: Case, model: FEModel, study: FR
     out = Path(out_dir)
     files = FRFFiles(out / f"{case.name}_frf.h5", out / f"{case.name}_frf.csv")
     text = frf_csv(study)
-    with _staged([files.h5, files.csv]) as (h5_tmp, csv_tmp):
-        _write_h5_file(h5_tmp, case, model, study.modes)
+    with staged([files.h5, files.csv]) as (h5_tmp, csv_tmp):
+        write_h5_file(h5_tmp, case, model, study.modes)
         with h5py.File(h5_tmp, "a") as f:
             f.attrs["analysis"] = f"frf ({study.method}), " + str(f.attrs["analysis"])
-            _write_frf_group(f, study)
+            write_frf_group(f, study)
         csv_tmp.write_text(text, encoding="utf-8")
     return files
 

@@ -25,11 +25,11 @@ from typing import TYPE_CHECKING
 import h5py
 import numpy as np
 
-from .results import _staged, _strings, _write_h5_file
+from .results import h5_strings, staged, write_h5_file
 
 if TYPE_CHECKING:
-    from crankfe.core.modal import ModalResult
-    from crankfe.core.model import FEModel
+    from crankfe.core.dynamics.modal import ModalResult
+    from crankfe.core.model.model import FEModel
     from crankfe.studies.runup import RunupStudy
 
     from .case import Case
@@ -48,12 +48,12 @@ class RunupFiles:
 
 
 def _write_runup(f: h5py.File, s: RunupStudy) -> None:
-    from crankfe.core.quantities import FRAMES, UNITS
+    from crankfe.core.dynamics.quantities import FRAMES, UNITS
 
     g = f.create_group("runup")
     j, rpm, v = s.peak()
     g.attrs.update(load_case=s.load_case, excitation=s.excitation, quantity=s.quantity,
-                   journals=_strings(s.journals), components=_strings(("y", "z", "radial")),
+                   journals=h5_strings(s.journals), components=h5_strings(("y", "z", "radial")),
                    peak_journal=j, peak_rpm=rpm, peak_rms=v)  # fmt: skip
     g.create_dataset("rpm", data=s.rpm)
     g.create_dataset("orders", data=s.orders)
@@ -64,18 +64,18 @@ def _write_runup(f: h5py.File, s: RunupStudy) -> None:
             ds.attrs.update(unit=UNITS[q], frame=FRAMES[q])
     c = g.create_group("campbell")
     c.create_dataset("natural_frequencies", data=s.natural_frequencies)
-    c.create_dataset("families", data=_strings(s.families))
+    c.create_dataset("families", data=h5_strings(s.families))
     crit = s.critical
     c.create_dataset("mode", data=np.array([x.mode for x in crit], dtype=int))
     c.create_dataset("frequency", data=np.array([x.frequency for x in crit], dtype=float))
-    c.create_dataset("family", data=_strings(x.family for x in crit))
+    c.create_dataset("family", data=h5_strings(x.family for x in crit))
     c.create_dataset("order", data=np.array([x.order for x in crit], dtype=float))
     c.create_dataset("rpm", data=np.array([x.rpm for x in crit], dtype=float))
 
 
 def runup_csv(s: RunupStudy) -> str:
     """rpm, journal, quantity, unit, rms_y, rms_z, rms_radial, frame (full precision)."""
-    from crankfe.core.quantities import FRAMES, UNITS
+    from crankfe.core.dynamics.quantities import FRAMES, UNITS
 
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
@@ -100,7 +100,7 @@ def critical_csv(s: RunupStudy) -> str:
 
 def runup_markdown(title: str, s: RunupStudy) -> str:
     """Peak RMS per journal (ranking quantity) and the critical speeds."""
-    from crankfe.core.quantities import FRAMES, UNITS
+    from crankfe.core.dynamics.quantities import FRAMES, UNITS
 
     q = s.quantity
     t = s.table()
@@ -126,8 +126,8 @@ def write_runup_outputs(
     stem = f"{case.name}_runup"
     files = RunupFiles(out / f"{stem}.h5", out / f"{stem}_rms.csv",
                        out / f"{case.name}_critical_speeds.csv", out / f"{stem}.md")  # fmt: skip
-    with _staged([files.h5, files.csv, files.critical_csv, files.markdown]) as tmp:
-        _write_h5_file(tmp[0], case, model, modal)
+    with staged([files.h5, files.csv, files.critical_csv, files.markdown]) as tmp:
+        write_h5_file(tmp[0], case, model, modal)
         with h5py.File(tmp[0], "a") as f:
             f.attrs["analysis"] = "run-up, " + ("free-free" if case.free else "installed")
             _write_runup(f, s)

@@ -1,6 +1,6 @@
 """Case-file sections ``damping:`` and ``frf:`` (pydantic v2), and their conversion.
 
-``damping`` → :class:`crankfe.core.frf.Damping`; ``frf`` → :class:`FRFSettings`.
+``damping`` → :class:`crankfe.core.dynamics.frf.Damping`; ``frf`` → :class:`FRFSettings`.
 Keys, units and defaults are documented in ``docs/case-format.md`` and
 ``docs/frf-and-correlation.md``.
 """
@@ -12,8 +12,9 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BeforeValidator, Field, WithJsonSchema, model_validator
 
-from crankfe.core.frf import Damping
-from crankfe.core.frf_settings import Excitation, FRFSettings
+from crankfe.core.dynamics.frf import Damping
+from crankfe.core.dynamics.frf_settings import Excitation, FRFSettings
+from crankfe.core.model.model import DOF_NAMES
 
 from . import units as u
 from .schema_base import StrictModel
@@ -57,7 +58,7 @@ Frequency = _quantity(u.FREQUENCY, True)
 PerSecond = _quantity(u.FREQUENCY, False)  # Rayleigh α [1/s]: a number or "5 s^-1"
 Seconds = _quantity(u.TIME, False)  # Rayleigh β [s]
 NonNegRatio = _quantity(u.DIMENSIONLESS, False)
-DIRECTIONS = ("ux", "uy", "uz", "rx", "ry", "rz")
+DIRECTIONS = DOF_NAMES  # a measured direction is a DOF of a node
 
 
 class RayleighSpec(_Strict):

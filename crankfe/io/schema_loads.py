@@ -1,5 +1,5 @@
 """Case-file section ``load_cases:`` (pydantic v2) and its conversion to a
-:class:`crankfe.core.loads.LoadSet`.  Keys are documented in ``docs/case-format.md``
+:class:`crankfe.core.dynamics.loads.LoadSet`.  Keys are documented in ``docs/case-format.md``
 and ``docs/firing-and-sweep.md``.
 """
 
@@ -16,7 +16,7 @@ from . import units as u
 from .schema_base import StrictModel
 
 if TYPE_CHECKING:  # imported where used: a case without load cases never needs it
-    from crankfe.core import loads as ld
+    from crankfe.core.dynamics import loads as ld
 
 __all__ = ["EngineSpec", "LoadCasesSpec", "load_set_from_spec", "parse_rpm"]
 
@@ -281,7 +281,7 @@ def _read_trace(h: HarmonicSpec, base: Path, src) -> tuple[tuple[float, ...], tu
 
 
 def _excitation(spec: LoadCasesSpec, base: Path, src) -> ld.RandomSpectrum | ld.HarmonicExcitation:  # type: ignore[no-untyped-def]
-    from crankfe.core import loads as ld
+    from crankfe.core.dynamics import loads as ld
 
     e = spec.excitation
     if isinstance(e, RandomSpec):
@@ -302,7 +302,7 @@ def _excitation(spec: LoadCasesSpec, base: Path, src) -> ld.RandomSpectrum | ld.
 
 
 def _pressure(spec: LoadCasesSpec, exc, src) -> float:  # type: ignore[no-untyped-def]
-    from crankfe.core import loads as ld
+    from crankfe.core.dynamics import loads as ld
 
     if spec.gas_pressure is not None:
         return spec.gas_pressure
@@ -325,7 +325,7 @@ def load_set_from_spec(  # type: ignore[no-untyped-def]
     (None: inline).  Problems are CaseErrors."""
     if spec is None:
         return None
-    from crankfe.core import loads as ld
+    from crankfe.core.dynamics import loads as ld
 
     n_throws, throw_angles = len(throws), tuple(t.angle for t in throws)
     exc = _excitation(spec, base, src)
@@ -356,7 +356,7 @@ def load_set_from_spec(  # type: ignore[no-untyped-def]
 
 def _check_firing(exc, throw_angles, bank_angle: float | None, src) -> None:  # type: ignore[no-untyped-def]
     """A harmonic excitation's firing order against the throws (and banks)."""
-    from crankfe.core import loads as ld
+    from crankfe.core.dynamics import loads as ld
 
     if isinstance(exc, ld.HarmonicExcitation):
         try:
@@ -367,7 +367,7 @@ def _check_firing(exc, throw_angles, bank_angle: float | None, src) -> None:  # 
 
 def _runup(spec: LoadCasesSpec, cases, exc, src) -> ld.Runup | None:  # type: ignore[no-untyped-def]
     """The run-up speeds, checked: a pressure trace to run up with, a known load case."""
-    from crankfe.core import loads as ld
+    from crankfe.core.dynamics import loads as ld
 
     r = spec.runup
     if r is None:
@@ -383,7 +383,7 @@ def _runup(spec: LoadCasesSpec, cases, exc, src) -> ld.Runup | None:  # type: ig
 
 
 def _case(name: str, c: LoadCaseSpec, spec: LoadCasesSpec, p: float) -> ld.LoadCase:
-    from crankfe.core import loads as ld
+    from crankfe.core.dynamics import loads as ld
 
     return ld.LoadCase(
         name, c.direction, c.pin or spec.pin, c.bore or spec.bore,

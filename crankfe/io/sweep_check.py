@@ -1,5 +1,5 @@
 """Every variant of a sweep checked before the first is computed: its geometry (the base
-case with the variant's changes, :func:`crankfe.core.geometry.validate`) and its mesh
+case with the variant's changes, :func:`crankfe.core.geometry.geometry.validate`) and its mesh
 size (:func:`crankfe.io.bounds.mesh_problem`); an error names the variant's YAML key.
 A sweep with nothing to compare with the original is an error too."""
 
@@ -7,14 +7,14 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from crankfe.core.geometry import GeometryError, validate
+from crankfe.core.geometry.geometry import GeometryError, validate
 
 from .bounds import check_web_scale, mesh_problem
 from .errors import CaseError
 from .yamlsrc import KeyPath, Source, load_source
 
 if TYPE_CHECKING:
-    from crankfe.core.variants import SweepPlan
+    from crankfe.core.model.variants import SweepPlan
 
 __all__ = ["plan_problem"]
 
@@ -65,7 +65,7 @@ def _sub_key(value: object, rest: tuple) -> KeyPath:  # type: ignore[type-arg]
 
 def plan_problem(plan: SweepPlan, base: object) -> CaseError | None:
     """The first problem of the sweep ``plan`` on the loaded base case ``base``, or None."""
-    from crankfe.core.variants import apply_changes
+    from crankfe.core.model.variants import apply_changes
 
     src = load_source(plan.path)
     if len(plan.variants) <= 1:

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
-from crankfe.core.variants import Change, SectorChange, SweepPlan, Variant
+from crankfe.core.model.variants import Change, SectorChange, SweepPlan, Variant
 
 from .case import Case, load_case, schema_error
 from .schema_base import check_booleans

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from crankfe.core.modal import ENERGY_COMPONENTS
+from crankfe.core.dynamics.modal import ENERGY_COMPONENTS
 
 __all__ = [
     "EFFECTIVE_MASS_LABELS",

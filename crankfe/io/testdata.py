@@ -18,7 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from crankfe.core.testdata import MeasuredFRF, TestData
+from crankfe.core.dynamics.testdata import MeasuredFRF, TestData
+from crankfe.core.model.model import DOF_NAMES
 
 from .errors import CaseError
 from .units import FREQUENCY as _FREQ
@@ -27,7 +28,7 @@ from .units import UnitError, to_si
 __all__ = ["MeasuredFRF", "TestData", "read_test"]
 
 FAMILIES = ("in-plane", "out-plane", "mixed")
-_DIRS = ("ux", "uy", "uz", "rx", "ry", "rz")
+DIRECTIONS = DOF_NAMES  # a measured direction is a DOF of a node
 
 
 def _err(path: Path, line: int, key: str, msg: str) -> CaseError:
@@ -135,8 +136,8 @@ def _shape_map(src, path: tuple, value: object) -> dict[str, float]:  # type: ig
         raise src.error(path, "shape must map a direction to {point: value}")
     out: dict[str, float] = {}
     for d, vals in value.items():
-        if d not in _DIRS or not isinstance(vals, dict):
-            raise src.error((*path, d), f"shape keys are directions {', '.join(_DIRS)}")
+        if d not in DIRECTIONS or not isinstance(vals, dict):
+            raise src.error((*path, d), f"shape keys are directions {', '.join(DIRECTIONS)}")
         for name, v in vals.items():
             if not isinstance(v, (int, float)):
                 raise src.error((*path, d, name), f"expected a number, got {v!r}")
@@ -168,7 +169,7 @@ def _read_csv(p: Path) -> TestData:
     known = {"mode", "frequency_Hz", "family", "damping"}
     shape_cols = [h for h in head if h not in known]
     for h in shape_cols:
-        if ":" not in h or h.split(":")[1] not in _DIRS:
+        if ":" not in h or h.split(":")[1] not in DIRECTIONS:
             raise _err(p, head_line, h, "unknown column: shape columns are named <point>:<ux|uy|…>")
     freqs, fams, damp, lines = [], [], [], []
     shapes = np.full((len(shape_cols), len(rows) - 1), np.nan)

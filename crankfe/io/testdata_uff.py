@@ -13,8 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
+from crankfe.core.dynamics.testdata import MeasuredFRF, TestData
+from crankfe.core.model.model import DOF_NAMES as DIRECTIONS
+
 from .errors import CaseError
-from .testdata import _DIRS, MeasuredFRF, TestData
 from .uff_units import frf_to_si, length_factor
 
 __all__ = ["read_uff", "write_uff"]
@@ -87,14 +89,16 @@ def _modes(p: Path, modes: list[dict], names: dict[int, str], frf: MeasuredFRF |
     dofs: list[str] = []
     for s in modes:
         for n in s["node_nums"]:
-            dofs += [f"{_name(p, names, n)}:{d}" for d in _DIRS[: int(s.get("n_data_per_node", 3))]]
+            dofs += [
+                f"{_name(p, names, n)}:{d}" for d in DIRECTIONS[: int(s.get("n_data_per_node", 3))]
+            ]
     dofs = list(dict.fromkeys(dofs))
     shapes = np.full((len(dofs), len(modes)), np.nan)
     for j, s in enumerate(modes):
         for i, n in enumerate(s["node_nums"]):
             for k in range(int(s.get("n_data_per_node", 3))):
                 v = np.asarray(s[f"r{k + 1}"])[i]
-                shapes[dofs.index(f"{_name(p, names, n)}:{_DIRS[k]}"), j] = np.real(v)
+                shapes[dofs.index(f"{_name(p, names, n)}:{DIRECTIONS[k]}"), j] = np.real(v)
     freqs = np.array([float(s["freq"]) for s in modes])
     damp = np.array([float(s.get("modal_damp_vis", np.nan) or np.nan) for s in modes])
     return TestData(p.name, freqs, (None,) * len(modes), damp, tuple(dofs), shapes, frf)
@@ -122,10 +126,10 @@ def _frfs(p: Path, frfs: list[dict], names: dict[int, str], sets: list[dict]) ->
     H = np.column_stack([np.asarray(s["data"], dtype=complex) * frf_to_si(p, k, s, kind, sets)
                          for k, s in enumerate(frfs)])  # fmt: skip
     outs = tuple(
-        f"{_name(p, names, s['rsp_node'])}:{_DIRS[abs(int(s['rsp_dir'])) - 1]}" for s in frfs
+        f"{_name(p, names, s['rsp_node'])}:{DIRECTIONS[abs(int(s['rsp_dir'])) - 1]}" for s in frfs
     )
     ((rn, rd),) = refs
-    return MeasuredFRF(f, H, outs, f"{_name(p, names, rn)}:{_DIRS[abs(rd) - 1]}", kind)
+    return MeasuredFRF(f, H, outs, f"{_name(p, names, rn)}:{DIRECTIONS[abs(rd) - 1]}", kind)
 
 
 def write_uff(
@@ -159,7 +163,7 @@ def write_uff(
         sets += _shape_sets(pyuff, num, dofs, frequencies, shapes)
     if frf is not None:
         sets += _frf_sets(pyuff, num, frf)
-    from crankfe.core.atomic import staged
+    from crankfe.core.runtime.atomic import staged
 
     with staged(Path(path)) as tmp:  # whole or absent, umask's mode (as every output)
         pyuff.UFF(str(tmp)).write_sets(sets, mode="add")
@@ -172,8 +176,8 @@ def _shape_sets(pyuff, num, dofs, frequencies, shapes) -> list[dict]:  # type: i
         r = np.zeros((3, len(pts)))
         for i, d in enumerate(dofs):
             name, di = d.split(":")
-            if di in _DIRS[:3]:
-                r[_DIRS.index(di), pts.index(name)] = shapes[i, j]
+            if di in DIRECTIONS[:3]:
+                r[DIRECTIONS.index(di), pts.index(name)] = shapes[i, j]
         out.append(
             pyuff.prepare_55(
                 id1="crankfe mode shape",
@@ -218,9 +222,9 @@ def _frf_sets(pyuff, num, frf: MeasuredFRF) -> list[dict]:  # type: ignore[no-un
                 id5="NONE",
                 func_type=4,
                 rsp_node=num[n],
-                rsp_dir=_DIRS.index(d) + 1,
+                rsp_dir=DIRECTIONS.index(d) + 1,
                 ref_node=num[rn],
-                ref_dir=_DIRS.index(rd) + 1,
+                ref_dir=DIRECTIONS.index(rd) + 1,
                 ord_data_type=6,
                 ordinate_spec_data_type=_ORD[frf.kind],
                 abscissa_spec_data_type=18,

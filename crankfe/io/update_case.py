@@ -13,8 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-from crankfe.core.build import build_model
-from crankfe.core.modal import ModalSettings, solve_modes
+from crankfe.core.dynamics.modal import ModalSettings, solve_modes
+from crankfe.core.model.build import build_model
 
 from .case import Case, CaseError, load_case
 from .units import UnitError, parse_quantity
@@ -143,7 +143,7 @@ def write_update(out: str | Path, case: Case, params, values, text: str) -> list
     out.mkdir(parents=True, exist_ok=True)
     yml, md = out / f"{case.name}_updated.yaml", out / f"{case.name}_update.md"
     header = "# updated by crankfe update (values in SI); see " + md.name + "\n"
-    from crankfe.core.atomic import write_text
+    from crankfe.core.runtime.atomic import write_text
 
     write_text(yml, header + case_with(case, params, values))
     write_text(md, text)

@@ -8,10 +8,10 @@ environment.
 
 Each part is one ``<key>-v2.npz`` file: K, M and a JSON record of the format version,
 the key and each array's dtype, shape and sha256.  A sweep's reduced web cores
-(:func:`crankfe.core.store.stored_arrays`) are entries of the same kind holding their
+(:func:`crankfe.core.reduction.store.stored_arrays`) are entries of the same kind holding their
 own named arrays.  The key hashes the part's exact specification and the source of the
-formulation (:func:`crankfe.core.store.spec_key`; a core's:
-:func:`crankfe.core.store.arrays_key`).  An entry that cannot be read, is truncated,
+formulation (:func:`crankfe.core.reduction.store.spec_key`; a core's:
+:func:`crankfe.core.reduction.store.arrays_key`).  An entry that cannot be read, is truncated,
 comes from another format version or fails its checksum is deleted and computed again,
 never used.  Entries are written to a temporary name in the same directory and
 renamed, so processes filling the same entry at once are safe.  A hit touches the
@@ -102,7 +102,7 @@ def _decode(data: bytes, key: str, names: tuple[str, ...]) -> dict[str, np.ndarr
 
 
 class DirectoryWebStore:
-    """:class:`crankfe.core.store.WebStore` on a directory of checksummed .npz files.
+    """:class:`crankfe.core.reduction.store.WebStore` on a directory of checksummed .npz files.
 
     ``max_bytes`` bounds the directory (least recently used entries go first);
     ``warn`` receives the single warning line when the directory cannot be written.
@@ -282,7 +282,7 @@ def setup_cache(
 ) -> DirectoryWebStore | None:
     """Install the cache the options and environment ask for (see
     :func:`resolve_cache_dir`) as the core's store and return it (None: off)."""
-    from crankfe.core.store import use_store
+    from crankfe.core.reduction.store import use_store
 
     path = resolve_cache_dir(cache_dir, web_cache, no_cache, environ, warn)
     store = None

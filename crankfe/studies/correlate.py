@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares, linear_sum_assignment
 
-from crankfe.core.testdata import MeasuredFRF, TestData
+from crankfe.core.dynamics.testdata import MeasuredFRF, TestData
 
 __all__ = ["Pair", "Pole", "correlate", "identify_modes", "mac_matrix", "pair_modes"]
 

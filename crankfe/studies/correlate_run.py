@@ -7,10 +7,10 @@ from pathlib import Path
 
 import numpy as np
 
-from crankfe.core.frf import Damping, dof_index
-from crankfe.core.modal import ModalResult
-from crankfe.core.model import FEModel
-from crankfe.core.testdata import TestData
+from crankfe.core.dynamics.frf import Damping, dof_index
+from crankfe.core.dynamics.modal import ModalResult
+from crankfe.core.dynamics.testdata import TestData
+from crankfe.core.model.model import FEModel
 
 from .correlate import Pair, correlate, identify_modes, poles_to_test
 from .inputs import InputError
@@ -75,8 +75,8 @@ def run_correlation(
 
 def _sim_frf(model: FEModel, modes: ModalResult, test: TestData) -> np.ndarray:
     """Analysis FRF of the test's kind at the test DOF (modal, 0.5 % damping, no residual)."""
-    from crankfe.core.assembly import assemble
-    from crankfe.core.frf import frf_modal
+    from crankfe.core.dynamics.frf import frf_modal
+    from crankfe.core.model.assembly import assemble
 
     frf = test.frf
     assert frf is not None
@@ -125,7 +125,7 @@ def write_correlation(
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     md, csv = out / f"{name}_correlation.md", out / f"{name}_correlation.csv"
-    from crankfe.core.atomic import write_text
+    from crankfe.core.runtime.atomic import write_text
 
     write_text(md, res.table_markdown)
     rows = ["test_mode,sim_mode,family,sim_Hz,test_Hz,error_pct,mac"]

@@ -13,11 +13,11 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from crankfe.core.assembly import SystemMatrices, assemble
-from crankfe.core.frf import Damping, FRFResult, dof_index, frf_direct, frf_modal
-from crankfe.core.frf_settings import FRFSettings
-from crankfe.core.modal import ModalResult, ModalSettings, solve_modes
-from crankfe.core.model import FEModel
+from crankfe.core.dynamics.frf import Damping, FRFResult, dof_index, frf_direct, frf_modal
+from crankfe.core.dynamics.frf_settings import FRFSettings
+from crankfe.core.dynamics.modal import ModalResult, ModalSettings, solve_modes
+from crankfe.core.model.assembly import SystemMatrices, assemble
+from crankfe.core.model.model import FEModel
 
 from .inputs import CaseInputs, InputError
 

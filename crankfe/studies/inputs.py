@@ -11,11 +11,11 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Protocol
 
 if TYPE_CHECKING:
-    from crankfe.core.frf import Damping
-    from crankfe.core.frf_settings import FRFSettings
-    from crankfe.core.geometry import Crankshaft
-    from crankfe.core.loads import LoadSet
-    from crankfe.core.modal import ModalSettings
+    from crankfe.core.dynamics.frf import Damping
+    from crankfe.core.dynamics.frf_settings import FRFSettings
+    from crankfe.core.dynamics.loads import LoadSet
+    from crankfe.core.dynamics.modal import ModalSettings
+    from crankfe.core.geometry.geometry import Crankshaft
 
 __all__ = ["CaseInputs", "InputError"]
 

@@ -12,9 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from crankfe.core.assembly import SystemMatrices, assemble
-from crankfe.core.frf import Damping
-from crankfe.core.loads import (
+from crankfe.core.dynamics.frf import Damping
+from crankfe.core.dynamics.loads import (
     CrankInfo,
     ForceSpectrum,
     HarmonicExcitation,
@@ -22,9 +21,10 @@ from crankfe.core.loads import (
     RandomSpectrum,
     force_spectrum,
 )
-from crankfe.core.modal import ModalResult, ModalSettings, solve_modes
-from crankfe.core.model import FEModel
-from crankfe.core.progress import stage
+from crankfe.core.dynamics.modal import ModalResult, ModalSettings, solve_modes
+from crankfe.core.model.assembly import SystemMatrices, assemble
+from crankfe.core.model.model import FEModel
+from crankfe.core.runtime.progress import stage
 
 from .response import FRAMES, QUANTITIES, JournalResponse, journal_response
 
@@ -99,7 +99,7 @@ def journal_names(model: FEModel) -> tuple[str, ...]:
 
 def crank_info(case) -> CrankInfo:  # type: ignore[no-untyped-def]
     """What the load cases need from the case's crankshaft."""
-    from crankfe.core.geometry import pin_spans
+    from crankfe.core.geometry.geometry import pin_spans
 
     t = case.crankshaft.throws
     block = case.supports.block

@@ -25,12 +25,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from crankfe.core.assembly import spring_vector
-from crankfe.core.frf import Damping, FRFResult, dof_index, frf_direct, frf_modal
-from crankfe.core.loads import ForceSpectrum
-from crankfe.core.modal import ModalResult
-from crankfe.core.model import FEModel
-from crankfe.core.quantities import FRAMES, KINEMATIC, QUANTITIES, RELATIVE, UNITS
+from crankfe.core.dynamics.frf import Damping, FRFResult, dof_index, frf_direct, frf_modal
+from crankfe.core.dynamics.loads import ForceSpectrum
+from crankfe.core.dynamics.modal import ModalResult
+from crankfe.core.dynamics.quantities import FRAMES, KINEMATIC, QUANTITIES, RELATIVE, UNITS
+from crankfe.core.model.assembly import spring_vector
+from crankfe.core.model.model import FEModel
 
 __all__ = [
     "FRAMES",

@@ -8,7 +8,7 @@ journal channel c to order k is X_ck(n) = T_c(f) · F_k(n) (T from the FRF, as i
 ψ(n) = sqrt(Σ_k ½ |X_ck(n)|²) (the lines have distinct frequencies).  An uncorrelated
 LC3 is its vertical and lateral parts, whose mean squares add.  The modes come from the
 installed model once; the FRF is evaluated at all n_speeds × n_orders line frequencies
-in chunks.  Critical speeds: :mod:`crankfe.core.campbell`.
+in chunks.  Critical speeds: :mod:`crankfe.core.dynamics.campbell`.
 """
 
 from __future__ import annotations
@@ -17,9 +17,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from crankfe.core.campbell import CriticalSpeed, critical_speeds
-from crankfe.core.frf import dof_index
-from crankfe.core.loads import (
+from crankfe.core.dynamics.campbell import CriticalSpeed, critical_speeds
+from crankfe.core.dynamics.frf import dof_index
+from crankfe.core.dynamics.loads import (
     HarmonicExcitation,
     LoadCase,
     LoadSet,
@@ -27,9 +27,9 @@ from crankfe.core.loads import (
     force_spectrum,
     pressure_orders,
 )
-from crankfe.core.modal import ModalResult
-from crankfe.core.model import FEModel
-from crankfe.core.progress import stage
+from crankfe.core.dynamics.modal import ModalResult
+from crankfe.core.model.model import FEModel
+from crankfe.core.runtime.progress import stage
 
 from .response import QUANTITIES, Observation, journal_observation, receptance
 
@@ -152,7 +152,7 @@ def _mean_squares(model, mats, modes, damping, parts, loads, crank, rpm, obs, do
 
 def runup_modes(model: FEModel, loads: LoadSet, free: bool) -> ModalResult:
     """The installed modes up to twice the highest line, k_max · rpm_max / 60."""
-    from crankfe.core.modal import ModalSettings, solve_modes
+    from crankfe.core.dynamics.modal import ModalSettings, solve_modes
 
     exc, runup = loads.excitation, loads.runup
     assert isinstance(exc, HarmonicExcitation) and runup is not None
@@ -168,7 +168,7 @@ def run_runup(
 ) -> RunupStudy:
     """The run-up of ``case.load_cases`` (its ``runup`` speeds) on ``model``: modal FRFs
     (or direct with ``method: direct``), the modes also giving the Campbell diagram."""
-    from crankfe.core.assembly import assemble
+    from crankfe.core.model.assembly import assemble
 
     from .pipeline import crank_info, journal_names
 

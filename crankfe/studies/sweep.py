@@ -3,7 +3,7 @@ RMS at a target journal under one load case, with their static and couple unbala
 
 Variants are named lists of changes (a counterweight piece of mass m at centroid radius ρ
 added to some webs; deltas of a web's counterweight extent, thickness or width; a fan web's
-sector counterweight set, changed, added or removed, :class:`crankfe.core.variants.SectorChange`);
+sector counterweight set, changed, added or removed, :class:`crankfe.core.model.variants.SectorChange`);
 ``steps`` accumulate (step k = base + changes of steps 1…k, the paper's Fig. 9), ``variants``
 stand alone, ``grid`` is the cartesian product of values.
 
@@ -13,9 +13,9 @@ inertia tensor about the CG — spinning at ω the shaft needs the bearing momen
 (dL/dt = ω × I ω for L = I ω e_x).  Reciprocating masses are not part of the shaft.
 
 Only counterweight masses changing: the webs' condensed superelements are reused from the
-per-process cache (crankfe.core.web), so a variant costs a rebuild (ms), an assembly, a
+per-process cache (crankfe.core.reduction.web), so a variant costs a rebuild (ms), an assembly, a
 modal solve and the response.  A web's counterweight extent changing: each web's
-unchanged core is kept and refactorised only where it changed (crankfe.core.reuse), about
+unchanged core is kept and refactorised only where it changed (crankfe.core.reduction.reuse), about
 half the cost of a new web; other web dimensions: a new condensation (seconds).
 """
 
@@ -29,13 +29,11 @@ from functools import cache
 
 import numpy as np
 
-from crankfe.core.assembly import assemble
-from crankfe.core.geometry import GeometryError
-from crankfe.core.loads import ForceSpectrum, force_spectrum
-from crankfe.core.modal import ModalSettings, solve_modes
-from crankfe.core.progress import stage
-from crankfe.core.reuse import keep_cores, sharing_variant
-from crankfe.core.variants import (
+from crankfe.core.dynamics.loads import ForceSpectrum, force_spectrum
+from crankfe.core.dynamics.modal import ModalSettings, solve_modes
+from crankfe.core.geometry.geometry import GeometryError
+from crankfe.core.model.assembly import assemble
+from crankfe.core.model.variants import (
     Change,
     SweepPlan,
     Unbalance,
@@ -43,6 +41,8 @@ from crankfe.core.variants import (
     apply_changes,
     unbalance,
 )
+from crankfe.core.reduction.reuse import keep_cores, sharing_variant
+from crankfe.core.runtime.progress import stage
 
 from .pipeline import band_limit, crank_info, describe_excitation
 from .response import UNITS, journal_response
@@ -123,8 +123,8 @@ def context(plan: SweepPlan) -> _Context:
 
 def evaluate(plan: SweepPlan, variant: Variant) -> VariantResult:
     """Rebuild, solve and respond one variant; failures are returned, not raised."""
-    from crankfe.core.build import build_model
-    from crankfe.core.modal import AnalysisError
+    from crankfe.core.dynamics.modal import AnalysisError
+    from crankfe.core.model.build import build_model
 
     ctx = context(plan)
     case = ctx.case
@@ -170,7 +170,7 @@ def _local(plan: SweepPlan, todo: list[Variant], workers: int) -> Iterator[Varia
         return
     from concurrent.futures import as_completed
 
-    from crankfe.core.orphan import worker_pool
+    from crankfe.core.runtime.orphan import worker_pool
 
     yield evaluate(plan, todo[0])  # here, on all cores: the workers inherit its kept cores
     with worker_pool(workers) as pool:  # workers die with this process (kill -9, Ctrl-C)

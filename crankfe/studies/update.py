@@ -20,8 +20,8 @@ from typing import Protocol
 import numpy as np
 from scipy.optimize import least_squares
 
-from crankfe.core.progress import stage
-from crankfe.core.testdata import TestData
+from crankfe.core.dynamics.testdata import TestData
+from crankfe.core.runtime.progress import stage
 
 from .correlate import Pair, pair_modes
 

@@ -1,0 +1,1 @@
+"""Dynamics: modes, FRFs, load cases, gas loads, Campbell, response quantities."""

@@ -1,0 +1,1 @@
+"""Element formulations: Timoshenko beams, 20-node bricks, interfaces, ties, cut cells."""

@@ -1,0 +1,1 @@
+"""Crank geometry and exact mass properties: shapes, regions, sections, checks."""

@@ -1,0 +1,363 @@
+"""Crankshaft geometry: the solid the engineer describes, in SI units.
+
+This module is part of the numerical core: numpy only, no YAML, no I/O.
+
+Coordinates (issue #2, paper Fig. 1): ``x`` along the crank axis from the front
+(pulley) end, ``y`` the direction of throw 1 at its top dead centre (cylinder axis,
+"vertical"), ``z`` lateral.  A throw at angle ``a`` has its pin centre at
+``(r cos a, r sin a)`` in the ``(y, z)`` plane.
+
+Axial layout, front to rear::
+
+    nose | J1 | web | P1 | web | J2 | web | P2 | web | J3 ... | J(n+1) | flange
+
+Every part is a plain solid that touches its neighbours face to face: journals and
+pins end at web faces, so no volume is counted twice.  The journal and pin end
+faces must lie wholly inside the web face they join (checked by :func:`validate`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from crankfe.core.geometry.webshape import CorePath, FanWeb, GeometryError, OutlineWeb, Web
+
+__all__ = [
+    "AddedCounterweight",
+    "AnyWeb",
+    "Crankshaft",
+    "Cylinder",
+    "GeometryError",
+    "LumpedMass",
+    "Material",
+    "Throw",
+    "Web",
+    "WebPlacement",
+    "axis_spans",
+    "journal_spans",
+    "pin_spans",
+    "shaft_length",
+    "unit_radial",
+    "unit_tangential",
+    "validate",
+    "web_placements",
+]
+
+
+@dataclass(frozen=True)
+class Material:
+    """Linear elastic isotropic material: Young's modulus E [Pa], Poisson ν [-], ρ [kg/m³]."""
+
+    E: float
+    nu: float
+    rho: float
+
+    @property
+    def G(self) -> float:
+        """Shear modulus G = E / (2 (1 + ν)) [Pa]."""
+        return self.E / (2.0 * (1.0 + self.nu))
+
+
+@dataclass(frozen=True)
+class Cylinder:
+    """Solid round segment: diameter [m], axial length [m]."""
+
+    diameter: float
+    length: float
+
+    @property
+    def radius(self) -> float:
+        return 0.5 * self.diameter
+
+
+AnyWeb = Web | FanWeb | OutlineWeb  # a rectangular block, a fan web or any outline
+
+
+@dataclass(frozen=True)
+class AddedCounterweight:
+    """Counterweight as an added rigid mass on a web (like NASTRAN CONM2).
+
+    mass [kg]; centroid_radius [m] from the crank axis on the side opposite the pin,
+    at the web mid-plane; inertia [kg m²] about the centroid in the web's local
+    axes (axial, radial, tangential), as a 3×3 tensor.
+    """
+
+    mass: float
+    centroid_radius: float
+    inertia: tuple[tuple[float, float, float], ...] = ((0.0, 0.0, 0.0),) * 3
+
+
+@dataclass(frozen=True)
+class Throw:
+    """One crank throw: pin angle [rad], pin, the webs in front of and behind it.
+
+    reciprocating_mass [kg]: piston + small end, acting along the cylinder axis
+    (global y) at the pin centre.
+    """
+
+    angle: float
+    pin: Cylinder
+    front_web: AnyWeb
+    rear_web: AnyWeb
+    front_counterweight: AddedCounterweight | None = None
+    rear_counterweight: AddedCounterweight | None = None
+    reciprocating_mass: float = 0.0
+
+
+@dataclass(frozen=True)
+class LumpedMass:
+    """Pulley, damper, gear or flywheel: rigid mass on the crank axis.
+
+    x [m] axial position of its centre of gravity (on the axis); mass [kg];
+    inertia [kg m²] 3×3 tensor about its CG in global axes (xx is polar).
+    """
+
+    name: str
+    x: float
+    mass: float
+    inertia: tuple[tuple[float, float, float], ...]
+
+
+@dataclass(frozen=True)
+class Crankshaft:
+    """A crankshaft with ``len(throws)`` throws and ``len(throws)+1`` mains.
+
+    bank_angle: None for an inline engine (one cylinder per throw along +y); for a V
+    engine two cylinders share each pin, their axes at ±bank_angle/2 from +y (odd
+    cylinders at +bank/2, towards +z; ``crankfe.core.dynamics.loads``).
+    """
+
+    material: Material
+    crank_radius: float
+    journals: tuple[Cylinder, ...]
+    throws: tuple[Throw, ...]
+    nose: Cylinder | None = None
+    flange: Cylinder | None = None
+    lumped_masses: tuple[LumpedMass, ...] = field(default_factory=tuple)
+    bank_angle: float | None = None  # V engine: angle between the banks [rad]; None inline
+
+    @property
+    def n_throws(self) -> int:
+        return len(self.throws)
+
+
+def unit_radial(angle: float) -> np.ndarray:
+    """Unit vector from the crank axis towards the pin of a throw at ``angle``."""
+    return np.array([0.0, math.cos(angle), math.sin(angle)])
+
+
+def unit_tangential(angle: float) -> np.ndarray:
+    """Unit tangential vector e_t = e_x × e_r of a throw at ``angle``."""
+    return np.array([0.0, -math.sin(angle), math.cos(angle)])
+
+
+@dataclass(frozen=True)
+class WebPlacement:
+    """Where one web sits: throw index, side, faces and the parts it joins.
+
+    journal_face_x / pin_face_x: axial coordinates of the face touching the main
+    journal / the crank pin; x0 < x1 are the block's axial bounds.
+    """
+
+    throw: int
+    side: str  # "front" | "rear"
+    web: AnyWeb
+    angle: float
+    x0: float
+    x1: float
+    journal_face_x: float
+    pin_face_x: float
+    journal: Cylinder
+    pin: Cylinder
+
+
+def _x_start(crank: Crankshaft) -> float:
+    return crank.nose.length if crank.nose is not None else 0.0
+
+
+def journal_spans(crank: Crankshaft) -> list[tuple[float, float]]:
+    """Axial (start, end) of every main journal, front to rear."""
+    spans: list[tuple[float, float]] = []
+    x = _x_start(crank)
+    for i, journal in enumerate(crank.journals):
+        spans.append((x, x + journal.length))
+        x += journal.length
+        if i < crank.n_throws:
+            t = crank.throws[i]
+            x += t.front_web.thickness + t.pin.length + t.rear_web.thickness
+    return spans
+
+
+def pin_spans(crank: Crankshaft) -> list[tuple[float, float]]:
+    """Axial (start, end) of every crank pin."""
+    jspans = journal_spans(crank)
+    out = []
+    for i, t in enumerate(crank.throws):
+        x0 = jspans[i][1] + t.front_web.thickness
+        out.append((x0, x0 + t.pin.length))
+    return out
+
+
+def axis_spans(crank: Crankshaft) -> list[tuple[float, float]]:
+    """Axial (start, end) of the parts on the crank axis: nose+J1, J2 … Jn, Jn+1+flange."""
+    spans = journal_spans(crank)
+    if crank.nose is not None:
+        spans[0] = (0.0, spans[0][1])
+    if crank.flange is not None:
+        spans[-1] = (spans[-1][0], spans[-1][1] + crank.flange.length)
+    return spans
+
+
+def shaft_length(crank: Crankshaft) -> float:
+    """Overall length from the nose front face to the flange rear face [m]."""
+    end = journal_spans(crank)[-1][1]
+    return end + (crank.flange.length if crank.flange is not None else 0.0)
+
+
+def web_placements(crank: Crankshaft) -> list[WebPlacement]:
+    """Every web with its axial position and the journal and pin it joins."""
+    jspans = journal_spans(crank)
+    pspans = pin_spans(crank)
+    out: list[WebPlacement] = []
+    for i, t in enumerate(crank.throws):
+        fx0 = jspans[i][1]
+        fx1 = pspans[i][0]
+        out.append(
+            WebPlacement(
+                i, "front", t.front_web, t.angle, fx0, fx1, fx0, fx1, crank.journals[i], t.pin
+            )
+        )
+        rx0 = pspans[i][1]
+        rx1 = jspans[i + 1][0]
+        out.append(
+            WebPlacement(
+                i, "rear", t.rear_web, t.angle, rx0, rx1, rx1, rx0, crank.journals[i + 1], t.pin
+            )
+        )
+    return out
+
+
+def _positive(path: CorePath, value: float) -> None:
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0.0):
+        raise GeometryError(path, f"must be a positive length, got {value!r}")
+
+
+def validate(crank: Crankshaft) -> None:
+    """Raise :class:`GeometryError` for impossible geometry (first problem found)."""
+    m = crank.material
+    _positive(("material", "E"), m.E)
+    _positive(("material", "rho"), m.rho)
+    if not (-1.0 < m.nu < 0.5):
+        raise GeometryError(
+            ("material", "nu"), f"Poisson's ratio must lie in (-1, 0.5), got {m.nu}"
+        )
+    _positive(("crank_radius",), crank.crank_radius)
+    if crank.n_throws < 1:
+        raise GeometryError(("throws",), "a crankshaft needs at least one throw")
+    if len(crank.journals) != crank.n_throws + 1:
+        raise GeometryError(
+            ("journals",),
+            f"{crank.n_throws} throws need {crank.n_throws + 1} main journals, "
+            f"got {len(crank.journals)}",
+        )
+    for i, j in enumerate(crank.journals):
+        _positive(("journals", i, "diameter"), j.diameter)
+        _positive(("journals", i, "length"), j.length)
+    for name in ("nose", "flange"):
+        c = getattr(crank, name)
+        if c is not None:
+            _positive((name, "diameter"), c.diameter)
+            _positive((name, "length"), c.length)
+    for i, t in enumerate(crank.throws):
+        _validate_throw(crank, i, t)
+    length = shaft_length(crank)
+    for k, lm in enumerate(crank.lumped_masses):
+        if lm.mass < 0.0:
+            raise GeometryError(("lumped_masses", k, "mass"), "must not be negative")
+        if not (0.0 <= lm.x <= length):
+            raise GeometryError(
+                ("lumped_masses", k, "x"), f"{lm.x} m lies off the shaft (0 … {length:.6g} m)"
+            )
+        if not any(s[0] <= lm.x <= s[1] for s in axis_spans(crank)):
+            raise GeometryError(
+                ("lumped_masses", k, "x"),
+                f"{lm.x:.6g} m is not on the nose, a main journal or the flange",
+            )
+
+
+def _validate_shaped(
+    path: CorePath, web: FanWeb | OutlineWeb, r: float, journal_radius: float, pin_radius: float
+) -> None:
+    """A fan or outline web's checks (:func:`crankfe.core.geometry.webregion.check_web`), with
+    its dimensions positive; errors carry the web's key path."""
+    from crankfe.core.geometry.webregion import check_web
+
+    if isinstance(web, FanWeb):
+        for name in ("arm_width", "pin_boss_radius", "journal_boss_radius"):
+            _positive((*path, name), getattr(web, name))
+        if web.counterweight is not None:
+            _positive((*path, "counterweight", "radius"), web.counterweight.radius)
+    try:
+        check_web(web, r, journal_radius, pin_radius)
+    except GeometryError as err:
+        raise GeometryError((*path, *err.path), err.message) from None
+
+
+def _validate_throw(crank: Crankshaft, i: int, t: Throw) -> None:
+    p = ("throws", i)
+    r = crank.crank_radius
+    _positive((*p, "pin", "diameter"), t.pin.diameter)
+    _positive((*p, "pin", "length"), t.pin.length)
+    if t.reciprocating_mass < 0.0:
+        raise GeometryError((*p, "reciprocating_mass"), "must not be negative")
+    for side, web, journal in (
+        ("front_web", t.front_web, crank.journals[i]),
+        ("rear_web", t.rear_web, crank.journals[i + 1]),
+    ):
+        w = (*p, side)
+        _positive((*w, "thickness"), web.thickness)
+        if not isinstance(web, Web):
+            _validate_shaped(w, web, r, journal.radius, t.pin.radius)
+            continue
+        _positive((*w, "width"), web.width)
+        if web.pin_extent < t.pin.radius:
+            raise GeometryError(
+                (*w, "pin_extent"),
+                f"{web.pin_extent:.6g} m is less than the pin radius {t.pin.radius:.6g} m: "
+                "the pin does not reach its web",
+            )
+        if web.counterweight_extent < journal.radius:
+            raise GeometryError(
+                (*w, "counterweight_extent"),
+                f"{web.counterweight_extent:.6g} m is less than the journal radius "
+                f"{journal.radius:.6g} m: the web misses its journal",
+            )
+        half = 0.5 * web.width
+        if half < max(t.pin.radius, journal.radius):
+            raise GeometryError(
+                (*w, "width"),
+                f"{web.width:.6g} m is narrower than the journal or pin it must cover",
+            )
+    for side in ("front_counterweight", "rear_counterweight"):
+        cw = getattr(t, side)
+        if cw is not None:
+            if cw.mass < 0.0:
+                raise GeometryError((*p, side, "mass"), "must not be negative")
+            if cw.centroid_radius < 0.0:
+                raise GeometryError((*p, side, "centroid_radius"), "must not be negative")
+    if r <= 0.0:
+        raise GeometryError(("crank_radius",), "must be positive")
+
+
+def local_frame(angle: float, towards_pin: float) -> np.ndarray:
+    """(3, 3) matrix Q whose columns are the web's local axes in global coordinates.
+
+    towards_pin: +1 when the pin face lies at larger x than the journal face, else −1.
+    """
+    e1 = np.array([towards_pin, 0.0, 0.0])
+    e2 = np.array([0.0, np.cos(angle), np.sin(angle)])
+    e3 = np.cross(e1, e2)
+    return np.stack([e1, e2, e3], axis=1)

@@ -1,0 +1,1 @@
+"""Model assembly: DOF map, parts, placement of webs and segments, supports, variants."""

@@ -1,0 +1,239 @@
+"""Geometry → finite-element model.
+
+Journals, nose and flange are round Timoshenko beams on the crank axis, pins round
+beams on their own axes, as far as beam theory holds.  Around each web the journal
+and pin are 3D: the web with its stubs is a condensed superelement on the centre
+nodes of its journal and pin sections and an observation node W on its end face
+(:mod:`crankfe.core.reduction.web`), and short cylinder segments fill the rest of each 3D reach
+(:mod:`crankfe.core.reduction.segment`); neighbouring 3D parts share deformable sections
+(:mod:`crankfe.core.model.placement`, :mod:`crankfe.core.elements.interface`).  Parts meet face to
+face, so no volume is counted twice and the model's mass properties equal the solid's.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+
+from crankfe.core.geometry.geometry import (
+    CorePath,
+    Crankshaft,
+    GeometryError,
+    axis_spans,
+    journal_spans,
+    pin_spans,
+    validate,
+    web_placements,
+)
+from crankfe.core.model.builder import ModelBuilder, line_of, pin_yz
+from crankfe.core.model.model import FEModel, NamedPoint, PointMass
+from crankfe.core.model.placement import add_solid_parts, journal_of, layout_only, solid_lengths
+from crankfe.core.model.supports import MeasurementPoint, MeshControl, Supports
+
+__all__ = ["build_model", "default_measurement_points"]
+
+_TOL = 1e-9
+
+
+def _stations(x0: float, x1: float, required: list[float], h: float) -> np.ndarray:
+    """Node x positions on [x0, x1]: the required points, intervals split to ≤ h."""
+    pts = [x0]
+    for x in sorted(x for x in required if x0 + _TOL < x < x1 - _TOL):
+        if x - pts[-1] > _TOL:
+            pts.append(x)
+    pts.append(x1)
+    out = [pts[0]]
+    for a, b in itertools.pairwise(pts):
+        n = max(1, math.ceil((b - a) / h - 1e-9))
+        out.extend(np.linspace(a, b, n + 1)[1:])
+    return np.array(out)
+
+
+def _beam_intervals(crank: Crankshaft) -> list[tuple[int, float, float, float]]:
+    """(line, x0, x1, diameter) of the beam parts: what the 3D regions leave over.
+
+    A zero-length interval (x0 == x1) still gives its node, where two 3D parts meet.
+    """
+    stubs = solid_lengths(crank)
+    wps = web_placements(crank)
+    cut: dict[tuple[str, int, str], float] = {}
+    for wp, (lj, lp) in zip(wps, stubs):
+        k = journal_of(wp)
+        cut[("J", k, "rear" if wp.side == "front" else "front")] = lj
+        cut[("P", wp.throw, wp.side)] = lp
+    out = []
+    jsp = journal_spans(crank)
+    for k, ((a, c), j) in enumerate(zip(jsp, crank.journals)):
+        lo = a + cut.get(("J", k, "front"), 0.0)
+        hi = c - cut.get(("J", k, "rear"), 0.0)
+        line = line_of(crank, 0.5 * (a + c))[0]  # type: ignore[index]
+        if k == 0 and crank.nose is not None:
+            out.append((line, 0.0, a, crank.nose.diameter))
+        out.append((line, lo, hi, j.diameter))
+        if k == len(jsp) - 1 and crank.flange is not None:
+            out.append((line, c, c + crank.flange.length, crank.flange.diameter))
+    for i, (a, c) in enumerate(pin_spans(crank)):
+        lo = a + cut[("P", i, "front")]
+        hi = c - cut[("P", i, "rear")]
+        out.append((-(i + 1), lo, hi, crank.throws[i].pin.diameter))
+    return out
+
+
+def _add_line(
+    b: ModelBuilder,
+    line: int,
+    x0: float,
+    x1: float,
+    d: float,
+    yz: np.ndarray,
+    required: list[float],
+    h: float,
+) -> None:
+    xs = _stations(x0, x1, required, h)
+    sec = b.section(d)
+    ids = [b.node(line, x, yz) for x in xs]
+    for i, j in itertools.pairwise(ids):
+        b.add_beam(i, j, sec)
+
+
+def default_measurement_points(crank: Crankshaft) -> tuple[MeasurementPoint, ...]:
+    """The axis part of the default measurement set (like the paper's test, §4).
+
+    Nose front face and centre, every main journal and crank pin centre, the beam
+    parts of the end journals, flange centre and rear face.  :func:`build_model` adds
+    every web's end-face point W and names the whole set M01 … front to rear (about 30
+    points for an I4).
+    """
+    xs: list[float] = [x for _, a, c, _ in _beam_intervals(crank) for x in (a, 0.5 * (a + c), c)]
+    xs = sorted({round(x, 9) for x in xs if line_of(crank, x) is not None})
+    return tuple(MeasurementPoint(f"M{k + 1:02d}", x) for k, x in enumerate(xs))
+
+
+def _required_points(
+    crank: Crankshaft, points: tuple[MeasurementPoint, ...]
+) -> dict[int, list[float]]:
+    """Axial positions that need a node of their own: centres, masses, points."""
+    req: dict[int, list[float]] = {}
+
+    def add(x: float, path: CorePath) -> None:
+        where = line_of(crank, x)
+        if where is None:
+            raise GeometryError(path, f"x = {x:.6g} m lies inside a web, not on a beam line")
+        req.setdefault(where[0], []).append(x)
+
+    for k, (a, c) in enumerate(journal_spans(crank)):
+        add(0.5 * (a + c), ("journals", k))
+    for i, (a, c) in enumerate(pin_spans(crank)):
+        add(0.5 * (a + c), ("throws", i, "pin"))
+    for k, lm in enumerate(crank.lumped_masses):
+        add(lm.x, ("lumped_masses", k, "x"))
+    for k, p in enumerate(points):
+        add(p.x, ("measurement_points", k, "x"))
+    return req
+
+
+def _add_beams(b: ModelBuilder, req: dict[int, list[float]], h: float) -> None:
+    crank = b.crank
+    for line, x0, x1, d in _beam_intervals(crank):
+        yz = np.zeros(2) if line >= 0 else pin_yz(crank, -line - 1)
+        if x1 - x0 <= _TOL:
+            b.node(line, x0, yz)
+            continue
+        _add_line(b, line, x0, x1, d, yz, req.get(line, []), h)
+
+
+def build_model(
+    crank: Crankshaft,
+    supports: Supports,
+    mesh: MeshControl,
+    points: tuple[MeasurementPoint, ...] | None = None,
+    *,
+    condense: bool = True,
+) -> FEModel:
+    """Build the FE model (validates the geometry first; raises GeometryError).
+
+    ``condense=False`` builds the layout only, in milliseconds: the same nodes, beams,
+    sections, superelements (names, nodes, sizes), point masses, springs and named
+    points, but no web or segment is condensed and every superelement's K and M are
+    NaN, so the model can be counted and inspected (``crankfe check``), not solved.
+    """
+    validate(crank)
+    if mesh.max_element_length <= 0.0:
+        raise GeometryError(("mesh", "max_element_length"), "must be a positive length")
+    pts = default_measurement_points(crank) if points is None else points
+    b = ModelBuilder(crank)
+    _add_beams(b, _required_points(crank, pts), mesh.max_element_length)
+    add_solid_parts(b, mesh, None if condense else layout_only)
+    _add_masses(b)
+    _add_named(b, pts, points is None)
+    from crankfe.core.model.installation import add_supports
+
+    add_supports(b, supports)
+    return b.model(_expected_rigid_modes(supports))
+
+
+def _expected_rigid_modes(supports: Supports) -> int:
+    """Free-free: 6.  Installed on radial bearings: the spin about x stays free, and
+    the axial slide too unless some bearing has a thrust stiffness kx."""
+    if supports.kind == "free":
+        return 6
+    return 1 if any(brg.kx > 0.0 for brg in supports.bearings) else 2
+
+
+def _axis_node(b: ModelBuilder, x: float) -> int:
+    return b.anchor(x)[0]
+
+
+def _add_masses(b: ModelBuilder) -> None:
+    for lm in b.crank.lumped_masses:
+        node, off = b.anchor(lm.x)
+        b.add_point_mass(
+            PointMass(lm.name, node, lm.mass, np.asarray(lm.inertia, dtype=float), off)
+        )
+    for i, (a, c) in enumerate(pin_spans(b.crank)):
+        m = b.crank.throws[i].reciprocating_mass
+        if m > 0.0:
+            node, off = b.anchor(0.5 * (a + c))
+            for name, mass, d in _reciprocating_parts(b.crank.bank_angle, m, i):
+                b.add_point_mass(
+                    PointMass(name, node, mass, np.zeros((3, 3)), off, (d,), "reciprocating")
+                )
+
+
+def _reciprocating_parts(bank: float | None, m: float, i: int) -> list[tuple[str, float, int]]:
+    """(name, mass, global direction) of the reciprocating masses at pin i.
+
+    Inline: m along y.  V: a piston m on each bank axis e_± = (cos α, ±sin α), α = bank/2;
+    its kinetic energy ½ m (e·u̇)² summed over both gives m (e₊e₊ᵀ + e₋e₋ᵀ) =
+    diag(2m cos²α, 2m sin²α) in (y, z): two directional masses.
+    """
+    if bank is None:
+        return [(f"reciprocating{i + 1}", m, 1)]
+    alpha = 0.5 * bank
+    parts = [(f"reciprocating{i + 1}_y", 2 * m * np.cos(alpha) ** 2, 1),
+             (f"reciprocating{i + 1}_z", 2 * m * np.sin(alpha) ** 2, 2)]  # fmt: skip
+    return [p for p in parts if p[1] > 1e-12 * m]
+
+
+def _add_named(b: ModelBuilder, pts: tuple[MeasurementPoint, ...], default: bool) -> None:
+    crank = b.crank
+    for k, (a, c) in enumerate(journal_spans(crank)):
+        b.add_named(NamedPoint(f"J{k + 1}", _axis_node(b, 0.5 * (a + c)), "journal"))
+    for i, (a, c) in enumerate(pin_spans(crank)):
+        b.add_named(NamedPoint(f"P{i + 1}", _axis_node(b, 0.5 * (a + c)), "pin"))
+    b.add_named(NamedPoint("nose", _axis_node(b, 0.0), "nose"))
+    end = axis_spans(crank)[-1][1]
+    b.add_named(NamedPoint("flange", _axis_node(b, end), "flange"))
+    for name, node in b.web_points:
+        b.add_named(NamedPoint(name, node, "web"))
+    if not default:
+        for p in pts:
+            b.add_named(NamedPoint(p.name, _axis_node(b, p.x), "measurement"))
+        return
+    # the default set: the axis points and every web's end-face point, front to rear
+    where = [(p.x, _axis_node(b, p.x)) for p in pts]
+    where += [(float(b.position(node)[0]), node) for _, node in b.web_points]
+    for k, (_, node) in enumerate(sorted(where)):
+        b.add_named(NamedPoint(f"M{k + 1:02d}", node, "measurement"))

@@ -1,0 +1,1 @@
+"""Condensation of 3D parts: Craig-Bampton, multifrontal solves, core reuse, the store."""

@@ -1,0 +1,437 @@
+"""Craig–Bampton reduction of one symmetry half of a 3D part onto its master DOF.
+
+    u = [I 0; X Φ] [q_b; q],  X = −K_ff⁻¹ K_fb,  K_ff Φ = M_ff Φ Λ,  Φᵀ M_ff Φ = I,
+    K_cb = diag(K_bb + K_bf X, Λ),   M_cb = [[Tᵀ M T, M_qbᵀ], [M_qb, I]],
+    M_qb = Φᵀ (M_fb + M_ff X).
+
+R. R. Craig, M. C. C. Bampton, "Coupling of substructures for dynamic analyses",
+AIAA J. 6 (1968) 1313–1319.  K_ff is factorised once (:mod:`crankfe.core.reduction.multifrontal`);
+the static modes X are one solve with all master columns, and the fixed-interface modes
+come from a block Krylov subspace of K_ff⁻¹ M_ff with Rayleigh–Ritz (block Lanczos
+without its three-term shortcut: every block is M-orthogonalised against all others),
+which needs a few block solves where ARPACK's shift-invert needs one solve per Lanczos
+vector.  Because Φ is a Ritz basis, Φᵀ K Φ = Λ and Φᵀ M Φ = I hold exactly, and the
+reduction is a Rayleigh–Ritz projection onto span[T, Φ] whatever Φ's accuracy: what
+matters is that the span holds the part's low modes, not that each φ is converged.  The
+blocks stop once ‖K φ − λ M φ‖ ≤ 1e-2 λ ‖M φ‖ for every kept φ (λ then within about 1e-4,
+its error being quadratic in the residual).  Measured on the seven validation cranks
+(issue #8, session 6): stopping there instead of at 1e-4 with the Ritz values settled to
+1e-8 takes 5 blocks instead of 7 and moves no free-free mode by more than 1e-6 %;
+stopping at 5e-2 (4 blocks) by 4e-5 %.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.linalg import cholesky, eigh, solve_triangular
+
+from crankfe.core.elements.mirror import (
+    MirrorHalf,
+    assemble_half,
+    element_weights,
+    mirror_halves,
+    whole_part,
+)
+from crankfe.core.reduction.multifrontal import CholeskyFactor, factorize, ordering, permuted_lower
+from crankfe.core.reduction.reuse import (
+    Cut,
+    KeptFactor,
+    KeptHalf,
+    KeptReduced,
+    factorize_cut,
+    keeps_cores,
+    keeps_reduced,
+    kept_half,
+    padded,
+    remember_half,
+)
+from crankfe.core.runtime.parallel import run_pair
+
+if TYPE_CHECKING:
+    from crankfe.core.reduction.twolevel import ReducedCore
+
+__all__ = ["Blocks", "HalfReduction", "lowest_modes", "reduce_half", "reduce_mirrored"]
+
+_RESIDUAL = 1e-2  # relative residual of the kept Ritz pairs (module docstring)
+_MAX_BLOCKS = 12
+_FORK_DOF = 8000  # halves at least this large go to two processes
+# A core with at most this many boundary DOF (masters + separator) is kept reduced
+# (crankfe.core.reduction.twolevel), a larger one factored.  Measured (issue #8, session 7, one
+# process, benchmarks/bench_reuse.py): the I4 web's halves, 301 and 290 boundary DOF:
+# the base web with reduced cores 4.9 s, factored 2.7 s; a variant 0.28 s against
+# 1.20 s (the reduced cores ahead from the third variant); the fan web of
+# cases/i4_fan.yaml, 833 and 808: 7.5 s a half against 1.6 s direct, its variants no
+# cheaper, and the fan sweep of 6 variants took 19.8 s instead of 12.7 s.
+_REDUCED_MAX_BOUNDARY = 500
+
+
+@dataclass(frozen=True)
+class HalfReduction:
+    """Kbb, Mbb (nm, nm): the Guyan part; lam (k,), Mqb (k, nm): the fixed-interface
+    modes' eigenvalues and their mass coupling to the masters."""
+
+    Kbb: np.ndarray
+    Mbb: np.ndarray
+    lam: np.ndarray
+    Mqb: np.ndarray
+
+
+def _m_orthonormal(
+    W: np.ndarray, MW: np.ndarray, V: np.ndarray, MV: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """(W, M W) with W made M-orthonormal and M-orthogonal to the M-orthonormal V
+    (classical Gram–Schmidt, twice, then Cholesky QR); M W is carried along."""
+    for _ in range(2):
+        if V.shape[1]:
+            c = V.T @ MW
+            W, MW = W - V @ c, MW - MV @ c
+        C = W.T @ MW
+        R = cholesky(0.5 * (C + C.T), lower=False)
+        W = solve_triangular(R, W.T, trans=1, lower=False).T
+        MW = solve_triangular(R, MW.T, trans=1, lower=False).T
+    return W, MW
+
+
+def lowest_modes(
+    M: sp.spmatrix, factor: CholeskyFactor, n: int, seed: int = 0, residual: float | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Lowest n eigenpairs of K φ = λ M φ (K SPD, given by its factor): λ ascending,
+    Φᵀ M Φ = I.
+
+    Block Krylov space of K⁻¹ M from a seeded random block of n + 2 columns
+    (reproducible, and never M-orthogonal to a mode by construction), grown until the
+    residuals of the n lowest Ritz pairs are below ``residual`` (default ``_RESIDUAL``).
+    Small problems go to LAPACK.  Raises ``np.linalg.LinAlgError`` if they do not converge.
+    """
+    M = sp.csr_matrix(M)
+    b, N = n + 2, M.shape[0]
+    if 20 * b >= N:  # too small for a Krylov space to pay off (or to exist): dense
+        return _dense_modes(M, factor, n)
+    W = factor.solve(M @ np.random.default_rng(seed).standard_normal((N, b)))
+    # the basis V, M V and K V in place, room for the 6 blocks a web half needs (grown
+    # 4 blocks at a time beyond): no copies per block, and K φ = (K V) Y for the
+    # residuals without another product with K
+    room = 6 * b
+    Vs, MVs, KVs = np.empty((N, room)), np.empty((N, room)), np.empty((N, room))
+    W, MW = _m_orthonormal(W, M @ W, Vs[:, :0], MVs[:, :0])
+    H = np.zeros((0, 0))  # Vᵀ K V
+    for block in range(_MAX_BLOCKS):
+        m = block * b
+        if m + b > room:
+            room += 4 * b
+            Vs, MVs, KVs = (np.hstack([A, np.empty((N, 4 * b))]) for A in (Vs, MVs, KVs))
+        KW = factor.matvec(W)
+        H = np.block([[H, Vs[:, :m].T @ KW], [KW.T @ Vs[:, :m], W.T @ KW]])
+        Vs[:, m : m + b], MVs[:, m : m + b], KVs[:, m : m + b] = W, MW, KW
+        V, MV, KV = Vs[:, : m + b], MVs[:, : m + b], KVs[:, : m + b]
+        lam, Y = eigh(0.5 * (H + H.T), subset_by_index=[0, n - 1])
+        if _converged(MV @ Y, KV @ Y, lam, _RESIDUAL if residual is None else residual):
+            phi = V @ Y
+            idx = np.argmax(np.abs(phi), axis=0)
+            return lam, phi * np.sign(phi[idx, np.arange(n)])  # largest entry positive
+        W = factor.solve(MW)
+        W, MW = _m_orthonormal(W, M @ W, V, MV)
+    raise np.linalg.LinAlgError("fixed-interface modes did not converge")
+
+
+def _dense_modes(M: sp.spmatrix, factor: CholeskyFactor, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """The same eigenpairs of a small problem by LAPACK, K rebuilt from the factor's
+    stored triangle."""
+    K = factor.matvec(np.eye(M.shape[0]))
+    lam, phi = eigh(0.5 * (K + K.T), M.toarray(), subset_by_index=[0, n - 1])
+    idx = np.argmax(np.abs(phi), axis=0)
+    return lam, phi * np.sign(phi[idx, np.arange(n)])
+
+
+def _converged(Mphi: np.ndarray, Kphi: np.ndarray, lam: np.ndarray, tol: float) -> bool:
+    """‖K φ − λ M φ‖ ≤ tol λ ‖M φ‖ for the Ritz pairs (λ, φ), given M φ and K φ."""
+    res = np.linalg.norm(Kphi - Mphi * lam, axis=0)
+    return bool(np.all(res <= tol * lam * np.linalg.norm(Mphi, axis=0)))
+
+
+@dataclass(frozen=True)
+class Blocks:
+    """A symmetric matrix split at its first nm (master) DOF: ff sparse, fb and bb dense."""
+
+    ff: sp.csr_matrix
+    fb: np.ndarray
+    bb: np.ndarray
+
+    @classmethod
+    def split(cls, A: sp.spmatrix, nm: int, lower: bool = False) -> Blocks:
+        """From A, or from its lower triangle if ``lower`` (ff then is one triangle too)."""
+        A = sp.csr_matrix(A)
+        bb = A[:nm, :nm].toarray()
+        if lower:
+            bb = bb + np.tril(bb, -1).T
+        return cls(A[nm:, nm:], A[nm:, :nm].toarray(), bb)
+
+
+def _factor_free(
+    holder: list[sp.spmatrix], nm: int, coords: np.ndarray
+) -> tuple[CholeskyFactor, Blocks]:
+    """Factor of K_ff and (K_fb, K_bb) of the lower triangle of K in ``holder``, which is
+    emptied, so K can be let go before the numeric phase (the caller keeps no other
+    reference)."""
+    blocks = Blocks.split(holder.pop(), nm, lower=True)
+    perm, tree = ordering(blocks.ff, coords)
+    lower = permuted_lower(blocks.ff, perm)
+    blocks = Blocks(sp.csr_matrix((0, 0)), blocks.fb, blocks.bb)
+    return factorize(lower, perm, tree), blocks
+
+
+def reduce_half(
+    factor: CholeskyFactor, K: Blocks, M: Blocks, n_modes: int, residual: float | None = None
+) -> HalfReduction:
+    """Craig–Bampton pieces of one half from the factor of K_ff (modes to ``residual``)."""
+    X = -factor.solve(K.fb)
+    Kbb = K.bb + K.fb.T @ X
+    MX = M.ff @ X
+    Mbb = M.bb + M.fb.T @ X + X.T @ M.fb + X.T @ MX
+    nm = K.bb.shape[0]
+    if n_modes == 0:
+        return HalfReduction(Kbb, Mbb, np.zeros(0), np.zeros((0, nm)))
+    lam, phi = lowest_modes(M.ff, factor, n_modes, residual=residual)
+    return HalfReduction(Kbb, Mbb, lam, phi.T @ (M.fb + MX))
+
+
+@dataclass(frozen=True)
+class _Bricks:
+    """Bricks of a part: connectivity, mirror weights, distinct matrices (K_u, scalar
+    M_u), the matrix of each brick and its density factor."""
+
+    conn: np.ndarray
+    weights: np.ndarray
+    K_u: np.ndarray
+    M_u: np.ndarray
+    inverse: np.ndarray
+    scale: np.ndarray
+
+    def subset(self, keep: np.ndarray) -> _Bricks:
+        return replace(self, conn=self.conn[keep], weights=self.weights[keep],
+                       inverse=self.inverse[keep], scale=self.scale[keep])  # fmt: skip
+
+    def mass(self, T: sp.csr_matrix) -> sp.csc_matrix:
+        """M of one half."""
+        return assemble_half(self.conn, self.weights, (self.M_u, self.inverse, self.scale), T)
+
+    def stiffness(self, T: sp.csr_matrix) -> sp.csc_matrix:
+        """Lower triangle of K of one half."""
+        ones = np.ones_like(self.scale)
+        return assemble_half(self.conn, self.weights, (self.K_u, self.inverse, ones), T, True)
+
+
+def _reduce_plain(bricks: _Bricks, half: MirrorHalf, n_modes: int) -> HalfReduction:
+    """One half; each assembled matrix is let go once split (peak memory)."""
+    nh = half.masters.size
+    Mb = Blocks.split(bricks.mass(half.T), nh)
+    factor, Kb = _factor_free([bricks.stiffness(half.T)], nh, half.coords)
+    return reduce_half(factor, Kb, Mb, n_modes)
+
+
+def _reduce_cut(
+    bricks: _Bricks, changed: np.ndarray, half: MirrorHalf, n_modes: int, cut: Cut, key: object
+) -> tuple[HalfReduction, KeptHalf | None]:
+    """One half with its core (the bricks not ``changed``) kept, or reused from the
+    variant that kept one under ``key``; the changed DOF must come last in the half's
+    numbering.  A small boundary keeps the core reduced (:func:`_coupled`), a large
+    one factored (:func:`_refactored`); see :mod:`crankfe.core.reduction.reuse`.  A small one
+    that an earlier process reduced is read from the persistent store
+    (:func:`_stored_core`) before anything is assembled.
+
+    The core is every brick that reaches no changed DOF (through the half's ties too).
+    A kept core serves when the DOF count before the counterweight and the core's
+    bricks (:func:`_signature`) are the same (and, reduced, when the changed bricks
+    touch no DOF of its interior).  ``tests/test_reuse.py`` compares with a direct
+    condensation."""
+    from crankfe.core.reduction.twolevel import separator
+
+    nh = half.masters.size
+    below = cut.below(half.coords)
+    first = nh + (int(np.argmax(below)) if below.any() else below.size)
+    if not np.all(below[first - nh :]):  # the changed DOF are not a suffix: nothing to keep
+        return _reduce_plain(bricks, half, n_modes), None
+    changed = changed | _reaching(bricks, half.T, first)
+    core, changing = bricks.subset(~changed), bricks.subset(changed)
+    signature = _signature(core, half.coords[: first - nh])
+    K_x = changing.stiffness(half.T)
+    S = separator(K_x, nh, first)
+    previous = kept_half(key)
+    if previous is not None and previous.signature != signature:
+        previous = None
+    if isinstance(previous, KeptReduced) and previous.core.serves(S, first):
+        return _coupled(previous, changing, K_x, half, n_modes)
+    if isinstance(previous, KeptFactor) and previous.n_prefix == first:
+        return _refactored(previous, changing, K_x, half, below, n_modes)
+    small = nh + S.size <= _REDUCED_MAX_BOUNDARY
+    core_id = (repr(key), signature, S, first)  # a reduced core's key in the store
+    stored = _stored_core(core_id) if small else None
+    if stored is not None:  # an earlier sweep's, whatever this one chose: see _stored_core
+        return _coupled(KeptReduced(stored, signature), changing, K_x, half, n_modes)
+    K_c, M_c = core.stiffness(half.T)[:first, :first], core.mass(half.T)[:first, :first]
+    if small and keeps_reduced():
+        kept = KeptReduced(_new_core(K_c, M_c, nh, S, half.coords, core_id), signature)
+        return _coupled(kept, changing, K_x, half, n_modes)
+    return _refactored(KeptFactor(None, K_c, M_c, signature), changing, K_x, half, below, n_modes)
+
+
+def _stored_core(core_id: tuple[object, ...]) -> ReducedCore | None:
+    """The reduced core an earlier process kept in the persistent store under
+    ``core_id`` (part half, core bricks' digest, S, prefix), exactly its arrays; None
+    without a store or entry.  A sweep over webs an earlier sweep reduced skips the
+    reductions (~2.2 s a half), even with too few variants to reduce cores itself; its
+    variants are then coupled to a reduced core, not factored, so its results can differ
+    at the reduced form's accuracy (~1e-7) from those on an empty cache, as a resumed
+    sweep's already could (fewer variants left, another form chosen)."""
+    from crankfe.core.reduction.store import stored_arrays
+    from crankfe.core.reduction.twolevel import ReducedCore
+
+    hit = stored_arrays("reduced-core", core_id, ReducedCore.NAMES)
+    return None if hit is None else ReducedCore.from_arrays(hit)
+
+
+def _new_core(
+    K_c: sp.csc_matrix,
+    M_c: sp.csc_matrix,
+    n_masters: int,
+    S: np.ndarray,
+    coords: np.ndarray,
+    core_id: tuple[object, ...],
+) -> ReducedCore:
+    """The core reduced onto the masters and S (:func:`crankfe.core.reduction.twolevel.reduce_core`),
+    and kept in the persistent store (if any) for :func:`_stored_core`."""
+    from crankfe.core.reduction.store import keep_arrays
+    from crankfe.core.reduction.twolevel import reduce_core
+
+    core = reduce_core(K_c, M_c, n_masters, S, coords)
+    keep_arrays("reduced-core", core_id, core.to_arrays())
+    return core
+
+
+def _coupled(
+    kept: KeptReduced, changing: _Bricks, K_x: sp.csc_matrix, half: MirrorHalf, n_modes: int
+) -> tuple[HalfReduction, KeptHalf]:
+    """The half: its changed bricks coupled to the reduced core (modes of the coupled
+    system, small, converged to 1e-4 at little cost)."""
+    from crankfe.core.reduction.twolevel import couple
+
+    nh = half.masters.size
+    K, M, factor = couple(kept.core, K_x, changing.mass(half.T), half.coords)
+    return reduce_half(factor, Blocks.split(K, nh), Blocks.split(M, nh), n_modes, 1e-4), kept
+
+
+def _refactored(
+    kept: KeptFactor,
+    changing: _Bricks,
+    K_x: sp.csc_matrix,
+    half: MirrorHalf,
+    below: np.ndarray,
+    n_modes: int,
+) -> tuple[HalfReduction, KeptHalf]:
+    """The half factorised with the kept core's fronts where they still hold
+    (:func:`crankfe.core.reduction.reuse.factorize_cut`; ``kept.core`` None: a first variant),
+    exact."""
+    nh, n = half.masters.size, half.T.shape[1]
+    M = padded(kept.mass, n) + changing.mass(half.T)
+    K = padded(kept.stiffness, n) + K_x
+    blocks = Blocks.split(K, nh, lower=True)
+    factor, core, _ = factorize_cut(blocks.ff, half.coords, below, kept.core)
+    Kb = Blocks(sp.csr_matrix((0, 0)), blocks.fb, blocks.bb)
+    del K, blocks
+    reduction = reduce_half(factor, Kb, Blocks.split(M, nh), n_modes)
+    return reduction, replace(kept, core=core)
+
+
+def _reaching(bricks: _Bricks, T: sp.csr_matrix, first: int) -> np.ndarray:
+    """Bricks with a DOF that reaches a changed DOF (index ≥ ``first`` of the half) through
+    the half's map T: besides those with a node in the changed part, a brick whose node
+    is tied (a hanging node where the counterweight's grid meets the core's) to one."""
+    reach = np.diff(sp.csr_matrix(T)[:, first:].indptr) > 0  # part DOF feeding the suffix
+    dofs = 3 * bricks.conn[:, :, None] + np.arange(3)
+    return np.any(reach[dofs.reshape(bricks.conn.shape[0], -1)], axis=1)
+
+
+def _signature(bricks: _Bricks, coords: np.ndarray) -> bytes:
+    """Digest of the core: its bricks' nodes, mirror weights and density factors, and the
+    positions ``coords`` of the DOF before the counterweight (a kept core's assembled
+    matrices are reused only for the very same bricks on the very same nodes; their
+    element matrices follow from those and the key it was kept under)."""
+    import hashlib
+
+    h = hashlib.sha1(np.ascontiguousarray(bricks.conn).tobytes())
+    for a in (bricks.weights, bricks.scale, np.round(coords, 12)):
+        h.update(np.ascontiguousarray(a).tobytes())
+    return h.digest()
+
+
+def reduce_mirrored(
+    X: np.ndarray,
+    conn: np.ndarray,
+    element: tuple[np.ndarray, ...],
+    ties: tuple[sp.spmatrix, np.ndarray, np.ndarray],
+    n_modes: int,
+    cut: Cut | None = None,
+    mirrored: bool = True,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Craig–Bampton (K, M) on the masters + n_modes of a mirror-symmetric part (n_modes
+    = 0: Guyan), solved on its two symmetry halves (:mod:`crankfe.core.elements.mirror`), on two
+    processes when :mod:`crankfe.core.runtime.parallel` allows; a part that is not symmetric
+    (``mirrored`` False) is solved whole.  With a ``cut`` (the nodes below
+    it numbered last) and keeping on (:func:`crankfe.core.reduction.reuse.keep_cores`, a sweep),
+    each half's unchanged core is reduced once, kept, and every variant's changed bricks
+    are coupled to it (:mod:`crankfe.core.reduction.twolevel`).
+
+    element = (K_u, M_u, inverse, scale): distinct brick stiffnesses and scalar masses
+    (M_u (n_u, 27, 27), the mass being M_s ⊗ 1₃), the shape of each
+    brick and its density factor; ties = (G, free,
+    parity): u = G [q_master, u_free] and the masters' mirror parities."""
+    K_u, M_u, inverse, scale = element
+    G, free, parity = ties
+    weights = element_weights(X, conn) if mirrored else np.ones(conn.shape[0])
+    bricks = _Bricks(conn, weights, K_u, M_u, inverse, scale)
+    halves = mirror_halves(X, G, free, parity) if mirrored else [whole_part(X, G, free, parity)]
+    keeping = cut is not None and keeps_cores()
+    changed = cut.touches(X[conn]) if keeping else None
+
+    def reduce(h: int) -> tuple[HalfReduction, KeptHalf | None]:
+        if not keeping:
+            return _reduce_plain(bricks, halves[h], n_modes), None
+        return _reduce_cut(bricks, changed, halves[h], n_modes, cut, (cut.key, h))
+
+    if len(halves) == 1:
+        pair = (reduce(0),)
+    elif halves[0].T.shape[1] >= _FORK_DOF:
+        pair = run_pair(lambda: reduce(0), lambda: reduce(1))
+    else:  # a fork costs more than a small half (a cylinder segment)
+        pair = (reduce(0), reduce(1))
+    for h, (_, kept) in enumerate(pair):
+        if kept is not None:
+            remember_half((cut.key, h), kept)
+    return _assembled(halves, [r for r, _ in pair], parity.size, n_modes)
+
+
+def _assembled(
+    halves: list[MirrorHalf], reductions: list[HalfReduction], nm: int, n_modes: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """The part's (K, M): both halves' Guyan blocks and its n_modes lowest modes."""
+    Kc, Mc = np.zeros((nm, nm)), np.zeros((nm, nm))
+    lams, couplings = [], []
+    for half, r in zip(halves, reductions):
+        ix = np.ix_(half.masters, half.masters)
+        Kc[ix], Mc[ix] = r.Kbb, r.Mbb
+        full = np.zeros((r.lam.size, nm))
+        full[:, half.masters] = r.Mqb
+        lams.append(r.lam)
+        couplings.append(full)
+    if n_modes > 0:
+        lam = np.concatenate(lams)
+        keep = np.argsort(lam, kind="stable")[:n_modes]
+        Mqb = np.vstack(couplings)[keep]
+        zero = np.zeros((nm, keep.size))
+        Kc = np.block([[Kc, zero], [zero.T, np.diag(lam[keep])]])
+        Mc = np.block([[Mc, Mqb.T], [Mqb, np.eye(keep.size)]])
+    return 0.5 * (Kc + Kc.T), 0.5 * (Mc + Mc.T)

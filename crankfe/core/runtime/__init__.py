@@ -1,0 +1,1 @@
+"""Run-time plumbing: worker processes, orphan guards, progress reporting, atomic files."""

@@ -1,0 +1,198 @@
+"""Two independent pieces of numerical work on two processes (the symmetry halves of a
+3D part): the second in a forked child while the first runs here.
+
+Why processes: the condensation's dense kernels go through SciPy's BLAS/LAPACK
+wrappers, which hold the GIL, so threads gave no speed-up (measured); a forked child
+shares the parent's arrays copy-on-write and sends back only its small result.  Off by
+default (:func:`set_workers`); never nested (a child, e.g. a sweep worker, runs both
+pieces itself); a child that dies is replaced by computing its piece here.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import multiprocessing
+import os
+import signal
+import sys
+import warnings
+from collections.abc import Callable
+from typing import TypeVar
+
+from crankfe.core.runtime.orphan import die_with_parent
+
+__all__ = ["Prepared", "run_pair", "set_workers", "workers"]
+
+T = TypeVar("T")
+_WORKERS = [1]
+
+
+def set_workers(n: int) -> None:
+    """Processes the numerical core may use at once (1: everything in this process)."""
+    _WORKERS[0] = max(1, int(n))
+
+
+def workers() -> int:
+    return _WORKERS[0]
+
+
+def _forkable() -> bool:
+    return (
+        workers() >= 2
+        and hasattr(os, "fork")
+        and multiprocessing.parent_process() is None  # not inside a worker already
+    )
+
+
+def _unwind(signum: int, frame: object) -> None:
+    raise SystemExit(128 + signum)
+
+
+def _detach(other_end, parent: int) -> None:  # type: ignore[no-untyped-def]
+    """In a child: close its copy of the parent's pipe end (so a parent that gave up makes
+    ``send`` fail instead of block), die with the parent, and write nothing to the
+    terminal: a lock of the parent's (a progress display's refresh thread, a buffered
+    stream) may have been held at the fork."""
+    other_end.close()
+    die_with_parent(parent)
+    signal.signal(signal.SIGTERM, _unwind)  # terminate(): finally blocks remove temp files
+    quiet = open(os.devnull, "w")  # noqa: SIM115 - lives as long as the child
+    sys.stdout = sys.stderr = quiet
+    warnings.simplefilter("ignore")
+
+
+def _answer(work: Callable[[], object], conn) -> None:  # type: ignore[no-untyped-def]
+    """Send (True, work()) or (False, its exception) on ``conn``, then close it."""
+    try:
+        conn.send((True, work()))
+    except BaseException as exc:  # re-raised in the parent
+        try:
+            conn.send((False, exc))
+        except Exception:  # not picklable
+            conn.send((False, RuntimeError(f"{type(exc).__name__}: {exc}")))
+    finally:
+        conn.close()
+
+
+def _child(work: Callable[[], object], conn, other_end, parent: int) -> None:  # type: ignore[no-untyped-def]
+    """In the child of :func:`run_pair`: numerical work only."""
+    _detach(other_end, parent)
+    _answer(work, conn)
+
+
+def _prepared_child(warm: Callable[[], object], conn, other_end, parent: int) -> None:  # type: ignore[no-untyped-def]
+    """In the child of :class:`Prepared`: ``warm()``, then the one piece of work the
+    parent sends (nothing sent: the parent gave up)."""
+    _detach(other_end, parent)
+    with contextlib.suppress(Exception):  # the work itself will fail and say why
+        warm()
+    try:
+        fn, args = conn.recv()
+    except (EOFError, OSError):
+        return
+    _answer(lambda: fn(*args), conn)
+
+
+class Prepared:
+    """One piece of later work on a child forked now, which runs ``warm()`` first (an
+    import, on the core that is idle while this process reads its input and starts).
+
+    ``start(fn, *args)`` sends the work (pickled), ``result()`` waits for its value; with
+    no second worker (:func:`set_workers`), or if the child died or the work cannot be
+    pickled, the work runs here in ``result()``.  Use as a context manager: leaving it
+    stops the child."""
+
+    def __init__(self, warm: Callable[[], object], enabled: bool = True) -> None:
+        self._work: tuple[Callable[..., object], tuple[object, ...]] | None = None
+        self._sent = False
+        self._child, self._conn = None, None
+        if enabled and _forkable():
+            ctx = multiprocessing.get_context("fork")
+            self._conn, child_end = ctx.Pipe()
+            self._child = ctx.Process(target=_prepared_child,
+                                      args=(warm, child_end, self._conn, os.getpid()),
+                                      daemon=True)  # fmt: skip
+            self._child.start()
+            child_end.close()
+
+    @property
+    def remote(self) -> bool:
+        """Whether the work goes to the child (else it runs here in ``result()``)."""
+        return self._child is not None
+
+    def __enter__(self) -> Prepared:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def start(self, fn: Callable[..., object], *args: object) -> None:
+        self._work = (fn, args)
+        if self._conn is not None:
+            try:
+                self._conn.send(self._work)
+                self._sent = True
+            except Exception:  # not picklable, or the child is gone: done here
+                self.close()
+
+    def result(self) -> object:
+        """The value of the started work (its exception re-raised)."""
+        assert self._work is not None, "start() first"
+        fn, args = self._work
+        if not (self._sent and self._conn is not None):
+            return fn(*args)
+        answered = False
+        try:
+            ok, value = self._conn.recv()
+            answered = True
+        except (EOFError, OSError):  # the child died: do it here
+            ok, value = True, fn(*args)
+        finally:
+            self.close(answered)
+        if not ok:
+            raise value  # type: ignore[misc]
+        return value
+
+    def close(self, answered: bool = False) -> None:
+        """Stop the child (it exits by itself once it has ``answered``) and close the pipe."""
+        child, conn, sent = self._child, self._conn, self._sent
+        self._child, self._conn, self._sent = None, None, False
+        if child is not None:
+            if not sent:  # only warming up or waiting: nothing of its own to clean up
+                child.kill()
+            elif not answered:  # SIGTERM: a figure being written removes its temp file
+                child.terminate()
+            child.join(timeout=2.0)
+            if child.is_alive():  # a SIGTERM before the child's own handler (it inherits
+                child.kill()  # the parent's, which may not exit)
+                child.join()
+        if conn is not None:
+            conn.close()
+
+
+def run_pair(first: Callable[[], T], second: Callable[[], T]) -> tuple[T, T]:
+    """(first(), second()), the second on a forked child when allowed."""
+    if not _forkable():
+        return first(), second()
+    ctx = multiprocessing.get_context("fork")
+    recv, send = ctx.Pipe(duplex=False)
+    child = ctx.Process(target=_child, args=(second, send, recv, os.getpid()), daemon=True)
+    child.start()
+    send.close()
+    try:
+        a = first()
+    except BaseException:
+        child.terminate()  # its result is not wanted any more
+        child.join()
+        recv.close()
+        raise
+    try:
+        ok, b = recv.recv()
+    except EOFError:  # the child died (killed, out of memory): do it here
+        ok, b = True, second()
+    finally:
+        recv.close()
+        child.join()
+    if not ok:
+        raise b
+    return a, b
