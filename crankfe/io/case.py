@@ -121,7 +121,7 @@ def load_case(path: str | Path) -> Case:
             spec.mesh.web_element_size,
             interface_degree=spec.mesh.interface_degree,
         ),
-        modal=_modal(spec.analysis),
+        modal=spec.analysis.settings(),
         points=None,
         spec=spec,
         source=src,
@@ -374,11 +374,6 @@ def _supports(spec: s.CaseSpec, src: Source, n_journals: int) -> Supports:
         inertia = _tensor(b.block.inertia, src, ("boundary", "block", "inertia"))
         block = EngineBlock(b.block.mass, b.block.cg, inertia, mounts)
     return Supports("installed", tuple(bearings), block)
-
-
-def _modal(a: s.AnalysisSpec) -> ModalSettings:
-    n_modes = a.n_modes if a.n_modes is not None else (None if a.f_max is not None else 10)
-    return ModalSettings(n_modes=n_modes, f_max=a.f_max, rigid_tol=a.rigid_tol)
 
 
 def _points(spec: s.CaseSpec, src: Source, length: float) -> tuple[MeasurementPoint, ...] | None:

@@ -13,6 +13,7 @@ from typing import Annotated, Any, Literal
 from pydantic import (
     BaseModel,
     BeforeValidator,
+    ConfigDict,
     Discriminator,
     Field,
     Tag,
@@ -20,8 +21,12 @@ from pydantic import (
     model_validator,
 )
 
+from crankfe.core.dynamics.modal import ModalSettings
+from crankfe.core.geometry.geometry import AddedCounterweight, Throw
+from crankfe.core.model.supports import Bearing, MeshControl, Mount, Supports
+
 from . import units as u
-from .schema_base import StrictModel
+from .schema_base import StrictModel, core_default
 from .schema_frf import DampingSpec, FrfSpec
 from .schema_loads import EngineSpec, LoadCasesSpec
 
@@ -139,7 +144,13 @@ InertiaSpec = Annotated[
     | Annotated[tuple[Row3, Row3, Row3], Tag("matrix")],
     Discriminator(_inertia_kind),
 ]
-ZERO_INERTIA = InertiaComponents()
+ZERO_INERTIA = InertiaComponents()  # a lumped mass's (the core LumpedMass has no default)
+
+
+def _components(t: tuple[tuple[float, float, float], ...]) -> InertiaComponents:
+    """A core 3×3 tensor as components (the form the JSON schema shows as the default)."""
+    return InertiaComponents(Ixx=t[0][0], Iyy=t[1][1], Izz=t[2][2],
+                             Ixy=t[0][1], Ixz=t[0][2], Iyz=t[1][2])  # fmt: skip
 
 
 class CylinderSpec(_Strict):
@@ -282,7 +293,7 @@ class CounterweightSpec(_Strict):
     web: int = Field(ge=1, description="web number 1…2n")
     mass: Mass
     centroid_radius: NonNegLength
-    inertia: InertiaSpec = ZERO_INERTIA
+    inertia: InertiaSpec = _components(core_default(AddedCounterweight, "inertia"))
 
 
 class CrankshaftSpec(_Strict):
@@ -296,7 +307,9 @@ class CrankshaftSpec(_Strict):
     counterweights: list[CounterweightSpec] = Field(default_factory=list)
     nose: CylinderSpec | None = None
     flange: CylinderSpec | None = None
-    reciprocating_mass: MassPerThrow = Field(default_factory=lambda: [0.0])
+    reciprocating_mass: MassPerThrow = Field(
+        default_factory=lambda: [core_default(Throw, "reciprocating_mass")]
+    )
 
 
 class LumpedMassSpec(_Strict):
@@ -324,10 +337,11 @@ class LumpedMassSpec(_Strict):
 class MeshSpec(_Strict):
     """Mesh control."""
 
-    max_element_length: PosLength = 0.01
-    web_element_size: PosLength | None = None
+    max_element_length: PosLength = core_default(MeshControl, "max_element_length")
+    web_element_size: PosLength | None = core_default(MeshControl, "web_element_size")
     interface_degree: Literal[1, 2, 3] = Field(
-        3, description="polynomial degree of the shared sections inside journals and pins"
+        core_default(MeshControl, "interface_degree"),
+        description="polynomial degree of the shared sections inside journals and pins",
     )
 
 
@@ -346,9 +360,13 @@ class BearingsSpec(_Strict):
 
     ky: Stiffness
     kz: Stiffness
-    cy: Damping = 0.0
-    cz: Damping = 0.0
-    n_sets: int = Field(3, ge=1, description="spring sets spread across the journal width")
+    cy: Damping = core_default(Bearing, "cy")
+    cz: Damping = core_default(Bearing, "cz")
+    n_sets: int = Field(
+        core_default(Bearing, "n_sets"),
+        ge=1,
+        description="spring sets spread across the journal width",
+    )
     overrides: dict[int, BearingOverride] = Field(default_factory=dict)
 
 
@@ -359,9 +377,9 @@ class MountSpec(_Strict):
     kx: Stiffness
     ky: Stiffness
     kz: Stiffness
-    cx: Damping = 0.0
-    cy: Damping = 0.0
-    cz: Damping = 0.0
+    cx: Damping = core_default(Mount, "cx")
+    cy: Damping = core_default(Mount, "cy")
+    cz: Damping = core_default(Mount, "cz")
 
 
 class BlockSpec(_Strict):
@@ -388,11 +406,24 @@ class InstalledBoundary(_Strict):
 
 
 class AnalysisSpec(_Strict):
-    """Modal analysis settings (neither n_modes nor f_max: the first 10 modes)."""
+    """Modal analysis settings (neither n_modes nor f_max: the core's number of modes)."""
 
-    n_modes: int | None = Field(None, ge=1)
-    f_max: Frequency | None = None
-    rigid_tol: Frequency = 1.0
+    model_config = ConfigDict(
+        json_schema_extra={
+            "description": "Modal analysis settings (neither n_modes nor f_max: the first "
+            f"{core_default(ModalSettings, 'n_modes')} modes)."
+        }
+    )
+
+    n_modes: int | None = Field(None, ge=1)  # None: the core's default unless f_max is given
+    f_max: Frequency | None = core_default(ModalSettings, "f_max")
+    rigid_tol: Frequency = core_default(ModalSettings, "rigid_tol")
+
+    def settings(self) -> ModalSettings:
+        """The core settings: n_modes, else (without f_max) the core's default number."""
+        default = core_default(ModalSettings, "n_modes") if self.f_max is None else None
+        n_modes = self.n_modes if self.n_modes is not None else default
+        return ModalSettings(n_modes=n_modes, f_max=self.f_max, rigid_tol=self.rigid_tol)
 
 
 class PointSpec(_Strict):
@@ -412,7 +443,7 @@ class CaseSpec(_Strict):
     lumped_masses: dict[str, LumpedMassSpec] = Field(default_factory=dict)
     mesh: MeshSpec = MeshSpec()
     boundary: Annotated[FreeBoundary | InstalledBoundary, Field(discriminator="type")] = (
-        FreeBoundary(type="free")
+        FreeBoundary(type=core_default(Supports, "kind"))
     )
     analysis: AnalysisSpec = AnalysisSpec()
     measurement_points: list[PointSpec] | None = None

@@ -7,15 +7,39 @@ float; a case file never means either (``n_modes: true`` is a typo, not one mode
 
 from __future__ import annotations
 
+import dataclasses
+import inspect
 import typing
-from typing import TYPE_CHECKING
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
 
 from pydantic import BaseModel, ConfigDict
 
 if TYPE_CHECKING:
     from .yamlsrc import KeyPath, Source
 
-__all__ = ["StrictModel", "check_booleans"]
+__all__ = ["StrictModel", "check_booleans", "core_default"]
+
+
+def core_default(cls: Callable[..., object], name: str) -> Any:
+    """The default of field ``name`` of the core dataclass ``cls`` (a factory's value), or
+    of parameter ``name`` of the core function ``cls``.
+
+    The one source of truth: a schema field whose value becomes that core field takes its
+    default from here, so each default is written once, in the core."""
+    if not dataclasses.is_dataclass(cls):
+        default = inspect.signature(cls).parameters[name].default
+        if default is inspect.Parameter.empty:
+            raise TypeError(f"{cls.__qualname__}({name}) has no default")
+        return default
+    for f in dataclasses.fields(cls):
+        if f.name == name and f.default is not dataclasses.MISSING:
+            return f.default
+        if f.name == name and f.default_factory is not dataclasses.MISSING:
+            return f.default_factory()
+        if f.name == name:
+            raise TypeError(f"{cls.__name__}.{name} has no default")
+    raise AttributeError(f"{cls.__name__} has no field {name!r}")
 
 
 def _takes_bool(annotation: object) -> bool:

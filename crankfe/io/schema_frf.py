@@ -17,7 +17,7 @@ from crankfe.core.dynamics.frf_settings import Excitation, FRFSettings
 from crankfe.core.model.model import DOF_NAMES
 
 from . import units as u
-from .schema_base import StrictModel
+from .schema_base import StrictModel, core_default
 
 __all__ = [
     "DEFAULT_LOSS_FACTOR",
@@ -29,7 +29,9 @@ __all__ = [
     "frf_settings_from_spec",
 ]
 
-DEFAULT_LOSS_FACTOR = 0.02  # without a damping section: η = 0.02 (ζ ≈ 1 % at resonance)
+# Without a damping section: η = 0.02 (ζ ≈ 1 % at resonance).  A rule of the case format,
+# not of the damping model: the core's Damping() is undamped (its fields' defaults are 0).
+DEFAULT_LOSS_FACTOR = 0.02
 
 
 def _quantity(dim: u.Dimension, positive: bool) -> Any:
@@ -108,11 +110,16 @@ class DampingSpec(_Strict):
     """Damping; the parts add.  Without this section: loss factor 0.02 only."""
 
     modal_ratio: NonNegRatio | list[NonNegRatio] = Field(
-        0.0, description="viscous ratio ζ of every mode, or one per elastic mode (last repeats)"
+        core_default(Damping, "modal_ratio"),
+        description="viscous ratio ζ of every mode, or one per elastic mode (last repeats)",
     )
     rayleigh: RayleighSpec | None = None
-    loss_factor: NonNegRatio = Field(0.0, description="structural loss factor η: K(1 + iη)")
-    discrete: bool = Field(True, description="include the bearing and mount dashpots")
+    loss_factor: NonNegRatio = Field(
+        core_default(Damping, "loss_factor"), description="structural loss factor η: K(1 + iη)"
+    )
+    discrete: bool = Field(
+        core_default(Damping, "discrete"), description="include the bearing and mount dashpots"
+    )
 
     @model_validator(mode="after")
     def _limits(self) -> DampingSpec:
@@ -141,26 +148,38 @@ def _direction(d: str) -> str:
     return d if d in DIRECTIONS else f"u{d}"
 
 
+def _frf(name: str) -> Any:
+    """The default of :class:`FRFSettings` field ``name``."""
+    return core_default(FRFSettings, name)
+
+
 class FrfSpec(_Strict):
     """Frequency grid, excitation, outputs and method of ``crankfe frf``."""
 
-    f_min: Frequency = 1.0
-    f_max: Frequency = 2000.0
-    df: Frequency | None = Field(None, description="linear step [Hz] (default 1 Hz)")
-    n_points: int | None = Field(None, ge=2, description="number of points instead of df")
-    spacing: Literal["linear", "log"] = "linear"
+    f_min: Frequency = _frf("f_min")
+    f_max: Frequency = _frf("f_max")
+    df: Frequency | None = Field(
+        _frf("df"), description=f"linear step [Hz] (default {FRFSettings.DEFAULT_DF:g} Hz)"
+    )
+    n_points: int | None = Field(
+        _frf("n_points"), ge=2, description="number of points instead of df"
+    )
+    spacing: Literal["linear", "log"] = _frf("spacing")
     excitation: list[ExcitationSpec] = Field(
         default_factory=lambda: [
-            ExcitationSpec(point="nose", direction="uy"),
-            ExcitationSpec(point="nose", direction="uz"),
+            ExcitationSpec(point=e.point, direction=e.direction) for e in _frf("excitation")
         ],
         min_length=1,
     )
-    outputs: list[str] | None = Field(None, description="named points (default: measurement)")
-    directions: list[str] = Field(default_factory=lambda: ["ux", "uy", "uz"], min_length=1)
-    method: Literal["auto", "modal", "direct"] = "auto"
-    modes_up_to: float = Field(2.0, gt=1.0, description="modal method: modes below this × f_max")
-    residual: bool = True
+    outputs: list[str] | None = Field(
+        _frf("outputs"), description="named points (default: measurement)"
+    )
+    directions: list[str] = Field(default_factory=lambda: list(_frf("directions")), min_length=1)
+    method: Literal["auto", "modal", "direct"] = _frf("method")
+    modes_up_to: float = Field(
+        _frf("modes_up_to"), gt=1.0, description="modal method: modes below this × f_max"
+    )
+    residual: bool = _frf("residual")
 
     @model_validator(mode="after")
     def _grid(self) -> FrfSpec:

@@ -8,15 +8,15 @@ from __future__ import annotations
 import itertools
 import math
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import BeforeValidator, Field, WithJsonSchema, model_validator
 
-from . import units as u
-from .schema_base import StrictModel
+from crankfe.core.dynamics import loads as ld
+from crankfe.core.model.variants import Change, SectorChange
 
-if TYPE_CHECKING:  # imported where used: a case without load cases never needs it
-    from crankfe.core.dynamics import loads as ld
+from . import units as u
+from .schema_base import StrictModel, core_default
 
 __all__ = ["EngineSpec", "LoadCasesSpec", "load_set_from_spec", "parse_rpm"]
 
@@ -105,12 +105,14 @@ class RandomSpec(_Strict):
     """Band-limited random force PSD: flat (describing-function level or ``level``) or a table."""
 
     type: Literal["random"] = "random"
-    f_min: Frequency = 1.0
-    f_max: Frequency = 2000.0
-    df: Frequency = 1.0
-    level: Psd | None = None
+    f_min: Frequency = core_default(ld.RandomSpectrum, "f_min")
+    f_max: Frequency = core_default(ld.RandomSpectrum, "f_max")
+    df: Frequency = core_default(ld.RandomSpectrum, "df")
+    level: Psd | None = core_default(ld.RandomSpectrum, "level")
     table: list[tuple[Frequency, float]] | None = Field(None, min_length=2)
-    table_units: Literal["relative", "N^2/Hz"] = "relative"
+    table_units: Literal["relative", "N^2/Hz"] = (
+        "N^2/Hz" if core_default(ld.RandomSpectrum, "table_absolute") else "relative"
+    )
 
     @model_validator(mode="after")
     def _check(self) -> RandomSpec:
@@ -139,8 +141,8 @@ class InertiaForcesSpec(_Strict):
     """Inertia forces of the reciprocating and rotating masses (harmonic excitation)."""
 
     conrod_length: PosLength
-    rotating_mass: Mass = 0.0
-    reciprocating_mass: Mass | None = None
+    rotating_mass: Mass = core_default(ld.InertiaForces, "rotating_mass")
+    reciprocating_mass: Mass | None = core_default(ld.InertiaForces, "reciprocating_mass")
 
 
 class HarmonicSpec(_Strict):
@@ -151,7 +153,7 @@ class HarmonicSpec(_Strict):
     pressure_trace: list[tuple[Degrees, Pressure]] | None = Field(None, min_length=4)
     pressure_file: str | None = None
     pressure_unit: Literal["Pa", "kPa", "bar", "MPa"] = "bar"
-    max_order: float = Field(12.0, gt=0, le=200)
+    max_order: float = Field(core_default(ld.HarmonicExcitation, "max_order"), gt=0, le=200)
     cylinders: Literal["all"] | list[Annotated[int, Field(ge=1)]] = "all"
     firing_order: list[int] | None = None
     phases: list[Degrees] | None = None
@@ -172,7 +174,9 @@ class LoadCaseSpec(_Strict):
     bore: PosLength | None = None
     gas_pressure: Pressure | None = None
     lateral_factor: Ratio | None = None
-    correlation: Literal["correlated", "uncorrelated"] = "correlated"
+    correlation: Literal["correlated", "uncorrelated"] = (
+        "correlated" if core_default(ld.LoadCase, "correlated") else "uncorrelated"
+    )
     description: str | None = None
 
 
@@ -221,13 +225,13 @@ class LoadCasesSpec(_Strict):
 
     bore: PosLength
     gas_pressure: Pressure | None = None
-    pin: int = Field(1, ge=1)
-    lateral_factor: Ratio = 1.0
+    pin: int = Field(core_default(ld.default_load_cases, "pin"), ge=1)
+    lateral_factor: Ratio = core_default(ld.LoadCase, "lateral_factor")
     excitation: Annotated[RandomSpec | HarmonicSpec, Field(discriminator="type")] = RandomSpec()
     quantity: Quantity | None = None  # default: relative_acceleration on a block, else acceleration
-    compare_at: str = "J2"
-    method: Literal["modal", "direct"] = "modal"
-    conrod_length: PosLength | None = None
+    compare_at: str = core_default(ld.LoadSet, "compare_point")
+    method: Literal["modal", "direct"] = core_default(ld.LoadSet, "method")
+    conrod_length: PosLength | None = core_default(ld.LoadSet, "conrod_length")
     runup: RunupSpec | None = None
     cases: dict[str, LoadCaseSpec] | None = None
 
@@ -281,8 +285,6 @@ def _read_trace(h: HarmonicSpec, base: Path, src) -> tuple[tuple[float, ...], tu
 
 
 def _excitation(spec: LoadCasesSpec, base: Path, src) -> ld.RandomSpectrum | ld.HarmonicExcitation:  # type: ignore[no-untyped-def]
-    from crankfe.core.dynamics import loads as ld
-
     e = spec.excitation
     if isinstance(e, RandomSpec):
         table = tuple((f, v) for f, v in e.table) if e.table is not None else None
@@ -302,8 +304,6 @@ def _excitation(spec: LoadCasesSpec, base: Path, src) -> ld.RandomSpectrum | ld.
 
 
 def _pressure(spec: LoadCasesSpec, exc, src) -> float:  # type: ignore[no-untyped-def]
-    from crankfe.core.dynamics import loads as ld
-
     if spec.gas_pressure is not None:
         return spec.gas_pressure
     if isinstance(exc, ld.HarmonicExcitation):
@@ -325,8 +325,6 @@ def load_set_from_spec(  # type: ignore[no-untyped-def]
     (None: inline).  Problems are CaseErrors."""
     if spec is None:
         return None
-    from crankfe.core.dynamics import loads as ld
-
     n_throws, throw_angles = len(throws), tuple(t.angle for t in throws)
     exc = _excitation(spec, base, src)
     p = _pressure(spec, exc, src)
@@ -346,7 +344,8 @@ def load_set_from_spec(  # type: ignore[no-untyped-def]
             ("load_cases", "compare_at"),
             f"{spec.compare_at!r} is not a main journal ({journals[0]} … {journals[-1]})",
         )
-    quantity = spec.quantity or ("relative_acceleration" if block else "acceleration")
+    default = core_default(ld.LoadSet, "quantity")  # on a block: its relative_ form
+    quantity = spec.quantity or (f"relative_{default}" if block else default)
     runup = _runup(spec, cases, exc, src)
     loads = ld.LoadSet(cases, exc, quantity, spec.compare_at, spec.method,
                        spec.conrod_length, runup)  # fmt: skip
@@ -356,8 +355,6 @@ def load_set_from_spec(  # type: ignore[no-untyped-def]
 
 def _check_firing(exc, throw_angles, bank_angle: float | None, src) -> None:  # type: ignore[no-untyped-def]
     """A harmonic excitation's firing order against the throws (and banks)."""
-    from crankfe.core.dynamics import loads as ld
-
     if isinstance(exc, ld.HarmonicExcitation):
         try:
             ld.firing_phases(exc, throw_angles, bank_angle)
@@ -367,8 +364,6 @@ def _check_firing(exc, throw_angles, bank_angle: float | None, src) -> None:  # 
 
 def _runup(spec: LoadCasesSpec, cases, exc, src) -> ld.Runup | None:  # type: ignore[no-untyped-def]
     """The run-up speeds, checked: a pressure trace to run up with, a known load case."""
-    from crankfe.core.dynamics import loads as ld
-
     r = spec.runup
     if r is None:
         return None
@@ -383,8 +378,6 @@ def _runup(spec: LoadCasesSpec, cases, exc, src) -> ld.Runup | None:  # type: ig
 
 
 def _case(name: str, c: LoadCaseSpec, spec: LoadCasesSpec, p: float) -> ld.LoadCase:
-    from crankfe.core.dynamics import loads as ld
-
     return ld.LoadCase(
         name, c.direction, c.pin or spec.pin, c.bore or spec.bore,
         c.gas_pressure if c.gas_pressure is not None else p,
@@ -407,9 +400,9 @@ class SectorChangeSpec(_Strict):
     radius: PosLength | None = None
     half_angle: Angle | None = None
     thickness: PosLength | None = None
-    radius_change: Delta = 0.0
-    half_angle_change: Angle = 0.0
-    thickness_change: Delta = 0.0
+    radius_change: Delta = core_default(SectorChange, "radius_change")
+    half_angle_change: Angle = core_default(SectorChange, "half_angle_change")
+    thickness_change: Delta = core_default(SectorChange, "thickness_change")
 
 
 def _none_word(value: object) -> object:
@@ -443,11 +436,11 @@ class ChangeSpec(_Strict):
     """
 
     webs: Literal["all"] | list[Annotated[int, Field(ge=1)]] = "all"
-    mass: SignedMass = 0.0
+    mass: SignedMass = core_default(Change, "mass")
     centroid_radius: _quantity(u.LENGTH, "nonneg") | None = None  # type: ignore[valid-type]
-    counterweight_extent: Delta = 0.0
-    thickness: Delta = 0.0
-    width: Delta = 0.0
+    counterweight_extent: Delta = core_default(Change, "counterweight_extent")
+    thickness: Delta = core_default(Change, "thickness")
+    width: Delta = core_default(Change, "width")
     counterweight: SectorChangeOrNone | None = None
 
     @model_validator(mode="after")
@@ -469,9 +462,11 @@ class GridSpec(_Strict):
     """Every combination of the listed values (on the same webs)."""
 
     webs: Literal["all"] | list[Annotated[int, Field(ge=1)]] = "all"
-    mass: list[SignedMass] = Field(default_factory=lambda: [0.0])
+    mass: list[SignedMass] = Field(default_factory=lambda: [core_default(Change, "mass")])
     centroid_radius: list[_quantity(u.LENGTH, "nonneg")] | None = None  # type: ignore[valid-type]
-    counterweight_extent: list[Delta] = Field(default_factory=lambda: [0.0])
+    counterweight_extent: list[Delta] = Field(
+        default_factory=lambda: [core_default(Change, "counterweight_extent")]
+    )
 
 
 class LimitsSpec(_Strict):
