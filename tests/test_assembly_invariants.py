@@ -95,8 +95,7 @@ def physical_rigid_fields(model: FEModel, about: np.ndarray) -> np.ndarray:
     the Craig–Bampton web modes, which do not move in a rigid motion."""
     R = np.zeros((model.n_dof, 6))
     phys = np.flatnonzero(~model.dofmap.generalised)
-    first = model.dofmap.start[phys]
-    R[(first[:, None] + np.arange(6)).ravel()] = rigid_body_vectors(model.nodes[phys], about)
+    R[model.dofmap.node_dofs(phys[:, None]).ravel()] = rigid_body_vectors(model.nodes[phys], about)
     return R
 
 

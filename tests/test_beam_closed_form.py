@@ -33,6 +33,7 @@ from crankfe.core.dynamics.modal import ModalSettings, solve_modes
 from crankfe.core.geometry.geometry import Material
 from crankfe.core.geometry.sections import rect_section, round_section
 from crankfe.core.model.assembly import assemble
+from crankfe.core.model.dofmap import DofMap
 from crankfe.core.model.model import FEModel, Section
 
 STEEL = Material(210e9, 0.3, 7850.0)
@@ -89,9 +90,11 @@ def reduced_frequencies(K, M, keep: np.ndarray) -> np.ndarray:
 
 
 def dofs(n_nodes: int, components: tuple[int, ...], drop: tuple[tuple[int, int], ...] = ()):
-    """Global DOF numbers of ``components`` at every node, minus (node, component) pairs."""
-    out = [6 * i + c for i in range(n_nodes) for c in components]
-    removed = {6 * (i % n_nodes) + c for i, c in drop}
+    """Global DOF numbers of ``components`` at every node of a beam model of ``n_nodes``
+    (displacement nodes only), minus (node, component) pairs — by the DOF map."""
+    dm = DofMap.of(n_nodes, {})
+    out = [dm.dof(i, c) for i in range(n_nodes) for c in components]
+    removed = {dm.dof(i % n_nodes, c) for i, c in drop}
     return np.array([d for d in out if d not in removed])
 
 
@@ -335,9 +338,10 @@ def test_cantilever_static_tip_load_is_exact(section, L, n):
     rectangle makes shear ≈ 1/3 of the deflection so a wrong Φ cannot hide;
     tolerance 1e-9 relative (round-off)."""
     E, G, P = STEEL.E, STEEL.G, 1000.0
-    K = assemble(beam_model(L, n, section)).K.toarray()
-    free = np.arange(6, K.shape[0])
-    tip = 6 * n
+    model = beam_model(L, n, section)
+    K = assemble(model).K.toarray()
+    free = np.arange(model.dofmap.dof(1, 0), K.shape[0])  # node 0 clamped
+    tip = np.array([model.dofmap.dof(n, c) for c in range(6)])  # the tip node's ux … rz
     A, Iy, Iz = section.A, section.Iy, section.Iz
     cases = [
         (
@@ -356,13 +360,13 @@ def test_cantilever_static_tip_load_is_exact(section, L, n):
     ]
     for load, expected in cases:
         f = np.zeros(K.shape[0])
-        f[tip + load] = P
+        f[tip[load]] = P
         u = np.zeros(K.shape[0])
         u[free] = np.linalg.solve(K[np.ix_(free, free)], f[free])
         for comp, value in expected.items():
-            assert u[tip + comp] == pytest.approx(value, rel=1e-9), (load, comp)
+            assert u[tip[comp]] == pytest.approx(value, rel=1e-9), (load, comp)
         others = [c for c in range(6) if c not in expected]
-        assert np.max(np.abs(u[tip + np.array(others)])) <= 1e-9 * max(map(abs, expected.values()))
+        assert np.max(np.abs(u[tip[others]])) <= 1e-9 * max(map(abs, expected.values()))
 
 
 # --------------------------------------------------------------------- oblique axis

@@ -80,8 +80,7 @@ def _rigid_vectors(model) -> np.ndarray:  # type: ignore[no-untyped-def]
         per_node[:, 3 + k, 3 + k] = 1.0
     out = np.zeros((model.n_dof, 6))
     phys = np.flatnonzero(~model.dofmap.generalised)
-    first = model.dofmap.start[phys]
-    out[(first[:, None] + np.arange(6)).ravel()] = per_node[phys].reshape(-1, 6)
+    out[model.dofmap.node_dofs(phys[:, None]).ravel()] = per_node[phys].reshape(-1, 6)
     return out
 
 

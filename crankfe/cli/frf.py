@@ -108,12 +108,7 @@ def _shapes_at(study: object):  # type: ignore[no-untyped-def]
     """FE mode shapes at the FRF output DOF (rows of study.frf.outputs)."""
     import numpy as np
 
-    from crankfe.core.model.model import DOF_NAMES
-
-    first = dict(zip(study.points, study.point_dofs))  # type: ignore[attr-defined]
-    rows = [
-        first[lab.split(":")[0]] + DOF_NAMES.index(lab.split(":")[1]) for lab in study.frf.outputs
-    ]  # type: ignore[attr-defined]
+    rows = list(study.output_dofs)  # type: ignore[attr-defined]
     return np.asarray(study.modes.shapes)[rows]  # type: ignore[attr-defined]
 
 

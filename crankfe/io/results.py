@@ -2,11 +2,14 @@
 
 Layout of ``<case>.h5`` (all SI; frequencies in Hz)::
 
-    /                 attrs: crankfe_version, units, created_utc, case_name, case_title,
-                             case_file, case_text, analysis, dof_order
-    /model            nodes (n,3), dof_start (n,), dof_size (n,) (node n's DOF: dof_start[n] …,
-                      6 for a displacement node, its count of amplitudes for a generalised
-                      node), beam_nodes (e,2), beam_section (e,), beam_orientation (e,3)
+    /                 attrs: kind (modal, frf, firing, run, runup, sweep, correlation,
+                             update), schema_version, crankfe_version, units, created_utc,
+                             case_name, case_title, case_file, case_text, analysis, dof_order
+    /model            nodes (n,3), dof_start (n,), dof_size (n,), node_kind (n,), node_name
+                      (n,) (the DOF map, docs/results-format.md: node n's DOF are
+                      dof_start[n] …, ux … rz of a "displacement" node, the amplitudes of a
+                      "generalised" one), beam_nodes (e,2), beam_section (e,),
+                      beam_orientation (e,3)
                       attrs: E, nu, rho, planar, n_dof
     /model/sections   name, shape, dims (s,2; NaN padded), A, Iy, Iz, J, ky, kz
     /model/superelements   name, node_offsets, nodes (flattened); <i>/K, <i>/M
@@ -44,7 +47,25 @@ if TYPE_CHECKING:
 
     from .case import Case
 
-__all__ = ["OutputFiles", "ResultSummary", "read_summary", "write_modal_h5", "write_outputs"]
+__all__ = [
+    "KINDS",
+    "SCHEMA_VERSION",
+    "OutputFiles",
+    "ResultFileError",
+    "ResultSummary",
+    "read_kind",
+    "read_modal",
+    "read_summary",
+    "stamp",
+    "summary_of",
+    "write_modal_h5",
+    "write_outputs",
+]
+
+#: The layout of every result file this version writes; a reader opens only files of
+#: a schema it knows (:func:`read_kind`), never guessing a kind from the groups present.
+SCHEMA_VERSION = 1
+KINDS = ("modal", "frf", "firing", "run", "runup", "sweep", "correlation", "update")
 
 _STR = h5py.string_dtype()
 _MAX_ATTR = 60_000
@@ -61,9 +82,10 @@ class OutputFiles:
 
 @dataclass(frozen=True)
 class ResultSummary:
-    """What a result file holds (for ``crankfe show``)."""
+    """What a result file holds (for ``crankfe show``); ``path`` None: of a result not
+    yet saved (:func:`summary_of`)."""
 
-    path: Path
+    path: Path | None
     crankfe_version: str
     created_utc: str
     case_name: str
@@ -87,6 +109,53 @@ class ResultSummary:
     rigid_frequencies: np.ndarray
     orthogonality_error: float
     datasets: tuple[str, ...]
+
+
+class ResultFileError(Exception):
+    """A file that is not a result file this crankfe can read; ``str()`` is one line,
+    ``file:0: (file): what``."""
+
+    def __init__(self, path: str | Path, message: str) -> None:
+        self.path = Path(path)
+        self.message = message
+        super().__init__(f"{path}:0: (file): {message}")
+
+
+def stamp(f: h5py.File, kind: str) -> None:
+    """Mark an open result file as of ``kind``, in this version's schema."""
+    assert kind in KINDS, kind
+    f.attrs.update(kind=kind, schema_version=SCHEMA_VERSION, crankfe_version=__version__)
+
+
+def read_kind(path: str | Path) -> str:
+    """The ``kind`` of a result file, read from its ``kind`` and ``schema_version``
+    attributes (:class:`ResultFileError` if it is none, or of a schema not read here)."""
+    p = Path(path)
+    if not p.exists():
+        raise ResultFileError(p, "no such file")
+    if not p.is_file():
+        raise ResultFileError(p, "not a regular file")
+    try:
+        with h5py.File(p, "r") as f:
+            attrs = {k: f.attrs[k] for k in ("kind", "schema_version", "crankfe_version")
+                     if k in f.attrs}  # fmt: skip
+    except OSError as exc:
+        raise ResultFileError(p, f"not an HDF5 file ({exc})") from None
+    if "kind" not in attrs or "schema_version" not in attrs:
+        who = attrs.get("crankfe_version")
+        by = f" (written by crankfe {_plain_text(who)})" if who is not None else ""
+        why = f"not a crankfe result file of a known schema{by}: no kind and schema_version"
+        raise ResultFileError(p, f"{why}; rerun the command that wrote it")
+    kind, version = _plain_text(attrs["kind"]), int(attrs["schema_version"])
+    if version != SCHEMA_VERSION or kind not in KINDS:
+        raise ResultFileError(p, f"written by crankfe {_plain_text(attrs.get('crankfe_version'))} "
+                                 f"as {kind!r}, schema {version}; this crankfe {__version__} "
+                                 f"reads schema {SCHEMA_VERSION}")  # fmt: skip
+    return kind
+
+
+def _plain_text(v: object) -> str:
+    return v.decode() if isinstance(v, bytes) else str(v)
 
 
 def h5_strings(values: object) -> np.ndarray:
@@ -167,8 +236,13 @@ def _write_model(f: h5py.File, model: FEModel) -> None:
     g.attrs.update(E=model.material.E, nu=model.material.nu, rho=model.material.rho)
     g.attrs.update(planar=bool(model.planar), n_dof=int(model.n_dof))
     g.create_dataset("nodes", data=np.asarray(model.nodes, dtype=float))
-    g.create_dataset("dof_start", data=model.dofmap.start[:-1].astype(int))  # first DOF of a node
-    g.create_dataset("dof_size", data=model.dofmap.sizes.astype(int))
+    # the DOF map (docs/results-format.md): node n's DOF are dof_start[n] … + dof_size[n] − 1,
+    # ux … rz of a "displacement" node, the amplitudes of a "generalised" one
+    dm = model.dofmap
+    g.create_dataset("dof_start", data=dm.start[:-1].astype(int))
+    g.create_dataset("dof_size", data=dm.sizes.astype(int))
+    g.create_dataset("node_kind", data=h5_strings(dm.kinds()))
+    g.create_dataset("node_name", data=h5_strings(dm.node_name(n) for n in range(model.n_nodes)))
     g.create_dataset("beam_nodes", data=np.asarray(model.beam_nodes, dtype=int).reshape(-1, 2))
     g.create_dataset("beam_section", data=np.asarray(model.beam_section, dtype=int))
     g.create_dataset("beam_orientation", data=np.asarray(model.beam_orientation, dtype=float))
@@ -215,10 +289,13 @@ def _write_modal(f: h5py.File, model: FEModel, result: ModalResult) -> None:
     mp.create_dataset("inertia", data=np.asarray(result.mass_properties.inertia, dtype=float))
 
 
-def write_h5_file(path: Path, case: Case, model: FEModel, result: ModalResult) -> None:
+def write_h5_file(
+    path: Path, case: Case, model: FEModel, result: ModalResult, kind: str = "modal"
+) -> None:
+    """A new result file of ``kind``: root attributes, /model and /modal."""
     with h5py.File(path, "w") as f:
+        stamp(f, kind)
         f.attrs.update(
-            crankfe_version=__version__,
             units="SI",
             created_utc=datetime.now(timezone.utc).isoformat(timespec="seconds"),
             case_name=case.name,
@@ -324,3 +401,57 @@ def read_summary(path: str | Path) -> ResultSummary:
             orthogonality_error=float(r.attrs["orthogonality_error"]),
             datasets=tuple(names),
         )
+
+
+def read_modal(path: str | Path) -> ModalResult:
+    """The /modal group of a result file as the :class:`ModalResult` that was written."""
+    from crankfe.core.dynamics.modal import ModalResult
+    from crankfe.core.geometry.massprops import MassProperties
+
+    with h5py.File(path, "r") as f:
+        r = f["modal"]
+        mp = r["mass_properties"]
+        return ModalResult(
+            frequencies=r["frequencies"][()],
+            shapes=r["shapes"][()],
+            families=_str_tuple(r["families"]),
+            energy_fractions=r["energy_fractions"][()],
+            effective_mass=r["effective_mass"][()],
+            rigid_frequencies=r["rigid_frequencies"][()],
+            rigid_shapes=r["rigid_shapes"][()],
+            orthogonality_error=float(r.attrs["orthogonality_error"]),
+            mass_properties=MassProperties(float(mp["mass"][()]), mp["cg"][()], mp["inertia"][()]),
+            free=bool(r.attrs["free"]),
+        )
+
+
+def summary_of(case: Case, model: FEModel, result: ModalResult, analysis: str) -> ResultSummary:
+    """The summary that :func:`read_summary` gives of a file of ``model`` and ``result``
+    (not yet written: no path, version stamp or datasets)."""
+    mp = result.mass_properties
+    return ResultSummary(
+        path=None,
+        crankfe_version=__version__,
+        created_utc="",
+        case_name=case.name,
+        case_title=case.title or case.name,
+        analysis=analysis,
+        n_nodes=model.n_nodes,
+        n_beams=model.n_beams,
+        n_superelements=len(model.superelements),
+        n_point_masses=len(model.point_masses),
+        n_springs=len(model.springs),
+        n_dof=model.n_dof,
+        named_points=tuple(p.name for p in model.named_points),
+        mass=float(mp.mass),
+        cg=np.asarray(mp.cg),
+        inertia=np.asarray(mp.inertia),
+        free=bool(result.free),
+        frequencies=np.asarray(result.frequencies),
+        families=tuple(result.families),
+        energy_fractions=np.asarray(result.energy_fractions),
+        effective_mass=np.asarray(result.effective_mass),
+        rigid_frequencies=np.asarray(result.rigid_frequencies),
+        orthogonality_error=float(result.orthogonality_error),
+        datasets=(),
+    )

@@ -7,9 +7,10 @@ from pathlib import Path
 
 import numpy as np
 
-from crankfe.core.dynamics.frf import Damping, dof_index
+from crankfe.core.dynamics.frf import Damping
 from crankfe.core.dynamics.modal import ModalResult
 from crankfe.core.dynamics.testdata import TestData
+from crankfe.core.model.dofmap import PointDof
 from crankfe.core.model.model import FEModel
 
 from .correlate import Pair, correlate, identify_modes, poles_to_test
@@ -35,11 +36,11 @@ def shapes_at(model: FEModel, modes: ModalResult, dofs: tuple[str, ...], file: s
     """Analysis shapes at test DOF "point:dir" (InputError for an unknown point)."""
     rows = []
     for d in dofs:
-        name, _, direction = d.partition(":")
+        ref = PointDof.parse(d)
         try:
-            rows.append(dof_index(model, name, direction))
+            rows.append(model.dofmap.index(ref))
         except KeyError:
-            msg = f"test DOF on {name!r}, which is not a crankfe point"
+            msg = f"test DOF on {ref.point!r}, which is not a crankfe point"
             raise InputError((d,), msg, file) from None
     return np.asarray(modes.shapes)[rows]
 
@@ -80,9 +81,8 @@ def _sim_frf(model: FEModel, modes: ModalResult, test: TestData) -> np.ndarray:
 
     frf = test.frf
     assert frf is not None
-    name, _, d = frf.input.partition(":")
-    inp = np.array([dof_index(model, name, d)])
-    outs = np.array([dof_index(model, *o.split(":")) for o in frf.outputs])
+    inp = model.dofmap.indices([PointDof.parse(frf.input)])
+    outs = model.dofmap.indices(PointDof.parse(o) for o in frf.outputs)
     res = frf_modal(
         model,
         assemble(model),
@@ -142,7 +142,7 @@ def write_correlation(
 
 
 def _figures(out: Path, name: str, res: CorrelationResult) -> list[Path]:
-    from crankfe import plots
+    from crankfe.plots import modes as plots
 
     written: list[Path] = []
     if res.mac is not None:

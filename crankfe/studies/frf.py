@@ -13,15 +13,16 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from crankfe.core.dynamics.frf import Damping, FRFResult, dof_index, frf_direct, frf_modal
+from crankfe.core.dynamics.frf import Damping, FRFResult, frf_direct, frf_modal
 from crankfe.core.dynamics.frf_settings import FRFSettings
 from crankfe.core.dynamics.modal import ModalResult, ModalSettings, solve_modes
 from crankfe.core.model.assembly import SystemMatrices, assemble
+from crankfe.core.model.dofmap import PointDof
 from crankfe.core.model.model import FEModel
 
 from .inputs import CaseInputs, InputError
 
-__all__ = ["FRFStudy", "choose_method", "plane_set", "run_frf", "select_dofs"]
+__all__ = ["FRFStudy", "choose_method", "plane_set", "run_frf", "select_dofs", "select_refs"]
 
 
 @dataclass(frozen=True)
@@ -29,7 +30,9 @@ class FRFStudy:
     """FRFs of a case plus what produced them.
 
     points/directions: output point names and directions, outputs ordered point-major
-    (``out = i_point * n_dir + i_dir``); xyz: (n_points, 3) their coordinates [m].
+    (``out = i_point * n_dir + i_dir``); xyz: (n_points, 3) their coordinates [m];
+    excitation, responses: the input and output DOF as references (the labels of
+    ``frf`` are theirs), output_dofs: the outputs' global DOF (the DOF map's).
     """
 
     frf: FRFResult
@@ -41,13 +44,15 @@ class FRFStudy:
     directions: tuple[str, ...]
     xyz: np.ndarray
     residual: bool
-    point_dofs: tuple[int, ...] = ()  # the first DOF (ux) of each output point
+    excitation: tuple[PointDof, ...] = ()
+    responses: tuple[PointDof, ...] = ()
+    output_dofs: tuple[int, ...] = ()
 
 
-def select_dofs(
+def select_refs(
     case: CaseInputs, model: FEModel, s: FRFSettings
-) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
-    """(input DOF, output DOF, output point names); unknown names are InputErrors."""
+) -> tuple[tuple[PointDof, ...], tuple[PointDof, ...], tuple[str, ...]]:
+    """(inputs, outputs, output point names); unknown names are InputErrors."""
     names = {p.name for p in model.named_points}
     known = ", ".join(p.name for p in model.named_points)
     for i, e in enumerate(s.excitation):
@@ -62,9 +67,16 @@ def select_dofs(
             if name not in names:
                 raise _err(case, ("frf", "outputs", i), f"no point {name!r}; known: {known}")
         points = s.outputs
-    inputs = np.array([dof_index(model, e.point, e.direction) for e in s.excitation])
-    outputs = np.array([dof_index(model, p, d) for p in points for d in s.directions])
-    return inputs, outputs, points
+    inputs = tuple(PointDof(e.point, e.direction) for e in s.excitation)
+    return inputs, tuple(PointDof(p, d) for p in points for d in s.directions), points
+
+
+def select_dofs(
+    case: CaseInputs, model: FEModel, s: FRFSettings
+) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
+    """(input DOF, output DOF, output point names), resolved by the DOF map."""
+    inputs, outputs, points = select_refs(case, model, s)
+    return model.dofmap.indices(inputs), model.dofmap.indices(outputs), points
 
 
 def _err(case: CaseInputs, path: tuple[str | int, ...], message: str) -> InputError:
@@ -92,32 +104,35 @@ def choose_method(requested: str, damping: Damping, mats: SystemMatrices) -> tup
     return "modal", "proportional damping: modal superposition with residual flexibility"
 
 
-def run_frf(case: CaseInputs, model: FEModel, method: str | None = None) -> FRFStudy:
-    """Modes up to ``modes_up_to × f_max``, then the FRFs by the chosen method."""
+def run_frf(
+    case: CaseInputs,
+    model: FEModel,
+    method: str | None = None,
+    mats: SystemMatrices | None = None,
+    modes: ModalResult | None = None,
+) -> FRFStudy:
+    """Modes up to ``modes_up_to × f_max`` (``modes``, if at hand), then the FRFs by the
+    chosen method; ``mats``: the assembled matrices, if at hand."""
     s = case.frf if method is None else replace(case.frf, method=method)
-    inputs, outputs, points = select_dofs(case, model, s)
-    mats = assemble(model)
+    refs_in, refs_out, points = select_refs(case, model, s)
+    inputs, outputs = model.dofmap.indices(refs_in), model.dofmap.indices(refs_out)
+    mats = assemble(model) if mats is None else mats
     used, reason = choose_method(s.method, case.damping, mats)
-    settings = ModalSettings(
-        n_modes=None, f_max=s.modes_up_to * s.f_max, rigid_tol=case.modal.rigid_tol
-    )
-    modes = solve_modes(model, settings, free=case.free)
+    if modes is None:
+        settings = ModalSettings(
+            n_modes=None, f_max=s.modes_up_to * s.f_max, rigid_tol=case.modal.rigid_tol
+        )
+        modes = solve_modes(model, settings, free=case.free, mats=mats)
     f = s.frequencies()
     if used == "direct":
         res = frf_direct(model, mats, f, inputs, outputs, case.damping)
     else:
         res = frf_modal(model, mats, modes, f, inputs, outputs, case.damping, residual=s.residual)
-    # label by the names asked for (the core labels a node by its first named point)
-    res = replace(
-        res,
-        outputs=tuple(f"{p}:{d}" for p in points for d in s.directions),
-        inputs=tuple(f"{e.point}:{e.direction}" for e in s.excitation),
-    )
-    xyz = np.asarray(model.nodes)[[model.point(p).node for p in points]]
-    first = tuple(model.dofmap.dof(model.point(p).node, 0) for p in points)
-    return FRFStudy(
-        res, used, reason, case.damping, modes, points, s.directions, xyz, s.residual, first
-    )
+    # label by the points asked for (the core labels a node by its first named point)
+    res = replace(res, outputs=tuple(map(str, refs_out)), inputs=tuple(map(str, refs_in)))
+    xyz = np.asarray(model.nodes)[[model.dofmap.node_of(p) for p in points]]
+    return FRFStudy(res, used, reason, case.damping, modes, points, s.directions, xyz,
+                    s.residual, refs_in, refs_out, tuple(int(d) for d in outputs))  # fmt: skip
 
 
 def plane_set(study: FRFStudy, direction: str) -> tuple[int, np.ndarray] | None:
@@ -126,7 +141,7 @@ def plane_set(study: FRFStudy, direction: str) -> tuple[int, np.ndarray] | None:
     ``uy`` is the paper's in-plane set (Fig. 5a/b), ``uz`` the out-plane set (5c/d);
     None if there is no excitation or no output in that direction.
     """
-    col = next((i for i, lab in enumerate(study.frf.inputs) if lab.endswith(":" + direction)), None)
+    col = next((i for i, r in enumerate(study.excitation) if r.component == direction), None)
     if col is None or direction not in study.directions:
         return None
     k = study.directions.index(direction)

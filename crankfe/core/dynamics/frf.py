@@ -24,7 +24,8 @@ import scipy.sparse as sp
 
 from crankfe.core.dynamics.modal import ModalResult
 from crankfe.core.model.assembly import SystemMatrices
-from crankfe.core.model.model import DOF_NAMES, FEModel
+from crankfe.core.model.dofmap import PointDof
+from crankfe.core.model.model import FEModel
 from crankfe.core.runtime.progress import stage
 
 __all__ = ["Damping", "FRFResult", "dof_index", "dof_label", "frf_direct", "frf_modal"]
@@ -85,18 +86,15 @@ class FRFResult:
 
 
 def dof_index(model: FEModel, point: str, direction: str) -> int:
-    """Global DOF of a named point and a direction (ux, uy, uz, rx, ry, rz; or x, y, z)."""
-    d = direction if direction in DOF_NAMES else f"u{direction}"
-    if d not in DOF_NAMES:
-        raise KeyError(f"unknown direction {direction!r}; use one of {', '.join(DOF_NAMES)}")
-    return model.dofmap.dof(model.point(point).node, DOF_NAMES.index(d))
+    """Global DOF of a named point and a direction (ux, uy, uz, rx, ry, rz; or x, y, z),
+    through the DOF map (:meth:`crankfe.core.model.dofmap.DofMap.index`)."""
+    return model.dofmap.index(PointDof(point, direction))
 
 
 def dof_label(model: FEModel, dof: int) -> str:
-    """'name:dir' of a DOF (the first named point on its node), else 'node N:dir'."""
-    node, k = divmod(dof, 6)
-    name = next((p.name for p in model.named_points if p.node == node), f"node {node}")
-    return f"{name}:{DOF_NAMES[k]}"
+    """The DOF map's label of a global DOF: "J2:uy" (the first named point on its node),
+    "node 12:uz", "block:ux", "web3 mode 2" (:meth:`crankfe.core.model.dofmap.DofMap.label`)."""
+    return model.dofmap.label(dof)
 
 
 def _damping_matrix(mats: SystemMatrices, damping: Damping) -> sp.csc_matrix:
@@ -247,7 +245,7 @@ def _frf_direct_lu(
 
 
 def _labels(model: FEModel, dofs: np.ndarray) -> tuple[str, ...]:
-    return tuple(dof_label(model, int(d)) for d in dofs)
+    return model.dofmap.labels(dofs)
 
 
 def residual_flexibility(

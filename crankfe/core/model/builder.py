@@ -54,6 +54,7 @@ class ModelBuilder:
         self._named: list[NamedPoint] = []
         self._generalised: list[int] = []
         self._generalised_sizes: list[int] = []
+        self._generalised_names: list[str] = []
         self._web_points: list[tuple[str, int]] = []
 
     # --- nodes -----------------------------------------------------------------------
@@ -77,12 +78,14 @@ class ModelBuilder:
         self._nodes.append(np.array(xyz, dtype=float))
         return len(self._nodes) - 1
 
-    def add_generalised(self, at: np.ndarray, size: int) -> int:
+    def add_generalised(self, at: np.ndarray, size: int, name: str) -> int:
         """A new generalised node of ``size`` amplitudes (a part's modes or a section's
-        shapes, not displacements), drawn at ``at``."""
+        shapes, not displacements), drawn at ``at``; ``name``: what labels call it
+        ("web3 mode": its DOF are "web3 mode 1" …)."""
         n = self.add_node(at)
         self._generalised.append(n)
         self._generalised_sizes.append(int(size))
+        self._generalised_names.append(name)
         return n
 
     def position(self, node: int) -> np.ndarray:
@@ -156,4 +159,5 @@ class ModelBuilder:
             expected_rigid_modes=expected_rigid_modes,
             generalised_nodes=tuple(self._generalised),
             generalised_sizes=tuple(self._generalised_sizes),
+            generalised_names=tuple(self._generalised_names),
         )

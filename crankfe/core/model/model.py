@@ -1,7 +1,8 @@
 """The finite-element model built from a :class:`~crankfe.core.geometry.geometry.Crankshaft`.
 
-Plain arrays and frozen dataclasses.  Every node has 6 DOF in the order
-(ux, uy, uz, θx, θy, θz) (paper Eq. 1); global DOF of node n is ``6 n + k``.
+Plain arrays and frozen dataclasses.  A displacement node has 6 DOF in the order
+(ux, uy, uz, θx, θy, θz) (paper Eq. 1), a generalised node its part's amplitudes; where
+they are in the global vector only the DOF map says (:attr:`FEModel.dofmap`).
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import numpy as np
 
 from crankfe.core.geometry.geometry import Material
 from crankfe.core.geometry.sections import Section
-from crankfe.core.model.dofmap import DOF_PER_NODE, DofMap
+from crankfe.core.model.dofmap import COMPONENTS, DOF_PER_NODE, DofMap
 
 __all__ = [
     "DOF_NAMES",
@@ -25,7 +26,7 @@ __all__ = [
     "Superelement",
 ]
 
-DOF_NAMES = ("ux", "uy", "uz", "rx", "ry", "rz")
+DOF_NAMES = COMPONENTS
 
 
 @dataclass(frozen=True)
@@ -115,12 +116,23 @@ class FEModel:
     # not displacements, and how many each has (empty: 6 each)
     generalised_nodes: tuple[int, ...] = ()
     generalised_sizes: tuple[int, ...] = ()
+    # what labels call them, e.g. "web3 mode" (its DOF: "web3 mode 1" …)
+    generalised_names: tuple[str, ...] = ()
 
     @cached_property
     def dofmap(self) -> DofMap:
-        """Where every node's DOF are (:mod:`crankfe.core.model.dofmap`)."""
+        """Where every node's DOF are (:mod:`crankfe.core.model.dofmap`), and what
+        labels call the nodes: the first named point on one, a generalised node's name,
+        else "node n"."""
         sizes = self.generalised_sizes or (DOF_PER_NODE,) * len(self.generalised_nodes)
-        return DofMap.of(self.n_nodes, dict(zip(self.generalised_nodes, sizes)))
+        names = [f"node {n}" for n in range(self.n_nodes)]
+        for n, name in zip(self.generalised_nodes, self.generalised_names):
+            names[n] = name
+        for p in reversed(self.named_points):  # the first named point on a node wins
+            names[p.node] = p.name
+        points = tuple((p.name, p.node) for p in self.named_points)
+        generalised = dict(zip(self.generalised_nodes, sizes))
+        return DofMap.of(self.n_nodes, generalised, tuple(names), points)
 
     def physical_dof_mask(self) -> np.ndarray:
         """(n_dof,) True for displacement/rotation DOF, False for modal amplitudes."""

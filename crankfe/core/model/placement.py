@@ -358,9 +358,9 @@ def _deformable_sections(b: ModelBuilder, parts: list[_Part]) -> set[int]:
     return {n for part in parts for n, _ in part.sections if n not in on_beams}
 
 
-def _generalised(b: ModelBuilder, at: np.ndarray, n_dof: int) -> list[int]:
+def _generalised(b: ModelBuilder, at: np.ndarray, n_dof: int, name: str) -> list[int]:
     """One new generalised node of n_dof amplitudes placed at ``at`` (none for 0)."""
-    return [b.add_generalised(at, n_dof)] if n_dof else []
+    return [b.add_generalised(at, n_dof, name)] if n_dof else []
 
 
 def _attach(
@@ -376,14 +376,14 @@ def _attach(
         ne = L.shape[0]
         if n in deformable and ne:
             if n not in shapes:
-                shapes[n] = _generalised(b, b.position(n), ne)
+                shapes[n] = _generalised(b, b.position(n), ne, f"node {n} section shape")
             nodes += shapes[n]
             keep += range(start, start + ne)
             blocks.append(L)
         start += ne
     keep += range(start, start + part.n_modal)
     where = np.mean([b.position(n) for n, _ in part.sections], axis=0)
-    nodes += _generalised(b, where, part.n_modal)
+    nodes += _generalised(b, where, part.n_modal, f"{part.name} mode")
     blocks.append(np.eye(part.n_modal))
     from scipy.linalg import block_diag
 
