@@ -15,6 +15,7 @@ from _crankfe_io_fakes import fake_model, fake_result
 from typer.testing import CliRunner
 
 from crankfe import cli
+from crankfe.api.study import Study
 from crankfe.io.results import read_summary
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -159,8 +160,8 @@ def test_schema_is_json_schema_forbidding_unknown_keys() -> None:
 def fake_core(monkeypatch: pytest.MonkeyPatch) -> None:
     import crankfe.core.dynamics.modal as modal
 
-    monkeypatch.setattr(cli.model, "build", lambda case: fake_model())
-    monkeypatch.setattr(modal, "solve_modes", lambda model, settings, free: fake_result(3))
+    monkeypatch.setattr(Study, "_build", lambda self, condense=True: fake_model())
+    monkeypatch.setattr(modal, "solve_modes", lambda *_, **__: fake_result(3))
 
 
 def test_mode_table_fits_80_columns_without_noise_or_empty_block(
@@ -173,7 +174,7 @@ def test_mode_table_fits_80_columns_without_noise_or_empty_block(
     res = fake_result(3)
     noisy = res.energy_fractions.copy()
     noisy[:, 1] = -1e-17
-    monkeypatch.setattr(modal, "solve_modes", lambda model, settings, free: replace(
+    monkeypatch.setattr(modal, "solve_modes", lambda *_, **__: replace(
         res, energy_fractions=noisy))  # fmt: skip
     result = runner.invoke(cli.app, ["modal", str(REFERENCE), "--out", str(tmp_path)],
                            env={"COLUMNS": "80"})  # fmt: skip
@@ -207,7 +208,7 @@ def test_analysis_failure_exit_1_nothing_written(
     def fail(*_: object, **__: object) -> None:
         raise modal.AnalysisError("found 5 rigid-body modes, expected 6")
 
-    monkeypatch.setattr(cli.model, "build", lambda case: fake_model())
+    monkeypatch.setattr(Study, "_build", lambda self, condense=True: fake_model())
     monkeypatch.setattr(modal, "solve_modes", fail)
     out = tmp_path / "res"
     result = runner.invoke(cli.app, ["modal", str(REFERENCE), "--out", str(out)])
@@ -224,7 +225,7 @@ def test_numerical_failure_exit_1_one_line(tmp_path: Path, monkeypatch: pytest.M
         raise RuntimeError("Factor is exactly singular")
 
     monkeypatch.delenv("CRANKFE_DEBUG", raising=False)
-    monkeypatch.setattr(cli.model, "build", lambda case: fake_model())
+    monkeypatch.setattr(Study, "_build", lambda self, condense=True: fake_model())
     monkeypatch.setattr(modal, "solve_modes", singular)
     result = runner.invoke(cli.app, ["modal", str(REFERENCE), "--out", str(tmp_path / "o")])
     assert result.exit_code == 1

@@ -1,4 +1,4 @@
-"""``crankfe draw`` and :func:`crankfe.plots_shapes.plot_crank`: the crank as modelled.
+"""``crankfe draw`` and :func:`crankfe.plots.shapes.plot_crank`: the crank as modelled.
 
 No model is built and nothing is solved: each test draws in well under a second or two.
 The fan crank is i4_reference's shaft with fan webs (four counterweights on webs 1, 4, 5,
@@ -24,7 +24,7 @@ from crankfe.core.geometry.webshape import (
     OutlineWeb,
 )
 from crankfe.io.case import load_case
-from crankfe.plots_shapes import distinct_webs, plot_crank
+from crankfe.plots.shapes import distinct_webs, plot_crank
 
 ROOT = Path(__file__).resolve().parent.parent
 REFERENCE = ROOT / "cases" / "i4_reference.yaml"

@@ -19,6 +19,7 @@ import pytest
 from _crankfe_io_fakes import fake_model, fake_result
 
 from crankfe import cli
+from crankfe.api.study import Study
 from crankfe.cli.interrupt import EXIT_INTERRUPTED, run
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -83,8 +84,8 @@ def test_sweep_workers_die_with_a_killed_parent() -> None:
 def fake_core(monkeypatch: pytest.MonkeyPatch) -> None:
     import crankfe.core.dynamics.modal as modal
 
-    monkeypatch.setattr(cli.model, "build", lambda case: fake_model())
-    monkeypatch.setattr(modal, "solve_modes", lambda model, settings, free: fake_result(3))
+    monkeypatch.setattr(Study, "_build", lambda self, condense=True: fake_model())
+    monkeypatch.setattr(modal, "solve_modes", lambda *_, **__: fake_result(3))
 
 
 def _interrupt(*_: object, **__: object) -> None:
@@ -119,7 +120,9 @@ def test_ctrl_c_after_the_results_names_what_was_kept(
 ) -> None:  # fmt: skip
     """SIGINT after the three result files are complete (while printing the table): exit
     130 and one line listing exactly those files, which are whole (the HDF5 file opens)."""
-    monkeypatch.setattr(cli.model, "print_modes", _interrupt)
+    import crankfe.cli.printing as printing
+
+    monkeypatch.setattr(printing, "print_modes", _interrupt)
     out = tmp_path / "o"
     code, err = _run(["modal", str(REFERENCE), "--out", str(out)], capsys)
     assert code == EXIT_INTERRUPTED and err.count("\n") == 1
@@ -153,7 +156,7 @@ def test_ctrl_c_while_a_figure_is_written_leaves_no_truncated_png(tmp_path: Path
     """An interrupt inside savefig: no file under the final name, no temporary left, the
     figure closed (before: a truncated 124-byte PNG under its final name)."""
     from crankfe.cli.interrupt import Interrupted, _raise
-    from crankfe.plots_firing import save_figure
+    from crankfe.plots.firing import save_figure
 
     previous = signal.signal(signal.SIGINT, _raise)
     plt = _Plt()
@@ -174,7 +177,7 @@ def test_results_and_figures_follow_the_umask(
     umask)."""
     from crankfe.io.case import load_case
     from crankfe.io.results import write_outputs
-    from crankfe.plots_firing import save_figure
+    from crankfe.plots.firing import save_figure
 
     class Quiet(_Figure):
         def savefig(self, path: Path, **_: object) -> None:
@@ -199,19 +202,19 @@ def test_non_finite_rms_is_an_analysis_failure(
     from _hostile_inputs import TINY
     from typer.testing import CliRunner
 
-    import crankfe.cli.firing as cf
     import crankfe.core.dynamics.modal as modal
     import crankfe.studies.pipeline as pipeline
+    from crankfe.core.dynamics.ranking import RmsTable
 
-    class Study:
-        def rms_table(self) -> np.ndarray:
-            return np.array([[1.0, np.nan]])
+    class Firing:
+        table = RmsTable("acceleration", "J1", ("J1", "J2"), ("LC1",),
+                         {"acceleration": np.array([[[1.0] * 3, [np.nan] * 3]])})  # fmt: skip
 
     case = tmp_path / "tiny.yaml"
     case.write_text(TINY, encoding="utf-8")
-    monkeypatch.setattr(cf, "build", lambda case: fake_model())
-    monkeypatch.setattr(modal, "solve_modes", lambda model, settings, free: fake_result(2))
-    monkeypatch.setattr(pipeline, "run_firing", lambda case, model: Study())
+    monkeypatch.setattr(Study, "_build", lambda self, condense=True: fake_model())
+    monkeypatch.setattr(modal, "solve_modes", lambda *_, **__: fake_result(2))
+    monkeypatch.setattr(pipeline, "run_firing", lambda *_, **__: Firing())
     out = tmp_path / "out"
     result = CliRunner().invoke(cli.app, ["firing", str(case), "--out", str(out), "--no-plots"])
     assert result.exit_code == 1 and result.stdout == ""

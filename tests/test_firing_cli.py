@@ -100,7 +100,7 @@ def test_figures_drawn_beside_the_run_and_skipped_when_matplotlib_is_broken(
     matplotlib that is installed but fails to import (its import made to raise
     ImportError, which the forked child inherits) skips the figures with one line, exit
     0, the results written and reported."""
-    from crankfe import plots_firing
+    from crankfe.plots import firing as plots_firing
 
     case = _small(tmp_path)
     out = tmp_path / "out"

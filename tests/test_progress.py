@@ -19,6 +19,7 @@ from _crankfe_io_fakes import fake_model, fake_result
 from typer.testing import CliRunner
 
 from crankfe import cli
+from crankfe.api.study import Study
 from crankfe.cli import progress as cli_progress
 from crankfe.core.runtime import progress
 from crankfe.core.runtime.progress import Stage, reporting, stage
@@ -277,14 +278,14 @@ def staged_core(monkeypatch: pytest.MonkeyPatch) -> list[object]:
 
     used: list[object] = []
 
-    def build(case):  # type: ignore[no-untyped-def]
+    def build(self, condense=True):  # type: ignore[no-untyped-def]
         used.append(progress.current())
         with stage("condensing", total=1) as s:
             s.advance(detail="web 1 of 1 (fake)")
         return fake_model()
 
-    monkeypatch.setattr(cli.model, "build", build)
-    monkeypatch.setattr(modal, "solve_modes", lambda model, settings, free: fake_result(3))
+    monkeypatch.setattr(Study, "_build", build)
+    monkeypatch.setattr(modal, "solve_modes", lambda *_, **__: fake_result(3))
     return used
 
 
@@ -321,15 +322,16 @@ import crankfe.core.dynamics.modal as modal
 from crankfe import cli
 from crankfe.core.runtime.progress import stage
 
-def build(case):
+def build(self, condense=True):
     with stage("condensing", total=1) as s:
         s.note("web 1 of 1 (fake)")
         time.sleep(0.4)
         s.advance()
     return fake_model()
 
-cli.model.build = build
-modal.solve_modes = lambda model, settings, free: fake_result(3)
+from crankfe.api.study import Study
+Study._build = build
+modal.solve_modes = lambda *_, **__: fake_result(3)
 sys.argv = ["crankfe", *sys.argv[1:]]
 cli.main()
 """

@@ -10,6 +10,7 @@ Exit codes: 0 success, 2 bad input (one line ``file:line: key: what`` on stderr)
 
 from __future__ import annotations
 
+import contextlib
 import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, NoReturn
@@ -26,11 +27,11 @@ os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
 import typer  # noqa: E402
 
 if TYPE_CHECKING:
+    from collections.abc import Iterator
+
     from rich.console import Console
 
-    from crankfe.core.model.model import FEModel
-    from crankfe.io.case import Case
-    from crankfe.studies.inputs import InputError
+    from crankfe.api.study import Study
 
 EXIT_ANALYSIS = 1
 EXIT_INPUT = 2
@@ -59,7 +60,7 @@ ResultsArg = Annotated[
 
 def _version(value: bool) -> None:
     if value:
-        from crankfe import __version__
+        from crankfe.version import __version__
 
         typer.echo(f"crankfe {__version__}")
         raise typer.Exit()
@@ -146,47 +147,50 @@ def console() -> Console:
     return Console(highlight=False, markup=False)
 
 
-def load(path: Path) -> Case:
-    """The case file ``path``; bad input exits 2 with its one-line error."""
+def open_study(path: Path) -> Study:
+    """The study of the case file ``path`` (its warnings on stderr); bad input exits 2.
+    The cache is the one the root options set up."""
     from crankfe.core.runtime.progress import stage
 
     with stage("reading", detail=path.name):  # most of it: importing pydantic, numpy
-        from crankfe.io.case import CaseError, load_case
+        from crankfe.api.study import Study
+        from crankfe.io.errors import CaseError
 
         try:
-            case = load_case(path)
+            study = Study.from_file(path, cache=None)
         except CaseError as exc:
             error = str(exc)
         else:
-            for line in case.warnings:
+            for line in study.case.warnings:
                 typer.echo(f"warning: {line}", err=True)
-            return case
+            return study
     fail(error, EXIT_INPUT)
 
 
-def build(case: Case, *, condense: bool = True) -> FEModel:
-    """The case's FE model; ``condense=False``: its layout only (no web condensed)."""
-    from crankfe.core.geometry.geometry import GeometryError
-    from crankfe.core.model.build import build_model
-    from crankfe.io.bounds import modes_problem
+@contextlib.contextmanager
+def guard(what: Path) -> Iterator[None]:
+    """Bad input (a case, test or result file) exits 2 with its one line; an analysis
+    that failed exits 1 with ``what: analysis failed: why`` (CRANKFE_DEBUG=1: raised)."""
+    from crankfe.core.dynamics.errors import AnalysisError
+    from crankfe.io.errors import CaseError, ResultFileError
 
     try:
-        model = build_model(
-            case.crankshaft, case.supports, case.mesh, case.points, condense=condense
-        )
-    except GeometryError as exc:
-        fail(str(case.locate(exc)), EXIT_INPUT)
-    too_many = modes_problem(case.modal.n_modes, model.n_dof, model.expected_rigid_modes)
-    if too_many is not None:
-        fail(str(case.source.error(("analysis", "n_modes"), too_many)), EXIT_INPUT)
-    return model
+        yield
+    except (CaseError, ResultFileError) as exc:
+        fail(str(exc), EXIT_INPUT)
+    except AnalysisError as exc:
+        if os.environ.get("CRANKFE_DEBUG"):
+            raise
+        cause = exc.__cause__
+        hint = " (CRANKFE_DEBUG=1 for a traceback)" if cause is not None else ""
+        fail(f"{what}: analysis failed: {exc}{hint}", EXIT_ANALYSIS)
 
 
-def study_error(case: Case, exc: InputError) -> str:
-    """The one-line input error of a study: on the case file's key, or on the other file."""
-    if exc.file is not None:
-        return f"{exc.file}:0: {'.'.join(map(str, exc.path))}: {exc.message}"
-    return str(case.source.error(exc.path, exc.message))
+def written(paths: list[Path]) -> None:
+    """``wrote PATH`` for every file written, on stdout."""
+    con = console()
+    for path in paths:
+        con.print(f"wrote {path}", soft_wrap=True)
 
 
 def vec(v: object) -> str:

@@ -12,38 +12,24 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 
 from ._app import (
-    EXIT_ANALYSIS,
     EXIT_INPUT,
     CaseArg,
     OutOpt,
     ResultsArg,
     app,
-    build,
     check_out,
     console,
     fail,
-    load,
-    study_error,
+    guard,
+    open_study,
+    written,
 )
 
 if TYPE_CHECKING:
-    from crankfe.core.dynamics.modal import ModalResult
     from crankfe.core.model.model import FEModel
-    from crankfe.io.case import Case
-    from crankfe.io.testdata import TestData
 
 TestOpt = Annotated[Path, typer.Option("--test", "-t", help="Test data: .yaml, .csv, .uff/.unv.")]
 NoPlots = Annotated[bool, typer.Option("--no-plots", help="Skip the PNG/SVG figures.")]
-
-
-def _solve(case: Case, model: FEModel, n_modes: int | None = None) -> ModalResult:
-    from crankfe.core.dynamics.modal import AnalysisError, ModalSettings, solve_modes
-
-    settings = case.modal if n_modes is None else ModalSettings(n_modes, None, case.modal.rigid_tol)
-    try:
-        return solve_modes(model, settings, free=case.free)
-    except (AnalysisError, RuntimeError, ArithmeticError) as exc:
-        fail(f"{case.path}: analysis failed: {exc}", EXIT_ANALYSIS)
 
 
 @app.command()
@@ -62,31 +48,20 @@ def frf(
     if method not in (None, "auto", "modal", "direct"):
         fail(f"--method: must be modal, direct or auto, got {method!r}", EXIT_INPUT)
     check_out(out)
-    case = load(case_file)
-    model = build(case)
-    from crankfe.io.results_frf import write_frf_outputs
-    from crankfe.studies.frf import run_frf
-    from crankfe.studies.inputs import InputError
-
-    try:
-        study = run_frf(case, model, method)
-    except InputError as exc:
-        fail(study_error(case, exc), EXIT_INPUT)
-    except ValueError as exc:
-        fail(f"{case_file}: {exc}", EXIT_INPUT)
-    files = write_frf_outputs(out, case, model, study)
-    con = console()
-    con.print(
-        f"FRF {study.method} ({study.method_reason}); {study.frf.frequencies.size} "
-        f"frequencies, {len(study.frf.outputs)} outputs × {len(study.frf.inputs)} inputs"
+    study = open_study(case_file)
+    with guard(case_file):
+        result = study.frf(method)
+    files = result.export(out)
+    d = result.frf
+    console().print(
+        f"FRF {d.method} ({result._extra.method_reason}); {d.frequencies.size} "  # type: ignore[attr-defined]
+        f"frequencies, {len(d.outputs)} outputs × {len(d.inputs)} inputs"
     )
-    written = [files.h5, files.csv]
     if uff:
-        written.append(_write_frf_uff(out / f"{case.name}_frf.uff", model, study))
+        files.append(_write_frf_uff(out / f"{study.case.name}_frf.uff", study.model, result._extra))
     if not no_plots:
-        written += _draw_result(files.h5, out)
-    for p in written:
-        con.print(f"wrote {p}", soft_wrap=True)
+        files += _draw(result, out, files[0].stem)
+    written(files)
 
 
 def _write_frf_uff(path: Path, model: FEModel, study: object) -> Path:
@@ -112,13 +87,19 @@ def _shapes_at(study: object):  # type: ignore[no-untyped-def]
     return np.asarray(study.modes.shapes)[rows]  # type: ignore[attr-defined]
 
 
-def _draw_result(h5: Path, out: Path) -> list[Path]:
+def _draw(result: object, out: Path, stem: str | None = None) -> list[Path]:
+    """Every figure of ``result`` (crankfe.api.figures), as the "plots" stage; none
+    without matplotlib."""
     from crankfe.core.runtime.progress import stage
 
-    with stage("plots"):
-        from crankfe.studies.drawing import draw_result
+    from .firing import have_matplotlib
 
-        return draw_result(h5, out)
+    if not have_matplotlib():
+        return []
+    with stage("plots"):
+        from crankfe.api.figures import draw
+
+        return draw(result, out, stem)  # type: ignore[arg-type]
 
 
 @app.command()
@@ -129,60 +110,18 @@ def plot(
         typer.Option("--out", "-o", help="Output directory (default: next to the file)."),
     ] = None,
 ) -> None:
-    """Redraw the figures of a result file: mode shapes and FRFs; Figs. 7-8 of a firing or
-    run result; Fig. 10 of a sweep."""
+    """Redraw the figures of a result file, by its kind: mode shapes and FRFs; Figs. 7-8
+    of a firing or run result; RMS, order cuts, Campbell and waterfall of a run-up;
+    Fig. 10 of a sweep; the MAC of a correlation; the errors of an update."""
+    import crankfe
+
     if not results_file.is_file():
         fail(f"{results_file}:0: (file): no such file", EXIT_INPUT)
     where = out or results_file.parent
     check_out(where)
-    from crankfe.io.results import read_summary
-    from crankfe.io.results_firing import read_firing, result_kind
-
-    from .firing import firing_figures, plot_sweep_file
-
-    try:
-        kind = result_kind(results_file)
-        if kind == "sweep":
-            paths = plot_sweep_file(results_file, where)
-        else:
-            read_summary(results_file)  # a result file? (before matplotlib is imported)
-            paths = _draw_result(results_file, where)
-            if kind == "firing":
-                paths += firing_figures(read_firing(results_file), where, results_file.stem)
-    except (OSError, KeyError) as exc:
-        fail(f"{results_file}:0: (file): not a crankfe result file ({exc})", EXIT_INPUT)
-    con = console()
-    for p in paths:
-        con.print(f"wrote {p}", soft_wrap=True)
-
-
-def _read_test(case: Case, model: FEModel | None, path: Path) -> TestData | None:
-    """The test data (UFF needs the model's named points: None until ``model`` is given)."""
-    if model is None and path.suffix.lower() in (".uff", ".unv"):
-        return None
-    import numpy as np
-
-    from crankfe.io.case import CaseError
-    from crankfe.io.testdata import read_test
-
-    pts = {} if model is None else {p.name: np.asarray(model.nodes)[p.node]
-                                    for p in model.named_points}  # fmt: skip
-    try:
-        return read_test(path, pts)
-    except CaseError as exc:
-        fail(str(exc), EXIT_INPUT)
-
-
-def _case_and_test(case_file: Path, test: Path, out: Path) -> tuple[Case, FEModel, TestData]:
-    """The case, its model and the test data; --out and a bad test file fail before the
-    build."""
-    check_out(out)
-    case = load(case_file)
-    data = _read_test(case, None, test)
-    model = build(case)
-    data = data or _read_test(case, model, test)
-    assert data is not None
-    return case, model, data
+    with guard(results_file):
+        result = crankfe.open(results_file)
+    written(_draw(result, where))
 
 
 @app.command()
@@ -190,24 +129,24 @@ def correlate(
     case_file: CaseArg, test: TestOpt, out: OutOpt = Path("results"), no_plots: NoPlots = False
 ) -> None:
     """Test/analysis correlation: Table-1 view, MAC and pairing; modes identified from FRFs."""
-    case, model, data = _case_and_test(case_file, test, out)
-    from crankfe.studies.correlate_run import run_correlation, write_correlation
-    from crankfe.studies.inputs import InputError
-
-    modes = _solve(case, model, max(case.modal.n_modes or 10, 2 * max(data.n_modes, 10)))
-    try:
-        res = run_correlation(model, modes, data, str(test))
-    except InputError as exc:
-        fail(study_error(case, exc), EXIT_INPUT)
-    for line in res.notes:
-        typer.echo(line)
+    from crankfe.api.analyses import read_test
     from crankfe.core.runtime.progress import stage
 
+    check_out(out)
+    study = open_study(case_file)
+    with guard(case_file):
+        read_test(study, test, with_model=False)  # a bad test file fails before the build
+        result = study.correlate(test)
+    for line in result.notes:
+        typer.echo(line)
     with stage("writing", detail="tables" if no_plots else "tables and plots"):
-        paths = write_correlation(out, case.name, res, plots=not no_plots)
-    console().print(res.table_markdown)
-    for p in paths:
-        console().print(f"wrote {p}", soft_wrap=True)
+        files = result.export(out)
+        if not no_plots:
+            from crankfe.api.figures import draw
+
+            files += draw(result, out, f"{study.case.name}_correlation")
+    console().print(result.markdown)
+    written(files)
 
 
 @app.command()
@@ -224,19 +163,9 @@ def update(
     max_evals: Annotated[int, typer.Option(help="Limit on model evaluations.")] = 12,
 ) -> None:
     """Update case parameters to the test frequencies; writes <case>_updated.yaml + table."""
-    case, _, data = _case_and_test(case_file, test, out)  # the model: for UFF point names
-    from crankfe.io.case import CaseError
-    from crankfe.io.update_case import check_params, frequencies, write_update
-    from crankfe.studies.update import run_update
-    from crankfe.studies.update_report import report
-
-    try:
-        params = check_params(case, param)
-        at = frequencies(case, params, 2 * data.n_modes)
-        res = run_update(at, params, data, max_nfev=max_evals, log=typer.echo)
-    except CaseError as exc:
-        fail(str(exc), EXIT_INPUT)
-    text = report(case.name, res)
-    typer.echo(text)
-    for p in write_update(out, case, params, res.values, text):
-        console().print(f"wrote {p}", soft_wrap=True)
+    check_out(out)
+    study = open_study(case_file)
+    with guard(case_file):
+        result = study.update(test, param, max_evals, log=typer.echo)
+    typer.echo(result.report)
+    written(result.export(out))

@@ -5,7 +5,6 @@ Registered on :data:`crankfe.cli._app.app`; heavy modules are imported inside th
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -13,18 +12,18 @@ import typer
 
 from ._app import (
     EXIT_ANALYSIS,
-    EXIT_INPUT,
     CaseArg,
     OutOpt,
     ResultsArg,
     app,
-    build,
     check_out,
     console,
     fail,
-    load,
+    guard,
     matrix,
+    open_study,
     vec,
+    written,
 )
 
 if TYPE_CHECKING:
@@ -37,14 +36,16 @@ if TYPE_CHECKING:
 @app.command()
 def check(case_file: CaseArg) -> None:
     """Validate a case file and print the model summary (no condensing, no solving)."""
-    case = load(case_file)
-    model = build(case, condense=False)  # the layout: every count of the full build
+    study = open_study(case_file)
+    case = study.case
+    with guard(case_file):
+        model = study.layout  # every count of the full build
     from crankfe.core.geometry.crankmass import geometry_mass_properties
 
     crank = case.crankshaft
     exact = geometry_mass_properties(crank)
-    n_webs = sum(se.name.startswith("web") for se in model.superelements)
-    n_seg = len(model.superelements) - n_webs
+    n_webs = sum(p.kind == "web" for p in model.parts)
+    n_seg = sum(p.kind == "segment" for p in model.parts)
     rows = matrix(exact.inertia)
     title = typer.style(case.title or case.name, bold=True)  # plain unless a terminal
     lines = [
@@ -80,7 +81,7 @@ def draw(case_file: CaseArg, out: OutOpt = Path("results")) -> None:
     Files: OUT/<case>_crank.png and OUT/<case>_crank.svg (atomically; nothing is solved).
     """
     check_out(out)
-    case = load(case_file)
+    case = open_study(case_file).case
     try:
         import matplotlib  # noqa: F401
     except ImportError:
@@ -88,7 +89,7 @@ def draw(case_file: CaseArg, out: OutOpt = Path("results")) -> None:
     from crankfe.core.runtime.progress import stage
 
     with stage("drawing", detail=case_file.name):
-        from crankfe.plots_shapes import draw_crank
+        from crankfe.plots.shapes import draw_crank
 
         files = draw_crank(case.crankshaft, out / f"{case.name}_crank", case.title or case.name)
     con = console()
@@ -167,93 +168,29 @@ def modal(case_file: CaseArg, out: OutOpt = Path("results")) -> None:
 
     Files: OUT/<case>.h5, OUT/<case>_modes.csv, OUT/<case>_modes.md (atomically).
     """
+    from .printing import print_modes
+
     check_out(out)
-    case = load(case_file)
-    model = build(case)
-    import numpy as np
-
-    from crankfe.core.dynamics.modal import AnalysisError, solve_modes
-    from crankfe.io.results import write_outputs
-
-    try:
-        result = solve_modes(model, case.modal, free=case.free)
-    except AnalysisError as exc:
-        fail(f"{case_file}: analysis failed: {exc}", EXIT_ANALYSIS)
-    except (RuntimeError, ArithmeticError, np.linalg.LinAlgError) as exc:
-        if os.environ.get("CRANKFE_DEBUG"):
-            raise
-        what = f"{type(exc).__name__}: {exc}"
-        fail(f"{case_file}: analysis failed: {what} (CRANKFE_DEBUG=1 for a traceback)", 1)
-    files = write_outputs(out, case, model, result)
-    print_modes(case.title or case.name, result)
-    con = console()
-    for path in (files.h5, files.csv, files.markdown):
-        con.print(f"wrote {path}", soft_wrap=True)
-
-
-def print_modes(title: str, result: object) -> None:
-    """The elastic modes as a table that fits 80 columns: frequency, family (in / out /
-    mixed) and kinetic-energy shares [%] (no block column without a block)."""
-    import numpy as np
-    from rich.table import Table
-
-    from crankfe.io.tables import ENERGY_SHORT, FAMILY_SHORT, has_block
-
-    r = result  # ModalResult or ResultSummary: same field names
-    e = np.clip(100.0 * np.asarray(r.energy_fractions), 0.0, 100.0)  # type: ignore[attr-defined]
-    n_e = 5 if has_block(r.energy_fractions) else 4  # type: ignore[attr-defined]
-    caption = "family: in = in-plane, out = out-plane; kinetic energy shares %"
-    table = Table(title=f"{title}: elastic modes", caption=caption)
-    for col in ("mode", "f [Hz]", "family", *ENERGY_SHORT[:n_e]):
-        table.add_column(col, justify="left" if col == "family" else "right", no_wrap=True)
-    for i, f in enumerate(r.frequencies):  # type: ignore[attr-defined]
-        fam = FAMILY_SHORT.get(r.families[i], r.families[i])  # type: ignore[attr-defined]
-        table.add_row(str(i + 1), f"{f:.1f}", fam, *(f"{v:.1f}" for v in e[i, :n_e]))
-    con = console()
-    con.print(table)
-    n_rigid = len(r.rigid_frequencies)  # type: ignore[attr-defined]
-    if n_rigid:
-        con.print(f"{n_rigid} rigid-body modes (reported apart)")
-    con.print(f"orthogonality error {r.orthogonality_error:.2e}")  # type: ignore[attr-defined]
+    study = open_study(case_file)
+    with guard(case_file):
+        result = study.modal()
+    files = result.export(out)
+    print_modes(result.info.case_title, result.modes)
+    written(files)
 
 
 @app.command()
 def show(results_file: ResultsArg) -> None:
-    """Print what a result file holds: model and modes; the RMS table and ranking of a
-    firing or run result; the ranked variants of a sweep."""
-    from crankfe.io.results import read_summary
-    from crankfe.io.results_firing import read_firing, result_kind
+    """Print what a result file holds, by its kind: model and modes; the RMS table and
+    ranking of a firing or run result; peaks and critical speeds of a run-up; the ranked
+    variants of a sweep; the Table-1 view of a correlation; the report of an update."""
+    import crankfe
 
-    from .firing import print_firing, print_sweep, stored_sweep
+    from .printing import print_result
 
-    if results_file.exists() and not results_file.is_file():  # a directory, pipe, device
-        fail(f"{results_file}:0: (file): not a regular file", EXIT_INPUT)
-    try:
-        kind = result_kind(results_file)
-        if kind == "sweep":
-            print_sweep(stored_sweep(results_file))
-            return
-        s = read_summary(results_file)
-        firing = read_firing(results_file) if kind == "firing" else None
-    except FileNotFoundError:
-        fail(f"{results_file}:0: (file): no such file", EXIT_INPUT)
-    except (OSError, KeyError) as exc:
-        fail(f"{results_file}:0: (file): not a crankfe result file ({exc})", EXIT_INPUT)
-    con = console()
-    from rich.text import Text
-
-    con.print(Text.assemble((s.case_title, "bold"), f"  case {s.case_name}, {s.analysis}"))
-    con.print(f"  written by crankfe {s.crankfe_version} at {s.created_utc} (units SI)")
-    con.print(f"  model: {s.n_nodes} nodes, {s.n_beams} beam elements, "
-              f"{s.n_superelements} superelements, {s.n_point_masses} point masses, "
-              f"{s.n_springs} springs, {s.n_dof} DOF")  # fmt: skip
-    con.print(f"  mass {s.mass:.6g} kg, CG {vec(s.cg)} m")
-    con.print(f"  named points: {' '.join(s.named_points)}", soft_wrap=True)
-    print_modes(s.case_title, s)
-    if firing is not None:
-        print_firing(s.case_title, firing)
-    groups = sorted({d.split("/")[0] for d in s.datasets})
-    con.print(f"groups: {', '.join(groups)} ({len(s.datasets)} datasets)", soft_wrap=True)
+    with guard(results_file):
+        result = crankfe.open(results_file)
+    print_result(result)
 
 
 @app.command()

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-__all__ = ["CaseError"]
+from pathlib import Path
+
+__all__ = ["CaseError", "ResultFileError"]
 
 
 class CaseError(Exception):
@@ -17,3 +19,13 @@ class CaseError(Exception):
         self.key = key
         self.message = " ".join(str(message).split())
         super().__init__(f"{file}:{line}: {key}: {self.message}")
+
+
+class ResultFileError(Exception):
+    """A file that is not a result file this crankfe can read; ``str()`` is one line,
+    ``file:0: (file): what``."""
+
+    def __init__(self, path: str | Path, message: str) -> None:
+        self.path = Path(path)
+        self.message = message
+        super().__init__(f"{path}:0: (file): {message}")

@@ -12,9 +12,12 @@ Layout of ``<case>.h5`` (all SI; frequencies in Hz)::
                       beam_orientation (e,3)
                       attrs: E, nu, rho, planar, n_dof
     /model/sections   name, shape, dims (s,2; NaN padded), A, Iy, Iz, J, ky, kz
-    /model/superelements   name, node_offsets, nodes (flattened); <i>/K, <i>/M
+    /model/superelements   name, kind (web, segment), node_offsets, nodes (flattened);
+                           <i>/K, <i>/M
     /model/point_masses    name, node, mass, inertia (p,3,3), offset (p,3), directions (p,3)
-    /model/springs         name, node_a, offset_a, node_b (-1 = ground), offset_b, direction, k, c
+    /model/springs         name, node_a, offset_a, node_b (-1 = ground), offset_b, direction,
+                           k, c, role (bearing, mount, tie), journal (a bearing's: "J2")
+    /model/parts           name, kind, dof_offsets, dofs (each part's global DOF)
     /model/named_points    name, node, kind, xyz (q,3)
     /modal            frequencies, shapes (n_dof, n_modes), families, energy_fractions
                       (attr components), effective_mass (attr components), rigid_frequencies,
@@ -36,10 +39,11 @@ from typing import TYPE_CHECKING
 import h5py
 import numpy as np
 
-from crankfe import __version__
+from crankfe.version import __version__
 from crankfe.core.model.model import DOF_NAMES, FEModel
 from crankfe.core.runtime.atomic import finish
 
+from .errors import ResultFileError
 from .tables import EFFECTIVE_MASS_LABELS, ENERGY_LABELS, mode_rows, modes_csv, modes_markdown
 
 if TYPE_CHECKING:
@@ -111,16 +115,6 @@ class ResultSummary:
     datasets: tuple[str, ...]
 
 
-class ResultFileError(Exception):
-    """A file that is not a result file this crankfe can read; ``str()`` is one line,
-    ``file:0: (file): what``."""
-
-    def __init__(self, path: str | Path, message: str) -> None:
-        self.path = Path(path)
-        self.message = message
-        super().__init__(f"{path}:0: (file): {message}")
-
-
 def stamp(f: h5py.File, kind: str) -> None:
     """Mark an open result file as of ``kind``, in this version's schema."""
     assert kind in KINDS, kind
@@ -140,7 +134,7 @@ def read_kind(path: str | Path) -> str:
             attrs = {k: f.attrs[k] for k in ("kind", "schema_version", "crankfe_version")
                      if k in f.attrs}  # fmt: skip
     except OSError as exc:
-        raise ResultFileError(p, f"not an HDF5 file ({exc})") from None
+        raise ResultFileError(p, f"not a crankfe result file (not HDF5: {exc})") from None
     if "kind" not in attrs or "schema_version" not in attrs:
         who = attrs.get("crankfe_version")
         by = f" (written by crankfe {_plain_text(who)})" if who is not None else ""
@@ -185,14 +179,16 @@ def _write_superelements(g: h5py.Group, model: FEModel) -> None:
     grp = g.create_group("superelements")
     sizes = [len(se.nodes) for se in ses]
     grp.create_dataset("name", data=h5_strings(se.name for se in ses))
+    grp.create_dataset("kind", data=h5_strings(se.kind for se in ses))  # web or segment
     grp.create_dataset("node_offsets", data=np.concatenate([[0], np.cumsum(sizes)]).astype(int))
     flat = [n for se in ses for n in se.nodes]
     grp.create_dataset("nodes", data=np.array(flat, dtype=int))
     for i, se in enumerate(ses):
         sub = grp.create_group(str(i))
         sub.attrs["name"] = se.name
-        sub.create_dataset("K", data=np.asarray(se.K))
-        sub.create_dataset("M", data=np.asarray(se.M))
+        sub.attrs["kind"] = se.kind
+        sub.create_dataset("K", data=np.asarray(se.Ke))
+        sub.create_dataset("M", data=np.asarray(se.Me))
 
 
 def _write_point_masses(g: h5py.Group, model: FEModel) -> None:
@@ -227,8 +223,25 @@ def _write_springs(g: h5py.Group, model: FEModel) -> None:
         "direction": vec("direction"),
         "k": np.array([s.k for s in sps], dtype=float),
         "c": np.array([s.c for s in sps], dtype=float),
+        "role": h5_strings(s.role for s in sps),  # bearing, mount or tie
+        "journal": h5_strings(s.journal for s in sps),  # a bearing's journal ("J2"), else ""
     }
     _columns(g.create_group("springs"), cols)
+
+
+def _write_parts(g: h5py.Group, model: FEModel) -> None:
+    """/model/parts: every part's name, kind and the global DOF it acts on (its
+    elements' DOF one after another: ``dofs[dof_offsets[i] : dof_offsets[i + 1]]``)."""
+    parts, dm = model.parts, model.dofmap
+    dofs = [p.dofs(dm).ravel() for p in parts]
+    sizes = [d.size for d in dofs]
+    cols: dict[str, object] = {
+        "name": h5_strings(p.name for p in parts),
+        "kind": h5_strings(p.kind for p in parts),
+        "dof_offsets": np.concatenate([[0], np.cumsum(sizes)]).astype(int),
+        "dofs": np.concatenate([*dofs, np.zeros(0, int)]).astype(int),
+    }
+    _columns(g.create_group("parts"), cols)
 
 
 def _write_model(f: h5py.File, model: FEModel) -> None:
@@ -250,6 +263,7 @@ def _write_model(f: h5py.File, model: FEModel) -> None:
     _write_superelements(g, model)
     _write_point_masses(g, model)
     _write_springs(g, model)
+    _write_parts(g, model)
     pts = model.named_points
     _columns(
         g.create_group("named_points"),

@@ -23,16 +23,17 @@ from __future__ import annotations
 import csv
 import io
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import h5py
 import numpy as np
 
+from crankfe.core.dynamics.ranking import RmsTable
 from crankfe.core.runtime.atomic import finish
 
-from .results import h5_strings, staged, write_h5_file
+from .results import h5_strings, staged, stamp, write_h5_file
 
 if TYPE_CHECKING:
     from crankfe.core.dynamics.modal import ModalResult
@@ -79,7 +80,7 @@ def _write_response(f: h5py.File, study: FiringStudy) -> None:
         lc.create_dataset("frequencies", data=r.frequencies)
         for qi, q in enumerate(r.quantities):
             sub = lc.create_group(q)
-            sub.attrs.update(unit=UNITS[q], frame=study.frame(q))
+            sub.attrs.update(unit=UNITS[q], frame=study.table.frame(q))
             sub.create_dataset("psd", data=r.psd[qi])
             sub.create_dataset("cumulative_rms", data=r.cumulative[qi])
             sub.create_dataset("zero_crossing", data=r.zero_crossing[qi])
@@ -89,17 +90,17 @@ def _write_rms(f: h5py.File, study: FiringStudy) -> None:
     from crankfe.core.dynamics.quantities import UNITS
 
     g = f.create_group("rms")
-    q = study.loads.quantity
-    g.attrs.update(quantity=q, compare_point=study.loads.compare_point,
-                   excitation=study.excitation, frame=study.frame(),
-                   highest_load_case=study.highest_load_case(),
-                   highest_journal=study.highest_journal(),
+    t = study.table
+    g.attrs.update(quantity=t.quantity, compare_point=t.compare_point,
+                   excitation=t.excitation, frame=t.frame(),
+                   highest_load_case=t.highest_load_case(),
+                   highest_journal=t.highest_journal(),
                    components=h5_strings(("y", "z", "radial")))  # fmt: skip
     for qi, name in enumerate(study.responses[0].quantities):
         ds = g.create_dataset(name, data=np.stack([r.rms[qi] for r in study.responses]))
         ds.attrs.update(load_cases=h5_strings(study.load_case_names),
                         journals=h5_strings(study.journals), unit=UNITS[name],
-                        frame=study.frame(name))  # fmt: skip
+                        frame=t.frame(name))  # fmt: skip
 
 
 def write_firing_groups(f: h5py.File, study: FiringStudy) -> None:
@@ -123,26 +124,25 @@ def firing_csv(study: FiringStudy) -> str:
             for ji, j in enumerate(r.journals):
                 w.writerow([r.load_case, j, q, UNITS[q], *map(repr, r.rms[qi, ji].tolist()),
                             *map(repr, r.zero_crossing[qi, ji].tolist()),
-                            study.frame(q), study.excitation])  # fmt: skip
+                            study.table.frame(q), study.table.excitation])  # fmt: skip
     return buf.getvalue()
 
 
-def firing_markdown(title: str, study: FiringStudy) -> str:
+def firing_markdown(title: str, table: RmsTable) -> str:
     """The Fig. 8 table: radial RMS of the reported quantity per journal per load case."""
     from crankfe.core.dynamics.quantities import UNITS
 
-    q = study.loads.quantity
-    table = study.rms_table()
+    q = table.quantity
     lines = [f"# {title}: RMS {q} [{UNITS[q]}] at the main journals (radial)", "",
-             f"Excitation: {study.excitation}.  Frame: {study.frame()}.", "",
-             "| load case | " + " | ".join(study.journals) + " |",
-             "|---|" + "---:|" * len(study.journals)]  # fmt: skip
-    for lc, row in zip(study.load_case_names, table):
+             f"Excitation: {table.excitation}.  Frame: {table.frame()}.", "",
+             "| load case | " + " | ".join(table.journals) + " |",
+             "|---|" + "---:|" * len(table.journals)]  # fmt: skip
+    for lc, row in zip(table.load_cases, table.values()):
         lines.append(f"| {lc} | " + " | ".join(f"{v:.4g}" for v in row) + " |")
-    hl = study.highest_load_case()
-    lines += ["", f"Highest load case (at {study.loads.compare_point}): **{hl}**; "
-              f"journal of highest RMS under {hl}: **{study.highest_journal()}** "
-              f"(method {study.method})."]  # fmt: skip
+    hl = table.highest_load_case()
+    lines += ["", f"Highest load case (at {table.compare_point}): **{hl}**; "
+              f"journal of highest RMS under {hl}: **{table.highest_journal()}** "
+              f"(method {table.method})."]  # fmt: skip
     return "\n".join(lines) + "\n"
 
 
@@ -154,6 +154,7 @@ def write_firing_outputs(
     study: FiringStudy,
     stem: str | None = None,
     extra=None,  # type: ignore[no-untyped-def]
+    kind: str = "firing",
 ) -> FiringFiles:
     """Write ``<stem>.h5`` (/model, /modal, /loads, /response, /rms, + ``extra(f)``),
     ``<stem>_rms.csv`` and ``<stem>_rms.md`` atomically (default stem ``<case>_firing``)."""
@@ -161,14 +162,14 @@ def write_firing_outputs(
     stem = stem or f"{case.name}_firing"
     files = FiringFiles(out / f"{stem}.h5", out / f"{stem}_rms.csv", out / f"{stem}_rms.md")
     with staged([files.h5, files.csv, files.markdown]) as (h5_tmp, csv_tmp, md_tmp):
-        write_h5_file(h5_tmp, case, model, modal)
+        write_h5_file(h5_tmp, case, model, modal, kind)
         with h5py.File(h5_tmp, "a") as f:
             f.attrs["analysis"] = "firing response, " + ("free-free" if case.free else "installed")
             write_firing_groups(f, study)
             if extra is not None:
                 extra(f)
         csv_tmp.write_text(firing_csv(study), encoding="utf-8")
-        md_tmp.write_text(firing_markdown(case.title or case.name, study), encoding="utf-8")
+        md_tmp.write_text(firing_markdown(case.title or case.name, study.table), encoding="utf-8")
     return files
 
 
@@ -219,6 +220,7 @@ class SweepStore:
             f.attrs.update(
                 {k: str(v) if not isinstance(v, (int, float)) else v for k, v in self.attrs.items()}
             )
+            stamp(f, "sweep")
             v = f.create_group("variants")
             for name, res in self.finished().items():
                 g = v.create_group(f"v{len(v):04d}")
@@ -239,7 +241,6 @@ __all__ += ["SweepStore"]
 
 def sweep_markdown(result) -> str:  # type: ignore[no-untyped-def]
     """The ranked Fig. 10 table: variants lowest RMS first, then rejected and failed ones."""
-    base = next((r.rms for r in result.rows if r.name == "original" and r.ok), None)
     from .tables import unbalance_text
 
     lines = [f"# {result.plan_name}: RMS {result.quantity} at {result.target}, "
@@ -248,12 +249,11 @@ def sweep_markdown(result) -> str:  # type: ignore[no-untyped-def]
              "| rank | variant | RMS | vs original % | U static [kg m] | U couple [kg m²] "
              "| status |",
              "|---:|---|---:|---:|---:|---:|---|"]  # fmt: skip
-    ranked = result.ranked
-    rest = [r for r in result.rows if r not in ranked]
-    for i, r in enumerate([*ranked, *rest]):
-        rel = f"{100 * (r.rms / base - 1):+.2f}" if base and r.ok else "-"
-        status = "ok" if i < len(ranked) else "rejected" if r.ok else f"failed: {r.error}"
-        rank = str(i + 1) if i < len(ranked) else "-"
+    for row in result.ranking():
+        r = row.variant
+        rel = "-" if row.change_pct is None else f"{row.change_pct:+.2f}"
+        status = f"failed: {r.error}" if row.status == "failed" else row.status
+        rank = "-" if row.rank is None else str(row.rank)
         rms = f"{r.rms:.5g}" if r.ok else "-"
         lines.append(f"| {rank} | {r.name} | {rms} | {rel} | {unbalance_text(r.static_unbalance)}"
                      f" | {unbalance_text(r.couple_unbalance)} | {status} |")  # fmt: skip
@@ -269,14 +269,6 @@ __all__ += ["sweep_markdown"]
 
 
 @dataclass(frozen=True)
-class StoredLoads:
-    """What the firing figures need of the load set."""
-
-    quantity: str
-    compare_point: str
-
-
-@dataclass(frozen=True)
 class StoredResponse:
     """One load case's journal response as written: psd[q] (f, journal, 2)."""
 
@@ -289,43 +281,11 @@ class StoredResponse:
 
 @dataclass(frozen=True)
 class StoredFiring:
-    """A firing (or run) result read back, with the reading interface of the firing
-    study that the tables and Figs. 7–8 use (radial RMS, highest load case, journal)."""
+    """A firing (or run) result read back: its RMS table (with the one ranking,
+    :class:`~crankfe.core.dynamics.ranking.RmsTable`) and each load case's spectra."""
 
-    loads: StoredLoads
-    journals: tuple[str, ...]
-    load_case_names: tuple[str, ...]
-    method: str
+    table: RmsTable
     responses: tuple[StoredResponse, ...]
-    rms: dict[str, np.ndarray]  # quantity → (load case, journal, [y, z, radial])
-    excitation: str = ""  # what the input means
-    frames: dict[str, str] = field(default_factory=dict)  # quantity → reference frame
-
-    def frame(self, quantity: str | None = None) -> str:
-        return self.frames.get(quantity or self.loads.quantity, "")
-
-    def rms_table(self, quantity: str | None = None, component: str = "radial") -> np.ndarray:
-        """(n_load_cases, n_journals) RMS of ``quantity`` (default: the reported one)."""
-        k = ("y", "z", "radial").index(component)
-        return self.rms[quantity or self.loads.quantity][:, :, k]
-
-    def highest_load_case(self, quantity: str | None = None) -> str:
-        col = self.journals.index(self.loads.compare_point)
-        return self.load_case_names[int(np.argmax(self.rms_table(quantity)[:, col]))]
-
-    def highest_journal(self, load_case: str | None = None, quantity: str | None = None) -> str:
-        lc = load_case or self.highest_load_case(quantity)
-        row = self.rms_table(quantity)[self.load_case_names.index(lc)]
-        return self.journals[int(np.argmax(row))]
-
-
-def result_kind(path: str | Path) -> str:
-    """The kind of result file: ``sweep``, ``firing`` (firing or run: /rms present) or
-    ``modal`` (raises OSError if the file is not HDF5)."""
-    with h5py.File(path, "r") as f:
-        if "variants" in f and "model" not in f:
-            return "sweep"
-        return "firing" if "rms" in f else "modal"
 
 
 def read_firing(path: str | Path) -> StoredFiring:
@@ -343,11 +303,11 @@ def read_firing(path: str | Path) -> StoredFiring:
             responses.append(StoredResponse(lc, _text(f["loads"][lc].attrs["kind"]),
                                             g["frequencies"][()], qs,
                                             tuple(g[q]["psd"][()] for q in qs)))  # fmt: skip
-        loads = StoredLoads(_text(rms_g.attrs["quantity"]), _text(rms_g.attrs["compare_point"]))
         frames = {q: _text(ds.attrs.get("frame", "")) for q, ds in rms_g.items()}
-        return StoredFiring(loads, journals, names, _text(resp_g.attrs["method"]),
-                            tuple(responses), rms, _text(rms_g.attrs.get("excitation", "")),
-                            frames)  # fmt: skip
+        table = RmsTable(_text(rms_g.attrs["quantity"]), _text(rms_g.attrs["compare_point"]),
+                         journals, names, rms, frames, _text(rms_g.attrs.get("excitation", "")),
+                         _text(resp_g.attrs["method"]))  # fmt: skip
+        return StoredFiring(table, tuple(responses))
 
 
 def read_sweep(path: str | Path) -> tuple[dict[str, object], list[dict[str, object]]]:
@@ -372,4 +332,4 @@ def _plain(v: object) -> object:
     return v
 
 
-__all__ += ["StoredFiring", "read_firing", "read_sweep", "result_kind"]
+__all__ += ["StoredFiring", "StoredResponse", "read_firing", "read_sweep"]

@@ -110,7 +110,7 @@ def write_frf_outputs(out_dir: str | Path, case: Case, model: FEModel, study: FR
     files = FRFFiles(out / f"{case.name}_frf.h5", out / f"{case.name}_frf.csv")
     text = frf_csv(study)
     with staged([files.h5, files.csv]) as (h5_tmp, csv_tmp):
-        write_h5_file(h5_tmp, case, model, study.modes)
+        write_h5_file(h5_tmp, case, model, study.modes, "frf")
         with h5py.File(h5_tmp, "a") as f:
             f.attrs["analysis"] = f"frf ({study.method}), " + str(f.attrs["analysis"])
             write_frf_group(f, study)

@@ -29,12 +29,19 @@ from .results import h5_strings, staged, write_h5_file
 
 if TYPE_CHECKING:
     from crankfe.core.dynamics.modal import ModalResult
+    from crankfe.core.dynamics.runup_result import RunupStudy
     from crankfe.core.model.model import FEModel
-    from crankfe.studies.runup import RunupStudy
 
     from .case import Case
 
-__all__ = ["RunupFiles", "runup_csv", "runup_markdown", "write_runup_outputs"]
+__all__ = [
+    "RunupFiles",
+    "read_runup",
+    "runup_csv",
+    "runup_markdown",
+    "write_runup_group",
+    "write_runup_outputs",
+]
 
 
 @dataclass(frozen=True)
@@ -47,7 +54,8 @@ class RunupFiles:
     markdown: Path
 
 
-def _write_runup(f: h5py.File, s: RunupStudy) -> None:
+def write_runup_group(f: h5py.File, s: RunupStudy) -> None:
+    """Add /runup to an open result file."""
     from crankfe.core.dynamics.quantities import FRAMES, UNITS
 
     g = f.create_group("runup")
@@ -127,11 +135,45 @@ def write_runup_outputs(
     files = RunupFiles(out / f"{stem}.h5", out / f"{stem}_rms.csv",
                        out / f"{case.name}_critical_speeds.csv", out / f"{stem}.md")  # fmt: skip
     with staged([files.h5, files.csv, files.critical_csv, files.markdown]) as tmp:
-        write_h5_file(tmp[0], case, model, modal)
+        write_h5_file(tmp[0], case, model, modal, "runup")
         with h5py.File(tmp[0], "a") as f:
             f.attrs["analysis"] = "run-up, " + ("free-free" if case.free else "installed")
-            _write_runup(f, s)
+            write_runup_group(f, s)
         tmp[1].write_text(runup_csv(s), encoding="utf-8")
         tmp[2].write_text(critical_csv(s), encoding="utf-8")
         tmp[3].write_text(runup_markdown(case.title or case.name, s), encoding="utf-8")
     return files
+
+
+def read_runup(path: str | Path) -> RunupStudy:
+    """The /runup group of a run-up result file as the study that was written."""
+    from crankfe.core.dynamics.campbell import CriticalSpeed
+    from crankfe.core.dynamics.runup_result import RunupStudy
+
+    with h5py.File(path, "r") as f:
+        g = f["runup"]
+        quantities = tuple(g["rms"])
+        c = g["campbell"]
+        crit = tuple(
+            CriticalSpeed(int(m), float(fr), _text(fa), float(o), float(r))
+            for m, fr, fa, o, r in zip(c["mode"][()], c["frequency"][()], c["family"][()],
+                                       c["order"][()], c["rpm"][()])  # fmt: skip
+        )
+        return RunupStudy(
+            load_case=_text(g.attrs["load_case"]),
+            excitation=_text(g.attrs["excitation"]),
+            quantity=_text(g.attrs["quantity"]),
+            rpm=g["rpm"][()],
+            orders=g["orders"][()],
+            journals=tuple(_text(j) for j in g.attrs["journals"]),
+            quantities=quantities,
+            rms=np.stack([g["rms"][q][()] for q in quantities]),
+            order_rms=np.stack([g["orders_rms"][q][()] for q in quantities]),
+            natural_frequencies=c["natural_frequencies"][()],
+            families=tuple(_text(x) for x in c["families"][()]),
+            critical=crit,
+        )
+
+
+def _text(v: object) -> str:
+    return v.decode() if isinstance(v, bytes) else str(v)

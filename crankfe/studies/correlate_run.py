@@ -137,11 +137,12 @@ def write_correlation(
     write_text(csv, "\n".join(rows) + "\n")
     written = [md, csv]
     if plots:
-        written += _figures(out, name, res)
+        written += correlation_figures(out, name, res)
     return written
 
 
-def _figures(out: Path, name: str, res: CorrelationResult) -> list[Path]:
+def correlation_figures(out: Path, name: str, res: CorrelationResult) -> list[Path]:
+    """The MAC matrix and the FRF overlay of a correlation (as available)."""
     from crankfe.plots import modes as plots
 
     written: list[Path] = []

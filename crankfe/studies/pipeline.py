@@ -9,6 +9,7 @@ receives the most (largest RMS under that load case).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -22,6 +23,7 @@ from crankfe.core.dynamics.loads import (
     force_spectrum,
 )
 from crankfe.core.dynamics.modal import ModalResult, ModalSettings, solve_modes
+from crankfe.core.dynamics.ranking import RmsTable
 from crankfe.core.model.assembly import SystemMatrices, assemble
 from crankfe.core.model.model import FEModel
 from crankfe.core.runtime.progress import stage
@@ -53,30 +55,14 @@ class FiringStudy:
     def load_case_names(self) -> tuple[str, ...]:
         return tuple(r.load_case for r in self.responses)
 
-    def rms_table(self, quantity: str | None = None, component: str = "radial") -> np.ndarray:
-        """(n_load_cases, n_journals) RMS of ``quantity`` (default: the reported one)."""
-        q = quantity or self.loads.quantity
-        return np.array([[r.value(q, j, component) for j in self.journals] for r in self.responses])
-
-    def highest_load_case(self, quantity: str | None = None) -> str:
-        """The load case with the largest RMS at the comparison journal (Fig. 7)."""
-        col = self.journals.index(self.loads.compare_point)
-        return self.load_case_names[int(np.argmax(self.rms_table(quantity)[:, col]))]
-
-    @property
-    def excitation(self) -> str:
-        """What the input means, for every table and figure (:func:`describe_excitation`)."""
-        return describe_excitation(self.loads.excitation)
-
-    def frame(self, quantity: str | None = None) -> str:
-        """The reference frame of ``quantity`` (default: the reported one)."""
-        return FRAMES[quantity or self.loads.quantity]
-
-    def highest_journal(self, load_case: str | None = None, quantity: str | None = None) -> str:
-        """The journal of highest RMS under ``load_case`` (default: the highest one; Fig. 8)."""
-        lc = load_case or self.highest_load_case(quantity)
-        row = self.rms_table(quantity)[self.load_case_names.index(lc)]
-        return self.journals[int(np.argmax(row))]
+    @cached_property
+    def table(self) -> RmsTable:
+        """The RMS table and its ranking (:class:`crankfe.core.dynamics.ranking.RmsTable`)."""
+        quantities = self.responses[0].quantities if self.responses else ()
+        rms = {q: np.stack([r.rms[i] for r in self.responses]) for i, q in enumerate(quantities)}
+        return RmsTable(self.loads.quantity, self.loads.compare_point, self.journals,
+                        self.load_case_names, rms, {q: FRAMES[q] for q in quantities},
+                        describe_excitation(self.loads.excitation), self.method)  # fmt: skip
 
 
 def describe_excitation(exc: RandomSpectrum | HarmonicExcitation) -> str:

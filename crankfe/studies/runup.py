@@ -13,11 +13,11 @@ in chunks.  Critical speeds: :mod:`crankfe.core.dynamics.campbell`.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
-from crankfe.core.dynamics.campbell import CriticalSpeed, critical_speeds
+from crankfe.core.dynamics.campbell import critical_speeds
 from crankfe.core.dynamics.frf import dof_index
 from crankfe.core.dynamics.loads import (
     HarmonicExcitation,
@@ -27,60 +27,17 @@ from crankfe.core.dynamics.loads import (
     force_spectrum,
     pressure_orders,
 )
-from crankfe.core.dynamics.modal import ModalResult
+from crankfe.core.dynamics.modal import ModalResult, ModalSettings
+from crankfe.core.dynamics.runup_result import RunupStudy
 from crankfe.core.model.model import FEModel
 from crankfe.core.runtime.progress import stage
 
 from .response import QUANTITIES, Observation, journal_observation, receptance
 
-__all__ = ["RunupStudy", "run_runup", "runup_load_case", "runup_modes"]
+__all__ = ["RunupStudy", "run_runup", "runup_load_case", "runup_modes", "runup_settings"]
 
 _REF_RPM = 1000.0
 _CHUNK = 512
-
-
-@dataclass(frozen=True)
-class RunupStudy:
-    """Run-up results.
-
-    rpm (n_r,); orders (n_o,); rms (n_q, n_r, n_j, 3) in y, z, radial; order_rms
-    (n_q, n_r, n_o, n_j, 3) each order's RMS ½|X|² (its "order cut"); natural
-    frequencies [Hz] and families of the installed modes; the critical speeds.
-    """
-
-    load_case: str
-    excitation: str
-    quantity: str
-    rpm: np.ndarray
-    orders: np.ndarray
-    journals: tuple[str, ...]
-    quantities: tuple[str, ...]
-    rms: np.ndarray
-    order_rms: np.ndarray
-    natural_frequencies: np.ndarray
-    families: tuple[str, ...]
-    critical: tuple[CriticalSpeed, ...]
-
-    def table(self, quantity: str | None = None, component: str = "radial") -> np.ndarray:
-        """(n_r, n_j) RMS of ``quantity`` (default: the ranking one) against speed."""
-        q = self.quantities.index(quantity or self.quantity)
-        return self.rms[q, :, :, ("y", "z", "radial").index(component)]
-
-    def peak(self, quantity: str | None = None) -> tuple[str, float, float]:
-        """(journal, rpm, RMS) of the largest radial RMS over the run-up."""
-        t = self.table(quantity)
-        r, j = np.unravel_index(int(np.argmax(t)), t.shape)
-        return self.journals[j], float(self.rpm[r]), float(t[r, j])
-
-    def dominant_crossing(self) -> CriticalSpeed | None:
-        """The critical speed behind the peak: of the order that dominates there, the
-        crossing nearest the peak's speed (None if that order crosses no mode)."""
-        j, rpm, _ = self.peak()
-        q, ji = self.quantities.index(self.quantity), self.journals.index(j)
-        r = int(np.argmin(np.abs(self.rpm - rpm)))
-        order = float(self.orders[int(np.argmax(self.order_rms[q, r, :, ji, 2]))])
-        mine = [c for c in self.critical if c.order == order]
-        return min(mine, key=lambda c: abs(c.rpm - rpm)) if mine else None
 
 
 def runup_load_case(loads: LoadSet) -> LoadCase:
@@ -150,14 +107,19 @@ def _mean_squares(model, mats, modes, damping, parts, loads, crank, rpm, obs, do
     return orders, ms
 
 
-def runup_modes(model: FEModel, loads: LoadSet, free: bool) -> ModalResult:
+def runup_settings(loads: LoadSet) -> ModalSettings:
     """The installed modes up to twice the highest line, k_max · rpm_max / 60."""
-    from crankfe.core.dynamics.modal import ModalSettings, solve_modes
-
     exc, runup = loads.excitation, loads.runup
     assert isinstance(exc, HarmonicExcitation) and runup is not None
     f_top = exc.max_order * float(runup.speeds()[-1]) / 60.0
-    return solve_modes(model, ModalSettings(n_modes=None, f_max=2.0 * f_top), free)
+    return ModalSettings(n_modes=None, f_max=2.0 * f_top)
+
+
+def runup_modes(model: FEModel, loads: LoadSet, free: bool) -> ModalResult:
+    """The modes of :func:`runup_settings`, solved."""
+    from crankfe.core.dynamics.modal import solve_modes
+
+    return solve_modes(model, runup_settings(loads), free)
 
 
 def run_runup(

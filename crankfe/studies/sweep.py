@@ -99,6 +99,30 @@ class SweepResult:
     def best(self) -> VariantResult | None:
         return self.ranked[0] if self.ranked else None
 
+    def ranking(self) -> tuple[RankedVariant, ...]:
+        """Every variant as a row of the Fig. 10 table: ranked ones lowest RMS first,
+        then rejected and failed ones; change in % against the variant "original"."""
+        base = next((r.rms for r in self.rows if r.name == "original" and r.ok), None)
+        ranked = self.ranked
+        rest = [r for r in self.rows if r not in ranked]
+        out = []
+        for i, r in enumerate([*ranked, *rest]):
+            change = 100.0 * (r.rms / base - 1.0) if base and r.ok else None
+            status = "ok" if i < len(ranked) else "rejected" if r.ok else "failed"
+            out.append(RankedVariant(i + 1 if i < len(ranked) else None, r, change, status))
+        return tuple(out)
+
+
+@dataclass(frozen=True)
+class RankedVariant:
+    """One row of a sweep's ranking: rank (None: not ranked), the variant, its change
+    against the original [%] (None: no original or not finished) and its status."""
+
+    rank: int | None
+    variant: VariantResult
+    change_pct: float | None
+    status: str
+
 
 @dataclass(frozen=True)
 class _Context:

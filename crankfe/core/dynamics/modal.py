@@ -12,6 +12,7 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
+from crankfe.core.dynamics.errors import AnalysisError
 from crankfe.core.geometry.massprops import MassProperties
 from crankfe.core.model.model import FEModel
 
@@ -22,10 +23,6 @@ from crankfe.core.runtime.progress import stage
 __all__ = ["AnalysisError", "ModalResult", "ModalSettings", "rigid_shapes", "solve_modes"]
 
 ENERGY_COMPONENTS = ("y-bending", "z-bending", "torsion", "axial", "block")
-
-
-class AnalysisError(RuntimeError):
-    """The analysis ran but its result is not trustworthy (e.g. not 6 rigid modes)."""
 
 
 @dataclass(frozen=True)

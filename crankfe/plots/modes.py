@@ -17,7 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-__all__ = ["plot_frf_set", "plot_mac", "plot_mode_shapes", "save"]
+__all__ = ["plot_frf_set", "plot_mac", "plot_mode_shapes", "plot_update", "save"]
 
 
 def save(fig: plt.Figure, base: Path, dpi: int = 150) -> tuple[Path, Path]:
@@ -137,5 +137,23 @@ def plot_mac(mac: np.ndarray, row_labels: Sequence[str], col_labels: Sequence[st
     ax.set_xlabel("test mode")
     ax.set_ylabel("crankfe mode")
     fig.colorbar(im, ax=ax, label="MAC [–]")
+    fig.tight_layout()
+    return fig
+
+
+def plot_update(before: object, after: object, title: str) -> plt.Figure:
+    """Frequency error [%] of every paired test mode before and after an update
+    (``before``/``after``: tables with ``test_mode`` and ``error_pct`` columns)."""
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    for k, (table, label) in enumerate(((before, "before"), (after, "after"))):
+        modes = np.asarray(table.test_mode)  # type: ignore[attr-defined]
+        err = np.asarray(table.error_pct)  # type: ignore[attr-defined]
+        ax.bar(np.arange(modes.size) + (k - 0.5) * 0.4, err, 0.4, label=label)
+    ax.set_xticks(np.arange(modes.size), [f"test {m}" for m in modes])
+    ax.axhline(0.0, color="k", linewidth=0.8)
+    ax.set_ylabel("frequency error (crankfe − test) / test [%]")
+    ax.set_title(title, fontsize=9)
+    ax.legend()
+    ax.grid(True, axis="y", alpha=0.3)
     fig.tight_layout()
     return fig

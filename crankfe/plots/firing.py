@@ -7,13 +7,33 @@ Fig. 8: RMS at every main journal per load case; Fig. 10: RMS per counterweight 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
 if TYPE_CHECKING:
-    from crankfe.studies.pipeline import FiringStudy
+    from collections.abc import Sequence
+
+    from crankfe.core.dynamics.ranking import RmsTable
     from crankfe.studies.sweep import SweepResult
+
+
+class Spectra(Protocol):
+    """One load case's journal spectra: psd[q] is (f, journal, 2) in y and z."""
+
+    kind: str
+    frequencies: np.ndarray
+    quantities: tuple[str, ...]
+    psd: Sequence[np.ndarray] | np.ndarray
+
+
+class FiringData(Protocol):
+    """What Figs. 7–8 draw: a fresh firing study or one read back from its file."""
+
+    @property
+    def table(self) -> RmsTable: ...
+    @property
+    def responses(self) -> Sequence[Spectra]: ...
 
 __all__ = ["plot_comparison", "plot_journal_rms", "plot_sweep"]
 
@@ -27,16 +47,17 @@ def pyplot():
     return plt
 
 
-def plot_comparison(study: FiringStudy, path: Path) -> Path:
+def plot_comparison(study: FiringData, path: Path) -> Path:
     """Fig. 7: radial response spectrum (S_y + S_z) of each load case against LC3."""
     from crankfe.core.dynamics.quantities import UNITS
 
     plt = pyplot()
-    q = study.loads.quantity
+    t = study.table
+    q = t.quantity
     qi = study.responses[0].quantities.index(q)
-    ji = study.journals.index(study.loads.compare_point)
-    names = study.load_case_names
-    ref = "LC3" if "LC3" in names else study.highest_load_case()
+    ji = t.journals.index(t.compare_point)
+    names = t.load_cases
+    ref = "LC3" if "LC3" in names else t.highest_load_case()
     others = [n for n in names if n != ref] or [ref]
     fig, axes = plt.subplots(len(others), 1, figsize=(8, 3.2 * len(others)), squeeze=False)
     kind = study.responses[0].kind
@@ -51,31 +72,32 @@ def plot_comparison(study: FiringStudy, path: Path) -> Path:
         unit = UNITS[q]
         # the quantity in the title: "relative_acceleration PSD [...]" overran the axes
         ax.set_ylabel(f"PSD [({unit})²/Hz]" if kind == "psd" else f"RMS per line [{unit}]")
-        ax.set_title(f"{ref} vs {other}: {q} at {study.loads.compare_point} (radial)")
+        ax.set_title(f"{ref} vs {other}: {q} at {t.compare_point} (radial)")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend()
     axes[-1, 0].set_xlabel("frequency [Hz]")
-    fig.suptitle(f"Highest load case: {study.highest_load_case()}\n{study.excitation}\n"
-                 f"{study.frame()}", fontsize=9)  # fmt: skip
+    fig.suptitle(f"Highest load case: {t.highest_load_case()}\n{t.excitation}\n"
+                 f"{t.frame()}", fontsize=9)  # fmt: skip
     return save_figure(fig, plt, path, _margins(fig, top=0.95))
 
 
-def plot_journal_rms(study: FiringStudy, path: Path) -> Path:
+def plot_journal_rms(study: FiringData, path: Path) -> Path:
     """Fig. 8: grouped bars of the radial RMS at every journal, one bar per load case."""
     from crankfe.core.dynamics.quantities import UNITS
 
     plt = pyplot()
-    table = study.rms_table()
-    x = np.arange(len(study.journals))
+    t = study.table
+    table = t.values()
+    x = np.arange(len(t.journals))
     width = 0.8 / max(1, table.shape[0])
     fig, ax = plt.subplots(figsize=(8, 4))
-    for k, (name, row) in enumerate(zip(study.load_case_names, table)):
+    for k, (name, row) in enumerate(zip(t.load_cases, table)):
         ax.bar(x + (k - (table.shape[0] - 1) / 2) * width, row, width, label=name)
-    ax.set_xticks(x, study.journals)
-    q = study.loads.quantity
+    ax.set_xticks(x, t.journals)
+    q = t.quantity
     ax.set_ylabel(f"RMS {q} [{UNITS[q]}]")
-    ax.set_title(f"RMS at the main journals; highest: {study.highest_journal()} "
-                 f"under {study.highest_load_case()}\n{study.excitation}\n{study.frame()}",
+    ax.set_title(f"RMS at the main journals; highest: {t.highest_journal()} "
+                 f"under {t.highest_load_case()}\n{t.excitation}\n{t.frame()}",
                  fontsize=9)  # fmt: skip
     ax.legend()
     ax.grid(True, axis="y", alpha=0.3)

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from crankfe.plots_firing import pyplot, save_figure
+from crankfe.plots.firing import pyplot, save_figure
 
 if TYPE_CHECKING:
     from crankfe.studies.runup import RunupStudy

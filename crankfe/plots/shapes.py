@@ -118,7 +118,7 @@ def _same_scale(fig: Figure, panels: list[Axes], boxes: list[tuple[float, ...]])
 
 def draw_crank(crank: Crankshaft, base: Path, title: str = "") -> tuple[Path, Path]:
     """Write ``base.png`` and ``base.svg`` of :func:`plot_crank`, each atomically."""
-    from crankfe.plots import save
+    from crankfe.plots.modes import save
 
     return save(plot_crank(crank, title), base, dpi=130)
 

@@ -1,0 +1,487 @@
+"""The analyses of a :class:`~crankfe.api.study.Study`, each returning its result object.
+
+Every step the command line used to glue together lives here once: which modes an
+analysis needs (served from the study's solved sets), the checks of the load cases, the
+translation of core errors into :class:`~crankfe.io.errors.CaseError` (bad input, on its
+key) and :class:`~crankfe.core.dynamics.modal.AnalysisError` (numerics), and the writer
+of each result's files.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from crankfe.core.dynamics.modal import AnalysisError, ModalResult, ModalSettings
+
+from .results import (
+    CorrelationResults,
+    FiringData,
+    FiringResults,
+    FRFResults,
+    ModalResults,
+    PairTable,
+    ResultInfo,
+    RunResults,
+    RunupResults,
+    UpdateResults,
+    model_summary,
+)
+
+if TYPE_CHECKING:
+    from collections.abc import Callable
+
+    from crankfe.core.model.assembly import SystemMatrices
+    from crankfe.core.model.model import FEModel
+    from crankfe.io.case import Case
+    from crankfe.io.results_frf import FRFData
+    from crankfe.studies.frf import FRFStudy
+    from crankfe.studies.pipeline import FiringStudy
+
+    from .study import Study
+
+__all__ = ["correlate", "firing", "frf", "modal", "run", "runup", "update"]
+
+
+#: numerical failures an analysis turns into :class:`AnalysisError`
+NUMERICAL = (ArithmeticError, np.linalg.LinAlgError, RuntimeError)
+
+
+def solve(model: FEModel, mats: SystemMatrices, settings: ModalSettings, free: bool) -> ModalResult:
+    """The modes ``settings`` asks for; a numerical failure is an :class:`AnalysisError`."""
+    from crankfe.core.dynamics.modal import solve_modes
+
+    try:
+        return solve_modes(model, settings, free, mats)
+    except AnalysisError:
+        raise
+    except NUMERICAL as exc:
+        raise AnalysisError(f"{type(exc).__name__}: {exc}") from exc
+
+
+def _paths(files: object) -> list[Path]:
+    """The paths of a writer's files record (a dataclass of paths), in field order."""
+    from dataclasses import astuple
+
+    return [Path(p) for p in astuple(files)]  # type: ignore[call-overload]
+
+
+def _state(case: Case) -> str:
+    return "free-free" if case.free else "installed"
+
+
+def modal(study: Study) -> ModalResults:
+    """The modes of the case's ``analysis`` section (``crankfe modal``)."""
+    from crankfe.io.results import write_h5_file, write_outputs
+
+    case, modes = study.case, study.modes()
+    model = study.model
+    analysis = f"modal, {_state(case)}"
+    return ModalResults(
+        ResultInfo.of_case("modal", case, analysis),
+        model_summary(case, model, modes, analysis),
+        modes,
+        _writer=lambda p: write_h5_file(p, case, model, modes),
+        _export=lambda out: _paths(write_outputs(out, case, model, modes)),
+    )
+
+
+def _frf_settings(study: Study, method: str | None) -> ModalSettings:
+    s = study.case.frf
+    return ModalSettings(None, s.modes_up_to * s.f_max, study.case.modal.rigid_tol)
+
+
+def _frf_study(study: Study, method: str | None) -> FRFStudy:
+    from crankfe.studies.frf import run_frf
+    from crankfe.studies.inputs import InputError
+
+    try:
+        modes = study.modes(_frf_settings(study, method))
+        return run_frf(study.case, study.model, method, mats=study.matrices, modes=modes)
+    except InputError as exc:
+        raise input_error(study.case, exc) from None
+    except ValueError as exc:  # an unknown method
+        raise study.case.source.error(("frf", "method"), str(exc)) from None
+
+
+def frf_data(s: FRFStudy) -> FRFData:
+    """The /frf data of a fresh FRF study, as the file gives it back."""
+    from crankfe.io.results_frf import FRFData
+
+    r = s.frf
+    return FRFData(
+        r.frequencies,
+        r.receptance,
+        tuple(r.outputs),
+        tuple(r.inputs),
+        tuple(s.points),
+        tuple(s.directions),
+        np.asarray(s.xyz),
+        s.method,
+    )
+
+
+def frf(study: Study, method: str | None = None) -> FRFResults:
+    """FRFs from the case's excitation to every measurement point (``crankfe frf``)."""
+    from crankfe.io.results import write_h5_file
+    from crankfe.io.results_frf import write_frf_group, write_frf_outputs
+
+    s = _frf_study(study, method)
+    case, model = study.case, study.model
+    analysis = f"frf ({s.method}), modal, {_state(case)}"
+
+    def write(path: Path) -> None:
+        import h5py
+
+        write_h5_file(path, case, model, s.modes, "frf")
+        with h5py.File(path, "a") as f:
+            f.attrs["analysis"] = analysis
+            write_frf_group(f, s)
+
+    return FRFResults(
+        ResultInfo.of_case("frf", case, analysis),
+        model_summary(case, model, s.modes, analysis),
+        s.modes,
+        frf_data(s),
+        _writer=write,
+        _extra=s,
+        _export=lambda out: _paths(write_frf_outputs(out, case, model, s)),
+    )
+
+
+def input_error(case: Case, exc: Exception) -> Exception:
+    """A study's :class:`~crankfe.studies.inputs.InputError` as the case file's error
+    (or the other file's, test data, when it names one)."""
+    from crankfe.io.errors import CaseError
+
+    path, message, file = exc.path, exc.message, exc.file  # type: ignore[attr-defined]
+    if file is not None:
+        return CaseError(file, 0, ".".join(map(str, path)), message)
+    return case.source.error(path, message)
+
+
+def _response_settings(study: Study) -> ModalSettings | None:
+    from crankfe.studies.pipeline import band_limit
+
+    loads = study.case.load_cases
+    if loads is None or loads.method == "direct":
+        return None
+    return ModalSettings(None, 2.0 * band_limit(loads), study.case.modal.rigid_tol)
+
+
+def _check_load_cases(study: Study) -> None:
+    from crankfe.studies.pipeline import journal_names
+
+    case = study.case
+    if case.load_cases is None:
+        raise case.source.error(
+            ("load_cases",), "missing: add a load_cases section (docs/firing-and-sweep.md)"
+        )
+    if case.load_cases.compare_point not in journal_names(study.model):
+        raise case.source.error(("load_cases", "compare_at"), "must name a main journal J1 … Jn")
+
+
+def _firing_study(study: Study) -> FiringStudy:
+    from crankfe.core.dynamics.loads import LoadError
+    from crankfe.studies.pipeline import run_firing
+
+    _check_load_cases(study)
+    case = study.case
+    settings = _response_settings(study)
+    try:
+        modes = None if settings is None else study.modes(settings)
+        result = run_firing(case, study.model, study.matrices, modes)
+    except LoadError as exc:
+        raise case.source.error(("load_cases", exc.key), exc.message) from None
+    except AnalysisError:
+        raise
+    except NUMERICAL as exc:
+        raise AnalysisError(f"{type(exc).__name__}: {exc}") from exc
+    if not result.table.is_finite():  # never a ranking of nan or inf
+        raise AnalysisError("the RMS table is not finite")
+    return result
+
+
+def _firing_writer(
+    study: Study, modes: ModalResult, s: FiringStudy, kind: str, frf_study: FRFStudy | None = None
+) -> Callable[[Path], None]:
+    """Writes the HDF5 file of a firing (or run) result at a path."""
+    from crankfe.io.results import write_h5_file
+    from crankfe.io.results_firing import write_firing_groups
+    from crankfe.io.results_frf import write_frf_group
+
+    case, model = study.case, study.model
+
+    def write(path: Path) -> None:
+        import h5py
+
+        write_h5_file(path, case, model, modes, kind)
+        with h5py.File(path, "a") as f:
+            f.attrs["analysis"] = f"firing response, {_state(case)}"
+            write_firing_groups(f, s)
+            if frf_study is not None:
+                write_frf_group(f, frf_study)
+
+    return write
+
+
+def firing(study: Study) -> FiringResults:
+    """The firing load cases (``crankfe firing``): RMS at every main journal."""
+    from crankfe.io.results_firing import write_firing_outputs
+
+    s = _firing_study(study)
+    modes = study.modes()
+    case, analysis = study.case, f"firing response, {_state(study.case)}"
+    return FiringResults(
+        ResultInfo.of_case("firing", case, analysis),
+        model_summary(case, study.model, modes, analysis),
+        modes,
+        FiringData(s.table, tuple(s.responses)),
+        _writer=_firing_writer(study, modes, s, "firing"),
+        _export=lambda out: _paths(write_firing_outputs(out, case, study.model, modes, s)),
+    )
+
+
+def _union(*settings: ModalSettings | None) -> ModalSettings | None:
+    """One request holding every ``f_max`` one (the highest f_max; None if none)."""
+    asked = [s for s in settings if s is not None and s.f_max is not None]
+    if not asked:
+        return None
+    return ModalSettings(None, max(s.f_max for s in asked), asked[0].rigid_tol)  # type: ignore[type-var]
+
+
+def run(study: Study) -> RunResults:
+    """Modal, FRF and firing (``crankfe run``) on one assembly and one eigensolution:
+    the widest request is solved first and the others are served from it."""
+    from crankfe.io.results_firing import write_firing_outputs
+    from crankfe.io.results_frf import write_frf_group
+
+    _check_load_cases(study)
+    union = _union(_response_settings(study), _frf_settings(study, None))
+    if union is not None:
+        study.modes(union)
+    modes = study.modes()
+    s = _firing_study(study)
+    frf_study = _frf_study(study, None)
+    case, analysis = study.case, f"firing response, {_state(study.case)}"
+    return RunResults(
+        ResultInfo.of_case("run", case, analysis),
+        model_summary(case, study.model, modes, analysis),
+        modes,
+        FiringData(s.table, tuple(s.responses)),
+        frf_data(frf_study),
+        _writer=_firing_writer(study, modes, s, "run", frf_study),
+        _export=lambda out: _paths(
+            write_firing_outputs(
+                out,
+                case,
+                study.model,
+                modes,
+                s,
+                stem=case.name,
+                kind="run",
+                extra=lambda f: write_frf_group(f, frf_study),
+            )
+        ),
+    )
+
+
+def runup(study: Study) -> RunupResults:
+    """The run-up over ``load_cases.runup`` (``crankfe runup``)."""
+    from crankfe.core.dynamics.loads import LoadError
+    from crankfe.io.results_runup import write_runup_outputs
+    from crankfe.studies.runup import run_runup, runup_settings
+
+    case = study.case
+    if case.load_cases is None or case.load_cases.runup is None:
+        raise case.source.error(
+            ("load_cases", "runup"),
+            "missing: add load_cases.runup: "
+            "{rpm: {from: 800, to: 6500, step: 25}} "
+            "(docs/firing-and-sweep.md)",
+        )
+    try:
+        modes = study.modes(runup_settings(case.load_cases))
+        s = run_runup(case, study.model, study.matrices, modes)
+    except LoadError as exc:
+        raise case.source.error(("load_cases", exc.key), exc.message) from None
+    except AnalysisError:
+        raise
+    except NUMERICAL as exc:
+        raise AnalysisError(f"{type(exc).__name__}: {exc}") from exc
+    analysis = f"run-up, {_state(case)}"
+    return RunupResults(
+        ResultInfo.of_case("runup", case, analysis),
+        model_summary(case, study.model, modes, analysis),
+        modes,
+        s,
+        _writer=_runup_writer(study, modes, s),
+        _export=lambda out: _paths(write_runup_outputs(out, case, study.model, modes, s)),
+    )
+
+
+def _runup_writer(study: Study, modes: ModalResult, s: object) -> Callable[[Path], None]:
+    from crankfe.io.results import write_h5_file
+    from crankfe.io.results_runup import write_runup_group
+
+    case, model = study.case, study.model
+
+    def write(path: Path) -> None:
+        import h5py
+
+        write_h5_file(path, case, model, modes, "runup")
+        with h5py.File(path, "a") as f:
+            f.attrs["analysis"] = f"run-up, {_state(case)}"
+            write_runup_group(f, s)  # type: ignore[arg-type]
+
+    return write
+
+
+def read_test(study: Study, path: Path, *, with_model: bool = True):  # type: ignore[no-untyped-def]
+    """The test data at ``path`` (UFF needs the model's named points: None until the
+    model is built, when ``with_model`` is False)."""
+    from crankfe.io.testdata import read_test as _read
+
+    if not with_model and path.suffix.lower() in (".uff", ".unv"):
+        return None
+    model = study.model if with_model else None
+    pts = (
+        {}
+        if model is None
+        else {p.name: np.asarray(model.nodes)[p.node] for p in model.named_points}
+    )
+    return _read(path, pts)
+
+
+def correlate(study: Study, test: Path) -> CorrelationResults:
+    """Test/analysis correlation (``crankfe correlate``, paper Table 1)."""
+    from crankfe.studies.correlate_run import run_correlation
+    from crankfe.studies.inputs import InputError
+
+    data = read_test(study, test)
+    n = max(study.case.modal.n_modes or 10, 2 * max(data.n_modes, 10))
+    modes = study.modes(ModalSettings(n, None, study.case.modal.rigid_tol))
+    try:
+        res = run_correlation(study.model, modes, data, str(test))
+    except InputError as exc:
+        raise input_error(study.case, exc) from None
+    case = study.case
+    pairs = PairTable.of(res.pairs)
+    test_f = np.asarray(res.test.frequencies, dtype=float)
+    info = ResultInfo.of_case("correlation", case, f"correlation with {test.name}")
+    writer = _study_writer(
+        "correlation",
+        info,
+        {"notes": list(res.notes) or [""], "markdown": res.table_markdown},
+        {"pairs": pairs},
+        {
+            "frequencies/sim": np.asarray(modes.frequencies),
+            "frequencies/test": test_f,
+            **({} if res.mac is None else {"mac": res.mac}),
+        },
+    )
+    return CorrelationResults(
+        info,
+        pairs,
+        res.mac,
+        np.asarray(modes.frequencies),
+        test_f,
+        res.notes,
+        res.table_markdown,
+        _writer=writer,
+        _extra=res,
+        _export=lambda out: _study_export(out, f"{case.name}_correlation", writer, res),
+    )
+
+
+def _study_writer(
+    kind: str,
+    info: ResultInfo,
+    attrs: dict[str, object],
+    tables: dict[str, object],
+    arrays: dict[str, np.ndarray],
+) -> Callable[[Path], None]:
+    from crankfe.io.results_correlation import StudyFile, write_study_file
+
+    content = StudyFile(kind, info.case_name, info.case_title, info.analysis, attrs, tables, arrays)  # type: ignore[arg-type]
+    return lambda path: write_study_file(path, content)
+
+
+def update(
+    study: Study, test: Path, params: list[str], max_evals: int, log: Callable[[str], None] | None
+) -> UpdateResults:
+    """Model updating to the test frequencies (``crankfe update``)."""
+    from crankfe.io.update_case import check_params, frequencies
+    from crankfe.studies.update import run_update
+    from crankfe.studies.update_report import report
+
+    case = study.case
+    data = read_test(study, test, with_model=False) or read_test(study, test)
+    checked = check_params(case, params)
+    res = run_update(
+        frequencies(case, checked, 2 * data.n_modes), checked, data, max_nfev=max_evals, log=log
+    )
+    text = report(case.name, res)
+    keys = tuple(p.key for p in checked)
+    before, after = PairTable.of(res.before), PairTable.of(res.after)
+    info = ResultInfo.of_case("update", case, f"update of {', '.join(keys)} to {test.name}")
+    p0 = np.array([p.p0 for p in checked])
+    from crankfe.io.results_correlation import KeyValues
+
+    writer = _study_writer(
+        "update",
+        info,
+        {"report": text, "n_evaluations": res.n_evaluations},
+        {
+            "parameters": KeyValues(keys, p0, np.asarray(res.values)),
+            "before": before,
+            "after": after,
+        },
+        {"singular_values": np.asarray(res.singular_values)},
+    )
+    return UpdateResults(
+        info,
+        keys,
+        p0,
+        np.asarray(res.values),
+        before,
+        after,
+        np.asarray(res.singular_values),
+        res.n_evaluations,
+        text,
+        _writer=writer,
+        _extra=(checked, res),
+        _export=lambda out: _update_export(out, case, writer, checked, res.values, text),
+    )
+
+
+def _study_export(out: Path, stem: str, writer: Callable[[Path], None], res: object) -> list[Path]:
+    """``<stem>.h5`` and the correlation's Markdown and CSV tables (no figures)."""
+    from crankfe.io.results import staged
+    from crankfe.studies.correlate_run import write_correlation
+
+    h5 = out / f"{stem}.h5"
+    with staged([h5]) as (tmp,):
+        writer(tmp)
+    name = stem.removesuffix("_correlation")
+    return [h5, *write_correlation(out, name, res, plots=False)]  # type: ignore[arg-type]
+
+
+def _update_export(
+    out: Path,
+    case: Case,
+    writer: Callable[[Path], None],
+    params: object,
+    values: object,
+    text: str,
+) -> list[Path]:
+    """``<case>_update.h5``, the updated case file and the before/after report."""
+    from crankfe.io.results import staged
+    from crankfe.io.update_case import write_update
+
+    h5 = out / f"{case.name}_update.h5"
+    with staged([h5]) as (tmp,):
+        writer(tmp)
+    return [h5, *write_update(out, case, params, values, text)]

@@ -1,0 +1,112 @@
+"""The figures of each kind of result (``crankfe plot``; matplotlib, the ``plot`` extra).
+
+Mode shapes (and FRF sets) of every result on a model; Figs. 7–8 of a firing or run
+result; the RMS against speed, order cuts, Campbell diagram and waterfall of a run-up;
+Fig. 10 of a sweep; the MAC matrix of a correlation; the frequency errors before and
+after an update.
+"""
+
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path
+
+from .results import (
+    CorrelationResults,
+    FiringResults,
+    ModelResult,
+    Result,
+    RunupResults,
+    SweepResults,
+    UpdateResults,
+)
+
+__all__ = ["draw"]
+
+
+def draw(result: Result, out: str | Path, stem: str | None = None) -> list[Path]:
+    """Every figure of ``result`` into ``out`` (file names ``<stem>_…``, default the
+    name of the file it was read from, else the case's); the paths written."""
+    out = Path(out)
+    stem = stem or (result.info.source.stem if result.info.source else result.info.case_name)
+    written: list[Path] = []
+    if isinstance(result, ModelResult):
+        written += _model_figures(result, out, stem)
+    if isinstance(result, FiringResults):
+        written += firing_figures(result.firing, out, stem)
+    if isinstance(result, RunupResults):
+        written += runup_figures(result.runup, out, stem)
+    if isinstance(result, SweepResults) and result.sweep.best is not None:
+        from crankfe.plots.firing import plot_sweep
+
+        written.append(plot_sweep(result.sweep, out / f"{stem}_fig10_variants.png"))
+    if isinstance(result, CorrelationResults):
+        written += _correlation_figures(result, out, stem)
+    if isinstance(result, UpdateResults):
+        from crankfe.plots.modes import plot_update, save
+
+        written += save(
+            plot_update(result.before, result.after, result.info.analysis), out / f"{stem}_errors"
+        )
+    return written
+
+
+def _model_figures(result: ModelResult, out: Path, stem: str) -> list[Path]:
+    """Mode shapes and FRF sets, drawn from the result's file (a temporary one when
+    the result was not read from a file)."""
+    from crankfe.studies.drawing import draw_result
+
+    if result.info.source is not None:
+        return _renamed(draw_result(result.info.source, out), result.info.source.stem, stem)
+    with tempfile.TemporaryDirectory() as td:
+        h5 = result.save(Path(td) / f"{stem}.h5")
+        return draw_result(h5, out)
+
+
+def _renamed(paths: list[Path], old: str, new: str) -> list[Path]:
+    if old == new:
+        return paths
+    moved = []
+    for p in paths:
+        target = p.with_name(p.name.replace(old, new, 1))
+        p.replace(target)
+        moved.append(target)
+    return moved
+
+
+def firing_figures(firing: object, out: Path, stem: str) -> list[Path]:
+    """Figs. 7 and 8 of a firing study, fresh or read back."""
+    from crankfe.plots.firing import plot_comparison, plot_journal_rms
+
+    return [
+        plot_comparison(firing, out / f"{stem}_fig7_load_cases.png"),  # type: ignore[arg-type]
+        plot_journal_rms(firing, out / f"{stem}_fig8_journal_rms.png"),
+    ]  # type: ignore[arg-type]
+
+
+def runup_figures(s: object, out: Path, stem: str) -> list[Path]:
+    """RMS against speed, order cuts, Campbell diagram with the critical speeds, waterfall."""
+    from crankfe.plots import runup as pr
+
+    names = ("rms", "order_cuts", "campbell", "waterfall")
+    fns = (pr.plot_runup_rms, pr.plot_order_cuts, pr.plot_campbell, pr.plot_waterfall)
+    return [fn(s, out / f"{stem}_{name}.png") for name, fn in zip(names, fns)]  # type: ignore[arg-type]
+
+
+def _correlation_figures(r: CorrelationResults, out: Path, stem: str) -> list[Path]:
+    """The MAC matrix (with test shapes), and the FRF overlay of a fresh correlation."""
+    from crankfe.studies.correlate_run import correlation_figures
+
+    if r._extra is not None:  # the study's own result: the overlay needs the test FRFs
+        return correlation_figures(out, stem.removesuffix("_correlation"), r._extra)  # type: ignore[arg-type]
+    if r.mac is None or r.pairs.n == 0:
+        return []
+    from crankfe.plots import modes as plots
+
+    n = min(r.mac.shape[0], int(r.pairs.sim_mode.max()) + 2)
+    fig = plots.plot_mac(
+        r.mac[:n],
+        [f"{j + 1}: {f:.0f} Hz" for j, f in enumerate(r.sim_frequencies[:n])],
+        [f"{j + 1}: {f:.0f} Hz" for j, f in enumerate(r.test_frequencies)],
+    )
+    return plots.save(fig, out / f"{stem}_mac")

@@ -1,0 +1,71 @@
+"""Counterweight sweeps from a sweep file (paper §5.4, Figs. 9–10), resumable."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from crankfe.core.model.variants import SweepPlan
+
+from .results import ResultInfo, SweepResults
+
+if TYPE_CHECKING:
+    from crankfe.studies.sweep import VariantResult
+
+__all__ = ["load_sweep", "sweep"]
+
+
+def load_sweep(path: str | Path, warn: Callable[[str], None] | None = None) -> SweepPlan:
+    """The sweep file ``path`` with its base case, every variant checked before any runs
+    (:class:`crankfe.CaseError` on bad input); ``warn`` receives the case's warnings."""
+    from crankfe.io.case import CaseError
+    from crankfe.io.sweep_check import plan_problem
+    from crankfe.io.sweep_plan import load_plan
+    from crankfe.studies.sweep import context
+
+    p = Path(path)
+    plan = load_plan(p)
+    try:
+        context(plan)
+    except (KeyError, ValueError) as exc:
+        raise CaseError(str(p), 0, "load_case", str(exc)) from None
+    for line in plan.case.warnings:
+        if warn is not None:
+            warn(line)
+    problem = plan_problem(plan, plan.case)
+    if problem is not None:
+        raise problem
+    return plan
+
+
+def sweep(
+    plan: SweepPlan | str | Path,
+    out: str | Path = "results",
+    workers: int = 1,
+    scheduler: str | None = None,
+    on_variant: Callable[[VariantResult], None] | None = None,
+) -> SweepResults:
+    """Run every variant not yet in ``out/<sweep>.h5`` (on ``workers`` local processes
+    or a dask ``scheduler``), recording each as it finishes; ``on_variant`` sees each."""
+    from crankfe.core.dynamics.quantities import UNITS
+    from crankfe.io.results_firing import SweepStore
+    from crankfe.studies.sweep import context, run_sweep
+
+    plan = plan if isinstance(plan, SweepPlan) else load_sweep(plan)
+    q = context(plan).quantity
+    path = Path(out) / f"{plan.path.stem}.h5"
+    attrs: dict[str, object] = {
+        "sweep_file": str(plan.path),
+        "base_case": str(plan.base_case),
+        "target": plan.target,
+        "load_case": plan.load_case,
+        "plan_name": plan.name,
+        "quantity": q,
+        "unit": UNITS[q],
+    }
+    store = SweepStore(path, attrs)
+    result = run_sweep(plan, store, workers, scheduler, on_variant)
+    analysis = f"counterweight sweep of {plan.base_case}"
+    info = ResultInfo("sweep", result.plan_name, result.plan_name, analysis, source=path)
+    return SweepResults(info, result)

@@ -1,0 +1,111 @@
+"""Correlation and update result files (``crankfe correlate``, ``crankfe update``).
+
+``<case>_correlation.h5``::
+
+    /                 attrs kind "correlation", schema_version, case_name, case_title, …
+    /pairs            test_mode, sim_mode, family, sim_hz, test_hz, error_pct, mac (one row
+                      per paired test mode; mac NaN without test shapes)
+    /mac              (n_sim, n_test) MAC matrix (absent without test shapes)
+    /frequencies      sim (n_sim,), test (n_test,) [Hz]
+                      attrs notes, markdown (the Table-1 view)
+
+``<case>_update.h5``::
+
+    /                 attrs kind "update", …, report (the before/after text), n_evaluations
+    /parameters       key, initial, value (one row per updated case key, SI)
+    /before, /after   the pairs as in /pairs above, before and after updating
+    /singular_values  of the scaled sensitivity matrix
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Protocol
+
+import h5py
+import numpy as np
+
+from .results import h5_strings, staged, stamp
+
+__all__ = ["Columns", "read_columns", "read_group_attrs", "write_study_file"]
+
+
+class Columns(Protocol):
+    """A frozen dataclass of equal-length columns (arrays, or a tuple of strings)."""
+
+    __dataclass_fields__: dict[str, object]
+
+
+def _write_columns(g: h5py.Group, table: Columns) -> None:
+    for f in fields(table):  # type: ignore[arg-type]
+        v = getattr(table, f.name)
+        data = h5_strings(v) if isinstance(v, tuple) else np.asarray(v)
+        g.create_dataset(f.name, data=data)
+
+
+def read_columns(g: h5py.Group, cls: type) -> object:
+    """The columns of group ``g`` as the dataclass ``cls`` (strings back as a tuple)."""
+    out = {}
+    for f in fields(cls):
+        v = g[f.name][()]
+        out[f.name] = tuple(x.decode() if isinstance(x, bytes) else str(x) for x in v) \
+            if v.dtype.kind in "OS" else v  # fmt: skip
+    return cls(**out)
+
+
+@dataclass(frozen=True)
+class StudyFile:
+    """What a correlation or update file holds besides its tables."""
+
+    kind: str
+    case_name: str
+    case_title: str
+    analysis: str
+    attrs: dict[str, object]
+    tables: dict[str, Columns]
+    arrays: dict[str, np.ndarray]
+
+
+def write_study_file(path: Path, content: StudyFile) -> None:
+    """Write a correlation or update result file at ``path`` (a temporary file: the
+    caller renames it, :func:`~crankfe.io.results.staged`)."""
+    with h5py.File(path, "w") as f:
+        stamp(f, content.kind)
+        f.attrs.update(units="SI", case_name=content.case_name, case_title=content.case_title,
+                       analysis=content.analysis,
+                       created_utc=datetime.now(timezone.utc).isoformat(timespec="seconds"),
+                       **content.attrs)  # fmt: skip
+        for name, table in content.tables.items():
+            _write_columns(f.create_group(name), table)
+        for name, arr in content.arrays.items():
+            f.create_dataset(name, data=arr)
+
+
+def read_group_attrs(path: str | Path) -> dict[str, object]:
+    """The root attributes of a result file, strings as str and numbers as Python's."""
+    with h5py.File(path, "r") as f:
+        return {k: _plain(v) for k, v in f.attrs.items()}
+
+
+def _plain(v: object) -> object:
+    if isinstance(v, bytes):
+        return v.decode()
+    if isinstance(v, np.generic):
+        return v.item()
+    if isinstance(v, np.ndarray):
+        return tuple(_plain(x) for x in v)
+    return v
+
+
+@dataclass(frozen=True)
+class KeyValues:
+    """Updated parameters as columns: case key, initial and final value (SI)."""
+
+    key: tuple[str, ...]
+    initial: np.ndarray
+    value: np.ndarray
+
+
+__all__ += ["KeyValues", "StudyFile"]

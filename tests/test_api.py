@@ -1,0 +1,170 @@
+"""The front door (issue 20): ``crankfe.Study`` under every command, results that save and
+reopen themselves as their own type, one assembly and one eigensolution for ``run``.
+
+References: the reopened results are compared with the fresh ones of the same process
+(same type, same numbers, same ranking); the counts are of calls into the core."""
+
+from __future__ import annotations
+
+import sys
+from collections import Counter
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+import crankfe
+from crankfe import cli
+
+ROOT = Path(__file__).resolve().parent.parent
+CASES = ROOT / "cases"
+runner = CliRunner()
+
+
+def _count_core_calls(monkeypatch: pytest.MonkeyPatch) -> Counter[str]:
+    """Count calls of assemble and solve_modes, wherever a module holds them."""
+    import crankfe.core.dynamics.modal as modal
+    import crankfe.core.model.assembly as assembly
+
+    counts: Counter[str] = Counter()
+    for name, target in (("assemble", assembly.assemble), ("solve_modes", modal.solve_modes)):
+
+        def counted(*a, _f=target, _n=name, **k):  # type: ignore[no-untyped-def]
+            counts[_n] += 1
+            return _f(*a, **k)
+
+        for mod in list(sys.modules.values()):
+            if (mod.__name__ or "").startswith("crankfe") and getattr(mod, name, None) is target:
+                monkeypatch.setattr(mod, name, counted)
+    return counts
+
+
+def test_run_assembles_once_and_solves_the_modes_once(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """``crankfe run`` on the installed I4: one assembly, one eigensolution (before the
+    front door: 4 assemblies and 3 solves), and its file holds modal, FRF and firing."""
+    counts = _count_core_calls(monkeypatch)
+    out = tmp_path / "out"
+    res = runner.invoke(cli.app, ["run", str(CASES / "i4_installed.yaml"), "-o", str(out),
+                                  "--no-plots"])  # fmt: skip
+    assert res.exit_code == 0, res.output
+    assert counts == {"assemble": 1, "solve_modes": 1}
+    with h5py.File(out / "i4_installed.h5") as f:
+        assert f.attrs["kind"] == "run" and {"modal", "frf", "rms", "loads"} <= set(f)
+
+
+def test_run_serves_the_modal_table_from_the_wide_solve() -> None:
+    """The modes ``run`` serves for the modal table equal a direct solve of the case's
+    own ``analysis`` settings to 1e-9 (the same eigenpairs from a wider solve)."""
+    from crankfe.core.dynamics.modal import solve_modes
+
+    study = crankfe.Study.from_file(CASES / "i4_installed.yaml")
+    run = study.run()
+    alone = solve_modes(study.model, study.case.modal, study.case.free)
+    np.testing.assert_allclose(run.frequencies, alone.frequencies, rtol=1e-9)
+    assert run.families == tuple(alone.families)
+    assert run.modes.orthogonality_error < 1e-9
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    """One file of every kind, each written by its command."""
+    out = tmp_path_factory.mktemp("kinds")
+    ref, inst = str(CASES / "i4_reference.yaml"), str(CASES / "i4_installed.yaml")
+    test = str(CASES / "paper_table1.yaml")
+    sweep = out / "cw.yaml"
+    sweep.write_text((CASES / "counterweights.yaml").read_text().replace(
+        "base_case: i4_installed.yaml", f"base_case: {inst}"), encoding="utf-8")  # fmt: skip
+    commands = {
+        "modal": ["modal", ref], "frf": ["frf", ref, "--no-plots"],
+        "firing": ["firing", inst, "--no-plots"], "run": ["run", inst, "--no-plots"],
+        "runup": ["runup", str(CASES / "i4_runup.yaml"), "--no-plots"],
+        "correlation": ["correlate", ref, "--test", test, "--no-plots"],
+        "update": ["update", ref, "--test", test, "-p",
+                   "lumped_masses.flywheel.mass=0.5x:2x", "--max-evals", "3"],
+        "sweep": ["sweep", str(sweep), "--no-plots"],
+    }  # fmt: skip
+    for kind, args in commands.items():
+        res = runner.invoke(cli.app, [*args, "--out", str(out)])
+        assert res.exit_code == 0, (kind, res.output)
+    names = {"modal": "i4_reference.h5", "frf": "i4_reference_frf.h5",
+             "firing": "i4_installed_firing.h5", "run": "i4_installed.h5",
+             "runup": "i4_runup_runup.h5", "correlation": "i4_reference_correlation.h5",
+             "update": "i4_reference_update.h5", "sweep": "cw.h5"}  # fmt: skip
+    return {k: out / v for k, v in names.items()}
+
+
+def test_open_returns_a_distinct_type_for_every_kind(files: dict[str, Path]) -> None:
+    """Every kind of file opens as its own type, read from its ``kind`` attribute."""
+    types = {kind: type(crankfe.open(path)) for kind, path in files.items()}
+    assert len(set(types.values())) == len(types) == 8
+    for kind, t in types.items():
+        assert t.kind == kind
+        with h5py.File(files[kind]) as f:
+            assert f.attrs["kind"] == kind and f.attrs["schema_version"] == 1
+
+
+def test_show_and_plot_dispatch_on_every_kind(files: dict[str, Path], tmp_path: Path) -> None:
+    """``show`` prints every kind (exit 0, something kind-specific), ``plot`` draws its
+    figures: the run-up all four of RMS, order cuts, Campbell and waterfall."""
+    expect = {"modal": "elastic modes", "frf": "elastic modes", "firing": "highest load case",
+              "run": "highest load case", "runup": "critical speeds", "sweep": "best variant",
+              "correlation": "MAC", "update": "after"}  # fmt: skip
+    for kind, path in files.items():
+        res = runner.invoke(cli.app, ["show", str(path)])
+        assert res.exit_code == 0, (kind, res.output)
+        assert expect[kind] in res.stdout, (kind, res.stdout[-600:])
+    res = runner.invoke(cli.app, ["plot", str(files["runup"]), "--out", str(tmp_path)])
+    assert res.exit_code == 0, res.output
+    for name in ("rms", "order_cuts", "campbell", "waterfall", "mode_shapes"):
+        assert (tmp_path / f"i4_runup_runup_{name}.png").stat().st_size > 10_000, name
+
+
+def test_fresh_and_reopened_results_agree(tmp_path: Path) -> None:
+    """A firing result and the same one reopened: same type, RMS table and ranking."""
+    study = crankfe.Study.from_file(CASES / "i4_installed.yaml")
+    fresh = study.firing()
+    again = crankfe.open(fresh.save(tmp_path / "f.h5"))
+    assert type(again) is type(fresh)
+    for q in fresh.table.quantities:
+        np.testing.assert_array_equal(again.table.values(q), fresh.table.values(q))
+    assert again.highest_load_case() == fresh.highest_load_case()
+    assert again.highest_journal() == fresh.highest_journal()
+    np.testing.assert_array_equal(again.modes.shapes, fresh.modes.shapes)
+
+
+def test_a_file_of_another_schema_fails_in_one_line(tmp_path: Path) -> None:
+    """A result file of an unknown schema, and an HDF5 file with no kind, fail with one
+    line naming what wrote them (exit 2 from ``show``)."""
+    study = crankfe.Study.from_file(CASES / "i4_reference.yaml")
+    path = study.modal().save(tmp_path / "m.h5")
+    with h5py.File(path, "a") as f:
+        f.attrs["schema_version"] = 99
+    with pytest.raises(crankfe.ResultFileError, match="schema 99; this crankfe .* reads schema 1"):
+        crankfe.open(path)
+    res = runner.invoke(cli.app, ["show", str(path)])
+    assert res.exit_code == 2 and res.stderr.count("\n") == 1 and "schema 99" in res.stderr
+    with h5py.File(path, "a") as f:
+        del f.attrs["kind"]
+    with pytest.raises(crankfe.ResultFileError, match="no kind and schema_version"):
+        crankfe.open(path)
+
+
+def test_bad_input_is_a_case_error_on_its_key() -> None:
+    """The API raises the command line's one-line error, with its key as an attribute."""
+    study = crankfe.Study.from_file(CASES / "i4_reference.yaml")
+    with pytest.raises(crankfe.CaseError) as info:
+        study.firing()
+    assert info.value.key == "load_cases" and "missing" in info.value.message
+
+
+def test_import_crankfe_is_light() -> None:
+    """``import crankfe`` imports neither numpy nor the API (they load on first use)."""
+    import subprocess
+
+    code = "import sys, crankfe; print('numpy' in sys.modules, 'crankfe.api' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["False", "False"]
