@@ -19,7 +19,7 @@ def fake_model() -> FEModel:
     area = np.pi * d**2 / 4
     inertia = np.pi * d**4 / 64
     section = Section("journal", "round", (d,), area, inertia, inertia, 2 * inertia, 0.9, 0.9)
-    se = Superelement("web 1", (1, 2), np.eye(12) * 1e6, np.eye(12) * 0.1)
+    se = Superelement("web 1", (1, 2), np.eye(12) * 1e6, np.eye(12) * 0.1, "web")
     pm = PointMass("pulley", 0, 1.2, np.diag([3.5e-3, 1.9e-3, 1.9e-3]), np.zeros(3))
     recip = PointMass("recip P1", 2, 0.55, np.zeros((3, 3)), np.zeros(3), directions=(1,))
     spring = Spring("B1 y", 1, np.zeros(3), -1, np.zeros(3), np.array([0.0, 1.0, 0.0]), 5e8, 2e3)

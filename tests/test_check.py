@@ -60,8 +60,8 @@ def assert_same_layout(full: FEModel, layout: FEModel) -> None:
     np.testing.assert_array_equal(layout.beam_section, full.beam_section)
     assert layout.sections == full.sections
     assert layout.generalised_nodes == full.generalised_nodes
-    assert [(s.name, s.nodes, s.K.shape, s.M.shape) for s in layout.superelements] == [
-        (s.name, s.nodes, s.K.shape, s.M.shape) for s in full.superelements
+    assert [(s.name, s.kind, s.nodes, s.Ke.shape, s.Me.shape) for s in layout.superelements] == [
+        (s.name, s.kind, s.nodes, s.Ke.shape, s.Me.shape) for s in full.superelements
     ]
     assert [(p.name, p.node, p.mass, p.part, p.directions) for p in layout.point_masses] == [
         (p.name, p.node, p.mass, p.part, p.directions) for p in full.point_masses
@@ -79,16 +79,16 @@ def assert_same_layout(full: FEModel, layout: FEModel) -> None:
 
 def test_layout_build_equals_full_build(built: Built) -> None:
     assert_same_layout(built.full, built.layout)
-    kinds = [s.name.rstrip("0123456789") for s in built.layout.superelements]
+    kinds = [s.kind for s in built.layout.superelements]
     assert kinds.count("web") == 8 and kinds.count("segment") == 6
 
 
 def test_layout_matrices_cannot_be_solved_by_mistake(built: Built) -> None:
     """A layout model's superelement matrices are NaN, not plausible numbers."""
     for se in built.layout.superelements:
-        assert np.isnan(se.K).all() and np.isnan(se.M).all()
+        assert np.isnan(se.Ke).all() and np.isnan(se.Me).all()
     for se in built.full.superelements:
-        assert np.isfinite(se.K).all() and np.isfinite(se.M).all()
+        assert np.isfinite(se.Ke).all() and np.isfinite(se.Me).all()
 
 
 def test_full_model_mass_properties_equal_the_geometry(built: Built) -> None:
@@ -135,7 +135,7 @@ def test_check_prints_the_full_builds_counts_without_condensing(
     result = runner.invoke(cli.app, ["check", str(built.path)])
     assert result.exit_code == 0, result.output
     out, m = result.stdout, built.full
-    n_webs = sum(s.name.startswith("web") for s in m.superelements)
+    n_webs = sum(s.kind == "web" for s in m.superelements)
     assert _field(out, "nodes") == str(m.n_nodes)
     assert _field(out, "beam elements") == str(m.n_beams)
     assert _field(out, "superelements") == (
@@ -185,4 +185,4 @@ def test_layout_equals_full_build_for_other_meshes(degree: int, modes: int) -> N
     full = build_model(crank, Supports(), mesh)
     layout = build_model(crank, Supports(), mesh, condense=False)
     assert_same_layout(full, layout)
-    assert any(s.name.startswith("segment") for s in full.superelements)
+    assert any(s.kind == "segment" for s in full.superelements)

@@ -38,7 +38,7 @@ def test_any_number_of_web_modes() -> None:
     for n in (4, 7, 9):
         mesh = MeshControl(0.01, web_element_size=0.015, web_modes=n)
         model = build_model(crank, Supports(), mesh)
-        webs = [se for se in model.superelements if se.name.startswith("web")]
+        webs = [se for se in model.superelements if se.kind == "web"]
         sizes = [int(model.dofmap.sizes[se.nodes[-1]]) for se in webs]
         assert sizes == [n] * len(webs)
         freqs.append(solve_modes(model, ModalSettings(n_modes=6), free=True).frequencies)

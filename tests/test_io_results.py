@@ -40,7 +40,7 @@ def test_h5_layout_and_attributes(tmp_path: Path, case: Case) -> None:
         assert f["model/sections/A"][0] == pytest.approx(model.sections[0].A)
         assert f["model/superelements/name"].asstr()[()].tolist() == ["web 1"]
         np.testing.assert_array_equal(f["model/superelements/nodes"][()], [1, 2])
-        np.testing.assert_array_equal(f["model/superelements/0/K"][()], model.superelements[0].K)
+        np.testing.assert_array_equal(f["model/superelements/0/K"][()], model.superelements[0].Ke)
         assert f["model/point_masses/mass"][()].tolist() == [1.2, 0.55]
         assert f["model/point_masses/directions"][1].tolist() == [False, True, False]
         assert f["model/springs/node_b"][0] == -1 and f["model/springs/k"][0] == 5e8

@@ -94,7 +94,7 @@ def test_build_with_two_processes_equals_one(two_workers, monkeypatch: pytest.Mo
     assert len(forked.superelements) == len(local.superelements) > 2
     for a, b in zip(forked.superelements, local.superelements):
         assert a.name == b.name and a.nodes == b.nodes
-        assert np.array_equal(a.K, b.K) and np.array_equal(a.M, b.M)
+        assert np.array_equal(a.Ke, b.Ke) and np.array_equal(a.Me, b.Me)
 
 
 def test_failing_parent_does_not_wait_for_a_large_child_result(two_workers) -> None:

@@ -7,8 +7,9 @@ Channels at each main journal Jk, in y and z:
 
 * displacement u (receptance H), velocity iω H, acceleration −ω² H: absolute (inertial);
 * the same relative to the bearing: u_J − (u_b + θ_b × d), the journal minus the point
-  of the rigid block under it (node b, d from b to the journal; the bearing's springs,
-  ``Spring.role`` and ``Spring.journal``); to ground the relative motion is the absolute one;
+  of the rigid block under it (node b, d from b to the journal; the bearing's springs:
+  the parts of kind "bearing" that name the journal); to ground the relative motion is
+  the absolute one;
 * bearing force: the sum over the bearing's spring sets of k δ + c δ̇ with δ = g·q
   (spring + dashpot), i.e. Σ_s (k_s + iω c_s) g_sᵀ H.
 
@@ -29,8 +30,7 @@ from crankfe.core.dynamics.frf import Damping, FRFResult, dof_index, frf_direct,
 from crankfe.core.dynamics.loads import ForceSpectrum
 from crankfe.core.dynamics.modal import ModalResult
 from crankfe.core.dynamics.quantities import FRAMES, KINEMATIC, QUANTITIES, RELATIVE, UNITS
-from crankfe.core.model.assembly import spring_vector
-from crankfe.core.model.model import FEModel
+from crankfe.core.model.model import FEModel, Spring
 
 __all__ = [
     "FRAMES",
@@ -97,12 +97,9 @@ class Observation:
         return A @ frf.receptance
 
 
-def _bearing_springs(model: FEModel, journal: str):  # type: ignore[no-untyped-def]
-    """The springs of the main bearing at ``journal`` (typed: role "bearing" and the
-    journal's number, 1-based in the order of the journals)."""
-    order = [p.name for p in model.named_points if p.kind == "journal"]  # J1 … J(n+1)
-    k = order.index(journal) + 1
-    return [s for s in model.springs if s.role == "bearing" and s.journal == k]
+def _bearing_springs(model: FEModel, journal: str) -> list[Spring]:
+    """The spring sets of the main bearing at ``journal``: the bearing parts that name it."""
+    return [s for s in model.springs if s.kind == "bearing" and s.journal == journal]
 
 
 def _bearing_rows(model: FEModel, journal: str, col: dict[int, int], n: int):
@@ -110,9 +107,7 @@ def _bearing_rows(model: FEModel, journal: str, col: dict[int, int], n: int):
     over its springs of (k δ + c δ̇) times their direction's y, z."""
     rows = np.zeros((2, 2, n))
     for s in _bearing_springs(model, journal):
-        g = spring_vector(s.direction, s.offset_a, s.offset_b, s.node_b < 0)
-        nodes = [s.node_a] if s.node_b < 0 else [s.node_a, s.node_b]
-        dofs = model.dofmap.node_dofs([nodes])[0]
+        g, dofs = s.g, s.dofs(model.dofmap)[0]
         for axis in (0, 1):
             share = float(np.asarray(s.direction)[axis + 1])
             if share == 0.0:
@@ -126,7 +121,7 @@ def _bearing_rows(model: FEModel, journal: str, col: dict[int, int], n: int):
 def block_point(model: FEModel, journal: str) -> tuple[int, np.ndarray] | None:
     """(block node, d = journal node − block node) of the bearing at ``journal``; None
     when it goes to ground (or there is no bearing): the relative motion is the absolute."""
-    springs = [s for s in _bearing_springs(model, journal) if s.node_b >= 0]
+    springs = [s for s in _bearing_springs(model, journal) if not s.grounded]
     if not springs:
         return None
     node = springs[0].node_b

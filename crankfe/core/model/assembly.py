@@ -1,9 +1,9 @@
 """Sparse assembly of K, M and C: "loop over local indices, vectorise over elements".
 
-Beams: local Timoshenko matrices rotated by T = diag(R, R, R, R), Kg = Tᵀ K T.
-Point masses with offset d (like NASTRAN CONM2): u_cg = u + θ × d = A q with
-A = [I, −[d]×], M = Aᵀ m A + diag(0, J).  Springs: δ = g·q with
-g = [e, d_a × e | −e, −d_b × e], K += k g gᵀ, C += c g gᵀ.
+Every part of the model (:mod:`crankfe.core.model.parts`: beams, webs, segments, point
+masses, the block, bearings, mounts, ties) gives its element matrices and the DOF they
+act on; they are summed into K, M, C (COO triplets, duplicates added by the CSC
+conversion).  Nothing here knows a part's kind.
 """
 
 from __future__ import annotations
@@ -13,17 +13,20 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from crankfe.core.elements.beam import local_matrices, rotation_matrices
 from crankfe.core.geometry.massprops import MassProperties, rigid_body_vectors
 from crankfe.core.model.model import FEModel
+from crankfe.core.model.parts import point_mass_matrix, skew, spring_vector
 
 __all__ = [
     "SystemMatrices",
     "assemble",
+    "beam_matrices",
     "model_mass_properties",
     "node_dofs",
+    "point_mass_matrix",
     "rigid_body_fields",
     "skew",
+    "spring_vector",
 ]
 
 
@@ -34,11 +37,6 @@ class SystemMatrices:
     K: sp.csc_matrix
     M: sp.csc_matrix
     C: sp.csc_matrix
-
-
-def skew(d: np.ndarray) -> np.ndarray:
-    """Cross-product matrix: skew(d) @ v = d × v."""
-    return np.array([[0.0, -d[2], d[1]], [d[2], 0.0, -d[0]], [-d[1], d[0], 0.0]])
 
 
 class _Triplets:
@@ -68,74 +66,25 @@ def node_dofs(model: FEModel, nodes: np.ndarray) -> np.ndarray:
 
 def beam_matrices(model: FEModel) -> tuple[np.ndarray, np.ndarray]:
     """(n_beams, 12, 12) global-axis stiffness and mass of every beam element."""
-    s = model.sections
-    idx = model.beam_section
-    prop = {
-        f: np.array([getattr(s[i], f) for i in idx]) for f in ("A", "Iy", "Iz", "J", "ky", "kz")
-    }
-    p1 = model.nodes[model.beam_nodes[:, 0]]
-    p2 = model.nodes[model.beam_nodes[:, 1]]
-    L = np.linalg.norm(p2 - p1, axis=1)
-    m = model.material
-    Kl, Ml = local_matrices(
-        L, m.E, m.G, m.rho, prop["A"], prop["Iy"], prop["Iz"], prop["J"], prop["ky"], prop["kz"]
-    )
-    R = rotation_matrices(p1, p2, model.beam_orientation)
-    T = np.zeros((L.size, 12, 12))
-    for b in range(4):
-        T[:, 3 * b : 3 * b + 3, 3 * b : 3 * b + 3] = R
-    Tt = np.transpose(T, (0, 2, 1))
-    return Tt @ Kl @ T, Tt @ Ml @ T
-
-
-def point_mass_matrix(
-    mass: float, inertia: np.ndarray, offset: np.ndarray, directions: tuple[int, ...] | None
-) -> np.ndarray:
-    """6×6 mass matrix of a rigid mass at ``offset`` from its node."""
-    A = np.hstack([np.eye(3), -skew(offset)])
-    mask = np.zeros(3)
-    mask[list(directions) if directions is not None else [0, 1, 2]] = 1.0
-    Mn = A.T @ (mass * np.diag(mask)) @ A
-    Mn[3:, 3:] += inertia
-    return Mn
-
-
-def spring_vector(
-    direction: np.ndarray, offset_a: np.ndarray, offset_b: np.ndarray, grounded: bool
-) -> np.ndarray:
-    """g with δ = g·q for q = (q_a, q_b) (6 entries when grounded, else 12)."""
-    ga = np.concatenate([direction, np.cross(offset_a, direction)])
-    if grounded:
-        return ga
-    return np.concatenate([ga, -np.concatenate([direction, np.cross(offset_b, direction)])])
+    beams = next(p for p in model.parts if p.kind == "beam")
+    return beams.K(), beams.M()  # type: ignore[return-value]
 
 
 def assemble(model: FEModel, parts: tuple[str, ...] | None = None) -> SystemMatrices:
-    """K, M and C of the model.  ``parts`` limits point masses to those parts
-    (e.g. ("crankshaft",) for the shaft's own mass properties)."""
-    n = model.n_dof
+    """K, M and C of the model: the sum over its parts of their element matrices on
+    their DOF (:mod:`crankfe.core.model.parts`).  ``parts`` limits the parts with mass
+    to those bodies (e.g. ("crankshaft",) for the shaft's own mass properties: no
+    reciprocating masses, no block); massless parts (springs) are always in."""
     k, m, c = _Triplets(), _Triplets(), _Triplets()
     dm = model.dofmap
-    if model.n_beams:
-        Kb, Mb = beam_matrices(model)
-        d = node_dofs(model, model.beam_nodes)
-        k.add(d, Kb)
-        m.add(d, Mb)
-    for se in model.superelements:
-        d = dm.dofs(se.nodes)[None]  # its displacement nodes and its amplitudes
-        k.add(d, se.K[None])
-        m.add(d, se.M[None])
-    for pm in model.point_masses:
-        if parts is None or pm.part in parts:
-            Mn = point_mass_matrix(pm.mass, pm.inertia, pm.offset, pm.directions)
-            m.add(node_dofs(model, [[pm.node]]), Mn[None])
-    for s in model.springs:
-        grounded = s.node_b < 0
-        g = spring_vector(s.direction, s.offset_a, s.offset_b, grounded)
-        nodes = [s.node_a] if grounded else [s.node_a, s.node_b]
-        d = node_dofs(model, [nodes])
-        k.add(d, (s.k * np.outer(g, g))[None])
-        c.add(d, (s.c * np.outer(g, g))[None])
+    for part in model.parts:
+        if parts is not None and part.body is not None and part.body not in parts:
+            continue
+        d = part.dofs(dm)
+        for triplets, blocks in ((k, part.K()), (m, part.M()), (c, part.C())):
+            if blocks is not None:
+                triplets.add(d, blocks)
+    n = model.n_dof
     return SystemMatrices(k.matrix(n), m.matrix(n), c.matrix(n))
 
 

@@ -28,7 +28,7 @@ from crankfe.core.geometry.geometry import (
     web_placements,
 )
 from crankfe.core.model.builder import ModelBuilder, line_of, pin_yz
-from crankfe.core.model.model import FEModel, NamedPoint, PointMass
+from crankfe.core.model.model import FEModel, NamedPoint, PointMass, journal_point
 from crankfe.core.model.placement import add_solid_parts, journal_of, layout_only, solid_lengths
 from crankfe.core.model.supports import MeasurementPoint, MeshControl, Supports
 
@@ -220,7 +220,7 @@ def _reciprocating_parts(bank: float | None, m: float, i: int) -> list[tuple[str
 def _add_named(b: ModelBuilder, pts: tuple[MeasurementPoint, ...], default: bool) -> None:
     crank = b.crank
     for k, (a, c) in enumerate(journal_spans(crank)):
-        b.add_named(NamedPoint(f"J{k + 1}", _axis_node(b, 0.5 * (a + c)), "journal"))
+        b.add_named(NamedPoint(journal_point(k), _axis_node(b, 0.5 * (a + c)), "journal"))
     for i, (a, c) in enumerate(pin_spans(crank)):
         b.add_named(NamedPoint(f"P{i + 1}", _axis_node(b, 0.5 * (a + c)), "pin"))
     b.add_named(NamedPoint("nose", _axis_node(b, 0.0), "nose"))

@@ -6,7 +6,7 @@ import numpy as np
 
 from crankfe.core.geometry.geometry import GeometryError, journal_spans
 from crankfe.core.model.builder import ModelBuilder
-from crankfe.core.model.model import NamedPoint, PointMass, Spring
+from crankfe.core.model.model import NamedPoint, PointMass, Spring, journal_point
 from crankfe.core.model.supports import Supports
 
 __all__ = ["add_supports"]
@@ -49,7 +49,7 @@ def add_supports(b: ModelBuilder, supports: Supports) -> None:
                         kk / brg.n_sets,
                         cc / brg.n_sets,
                         "bearing",
-                        k + 1,
+                        journal_point(k),
                     )
                 )
 

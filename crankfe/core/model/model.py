@@ -15,6 +15,7 @@ import numpy as np
 from crankfe.core.geometry.geometry import Material
 from crankfe.core.geometry.sections import Section
 from crankfe.core.model.dofmap import COMPONENTS, DOF_PER_NODE, DofMap
+from crankfe.core.model.parts import Beams, Part, PointMass, Spring, Superelement
 
 __all__ = [
     "DOF_NAMES",
@@ -24,67 +25,16 @@ __all__ = [
     "Section",
     "Spring",
     "Superelement",
+    "journal_point",
 ]
 
 DOF_NAMES = COMPONENTS
 
 
-@dataclass(frozen=True)
-class Superelement:
-    """Stiffness and mass condensed onto a few nodes (a web), global axes.
-
-    nodes: node indices (displacement nodes, then the generalised nodes of its section
-    shapes and modes); K, M: matrices over the DOF of those nodes in the map's order
-    (``FEModel.dofmap.dofs(nodes)``: 6 a displacement node, its amplitudes a generalised one).
-    """
-
-    name: str
-    nodes: tuple[int, ...]
-    K: np.ndarray
-    M: np.ndarray
-
-
-@dataclass(frozen=True)
-class PointMass:
-    """Rigid mass attached to ``node`` with its CG at ``node + offset`` (like CONM2).
-
-    inertia: 3×3 tensor about the CG [kg m²], global axes.  ``directions`` limits the
-    translational mass to some global directions (e.g. (1,) for a reciprocating mass
-    acting along y only); None means all three.  part: "crankshaft" (counted in the
-    shaft's mass properties), "reciprocating" or "block".
-    """
-
-    name: str
-    node: int
-    mass: float
-    inertia: np.ndarray
-    offset: np.ndarray
-    directions: tuple[int, ...] | None = None
-    part: str = "crankshaft"
-
-
-@dataclass(frozen=True)
-class Spring:
-    """Linear spring + dashpot along unit ``direction`` between two points.
-
-    Point a is ``node_a + offset_a`` (rigidly carried by node_a's 6 DOF), point b is
-    ``node_b + offset_b``, or ground when node_b is -1.  Force = k δ + c δ̇ with
-    δ = (u_a - u_b)·direction.  ``role``: "bearing" (a main bearing of journal
-    ``journal``, 1-based: its force is that bearing's force; point a is on that journal,
-    point b on the block or ground), "mount" (engine block on its mounts) or "other";
-    the name is only a label.
-    """
-
-    name: str
-    node_a: int
-    offset_a: np.ndarray
-    node_b: int
-    offset_b: np.ndarray
-    direction: np.ndarray
-    k: float
-    c: float = 0.0
-    role: str = "other"
-    journal: int = 0
+def journal_point(k: int) -> str:
+    """The named point of main journal k (0-based, front to rear): "J1", "J2", …; the
+    journal a bearing names (:class:`~crankfe.core.model.parts.Spring`)."""
+    return f"J{k + 1}"
 
 
 @dataclass(frozen=True)
@@ -98,7 +48,8 @@ class NamedPoint:
 
 @dataclass(frozen=True)
 class FEModel:
-    """Nodes, beam elements, web superelements, point masses, springs, named points."""
+    """Nodes, beam elements, web superelements, point masses, springs, named points;
+    all but the named points are its :attr:`parts`."""
 
     material: Material
     nodes: np.ndarray  # (n_nodes, 3) coordinates [m]
@@ -133,6 +84,21 @@ class FEModel:
         points = tuple((p.name, p.node) for p in self.named_points)
         generalised = dict(zip(self.generalised_nodes, sizes))
         return DofMap.of(self.n_nodes, generalised, tuple(names), points)
+
+    @cached_property
+    def parts(self) -> tuple[Part, ...]:
+        """Every part behind one interface (:mod:`crankfe.core.model.parts`), in the order
+        they are assembled: the beams (one batch), webs and segments, point masses (the
+        block's too), springs (bearings, mounts, ties)."""
+        beams: tuple[Part, ...] = ()
+        if self.n_beams:
+            s, idx = self.sections, self.beam_section
+            props = {f: np.array([getattr(s[i], f) for i in idx])
+                     for f in ("A", "Iy", "Iz", "J", "ky", "kz")}  # fmt: skip
+            m = self.material
+            ends = self.nodes[self.beam_nodes[:, 0]], self.nodes[self.beam_nodes[:, 1]]
+            beams = (Beams(self.beam_nodes, *ends, self.beam_orientation, props, m.E, m.G, m.rho),)
+        return (*beams, *self.superelements, *self.point_masses, *self.springs)
 
     def physical_dof_mask(self) -> np.ndarray:
         """(n_dof,) True for displacement/rotation DOF, False for modal amplitudes."""

@@ -16,7 +16,7 @@ import itertools
 import os
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
@@ -173,6 +173,7 @@ class _Part:
     T6: np.ndarray
     sections: tuple[tuple[int, np.ndarray], ...]  # (node, L: global → local shapes)
     n_modal: int
+    kind: Literal["web", "segment"]
 
 
 def web_size(mesh: MeshControl, thickness: float) -> float:
@@ -229,7 +230,7 @@ def _web_part(
     L = interface_transform(Q, spec.interface_degree)[6:, 6:]
     n_modal = K.shape[0] - 18 - 2 * L.shape[0]
     T6 = np.kron(np.eye(6), Q.T)
-    return _Part(f"web{k + 1}", K, M, (na, nb, nw), T6, ((na, L), (nb, L)), n_modal)
+    return _Part(f"web{k + 1}", K, M, (na, nb, nw), T6, ((na, L), (nb, L)), n_modal, "web")
 
 
 _Span = tuple[int, int, float, float, float, float]
@@ -273,7 +274,8 @@ def _segment_part(b: ModelBuilder, n: int, span: _Span, mesh: MeshControl, KM: _
     node = b.axis_node if throw < 0 else (lambda x: b.pin_node(throw, x))
     n0, n1 = node(x0), node(x1)
     eye = np.eye(n_extra(mesh.interface_degree))
-    return _Part(f"segment{n + 1}", K, M, (n0, n1), np.eye(12), ((n0, eye), (n1, eye)), 0)
+    sections = ((n0, eye), (n1, eye))
+    return _Part(f"segment{n + 1}", K, M, (n0, n1), np.eye(12), sections, 0, "segment")
 
 
 def _names(names: list[str]) -> str:
@@ -390,7 +392,7 @@ def _attach(
     T = block_diag(*blocks)  # local = T @ global
     idx = np.array(keep)
     K, M = part.K[np.ix_(idx, idx)], part.M[np.ix_(idx, idx)]
-    b.add_superelement(Superelement(part.name, tuple(nodes), T.T @ K @ T, T.T @ M @ T))
+    b.add_superelement(Superelement(part.name, tuple(nodes), T.T @ K @ T, T.T @ M @ T, part.kind))
 
 
 def add_solid_parts(b: ModelBuilder, mesh: MeshControl, condenser: Condenser | None = None) -> None:

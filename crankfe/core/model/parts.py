@@ -1,0 +1,274 @@
+"""The parts of a model, behind one interface (as petrobras/ross's elements have ``K()``,
+``M()``, ``C()`` and a DOF mapping, and scikit-fem's assembly reads only the DOF an
+element declares).
+
+A :class:`Part` has a ``kind``, the ``body`` its mass belongs to, the global DOF it acts
+on (``dofs(dofmap)``, (n_el, k): a part may be a batch of like elements) and its element
+matrices ``K()``, ``M()``, ``C()`` ((n_el, k, k) in global axes, None where it has none).
+Assembly adds them; nothing else about a part is read there.
+
+Kinds: ``beam`` (Timoshenko elements, :mod:`crankfe.core.elements.beam`: Kg = Tᵀ K T with
+T = diag(R, R, R, R)); ``web`` and ``segment`` (condensed 3D parts, :class:`Superelement`);
+``point mass`` and ``block`` (a rigid mass at offset d, like NASTRAN CONM2: u_cg = u + θ × d
+= A q, A = [I, −[d]×], M = Aᵀ m A + diag(0, J)); ``bearing`` (one spring set of the main
+bearing of a named journal), ``mount`` (the block on a mount) and ``tie`` (any other
+spring): δ = g·q with g = [e, d_a × e | −e, −d_b × e], K = k g gᵀ, C = c g gᵀ.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Literal, Protocol, get_args
+
+import numpy as np
+
+from crankfe.core.elements.beam import local_matrices, rotation_matrices
+from crankfe.core.model.dofmap import DofMap
+
+__all__ = [
+    "PART_KINDS",
+    "SPRING_ROLES",
+    "Beams",
+    "Part",
+    "PartKind",
+    "PointMass",
+    "Spring",
+    "SpringRole",
+    "Superelement",
+    "point_mass_matrix",
+    "skew",
+    "spring_vector",
+]
+
+PartKind = Literal["beam", "web", "segment", "point mass", "block", "bearing", "mount", "tie"]
+PART_KINDS: tuple[PartKind, ...] = get_args(PartKind)
+SpringRole = Literal["bearing", "mount", "tie"]
+SPRING_ROLES: tuple[SpringRole, ...] = get_args(SpringRole)
+
+
+class Part(Protocol):
+    """What assembly, mass properties and the result file read of a part."""
+
+    @property
+    def name(self) -> str: ...
+
+    @property
+    def kind(self) -> PartKind: ...
+
+    @property
+    def body(self) -> str | None:
+        """The body its mass belongs to ("crankshaft", "reciprocating", "block"); None
+        for a massless part (a spring), which every assembly includes."""
+        ...
+
+    def dofs(self, dofmap: DofMap) -> np.ndarray:
+        """(n_el, k) the global DOF each element acts on, from the DOF map."""
+        ...
+
+    def K(self) -> np.ndarray | None: ...
+
+    def M(self) -> np.ndarray | None: ...
+
+    def C(self) -> np.ndarray | None: ...
+
+
+def skew(d: np.ndarray) -> np.ndarray:
+    """Cross-product matrix: skew(d) @ v = d × v."""
+    return np.array([[0.0, -d[2], d[1]], [d[2], 0.0, -d[0]], [-d[1], d[0], 0.0]])
+
+
+def point_mass_matrix(
+    mass: float, inertia: np.ndarray, offset: np.ndarray, directions: tuple[int, ...] | None
+) -> np.ndarray:
+    """6×6 mass matrix of a rigid mass at ``offset`` from its node."""
+    A = np.hstack([np.eye(3), -skew(offset)])
+    mask = np.zeros(3)
+    mask[list(directions) if directions is not None else [0, 1, 2]] = 1.0
+    Mn = A.T @ (mass * np.diag(mask)) @ A
+    Mn[3:, 3:] += inertia
+    return Mn
+
+
+def spring_vector(
+    direction: np.ndarray, offset_a: np.ndarray, offset_b: np.ndarray, grounded: bool
+) -> np.ndarray:
+    """g with δ = g·q for q = (q_a, q_b) (6 entries when grounded, else 12)."""
+    ga = np.concatenate([direction, np.cross(offset_a, direction)])
+    if grounded:
+        return ga
+    return np.concatenate([ga, -np.concatenate([direction, np.cross(offset_b, direction)])])
+
+
+@dataclass(frozen=True)
+class Beams:
+    """Every beam element of a model, as one batch: ``nodes`` (n, 2), end points p1, p2
+    (n, 3), ``orientation`` (n, 3) the local y reference, section properties (n,) each
+    and the material's E, G, ρ."""
+
+    nodes: np.ndarray
+    p1: np.ndarray
+    p2: np.ndarray
+    orientation: np.ndarray
+    section: dict[str, np.ndarray]  # A, Iy, Iz, J, ky, kz
+    E: float
+    G: float
+    rho: float
+    name: str = "beams"
+    kind: PartKind = "beam"
+    body: str | None = "crankshaft"
+
+    @cached_property
+    def _matrices(self) -> tuple[np.ndarray, np.ndarray]:
+        s, L = self.section, np.linalg.norm(self.p2 - self.p1, axis=1)
+        Kl, Ml = local_matrices(L, self.E, self.G, self.rho, s["A"], s["Iy"], s["Iz"], s["J"],
+                                s["ky"], s["kz"])  # fmt: skip
+        R = rotation_matrices(self.p1, self.p2, self.orientation)
+        T = np.zeros((L.size, 12, 12))
+        for b in range(4):
+            T[:, 3 * b : 3 * b + 3, 3 * b : 3 * b + 3] = R
+        Tt = np.transpose(T, (0, 2, 1))
+        return Tt @ Kl @ T, Tt @ Ml @ T
+
+    def dofs(self, dofmap: DofMap) -> np.ndarray:
+        return dofmap.node_dofs(self.nodes)
+
+    def K(self) -> np.ndarray:
+        return self._matrices[0]
+
+    def M(self) -> np.ndarray:
+        return self._matrices[1]
+
+    def C(self) -> None:
+        return None
+
+
+@dataclass(frozen=True)
+class Superelement:
+    """Stiffness and mass condensed onto a few nodes, global axes: a ``web`` or a
+    journal/pin ``segment`` (:mod:`crankfe.core.model.placement`).
+
+    nodes: node indices (displacement nodes, then the generalised nodes of its section
+    shapes and modes); Ke, Me: matrices over the DOF of those nodes in the map's order
+    (``dofmap.dofs(nodes)``: 6 a displacement node, its amplitudes a generalised one).
+    """
+
+    name: str
+    nodes: tuple[int, ...]
+    Ke: np.ndarray
+    Me: np.ndarray
+    kind: Literal["web", "segment"]
+    body: str | None = "crankshaft"
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("web", "segment"):
+            raise ValueError(f"a superelement is a web or a segment, not {self.kind!r}")
+
+    def dofs(self, dofmap: DofMap) -> np.ndarray:
+        return dofmap.dofs(self.nodes)[None]
+
+    def K(self) -> np.ndarray:
+        return self.Ke[None]
+
+    def M(self) -> np.ndarray:
+        return self.Me[None]
+
+    def C(self) -> None:
+        return None
+
+
+@dataclass(frozen=True)
+class PointMass:
+    """Rigid mass attached to ``node`` with its CG at ``node + offset`` (like CONM2).
+
+    inertia: 3×3 tensor about the CG [kg m²], global axes.  ``directions`` limits the
+    translational mass to some global directions (e.g. (1,) for a reciprocating mass
+    acting along y only); None means all three.  part: the body it belongs to,
+    "crankshaft" (counted in the shaft's mass properties), "reciprocating" or "block"
+    (the engine block: kind "block").
+    """
+
+    name: str
+    node: int
+    mass: float
+    inertia: np.ndarray
+    offset: np.ndarray
+    directions: tuple[int, ...] | None = None
+    part: str = "crankshaft"
+
+    @property
+    def kind(self) -> PartKind:
+        return "block" if self.part == "block" else "point mass"
+
+    @property
+    def body(self) -> str:
+        return self.part
+
+    def dofs(self, dofmap: DofMap) -> np.ndarray:
+        return dofmap.node_dofs(np.array([[self.node]]))
+
+    def K(self) -> None:
+        return None
+
+    def M(self) -> np.ndarray:
+        return point_mass_matrix(self.mass, self.inertia, self.offset, self.directions)[None]
+
+    def C(self) -> None:
+        return None
+
+
+@dataclass(frozen=True)
+class Spring:
+    """Linear spring + dashpot along unit ``direction`` between two points.
+
+    Point a is ``node_a + offset_a`` (rigidly carried by node_a's 6 DOF), point b is
+    ``node_b + offset_b``, or ground when node_b is -1.  Force = k δ + c δ̇ with
+    δ = (u_a - u_b)·direction.  ``role`` is its kind: "bearing" (a spring set of the main
+    bearing of the journal whose named point is ``journal``: point a on that journal,
+    point b on the block or ground), "mount" (the engine block on a mount) or "tie"; the
+    name is only a label.
+    """
+
+    name: str
+    node_a: int
+    offset_a: np.ndarray
+    node_b: int
+    offset_b: np.ndarray
+    direction: np.ndarray
+    k: float
+    c: float = 0.0
+    role: SpringRole = "tie"
+    journal: str = ""
+    body: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.role not in SPRING_ROLES:
+            raise ValueError(f"spring role {self.role!r} is not one of {SPRING_ROLES}")
+        if (self.role == "bearing") != bool(self.journal):
+            raise ValueError(f"{self.name}: a bearing spring, and only one, names its journal")
+
+    @property
+    def kind(self) -> PartKind:
+        return self.role
+
+    @property
+    def grounded(self) -> bool:
+        return self.node_b < 0
+
+    @cached_property
+    def g(self) -> np.ndarray:
+        """δ = g·q over :meth:`dofs` (:func:`spring_vector`)."""
+        return spring_vector(self.direction, self.offset_a, self.offset_b, self.grounded)
+
+    def dofs(self, dofmap: DofMap) -> np.ndarray:
+        nodes = [self.node_a] if self.grounded else [self.node_a, self.node_b]
+        return dofmap.node_dofs(np.array([nodes]))
+
+    def K(self) -> np.ndarray:
+        return (self.k * np.outer(self.g, self.g))[None]
+
+    def M(self) -> None:
+        return None
+
+    def C(self) -> np.ndarray:
+        return (self.c * np.outer(self.g, self.g))[None]
