@@ -21,7 +21,7 @@ import math
 from typing import TYPE_CHECKING
 
 from crankfe.core.geometry.geometry import AnyWeb, Crankshaft, GeometryError, Web
-from crankfe.core.geometry.webshape import FanWeb, OutlineWeb
+from crankfe.core.geometry.webshape import CorePath, FanWeb, OutlineWeb
 from crankfe.core.model.placement import solid_lengths, web_placements, web_size
 from crankfe.core.model.supports import MeshControl
 
@@ -50,9 +50,9 @@ WEB_SCALE = 100.0  # a shaped web's lengths: at most this many crank radii (mesh
 ARC_SCALE = 1e6  # an arc's radius: at most this many crank radii (else: a straight edge)
 
 
-def _bounded(path: tuple[object, ...], value: float, limit: float, hint: str) -> None:
+def _bounded(path: CorePath, value: float, limit: float, hint: str) -> None:
     if abs(value) > limit:
-        raise GeometryError(path, f"{abs(value):.3g} m is more than {limit:.3g} m ({hint})")  # type: ignore[arg-type]
+        raise GeometryError(path, f"{abs(value):.3g} m is more than {limit:.3g} m ({hint})")
 
 
 def check_web_scale(crank: Crankshaft) -> None:

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 from pydantic import ValidationError
+from pydantic_core import ErrorDetails
 
 from crankfe.core.dynamics.frf import Damping
 from crankfe.core.dynamics.modal import ModalSettings
@@ -87,7 +89,7 @@ class Case:
         return self.source.error(path, context + error.message)
 
 
-def _tags(err: dict) -> str:  # type: ignore[type-arg]
+def _tags(err: ErrorDetails) -> str:
     """The allowed values of a tagged union's 'type' key, from pydantic's error."""
     tags = re.findall(r"'([^']+)'", str(err.get("ctx", {}).get("expected_tags", "")))
     return " or ".join(repr(t) for t in tags) if tags else "see docs/case-format.md"
@@ -178,7 +180,7 @@ def _resolve(src: Source, loc: tuple[str | int, ...], keep_last: bool = True) ->
         in_dict = isinstance(node, dict) and part in node
         in_list = isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node)
         if in_dict or in_list:
-            node = node[part]  # type: ignore[index]
+            node = node[part]
         elif not (last and keep_last) or part == "[key]" or _internal(part):
             continue
         out.append(part)
@@ -190,7 +192,7 @@ def _internal(part: object) -> bool:
     return isinstance(part, str) and "[" in part and part.endswith("]")
 
 
-def schema_error(src: Source, err: dict, root: type | None = None) -> CaseError:  # type: ignore[type-arg]
+def schema_error(src: Source, err: ErrorDetails, root: type | None = None) -> CaseError:
     """One pydantic error as a CaseError; ``root``: the schema model (default CaseSpec)."""
     from .suggest import keys_at, suggestion
 
@@ -211,7 +213,7 @@ def schema_error(src: Source, err: dict, root: type | None = None) -> CaseError:
         msg = f"override keys are numbers 1, 2, …; got {err['input']!r}"
     elif msg.startswith("Value error, "):
         msg = msg.removeprefix("Value error, ")
-    elif "input" in err and not isinstance(err["input"], (dict, list)):
+    elif not isinstance(err["input"], (dict, list)):  # pydantic's errors() include the input
         msg = f"{msg}, got {err['input']!r}"
     return src.error(path, msg)
 
@@ -219,21 +221,23 @@ def schema_error(src: Source, err: dict, root: type | None = None) -> CaseError:
 # --- conversion to core objects ----------------------------------------------------------
 
 
-def _tensor(value: s.InertiaComponents | tuple, src: Source, path: KeyPath) -> Tensor:  # type: ignore[type-arg]
+def _tensor(
+    value: s.InertiaComponents | tuple[s.Row3, s.Row3, s.Row3], src: Source, path: KeyPath
+) -> Tensor:
     if isinstance(value, s.InertiaComponents):
         return value.tensor()
-    rows = tuple(tuple(float(v) for v in row) for row in value)
+    rows = tuple((float(a), float(b), float(c)) for a, b, c in value)
     for a in range(3):
         if rows[a][a] < 0.0:
             raise src.error(path, f"diagonal term {a + 1} must not be negative")
         for b in range(a):
             if abs(rows[a][b] - rows[b][a]) > 1e-12 * max(1.0, abs(rows[a][b])):
                 raise src.error(path, "the inertia tensor must be symmetric")
-    return rows  # type: ignore[return-value]
+    return rows
 
 
 def _check_numbers(
-    overrides: dict[int, object], n: int, what: str, src: Source, base: KeyPath
+    overrides: Mapping[int, object], n: int, what: str, src: Source, base: KeyPath
 ) -> None:
     for k in overrides:
         if not 1 <= k <= n:
@@ -279,7 +283,12 @@ def _reciprocating(c: s.CrankshaftSpec, n: int, src: Source) -> list[float]:
 
 
 def _material(m: s.MaterialSpec) -> Material:
-    nu = m.nu if m.nu is not None else m.E / (2.0 * m.G) - 1.0  # type: ignore[operator]
+    if m.nu is not None:
+        nu = m.nu
+    elif m.G is not None:
+        nu = m.E / (2.0 * m.G) - 1.0
+    else:  # MaterialSpec's validator refuses a material with neither
+        raise AssertionError("a material gives nu or G")
     return Material(E=m.E, nu=nu, rho=m.rho)
 
 
@@ -393,7 +402,7 @@ def _points(spec: s.CaseSpec, src: Source, length: float) -> tuple[MeasurementPo
 # --- core paths → YAML paths -----------------------------------------------------------------
 
 
-def _override(base: KeyPath, overrides: dict[int, object], k: int, attr: str) -> KeyPath:
+def _override(base: KeyPath, overrides: Mapping[int, object], k: int, attr: str) -> KeyPath:
     o = overrides.get(k)
     if o is not None and getattr(o, attr, None) is not None:
         return (*base, "overrides", k, attr)

@@ -76,7 +76,8 @@ def _resolve(webs: s.WebsSpec, k: int, src: Source) -> _Resolved:
     here: KeyPath = (*BASE, "overrides", k)
     bad = _foreign_key(_given(o), shape)
     if bad is not None:
-        hint = "" if o.shape else f"; add shape: {_owner(bad)} to change its shape"  # type: ignore[union-attr]
+        changes_shape = o is not None and o.shape  # a foreign key was written: o is not None
+        hint = "" if changes_shape else f"; add shape: {_owner(bad)} to change its shape"
         raise src.error((*here, bad), f"web {k}: {bad!r} is not a key of {_a(shape)} web "
                         f"({', '.join(s.SHAPE_KEYS[shape])}){hint}")  # fmt: skip
     values: dict[str, object] = {}
@@ -102,47 +103,64 @@ def _counterweight(
     """Web k's fan counterweight (an override's keys over the common ones) and the
     YAML path of each of its keys."""
     o = webs.overrides.get(k)
-    layers: list[tuple[object, KeyPath]] = [(webs.counterweight, (*BASE, "counterweight"))]
+    layers: list[tuple[s.FanCounterweightSpec | str | None, KeyPath]] = [
+        (webs.counterweight, (*BASE, "counterweight"))
+    ]
     if o is not None and "counterweight" in o.model_fields_set:
         layers.append((o.counterweight, (*BASE, "overrides", k, "counterweight")))
     values: dict[str, float | None] = {}
     paths: dict[str, KeyPath] = {}
     for spec, path in layers:
-        if spec is None or spec == "none":
+        if not isinstance(spec, s.FanCounterweightSpec):  # None or "none"
             values, paths = {}, {"": path}
             continue
-        for key in spec.model_fields_set:  # type: ignore[union-attr]
+        for key in spec.model_fields_set:
             values[key], paths[key] = getattr(spec, key), (*path, key)
         paths[""] = path
     if not values:
         return None, paths
-    for key in ("radius", "half_angle"):
-        if values.get(key) is None:
-            who = f"web {k}: " if "overrides" in paths[""] else ""
-            raise src.error((*paths[""], key), f"missing required key ({who}a fan "
-                            "counterweight needs radius and half_angle)")  # fmt: skip
-    cw = FanCounterweight(values["radius"], values["half_angle"], values.get("thickness"))  # type: ignore[arg-type]
+    radius, half_angle = values.get("radius"), values.get("half_angle")
+    if radius is None or half_angle is None:
+        key = "radius" if radius is None else "half_angle"
+        who = f"web {k}: " if "overrides" in paths[""] else ""
+        raise src.error((*paths[""], key), f"missing required key ({who}a fan "
+                        "counterweight needs radius and half_angle)")  # fmt: skip
+    cw = FanCounterweight(radius, half_angle, values.get("thickness"))
     return cw, paths
 
 
-def _vertex(item: s.OutlineArcSpec | tuple[float, float]) -> OutlineVertex:
+def _vertex(item: object) -> OutlineVertex:
+    """An outline corner: an ``OutlineArcSpec`` or a point (s, τ), as the schema reads them."""
     if isinstance(item, s.OutlineArcSpec):
-        return OutlineVertex(tuple(item.point), item.through and tuple(item.through),
-                             item.radius)  # type: ignore[arg-type]  # fmt: skip
-    return OutlineVertex(tuple(item))  # type: ignore[arg-type]
+        return OutlineVertex(item.point, item.through, item.radius)
+    if isinstance(item, tuple) and len(item) == 2:
+        return OutlineVertex((float(item[0]), float(item[1])))
+    raise TypeError(f"an outline corner is a point or an arc, got {item!r}")
+
+
+def _length(values: dict[str, object], key: str) -> float:
+    """A resolved web dimension (present: :func:`_resolve` checked; a float: the schema's)."""
+    value = values[key]
+    if not isinstance(value, float):
+        raise TypeError(f"web key {key!r}: expected a length, got {value!r}")
+    return value
 
 
 def _web(webs: s.WebsSpec, k: int, src: Source) -> AnyWeb:
     r = _resolve(webs, k, src)
     v = r.values
     if r.shape == "rectangle":
-        return Web(v["thickness"], v["width"], v["pin_extent"], v["counterweight_extent"])  # type: ignore[arg-type]
+        return Web(_length(v, "thickness"), _length(v, "width"), _length(v, "pin_extent"),
+                   _length(v, "counterweight_extent"))  # fmt: skip
     if r.shape == "fan":
         cw, _ = _counterweight(webs, k, src)
-        return FanWeb(v["thickness"], v["arm_width"], v["pin_boss_radius"],  # type: ignore[arg-type]
-                      v["journal_boss_radius"], cw)  # type: ignore[arg-type]  # fmt: skip
-    vertices = tuple(_vertex(item) for item in v["outline"])  # type: ignore[attr-defined]
-    return OutlineWeb(v["thickness"], vertices)  # type: ignore[arg-type]
+        return FanWeb(_length(v, "thickness"), _length(v, "arm_width"),
+                      _length(v, "pin_boss_radius"), _length(v, "journal_boss_radius"),
+                      cw)  # fmt: skip
+    outline = v["outline"]
+    if not isinstance(outline, list):
+        raise TypeError(f"web key 'outline': expected a list of corners, got {outline!r}")
+    return OutlineWeb(_length(v, "thickness"), tuple(_vertex(item) for item in outline))
 
 
 def build_webs(webs: s.WebsSpec, n: int, src: Source) -> list[AnyWeb]:
@@ -151,7 +169,7 @@ def build_webs(webs: s.WebsSpec, n: int, src: Source) -> list[AnyWeb]:
     return [_web(webs, k, src) for k in range(1, n + 1)]
 
 
-def web_yaml_path(webs: s.WebsSpec, k: int, rest: tuple[object, ...], src: Source) -> KeyPath:
+def web_yaml_path(webs: s.WebsSpec, k: int, rest: KeyPath, src: Source) -> KeyPath:
     """The YAML key of web k's value at core path ``rest`` inside the web (e.g.
     ``("arm_width",)``, ``("counterweight", "radius")``, ``("vertices", 3, "radius")``)."""
     if not rest:
@@ -168,16 +186,18 @@ def web_yaml_path(webs: s.WebsSpec, k: int, rest: tuple[object, ...], src: Sourc
     return r.paths.get(head, (*BASE, head))
 
 
-def _in_outline(src: Source, path: KeyPath, rest: tuple[object, ...]) -> KeyPath:
+def _in_outline(src: Source, path: KeyPath, rest: KeyPath) -> KeyPath:
     """The part of ``rest`` (vertex index, then key) that is in the YAML outline list."""
     node: object = src.data
     for part in path:
         node = node.get(part) if isinstance(node, dict) else None
     out: list[str | int] = []
     for part in rest:
-        in_list = isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node)
-        if not (in_list or (isinstance(node, dict) and part in node)):
+        if isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+            node = node[part]
+        elif not (isinstance(node, dict) and part in node):
             break
-        node = node[part]  # type: ignore[index]
-        out.append(part)  # type: ignore[arg-type]
+        else:
+            node = node[part]
+        out.append(part)
     return tuple(out)

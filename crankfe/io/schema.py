@@ -8,7 +8,7 @@ numbers or strings with units (see :mod:`crankfe.io.units`).  ``crankfe schema``
 from __future__ import annotations
 
 import json
-from typing import Annotated, Any, Literal
+from typing import Annotated, Literal
 
 from pydantic import (
     BaseModel,
@@ -26,14 +26,14 @@ from crankfe.core.geometry.geometry import AddedCounterweight, Throw
 from crankfe.core.model.supports import Bearing, MeshControl, Mount, Supports
 
 from . import units as u
-from .schema_base import StrictModel, core_default
+from .schema_base import SIQuantity, StrictModel, core_default
 from .schema_frf import DampingSpec, FrfSpec
 from .schema_loads import EngineSpec, LoadCasesSpec
 
 __all__ = ["CaseSpec", "json_schema"]
 
 
-def _quantity(dim: u.Dimension, bound: str = "any") -> Any:
+def _quantity(dim: u.Dimension, bound: str = "any") -> SIQuantity:
     """An SI float of dimension ``dim``; ``bound`` is "any", "positive" or "nonneg"."""
 
     def parse(value: object) -> float:
@@ -50,23 +50,23 @@ def _quantity(dim: u.Dimension, bound: str = "any") -> Any:
     if dim == u.ANGLE:
         doc += f" ({u.ANGLE_DEFAULT})"
     schema = {"anyOf": [{"type": "number"}, {"type": "string"}], "description": doc}
-    return Annotated[float, BeforeValidator(parse), WithJsonSchema(schema)]
+    return SIQuantity(parse, schema)
 
 
-PosLength = _quantity(u.LENGTH, "positive")
-NonNegLength = _quantity(u.LENGTH, "nonneg")
-Coordinate = _quantity(u.LENGTH)
-Mass = _quantity(u.MASS, "nonneg")
-PosMass = _quantity(u.MASS, "positive")
-InertiaValue = _quantity(u.INERTIA, "nonneg")
-ProductOfInertia = _quantity(u.INERTIA)
-Stiffness = _quantity(u.STIFFNESS, "nonneg")
-Damping = _quantity(u.DAMPING, "nonneg")
-Modulus = _quantity(u.MODULUS, "positive")
-Density = _quantity(u.DENSITY, "positive")
-Frequency = _quantity(u.FREQUENCY, "positive")
-Angle = _quantity(u.ANGLE)
-Ratio = _quantity(u.DIMENSIONLESS)
+PosLength = Annotated[float, _quantity(u.LENGTH, "positive")]
+NonNegLength = Annotated[float, _quantity(u.LENGTH, "nonneg")]
+Coordinate = Annotated[float, _quantity(u.LENGTH)]
+Mass = Annotated[float, _quantity(u.MASS, "nonneg")]
+PosMass = Annotated[float, _quantity(u.MASS, "positive")]
+InertiaValue = Annotated[float, _quantity(u.INERTIA, "nonneg")]
+ProductOfInertia = Annotated[float, _quantity(u.INERTIA)]
+Stiffness = Annotated[float, _quantity(u.STIFFNESS, "nonneg")]
+Damping = Annotated[float, _quantity(u.DAMPING, "nonneg")]
+Modulus = Annotated[float, _quantity(u.MODULUS, "positive")]
+Density = Annotated[float, _quantity(u.DENSITY, "positive")]
+Frequency = Annotated[float, _quantity(u.FREQUENCY, "positive")]
+Angle = Annotated[float, _quantity(u.ANGLE)]
+Ratio = Annotated[float, _quantity(u.DIMENSIONLESS)]
 Point3 = tuple[Coordinate, Coordinate, Coordinate]
 
 

@@ -10,15 +10,31 @@ from __future__ import annotations
 import dataclasses
 import inspect
 import typing
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING, Any
 
-from pydantic import BaseModel, ConfigDict
+from annotated_types import GroupedMetadata
+from pydantic import BaseModel, BeforeValidator, ConfigDict, WithJsonSchema
 
 if TYPE_CHECKING:
     from .yamlsrc import KeyPath, Source
 
-__all__ = ["StrictModel", "check_booleans", "core_default"]
+__all__ = ["SIQuantity", "StrictModel", "check_booleans", "core_default"]
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class SIQuantity(GroupedMetadata):
+    """The metadata of a quantity field, ``Annotated[float, SIQuantity(parse, schema)]``:
+    ``parse`` reads the value (a number or a string with units) to an SI float, ``schema``
+    is its JSON schema.  Pydantic unpacks the group into a ``BeforeValidator`` and a
+    ``WithJsonSchema``; to a type checker the field is a ``float``."""
+
+    parse: Callable[[object], float]
+    schema: dict[str, Any]
+
+    def __iter__(self) -> Iterator[object]:
+        yield BeforeValidator(self.parse)
+        yield WithJsonSchema(self.schema)
 
 
 def core_default(cls: Callable[..., object], name: str) -> Any:

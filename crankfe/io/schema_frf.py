@@ -10,14 +10,14 @@ from __future__ import annotations
 import math
 from typing import Annotated, Any, Literal
 
-from pydantic import BeforeValidator, Field, WithJsonSchema, model_validator
+from pydantic import Field, model_validator
 
 from crankfe.core.dynamics.frf import Damping
 from crankfe.core.dynamics.frf_settings import Excitation, FRFSettings
 from crankfe.core.model.model import DOF_NAMES
 
 from . import units as u
-from .schema_base import StrictModel, core_default
+from .schema_base import SIQuantity, StrictModel, core_default
 
 __all__ = [
     "DEFAULT_LOSS_FACTOR",
@@ -34,7 +34,7 @@ __all__ = [
 DEFAULT_LOSS_FACTOR = 0.02
 
 
-def _quantity(dim: u.Dimension, positive: bool) -> Any:
+def _quantity(dim: u.Dimension, positive: bool) -> SIQuantity:
     """An SI float of ``dim`` (> 0 if ``positive`` else ≥ 0); numbers or strings with units.
 
     (Independent of :mod:`crankfe.io.schema`, which imports this module.)
@@ -49,17 +49,18 @@ def _quantity(dim: u.Dimension, positive: bool) -> Any:
     unit = f" [{dim.si_unit}]" if dim.si_unit else ""
     doc = f"{dim.name}{unit}: a number or a string with units"
     schema = {"anyOf": [{"type": "number"}, {"type": "string"}], "description": doc}
-    return Annotated[float, BeforeValidator(parse), WithJsonSchema(schema)]
+    return SIQuantity(parse, schema)
 
 
 class _Strict(StrictModel):
     """Unknown keys, booleans for numbers and non-finite floats are errors."""
 
 
-Frequency = _quantity(u.FREQUENCY, True)
-PerSecond = _quantity(u.FREQUENCY, False)  # Rayleigh α [1/s]: a number or "5 s^-1"
-Seconds = _quantity(u.TIME, False)  # Rayleigh β [s]
-NonNegRatio = _quantity(u.DIMENSIONLESS, False)
+Frequency = Annotated[float, _quantity(u.FREQUENCY, True)]
+# Rayleigh α [1/s]: a number or "5 s^-1"
+PerSecond = Annotated[float, _quantity(u.FREQUENCY, False)]
+Seconds = Annotated[float, _quantity(u.TIME, False)]  # Rayleigh β [s]
+NonNegRatio = Annotated[float, _quantity(u.DIMENSIONLESS, False)]
 DIRECTIONS = DOF_NAMES  # a measured direction is a DOF of a node
 
 
@@ -93,10 +94,10 @@ class RayleighSpec(_Strict):
 
     def coefficients(self) -> tuple[float, float]:
         """(α, β); from anchors ζ(ω) = α/2ω + βω/2 solved at ω1, ω2 (Chopra §11.4)."""
-        if self.f1 is None:
+        f1, z1, f2, z2 = self.f1, self.zeta1, self.f2, self.zeta2
+        if f1 is None or z1 is None or f2 is None or z2 is None:  # the validator: all or none
             return float(self.alpha or 0.0), float(self.beta or 0.0)
-        w1, w2 = 2 * math.pi * self.f1, 2 * math.pi * float(self.f2)  # type: ignore[arg-type]
-        z1, z2 = float(self.zeta1), float(self.zeta2)  # type: ignore[arg-type]
+        w1, w2 = 2 * math.pi * f1, 2 * math.pi * f2
         alpha = 2 * w1 * w2 * (z1 * w2 - z2 * w1) / (w2**2 - w1**2)
         beta = 2 * (z2 * w2 - z1 * w1) / (w2**2 - w1**2)
         return alpha, beta

@@ -7,16 +7,21 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Literal
 
 from pydantic import BeforeValidator, Field, WithJsonSchema, model_validator
 
 from crankfe.core.dynamics import loads as ld
+from crankfe.core.geometry.geometry import Throw
 from crankfe.core.model.variants import Change, SectorChange
 
 from . import units as u
-from .schema_base import StrictModel, core_default
+from .schema_base import SIQuantity, StrictModel, core_default
+
+if TYPE_CHECKING:
+    from .yamlsrc import Source
 
 __all__ = ["EngineSpec", "LoadCasesSpec", "load_set_from_spec", "parse_rpm"]
 
@@ -24,7 +29,7 @@ PRESSURE = u.Dimension("pressure", (-1, 1, -2, 0), "Pa")
 FORCE_PSD = u.Dimension("force PSD", (2, 2, -3, 0), "N^2/Hz")
 
 
-def _quantity(dim: u.Dimension, bound: str = "any") -> Any:
+def _quantity(dim: u.Dimension, bound: str = "any") -> SIQuantity:
     def parse(value: object) -> float:
         si = u.to_si(value, dim)
         if (bound == "positive" and si <= 0.0) or (bound == "nonneg" and si < 0.0):
@@ -35,7 +40,7 @@ def _quantity(dim: u.Dimension, bound: str = "any") -> Any:
 
     doc = f"{dim.name} [{dim.si_unit}]: a number or a string with units"
     schema = {"anyOf": [{"type": "number"}, {"type": "string"}], "description": doc}
-    return Annotated[float, BeforeValidator(parse), WithJsonSchema(schema)]
+    return SIQuantity(parse, schema)
 
 
 def parse_rpm(value: object) -> float:
@@ -61,12 +66,12 @@ def parse_rpm(value: object) -> float:
     return rpm
 
 
-Pressure = _quantity(PRESSURE, "nonneg")
-PosLength = _quantity(u.LENGTH, "positive")
-Mass = _quantity(u.MASS, "nonneg")
-Frequency = _quantity(u.FREQUENCY, "positive")
-Psd = _quantity(FORCE_PSD, "positive")
-Angle = _quantity(u.ANGLE)
+Pressure = Annotated[float, _quantity(PRESSURE, "nonneg")]
+PosLength = Annotated[float, _quantity(u.LENGTH, "positive")]
+Mass = Annotated[float, _quantity(u.MASS, "nonneg")]
+Frequency = Annotated[float, _quantity(u.FREQUENCY, "positive")]
+Psd = Annotated[float, _quantity(FORCE_PSD, "positive")]
+Angle = Annotated[float, _quantity(u.ANGLE)]
 
 
 def _degrees(value: object) -> float:
@@ -82,7 +87,7 @@ Degrees = Annotated[
     WithJsonSchema({"anyOf": [{"type": "number"}, {"type": "string"}],
                     "description": f"angle [deg]: {u.ANGLE_DEFAULT}"}),
 ]  # fmt: skip
-Ratio = _quantity(u.DIMENSIONLESS)
+Ratio = Annotated[float, _quantity(u.DIMENSIONLESS)]
 _SPEED_DOC = "engine speed: rpm (a number), '3000 rpm', '50 Hz' or '314 rad/s'"
 Speed = Annotated[
     float,
@@ -271,11 +276,15 @@ def _read_pressure_file(path: Path, unit: float) -> list[tuple[float, float]]:
     return rows
 
 
-def _read_trace(h: HarmonicSpec, base: Path, src) -> tuple[tuple[float, ...], tuple[float, ...]]:  # type: ignore[no-untyped-def]
+def _read_trace(
+    h: HarmonicSpec, base: Path, src: Source
+) -> tuple[tuple[float, ...], tuple[float, ...]]:
     if h.pressure_trace is not None:
         rows = [(a, p) for a, p in h.pressure_trace]
-    else:
-        rows = _read_pressure_file(base / h.pressure_file, _UNIT[h.pressure_unit])  # type: ignore[operator]
+    elif h.pressure_file is not None:
+        rows = _read_pressure_file(base / h.pressure_file, _UNIT[h.pressure_unit])
+    else:  # HarmonicSpec's validator refuses neither
+        raise AssertionError("a harmonic excitation has a pressure_trace or a pressure_file")
     angles = [a for a, _ in rows]
     key = ("load_cases", "excitation", "pressure_file" if h.pressure_file else "pressure_trace")
     if any(b <= a for a, b in itertools.pairwise(angles)) or angles[-1] - angles[0] > 720.0:
@@ -284,7 +293,9 @@ def _read_trace(h: HarmonicSpec, base: Path, src) -> tuple[tuple[float, ...], tu
     return tuple(angles), tuple(p for _, p in rows)
 
 
-def _excitation(spec: LoadCasesSpec, base: Path, src) -> ld.RandomSpectrum | ld.HarmonicExcitation:  # type: ignore[no-untyped-def]
+def _excitation(
+    spec: LoadCasesSpec, base: Path, src: Source
+) -> ld.RandomSpectrum | ld.HarmonicExcitation:
     e = spec.excitation
     if isinstance(e, RandomSpec):
         table = tuple((f, v) for f, v in e.table) if e.table is not None else None
@@ -303,7 +314,9 @@ def _excitation(spec: LoadCasesSpec, base: Path, src) -> ld.RandomSpectrum | ld.
     )  # fmt: skip
 
 
-def _pressure(spec: LoadCasesSpec, exc, src) -> float:  # type: ignore[no-untyped-def]
+def _pressure(
+    spec: LoadCasesSpec, exc: ld.RandomSpectrum | ld.HarmonicExcitation, src: Source
+) -> float:
     if spec.gas_pressure is not None:
         return spec.gas_pressure
     if isinstance(exc, ld.HarmonicExcitation):
@@ -311,11 +324,11 @@ def _pressure(spec: LoadCasesSpec, exc, src) -> float:  # type: ignore[no-untype
     raise src.error(("load_cases", "gas_pressure"), "missing required key (random excitation)")
 
 
-def load_set_from_spec(  # type: ignore[no-untyped-def]
+def load_set_from_spec(
     spec: LoadCasesSpec | None,
-    src,
+    src: Source,
     base: Path,
-    throws,
+    throws: Sequence[Throw],
     block: bool = False,
     bank_angle: float | None = None,
 ) -> ld.LoadSet | None:
@@ -353,7 +366,12 @@ def load_set_from_spec(  # type: ignore[no-untyped-def]
     return loads
 
 
-def _check_firing(exc, throw_angles, bank_angle: float | None, src) -> None:  # type: ignore[no-untyped-def]
+def _check_firing(
+    exc: ld.RandomSpectrum | ld.HarmonicExcitation,
+    throw_angles: tuple[float, ...],
+    bank_angle: float | None,
+    src: Source,
+) -> None:
     """A harmonic excitation's firing order against the throws (and banks)."""
     if isinstance(exc, ld.HarmonicExcitation):
         try:
@@ -362,7 +380,12 @@ def _check_firing(exc, throw_angles, bank_angle: float | None, src) -> None:  # 
             raise src.error(("load_cases", "excitation", err.key), err.message) from None
 
 
-def _runup(spec: LoadCasesSpec, cases, exc, src) -> ld.Runup | None:  # type: ignore[no-untyped-def]
+def _runup(
+    spec: LoadCasesSpec,
+    cases: tuple[ld.LoadCase, ...],
+    exc: ld.RandomSpectrum | ld.HarmonicExcitation,
+    src: Source,
+) -> ld.Runup | None:
     """The run-up speeds, checked: a pressure trace to run up with, a known load case."""
     r = spec.runup
     if r is None:
@@ -388,9 +411,13 @@ def _case(name: str, c: LoadCaseSpec, spec: LoadCasesSpec, p: float) -> ld.LoadC
 
 # --- the sweep file (crankfe sweep) ---------------------------------------------------
 
-Delta = _quantity(u.LENGTH)
-SignedMass = _quantity(u.MASS)
-Inertia = _quantity(u.INERTIA)
+Delta = Annotated[float, _quantity(u.LENGTH)]
+SignedMass = Annotated[float, _quantity(u.MASS)]
+Inertia = Annotated[float, _quantity(u.INERTIA)]
+NonNegLength = Annotated[float, _quantity(u.LENGTH, "nonneg")]
+StaticUnbalance = Annotated[
+    float, _quantity(u.Dimension("static unbalance", (1, 1, 0, 0), "kg m"), "nonneg")
+]
 
 
 class SectorChangeSpec(_Strict):
@@ -437,7 +464,7 @@ class ChangeSpec(_Strict):
 
     webs: Literal["all"] | list[Annotated[int, Field(ge=1)]] = "all"
     mass: SignedMass = core_default(Change, "mass")
-    centroid_radius: _quantity(u.LENGTH, "nonneg") | None = None  # type: ignore[valid-type]
+    centroid_radius: NonNegLength | None = None
     counterweight_extent: Delta = core_default(Change, "counterweight_extent")
     thickness: Delta = core_default(Change, "thickness")
     width: Delta = core_default(Change, "width")
@@ -463,7 +490,7 @@ class GridSpec(_Strict):
 
     webs: Literal["all"] | list[Annotated[int, Field(ge=1)]] = "all"
     mass: list[SignedMass] = Field(default_factory=lambda: [core_default(Change, "mass")])
-    centroid_radius: list[_quantity(u.LENGTH, "nonneg")] | None = None  # type: ignore[valid-type]
+    centroid_radius: list[NonNegLength] | None = None
     counterweight_extent: list[Delta] = Field(
         default_factory=lambda: [core_default(Change, "counterweight_extent")]
     )
@@ -472,9 +499,7 @@ class GridSpec(_Strict):
 class LimitsSpec(_Strict):
     """Reject variants whose unbalance exceeds these limits."""
 
-    static_unbalance: (
-        _quantity(u.Dimension("static unbalance", (1, 1, 0, 0), "kg m"), "nonneg") | None
-    ) = None  # type: ignore[valid-type]
+    static_unbalance: StaticUnbalance | None = None
     couple_unbalance: Inertia | None = None
 
 

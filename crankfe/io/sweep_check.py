@@ -8,6 +8,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from crankfe.core.geometry.geometry import GeometryError, validate
+from crankfe.core.geometry.webshape import CorePath
 
 from .bounds import check_web_scale, mesh_problem
 from .errors import CaseError
@@ -15,6 +16,8 @@ from .yamlsrc import KeyPath, Source, load_source
 
 if TYPE_CHECKING:
     from crankfe.core.model.variants import SweepPlan
+
+    from .case import Case
 
 __all__ = ["plan_problem"]
 
@@ -30,7 +33,16 @@ def _entries(src: Source) -> list[KeyPath]:
     return keys
 
 
-def _where(entry: KeyPath, src: Source, core_path: tuple) -> tuple[KeyPath, str]:  # type: ignore[type-arg]
+def _child(node: object, part: str | int) -> object:
+    """``node[part]`` in the plain YAML data, or None."""
+    if isinstance(node, dict):
+        return node.get(part)
+    if isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+        return node[part]
+    return None
+
+
+def _where(entry: KeyPath, src: Source, core_path: CorePath) -> tuple[KeyPath, str]:
     """(YAML key, 'web k: ') of a geometry error (its core key path, e.g. ``("throws", 1,
     "front_web", "counterweight_extent")`` or ``(…, "counterweight", "radius")``) of the
     variant at ``entry``: the last change of the variant that sets that key."""
@@ -38,9 +50,9 @@ def _where(entry: KeyPath, src: Source, core_path: tuple) -> tuple[KeyPath, str]
         return (*entry, "change"), ""
     web = 2 * int(core_path[1]) + (1 if core_path[2].startswith("front") else 2)
     attr = str(core_path[3])
-    node = src.data
+    node: object = src.data
     for part in entry:
-        node = node[part] if isinstance(node, (dict, list)) else None
+        node = _child(node, part)
     if entry == ("grid",):
         return (
             ("grid", attr) if isinstance(node, dict) and attr in node else entry
@@ -54,7 +66,7 @@ def _where(entry: KeyPath, src: Source, core_path: tuple) -> tuple[KeyPath, str]
     return (*entry, "change"), f"web {web}: "
 
 
-def _sub_key(value: object, rest: tuple) -> KeyPath:  # type: ignore[type-arg]
+def _sub_key(value: object, rest: CorePath) -> KeyPath:
     """Inside a change's ``counterweight:`` mapping, the key of ``rest[0]`` ("radius"):
     the key itself or its ``*_change`` (the last written)."""
     if not rest or not isinstance(value, dict):
@@ -63,7 +75,7 @@ def _sub_key(value: object, rest: tuple) -> KeyPath:  # type: ignore[type-arg]
     return (keys[-1],) if keys else ()
 
 
-def plan_problem(plan: SweepPlan, base: object) -> CaseError | None:
+def plan_problem(plan: SweepPlan, base: Case) -> CaseError | None:
     """The first problem of the sweep ``plan`` on the loaded base case ``base``, or None."""
     from crankfe.core.model.variants import apply_changes
 
@@ -75,13 +87,13 @@ def plan_problem(plan: SweepPlan, base: object) -> CaseError | None:
     for k, variant in enumerate(plan.variants):
         entry = entries[k] if k < len(entries) else ("grid",)
         try:
-            crank = apply_changes(base.crankshaft, variant.changes)  # type: ignore[attr-defined]
+            crank = apply_changes(base.crankshaft, variant.changes)
             check_web_scale(crank)
             validate(crank)
         except GeometryError as exc:
             key, prefix = _where(entry, src, exc.path)
             return src.error(key, f"variant {variant.name!r}: {prefix}{exc.message}")
-        too_big = mesh_problem(crank, base.mesh)  # type: ignore[attr-defined]
+        too_big = mesh_problem(crank, base.mesh)
         if too_big is not None:
             return src.error(entry, f"variant {variant.name!r}: mesh.{too_big[0]} {too_big[1]}")
     return None

@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 from pathlib import Path
+from typing import Literal
 
 from pydantic import ValidationError
 
@@ -17,13 +18,13 @@ from crankfe.core.model.variants import Change, SectorChange, SweepPlan, Variant
 
 from .case import Case, load_case, schema_error
 from .schema_base import check_booleans
-from .schema_loads import SweepSpec
-from .yamlsrc import load_source
+from .schema_loads import ChangeSpec, SectorChangeSpec, SweepSpec
+from .yamlsrc import Source, load_source
 
 __all__ = ["load_plan"]
 
 
-def _sector(cw) -> SectorChange | None:  # type: ignore[no-untyped-def]
+def _sector(cw: SectorChangeSpec | Literal["none"] | None) -> SectorChange | None:
     """A fan counterweight's change (``counterweight:`` of a change), None if absent."""
     if cw is None:
         return None
@@ -33,13 +34,13 @@ def _sector(cw) -> SectorChange | None:  # type: ignore[no-untyped-def]
                         cw.half_angle_change, cw.thickness_change)  # fmt: skip
 
 
-def _change(c) -> Change:  # type: ignore[no-untyped-def]
+def _change(c: ChangeSpec) -> Change:
     webs = () if c.webs == "all" else tuple(c.webs)
     return Change(webs, c.mass, c.centroid_radius or 0.0, c.counterweight_extent, c.thickness,
                   c.width, _sector(c.counterweight))  # fmt: skip
 
 
-def _variants(spec) -> tuple[Variant, ...]:  # type: ignore[no-untyped-def]
+def _variants(spec: SweepSpec) -> tuple[Variant, ...]:
     out = [Variant("original", (), "the base case")]
     acc: tuple[Change, ...] = ()
     for s in spec.steps:
@@ -81,7 +82,7 @@ def load_plan(path: str | Path) -> SweepPlan:
                      lim.couple_unbalance, variants, case)  # fmt: skip
 
 
-def _check_against_base(src, spec, base: Path) -> Case:  # type: ignore[no-untyped-def]
+def _check_against_base(src: Source, spec: SweepSpec, base: Path) -> Case:
     """The base case, whose target, load case and web numbers the sweep must name."""
     if not base.exists():
         raise src.error(("base_case",), f"no such file: {base}")
@@ -111,7 +112,7 @@ def _check_against_base(src, spec, base: Path) -> Case:  # type: ignore[no-untyp
     return case
 
 
-def _context_fingerprint(base: Path, spec) -> str:  # type: ignore[no-untyped-def]
+def _context_fingerprint(base: Path, spec: SweepSpec) -> str:
     """Hash of everything besides a variant's own changes that its result depends on."""
     import hashlib
 

@@ -15,6 +15,7 @@ Every input problem is a one-line :class:`~crankfe.io.errors.CaseError`.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -24,6 +25,9 @@ from crankfe.core.model.model import DOF_NAMES
 from .errors import CaseError
 from .units import FREQUENCY as _FREQ
 from .units import UnitError, to_si
+
+if TYPE_CHECKING:
+    from .yamlsrc import KeyPath, Source
 
 __all__ = ["MeasuredFRF", "TestData", "read_test"]
 
@@ -79,7 +83,9 @@ def _damping(p: Path, line: int, key: str, value: object) -> float:
     if value in (None, ""):
         return float("nan")
     try:
-        z = float(value)  # type: ignore[arg-type]
+        if not isinstance(value, (int, float, str)):
+            raise TypeError(value)
+        z = float(value)
     except (TypeError, ValueError):
         raise _err(p, line, key, f"expected a damping ratio, got {value!r}") from None
     if not 0 <= z < 1:
@@ -129,7 +135,7 @@ def _read_yaml(p: Path) -> TestData:
     )
 
 
-def _shape_map(src, path: tuple, value: object) -> dict[str, float]:  # type: ignore[no-untyped-def]
+def _shape_map(src: Source, path: KeyPath, value: object) -> dict[str, float]:
     if value is None:
         return {}
     if not isinstance(value, dict):

@@ -9,7 +9,10 @@ Reference: SDRC/Siemens "Universal File Datasets Summary".
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
+from types import ModuleType
+from typing import SupportsInt
 
 import numpy as np
 
@@ -26,7 +29,7 @@ _ORD = {v: k for k, v in _KIND.items()}
 _SI_LABEL = {"accelerance": "m/s^2", "mobility": "m/s", "receptance": "m"}
 
 
-def _pyuff():  # type: ignore[no-untyped-def]
+def _pyuff() -> ModuleType:
     try:
         import pyuff
     except ImportError:  # pragma: no cover - depends on the installation
@@ -104,10 +107,10 @@ def _modes(p: Path, modes: list[dict], names: dict[int, str], frf: MeasuredFRF |
     return TestData(p.name, freqs, (None,) * len(modes), damp, tuple(dofs), shapes, frf)
 
 
-def _name(p: Path, names: dict[int, str], n: object) -> str:
-    if int(n) not in names:  # type: ignore[call-overload]
+def _name(p: Path, names: dict[int, str], n: SupportsInt) -> str:
+    if int(n) not in names:
         raise CaseError(str(p), 0, f"(uff) node {n}", "has no coordinates in dataset 15/2411")
-    return names[int(n)]  # type: ignore[call-overload]
+    return names[int(n)]
 
 
 def _frfs(p: Path, frfs: list[dict], names: dict[int, str], sets: list[dict]) -> MeasuredFRF:
@@ -169,7 +172,13 @@ def write_uff(
         pyuff.UFF(str(tmp)).write_sets(sets, mode="add")
 
 
-def _shape_sets(pyuff, num, dofs, frequencies, shapes) -> list[dict]:  # type: ignore[no-untyped-def]
+def _shape_sets(
+    pyuff: ModuleType,
+    num: dict[str, int],
+    dofs: Sequence[str],
+    frequencies: np.ndarray,
+    shapes: np.ndarray,
+) -> list[dict]:
     pts = list(dict.fromkeys(d.split(":")[0] for d in dofs))
     out = []
     for j, f in enumerate(frequencies):
@@ -207,7 +216,7 @@ def _shape_sets(pyuff, num, dofs, frequencies, shapes) -> list[dict]:  # type: i
     return out
 
 
-def _frf_sets(pyuff, num, frf: MeasuredFRF) -> list[dict]:  # type: ignore[no-untyped-def]
+def _frf_sets(pyuff: ModuleType, num: dict[str, int], frf: MeasuredFRF) -> list[dict]:
     rn, rd = frf.input.split(":")
     out = []
     for k, lab in enumerate(frf.outputs):

@@ -38,7 +38,7 @@ _FORCE = {"n": 1.0, "kn": 1e3, "lbf": _LBF, "lb": _LBF}
 _NONE = ("", "none", "-", "unknown")
 
 
-def length_factor(p: Path, sets: list[dict]) -> float:  # type: ignore[type-arg]
+def length_factor(p: Path, sets: list[dict]) -> float:
     """f_L of the file's dataset 164 (1: no 164, i.e. SI).  Several 164 must agree."""
     units = {(float(s.get("length", 1.0)), float(s.get("force", 1.0)))
              for s in sets if s.get("type") == 164}  # fmt: skip
@@ -47,11 +47,11 @@ def length_factor(p: Path, sets: list[dict]) -> float:  # type: ignore[type-arg]
     return units.pop()[0] if units else 1.0
 
 
-def _force_factor(sets: list[dict]) -> float:  # type: ignore[type-arg]
+def _force_factor(sets: list[dict]) -> float:
     return next((float(s.get("force", 1.0)) for s in sets if s.get("type") == 164), 1.0)
 
 
-def _label(s: dict, key: str) -> str:  # type: ignore[type-arg]
+def _label(s: dict, key: str) -> str:
     v = str(s.get(key, "") or "").strip().strip("()")
     return "" if v.lower() in _NONE else v
 
@@ -79,7 +79,7 @@ def _from_labels(p: Path, k: int, kind: str, num: str, den: str) -> float:
     return table[key] / force
 
 
-def frf_to_si(p: Path, k: int, s: dict, kind: str, sets: list[dict]) -> float:  # type: ignore[type-arg]
+def frf_to_si(p: Path, k: int, s: dict, kind: str, sets: list[dict]) -> float:
     """The factor taking record ``s`` (the k-th FRF, of ``kind``) to SI (see the module)."""
     num, den = _label(s, "ordinate_axis_units_lab"), _label(s, "orddenom_axis_units_lab")
     if num:

@@ -129,8 +129,8 @@ def _factor(token: str) -> tuple[Factor, Exponents]:
         raise UnitError(f"cannot read unit {token!r}")
     sym, power, sup = match.groups()
     n = int(power) if power is not None else _SUPERSCRIPTS.get(sup or "", 1)
-    factor, exps = _symbol(sym)
-    return factor**n, tuple(e * n for e in exps)  # type: ignore[return-value]
+    factor, (m, kg, s, rad) = _symbol(sym)
+    return factor**n, (m * n, kg * n, s * n, rad * n)
 
 
 def _unit_expression(text: str) -> tuple[Factor, Exponents]:

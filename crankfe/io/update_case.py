@@ -8,6 +8,7 @@ case text with those scalars replaced (:func:`case_with`), read again by
 from __future__ import annotations
 
 import tempfile
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -34,20 +35,23 @@ class Parameter:
     path: KeyPath = ()  # the key path in the case file (integers for override numbers)
 
 
-def _lookup(case: Case, key: str) -> tuple[KeyPath, object]:
+def _lookup(case: Case, key: str) -> tuple[KeyPath, float | str]:
     """The key path of dotted ``key`` (``overrides.1.length``: 1 is the integer key of
     the YAML mapping) and its value."""
     node: object = case.source.data
     path: KeyPath = ()
     for part in key.split("."):
-        if (
+        step: str | int = part
+        if (isinstance(node, list) and part.isdigit() and int(part) < len(node)) or (
             isinstance(node, dict) and part not in node and part.isdigit() and int(part) in node
-        ) or (isinstance(node, list) and part.isdigit() and int(part) < len(node)):
-            part = int(part)  # type: ignore[assignment]
-        elif not isinstance(node, dict) or part not in node:
+        ):
+            step = int(part)
+            node = node[step]
+        elif isinstance(node, dict) and part in node:
+            node = node[part]
+        else:
             raise case.source.error((*path, part), f"--param {key}: no such key in the case file")
-        path = (*path, part)
-        node = node[part]  # type: ignore[index]
+        path = (*path, step)
     if isinstance(node, bool) or not isinstance(node, (int, float, str)):
         raise case.source.error(path, f"--param {key}: not a scalar value")
     return path, node
@@ -102,7 +106,9 @@ def frequencies_of(case: Case, n_modes: int) -> tuple[np.ndarray, tuple[str, ...
     return res.frequencies, res.families
 
 
-def frequencies(case: Case, params: tuple[Parameter, ...], n_modes: int):  # type: ignore[no-untyped-def]
+def frequencies(
+    case: Case, params: tuple[Parameter, ...], n_modes: int
+) -> Callable[[np.ndarray], tuple[np.ndarray, tuple[str, ...]]]:
     """values (SI) → the first ``n_modes`` frequencies and families of the case at them."""
 
     def at(values: np.ndarray) -> tuple[np.ndarray, tuple[str, ...]]:
@@ -137,7 +143,9 @@ def check_params(case: Case, specs: list[str]) -> tuple[Parameter, ...]:
     return params
 
 
-def write_update(out: str | Path, case: Case, params, values, text: str) -> list[Path]:  # type: ignore[no-untyped-def]
+def write_update(
+    out: str | Path, case: Case, params: tuple[Parameter, ...], values: np.ndarray, text: str
+) -> list[Path]:
     """``<case>_updated.yaml`` (a valid case file) and ``<case>_update.md``."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)

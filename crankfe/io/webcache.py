@@ -181,7 +181,7 @@ class DirectoryWebStore:
             self.path.mkdir(parents=True, exist_ok=True)
             flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0)
             with os.fdopen(os.open(tmp, flags, 0o666), "wb") as f:  # mode 0666 & ~umask
-                np.savez(f, record=np.array(json.dumps(record)), **arrays)
+                np.savez(f, allow_pickle=False, record=np.array(json.dumps(record)), **arrays)
             os.replace(tmp, file)
         except Exception as exc:  # read-only, not a directory, disk full, ...
             _unlink(tmp)

@@ -27,7 +27,7 @@ MAX_NODES = 50_000  # nodes visited while building, aliases expanded (a case: ~3
 MAX_NUMBER_DIGITS = 40  # digits of a plain YAML integer (a float has 17 significant)
 
 _INT_TAG = "tag:yaml.org,2002:int"
-_PLAIN = {
+_PLAIN: dict[type[yaml.Node], tuple[str, ...]] = {
     yaml.MappingNode: ("tag:yaml.org,2002:map",),
     yaml.SequenceNode: ("tag:yaml.org,2002:seq",),
 }  # collections: plain mappings and lists only (no !!python/…, !!omap, !!set, !custom)
@@ -47,7 +47,7 @@ class _BoundedComposer(yaml.SafeLoader):
 
     _depth = 0
 
-    def compose_node(self, parent, index):  # type: ignore[no-untyped-def]
+    def compose_node(self, parent: yaml.Node | None, index: int) -> yaml.Node | None:
         self._depth += 1
         try:
             if self._depth > MAX_DEPTH:
@@ -66,7 +66,8 @@ def _check_depth(text: str, loader: type) -> None:
         if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
             depth += 1
             if depth > MAX_DEPTH:
-                raise YamlLimitError(event.start_mark.line + 1,
+                mark = event.start_mark  # set on every event the parser yields
+                raise YamlLimitError(mark.line + 1 if mark is not None else 0,
                                      f"nested deeper than {MAX_DEPTH} levels")  # fmt: skip
         elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
             depth -= 1

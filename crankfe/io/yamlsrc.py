@@ -91,8 +91,9 @@ class _Builder:
         out: dict[Any, Any] = {}
         for key_node, value_node in node.value:
             key = self._key(key_node)
-            self.lines[(*path, key)] = key_node.start_mark.line + 1
-            out[key] = self.build(value_node, (*path, key))
+            here = (*path, key)  # (mypy reads d[(*a, b)] as Python 3.11's d[*a, b])
+            self.lines[here] = key_node.start_mark.line + 1
+            out[key] = self.build(value_node, here)
         return out
 
     def _key(self, node: yaml.Node) -> Any:
@@ -105,7 +106,8 @@ class _Builder:
 
 def _shown(root: yaml.Node, path: tuple[object, ...]) -> str:
     """``path`` displayed as :meth:`Source.display` does, from the node tree."""
-    out, node = "", root
+    out = ""
+    node: yaml.Node | None = root
     for part in path:
         if isinstance(node, yaml.SequenceNode) and isinstance(part, int):
             out += f"[{part}]"
