@@ -143,7 +143,7 @@ def test_a_file_of_another_schema_fails_in_one_line(tmp_path: Path) -> None:
     path = study.modal().save(tmp_path / "m.h5")
     with h5py.File(path, "a") as f:
         f.attrs["schema_version"] = 99
-    with pytest.raises(crankfe.ResultFileError, match="schema 99; this crankfe .* reads schema 1"):
+    with pytest.raises(crankfe.ResultFileError, match=r"schema 99; this crankfe .* reads schema 1"):
         crankfe.open(path)
     res = runner.invoke(cli.app, ["show", str(path)])
     assert res.exit_code == 2 and res.stderr.count("\n") == 1 and "schema 99" in res.stderr

@@ -24,7 +24,7 @@ from crankfe.core.model.dofmap import COMPONENTS, DofRef, PointDof
 from crankfe.core.model.model import FEModel
 from crankfe.io import results as res
 from crankfe.io.case import Case, load_case
-from crankfe.studies.drawing import file_dofmap
+from crankfe.io.results import file_dofmap
 
 CASES = Path(__file__).resolve().parent.parent / "cases"
 

@@ -7,24 +7,38 @@
 these (docs/python-api.md).
 """
 
-from crankfe.core.dynamics.errors import AnalysisError
-from crankfe.io.errors import CaseError, ResultFileError
+from __future__ import annotations
 
-from .reopen import open_result
-from .results import (
-    CorrelationResults,
-    FiringResults,
-    FRFResults,
-    ModalResults,
-    Result,
-    ResultInfo,
-    RunResults,
-    RunupResults,
-    SweepResults,
-    UpdateResults,
-)
-from .study import Study, load_case, use_cache
-from .sweep import load_sweep, sweep
+import importlib
+from typing import Any
+
+#: where each name lives (imported on first use: ``crankfe check`` needs no HDF5)
+_WHERE = {
+    "AnalysisError": "crankfe.core.dynamics.errors",
+    "CaseError": "crankfe.io.errors",
+    "ResultFileError": "crankfe.io.errors",
+    "Study": "crankfe.api.study",
+    "load_case": "crankfe.api.study",
+    "use_cache": "crankfe.api.study",
+    "open_result": "crankfe.api.reopen",
+    "load_sweep": "crankfe.api.sweep",
+    "sweep": "crankfe.api.sweep",
+    **{
+        name: "crankfe.api.results"
+        for name in (
+            "CorrelationResults", "FRFResults", "FiringResults", "ModalResults", "Result",
+            "ResultInfo", "RunResults", "RunupResults", "SweepResults", "UpdateResults",
+        )
+    },
+}  # fmt: skip
+
+
+def __getattr__(name: str) -> Any:
+    """The API's names, each imported from its module on first use."""
+    if name in _WHERE:
+        return getattr(importlib.import_module(_WHERE[name]), name)
+    raise AttributeError(f"module 'crankfe.api' has no attribute {name!r}")
+
 
 __all__ = [
     "AnalysisError",

@@ -460,13 +460,13 @@ def update(
 def _study_export(out: Path, stem: str, writer: Callable[[Path], None], res: object) -> list[Path]:
     """``<stem>.h5`` and the correlation's Markdown and CSV tables (no figures)."""
     from crankfe.io.results import staged
-    from crankfe.studies.correlate_run import write_correlation
+    from crankfe.io.results_correlation import write_correlation_tables
 
     h5 = out / f"{stem}.h5"
     with staged([h5]) as (tmp,):
         writer(tmp)
     name = stem.removesuffix("_correlation")
-    return [h5, *write_correlation(out, name, res, plots=False)]  # type: ignore[arg-type]
+    return [h5, *write_correlation_tables(out, name, res.table_markdown, res.pairs)]  # type: ignore[attr-defined]
 
 
 def _update_export(

@@ -10,6 +10,9 @@ from __future__ import annotations
 
 import tempfile
 from pathlib import Path
+from typing import Any
+
+import h5py
 
 from .results import (
     CorrelationResults,
@@ -54,13 +57,11 @@ def draw(result: Result, out: str | Path, stem: str | None = None) -> list[Path]
 def _model_figures(result: ModelResult, out: Path, stem: str) -> list[Path]:
     """Mode shapes and FRF sets, drawn from the result's file (a temporary one when
     the result was not read from a file)."""
-    from crankfe.studies.drawing import draw_result
-
     if result.info.source is not None:
-        return _renamed(draw_result(result.info.source, out), result.info.source.stem, stem)
+        return _renamed(draw_file(result.info.source, out), result.info.source.stem, stem)
     with tempfile.TemporaryDirectory() as td:
         h5 = result.save(Path(td) / f"{stem}.h5")
-        return draw_result(h5, out)
+        return draw_file(h5, out)
 
 
 def _renamed(paths: list[Path], old: str, new: str) -> list[Path]:
@@ -95,8 +96,6 @@ def runup_figures(s: object, out: Path, stem: str) -> list[Path]:
 
 def _correlation_figures(r: CorrelationResults, out: Path, stem: str) -> list[Path]:
     """The MAC matrix (with test shapes), and the FRF overlay of a fresh correlation."""
-    from crankfe.studies.correlate_run import correlation_figures
-
     if r._extra is not None:  # the study's own result: the overlay needs the test FRFs
         return correlation_figures(out, stem.removesuffix("_correlation"), r._extra)  # type: ignore[arg-type]
     if r.mac is None or r.pairs.n == 0:
@@ -110,3 +109,76 @@ def _correlation_figures(r: CorrelationResults, out: Path, stem: str) -> list[Pa
         [f"{j + 1}: {f:.0f} Hz" for j, f in enumerate(r.test_frequencies)],
     )
     return plots.save(fig, out / f"{stem}_mac")
+
+
+def draw_file(h5: str | Path, out: str | Path) -> list[Path]:
+    """Mode shapes (≤ 10 modes) and, if /frf exists, the in-plane and out-plane FRF sets."""
+    from crankfe.io.results import file_dofmap
+    from crankfe.plots import modes as plots
+
+    h5, out = Path(h5), Path(out)
+    stem = h5.stem
+    written: list[Path] = []
+    with h5py.File(h5, "r") as f:
+        m, r = f["model/named_points"], f["modal"]
+        names, kinds, nodes = _strs(m["name"]), _strs(m["kind"]), m["node"][()]
+        sel = [i for i, k in enumerate(kinds) if k == "measurement"] or list(range(len(names)))
+        x = m["xyz"][()][sel, 0]
+        fam = _strs(r["families"])[:10]
+        freqs = r["frequencies"][()][:10]
+        dm = file_dofmap(f["model"])
+        shp = plots.shapes_along_shaft(r["shapes"][()][:, :10], fam, dm, nodes[sel])
+        titles = [f"mode {j + 1}: {fz:.1f} Hz, {fm}" for j, (fz, fm) in enumerate(zip(freqs, fam))]
+        written += plots.save(plots.plot_mode_shapes(x, shp, titles), out / f"{stem}_mode_shapes")
+        if "frf" in f:
+            written += _draw_frf(f["frf"], out, stem)
+    return written
+
+
+def _draw_frf(g: h5py.Group, out: Path, stem: str) -> list[Path]:
+    from crankfe.core.model.dofmap import PointDof
+    from crankfe.plots import modes as plots
+
+    inputs, outputs = _strs(g["inputs"]), _strs(g["outputs"])
+    A, fr = g["accelerance"][()], g["frequencies"][()]
+    written: list[Path] = []
+    for d, plane in (("uy", "in-plane"), ("uz", "out-plane")):
+        col = next((i for i, r in enumerate(map(PointDof.parse, inputs)) if r.component == d), None)
+        rows = [k for k, lab in enumerate(outputs) if PointDof.parse(lab).component == d]
+        if col is None or not rows:
+            continue
+        title = f"{stem}: {plane} accelerance, force at {inputs[col]} (paper Fig. 5)"
+        fig = plots.plot_frf_set(fr, A[:, rows, col], [outputs[k] for k in rows], title)
+        written += plots.save(fig, out / f"{stem}_{plane}")
+    return written
+
+
+def correlation_figures(out: Path, name: str, res: Any) -> list[Path]:
+    """The MAC matrix and the FRF overlay of a correlation (as available)."""
+    from crankfe.plots import modes as plots
+
+    written: list[Path] = []
+    if res.mac is not None:
+        n = min(res.mac.shape[0], max(p.sim_mode for p in res.pairs) + 2)
+        fig = plots.plot_mac(
+            res.mac[:n],
+            [f"{j + 1}: {f:.0f} Hz" for j, f in enumerate(res.modes.frequencies[:n])],
+            [f"{j + 1}: {f:.0f} Hz" for j, f in enumerate(res.test.frequencies)],
+        )
+        written += plots.save(fig, out / f"{name}_mac")
+    frf = res.test.frf
+    if frf is not None and res.sim_frf is not None:
+        k = min(6, len(frf.outputs))
+        fig = plots.plot_frf_set(
+            frf.frequencies,
+            res.sim_frf[:, :k],
+            frf.outputs[:k],
+            f"{name}: crankfe (solid) vs test (dashed), input {frf.input}",
+            test=(frf.frequencies, frf.H[:, :k], frf.outputs[:k]),
+        )
+        written += plots.save(fig, out / f"{name}_frf_overlay")
+    return written
+
+
+def _strs(ds: h5py.Dataset) -> list[str]:
+    return [v.decode() if isinstance(v, bytes) else str(v) for v in ds[()]]

@@ -208,12 +208,12 @@ def _show_update(r: UpdateResults) -> None:
 
 def print_result(r: Result) -> None:
     """Everything ``crankfe show`` prints of a result, by its type."""
-    from crankfe.api import results as R
+    from crankfe.api import results as res
 
-    show = {R.RunResults: _show_firing, R.FiringResults: _show_firing,
-            R.RunupResults: _show_runup, R.FRFResults: _show_model,
-            R.ModalResults: _show_model, R.SweepResults: _show_sweep,
-            R.CorrelationResults: _show_correlation, R.UpdateResults: _show_update}  # fmt: skip
+    show = {res.RunResults: _show_firing, res.FiringResults: _show_firing,
+            res.RunupResults: _show_runup, res.FRFResults: _show_model,
+            res.ModalResults: _show_model, res.SweepResults: _show_sweep,
+            res.CorrelationResults: _show_correlation, res.UpdateResults: _show_update}  # fmt: skip
     show[type(r)](r)  # type: ignore[operator]
     if r.info.source is not None:
         import h5py

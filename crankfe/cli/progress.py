@@ -1,4 +1,5 @@
-"""Progress on a terminal: the stages of :mod:`crankfe.core.runtime.progress` drawn by rich on stderr.
+"""Progress on a terminal: the stages of :mod:`crankfe.core.runtime.progress`, drawn by
+rich on stderr.
 
 One row per open stage (spinner, what, bar, done/total, elapsed, ETA), transient: the
 rows vanish when their stage ends, so nothing of them stays on the screen or in a file.
@@ -81,7 +82,8 @@ def _make_progress() -> Progress:
 
 
 class RichReporter:
-    """A :class:`crankfe.core.runtime.progress.Reporter` drawing open stages as rich progress rows."""
+    """A :class:`crankfe.core.runtime.progress.Reporter` drawing open stages as rich
+    progress rows."""
 
     def __init__(self) -> None:
         self._progress: Progress | None = None

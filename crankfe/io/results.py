@@ -39,9 +39,10 @@ from typing import TYPE_CHECKING
 import h5py
 import numpy as np
 
-from crankfe.version import __version__
+from crankfe.core.model.dofmap import DofMap
 from crankfe.core.model.model import DOF_NAMES, FEModel
 from crankfe.core.runtime.atomic import finish
+from crankfe.version import __version__
 
 from .errors import ResultFileError
 from .tables import EFFECTIVE_MASS_LABELS, ENERGY_LABELS, mode_rows, modes_csv, modes_markdown
@@ -57,6 +58,7 @@ __all__ = [
     "OutputFiles",
     "ResultFileError",
     "ResultSummary",
+    "file_dofmap",
     "read_kind",
     "read_modal",
     "read_summary",
@@ -469,3 +471,14 @@ def summary_of(case: Case, model: FEModel, result: ModalResult, analysis: str) -
         orthogonality_error=float(result.orthogonality_error),
         datasets=(),
     )
+
+
+def file_dofmap(model: h5py.Group) -> DofMap:
+    """The DOF map of a result file's ``/model`` (dof_size and node_kind: see
+    docs/results-format.md).  A file older than node_kind reads as displacement nodes of
+    its dof_size; one older than dof_size, as 6 DOF on every node (as it was written)."""
+    n = int(model["nodes"].shape[0])
+    if "dof_size" not in model:
+        return DofMap.of(n, {})
+    kinds = _str_tuple(model["node_kind"]) if "node_kind" in model else ["displacement"] * n
+    return DofMap(model["dof_size"][()], np.array([k == "generalised" for k in kinds]))

@@ -27,7 +27,7 @@ from typing import Protocol
 import h5py
 import numpy as np
 
-from .results import h5_strings, staged, stamp
+from .results import h5_strings, stamp
 
 __all__ = ["Columns", "read_columns", "read_group_attrs", "write_study_file"]
 
@@ -108,4 +108,22 @@ class KeyValues:
     value: np.ndarray
 
 
-__all__ += ["KeyValues", "StudyFile"]
+def write_correlation_tables(out: Path, name: str, markdown: str, pairs: object) -> list[Path]:
+    """``<name>_correlation.md`` (the Table-1 view) and ``.csv`` (the pairs, one row per
+    paired test mode: test_mode, sim_mode, family, sim_Hz, test_Hz, error_pct, mac)."""
+    from crankfe.core.runtime.atomic import write_text
+
+    out.mkdir(parents=True, exist_ok=True)
+    md, csv = out / f"{name}_correlation.md", out / f"{name}_correlation.csv"
+    write_text(md, markdown)
+    rows = ["test_mode,sim_mode,family,sim_Hz,test_Hz,error_pct,mac"]
+    rows += [
+        f"{p.test_mode},{p.sim_mode},{p.family},{p.sim_hz:.6f},{p.exp_hz:.6f},"
+        f"{p.error_pct:.6f},{p.mac:.6f}"
+        for p in pairs  # type: ignore[attr-defined]
+    ]
+    write_text(csv, "\n".join(rows) + "\n")
+    return [md, csv]
+
+
+__all__ += ["KeyValues", "StudyFile", "write_correlation_tables"]

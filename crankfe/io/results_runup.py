@@ -156,8 +156,9 @@ def read_runup(path: str | Path) -> RunupStudy:
         c = g["campbell"]
         crit = tuple(
             CriticalSpeed(int(m), float(fr), _text(fa), float(o), float(r))
-            for m, fr, fa, o, r in zip(c["mode"][()], c["frequency"][()], c["family"][()],
-                                       c["order"][()], c["rpm"][()])  # fmt: skip
+            for m, fr, fa, o, r in zip(
+                c["mode"][()], c["frequency"][()], c["family"][()], c["order"][()], c["rpm"][()]
+            )
         )
         return RunupStudy(
             load_case=_text(g.attrs["load_case"]),

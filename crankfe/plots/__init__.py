@@ -1,1 +1,1 @@
-"""Figures (matplotlib, Agg backend): mode shapes, FRFs, MAC, Figs. 7–8 and 10, run-up, crank drawings."""
+"""Figures (matplotlib, Agg): mode shapes, FRFs, MAC, Figs. 7–8 and 10, run-up, the crank."""

@@ -17,7 +17,16 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-__all__ = ["plot_frf_set", "plot_mac", "plot_mode_shapes", "plot_update", "save"]
+from crankfe.core.model.dofmap import DofMap, DofRef
+
+__all__ = [
+    "plot_frf_set",
+    "plot_mac",
+    "plot_mode_shapes",
+    "plot_update",
+    "save",
+    "shapes_along_shaft",
+]
 
 
 def save(fig: plt.Figure, base: Path, dpi: int = 150) -> tuple[Path, Path]:
@@ -157,3 +166,18 @@ def plot_update(before: object, after: object, title: str) -> plt.Figure:
     ax.grid(True, axis="y", alpha=0.3)
     fig.tight_layout()
     return fig
+
+
+def shapes_along_shaft(
+    shapes: np.ndarray, families: list[str], dofmap: DofMap, nodes: np.ndarray
+) -> np.ndarray:
+    """uy of in-plane modes, uz of out-plane modes (the larger for 'mixed') at ``nodes``."""
+    uy = shapes[dofmap.indices(DofRef(int(n), 1) for n in nodes)]
+    uz = shapes[dofmap.indices(DofRef(int(n), 2) for n in nodes)]
+    pick = []
+    for j, fam in enumerate(families):
+        use_y = fam == "in-plane" or (
+            fam != "out-plane" and np.abs(uy[:, j]).max() >= np.abs(uz[:, j]).max()
+        )
+        pick.append(uy[:, j] if use_y else uz[:, j])
+    return np.array(pick).T

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
@@ -16,7 +15,7 @@ from crankfe.core.model.model import FEModel
 from .correlate import Pair, correlate, identify_modes, poles_to_test
 from .inputs import InputError
 
-__all__ = ["CorrelationResult", "run_correlation", "table_markdown", "write_correlation"]
+__all__ = ["CorrelationResult", "run_correlation", "table_markdown"]
 
 
 @dataclass(frozen=True)
@@ -116,53 +115,3 @@ def table_markdown(pairs: list[Pair], test: TestData) -> str:
         f"mean |error| {np.mean(np.abs(err)):.2f} %, worst {err[np.argmax(np.abs(err))]:+.2f} %",
     ]
     return "\n".join(lines) + "\n"
-
-
-def write_correlation(
-    out: str | Path, name: str, res: CorrelationResult, plots: bool
-) -> list[Path]:
-    """``<name>_correlation.md`` and ``.csv``; MAC and FRF-overlay figures if available."""
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    md, csv = out / f"{name}_correlation.md", out / f"{name}_correlation.csv"
-    from crankfe.core.runtime.atomic import write_text
-
-    write_text(md, res.table_markdown)
-    rows = ["test_mode,sim_mode,family,sim_Hz,test_Hz,error_pct,mac"]
-    rows += [
-        f"{p.test_mode},{p.sim_mode},{p.family},{p.sim_hz:.6f},{p.exp_hz:.6f},"
-        f"{p.error_pct:.6f},{p.mac:.6f}"
-        for p in res.pairs
-    ]
-    write_text(csv, "\n".join(rows) + "\n")
-    written = [md, csv]
-    if plots:
-        written += correlation_figures(out, name, res)
-    return written
-
-
-def correlation_figures(out: Path, name: str, res: CorrelationResult) -> list[Path]:
-    """The MAC matrix and the FRF overlay of a correlation (as available)."""
-    from crankfe.plots import modes as plots
-
-    written: list[Path] = []
-    if res.mac is not None:
-        n = min(res.mac.shape[0], max(p.sim_mode for p in res.pairs) + 2)
-        fig = plots.plot_mac(
-            res.mac[:n],
-            [f"{j + 1}: {f:.0f} Hz" for j, f in enumerate(res.modes.frequencies[:n])],
-            [f"{j + 1}: {f:.0f} Hz" for j, f in enumerate(res.test.frequencies)],
-        )
-        written += plots.save(fig, out / f"{name}_mac")
-    frf = res.test.frf
-    if frf is not None and res.sim_frf is not None:
-        k = min(6, len(frf.outputs))
-        fig = plots.plot_frf_set(
-            frf.frequencies,
-            res.sim_frf[:, :k],
-            frf.outputs[:k],
-            f"{name}: crankfe (solid) vs test (dashed), input {frf.input}",
-            test=(frf.frequencies, frf.H[:, :k], frf.outputs[:k]),
-        )
-        written += plots.save(fig, out / f"{name}_frf_overlay")
-    return written
