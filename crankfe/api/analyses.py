@@ -17,16 +17,13 @@ import numpy as np
 from crankfe.core.dynamics.modal import AnalysisError, ModalResult, ModalSettings
 
 from .results import (
-    CorrelationResults,
     FiringData,
     FiringResults,
     FRFResults,
     ModalResults,
-    PairTable,
     ResultInfo,
     RunResults,
     RunupResults,
-    UpdateResults,
     model_summary,
 )
 
@@ -42,7 +39,7 @@ if TYPE_CHECKING:
 
     from .study import Study
 
-__all__ = ["correlate", "firing", "frf", "modal", "run", "runup", "update"]
+__all__ = ["firing", "frf", "modal", "run", "runup", "solve", "write_frf_uff"]
 
 
 #: numerical failures an analysis turns into :class:`AnalysisError`
@@ -146,7 +143,7 @@ def frf(study: Study, method: str | None = None) -> FRFResults:
         s.modes,
         frf_data(s),
         _writer=write,
-        _extra=s,
+        origin=s,
         _export=lambda out: _paths(write_frf_outputs(out, case, model, s)),
     )
 
@@ -339,149 +336,21 @@ def _runup_writer(study: Study, modes: ModalResult, s: object) -> Callable[[Path
     return write
 
 
-def read_test(study: Study, path: Path, *, with_model: bool = True):  # type: ignore[no-untyped-def]
-    """The test data at ``path`` (UFF needs the model's named points: None until the
-    model is built, when ``with_model`` is False)."""
-    from crankfe.io.testdata import read_test as _read
+def write_frf_uff(path: Path, model: FEModel, study: FRFStudy) -> Path:
+    """UFF 2411 (all named points), 55 (modes at the outputs), 58 (accelerance, input 1)."""
+    from crankfe.io.testdata import MeasuredFRF
+    from crankfe.io.testdata_uff import write_uff
 
-    if not with_model and path.suffix.lower() in (".uff", ".unv"):
-        return None
-    model = study.model if with_model else None
-    pts = (
-        {}
-        if model is None
-        else {p.name: np.asarray(model.nodes)[p.node] for p in model.named_points}
+    r = study.frf
+    pts = {p.name: np.asarray(model.nodes)[p.node] for p in model.named_points}
+    acc = MeasuredFRF(r.frequencies, r.accelerance[:, :, 0], r.outputs, r.inputs[0], "accelerance")
+    modes = study.modes
+    write_uff(
+        path,
+        pts,
+        r.outputs,
+        modes.frequencies,
+        np.asarray(study.modes.shapes)[list(study.output_dofs)],
+        acc,
     )
-    return _read(path, pts)
-
-
-def correlate(study: Study, test: Path) -> CorrelationResults:
-    """Test/analysis correlation (``crankfe correlate``, paper Table 1)."""
-    from crankfe.studies.correlate_run import run_correlation
-    from crankfe.studies.inputs import InputError
-
-    data = read_test(study, test)
-    n = max(study.case.modal.n_modes or 10, 2 * max(data.n_modes, 10))
-    modes = study.modes(ModalSettings(n, None, study.case.modal.rigid_tol))
-    try:
-        res = run_correlation(study.model, modes, data, str(test))
-    except InputError as exc:
-        raise input_error(study.case, exc) from None
-    case = study.case
-    pairs = PairTable.of(res.pairs)
-    test_f = np.asarray(res.test.frequencies, dtype=float)
-    info = ResultInfo.of_case("correlation", case, f"correlation with {test.name}")
-    writer = _study_writer(
-        "correlation",
-        info,
-        {"notes": list(res.notes) or [""], "markdown": res.table_markdown},
-        {"pairs": pairs},
-        {
-            "frequencies/sim": np.asarray(modes.frequencies),
-            "frequencies/test": test_f,
-            **({} if res.mac is None else {"mac": res.mac}),
-        },
-    )
-    return CorrelationResults(
-        info,
-        pairs,
-        res.mac,
-        np.asarray(modes.frequencies),
-        test_f,
-        res.notes,
-        res.table_markdown,
-        _writer=writer,
-        _extra=res,
-        _export=lambda out: _study_export(out, f"{case.name}_correlation", writer, res),
-    )
-
-
-def _study_writer(
-    kind: str,
-    info: ResultInfo,
-    attrs: dict[str, object],
-    tables: dict[str, object],
-    arrays: dict[str, np.ndarray],
-) -> Callable[[Path], None]:
-    from crankfe.io.results_correlation import StudyFile, write_study_file
-
-    content = StudyFile(kind, info.case_name, info.case_title, info.analysis, attrs, tables, arrays)  # type: ignore[arg-type]
-    return lambda path: write_study_file(path, content)
-
-
-def update(
-    study: Study, test: Path, params: list[str], max_evals: int, log: Callable[[str], None] | None
-) -> UpdateResults:
-    """Model updating to the test frequencies (``crankfe update``)."""
-    from crankfe.io.update_case import check_params, frequencies
-    from crankfe.studies.update import run_update
-    from crankfe.studies.update_report import report
-
-    case = study.case
-    data = read_test(study, test, with_model=False) or read_test(study, test)
-    checked = check_params(case, params)
-    res = run_update(
-        frequencies(case, checked, 2 * data.n_modes), checked, data, max_nfev=max_evals, log=log
-    )
-    text = report(case.name, res)
-    keys = tuple(p.key for p in checked)
-    before, after = PairTable.of(res.before), PairTable.of(res.after)
-    info = ResultInfo.of_case("update", case, f"update of {', '.join(keys)} to {test.name}")
-    p0 = np.array([p.p0 for p in checked])
-    from crankfe.io.results_correlation import KeyValues
-
-    writer = _study_writer(
-        "update",
-        info,
-        {"report": text, "n_evaluations": res.n_evaluations},
-        {
-            "parameters": KeyValues(keys, p0, np.asarray(res.values)),
-            "before": before,
-            "after": after,
-        },
-        {"singular_values": np.asarray(res.singular_values)},
-    )
-    return UpdateResults(
-        info,
-        keys,
-        p0,
-        np.asarray(res.values),
-        before,
-        after,
-        np.asarray(res.singular_values),
-        res.n_evaluations,
-        text,
-        _writer=writer,
-        _extra=(checked, res),
-        _export=lambda out: _update_export(out, case, writer, checked, res.values, text),
-    )
-
-
-def _study_export(out: Path, stem: str, writer: Callable[[Path], None], res: object) -> list[Path]:
-    """``<stem>.h5`` and the correlation's Markdown and CSV tables (no figures)."""
-    from crankfe.io.results import staged
-    from crankfe.io.results_correlation import write_correlation_tables
-
-    h5 = out / f"{stem}.h5"
-    with staged([h5]) as (tmp,):
-        writer(tmp)
-    name = stem.removesuffix("_correlation")
-    return [h5, *write_correlation_tables(out, name, res.table_markdown, res.pairs)]  # type: ignore[attr-defined]
-
-
-def _update_export(
-    out: Path,
-    case: Case,
-    writer: Callable[[Path], None],
-    params: object,
-    values: object,
-    text: str,
-) -> list[Path]:
-    """``<case>_update.h5``, the updated case file and the before/after report."""
-    from crankfe.io.results import staged
-    from crankfe.io.update_case import write_update
-
-    h5 = out / f"{case.name}_update.h5"
-    with staged([h5]) as (tmp,):
-        writer(tmp)
-    return [h5, *write_update(out, case, params, values, text)]
+    return path

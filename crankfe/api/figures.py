@@ -96,8 +96,8 @@ def runup_figures(s: object, out: Path, stem: str) -> list[Path]:
 
 def _correlation_figures(r: CorrelationResults, out: Path, stem: str) -> list[Path]:
     """The MAC matrix (with test shapes), and the FRF overlay of a fresh correlation."""
-    if r._extra is not None:  # the study's own result: the overlay needs the test FRFs
-        return correlation_figures(out, stem.removesuffix("_correlation"), r._extra)  # type: ignore[arg-type]
+    if r.origin is not None:  # the study's own result: the overlay needs the test FRFs
+        return correlation_figures(out, stem.removesuffix("_correlation"), r.origin)  # type: ignore[arg-type]
     if r.mac is None or r.pairs.n == 0:
         return []
     from crankfe.plots import modes as plots

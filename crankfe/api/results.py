@@ -93,7 +93,8 @@ class Result:
     info: ResultInfo
     _writer: Writer | None = field(default=None, repr=False, compare=False, kw_only=True)
     _export: Exporter | None = field(default=None, repr=False, compare=False, kw_only=True)
-    _extra: object = field(default=None, repr=False, compare=False, kw_only=True)
+    #: the study's own result (FRF study, correlation, update), None when reopened
+    origin: object = field(default=None, repr=False, compare=False, kw_only=True)
 
     def export(self, out_dir: str | Path) -> list[Path]:
         """Write the files its command writes into ``out_dir`` (all or none: the HDF5

@@ -210,9 +210,9 @@ class Study:
 
     def correlate(self, test: str | Path) -> CorrelationResults:
         """Correlation with the test data file ``test`` (YAML, CSV, UFF; paper Table 1)."""
-        from crankfe.api import analyses
+        from crankfe.api import testing
 
-        return analyses.correlate(self, Path(test))
+        return testing.correlate(self, Path(test))
 
     def update(
         self,
@@ -222,6 +222,6 @@ class Study:
         log: Callable[[str], None] | None = None,
     ) -> UpdateResults:
         """Update the case keys ``params`` (``key[=lo:hi]``) to the test frequencies."""
-        from crankfe.api import analyses
+        from crankfe.api import testing
 
-        return analyses.update(self, Path(test), params, max_evals, log)
+        return testing.update(self, Path(test), params, max_evals, log)

@@ -11,7 +11,7 @@ from crankfe.core.model.variants import SweepPlan
 from .results import ResultInfo, SweepResults
 
 if TYPE_CHECKING:
-    from crankfe.studies.sweep import VariantResult
+    from crankfe.studies.sweep import SweepResult, VariantResult
 
 __all__ = ["load_sweep", "sweep"]
 
@@ -68,4 +68,15 @@ def sweep(
     result = run_sweep(plan, store, workers, scheduler, on_variant)
     analysis = f"counterweight sweep of {plan.base_case}"
     info = ResultInfo("sweep", result.plan_name, result.plan_name, analysis, source=path)
-    return SweepResults(info, result)
+    return SweepResults(info, result, _export=lambda out: _export(result, path, Path(out)))
+
+
+def _export(result: SweepResult, h5: Path, out: Path) -> list[Path]:
+    """The sweep's HDF5 file (written as each variant finished) and its ranked table,
+    ``<sweep>_ranking.md`` (Fig. 10 as a table)."""
+    from crankfe.core.runtime.atomic import write_text
+    from crankfe.io.results_firing import sweep_markdown
+
+    md = out / f"{h5.stem}_ranking.md"
+    write_text(md, sweep_markdown(result))
+    return [h5, md]

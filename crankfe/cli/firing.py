@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
@@ -24,6 +24,9 @@ from ._app import (
     open_study,
     written,
 )
+
+if TYPE_CHECKING:
+    from crankfe.api.results import SweepResults
 
 PlotOpt = Annotated[bool, typer.Option("--plots/--no-plots", help="Write PNG figures.")]
 
@@ -183,27 +186,24 @@ def _sweep(sweep_file: Path, out: Path, workers: int, scheduler: str | None, dra
         if not r.ok:
             console().print(f"variant {r.name} failed: {r.error}", soft_wrap=True)
 
-    result = sweep(plan, out, workers, scheduler, tell).sweep
-    _report_sweep(result, out, sweep_file.stem, drawing)
-    if not any(r.ok for r in result.rows):
+    results = sweep(plan, out, workers, scheduler, tell)
+    _report_sweep(results, out, drawing)
+    if not any(r.ok for r in results.sweep.rows):
         raise typer.Exit(EXIT_ANALYSIS)
 
 
-def _report_sweep(result, out: Path, stem: str, drawing) -> None:  # type: ignore[no-untyped-def]
-    from crankfe.core.runtime.atomic import write_text
-    from crankfe.io.results_firing import sweep_markdown
-
+def _report_sweep(results: SweepResults, out: Path, drawing) -> None:  # type: ignore[no-untyped-def]
+    """The ranking printed, its files listed, Fig. 10 drawn on ``drawing`` (None: no figure)."""
     from .printing import print_sweep
 
+    result = results.sweep
     print_sweep(result)
-    md = out / f"{stem}_ranking.md"
-    write_text(md, sweep_markdown(result))
-    con = console()
-    con.print(f"wrote {out / (stem + '.h5')}\nwrote {md}", soft_wrap=True)
+    files = results.export(out)
     if drawing is not None and result.best is not None:
+        stem = files[0].stem
         drawing.start(_sweep_figure, result, out / f"{stem}_fig10_variants.png")
-        for png in _drawn(drawing):
-            con.print(f"wrote {png}", soft_wrap=True)
+        files += _drawn(drawing)
+    written(files)
 
 
 def _sweep_figure(result, path: Path) -> list[Path]:  # type: ignore[no-untyped-def]

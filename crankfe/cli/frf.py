@@ -26,7 +26,7 @@ from ._app import (
 )
 
 if TYPE_CHECKING:
-    from crankfe.core.model.model import FEModel
+    pass
 
 TestOpt = Annotated[Path, typer.Option("--test", "-t", help="Test data: .yaml, .csv, .uff/.unv.")]
 NoPlots = Annotated[bool, typer.Option("--no-plots", help="Skip the PNG/SVG figures.")]
@@ -47,6 +47,8 @@ def frf(
     """Frequency responses: OUT/<case>_frf.h5 (/frf), _frf.csv, plots (in-plane, out-plane)."""
     if method not in (None, "auto", "modal", "direct"):
         fail(f"--method: must be modal, direct or auto, got {method!r}", EXIT_INPUT)
+    from crankfe.api.analyses import write_frf_uff
+
     check_out(out)
     study = open_study(case_file)
     with guard(case_file):
@@ -54,37 +56,14 @@ def frf(
     files = result.export(out)
     d = result.frf
     console().print(
-        f"FRF {d.method} ({result._extra.method_reason}); {d.frequencies.size} "  # type: ignore[attr-defined]
+        f"FRF {d.method} ({result.origin.method_reason}); {d.frequencies.size} "  # type: ignore[attr-defined]
         f"frequencies, {len(d.outputs)} outputs × {len(d.inputs)} inputs"
     )
     if uff:
-        files.append(_write_frf_uff(out / f"{study.case.name}_frf.uff", study.model, result._extra))
+        files.append(write_frf_uff(out / f"{study.case.name}_frf.uff", study.model, result.origin))
     if not no_plots:
         files += _draw(result, out, files[0].stem)
     written(files)
-
-
-def _write_frf_uff(path: Path, model: FEModel, study: object) -> Path:
-    """UFF 2411 (all named points), 55 (modes at the outputs), 58 (accelerance, input 1)."""
-    import numpy as np
-
-    from crankfe.io.testdata import MeasuredFRF
-    from crankfe.io.testdata_uff import write_uff
-
-    r = study.frf  # type: ignore[attr-defined]
-    pts = {p.name: np.asarray(model.nodes)[p.node] for p in model.named_points}
-    acc = MeasuredFRF(r.frequencies, r.accelerance[:, :, 0], r.outputs, r.inputs[0], "accelerance")
-    modes = study.modes  # type: ignore[attr-defined]
-    write_uff(path, pts, r.outputs, modes.frequencies, _shapes_at(study), acc)
-    return path
-
-
-def _shapes_at(study: object):  # type: ignore[no-untyped-def]
-    """FE mode shapes at the FRF output DOF (rows of study.frf.outputs)."""
-    import numpy as np
-
-    rows = list(study.output_dofs)  # type: ignore[attr-defined]
-    return np.asarray(study.modes.shapes)[rows]  # type: ignore[attr-defined]
 
 
 def _draw(result: object, out: Path, stem: str | None = None) -> list[Path]:
@@ -129,7 +108,7 @@ def correlate(
     case_file: CaseArg, test: TestOpt, out: OutOpt = Path("results"), no_plots: NoPlots = False
 ) -> None:
     """Test/analysis correlation: Table-1 view, MAC and pairing; modes identified from FRFs."""
-    from crankfe.api.analyses import read_test
+    from crankfe.api.testing import read_test
     from crankfe.core.runtime.progress import stage
 
     check_out(out)
