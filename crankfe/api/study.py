@@ -21,6 +21,7 @@ import numpy as np
 if TYPE_CHECKING:
     from collections.abc import Callable
 
+    from crankfe.api.check import CaseSummary
     from crankfe.api.results import (
         CorrelationResults,
         FiringResults,
@@ -174,6 +175,13 @@ class Study:
             effective_mass=np.asarray(have.effective_mass)[idx],
             orthogonality_error=ortho,
         )
+
+    def check(self) -> CaseSummary:
+        """What ``crankfe check`` prints, from the layout and the geometry (nothing
+        condensed or solved): counts, exact mass properties, webs, unbalance."""
+        from crankfe.api.check import summarize
+
+        return summarize(self)
 
     # the analyses (crankfe.api.analyses), each returning a result object
 

@@ -1,0 +1,113 @@
+"""What ``crankfe check`` reports of a case, as data: the model's counts from its layout
+(nothing condensed), the exact mass properties from the geometry, each web's shape and
+balance, the shaft's static and couple unbalance, the reciprocating masses."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from crankfe.core.geometry.geometry import AnyWeb, Crankshaft
+    from crankfe.core.geometry.massprops import MassProperties
+
+    from .study import Study
+
+__all__ = ["CaseSummary", "WebSummary", "summarize"]
+
+
+@dataclass(frozen=True)
+class WebSummary:
+    """One web: its shape in words, exact mass [kg], axial CG x [m], radial CG s [m]
+    along its throw, static unbalance m·s [kg m] and its couple m·s·(x − x_cg) [kg m²]
+    about the shaft's CG."""
+
+    shape: str
+    mass: float
+    x_cg: float
+    s_cg: float
+    static: float
+    couple: float
+
+
+@dataclass(frozen=True)
+class CaseSummary:
+    """The layout's counts (parts by kind), the crankshaft's exact mass properties
+    (solid and rigid attachments; ``attached``: how many lumped masses and added
+    counterweights), the webs, the shaft's unbalance (round-off below 1e-12 m r as 0),
+    the reciprocating masses (pin, kg) and the named points by kind."""
+
+    boundary: str
+    n_throws: int
+    n_nodes: int
+    n_beams: int
+    parts: dict[str, int]
+    n_point_masses: int
+    n_springs: int
+    n_dof: int
+    mass_properties: MassProperties
+    attached: int
+    webs: tuple[WebSummary, ...]
+    static_unbalance: float
+    couple_unbalance: float
+    reciprocating: tuple[tuple[str, float], ...]
+    points: dict[str, tuple[str, ...]]
+
+
+def web_shape(web: AnyWeb) -> str:
+    """A web's shape in a few words: ``rectangle``, ``fan, cw 85 mm ±70°``, ``outline, 6 edges``."""
+    from crankfe.core.geometry.webshape import FanWeb, OutlineWeb
+
+    if isinstance(web, FanWeb):
+        cw = web.counterweight
+        if cw is None:
+            return "fan, no cw"
+        return f"fan, cw {cw.radius * 1e3:.4g} mm ±{math.degrees(cw.half_angle):.4g}°"
+    if isinstance(web, OutlineWeb):
+        return f"outline, {len(web.vertices)} edges"
+    return "rectangle"
+
+
+def _webs(crank: Crankshaft, x_cg: float) -> tuple[WebSummary, ...]:
+    from crankfe.core.geometry.crankmass import placed_web_mass_properties
+    from crankfe.core.geometry.geometry import web_placements
+    from crankfe.core.geometry.webregion import web_local_mass_properties
+
+    r, rho = crank.crank_radius, crank.material.rho
+    out = []
+    for wp in web_placements(crank):
+        local = web_local_mass_properties(wp.web, r, rho)
+        x = float(placed_web_mass_properties(wp, r, rho).cg[0])
+        ms = local.mass * float(local.cg[1])
+        out.append(WebSummary(web_shape(wp.web), local.mass, x, float(local.cg[1]), ms,
+                              ms * (x - x_cg)))  # fmt: skip
+    return tuple(out)
+
+
+def summarize(study: Study) -> CaseSummary:
+    """The summary of ``study``'s case from its layout and geometry (nothing condensed)."""
+    from collections import Counter
+
+    from crankfe.core.geometry.crankmass import geometry_mass_properties
+    from crankfe.core.model.variants import unbalance
+
+    case, model = study.case, study.layout
+    crank = case.crankshaft
+    exact = geometry_mass_properties(crank)
+    u = unbalance(crank)
+    tiny = 1e-12 * exact.mass * crank.crank_radius  # the round-off of a balanced shaft
+    points: dict[str, tuple[str, ...]] = {}
+    for p in model.named_points:
+        points[p.kind] = (*points.get(p.kind, ()), p.name)
+    recip = tuple((f"P{i + 1}", t.reciprocating_mass) for i, t in enumerate(crank.throws)
+                  if t.reciprocating_mass > 0.0)  # fmt: skip
+    return CaseSummary(
+        case.supports.kind, crank.n_throws, model.n_nodes, model.n_beams,
+        dict(Counter(p.kind for p in model.parts)), len(model.point_masses),
+        len(model.springs), model.n_dof, exact,
+        sum(p.part == "crankshaft" for p in model.point_masses),
+        _webs(crank, float(exact.cg[0])),
+        u.static if abs(u.static) > tiny else 0.0, u.couple if abs(u.couple) > tiny else 0.0,
+        recip, points,
+    )  # fmt: skip
