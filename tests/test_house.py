@@ -57,9 +57,7 @@ def _imports(name: str) -> list[tuple[ast.ImportFrom | ast.Import, str, str | No
 
 
 def _graph() -> dict[str, set[str]]:
-    return {
-        m: {t for _, t, _ in _imports(m) if t in MODULES and t != m} for m in MODULES
-    }
+    return {m: {t for _, t, _ in _imports(m) if t in MODULES and t != m} for m in MODULES}
 
 
 def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:
