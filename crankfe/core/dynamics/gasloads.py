@@ -100,8 +100,8 @@ def block_reaction(
 
 
 def internal_load(
-    fy: np.ndarray,
-    fz: np.ndarray,
+    fy: float | np.ndarray,
+    fz: float | np.ndarray,
     pin_yz: tuple[float, float],
     y_piston: np.ndarray | None,
     x_cyl: float,

@@ -246,6 +246,12 @@ class ForceSpectrum:
     amplitudes: np.ndarray | None = None
     orders: np.ndarray | None = None
 
+    def lines(self) -> tuple[np.ndarray, np.ndarray]:
+        """(``orders``, ``amplitudes``) of a "lines" spectrum (ValueError for a PSD)."""
+        if self.orders is None or self.amplitudes is None:
+            raise ValueError(f"load case {self.load_case}: a {self.kind} spectrum has no lines")
+        return self.orders, self.amplitudes
+
 
 def _random_spectrum(lc: LoadCase, loads: LoadSet, crank: CrankInfo) -> ForceSpectrum:
     """S = S_g Σ v vᵀ: v the load per newton of gas force on every input (the pin and,
@@ -275,7 +281,9 @@ def conrod_length(loads: LoadSet) -> float | None:
     return None
 
 
-def _piston_height(loads: LoadSet, crank: CrankInfo, pin: int, theta):  # type: ignore[no-untyped-def]
+def _piston_height(
+    loads: LoadSet, crank: CrankInfo, pin: int, theta: float | np.ndarray
+) -> np.ndarray | None:
     """Piston-pin height y_p(θ) of cylinder ``pin`` (None without a conrod length)."""
     ell = conrod_length(loads)
     if ell is None:
@@ -285,13 +293,23 @@ def _piston_height(loads: LoadSet, crank: CrankInfo, pin: int, theta):  # type: 
     return gl.piston_height(crank.radius, ell, np.asarray(theta, dtype=float))
 
 
-def _to_global(fa, fl, gamma: float):  # type: ignore[no-untyped-def]
+def _to_global(
+    fa: float | np.ndarray, fl: float | np.ndarray, gamma: float
+) -> tuple[float | np.ndarray, float | np.ndarray]:
     """(F_y, F_z) of a force along a cylinder axis at γ (fa) and across it (fl)."""
     c, s = math.cos(gamma), math.sin(gamma)
     return fa * c - fl * s, fa * s + fl * c
 
 
-def _internal_columns(crank: CrankInfo, pin: int, fy, fz, y_p, loads: LoadSet, gamma=0.0):  # type: ignore[no-untyped-def]
+def _internal_columns(
+    crank: CrankInfo,
+    pin: int,
+    fy: float | np.ndarray,
+    fz: float | np.ndarray,
+    y_p: np.ndarray | None,
+    loads: LoadSet,
+    gamma: float = 0.0,
+) -> tuple[tuple[tuple[str, str], ...], np.ndarray]:
     """(inputs, (…, n_in) loads) of a pin force (F_y, F_z) of the cylinder at ``pin``
     with its axis at γ: the pin force (with its line of action through the piston pin
     when y_p is known) and, with an engine block, its reaction on the block
@@ -376,7 +394,12 @@ def firing_phases(
 
 
 def _inertia_lines(
-    inertia: InertiaForces, rpm: float, radius: float, recip: float, phase: float, orders
+    inertia: InertiaForces,
+    rpm: float,
+    radius: float,
+    recip: float,
+    phase: float,
+    orders: np.ndarray,
 ) -> np.ndarray:
     """(n_orders, 2) complex amplitudes [N] of one cylinder's inertia forces along its
     cylinder axis and across it (inline: y, z)."""
@@ -447,7 +470,9 @@ def _harmonic_spectrum(lc: LoadCase, loads: LoadSet, crank: CrankInfo) -> ForceS
     return _line_spectrum(lc, parts, orders, orders * exc.frequency)
 
 
-def _line_spectrum(lc: LoadCase, parts: tuple[dict, dict], orders, f) -> ForceSpectrum:  # type: ignore[no-untyped-def]
+def _line_spectrum(
+    lc: LoadCase, parts: tuple[dict, dict], orders: np.ndarray, f: np.ndarray
+) -> ForceSpectrum:
     """The lines of the vertical and lateral parts: ½ F Fᴴ with F = F_v + F_l
     (correlated) or ½ (F_v F_vᴴ + F_l F_lᴴ)."""
     inputs = tuple(dict.fromkeys([*parts[0], *parts[1]]))

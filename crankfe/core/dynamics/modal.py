@@ -283,7 +283,7 @@ def _shaft_mass(model: FEModel, M: sp.csc_matrix) -> sp.csc_matrix:
     rows, cols, vals = [], [], []
     for pm in model.point_masses:
         if pm.part != "crankshaft":
-            d = node_dofs(model, [[pm.node]])[0]
+            d = node_dofs(model, np.array([[pm.node]]))[0]
             block = point_mass_matrix(pm.mass, pm.inertia, pm.offset, pm.directions)
             rows.append(np.repeat(d, d.size))
             cols.append(np.tile(d, d.size))
@@ -295,7 +295,7 @@ def _shaft_mass(model: FEModel, M: sp.csc_matrix) -> sp.csc_matrix:
     return (M - other).tocsc()
 
 
-def _effective_mass(model: FEModel, shapes: np.ndarray, M: sp.csc_matrix):  # type: ignore[no-untyped-def]
+def _effective_mass(model: FEModel, shapes: np.ndarray, M: sp.csc_matrix) -> np.ndarray:
     """(n_modes, 6) Γ² with Γ = Φᵀ M R, R the rigid fields about the whole model's CG."""
     from crankfe.core.model.assembly import model_mass_properties, rigid_body_fields
 

@@ -36,7 +36,18 @@ def bending_stiffness(EI: np.ndarray, L: np.ndarray, phi: np.ndarray) -> np.ndar
     return k * c[:, None, None]
 
 
-def _sym4(a11, a12, a13, a14, a22, a23, a24, a33, a34, a44) -> np.ndarray:
+def _sym4(
+    a11: np.ndarray,
+    a12: np.ndarray,
+    a13: np.ndarray,
+    a14: np.ndarray,
+    a22: np.ndarray,
+    a23: np.ndarray,
+    a24: np.ndarray,
+    a33: np.ndarray,
+    a34: np.ndarray,
+    a44: np.ndarray,
+) -> np.ndarray:
     rows = [
         [a11, a12, a13, a14],
         [a12, a22, a23, a24],

@@ -41,11 +41,11 @@ class BoxGrid:
     @property
     def node_axes(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Node coordinates per axis: element edges plus mid-points."""
-        return tuple(_with_midpoints(e) for e in (self.e0, self.e1, self.e2))  # type: ignore[return-value]
+        return _with_midpoints(self.e0), _with_midpoints(self.e1), _with_midpoints(self.e2)
 
     @property
     def shape(self) -> tuple[int, int, int]:
-        return tuple(2 * (e.size - 1) + 1 for e in (self.e0, self.e1, self.e2))  # type: ignore[return-value]
+        return 2 * self.e0.size - 1, 2 * self.e1.size - 1, 2 * self.e2.size - 1
 
     def node_coordinates(self) -> np.ndarray:
         """(n_nodes, 3) coordinates, node index = (i0 * n1 + i1) * n2 + i2."""

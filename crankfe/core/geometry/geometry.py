@@ -240,7 +240,7 @@ def web_placements(crank: Crankshaft) -> list[WebPlacement]:
     return out
 
 
-def _positive(path: CorePath, value: float) -> None:
+def _positive(path: CorePath, value: object) -> None:  # any value: the API takes Python objects
     if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0.0):
         raise GeometryError(path, f"must be a positive length, got {value!r}")
 

@@ -28,7 +28,10 @@ class MassProperties:
 def combine(parts: list[MassProperties]) -> MassProperties:
     """Parallel-axis sum: I = Σ [I_i + m_i (|d|² 1 − d dᵀ)], d = c_i − c."""
     m = sum(p.mass for p in parts)
-    cg = sum(p.mass * p.cg for p in parts) / m
+    moment = np.zeros(3)
+    for p in parts:
+        moment = moment + p.mass * p.cg
+    cg = moment / m
     inertia = np.zeros((3, 3))
     for p in parts:
         d = p.cg - cg

@@ -40,11 +40,11 @@ class Line:
     a: tuple[float, float]
     b: tuple[float, float]
 
-    def at(self, u: np.ndarray) -> np.ndarray:
+    def at(self, u: float | np.ndarray) -> np.ndarray:
         a, b = np.asarray(self.a), np.asarray(self.b)
         return a + np.multiply.outer(u, b - a)
 
-    def tangent(self, u: np.ndarray) -> np.ndarray:
+    def tangent(self, u: float | np.ndarray) -> np.ndarray:
         d = np.asarray(self.b) - np.asarray(self.a)
         return np.broadcast_to(d, (*np.shape(u), 2))
 
@@ -66,7 +66,7 @@ class Arc:
     start: float
     sweep: float
 
-    def at(self, u: np.ndarray) -> np.ndarray:
+    def at(self, u: float | np.ndarray) -> np.ndarray:
         t = (
             self.start + np.multiply.outer(u, self.sweep)
             if np.ndim(u)
@@ -74,7 +74,7 @@ class Arc:
         )
         return np.asarray(self.centre) + self.radius * np.stack([np.cos(t), np.sin(t)], axis=-1)
 
-    def tangent(self, u: np.ndarray) -> np.ndarray:
+    def tangent(self, u: float | np.ndarray) -> np.ndarray:
         t = self.start + np.asarray(u) * self.sweep
         return self.radius * self.sweep * np.stack([-np.sin(t), np.cos(t)], axis=-1)
 
@@ -290,12 +290,10 @@ def boundary_distance(p: Piece, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray
 
 def crossings(p: Piece, q: Piece) -> list[tuple[float, float]]:
     """Parameters (u_p, u_q) in [0, 1]² where pieces p and q meet (not overlaps)."""
-    if isinstance(p, Line) and isinstance(q, Line):
-        return _line_line(p, q)
-    if isinstance(p, Arc) and isinstance(q, Line):
-        return [(b, a) for a, b in crossings(q, p)]
     if isinstance(p, Line):
-        return _line_circle(p, q)
+        return _line_line(p, q) if isinstance(q, Line) else _line_circle(p, q)
+    if isinstance(q, Line):
+        return [(b, a) for a, b in crossings(q, p)]
     return _arc_arc(p, q)
 
 

@@ -138,28 +138,32 @@ def mirrored_outline(web: OutlineWeb) -> OutlineWeb:
     """The outline mirrored τ → −τ (a rear web's local frame): corners, through points
     and the turning sense of radius arcs."""
 
-    def flip(p: tuple[float, float] | None) -> tuple[float, float] | None:
-        return None if p is None else (p[0], -p[1])
+    def flip(p: tuple[float, float]) -> tuple[float, float]:
+        return (p[0], -p[1])
 
     vs = tuple(
-        OutlineVertex(flip(v.point), flip(v.through), None if v.radius is None else -v.radius)
+        OutlineVertex(
+            flip(v.point),
+            None if v.through is None else flip(v.through),
+            None if v.radius is None else -v.radius,
+        )
         for v in web.vertices
-    )  # type: ignore[arg-type]
+    )
     return OutlineWeb(web.thickness, vs)
 
 
 def _edge(a: np.ndarray, b: np.ndarray, v: OutlineVertex, k: int) -> Piece:
     """The edge from vertex a to b (vertex k): a line, an arc through a point, or an arc
     of a radius."""
-    if v.through is None and v.radius is None:
-        return Line(tuple(a), tuple(b))
-    if v.through is not None and v.radius is not None:
-        raise GeometryError(
-            ("vertices", k), "give an arc's 'through' point or its radius, not both"
-        )
     if v.through is not None:
+        if v.radius is not None:
+            raise GeometryError(
+                ("vertices", k), "give an arc's 'through' point or its radius, not both"
+            )
         return _arc_through(a, np.asarray(v.through, float), b, k)
-    return _arc_radius(a, b, float(v.radius), k)  # type: ignore[arg-type]
+    if v.radius is None:
+        return Line(tuple(a), tuple(b))
+    return _arc_radius(a, b, float(v.radius), k)
 
 
 def _arc_through(a: np.ndarray, q: np.ndarray, b: np.ndarray, k: int) -> Arc:

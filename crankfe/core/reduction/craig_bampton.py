@@ -302,8 +302,9 @@ def _new_core(
     coords: np.ndarray,
     core_id: tuple[object, ...],
 ) -> ReducedCore:
-    """The core reduced onto the masters and S (:func:`crankfe.core.reduction.twolevel.reduce_core`),
-    and kept in the persistent store (if any) for :func:`_stored_core`."""
+    """The core reduced onto the masters and S
+    (:func:`crankfe.core.reduction.twolevel.reduce_core`), and kept in the persistent
+    store (if any) for :func:`_stored_core`."""
     from crankfe.core.reduction.store import keep_arrays
     from crankfe.core.reduction.twolevel import reduce_core
 
@@ -394,14 +395,15 @@ def reduce_mirrored(
     weights = element_weights(X, conn) if mirrored else np.ones(conn.shape[0])
     bricks = _Bricks(conn, weights, K_u, M_u, inverse, scale)
     halves = mirror_halves(X, G, free, parity) if mirrored else [whole_part(X, G, free, parity)]
-    keeping = cut is not None and keeps_cores()
-    changed = cut.touches(X[conn]) if keeping else None
+    keeping = (cut, cut.touches(X[conn])) if cut is not None and keeps_cores() else None
 
     def reduce(h: int) -> tuple[HalfReduction, KeptHalf | None]:
-        if not keeping:
+        if keeping is None:
             return _reduce_plain(bricks, halves[h], n_modes), None
-        return _reduce_cut(bricks, changed, halves[h], n_modes, cut, (cut.key, h))
+        kept_cut, changed = keeping
+        return _reduce_cut(bricks, changed, halves[h], n_modes, kept_cut, (kept_cut.key, h))
 
+    pair: tuple[tuple[HalfReduction, KeptHalf | None], ...]
     if len(halves) == 1:
         pair = (reduce(0),)
     elif halves[0].T.shape[1] >= _FORK_DOF:
@@ -409,7 +411,7 @@ def reduce_mirrored(
     else:  # a fork costs more than a small half (a cylinder segment)
         pair = (reduce(0), reduce(1))
     for h, (_, kept) in enumerate(pair):
-        if kept is not None:
+        if kept is not None and cut is not None:  # kept: only with a cut
             remember_half((cut.key, h), kept)
     return _assembled(halves, [r for r, _ in pair], parity.size, n_modes)
 

@@ -21,22 +21,34 @@ material, whose parts are used exactly as condensed.
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import TypeVar
+from typing import TYPE_CHECKING, Protocol, TypeVar
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
+
+    class MaterialPart(DataclassInstance, Protocol):
+        """A part's spec: a (frozen) dataclass with fields E and rho, among others."""
+
+        @property
+        def E(self) -> float: ...
+        @property
+        def rho(self) -> float: ...
+
 
 __all__ = ["E_REF", "RHO_REF", "at_reference", "scaled"]
 
 E_REF = 210e9  # Pa
 RHO_REF = 7850.0  # kg/m³
 
-S = TypeVar("S")
+S = TypeVar("S", bound="MaterialPart")
 
 
 def at_reference(spec: S) -> S:
     """The part ``spec`` (a frozen dataclass with fields E and rho) made of the reference
     material, its Poisson's ratio kept."""
-    return replace(spec, E=E_REF, rho=RHO_REF)  # type: ignore[type-var]
+    return replace(spec, E=E_REF, rho=RHO_REF)
 
 
 def scaled(

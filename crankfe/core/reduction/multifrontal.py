@@ -73,7 +73,7 @@ def _split(pattern: sp.csr_matrix, coords: np.ndarray) -> tuple[np.ndarray, ...]
 
 def nested_dissection(
     pattern: sp.csr_matrix, coords: np.ndarray, leaf: int
-) -> tuple[np.ndarray, list[tuple[np.ndarray, tuple[int, ...]]]]:
+) -> list[tuple[np.ndarray, tuple[int, ...]]]:
     """Geometric nested dissection of the graph ``pattern`` (CSR, every vertex its own
     neighbour) with vertex positions ``coords`` (n, 3).  Returns the tree as
     [(vertices eliminated there, children)] in postorder (children first)."""

@@ -188,7 +188,7 @@ def factorize_cut(
     lower = permuted_lower(A, perm)
     shift = n - sep_idx.size - core_idx.size
     cols = _core_columns(lower, core_idx.size, shift)
-    reused = same_geometry and _matches(kept, cols)  # type: ignore[arg-type]
+    reused = same_geometry and kept is not None and _matches(kept, cols)
     k = len(tree_c)
     if reused:
         assert kept is not None

@@ -44,6 +44,7 @@ from crankfe.core.geometry.webshape import FanWeb, OutlineWeb
 
 if TYPE_CHECKING:
     from crankfe.core.reduction.reuse import Cut
+    from crankfe.core.reduction.webshaped import ShapedBricks
 
 __all__ = [
     "WebSpec",
@@ -184,7 +185,7 @@ class _WebMesh:
     ties: list[Tie]  # sections A and B, patch W
     n_master: int  # master DOF: (u, θ) of A, B, W, then the shapes of A and B
     stubs: list[tuple[slice, float]]  # (elements, exact volume) of the round stubs
-    cut: object = None  # a shaped web's cut bricks (webshaped.ShapedBricks), else None
+    cut: ShapedBricks | None = None  # a shaped web's cut bricks, else None
 
 
 def _master_columns(spec: WebSpec) -> list[np.ndarray]:
@@ -253,12 +254,9 @@ def web_mesh(spec: WebSpec) -> _WebMesh:
     return _renumbered(mesh, order)
 
 
-def _material_only(mesh: _WebMesh, shaped: object, n_block: int) -> _WebMesh:
+def _material_only(mesh: _WebMesh, shaped: ShapedBricks, n_block: int) -> _WebMesh:
     """A shaped web's mesh without the grid's empty bricks and the nodes only they
     held; the cut bricks renumbered to their new positions."""
-    from crankfe.core.reduction.webshaped import ShapedBricks
-
-    assert isinstance(shaped, ShapedBricks)
     keep = np.concatenate([shaped.keep, np.ones(mesh.conn.shape[0] - n_block, dtype=bool)])
     position = np.cumsum(keep) - 1
     conn = mesh.conn[keep]
@@ -313,17 +311,18 @@ def _element_matrices(mesh: _WebMesh, spec: WebSpec) -> tuple[np.ndarray, ...]:
     area, so each stub's density is scaled to carry the exact mass of its cylinder.
     A shaped web's cut bricks each have matrices of their own (:mod:`crankfe.core.
     webshaped`)."""
-    cut = mesh.cut.cut if mesh.cut is not None else np.zeros(0, dtype=np.int64)
+    shaped = mesh.cut
+    cut = shaped.cut if shaped is not None else np.zeros(0, dtype=np.int64)
     whole = np.ones(mesh.conn.shape[0], dtype=bool)
     whole[cut] = False
     K_u, M_u, of_whole = hex27_distinct(mesh.X[mesh.conn[whole]], spec.E, spec.nu, spec.rho)
     M_u = np.ascontiguousarray(M_u[:, 0::3, 0::3])  # scalar: M = M_s ⊗ 1₃ (1/9 the memory)
     inverse = np.empty(mesh.conn.shape[0], dtype=np.int64)
     inverse[whole] = of_whole
-    if cut.size:
+    if shaped is not None and cut.size:
         from crankfe.core.reduction.webshaped import cut_matrices
 
-        K_c, M_c, of_cut = cut_matrices(mesh.X[mesh.conn[cut]], mesh.cut, spec.E, spec.nu, spec.rho)
+        K_c, M_c, of_cut = cut_matrices(mesh.X[mesh.conn[cut]], shaped, spec.E, spec.nu, spec.rho)
         inverse[cut] = K_u.shape[0] + of_cut
         K_u, M_u = np.concatenate([K_u, K_c]), np.concatenate([M_u, M_c])
     scale = np.ones(mesh.conn.shape[0])
@@ -425,7 +424,8 @@ def _exact_parts(spec: WebSpec) -> list:
         web,
         cylinder_properties(rho, spec.journal_radius, spec.journal_stub,
                   np.array([-0.5 * spec.journal_stub, 0.0, 0.0])),
-        cylinder_properties(rho, spec.pin_radius, spec.pin_stub, np.array([t + 0.5 * spec.pin_stub, r, 0.0])),
+        cylinder_properties(rho, spec.pin_radius, spec.pin_stub,
+                            np.array([t + 0.5 * spec.pin_stub, r, 0.0])),
     ]  # fmt: skip
 
 

@@ -69,11 +69,18 @@ def _thickness_edges(spec: WebSpec) -> np.ndarray:
     return np.linspace(0.0, t, max(3, math.ceil(t / spec.element_size - 1e-9)) + 1)
 
 
+def _shape(spec: WebSpec) -> FanWeb | OutlineWeb:
+    """The web's shape (a block web, ``shape`` None, has no shaped grid)."""
+    if spec.shape is None:
+        raise ValueError("a block web (WebSpec.shape None) is not a shaped web")
+    return spec.shape
+
+
 def shaped_grid(spec: WebSpec) -> BoxGrid:
     """The grid of a shaped web: through the pin and journal edges and the shape's own
     break lines; uniform at FAR·h beyond the core (a fan's counterweight)."""
     h, r, rj, rp = spec.element_size, spec.crank_radius, spec.journal_radius, spec.pin_radius
-    shape = spec.shape
+    shape = _shape(spec)
     lo, hi = web_bounds(shape, r)
     tip = web_tip(shape, r)
     if isinstance(shape, FanWeb):
@@ -187,7 +194,12 @@ _WHOLE = (
 )  # 3 × 3 Gauss: exact for degree 5 per coordinate over a whole cell
 
 
-def _brick_rule(segments: list, cells: list[CellQuadrature], where: list[np.ndarray], c: int):
+def _brick_rule(
+    segments: list[tuple[float, float, int]],
+    cells: list[CellQuadrature],
+    where: list[np.ndarray],
+    c: int,
+) -> tuple[np.ndarray, np.ndarray]:
     """Quadrature (points (g, 3), weights) of brick cell ``c`` of a row: for each layer
     segment [ζ_a, ζ_b] the layer's in-plane rule (whole cell, or fitted cut part) × 3
     Gauss points on the segment."""
@@ -218,7 +230,7 @@ def shaped_bricks(spec: WebSpec, grid: BoxGrid) -> ShapedBricks:
     cut otherwise: its rule is each crossed layer's in-plane rule × 3 Gauss points on
     that layer's part of the brick (a thinner counterweight's faces need no grid line:
     the rule is exact for the brick's polynomials through its thickness too)."""
-    layers = web_layers(spec.shape, spec.crank_radius)
+    layers = web_layers(_shape(spec), spec.crank_radius)
     m0, m1, m2 = (e.size - 1 for e in (grid.e0, grid.e1, grid.e2))
     mirrored = symmetric(spec)
     by_region: dict[int, CellQuadrature] = {}  # layers of one region (a fan's outer two)

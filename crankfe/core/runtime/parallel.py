@@ -17,6 +17,7 @@ import signal
 import sys
 import warnings
 from collections.abc import Callable
+from multiprocessing.connection import Connection
 from typing import TypeVar
 
 from crankfe.core.runtime.orphan import die_with_parent
@@ -48,7 +49,7 @@ def _unwind(signum: int, frame: object) -> None:
     raise SystemExit(128 + signum)
 
 
-def _detach(other_end, parent: int) -> None:  # type: ignore[no-untyped-def]
+def _detach(other_end: Connection, parent: int) -> None:
     """In a child: close its copy of the parent's pipe end (so a parent that gave up makes
     ``send`` fail instead of block), die with the parent, and write nothing to the
     terminal: a lock of the parent's (a progress display's refresh thread, a buffered
@@ -61,7 +62,7 @@ def _detach(other_end, parent: int) -> None:  # type: ignore[no-untyped-def]
     warnings.simplefilter("ignore")
 
 
-def _answer(work: Callable[[], object], conn) -> None:  # type: ignore[no-untyped-def]
+def _answer(work: Callable[[], object], conn: Connection) -> None:
     """Send (True, work()) or (False, its exception) on ``conn``, then close it."""
     try:
         conn.send((True, work()))
@@ -74,13 +75,17 @@ def _answer(work: Callable[[], object], conn) -> None:  # type: ignore[no-untype
         conn.close()
 
 
-def _child(work: Callable[[], object], conn, other_end, parent: int) -> None:  # type: ignore[no-untyped-def]
+def _child(
+    work: Callable[[], object], conn: Connection, other_end: Connection, parent: int
+) -> None:
     """In the child of :func:`run_pair`: numerical work only."""
     _detach(other_end, parent)
     _answer(work, conn)
 
 
-def _prepared_child(warm: Callable[[], object], conn, other_end, parent: int) -> None:  # type: ignore[no-untyped-def]
+def _prepared_child(
+    warm: Callable[[], object], conn: Connection, other_end: Connection, parent: int
+) -> None:
     """In the child of :class:`Prepared`: ``warm()``, then the one piece of work the
     parent sends (nothing sent: the parent gave up)."""
     _detach(other_end, parent)
@@ -150,7 +155,7 @@ class Prepared:
         finally:
             self.close(answered)
         if not ok:
-            raise value  # type: ignore[misc]
+            raise value
         return value
 
     def close(self, answered: bool = False) -> None:
