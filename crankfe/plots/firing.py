@@ -7,12 +7,17 @@ Fig. 8: RMS at every main journal per load case; Fig. 10: RMS per counterweight 
 from __future__ import annotations
 
 from pathlib import Path
+from types import ModuleType
 from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
+
+    from matplotlib.artist import Artist
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
     from crankfe.core.dynamics.ranking import RmsTable
     from crankfe.studies.sweep import SweepResult
@@ -35,10 +40,12 @@ class FiringData(Protocol):
     @property
     def responses(self) -> Sequence[Spectra]: ...
 
+
 __all__ = ["plot_comparison", "plot_journal_rms", "plot_sweep"]
 
 
-def pyplot():
+def pyplot() -> ModuleType:
+    """``matplotlib.pyplot`` on the Agg backend."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -105,7 +112,7 @@ def plot_journal_rms(study: FiringData, path: Path) -> Path:
     return save_figure(fig, plt, path, margins | {"left": 0.12})
 
 
-def _stems(ax, f: np.ndarray, v: np.ndarray, style: str, name: str) -> None:  # type: ignore[no-untyped-def]
+def _stems(ax: Axes, f: np.ndarray, v: np.ndarray, style: str, name: str) -> None:
     """Line spectrum on a log axis: a stem from the axis floor to each line's RMS."""
     keep = v > 0
     f, v = f[keep], v[keep]
@@ -149,8 +156,9 @@ def plot_sweep(result: SweepResult, path: Path) -> Path:
     ax.set_title(f"{result.load_case} at {result.target}: best variant "
                  f"{best.name if best else '(none)'}\n{result.excitation}\n{result.frame}",
                  fontsize=9)  # fmt: skip
-    handles = [Patch(color="tab:green", label="best"), Patch(color="tab:blue", label="ranked"),
-               Patch(color="tab:gray", label="rejected (unbalance limit)")]  # fmt: skip
+    handles: list[Artist] = [
+        Patch(color="tab:green", label="best"), Patch(color="tab:blue", label="ranked"),
+        Patch(color="tab:gray", label="rejected (unbalance limit)")]  # fmt: skip
     if base is not None:
         from matplotlib.lines import Line2D
 
@@ -160,7 +168,9 @@ def plot_sweep(result: SweepResult, path: Path) -> Path:
     return save_figure(fig, plt, path)
 
 
-def _margins(fig, top: float, bottom: float = 0.55, hspace: float = 0.8) -> dict[str, float]:  # type: ignore[no-untyped-def]
+def _margins(
+    fig: Figure, top: float, bottom: float = 0.55, hspace: float = 0.8
+) -> dict[str, float]:
     """subplots_adjust margins from sizes in inches: ``top`` above the first axes (title
     lines), ``bottom`` below the last (tick labels, x label), ``hspace`` between axes
     (the next title, tick labels).  Fixed margins instead of tight_layout, which draws
@@ -172,7 +182,9 @@ def _margins(fig, top: float, bottom: float = 0.55, hspace: float = 0.8) -> dict
             "hspace": hspace / axes_h if n > 1 else 0.2}  # fmt: skip
 
 
-def save_figure(fig, plt, path: Path, margins: dict[str, float] | None = None) -> Path:  # type: ignore[no-untyped-def]
+def save_figure(
+    fig: Figure, plt: ModuleType, path: Path, margins: dict[str, float] | None = None
+) -> Path:
     """Write ``fig`` atomically; laid out by ``margins`` (:func:`_margins`) or tight_layout."""
     from crankfe.core.runtime.atomic import staged
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Protocol
 
 import matplotlib
 
@@ -20,6 +21,7 @@ import numpy as np
 from crankfe.core.model.dofmap import DofMap, DofRef
 
 __all__ = [
+    "ErrorColumns",
     "plot_frf_set",
     "plot_mac",
     "plot_mode_shapes",
@@ -150,13 +152,23 @@ def plot_mac(mac: np.ndarray, row_labels: Sequence[str], col_labels: Sequence[st
     return fig
 
 
-def plot_update(before: object, after: object, title: str) -> plt.Figure:
+class ErrorColumns(Protocol):
+    """A table of paired modes with ``test_mode`` and ``error_pct`` columns
+    (:class:`crankfe.api.results.PairTable`)."""
+
+    @property
+    def test_mode(self) -> np.ndarray: ...
+    @property
+    def error_pct(self) -> np.ndarray: ...
+
+
+def plot_update(before: ErrorColumns, after: ErrorColumns, title: str) -> plt.Figure:
     """Frequency error [%] of every paired test mode before and after an update
     (``before``/``after``: tables with ``test_mode`` and ``error_pct`` columns)."""
     fig, ax = plt.subplots(figsize=(7, 3.5))
     for k, (table, label) in enumerate(((before, "before"), (after, "after"))):
-        modes = np.asarray(table.test_mode)  # type: ignore[attr-defined]
-        err = np.asarray(table.error_pct)  # type: ignore[attr-defined]
+        modes = np.asarray(table.test_mode)
+        err = np.asarray(table.error_pct)
         ax.bar(np.arange(modes.size) + (k - 0.5) * 0.4, err, 0.4, label=label)
     ax.set_xticks(np.arange(modes.size), [f"test {m}" for m in modes])
     ax.axhline(0.0, color="k", linewidth=0.8)

@@ -13,7 +13,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from types import ModuleType
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -47,13 +48,13 @@ class DistinctWeb:
 
 def distinct_webs(crank: Crankshaft) -> list[DistinctWeb]:
     """The crank's webs grouped by equal shape, journal and pin (first appearance order)."""
-    groups: dict[tuple[object, float, float], list[int]] = {}
+    groups: dict[tuple[AnyWeb, float, float], list[int]] = {}
     for k, wp in enumerate(web_placements(crank)):
         groups.setdefault((wp.web, wp.journal.radius, wp.pin.radius), []).append(k + 1)
     return [DistinctWeb(w, rj, rp, tuple(n)) for (w, rj, rp), n in groups.items()]
 
 
-def _plt():  # type: ignore[no-untyped-def]
+def _plt() -> ModuleType:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -101,7 +102,9 @@ def plot_crank(crank: Crankshaft, title: str = "") -> Figure:
     return fig
 
 
-def _same_scale(fig: Figure, panels: list[Axes], boxes: list[tuple[float, ...]]) -> None:
+def _same_scale(
+    fig: Figure, panels: list[Axes], boxes: list[tuple[float, float, float, float]]
+) -> None:
     """One scale for every web panel: limits about each panel's box (X0, X1, Y0, Y1)
     [mm], as large as the largest and of the axes' aspect."""
     w = max(b[1] - b[0] for b in boxes)
@@ -185,10 +188,10 @@ def _side_height(crank: Crankshaft, width: float) -> float:
 # ---------------------------------------------------------------- side view
 
 
-def _rect(ax: Axes, x0: float, x1: float, y0: float, y1: float, **kw: object) -> None:
+def _rect(ax: Axes, x0: float, x1: float, y0: float, y1: float, **kw: Any) -> None:
     import matplotlib.patches as mpatches
 
-    style = {"fc": _PART, "ec": "0.25", "lw": 0.7} | kw
+    style: dict[str, Any] = {"fc": _PART, "ec": "0.25", "lw": 0.7} | kw
     ax.add_patch(mpatches.Rectangle((MM * x0, MM * y0), MM * (x1 - x0), MM * (y1 - y0), **style))
 
 
@@ -353,7 +356,7 @@ def _dim(
     q: tuple[float, float],
     text: str,
     at: tuple[float, float],
-    **kw: object,
+    **kw: Any,
 ) -> None:
     """A dimension line p ↔ q [mm, screen] with ``text`` at ``at``."""
     ax.annotate(
@@ -362,7 +365,7 @@ def _dim(
         xytext=p,
         arrowprops={"arrowstyle": "<->", "lw": 0.6, "color": _DIM, "shrinkA": 0, "shrinkB": 0},
     )
-    style = {"fontsize": 6.5, "color": _DIM, "ha": "center", "va": "center"} | kw
+    style: dict[str, Any] = {"fontsize": 6.5, "color": _DIM, "ha": "center", "va": "center"} | kw
     ax.text(*at, text, **style, bbox={"fc": "white", "ec": "none", "pad": 0.6, "alpha": 0.8})
 
 
@@ -378,7 +381,7 @@ def _radius(ax: Axes, centre: tuple[float, float], rad: float, deg: float, text:
     )
     at = end + 3.0 * u
     ha = "left" if u[0] > 0.2 else "right" if u[0] < -0.2 else "center"
-    ax.text(*at, text, fontsize=6.5, color=_DIM, ha=ha, va="center")
+    ax.text(float(at[0]), float(at[1]), text, fontsize=6.5, color=_DIM, ha=ha, va="center")
 
 
 def _dimensions(

@@ -16,6 +16,7 @@ if TYPE_CHECKING:
     from crankfe.core.dynamics.loads import LoadSet
     from crankfe.core.dynamics.modal import ModalSettings
     from crankfe.core.geometry.geometry import Crankshaft
+    from crankfe.core.model.supports import MeasurementPoint, MeshControl, Supports
 
 __all__ = ["CaseInputs", "InputError"]
 
@@ -25,6 +26,12 @@ class CaseInputs(Protocol):
 
     @property
     def crankshaft(self) -> Crankshaft: ...
+    @property
+    def supports(self) -> Supports: ...
+    @property
+    def mesh(self) -> MeshControl: ...
+    @property
+    def points(self) -> tuple[MeasurementPoint, ...] | None: ...
     @property
     def modal(self) -> ModalSettings: ...
     @property

@@ -28,12 +28,14 @@ from crankfe.core.model.assembly import SystemMatrices, assemble
 from crankfe.core.model.model import FEModel
 from crankfe.core.runtime.progress import stage
 
+from .inputs import CaseInputs, InputError
 from .response import FRAMES, QUANTITIES, JournalResponse, journal_response
 
 __all__ = [
     "FiringStudy",
     "crank_info",
     "describe_excitation",
+    "firing_loads",
     "journal_names",
     "response_modes",
     "run_firing",
@@ -83,13 +85,13 @@ def journal_names(model: FEModel) -> tuple[str, ...]:
     return tuple(p.name for p in model.named_points if p.kind == "journal")
 
 
-def crank_info(case) -> CrankInfo:  # type: ignore[no-untyped-def]
+def crank_info(case: CaseInputs) -> CrankInfo:
     """What the load cases need from the case's crankshaft."""
     from crankfe.core.geometry.geometry import pin_spans
 
     t = case.crankshaft.throws
     block = case.supports.block
-    cg = None if block is None else tuple(float(v) for v in block.cg)
+    cg = None if block is None else (float(block.cg[0]), float(block.cg[1]), float(block.cg[2]))
     pin_x = tuple(0.5 * (a + b) for a, b in pin_spans(case.crankshaft))
     return CrankInfo(case.crankshaft.crank_radius, tuple(x.angle for x in t),
                      tuple(x.reciprocating_mass for x in t), pin_x, cg,
@@ -119,14 +121,21 @@ def response_modes(
     return solve_modes(model, settings, free, mats)
 
 
+def firing_loads(case: CaseInputs) -> LoadSet:
+    """``case.load_cases`` (an InputError if the case has none)."""
+    if case.load_cases is None:
+        raise InputError(("load_cases",), "missing required key (the firing loads)")
+    return case.load_cases
+
+
 def run_firing(
-    case,  # type: ignore[no-untyped-def]
+    case: CaseInputs,
     model: FEModel,
     mats: SystemMatrices | None = None,
     modes: ModalResult | None = None,
 ) -> FiringStudy:
     """Every load case of ``case.load_cases`` on ``model`` (case.damping)."""
-    loads: LoadSet = case.load_cases
+    loads = firing_loads(case)
     mats = mats if mats is not None else assemble(model)
     if modes is None:
         modes = response_modes(model, loads, case.free, case.modal.rigid_tol, mats)

@@ -18,20 +18,22 @@ from dataclasses import replace
 import numpy as np
 
 from crankfe.core.dynamics.campbell import critical_speeds
-from crankfe.core.dynamics.frf import dof_index
+from crankfe.core.dynamics.frf import Damping, dof_index
 from crankfe.core.dynamics.loads import (
+    CrankInfo,
     HarmonicExcitation,
     LoadCase,
     LoadSet,
-    Runup,
     force_spectrum,
     pressure_orders,
 )
 from crankfe.core.dynamics.modal import ModalResult, ModalSettings
 from crankfe.core.dynamics.runup_result import RunupStudy
+from crankfe.core.model.assembly import SystemMatrices
 from crankfe.core.model.model import FEModel
 from crankfe.core.runtime.progress import stage
 
+from .inputs import CaseInputs, InputError
 from .response import QUANTITIES, Observation, journal_observation, receptance
 
 __all__ = ["RunupStudy", "run_runup", "runup_load_case", "runup_modes", "runup_settings"]
@@ -55,21 +57,24 @@ def _parts(lc: LoadCase) -> tuple[LoadCase, ...]:
     return tuple(replace(lc, direction=d, correlated=True) for d in ("vertical", "lateral"))
 
 
-def _lines(lc: LoadCase, loads: LoadSet, crank) -> tuple[tuple, np.ndarray, np.ndarray]:  # type: ignore[no-untyped-def]
+def _lines(
+    lc: LoadCase, loads: LoadSet, crank: CrankInfo
+) -> tuple[tuple[tuple[str, str], ...], np.ndarray, np.ndarray]:
     """(inputs, gas lines (n_o, n_in), inertia lines at _REF_RPM (n_o, n_in)) of ``lc``."""
     exc = loads.excitation
     assert isinstance(exc, HarmonicExcitation)
     gas = force_spectrum(lc, replace(loads, excitation=replace(exc, inertia=None)), crank)
+    gas_orders, gas_lines = gas.lines()
     inputs = list(gas.inputs)
     if exc.inertia is None:
-        return tuple(inputs), gas.amplitudes, np.zeros_like(gas.amplitudes)
+        return tuple(inputs), gas_lines, np.zeros_like(gas_lines)
     ref = replace(loads, excitation=replace(exc, rpm=_REF_RPM))
     iner = force_spectrum(replace(lc, gas_pressure=0.0), ref, crank)
     inputs += [i for i in iner.inputs if i not in inputs]
-    g = np.zeros((gas.orders.size, len(inputs)), dtype=complex)
+    g = np.zeros((gas_orders.size, len(inputs)), dtype=np.complex128)
     h = np.zeros_like(g)
-    g[:, [inputs.index(i) for i in gas.inputs]] = gas.amplitudes
-    h[:, [inputs.index(i) for i in iner.inputs]] = iner.amplitudes
+    g[:, [inputs.index(i) for i in gas.inputs]] = gas_lines
+    h[:, [inputs.index(i) for i in iner.inputs]] = iner.lines()[1]
     return tuple(inputs), g, h
 
 
@@ -86,9 +91,22 @@ def _channel_ms(
     return out
 
 
-def _mean_squares(model, mats, modes, damping, parts, loads, crank, rpm, obs, dofs):  # type: ignore[no-untyped-def]
+def _mean_squares(
+    model: FEModel,
+    mats: SystemMatrices,
+    modes: ModalResult | None,
+    damping: Damping,
+    parts: tuple[LoadCase, ...],
+    loads: LoadSet,
+    crank: CrankInfo,
+    rpm: np.ndarray,
+    obs: list[Observation],
+    dofs: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
     """(n_q, n_r·n_o, n_ch) mean squares of every channel at every line, parts added."""
-    orders = pressure_orders(loads.excitation)[0]
+    exc = loads.excitation
+    assert isinstance(exc, HarmonicExcitation)
+    orders = pressure_orders(exc)[0]
     f = (orders[None, :] * rpm[:, None] / 60.0).ravel()
     scale = ((rpm / _REF_RPM) ** 2)[:, None, None]
     ms = np.zeros((len(obs), f.size, obs[0].A0.shape[0]))
@@ -123,19 +141,21 @@ def runup_modes(model: FEModel, loads: LoadSet, free: bool) -> ModalResult:
 
 
 def run_runup(
-    case,  # type: ignore[no-untyped-def]
+    case: CaseInputs,
     model: FEModel,
-    mats=None,  # type: ignore[no-untyped-def]
+    mats: SystemMatrices | None = None,
     modes: ModalResult | None = None,
 ) -> RunupStudy:
     """The run-up of ``case.load_cases`` (its ``runup`` speeds) on ``model``: modal FRFs
     (or direct with ``method: direct``), the modes also giving the Campbell diagram."""
     from crankfe.core.model.assembly import assemble
 
-    from .pipeline import crank_info, journal_names
+    from .pipeline import crank_info, firing_loads, journal_names
 
-    loads: LoadSet = case.load_cases
-    runup: Runup = loads.runup
+    loads = firing_loads(case)
+    runup = loads.runup
+    if runup is None:
+        raise InputError(("load_cases", "runup"), "missing required key (the run-up speeds)")
     exc = loads.excitation
     assert isinstance(exc, HarmonicExcitation)
     mats = mats if mats is not None else assemble(model)

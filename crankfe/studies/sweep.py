@@ -3,7 +3,8 @@ RMS at a target journal under one load case, with their static and couple unbala
 
 Variants are named lists of changes (a counterweight piece of mass m at centroid radius ρ
 added to some webs; deltas of a web's counterweight extent, thickness or width; a fan web's
-sector counterweight set, changed, added or removed, :class:`crankfe.core.model.variants.SectorChange`);
+sector counterweight set, changed, added or removed,
+:class:`crankfe.core.model.variants.SectorChange`);
 ``steps`` accumulate (step k = base + changes of steps 1…k, the paper's Fig. 9), ``variants``
 stand alone, ``grid`` is the cartesian product of values.
 
@@ -23,9 +24,10 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from functools import cache
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -44,12 +46,13 @@ from crankfe.core.model.variants import (
 from crankfe.core.reduction.reuse import keep_cores, sharing_variant
 from crankfe.core.runtime.progress import stage
 
-from .pipeline import band_limit, crank_info, describe_excitation
+from .inputs import CaseInputs
+from .pipeline import band_limit, crank_info, describe_excitation, firing_loads
 from .response import UNITS, journal_response
 
 __all__ = [
     "Change", "SweepPlan", "SweepResult", "Unbalance", "Variant", "VariantResult",
-    "apply_changes", "context", "evaluate", "run_sweep", "unbalance",
+    "VariantStore", "apply_changes", "context", "evaluate", "run_sweep", "unbalance",
 ]  # fmt: skip
 
 
@@ -126,7 +129,7 @@ class RankedVariant:
 
 @dataclass(frozen=True)
 class _Context:
-    case: object
+    case: CaseInputs
     force: ForceSpectrum
     quantity: str
     plan: SweepPlan
@@ -155,14 +158,14 @@ def evaluate(plan: SweepPlan, variant: Variant) -> VariantResult:
     t0 = time.perf_counter()
     sharing_variant(all(c.keeps_web_cores for c in variant.changes))
     try:
-        crank = apply_changes(case.crankshaft, variant.changes)  # type: ignore[attr-defined]
-        model = build_model(crank, case.supports, case.mesh, case.points)  # type: ignore[attr-defined]
+        crank = apply_changes(case.crankshaft, variant.changes)
+        model = build_model(crank, case.supports, case.mesh, case.points)
         t1 = time.perf_counter()
         mats = assemble(model)
-        modes = solve_modes(model, ModalSettings(None, 2.0 * band_limit(case.load_cases),  # type: ignore[attr-defined]
-                            case.modal.rigid_tol), case.free, mats)  # type: ignore[attr-defined]  # fmt: skip
+        modes = solve_modes(model, ModalSettings(None, 2.0 * band_limit(firing_loads(case)),
+                            case.modal.rigid_tol), case.free, mats)  # fmt: skip
         t2 = time.perf_counter()
-        r = journal_response(model, mats, modes, ctx.force, case.damping, (plan.target,),  # type: ignore[attr-defined]
+        r = journal_response(model, mats, modes, ctx.force, case.damping, (plan.target,),
                              (ctx.quantity,))  # fmt: skip
         u = unbalance(crank)
     except (GeometryError, AnalysisError, ArithmeticError, np.linalg.LinAlgError, KeyError) as exc:
@@ -228,9 +231,17 @@ def _share_cores(todo: list[Variant]) -> bool:
     return sharing + base >= _SHARED_USES
 
 
+class VariantStore(Protocol):
+    """Where a sweep keeps its results (:class:`crankfe.io.results_firing.SweepStore`):
+    the finished rows by variant name (as :class:`VariantResult` fields), and a new row."""
+
+    def finished(self) -> Mapping[str, Mapping[str, Any]]: ...
+    def write(self, r: VariantResult) -> None: ...
+
+
 def run_sweep(
     plan: SweepPlan,
-    store,  # type: ignore[no-untyped-def]
+    store: VariantStore,
     workers: int = 1,
     scheduler: str | None = None,
     on_result: Callable[[VariantResult], None] | None = None,

@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from .correlate import Pair
 from .update import UpdateResult
 
 __all__ = ["report"]
 
 
-def _stats(pairs: tuple) -> str:  # type: ignore[type-arg]
+def _stats(pairs: tuple[Pair, ...]) -> str:
     e = np.array([p.error_pct for p in pairs])
     return f"mean |error| {np.mean(np.abs(e)):.2f} %, worst {e[np.argmax(np.abs(e))]:+.2f} %"
 
@@ -50,10 +51,10 @@ def report(name: str, res: UpdateResult) -> str:
         "| parameter | start | updated | change % | bounds | plausible? |",
         "|---|---:|---:|---:|---|---|",
     ]
-    for p, v, b in zip(res.params, res.values, res.at_bound, strict=True):
+    for p, v, at_bound in zip(res.params, res.values, res.at_bound, strict=True):
         out.append(
             f"| {p.key} | {p.p0:.6g} | {v:.6g} | {100 * (v / p.p0 - 1):+.1f} | "
-            f"{p.lower:.4g} … {p.upper:.4g} | {_plausible(p.p0, v, b)} |"
+            f"{p.lower:.4g} … {p.upper:.4g} | {_plausible(p.p0, v, at_bound)} |"
         )
     sv = res.singular_values
     cond = sv[0] / sv[-1] if sv[-1] > 0 else np.inf
