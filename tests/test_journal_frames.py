@@ -13,7 +13,8 @@ from _coarse_engine import coarse_engine
 
 from crankfe.core.dynamics import loads as ld
 from crankfe.core.dynamics.frf import Damping
-from crankfe.studies.pipeline import crank_info, describe_excitation
+from crankfe.core.dynamics.records import describe_excitation
+from crankfe.studies.pipeline import crank_info
 from crankfe.studies.response import journal_response
 
 JOURNALS = ("J1", "J2", "J3", "J4", "J5")

@@ -220,7 +220,7 @@ class _Store:
 
 def _evaluate(plan, v):  # type: ignore[no-untyped-def]
     """A sweep variant's result at once (module level: forked workers unpickle it)."""
-    from crankfe.studies.sweep import VariantResult
+    from crankfe.core.dynamics.records import VariantResult
 
     return VariantResult(v.name, v.key, v.name != "c", rms=1.0)
 

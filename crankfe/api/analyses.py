@@ -30,12 +30,11 @@ from .results import (
 if TYPE_CHECKING:
     from collections.abc import Callable
 
+    from crankfe.core.dynamics.records import FiringStudy, FRFStudy
     from crankfe.core.model.assembly import SystemMatrices
     from crankfe.core.model.model import FEModel
     from crankfe.io.case import Case
     from crankfe.io.results_frf import FRFData
-    from crankfe.studies.frf import FRFStudy
-    from crankfe.studies.pipeline import FiringStudy
 
     from .study import Study
 

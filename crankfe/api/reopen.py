@@ -77,8 +77,8 @@ def _runup(path: Path) -> RunupResults:
 
 
 def _sweep(path: Path) -> SweepResults:
+    from crankfe.core.dynamics.records import SweepResult, VariantResult
     from crankfe.io.results_firing import read_sweep
-    from crankfe.studies.sweep import SweepResult, VariantResult
 
     attrs, rows = read_sweep(path)
     text = {k: str(v) for k, v in attrs.items()}

@@ -22,14 +22,12 @@ import numpy as np
 if TYPE_CHECKING:
     from crankfe.core.dynamics.modal import ModalResult
     from crankfe.core.dynamics.ranking import RmsTable
-    from crankfe.core.dynamics.runup_result import RunupStudy
+    from crankfe.core.dynamics.records import FiringStudy, RunupStudy, SweepResult
     from crankfe.core.model.model import FEModel
     from crankfe.io.case import Case
     from crankfe.io.results import ResultSummary
     from crankfe.io.results_firing import StoredResponse
     from crankfe.io.results_frf import FRFData
-    from crankfe.studies.pipeline import FiringStudy
-    from crankfe.studies.sweep import SweepResult
 
 __all__ = [
     "CorrelationResults",

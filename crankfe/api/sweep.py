@@ -11,7 +11,7 @@ from crankfe.core.model.variants import SweepPlan
 from .results import ResultInfo, SweepResults
 
 if TYPE_CHECKING:
-    from crankfe.studies.sweep import SweepResult, VariantResult
+    from crankfe.core.dynamics.records import SweepResult, VariantResult
 
 __all__ = ["load_sweep", "sweep"]
 

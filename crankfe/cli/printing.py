@@ -23,8 +23,7 @@ if TYPE_CHECKING:
     )
     from crankfe.core.dynamics.modal import ModalResult
     from crankfe.core.dynamics.ranking import RmsTable
-    from crankfe.core.dynamics.runup_result import RunupStudy
-    from crankfe.studies.sweep import SweepResult
+    from crankfe.core.dynamics.records import RunupStudy, SweepResult
 
 __all__ = ["print_firing", "print_modes", "print_result", "print_runup", "print_sweep"]
 

@@ -37,8 +37,8 @@ from .results import h5_strings, staged, stamp, write_h5_file
 
 if TYPE_CHECKING:
     from crankfe.core.dynamics.modal import ModalResult
+    from crankfe.core.dynamics.records import FiringStudy
     from crankfe.core.model.model import FEModel
-    from crankfe.studies.pipeline import FiringStudy
 
     from .case import Case
 

@@ -25,8 +25,8 @@ import numpy as np
 from .results import h5_strings, staged, write_h5_file
 
 if TYPE_CHECKING:
+    from crankfe.core.dynamics.records import FRFStudy
     from crankfe.core.model.model import FEModel
-    from crankfe.studies.frf import FRFStudy
 
     from .case import Case
 

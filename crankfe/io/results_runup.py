@@ -29,7 +29,7 @@ from .results import h5_strings, staged, write_h5_file
 
 if TYPE_CHECKING:
     from crankfe.core.dynamics.modal import ModalResult
-    from crankfe.core.dynamics.runup_result import RunupStudy
+    from crankfe.core.dynamics.records import RunupStudy
     from crankfe.core.model.model import FEModel
 
     from .case import Case
@@ -148,7 +148,7 @@ def write_runup_outputs(
 def read_runup(path: str | Path) -> RunupStudy:
     """The /runup group of a run-up result file as the study that was written."""
     from crankfe.core.dynamics.campbell import CriticalSpeed
-    from crankfe.core.dynamics.runup_result import RunupStudy
+    from crankfe.core.dynamics.records import RunupStudy
 
     with h5py.File(path, "r") as f:
         g = f["runup"]

@@ -20,7 +20,7 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
     from crankfe.core.dynamics.ranking import RmsTable
-    from crankfe.studies.sweep import SweepResult
+    from crankfe.core.dynamics.records import SweepResult
 
 
 class Spectra(Protocol):

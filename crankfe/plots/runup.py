@@ -11,7 +11,7 @@ import numpy as np
 from crankfe.plots.firing import pyplot, save_figure
 
 if TYPE_CHECKING:
-    from crankfe.studies.runup import RunupStudy
+    from crankfe.core.dynamics.records import RunupStudy
 
 __all__ = ["plot_campbell", "plot_order_cuts", "plot_runup_rms", "plot_waterfall"]
 

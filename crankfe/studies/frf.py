@@ -9,13 +9,14 @@ force, out-plane = uz responses to the z force.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
-from crankfe.core.dynamics.frf import Damping, FRFResult, frf_direct, frf_modal
+from crankfe.core.dynamics.frf import Damping, frf_direct, frf_modal
 from crankfe.core.dynamics.frf_settings import FRFSettings
 from crankfe.core.dynamics.modal import ModalResult, ModalSettings, solve_modes
+from crankfe.core.dynamics.records import FRFStudy
 from crankfe.core.model.assembly import SystemMatrices, assemble
 from crankfe.core.model.dofmap import PointDof
 from crankfe.core.model.model import FEModel
@@ -23,30 +24,6 @@ from crankfe.core.model.model import FEModel
 from .inputs import CaseInputs, InputError
 
 __all__ = ["FRFStudy", "choose_method", "plane_set", "run_frf", "select_dofs", "select_refs"]
-
-
-@dataclass(frozen=True)
-class FRFStudy:
-    """FRFs of a case plus what produced them.
-
-    points/directions: output point names and directions, outputs ordered point-major
-    (``out = i_point * n_dir + i_dir``); xyz: (n_points, 3) their coordinates [m];
-    excitation, responses: the input and output DOF as references (the labels of
-    ``frf`` are theirs), output_dofs: the outputs' global DOF (the DOF map's).
-    """
-
-    frf: FRFResult
-    method: str
-    method_reason: str
-    damping: Damping
-    modes: ModalResult
-    points: tuple[str, ...]
-    directions: tuple[str, ...]
-    xyz: np.ndarray
-    residual: bool
-    excitation: tuple[PointDof, ...] = ()
-    responses: tuple[PointDof, ...] = ()
-    output_dofs: tuple[int, ...] = ()
 
 
 def select_refs(

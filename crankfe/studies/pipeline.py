@@ -8,28 +8,21 @@ receives the most (largest RMS under that load case).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from functools import cached_property
-
-import numpy as np
-
-from crankfe.core.dynamics.frf import Damping
 from crankfe.core.dynamics.loads import (
     CrankInfo,
     ForceSpectrum,
-    HarmonicExcitation,
     LoadSet,
     RandomSpectrum,
     force_spectrum,
 )
 from crankfe.core.dynamics.modal import ModalResult, ModalSettings, solve_modes
-from crankfe.core.dynamics.ranking import RmsTable
+from crankfe.core.dynamics.records import FiringStudy, JournalResponse, describe_excitation
 from crankfe.core.model.assembly import SystemMatrices, assemble
 from crankfe.core.model.model import FEModel
 from crankfe.core.runtime.progress import stage
+from crankfe.studies.response import QUANTITIES, journal_response
 
 from .inputs import CaseInputs, InputError
-from .response import FRAMES, QUANTITIES, JournalResponse, journal_response
 
 __all__ = [
     "FiringStudy",
@@ -40,44 +33,6 @@ __all__ = [
     "response_modes",
     "run_firing",
 ]
-
-
-@dataclass(frozen=True)
-class FiringStudy:
-    """Forces and journal responses of every load case of a case."""
-
-    loads: LoadSet
-    forces: tuple[ForceSpectrum, ...]
-    responses: tuple[JournalResponse, ...]
-    journals: tuple[str, ...]
-    method: str
-    damping: Damping
-
-    @property
-    def load_case_names(self) -> tuple[str, ...]:
-        return tuple(r.load_case for r in self.responses)
-
-    @cached_property
-    def table(self) -> RmsTable:
-        """The RMS table and its ranking (:class:`crankfe.core.dynamics.ranking.RmsTable`)."""
-        quantities = self.responses[0].quantities if self.responses else ()
-        rms = {q: np.stack([r.rms[i] for r in self.responses]) for i, q in enumerate(quantities)}
-        return RmsTable(self.loads.quantity, self.loads.compare_point, self.journals,
-                        self.load_case_names, rms, {q: FRAMES[q] for q in quantities},
-                        describe_excitation(self.loads.excitation), self.method)  # fmt: skip
-
-
-def describe_excitation(exc: RandomSpectrum | HarmonicExcitation) -> str:
-    """'flat random band 1–2000 Hz (comparative)' or 'pressure trace at 3000 rpm, …'."""
-    if isinstance(exc, HarmonicExcitation):
-        extra = ", inertia forces" if exc.inertia is not None else ""
-        return f"pressure trace at {exc.rpm:g} rpm, engine orders 0.5–{exc.max_order:g}{extra}"
-    band = f"{exc.f_min:g}–{exc.f_max:g} Hz"
-    if exc.table is not None:
-        unit = "N²/Hz" if exc.table_absolute else "shape scaled to F_g²/2"
-        return f"random PSD table over {band} ({unit})"
-    level = "F_g²/2 spread evenly" if exc.level is None else f"{exc.level:g} N²/Hz"
-    return f"flat random band {band}, {level} (comparative)"
 
 
 def journal_names(model: FEModel) -> tuple[str, ...]:

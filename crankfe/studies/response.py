@@ -30,6 +30,7 @@ from crankfe.core.dynamics.frf import Damping, FRFResult, dof_index, frf_direct,
 from crankfe.core.dynamics.loads import ForceSpectrum
 from crankfe.core.dynamics.modal import ModalResult
 from crankfe.core.dynamics.quantities import FRAMES, KINEMATIC, QUANTITIES, RELATIVE, UNITS
+from crankfe.core.dynamics.records import JournalResponse
 from crankfe.core.model.model import FEModel, Spring
 
 __all__ = [
@@ -173,33 +174,6 @@ def journal_observation(model: FEModel, quantity: str, journals: tuple[str, ...]
             A[KINEMATIC.index(quantity)][c, col[d]] = 1.0
     names = tuple(f"{j}:{a}" for j in journals for a in AXES)
     return Observation(dofs, names, *A)
-
-
-@dataclass(frozen=True)
-class JournalResponse:
-    """Response of every journal to one load case, for every quantity.
-
-    psd (n_q, n_f, n_j, 2) [unit²/Hz] for kind "psd", or line mean squares [unit²] for
-    kind "lines"; rms (n_q, n_j, 3) in y, z, radial; zero_crossing (n_q, n_j, 2) [Hz];
-    cumulative (n_q, n_f, n_j, 2) the cumulative RMS.
-    """
-
-    load_case: str
-    kind: str
-    frequencies: np.ndarray
-    journals: tuple[str, ...]
-    quantities: tuple[str, ...]
-    psd: np.ndarray
-    rms: np.ndarray
-    zero_crossing: np.ndarray
-    cumulative: np.ndarray
-
-    def value(self, quantity: str, journal: str, component: str = "radial") -> float:
-        """RMS of ``quantity`` at ``journal`` in component y, z or radial."""
-        q = self.quantities.index(quantity)
-        return float(
-            self.rms[q, self.journals.index(journal), ("y", "z", "radial").index(component)]
-        )
 
 
 def _statistics(kind: str, f: np.ndarray, s: np.ndarray):

@@ -28,7 +28,7 @@ from crankfe.core.dynamics.loads import (
     pressure_orders,
 )
 from crankfe.core.dynamics.modal import ModalResult, ModalSettings
-from crankfe.core.dynamics.runup_result import RunupStudy
+from crankfe.core.dynamics.records import RunupStudy
 from crankfe.core.model.assembly import SystemMatrices
 from crankfe.core.model.model import FEModel
 from crankfe.core.runtime.progress import stage

@@ -33,6 +33,11 @@ import numpy as np
 
 from crankfe.core.dynamics.loads import ForceSpectrum, force_spectrum
 from crankfe.core.dynamics.modal import ModalSettings, solve_modes
+from crankfe.core.dynamics.records import (
+    SweepResult,
+    VariantResult,
+    describe_excitation,
+)
 from crankfe.core.geometry.geometry import GeometryError
 from crankfe.core.model.assembly import assemble
 from crankfe.core.model.variants import (
@@ -45,86 +50,15 @@ from crankfe.core.model.variants import (
 )
 from crankfe.core.reduction.reuse import keep_cores, sharing_variant
 from crankfe.core.runtime.progress import stage
+from crankfe.studies.pipeline import band_limit, crank_info, firing_loads
 
 from .inputs import CaseInputs
-from .pipeline import band_limit, crank_info, describe_excitation, firing_loads
 from .response import UNITS, journal_response
 
 __all__ = [
     "Change", "SweepPlan", "SweepResult", "Unbalance", "Variant", "VariantResult",
     "VariantStore", "apply_changes", "context", "evaluate", "run_sweep", "unbalance",
 ]  # fmt: skip
-
-
-@dataclass(frozen=True)
-class VariantResult:
-    """One variant's outcome; ``ok`` False with ``error`` when it failed."""
-
-    name: str
-    key: str
-    ok: bool
-    rms: float = math.nan
-    static_unbalance: float = math.nan
-    couple_unbalance: float = math.nan
-    rejected: bool = False
-    error: str = ""
-    t_build: float = 0.0
-    t_solve: float = 0.0
-    t_response: float = 0.0
-    description: str = ""
-
-
-@dataclass(frozen=True)
-class SweepResult:
-    """All variants (sweep order), what was ranked, and the best acceptable variant."""
-
-    plan_name: str
-    target: str
-    load_case: str
-    quantity: str
-    unit: str
-    rows: tuple[VariantResult, ...]
-    excitation: str = ""  # what the input means (describe_excitation)
-
-    @property
-    def frame(self) -> str:
-        """The quantity's reference frame (absolute, relative to the block, bearing)."""
-        from .response import FRAMES
-
-        return FRAMES[self.quantity]
-
-    @property
-    def ranked(self) -> tuple[VariantResult, ...]:
-        """Finished, not rejected variants, lowest RMS first."""
-        return tuple(sorted((r for r in self.rows if r.ok and not r.rejected), key=lambda r: r.rms))
-
-    @property
-    def best(self) -> VariantResult | None:
-        return self.ranked[0] if self.ranked else None
-
-    def ranking(self) -> tuple[RankedVariant, ...]:
-        """Every variant as a row of the Fig. 10 table: ranked ones lowest RMS first,
-        then rejected and failed ones; change in % against the variant "original"."""
-        base = next((r.rms for r in self.rows if r.name == "original" and r.ok), None)
-        ranked = self.ranked
-        rest = [r for r in self.rows if r not in ranked]
-        out = []
-        for i, r in enumerate([*ranked, *rest]):
-            change = 100.0 * (r.rms / base - 1.0) if base and r.ok else None
-            status = "ok" if i < len(ranked) else "rejected" if r.ok else "failed"
-            out.append(RankedVariant(i + 1 if i < len(ranked) else None, r, change, status))
-        return tuple(out)
-
-
-@dataclass(frozen=True)
-class RankedVariant:
-    """One row of a sweep's ranking: rank (None: not ranked), the variant, its change
-    against the original [%] (None: no original or not finished) and its status."""
-
-    rank: int | None
-    variant: VariantResult
-    change_pct: float | None
-    status: str
 
 
 @dataclass(frozen=True)
