@@ -1,6 +1,7 @@
 """Counterweight variants coupled to the reduced, unchanged core of a part (issue #8 §2).
 
-A counterweight variant changes a web half only beyond a cut (:class:`crankfe.core.reduction.reuse.Cut`);
+A counterweight variant changes a web half only beyond a cut
+(:class:`crankfe.core.reduction.reuse.Cut`);
 the rest of it, the core, is the same in every variant.  Its DOF split into the masters
 b, the core's interior I (DOF of core bricks alone), the separator S (core DOF that the
 changing bricks touch too) and the rest R (DOF of the changing bricks alone).  The core
