@@ -30,11 +30,12 @@ from .results import (
 if TYPE_CHECKING:
     from collections.abc import Callable
 
-    from crankfe.core.dynamics.records import FiringStudy, FRFStudy
+    from crankfe.core.dynamics.records import FiringStudy, FRFStudy, RunupStudy
     from crankfe.core.model.assembly import SystemMatrices
     from crankfe.core.model.model import FEModel
     from crankfe.io.case import Case
     from crankfe.io.results_frf import FRFData
+    from crankfe.studies.inputs import InputError
 
     from .study import Study
 
@@ -59,9 +60,7 @@ def solve(model: FEModel, mats: SystemMatrices, settings: ModalSettings, free: b
 
 def _paths(files: object) -> list[Path]:
     """The paths of a writer's files record (a dataclass of paths), in field order."""
-    from dataclasses import astuple
-
-    return [Path(p) for p in astuple(files)]  # type: ignore[call-overload]
+    return [Path(p) for p in vars(files).values()]
 
 
 def _state(case: Case) -> str:
@@ -147,12 +146,12 @@ def frf(study: Study, method: str | None = None) -> FRFResults:
     )
 
 
-def input_error(case: Case, exc: Exception) -> Exception:
+def input_error(case: Case, exc: InputError) -> Exception:
     """A study's :class:`~crankfe.studies.inputs.InputError` as the case file's error
     (or the other file's, test data, when it names one)."""
     from crankfe.io.errors import CaseError
 
-    path, message, file = exc.path, exc.message, exc.file  # type: ignore[attr-defined]
+    path, message, file = exc.path, exc.message, exc.file
     if file is not None:
         return CaseError(file, 0, ".".join(map(str, path)), message)
     return case.source.error(path, message)
@@ -242,10 +241,9 @@ def firing(study: Study) -> FiringResults:
 
 def _union(*settings: ModalSettings | None) -> ModalSettings | None:
     """One request holding every ``f_max`` one (the highest f_max; None if none)."""
-    asked = [s for s in settings if s is not None and s.f_max is not None]
-    if not asked:
-        return None
-    return ModalSettings(None, max(s.f_max for s in asked), asked[0].rigid_tol)  # type: ignore[type-var]
+    asked = [s for s in settings if s is not None]
+    f_max = [s.f_max for s in asked if s.f_max is not None]
+    return ModalSettings(None, max(f_max), asked[0].rigid_tol) if f_max else None
 
 
 def run(study: Study) -> RunResults:
@@ -318,7 +316,7 @@ def runup(study: Study) -> RunupResults:
     )
 
 
-def _runup_writer(study: Study, modes: ModalResult, s: object) -> Callable[[Path], None]:
+def _runup_writer(study: Study, modes: ModalResult, s: RunupStudy) -> Callable[[Path], None]:
     from crankfe.io.results import write_h5_file
     from crankfe.io.results_runup import write_runup_group
 
@@ -330,7 +328,7 @@ def _runup_writer(study: Study, modes: ModalResult, s: object) -> Callable[[Path
         write_h5_file(path, case, model, modes, "runup")
         with h5py.File(path, "a") as f:
             f.attrs["analysis"] = f"run-up, {_state(case)}"
-            write_runup_group(f, s)  # type: ignore[arg-type]
+            write_runup_group(f, s)
 
     return write
 

@@ -10,9 +10,11 @@ from __future__ import annotations
 
 import tempfile
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 import h5py
+
+from crankfe.studies.correlate_run import CorrelationResult
 
 from .results import (
     CorrelationResults,
@@ -24,7 +26,11 @@ from .results import (
     UpdateResults,
 )
 
-__all__ = ["draw"]
+if TYPE_CHECKING:
+    from crankfe.core.dynamics.records import RunupStudy
+    from crankfe.plots.firing import FiringData
+
+__all__ = ["draw", "firing_figures", "runup_figures"]
 
 
 def draw(result: Result, out: str | Path, stem: str | None = None) -> list[Path]:
@@ -75,29 +81,29 @@ def _renamed(paths: list[Path], old: str, new: str) -> list[Path]:
     return moved
 
 
-def firing_figures(firing: object, out: Path, stem: str) -> list[Path]:
+def firing_figures(firing: FiringData, out: Path, stem: str) -> list[Path]:
     """Figs. 7 and 8 of a firing study, fresh or read back."""
     from crankfe.plots.firing import plot_comparison, plot_journal_rms
 
     return [
-        plot_comparison(firing, out / f"{stem}_fig7_load_cases.png"),  # type: ignore[arg-type]
+        plot_comparison(firing, out / f"{stem}_fig7_load_cases.png"),
         plot_journal_rms(firing, out / f"{stem}_fig8_journal_rms.png"),
-    ]  # type: ignore[arg-type]
+    ]
 
 
-def runup_figures(s: object, out: Path, stem: str) -> list[Path]:
+def runup_figures(s: RunupStudy, out: Path, stem: str) -> list[Path]:
     """RMS against speed, order cuts, Campbell diagram with the critical speeds, waterfall."""
     from crankfe.plots import runup as pr
 
     names = ("rms", "order_cuts", "campbell", "waterfall")
     fns = (pr.plot_runup_rms, pr.plot_order_cuts, pr.plot_campbell, pr.plot_waterfall)
-    return [fn(s, out / f"{stem}_{name}.png") for name, fn in zip(names, fns)]  # type: ignore[arg-type]
+    return [fn(s, out / f"{stem}_{name}.png") for name, fn in zip(names, fns)]
 
 
 def _correlation_figures(r: CorrelationResults, out: Path, stem: str) -> list[Path]:
     """The MAC matrix (with test shapes), and the FRF overlay of a fresh correlation."""
-    if r.origin is not None:  # the study's own result: the overlay needs the test FRFs
-        return correlation_figures(out, stem.removesuffix("_correlation"), r.origin)  # type: ignore[arg-type]
+    if isinstance(r.origin, CorrelationResult):  # fresh: the overlay needs the test FRFs
+        return correlation_figures(out, stem.removesuffix("_correlation"), r.origin)
     if r.mac is None or r.pairs.n == 0:
         return []
     from crankfe.plots import modes as plots
@@ -108,7 +114,7 @@ def _correlation_figures(r: CorrelationResults, out: Path, stem: str) -> list[Pa
         [f"{j + 1}: {f:.0f} Hz" for j, f in enumerate(r.sim_frequencies[:n])],
         [f"{j + 1}: {f:.0f} Hz" for j, f in enumerate(r.test_frequencies)],
     )
-    return plots.save(fig, out / f"{stem}_mac")
+    return list(plots.save(fig, out / f"{stem}_mac"))
 
 
 def draw_file(h5: str | Path, out: str | Path) -> list[Path]:
@@ -153,7 +159,7 @@ def _draw_frf(g: h5py.Group, out: Path, stem: str) -> list[Path]:
     return written
 
 
-def correlation_figures(out: Path, name: str, res: Any) -> list[Path]:
+def correlation_figures(out: Path, name: str, res: CorrelationResult) -> list[Path]:
     """The MAC matrix and the FRF overlay of a correlation (as available)."""
     from crankfe.plots import modes as plots
 

@@ -9,7 +9,7 @@ import h5py
 import numpy as np
 
 from crankfe.io.errors import ResultFileError
-from crankfe.io.results import read_kind, read_modal, read_summary
+from crankfe.io.results import ResultSummary, read_kind, read_modal, read_summary
 from crankfe.io.results_correlation import read_columns, read_group_attrs
 
 from .results import (
@@ -30,21 +30,21 @@ from .results import (
 __all__ = ["READERS", "open_result"]
 
 
-def _info(path: Path, kind: str) -> tuple[ResultInfo, object]:
+def _info(path: Path, kind: str) -> tuple[ResultInfo, ResultSummary]:
     summary = read_summary(path)
     return ResultInfo.of_file(path, summary, kind), summary
 
 
 def _modal(path: Path) -> ModalResults:
     info, summary = _info(path, "modal")
-    return ModalResults(info, summary, read_modal(path))  # type: ignore[arg-type]
+    return ModalResults(info, summary, read_modal(path))
 
 
 def _frf(path: Path) -> FRFResults:
     from crankfe.io.results_frf import read_frf
 
     info, summary = _info(path, "frf")
-    return FRFResults(info, summary, read_modal(path), read_frf(path))  # type: ignore[arg-type]
+    return FRFResults(info, summary, read_modal(path), read_frf(path))
 
 
 def _firing_data(path: Path) -> FiringData:
@@ -56,7 +56,7 @@ def _firing_data(path: Path) -> FiringData:
 
 def _firing(path: Path) -> FiringResults:
     info, summary = _info(path, "firing")
-    return FiringResults(info, summary, read_modal(path), _firing_data(path))  # type: ignore[arg-type]
+    return FiringResults(info, summary, read_modal(path), _firing_data(path))
 
 
 def _run(path: Path) -> RunResults:
@@ -66,14 +66,14 @@ def _run(path: Path) -> RunResults:
     with h5py.File(path, "r") as f:
         has_frf = "frf" in f
     frf = read_frf(path) if has_frf else None
-    return RunResults(info, summary, read_modal(path), _firing_data(path), frf)  # type: ignore[arg-type]
+    return RunResults(info, summary, read_modal(path), _firing_data(path), frf)
 
 
 def _runup(path: Path) -> RunupResults:
     from crankfe.io.results_runup import read_runup
 
     info, summary = _info(path, "runup")
-    return RunupResults(info, summary, read_modal(path), read_runup(path))  # type: ignore[arg-type]
+    return RunupResults(info, summary, read_modal(path), read_runup(path))
 
 
 def _sweep(path: Path) -> SweepResults:
@@ -88,7 +88,7 @@ def _sweep(path: Path) -> SweepResults:
         text.get("load_case", "?"),
         text.get("quantity", "RMS"),
         text.get("unit", "?"),
-        tuple(VariantResult(**r) for r in rows),  # type: ignore[arg-type]
+        tuple(VariantResult(**r) for r in rows),
         text.get("excitation", ""),
     )
     info = ResultInfo(
@@ -129,7 +129,7 @@ def _correlation(path: Path) -> CorrelationResults:
         pairs,
         mac,
         sim,
-        test,  # type: ignore[arg-type]
+        test,
         tuple(notes) if isinstance(notes, tuple) else (str(notes),),
         str(a["markdown"]),
     )
@@ -150,11 +150,11 @@ def _update(path: Path) -> UpdateResults:
         np.asarray(initial),
         np.asarray(values),
         before,
-        after,  # type: ignore[arg-type]
+        after,
         sv,
-        int(a["n_evaluations"]),
+        int(str(a["n_evaluations"])),
         str(a["report"]),
-    )  # type: ignore[call-overload]
+    )
 
 
 READERS: dict[str, Callable[[Path], Result]] = {

@@ -20,14 +20,23 @@ from typing import TYPE_CHECKING, ClassVar
 import numpy as np
 
 if TYPE_CHECKING:
+    from collections.abc import Sequence
+
     from crankfe.core.dynamics.modal import ModalResult
     from crankfe.core.dynamics.ranking import RmsTable
-    from crankfe.core.dynamics.records import FiringStudy, RunupStudy, SweepResult
+    from crankfe.core.dynamics.records import (
+        FiringStudy,
+        FRFStudy,
+        RankedVariant,
+        RunupStudy,
+        SweepResult,
+    )
     from crankfe.core.model.model import FEModel
     from crankfe.io.case import Case
     from crankfe.io.results import ResultSummary
-    from crankfe.io.results_firing import StoredResponse
+    from crankfe.io.results_correlation import PairRow
     from crankfe.io.results_frf import FRFData
+    from crankfe.plots.firing import Spectra
 
 __all__ = [
     "CorrelationResults",
@@ -154,6 +163,16 @@ class FRFResults(ModelResult):
     frf: FRFData
 
     @property
+    def study(self) -> FRFStudy:
+        """The FRF study behind a fresh result (its method's reason, references, the
+        modes at the outputs); a reopened result has only the file's data."""
+        from crankfe.core.dynamics.records import FRFStudy
+
+        if not isinstance(self.origin, FRFStudy):
+            raise ValueError("a reopened FRF result keeps only its file's data")
+        return self.origin
+
+    @property
     def accelerance(self) -> np.ndarray:
         """−ω² H [(m/s²)/N]."""
         w = 2.0 * np.pi * self.frf.frequencies
@@ -165,7 +184,7 @@ class FiringData:
     """A firing study's RMS table (with its ranking) and each load case's spectra."""
 
     table: RmsTable
-    responses: tuple[StoredResponse, ...] | tuple[object, ...]
+    responses: Sequence[Spectra]
 
 
 @dataclass(frozen=True)
@@ -219,7 +238,7 @@ class SweepResults(Result):
     kind: ClassVar[str] = "sweep"
     sweep: SweepResult
 
-    def ranking(self):  # type: ignore[no-untyped-def]  # tuple[RankedVariant, ...]
+    def ranking(self) -> tuple[RankedVariant, ...]:
         """The rows of the Fig. 10 table (:meth:`crankfe.studies.sweep.SweepResult.ranking`)."""
         return self.sweep.ranking()
 
@@ -238,7 +257,7 @@ class PairTable:
     mac: np.ndarray
 
     @classmethod
-    def of(cls, pairs: tuple) -> PairTable:  # type: ignore[type-arg]  # of studies' Pair
+    def of(cls, pairs: Sequence[PairRow]) -> PairTable:
         col = lambda a: np.array([getattr(p, a) for p in pairs])  # noqa: E731
         return cls(
             col("test_mode").astype(int),

@@ -16,8 +16,12 @@ from .results import CorrelationResults, PairTable, ResultInfo, UpdateResults
 if TYPE_CHECKING:
     from collections.abc import Callable
 
+    from _typeshed import DataclassInstance
+
     from crankfe.io.case import Case
     from crankfe.io.testdata import TestData
+    from crankfe.io.update_case import Parameter
+    from crankfe.studies.correlate_run import CorrelationResult
     from crankfe.studies.update import UpdateResult
 
     from .study import Study
@@ -47,6 +51,7 @@ def correlate(study: Study, test: Path) -> CorrelationResults:
     from crankfe.studies.inputs import InputError
 
     data = read_test(study, test)
+    assert data is not None  # with the model built, every format reads
     n = max(study.case.modal.n_modes or 10, 2 * max(data.n_modes, 10))
     modes = study.modes(ModalSettings(n, None, study.case.modal.rigid_tol))
     try:
@@ -86,12 +91,13 @@ def _study_writer(
     kind: str,
     info: ResultInfo,
     attrs: dict[str, object],
-    tables: dict[str, object],
+    tables: dict[str, DataclassInstance],
     arrays: dict[str, np.ndarray],
 ) -> Callable[[Path], None]:
+    """Writes a correlation or update file of these tables and arrays at a path."""
     from crankfe.io.results_correlation import StudyFile, write_study_file
 
-    content = StudyFile(kind, info.case_name, info.case_title, info.analysis, attrs, tables, arrays)  # type: ignore[arg-type]
+    content = StudyFile(kind, info.case_name, info.case_title, info.analysis, attrs, tables, arrays)
     return lambda path: write_study_file(path, content)
 
 
@@ -105,6 +111,7 @@ def update(
 
     case = study.case
     data = read_test(study, test, with_model=False) or read_test(study, test)
+    assert data is not None  # with the model built, every format reads
     checked = check_params(case, params)
     res = run_update(
         frequencies(case, checked, 2 * data.n_modes), checked, data, max_nfev=max_evals, log=log
@@ -112,8 +119,9 @@ def update(
     return _update_result(case, test, checked, res, report(case.name, res))
 
 
-def _update_result(case: Case, test: Path, checked: tuple, res: UpdateResult,  # type: ignore[type-arg]
-                   text: str) -> UpdateResults:  # fmt: skip
+def _update_result(
+    case: Case, test: Path, checked: tuple[Parameter, ...], res: UpdateResult, text: str
+) -> UpdateResults:
     """The result object of an update, with its writer and exporter."""
     from crankfe.io.results_correlation import KeyValues
 
@@ -149,7 +157,9 @@ def _update_result(case: Case, test: Path, checked: tuple, res: UpdateResult,  #
     )
 
 
-def _study_export(out: Path, stem: str, writer: Callable[[Path], None], res: object) -> list[Path]:
+def _study_export(
+    out: Path, stem: str, writer: Callable[[Path], None], res: CorrelationResult
+) -> list[Path]:
     """``<stem>.h5`` and the correlation's Markdown and CSV tables (no figures)."""
     from crankfe.io.results import staged
     from crankfe.io.results_correlation import write_correlation_tables
@@ -158,15 +168,15 @@ def _study_export(out: Path, stem: str, writer: Callable[[Path], None], res: obj
     with staged([h5]) as (tmp,):
         writer(tmp)
     name = stem.removesuffix("_correlation")
-    return [h5, *write_correlation_tables(out, name, res.table_markdown, res.pairs)]  # type: ignore[attr-defined]
+    return [h5, *write_correlation_tables(out, name, res.table_markdown, res.pairs)]
 
 
 def _update_export(
     out: Path,
     case: Case,
     writer: Callable[[Path], None],
-    params: object,
-    values: object,
+    params: tuple[Parameter, ...],
+    values: np.ndarray,
     text: str,
 ) -> list[Path]:
     """``<case>_update.h5``, the updated case file and the before/after report."""

@@ -26,7 +26,9 @@ from ._app import (
 )
 
 if TYPE_CHECKING:
-    from crankfe.api.results import SweepResults
+    from crankfe.api.results import FiringData, SweepResults
+    from crankfe.core.dynamics.records import SweepResult, VariantResult
+    from crankfe.core.runtime.parallel import Prepared
 
 PlotOpt = Annotated[bool, typer.Option("--plots/--no-plots", help="Write PNG figures.")]
 
@@ -62,7 +64,7 @@ def _warm_plots() -> None:
     crankfe.plots.firing.pyplot()
 
 
-def _figures(draw: bool):  # type: ignore[no-untyped-def]
+def _figures(draw: bool) -> Prepared:
     """The process that will draw the figures, importing matplotlib from now on, on the
     core that is idle while this one reads and starts (here, later, if there is none).
 
@@ -76,7 +78,7 @@ def _figures(draw: bool):  # type: ignore[no-untyped-def]
     return Prepared(_warm_plots, enabled=draw)
 
 
-def _drawn(drawing) -> list[Path]:  # type: ignore[no-untyped-def]
+def _drawn(drawing: Prepared) -> list[Path]:
     """The figures started on ``drawing`` (waited for as the "plots" stage when a child
     draws them), recorded here as written (the interrupt message lists them); a
     matplotlib that is installed but cannot be imported skips them, as a missing one."""
@@ -91,9 +93,11 @@ def _drawn(drawing) -> list[Path]:  # type: ignore[no-untyped-def]
             paths = drawing.result()
     except ImportError as exc:
         return skip_plots(exc)
-    for path in paths:
+    assert isinstance(paths, list)  # what every drawing function returns
+    written = [Path(p) for p in paths]
+    for path in written:
         record(path)
-    return paths  # type: ignore[no-any-return]
+    return written
 
 
 def skip_plots(exc: ImportError) -> list[Path]:
@@ -102,7 +106,7 @@ def skip_plots(exc: ImportError) -> list[Path]:
     return []
 
 
-def _plots(firing, out: Path, stem: str) -> list[Path]:  # type: ignore[no-untyped-def]
+def _plots(firing: FiringData, out: Path, stem: str) -> list[Path]:
     """Figs. 7 and 8 (the caller has checked that matplotlib is there)."""
     from crankfe.api.figures import firing_figures
     from crankfe.core.runtime.progress import stage
@@ -165,7 +169,9 @@ def sweep(
         _sweep(sweep_file, out, workers, scheduler, drawing if draw else None)
 
 
-def _sweep(sweep_file: Path, out: Path, workers: int, scheduler: str | None, drawing) -> None:  # type: ignore[no-untyped-def]
+def _sweep(
+    sweep_file: Path, out: Path, workers: int, scheduler: str | None, drawing: Prepared | None
+) -> None:
     """The sweep command once its options are checked; Fig. 10 on ``drawing`` (None: no
     figure)."""
     from crankfe.api.sweep import load_sweep, sweep
@@ -182,7 +188,7 @@ def _sweep(sweep_file: Path, out: Path, workers: int, scheduler: str | None, dra
         except ImportError:
             fail('--scheduler needs dask.distributed: pip install "crankfe[cluster]"', EXIT_INPUT)
 
-    def tell(r) -> None:  # type: ignore[no-untyped-def]
+    def tell(r: VariantResult) -> None:
         if not r.ok:
             console().print(f"variant {r.name} failed: {r.error}", soft_wrap=True)
 
@@ -192,7 +198,7 @@ def _sweep(sweep_file: Path, out: Path, workers: int, scheduler: str | None, dra
         raise typer.Exit(EXIT_ANALYSIS)
 
 
-def _report_sweep(results: SweepResults, out: Path, drawing) -> None:  # type: ignore[no-untyped-def]
+def _report_sweep(results: SweepResults, out: Path, drawing: Prepared | None) -> None:
     """The ranking printed, its files listed, Fig. 10 drawn on ``drawing`` (None: no figure)."""
     from .printing import print_sweep
 
@@ -206,7 +212,7 @@ def _report_sweep(results: SweepResults, out: Path, drawing) -> None:  # type: i
     written(files)
 
 
-def _sweep_figure(result, path: Path) -> list[Path]:  # type: ignore[no-untyped-def]
+def _sweep_figure(result: SweepResult, path: Path) -> list[Path]:
     """[Fig. 10] of a sweep (the list :func:`_drawn` takes)."""
     from crankfe.plots.firing import plot_sweep
 

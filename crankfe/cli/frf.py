@@ -26,7 +26,7 @@ from ._app import (
 )
 
 if TYPE_CHECKING:
-    pass
+    from crankfe.api.results import Result
 
 TestOpt = Annotated[Path, typer.Option("--test", "-t", help="Test data: .yaml, .csv, .uff/.unv.")]
 NoPlots = Annotated[bool, typer.Option("--no-plots", help="Skip the PNG/SVG figures.")]
@@ -56,17 +56,17 @@ def frf(
     files = result.export(out)
     d = result.frf
     console().print(
-        f"FRF {d.method} ({result.origin.method_reason}); {d.frequencies.size} "  # type: ignore[attr-defined]
+        f"FRF {d.method} ({result.study.method_reason}); {d.frequencies.size} "
         f"frequencies, {len(d.outputs)} outputs × {len(d.inputs)} inputs"
     )
     if uff:
-        files.append(write_frf_uff(out / f"{study.case.name}_frf.uff", study.model, result.origin))
+        files.append(write_frf_uff(out / f"{study.case.name}_frf.uff", study.model, result.study))
     if not no_plots:
         files += _draw(result, out, files[0].stem)
     written(files)
 
 
-def _draw(result: object, out: Path, stem: str | None = None) -> list[Path]:
+def _draw(result: Result, out: Path, stem: str | None = None) -> list[Path]:
     """Every figure of ``result`` (crankfe.api.figures), as the "plots" stage; none
     without matplotlib."""
     from crankfe.core.runtime.progress import stage
@@ -78,7 +78,7 @@ def _draw(result: object, out: Path, stem: str | None = None) -> list[Path]:
     with stage("plots"):
         from crankfe.api.figures import draw
 
-        return draw(result, out, stem)  # type: ignore[arg-type]
+        return draw(result, out, stem)
 
 
 @app.command()

@@ -7,11 +7,13 @@ as rich markup (:func:`crankfe.cli._app.console`).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from ._app import console, vec
 
 if TYPE_CHECKING:
+    from collections.abc import Callable
+
     from crankfe.api.results import (
         CorrelationResults,
         FiringResults,
@@ -209,11 +211,12 @@ def print_result(r: Result) -> None:
     """Everything ``crankfe show`` prints of a result, by its type."""
     from crankfe.api import results as res
 
-    show = {res.RunResults: _show_firing, res.FiringResults: _show_firing,
+    show: dict[type, Callable[[Any], None]] = {
+            res.RunResults: _show_firing, res.FiringResults: _show_firing,
             res.RunupResults: _show_runup, res.FRFResults: _show_model,
             res.ModalResults: _show_model, res.SweepResults: _show_sweep,
             res.CorrelationResults: _show_correlation, res.UpdateResults: _show_update}  # fmt: skip
-    show[type(r)](r)  # type: ignore[operator]
+    show[type(r)](r)
     if r.info.source is not None:
         import h5py
 

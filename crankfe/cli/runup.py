@@ -6,16 +6,19 @@ Registered on :data:`crankfe.cli.app`; heavy modules are imported inside the com
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from ._app import CaseArg, OutOpt, app, check_out, guard, open_study, written
 
+if TYPE_CHECKING:
+    from crankfe.core.dynamics.records import RunupStudy
+
 PlotOpt = Annotated[bool, typer.Option("--plots/--no-plots", help="Write PNG figures.")]
 
 
-def _runup_plots(s, out: Path, stem: str) -> list[Path]:  # type: ignore[no-untyped-def]
+def _runup_plots(s: RunupStudy, out: Path, stem: str) -> list[Path]:
     from crankfe.cli.firing import have_matplotlib
 
     if not have_matplotlib():

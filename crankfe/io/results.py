@@ -30,7 +30,7 @@ from __future__ import annotations
 import contextlib
 import os
 import tempfile
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from datetime import datetime, timezone
 from pathlib import Path
@@ -154,8 +154,9 @@ def _plain_text(v: object) -> str:
     return v.decode() if isinstance(v, bytes) else str(v)
 
 
-def h5_strings(values: object) -> np.ndarray:
-    return np.array([str(v) for v in values], dtype=_STR)  # type: ignore[attr-defined]
+def h5_strings(values: Iterable[object]) -> np.ndarray:
+    """Strings as an HDF5 variable-length string array."""
+    return np.array([str(v) for v in values], dtype=_STR)
 
 
 def _columns(group: h5py.Group, columns: dict[str, object]) -> None:

@@ -19,33 +19,52 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, fields
 from datetime import datetime, timezone
 from pathlib import Path
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol, TypeVar
 
 import h5py
 import numpy as np
 
 from .results import h5_strings, stamp
 
-__all__ = ["Columns", "read_columns", "read_group_attrs", "write_study_file"]
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
+
+T = TypeVar("T", bound="DataclassInstance")
+
+__all__ = ["PairRow", "read_columns", "read_group_attrs", "write_study_file"]
 
 
-class Columns(Protocol):
-    """A frozen dataclass of equal-length columns (arrays, or a tuple of strings)."""
+class PairRow(Protocol):
+    """One row of the Table-1 view (a correlation's pair)."""
 
-    __dataclass_fields__: dict[str, object]
+    @property
+    def test_mode(self) -> int: ...
+    @property
+    def sim_mode(self) -> int: ...
+    @property
+    def family(self) -> str: ...
+    @property
+    def sim_hz(self) -> float: ...
+    @property
+    def exp_hz(self) -> float: ...
+    @property
+    def error_pct(self) -> float: ...
+    @property
+    def mac(self) -> float: ...
 
 
-def _write_columns(g: h5py.Group, table: Columns) -> None:
-    for f in fields(table):  # type: ignore[arg-type]
+def _write_columns(g: h5py.Group, table: DataclassInstance) -> None:
+    for f in fields(table):
         v = getattr(table, f.name)
         data = h5_strings(v) if isinstance(v, tuple) else np.asarray(v)
         g.create_dataset(f.name, data=data)
 
 
-def read_columns(g: h5py.Group, cls: type) -> object:
+def read_columns(g: h5py.Group, cls: type[T]) -> T:
     """The columns of group ``g`` as the dataclass ``cls`` (strings back as a tuple)."""
     out = {}
     for f in fields(cls):
@@ -64,7 +83,7 @@ class StudyFile:
     case_title: str
     analysis: str
     attrs: dict[str, object]
-    tables: dict[str, Columns]
+    tables: dict[str, DataclassInstance]
     arrays: dict[str, np.ndarray]
 
 
@@ -108,7 +127,9 @@ class KeyValues:
     value: np.ndarray
 
 
-def write_correlation_tables(out: Path, name: str, markdown: str, pairs: object) -> list[Path]:
+def write_correlation_tables(
+    out: Path, name: str, markdown: str, pairs: Sequence[PairRow]
+) -> list[Path]:
     """``<name>_correlation.md`` (the Table-1 view) and ``.csv`` (the pairs, one row per
     paired test mode: test_mode, sim_mode, family, sim_Hz, test_Hz, error_pct, mac)."""
     from crankfe.core.runtime.atomic import write_text
@@ -120,7 +141,7 @@ def write_correlation_tables(out: Path, name: str, markdown: str, pairs: object)
     rows += [
         f"{p.test_mode},{p.sim_mode},{p.family},{p.sim_hz:.6f},{p.exp_hz:.6f},"
         f"{p.error_pct:.6f},{p.mac:.6f}"
-        for p in pairs  # type: ignore[attr-defined]
+        for p in pairs
     ]
     write_text(csv, "\n".join(rows) + "\n")
     return [md, csv]

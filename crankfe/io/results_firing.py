@@ -23,9 +23,10 @@ from __future__ import annotations
 import csv
 import io
 import json
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import h5py
 import numpy as np
@@ -37,7 +38,7 @@ from .results import h5_strings, staged, stamp, write_h5_file
 
 if TYPE_CHECKING:
     from crankfe.core.dynamics.modal import ModalResult
-    from crankfe.core.dynamics.records import FiringStudy
+    from crankfe.core.dynamics.records import FiringStudy, SweepResult, VariantResult
     from crankfe.core.model.model import FEModel
 
     from .case import Case
@@ -153,7 +154,7 @@ def write_firing_outputs(
     modal: ModalResult,
     study: FiringStudy,
     stem: str | None = None,
-    extra=None,  # type: ignore[no-untyped-def]
+    extra: Callable[[h5py.File], None] | None = None,
     kind: str = "firing",
 ) -> FiringFiles:
     """Write ``<stem>.h5`` (/model, /modal, /loads, /response, /rms, + ``extra(f)``),
@@ -205,7 +206,7 @@ class SweepStore:
             out[a["name"]] = a
         return out
 
-    def write(self, r) -> None:  # type: ignore[no-untyped-def]
+    def write(self, r: VariantResult) -> None:
         """Record variant ``r`` (replacing an earlier result of the same name)."""
         import hashlib
 
@@ -239,7 +240,7 @@ def _atomic_text(path: Path, text: str) -> None:
 __all__ += ["SweepStore"]
 
 
-def sweep_markdown(result) -> str:  # type: ignore[no-untyped-def]
+def sweep_markdown(result: SweepResult) -> str:
     """The ranked Fig. 10 table: variants lowest RMS first, then rejected and failed ones."""
     from .tables import unbalance_text
 
@@ -310,7 +311,7 @@ def read_firing(path: str | Path) -> StoredFiring:
         return StoredFiring(table, tuple(responses))
 
 
-def read_sweep(path: str | Path) -> tuple[dict[str, object], list[dict[str, object]]]:
+def read_sweep(path: str | Path) -> tuple[dict[str, object], list[dict[str, Any]]]:
     """(file attributes, one dict of fields per variant in the order written)."""
     with h5py.File(path, "r") as f:
         attrs = {k: _plain(v) for k, v in f.attrs.items()}

@@ -26,10 +26,14 @@ if TYPE_CHECKING:
 class Spectra(Protocol):
     """One load case's journal spectra: psd[q] is (f, journal, 2) in y and z."""
 
-    kind: str
-    frequencies: np.ndarray
-    quantities: tuple[str, ...]
-    psd: Sequence[np.ndarray] | np.ndarray
+    @property
+    def kind(self) -> str: ...
+    @property
+    def frequencies(self) -> np.ndarray: ...
+    @property
+    def quantities(self) -> tuple[str, ...]: ...
+    @property
+    def psd(self) -> Sequence[np.ndarray] | np.ndarray: ...
 
 
 class FiringData(Protocol):
