@@ -52,12 +52,13 @@ def run_correlation(
     sim_frf = None
     if test.frf is not None:
         sim_frf = _sim_frf(model, modes, test)
-    if test.n_modes == 0 and test.frf is not None:
-        f_lo, f_hi = test.frf.frequencies[[0, -1]]
+    frf = test.frf
+    if test.n_modes == 0 and frf is not None:
+        f_lo, f_hi = frf.frequencies[[0, -1]]
         seeds = modes.frequencies[(modes.frequencies > f_lo) & (modes.frequencies < f_hi)]
-        test = poles_to_test(identify_modes(test.frf, seeds), test.frf, test.source)
+        test = poles_to_test(identify_modes(frf, seeds), frf, test.source)
         notes.append(
-            f"identified {test.n_modes} modes from {len(test.frf.outputs)} FRFs "
+            f"identified {test.n_modes} modes from {len(frf.outputs)} FRFs "
             f"({seeds.size} FE seeds in the band)"
         )
         if test.n_modes < seeds.size:

@@ -31,6 +31,7 @@ from crankfe.core.dynamics.loads import ForceSpectrum
 from crankfe.core.dynamics.modal import ModalResult
 from crankfe.core.dynamics.quantities import FRAMES, KINEMATIC, QUANTITIES, RELATIVE, UNITS
 from crankfe.core.dynamics.records import JournalResponse
+from crankfe.core.model.assembly import SystemMatrices
 from crankfe.core.model.model import FEModel, Spring
 
 __all__ = [
@@ -103,7 +104,7 @@ def _bearing_springs(model: FEModel, journal: str) -> list[Spring]:
     return [s for s in model.springs if s.kind == "bearing" and s.journal == journal]
 
 
-def _bearing_rows(model: FEModel, journal: str, col: dict[int, int], n: int):
+def _bearing_rows(model: FEModel, journal: str, col: dict[int, int], n: int) -> np.ndarray:
     """(k-row, c-row) pairs for the y and z force of the bearing at ``journal``: the sum
     over its springs of (k δ + c δ̇) times their direction's y, z."""
     rows = np.zeros((2, 2, n))
@@ -176,7 +177,9 @@ def journal_observation(model: FEModel, quantity: str, journals: tuple[str, ...]
     return Observation(dofs, names, *A)
 
 
-def _statistics(kind: str, f: np.ndarray, s: np.ndarray):
+def _statistics(
+    kind: str, f: np.ndarray, s: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(rms (n_j, 3), zero crossing (n_j, 2), cumulative (n_f, n_j, 2)) of s (n_f, n_j, 2)."""
     if kind == "psd":
         r, nu, cum = rms(f, s), zero_crossing_rate(f, s), cumulative_rms(f, s)
@@ -191,7 +194,7 @@ def _statistics(kind: str, f: np.ndarray, s: np.ndarray):
 
 def receptance(
     model: FEModel,
-    mats,
+    mats: SystemMatrices,
     modes: ModalResult | None,
     frequencies: np.ndarray,
     inputs: np.ndarray,
@@ -206,7 +209,7 @@ def receptance(
 
 def journal_response(
     model: FEModel,
-    mats,
+    mats: SystemMatrices,
     modes: ModalResult | None,
     force: ForceSpectrum,
     damping: Damping,

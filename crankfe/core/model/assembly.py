@@ -15,7 +15,7 @@ import scipy.sparse as sp
 
 from crankfe.core.geometry.massprops import MassProperties, rigid_body_vectors
 from crankfe.core.model.model import FEModel
-from crankfe.core.model.parts import point_mass_matrix, skew, spring_vector
+from crankfe.core.model.parts import Beams, point_mass_matrix, skew, spring_vector
 
 __all__ = [
     "SystemMatrices",
@@ -66,8 +66,8 @@ def node_dofs(model: FEModel, nodes: np.ndarray) -> np.ndarray:
 
 def beam_matrices(model: FEModel) -> tuple[np.ndarray, np.ndarray]:
     """(n_beams, 12, 12) global-axis stiffness and mass of every beam element."""
-    beams = next(p for p in model.parts if p.kind == "beam")
-    return beams.K(), beams.M()  # type: ignore[return-value]
+    beams = next(p for p in model.parts if isinstance(p, Beams))
+    return beams.K(), beams.M()
 
 
 def assemble(model: FEModel, parts: tuple[str, ...] | None = None) -> SystemMatrices:
@@ -98,7 +98,9 @@ def rigid_body_fields(model: FEModel, about: np.ndarray) -> np.ndarray:
 
 
 def model_mass_properties(
-    model, parts: tuple[str, ...] | None = ("crankshaft",), M=None
+    model: FEModel,
+    parts: tuple[str, ...] | None = ("crankshaft",),
+    M: sp.csc_matrix | None = None,
 ) -> MassProperties:
     """Mass properties of a model from its assembled mass matrix (rigid-body energy).
 

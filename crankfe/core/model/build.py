@@ -27,7 +27,7 @@ from crankfe.core.geometry.geometry import (
     validate,
     web_placements,
 )
-from crankfe.core.model.builder import ModelBuilder, line_of, pin_yz
+from crankfe.core.model.builder import ModelBuilder, line_at, line_of, pin_yz
 from crankfe.core.model.model import FEModel, NamedPoint, PointMass, journal_point
 from crankfe.core.model.placement import add_solid_parts, journal_of, layout_only, solid_lengths
 from crankfe.core.model.supports import MeasurementPoint, MeshControl, Supports
@@ -68,7 +68,7 @@ def _beam_intervals(crank: Crankshaft) -> list[tuple[int, float, float, float]]:
     for k, ((a, c), j) in enumerate(zip(jsp, crank.journals)):
         lo = a + cut.get(("J", k, "front"), 0.0)
         hi = c - cut.get(("J", k, "rear"), 0.0)
-        line = line_of(crank, 0.5 * (a + c))[0]  # type: ignore[index]
+        line = line_at(crank, 0.5 * (a + c))[0]
         if k == 0 and crank.nose is not None:
             out.append((line, 0.0, a, crank.nose.diameter))
         out.append((line, lo, hi, j.diameter))

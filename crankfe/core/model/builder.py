@@ -17,7 +17,7 @@ from crankfe.core.geometry.geometry import Crankshaft, axis_spans, pin_spans, un
 from crankfe.core.geometry.sections import round_section
 from crankfe.core.model.model import FEModel, NamedPoint, PointMass, Section, Spring, Superelement
 
-__all__ = ["ModelBuilder", "line_of", "pin_yz"]
+__all__ = ["ModelBuilder", "line_at", "line_of", "pin_yz"]
 
 _TOL = 1e-9
 
@@ -36,6 +36,14 @@ def line_of(crank: Crankshaft, x: float) -> tuple[int, np.ndarray] | None:
         if a - _TOL <= x <= c + _TOL:
             return -(i + 1), pin_yz(crank, i)
     return None
+
+
+def line_at(crank: Crankshaft, x: float) -> tuple[int, np.ndarray]:
+    """:func:`line_of` for an x known to lie on a beam line (ValueError otherwise)."""
+    where = line_of(crank, x)
+    if where is None:
+        raise ValueError(f"x = {x:.6g} m lies inside a web, not on a beam line")
+    return where
 
 
 class ModelBuilder:
@@ -67,7 +75,7 @@ class ModelBuilder:
 
     def axis_node(self, x: float) -> int:
         """Node on the crank-axis line through axial x."""
-        return self.node(line_of(self.crank, x)[0], x, np.zeros(2))  # type: ignore[index]
+        return self.node(line_at(self.crank, x)[0], x, np.zeros(2))
 
     def pin_node(self, throw: int, x: float) -> int:
         """Node on the axis of crank pin ``throw`` at axial x."""
@@ -95,7 +103,7 @@ class ModelBuilder:
     def anchor(self, x: float) -> tuple[int, np.ndarray]:
         """The node at axial x on its beam line, or else the nearest node on that line
         with the rigid offset from it to the point (for springs and masses)."""
-        line, yz = line_of(self.crank, x)  # type: ignore[misc]
+        line, yz = line_at(self.crank, x)
         key = (line, round(x * 1e9))
         if key in self._node_key:
             return self._node_key[key], np.zeros(3)

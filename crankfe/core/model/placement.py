@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import itertools
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal
 
@@ -285,25 +285,40 @@ def _names(names: list[str]) -> str:
     return f"{names[0]} … {names[-1]}, {len(names)} parts"
 
 
-def _condense_all(
-    webs: list[WebSpec], segments: list[CylinderSpec], condenser: Condenser
-) -> dict[WebSpec | CylinderSpec, _Matrices]:
-    """(K, M) of every distinct web and segment, each condensed once (equal dimensions
-    share one condensation), reported as the stage "condensing", ``web k of n (the
-    parts that use it)``.  One that a cache holds (this process's, or ``--web-cache``)
-    is reported too and passes at once: whether it is held is not known beforehand."""
-    out: dict[WebSpec | CylinderSpec, _Matrices] = {}
-    jobs: list[tuple[str, WebSpec | CylinderSpec, Callable[[Any], _Matrices]]] = []
-    for kind, specs, condense in (("web", webs, condensed_web),
-                                  ("segment", segments, condensed_cylinder)):  # fmt: skip
-        users: dict[WebSpec | CylinderSpec, list[str]] = {}
+_Spec = WebSpec | CylinderSpec
+# a condensation to run: (what the stage reports, the part, its condensation function)
+_Job = tuple[str, _Spec, Callable[[Any], _Matrices]]
+
+
+def _jobs(webs: list[WebSpec], segments: list[CylinderSpec]) -> list[_Job]:
+    """One job per distinct web and segment (equal dimensions share one condensation),
+    its detail ``web k of n (the parts that use it)``."""
+    groups: tuple[tuple[str, Sequence[_Spec], Callable[[Any], _Matrices]], ...] = (
+        ("web", webs, condensed_web),
+        ("segment", segments, condensed_cylinder),
+    )
+    jobs: list[_Job] = []
+    for kind, specs, condense in groups:
+        users: dict[_Spec, list[str]] = {}
         for n, spec in enumerate(specs):
             users.setdefault(spec, []).append(f"{kind}{n + 1}")
         jobs += [(f"{kind} {k + 1} of {len(users)} ({_names(names)})", spec, condense)
                  for k, (spec, names) in enumerate(users.items())]  # fmt: skip
+    return jobs
+
+
+def _condense_all(
+    webs: list[WebSpec], segments: list[CylinderSpec], condenser: Condenser
+) -> dict[_Spec, _Matrices]:
+    """(K, M) of every distinct web and segment, each condensed once (:func:`_jobs`),
+    reported as the stage "condensing".  One that a cache holds (this process's, or
+    ``--web-cache``) is reported too and passes at once: whether it is held is not known
+    beforehand."""
+    out: dict[_Spec, _Matrices] = {}
+    jobs = _jobs(webs, segments)
     with stage("condensing", total=len(jobs)) as s:
 
-        def run(todo: list[tuple[str, Any, Callable[[Any], _Matrices]]]) -> list[_Matrices]:
+        def run(todo: list[_Job]) -> list[_Matrices]:
             done = []
             for detail, spec, condense in todo:
                 s.note(detail)
@@ -324,7 +339,9 @@ def _condense_all(
         if forkable and there:
             # the segments on a forked child (if allowed) while the webs are condensed here
             pid = os.getpid()
-            mine, (child, theirs) = run_pair(lambda: run(here), lambda: (os.getpid(), run(there)))
+            (_, mine), (child, theirs) = run_pair(
+                lambda: (pid, run(here)), lambda: (os.getpid(), run(there))
+            )
             if child != pid:  # its stage was silent there
                 for (_, spec, _), (K, M) in zip(there, theirs):
                     remember(spec, K, M)
@@ -338,14 +355,15 @@ def _condense_all(
 
 def _condensed_parts(
     webs: list[WebSpec], segments: list[CylinderSpec], condenser: Condenser
-) -> dict[WebSpec | CylinderSpec, _Matrices]:
+) -> dict[_Spec, _Matrices]:
     """(K, M) of every web and segment: each condensed in the reference material
     (:mod:`crankfe.core.reduction.matscale`, so parts that differ in E or ρ alone are condensed
     once) and scaled to its own."""
     km = _condense_all([at_reference(w) for w in webs],
                        [at_reference(c) for c in segments], condenser)  # fmt: skip
-    out: dict[WebSpec | CylinderSpec, _Matrices] = {}
-    for spec in (*webs, *segments):
+    out: dict[_Spec, _Matrices] = {}
+    specs: list[_Spec] = [*webs, *segments]
+    for spec in specs:
         K, M = km[at_reference(spec)]
         n_modal = spec.n_modes if isinstance(spec, WebSpec) else 0
         out[spec] = scaled(K, M, n_modal, spec.E, spec.rho)
