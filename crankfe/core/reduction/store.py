@@ -11,10 +11,10 @@ calls :func:`use_store`.  Within a process the condensation functions are also
 
 from __future__ import annotations
 
+import os
 import re
 from collections.abc import Callable, Mapping
 from functools import lru_cache
-from pathlib import Path
 from typing import TYPE_CHECKING, Any, Protocol
 
 if TYPE_CHECKING:
@@ -25,7 +25,9 @@ __all__ = [
     "WebStore",
     "active_store",
     "condensed",
+    "formulation_digest",
     "formulation_modules",
+    "formulation_sources",
     "keep_arrays",
     "lookup",
     "remember",
@@ -87,32 +89,37 @@ def active_store() -> WebStore | None:
     return _STORE[0] if _STORE else None
 
 
-def _source_path(module: str) -> Path | None:
-    """The file of a crankfe module (a package's ``__init__.py``), or None if none."""
-    base = Path(__file__).resolve().parents[3]  # the directory holding crankfe/
-    rel = Path(*module.split("."))
-    for path in (base / rel.with_suffix(".py"), base / rel / "__init__.py"):
-        if path.is_file():
-            return path
-    return None
+@lru_cache(maxsize=1)
+def _core_files() -> dict[str, str]:
+    """Module name → source file of every ``crankfe.core`` module (a package: its
+    ``__init__.py``), found by walking the folder."""
+    core = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    top = os.path.dirname(os.path.dirname(core))  # the folder holding crankfe/
+    out = {}
+    for folder, _, files in os.walk(core):
+        for f in files:
+            if f.endswith(".py"):
+                path = os.path.join(folder, f)
+                name = os.path.relpath(path, top)[:-3].replace(os.sep, ".")
+                out[name.removesuffix(".__init__")] = path
+    return out
 
 
-def formulation_modules(roots: str = _ROOTS) -> dict[str, Path]:
-    """Every core module whose code can shape a condensed part: the modules of the
-    package ``roots`` and, transitively, every ``crankfe.core`` module they import, at
-    module level or inside a function (core imports itself by absolute name, which
-    ``tests/test_layers.py`` keeps true), so no list is kept by hand."""
-    root_dir = _source_path(roots)
-    assert root_dir is not None, roots
-    todo = [f"{roots}.{p.stem}" for p in sorted(root_dir.parent.glob("*.py"))]
-    found: dict[str, Path] = {}
+def formulation_sources(roots: str = _ROOTS) -> dict[str, bytes]:
+    """The source of every core module whose code can shape a condensed part: the
+    package ``roots`` and its modules and, transitively, every ``crankfe.core`` module
+    they import, at module level or inside a function (core imports itself by absolute
+    name, which ``tests/test_house.py`` keeps true), so no list is kept by hand."""
+    files = _core_files()
+    todo = [n for n in files if n == roots or n.startswith(roots + ".")]
+    found: dict[str, bytes] = {}
     while todo:
-        name = todo.pop().removesuffix(".__init__")
-        path = _source_path(name)
-        if name in found or path is None:
+        name = todo.pop()
+        if name in found or name not in files:
             continue
-        found[name] = path
-        for m in _IMPORT.finditer(path.read_bytes()):
+        with open(files[name], "rb") as fh:
+            found[name] = source = fh.read()
+        for m in _IMPORT.finditer(source):
             module = (m.group(1) or m.group(3)).decode()
             todo.append(module)
             names = (m.group(2) or b"").decode().replace("(", "").split(",")
@@ -120,15 +127,25 @@ def formulation_modules(roots: str = _ROOTS) -> dict[str, Path]:
     return found
 
 
-@lru_cache(maxsize=1)
-def _formulation_hash() -> str:
-    """Hash of the source of every module in :func:`formulation_modules`, names included."""
+def formulation_modules(roots: str = _ROOTS) -> list[str]:
+    """The names of the modules of :func:`formulation_sources`, sorted."""
+    return sorted(formulation_sources(roots))
+
+
+def formulation_digest(sources: Mapping[str, bytes]) -> str:
+    """SHA-256 (16 hex digits) of module names and sources, in name order."""
     import hashlib
 
     h = hashlib.sha256()
-    for name, path in sorted(formulation_modules().items()):
-        h.update(name.encode() + b"\0" + path.read_bytes() + b"\0")
+    for name in sorted(sources):
+        h.update(name.encode() + b"\0" + sources[name] + b"\0")
     return h.hexdigest()[:16]
+
+
+@lru_cache(maxsize=1)
+def _formulation_hash() -> str:
+    """The digest of the condensation's code (:func:`formulation_sources`)."""
+    return formulation_digest(formulation_sources())
 
 
 def spec_key(spec: Any) -> str:
