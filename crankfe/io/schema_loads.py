@@ -15,7 +15,7 @@ from pydantic import BeforeValidator, Field, WithJsonSchema, model_validator
 
 from crankfe.core.dynamics import loads as ld
 from crankfe.core.geometry.geometry import Throw
-from crankfe.core.model.variants import Change, SectorChange
+from crankfe.core.model.changes import Change, SectorChange
 
 from . import units as u
 from .schema_base import SIQuantity, StrictModel, core_default
