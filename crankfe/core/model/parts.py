@@ -17,7 +17,7 @@ spring): δ = g·q with g = [e, d_a × e | −e, −d_b × e], K = k g gᵀ, C =
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Literal, Protocol, get_args
 
@@ -33,6 +33,7 @@ __all__ = [
     "Part",
     "PartKind",
     "PointMass",
+    "SolidPlacement",
     "Spring",
     "SpringRole",
     "Superelement",
@@ -144,6 +145,21 @@ class Beams:
 
 
 @dataclass(frozen=True)
+class SolidPlacement:
+    """Where a condensed part's 3D mesh sits (what a deck writer needs to write it as
+    solids): its spec (a WebSpec or CylinderSpec, :mod:`crankfe.core.reduction`), global
+    = origin + rotation @ local, and per section (in the spec's section order) the
+    generalised node carrying its shapes (−1: held at zero, a rigid section) and L, the
+    map from those global shape amplitudes to the part's local ones."""
+
+    spec: object
+    rotation: np.ndarray
+    origin: np.ndarray
+    section_shapes: tuple[int, ...]
+    section_maps: tuple[np.ndarray, ...]
+
+
+@dataclass(frozen=True)
 class Superelement:
     """Stiffness and mass condensed onto a few nodes, global axes: a ``web`` or a
     journal/pin ``segment`` (:mod:`crankfe.core.model.placement`).
@@ -159,6 +175,7 @@ class Superelement:
     Me: np.ndarray
     kind: Literal["web", "segment"]
     body: str | None = "crankshaft"
+    placement: SolidPlacement | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
         if self.kind not in ("web", "segment"):

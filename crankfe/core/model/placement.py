@@ -31,6 +31,7 @@ from crankfe.core.geometry.geometry import (
     web_placements,
 )
 from crankfe.core.model.model import PointMass, Superelement
+from crankfe.core.model.parts import SolidPlacement
 from crankfe.core.model.supports import MeshControl
 from crankfe.core.reduction.matscale import at_reference, scaled
 from crankfe.core.reduction.segment import CylinderSpec, condensed_cylinder
@@ -174,6 +175,7 @@ class _Part:
     sections: tuple[tuple[int, np.ndarray], ...]  # (node, L: global → local shapes)
     n_modal: int
     kind: Literal["web", "segment"]
+    frame: tuple[WebSpec | CylinderSpec, np.ndarray, np.ndarray]  # spec, rotation, origin
 
 
 def web_size(mesh: MeshControl, thickness: float) -> float:
@@ -230,7 +232,9 @@ def _web_part(
     L = interface_transform(Q, spec.interface_degree)[6:, 6:]
     n_modal = K.shape[0] - 18 - 2 * L.shape[0]
     T6 = np.kron(np.eye(6), Q.T)
-    return _Part(f"web{k + 1}", K, M, (na, nb, nw), T6, ((na, L), (nb, L)), n_modal, "web")
+    frame = (spec, Q, np.array([wp.journal_face_x, 0.0, 0.0]))
+    sections = ((na, L), (nb, L))
+    return _Part(f"web{k + 1}", K, M, (na, nb, nw), T6, sections, n_modal, "web", frame)
 
 
 _Span = tuple[int, int, float, float, float, float]
@@ -268,14 +272,15 @@ def _metres(length: float) -> float:
     return round(length, 12)
 
 
-def _segment_part(b: ModelBuilder, n: int, span: _Span, mesh: MeshControl, KM: _Matrices) -> _Part:
+def _segment_part(b: ModelBuilder, n: int, span: _Span, spec: CylinderSpec, KM: _Matrices) -> _Part:
     _k, throw, x0, x1, _radius, _t = span
     K, M = KM
     node = b.axis_node if throw < 0 else (lambda x: b.pin_node(throw, x))
     n0, n1 = node(x0), node(x1)
-    eye = np.eye(n_extra(mesh.interface_degree))
+    eye = np.eye(n_extra(spec.interface_degree))
     sections = ((n0, eye), (n1, eye))
-    return _Part(f"segment{n + 1}", K, M, (n0, n1), np.eye(12), sections, 0, "segment")
+    frame = (spec, np.eye(3), b.position(n0))
+    return _Part(f"segment{n + 1}", K, M, (n0, n1), np.eye(12), sections, 0, "segment", frame)
 
 
 def _names(names: list[str]) -> str:
@@ -391,13 +396,15 @@ def _attach(
     zero.  Modal amplitudes get generalised nodes of their own."""
     n6 = part.T6.shape[0]
     keep, nodes, blocks = list(range(n6)), list(part.nodes), [part.T6]
-    start = n6
+    start, held = n6, []
     for n, L in part.sections:
         ne = L.shape[0]
+        held.append(-1)
         if n in deformable and ne:
             if n not in shapes:
                 shapes[n] = _generalised(b, b.position(n), ne, f"node {n} section shape")
             nodes += shapes[n]
+            held[-1] = shapes[n][0]
             keep += range(start, start + ne)
             blocks.append(L)
         start += ne
@@ -410,7 +417,13 @@ def _attach(
     T = block_diag(*blocks)  # local = T @ global
     idx = np.array(keep)
     K, M = part.K[np.ix_(idx, idx)], part.M[np.ix_(idx, idx)]
-    b.add_superelement(Superelement(part.name, tuple(nodes), T.T @ K @ T, T.T @ M @ T, part.kind))
+    spec, Q, origin = part.frame
+    where_3d = SolidPlacement(spec, Q, origin, tuple(held), tuple(L for _, L in part.sections))
+    b.add_superelement(
+        Superelement(
+            part.name, tuple(nodes), T.T @ K @ T, T.T @ M @ T, part.kind, placement=where_3d
+        )
+    )
 
 
 def add_solid_parts(b: ModelBuilder, mesh: MeshControl, condenser: Condenser | None = None) -> None:
@@ -430,7 +443,7 @@ def add_solid_parts(b: ModelBuilder, mesh: MeshControl, condenser: Condenser | N
         _web_part(b, k, wp, st, spec, km[spec])
         for k, (wp, st, spec) in enumerate(zip(wps, stubs, webs))
     ]
-    parts += [_segment_part(b, n, s, mesh, km[c]) for n, (s, c) in enumerate(zip(spans, cylinders))]
+    parts += [_segment_part(b, n, s, c, km[c]) for n, (s, c) in enumerate(zip(spans, cylinders))]
     deformable = _deformable_sections(b, parts)
     shapes: dict[int, list[int]] = {}
     for part in parts:

@@ -22,7 +22,7 @@ from crankfe.core.elements.interface import RIGID_PARITY, extra_parity, interfac
 from crankfe.core.elements.solid import hex27_distinct
 from crankfe.core.elements.ties import Tie, tie_matrix
 
-__all__ = ["CylinderSpec", "condensed_cylinder"]
+__all__ = ["CylinderSpec", "condensed_cylinder", "cylinder_ties"]
 
 
 @dataclass(frozen=True)
@@ -38,7 +38,9 @@ class CylinderSpec:
     interface_degree: int
 
 
-def _ties(spec: CylinderSpec, X: np.ndarray, faces: tuple[np.ndarray, np.ndarray]) -> list[Tie]:
+def cylinder_ties(
+    spec: CylinderSpec, X: np.ndarray, faces: tuple[np.ndarray, np.ndarray]
+) -> list[Tie]:
     """The two end faces tied to their sections; master DOF columns
     [rigid 0, rigid 1, shapes 0, shapes 1]."""
     p, ne = spec.interface_degree, n_extra(spec.interface_degree)
@@ -74,7 +76,7 @@ def condensed_cylinder(spec: CylinderSpec) -> tuple[np.ndarray, np.ndarray]:
     mesh_volume = M_u[inverse].sum() / spec.rho
     scale = np.full(conn.shape[0], np.pi * spec.radius**2 * spec.length / mesh_volume)
     nm = 12 + 2 * n_extra(spec.interface_degree)
-    G, free = tie_matrix(X.shape[0], _ties(spec, X, (f0, f1)), [], nm)
+    G, free = tie_matrix(X.shape[0], cylinder_ties(spec, X, (f0, f1)), [], nm)
     element = (K_u, M_u, inverse, scale)
     from crankfe.core.reduction.craig_bampton import (
         reduce_mirrored,  # here: `crankfe check` condenses nothing

@@ -1,0 +1,305 @@
+"""NASTRAN bulk data (SOL 103) of a model: large-field fixed-format text, SI units.
+
+Cards (docs/nastran-export.md): GRID; CBAR/PBAR/MAT1 for the beams with a CONM2 of each
+node's share of their rotary inertia; each web and segment as its CHEXA20 bricks
+(PSOLID IN=3, ISOP=FULL) with its ties as MPC (:mod:`crankfe.core.model.solidmesh`);
+point masses and the block as CONM2 on a grid at their CG, RBE2 to their node; springs
+as CELAS2/CDAMP2 to a grid on the spring's point (RBE2) or to a grid held by SPC1; EIGRL
+for free-free (a negative shift).  Parts are read by kind, never by name.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from crankfe.core.elements.beam import rotation_matrices
+from crankfe.core.model.model import FEModel
+from crankfe.core.model.parts import Beams, PointMass, Spring, Superelement
+from crankfe.core.model.solidmesh import SolidMesh, solid_mesh
+from crankfe.core.reduction.segment import CylinderSpec
+from crankfe.core.reduction.web import WebSpec
+
+__all__ = ["DeckOptions", "bulk_cards", "format_field", "parse_cards", "write_deck"]
+
+MPC_SET, SPC_SET, EIGRL_SET = 1, 1, 1
+
+
+@dataclass(frozen=True)
+class DeckOptions:
+    """Offsets added to every grid id and to every element, property and material id;
+    how many modes EIGRL asks for; its (negative) shift for free-free runs [rad²/s²]."""
+
+    title: str = "crankfe"
+    version: str = ""
+    grid_offset: int = 0
+    element_offset: int = 0
+    n_modes: int = 16
+    shift: float = -1.0e6
+
+
+def format_field(value: int | float | str) -> str:
+    """One 16-character large field: an int, the float with the most digits that fit
+    (10 significant digits, 11 if positive: relative round-off ≤ 5e-10), or text."""
+    if isinstance(value, str):
+        return f"{value:<16}"[:16]
+    if isinstance(value, (int, np.integer)):
+        return f"{int(value):>16}"
+    v = float(value)
+    if v == 0.0:
+        return f"{'0.0':>16}"
+    text = f"{v:.10E}" if v > 0.0 else f"{v:.9E}"
+    if len(text) == 16:
+        return text
+    for digits in range(10, 0, -1):
+        text = f"{v:.{digits}E}"
+        if len(text) <= 16:
+            return f"{text:>16}"
+    raise ValueError(f"{value!r} does not fit a large field")
+
+
+def _card(name: str, fields: list[int | float | str]) -> str:
+    """A card in large-field format: 4 fields a line, continuation lines start with '*'."""
+    cells = [format_field(f) if f != "" else " " * 16 for f in fields]
+    lines = []
+    for k in range(0, max(len(cells), 1), 4):
+        head = f"{name + '*':<8}" if k == 0 else f"{'*':<8}"
+        lines.append((head + "".join(cells[k : k + 4])).rstrip())
+    return "\n".join(lines)
+
+
+@dataclass
+class _Ids:
+    """Grid, element and property/material ids as they are given out."""
+
+    grid_offset: int
+    element_offset: int
+    n_nodes: int
+    next_grid: int = 0
+    next_element: int = 0
+    amplitude: dict[int, int] = field(default_factory=dict)  # generalised node → first grid
+
+    def grid(self, node: int) -> int:
+        return self.grid_offset + node + 1
+
+    def new_grid(self) -> int:
+        self.next_grid += 1
+        return self.grid_offset + self.n_nodes + self.next_grid
+
+    def new_element(self) -> int:
+        self.next_element += 1
+        return self.element_offset + self.next_element
+
+
+def _grid(gid: int, x: np.ndarray, ps: str = "") -> str:
+    return _card("GRID", [gid, "", float(x[0]), float(x[1]), float(x[2]), "", ps])
+
+
+def _conm2(eid: int, gid: int, mass: float, inertia: np.ndarray) -> str:
+    """CONM2 at its grid, no offset; NASTRAN's products of inertia are −I_ij."""
+    J = inertia
+    return _card("CONM2", [eid, gid, 0, float(mass), 0.0, 0.0, 0.0, "",
+                           float(J[0, 0]), float(-J[1, 0]), float(J[1, 1]), float(-J[2, 0]),
+                           float(-J[2, 1]), float(J[2, 2])])  # fmt: skip
+
+
+def _beam_cards(model: FEModel, beams: Beams, ids: _Ids) -> Iterator[str]:
+    """MAT1, a PBAR per section, CBAR per element, CONM2 of the nodes' rotary inertia."""
+    m = model.material
+    mid = ids.element_offset + 1
+    yield _card("MAT1", [mid, float(m.E), float(m.G), float(m.nu), float(m.rho)])
+    pid_of = {}
+    used = set(model.beam_section.tolist())
+    for i, s in enumerate(model.sections):
+        if i not in used:
+            continue
+        pid_of[i] = ids.element_offset + 100 + i + 1
+        yield _card("PBAR", [pid_of[i], mid, float(s.A), float(s.Iz), float(s.Iy), float(s.J),
+                             0.0, "", *([0.0] * 8), float(s.ky), float(s.kz)])  # fmt: skip
+    R = rotation_matrices(beams.p1, beams.p2, beams.orientation)
+    L = np.linalg.norm(beams.p2 - beams.p1, axis=1)
+    inertia = np.zeros((model.n_nodes, 3, 3))
+    for e, (a, b) in enumerate(beams.nodes):
+        v = beams.orientation[e]
+        yield _card("CBAR", [ids.new_element(), pid_of[int(model.beam_section[e])],
+                             ids.grid(int(a)), ids.grid(int(b)), float(v[0]), float(v[1]),
+                             float(v[2])])  # fmt: skip
+        s = model.sections[int(model.beam_section[e])]
+        local = m.rho * 0.5 * L[e] * np.diag([s.Iy + s.Iz, s.Iy, s.Iz])
+        inertia[[a, b]] += R[e].T @ local @ R[e]
+    for n in np.flatnonzero(np.abs(inertia).sum(axis=(1, 2)) > 0.0):
+        yield _conm2(ids.new_element(), ids.grid(int(n)), 0.0, inertia[n])
+
+
+def _point_mass_cards(model: FEModel, pm: PointMass, ids: _Ids) -> Iterator[str]:
+    """CONM2 on a grid at the CG, RBE2 to the node; a mass acting along some directions
+    only: CMASS2 on those components and a massless CONM2 for its inertia."""
+    gid = ids.grid(pm.node)
+    if np.any(pm.offset != 0.0):
+        cg = ids.new_grid()
+        yield _grid(cg, model.nodes[pm.node] + pm.offset)
+        yield _card("RBE2", [ids.new_element(), gid, 123456, cg])
+        gid = cg
+    if pm.directions is None:
+        yield _conm2(ids.new_element(), gid, pm.mass, pm.inertia)
+        return
+    yield _conm2(ids.new_element(), gid, 0.0, pm.inertia)
+    for d in pm.directions:
+        yield _card("CMASS2", [ids.new_element(), float(pm.mass), gid, d + 1])
+
+
+def _spring_end(model: FEModel, node: int, offset: np.ndarray, ids: _Ids,
+                cards: list[str]) -> int:  # fmt: skip
+    """The grid at a spring's end: the node itself, or a grid at node + offset carried
+    by RBE2 (translations), or (node −1) a new grid held by SPC1 123456."""
+    if node < 0:
+        gid = ids.new_grid()
+        cards += [_grid(gid, offset), _card("SPC1", [SPC_SET, 123456, gid])]
+        return gid
+    if not np.any(offset != 0.0):
+        return ids.grid(node)
+    gid = ids.new_grid()
+    cards += [_grid(gid, model.nodes[node] + offset, "456"),
+              _card("RBE2", [ids.new_element(), ids.grid(node), 123, gid])]  # fmt: skip
+    return gid
+
+
+def _spring_cards(model: FEModel, s: Spring, ids: _Ids) -> Iterator[str]:
+    axis = np.flatnonzero(np.abs(s.direction) > 1e-12)
+    if axis.size != 1:
+        raise ValueError(f"{s.name}: a spring not along x, y or z is not written yet")
+    c = int(axis[0]) + 1
+    sign = float(np.sign(s.direction[axis[0]]))
+    cards: list[str] = []
+    ga = _spring_end(model, s.node_a, s.offset_a, ids, cards)
+    gb = _spring_end(model, s.node_b, s.offset_b if s.node_b >= 0 else
+                     model.nodes[s.node_a] + s.offset_a, ids, cards)  # fmt: skip
+    del sign  # k g gᵀ is even in the direction's sign
+    cards.append(_card("CELAS2", [ids.new_element(), float(s.k), ga, c, gb, c]))
+    if s.c > 0.0:
+        cards.append(_card("CDAMP2", [ids.new_element(), float(s.c), ga, c, gb, c]))
+    yield from cards
+
+
+def _amplitude_grid(model: FEModel, g: int, n: int, ids: _Ids) -> Iterator[str]:
+    """Grids whose components carry a shared section's n shape amplitudes (6 a grid)."""
+    if g in ids.amplitude:
+        return
+    ids.amplitude[g] = ids.next_grid + 1
+    for k in range(0, n, 6):
+        held = "".join(str(c + 1) for c in range(6) if k + c >= n)
+        yield _grid(ids.new_grid(), model.nodes[g], held)
+
+
+def _column_dofs(sm: SolidMesh, grids: np.ndarray, ids: _Ids) -> list[tuple[int, int]]:
+    """(grid, component) of each column of the mesh's C."""
+    out = [(ids.grid(n), c) for n in sm.masters.nodes for c in range(1, 7)]
+    for g in sm.masters.shapes:
+        if g >= 0:
+            first = ids.grid_offset + ids.n_nodes + ids.amplitude[g]
+            out += [(first + k // 6, k % 6 + 1) for k in range(sm.masters.n_shape)]
+    out += [(int(grids[n]), c) for n in sm.free for c in (1, 2, 3)]
+    return out
+
+
+def _solid_cards(model: FEModel, se: Superelement, ids: _Ids) -> Iterator[str]:
+    """A web or segment as CHEXA20 bricks, MAT1/PSOLID of its own, MPC for its ties."""
+    sm = solid_mesh(se)
+    for g in sm.masters.shapes:
+        if g >= 0:
+            yield from _amplitude_grid(model, g, sm.masters.n_shape, ids)
+    grids = np.zeros(sm.X.shape[0], dtype=np.int64)
+    used = np.unique(np.concatenate([sm.conn.ravel(), sm.dependent]))
+    for n in used:
+        grids[n] = ids.new_grid()
+        yield _grid(int(grids[n]), sm.X[n], "456")
+    spec = se.placement.spec if se.placement is not None else None
+    if not isinstance(spec, (WebSpec, CylinderSpec)):
+        raise ValueError(f"{se.name}: no solid spec")
+    pid = ids.new_element()
+    yield _card("MAT1", [pid, float(spec.E), "", float(spec.nu), float(spec.rho)])
+    yield _card("PSOLID", [pid, pid, 0, 3, "", "FULL"])
+    for el in sm.conn:
+        yield _card("CHEXA", [ids.new_element(), pid, *(int(g) for g in grids[el])])
+    yield from _mpc_cards(sm, grids, _column_dofs(sm, grids, ids))
+
+
+def _mpc_cards(sm: SolidMesh, grids: np.ndarray, columns: list[tuple[int, int]]) -> Iterator[str]:
+    """u_dep − Σ c_j x_j = 0 for each tied node's 3 components."""
+    C = sm.C
+    for r in range(C.shape[0]):
+        node, comp = int(sm.dependent[r // 3]), r % 3 + 1
+        lo, hi = C.indptr[r], C.indptr[r + 1]
+        cols, vals = C.indices[lo:hi], C.data[lo:hi]
+        small = np.abs(vals) <= 1e-13 * max(np.abs(vals).max(initial=0.0), 1.0)
+        terms: list[int | float | str] = [MPC_SET, int(grids[node]), comp, 1.0]
+        for j, v in zip(cols[~small], vals[~small]):
+            if len(terms) % 8 == 7:
+                terms.append("")
+            if len(terms) % 8 == 0:
+                terms.append("")
+            gid, c = columns[int(j)]
+            terms += [gid, c, -float(v)]
+        yield _card("MPC", terms)
+
+
+def bulk_cards(model: FEModel, options: DeckOptions) -> Iterator[str]:
+    """Every bulk-data card of the model, part by part (by kind), then EIGRL."""
+    ids = _Ids(options.grid_offset, options.element_offset, model.n_nodes)
+    generalised = set(model.generalised_nodes)
+    for n in range(model.n_nodes):
+        if n not in generalised:
+            yield _grid(ids.grid(n), model.nodes[n])
+    for part in model.parts:
+        if isinstance(part, Beams):
+            yield from _beam_cards(model, part, ids)
+        elif isinstance(part, Superelement):
+            yield from _solid_cards(model, part, ids)
+        elif isinstance(part, PointMass):
+            yield from _point_mass_cards(model, part, ids)
+        elif isinstance(part, Spring):
+            yield from _spring_cards(model, part, ids)
+        else:
+            raise ValueError(f"{part.name}: a {part.kind} part is not written")
+    yield _card("EIGRL", [EIGRL_SET, "", "", options.n_modes, "", "", float(options.shift), "MASS"])
+    yield _card("PARAM", ["WTMASS", 1.0])
+
+
+def write_deck(model: FEModel, options: DeckOptions) -> str:
+    """The whole input file: header comments, executive and case control, bulk data."""
+    cards = list(bulk_cards(model, options))
+    spc = any(c.startswith("SPC1") for c in cards)
+    head = [
+        f"$ {options.title}: crankshaft model exported by crankfe {options.version}",
+        "$ SI units (m, kg, s, N, Pa); large-field bulk data; docs/nastran-export.md",
+        f"$ grid offset {options.grid_offset}, element offset {options.element_offset}",
+        "SOL 103",
+        "CEND",
+        f"TITLE = {options.title}",
+        "ECHO = NONE",
+        f"METHOD = {EIGRL_SET}",
+        f"MPC = {MPC_SET}",
+        *([f"SPC = {SPC_SET}"] if spc else []),
+        "BEGIN BULK",
+    ]
+    return "\n".join([*head, *cards, "ENDDATA", ""])
+
+
+def parse_cards(text: str) -> list[tuple[str, list[str]]]:
+    """The bulk data's cards as (name, stripped fields), large-field lines joined."""
+    cards: list[tuple[str, list[str]]] = []
+    bulk = text.split("BEGIN BULK", 1)[-1]
+    for line in bulk.splitlines():
+        if not line.strip() or line.startswith("$") or line.startswith("ENDDATA"):
+            continue
+        cells = [line[8 + 16 * k : 24 + 16 * k].strip() for k in range(4)]
+        if line.startswith("*"):
+            cards[-1][1].extend(cells)
+        else:
+            cards.append((line[:8].rstrip("* "), cells))
+    for _, fields in cards:
+        while fields and not fields[-1]:
+            fields.pop()
+    return cards
