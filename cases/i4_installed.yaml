@@ -74,3 +74,12 @@ load_cases:                 # firing loads (paper §3.2, §5.2): `crankfe firing
   quantity: relative_acceleration   # ranks load cases and journals (journal minus block)
   compare_at: J2            # where Fig. 7 compares the load-case spectra
   # cases: default LC1 vertical, LC2 lateral, LC3 both (correlated); see docs/firing-and-sweep.md
+
+requirements:               # limits the design must meet: each command judges those it has
+  # results for and exits 3 if one fails (docs/case-format.md, docs/ci.md)
+  - {name: light enough, quantity: mass, max: 26 kg}                        # check, modal, …
+  - {name: balanced, quantity: static_unbalance, max: 1e-4 kg m}           # check
+  - {name: block mode above 15 Hz, quantity: first_mode, min: 15 Hz}       # modal, firing, run
+  - {name: journal acceleration, quantity: rms, response: relative_acceleration,
+     max: 5e4 m/s^2}                                                       # firing, run
+  - {name: bearing force, quantity: bearing_force, max: 400 kN}            # firing, run

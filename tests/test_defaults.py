@@ -384,6 +384,8 @@ def _web_shape(c: C) -> str:
 CHECKS: dict[tuple[str, str], tuple[Code, Loaded | None]] = {
     ("", "lumped_masses"): (spec(s.CaseSpec, "lumped_masses"),
                             lambda c: {m.name: m for m in c["bare"].crankshaft.lumped_masses}),
+    ("", "requirements"): (spec(s.CaseSpec, "requirements"),
+                           lambda c: list(c["bare"].requirements)),
     ("", "boundary"): (lambda: {"type": core_default(Supports, "kind")},
                        lambda c: {"type": c["bare"].supports.kind}),
     ("", "analysis"): (core(ModalSettings, "n_modes"), at("bare", "modal.n_modes")),

@@ -173,9 +173,15 @@ def open_result(path: str | Path) -> Result:
     """The result saved at ``path``, as its own type (``crankfe.open``), read from the
     file's ``kind`` and ``schema_version`` (:class:`ResultFileError`: not a result file,
     one of a schema this version does not read, or a damaged one)."""
+    from dataclasses import replace
+
+    from crankfe.io.results_requirements import read_requirements
+
     p = Path(path)
     kind = read_kind(p)
     try:
-        return READERS[kind](p)
+        result = READERS[kind](p)
+        report = read_requirements(p)
+        return result if report is None else replace(result, requirements=report)
     except (KeyError, OSError, ValueError) as exc:
         raise ResultFileError(p, f"a damaged {kind} result file ({exc})") from None

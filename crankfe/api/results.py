@@ -32,6 +32,7 @@ if TYPE_CHECKING:
         SweepResult,
     )
     from crankfe.core.model.model import FEModel
+    from crankfe.core.requirements import RequirementsReport
     from crankfe.io.case import Case
     from crankfe.io.results import ResultSummary
     from crankfe.io.results_correlation import PairRow
@@ -102,15 +103,31 @@ class Result:
     _export: Exporter | None = field(default=None, repr=False, compare=False, kw_only=True)
     #: the study's own result (FRF study, correlation, update), None when reopened
     origin: object = field(default=None, repr=False, compare=False, kw_only=True)
+    #: the case's requirements judged on this result (/requirements), None: none given
+    requirements: RequirementsReport | None = field(default=None, kw_only=True)
 
     def export(self, out_dir: str | Path) -> list[Path]:
         """Write the files its command writes into ``out_dir`` (all or none: the HDF5
         file, CSV and Markdown tables; a reopened result: a copy of its file)."""
         out = Path(out_dir)
-        if self._export is not None:
-            return self._export(out)
-        assert self.info.source is not None
-        return [self.save(out / self.info.source.name)]
+        if self._export is None:
+            assert self.info.source is not None
+            return [self.save(out / self.info.source.name)]
+        files = self._export(out)
+        if self.requirements is not None:
+            for h5 in (p for p in files if p.suffix == ".h5"):
+                self._restage(h5)
+        return files
+
+    def _restage(self, path: Path) -> None:
+        """Add /requirements to the file at ``path``, atomically (on a copy, renamed)."""
+        from crankfe.io.results import staged
+        from crankfe.io.results_requirements import write_requirements
+
+        assert self.requirements is not None
+        with staged([path]) as (tmp,):
+            shutil.copyfile(path, tmp)
+            write_requirements(tmp, self.requirements)
 
     def save(self, path: str | Path) -> Path:
         """Write this result as an HDF5 file at ``path`` (atomically) and return it."""
@@ -124,6 +141,10 @@ class Result:
                 shutil.copyfile(self.info.source, tmp)
             else:  # pragma: no cover - every constructor gives one or the other
                 raise ValueError("a result with neither a writer nor a source file")
+            if self.requirements is not None:
+                from crankfe.io.results_requirements import write_requirements
+
+                write_requirements(tmp, self.requirements)
         return target
 
 

@@ -188,33 +188,38 @@ class Study:
     def modal(self) -> ModalResults:
         """Modal analysis: the modes of the case's ``analysis`` section."""
         from crankfe.api import analyses
+        from crankfe.api.requirements import judged
 
-        return analyses.modal(self)
+        return judged(analyses.modal(self), self.case.requirements)
 
     def frf(self, method: str | None = None) -> FRFResults:
         """FRFs from the case's excitation to every measurement point (``method``:
         modal, direct or auto; default the case's ``frf.method``)."""
         from crankfe.api import analyses
+        from crankfe.api.requirements import judged
 
-        return analyses.frf(self, method)
+        return judged(analyses.frf(self, method), self.case.requirements)
 
     def firing(self) -> FiringResults:
         """The firing load cases: response and RMS at every main journal (paper §5.3)."""
         from crankfe.api import analyses
+        from crankfe.api.requirements import judged
 
-        return analyses.firing(self)
+        return judged(analyses.firing(self), self.case.requirements)
 
     def run(self) -> RunResults:
         """Modal, FRF and firing on one assembly and one eigensolution."""
         from crankfe.api import analyses
+        from crankfe.api.requirements import judged
 
-        return analyses.run(self)
+        return judged(analyses.run(self), self.case.requirements)
 
     def runup(self) -> RunupResults:
         """The run-up over ``load_cases.runup``: RMS against speed, Campbell, criticals."""
         from crankfe.api import analyses
+        from crankfe.api.requirements import judged
 
-        return analyses.runup(self)
+        return judged(analyses.runup(self), self.case.requirements)
 
     def correlate(self, test: str | Path) -> CorrelationResults:
         """Correlation with the test data file ``test`` (YAML, CSV, UFF; paper Table 1)."""

@@ -42,12 +42,14 @@ from .errors import CaseError
 from .schema_base import check_booleans
 from .schema_frf import FRFSettings, damping_from_spec, frf_settings_from_spec
 from .schema_loads import load_set_from_spec
+from .schema_requirements import requirements_from_spec
 from .yamlsrc import KeyPath, Source, load_source
 
 if TYPE_CHECKING:  # a case without load cases never imports crankfe.core.dynamics.loads
     from crankfe.core.dynamics.loads import LoadSet
+    from crankfe.core.requirements import Requirement
 
-__all__ = ["Case", "CaseError", "load_case", "schema_error"]
+__all__ = ["Case", "CaseError", "load_case", "problems", "schema_error"]
 
 Tensor = tuple[tuple[float, float, float], ...]
 
@@ -60,6 +62,7 @@ class Case:
     points: the user's measurement points, or None for the core's default set.
     damping: the ``damping:`` section (default: loss factor 0.02); frf: the ``frf:`` section.
     load_cases: the ``load_cases:`` section (firing loads), None if absent.
+    requirements: the ``requirements:`` section, in file order.
     """
 
     name: str
@@ -77,6 +80,7 @@ class Case:
     frf: FRFSettings = field(default_factory=FRFSettings)
     load_cases: LoadSet | None = None
     warnings: tuple[str, ...] = ()  # one line each, e.g. a deprecated key
+    requirements: tuple[Requirement, ...] = ()
 
     @property
     def free(self) -> bool:
@@ -139,6 +143,8 @@ def load_case(path: str | Path) -> Case:
         ),
         warnings=deprecations(spec, src),
     )
+    load_names = None if case.load_cases is None else tuple(c.name for c in case.load_cases.cases)
+    reqs = requirements_from_spec(spec.requirements, src, len(crank.journals), load_names)
     try:
         check_web_scale(crank)  # before the plane geometry of validate squares a length
         validate(crank)
@@ -146,7 +152,7 @@ def load_case(path: str | Path) -> Case:
         raise case.locate(exc) from None
     _check_direct_damping(case, src)
     points = _points(spec, src, shaft_length(crank))
-    case = Case(**{**case.__dict__, "points": points})
+    case = Case(**{**case.__dict__, "points": points, "requirements": reqs})
     too_big = case_problem(case)  # sizes that set array lengths: before any allocation
     if too_big is not None:
         raise too_big
@@ -166,6 +172,27 @@ def _validate_schema(src: Source) -> s.CaseSpec:
     first = errors[0]
     more = f" (and {len(errors) - 1} more problem{'s' * (len(errors) > 2)})" * (len(errors) > 1)
     raise CaseError(first.file, first.line, first.key, first.message + more) from None
+
+
+def problems(path: str | Path) -> list[str]:
+    """Every problem of the case file at ``path``, one ``file:line: key: what`` line
+    each, in file order (``crankfe check --all``); empty when the file is valid.  The
+    schema's problems all come at once; past the schema, the first problem (the checks
+    that follow need a valid schema)."""
+    try:
+        src = load_source(path)
+        check_booleans(src)
+        s.CaseSpec.model_validate(src.data)
+    except CaseError as exc:
+        return [str(exc)]
+    except ValidationError as exc:
+        found = sorted((schema_error(src, e) for e in exc.errors()), key=lambda e: e.line)
+        return list(dict.fromkeys(str(e) for e in found))
+    try:
+        load_case(path)
+    except CaseError as exc:
+        return [str(exc)]
+    return []
 
 
 def _resolve(src: Source, loc: tuple[str | int, ...], keep_last: bool = True) -> KeyPath:
@@ -205,9 +232,10 @@ def schema_error(src: Source, err: ErrorDetails, root: type | None = None) -> Ca
     elif kind == "missing":
         msg = "missing required key"
     elif kind == "union_tag_not_found":
-        msg = f"missing key 'type' ({_tags(err)})"
-    elif kind == "union_tag_invalid":
-        path = (*path, "type")
+        disc = str(err.get("ctx", {}).get("discriminator", "type")).strip("'")
+        msg = f"missing key {disc!r} ({_tags(err)})"
+    elif kind == "union_tag_invalid":  # on the union's key: type, or a requirement's quantity
+        path = (*path, str(err["ctx"].get("discriminator", "type")).strip("'"))
         msg = f"must be {_tags(err)}, got {err['ctx'].get('tag')!r}"
     elif "[key]" in err["loc"]:
         msg = f"override keys are numbers 1, 2, …; got {err['input']!r}"

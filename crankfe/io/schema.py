@@ -29,6 +29,7 @@ from . import units as u
 from .schema_base import SIQuantity, StrictModel, core_default
 from .schema_frf import DampingSpec, FrfSpec
 from .schema_loads import EngineSpec, LoadCasesSpec
+from .schema_requirements import RequirementSpec
 
 __all__ = ["CaseSpec", "json_schema"]
 
@@ -451,6 +452,9 @@ class CaseSpec(_Strict):
     frf: FrfSpec | None = None
     load_cases: LoadCasesSpec | None = None
     engine: EngineSpec = EngineSpec()
+    requirements: list[RequirementSpec] = Field(
+        default_factory=list, description="limits the design must meet (docs/case-format.md)"
+    )
 
 
 def json_schema() -> str:
@@ -465,10 +469,10 @@ def field_names() -> frozenset[str]:
     """Every key name the schema knows (for 'did you mean' hints)."""
     import sys
 
-    from . import schema_frf, schema_loads
+    from . import schema_frf, schema_loads, schema_requirements
 
     names: set[str] = set()
-    for module in (sys.modules[__name__], schema_frf, schema_loads):
+    for module in (sys.modules[__name__], schema_frf, schema_loads, schema_requirements):
         for obj in vars(module).values():
             if isinstance(obj, type) and issubclass(obj, BaseModel) and obj is not BaseModel:
                 names.update(obj.model_fields)
