@@ -31,7 +31,7 @@ lumped_masses:
     mass: 0.25 kg
     inertia: {Ixx: 1.2e-4 kg m^2, Iyy: 6.5e-5 kg m^2, Izz: 6.5e-5 kg m^2}
   flywheel:
-    on: flange
+    relative_to: flange
     x: 10 mm
     mass: 7.0 kg
     inertia: {Ixx: 0.09 kg m^2, Iyy: 0.046 kg m^2, Izz: 0.046 kg m^2}

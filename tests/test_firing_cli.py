@@ -11,6 +11,7 @@ import numpy as np
 from typer.testing import CliRunner
 
 from crankfe import cli
+from crankfe.io.tables import number_format
 
 ROOT = Path(__file__).resolve().parent.parent
 INSTALLED = ROOT / "cases" / "i4_installed.yaml"
@@ -56,7 +57,8 @@ def test_firing_writes_groups_tables_and_names_the_highest(tmp_path: Path) -> No
     shown = runner.invoke(cli.app, ["show", str(out / "small_firing.h5")])
     assert shown.exit_code == 0, shown.output
     table = next(line for line in shown.stdout.splitlines() if "LC3" in line)
-    assert f"{reported[2, 0, 2]:.4g}" in table and "highest load case at J2: LC3" in shown.stdout
+    fmt = number_format(reported[..., 2])  # one format for the table, as in _rms.md
+    assert fmt(reported[2, 0, 2]) in table and "highest load case at J2: LC3" in shown.stdout
     again = tmp_path / "again"
     drawn = runner.invoke(cli.app, ["plot", str(out / "small_firing.h5"), "--out", str(again)])
     assert drawn.exit_code == 0, drawn.output

@@ -5,12 +5,14 @@ The commands live in one module per group (:mod:`crankfe.cli.model`,
 package :mod:`crankfe.cli` is imported.  Heavy modules (numpy, scipy, h5py, pydantic,
 yaml, rich) are imported inside the commands so that ``crankfe --help`` starts fast.
 Exit codes: 0 success, 2 bad input (one line ``file:line: key: what`` on stderr),
-1 analysis failure.
+1 analysis failure, 3 a requirement failed (or ``crankfe diff``: beyond the tolerance),
+130 interrupted.
 """
 
 from __future__ import annotations
 
 import contextlib
+import functools
 import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, NoReturn
@@ -35,11 +37,14 @@ if TYPE_CHECKING:
 
 EXIT_ANALYSIS = 1
 EXIT_INPUT = 2
+EXIT_REQUIREMENT = 3
 
 app = typer.Typer(
     name="crankfe",
     help="Crankshaft vibration by 3D Timoshenko beam finite elements: modal analysis, "
-    "frequency responses, firing response, counterweight sweeps.",
+    "frequency responses, firing response, counterweight sweeps.  Exit codes: 0 done, "
+    "1 analysis failed, 2 bad input, 3 a requirement failed (diff: beyond the tolerance), "
+    "130 interrupted.",
     add_completion=False,
     no_args_is_help=True,
     pretty_exceptions_enable=False,
@@ -101,7 +106,8 @@ def _root(
     ] = False,
 ) -> None:
     """Crankshaft vibration by 3D Timoshenko beam finite elements: modal analysis, FRF,
-    firing response, counterweight sweeps."""
+    firing response, counterweight sweeps.  Exit codes: 0 done, 1 analysis failed, 2 bad
+    input, 3 a requirement failed (diff: beyond the tolerance), 130 interrupted."""
     from crankfe.cli.progress import terminal_progress, wanted
     from crankfe.io.webcache import setup_cache
 
@@ -141,10 +147,26 @@ def check_out(out: Path) -> None:
 def console() -> Console:
     """The console of results and tables (stdout): no highlighting, and markup off, so
     user text (a case ``name:``, a variant name with ``[/]`` or ``[bold]``) prints as
-    written, never as rich markup."""
+    written, never as rich markup; off a terminal, no line is wrapped (tables:
+    :func:`crankfe.cli.grid.emit`)."""
+    con = _console_type()(highlight=False, markup=False)
+    con.soft_wrap = not con.is_terminal  # a log keeps every line whole (issue 21)
+    return con
+
+
+@functools.cache
+def _console_type() -> type[Console]:
+    """rich's Console, but a closed pipe exits with the command's own code
+    (:func:`crankfe.cli.interrupt.closed_pipe`), not rich's 1."""
     from rich.console import Console
 
-    return Console(highlight=False, markup=False)
+    from .interrupt import closed_pipe
+
+    class LogConsole(Console):
+        def on_broken_pipe(self) -> None:
+            closed_pipe()
+
+    return LogConsole
 
 
 def open_study(path: Path) -> Study:

@@ -24,6 +24,7 @@ from ._app import (
     open_study,
     written,
 )
+from .gate import CI, JsonOpt, JunitOpt, finish
 
 if TYPE_CHECKING:
     from crankfe.api.results import FiringData, SweepResults
@@ -116,8 +117,12 @@ def _plots(firing: FiringData, out: Path, stem: str) -> list[Path]:
 
 
 @app.command()
-def firing(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = True) -> None:
-    """Firing load cases: response PSD and RMS at every main journal (paper Figs. 7-8).
+def firing(
+    case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = True,
+    junit: JunitOpt = None, json: JsonOpt = None,
+) -> None:  # fmt: skip
+    """Firing load cases: response PSD and RMS at every main journal (paper Figs. 7-8);
+    judge the RMS and bearing-force requirements (exit 3 if one fails).
 
     Files: OUT/<case>_firing.h5, _rms.csv, _rms.md and PNG figures.
     """
@@ -132,9 +137,9 @@ def firing(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = T
         if draw:
             drawing.start(_plots, result.firing, out, f"{study.case.name}_firing")
         files = result.export(out)
-        print_firing(result.info.case_title, result.table)
         files += _drawn(drawing) if draw else []
-    written(files)
+    finish("firing", study.case.name, result, result.requirements, files, CI(junit, json),
+           lambda: print_firing(result.info.case_title, result.table))  # fmt: skip
 
 
 WorkersOpt = Annotated[int, typer.Option("--workers", "-j", min=1, help="Local worker processes.")]
@@ -203,12 +208,12 @@ def _report_sweep(results: SweepResults, out: Path, drawing: Prepared | None) ->
     from .printing import print_sweep
 
     result = results.sweep
-    print_sweep(result)
-    files = results.export(out)
+    files = results.export(out)  # the files first: a closed pipe loses none of them
     if drawing is not None and result.best is not None:
         stem = files[0].stem
         drawing.start(_sweep_figure, result, out / f"{stem}_fig10_variants.png")
         files += _drawn(drawing)
+    print_sweep(result)
     written(files)
 
 
@@ -220,8 +225,12 @@ def _sweep_figure(result: SweepResult, path: Path) -> list[Path]:
 
 
 @app.command()
-def run(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = True) -> None:
-    """The whole pipeline: modal, FRF, firing load cases and RMS; one HDF5, one summary.
+def run(
+    case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = True,
+    junit: JunitOpt = None, json: JsonOpt = None,
+) -> None:  # fmt: skip
+    """The whole pipeline: modal, FRF, firing load cases and RMS; one HDF5, one summary;
+    judge the frequency, RMS and bearing-force requirements (exit 3 if one fails).
 
     Files: OUT/<case>.h5 (/model /modal /frf /loads /response /rms), OUT/<case>_rms.csv,
     OUT/<case>_rms.md, PNG figures.
@@ -238,6 +247,9 @@ def run(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = True
             drawing.start(_plots, result.firing, out, study.case.name)
         files = result.export(out)
         files += _drawn(drawing) if draw else []
-    print_modes(result.info.case_title, result.modes)
-    print_firing(result.info.case_title, result.table)
-    written(files)
+
+    def show() -> None:
+        print_modes(result.info.case_title, result.modes)
+        print_firing(result.info.case_title, result.table)
+
+    finish("run", study.case.name, result, result.requirements, files, CI(junit, json), show)

@@ -6,12 +6,13 @@ Registered on :data:`crankfe.cli._app.app`; heavy modules are imported inside th
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from ._app import (
     EXIT_ANALYSIS,
+    EXIT_INPUT,
     CaseArg,
     OutOpt,
     ResultsArg,
@@ -23,20 +24,60 @@ from ._app import (
     matrix,
     open_study,
     vec,
-    written,
 )
+from .gate import CI, JsonOpt, JunitOpt, finish
 
 if TYPE_CHECKING:
     from crankfe.api.check import CaseSummary
+    from crankfe.io.case import Case
 
 
 @app.command()
-def check(case_file: CaseArg) -> None:
-    """Validate a case file and print the model summary (no condensing, no solving)."""
+def check(
+    case_file: CaseArg,
+    every: Annotated[
+        bool, typer.Option("--all", help="List every problem of the file, one line each.")
+    ] = False,
+    junit: JunitOpt = None,
+    json: JsonOpt = None,
+) -> None:
+    """Validate a case file and print the model summary (no condensing, no solving);
+    judge its mass and unbalance requirements (exit 3 if one fails)."""
+    if every:
+        _check_all(case_file)
     study = open_study(case_file)
     with guard(case_file):
         s = study.check()
-    case = study.case
+    report = None
+    if study.case.requirements:
+        from crankfe.api.requirements import evaluate
+
+        report = evaluate(study.case.requirements, s)
+    finish(
+        "check",
+        study.case.name,
+        s,
+        report,
+        [],
+        CI(junit, json),
+        lambda: typer.echo("\n".join(_check_lines(case_file, study.case, s))),
+    )
+
+
+def _check_all(case_file: Path) -> None:
+    """Every problem of the case file, one ``file:line: key: what`` line each (exit 2),
+    or nothing (the file is valid: the check goes on)."""
+    from crankfe.io.case import problems
+
+    found = problems(case_file)
+    for line in found:
+        typer.echo(line, err=True)
+    if found:
+        raise typer.Exit(EXIT_INPUT)
+
+
+def _check_lines(case_file: Path, case: Case, s: CaseSummary) -> list[str]:
+    """What ``check`` prints of a valid case."""
     mp, rows = s.mass_properties, matrix(s.mass_properties.inertia)
     n_se = s.parts.get("web", 0) + s.parts.get("segment", 0)
     attached = "" if not s.attached else f" + {s.attached} attached mass" + "es" * (s.attached > 1)
@@ -60,7 +101,7 @@ def check(case_file: CaseArg) -> None:
         *([f"  reciprocating   {_reciprocating(s.reciprocating)}"] if s.reciprocating else []),
         *(f"  {kind + ' points':15} {' '.join(names)}" for kind, names in s.points.items()),
     ]
-    typer.echo("\n".join(lines))  # not rich: its import alone is ~5 % of the budget
+    return lines  # printed by typer, not rich: its import alone is ~5 % of the budget
 
 
 @app.command()
@@ -109,8 +150,12 @@ def _reciprocating(at: tuple[tuple[str, float], ...]) -> str:
 
 
 @app.command()
-def modal(case_file: CaseArg, out: OutOpt = Path("results")) -> None:
-    """Modal analysis: write <case>.h5 and the mode tables into OUT.
+def modal(
+    case_file: CaseArg, out: OutOpt = Path("results"), junit: JunitOpt = None,
+    json: JsonOpt = None,
+) -> None:  # fmt: skip
+    """Modal analysis: write <case>.h5 and the mode tables into OUT; judge the frequency
+    requirements (exit 3 if one fails).
 
     Files: OUT/<case>.h5, OUT/<case>_modes.csv, OUT/<case>_modes.md (atomically).
     """
@@ -121,8 +166,8 @@ def modal(case_file: CaseArg, out: OutOpt = Path("results")) -> None:
     with guard(case_file):
         result = study.modal()
     files = result.export(out)
-    print_modes(result.info.case_title, result.modes)
-    written(files)
+    finish("modal", study.case.name, result, result.requirements, files, CI(junit, json),
+           lambda: print_modes(result.info.case_title, result.modes))  # fmt: skip
 
 
 @app.command()

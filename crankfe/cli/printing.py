@@ -1,7 +1,8 @@
 """What the commands print: one printer per result type, shared by the analysis
 commands and by ``crankfe show`` (which dispatches on the type ``crankfe.open`` gives).
 
-Tables fit 80 columns; user text (case titles, variant names) prints as written, never
+Tables are boxed when they fit the width, else plain (:mod:`crankfe.cli.grid`: no
+number or word is ever cut); user text (case titles, variant names) prints as written, never
 as rich markup (:func:`crankfe.cli._app.console`).
 """
 
@@ -10,6 +11,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from ._app import console, vec
+from .grid import Grid, emit
 
 if TYPE_CHECKING:
     from collections.abc import Callable
@@ -34,21 +36,19 @@ def print_modes(title: str, modes: ModalResult) -> None:
     """The elastic modes as a table that fits 80 columns: frequency, family (in / out /
     mixed) and kinetic-energy shares [%] (no block column without a block)."""
     import numpy as np
-    from rich.table import Table
 
     from crankfe.io.tables import ENERGY_SHORT, FAMILY_SHORT, has_block
 
     e = np.clip(100.0 * np.asarray(modes.energy_fractions), 0.0, 100.0)
     n_e = 5 if has_block(modes.energy_fractions) else 4
     caption = "family: in = in-plane, out = out-plane; kinetic energy shares %"
-    table = Table(title=f"{title}: elastic modes", caption=caption)
-    for col in ("mode", "f [Hz]", "family", *ENERGY_SHORT[:n_e]):
-        table.add_column(col, justify="left" if col == "family" else "right", no_wrap=True)
+    grid = Grid(f"{title}: elastic modes", ("mode", "f [Hz]", "family", *ENERGY_SHORT[:n_e]),
+                left=frozenset({"family"}), caption=caption)  # fmt: skip
     for i, f in enumerate(modes.frequencies):
         fam = FAMILY_SHORT.get(modes.families[i], modes.families[i])
-        table.add_row(str(i + 1), f"{f:.1f}", fam, *(f"{v:.1f}" for v in e[i, :n_e]))
+        grid.add(str(i + 1), f"{f:.1f}", fam, *(f"{v:.1f}" for v in e[i, :n_e]))
+    emit(grid)
     con = console()
-    con.print(table)
     n_rigid = len(modes.rigid_frequencies)
     if n_rigid:
         con.print(f"{n_rigid} rigid-body modes (reported apart)")
@@ -57,19 +57,17 @@ def print_modes(title: str, modes: ModalResult) -> None:
 
 def print_firing(title: str, t: RmsTable) -> None:
     """The RMS table (paper Fig. 8) and the ranking: highest load case and journal."""
-    from rich.table import Table
-
     from crankfe.core.dynamics.quantities import UNITS
+    from crankfe.io.tables import number_format
 
     q = t.quantity
-    table = Table(title=f"{title}: RMS {q} [{UNITS[q]}] at the main journals (radial)")
-    table.add_column("load case")
-    for j in t.journals:
-        table.add_column(j, justify="right")
+    grid = Grid(f"{title}: RMS {q} [{UNITS[q]}] at the main journals (radial)",
+                ("load case", *t.journals), left=frozenset({"load case"}))  # fmt: skip
+    fmt = number_format(t.values())  # the format of the _rms.md table
     for lc, row in zip(t.load_cases, t.values()):
-        table.add_row(lc, *(f"{v:.4g}" for v in row))
+        grid.add(lc, *(fmt(v) for v in row))
+    emit(grid)
     con = console()
-    con.print(table)
     con.print(f"excitation: {t.excitation}; frame: {t.frame()}")
     hl = t.highest_load_case()
     con.print(
@@ -80,23 +78,21 @@ def print_firing(title: str, t: RmsTable) -> None:
 
 def print_runup(title: str, s: RunupStudy) -> None:
     """Peak RMS per journal over the run-up, the peak and the critical speed behind it."""
-    from rich.table import Table
-
     from crankfe.core.dynamics.quantities import FRAMES, UNITS
+    from crankfe.io.tables import number_format
 
     q = s.quantity
     t = s.table()
-    table = Table(
-        title=f"{title}: run-up {s.rpm[0]:g}–{s.rpm[-1]:g} rpm ({s.rpm.size} "
-        f"speeds × {s.orders.size} orders), {s.load_case}"
-    )
-    for col in ("journal", f"peak RMS {q} [{UNITS[q]}]", "at rpm"):
-        table.add_column(col, justify="left" if col == "journal" else "right")
+    grid = Grid(f"{title}: run-up {s.rpm[0]:g}–{s.rpm[-1]:g} rpm ({s.rpm.size} "
+                f"speeds × {s.orders.size} orders), {s.load_case}",
+                ("journal", f"peak RMS {q} [{UNITS[q]}]", "at rpm"),
+                left=frozenset({"journal"}))  # fmt: skip
+    fmt = number_format(t.max(axis=0))  # the format of the _runup.md table
     for ji, j in enumerate(s.journals):
         r = int(t[:, ji].argmax())
-        table.add_row(j, f"{t[r, ji]:.4g}", f"{s.rpm[r]:g}")
+        grid.add(j, fmt(t[r, ji]), f"{s.rpm[r]:g}")
+    emit(grid)
     con = console()
-    con.print(table)
     con.print(f"excitation: {s.excitation}; frame: {FRAMES[q]}", soft_wrap=True)
     j, rpm, _ = s.peak()
     crit = s.dominant_crossing()
@@ -114,27 +110,25 @@ def print_runup(title: str, s: RunupStudy) -> None:
 
 def print_sweep(result: SweepResult) -> None:
     """The ranking (paper Fig. 10) as a table that fits 80 columns; long names wrap."""
-    from rich.table import Table
+    from crankfe.io.tables import number_format, unbalance_text
 
-    from crankfe.io.tables import unbalance_text
-
-    table = Table(
-        title=f"{result.plan_name}: RMS {result.quantity} at {result.target}, "
+    grid = Grid(
+        f"{result.plan_name}: RMS {result.quantity} at {result.target}, "
         f"{result.load_case} [{result.unit}]",
+        ("#", "variant", "RMS", "Δ %", "U_s", "U_c", "status"),
+        left=frozenset({"variant", "status"}),
         caption="Δ: vs the original; U_s static [kg m], U_c couple [kg m²] unbalance",
     )
-    for col in ("#", "variant", "RMS", "Δ %", "U_s", "U_c", "status"):
-        left = col in ("variant", "status")
-        table.add_column(col, justify="left" if left else "right", no_wrap=col != "variant",
-                         overflow="fold", max_width=24 if col == "variant" else None)  # fmt: skip
-    for row in result.ranking():
+    ranking = result.ranking()
+    fmt = number_format([row.variant.rms for row in ranking if row.variant.ok], 5)
+    for row in ranking:
         r = row.variant
         rel = "-" if row.change_pct is None else f"{row.change_pct:+.2f}"
-        table.add_row("-" if row.rank is None else str(row.rank), r.name,
-                      f"{r.rms:.5g}" if r.ok else "-", rel, unbalance_text(r.static_unbalance),
-                      unbalance_text(r.couple_unbalance), row.status)  # fmt: skip
+        grid.add("-" if row.rank is None else str(row.rank), r.name,
+                 fmt(r.rms) if r.ok else "-", rel, unbalance_text(r.static_unbalance),
+                 unbalance_text(r.couple_unbalance), row.status)  # fmt: skip
+    emit(grid)
     con = console()
-    con.print(table)
     con.print(f"excitation: {result.excitation}; frame: {result.frame}", soft_wrap=True)
     best = result.best
     con.print(
@@ -179,15 +173,14 @@ def _show_runup(r: RunupResults) -> None:
     print_runup(r.info.case_title, r.runup)
     crit = r.runup.critical
     if crit:
-        from rich.table import Table
-
-        table = Table(title="critical speeds (engine order k meets mode f_n at 60 f_n / k)")
-        for col in ("rpm", "order", "mode", "f_n [Hz]", "family"):
-            table.add_column(col, justify="left" if col == "family" else "right")
+        grid = Grid(
+            "critical speeds (engine order k meets mode f_n at 60 f_n / k)",
+            ("rpm", "order", "mode", "f_n [Hz]", "family"),
+            left=frozenset({"family"}),
+        )
         for c in crit:
-            table.add_row(f"{c.rpm:.0f}", f"{c.order:g}", str(c.mode), f"{c.frequency:.1f}",
-                          c.family)  # fmt: skip
-        console().print(table)
+            grid.add(f"{c.rpm:.0f}", f"{c.order:g}", str(c.mode), f"{c.frequency:.1f}", c.family)
+        emit(grid)
 
 
 def _show_sweep(r: SweepResults) -> None:

@@ -10,7 +10,8 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from ._app import CaseArg, OutOpt, app, check_out, guard, open_study, written
+from ._app import CaseArg, OutOpt, app, check_out, guard, open_study
+from .gate import CI, JsonOpt, JunitOpt, finish
 
 if TYPE_CHECKING:
     from crankfe.core.dynamics.records import RunupStudy
@@ -31,9 +32,13 @@ def _runup_plots(s: RunupStudy, out: Path, stem: str) -> list[Path]:
 
 
 @app.command()
-def runup(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = True) -> None:
+def runup(
+    case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = True,
+    junit: JunitOpt = None, json: JsonOpt = None,
+) -> None:  # fmt: skip
     """Run-up: harmonic response to the pressure trace's orders at every engine speed of
-    load_cases.runup, order cuts, Campbell diagram and critical speeds, waterfall.
+    load_cases.runup, order cuts, Campbell diagram and critical speeds, waterfall; judge
+    the frequency, Campbell-margin and peak requirements (exit 3 if one fails).
 
     Files: OUT/<case>_runup.h5 (/runup), _runup_rms.csv, _critical_speeds.csv, _runup.md,
     PNG figures.
@@ -48,6 +53,6 @@ def runup(case_file: CaseArg, out: OutOpt = Path("results"), plots: PlotOpt = Tr
     with guard(case_file):
         result = study.runup()
     files = result.export(out)
-    print_runup(result.info.case_title, result.runup)
     files += _runup_plots(result.runup, out, f"{study.case.name}_runup") if plots else []
-    written(files)
+    finish("runup", study.case.name, result, result.requirements, files, CI(junit, json),
+           lambda: print_runup(result.info.case_title, result.runup))  # fmt: skip

@@ -138,8 +138,11 @@ def firing_markdown(title: str, table: RmsTable) -> str:
              f"Excitation: {table.excitation}.  Frame: {table.frame()}.", "",
              "| load case | " + " | ".join(table.journals) + " |",
              "|---|" + "---:|" * len(table.journals)]  # fmt: skip
+    from .tables import number_format
+
+    fmt = number_format(table.values())
     for lc, row in zip(table.load_cases, table.values()):
-        lines.append(f"| {lc} | " + " | ".join(f"{v:.4g}" for v in row) + " |")
+        lines.append(f"| {lc} | " + " | ".join(fmt(v) for v in row) + " |")
     hl = table.highest_load_case()
     lines += ["", f"Highest load case (at {table.compare_point}): **{hl}**; "
               f"journal of highest RMS under {hl}: **{table.highest_journal()}** "
@@ -242,8 +245,9 @@ __all__ += ["SweepStore"]
 
 def sweep_markdown(result: SweepResult) -> str:
     """The ranked Fig. 10 table: variants lowest RMS first, then rejected and failed ones."""
-    from .tables import unbalance_text
+    from .tables import number_format, unbalance_text
 
+    fmt = number_format([row.variant.rms for row in result.ranking() if row.variant.ok], 5)
     lines = [f"# {result.plan_name}: RMS {result.quantity} at {result.target}, "
              f"{result.load_case} [{result.unit}]", "",
              f"Excitation: {result.excitation}.  Frame: {result.frame}.", "",
@@ -255,7 +259,7 @@ def sweep_markdown(result: SweepResult) -> str:
         rel = "-" if row.change_pct is None else f"{row.change_pct:+.2f}"
         status = f"failed: {r.error}" if row.status == "failed" else row.status
         rank = "-" if row.rank is None else str(row.rank)
-        rms = f"{r.rms:.5g}" if r.ok else "-"
+        rms = fmt(r.rms) if r.ok else "-"
         lines.append(f"| {rank} | {r.name} | {rms} | {rel} | {unbalance_text(r.static_unbalance)}"
                      f" | {unbalance_text(r.couple_unbalance)} | {status} |")  # fmt: skip
     best = result.best

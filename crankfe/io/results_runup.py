@@ -110,14 +110,17 @@ def runup_markdown(title: str, s: RunupStudy) -> str:
     """Peak RMS per journal (ranking quantity) and the critical speeds."""
     from crankfe.core.dynamics.quantities import FRAMES, UNITS
 
+    from .tables import number_format
+
     q = s.quantity
     t = s.table()
     lines = [f"# {title}: run-up {s.rpm[0]:g}–{s.rpm[-1]:g} rpm, {s.load_case}", "",
              f"Excitation: {s.excitation}.  Frame: {FRAMES[q]}.", "",
              f"| journal | peak RMS {q} [{UNITS[q]}] | at rpm |", "|---|---:|---:|"]  # fmt: skip
+    fmt = number_format(t.max(axis=0))
     for ji, j in enumerate(s.journals):
         r = int(np.argmax(t[:, ji]))
-        lines.append(f"| {j} | {t[r, ji]:.4g} | {s.rpm[r]:g} |")
+        lines.append(f"| {j} | {fmt(t[r, ji])} | {s.rpm[r]:g} |")
     lines += ["", "Critical speeds (engine order k meets mode f_n at 60 f_n / k):", "",
               "| rpm | order | mode | f_n [Hz] | family |",
               "|---:|---:|---:|---:|---|"]  # fmt: skip

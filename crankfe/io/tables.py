@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import io
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -21,6 +22,7 @@ __all__ = [
     "modes_csv",
     "modes_markdown",
     "noise_to_zero",
+    "number_format",
     "unbalance_text",
 ]  # fmt: skip
 
@@ -39,6 +41,22 @@ def noise_to_zero(values: np.ndarray, scale: float, rel: float = NOISE) -> np.nd
 
 
 UNBALANCE_NOISE = 1e-9  # [kg m], [kg m²]: 4 orders below ISO 21940-11 grade G 0.4 on 10 kg
+
+
+def number_format(values: object, digits: int = 4) -> Callable[[float], str]:
+    """One format for every number of a table (its printed and Markdown forms alike):
+    fixed point with ``digits`` significant digits in the smallest magnitude when all lie
+    in [1e-3, 1e6), else scientific with ``digits`` significant digits."""
+    a = np.abs(np.asarray(values, dtype=float).ravel())
+    a = a[np.isfinite(a) & (a > 0.0)]
+    if a.size and a.min() >= 1e-3 and a.max() < 1e6:
+        decimals = max(0, digits - 1 - int(np.floor(np.log10(a.min()))))
+        spec = f".{decimals}f"
+    elif a.size:
+        spec = f".{digits - 1}e"
+    else:
+        spec = "g"
+    return lambda v: format(v, spec)
 
 
 def unbalance_text(u: float) -> str:

@@ -1,0 +1,126 @@
+"""What every analysis command does last (issue 21): the CI summaries (``--junit``,
+``--json``, ``GITHUB_STEP_SUMMARY``), the printed tables and requirements, and exit 3
+when a requirement failed.  The files come before the printing, so that a reader that
+closes the pipe early (``| head -1``) changes neither the files nor the exit code.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any
+
+import typer
+
+from ._app import EXIT_REQUIREMENT, console, written
+from .grid import Grid, emit
+
+if TYPE_CHECKING:
+    from crankfe.api.check import CaseSummary
+    from crankfe.api.results import Result
+    from crankfe.core.requirements import RequirementsReport
+
+__all__ = ["CI", "JsonOpt", "JunitOpt", "finish", "print_requirements", "step_summary"]
+
+JunitOpt = Annotated[
+    Path | None,
+    typer.Option("--junit", metavar="FILE", help="Write JUnit XML: one test case per requirement."),
+]
+JsonOpt = Annotated[
+    str | None,
+    typer.Option("--json", metavar="FILE",
+                 help="Write the summary (key results, requirements) as JSON "
+                 "(docs/ci.md); '-': on stdout, instead of the tables."),
+]  # fmt: skip
+
+
+@dataclass(frozen=True)
+class CI:
+    """Where the CI summaries go: a JUnit file, a JSON file or ``-`` (stdout)."""
+
+    junit: Path | None = None
+    json: str | None = None
+
+
+def print_requirements(report: RequirementsReport) -> None:
+    """The requirements table: value, limit, margin [% of the limit], where, pass/FAIL."""
+    grid = Grid("requirements", ("requirement", "value", "limit", "margin %", "at", "result"),
+                left=frozenset({"requirement", "at", "result"}))  # fmt: skip
+    for v in report.verdicts:
+        unit = f" {v.unit}" if v.unit else ""
+        grid.add(v.name, f"{v.value:.6g}{unit}", f"{'≥' if v.sense == 'min' else '≤'} "
+                 f"{v.limit:.6g}{unit}", f"{v.margin_pct:+.1f}", v.where,
+                 "pass" if v.passed else "FAIL")  # fmt: skip
+    if report.verdicts:
+        emit(grid)
+    con = console()
+    if report.skipped:
+        con.print(f"not judged by this command: {', '.join(report.skipped)}")
+    n = len(report.failed)
+    con.print(f"requirements: {len(report.verdicts) - n} passed, {n} failed")
+
+
+def _write(path: Path, text: str) -> Path:
+    from crankfe.core.runtime.atomic import write_text
+
+    return write_text(path, text)
+
+
+def _ci_files(doc: dict[str, Any], ci: CI, step: str) -> list[Path]:
+    """The JUnit and JSON files asked for, and the Markdown appended to GitHub's step
+    summary when ``step`` (``GITHUB_STEP_SUMMARY``) names a file."""
+    import json
+
+    from crankfe.api.summary import junit, markdown
+
+    out = []
+    if ci.junit is not None:
+        out.append(_write(ci.junit, junit(doc)))
+    if ci.json not in (None, "-"):
+        out.append(_write(Path(ci.json), json.dumps(doc, indent=2, ensure_ascii=False) + "\n"))
+    step_summary(markdown(doc), step)
+    return out
+
+
+def step_summary(text: str, step: str | None = None) -> None:
+    """Append ``text`` (Markdown) to GitHub's step summary, the file
+    ``GITHUB_STEP_SUMMARY`` names (``step``, default from the environment), if any."""
+    step = os.environ.get("GITHUB_STEP_SUMMARY", "") if step is None else step
+    if step:
+        with open(step, "a", encoding="utf-8") as f:
+            f.write(text + "\n")
+
+
+def finish(
+    command: str, case: str, subject: Result | CaseSummary, report: RequirementsReport | None,
+    files: list[Path], ci: CI, show: Callable[[], None],
+) -> None:  # fmt: skip
+    """Write the CI summaries, then print (``show``, the requirements, the files) or the
+    JSON on stdout; exit 3 when a requirement failed.  Without requirements or CI
+    options nothing more is imported (``check`` stays fast)."""
+    from .interrupt import set_outcome
+
+    code = EXIT_REQUIREMENT if report is not None and not report.passed else 0
+    set_outcome(code)
+    step = os.environ.get("GITHUB_STEP_SUMMARY", "")
+    doc: dict[str, Any] = {}
+    if ci.junit is not None or ci.json is not None or step:
+        from crankfe.api.summary import summary
+
+        doc = summary(command, case, subject, report, files, code)
+        files = files + _ci_files(doc, ci, step)
+        doc["files"] = [str(p) for p in files]
+    if ci.json == "-":
+        import json
+
+        typer.echo(json.dumps(doc, indent=2, ensure_ascii=False))
+    else:
+        show()
+        if report is not None:
+            print_requirements(report)
+        if files:
+            written(files)
+    if code:
+        raise typer.Exit(code)
