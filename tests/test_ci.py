@@ -111,13 +111,15 @@ def test_fresh_and_reopened_results_are_judged_alike_and_stored(tmp_path: Path) 
 
 def test_a_failed_requirement_exits_3_after_writing_everything(tmp_path: Path) -> None:
     """firing: the requirements table (value, limit, margin, pass/FAIL) is printed, the
-    files are written, exit 3; with the failing limit raised, exit 0; check judges
-    mass and unbalance only."""
+    files are written, exit 3, and ``show`` prints the stored verdicts; with the failing
+    limit raised, exit 0; check judges mass and unbalance only."""
     out = tmp_path / "out"
     code, stdout, _ = invoke("firing", tiny(tmp_path), "--out", out, "--no-plots")
     assert code == 3, stdout
     assert re.search(r"journal acceleration .*≤ 50 m/s\^2 .* FAIL", stdout)
     assert (out / "tiny_firing.h5").exists() and "requirements: 4 passed, 1 failed" in stdout
+    code, shown, _ = invoke("show", out / "tiny_firing.h5")  # the verdicts as stored
+    assert code == 0 and "requirements: 4 passed, 1 failed" in shown
     fixed = tiny(tmp_path, REQUIREMENTS.replace("max: 50 m/s^2", "max: 1 km/s^2"), "fixed")
     assert invoke("firing", fixed, "--out", out, "--no-plots")[0] == 0
     code, stdout, _ = invoke("check", tiny(tmp_path))

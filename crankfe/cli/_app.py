@@ -58,6 +58,16 @@ CaseArg = Annotated[
     ),
 ]
 OutOpt = Annotated[Path, typer.Option("--out", "-o", help="Output directory.")]
+JunitOpt = Annotated[
+    Path | None,
+    typer.Option("--junit", metavar="FILE", help="Write JUnit XML: one test case per requirement."),
+]
+JsonOpt = Annotated[
+    str | None,
+    typer.Option("--json", metavar="FILE",
+                 help="Write the summary (key results, requirements) as JSON "
+                 "(docs/ci.md); '-': on stdout, instead of the tables."),
+]  # fmt: skip
 ResultsArg = Annotated[
     Path, typer.Argument(metavar="RESULTS", help="A crankfe result file (.h5).", show_default=False)
 ]

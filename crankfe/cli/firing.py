@@ -15,6 +15,8 @@ from ._app import (
     EXIT_ANALYSIS,
     EXIT_INPUT,
     CaseArg,
+    JsonOpt,
+    JunitOpt,
     OutOpt,
     app,
     check_out,
@@ -24,7 +26,6 @@ from ._app import (
     open_study,
     written,
 )
-from .gate import CI, JsonOpt, JunitOpt, finish
 
 if TYPE_CHECKING:
     from crankfe.api.results import FiringData, SweepResults
@@ -126,6 +127,7 @@ def firing(
 
     Files: OUT/<case>_firing.h5, _rms.csv, _rms.md and PNG figures.
     """
+    from .gate import CI, finish
     from .printing import print_firing
 
     check_out(out)
@@ -235,6 +237,7 @@ def run(
     Files: OUT/<case>.h5 (/model /modal /frf /loads /response /rms), OUT/<case>_rms.csv,
     OUT/<case>_rms.md, PNG figures.
     """
+    from .gate import CI, finish
     from .printing import print_firing, print_modes
 
     check_out(out)

@@ -1,7 +1,8 @@
 """Commands ``frf``, ``correlate``, ``update`` and ``plot`` (on :data:`crankfe.cli._app.app`).
 
 Heavy modules are imported inside the commands (``crankfe --help`` stays fast).
-Exit codes as everywhere: 0 success, 2 bad input (one line, nothing written), 1 analysis failure.
+Exit codes as everywhere: 0 success, 2 bad input (one line, nothing written), 1 analysis
+failure, 3 a requirement failed (frf).
 """
 
 from __future__ import annotations
@@ -14,6 +15,8 @@ import typer
 from ._app import (
     EXIT_INPUT,
     CaseArg,
+    JsonOpt,
+    JunitOpt,
     OutOpt,
     ResultsArg,
     app,
@@ -43,11 +46,16 @@ def frf(
         bool, typer.Option("--uff", help="Also write <case>_frf.uff (55 + 58).")
     ] = False,
     no_plots: NoPlots = False,
+    junit: JunitOpt = None,
+    json: JsonOpt = None,
 ) -> None:
-    """Frequency responses: OUT/<case>_frf.h5 (/frf), _frf.csv, plots (in-plane, out-plane)."""
+    """Frequency responses: OUT/<case>_frf.h5 (/frf), _frf.csv, plots (in-plane, out-plane);
+    judge the frequency requirements (exit 3 if one fails)."""
     if method not in (None, "auto", "modal", "direct"):
         fail(f"--method: must be modal, direct or auto, got {method!r}", EXIT_INPUT)
     from crankfe.api.analyses import write_frf_uff
+
+    from .gate import CI, finish
 
     check_out(out)
     study = open_study(case_file)
@@ -55,15 +63,14 @@ def frf(
         result = study.frf(method)
     files = result.export(out)
     d = result.frf
-    console().print(
-        f"FRF {d.method} ({result.study.method_reason}); {d.frequencies.size} "
-        f"frequencies, {len(d.outputs)} outputs × {len(d.inputs)} inputs"
-    )
     if uff:
         files.append(write_frf_uff(out / f"{study.case.name}_frf.uff", study.model, result.study))
     if not no_plots:
         files += _draw(result, out, files[0].stem)
-    written(files)
+    line = (f"FRF {d.method} ({result.study.method_reason}); {d.frequencies.size} "
+            f"frequencies, {len(d.outputs)} outputs × {len(d.inputs)} inputs")  # fmt: skip
+    finish("frf", study.case.name, result, result.requirements, files, CI(junit, json),
+           lambda: console().print(line))  # fmt: skip
 
 
 def _draw(result: Result, out: Path, stem: str | None = None) -> list[Path]:

@@ -10,7 +10,7 @@ import os
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Any
 
 import typer
 
@@ -22,18 +22,7 @@ if TYPE_CHECKING:
     from crankfe.api.results import Result
     from crankfe.core.requirements import RequirementsReport
 
-__all__ = ["CI", "JsonOpt", "JunitOpt", "finish", "print_requirements", "step_summary"]
-
-JunitOpt = Annotated[
-    Path | None,
-    typer.Option("--junit", metavar="FILE", help="Write JUnit XML: one test case per requirement."),
-]
-JsonOpt = Annotated[
-    str | None,
-    typer.Option("--json", metavar="FILE",
-                 help="Write the summary (key results, requirements) as JSON "
-                 "(docs/ci.md); '-': on stdout, instead of the tables."),
-]  # fmt: skip
+__all__ = ["CI", "finish", "print_requirements", "step_summary"]
 
 
 @dataclass(frozen=True)

@@ -14,6 +14,8 @@ from ._app import (
     EXIT_ANALYSIS,
     EXIT_INPUT,
     CaseArg,
+    JsonOpt,
+    JunitOpt,
     OutOpt,
     ResultsArg,
     app,
@@ -25,7 +27,6 @@ from ._app import (
     open_study,
     vec,
 )
-from .gate import CI, JsonOpt, JunitOpt, finish
 
 if TYPE_CHECKING:
     from crankfe.api.check import CaseSummary
@@ -43,6 +44,8 @@ def check(
 ) -> None:
     """Validate a case file and print the model summary (no condensing, no solving);
     judge its mass and unbalance requirements (exit 3 if one fails)."""
+    from .gate import CI, finish
+
     if every:
         _check_all(case_file)
     study = open_study(case_file)
@@ -159,6 +162,7 @@ def modal(
 
     Files: OUT/<case>.h5, OUT/<case>_modes.csv, OUT/<case>_modes.md (atomically).
     """
+    from .gate import CI, finish
     from .printing import print_modes
 
     check_out(out)

@@ -210,6 +210,10 @@ def print_result(r: Result) -> None:
             res.ModalResults: _show_model, res.SweepResults: _show_sweep,
             res.CorrelationResults: _show_correlation, res.UpdateResults: _show_update}  # fmt: skip
     show[type(r)](r)
+    if r.requirements is not None:  # as judged when the file was written
+        from .gate import print_requirements
+
+        print_requirements(r.requirements)
     if r.info.source is not None:
         import h5py
 

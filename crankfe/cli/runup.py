@@ -10,8 +10,7 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from ._app import CaseArg, OutOpt, app, check_out, guard, open_study
-from .gate import CI, JsonOpt, JunitOpt, finish
+from ._app import CaseArg, JsonOpt, JunitOpt, OutOpt, app, check_out, guard, open_study
 
 if TYPE_CHECKING:
     from crankfe.core.dynamics.records import RunupStudy
@@ -45,6 +44,7 @@ def runup(
     """
     from crankfe.cli.firing import single_thread_blas
 
+    from .gate import CI, finish
     from .printing import print_runup
 
     single_thread_blas()
