@@ -167,8 +167,8 @@ def test_junit_json_and_step_summary(tmp_path: Path) -> None:
 
 def test_narrow_pipe_keeps_every_number_in_the_md_format(tmp_path: Path) -> None:
     """At COLUMNS=24 off a terminal the RMS table is plain, no cell is cut ('…'), each
-    row's numbers are those of the _rms.md file (one format), and no prose line is
-    broken (before: '1.…', '(method ⏎ modal)')."""
+    row's numbers are those of the _rms.md file (one format), and no prose line, title
+    included, is broken (before: '1.…', '(method ⏎ modal)')."""
     out = tmp_path / "out"
     code, stdout, _ = invoke("firing", tiny(tmp_path, ""), "--out", out, "--no-plots",
                              env={"COLUMNS": "24"})  # fmt: skip
@@ -178,6 +178,9 @@ def test_narrow_pipe_keeps_every_number_in_the_md_format(tmp_path: Path) -> None
         cells = [c.strip() for c in row.strip("|").split("|")]
         assert re.search(r"[\s│]+".join(map(re.escape, cells)), stdout), (cells, stdout)
     assert re.search(r"\(method modal\)", stdout)
+    assert (
+        "tiny one-throw crank: RMS acceleration [m/s^2] at the main journals (radial)\n" in stdout
+    )
 
 
 def test_one_number_format_per_table() -> None:
@@ -268,6 +271,36 @@ def test_diff_exit_codes_and_mac_pairing(tmp_path: Path) -> None:
     assert invoke("firing", base, "--out", out, "--no-plots")[0] == 0
     code, _, err = invoke("diff", a, out / "tiny_firing.h5")
     assert code == 2 and "different kinds" in err
+
+
+RUNUP = """
+  runup: {rpm: {from: 1000, to: 3000, step: 500}}
+requirements:
+  - {name: quiet run-up, quantity: runup_peak, max: 1 m/s^2}
+  - {name: clear of orders, quantity: campbell_margin, margin: 5, orders: [0.5, 1, 2]}
+"""
+HARMONIC = ("excitation: {type: harmonic, rpm: 3000, pressure_trace: [[0, 1 bar], "
+            "[90, 2 bar], [180, 60 bar], [360, 1 bar]]}")  # fmt: skip
+
+
+def test_runup_judges_its_peak_and_margin_and_diffs_itself(tmp_path: Path) -> None:
+    """runup: the peak over the speeds and journals against its limit (exit 3), the
+    Campbell margin over the run-up's own range without ``rpm``; a run-up compared with
+    its reopened file moves nothing."""
+    import crankfe
+    from crankfe.api.diff import compare
+
+    text = TINY.replace(TINY.splitlines()[-1], "  " + HARMONIC) + RUNUP.lstrip("\n")
+    case = tmp_path / "ru.yaml"
+    case.write_text(text, encoding="utf-8")
+    out = tmp_path / "out"
+    code, stdout, _ = invoke("runup", case, "--out", out, "--no-plots")
+    assert code == 3 and re.search(r"quiet run-up .* J\d at \d+ rpm .* FAIL", stdout), stdout
+    assert re.search(r"clear of orders .*1000–3000 rpm .* pass", stdout), stdout
+    again = crankfe.open(out / "ru_runup.h5")
+    fresh = crankfe.Study.from_file(case).runup()
+    diff = compare(fresh, again)
+    assert diff.beyond(0.0) == () and "run-up peak rpm" in [c.what for c in diff.changes]
 
 
 # --- (6) the CI recipe ------------------------------------------------------------------

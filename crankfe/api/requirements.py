@@ -63,8 +63,10 @@ def _campbell(r: Requirement, s: Subject) -> Verdict | None:
     if rpm is None:
         return None
     sep, mode, order = campbell_separation(s.frequencies, r.orders, rpm)
-    where = "" if mode == 0 else (f"mode {mode} ({s.frequencies[mode - 1]:.1f} Hz), "
-                                  f"order {order:g}, {rpm[0]:g}–{rpm[1]:g} rpm")  # fmt: skip
+    if mode == 0:
+        return _verdict(r, sep, "%", f"no elastic mode in the result, {rpm[0]:g}–{rpm[1]:g} rpm")
+    f = s.frequencies[mode - 1]
+    where = f"mode {mode} ({f:.1f} Hz), order {order:g}, {rpm[0]:g}–{rpm[1]:g} rpm"
     return _verdict(r, sep, "%", where)
 
 

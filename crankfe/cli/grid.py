@@ -35,10 +35,11 @@ class Grid:
         self.rows.append(tuple(cells))
 
     def rich(self) -> Table:
-        """The boxed table; no cell wraps or is cut (it is printed only when it fits)."""
+        """The boxed table, without title and caption; no cell wraps or is cut (it is
+        printed only when it fits)."""
         from rich.table import Table
 
-        table = Table(title=self.title, caption=self.caption)
+        table = Table()  # title and caption: lines of their own (never wrapped in a log)
         for h in self.headers:
             table.add_column(h, justify="left" if h in self.left else "right", no_wrap=True)
         for row in self.rows:
@@ -67,8 +68,11 @@ def emit(grid: Grid) -> None:
     con = console()
     table = grid.rich()
     natural = Measurement.get(con, con.options.update_width(1_000_000), table).maximum
-    if natural <= con.width:
-        con.print(table, soft_wrap=False)
+    if natural > con.width:
+        for text in grid.plain():
+            con.print(text, soft_wrap=True)
         return
-    for text in grid.plain():
-        con.print(text, soft_wrap=True)
+    con.print(grid.title)
+    con.print(table, soft_wrap=False)
+    if grid.caption:
+        con.print(grid.caption)

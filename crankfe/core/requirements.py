@@ -84,8 +84,9 @@ class Verdict:
 
     @property
     def passed(self) -> bool:
-        """Within the limit (a value that is not finite never passes)."""
-        if not np.isfinite(self.value):
+        """Within the limit (NaN, a value not found, never passes; a Campbell margin with
+        no mode to judge is infinite and passes)."""
+        if np.isnan(self.value):
             return False
         return self.value >= self.limit if self.sense == "min" else self.value <= self.limit
 
