@@ -168,3 +168,29 @@ def test_import_crankfe_is_light() -> None:
     code = "import sys, crankfe; print('numpy' in sys.modules, 'crankfe.api' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.split() == ["False", "False"]
+
+
+def test_an_unknown_frf_method_is_bad_input_through_the_api() -> None:
+    """``Study.frf(method="bogus")`` is a CaseError on frf.method, as ``--method`` is."""
+    study = crankfe.Study.from_file(CASES / "i4_reference.yaml")
+    with pytest.raises(crankfe.CaseError, match="must be modal, direct or auto"):
+        study.frf(method="bogus")
+
+
+def test_a_schema_version_that_is_no_number_is_one_line(tmp_path: Path) -> None:
+    """A ``schema_version`` of "abc" is a ResultFileError naming the schema, not a crash."""
+    path = crankfe.Study.from_file(CASES / "i4_reference.yaml").modal().save(tmp_path / "m.h5")
+    with h5py.File(path, "a") as f:
+        f.attrs["schema_version"] = "abc"
+    with pytest.raises(crankfe.ResultFileError, match="schema -1"):
+        crankfe.open(path)
+
+
+def test_export_renames_nothing_when_a_target_is_a_directory(tmp_path: Path) -> None:
+    """A table's name taken by a directory stops the export before any file is renamed
+    into place (before: the HDF5 and CSV files were left beside a traceback)."""
+    (tmp_path / "i4_reference_modes.md").mkdir()
+    modal = crankfe.Study.from_file(CASES / "i4_reference.yaml").modal()
+    with pytest.raises(IsADirectoryError):
+        modal.export(tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["i4_reference_modes.md"]

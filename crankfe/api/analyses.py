@@ -297,7 +297,7 @@ def runup(study: Study) -> RunupResults:
             "(docs/firing-and-sweep.md)",
         )
     try:
-        modes = study.modes(runup_settings(case.load_cases))
+        modes = study.modes(runup_settings(case.load_cases, case.modal.rigid_tol))
         s = run_runup(case, study.model, study.matrices, modes)
     except LoadError as exc:
         raise case.source.error(("load_cases", exc.key), exc.message) from None

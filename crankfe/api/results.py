@@ -107,8 +107,9 @@ class Result:
     requirements: RequirementsReport | None = field(default=None, kw_only=True)
 
     def export(self, out_dir: str | Path) -> list[Path]:
-        """Write the files its command writes into ``out_dir`` (all or none: the HDF5
-        file, CSV and Markdown tables; a reopened result: a copy of its file)."""
+        """Write the files its command writes into ``out_dir`` (the HDF5 file, CSV and
+        Markdown tables, each staged and renamed when whole; a reopened result: a copy
+        of its file)."""
         out = Path(out_dir)
         if self._export is None:
             assert self.info.source is not None

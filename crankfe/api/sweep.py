@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -77,6 +78,13 @@ def _export(result: SweepResult, h5: Path, out: Path) -> list[Path]:
     from crankfe.core.runtime.atomic import write_text
     from crankfe.io.results_firing import sweep_markdown
 
+    out.mkdir(parents=True, exist_ok=True)
+    copy = out / h5.name
+    if copy.resolve() != h5.resolve():
+        from crankfe.io.results import staged
+
+        with staged([copy]) as (tmp,):
+            shutil.copyfile(h5, tmp)
     md = out / f"{h5.stem}_ranking.md"
     write_text(md, sweep_markdown(result))
-    return [h5, md]
+    return [copy, md]

@@ -140,14 +140,22 @@ def read_kind(path: str | Path) -> str:
     if "kind" not in attrs or "schema_version" not in attrs:
         who = attrs.get("crankfe_version")
         by = f" (written by crankfe {_plain_text(who)})" if who is not None else ""
-        why = f"not a crankfe result file of a known schema{by}: no kind and schema_version"
+        why = f"a file of before schema 1{by}, or none of crankfe's: no kind and schema_version"
         raise ResultFileError(p, f"{why}; rerun the command that wrote it")
-    kind, version = _plain_text(attrs["kind"]), int(attrs["schema_version"])
+    kind, version = _plain_text(attrs["kind"]), _schema_number(attrs["schema_version"])
     if version != SCHEMA_VERSION or kind not in KINDS:
         raise ResultFileError(p, f"written by crankfe {_plain_text(attrs.get('crankfe_version'))} "
                                  f"as {kind!r}, schema {version}; this crankfe {__version__} "
                                  f"reads schema {SCHEMA_VERSION}")  # fmt: skip
     return kind
+
+
+def _schema_number(v: object) -> int:
+    """A file's ``schema_version`` as an integer (−1 if it is none, e.g. a string)."""
+    try:
+        return int(str(_plain_text(v)))
+    except ValueError:
+        return -1
 
 
 def _plain_text(v: object) -> str:
@@ -341,6 +349,9 @@ def staged(targets: list[Path]) -> Iterator[list[Path]]:
             os.close(fd)
             temps.append(Path(name))
         yield temps
+        for target in targets:  # what would stop a rename, before the first one
+            if target.is_dir():
+                raise IsADirectoryError(f"{target}: is a directory, not a file")
         for tmp, target in zip(temps, targets, strict=True):
             finish(tmp, target)  # the umask's mode (mkstemp alone gives 0600), then rename
     finally:

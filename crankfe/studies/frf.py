@@ -72,6 +72,8 @@ def choose_method(requested: str, damping: Damping, mats: SystemMatrices) -> tup
             "the direct method cannot use modal damping ratios (no matrix form); "
             "use --method modal, or Rayleigh damping or a loss factor"
         )
+    if requested not in ("auto", "modal", "direct"):
+        raise ValueError(f"must be modal, direct or auto, got {requested!r}")
     if requested != "auto":
         return requested, "requested"
     if dashpots and not has_modal:

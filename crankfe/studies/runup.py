@@ -125,12 +125,12 @@ def _mean_squares(
     return orders, ms
 
 
-def runup_settings(loads: LoadSet) -> ModalSettings:
+def runup_settings(loads: LoadSet, rigid_tol: float = 1.0) -> ModalSettings:
     """The installed modes up to twice the highest line, k_max · rpm_max / 60."""
     exc, runup = loads.excitation, loads.runup
     assert isinstance(exc, HarmonicExcitation) and runup is not None
     f_top = exc.max_order * float(runup.speeds()[-1]) / 60.0
-    return ModalSettings(n_modes=None, f_max=2.0 * f_top)
+    return ModalSettings(n_modes=None, f_max=2.0 * f_top, rigid_tol=rigid_tol)
 
 
 def runup_modes(model: FEModel, loads: LoadSet, free: bool) -> ModalResult:
