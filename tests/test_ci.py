@@ -162,6 +162,19 @@ def test_junit_json_and_step_summary(tmp_path: Path) -> None:
     assert code == 0 and json.loads(stdout)["results"]["mass_kg"] > 0
 
 
+def test_an_unwritable_ci_file_is_bad_input_before_any_work(tmp_path: Path) -> None:
+    """--junit naming a directory, --json under a file: one line, exit 2, nothing written
+    (before the fix: a traceback after the analysis)."""
+    out = tmp_path / "out"
+    code, _, err = invoke("modal", tiny(tmp_path), "--out", out, "--junit", tmp_path)
+    assert code == 2 and err.strip() == f"{tmp_path}:0: --junit: is a directory: give a file name"
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    code, _, err = invoke("check", tiny(tmp_path), "--json", blocker / "s.json")
+    assert code == 2 and "--json: " in err and "is not a directory" in err
+    assert not out.exists()
+
+
 # --- (4) logs keep every number -----------------------------------------------------------
 
 

@@ -41,9 +41,13 @@ def diff(
     from crankfe.api.diff import DiffError, compare, parse_rtol
     from crankfe.core.runtime.atomic import write_text
 
-    from .gate import step_summary
+    from .gate import file_problem, step_summary
     from .interrupt import set_outcome
 
+    for opt, path in (("--json", json), ("--md", md)):
+        problem = None if path is None or str(path) == "-" else file_problem(Path(path))
+        if problem is not None:
+            fail(f"{path}:0: {opt}: {problem}", EXIT_INPUT)
     try:
         tol = parse_rtol(rtol)
     except ValueError as exc:

@@ -127,8 +127,10 @@ def firing(
 
     Files: OUT/<case>_firing.h5, _rms.csv, _rms.md and PNG figures.
     """
-    from .gate import CI, finish
+    from .gate import ci_options, finish
     from .printing import print_firing
+
+    ci = ci_options(junit, json)
 
     check_out(out)
     draw = plots and have_matplotlib(importing=False)
@@ -140,7 +142,7 @@ def firing(
             drawing.start(_plots, result.firing, out, f"{study.case.name}_firing")
         files = result.export(out)
         files += _drawn(drawing) if draw else []
-    finish("firing", study.case.name, result, result.requirements, files, CI(junit, json),
+    finish("firing", study.case.name, result, result.requirements, files, ci,
            lambda: print_firing(result.info.case_title, result.table))  # fmt: skip
 
 
@@ -237,8 +239,10 @@ def run(
     Files: OUT/<case>.h5 (/model /modal /frf /loads /response /rms), OUT/<case>_rms.csv,
     OUT/<case>_rms.md, PNG figures.
     """
-    from .gate import CI, finish
+    from .gate import ci_options, finish
     from .printing import print_firing, print_modes
+
+    ci = ci_options(junit, json)
 
     check_out(out)
     draw = plots and have_matplotlib(importing=False)
@@ -255,4 +259,4 @@ def run(
         print_modes(result.info.case_title, result.modes)
         print_firing(result.info.case_title, result.table)
 
-    finish("run", study.case.name, result, result.requirements, files, CI(junit, json), show)
+    finish("run", study.case.name, result, result.requirements, files, ci, show)

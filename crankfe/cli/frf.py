@@ -55,7 +55,9 @@ def frf(
         fail(f"--method: must be modal, direct or auto, got {method!r}", EXIT_INPUT)
     from crankfe.api.analyses import write_frf_uff
 
-    from .gate import CI, finish
+    from .gate import ci_options, finish
+
+    ci = ci_options(junit, json)
 
     check_out(out)
     study = open_study(case_file)
@@ -69,7 +71,7 @@ def frf(
         files += _draw(result, out, files[0].stem)
     line = (f"FRF {d.method} ({result.study.method_reason}); {d.frequencies.size} "
             f"frequencies, {len(d.outputs)} outputs × {len(d.inputs)} inputs")  # fmt: skip
-    finish("frf", study.case.name, result, result.requirements, files, CI(junit, json),
+    finish("frf", study.case.name, result, result.requirements, files, ci,
            lambda: console().print(line))  # fmt: skip
 
 

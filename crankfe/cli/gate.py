@@ -22,7 +22,7 @@ if TYPE_CHECKING:
     from crankfe.api.results import Result
     from crankfe.core.requirements import RequirementsReport
 
-__all__ = ["CI", "finish", "print_requirements", "step_summary"]
+__all__ = ["CI", "ci_options", "file_problem", "finish", "print_requirements", "step_summary"]
 
 
 @dataclass(frozen=True)
@@ -31,6 +31,32 @@ class CI:
 
     junit: Path | None = None
     json: str | None = None
+
+
+def file_problem(path: Path) -> str | None:
+    """Why ``path`` cannot be written as an output file (None: it can)."""
+    parent = path.parent if str(path.parent) else Path(".")
+    if path.is_dir():
+        return "is a directory: give a file name"
+    existing = next((p for p in (parent, *parent.parents) if p.exists()), Path("."))
+    if not existing.is_dir():
+        return f"{existing} is not a directory"
+    if not os.access(existing, os.W_OK):
+        return f"cannot write into {existing}"
+    return None
+
+
+def ci_options(junit: Path | None, json: str | None) -> CI:
+    """The CI options, checked before any work: a path that cannot be written exits 2
+    with one line."""
+    from ._app import EXIT_INPUT, fail
+
+    for opt, value in (("--junit", junit), ("--json", json)):
+        if value is not None and str(value) != "-":
+            problem = file_problem(Path(value))
+            if problem is not None:
+                fail(f"{value}:0: {opt}: {problem}", EXIT_INPUT)
+    return CI(junit, json)
 
 
 def print_requirements(report: RequirementsReport) -> None:

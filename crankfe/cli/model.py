@@ -44,7 +44,9 @@ def check(
 ) -> None:
     """Validate a case file and print the model summary (no condensing, no solving);
     judge its mass and unbalance requirements (exit 3 if one fails)."""
-    from .gate import CI, finish
+    from .gate import ci_options, finish
+
+    ci = ci_options(junit, json)
 
     if every:
         _check_all(case_file)
@@ -62,7 +64,7 @@ def check(
         s,
         report,
         [],
-        CI(junit, json),
+        ci,
         lambda: typer.echo("\n".join(_check_lines(case_file, study.case, s))),
     )
 
@@ -162,15 +164,17 @@ def modal(
 
     Files: OUT/<case>.h5, OUT/<case>_modes.csv, OUT/<case>_modes.md (atomically).
     """
-    from .gate import CI, finish
+    from .gate import ci_options, finish
     from .printing import print_modes
+
+    ci = ci_options(junit, json)
 
     check_out(out)
     study = open_study(case_file)
     with guard(case_file):
         result = study.modal()
     files = result.export(out)
-    finish("modal", study.case.name, result, result.requirements, files, CI(junit, json),
+    finish("modal", study.case.name, result, result.requirements, files, ci,
            lambda: print_modes(result.info.case_title, result.modes))  # fmt: skip
 
 

@@ -44,8 +44,10 @@ def runup(
     """
     from crankfe.cli.firing import single_thread_blas
 
-    from .gate import CI, finish
+    from .gate import ci_options, finish
     from .printing import print_runup
+
+    ci = ci_options(junit, json)
 
     single_thread_blas()
     check_out(out)
@@ -54,5 +56,5 @@ def runup(
         result = study.runup()
     files = result.export(out)
     files += _runup_plots(result.runup, out, f"{study.case.name}_runup") if plots else []
-    finish("runup", study.case.name, result, result.requirements, files, CI(junit, json),
+    finish("runup", study.case.name, result, result.requirements, files, ci,
            lambda: print_runup(result.info.case_title, result.runup))  # fmt: skip
