@@ -281,3 +281,14 @@ def test_deprecated_on_key_warns_in_one_line_and_runs(tmp_path: Path) -> None:
     assert result.exit_code == 0, result.output
     (line,) = result.stderr.splitlines()
     assert line.startswith(f"warning: {path}:") and "lumped_masses.flywheel.on: deprecated" in line
+
+
+def test_a_result_that_cannot_be_written_is_one_line_exit_1(tmp_path: Path) -> None:
+    """A table's file name taken by a directory: one line naming the output, exit 1,
+    no traceback and nothing renamed into place (the review of issue 20 found a
+    traceback with the HDF5 and CSV files left behind)."""
+    (tmp_path / "i4_reference_modes.md").mkdir()
+    result = runner.invoke(cli.app, ["modal", str(REFERENCE), "--out", str(tmp_path)])
+    assert result.exit_code == 1 and result.stderr.count("\n") == 1, result.output
+    assert "cannot write the results" in result.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["i4_reference_modes.md"]

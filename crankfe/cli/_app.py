@@ -33,6 +33,7 @@ if TYPE_CHECKING:
 
     from rich.console import Console
 
+    from crankfe.api.results import Result
     from crankfe.api.study import Study
 
 EXIT_ANALYSIS = 1
@@ -211,11 +212,20 @@ def guard(what: Path) -> Iterator[None]:
     except (CaseError, ResultFileError) as exc:
         fail(str(exc), EXIT_INPUT)
     except AnalysisError as exc:
-        if os.environ.get("CRANKFE_DEBUG"):
+        if os.environ.get("CRANKFE_DEBUG", "0") not in ("", "0"):
             raise
         cause = exc.__cause__
         hint = " (CRANKFE_DEBUG=1 for a traceback)" if cause is not None else ""
         fail(f"{what}: analysis failed: {exc}{hint}", EXIT_ANALYSIS)
+
+
+def exported(result: Result, out: Path, what: Path) -> list[Path]:
+    """The files of ``result`` written into ``out``; a write that fails (a full disk, a
+    name taken by a directory) exits 1 with one line, nothing renamed into place."""
+    try:
+        return result.export(out)
+    except OSError as exc:
+        fail(f"{out}:0: (output): cannot write the results of {what}: {exc}", EXIT_ANALYSIS)
 
 
 def written(paths: list[Path]) -> None:

@@ -21,6 +21,7 @@ from ._app import (
     app,
     check_out,
     console,
+    exported,
     fail,
     guard,
     open_study,
@@ -140,7 +141,7 @@ def firing(
             result = study.firing()
         if draw:
             drawing.start(_plots, result.firing, out, f"{study.case.name}_firing")
-        files = result.export(out)
+        files = exported(result, out, case_file)
         files += _drawn(drawing) if draw else []
     finish("firing", study.case.name, result, result.requirements, files, ci,
            lambda: print_firing(result.info.case_title, result.table))  # fmt: skip
@@ -212,7 +213,7 @@ def _report_sweep(results: SweepResults, out: Path, drawing: Prepared | None) ->
     from .printing import print_sweep
 
     result = results.sweep
-    files = results.export(out)  # the files first: a closed pipe loses none of them
+    files = exported(results, out, Path(results.info.case_name))  # the files first
     if drawing is not None and result.best is not None:
         stem = files[0].stem
         drawing.start(_sweep_figure, result, out / f"{stem}_fig10_variants.png")
@@ -252,7 +253,7 @@ def run(
             result = study.run()
         if draw:
             drawing.start(_plots, result.firing, out, study.case.name)
-        files = result.export(out)
+        files = exported(result, out, case_file)
         files += _drawn(drawing) if draw else []
 
     def show() -> None:

@@ -22,6 +22,7 @@ from ._app import (
     app,
     check_out,
     console,
+    exported,
     fail,
     guard,
     open_study,
@@ -63,7 +64,7 @@ def frf(
     study = open_study(case_file)
     with guard(case_file):
         result = study.frf(method)
-    files = result.export(out)
+    files = exported(result, out, case_file)
     d = result.frf
     if uff:
         files.append(write_frf_uff(out / f"{study.case.name}_frf.uff", study.model, result.study))
@@ -103,13 +104,19 @@ def plot(
     Fig. 10 of a sweep; the MAC of a correlation; the errors of an update."""
     import crankfe
 
+    from .firing import have_matplotlib
+
     if not results_file.is_file():
         fail(f"{results_file}:0: (file): no such file", EXIT_INPUT)
     where = out or results_file.parent
     check_out(where)
     with guard(results_file):
         result = crankfe.open(results_file)
-    written(_draw(result, where))
+    paths = _draw(result, where)
+    if not paths and have_matplotlib(importing=False):
+        console().print(f"nothing to draw: this {result.kind} result holds no figure's data "
+                        "(a correlation without test shapes has no MAC)")  # fmt: skip
+    written(paths)
 
 
 @app.command()
@@ -128,7 +135,7 @@ def correlate(
     for line in result.notes:
         typer.echo(line)
     with stage("writing", detail="tables" if no_plots else "tables and plots"):
-        files = result.export(out)
+        files = exported(result, out, case_file)
         if not no_plots:
             from crankfe.api.figures import draw
 
@@ -156,4 +163,4 @@ def update(
     with guard(case_file):
         result = study.update(test, param, max_evals, log=typer.echo)
     typer.echo(result.report)
-    written(result.export(out))
+    written(exported(result, out, case_file))

@@ -21,6 +21,7 @@ from ._app import (
     app,
     check_out,
     console,
+    exported,
     fail,
     guard,
     matrix,
@@ -173,7 +174,7 @@ def modal(
     study = open_study(case_file)
     with guard(case_file):
         result = study.modal()
-    files = result.export(out)
+    files = exported(result, out, case_file)
     finish("modal", study.case.name, result, result.requirements, files, ci,
            lambda: print_modes(result.info.case_title, result.modes))  # fmt: skip
 

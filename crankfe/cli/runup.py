@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from ._app import CaseArg, JsonOpt, JunitOpt, OutOpt, app, check_out, guard, open_study
+from ._app import CaseArg, JsonOpt, JunitOpt, OutOpt, app, check_out, exported, guard, open_study
 
 if TYPE_CHECKING:
     from crankfe.core.dynamics.records import RunupStudy
@@ -54,7 +54,7 @@ def runup(
     study = open_study(case_file)
     with guard(case_file):
         result = study.runup()
-    files = result.export(out)
+    files = exported(result, out, case_file)
     files += _runup_plots(result.runup, out, f"{study.case.name}_runup") if plots else []
     finish("runup", study.case.name, result, result.requirements, files, ci,
            lambda: print_runup(result.info.case_title, result.runup))  # fmt: skip
