@@ -44,9 +44,10 @@ def closed_pipe() -> NoReturn:
 
 def _pipe_closed() -> bool:
     """Whether click has met a closed stdout (it then wraps stdout to pacify flushes)."""
-    from click.utils import PacifyFlushWrapper
+    from click import utils
 
-    return isinstance(sys.stdout, PacifyFlushWrapper)
+    wrapper = getattr(utils, "PacifyFlushWrapper", None)  # typed as object by click 8.5
+    return isinstance(wrapper, type) and isinstance(sys.stdout, wrapper)
 
 
 class Interrupted(BaseException):
