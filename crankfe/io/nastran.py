@@ -135,7 +135,8 @@ def _beam_cards(model: FEModel, beams: Beams, ids: _Ids) -> Iterator[str]:
 
 def _point_mass_cards(model: FEModel, pm: PointMass, ids: _Ids) -> Iterator[str]:
     """CONM2 on a grid at the CG, RBE2 to the node; a mass acting along some directions
-    only: CMASS2 on those components and a massless CONM2 for its inertia."""
+    only: a massless CONM2 for its inertia and, per direction, its mass as a CONM2 on a
+    grid held (GRID PS) on every other component and tied by RBE2 on that one."""
     gid = ids.grid(pm.node)
     if np.any(pm.offset != 0.0):
         cg = ids.new_grid()
@@ -146,8 +147,12 @@ def _point_mass_cards(model: FEModel, pm: PointMass, ids: _Ids) -> Iterator[str]
         yield _conm2(ids.new_element(), gid, pm.mass, pm.inertia)
         return
     yield _conm2(ids.new_element(), gid, 0.0, pm.inertia)
-    for d in pm.directions:
-        yield _card("CMASS2", [ids.new_element(), float(pm.mass), gid, d + 1])
+    for d in pm.directions:  # not CMASS2 or CMASS1: MYSTRAN 18 crashes on scalar masses
+        held = "".join(c for c in "123456" if c != str(d + 1))
+        g = ids.new_grid()
+        yield _grid(g, model.nodes[pm.node] + pm.offset, held)
+        yield _card("RBE2", [ids.new_element(), gid, d + 1, g])
+        yield _conm2(ids.new_element(), g, float(pm.mass), np.zeros((3, 3)))
 
 
 def _spring_end(model: FEModel, node: int, offset: np.ndarray, ids: _Ids,
