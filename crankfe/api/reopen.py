@@ -77,6 +77,8 @@ def _runup(path: Path) -> RunupResults:
 
 
 def _sweep(path: Path) -> SweepResults:
+    import json
+
     from crankfe.core.dynamics.records import SweepResult, VariantResult
     from crankfe.io.results_firing import read_sweep
 
@@ -90,6 +92,7 @@ def _sweep(path: Path) -> SweepResults:
         text.get("unit", "?"),
         tuple(VariantResult(**r) for r in rows),
         text.get("excitation", ""),
+        tuple(json.loads(text.get("requirements", "[]"))),
     )
     info = ResultInfo(
         "sweep",

@@ -63,6 +63,7 @@ def _sweep(r: SweepResults) -> dict[str, Any]:
             "rms": _num(row.variant.rms),
             "change_pct": row.change_pct,
             "status": row.status,
+            "failed_requirements": list(row.variant.failed_requirements),
         }
         for row in r.ranking()
     ]
@@ -104,6 +105,10 @@ def summary(
 
     kind = "check" if isinstance(subject, CaseSummary) else subject.kind
     rep = report or RequirementsReport()
+    reqs = [verdict_dict(v) for v in rep.verdicts]
+    skipped, passed = list(rep.skipped), rep.passed
+    if isinstance(subject, SweepResults):
+        reqs, skipped, passed = _sweep_requirements(subject)
     return {
         "schema": SCHEMA,
         "crankfe_version": __version__,
@@ -111,16 +116,31 @@ def summary(
         "case": case,
         "kind": kind,
         "exit_code": exit_code,
-        "passed": rep.passed,
+        "passed": passed,
         "results": key_results(subject),
-        "requirements": [verdict_dict(v) for v in rep.verdicts],
-        "skipped_requirements": list(rep.skipped),
+        "requirements": reqs,
+        "skipped_requirements": skipped,
         "files": [str(p) for p in files],
     }
 
 
+def _sweep_requirements(r: SweepResults) -> tuple[list[dict[str, Any]], list[str], bool]:
+    """A sweep's verdicts, one per variant and requirement (each with its ``variant``),
+    the requirements of the variants that failed ("variant: requirement", not judged),
+    and whether a variant is acceptable (meets every requirement; True without any)."""
+    reqs = [verdict_dict(v) | {"variant": row.name} for row in r.sweep.rows for v in row.verdicts]
+    skipped = [f"{row.name}: {n}" for row in r.sweep.rows if not row.ok
+               for n in r.sweep.requirements]  # fmt: skip
+    return reqs, skipped, not r.sweep.requirements or r.sweep.best is not None
+
+
 def _cell(x: float | None, unit: str = "") -> str:
     return "-" if x is None else f"{x:.6g}" + (f" {unit}" if unit else "")
+
+
+def _label(r: dict[str, Any]) -> str:
+    """A verdict's name; a sweep's prefixed with its variant ("s1: first mode")."""
+    return f"{r['variant']}: {r['name']}" if "variant" in r else str(r["name"])
 
 
 def markdown(doc: dict[str, Any]) -> str:
@@ -128,13 +148,16 @@ def markdown(doc: dict[str, Any]) -> str:
     reqs = doc["requirements"]
     n_fail = sum(not r["passed"] for r in reqs)
     outcome = "passed" if not n_fail else f"FAILED ({n_fail} of {len(reqs)} requirements)"
+    if doc["kind"] == "sweep" and reqs:  # a design search passes when a variant does
+        outcome = ("passed: a variant meets every requirement" if doc["passed"]
+                   else "FAILED: no variant meets every requirement")  # fmt: skip
     lines = [f"### crankfe {doc['command']} {doc['case']}: {outcome}", ""]
     if reqs:
         lines += ["| requirement | value | limit | margin % | at | result |",
                   "|---|---:|---:|---:|---|---|"]  # fmt: skip
         for r in reqs:
             sign = "≥" if r["sense"] == "min" else "≤"
-            lines.append(f"| {r['name']} | {_cell(r['value'], r['unit'])} | {sign} "
+            lines.append(f"| {_label(r)} | {_cell(r['value'], r['unit'])} | {sign} "
                          f"{_cell(r['limit'], r['unit'])} | {_cell(r['margin_pct'])} | "
                          f"{r['where']} | {'pass' if r['passed'] else '**FAIL**'} |")  # fmt: skip
     else:
@@ -157,7 +180,8 @@ def junit(doc: dict[str, Any]) -> str:
                           failures=str(sum(not r["passed"] for r in reqs)), errors="0",
                           skipped=str(len(doc["skipped_requirements"])))  # fmt: skip
     for r in reqs:
-        case = ET.SubElement(suite, "testcase", classname=f"crankfe.{doc['case']}", name=r["name"])
+        classname = f"crankfe.{doc['case']}" + (f".{r['variant']}" if "variant" in r else "")
+        case = ET.SubElement(suite, "testcase", classname=classname, name=_label(r))
         text = (f"{r['quantity']} = {_cell(r['value'], r['unit'])}, limit "
                 f"{'≥' if r['sense'] == 'min' else '≤'} {_cell(r['limit'], r['unit'])}"
                 + (f" at {r['where']}" if r["where"] else ""))  # fmt: skip

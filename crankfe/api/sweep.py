@@ -49,6 +49,8 @@ def sweep(
 ) -> SweepResults:
     """Run every variant not yet in ``out/<sweep>.h5`` (on ``workers`` local processes
     or a dask ``scheduler``), recording each as it finishes; ``on_variant`` sees each."""
+    import json
+
     from crankfe.core.dynamics.quantities import UNITS
     from crankfe.io.results_firing import SweepStore
     from crankfe.studies.sweep import context, run_sweep
@@ -64,6 +66,7 @@ def sweep(
         "plan_name": plan.name,
         "quantity": q,
         "unit": UNITS[q],
+        "requirements": json.dumps([r.name for r in plan.requirements]),
     }
     store = SweepStore(path, attrs)
     result = run_sweep(plan, store, workers, scheduler, on_variant)

@@ -25,13 +25,14 @@ from ._app import (
     fail,
     guard,
     open_study,
-    written,
 )
 
 if TYPE_CHECKING:
     from crankfe.api.results import FiringData, SweepResults
     from crankfe.core.dynamics.records import SweepResult, VariantResult
     from crankfe.core.runtime.parallel import Prepared
+
+    from .gate import CI
 
 PlotOpt = Annotated[bool, typer.Option("--plots/--no-plots", help="Write PNG figures.")]
 
@@ -164,11 +165,18 @@ def sweep(
     workers: WorkersOpt = 1,
     scheduler: SchedOpt = None,
     plots: PlotOpt = True,
+    junit: JunitOpt = None,
+    json: JsonOpt = None,
 ) -> None:
-    """Counterweight sweep: RMS at the target journal per variant, ranked (paper Fig. 10).
+    """Counterweight sweep: RMS at the target journal per variant, ranked (paper Fig. 10);
+    judge the sweep file's requirements on every variant (exit 3 if no variant meets
+    them all).
 
     Resumable: OUT/<sweep>.h5 holds every finished variant; a rerun skips them.
     """
+    from .gate import ci_options
+
+    ci = ci_options(junit, json)
     single_thread_blas()
     if workers > max(64, 4 * (os.cpu_count() or 1)):
         fail(f"{sweep_file}:0: --workers: at most {max(64, 4 * (os.cpu_count() or 1))} processes, "
@@ -176,12 +184,13 @@ def sweep(
     check_out(out)
     draw = plots and have_matplotlib(importing=False)
     with _figures(draw) as drawing:
-        _sweep(sweep_file, out, workers, scheduler, drawing if draw else None)
+        _sweep(sweep_file, out, workers, scheduler, drawing if draw else None, ci)
 
 
 def _sweep(
-    sweep_file: Path, out: Path, workers: int, scheduler: str | None, drawing: Prepared | None
-) -> None:
+    sweep_file: Path, out: Path, workers: int, scheduler: str | None, drawing: Prepared | None,
+    ci: CI,
+) -> None:  # fmt: skip
     """The sweep command once its options are checked; Fig. 10 on ``drawing`` (None: no
     figure)."""
     from crankfe.api.sweep import load_sweep, sweep
@@ -203,13 +212,27 @@ def _sweep(
             console().print(f"variant {r.name} failed: {r.error}", soft_wrap=True)
 
     results = sweep(plan, out, workers, scheduler, tell)
-    _report_sweep(results, out, drawing)
-    if not any(r.ok for r in results.sweep.rows):
-        raise typer.Exit(EXIT_ANALYSIS)
+    _report_sweep(results, out, drawing, ci, sweep_file.stem)
 
 
-def _report_sweep(results: SweepResults, out: Path, drawing: Prepared | None) -> None:
-    """The ranking printed, its files listed, Fig. 10 drawn on ``drawing`` (None: no figure)."""
+def sweep_exit_code(result: SweepResult) -> int:
+    """1 when no variant finished; 3 when the sweep has requirements and no variant is
+    acceptable (finished, within the limits, meeting every requirement: the ranking is
+    empty); else 0 — a design search passes when it found a design that passes."""
+    from ._app import EXIT_REQUIREMENT
+
+    if not any(r.ok for r in result.rows):
+        return EXIT_ANALYSIS
+    return EXIT_REQUIREMENT if result.requirements and result.best is None else 0
+
+
+def _report_sweep(
+    results: SweepResults, out: Path, drawing: Prepared | None, ci: CI, name: str
+) -> None:
+    """The files written (Fig. 10 drawn on ``drawing``, None: no figure) and the CI
+    summaries, then the ranking and the requirements per variant printed; the exit code
+    of :func:`sweep_exit_code`."""
+    from .gate import finish, print_sweep_requirements
     from .printing import print_sweep
 
     result = results.sweep
@@ -218,8 +241,12 @@ def _report_sweep(results: SweepResults, out: Path, drawing: Prepared | None) ->
         stem = files[0].stem
         drawing.start(_sweep_figure, result, out / f"{stem}_fig10_variants.png")
         files += _drawn(drawing)
-    print_sweep(result)
-    written(files)
+
+    def show() -> None:
+        print_sweep(result)
+        print_sweep_requirements(result)
+
+    finish("sweep", name, results, None, files, ci, show, sweep_exit_code(result))
 
 
 def _sweep_figure(result: SweepResult, path: Path) -> list[Path]:

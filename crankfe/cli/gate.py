@@ -20,9 +20,18 @@ from .grid import Grid, emit
 if TYPE_CHECKING:
     from crankfe.api.check import CaseSummary
     from crankfe.api.results import Result
+    from crankfe.core.dynamics.records import SweepResult
     from crankfe.core.requirements import RequirementsReport
 
-__all__ = ["CI", "ci_options", "file_problem", "finish", "print_requirements", "step_summary"]
+__all__ = [
+    "CI",
+    "ci_options",
+    "file_problem",
+    "finish",
+    "print_requirements",
+    "print_sweep_requirements",
+    "step_summary",
+]
 
 
 @dataclass(frozen=True)
@@ -77,6 +86,28 @@ def print_requirements(report: RequirementsReport) -> None:
     con.print(f"requirements: {len(report.verdicts) - n} passed, {n} failed")
 
 
+def print_sweep_requirements(result: SweepResult) -> None:
+    """Every variant's requirements (one row per variant and requirement) and how many
+    variants meet them all; nothing when the sweep has none."""
+    if not result.requirements:
+        return
+    grid = Grid("requirements per variant", ("variant", "requirement", "value", "limit",
+                "margin %", "at", "result"),
+                left=frozenset({"variant", "requirement", "at", "result"}))  # fmt: skip
+    for r in result.rows:
+        if not r.ok:
+            for name in result.requirements:
+                grid.add(r.name, name, "-", "-", "-", "", "not judged: the variant failed")
+        for v in r.verdicts:
+            unit = f" {v.unit}" if v.unit else ""
+            grid.add(r.name, v.name, f"{v.value:.6g}{unit}", f"{'≥' if v.sense == 'min' else '≤'}"
+                     f" {v.limit:.6g}{unit}", f"{v.margin_pct:+.1f}", v.where,
+                     "pass" if v.passed else "FAIL")  # fmt: skip
+    emit(grid)
+    n = sum(not r.failed_requirements for r in result.rows if r.ok)
+    console().print(f"requirements: {n} of {len(result.rows)} variants meet every requirement")
+
+
 def _write(path: Path, text: str) -> Path:
     from crankfe.core.runtime.atomic import write_text
 
@@ -110,14 +141,16 @@ def step_summary(text: str, step: str | None = None) -> None:
 
 def finish(
     command: str, case: str, subject: Result | CaseSummary, report: RequirementsReport | None,
-    files: list[Path], ci: CI, show: Callable[[], None],
+    files: list[Path], ci: CI, show: Callable[[], None], code: int | None = None,
 ) -> None:  # fmt: skip
     """Write the CI summaries, then print (``show``, the requirements, the files) or the
-    JSON on stdout; exit 3 when a requirement failed.  Without requirements or CI
-    options nothing more is imported (``check`` stays fast)."""
+    JSON on stdout; exit 3 when a requirement failed (``code``: the command's own exit
+    code instead, a sweep's).  Without requirements or CI options nothing more is
+    imported (``check`` stays fast)."""
     from .interrupt import set_outcome
 
-    code = EXIT_REQUIREMENT if report is not None and not report.passed else 0
+    if code is None:
+        code = EXIT_REQUIREMENT if report is not None and not report.passed else 0
     set_outcome(code)
     step = os.environ.get("GITHUB_STEP_SUMMARY", "")
     doc: dict[str, Any] = {}

@@ -27,9 +27,16 @@ if TYPE_CHECKING:
     )
     from crankfe.core.dynamics.modal import ModalResult
     from crankfe.core.dynamics.ranking import RmsTable
-    from crankfe.core.dynamics.records import RunupStudy, SweepResult
+    from crankfe.core.dynamics.records import RankedVariant, RunupStudy, SweepResult
 
-__all__ = ["print_firing", "print_modes", "print_result", "print_runup", "print_sweep"]
+__all__ = [
+    "print_firing",
+    "print_modes",
+    "print_result",
+    "print_runup",
+    "print_sweep",
+    "status_text",
+]
 
 
 def print_modes(title: str, modes: ModalResult) -> None:
@@ -126,7 +133,7 @@ def print_sweep(result: SweepResult) -> None:
         rel = "-" if row.change_pct is None else f"{row.change_pct:+.2f}"
         grid.add("-" if row.rank is None else str(row.rank), r.name,
                  fmt(r.rms) if r.ok else "-", rel, unbalance_text(r.static_unbalance),
-                 unbalance_text(r.couple_unbalance), row.status)  # fmt: skip
+                 unbalance_text(r.couple_unbalance), status_text(row))  # fmt: skip
     emit(grid)
     con = console()
     con.print(f"excitation: {result.excitation}; frame: {result.frame}", soft_wrap=True)
@@ -136,6 +143,13 @@ def print_sweep(result: SweepResult) -> None:
         if best
         else "no acceptable variant"
     )
+
+
+def status_text(row: RankedVariant) -> str:
+    """A ranking row's status; a variant failing requirements names them."""
+    if row.status == "fails requirements":
+        return "fails " + ", ".join(row.variant.failed_requirements)
+    return row.status
 
 
 def _print_header(r: Result) -> None:

@@ -15,12 +15,16 @@
                        excitation (what the input means), frame
 
 ``<sweep>.h5``: /variants/<name> one group per finished variant (attrs rms, static and
-couple unbalance, status, error, seconds, description), written as each finishes.
+couple unbalance, status, error, seconds, description, and ``requirements``: the
+variant's verdicts as JSON, a list of {name, kind, value, limit, sense, unit, where}),
+written as each finishes; the file's attrs ``requirements``: the sweep's requirement
+names (JSON).
 """
 
 from __future__ import annotations
 
 import csv
+import dataclasses
 import io
 import json
 from collections.abc import Callable
@@ -32,6 +36,7 @@ import h5py
 import numpy as np
 
 from crankfe.core.dynamics.ranking import RmsTable
+from crankfe.core.requirements import Verdict
 from crankfe.core.runtime.atomic import finish
 
 from .results import h5_strings, staged, stamp, write_h5_file
@@ -202,10 +207,12 @@ class SweepStore:
         _atomic_text(attrs_file, json.dumps(self.attrs, default=str))
 
     def finished(self) -> dict[str, dict[str, object]]:
-        """name → fields (``name`` and :attr:`FIELDS`) of every variant written so far."""
+        """name → fields (``name``, :attr:`FIELDS` and ``verdicts``) of every variant
+        written so far."""
         out = {}
         for p in sorted(self.parts.glob("v_*.json")):
             a = json.loads(p.read_text())
+            a["verdicts"] = verdicts_of(a.pop("requirements", []))
             out[a["name"]] = a
         return out
 
@@ -214,7 +221,8 @@ class SweepStore:
         import hashlib
 
         key = hashlib.sha1(r.name.encode()).hexdigest()[:12]
-        data = {"name": r.name, **{k: getattr(r, k) for k in self.FIELDS}}
+        data = {"name": r.name, **{k: getattr(r, k) for k in self.FIELDS},
+                "requirements": [dataclasses.asdict(v) for v in r.verdicts]}  # fmt: skip
         _atomic_text(self.parts / f"v_{key}.json", json.dumps(data))
         self._rebuild()
 
@@ -231,7 +239,21 @@ class SweepStore:
                 g.attrs["name"] = name
                 for k in self.FIELDS:
                     g.attrs[k] = res[k]
+                verdicts = res["verdicts"]
+                assert isinstance(verdicts, tuple)
+                g.attrs["requirements"] = json.dumps([dataclasses.asdict(x) for x in verdicts])
         finish(tmp, self.path)
+
+
+def verdicts_of(data: object) -> tuple[Verdict, ...]:
+    """Verdicts from their JSON form (a list of dicts, or its text; absent: none)."""
+    items = json.loads(data) if isinstance(data, (str, bytes)) else data
+    if not isinstance(items, list):
+        return ()
+    return tuple(Verdict(**{k: d[k] for k in VERDICT_KEYS}) for d in items)
+
+
+VERDICT_KEYS = ("name", "kind", "value", "limit", "sense", "unit", "where")
 
 
 def _atomic_text(path: Path, text: str) -> None:
@@ -240,7 +262,7 @@ def _atomic_text(path: Path, text: str) -> None:
     finish(tmp, path)
 
 
-__all__ += ["SweepStore"]
+__all__ += ["VERDICT_KEYS", "SweepStore", "verdicts_of"]
 
 
 def sweep_markdown(result: SweepResult) -> str:
@@ -258,6 +280,8 @@ def sweep_markdown(result: SweepResult) -> str:
         r = row.variant
         rel = "-" if row.change_pct is None else f"{row.change_pct:+.2f}"
         status = f"failed: {r.error}" if row.status == "failed" else row.status
+        if row.status == "fails requirements":
+            status = "fails " + ", ".join(r.failed_requirements)
         rank = "-" if row.rank is None else str(row.rank)
         rms = fmt(r.rms) if r.ok else "-"
         lines.append(f"| {rank} | {r.name} | {rms} | {rel} | {unbalance_text(r.static_unbalance)}"
@@ -320,7 +344,8 @@ def read_sweep(path: str | Path) -> tuple[dict[str, object], list[dict[str, Any]
     with h5py.File(path, "r") as f:
         attrs = {k: _plain(v) for k, v in f.attrs.items()}
         rows = [{"name": _text(g.attrs["name"]),
-                 **{k: _plain(g.attrs[k]) for k in SweepStore.FIELDS if k in g.attrs}}
+                 **{k: _plain(g.attrs[k]) for k in SweepStore.FIELDS if k in g.attrs},
+                 "verdicts": verdicts_of(_plain(g.attrs.get("requirements", "[]")))}
                 for _, g in sorted(f["variants"].items())]  # fmt: skip
     return attrs, rows
 

@@ -1,8 +1,9 @@
 """Reading a sweep file (``crankfe sweep``): the plan of :mod:`crankfe.studies.sweep`.
 
-The file is validated by :class:`crankfe.io.schema_loads.SweepSpec`; its target, load case
-and web numbers are checked against the base case, which the plan carries (so workers
-never read files).  Errors are one-line :class:`CaseError` naming the file, line and key.
+The file is validated by :class:`crankfe.io.schema_sweep.SweepFileSpec`; its target, load
+case, web numbers and requirements are checked against the base case, which the plan
+carries (so workers never read files).  Errors are one-line :class:`CaseError` naming
+the file, line and key.
 """
 
 from __future__ import annotations
@@ -15,10 +16,12 @@ from typing import Literal
 from pydantic import ValidationError
 
 from crankfe.core.model.variants import Change, SectorChange, SweepPlan, Variant
+from crankfe.core.requirements import Requirement
 
 from .case import Case, load_case, schema_error
 from .schema_base import check_booleans
 from .schema_loads import ChangeSpec, SectorChangeSpec, SweepSpec
+from .schema_sweep import SweepFileSpec, sweep_requirements
 from .yamlsrc import Source, load_source
 
 __all__ = ["load_plan"]
@@ -63,11 +66,14 @@ def load_plan(path: str | Path) -> SweepPlan:
     src = load_source(path)
     check_booleans(src)
     try:
-        spec = SweepSpec.model_validate(src.data)
+        spec = SweepFileSpec.model_validate(src.data)
     except ValidationError as exc:
-        raise schema_error(src, exc.errors()[0], SweepSpec) from None
+        raise schema_error(src, exc.errors()[0], SweepFileSpec) from None
     base = (Path(path).parent / spec.base_case).resolve()
     case = _check_against_base(src, spec, base)
+    assert case.load_cases is not None  # checked against the base
+    reqs = sweep_requirements(spec, src, len(case.crankshaft.journals),
+                              tuple(lc.name for lc in case.load_cases.cases))  # fmt: skip
     variants = _variants(spec)
     names = [v.name for v in variants]
     dup = next((n for n in names if names.count(n) > 1), None)
@@ -75,11 +81,11 @@ def load_plan(path: str | Path) -> SweepPlan:
         raise src.error(("variants",), f"duplicate variant name {dup!r}")
     p = Path(path)
     lim = spec.limits
-    context = _context_fingerprint(base, spec)
+    context = _context_fingerprint(base, spec, reqs)
     variants = tuple(dataclasses.replace(v, context=context) for v in variants)
     return SweepPlan(spec.name or p.stem, p, base, spec.target,
                      spec.load_case, spec.quantity, spec.component, lim.static_unbalance,
-                     lim.couple_unbalance, variants, case)  # fmt: skip
+                     lim.couple_unbalance, variants, case, reqs)  # fmt: skip
 
 
 def _check_against_base(src: Source, spec: SweepSpec, base: Path) -> Case:
@@ -112,12 +118,13 @@ def _check_against_base(src: Source, spec: SweepSpec, base: Path) -> Case:
     return case
 
 
-def _context_fingerprint(base: Path, spec: SweepSpec) -> str:
-    """Hash of everything besides a variant's own changes that its result depends on."""
+def _context_fingerprint(base: Path, spec: SweepSpec, reqs: tuple[Requirement, ...]) -> str:
+    """Hash of everything besides a variant's own changes that its result depends on
+    (its verdicts too: changed requirements recompute every variant)."""
     import hashlib
 
     text = base.read_bytes() if base.exists() else b""
     lim = spec.limits
     what = (spec.target, spec.load_case, spec.quantity, spec.component,
-            lim.static_unbalance, lim.couple_unbalance)  # fmt: skip
+            lim.static_unbalance, lim.couple_unbalance, *((reqs,) if reqs else ()))  # fmt: skip
     return hashlib.sha256(text + repr(what).encode()).hexdigest()[:24]

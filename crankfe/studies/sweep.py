@@ -34,6 +34,7 @@ import numpy as np
 from crankfe.core.dynamics.loads import ForceSpectrum, force_spectrum
 from crankfe.core.dynamics.modal import ModalSettings, solve_modes
 from crankfe.core.dynamics.records import (
+    JournalResponse,
     SweepResult,
     VariantResult,
     describe_excitation,
@@ -49,6 +50,8 @@ from crankfe.core.model.variants import (
     unbalance,
 )
 from crankfe.core.reduction.reuse import keep_cores, sharing_variant
+from crankfe.core.requirements import UNITS as KIND_UNITS
+from crankfe.core.requirements import Requirement, Verdict
 from crankfe.core.runtime.progress import stage
 from crankfe.studies.pipeline import band_limit, crank_info, firing_loads
 
@@ -57,7 +60,7 @@ from .response import UNITS, journal_response
 
 __all__ = [
     "Change", "SweepPlan", "SweepResult", "Unbalance", "Variant", "VariantResult",
-    "VariantStore", "apply_changes", "context", "evaluate", "run_sweep", "unbalance",
+    "VariantStore", "apply_changes", "context", "evaluate", "judge", "run_sweep", "unbalance",
 ]  # fmt: skip
 
 
@@ -99,8 +102,8 @@ def evaluate(plan: SweepPlan, variant: Variant) -> VariantResult:
         modes = solve_modes(model, ModalSettings(None, 2.0 * band_limit(firing_loads(case)),
                             case.modal.rigid_tol), case.free, mats)  # fmt: skip
         t2 = time.perf_counter()
-        r = journal_response(model, mats, modes, ctx.force, case.damping, (plan.target,),
-                             (ctx.quantity,))  # fmt: skip
+        journals, quantities = _responses(plan, ctx.quantity, len(crank.journals))
+        r = journal_response(model, mats, modes, ctx.force, case.damping, journals, quantities)
         u = unbalance(crank)
     except (GeometryError, AnalysisError, ArithmeticError, np.linalg.LinAlgError, KeyError) as exc:
         return VariantResult(variant.name, variant.key, False, error=f"{type(exc).__name__}: {exc}",
@@ -112,15 +115,61 @@ def evaluate(plan: SweepPlan, variant: Variant) -> VariantResult:
                              description=variant.description)  # fmt: skip
     rejected = (plan.max_static is not None and u.static > plan.max_static) or (
         plan.max_couple is not None and u.couple > plan.max_couple)  # fmt: skip
+    verdicts = judge(plan.requirements, r, u, modes.mass_properties.mass, modes.frequencies)
     return VariantResult(variant.name, variant.key, True, rms, u.static, u.couple,
                          bool(rejected), "", t1 - t0, t2 - t1, t3 - t2,
-                         variant.description)  # fmt: skip
+                         variant.description, verdicts)  # fmt: skip
+
+
+def _responses(
+    plan: SweepPlan, quantity: str, n_journals: int
+) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """The journals and quantities a variant's response needs: the target's ranking
+    quantity, and what the requirements ask (a requirement without ``journal``: every
+    main journal)."""
+    rms = [q for q in plan.requirements if q.kind in ("rms", "bearing_force")]
+    journals = [plan.target]
+    if any(q.journal is None for q in rms):
+        journals = [f"J{k + 1}" for k in range(n_journals)]
+    journals += [q.journal for q in rms if q.journal is not None and q.journal not in journals]
+    quantities = [quantity]
+    quantities += [q.response for q in rms if q.response and q.response not in quantities]
+    return tuple(journals), tuple(quantities)
+
+
+def judge(
+    requirements: tuple[Requirement, ...], response: JournalResponse, u: Unbalance, mass: float,
+    frequencies: np.ndarray,
+) -> tuple[Verdict, ...]:  # fmt: skip
+    """The verdicts of a sweep's requirements (:data:`crankfe.io.schema_sweep.JUDGED`) on
+    one variant: its response to the sweep's load case, unbalance, mass and modes."""
+    from crankfe.core.dynamics.quantities import UNITS as RESPONSE_UNITS
+
+    out = []
+    for q in requirements:
+        unit, where = KIND_UNITS.get(q.kind, ""), ""
+        if q.kind in ("rms", "bearing_force") and q.response is not None:
+            js = [j for j in response.journals if q.journal in (None, j)]
+            values = [response.value(q.response, j, q.component) for j in js]
+            k = int(np.argmax(values))
+            value, unit = values[k], RESPONSE_UNITS[q.response]
+            where = f"{response.load_case} {js[k]} ({q.component})"
+        elif q.kind == "first_mode":
+            value = float(frequencies[0]) if len(frequencies) else math.nan
+            where = "mode 1" if len(frequencies) else "no elastic mode"
+        elif q.kind in ("static_unbalance", "couple_unbalance"):
+            value = u.static if q.kind == "static_unbalance" else u.couple
+        else:  # mass (the sweep file admits no other kind)
+            value = mass
+        out.append(Verdict(q.name, q.kind, float(value), q.limit, q.sense, unit, where))
+    return tuple(out)
 
 
 def result_of(plan: SweepPlan, rows: tuple[VariantResult, ...]) -> SweepResult:
     ctx = context(plan)
     q = ctx.quantity
-    return SweepResult(plan.name, plan.target, plan.load_case, q, UNITS[q], rows, ctx.excitation)
+    return SweepResult(plan.name, plan.target, plan.load_case, q, UNITS[q], rows, ctx.excitation,
+                       tuple(r.name for r in plan.requirements))  # fmt: skip
 
 
 def _local(plan: SweepPlan, todo: list[Variant], workers: int) -> Iterator[VariantResult]:

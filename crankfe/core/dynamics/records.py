@@ -19,6 +19,7 @@ from crankfe.core.dynamics.modal import ModalResult
 from crankfe.core.dynamics.quantities import FRAMES
 from crankfe.core.dynamics.ranking import RmsTable
 from crankfe.core.model.dofmap import PointDof
+from crankfe.core.requirements import Verdict
 
 __all__ = [
     "FRFStudy",
@@ -123,7 +124,8 @@ class FRFStudy:
 
 @dataclass(frozen=True)
 class VariantResult:
-    """One variant's outcome; ``ok`` False with ``error`` when it failed."""
+    """One variant's outcome; ``ok`` False with ``error`` when it failed; ``verdicts``:
+    the sweep file's requirements judged on it (issue 21)."""
 
     name: str
     key: str
@@ -137,11 +139,23 @@ class VariantResult:
     t_solve: float = 0.0
     t_response: float = 0.0
     description: str = ""
+    verdicts: tuple[Verdict, ...] = ()
+
+    @property
+    def failed_requirements(self) -> tuple[str, ...]:
+        """The names of the requirements this variant fails."""
+        return tuple(v.name for v in self.verdicts if not v.passed)
+
+    @property
+    def acceptable(self) -> bool:
+        """Finished, within the sweep's ``limits`` and passing every requirement."""
+        return self.ok and not self.rejected and not self.failed_requirements
 
 
 @dataclass(frozen=True)
 class SweepResult:
-    """All variants (sweep order), what was ranked, and the best acceptable variant."""
+    """All variants (sweep order), what was ranked, and the best acceptable variant;
+    ``requirements``: the names of the sweep file's requirements (judged per variant)."""
 
     plan_name: str
     target: str
@@ -150,6 +164,7 @@ class SweepResult:
     unit: str
     rows: tuple[VariantResult, ...]
     excitation: str = ""  # what the input means (describe_excitation)
+    requirements: tuple[str, ...] = ()
 
     @property
     def frame(self) -> str:
@@ -158,8 +173,9 @@ class SweepResult:
 
     @property
     def ranked(self) -> tuple[VariantResult, ...]:
-        """Finished, not rejected variants, lowest RMS first."""
-        return tuple(sorted((r for r in self.rows if r.ok and not r.rejected), key=lambda r: r.rms))
+        """Acceptable variants (finished, not rejected, passing every requirement), lowest
+        RMS first."""
+        return tuple(sorted((r for r in self.rows if r.acceptable), key=lambda r: r.rms))
 
     @property
     def best(self) -> VariantResult | None:
@@ -167,14 +183,16 @@ class SweepResult:
 
     def ranking(self) -> tuple[RankedVariant, ...]:
         """Every variant as a row of the Fig. 10 table: ranked ones lowest RMS first,
-        then rejected and failed ones; change in % against the variant "original"."""
+        then the others in sweep order (status "fails requirements", "rejected" by the
+        limits, "failed"); change in % against the variant "original"."""
         base = next((r.rms for r in self.rows if r.name == "original" and r.ok), None)
         ranked = self.ranked
         rest = [r for r in self.rows if r not in ranked]
         out = []
         for i, r in enumerate([*ranked, *rest]):
             change = 100.0 * (r.rms / base - 1.0) if base and r.ok else None
-            status = "ok" if i < len(ranked) else "rejected" if r.ok else "failed"
+            status = ("ok" if i < len(ranked) else "failed" if not r.ok
+                      else "rejected" if r.rejected else "fails requirements")  # fmt: skip
             out.append(RankedVariant(i + 1 if i < len(ranked) else None, r, change, status))
         return tuple(out)
 

@@ -33,6 +33,7 @@ from crankfe.core.geometry.geometry import (
 from crankfe.core.geometry.massprops import MassProperties
 from crankfe.core.geometry.webshape import FanCounterweight, FanWeb
 from crankfe.core.model.changes import Change, SectorChange, Variant
+from crankfe.core.requirements import Requirement
 
 __all__ = [
     "Change", "SectorChange", "SweepPlan", "Unbalance", "Variant", "apply_changes",
@@ -153,3 +154,4 @@ class SweepPlan:
     max_couple: float | None
     variants: tuple[Variant, ...]
     case: Any = field(default=None, compare=False, repr=False)  # the loaded base case
+    requirements: tuple[Requirement, ...] = ()  # judged on each variant (issue 21)
