@@ -9,6 +9,7 @@ of each result's files.
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -28,7 +29,7 @@ from .results import (
 )
 
 if TYPE_CHECKING:
-    from collections.abc import Callable
+    from collections.abc import Callable, Iterator
 
     from crankfe.core.dynamics.records import FiringStudy, FRFStudy, RunupStudy
     from crankfe.core.model.assembly import SystemMatrices
@@ -52,6 +53,22 @@ def solve(model: FEModel, mats: SystemMatrices, settings: ModalSettings, free: b
 
     try:
         return solve_modes(model, settings, free, mats)
+    except AnalysisError:
+        raise
+    except NUMERICAL as exc:
+        raise AnalysisError(f"{type(exc).__name__}: {exc}") from exc
+
+
+@contextlib.contextmanager
+def _load_case_errors(case: Case) -> Iterator[None]:
+    """A load case's bad input as the case file's error on its key; a numerical failure
+    as an :class:`AnalysisError`."""
+    from crankfe.core.dynamics.loads import LoadError
+
+    try:
+        yield
+    except LoadError as exc:
+        raise case.source.error(("load_cases", exc.key), exc.message) from None
     except AnalysisError:
         raise
     except NUMERICAL as exc:
@@ -179,21 +196,14 @@ def _check_load_cases(study: Study) -> None:
 
 
 def _firing_study(study: Study) -> FiringStudy:
-    from crankfe.core.dynamics.loads import LoadError
     from crankfe.studies.pipeline import run_firing
 
     _check_load_cases(study)
     case = study.case
     settings = _response_settings(study)
-    try:
+    with _load_case_errors(case):
         modes = None if settings is None else study.modes(settings)
         result = run_firing(case, study.model, study.matrices, modes)
-    except LoadError as exc:
-        raise case.source.error(("load_cases", exc.key), exc.message) from None
-    except AnalysisError:
-        raise
-    except NUMERICAL as exc:
-        raise AnalysisError(f"{type(exc).__name__}: {exc}") from exc
     if not result.table.is_finite():  # never a ranking of nan or inf
         raise AnalysisError("the RMS table is not finite")
     return result
@@ -284,7 +294,6 @@ def run(study: Study) -> RunResults:
 
 def runup(study: Study) -> RunupResults:
     """The run-up over ``load_cases.runup`` (``crankfe runup``)."""
-    from crankfe.core.dynamics.loads import LoadError
     from crankfe.io.results_runup import write_runup_outputs
     from crankfe.studies.runup import run_runup, runup_settings
 
@@ -296,15 +305,9 @@ def runup(study: Study) -> RunupResults:
             "{rpm: {from: 800, to: 6500, step: 25}} "
             "(docs/firing-and-sweep.md)",
         )
-    try:
+    with _load_case_errors(case):
         modes = study.modes(runup_settings(case.load_cases, case.modal.rigid_tol))
         s = run_runup(case, study.model, study.matrices, modes)
-    except LoadError as exc:
-        raise case.source.error(("load_cases", exc.key), exc.message) from None
-    except AnalysisError:
-        raise
-    except NUMERICAL as exc:
-        raise AnalysisError(f"{type(exc).__name__}: {exc}") from exc
     analysis = f"run-up, {_state(case)}"
     return RunupResults(
         ResultInfo.of_case("runup", case, analysis),
