@@ -14,7 +14,7 @@ from collections import Counter
 from dataclasses import replace
 from functools import cached_property
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TypeVar
 
 import numpy as np
 
@@ -27,6 +27,7 @@ if TYPE_CHECKING:
         FiringResults,
         FRFResults,
         ModalResults,
+        Result,
         RunResults,
         RunupResults,
         UpdateResults,
@@ -37,6 +38,8 @@ if TYPE_CHECKING:
     from crankfe.io.case import Case
 
 __all__ = ["Study", "load_case", "use_cache"]
+
+R = TypeVar("R", bound="Result")
 
 
 def load_case(path: str | Path) -> Case:
@@ -183,43 +186,47 @@ class Study:
 
         return summarize(self)
 
+    def _judged(self, result: R) -> R:
+        """``result`` with the case's requirements judged on it (none: as it is, and
+        the requirements' code is not even imported)."""
+        if not self.case.requirements:
+            return result
+        from crankfe.api.requirements import judged
+
+        return judged(result, self.case.requirements)
+
     # the analyses (crankfe.api.analyses), each returning a result object
 
     def modal(self) -> ModalResults:
         """Modal analysis: the modes of the case's ``analysis`` section."""
         from crankfe.api import analyses
-        from crankfe.api.requirements import judged
 
-        return judged(analyses.modal(self), self.case.requirements)
+        return self._judged(analyses.modal(self))
 
     def frf(self, method: str | None = None) -> FRFResults:
         """FRFs from the case's excitation to every measurement point (``method``:
         modal, direct or auto; default the case's ``frf.method``)."""
         from crankfe.api import analyses
-        from crankfe.api.requirements import judged
 
-        return judged(analyses.frf(self, method), self.case.requirements)
+        return self._judged(analyses.frf(self, method))
 
     def firing(self) -> FiringResults:
         """The firing load cases: response and RMS at every main journal (paper §5.3)."""
         from crankfe.api import analyses
-        from crankfe.api.requirements import judged
 
-        return judged(analyses.firing(self), self.case.requirements)
+        return self._judged(analyses.firing(self))
 
     def run(self) -> RunResults:
         """Modal, FRF and firing on one assembly and one eigensolution."""
         from crankfe.api import analyses
-        from crankfe.api.requirements import judged
 
-        return judged(analyses.run(self), self.case.requirements)
+        return self._judged(analyses.run(self))
 
     def runup(self) -> RunupResults:
         """The run-up over ``load_cases.runup``: RMS against speed, Campbell, criticals."""
         from crankfe.api import analyses
-        from crankfe.api.requirements import judged
 
-        return judged(analyses.runup(self), self.case.requirements)
+        return self._judged(analyses.runup(self))
 
     def correlate(self, test: str | Path) -> CorrelationResults:
         """Correlation with the test data file ``test`` (YAML, CSV, UFF; paper Table 1)."""
