@@ -31,6 +31,8 @@ from .results import (
 if TYPE_CHECKING:
     from collections.abc import Callable, Iterator
 
+    import h5py
+
     from crankfe.core.dynamics.records import FiringStudy, FRFStudy, RunupStudy
     from crankfe.core.model.assembly import SystemMatrices
     from crankfe.core.model.model import FEModel
@@ -137,20 +139,12 @@ def frf_data(s: FRFStudy) -> FRFData:
 
 def frf(study: Study, method: str | None = None) -> FRFResults:
     """FRFs from the case's excitation to every measurement point (``crankfe frf``)."""
-    from crankfe.io.results import write_h5_file
     from crankfe.io.results_frf import write_frf_group, write_frf_outputs
 
     s = _frf_study(study, method)
     case, model = study.case, study.model
     analysis = f"frf ({s.method}), modal, {_state(case)}"
-
-    def write(path: Path) -> None:
-        import h5py
-
-        write_h5_file(path, case, model, s.modes, "frf")
-        with h5py.File(path, "a") as f:
-            f.attrs["analysis"] = analysis
-            write_frf_group(f, s)
+    write = _h5_writer(study, s.modes, "frf", analysis, lambda f: write_frf_group(f, s))
 
     return FRFResults(
         ResultInfo.of_case("frf", case, analysis),
@@ -209,13 +203,15 @@ def _firing_study(study: Study) -> FiringStudy:
     return result
 
 
-def _firing_writer(
-    study: Study, modes: ModalResult, s: FiringStudy, kind: str, frf_study: FRFStudy | None = None
+def _h5_writer(
+    study: Study,
+    modes: ModalResult,
+    kind: str,
+    analysis: str,
+    *groups: Callable[[h5py.File], None],
 ) -> Callable[[Path], None]:
-    """Writes the HDF5 file of a firing (or run) result at a path."""
+    """Writes a result file of ``kind`` at a path: /model, /modal, then ``groups``."""
     from crankfe.io.results import write_h5_file
-    from crankfe.io.results_firing import write_firing_groups
-    from crankfe.io.results_frf import write_frf_group
 
     case, model = study.case, study.model
 
@@ -224,12 +220,24 @@ def _firing_writer(
 
         write_h5_file(path, case, model, modes, kind)
         with h5py.File(path, "a") as f:
-            f.attrs["analysis"] = f"firing response, {_state(case)}"
-            write_firing_groups(f, s)
-            if frf_study is not None:
-                write_frf_group(f, frf_study)
+            f.attrs["analysis"] = analysis
+            for group in groups:
+                group(f)
 
     return write
+
+
+def _firing_writer(
+    study: Study, modes: ModalResult, s: FiringStudy, kind: str, frf_study: FRFStudy | None = None
+) -> Callable[[Path], None]:
+    """Writes the HDF5 file of a firing (or run) result at a path."""
+    from crankfe.io.results_firing import write_firing_groups
+    from crankfe.io.results_frf import write_frf_group
+
+    groups = [lambda f: write_firing_groups(f, s)]
+    if frf_study is not None:
+        groups.append(lambda f: write_frf_group(f, frf_study))
+    return _h5_writer(study, modes, kind, f"firing response, {_state(study.case)}", *groups)
 
 
 def firing(study: Study) -> FiringResults:
@@ -320,20 +328,11 @@ def runup(study: Study) -> RunupResults:
 
 
 def _runup_writer(study: Study, modes: ModalResult, s: RunupStudy) -> Callable[[Path], None]:
-    from crankfe.io.results import write_h5_file
+    """Writes the HDF5 file of a run-up result at a path."""
     from crankfe.io.results_runup import write_runup_group
 
-    case, model = study.case, study.model
-
-    def write(path: Path) -> None:
-        import h5py
-
-        write_h5_file(path, case, model, modes, "runup")
-        with h5py.File(path, "a") as f:
-            f.attrs["analysis"] = f"run-up, {_state(case)}"
-            write_runup_group(f, s)
-
-    return write
+    analysis = f"run-up, {_state(study.case)}"
+    return _h5_writer(study, modes, "runup", analysis, lambda f: write_runup_group(f, s))
 
 
 def write_frf_uff(path: Path, model: FEModel, study: FRFStudy) -> Path:
