@@ -25,6 +25,8 @@ import sys
 import time
 from pathlib import Path
 
+from _bytecode import compile_crankfe
+
 ROOT = Path(__file__).resolve().parent.parent
 FLOOR = [sys.executable, "-c", "import numpy, scipy.sparse.linalg, h5py"]
 ONE_THREAD = {v: "1" for v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")}
@@ -44,7 +46,8 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=7)
     args = parser.parse_args()
     check = [sys.executable, "-m", "crankfe.cli", "check", args.case]
-    wall(check)  # warm the file cache and the bytecode
+    compiled = compile_crankfe()
+    wall(check)  # warm the file cache
     wall(FLOOR)
     t_check: list[float] = []
     t_floor: list[float] = []
@@ -58,7 +61,7 @@ def main() -> None:
     print(f"crankfe check {args.case}: {c:.3f} s  (median of {args.repeat})")
     print(f"import numpy, scipy.sparse.linalg, h5py: {f:.3f} s  (one BLAS thread: {f1:.3f} s)")
     print(f"ratio {c / f:.2f}  (to the one-thread floor {c / f1:.2f}; target <= 2)")
-    print(f"load average {load:.2f} on {os.cpu_count()} CPUs")
+    print(f"load average {load:.2f} on {os.cpu_count()} CPUs; {compiled}")
 
 
 if __name__ == "__main__":

@@ -32,6 +32,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from _bytecode import compile_crankfe
+
 ROOT = Path(__file__).resolve().parent.parent
 FLOOR = [sys.executable, "-c", "import numpy, scipy.sparse.linalg, h5py"]
 
@@ -111,6 +113,7 @@ def main() -> None:
     stem = ("i4_fan", "i4_fan_installed") if args.fan else ("i4_reference", "i4_installed")
     ref, installed = (ROOT / "cases" / f"{name}.yaml" for name in stem)
     print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs; median of {rep}")
+    print(compile_crankfe())
 
     floor, _ = median(FLOOR, env, max(rep, 5), False)
     rows = [("import floor (numpy, scipy.sparse.linalg, h5py)", floor, 1.0, "")]
