@@ -89,7 +89,7 @@ def _sweep(path: Path) -> SweepResults:
         text.get("target", "?"),
         text.get("load_case", "?"),
         text.get("quantity", "RMS"),
-        text.get("unit", "?"),
+        text.get("rms_units", text.get("unit", "?")),
         tuple(VariantResult(**r) for r in rows),
         text.get("excitation", ""),
         tuple(json.loads(text.get("requirements", "[]"))),

@@ -65,7 +65,7 @@ def sweep(
         "load_case": plan.load_case,
         "plan_name": plan.name,
         "quantity": q,
-        "unit": UNITS[q],
+        "rms_units": UNITS[q],  # a file of crankfe 0.2.0: "unit"
         "requirements": json.dumps([r.name for r in plan.requirements]),
     }
     store = SweepStore(path, attrs)

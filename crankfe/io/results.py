@@ -53,12 +53,16 @@ if TYPE_CHECKING:
     from .case import Case
 
 __all__ = [
+    "DOF_UNITS",
+    "ENERGY_NOTE",
     "KINDS",
+    "NORMALISATION",
     "SCHEMA_VERSION",
     "OutputFiles",
     "ResultFileError",
     "ResultSummary",
     "file_dofmap",
+    "put",
     "read_kind",
     "read_modal",
     "read_summary",
@@ -75,6 +79,15 @@ KINDS = ("modal", "frf", "firing", "run", "runup", "sweep", "correlation", "upda
 
 _STR = h5py.string_dtype()
 _MAX_ATTR = 60_000
+
+#: ``units`` of a mode shape's rows (docs/results-format.md: the DOF map says which is which)
+DOF_UNITS = "m (ux, uy, uz rows), rad (rx, ry, rz rows), 1 (generalised amplitudes)"
+#: how /modal/shapes is scaled
+NORMALISATION = "mass: shapes.T @ M @ shapes = I (modal mass 1 in SI units)"
+#: what a row of /modal/energy_fractions is
+ENERGY_NOTE = "each component's share of the mode's kinetic energy; a row sums to 1"
+_K_UNITS = "N/m, N/rad, N m/rad by row and column DOF (generalised amplitudes: their own)"
+_M_UNITS = "kg, kg m, kg m^2 by row and column DOF (generalised amplitudes: their own)"
 
 
 @dataclass(frozen=True)
@@ -167,9 +180,19 @@ def h5_strings(values: Iterable[object]) -> np.ndarray:
     return np.array([str(v) for v in values], dtype=_STR)
 
 
-def _columns(group: h5py.Group, columns: dict[str, object]) -> None:
+def put(g: h5py.Group, name: str, data: object, units: str | None, **kw: object) -> h5py.Dataset:
+    """Dataset ``name`` in ``g`` with its ``units`` attribute: an SI unit, ``"1"`` for a
+    dimensionless number, count, index or flag; None only for text (docs/results-format.md)."""
+    ds = g.create_dataset(name, data=data, **kw)
+    if units is not None:
+        ds.attrs["units"] = units
+    return ds
+
+
+def _columns(group: h5py.Group, columns: dict[str, object], units: dict[str, str]) -> None:
+    """One dataset per column; a column not in ``units`` is text."""
     for name, data in columns.items():
-        group.create_dataset(name, data=data)
+        put(group, name, data, units.get(name))
 
 
 def _write_sections(g: h5py.Group, model: FEModel) -> None:
@@ -182,7 +205,8 @@ def _write_sections(g: h5py.Group, model: FEModel) -> None:
     cols["dims"] = dims
     for attr in ("A", "Iy", "Iz", "J", "ky", "kz"):
         cols[attr] = np.array([getattr(s, attr) for s in secs], dtype=float)
-    _columns(g.create_group("sections"), cols)
+    units = {"dims": "m", "A": "m^2", "Iy": "m^4", "Iz": "m^4", "J": "m^4", "ky": "1", "kz": "1"}
+    _columns(g.create_group("sections"), cols, units)
 
 
 def _write_superelements(g: h5py.Group, model: FEModel) -> None:
@@ -191,15 +215,14 @@ def _write_superelements(g: h5py.Group, model: FEModel) -> None:
     sizes = [len(se.nodes) for se in ses]
     grp.create_dataset("name", data=h5_strings(se.name for se in ses))
     grp.create_dataset("kind", data=h5_strings(se.kind for se in ses))  # web or segment
-    grp.create_dataset("node_offsets", data=np.concatenate([[0], np.cumsum(sizes)]).astype(int))
-    flat = [n for se in ses for n in se.nodes]
-    grp.create_dataset("nodes", data=np.array(flat, dtype=int))
+    put(grp, "node_offsets", np.concatenate([[0], np.cumsum(sizes)]).astype(int), "1")
+    put(grp, "nodes", np.array([n for se in ses for n in se.nodes], dtype=int), "1")
     for i, se in enumerate(ses):
         sub = grp.create_group(str(i))
         sub.attrs["name"] = se.name
         sub.attrs["kind"] = se.kind
-        sub.create_dataset("K", data=np.asarray(se.Ke))
-        sub.create_dataset("M", data=np.asarray(se.Me))
+        put(sub, "K", np.asarray(se.Ke), _K_UNITS)
+        put(sub, "M", np.asarray(se.Me), _M_UNITS)
 
 
 def _write_point_masses(g: h5py.Group, model: FEModel) -> None:
@@ -216,7 +239,8 @@ def _write_point_masses(g: h5py.Group, model: FEModel) -> None:
         "offset": np.array([np.asarray(p.offset) for p in pms], dtype=float).reshape(-1, 3),
         "directions": directions,
     }
-    _columns(g.create_group("point_masses"), cols)
+    units = {"node": "1", "mass": "kg", "inertia": "kg m^2", "offset": "m", "directions": "1"}
+    _columns(g.create_group("point_masses"), cols, units)
 
 
 def _write_springs(g: h5py.Group, model: FEModel) -> None:
@@ -237,7 +261,9 @@ def _write_springs(g: h5py.Group, model: FEModel) -> None:
         "role": h5_strings(s.role for s in sps),  # bearing, mount or tie
         "journal": h5_strings(s.journal for s in sps),  # a bearing's journal ("J2"), else ""
     }
-    _columns(g.create_group("springs"), cols)
+    units = {"node_a": "1", "node_b": "1", "offset_a": "m", "offset_b": "m", "direction": "1",
+             "k": "N/m", "c": "N s/m"}  # fmt: skip
+    _columns(g.create_group("springs"), cols, units)
 
 
 def _write_parts(g: h5py.Group, model: FEModel) -> None:
@@ -252,24 +278,24 @@ def _write_parts(g: h5py.Group, model: FEModel) -> None:
         "dof_offsets": np.concatenate([[0], np.cumsum(sizes)]).astype(int),
         "dofs": np.concatenate([*dofs, np.zeros(0, int)]).astype(int),
     }
-    _columns(g.create_group("parts"), cols)
+    _columns(g.create_group("parts"), cols, {"dof_offsets": "1", "dofs": "1"})
 
 
 def _write_model(f: h5py.File, model: FEModel) -> None:
     g = f.create_group("model")
     g.attrs.update(E=model.material.E, nu=model.material.nu, rho=model.material.rho)
     g.attrs.update(planar=bool(model.planar), n_dof=int(model.n_dof))
-    g.create_dataset("nodes", data=np.asarray(model.nodes, dtype=float))
+    put(g, "nodes", np.asarray(model.nodes, dtype=float), "m")
     # the DOF map (docs/results-format.md): node n's DOF are dof_start[n] … + dof_size[n] − 1,
     # ux … rz of a "displacement" node, the amplitudes of a "generalised" one
     dm = model.dofmap
-    g.create_dataset("dof_start", data=dm.start[:-1].astype(int))
-    g.create_dataset("dof_size", data=dm.sizes.astype(int))
-    g.create_dataset("node_kind", data=h5_strings(dm.kinds()))
-    g.create_dataset("node_name", data=h5_strings(dm.node_name(n) for n in range(model.n_nodes)))
-    g.create_dataset("beam_nodes", data=np.asarray(model.beam_nodes, dtype=int).reshape(-1, 2))
-    g.create_dataset("beam_section", data=np.asarray(model.beam_section, dtype=int))
-    g.create_dataset("beam_orientation", data=np.asarray(model.beam_orientation, dtype=float))
+    put(g, "dof_start", dm.start[:-1].astype(int), "1")
+    put(g, "dof_size", dm.sizes.astype(int), "1")
+    put(g, "node_kind", h5_strings(dm.kinds()), None)
+    put(g, "node_name", h5_strings(dm.node_name(n) for n in range(model.n_nodes)), None)
+    put(g, "beam_nodes", np.asarray(model.beam_nodes, dtype=int).reshape(-1, 2), "1")
+    put(g, "beam_section", np.asarray(model.beam_section, dtype=int), "1")
+    put(g, "beam_orientation", np.asarray(model.beam_orientation, dtype=float), "1")
     _write_sections(g, model)
     _write_superelements(g, model)
     _write_point_masses(g, model)
@@ -284,6 +310,7 @@ def _write_model(f: h5py.File, model: FEModel) -> None:
             "kind": h5_strings(p.kind for p in pts),
             "xyz": np.asarray(model.nodes, dtype=float)[[p.node for p in pts]].reshape(-1, 3),
         },
+        {"node": "1", "xyz": "m"},
     )
 
 
@@ -298,20 +325,23 @@ def _as_columns(shapes: np.ndarray, n_dof: int) -> np.ndarray:
 def _write_modal(f: h5py.File, model: FEModel, result: ModalResult) -> None:
     g = f.create_group("modal")
     g.attrs.update(orthogonality_error=float(result.orthogonality_error), free=bool(result.free))
-    g.create_dataset("frequencies", data=np.asarray(result.frequencies, dtype=float))
-    g.create_dataset("shapes", data=_as_columns(result.shapes, model.n_dof))
-    g.create_dataset("families", data=h5_strings(result.families))
-    ef = g.create_dataset("energy_fractions", data=np.asarray(result.energy_fractions, float))
+    put(g, "frequencies", np.asarray(result.frequencies, dtype=float), "Hz")
+    sh = put(g, "shapes", _as_columns(result.shapes, model.n_dof), DOF_UNITS)
+    sh.attrs["normalisation"] = NORMALISATION
+    put(g, "families", h5_strings(result.families), None)
+    ef = put(g, "energy_fractions", np.asarray(result.energy_fractions, float), "1")
     ef.attrs["components"] = h5_strings(ENERGY_LABELS)
-    em = g.create_dataset("effective_mass", data=np.asarray(result.effective_mass, float))
+    ef.attrs["note"] = ENERGY_NOTE
+    em = put(g, "effective_mass", np.asarray(result.effective_mass, float),
+             "kg (x, y, z); kg m^2 (rx, ry, rz about the CG)")  # fmt: skip
     em.attrs["components"] = h5_strings(EFFECTIVE_MASS_LABELS)
-    em.attrs["units"] = "kg (x, y, z); kg m^2 (rx, ry, rz about the CG)"
-    g.create_dataset("rigid_frequencies", data=np.asarray(result.rigid_frequencies, float))
-    g.create_dataset("rigid_shapes", data=_as_columns(result.rigid_shapes, model.n_dof))
+    put(g, "rigid_frequencies", np.asarray(result.rigid_frequencies, float), "Hz")
+    rs = put(g, "rigid_shapes", _as_columns(result.rigid_shapes, model.n_dof), DOF_UNITS)
+    rs.attrs["normalisation"] = NORMALISATION
     mp = g.create_group("mass_properties")
-    mp.create_dataset("mass", data=float(result.mass_properties.mass))
-    mp.create_dataset("cg", data=np.asarray(result.mass_properties.cg, dtype=float))
-    mp.create_dataset("inertia", data=np.asarray(result.mass_properties.inertia, dtype=float))
+    put(mp, "mass", float(result.mass_properties.mass), "kg")
+    put(mp, "cg", np.asarray(result.mass_properties.cg, dtype=float), "m")
+    put(mp, "inertia", np.asarray(result.mass_properties.inertia, dtype=float), "kg m^2")
 
 
 def write_h5_file(

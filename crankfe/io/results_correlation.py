@@ -7,6 +7,7 @@
                       per paired test mode; mac NaN without test shapes)
     /mac              (n_sim, n_test) MAC matrix (absent without test shapes)
     /frequencies      sim (n_sim,), test (n_test,) [Hz]
+                      (every numeric dataset has ``units``: :data:`UNITS`)
                       attrs notes, markdown (the Table-1 view)
 
 ``<case>_update.h5``::
@@ -28,7 +29,7 @@ from typing import TYPE_CHECKING, Protocol, TypeVar
 import h5py
 import numpy as np
 
-from .results import h5_strings, stamp
+from .results import h5_strings, put, stamp
 
 if TYPE_CHECKING:
     from _typeshed import DataclassInstance
@@ -57,11 +58,20 @@ class PairRow(Protocol):
     def mac(self) -> float: ...
 
 
+#: ``units`` of the columns and arrays of a correlation or update file (text: none)
+UNITS = {"test_mode": "1", "sim_mode": "1", "sim_hz": "Hz", "test_hz": "Hz", "error_pct": "%",
+         "mac": "1", "initial": "SI: the unit of each key's value in the case",
+         "value": "SI: the unit of each key's value in the case", "frequencies/sim": "Hz",
+         "frequencies/test": "Hz", "singular_values": "1"}  # fmt: skip
+
+
 def _write_columns(g: h5py.Group, table: DataclassInstance) -> None:
     for f in fields(table):
         v = getattr(table, f.name)
-        data = h5_strings(v) if isinstance(v, tuple) else np.asarray(v)
-        g.create_dataset(f.name, data=data)
+        if isinstance(v, tuple):
+            put(g, f.name, h5_strings(v), None)
+        else:
+            put(g, f.name, np.asarray(v), UNITS[f.name])
 
 
 def read_columns(g: h5py.Group, cls: type[T]) -> T:
@@ -99,7 +109,7 @@ def write_study_file(path: Path, content: StudyFile) -> None:
         for name, table in content.tables.items():
             _write_columns(f.create_group(name), table)
         for name, arr in content.arrays.items():
-            f.create_dataset(name, data=arr)
+            put(f, name, arr, UNITS[name])
 
 
 def read_group_attrs(path: str | Path) -> dict[str, object]:

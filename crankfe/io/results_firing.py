@@ -8,8 +8,8 @@
                        lines; attrs kind, direction, pin, bore, gas_pressure, gas_force,
                        lateral_factor, correlated
     /response/<LC>/<quantity>   psd (f, j, 2) [unit²/Hz; unit² per line for kind lines],
-                       cumulative_rms (f, j, 2), zero_crossing (j, 2) [Hz]; attrs unit
-    /rms/<quantity>    (lc, j, 3) RMS in y, z, radial; attrs load_cases, journals, unit,
+                       cumulative_rms (f, j, 2), zero_crossing (j, 2) [Hz]; attrs units
+    /rms/<quantity>    (lc, j, 3) RMS in y, z, radial; attrs load_cases, journals, units,
                        frame (absolute, relative to the block, or bearing)
     /rms               attrs quantity, compare_point, highest_load_case, highest_journal,
                        excitation (what the input means), frame
@@ -39,7 +39,7 @@ from crankfe.core.dynamics.ranking import RmsTable
 from crankfe.core.requirements import Verdict
 from crankfe.core.runtime.atomic import finish
 
-from .results import h5_strings, staged, stamp, write_h5_file
+from .results import h5_strings, put, staged, stamp, write_h5_file
 
 if TYPE_CHECKING:
     from crankfe.core.dynamics.modal import ModalResult
@@ -68,12 +68,12 @@ def _write_loads(f: h5py.File, study: FiringStudy) -> None:
         sub.attrs.update(kind=force.kind, direction=lc.direction, pin=lc.pin, bore=lc.bore,
                          gas_pressure=lc.gas_pressure, gas_force=lc.gas_force,
                          lateral_factor=lc.lateral_factor, correlated=lc.correlated)  # fmt: skip
-        sub.create_dataset("frequencies", data=force.frequencies)
-        sub.create_dataset("cross", data=force.cross)
-        sub.create_dataset("inputs", data=h5_strings(f"{p}:{d}" for p, d in force.inputs))
+        put(sub, "frequencies", force.frequencies, "Hz")
+        put(sub, "cross", force.cross, "N^2/Hz" if force.kind == "psd" else "N^2 per line")
+        put(sub, "inputs", h5_strings(f"{p}:{d}" for p, d in force.inputs), None)
         if force.amplitudes is not None:
-            sub.create_dataset("amplitudes", data=force.amplitudes)
-            sub.create_dataset("orders", data=force.orders)
+            put(sub, "amplitudes", force.amplitudes, "N")
+            put(sub, "orders", force.orders, "1")
 
 
 def _write_response(f: h5py.File, study: FiringStudy) -> None:
@@ -83,13 +83,15 @@ def _write_response(f: h5py.File, study: FiringStudy) -> None:
     g.attrs.update(method=study.method, journals=h5_strings(study.journals))
     for r in study.responses:
         lc = g.create_group(r.load_case)
-        lc.create_dataset("frequencies", data=r.frequencies)
+        put(lc, "frequencies", r.frequencies, "Hz")
+        lines = r.kind != "psd"
         for qi, q in enumerate(r.quantities):
+            u = UNITS[q]
             sub = lc.create_group(q)
-            sub.attrs.update(unit=UNITS[q], frame=study.table.frame(q))
-            sub.create_dataset("psd", data=r.psd[qi])
-            sub.create_dataset("cumulative_rms", data=r.cumulative[qi])
-            sub.create_dataset("zero_crossing", data=r.zero_crossing[qi])
+            sub.attrs.update(units=u, frame=study.table.frame(q))
+            put(sub, "psd", r.psd[qi], f"({u})^2 per line" if lines else f"({u})^2/Hz")
+            put(sub, "cumulative_rms", r.cumulative[qi], u)
+            put(sub, "zero_crossing", r.zero_crossing[qi], "Hz")
 
 
 def _write_rms(f: h5py.File, study: FiringStudy) -> None:
@@ -105,7 +107,7 @@ def _write_rms(f: h5py.File, study: FiringStudy) -> None:
     for qi, name in enumerate(study.responses[0].quantities):
         ds = g.create_dataset(name, data=np.stack([r.rms[qi] for r in study.responses]))
         ds.attrs.update(load_cases=h5_strings(study.load_case_names),
-                        journals=h5_strings(study.journals), unit=UNITS[name],
+                        journals=h5_strings(study.journals), units=UNITS[name],
                         frame=t.frame(name))  # fmt: skip
 
 

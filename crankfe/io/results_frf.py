@@ -7,7 +7,7 @@ and ``<case>_frf.csv``, written atomically (temporary files, then rename).
     receptance, mobility, accelerance (f, out, in) complex128
                                      attrs units: m/N, m/(N s), m/(N s^2) (rad/N … for rotations)
     outputs (out,), inputs (in,)     DOF labels "point:dir"
-    points (p,), directions (d,), xyz (p, 3)
+    points (p,), directions (d,), xyz (p, 3) [m]
     attrs: method, method_reason, residual, damping_modal_ratio, damping_rayleigh_alpha,
            damping_rayleigh_beta, damping_loss_factor, damping_discrete, dof_order_note
 """
@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING
 import h5py
 import numpy as np
 
-from .results import h5_strings, staged, write_h5_file
+from .results import h5_strings, put, staged, write_h5_file
 
 if TYPE_CHECKING:
     from crankfe.core.dynamics.records import FRFStudy
@@ -60,20 +60,19 @@ class FRFData:
 def write_frf_group(f: h5py.File, study: FRFStudy) -> None:
     g = f.create_group("frf")
     r = study.frf
-    g.create_dataset("frequencies", data=r.frequencies)
+    put(g, "frequencies", r.frequencies, "Hz")
     for name, data in (
         ("receptance", r.receptance),
         ("mobility", r.mobility),
         ("accelerance", r.accelerance),
     ):
-        ds = g.create_dataset(name, data=data, compression="gzip", compression_opts=4)
-        ds.attrs["units"] = UNITS[name] + " (rad/N, m/(N m), rad/(N m) for rotations)"
+        units = UNITS[name] + " (rad/N, m/(N m), rad/(N m) for rotations)"
+        ds = put(g, name, data, units, compression="gzip", compression_opts=4)
         ds.attrs["axes"] = "frequency, output, input"
-    g.create_dataset("outputs", data=h5_strings(r.outputs))
-    g.create_dataset("inputs", data=h5_strings(r.inputs))
-    g.create_dataset("points", data=h5_strings(study.points))
-    g.create_dataset("directions", data=h5_strings(study.directions))
-    g.create_dataset("xyz", data=np.asarray(study.xyz, dtype=float))
+    for name, labels in (("outputs", r.outputs), ("inputs", r.inputs),
+                         ("points", study.points), ("directions", study.directions)):  # fmt: skip
+        put(g, name, h5_strings(labels), None)
+    put(g, "xyz", np.asarray(study.xyz, dtype=float), "m")
     d = study.damping
     alpha, beta = d.rayleigh if d.rayleigh is not None else (0.0, 0.0)
     g.attrs.update(

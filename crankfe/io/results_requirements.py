@@ -14,6 +14,8 @@ import numpy as np
 
 from crankfe.core.requirements import RequirementsReport, Verdict
 
+from .results import put
+
 __all__ = ["read_requirements", "write_requirements"]
 
 _TEXT = ("name", "kind", "sense", "unit", "where")
@@ -32,8 +34,9 @@ def write_requirements(path: Path, report: RequirementsReport) -> None:
                 col, data=np.array([getattr(r, col) for r in v], dtype=object), dtype=text
             )
         for col in ("value", "limit", "margin_pct"):
-            g.create_dataset(col, data=np.array([getattr(r, col) for r in v], dtype=float))
-        g.create_dataset("passed", data=np.array([r.passed for r in v], dtype=bool))
+            data = np.array([getattr(r, col) for r in v], dtype=float)
+            put(g, col, data, "%" if col == "margin_pct" else "of each row: the column unit")
+        put(g, "passed", np.array([r.passed for r in v], dtype=bool), "1")
         g.attrs["skipped"] = np.array(report.skipped, dtype=object).astype(text)
         g.attrs["passed"] = report.passed
 

@@ -4,8 +4,8 @@
 
     /runup             rpm (r,), orders (o,); attrs load_case, excitation, quantity,
                        journals, peak_journal, peak_rpm, peak_rms
-    /runup/rms/<quantity>        (r, j, 3) RMS in y, z, radial; attrs unit, frame
-    /runup/orders_rms/<quantity> (r, o, j, 3) each order's RMS (order cuts); attrs unit, frame
+    /runup/rms/<quantity>        (r, j, 3) RMS in y, z, radial; attrs units, frame
+    /runup/orders_rms/<quantity> (r, o, j, 3) each order's RMS (order cuts); attrs units, frame
     /runup/campbell    natural_frequencies (m,), families (m,); critical speeds as columns
                        mode, frequency, family, order, rpm
 
@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING
 import h5py
 import numpy as np
 
-from .results import h5_strings, staged, write_h5_file
+from .results import h5_strings, put, staged, write_h5_file
 
 if TYPE_CHECKING:
     from crankfe.core.dynamics.modal import ModalResult
@@ -63,22 +63,21 @@ def write_runup_group(f: h5py.File, s: RunupStudy) -> None:
     g.attrs.update(load_case=s.load_case, excitation=s.excitation, quantity=s.quantity,
                    journals=h5_strings(s.journals), components=h5_strings(("y", "z", "radial")),
                    peak_journal=j, peak_rpm=rpm, peak_rms=v)  # fmt: skip
-    g.create_dataset("rpm", data=s.rpm)
-    g.create_dataset("orders", data=s.orders)
+    put(g, "rpm", s.rpm, "rpm")
+    put(g, "orders", s.orders, "1")
     for name, data in (("rms", s.rms), ("orders_rms", s.order_rms)):
         sub = g.create_group(name)
         for qi, q in enumerate(s.quantities):
-            ds = sub.create_dataset(q, data=data[qi])
-            ds.attrs.update(unit=UNITS[q], frame=FRAMES[q])
+            put(sub, q, data[qi], UNITS[q]).attrs["frame"] = FRAMES[q]
     c = g.create_group("campbell")
-    c.create_dataset("natural_frequencies", data=s.natural_frequencies)
-    c.create_dataset("families", data=h5_strings(s.families))
+    put(c, "natural_frequencies", s.natural_frequencies, "Hz")
+    put(c, "families", h5_strings(s.families), None)
     crit = s.critical
-    c.create_dataset("mode", data=np.array([x.mode for x in crit], dtype=int))
-    c.create_dataset("frequency", data=np.array([x.frequency for x in crit], dtype=float))
-    c.create_dataset("family", data=h5_strings(x.family for x in crit))
-    c.create_dataset("order", data=np.array([x.order for x in crit], dtype=float))
-    c.create_dataset("rpm", data=np.array([x.rpm for x in crit], dtype=float))
+    put(c, "mode", np.array([x.mode for x in crit], dtype=int), "1")
+    put(c, "frequency", np.array([x.frequency for x in crit], dtype=float), "Hz")
+    put(c, "family", h5_strings(x.family for x in crit), None)
+    put(c, "order", np.array([x.order for x in crit], dtype=float), "1")
+    put(c, "rpm", np.array([x.rpm for x in crit], dtype=float), "rpm")
 
 
 def runup_csv(s: RunupStudy) -> str:

@@ -1,0 +1,134 @@
+"""Every numeric dataset of every kind of result file carries a ``units`` attribute
+(issue 25): an SI unit, or ``"1"`` for a dimensionless number, count, index or flag;
+text datasets (labels) carry none.  The singular ``unit`` is no longer written.
+
+Reference: docs/results-format.md ("Units"), the rule each writer follows; the files are
+written by the commands themselves (``crankfe modal`` … ``crankfe update``) on the
+bundled cases, the run-up and sweep shortened."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import h5py
+import pytest
+from typer.testing import CliRunner
+
+from crankfe import cli
+
+ROOT = Path(__file__).resolve().parent.parent
+CASES = ROOT / "cases"
+runner = CliRunner()
+
+_SWEEP = """name: units
+base_case: {base}
+target: J2
+load_case: LC3
+steps:
+  - name: step1
+    change: [{{webs: [1, 4, 5, 8], mass: 80 g, centroid_radius: 60 mm}}]
+"""
+
+
+def _short_runup(tmp: Path) -> Path:
+    """The bundled run-up at 1000…6000 rpm by 2500 and orders to 2."""
+    text = (CASES / "i4_runup.yaml").read_text(encoding="utf-8")
+    for old, new in (("rpm: {from: 800 rpm, to: 6500 rpm, step: 25 rpm}",
+                      "rpm: {from: 1000 rpm, to: 6000 rpm, step: 2500 rpm}"),
+                     ("max_order: 12 ", "max_order: 2 "),
+                     ("pressure_file: i4_pressure_trace.csv",
+                      f"pressure_file: {CASES / 'i4_pressure_trace.csv'}")):  # fmt: skip
+        assert old in text
+        text = text.replace(old, new)
+    path = tmp / "runup.yaml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    """One file of every kind, each written by its command."""
+    out = tmp_path_factory.mktemp("units")
+    ref, inst = str(CASES / "i4_reference.yaml"), str(CASES / "i4_installed.yaml")
+    test = str(CASES / "paper_table1.yaml")
+    sweep = out / "cw.yaml"
+    sweep.write_text(_SWEEP.format(base=inst), encoding="utf-8")
+    commands = {
+        "modal": ["modal", ref], "frf": ["frf", ref, "--no-plots"],
+        "firing": ["firing", inst, "--no-plots"], "run": ["run", inst, "--no-plots"],
+        "runup": ["runup", str(_short_runup(out)), "--no-plots"],
+        "correlation": ["correlate", ref, "--test", test, "--no-plots"],
+        "update": ["update", ref, "--test", test, "-p",
+                   "lumped_masses.flywheel.mass=0.5x:2x", "--max-evals", "2"],
+        "sweep": ["sweep", str(sweep), "--no-plots"],
+    }  # fmt: skip
+    for kind, args in commands.items():
+        res = runner.invoke(cli.app, [*args, "--out", str(out)])
+        assert res.exit_code == 0, (kind, res.output)
+    names = {"modal": "i4_reference.h5", "frf": "i4_reference_frf.h5",
+             "firing": "i4_installed_firing.h5", "run": "i4_installed.h5",
+             "runup": "runup_runup.h5", "correlation": "i4_reference_correlation.h5",
+             "update": "i4_reference_update.h5", "sweep": "cw.h5"}  # fmt: skip
+    return {k: out / v for k, v in names.items()}
+
+
+def _walk(f: h5py.File) -> tuple[dict[str, h5py.Dataset], list[str]]:
+    """(every dataset by path, every group's path)."""
+    found: dict[str, h5py.Dataset] = {}
+    groups: list[str] = []
+
+    def visit(name: str, obj: object) -> None:  # visititems stops on a non-None return
+        if isinstance(obj, h5py.Dataset):
+            found[name] = obj
+        else:
+            groups.append(name)
+
+    f.visititems(visit)
+    return found, groups
+
+
+def test_every_numeric_dataset_of_every_kind_has_units(files: dict[str, Path]) -> None:
+    """No numeric dataset of any kind lacks ``units`` (a non-empty string); no text
+    dataset has one; no dataset or group uses the old spelling ``unit``."""
+    for kind, path in files.items():
+        with h5py.File(path) as f:
+            assert f.attrs["kind"] == kind
+            found, groups = _walk(f)
+            assert kind == "sweep" or len(found) > 5, (kind, sorted(found))
+            missing = [n for n, d in found.items() if d.dtype.kind not in "OSU"
+                       and not str(d.attrs.get("units", ""))]  # fmt: skip
+            assert not missing, (kind, missing)
+            text = [n for n, d in found.items() if d.dtype.kind in "OSU" and "units" in d.attrs]
+            assert not text, (kind, text)
+            old = [n for n in (*found, *groups) if "unit" in f[n].attrs]
+            assert not old, (kind, old)
+
+
+def test_the_units_are_the_quantities_own(files: dict[str, Path]) -> None:
+    """Spot checks against the quantities' definitions: frequencies in Hz, a PSD in the
+    square of its quantity's unit per Hz, the cumulative RMS in the unit itself, the
+    mode shapes in the DOF's units with their mass normalisation stated, a run-up's
+    speeds in rpm, force cross spectra in N²/Hz."""
+    with h5py.File(files["run"]) as f:
+        assert f["modal/frequencies"].attrs["units"] == "Hz"
+        assert f["frf/frequencies"].attrs["units"] == "Hz"
+        acc = f["response/LC3/acceleration"]
+        assert acc.attrs["units"] == "m/s^2"
+        assert acc["psd"].attrs["units"] == "(m/s^2)^2/Hz"
+        assert acc["cumulative_rms"].attrs["units"] == "m/s^2"
+        assert f["rms/bearing_force"].attrs["units"] == "N"
+        assert f["loads/LC3/cross"].attrs["units"] == "N^2/Hz"
+        shapes = f["modal/shapes"].attrs
+        assert shapes["units"].startswith("m (ux, uy, uz rows), rad (rx, ry, rz rows)")
+        assert "shapes.T @ M @ shapes = I" in shapes["normalisation"]
+        assert f["model/nodes"].attrs["units"] == "m"
+        assert f["model/sections/Iy"].attrs["units"] == "m^4"
+        assert f["modal/energy_fractions"].attrs["units"] == "1"
+    with h5py.File(files["runup"]) as f:
+        assert f["runup/rpm"].attrs["units"] == "rpm"
+        assert f["runup/campbell/frequency"].attrs["units"] == "Hz"
+    with h5py.File(files["correlation"]) as f:
+        assert f["pairs/error_pct"].attrs["units"] == "%"
+        assert f["frequencies/test"].attrs["units"] == "Hz"
+    with h5py.File(files["sweep"]) as f:
+        assert f.attrs["rms_units"] == "m/s^2" and "unit" not in f.attrs
