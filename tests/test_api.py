@@ -194,3 +194,29 @@ def test_export_renames_nothing_when_a_target_is_a_directory(tmp_path: Path) -> 
     with pytest.raises(IsADirectoryError):
         modal.export(tmp_path)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["i4_reference_modes.md"]
+
+
+def test_diff_compares_correlation_and_update(files: dict[str, Path]) -> None:
+    """``diff`` on test correlation and model updating (issue 21's leftover): a file
+    against itself moves nothing; an update whose parameter moved 2 % and whose pairs
+    are the un-updated ones shows the parameter beyond 1 % and each frequency error's
+    change in percentage points, equal to the before→after difference of the report."""
+    from dataclasses import replace
+
+    from crankfe.api.diff import compare
+
+    corr = crankfe.open(files["correlation"])
+    same = compare(corr, corr)
+    assert same.beyond(0.0) == () and same.kind == "correlation"
+    assert sum(c.what.endswith(" FE f") for c in same.changes) == corr.pairs.n > 0
+    upd = crankfe.open(files["update"])
+    moved = replace(upd, values=upd.values * 1.02, after=upd.before)
+    diff = compare(upd, moved)
+    params = [c for c in diff.changes if c.what.startswith("parameter ")]
+    assert len(params) == len(upd.parameters) and all(c.beyond(0.01) for c in params)
+    assert all(abs(c.change_pct - 2.0) < 1e-9 for c in params)
+    errors = [c for c in diff.changes if c.what.endswith("error to test")]
+    want = upd.before.error_pct - upd.after.error_pct
+    np.testing.assert_allclose([c.change_pct for c in errors], want, atol=1e-12)
+    res = runner.invoke(cli.app, ["diff", str(files["update"]), str(files["update"])])
+    assert res.exit_code == 0 and "within the tolerance" in res.stdout, res.output

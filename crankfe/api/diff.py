@@ -8,7 +8,10 @@ revision move a number by more than a tolerance?
 * RMS of the ranking quantity per load case and journal (firing, run);
 * the run-up's peak and its critical speeds, paired by mode and order;
 * a sweep's RMS per variant, and its best variant (a different one is a change beyond
-  any tolerance).
+  any tolerance);
+* a correlation's paired test modes (by test mode number): the FE frequency, its error
+  to the test and the MAC; a test mode paired with another FE mode is noted;
+* an update's parameter values, and the pairs after updating as a correlation's.
 
 Fresh and reopened results compare by the same code; ``crankfe diff`` reopens both.
 """
@@ -21,12 +24,21 @@ from typing import Any
 
 import numpy as np
 
-from .results import FiringResults, ModelResult, Result, RunupResults, SweepResults
+from .results import (
+    CorrelationResults,
+    FiringResults,
+    ModelResult,
+    PairTable,
+    Result,
+    RunupResults,
+    SweepResults,
+    UpdateResults,
+)
 
 __all__ = ["COMPARED", "Change", "Diff", "DiffError", "compare", "parse_rtol"]
 
 #: the kinds of result :func:`compare` compares
-COMPARED = ("modal", "frf", "firing", "run", "runup", "sweep")
+COMPARED = ("modal", "frf", "firing", "run", "runup", "sweep", "correlation", "update")
 MAC_PAIRED = 0.5  # below: a pair noted as weak (the shapes may have changed character)
 
 
@@ -37,23 +49,28 @@ class DiffError(ValueError):
 @dataclass(frozen=True)
 class Change:
     """One number in both results: what it is, its values in A and B, its unit; a
-    ``flag`` change (a different best variant) has no values and is always beyond."""
+    ``flag`` change (a different best variant) has no values and is always beyond; a
+    ``points`` change (a number that is itself a percentage, such as a frequency error
+    to the test) changes by B − A percentage points, not relative to A."""
 
     what: str
     a: float
     b: float
     unit: str = ""
     flag: bool = False
+    points: bool = False
 
     @property
     def change_pct(self) -> float:
-        """(B − A) / |A| in %; 0 when both are 0."""
+        """(B − A) / |A| in %, or B − A for ``points``; 0 when both are equal."""
         if self.a == self.b:
             return 0.0
+        if self.points:
+            return self.b - self.a
         return math.inf if self.a == 0.0 else 100.0 * (self.b - self.a) / abs(self.a)
 
     def beyond(self, rtol: float) -> bool:
-        """Whether the change exceeds ``rtol`` (a fraction: 0.01 is 1 %)."""
+        """Whether the change exceeds ``rtol`` (a fraction: 0.01 is 1 %, or 1 point)."""
         return self.flag or not abs(self.change_pct) <= 100.0 * rtol
 
 
@@ -190,6 +207,44 @@ def _sweep(a: SweepResults, b: SweepResults) -> tuple[list[Change], list[str]]:
     return out, [] if ranks_a == ranks_b else ["the ranking order changed"]
 
 
+def _paired(a: PairTable, b: PairTable, label: str = "") -> tuple[list[Change], list[str]]:
+    """Changes of the test modes paired in both tables, matched by test mode number:
+    the FE frequency [Hz], the frequency error to the test [points of %], the MAC."""
+    rows_b = {int(t): k for k, t in enumerate(b.test_mode)}
+    out, notes = [], []
+    for i, t in enumerate(int(t) for t in a.test_mode):
+        j = rows_b.get(t)
+        if j is None:
+            notes.append(f"{label}test mode {t}: paired in A only")
+            continue
+        what = f"{label}test mode {t} ({a.family[i]})"
+        if a.sim_mode[i] != b.sim_mode[j]:
+            notes.append(f"{what}: FE mode {a.sim_mode[i]} in A, {b.sim_mode[j]} in B")
+        if a.test_hz[i] != b.test_hz[j]:
+            notes.append(f"{what}: the test frequency differs ({a.test_hz[i]:.6g} → "
+                         f"{b.test_hz[j]:.6g} Hz): different test data")  # fmt: skip
+        out.append(Change(f"{what} FE f", float(a.sim_hz[i]), float(b.sim_hz[j]), "Hz"))
+        ea, eb = float(a.error_pct[i]), float(b.error_pct[j])
+        out.append(Change(f"{what} error to test", ea, eb, "%", points=True))
+        if not (math.isnan(a.mac[i]) or math.isnan(b.mac[j])):
+            out.append(Change(f"{what} MAC", float(a.mac[i]), float(b.mac[j])))
+    notes += [f"{label}test mode {int(t)}: paired in B only"
+              for t in b.test_mode if int(t) not in set(int(x) for x in a.test_mode)]  # fmt: skip
+    return out, notes
+
+
+def _update(a: UpdateResults, b: UpdateResults) -> tuple[list[Change], list[str]]:
+    out, notes = [], []
+    values_b = dict(zip(b.parameters, b.values, strict=True))
+    for name, value in zip(a.parameters, a.values, strict=True):
+        if name in values_b:
+            out.append(Change(f"parameter {name}", float(value), float(values_b[name])))
+        else:
+            notes.append(f"parameter {name}: updated in A only")
+    c, n = _paired(a.after, b.after, "after update: ")
+    return out + c, notes + n
+
+
 def compare(a: Result, b: Result) -> Diff:
     """The changes from ``a`` to ``b`` (:class:`DiffError` unless both are of one kind
     in :data:`COMPARED`)."""
@@ -211,5 +266,11 @@ def compare(a: Result, b: Result) -> Diff:
         changes, notes = changes + c, notes + n
     if isinstance(a, SweepResults) and isinstance(b, SweepResults):
         c, n = _sweep(a, b)
+        changes, notes = changes + c, notes + n
+    if isinstance(a, CorrelationResults) and isinstance(b, CorrelationResults):
+        c, n = _paired(a.pairs, b.pairs)
+        changes, notes = changes + c, notes + n
+    if isinstance(a, UpdateResults) and isinstance(b, UpdateResults):
+        c, n = _update(a, b)
         changes, notes = changes + c, notes + n
     return Diff(a.kind, tuple(changes), tuple(notes))
