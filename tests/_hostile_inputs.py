@@ -71,6 +71,7 @@ class Hostile:
     key: str | None = None
     stdout: str | None = None
     memory: bool = False  # an allocation class: also run under RLIMIT_AS
+    says: str | None = None  # for code 2: text the error line's message must contain
 
 
 def _sub(text: str, old: str, new: str) -> str:
@@ -287,7 +288,7 @@ def size_inputs() -> list[Hostile]:
 # --- load cases and the pressure file -------------------------------------------------------
 
 _HARMONIC = ("excitation: {{type: harmonic, rpm: {rpm}, pressure_trace: [[0, 1 bar], "
-             "[90, 2 bar], [180, 60 bar], [360, 1 bar]]}}")  # fmt: skip
+             "[90, 2 bar], [180, 60 bar], [360, 1 bar], [540, 1 bar]]}}")  # fmt: skip
 _RANDOM = "excitation: {type: random, f_min: 1 Hz, f_max: 2000 Hz, df: 1 Hz}"
 
 
@@ -313,30 +314,77 @@ def load_inputs() -> list[Hostile]:
     return out + _pressure_file_inputs()
 
 
-PRESSURE_FILES: dict[str, tuple[str | bytes | None, str, str]] = {  # content, error file, key
-    "missing": (None, "p.csv", "(file)"),
-    "header-only": ("angle,pressure\n", "p.csv", "(file)"),
-    "one-column": ("angle,pressure\n0\n90\n180\n360\n", "p.csv", "(row)"),
-    "text-cell": ("0,1\n90,x\n180,60\n360,1\n", "p.csv", "pressure"),
-    "latin-1": (b"# crank angle \xb0, bar\n0,1\n90,2\n180,60\n360,1\n", "p.csv", "(file)"),
-    "inf": ("0,1\n90,inf\n180,60\n360,1\n", "p.csv", "pressure"),
-    "negative": ("0,1\n90,-2\n180,60\n360,1\n", "p.csv", "pressure"),
-    "three-rows": ("0,1\n90,2\n180,60\n", "p.csv", "(file)"),
-    "decreasing": ("0,1\n90,2\n80,60\n360,1\n", "case.yaml", "load_cases.excitation.pressure_file"),
+_TRACE_KEY = "load_cases.excitation.pressure_file"
+_CYCLE = "0,1\n180,{peak}\n360,2\n540,1\n"  # a (coarse) four-stroke trace
+_FINE = "".join(f"{a},{1 + 59 * max(0.0, 1 - abs(a - 360) / 90):.6g}\n" for a in range(0, 720, 30))
+
+
+def _dropout() -> tuple[str, str]:
+    """The bundled trace (1° steps) with its peak sample read as 0 bar; what the line says."""
+    lines = (CASES / "i4_pressure_trace.csv").read_text(encoding="utf-8").splitlines()
+    rows = [k for k, t in enumerate(lines) if t[:1].isdigit()]
+    k = max(rows, key=lambda k: float(lines[k].split(",")[1]))
+    lines[k] = lines[k].split(",")[0] + ",0"
+    return "\n".join(lines) + "\n", f"p.csv:{k + 1}: pressure: 0 bar is a single point"
+
+
+PRESSURE_FILES: dict[str, tuple[str | bytes | None, str]] = {  # content, what the line says
+    "missing": (None, "p.csv: no such file"),
+    "header-only": ("angle,pressure\n", "p.csv: 0 numeric rows"),
+    "one-column": ("angle,pressure\n0\n90\n180\n360\n", "p.csv:2: (row): expected two"),
+    "text-cell": ("0,1\n90,x\n180,60\n360,1\n", "p.csv:2: pressure: expected a number"),
+    "latin-1": (b"# crank angle \xb0, bar\n0,1\n90,2\n180,60\n360,1\n", "p.csv:1: (file): "),
+    "inf": ("0,1\n90,inf\n180,60\n360,1\n", "p.csv:2: pressure: must be a finite"),
+    "negative": ("0,1\n90,-2\n180,60\n360,1\n", "p.csv:2: pressure: -2 bar: must be"),
+    "three-rows": ("0,1\n90,2\n180,60\n", "p.csv: 3 numeric rows"),
+    "decreasing": ("0,1\n90,2\n80,60\n360,1\n", "p.csv:3: angle: crank angle 80 does not"),
+    "half-cycle": ("0,1\n90,2\n180,60\n360,1\n", "p.csv: the trace covers 0…360 degrees"),
+    "over-cycle": ("0,1\n180,60\n360,2\n721,1\n", "p.csv: the crank angles span 721"),
+    "spike": (_FINE.replace("\n90,1\n", "\n90,1e300\n"), "p.csv:4: pressure: 1e+300 bar is"),
+    "dropout": _dropout(),
+    "peak-mpa": (_CYCLE.format(peak=600), "p.csv:2: pressure: the trace's peak 600 bar"),
+    "peak-low": ("0,0.1\n180,0.6\n360,0.2\n540,0.1\n", "p.csv:2: pressure: the trace's peak 0.6"),
 }  # fmt: skip
 
 
 def _pressure_file_inputs() -> list[Hostile]:
+    """Bad pressure files: one line at the case key, then the file's own line."""
     out = []
     commands = itertools.cycle(("check", "firing", "run"))
     harmonic = "excitation: {type: harmonic, rpm: 3000, pressure_file: p.csv}"
-    for name, (content, where, key) in PRESSURE_FILES.items():
+    for name, (content, says) in PRESSURE_FILES.items():
         files: dict[str, str | bytes] = {"case.yaml": _sub(INSTALLED, _RANDOM, harmonic)}
         if content is not None:
             files["p.csv"] = content
         command = next(commands)
         out.append(Hostile(f"pressure-file-{name}", (command, "{d}/case.yaml",
-                           *CASE_COMMANDS[command]), files, 2, where, key))  # fmt: skip
+                           *CASE_COMMANDS[command]), files, 2, "case.yaml", _TRACE_KEY,
+                           says=says))  # fmt: skip
+    for name, value, says in (("directory", ".", ".: is a directory"),
+                              ("absent-dir", "no/p.csv", "no/p.csv: no such file")):  # fmt: skip
+        text = _sub(INSTALLED, _RANDOM, harmonic.replace("p.csv", value))
+        out.append(_case_input(f"pressure-file-{name}", next(commands), text, _TRACE_KEY,
+                               says=says))  # fmt: skip
+    return out + _trace_inputs()
+
+
+def _trace_inputs() -> list[Hostile]:
+    """Implausible inline traces and cycles: one line at the trace's own item."""
+    trace = "pressure_trace: [[0, 1 bar], [180, 60 bar], [360, 2 bar], [540, 1 bar]]"
+    spiky = ", ".join(f"[{a}, {1 + a / 60:g} bar]" for a in range(0, 720, 60))
+    out = []
+    for name, new, key, says in (
+        ("half", trace.replace("[180, 60 bar]", "[90, 2 bar], [180, 60 bar]").replace(
+            ", [540, 1 bar]", ""), "load_cases.excitation.pressure_trace",
+         "covers 0…360 degrees of the 720-degree cycle"),
+        ("plain-pa", "pressure_trace: [[0, 1], [180, 60], [360, 2], [540, 1]]",
+         "load_cases.excitation.pressure_trace[1]", "plain numbers are Pa"),
+        ("spike", "pressure_trace: [" + spiky.replace("[300, 6 bar]", "[300, 9e9 bar]") + "]",
+         "load_cases.excitation.pressure_trace[5]", "a single point far from its neighbours"),
+        ("strokes", trace + ", strokes: 2", "load_cases.excitation.strokes", "four-stroke"),
+    ):  # fmt: skip
+        text = _sub(INSTALLED, _RANDOM, "excitation: {type: harmonic, rpm: 3000, " + new + "}")
+        out.append(_case_input(f"trace-{name}", "check", text, key, says=says))
     return out
 
 
@@ -526,9 +574,9 @@ def file_kind_inputs() -> list[Hostile]:
         out.append(Hostile(f"file-sweep-{kind}", ("sweep", "{d}/sw.yaml", "--out", "{d}/out"),
                            {"sw.yaml": content}, 2, "sw.yaml", "(file)"))  # fmt: skip
         files = {"case.yaml": _sub(INSTALLED, _RANDOM, harmonic), "p.csv": content}
+        says = "p.csv: not a regular file" if content == FIFO else "p.csv:1: (row): "  # NULs
         out.append(Hostile(f"file-pressure-{kind}", ("firing", "{d}/case.yaml", "--out",
-                           "{d}/out"), files, 2, "p.csv",
-                           "(file)" if content == FIFO else "(row)"))  # fmt: skip  # NULs: a row
+                           "{d}/out"), files, 2, "case.yaml", _TRACE_KEY, says=says))  # fmt: skip
     out.append(Hostile("file-case-device", ("check", "/dev/zero"), {}, 2, "/dev/zero", "(file)"))
     out.append(Hostile("file-case-directory", ("modal", "{d}"), {}, 2, "{d}", "(file)"))
     out.append(Hostile("file-case-missing", ("run", "{d}/no.yaml"), {}, 2, "no.yaml", "(file)"))
@@ -611,6 +659,8 @@ def _judge_error(h: Hostile, d: Path, result) -> str | None:  # type: ignore[no-
         return f"error names {match['file']}, expected {want}"
     if h.key is not None and match["key"] != h.key:
         return f"error key {match['key']!r}, expected {h.key!r}: {result.stderr!r}"
+    if h.says is not None and h.says not in match["what"]:
+        return f"error does not say {h.says!r}: {result.stderr!r}"
     if result.stdout:
         return f"printed on stdout: {result.stdout[:200]!r}"
     left = sorted(p.name for p in d.iterdir() if p.name not in h.files)

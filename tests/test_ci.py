@@ -293,7 +293,7 @@ requirements:
   - {name: clear of orders, quantity: campbell_margin, margin: 5, orders: [0.5, 1, 2]}
 """
 HARMONIC = ("excitation: {type: harmonic, rpm: 3000, pressure_trace: [[0, 1 bar], "
-            "[90, 2 bar], [180, 60 bar], [360, 1 bar]]}")  # fmt: skip
+            "[90, 2 bar], [180, 60 bar], [360, 1 bar], [540, 1 bar]]}")  # fmt: skip
 
 
 def test_runup_judges_its_peak_and_margin_and_diffs_itself(tmp_path: Path) -> None:

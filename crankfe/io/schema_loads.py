@@ -5,7 +5,6 @@ and ``docs/firing-and-sweep.md``.
 
 from __future__ import annotations
 
-import itertools
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -19,11 +18,12 @@ from crankfe.core.model.changes import Change, SectorChange
 
 from . import units as u
 from .schema_base import SIQuantity, StrictModel, core_default
+from .schema_engine import EngineSpec, FlyingWebSpec, check_firing
 
 if TYPE_CHECKING:
     from .yamlsrc import Source
 
-__all__ = ["EngineSpec", "LoadCasesSpec", "load_set_from_spec", "parse_rpm"]
+__all__ = ["EngineSpec", "FlyingWebSpec", "LoadCasesSpec", "load_set_from_spec", "parse_rpm"]
 
 PRESSURE = u.Dimension("pressure", (-1, 1, -2, 0), "Pa")
 FORCE_PSD = u.Dimension("force PSD", (2, 2, -3, 0), "N^2/Hz")
@@ -163,6 +163,7 @@ class HarmonicSpec(_Strict):
     firing_order: list[int] | None = None
     phases: list[Degrees] | None = None
     inertia_forces: InertiaForcesSpec | None = None
+    strokes: int = 4  # the working cycle: 4 strokes, 720° (crankfe.io.trace_check)
 
     @model_validator(mode="after")
     def _one_trace(self) -> HarmonicSpec:
@@ -183,23 +184,6 @@ class LoadCaseSpec(_Strict):
         "correlated" if core_default(ld.LoadCase, "correlated") else "uncorrelated"
     )
     description: str | None = None
-
-
-class EngineSpec(_Strict):
-    """The engine layout: inline (one cylinder per throw) or V (two per pin)."""
-
-    layout: Literal["inline", "V"] = "inline"
-    bank_angle: Angle | None = None
-
-    @model_validator(mode="after")
-    def _bank(self) -> EngineSpec:
-        if self.layout == "inline" and self.bank_angle is not None:
-            raise ValueError("bank_angle is for layout: V")
-        if self.layout == "V" and self.bank_angle is None:
-            raise ValueError("layout V needs bank_angle (e.g. 90 deg)")
-        if self.bank_angle is not None and not 0.0 <= self.bank_angle < math.pi:
-            raise ValueError("bank_angle must be in [0, 180) degrees")
-        return self
 
 
 class SpeedRangeSpec(_Strict):
@@ -241,56 +225,13 @@ class LoadCasesSpec(_Strict):
     cases: dict[str, LoadCaseSpec] | None = None
 
 
-_UNIT = {"Pa": 1.0, "kPa": 1e3, "bar": 1e5, "MPa": 1e6}
-
-
-def _is_number(text: str) -> bool:
-    """True for a CSV cell holding a number (header and comment lines are skipped)."""
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
-
-
-def _read_pressure_file(path: Path, unit: float) -> list[tuple[float, float]]:
-    """(crank angle [deg], pressure [Pa]) rows of a CSV file; a first cell that is no
-    number marks a header or comment line; errors are ``file:line: column: what``."""
-    from .errors import CaseError
-    from .sidefile import number, read_rows
-
-    rows = []
-    for line, cells in read_rows(path):
-        if not _is_number(cells[0]):
-            continue
-        if len(cells) < 2:
-            raise CaseError(str(path), line, "(row)", "expected two columns: angle, pressure")
-        angle = number(path, line, "angle", cells[0])
-        p = number(path, line, "pressure", cells[1]) * unit
-        if p < 0.0:
-            raise CaseError(str(path), line, "pressure", "must not be negative")
-        rows.append((angle, p))
-    if len(rows) < 4:
-        raise CaseError(str(path), 0, "(file)", f"{len(rows)} numeric rows (angle, pressure): "
-                        "a pressure trace needs at least 4")  # fmt: skip
-    return rows
-
-
 def _read_trace(
     h: HarmonicSpec, base: Path, src: Source
 ) -> tuple[tuple[float, ...], tuple[float, ...]]:
-    if h.pressure_trace is not None:
-        rows = [(a, p) for a, p in h.pressure_trace]
-    elif h.pressure_file is not None:
-        rows = _read_pressure_file(base / h.pressure_file, _UNIT[h.pressure_unit])
-    else:  # HarmonicSpec's validator refuses neither
-        raise AssertionError("a harmonic excitation has a pressure_trace or a pressure_file")
-    angles = [a for a, _ in rows]
-    key = ("load_cases", "excitation", "pressure_file" if h.pressure_file else "pressure_trace")
-    if any(b <= a for a, b in itertools.pairwise(angles)) or angles[-1] - angles[0] > 720.0:
-        raise src.error(key, "crank angles must increase and span at most 720 degrees "
-                        f"({u.ANGLE_DEFAULT}; a pressure file's angles are degrees)")  # fmt: skip
-    return tuple(angles), tuple(p for _, p in rows)
+    """The trace, read and judged (:mod:`crankfe.io.trace_check`)."""
+    from .trace_check import read_trace
+
+    return read_trace(h, base, src)
 
 
 def _excitation(
@@ -331,11 +272,14 @@ def load_set_from_spec(
     throws: Sequence[Throw],
     block: bool = False,
     bank_angle: float | None = None,
+    split_angle: float = 0.0,
+    rotation: int = 1,
 ) -> ld.LoadSet | None:
     """Convert the ``load_cases:`` section (None if absent) for a crank with ``throws``
     (core Throw objects); ``block``: the bearings sit in an engine block (the default
     quantity is then the journals' motion relative to it); ``bank_angle``: a V engine's
-    (None: inline).  Problems are CaseErrors."""
+    (None: inline), ``split_angle`` its split pins', ``rotation`` the sense of rotation
+    (crankfe.core.dynamics.firing).  Problems are CaseErrors."""
     if spec is None:
         return None
     n_throws, throw_angles = len(throws), tuple(t.angle for t in throws)
@@ -362,22 +306,8 @@ def load_set_from_spec(
     runup = _runup(spec, cases, exc, src)
     loads = ld.LoadSet(cases, exc, quantity, spec.compare_at, spec.method,
                        spec.conrod_length, runup)  # fmt: skip
-    _check_firing(exc, throw_angles, bank_angle, src)
+    check_firing(exc, throw_angles, bank_angle, src, split_angle, rotation)
     return loads
-
-
-def _check_firing(
-    exc: ld.RandomSpectrum | ld.HarmonicExcitation,
-    throw_angles: tuple[float, ...],
-    bank_angle: float | None,
-    src: Source,
-) -> None:
-    """A harmonic excitation's firing order against the throws (and banks)."""
-    if isinstance(exc, ld.HarmonicExcitation):
-        try:
-            ld.firing_phases(exc, throw_angles, bank_angle)
-        except ld.LoadError as err:
-            raise src.error(("load_cases", "excitation", err.key), err.message) from None
 
 
 def _runup(

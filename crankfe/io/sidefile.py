@@ -1,6 +1,11 @@
 """Side files (a ``pressure_file``, a test CSV): read as UTF-8 text (a BOM and CRLF line
 ends are fine), split into CSV rows that keep their 1-based line numbers, every problem a
-one-line :class:`CaseError` ``file:line: column: what is wrong``."""
+one-line :class:`CaseError` ``file:line: column: what is wrong``.
+
+A side file a case file names is reported on behalf of that key (:func:`side_error`):
+``case.yaml:71: load_cases.excitation.pressure_file: p.csv:12: pressure: what`` — the
+case file, the key's line and path, then the side file as written with its own line
+(none for a problem of the whole file: ``p.csv: no such file``)."""
 
 from __future__ import annotations
 
@@ -8,10 +13,14 @@ import csv
 import math
 import stat
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from .errors import CaseError
 
-__all__ = ["MAX_SIDE_FILE_BYTES", "check_regular", "number", "read_rows"]
+if TYPE_CHECKING:
+    from .yamlsrc import KeyPath, Source
+
+__all__ = ["MAX_SIDE_FILE_BYTES", "check_regular", "number", "read_rows", "side_error"]
 
 MAX_SIDE_FILE_BYTES = 64 * 1024**2
 
@@ -70,3 +79,11 @@ def number(path: str | Path, line: int, column: str, text: str) -> float:
     if not math.isfinite(value):
         raise CaseError(str(path), line, column, f"must be a finite number, got {text[:40]!r}")
     return value
+
+
+def side_error(src: Source, key: KeyPath, written: str, err: CaseError) -> CaseError:
+    """``err`` (raised about the side file ``written`` at case key ``key``) as one line at
+    the key: ``case.yaml:71: key: p.csv:12: column: what`` (``p.csv: what`` for the file
+    as a whole)."""
+    where = f"{written}:{err.line}: {err.key}" if err.line > 0 else written
+    return src.error(key, f"{where}: {err.message}")
