@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Iterator
+from pathlib import Path
 
 # as the CLI does (crankfe/cli/_app.py): one BLAS thread, set before numpy is imported
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
@@ -46,3 +47,15 @@ def _no_leftover_store() -> Iterator[None]:
     from crankfe.core.reduction.store import use_store
 
     use_store(None)
+
+
+@pytest.fixture(scope="session")
+def result_files(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    """One file of every result kind, each written by its command (tests/_result_files.py),
+    once for the whole session: the xdist workers share the folder and a lock."""
+    from _result_files import write_all
+
+    root = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        root = root.parent
+    return write_all(root / "result-files")

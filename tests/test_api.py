@@ -70,31 +70,9 @@ def test_run_serves_the_modal_table_from_the_wide_solve() -> None:
 
 
 @pytest.fixture(scope="module")
-def files(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
-    """One file of every kind, each written by its command."""
-    out = tmp_path_factory.mktemp("kinds")
-    ref, inst = str(CASES / "i4_reference.yaml"), str(CASES / "i4_installed.yaml")
-    test = str(CASES / "paper_table1.yaml")
-    sweep = out / "cw.yaml"
-    sweep.write_text((CASES / "counterweights.yaml").read_text().replace(
-        "base_case: i4_installed.yaml", f"base_case: {inst}"), encoding="utf-8")  # fmt: skip
-    commands = {
-        "modal": ["modal", ref], "frf": ["frf", ref, "--no-plots"],
-        "firing": ["firing", inst, "--no-plots"], "run": ["run", inst, "--no-plots"],
-        "runup": ["runup", str(CASES / "i4_runup.yaml"), "--no-plots"],
-        "correlation": ["correlate", ref, "--test", test, "--no-plots"],
-        "update": ["update", ref, "--test", test, "-p",
-                   "lumped_masses.flywheel.mass=0.5x:2x", "--max-evals", "3"],
-        "sweep": ["sweep", str(sweep), "--no-plots"],
-    }  # fmt: skip
-    for kind, args in commands.items():
-        res = runner.invoke(cli.app, [*args, "--out", str(out)])
-        assert res.exit_code == 0, (kind, res.output)
-    names = {"modal": "i4_reference.h5", "frf": "i4_reference_frf.h5",
-             "firing": "i4_installed_firing.h5", "run": "i4_installed.h5",
-             "runup": "i4_runup_runup.h5", "correlation": "i4_reference_correlation.h5",
-             "update": "i4_reference_update.h5", "sweep": "cw.h5"}  # fmt: skip
-    return {k: out / v for k, v in names.items()}
+def files(result_files: dict[str, Path]) -> dict[str, Path]:
+    """One file of every kind, each written by its command (tests/_result_files.py)."""
+    return result_files
 
 
 def test_open_returns_a_distinct_type_for_every_kind(files: dict[str, Path]) -> None:
@@ -120,7 +98,7 @@ def test_show_and_plot_dispatch_on_every_kind(files: dict[str, Path], tmp_path: 
     res = runner.invoke(cli.app, ["plot", str(files["runup"]), "--out", str(tmp_path)])
     assert res.exit_code == 0, res.output
     for name in ("rms", "order_cuts", "campbell", "waterfall", "mode_shapes"):
-        assert (tmp_path / f"i4_runup_runup_{name}.png").stat().st_size > 10_000, name
+        assert (tmp_path / f"runup_runup_{name}.png").stat().st_size > 10_000, name
 
 
 def test_fresh_and_reopened_results_agree(tmp_path: Path) -> None:
