@@ -25,7 +25,7 @@ import yaml
 from crankfe.core.dynamics import loads as ld
 from crankfe.core.dynamics.frf_settings import FRFSettings
 from crankfe.core.dynamics.modal import ModalSettings
-from crankfe.core.geometry.geometry import AddedCounterweight, Crankshaft, Throw
+from crankfe.core.geometry.geometry import AddedCounterweight, Crankshaft, NoseDamper, Throw
 from crankfe.core.geometry.webshape import FanWeb, OutlineWeb
 from crankfe.core.model.supports import Bearing, MeshControl, Mount, Supports
 from crankfe.io import schema as s
@@ -401,6 +401,9 @@ CHECKS: dict[tuple[str, str], tuple[Code, Loaded | None]] = {
         _counterweights),
     ("crankshaft", "nose"): (core(Crankshaft, "nose"), at("bare", "crankshaft.nose")),
     ("crankshaft", "flange"): (core(Crankshaft, "flange"), at("bare", "crankshaft.flange")),
+    ("crankshaft", "damper"): (core(Crankshaft, "damper"), at("bare", "crankshaft.damper")),
+    ("damper", "ring_mass"): (core(NoseDamper, "ring_mass"), None),
+    ("damper", "stiffness"): (spec(s.DamperSpec, "stiffness"), None),  # rubber: required
     ("crankshaft", "reciprocating_mass"): (core(Throw, "reciprocating_mass"),
                                            each("bare", "crankshaft.throws", "reciprocating_mass")),
     ("counterweights", "inertia"): (
@@ -446,7 +449,7 @@ CHECKS: dict[tuple[str, str], tuple[Code, Loaded | None]] = {
 MODELS = {"": s.CaseSpec, "material": s.MaterialSpec, "crankshaft": s.CrankshaftSpec,
           "counterweights": s.CounterweightSpec, "lumped_masses": s.LumpedMassSpec,
           "bearings": s.BearingsSpec, "block": s.BlockSpec, "mesh": s.MeshSpec,
-          "analysis": s.AnalysisSpec}  # fmt: skip
+          "analysis": s.AnalysisSpec, "damper": s.DamperSpec}  # fmt: skip
 
 
 def _where(d: Stated) -> str:

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from crankfe.core.dynamics.modal import AnalysisError, ModalSettings, solve_modes
+from crankfe.core.dynamics.modal import MIRROR_CLASS, AnalysisError, ModalSettings, solve_modes
 from crankfe.core.geometry.geometry import Crankshaft, Cylinder, Material, Throw, Web
 from crankfe.core.geometry.sections import round_section
 from crankfe.core.model.assembly import assemble
@@ -99,9 +99,9 @@ def test_planar_crank_modes_are_exactly_in_or_out_of_plane() -> None:
     for k, fam in enumerate(res.families):
         v = res.shapes[phys, k].reshape(-1, 6)  # the displacement nodes, 6 DOF each
         scale = np.abs(v).max()
-        cols = (2, 3, 4) if fam == "in-plane" else (0, 1, 5)
+        cols = (2, 3, 4) if MIRROR_CLASS[fam] == "in-plane" else (0, 1, 5)
         assert np.abs(v[:, cols]).max() < 1e-6 * scale, (k, fam)
-    assert set(res.families) == {"in-plane", "out-plane"}
+    assert {MIRROR_CLASS[f] for f in res.families} == {"in-plane", "out-plane"}
 
 
 def test_non_planar_crank_is_not_forced_into_families() -> None:

@@ -1,5 +1,5 @@
 """One contract over every part kind of a model (crankfe.core.model.parts.PART_KINDS:
-beam, web, segment, point mass, block, bearing, mount, tie), read through the one part
+beam, web, segment, point mass, block, bearing, mount, tie, damper), read through the one part
 interface — ``dofs(dofmap)``, ``K()``, ``M()``, ``C()`` — as scikit-fem runs one property
 test over all its elements.  A new kind fails :func:`test_every_part_kind_is_tested` until
 it has a case here.
@@ -33,7 +33,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import pytest
@@ -46,7 +46,7 @@ from crankfe.core.geometry.geometry import Material
 from crankfe.core.geometry.sections import round_section
 from crankfe.core.model.assembly import assemble, rigid_body_fields
 from crankfe.core.model.model import FEModel, PointMass, Spring
-from crankfe.core.model.parts import PART_KINDS, Part, Superelement
+from crankfe.core.model.parts import PART_KINDS, Damper, Part, Superelement
 from crankfe.core.reduction.segment import CylinderSpec, condensed_cylinder
 from crankfe.core.reduction.web import condensed_web
 
@@ -125,6 +125,18 @@ def _mount() -> tuple[FEModel, list]:  # type: ignore[type-arg]
     return _model([cg], springs=[s]), []
 
 
+def _damper() -> tuple[FEModel, list]:  # type: ignore[type-arg]
+    """A tuned torsional damper on a hub node off the origin: its ring's angle on a
+    generalised node of one DOF; the ring's polar inertia J and its mass m, with the
+    thin ring's diametral inertia J/2, make a body at the hub of inertia diag(J, J/2, J/2)
+    (the ring turns with the hub in a rigid motion: the DOF map's rigid fields)."""
+    hub = np.array([0.02, 0.0, 0.0])
+    J, m = 4e-3, 1.5
+    d = Damper("damper", 0, 1, J, 2e4, 3.0, m)
+    model = replace(_model([hub, hub], generalised=((1, 1),)), dampers=(d,))
+    return model, [(m, hub, np.diag([J, J / 2, J / 2]))]
+
+
 def _web() -> tuple[FEModel, list]:  # type: ignore[type-arg]
     """The reference web with 6 Craig–Bampton modes, on its three interface nodes (its
     local frame taken as global), both sections' shapes and its modes on generalised
@@ -178,6 +190,7 @@ CASES: dict[str, Callable[[], Case]] = {
     "bearing": lambda: _case(_spring, False),
     "mount": lambda: _case(_mount, False, grounded=True),
     "tie": lambda: _case(lambda: _spring(role="tie"), False),
+    "damper": lambda: _case(_damper, False),
 }
 
 

@@ -164,7 +164,7 @@ class ModelResult(Result):
 
     @property
     def families(self) -> tuple[str, ...]:
-        """in-plane, out-plane or mixed, per mode."""
+        """in-plane, out-plane, torsion, axial or mixed, per mode (modal.classify)."""
         return tuple(self.modes.families)
 
 

@@ -41,14 +41,14 @@ __all__ = [
 
 def print_modes(title: str, modes: ModalResult) -> None:
     """The elastic modes as a table that fits 80 columns: frequency, family (in / out /
-    mixed) and kinetic-energy shares [%] (no block column without a block)."""
+    tors. / axial / mixed) and kinetic-energy shares [%] (no block column without a block)."""
     import numpy as np
 
     from crankfe.io.tables import ENERGY_SHORT, FAMILY_SHORT, has_block
 
     e = np.clip(100.0 * np.asarray(modes.energy_fractions), 0.0, 100.0)
     n_e = 5 if has_block(modes.energy_fractions) else 4
-    caption = "family: in = in-plane, out = out-plane; kinetic energy shares %"
+    caption = "family: in = in-plane, out = out-plane, tors. = torsion; kinetic energy %"
     grid = Grid(f"{title}: elastic modes", ("mode", "f [Hz]", "family", *ENERGY_SHORT[:n_e]),
                 left=frozenset({"family"}), caption=caption)  # fmt: skip
     for i, f in enumerate(modes.frequencies):

@@ -22,6 +22,7 @@ from crankfe.core.geometry.geometry import (
     GeometryError,
     LumpedMass,
     Material,
+    NoseDamper,
     Throw,
     shaft_length,
     validate,
@@ -344,7 +345,8 @@ def _crankshaft(spec: s.CaseSpec, src: Source) -> Crankshaft:
     nose = Cylinder(c.nose.diameter, c.nose.length) if c.nose else None
     flange = Cylinder(c.flange.diameter, c.flange.length) if c.flange else None
     bare = Crankshaft(_material(spec.material), c.crank_radius, tuple(journals), throws,
-                      nose=nose, flange=flange, bank_angle=spec.engine.bank_angle)  # fmt: skip
+                      nose=nose, flange=flange, bank_angle=spec.engine.bank_angle,
+                      damper=_damper(c.damper))  # fmt: skip
     lumped = tuple(
         LumpedMass(
             name, _part_start(bare, _relative_to(lm, src, name), src, name) + lm.x, lm.mass,
@@ -353,6 +355,13 @@ def _crankshaft(spec: s.CaseSpec, src: Source) -> Crankshaft:
         for name, lm in spec.lumped_masses.items()
     )  # fmt: skip
     return replace(bare, lumped_masses=lumped)
+
+
+def _damper(d: s.DamperSpec | None) -> NoseDamper | None:
+    """The core damper of ``crankshaft.damper`` (a viscous one: stiffness 0)."""
+    if d is None:
+        return None
+    return NoseDamper(d.x, d.ring_inertia, d.stiffness or 0.0, d.damping, d.ring_mass)
 
 
 def _relative_to(lm: s.LumpedMassSpec, src: Source, name: str) -> str | None:
@@ -458,7 +467,7 @@ def _yaml_path(core_path: CorePath, spec: s.CaseSpec, src: Source) -> tuple[KeyP
     if head == "material":
         use_g = attr == "nu" and spec.material.G is not None
         return ("material", "G" if use_g else attr), ""
-    if head in ("crank_radius", "nose", "flange"):
+    if head in ("crank_radius", "nose", "flange", "damper"):
         return ("crankshaft", *(p[0] for p in parts)), ""
     if head == "journals" and idx is not None and attr:
         base: KeyPath = ("crankshaft", "journals")

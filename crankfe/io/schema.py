@@ -22,7 +22,7 @@ from pydantic import (
 )
 
 from crankfe.core.dynamics.modal import ModalSettings
-from crankfe.core.geometry.geometry import AddedCounterweight, Throw
+from crankfe.core.geometry.geometry import AddedCounterweight, NoseDamper, Throw
 from crankfe.core.model.supports import Bearing, MeshControl, Mount, Supports
 
 from . import units as u
@@ -63,6 +63,9 @@ InertiaValue = Annotated[float, _quantity(u.INERTIA, "nonneg")]
 ProductOfInertia = Annotated[float, _quantity(u.INERTIA)]
 Stiffness = Annotated[float, _quantity(u.STIFFNESS, "nonneg")]
 Damping = Annotated[float, _quantity(u.DAMPING, "nonneg")]
+PosInertia = Annotated[float, _quantity(u.INERTIA, "positive")]
+TorsionalStiffness = Annotated[float, _quantity(u.TORSIONAL_STIFFNESS, "positive")]
+TorsionalDamping = Annotated[float, _quantity(u.TORSIONAL_DAMPING, "nonneg")]
 Modulus = Annotated[float, _quantity(u.MODULUS, "positive")]
 Density = Annotated[float, _quantity(u.DENSITY, "positive")]
 Frequency = Annotated[float, _quantity(u.FREQUENCY, "positive")]
@@ -297,6 +300,35 @@ class CounterweightSpec(_Strict):
     inertia: InertiaSpec = _components(core_default(AddedCounterweight, "inertia"))
 
 
+class DamperSpec(_Strict):
+    """A torsional vibration damper on the crank axis (docs/case-format.md, "Torsional
+    damper"): a ring of polar inertia on the hub at x, coupled by a rubber spring and
+    its damping ("rubber", a tuned damper: stiffness required) or by a viscous film
+    only ("viscous", a Houdaille damper: no stiffness)."""
+
+    type: Literal["rubber", "viscous"] = Field(description="rubber (tuned) or viscous")
+    x: NonNegLength = Field(description="axial position of the hub from the shaft's front [m]")
+    ring_inertia: PosInertia = Field(description="the ring's polar moment of inertia [kg m^2]")
+    stiffness: TorsionalStiffness | None = Field(
+        None, description="torsional stiffness ring–hub [N m/rad] (rubber only)"
+    )
+    damping: TorsionalDamping = Field(description="torsional damping ring–hub [N m s/rad]")
+    ring_mass: Mass = Field(
+        core_default(NoseDamper, "ring_mass"),
+        description="the ring's mass, carried by the hub [kg]",
+    )
+
+    @model_validator(mode="after")
+    def _coupling(self) -> DamperSpec:
+        if self.type == "rubber" and self.stiffness is None:
+            raise ValueError("a rubber damper needs its stiffness (N m/rad)")
+        if self.type == "viscous" and self.stiffness is not None:
+            raise ValueError("a viscous damper has no stiffness (use type: rubber)")
+        if self.type == "viscous" and self.damping <= 0.0:
+            raise ValueError("a viscous damper needs a positive damping (N m s/rad)")
+        return self
+
+
 class CrankshaftSpec(_Strict):
     """An inline crankshaft: n throws, n+1 main journals, 2n webs."""
 
@@ -308,6 +340,7 @@ class CrankshaftSpec(_Strict):
     counterweights: list[CounterweightSpec] = Field(default_factory=list)
     nose: CylinderSpec | None = None
     flange: CylinderSpec | None = None
+    damper: DamperSpec | None = None
     reciprocating_mass: MassPerThrow = Field(
         default_factory=lambda: [core_default(Throw, "reciprocating_mass")]
     )

@@ -29,7 +29,8 @@ __all__ = [
 EFFECTIVE_MASS_LABELS = ("x", "y", "z", "rx", "ry", "rz")
 ENERGY_LABELS = ENERGY_COMPONENTS
 ENERGY_SHORT = ("y-bend", "z-bend", "tors.", "axial", "block")  # terminal headers
-FAMILY_SHORT = {"in-plane": "in", "out-plane": "out", "mixed": "mixed"}
+FAMILY_SHORT = {"in-plane": "in", "out-plane": "out", "torsion": "tors.", "axial": "axial",
+                "mixed": "mixed"}  # fmt: skip
 NOISE = 1e-9  # relative to the scale of a quantity: below it a value is round-off
 
 

@@ -31,7 +31,7 @@ if TYPE_CHECKING:
 
 __all__ = ["MeasuredFRF", "TestData", "read_test"]
 
-FAMILIES = ("in-plane", "out-plane", "mixed")
+FAMILIES = ("in-plane", "out-plane", "torsion", "axial", "mixed")  # modal.FAMILIES
 DIRECTIONS = DOF_NAMES  # a measured direction is a DOF of a node
 
 

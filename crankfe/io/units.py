@@ -38,6 +38,8 @@ __all__ = [
     "MASS",
     "MODULUS",
     "STIFFNESS",
+    "TORSIONAL_DAMPING",
+    "TORSIONAL_STIFFNESS",
     "Dimension",
     "UnitError",
     "parse_quantity",
@@ -73,10 +75,12 @@ DIMENSIONLESS = Dimension("dimensionless number", (0, 0, 0, 0), "")
 FORCE = Dimension("force", (1, 1, -2, 0), "N")
 TIME = Dimension("time", (0, 0, 1, 0), "s")
 ANGULAR_VELOCITY = Dimension("angular velocity", (0, 0, -1, 1), "rad/s")
+TORSIONAL_STIFFNESS = Dimension("torsional stiffness", (2, 1, -2, -1), "N m/rad")
+TORSIONAL_DAMPING = Dimension("torsional damping", (2, 1, -1, -1), "N m s/rad")
 
 _KNOWN = (
     LENGTH, MASS, INERTIA, STIFFNESS, DAMPING, MODULUS, DENSITY, FREQUENCY, ANGLE,
-    DIMENSIONLESS, FORCE, TIME, ANGULAR_VELOCITY,
+    DIMENSIONLESS, FORCE, TIME, ANGULAR_VELOCITY, TORSIONAL_STIFFNESS, TORSIONAL_DAMPING,
 )  # fmt: skip
 
 # SI factors are exact fractions where possible, so "26 mm" is exactly the float 0.026.

@@ -183,11 +183,16 @@ def plot_update(before: ErrorColumns, after: ErrorColumns, title: str) -> plt.Fi
 def shapes_along_shaft(
     shapes: np.ndarray, families: list[str], dofmap: DofMap, nodes: np.ndarray
 ) -> np.ndarray:
-    """uy of in-plane modes, uz of out-plane modes (the larger for 'mixed') at ``nodes``."""
+    """uy of in-plane modes, uz of out-plane modes (the larger for 'mixed'), θx of
+    torsion and ux of axial modes at ``nodes``."""
     uy = shapes[dofmap.indices(DofRef(int(n), 1) for n in nodes)]
     uz = shapes[dofmap.indices(DofRef(int(n), 2) for n in nodes)]
+    own = {"torsion": 3, "axial": 0}
     pick = []
     for j, fam in enumerate(families):
+        if fam in own:
+            pick.append(shapes[dofmap.indices(DofRef(int(n), own[fam]) for n in nodes), j])
+            continue
         use_y = fam == "in-plane" or (
             fam != "out-plane" and np.abs(uy[:, j]).max() >= np.abs(uz[:, j]).max()
         )

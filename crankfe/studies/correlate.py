@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares, linear_sum_assignment
 
+from crankfe.core.dynamics.modal import MIRROR_CLASS
 from crankfe.core.dynamics.testdata import MeasuredFRF, TestData
 
 __all__ = ["Pair", "Pole", "correlate", "identify_modes", "mac_matrix", "pair_modes"]
@@ -58,11 +59,13 @@ def mac_matrix(phi_a: np.ndarray, phi_t: np.ndarray) -> np.ndarray:
 
 def _family_order(f_sim: np.ndarray, fam_sim: tuple[str, ...], test: TestData) -> np.ndarray:
     """Cost of pairing by family: the k-th test mode of a family with the k-th analysis
-    mode of that family (as the paper's Table 1 does); modes without family by frequency."""
+    mode of that family (as the paper's Table 1 does); modes without family by frequency.
+    A test family "in-plane" / "out-plane" (a mirror class) also takes the analysis modes
+    of that class: axial / torsion (:data:`crankfe.core.dynamics.modal.MIRROR_CLASS`)."""
     cost = np.abs(np.log(f_sim[:, None] / test.frequencies[None, :]))
     for fam in set(test.families) - {None}:
         tj = [j for j, ft in enumerate(test.families) if ft == fam]
-        si = [i for i, fa in enumerate(fam_sim) if fa == fam]
+        si = [i for i, fa in enumerate(fam_sim) if fa == fam or MIRROR_CLASS.get(fa) == fam]
         cost[:, tj] = 1e6
         for j, i in zip(tj, si):
             cost[i, j] = 0.0

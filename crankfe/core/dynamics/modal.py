@@ -1,6 +1,6 @@
 """Modal analysis: K φ = ω² M φ with the known rigid-body modes deflated exactly,
-solved densely (LAPACK); mode families (in-plane / out-plane), kinetic-energy fractions,
-effective masses.
+solved densely (LAPACK); mode families (in-plane, out-plane, torsion, axial, mixed),
+kinetic-energy fractions, effective masses.
 """
 
 from __future__ import annotations
@@ -20,9 +20,20 @@ if TYPE_CHECKING:
     from crankfe.core.model.assembly import SystemMatrices
 from crankfe.core.runtime.progress import stage
 
-__all__ = ["AnalysisError", "ModalResult", "ModalSettings", "rigid_shapes", "solve_modes"]
+__all__ = [
+    "FAMILIES",
+    "MIRROR_CLASS",
+    "AnalysisError",
+    "ModalResult",
+    "ModalSettings",
+    "classify",
+    "energy_fractions",
+    "rigid_shapes",
+    "solve_modes",
+]
 
 ENERGY_COMPONENTS = ("y-bending", "z-bending", "torsion", "axial", "block")
+_ENERGY_INDEX = {name: i for i, name in enumerate(ENERGY_COMPONENTS)}
 
 
 @dataclass(frozen=True)
@@ -46,8 +57,9 @@ class ModalResult:
     energy_fractions: (n_modes, 5) kinetic-energy fractions in y-bending
     (uy, θz), z-bending (uz, θy), torsion (θx) and axial (ux) motion of the shaft, and
     in the engine block's motion (installed cases).
-    families: "in-plane" (x–y: ux, uy, θz), "out-plane" (x–z: uz, θx, θy) or
-    "mixed" (a non-planar crank with no clear family).
+    families: "torsion" or "axial" (θx or ux holds ≥ 60 % of the energy), else
+    "in-plane" (x–y: ux, uy, θz), "out-plane" (x–z: uz, θx, θy) or "mixed" (a
+    non-planar crank with no clear family): :func:`classify`.
     effective_mass: (n_modes, 6) modal effective mass [kg] in x, y, z and
     effective inertia [kg m²] about x, y, z through the CG of the whole model (engine
     block included); mass_properties: the crankshaft's own (with its rigid
@@ -77,20 +89,27 @@ _GROUPS = {
     "axial": (0,),
 }
 _IN_PLANE = (0, 1, 5)  # ux, uy, θz: symmetric about the x–y plane
+_OUT_PLANE = (2, 3, 4)  # uz, θx, θy: antisymmetric
+
+FAMILIES = ("in-plane", "out-plane", "torsion", "axial", "mixed")
+#: the mirror class (about the x–y plane) of each family on a planar crank: θx is
+#: antisymmetric under z → −z (a torsion mode is out-plane), ux symmetric (in-plane)
+MIRROR_CLASS = {"in-plane": "in-plane", "out-plane": "out-plane", "torsion": "out-plane",
+                "axial": "in-plane", "mixed": "mixed"}  # fmt: skip
+PLANE_SHARE = 0.9  # in-plane share ≥ 0.9: in-plane; ≤ 0.1: out-plane
+DOMINANT_SHARE = 0.6  # torsion (axial) share ≥ 0.6: a torsion (axial) mode
 
 
-def _dof_energy(shapes: np.ndarray, M: sp.csc_matrix, physical: np.ndarray) -> np.ndarray:
-    """(n_dof, n_modes) kinetic-energy distribution φ ∘ (M φ) over the physical DOF
-    (a web's modal amplitudes are left out: their energy belongs to no direction)."""
-    return shapes * (M @ shapes) * physical[:, None]
-
-
-def _group_fractions(
-    energy: np.ndarray, component: np.ndarray, dofs: tuple[int, ...]
-) -> np.ndarray:
-    """Energy (n_dof, n_modes) summed over the DOF whose component (0 … 5: ux … θz;
-    −1: an amplitude, :meth:`DofMap.component`) is one of ``dofs``."""
-    return energy[np.isin(component, dofs)].sum(axis=0)
+def _quadratic(shapes: np.ndarray, M: sp.csc_matrix, mask: np.ndarray) -> np.ndarray:
+    """(n_modes,) φ_Sᵀ M_SS φ_S over the DOF set S = ``mask``: the kinetic energy (×2/ω²)
+    of the mode's motion in S alone.  M_SS, a principal submatrix of the positive
+    definite M, is positive semi-definite, so every value is ≥ 0 (the product φ ∘ (M φ)
+    per DOF is not: its cross terms with the other DOF gave −0.17 % on i4_fan)."""
+    idx = np.flatnonzero(mask)
+    if idx.size == 0:
+        return np.zeros(shapes.shape[1])
+    sub = shapes[idx]
+    return np.maximum(np.einsum("ij,ij->j", sub, M[idx][:, idx] @ sub), 0.0)
 
 
 def energy_fractions(
@@ -99,13 +118,28 @@ def energy_fractions(
     """(n_modes, 5) fractions in y-bending, z-bending, torsion and axial motion of the
     shaft, and motion of the engine block (``block``: its DOF mask; a suspension mode
     of the block on its mounts shows up there, not as shaft bending).  ``component``:
-    :meth:`crankfe.core.model.dofmap.DofMap.component`."""
-    e = _dof_energy(shapes, M, component >= 0)
-    in_block = np.zeros(e.shape[0], dtype=bool) if block is None else block
-    shaft = e * ~in_block[:, None]
-    frac = np.stack([_group_fractions(shaft, component, g) for g in _GROUPS.values()], axis=1)
-    frac = np.hstack([frac, e[in_block].sum(axis=0)[:, None]])
-    return frac / frac.sum(axis=1, keepdims=True)
+    :meth:`crankfe.core.model.dofmap.DofMap.component`.
+
+    Each group's share is E_g / Σ E_g with E_g = φ_gᵀ M_gg φ_g (:func:`_quadratic`: the
+    group's DOF alone, the mass coupling between groups left out), so it lies in [0, 1]
+    and the five sum to 1 exactly.  A web's modal amplitudes carry no direction: left
+    out."""
+    in_block = np.zeros(component.size, dtype=bool) if block is None else block
+    shaft = ~in_block
+    cols = [_quadratic(shapes, M, shaft & np.isin(component, g)) for g in _GROUPS.values()]
+    cols.append(_quadratic(shapes, M, in_block & (component >= 0)))
+    e = np.stack(cols, axis=1)
+    total = e.sum(axis=1, keepdims=True)
+    return np.divide(e, total, out=np.zeros_like(e), where=total > 0)
+
+
+def directions(model: FEModel) -> np.ndarray:
+    """(n_dof,) the DOF map's components (0 … 5: ux … θz, −1: an amplitude), a torsional
+    damper's ring angle counted as θx: it is a rotation about the crank axis."""
+    component = model.dofmap.component()
+    for d in model.dampers:
+        component[d.ring_dof(model.dofmap)] = 3
+    return component
 
 
 def _block_dofs(model: FEModel) -> np.ndarray:
@@ -113,21 +147,40 @@ def _block_dofs(model: FEModel) -> np.ndarray:
     return model.dofmap.node_mask([pm.node for pm in model.point_masses if pm.part == "block"])
 
 
-def classify(
-    shapes: np.ndarray, M: sp.csc_matrix, component: np.ndarray, threshold: float = 0.9
-) -> tuple[tuple[str, ...], np.ndarray]:
-    """Family by the energy in the in-plane DOF (ux, uy, θz); returns (families, fraction).
+def in_plane_share(shapes: np.ndarray, M: sp.csc_matrix, component: np.ndarray) -> np.ndarray:
+    """(n_modes,) E_in / (E_in + E_out) over every displacement DOF (block included),
+    E by :func:`_quadratic` on the in-plane (ux, uy, θz) and out-plane (uz, θx, θy) DOF.
+    For a crank symmetric about the x–y plane it is exactly 0 or 1."""
+    e_in = _quadratic(shapes, M, np.isin(component, _IN_PLANE))
+    e_out = _quadratic(shapes, M, np.isin(component, _OUT_PLANE))
+    total = e_in + e_out
+    return np.divide(e_in, total, out=np.full_like(total, 0.5), where=total > 0)
 
-    For a crank symmetric about the x–y plane the fraction is exactly 0 or 1.
-    ``component``: :meth:`crankfe.core.model.dofmap.DofMap.component`.
-    """
-    e = _dof_energy(shapes, M, component >= 0)
-    f_in = _group_fractions(e, component, _IN_PLANE) / e.sum(axis=0)
-    fam = tuple(
-        "in-plane" if f >= threshold else "out-plane" if f <= 1 - threshold else "mixed"
-        for f in f_in
-    )
-    return fam, f_in
+
+def classify(fractions: np.ndarray, f_in: np.ndarray) -> tuple[str, ...]:
+    """The family of every mode from its energy fractions (:func:`energy_fractions`)
+    and in-plane share (:func:`in_plane_share`), first rule that holds:
+
+    * "torsion" if θx motion holds ≥ ``DOMINANT_SHARE`` (60 %) of the kinetic energy,
+    * "axial" if ux motion holds ≥ 60 %,
+    * "in-plane" if the in-plane share is ≥ ``PLANE_SHARE`` (90 %),
+      "out-plane" if it is ≤ 10 %,
+    * else "mixed" (a non-planar crank's coupled mode).
+
+    60 % is a clear majority (1.5 × all the rest); a crank's torsion mode keeps ~30 %
+    in its pins' and webs' swing on the throw radius (uy, uz), which counts as bending.
+    :data:`MIRROR_CLASS` gives a family's mirror class (test data name only those)."""
+    t, a = _ENERGY_INDEX["torsion"], _ENERGY_INDEX["axial"]
+    out = []
+    for row, f in zip(fractions, f_in):
+        if row[t] >= DOMINANT_SHARE:
+            out.append("torsion")
+        elif row[a] >= DOMINANT_SHARE:
+            out.append("axial")
+        else:
+            out.append("in-plane" if f >= PLANE_SHARE else
+                       "out-plane" if f <= 1 - PLANE_SHARE else "mixed")  # fmt: skip
+    return tuple(out)
 
 
 def orient_degenerate(
@@ -162,15 +215,19 @@ def rigid_shapes(model: FEModel) -> np.ndarray:
     """(n_dof, r) the model's known rigid-body shapes, r = ``expected_rigid_modes``:
     free-free (6) the unit translations and rotations; on radial bearings the spin about
     the crank axis x, and (2) the axial slide, of the crankshaft alone (engine block and
-    generalised DOF held at 0).  K r = 0 holds for them exactly (up to round-off)."""
+    generalised DOF held at 0); then the spin of every viscous damper's ring alone
+    (no spring holds it).  K r = 0 holds for them exactly (up to round-off)."""
     from crankfe.core.model.assembly import rigid_body_fields
 
-    r = model.expected_rigid_modes
+    rings = [d.ring_dof(model.dofmap) for d in model.dampers if d.viscous]
+    free = np.zeros((model.n_dof, len(rings)))
+    free[rings, np.arange(len(rings))] = 1.0  # a viscous damper's ring spinning alone
+    r = model.expected_rigid_modes - len(rings)
     R = rigid_body_fields(model, np.zeros(3))
-    if r == 6:
-        return R
-    R[_block_dofs(model)] = 0.0
-    return R[:, {0: [], 1: [3], 2: [0, 3]}[r]]
+    if r != 6:
+        R[_block_dofs(model)] = 0.0
+        R = R[:, {0: [], 1: [3], 2: [0, 3]}[r]]
+    return np.hstack([R, free])
 
 
 def _m_orthonormal(R: np.ndarray, M: sp.csc_matrix) -> np.ndarray:
@@ -251,7 +308,7 @@ def solve_modes(
         lam, vec = _deflated_eigh(K, M, Q, settings)
     _check_rigid(K, Q, lam, settings, free)
     f = np.sqrt(np.maximum(lam, 0.0)) / (2.0 * np.pi)
-    component = model.dofmap.component()
+    component = directions(model)
     # orient degenerate clusters over every computed mode, before the list is cut,
     # so that a pair straddling the cut is still oriented
     vec = orient_degenerate(lam, vec, M, component)
@@ -260,12 +317,12 @@ def solve_modes(
         idx = idx[: settings.n_modes]
     shapes = vec[:, idx]
     ortho = float(np.max(np.abs(shapes.T @ (M @ shapes) - np.eye(idx.size)), initial=0.0))
-    families, _ = classify(shapes, M, component)
+    fractions = energy_fractions(shapes, M, component, _block_dofs(model))
     return ModalResult(
         frequencies=f[idx],
         shapes=shapes,
-        families=families,
-        energy_fractions=energy_fractions(shapes, M, component, _block_dofs(model)),
+        families=classify(fractions, in_plane_share(shapes, M, component)),
+        energy_fractions=fractions,
         effective_mass=_effective_mass(model, shapes, M),
         rigid_frequencies=f_rigid,
         rigid_shapes=Q,

@@ -33,6 +33,7 @@ __all__ = [
     "GeometryError",
     "LumpedMass",
     "Material",
+    "NoseDamper",
     "Throw",
     "Web",
     "WebPlacement",
@@ -122,6 +123,30 @@ class LumpedMass:
 
 
 @dataclass(frozen=True)
+class NoseDamper:
+    """A torsional vibration damper on the crank axis at x [m] (its hub on the shaft):
+    a ring of polar inertia ``ring_inertia`` [kg m²] coupled to the hub by a torsional
+    spring ``stiffness`` [N m/rad] and dashpot ``damping`` [N m s/rad].  A tuned rubber
+    damper has both; a viscous (Houdaille) damper has stiffness 0, the ring on its
+    silicone film only.  ``ring_mass`` [kg] rides radially with the hub."""
+
+    x: float
+    ring_inertia: float
+    stiffness: float
+    damping: float
+    ring_mass: float = 0.0
+
+
+@dataclass(frozen=True)
+class FlyingWeb:
+    """The web of a split pin between its two half-pins: thickness [m] along x, width [m]
+    (radial, across the line joining the half-pin centres)."""
+
+    thickness: float
+    width: float
+
+
+@dataclass(frozen=True)
 class Crankshaft:
     """A crankshaft with ``len(throws)`` throws and ``len(throws)+1`` mains.
 
@@ -138,6 +163,7 @@ class Crankshaft:
     flange: Cylinder | None = None
     lumped_masses: tuple[LumpedMass, ...] = field(default_factory=tuple)
     bank_angle: float | None = None  # V engine: angle between the banks [rad]; None inline
+    damper: NoseDamper | None = None  # a torsional damper (on the nose, usually)
 
     @property
     def n_throws(self) -> int:
@@ -285,6 +311,41 @@ def validate(crank: Crankshaft) -> None:
             raise GeometryError(
                 ("lumped_masses", k, "x"),
                 f"{lm.x:.6g} m is not on the nose, a main journal or the flange",
+            )
+    _validate_damper(crank)
+
+
+def _validate_damper(crank: Crankshaft) -> None:
+    """A damper's ring has inertia, its coupling a spring or a dashpot, its hub a place
+    on the crank axis (nose, a main journal or the flange)."""
+    d = crank.damper
+    if d is None:
+        return
+    if not d.ring_inertia > 0.0:
+        raise GeometryError(("damper", "ring_inertia"), "must be positive")
+    for name in ("stiffness", "damping", "ring_mass"):
+        if getattr(d, name) < 0.0:
+            raise GeometryError(("damper", name), "must not be negative")
+    if d.stiffness == 0.0 and d.damping == 0.0:
+        raise GeometryError(("damper", "damping"), "a damper needs a stiffness or a damping")
+    if not any(s[0] <= d.x <= s[1] for s in axis_spans(crank)):
+        raise GeometryError(("damper", "x"), f"{d.x:.6g} m is not on the nose, a main journal "
+                            "or the flange")  # fmt: skip
+
+
+def _validate_split(crank: Crankshaft) -> None:
+    """A split pin's flying web: positive thickness and width, thinner than every pin."""
+    fw = crank.flying_web
+    if not is_split(crank) or fw is None:
+        return
+    _positive(("engine", "flying_web", "thickness"), fw.thickness)
+    _positive(("engine", "flying_web", "width"), fw.width)
+    for i, t in enumerate(crank.throws):
+        if t.pin.length <= fw.thickness:
+            raise GeometryError(
+                ("throws", i, "pin", "length"),
+                f"{t.pin.length:.6g} m leaves no half-pins beside the flying web "
+                f"({fw.thickness:.6g} m thick)",
             )
 
 

@@ -90,10 +90,13 @@ def assemble(model: FEModel, parts: tuple[str, ...] | None = None) -> SystemMatr
 
 def rigid_body_fields(model: FEModel, about: np.ndarray) -> np.ndarray:
     """(n_dof, 6) the rigid-body fields of :func:`rigid_body_vectors` on the model's
-    displacement nodes, zero on its amplitudes (a rigid motion does not deform a part)."""
+    displacement nodes, zero on its amplitudes (a rigid motion does not deform a part)
+    but a damper ring's angle, which turns with its hub's θx."""
     R = np.zeros((model.n_dof, 6))
     phys = np.flatnonzero(~model.dofmap.generalised)
     R[node_dofs(model, phys[:, None]).ravel()] = rigid_body_vectors(model.nodes[phys], about)
+    for d in model.dampers:
+        R[d.ring_dof(model.dofmap)] = R[model.dofmap.dof(d.hub, 3)]
     return R
 
 

@@ -28,7 +28,7 @@ from crankfe.core.geometry.geometry import (
     web_placements,
 )
 from crankfe.core.model.builder import ModelBuilder, line_at, line_of, pin_yz
-from crankfe.core.model.model import FEModel, NamedPoint, PointMass, journal_point
+from crankfe.core.model.model import Damper, FEModel, NamedPoint, PointMass, journal_point
 from crankfe.core.model.placement import add_solid_parts, journal_of, layout_only, solid_lengths
 from crankfe.core.model.supports import MeasurementPoint, MeshControl, Supports
 
@@ -131,6 +131,8 @@ def _required_points(
         add(lm.x, ("lumped_masses", k, "x"))
     for k, p in enumerate(points):
         add(p.x, ("measurement_points", k, "x"))
+    if crank.damper is not None:
+        add(crank.damper.x, ("damper", "x"))
     return req
 
 
@@ -167,16 +169,19 @@ def build_model(
     _add_beams(b, _required_points(crank, pts), mesh.max_element_length)
     add_solid_parts(b, mesh, None if condense else layout_only)
     _add_masses(b)
+    _add_damper(b)
     _add_named(b, pts, points is None)
     from crankfe.core.model.installation import add_supports
 
     add_supports(b, supports)
-    return b.model(_expected_rigid_modes(supports))
+    free_ring = crank.damper is not None and crank.damper.stiffness == 0.0  # its own spin
+    return b.model(_expected_rigid_modes(supports) + free_ring)
 
 
 def _expected_rigid_modes(supports: Supports) -> int:
     """Free-free: 6.  Installed on radial bearings: the spin about x stays free, and
-    the axial slide too unless some bearing has a thrust stiffness kx."""
+    the axial slide too unless some bearing has a thrust stiffness kx.  (A viscous
+    damper's ring adds its own free spin.)"""
     if supports.kind == "free":
         return 6
     return 1 if any(brg.kx > 0.0 for brg in supports.bearings) else 2
@@ -200,6 +205,18 @@ def _add_masses(b: ModelBuilder) -> None:
                 b.add_point_mass(
                     PointMass(name, node, mass, np.zeros((3, 3)), off, (d,), "reciprocating")
                 )
+
+
+def _add_damper(b: ModelBuilder) -> None:
+    """The torsional damper (:class:`~crankfe.core.model.parts.Damper`): its hub the axis
+    node at x, its ring's angle a generalised node of one DOF ("damper ring 1")."""
+    d = b.crank.damper
+    if d is None:
+        return
+    hub, _ = b.anchor(d.x)  # a required point: the node is at x
+    ring = b.add_generalised(b.position(hub), 1, "damper ring")
+    b.add_damper(Damper("damper", hub, ring, d.ring_inertia, d.stiffness, d.damping,
+                        d.ring_mass))  # fmt: skip
 
 
 def _reciprocating_parts(bank: float | None, m: float, i: int) -> list[tuple[str, float, int]]:

@@ -15,7 +15,15 @@ import numpy as np
 
 from crankfe.core.geometry.geometry import Crankshaft, axis_spans, pin_spans, unit_radial
 from crankfe.core.geometry.sections import round_section
-from crankfe.core.model.model import FEModel, NamedPoint, PointMass, Section, Spring, Superelement
+from crankfe.core.model.model import (
+    Damper,
+    FEModel,
+    NamedPoint,
+    PointMass,
+    Section,
+    Spring,
+    Superelement,
+)
 
 __all__ = ["ModelBuilder", "line_at", "line_of", "pin_yz"]
 
@@ -59,6 +67,7 @@ class ModelBuilder:
         self._superelements: list[Superelement] = []
         self._point_masses: list[PointMass] = []
         self._springs: list[Spring] = []
+        self._dampers: list[Damper] = []
         self._named: list[NamedPoint] = []
         self._generalised: list[int] = []
         self._generalised_sizes: list[int] = []
@@ -133,6 +142,9 @@ class ModelBuilder:
     def add_spring(self, spring: Spring) -> None:
         self._springs.append(spring)
 
+    def add_damper(self, damper: Damper) -> None:
+        self._dampers.append(damper)
+
     def add_named(self, point: NamedPoint) -> None:
         self._named.append(point)
 
@@ -168,4 +180,5 @@ class ModelBuilder:
             generalised_nodes=tuple(self._generalised),
             generalised_sizes=tuple(self._generalised_sizes),
             generalised_names=tuple(self._generalised_names),
+            dampers=tuple(self._dampers),
         )

@@ -15,10 +15,11 @@ import numpy as np
 from crankfe.core.geometry.geometry import Material
 from crankfe.core.geometry.sections import Section
 from crankfe.core.model.dofmap import COMPONENTS, DOF_PER_NODE, DofMap
-from crankfe.core.model.parts import Beams, Part, PointMass, Spring, Superelement
+from crankfe.core.model.parts import Beams, Damper, Part, PointMass, Spring, Superelement
 
 __all__ = [
     "DOF_NAMES",
+    "Damper",
     "FEModel",
     "NamedPoint",
     "PointMass",
@@ -69,6 +70,7 @@ class FEModel:
     generalised_sizes: tuple[int, ...] = ()
     # what labels call them, e.g. "web3 mode" (its DOF: "web3 mode 1" …)
     generalised_names: tuple[str, ...] = ()
+    dampers: tuple[Damper, ...] = ()  # torsional dampers (their ring on a generalised node)
 
     @cached_property
     def dofmap(self) -> DofMap:
@@ -89,7 +91,7 @@ class FEModel:
     def parts(self) -> tuple[Part, ...]:
         """Every part behind one interface (:mod:`crankfe.core.model.parts`), in the order
         they are assembled: the beams (one batch), webs and segments, point masses (the
-        block's too), springs (bearings, mounts, ties)."""
+        block's too), springs (bearings, mounts, ties), torsional dampers."""
         beams: tuple[Part, ...] = ()
         if self.n_beams:
             s, idx = self.sections, self.beam_section
@@ -98,7 +100,7 @@ class FEModel:
             m = self.material
             ends = self.nodes[self.beam_nodes[:, 0]], self.nodes[self.beam_nodes[:, 1]]
             beams = (Beams(self.beam_nodes, *ends, self.beam_orientation, props, m.E, m.G, m.rho),)
-        return (*beams, *self.superelements, *self.point_masses, *self.springs)
+        return (*beams, *self.superelements, *self.point_masses, *self.springs, *self.dampers)
 
     def physical_dof_mask(self) -> np.ndarray:
         """(n_dof,) True for displacement/rotation DOF, False for modal amplitudes."""

@@ -12,7 +12,8 @@ T = diag(R, R, R, R)); ``web`` and ``segment`` (condensed 3D parts, :class:`Supe
 ``point mass`` and ``block`` (a rigid mass at offset d, like NASTRAN CONM2: u_cg = u + θ × d
 = A q, A = [I, −[d]×], M = Aᵀ m A + diag(0, J)); ``bearing`` (one spring set of the main
 bearing of a named journal), ``mount`` (the block on a mount) and ``tie`` (any other
-spring): δ = g·q with g = [e, d_a × e | −e, −d_b × e], K = k g gᵀ, C = c g gᵀ.
+spring): δ = g·q with g = [e, d_a × e | −e, −d_b × e], K = k g gᵀ, C = c g gᵀ;
+``damper`` (a torsional damper: a ring on its own angle DOF, coupled to a hub node's θx).
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ __all__ = [
     "PART_KINDS",
     "SPRING_ROLES",
     "Beams",
+    "Damper",
     "Part",
     "PartKind",
     "PointMass",
@@ -42,7 +44,9 @@ __all__ = [
     "spring_vector",
 ]
 
-PartKind = Literal["beam", "web", "segment", "point mass", "block", "bearing", "mount", "tie"]
+PartKind = Literal[
+    "beam", "web", "segment", "point mass", "block", "bearing", "mount", "tie", "damper"
+]
 PART_KINDS: tuple[PartKind, ...] = get_args(PartKind)
 SpringRole = Literal["bearing", "mount", "tie"]
 SPRING_ROLES: tuple[SpringRole, ...] = get_args(SpringRole)
@@ -289,3 +293,61 @@ class Spring:
 
     def C(self) -> np.ndarray:
         return (self.c * np.outer(self.g, self.g))[None]
+
+
+@dataclass(frozen=True)
+class Damper:
+    """A torsional vibration damper on the crank axis: a ring of polar inertia J [kg m²]
+    whose angle ψ (the one amplitude of generalised node ``ring``) is coupled to the
+    hub node's θx by a torsional spring k [N m/rad] and a dashpot c [N m s/rad]: a tuned
+    rubber damper; k = 0 is a viscous (Houdaille) damper, the ring on its silicone film
+    only.  The ring's mass m and its diametral inertia J/2 (a thin ring) ride with the
+    hub, which carries it radially.  Over q = (hub ux … θz, ψ):
+
+        T = ½ m |u̇|² + ½ (J/2)(θ̇y² + θ̇z²) + ½ J ψ̇²,
+        V = ½ k (θx − ψ)²,   D = ½ c (θ̇x − ψ̇)²,
+
+    so K = k g gᵀ, C = c g gᵀ with g = (0, 0, 0, 1, 0, 0, −1).  A rigid spin turns the
+    ring with the hub (``rigid_body_fields``): g·r = 0, no strain, no dissipation.
+    Reference: J. P. Den Hartog, *Mechanical Vibrations*, 4th ed. (1956), §3.3 (the
+    damped absorber), §3.4 (the untuned viscous damper).
+    """
+
+    name: str
+    hub: int
+    ring: int
+    inertia: float
+    k: float
+    c: float
+    mass: float = 0.0
+    kind: PartKind = "damper"
+    body: str | None = "crankshaft"
+
+    @property
+    def viscous(self) -> bool:
+        """No spring: the ring's angle is free (an extra rigid-body mode)."""
+        return self.k == 0.0
+
+    def ring_dof(self, dofmap: DofMap) -> int:
+        """The global DOF of the ring's angle ψ."""
+        return dofmap.dof(self.ring, 0)
+
+    def dofs(self, dofmap: DofMap) -> np.ndarray:
+        hub = dofmap.node_dofs(np.array([[self.hub]]))
+        return np.hstack([hub, [[self.ring_dof(dofmap)]]])
+
+    @property
+    def _g(self) -> np.ndarray:
+        g = np.zeros(7)
+        g[3], g[6] = 1.0, -1.0
+        return g
+
+    def K(self) -> np.ndarray:
+        return (self.k * np.outer(self._g, self._g))[None]
+
+    def M(self) -> np.ndarray:
+        J = self.inertia
+        return np.diag([self.mass] * 3 + [0.0, 0.5 * J, 0.5 * J, J])[None]
+
+    def C(self) -> np.ndarray:
+        return (self.c * np.outer(self._g, self._g))[None]
