@@ -54,7 +54,9 @@ HARMONIC = """load_cases:
 
 def test_harmonic_section_and_inertia_forces_closed_form(tmp_path: Path) -> None:
     """Zero gas pressure isolates the inertia forces: order 1 along y (m_r + m_o) r ω²,
-    along z m_o r ω² (LC 'both'), order 2 along y m_r r ω² λ, phases from 1-3-4-2."""
+    along z m_o r ω² (LC 'both'), order 2 along y m_r r ω² A_2 with the exact
+    slider-crank A_2 = λ + λ³/4 + 15λ⁵/128 + 35λ⁷/512 (binomial series, λ = 1/3: the
+    λ⁹ term is below 1e-5), phases from 1-3-4-2."""
     c = load_case(_case(tmp_path, HARMONIC))
     exc = c.load_cases.excitation
     assert exc.rpm == 3000.0 and exc.frequency == 50.0 and max(exc.pressure) == 60e5
@@ -68,7 +70,9 @@ def test_harmonic_section_and_inertia_forces_closed_form(tmp_path: Path) -> None
     ry, rz = f.amplitudes[o1, col_y], f.amplitudes[o1, col_z]  # pins 1…4
     np.testing.assert_allclose(np.abs(ry), (0.55 + 0.4) * 0.043 * w2, rtol=1e-12)
     np.testing.assert_allclose(np.abs(rz), 0.4 * 0.043 * w2, rtol=1e-12)
-    np.testing.assert_allclose(np.abs(f.amplitudes[o2, col_y]), 0.55 * 0.043 * w2 * 0.043 / 0.129)
+    lam = 0.043 / 0.129
+    a2 = lam + lam**3 / 4 + 15 * lam**5 / 128 + 35 * lam**7 / 512
+    np.testing.assert_allclose(np.abs(f.amplitudes[o2, col_y]), 0.55 * 0.043 * w2 * a2, rtol=1e-5)
     phase = np.angle(ry / ry[0], deg=True) % 360
     np.testing.assert_allclose(phase, [0, 180, 180, 0], atol=1e-9)  # −(0, 540, 180, 360) mod 360
     assert f.frequencies[1] == 50.0

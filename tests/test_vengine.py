@@ -79,7 +79,7 @@ def test_v8_firing_order_is_checked_against_throws_and_banks() -> None:
         assert min(miss, 360.0 - miss) < 1e-9
     assert np.allclose(np.sort(phases % 720.0) - phases.min(), 90.0 * np.arange(8))
     bad = dataclasses.replace(good, firing_order=(1, 2, 4, 3, 6, 5, 7, 8))
-    with pytest.raises(ld.LoadError, match="does not match"):
+    with pytest.raises(ld.LoadError, match="does not fit the throws"):
         ld.firing_phases(bad, throws, math.pi / 2)
 
 
@@ -90,7 +90,7 @@ def test_v_gas_loads_leave_the_free_engine_unloaded() -> None:
     case, model, _ = coarse_engine()
     psi = _rigid_vectors(model)
     th, p = _trace()
-    exc = ld.HarmonicExcitation(3000.0, th, p, max_order=6.0, phases=tuple(90.0 * np.arange(8)))
+    exc = ld.HarmonicExcitation(3000.0, th, p, max_order=6.0)  # the derived firing order
     lc = ld.LoadCase("LC3", "both", 1, 0.086, max(p))
     loads = ld.LoadSet((lc,), exc, conrod_length=0.143)
     info = dataclasses.replace(crank_info(case), bank_angle=math.pi / 2)

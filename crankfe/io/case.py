@@ -19,6 +19,7 @@ from crankfe.core.geometry.geometry import (
     CorePath,
     Crankshaft,
     Cylinder,
+    FlyingWeb,
     GeometryError,
     LumpedMass,
     Material,
@@ -141,6 +142,8 @@ def load_case(path: str | Path) -> Case:
             crank.throws,
             supports.block is not None,
             crank.bank_angle,
+            crank.split_angle,
+            crank.rotation,
         ),
         warnings=deprecations(spec, src),
     )
@@ -344,8 +347,10 @@ def _crankshaft(spec: s.CaseSpec, src: Source) -> Crankshaft:
     )
     nose = Cylinder(c.nose.diameter, c.nose.length) if c.nose else None
     flange = Cylinder(c.flange.diameter, c.flange.length) if c.flange else None
+    split, flying = _split_pins(spec)
     bare = Crankshaft(_material(spec.material), c.crank_radius, tuple(journals), throws,
                       nose=nose, flange=flange, bank_angle=spec.engine.bank_angle,
+                      split_angle=split, flying_web=flying, rotation=spec.engine.sense,
                       damper=_damper(c.damper))  # fmt: skip
     lumped = tuple(
         LumpedMass(
@@ -355,6 +360,16 @@ def _crankshaft(spec: s.CaseSpec, src: Source) -> Crankshaft:
         for name, lm in spec.lumped_masses.items()
     )  # fmt: skip
     return replace(bare, lumped_masses=lumped)
+
+
+def _split_pins(spec: s.CaseSpec) -> tuple[float, FlyingWeb | None]:
+    """(split_angle, flying_web) of a split-pin V (width default: the pin diameter);
+    (0, None) for a common pin (crankfe.io.schema_engine)."""
+    e, pins = spec.engine, spec.crankshaft.pins
+    if e.split_angle is None or e.flying_web is None:
+        return 0.0, None
+    width = e.flying_web.width if e.flying_web.width is not None else pins.diameter
+    return e.split_angle, FlyingWeb(e.flying_web.thickness, width)
 
 
 def _damper(d: s.DamperSpec | None) -> NoseDamper | None:

@@ -197,7 +197,7 @@ def _rect(ax: Axes, x0: float, x1: float, y0: float, y1: float, **kw: Any) -> No
 
 def _side_view(ax: Axes, crank: Crankshaft) -> None:
     """Journals, nose, flange, pins, webs (axial × projected radial extent), masses."""
-    from crankfe.core.geometry.geometry import journal_spans, pin_spans, shaft_length
+    from crankfe.core.geometry.geometry import journal_spans, shaft_length
 
     jsp, length = journal_spans(crank), shaft_length(crank)
     if crank.nose is not None:
@@ -207,11 +207,7 @@ def _side_view(ax: Axes, crank: Crankshaft) -> None:
     for k, ((a, b), j) in enumerate(zip(jsp, crank.journals)):
         _rect(ax, a, b, -j.radius, j.radius)
         ax.text(MM * (a + b) / 2, 0.0, f"J{k + 1}", ha="center", va="center", fontsize=7)
-    for k, ((a, b), t) in enumerate(zip(pin_spans(crank), crank.throws)):
-        y = crank.crank_radius * math.cos(t.angle)
-        _rect(ax, a, b, y - t.pin.radius, y + t.pin.radius)
-        label = f"P{k + 1}\n{round(math.degrees(t.angle), 6) % 360:.4g}°"
-        ax.text(MM * (a + b) / 2, MM * y, label, ha="center", va="center", fontsize=6.5)
+    _side_pins(ax, crank)
     _side_webs(ax, crank)
     _side_masses(ax, crank)
     ax.axhline(0.0, color="0.35", lw=0.5, ls="-.", zorder=0)
@@ -222,6 +218,24 @@ def _side_view(ax: Axes, crank: Crankshaft) -> None:
     ax.set_xlabel("x along the crank axis [mm] (front: nose)")
     ax.set_ylabel("y [mm]")
     ax.set_title("Side view from +z (y up: throw 1 at top dead centre)", fontsize=9)
+
+
+def _side_pins(ax: Axes, crank: Crankshaft) -> None:
+    """Every pin or half-pin (split pins: P t and P tb) at its angle, and each flying
+    web as the bar crankfe models (its x extent × the y extent of the bar's ends)."""
+    from crankfe.core.geometry.geometry import flying_web_ends, pin_pieces
+
+    for p in pin_pieces(crank):
+        radius = crank.throws[p.throw].pin.radius
+        y = crank.crank_radius * math.cos(p.angle)
+        _rect(ax, p.x0, p.x1, y - radius, y + radius)
+        name = f"P{p.throw + 1}" + ("b" if p.half == "b" else "")
+        label = f"{name}\n{round(math.degrees(p.angle), 6) % 360:.4g}°"
+        ax.text(MM * p.centre, MM * y, label, ha="center", va="center", fontsize=6.5)
+    half = 0.5 * crank.flying_web.width if crank.flying_web is not None else 0.0
+    for _, a, b in flying_web_ends(crank):
+        lo, hi = min(a[1], b[1]) - half, max(a[1], b[1]) + half
+        _rect(ax, float(a[0]), float(b[0]), lo, hi, fc=_WEB, lw=0.6)
 
 
 def _side_webs(ax: Axes, crank: Crankshaft) -> None:

@@ -42,15 +42,18 @@ def journal_names(model: FEModel) -> tuple[str, ...]:
 
 def crank_info(case: CaseInputs) -> CrankInfo:
     """What the load cases need from the case's crankshaft."""
-    from crankfe.core.geometry.geometry import pin_spans
+    from crankfe.core.geometry.geometry import pin_pieces
 
-    t = case.crankshaft.throws
+    crank = case.crankshaft
+    t = crank.throws
     block = case.supports.block
     cg = None if block is None else (float(block.cg[0]), float(block.cg[1]), float(block.cg[2]))
-    pin_x = tuple(0.5 * (a + b) for a, b in pin_spans(case.crankshaft))
-    return CrankInfo(case.crankshaft.crank_radius, tuple(x.angle for x in t),
-                     tuple(x.reciprocating_mass for x in t), pin_x, cg,
-                     case.crankshaft.bank_angle)  # fmt: skip
+    pieces = pin_pieces(crank)  # P t (a whole pin or half-pin a), then half-pins b
+    pin_x = tuple(p.centre for p in pieces if p.half != "b")
+    second = tuple(p.centre for p in pieces if p.half == "b")
+    return CrankInfo(crank.crank_radius, tuple(x.angle for x in t),
+                     tuple(x.reciprocating_mass for x in t), pin_x, cg, crank.bank_angle,
+                     crank.split_angle, second, crank.rotation)  # fmt: skip
 
 
 def band_limit(loads: LoadSet) -> float:

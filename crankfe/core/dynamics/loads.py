@@ -17,10 +17,12 @@ Two excitations:
 * harmonic: a cylinder-pressure trace p(θ) over 720° of crank angle, expanded in a
   Fourier series p(θ) = Σ_k c_k e^{i k θ/2}: engine order k/2 at f = (k/2)·rpm/60 Hz.
   Cylinder c fires φ_c later (φ_c = 720°·(its place in the firing order)/n), so its
-  lines are c_k e^{−i k φ_c/2}.  Optional inertia forces of the reciprocating mass
-  m_r r ω² (cos θ_c + λ cos 2θ_c) along y (λ = r/l) and of the rotating mass m_o r ω²
-  along the crank (y cos θ_c, z sin θ_c), θ_c = θ − φ_c.  Sign convention: +y away from
-  the crank axis at TDC; the gas force pushes the pin towards the axis (−y).
+  lines are c_k e^{−i k φ_c/2} (phases: crankfe.core.dynamics.firing).  Optional inertia
+  forces of the reciprocating mass m_r r ω² Σ_k A_k cos kθ_c along y with the exact
+  slider-crank coefficients A_k (A_1 = 1, A_2 ≈ λ, A_4 ≈ −λ³/4, …, λ = r/l;
+  crankfe.core.dynamics.inertia) and of the rotating mass m_o r ω² along the crank
+  (y cos θ_c, z s sin θ_c), θ_c = θ − φ_c, s the sense of rotation.  Sign convention:
+  +y away from the crank axis at TDC; the gas force pushes the pin towards the axis (−y).
 
 Lines are stored as one-sided complex amplitudes F_n, f(t) = Re Σ_n F_n e^{i 2π f_n t},
 and as mean-square matrices S_n = ½ F_n F_nᴴ [N²] so that both excitations feed the same
@@ -35,6 +37,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from crankfe.core.dynamics import gasloads as gl
+from crankfe.core.dynamics.firing import LoadError, cylinder_layout, firing_phases, pin_angles
+from crankfe.core.dynamics.inertia import InertiaForces, inertia_lines
 
 __all__ = [
     "DIRECTIONS",
@@ -56,16 +60,6 @@ __all__ = [
 ]
 
 DIRECTIONS = ("vertical", "lateral", "both")
-DEFAULT_FIRING_ORDERS = {1: (1,), 2: (1, 2), 3: (1, 3, 2), 4: (1, 3, 4, 2), 6: (1, 5, 3, 6, 2, 4)}
-
-
-class LoadError(ValueError):
-    """An inconsistent load definition; ``key`` names the offending setting."""
-
-    def __init__(self, key: str, message: str) -> None:
-        super().__init__(f"{key}: {message}")
-        self.key = key
-        self.message = message
 
 
 def gas_force(bore: float, pressure: float) -> float:
@@ -113,16 +107,6 @@ class RandomSpectrum:
         if self.table_absolute:
             return shape
         return shape * (0.5 * force**2 / np.trapezoid(shape, f))
-
-
-@dataclass(frozen=True)
-class InertiaForces:
-    """Inertia forces of the crank train: conrod length l [m], rotating mass [kg] at the
-    pin (big end), reciprocating mass [kg] (None: the crankshaft's, per throw)."""
-
-    conrod_length: float
-    rotating_mass: float = 0.0
-    reciprocating_mass: float | None = None
 
 
 @dataclass(frozen=True)
@@ -261,11 +245,11 @@ def _random_spectrum(lc: LoadCase, loads: LoadSet, crank: CrankInfo) -> ForceSpe
     f = spec.frequencies()
     sg = spec.psd(lc.gas_force)
     a = lc.components()
-    c = lc.pin
-    gamma = 0.0 if crank.bank_angle is None else 0.5 * crank.bank_angle  # V: its odd cylinder
-    y_p = _piston_height(loads, crank, c, crank.throw_angles[c - 1] - gamma)
-    inputs, vert = _internal_columns(crank, c, *_to_global(-a[0], 0.0, gamma), y_p, loads, gamma)
-    lat = _internal_columns(crank, c, *_to_global(0.0, -a[1], gamma), y_p, loads, gamma)[1]
+    cyl = lc.pin - 1 if crank.bank_angle is None else 2 * (lc.pin - 1)  # V: its odd cylinder
+    gamma = crank.layout()[cyl][1]
+    y_p = _piston_height(loads, crank, crank.cylinder_pin(cyl)[1] - gamma)
+    inputs, vert = _internal_columns(crank, cyl, *_to_global(-a[0], 0.0, gamma), y_p, loads)
+    lat = _internal_columns(crank, cyl, *_to_global(0.0, -a[1], gamma), y_p, loads)[1]
     v, w = vert.reshape(1, -1), lat.reshape(1, -1)
     mix = (v + w).T @ (v + w) if lc.correlated else v.T @ v + w.T @ w
     return ForceSpectrum(lc.name, "psd", f, inputs, sg[:, None, None] * mix[None])
@@ -282,9 +266,9 @@ def conrod_length(loads: LoadSet) -> float | None:
 
 
 def _piston_height(
-    loads: LoadSet, crank: CrankInfo, pin: int, theta: float | np.ndarray
+    loads: LoadSet, crank: CrankInfo, theta: float | np.ndarray
 ) -> np.ndarray | None:
-    """Piston-pin height y_p(θ) of cylinder ``pin`` (None without a conrod length)."""
+    """Piston-pin height y_p(θ) at crank angle θ from TDC (None without a conrod length)."""
     ell = conrod_length(loads)
     if ell is None:
         return None
@@ -303,17 +287,17 @@ def _to_global(
 
 def _internal_columns(
     crank: CrankInfo,
-    pin: int,
+    cyl: int,
     fy: float | np.ndarray,
     fz: float | np.ndarray,
     y_p: np.ndarray | None,
     loads: LoadSet,
-    gamma: float = 0.0,
 ) -> tuple[tuple[tuple[str, str], ...], np.ndarray]:
-    """(inputs, (…, n_in) loads) of a pin force (F_y, F_z) of the cylinder at ``pin``
+    """(inputs, (…, n_in) loads) of a pin force (F_y, F_z) of cylinder ``cyl`` (0-based)
     with its axis at γ: the pin force (with its line of action through the piston pin
     when y_p is known) and, with an engine block, its reaction on the block
     (crankfe.core.dynamics.gasloads)."""
+    gamma = crank.layout()[cyl][1]
     if y_p is None:
         f_l = -np.asarray(fy) * math.sin(gamma) + np.asarray(fz) * math.cos(gamma)
         if crank.block_cg is not None and np.any(f_l != 0):
@@ -322,11 +306,11 @@ def _internal_columns(
                 "needed for the side thrust's reaction on the engine block (piston-pin "
                 "height): give load_cases.conrod_length",
             )
-    a = crank.throw_angles[pin - 1]
+    name, a, x = crank.cylinder_pin(cyl)
     pin_yz = (crank.radius * math.cos(a), crank.radius * math.sin(a))
-    x_c = crank.pin_x[pin - 1] if crank.block_cg is not None else 0.0
+    x_c = x if crank.block_cg is not None else 0.0
     dirs, cols = gl.internal_load(fy, fz, pin_yz, y_p, x_c, crank.block_cg, gamma)
-    return tuple((f"P{pin}" if part == "pin" else "block", d) for part, d in dirs), cols
+    return tuple((name if part == "pin" else "block", d) for part, d in dirs), cols
 
 
 def pressure_orders(exc: HarmonicExcitation) -> tuple[np.ndarray, np.ndarray]:
@@ -341,80 +325,6 @@ def pressure_orders(exc: HarmonicExcitation) -> tuple[np.ndarray, np.ndarray]:
     c = np.fft.rfft(p) / p.size
     k = np.arange(1, round(2 * exc.max_order) + 1)
     return k / 2.0, 2.0 * c[k]
-
-
-def cylinder_layout(
-    throw_angles: tuple[float, ...], bank_angle: float | None = None
-) -> tuple[tuple[int, float], ...]:
-    """(pin, bank axis angle γ [rad] from +y towards +z) of every cylinder, 1-based pins.
-
-    Inline: cylinder c on pin c, γ = 0.  V: cylinders 2t − 1 and 2t on pin t, at
-    γ = +bank/2 (odd) and −bank/2 (even).
-    """
-    if bank_angle is None:
-        return tuple((t + 1, 0.0) for t in range(len(throw_angles)))
-    h = 0.5 * bank_angle
-    return tuple((t + 1, g) for t in range(len(throw_angles)) for g in (h, -h))
-
-
-def firing_phases(
-    exc: HarmonicExcitation, throw_angles: tuple[float, ...], bank_angle: float | None = None
-) -> np.ndarray:
-    """Firing phase φ_c [deg] of every cylinder, checked against the throws and banks.
-
-    With the crank turning from +y towards +z, cylinder c (pin at throw angle a, bank
-    axis at γ) is at top dead centre at θ ≡ γ − a (mod 360°), so a firing order is
-    consistent when φ_c ≡ γ_c − a_c.  Inline (γ = 0) the first cylinder of the order
-    fires at θ = 0; a V's at its own top dead centre.
-    """
-    layout = cylinder_layout(throw_angles, bank_angle)
-    n = len(layout)
-    if exc.phases is not None:
-        if len(exc.phases) != n:
-            raise LoadError("phases", f"give one phase per cylinder ({n}), got {len(exc.phases)}")
-        return np.asarray(exc.phases, dtype=float)
-    default = DEFAULT_FIRING_ORDERS.get(n) if bank_angle is None else None
-    order = exc.firing_order or default
-    if order is None or sorted(order) != list(range(1, n + 1)):
-        raise LoadError("firing_order", f"give the firing order of all {n} cylinders")
-    tdc = np.array([math.degrees(g - throw_angles[pin - 1]) for pin, g in layout]) % 360.0
-    first = 0.0 if bank_angle is None else float(tdc[order[0] - 1])
-    phases = np.zeros(n)
-    for place, cyl in enumerate(order):
-        phases[cyl - 1] = first + 720.0 * place / n
-    miss = (phases - tdc) % 360.0
-    bad = np.flatnonzero(np.minimum(miss, 360.0 - miss) > 1e-6)
-    if bad.size:
-        raise LoadError(
-            "firing_order",
-            f"{'-'.join(map(str, order))} does not match the throw angles: cylinder "
-            f"{bad[0] + 1} is not at top dead centre when it fires (give phases instead)",
-        )
-    return phases
-
-
-def _inertia_lines(
-    inertia: InertiaForces,
-    rpm: float,
-    radius: float,
-    recip: float,
-    phase: float,
-    orders: np.ndarray,
-) -> np.ndarray:
-    """(n_orders, 2) complex amplitudes [N] of one cylinder's inertia forces along its
-    cylinder axis and across it (inline: y, z)."""
-    w2 = (2.0 * math.pi * rpm_to_hz(rpm)) ** 2
-    m_r = inertia.reciprocating_mass if inertia.reciprocating_mass is not None else recip
-    lam = radius / inertia.conrod_length
-    out = np.zeros((orders.size, 2), dtype=complex)
-    e1 = np.exp(-1j * math.radians(phase))
-    for i, o in enumerate(orders):
-        if abs(o - 1.0) < 1e-9:
-            out[i, 0] = (m_r + inertia.rotating_mass) * radius * w2 * e1
-            out[i, 1] = -1j * inertia.rotating_mass * radius * w2 * e1
-        elif abs(o - 2.0) < 1e-9:
-            out[i, 0] = m_r * radius * w2 * lam * e1**2
-    return out
 
 
 def _uniform_trace(exc: HarmonicExcitation) -> tuple[np.ndarray, np.ndarray]:
@@ -441,32 +351,35 @@ def _harmonic_spectrum(lc: LoadCase, loads: LoadSet, crank: CrankInfo) -> ForceS
     exc = loads.excitation
     assert isinstance(exc, HarmonicExcitation)
     orders, _ = pressure_orders(exc)
-    phases = firing_phases(exc, crank.throw_angles, crank.bank_angle)
+    phases = firing_phases(exc, crank.throw_angles, crank.bank_angle, crank.split_angle,
+                           crank.rotation)  # fmt: skip
     theta, p = _uniform_trace(exc)
     th = np.radians(theta)
     fg = gas_force(lc.bore, 1.0) * lc.gas_pressure / max(float(np.max(exc.pressure)), 1e-300) * p
     a = lc.components()
     parts: tuple[dict, dict] = ({}, {})  # vertical, lateral: input -> lines
-    layout = cylinder_layout(crank.throw_angles, crank.bank_angle)
+    layout = crank.layout()
+    y_p = _piston_height(loads, crank, th)
+    side = -a[1] * fg if y_p is None else crank.rotation * a[1] * fg * gl.conrod_tan(
+        crank.radius, conrod_length(loads) or 0.0, th)  # fmt: skip
     for c in exc.cylinders or tuple(range(1, len(layout) + 1)):
         if c > len(layout):
             raise LoadError("cylinders", f"there is no cylinder {c}: the engine has {len(layout)}")
         pin, gamma = layout[c - 1]
-        y_p = _piston_height(loads, crank, pin, th)
-        side = -a[1] * fg if y_p is None else a[1] * fg * gl.conrod_tan(
-            crank.radius, conrod_length(loads) or 0.0, th)  # fmt: skip
         shift = np.exp(-1j * orders * math.radians(phases[c - 1]))[:, None]
         for part, fa, fl in zip(parts, (-a[0] * fg, 0.0 * fg), (0.0 * fg, side)):
             fy, fz = _to_global(fa, fl, gamma)
-            inputs, cols = _internal_columns(crank, pin, fy, fz, y_p, loads, gamma)
+            inputs, cols = _internal_columns(crank, c - 1, fy, fz, y_p, loads)
             for inp, line in zip(inputs, (_order_lines(cols, orders) * shift).T):
                 part[inp] = part.get(inp, 0.0) + line
         if exc.inertia is not None:
-            al = _inertia_lines(exc.inertia, exc.rpm, crank.radius, crank.recip[pin - 1],
-                                phases[c - 1], orders) * (a != 0)  # fmt: skip
+            omega = 2.0 * math.pi * exc.frequency
+            al = inertia_lines(exc.inertia, omega, crank.radius, crank.recip[pin - 1],
+                               phases[c - 1], orders, crank.rotation) * (a != 0)  # fmt: skip
+            name = crank.cylinder_pin(c - 1)[0]
             for part, fa, fl in ((parts[0], al[:, 0], 0.0), (parts[1], 0.0, al[:, 1])):
                 for d, v in zip(("uy", "uz"), _to_global(fa, fl, gamma)):
-                    part[(f"P{pin}", d)] = part.get((f"P{pin}", d), 0.0) + v
+                    part[(name, d)] = part.get((name, d), 0.0) + v
     return _line_spectrum(lc, parts, orders, orders * exc.frequency)
 
 
@@ -492,7 +405,10 @@ class CrankInfo:
     """What the load cases need from the crankshaft: crank radius [m], throw angles
     [rad], reciprocating mass per cylinder [kg]; the pins' axial stations [m], the engine
     block's CG [m] (None: bearings to ground, which take the gas load), the V's bank
-    angle [rad] (None: inline)."""
+    angle [rad] (None: inline), its split angle [rad] (split pins: the odd cylinder's
+    half-pin at a − σ/2, the even one's at a + σ/2, crankfe.core.dynamics.firing), the
+    even cylinders' half-pin stations [m] (split pins), the sense of rotation (+1: from
+    +y towards +z)."""
 
     radius: float
     throw_angles: tuple[float, ...]
@@ -500,6 +416,23 @@ class CrankInfo:
     pin_x: tuple[float, ...] = ()
     block_cg: tuple[float, float, float] | None = None
     bank_angle: float | None = None
+    split_angle: float = 0.0
+    second_pin_x: tuple[float, ...] = ()
+    rotation: int = 1
+
+    def layout(self) -> tuple[tuple[int, float], ...]:
+        """(pin, bank axis angle γ [rad]) of every cylinder (:func:`cylinder_layout`)."""
+        return cylinder_layout(self.throw_angles, self.bank_angle)
+
+    def cylinder_pin(self, cyl: int) -> tuple[str, float, float]:
+        """(named point, angle [rad], axial station [m]) of cylinder ``cyl``'s (0-based)
+        pin: ``P t``, or on a split pin ``P t`` (odd cylinder) and ``P tb`` (even)."""
+        pin = self.layout()[cyl][0]
+        angle = pin_angles(self.throw_angles, self.bank_angle, self.split_angle)[cyl]
+        x = self.pin_x[pin - 1] if self.pin_x else 0.0
+        if self.split_angle != 0.0 and self.bank_angle is not None and cyl % 2 == 1:
+            return f"P{pin}b", angle, self.second_pin_x[pin - 1] if self.second_pin_x else x
+        return f"P{pin}", angle, x
 
 
 def force_spectrum(lc: LoadCase, loads: LoadSet, crank: CrankInfo) -> ForceSpectrum:

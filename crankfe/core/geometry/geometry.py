@@ -30,15 +30,20 @@ __all__ = [
     "AnyWeb",
     "Crankshaft",
     "Cylinder",
+    "FlyingWeb",
     "GeometryError",
     "LumpedMass",
     "Material",
     "NoseDamper",
+    "PinPiece",
     "Throw",
     "Web",
     "WebPlacement",
     "axis_spans",
+    "flying_web_ends",
+    "is_split",
     "journal_spans",
+    "pin_pieces",
     "pin_spans",
     "shaft_length",
     "unit_radial",
@@ -163,6 +168,9 @@ class Crankshaft:
     flange: Cylinder | None = None
     lumped_masses: tuple[LumpedMass, ...] = field(default_factory=tuple)
     bank_angle: float | None = None  # V engine: angle between the banks [rad]; None inline
+    split_angle: float = 0.0  # split-pin V: half-pins at a ∓ split/2 [rad] (docs/case-format.md)
+    flying_web: FlyingWeb | None = None  # split-pin V: the web between the two half-pins
+    rotation: int = 1  # +1: from +y towards +z (clockwise seen from the front), −1 the other way
     damper: NoseDamper | None = None  # a torsional damper (on the nose, usually)
 
     @property
@@ -227,6 +235,60 @@ def pin_spans(crank: Crankshaft) -> list[tuple[float, float]]:
     return out
 
 
+@dataclass(frozen=True)
+class PinPiece:
+    """A crank pin, or one half-pin of a split pin (``half`` "a": the front one, the odd
+    cylinder's, at a − σ/2; "b": the rear one, the even cylinder's, at a + σ/2; "": a
+    whole pin): its throw, axial span [m] and angle [rad]."""
+
+    throw: int
+    half: str
+    x0: float
+    x1: float
+    angle: float
+
+    @property
+    def centre(self) -> float:
+        return 0.5 * (self.x0 + self.x1)
+
+
+def is_split(crank: Crankshaft) -> bool:
+    """True for a split-pin V (its throws' pins in two halves joined by a flying web)."""
+    return crank.split_angle != 0.0 and crank.flying_web is not None
+
+
+def pin_pieces(crank: Crankshaft) -> list[PinPiece]:
+    """Every pin, or on a split-pin V both half-pins of every throw, front to rear: the
+    pin between the webs in two halves of length (l − t_f)/2 either side of the flying
+    web of thickness t_f, at the throw angle ∓ split/2."""
+    out = []
+    for i, ((a, c), t) in enumerate(zip(pin_spans(crank), crank.throws)):
+        if not is_split(crank) or crank.flying_web is None:
+            out.append(PinPiece(i, "", a, c, t.angle))
+            continue
+        h, half = 0.5 * (c - a - crank.flying_web.thickness), 0.5 * crank.split_angle
+        out += [
+            PinPiece(i, "a", a, a + h, t.angle - half),
+            PinPiece(i, "b", c - h, c, t.angle + half),
+        ]
+    return out
+
+
+def flying_web_ends(crank: Crankshaft) -> list[tuple[int, np.ndarray, np.ndarray]]:
+    """(throw, A, B) of every flying web: the centres of the faces it joins, A the end of
+    half-pin a (x, r cos a_a, r sin a_a), B the start of half-pin b.  crankfe models the
+    flying web as a straight bar from A to B (section thickness × width)."""
+    pieces = {(p.throw, p.half): p for p in pin_pieces(crank)}
+    out = []
+    for i in range(crank.n_throws):
+        a, b = pieces.get((i, "a")), pieces.get((i, "b"))
+        if a is not None and b is not None:
+            ea, eb = unit_radial(a.angle), unit_radial(b.angle)
+            r = crank.crank_radius
+            out.append((i, np.array([a.x1, 0, 0]) + r * ea, np.array([b.x0, 0, 0]) + r * eb))
+    return out
+
+
 def axis_spans(crank: Crankshaft) -> list[tuple[float, float]]:
     """Axial (start, end) of the parts on the crank axis: nose+J1, J2 … Jn, Jn+1+flange."""
     spans = journal_spans(crank)
@@ -247,20 +309,26 @@ def web_placements(crank: Crankshaft) -> list[WebPlacement]:
     """Every web with its axial position and the journal and pin it joins."""
     jspans = journal_spans(crank)
     pspans = pin_spans(crank)
+    ends = {(p.throw, p.half): p for p in pin_pieces(crank)}
     out: list[WebPlacement] = []
     for i, t in enumerate(crank.throws):
+        # a split pin's front web joins its half-pin a, the rear web its half-pin b
+        front, rear = ends.get((i, "a"), ends.get((i, ""))), ends.get((i, "b"), ends.get((i, "")))
+        assert front is not None and rear is not None
+        fpin, rpin = (Cylinder(t.pin.diameter, p.x1 - p.x0) if p.half else t.pin
+                      for p in (front, rear))  # fmt: skip
         fx0 = jspans[i][1]
         fx1 = pspans[i][0]
         out.append(
             WebPlacement(
-                i, "front", t.front_web, t.angle, fx0, fx1, fx0, fx1, crank.journals[i], t.pin
+                i, "front", t.front_web, front.angle, fx0, fx1, fx0, fx1, crank.journals[i], fpin
             )
         )
         rx0 = pspans[i][1]
         rx1 = jspans[i + 1][0]
         out.append(
             WebPlacement(
-                i, "rear", t.rear_web, t.angle, rx0, rx1, rx1, rx0, crank.journals[i + 1], t.pin
+                i, "rear", t.rear_web, rear.angle, rx0, rx1, rx1, rx0, crank.journals[i + 1], rpin
             )
         )
     return out
@@ -299,6 +367,7 @@ def validate(crank: Crankshaft) -> None:
             _positive((name, "length"), c.length)
     for i, t in enumerate(crank.throws):
         _validate_throw(crank, i, t)
+    _validate_split(crank)
     length = shaft_length(crank)
     for k, lm in enumerate(crank.lumped_masses):
         if lm.mass < 0.0:

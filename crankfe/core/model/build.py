@@ -23,13 +23,14 @@ from crankfe.core.geometry.geometry import (
     GeometryError,
     axis_spans,
     journal_spans,
-    pin_spans,
+    pin_pieces,
     validate,
     web_placements,
 )
-from crankfe.core.model.builder import ModelBuilder, line_at, line_of, pin_yz
+from crankfe.core.model.builder import ModelBuilder, line_at, line_of, line_yz, pin_line
 from crankfe.core.model.model import Damper, FEModel, NamedPoint, PointMass, journal_point
 from crankfe.core.model.placement import add_solid_parts, journal_of, layout_only, solid_lengths
+from crankfe.core.model.splitpin import add_flying_webs
 from crankfe.core.model.supports import MeasurementPoint, MeshControl, Supports
 
 __all__ = ["build_model", "default_measurement_points"]
@@ -74,10 +75,10 @@ def _beam_intervals(crank: Crankshaft) -> list[tuple[int, float, float, float]]:
         out.append((line, lo, hi, j.diameter))
         if k == len(jsp) - 1 and crank.flange is not None:
             out.append((line, c, c + crank.flange.length, crank.flange.diameter))
-    for i, (a, c) in enumerate(pin_spans(crank)):
-        lo = a + cut[("P", i, "front")]
-        hi = c - cut[("P", i, "rear")]
-        out.append((-(i + 1), lo, hi, crank.throws[i].pin.diameter))
+    for pc in pin_pieces(crank):  # a split pin's halves end at its flying web
+        lo = pc.x0 + (cut[("P", pc.throw, "front")] if pc.half != "b" else 0.0)
+        hi = pc.x1 - (cut[("P", pc.throw, "rear")] if pc.half != "a" else 0.0)
+        out.append((pin_line(pc), lo, hi, crank.throws[pc.throw].pin.diameter))
     return out
 
 
@@ -125,8 +126,8 @@ def _required_points(
 
     for k, (a, c) in enumerate(journal_spans(crank)):
         add(0.5 * (a + c), ("journals", k))
-    for i, (a, c) in enumerate(pin_spans(crank)):
-        add(0.5 * (a + c), ("throws", i, "pin"))
+    for pc in pin_pieces(crank):
+        add(pc.centre, ("throws", pc.throw, "pin"))
     for k, lm in enumerate(crank.lumped_masses):
         add(lm.x, ("lumped_masses", k, "x"))
     for k, p in enumerate(points):
@@ -139,7 +140,7 @@ def _required_points(
 def _add_beams(b: ModelBuilder, req: dict[int, list[float]], h: float) -> None:
     crank = b.crank
     for line, x0, x1, d in _beam_intervals(crank):
-        yz = np.zeros(2) if line >= 0 else pin_yz(crank, -line - 1)
+        yz = line_yz(crank, line)
         if x1 - x0 <= _TOL:
             b.node(line, x0, yz)
             continue
@@ -168,6 +169,7 @@ def build_model(
     b = ModelBuilder(crank)
     _add_beams(b, _required_points(crank, pts), mesh.max_element_length)
     add_solid_parts(b, mesh, None if condense else layout_only)
+    add_flying_webs(b)
     _add_masses(b)
     _add_damper(b)
     _add_named(b, pts, points is None)
@@ -197,11 +199,11 @@ def _add_masses(b: ModelBuilder) -> None:
         b.add_point_mass(
             PointMass(lm.name, node, lm.mass, np.asarray(lm.inertia, dtype=float), off)
         )
-    for i, (a, c) in enumerate(pin_spans(b.crank)):
-        m = b.crank.throws[i].reciprocating_mass
+    for pc in pin_pieces(b.crank):
+        m = b.crank.throws[pc.throw].reciprocating_mass
         if m > 0.0:
-            node, off = b.anchor(0.5 * (a + c))
-            for name, mass, d in _reciprocating_parts(b.crank.bank_angle, m, i):
+            node, off = b.anchor(pc.centre)
+            for name, mass, d in _reciprocating_parts(b.crank.bank_angle, m, pc.throw, pc.half):
                 b.add_point_mass(
                     PointMass(name, node, mass, np.zeros((3, 3)), off, (d,), "reciprocating")
                 )
@@ -219,18 +221,22 @@ def _add_damper(b: ModelBuilder) -> None:
                         d.ring_mass))  # fmt: skip
 
 
-def _reciprocating_parts(bank: float | None, m: float, i: int) -> list[tuple[str, float, int]]:
+def _reciprocating_parts(
+    bank: float | None, m: float, i: int, half: str = ""
+) -> list[tuple[str, float, int]]:
     """(name, mass, global direction) of the reciprocating masses at pin i.
 
     Inline: m along y.  V: a piston m on each bank axis e_± = (cos α, ±sin α), α = bank/2;
     its kinetic energy ½ m (e·u̇)² summed over both gives m (e₊e₊ᵀ + e₋e₋ᵀ) =
-    diag(2m cos²α, 2m sin²α) in (y, z): two directional masses.
+    diag(2m cos²α, 2m sin²α) in (y, z): two directional masses.  On a half-pin (``half``
+    "a" or "b" of a split pin) its one piston's diag(m cos²α, m sin²α): the pair's cross
+    terms ±m cos α sin α cancel between the two half-pins, which the flying web joins.
     """
     if bank is None:
         return [(f"reciprocating{i + 1}", m, 1)]
-    alpha = 0.5 * bank
-    parts = [(f"reciprocating{i + 1}_y", 2 * m * np.cos(alpha) ** 2, 1),
-             (f"reciprocating{i + 1}_z", 2 * m * np.sin(alpha) ** 2, 2)]  # fmt: skip
+    alpha, k = 0.5 * bank, 1 if half else 2
+    parts = [(f"reciprocating{i + 1}{half}_y", k * m * np.cos(alpha) ** 2, 1),
+             (f"reciprocating{i + 1}{half}_z", k * m * np.sin(alpha) ** 2, 2)]  # fmt: skip
     return [p for p in parts if p[1] > 1e-12 * m]
 
 
@@ -238,8 +244,9 @@ def _add_named(b: ModelBuilder, pts: tuple[MeasurementPoint, ...], default: bool
     crank = b.crank
     for k, (a, c) in enumerate(journal_spans(crank)):
         b.add_named(NamedPoint(journal_point(k), _axis_node(b, 0.5 * (a + c)), "journal"))
-    for i, (a, c) in enumerate(pin_spans(crank)):
-        b.add_named(NamedPoint(f"P{i + 1}", _axis_node(b, 0.5 * (a + c)), "pin"))
+    for pc in pin_pieces(crank):  # a split pin: P t on half-pin a, P tb on half-pin b
+        name = f"P{pc.throw + 1}" + ("b" if pc.half == "b" else "")
+        b.add_named(NamedPoint(name, _axis_node(b, pc.centre), "pin"))
     b.add_named(NamedPoint("nose", _axis_node(b, 0.0), "nose"))
     end = axis_spans(crank)[-1][1]
     b.add_named(NamedPoint("flange", _axis_node(b, end), "flange"))

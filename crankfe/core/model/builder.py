@@ -13,7 +13,13 @@ import math
 
 import numpy as np
 
-from crankfe.core.geometry.geometry import Crankshaft, axis_spans, pin_spans, unit_radial
+from crankfe.core.geometry.geometry import (
+    Crankshaft,
+    PinPiece,
+    axis_spans,
+    pin_pieces,
+    unit_radial,
+)
 from crankfe.core.geometry.sections import round_section
 from crankfe.core.model.model import (
     Damper,
@@ -25,9 +31,10 @@ from crankfe.core.model.model import (
     Superelement,
 )
 
-__all__ = ["ModelBuilder", "line_at", "line_of", "pin_yz"]
+__all__ = ["ModelBuilder", "line_at", "line_of", "line_yz", "pin_line", "pin_yz"]
 
 _TOL = 1e-9
+_HALF_B = 1_000_000  # the rear half-pin of a split pin: line −(i+1) − _HALF_B
 
 
 def pin_yz(crank: Crankshaft, i: int) -> np.ndarray:
@@ -35,14 +42,28 @@ def pin_yz(crank: Crankshaft, i: int) -> np.ndarray:
     return crank.crank_radius * unit_radial(crank.throws[i].angle)[1:]
 
 
+def pin_line(piece: PinPiece) -> int:
+    """Beam line of a pin piece: −(i+1) for pin i (or its front half-pin), −(i+1) − 10⁶
+    for the rear half-pin of a split pin."""
+    return -(piece.throw + 1) - (_HALF_B if piece.half == "b" else 0)
+
+
+def line_yz(crank: Crankshaft, line: int) -> np.ndarray:
+    """(y, z) of a beam line: 0 on the crank axis, r (cos a, sin a) on a pin (piece)."""
+    for p in pin_pieces(crank) if line < 0 else ():
+        if pin_line(p) == line:
+            return crank.crank_radius * unit_radial(p.angle)[1:]
+    return np.zeros(2)
+
+
 def line_of(crank: Crankshaft, x: float) -> tuple[int, np.ndarray] | None:
-    """Beam line containing axial x: axis line index k ≥ 0, or −(i+1) for pin i."""
+    """Beam line containing axial x: axis line index k ≥ 0, or a pin's (:func:`pin_line`)."""
     for k, (a, c) in enumerate(axis_spans(crank)):
         if a - _TOL <= x <= c + _TOL:
             return k, np.zeros(2)
-    for i, (a, c) in enumerate(pin_spans(crank)):
-        if a - _TOL <= x <= c + _TOL:
-            return -(i + 1), pin_yz(crank, i)
+    for p in pin_pieces(crank):
+        if p.x0 - _TOL <= x <= p.x1 + _TOL:
+            return pin_line(p), crank.crank_radius * unit_radial(p.angle)[1:]
     return None
 
 
@@ -62,6 +83,7 @@ class ModelBuilder:
         self._nodes: list[np.ndarray] = []
         self._node_key: dict[tuple[int, int], int] = {}
         self._beams: list[tuple[int, int, int]] = []
+        self._orientation: list[tuple[float, float, float]] = []
         self._sections: list[Section] = []
         self._section_index: dict[float, int] = {}
         self._superelements: list[Superelement] = []
@@ -87,8 +109,10 @@ class ModelBuilder:
         return self.node(line_at(self.crank, x)[0], x, np.zeros(2))
 
     def pin_node(self, throw: int, x: float) -> int:
-        """Node on the axis of crank pin ``throw`` at axial x."""
-        return self.node(-(throw + 1), x, pin_yz(self.crank, throw))
+        """Node on the axis of crank pin ``throw`` (its half-pin nearest x) at axial x."""
+        pieces = [p for p in pin_pieces(self.crank) if p.throw == throw]
+        p = min(pieces, key=lambda p: max(p.x0 - x, x - p.x1, 0.0))
+        return self.node(pin_line(p), x, self.crank.crank_radius * unit_radial(p.angle)[1:])
 
     def add_node(self, xyz: np.ndarray) -> int:
         """A new node (on no beam line) at ``xyz``; its index."""
@@ -129,9 +153,22 @@ class ModelBuilder:
             self._sections.append(round_section(name, diameter, self.crank.material.nu))
         return self._section_index[diameter]
 
-    def add_beam(self, node_1: int, node_2: int, section: int) -> None:
-        """A Timoshenko beam element from ``node_1`` to ``node_2``."""
+    def add_section(self, section: Section) -> int:
+        """Index of a new beam section of any shape (e.g. a flying web's rectangle)."""
+        self._sections.append(section)
+        return len(self._sections) - 1
+
+    def add_beam(
+        self,
+        node_1: int,
+        node_2: int,
+        section: int,
+        orientation: tuple[float, float, float] = (0.0, 1.0, 0.0),
+    ) -> None:
+        """A Timoshenko beam element from ``node_1`` to ``node_2``; ``orientation``: the
+        vector that sets its local y (default global y, for beams along the axis)."""
         self._beams.append((node_1, node_2, section))
+        self._orientation.append(orientation)
 
     def add_superelement(self, se: Superelement) -> None:
         self._superelements.append(se)
@@ -169,13 +206,13 @@ class ModelBuilder:
             nodes=np.array(self._nodes),
             beam_nodes=beams[:, :2].copy(),
             beam_section=beams[:, 2].copy(),
-            beam_orientation=np.tile([0.0, 1.0, 0.0], (beams.shape[0], 1)),
+            beam_orientation=np.array(self._orientation, dtype=float).reshape(-1, 3),
             sections=tuple(self._sections),
             superelements=tuple(self._superelements),
             point_masses=tuple(self._point_masses),
             springs=tuple(self._springs),
             named_points=tuple(self._named),
-            planar=all(abs(math.sin(t.angle)) < 1e-9 for t in self.crank.throws),
+            planar=all(abs(math.sin(p.angle)) < 1e-9 for p in pin_pieces(self.crank)),
             expected_rigid_modes=expected_rigid_modes,
             generalised_nodes=tuple(self._generalised),
             generalised_sizes=tuple(self._generalised_sizes),
