@@ -5,6 +5,7 @@ sweep variants are faked or tiny: no 3D part is condensed here."""
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 import os
 import subprocess
@@ -123,8 +124,10 @@ def _fake_condensation(monkeypatch: pytest.MonkeyPatch) -> list[object]:
 
 
 def test_condensing_reports_each_distinct_part_once(monkeypatch: pytest.MonkeyPatch) -> None:
-    """Two cranks with their own web thickness: two distinct webs (web1 web2, web3 web4),
-    each condensed and reported once; then the distinct segments."""
+    """Two cranks with their own web thickness: two distinct webs (webs 1, 2 and 3, 4),
+    each condensed and reported once, named by the webs it serves (issue 25: was "web 1
+    of 2 (web1, web2)", and "web1 … web8" for webs 1, 4, 5, 8); then the distinct
+    segments."""
     from crankfe.core.geometry.geometry import Crankshaft, Cylinder, Material, Throw, Web
     from crankfe.core.model.build import build_model
     from crankfe.core.model.supports import MeshControl, Supports
@@ -143,11 +146,9 @@ def test_condensing_reports_each_distinct_part_once(monkeypatch: pytest.MonkeyPa
     n = len(seen)
     assert events[0] == ("begin", 0, n, "") and events[-1][0] == "end"
     notes = [x for e, d, _t, x in events if e == "update" and x][::2]
-    assert notes[:2] == ["web 1 of 2 (web1, web2)", "web 2 of 2 (web3, web4)"]
-    n_seg = n - 2
-    assert [x.split(" (")[0] for x in notes[2:]] == [
-        f"segment {k} of {n_seg}" for k in range(1, n_seg + 1)
-    ]
+    assert notes[:2] == ["webs 1, 2", "webs 3, 4"]  # the count (1/n) is the stage's own
+    assert all(x.startswith(("segment ", "segments ")) for x in notes[2:])
+    assert len(notes) == n
     assert [d for e, d, _t, _x in events if e == "update"][1::2] == list(range(1, n + 1))
     assert [lab for _e, lab, *_ in rec.events] == ["condensing"] * len(rec.events)
 
@@ -377,3 +378,64 @@ def test_rows_on_a_terminal_only(tmp_path: Path) -> None:
     stdout, stderr = _run(args, tty=False)
     assert stderr == "" and "condensing" not in stdout
     assert stdout.splitlines()[-1] == f"wrote {tmp_path / 'i4_reference_modes.md'}"
+
+
+# --- the ETA and the row's width (issue 25) ----------------------------------------------
+
+
+def test_eta_counts_down_between_steps_and_never_grows_at_a_steady_rate() -> None:
+    """Steps of 2 s each, 10 in all: sampled every 0.25 s over the run the ETA never
+    increases (the old one, elapsed × left / done, grew between steps: 26 s read 3 s before
+    the end), starts at 9 × 2 = 18 s after the first step and reads 2 s … 0 at the last.
+    Reference: the arithmetic of a constant rate."""
+    from crankfe.cli.progress import EtaClock
+
+    clock, shown = EtaClock(10, 0, 0.0), []
+    for k in range(1, 81):  # 0.25 … 20 s
+        now = 0.25 * k
+        if k % 8 == 0:  # step k // 8 completes
+            clock = clock.advanced(k // 8, now)
+        left = clock.left(now)
+        if left is not None:
+            shown.append(left)
+    assert shown[0] == pytest.approx(18.0) and shown[-1] == 0.0
+    assert all(b <= a + 1e-12 for a, b in itertools.pairwise(shown))
+
+
+def test_eta_holds_while_a_step_overruns_and_ignores_cached_steps() -> None:
+    """A step that takes longer than the rate: the ETA stops at τ·(steps left − 1), not 0;
+    steps done before the stage began (a cache) give no rate."""
+    from crankfe.cli.progress import ALPHA, EtaClock
+
+    cached = EtaClock(5, 3, 100.0)
+    assert cached.left(150.0) is None
+    clock = cached.advanced(4, 101.0)  # 1 s for the one measured step: 1 left
+    assert clock.left(101.5) == pytest.approx(0.5) and clock.left(500.0) == 0.0
+    slow = EtaClock(4, 0, 0.0).advanced(1, 1.0).advanced(2, 4.0)  # 1 s, then 3 s
+    tau = ALPHA * 3.0 + (1 - ALPHA) * 1.0
+    assert slow.left(4.0) == pytest.approx(2 * tau)
+    assert slow.left(100.0) == pytest.approx(tau)  # the work after the current step
+
+
+@pytest.mark.parametrize("width", [80, 60, 200])
+def test_a_row_fits_80_columns(width: int) -> None:
+    """A V8's 16-web description on an 80-column (and a 60- and 200-column) terminal:
+    one line per stage, none wider than min(width, 80); the description is cut with an
+    ellipsis, the count and ETA stay whole.  Rendered by rich itself (a console on a
+    string buffer)."""
+    import io
+
+    from rich.console import Console
+
+    from crankfe.cli.progress import EtaClock, make_progress
+
+    out = io.StringIO()
+    con = Console(file=out, width=width, force_terminal=True, color_system=None)
+    bar = make_progress(con)
+    webs = "condensing webs " + ", ".join(str(k) for k in range(1, 17))
+    bar.add_task(webs, total=16, completed=3, eta=EtaClock(16, 3, 0.0, 2.0))
+    bar.add_task("reading v8_crossplane.yaml", total=None)
+    con.print(bar.get_renderable())
+    rows = out.getvalue().splitlines()
+    assert len(rows) == 2 and max(len(r) for r in rows) <= min(width, 80)
+    assert "…" in rows[0] and "3/16" in rows[0] and "ETA 0:00:" in rows[0]

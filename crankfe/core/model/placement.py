@@ -283,11 +283,11 @@ def _segment_part(b: ModelBuilder, n: int, span: _Span, spec: CylinderSpec, KM: 
     return _Part(f"segment{n + 1}", K, M, (n0, n1), np.eye(12), sections, 0, "segment", frame)
 
 
-def _names(names: list[str]) -> str:
-    """``web1, web3`` or, for more than three, ``web1 … web8, 8 parts``."""
-    if len(names) <= 3:
-        return ", ".join(names)
-    return f"{names[0]} … {names[-1]}, {len(names)} parts"
+def _names(kind: str, numbers: list[int]) -> str:
+    """The parts one condensation serves: ``web 3`` or ``webs 1, 4, 5, 8``."""
+    if len(numbers) == 1:
+        return f"{kind} {numbers[0]}"
+    return f"{kind}s {', '.join(str(n) for n in numbers)}"
 
 
 _Spec = WebSpec | CylinderSpec
@@ -297,18 +297,18 @@ _Job = tuple[str, _Spec, Callable[[Any], _Matrices]]
 
 def _jobs(webs: list[WebSpec], segments: list[CylinderSpec]) -> list[_Job]:
     """One job per distinct web and segment (equal dimensions share one condensation),
-    its detail ``web k of n (the parts that use it)``."""
+    its detail the parts that use it, ``webs 1, 4, 5, 8`` (the count k of n is the
+    stage's own)."""
     groups: tuple[tuple[str, Sequence[_Spec], Callable[[Any], _Matrices]], ...] = (
         ("web", webs, condensed_web),
         ("segment", segments, condensed_cylinder),
     )
     jobs: list[_Job] = []
     for kind, specs, condense in groups:
-        users: dict[_Spec, list[str]] = {}
+        users: dict[_Spec, list[int]] = {}
         for n, spec in enumerate(specs):
-            users.setdefault(spec, []).append(f"{kind}{n + 1}")
-        jobs += [(f"{kind} {k + 1} of {len(users)} ({_names(names)})", spec, condense)
-                 for k, (spec, names) in enumerate(users.items())]  # fmt: skip
+            users.setdefault(spec, []).append(n + 1)
+        jobs += [(_names(kind, numbers), spec, condense) for spec, numbers in users.items()]
     return jobs
 
 
