@@ -156,7 +156,7 @@ SHAPE_TEXTS = {  # name → (replaced, replacement, key path)
         " [-40 mm, 40 mm]]"), "crankshaft.webs.overrides.2.outline[2].radius"),
     "outline-huge-point": ("2: {counterweight: none}", _OUTLINE.replace(
         "{v}", "[[-40 mm, -40 mm], [1e300 m, 0], [-40 mm, 40 mm]]"),
-        "crankshaft.webs.overrides.2.outline[1]"),
+        "crankshaft.webs.overrides.2.outline[1][0]"),  # above 100 crank radii (lengths.py)
     "fan-huge-boss": ("pin_boss_radius: 33 mm", "pin_boss_radius: 1e300 m",
                       "crankshaft.webs.pin_boss_radius"),
     "fan-huge-crank": ("crank_radius: 43 mm", "crank_radius: 1e300 m", "crankshaft.crank_radius"),
@@ -247,8 +247,8 @@ SIZES = [
     ("web-0.01mm", REFERENCE, "max_element_length: 10 mm ",
      "max_element_length: 10 mm\n  web_element_size: 0.01 mm ", "mesh.web_element_size"),
     ("radius-1e30m", REFERENCE, "crank_radius: 43 mm", "crank_radius: 1e30 m",
-     "mesh.web_element_size"),
-    ("width-1km", INSTALLED, "width: 80 mm", "width: 1 km", "mesh.web_element_size"),
+     "crankshaft.crank_radius"),  # implausible (lengths.py) before the mesh bound
+    ("width-1km", INSTALLED, "width: 80 mm", "width: 1 km", "crankshaft.webs.width"),
     ("df-1nHz", INSTALLED, "df: 1 Hz", "df: 1 nHz", "load_cases.excitation.df"),
     ("frf-n_points", INSTALLED, "analysis:", "frf: {n_points: 1000000000}\nanalysis:",
      "frf.n_points"),
@@ -560,6 +560,48 @@ def test_file_inputs() -> list[Hostile]:
     return out
 
 
+def plausible_inputs() -> list[Hostile]:
+    """Unit slips (issue 25): lengths against the crank, unknown units, a tab; on every
+    command that reads a case."""
+    commands = itertools.cycle(CASE_COMMANDS)
+    tab = _sub(INSTALLED, "\n  throw_angles:", "\n\tthrow_angles:")
+    out = [
+        _case_input(
+            f"plausible-journal-{name}",
+            next(commands),
+            _sub(INSTALLED, "    length: 24 mm", f"    length: {v}"),
+            "crankshaft.journals.length",
+            says=says,
+        )
+        for name, v, says in (
+            ("um", "24 um", "24 um: did you mean 24 mm?"),
+            ("2mm", "2 mm", "journal 2: 2 mm: did you mean 2 cm?"),
+            ("0.01mm", "0.01 mm", "0.01 mm: did you mean 0.01 m?"),
+            ("plain", "24", "24 (plain numbers are metres): did you mean"),
+        )
+    ]
+    out += [
+        _case_input("plausible-crank-radius-plain", next(commands),
+                    _sub(INSTALLED, "crank_radius: 43 mm", "crank_radius: 43"),
+                    "crankshaft.crank_radius", says="did you mean 43 mm?"),
+        _case_input("plausible-pin-um", next(commands),
+                    _sub(INSTALLED, "diameter: 48 mm", "diameter: 48 um"),
+                    "crankshaft.pins.diameter", says="48 um: did you mean 48 mm?"),
+        _case_input("plausible-cg-plain", next(commands),
+                    _sub(INSTALLED, "cg: [220 mm,", "cg: [220,"), "boundary.block.cg[0]",
+                    says="did you mean 220 mm?"),
+        _case_input("plausible-unit-Gpa", next(commands),
+                    _sub(INSTALLED, "E: 210 GPa", "E: 210 Gpa"), "material.E",
+                    says="(did you mean 'GPa'?)"),
+        _case_input("plausible-unit-MM", next(commands),
+                    _sub(INSTALLED, "width: 80 mm", "width: 80 MM"), "crankshaft.webs.width",
+                    says="(did you mean 'mm'?)"),
+        _case_input("plausible-tab", next(commands), tab, "(yaml)",
+                    says="a tab in the indentation"),
+    ]  # fmt: skip
+    return out
+
+
 FIFO, SPARSE = b"\0fifo", b"\0sparse"  # file contents made specially by materialise()
 
 
@@ -587,7 +629,7 @@ def battery() -> list[Hostile]:
     """Every input of the battery."""
     return [*value_inputs(), *shape_inputs(), *yaml_inputs(), *size_inputs(), *load_inputs(),
             *valid_inputs(), *out_inputs(), *sweep_inputs(), *result_inputs(),
-            *test_file_inputs(), *file_kind_inputs()]  # fmt: skip
+            *test_file_inputs(), *file_kind_inputs(), *plausible_inputs()]  # fmt: skip
 
 
 # --- running one input and judging it ------------------------------------------------------

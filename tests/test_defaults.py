@@ -507,6 +507,7 @@ SCHEMA_ONLY = {
     ("ExcitationSpec", "direction"): "an excitation given by its point only; core: both needed",
     ("HarmonicSpec", "pressure_unit"): "the unit of a pressure side file, read in io",
     ("HarmonicSpec", "cylinders"): "the format's word 'all' for the core's None",
+    ("HarmonicSpec", "strokes"): "the cycle io's trace check judges; the core's is 720° only",
     ("ChangeSpec", "webs"): "the format's word 'all' for the core's () (sweep file)",
     ("GridSpec", "webs"): "the format's word 'all' for the core's () (sweep file)",
     ("SweepSpec", "target"): "sweep file only: the study reads it from the spec",

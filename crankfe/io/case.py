@@ -41,6 +41,7 @@ from . import schema as s
 from .bounds import case_problem, check_web_scale
 from .case_webs import build_webs, web_yaml_path
 from .errors import CaseError
+from .lengths import check_lengths
 from .schema_base import check_booleans
 from .schema_frf import FRFSettings, damping_from_spec, frf_settings_from_spec
 from .schema_loads import load_set_from_spec
@@ -115,6 +116,7 @@ def load_case(path: str | Path) -> Case:
     """Read, validate and convert a case file (raises :class:`CaseError`)."""
     src = load_source(path)
     spec = _validate_schema(src)
+    check_lengths(spec, src)  # unit slips, before the geometry judges them
     crank = _crankshaft(spec, src)
     supports = _supports(spec, src, len(crank.journals))
     case = Case(
@@ -314,6 +316,14 @@ def _reciprocating(c: s.CrankshaftSpec, n: int, src: Source) -> list[float]:
     return list(masses)
 
 
+def _rotating(spec: s.CaseSpec) -> float:
+    """The con-rod big end's rotating mass per cylinder [kg]: ``load_cases.excitation.
+    inertia_forces.rotating_mass`` (0 without it); the model carries it at every pin."""
+    exc = spec.load_cases.excitation if spec.load_cases is not None else None
+    inertia = getattr(exc, "inertia_forces", None)  # a random excitation has none
+    return 0.0 if inertia is None else float(inertia.rotating_mass)
+
+
 def _material(m: s.MaterialSpec) -> Material:
     if m.nu is not None:
         nu = m.nu
@@ -342,6 +352,7 @@ def _crankshaft(spec: s.CaseSpec, src: Source) -> Crankshaft:
             front_counterweight=cws.get(2 * i + 1),
             rear_counterweight=cws.get(2 * i + 2),
             reciprocating_mass=recip[i],
+            rotating_mass=_rotating(spec),
         )
         for i in range(n)
     )
@@ -524,4 +535,6 @@ def _throw_path(part: str, attr: str, i: int, c: s.CrankshaftSpec) -> tuple[KeyP
         for j, cw in enumerate(c.counterweights):
             if cw.web == k:
                 return ("crankshaft", "counterweights", j, attr), ""
+    if part == "rotating_mass":
+        return ("load_cases", "excitation", "inertia_forces", "rotating_mass"), ""
     return ("crankshaft", part if part == "reciprocating_mass" else "throw_angles"), ""

@@ -123,7 +123,30 @@ def _symbol(sym: str) -> tuple[Factor, Exponents]:
     if prefix in _PREFIXES and base in _UNITS and _UNITS[base][2]:
         factor, exps, _ = _UNITS[base]
         return _PREFIXES[prefix] * factor, exps
-    raise UnitError(f"unknown unit {sym!r}")
+    hint = _did_you_mean(sym)
+    raise UnitError(f"unknown unit {sym!r}" + (f" (did you mean {hint!r}?)" if hint else ""))
+
+
+# the spellings a suggestion prefers (``MM`` → ``mm``, not megametres)
+_COMMON = ("um", "mm", "cm", "m", "g", "kg", "s", "ms", "Hz", "kHz", "N", "kN", "Pa",
+           "kPa", "MPa", "GPa", "bar", "J", "rad", "mrad", "deg", "rpm")  # fmt: skip
+
+
+def _did_you_mean(sym: str) -> str | None:
+    """The known unit symbol ``sym`` was likely meant as: the same letters in another case
+    (``Gpa`` → ``GPa``, common spellings first), else the closest common spelling."""
+    import difflib
+
+    known = [
+        *_COMMON,
+        *_UNITS,
+        *(p + b for b, (_, _, ok) in _UNITS.items() if ok for p in _PREFIXES),
+    ]
+    same = [k for k in dict.fromkeys(known) if k.lower() == sym.lower()]
+    if same:
+        return same[0]
+    close = difflib.get_close_matches(sym, _COMMON, n=1, cutoff=0.6)
+    return close[0] if close else None
 
 
 def _factor(token: str) -> tuple[Factor, Exponents]:

@@ -34,7 +34,8 @@ _PLAIN: dict[type[yaml.Node], tuple[str, ...]] = {
 
 
 class YamlLimitError(ValueError):
-    """A document over one of the limits; ``line`` is 1-based (0: unknown)."""
+    """A document over one of the limits (or indented with a tab); ``line`` is 1-based
+    (0: unknown)."""
 
     def __init__(self, line: int, message: str, path: tuple[object, ...] | None = None) -> None:
         self.line = line
@@ -74,10 +75,22 @@ def _check_depth(text: str, loader: type) -> None:
 
 
 def compose(text: str) -> yaml.Node | None:
-    """The node graph of ``text`` (one document), depth-bounded; YAML errors as PyYAML's.
+    """The node graph of ``text`` (one document), depth-bounded; YAML errors as PyYAML's,
+    but a tab in the indentation is a :class:`YamlLimitError` saying "tab".
 
     With libyaml (``yaml.CSafeLoader``, ~20× faster) the depth is checked on the event
     stream first; without it the pure-Python composer counts depth as it recurses."""
+    try:
+        return _compose(text)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        tab = _tab_problem(text, mark.line if mark is not None else -1)
+        if tab is not None:
+            raise tab from None
+        raise
+
+
+def _compose(text: str) -> yaml.Node | None:
     fast = getattr(yaml, "CSafeLoader", None)
     if fast is not None:
         _check_depth(text, fast)
@@ -87,6 +100,21 @@ def compose(text: str) -> yaml.Node | None:
         return loader.get_single_node()
     finally:
         loader.dispose()
+
+
+def _tab_problem(text: str, line: int) -> YamlLimitError | None:
+    """A YAML error at 0-based ``line`` whose indentation holds a tab: said as such
+    (libyaml says only "found character that cannot start any token")."""
+    lines = text.split("\n")
+    if not 0 <= line < len(lines):
+        return None
+    row = lines[line]
+    indent = row[: len(row) - len(row.lstrip(" \t"))]
+    if "\t" not in indent:
+        return None
+    column = indent.index("\t") + 1
+    return YamlLimitError(line + 1, f"a tab in the indentation (column {column}): YAML "
+                          "indents with spaces only; replace the tab by spaces")  # fmt: skip
 
 
 class Budget:
