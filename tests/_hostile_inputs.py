@@ -599,7 +599,24 @@ def plausible_inputs() -> list[Hostile]:
         _case_input("plausible-tab", next(commands), tab, "(yaml)",
                     says="a tab in the indentation"),
     ]  # fmt: skip
-    return out
+    return out + edge_inputs()
+
+
+def edge_inputs() -> list[Hostile]:
+    """Command edges (issue 25): an evaluation limit below one step, a run-up of a case
+    without one (no load cases; load cases without a runup)."""
+    update = ("update", "{d}/case.yaml", "--test", str(TEST_MODES), "-p",
+              "crankshaft.webs.thickness", "--max-evals", "1", "--out", "{d}/out")  # fmt: skip
+    return [
+        Hostile("edge-update-max-evals-1", update, {"case.yaml": TINY}, 2, "case.yaml",
+                "--max-evals", says="at least 2 model evaluations"),
+        Hostile("edge-runup-no-load-cases", ("runup", "{d}/case.yaml", "--out", "{d}/out"),
+                {"case.yaml": REFERENCE}, 2, "case.yaml", "load_cases",
+                says="e.g. load_cases: {bore: 86 mm, excitation: {type: harmonic"),
+        Hostile("edge-runup-no-runup", ("runup", "{d}/case.yaml", "--out", "{d}/out"),
+                {"case.yaml": INSTALLED}, 2, "case.yaml", "load_cases.runup",
+                says="missing: add under load_cases: runup: {rpm:"),
+    ]  # fmt: skip
 
 
 FIFO, SPARSE = b"\0fifo", b"\0sparse"  # file contents made specially by materialise()

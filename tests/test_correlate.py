@@ -115,7 +115,7 @@ def test_update_recovers_a_known_flywheel_mass(ref, tmp_path: Path) -> None:
     t = solve_modes(m, ModalSettings(6), free=True)
     test = TestData("synthetic", t.frequencies, t.families, np.full(6, np.nan))
     params = check_params(case, ["lumped_masses.flywheel.mass=0.5x:2x"])
-    res = run_update(frequencies(case, params, 12), params, test, max_nfev=8)
+    res = run_update(frequencies(case, params, 12), params, test, max_evals=16)
     assert res.values[0] == pytest.approx(8.0, rel=0.01)
     assert max(abs(p.error_pct) for p in res.after) < 0.05
     assert max(abs(p.error_pct) for p in res.before) > 0.5

@@ -37,6 +37,7 @@ if TYPE_CHECKING:
     from crankfe.core.model.assembly import SystemMatrices
     from crankfe.core.model.model import FEModel
     from crankfe.io.case import Case
+    from crankfe.io.errors import CaseError
     from crankfe.io.results_frf import FRFData
     from crankfe.studies.inputs import InputError
 
@@ -307,12 +308,7 @@ def runup(study: Study) -> RunupResults:
 
     case = study.case
     if case.load_cases is None or case.load_cases.runup is None:
-        raise case.source.error(
-            ("load_cases", "runup"),
-            "missing: add load_cases.runup: "
-            "{rpm: {from: 800, to: 6500, step: 25}} "
-            "(docs/firing-and-sweep.md)",
-        )
+        raise _no_runup(case)
     with _load_case_errors(case):
         modes = study.modes(runup_settings(case.load_cases, case.modal.rigid_tol))
         s = run_runup(case, study.model, study.matrices, modes)
@@ -325,6 +321,20 @@ def runup(study: Study) -> RunupResults:
         _writer=_runup_writer(study, modes, s),
         _export=lambda out: _paths(write_runup_outputs(out, case, study.model, modes, s)),
     )
+
+
+def _no_runup(case: Case) -> CaseError:
+    """A run-up asked of a case without ``load_cases.runup``: at the load_cases line (the
+    file's first without one), with what to add."""
+    runup = "runup: {rpm: {from: 800 rpm, to: 6500 rpm, step: 25 rpm}}"
+    if case.load_cases is None:
+        return case.source.error(("load_cases",), "missing: crankfe runup needs a load_cases "
+                                 "section with a harmonic excitation and a run-up, e.g. "
+                                 "load_cases: {bore: 86 mm, excitation: {type: harmonic, rpm: "
+                                 f"3000 rpm, pressure_file: trace.csv}}, {runup}}} "
+                                 "(docs/firing-and-sweep.md)")  # fmt: skip
+    return case.source.error(("load_cases", "runup"), f"missing: add under load_cases: {runup} "
+                             "(and a harmonic excitation; docs/firing-and-sweep.md)")  # fmt: skip
 
 
 def _runup_writer(study: Study, modes: ModalResult, s: RunupStudy) -> Callable[[Path], None]:

@@ -105,16 +105,21 @@ def update(
     study: Study, test: Path, params: list[str], max_evals: int, log: Callable[[str], None] | None
 ) -> UpdateResults:
     """Model updating to the test frequencies (``crankfe update``)."""
+    from crankfe.io.errors import CaseError
     from crankfe.io.update_case import check_params, frequencies
-    from crankfe.studies.update import run_update
+    from crankfe.studies.update import optimiser_steps, run_update
     from crankfe.studies.update_report import report
 
     case = study.case
     data = read_test(study, test, with_model=False) or read_test(study, test)
     assert data is not None  # with the model built, every format reads
     checked = check_params(case, params)
+    try:
+        optimiser_steps(max_evals, len(checked))
+    except ValueError as exc:
+        raise CaseError(str(case.path), 0, "--max-evals", f"{max_evals}: {exc}") from None
     res = run_update(
-        frequencies(case, checked, 2 * data.n_modes), checked, data, max_nfev=max_evals, log=log
+        frequencies(case, checked, 2 * data.n_modes), checked, data, max_evals=max_evals, log=log
     )
     return _update_result(case, test, checked, res, report(case.name, res))
 

@@ -29,6 +29,7 @@ from ._app import (
 
 if TYPE_CHECKING:
     from crankfe.api.results import FiringData, SweepResults
+    from crankfe.api.study import Study
     from crankfe.core.dynamics.records import SweepResult, VariantResult
     from crankfe.core.runtime.parallel import Prepared
 
@@ -262,7 +263,9 @@ def run(
     junit: JunitOpt = None, json: JsonOpt = None,
 ) -> None:  # fmt: skip
     """The whole pipeline: modal, FRF, firing load cases and RMS; one HDF5, one summary;
-    judge the frequency, RMS and bearing-force requirements (exit 3 if one fails).
+    judge the frequency, RMS and bearing-force requirements (exit 3 if one fails).  A case
+    without load_cases runs what it has (modal and FRF, their files as those commands
+    write them) and says what it skipped.
 
     Files: OUT/<case>.h5 (/model /modal /frf /loads /response /rms), OUT/<case>_rms.csv,
     OUT/<case>_rms.md, PNG figures.
@@ -276,6 +279,8 @@ def run(
     draw = plots and have_matplotlib(importing=False)
     with _figures(draw) as drawing:  # the figures on a second core while the FRF runs
         study = open_study(case_file)
+        if study.case.load_cases is None:
+            return _without_loads(study, case_file, out, plots, ci)
         with guard(case_file):
             result = study.run()
         if draw:
@@ -288,3 +293,40 @@ def run(
         print_firing(result.info.case_title, result.table)
 
     finish("run", study.case.name, result, result.requirements, files, ci, show)
+
+
+SKIPPED = ("skipped: the firing load cases, RMS and Figs. 7-8: the case has no load_cases "
+           "section (add one, e.g. load_cases: {bore: 86 mm, gas_pressure: 60 bar}; "
+           "docs/firing-and-sweep.md)")  # fmt: skip
+
+
+def _without_loads(study: Study, case_file: Path, out: Path, plots: bool, ci: CI) -> None:
+    """``crankfe run`` on a case without load cases: modal and FRF (the files of
+    ``crankfe modal`` and ``crankfe frf``), then what was skipped; exit 0 unless a
+    frequency requirement fails."""
+    from crankfe.core.runtime.progress import stage
+
+    from .gate import finish
+    from .printing import print_modes
+
+    with guard(case_file):
+        modal = study.modal()
+        frf = study.frf()
+    files = exported(modal, out, case_file)
+    frf_files = exported(frf, out, case_file)
+    files += frf_files
+    if plots and have_matplotlib():
+        from crankfe.api.figures import draw
+
+        with stage("plots"):
+            files += draw(frf, out, frf_files[0].stem)
+    d = frf.frf
+
+    def show() -> None:
+        print_modes(modal.info.case_title, modal.modes)
+        con = console()
+        con.print(f"FRF {d.method}; {d.frequencies.size} frequencies, {len(d.outputs)} outputs "
+                  f"× {len(d.inputs)} inputs", soft_wrap=True)  # fmt: skip
+        con.print(SKIPPED, soft_wrap=True)
+
+    finish("run", study.case.name, modal, modal.requirements, files, ci, show)

@@ -155,7 +155,15 @@ def update(
         ),
     ],
     out: OutOpt = Path("results"),
-    max_evals: Annotated[int, typer.Option(help="Limit on model evaluations.")] = 12,
+    max_evals: Annotated[
+        int,
+        typer.Option(
+            help=(
+                "Limit on model evaluations, all counted: an optimiser step costs one, and its "
+                "Jacobian one per parameter (at least 1 + parameters)."
+            )
+        ),
+    ] = 12,
 ) -> None:
     """Update case parameters to the test frequencies; writes <case>_updated.yaml + table."""
     check_out(out)

@@ -25,7 +25,7 @@ from crankfe.core.runtime.progress import stage
 
 from .correlate import Pair, pair_modes
 
-__all__ = ["Frequencies", "Parameter", "UpdateResult", "run_update"]
+__all__ = ["Frequencies", "Parameter", "UpdateResult", "optimiser_steps", "run_update"]
 
 
 class Parameter(Protocol):
@@ -68,15 +68,29 @@ def _conditioning(J: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return sv, cov / np.outer(d, d)
 
 
+def optimiser_steps(max_evals: int, n_params: int) -> int:
+    """scipy's ``max_nfev`` for at most ``max_evals`` model evaluations in all.
+
+    least_squares (trf, 2-point differences) evaluates the model nfev + njev·n times (its
+    Jacobians are not counted in nfev; njev ≤ nfev), and the before/after tables reuse
+    evaluated points, so nfev ≤ max_evals // (1 + n) keeps the total within the limit.
+    At least one step with its Jacobian: ``max_evals`` ≥ 1 + n."""
+    if max_evals < 1 + n_params:
+        raise ValueError(f"at least {1 + n_params} model evaluations are needed for "
+                         f"{n_params} parameter(s): one step and its Jacobian")  # fmt: skip
+    return max_evals // (1 + n_params)
+
+
 def run_update(
     frequencies: Frequencies,
     params: tuple[Parameter, ...],
     test: TestData,
-    max_nfev: int = 12,
+    max_evals: int = 12,
     diff_step: float = 0.03,
     log: Callable[[str], None] | None = None,
 ) -> UpdateResult:
-    """Fit the parameters to the test frequencies (pairing by family + frequency)."""
+    """Fit the parameters to the test frequencies (pairing by family + frequency), with at
+    most ``max_evals`` model evaluations in all (:func:`optimiser_steps`)."""
     if test.shapes is not None and log:
         log("note: update pairs by family and frequency (shapes are used by correlate)")
     x0 = np.ones(len(params))
@@ -84,13 +98,17 @@ def run_update(
     hi = np.array([p.upper / p.p0 for p in params])
     p0 = np.array([p.p0 for p in params])
     count = [0]
+    seen: dict[bytes, list[Pair]] = {}  # x → its pairs: the before/after tables are no extra
     with stage("updating") as s:
 
         def pairs(x: np.ndarray) -> list[Pair]:
-            count[0] += 1
-            s.note(f"model evaluation {count[0]}")
-            f, fam = frequencies(x * p0)
-            return pair_modes(f, fam, test, None)
+            key = np.asarray(x, dtype=float).tobytes()
+            if key not in seen:
+                count[0] += 1
+                s.note(f"model evaluation {count[0]}")
+                f, fam = frequencies(x * p0)
+                seen[key] = pair_modes(f, fam, test, None)
+            return seen[key]
 
         def resid(x: np.ndarray) -> np.ndarray:
             r = np.array([p.error_pct / 100.0 for p in pairs(x)])
@@ -105,7 +123,7 @@ def run_update(
             x0,
             bounds=(lo, hi),
             diff_step=diff_step,
-            max_nfev=max_nfev,
+            max_nfev=optimiser_steps(max_evals, len(params)),
             xtol=1e-3,
             ftol=1e-4,
             gtol=1e-6,
