@@ -36,7 +36,7 @@ def _sdof_runup(exc: ld.HarmonicExcitation, gas: float, rpm: np.ndarray) -> np.n
     crank = ld.CrankInfo(0.043, (0.0,), (0.3,))
     orders, ms = ru._mean_squares(model, mats, modes, Damping(loss_factor=ETA), (lc,), loads,
                                   crank, rpm, obs, obs[0].dofs)  # fmt: skip
-    return orders, ms[0, :, 0].reshape(rpm.size, orders.size)
+    return orders, ms[0][:, 0].reshape(rpm.size, orders.size)
 
 
 def test_one_pressure_order_matches_the_oscillator_closed_form() -> None:

@@ -97,7 +97,12 @@ def runup_figures(s: RunupStudy, out: Path, stem: str) -> list[Path]:
 
     names = ("rms", "order_cuts", "campbell", "waterfall")
     fns = (pr.plot_runup_rms, pr.plot_order_cuts, pr.plot_campbell, pr.plot_waterfall)
-    return [fn(s, out / f"{stem}_{name}.png") for name, fn in zip(names, fns)]
+    written = [fn(s, out / f"{stem}_{name}.png") for name, fn in zip(names, fns)]
+    if s.angular is not None:  # the torsional view (not in files before it existed)
+        from crankfe.plots.torsion import plot_angular
+
+        written.append(plot_angular(s, out / f"{stem}_angular.png", stem))
+    return written
 
 
 def _correlation_figures(r: CorrelationResults, out: Path, stem: str) -> list[Path]:

@@ -113,6 +113,27 @@ def print_runup(title: str, s: RunupStudy) -> None:
         f"{len(s.critical)} critical speeds in the range; peak at {j}, {rpm:g} rpm{why}",
         soft_wrap=True,
     )
+    print_angular(s)
+
+
+def print_angular(s: RunupStudy) -> None:
+    """The angular vibration about the crank axis: each channel's peak overall RMS and
+    largest order amplitude [deg] with their speeds (nothing for an older file)."""
+    import numpy as np
+
+    a = s.angular
+    if a is None:
+        return
+    rms, amp = np.degrees(a.rms), np.degrees(a.order_amplitude)
+    grid = Grid("angular vibration θx [deg] (twist = pulley − flywheel)",
+                ("channel", "peak RMS", "at rpm", "max order amp.", "order", "at rpm"),
+                left=frozenset({"channel"}))  # fmt: skip
+    for ci, ch in enumerate(a.channels):
+        r = int(np.argmax(rms[:, ci]))
+        ro, o = np.unravel_index(int(np.argmax(amp[:, :, ci])), amp.shape[:2])
+        grid.add(ch, f"{rms[r, ci]:.4g}", f"{s.rpm[r]:g}", f"{amp[ro, o, ci]:.4g}",
+                 f"{s.orders[o]:g}", f"{s.rpm[ro]:g}")  # fmt: skip
+    emit(grid)
 
 
 def print_sweep(result: SweepResult) -> None:

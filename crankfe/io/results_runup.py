@@ -8,10 +8,14 @@
     /runup/orders_rms/<quantity> (r, o, j, 3) each order's RMS (order cuts); attrs units, frame
     /runup/campbell    natural_frequencies (m,), families (m,); critical speeds as columns
                        mode, frequency, family, order, rpm
+    /runup/angular     rms (r, c) overall RMS, order_amplitude (r, o, c) each order's
+                       amplitude (0-peak), both in deg (units "deg"); attrs channels
+                       (pulley = nose θx, flywheel = flange θx, twist = pulley − flywheel)
 
 ``<case>_runup_rms.csv``: rpm, journal, quantity, unit, rms_y, rms_z, rms_radial, frame;
 ``<case>_critical_speeds.csv``: mode, frequency_Hz, family, order, rpm;
-``<case>_runup.md``: the peak of every journal and the critical speeds.
+``<case>_runup_angular.csv``: rpm, channel, rms_deg, then amplitude_deg_order_<k> per order;
+``<case>_runup.md``: the peak of every journal, the angular vibration and the critical speeds.
 """
 
 from __future__ import annotations
@@ -29,13 +33,14 @@ from .results import h5_strings, put, staged, write_h5_file
 
 if TYPE_CHECKING:
     from crankfe.core.dynamics.modal import ModalResult
-    from crankfe.core.dynamics.records import RunupStudy
+    from crankfe.core.dynamics.records import AngularVibration, RunupStudy
     from crankfe.core.model.model import FEModel
 
     from .case import Case
 
 __all__ = [
     "RunupFiles",
+    "angular_csv",
     "read_runup",
     "runup_csv",
     "runup_markdown",
@@ -52,6 +57,7 @@ class RunupFiles:
     csv: Path
     critical_csv: Path
     markdown: Path
+    angular_csv: Path
 
 
 def write_runup_group(f: h5py.File, s: RunupStudy) -> None:
@@ -78,6 +84,47 @@ def write_runup_group(f: h5py.File, s: RunupStudy) -> None:
     put(c, "family", h5_strings(x.family for x in crit), None)
     put(c, "order", np.array([x.order for x in crit], dtype=float), "1")
     put(c, "rpm", np.array([x.rpm for x in crit], dtype=float), "rpm")
+    if s.angular is not None:
+        a = g.create_group("angular")
+        a.attrs["channels"] = h5_strings(s.angular.channels)
+        put(a, "rms", np.degrees(s.angular.rms), "deg")
+        put(a, "order_amplitude", np.degrees(s.angular.order_amplitude), "deg")
+
+
+def angular_csv(s: RunupStudy) -> str:
+    """rpm, channel, rms_deg, amplitude_deg_order_<k> … (full precision; the header only
+    for a file written before the angular vibration existed)."""
+    a = s.angular
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["rpm", "channel", "rms_deg", *(f"amplitude_deg_order_{k:g}" for k in s.orders)])
+    if a is None:
+        return buf.getvalue()
+    rms, amp = np.degrees(a.rms), np.degrees(a.order_amplitude)
+    for ci, ch in enumerate(a.channels):
+        for ri, n in enumerate(s.rpm):
+            w.writerow([repr(float(n)), ch, repr(float(rms[ri, ci])),
+                        *map(repr, amp[ri, :, ci].tolist())])  # fmt: skip
+    return buf.getvalue()
+
+
+def _angular_lines(s: RunupStudy) -> list[str]:
+    """The Markdown rows of the angular vibration: each channel's peak overall RMS and
+    its largest order amplitude [deg], with their speeds."""
+    a = s.angular
+    if a is None:
+        return []
+    rms, amp = np.degrees(a.rms), np.degrees(a.order_amplitude)
+    lines = ["", "Angular vibration about the crank axis (pulley = nose, flywheel = flange, "
+             "twist = pulley − flywheel):", "",
+             "| channel | peak RMS [deg] | at rpm | largest order amplitude [deg] | order | "
+             "at rpm |", "|---|---:|---:|---:|---:|---:|"]  # fmt: skip
+    for ci, ch in enumerate(a.channels):
+        r = int(np.argmax(rms[:, ci]))
+        ro, o = np.unravel_index(int(np.argmax(amp[:, :, ci])), amp.shape[:2])
+        lines.append(f"| {ch} | {rms[r, ci]:.4g} | {s.rpm[r]:g} | {amp[ro, o, ci]:.4g} | "
+                     f"{s.orders[o]:g} | {s.rpm[ro]:g} |")  # fmt: skip
+    return lines
 
 
 def runup_csv(s: RunupStudy) -> str:
@@ -125,18 +172,20 @@ def runup_markdown(title: str, s: RunupStudy) -> str:
               "|---:|---:|---:|---:|---|"]  # fmt: skip
     lines += [f"| {c.rpm:.0f} | {c.order:g} | {c.mode} | {c.frequency:.1f} | {c.family} |"
               for c in s.critical]  # fmt: skip
-    return "\n".join(lines) + "\n"
+    return "\n".join(lines + _angular_lines(s)) + "\n"
 
 
 def write_runup_outputs(
     out_dir: str | Path, case: Case, model: FEModel, modal: ModalResult, s: RunupStudy
 ) -> RunupFiles:
-    """Write the four files atomically (all or none)."""
+    """Write the five files atomically (all or none)."""
     out = Path(out_dir)
     stem = f"{case.name}_runup"
     files = RunupFiles(out / f"{stem}.h5", out / f"{stem}_rms.csv",
-                       out / f"{case.name}_critical_speeds.csv", out / f"{stem}.md")  # fmt: skip
-    with staged([files.h5, files.csv, files.critical_csv, files.markdown]) as tmp:
+                       out / f"{case.name}_critical_speeds.csv", out / f"{stem}.md",
+                       out / f"{stem}_angular.csv")  # fmt: skip
+    with staged([files.h5, files.csv, files.critical_csv, files.markdown,
+                 files.angular_csv]) as tmp:  # fmt: skip
         write_h5_file(tmp[0], case, model, modal, "runup")
         with h5py.File(tmp[0], "a") as f:
             f.attrs["analysis"] = "run-up, " + ("free-free" if case.free else "installed")
@@ -144,6 +193,7 @@ def write_runup_outputs(
         tmp[1].write_text(runup_csv(s), encoding="utf-8")
         tmp[2].write_text(critical_csv(s), encoding="utf-8")
         tmp[3].write_text(runup_markdown(case.title or case.name, s), encoding="utf-8")
+        tmp[4].write_text(angular_csv(s), encoding="utf-8")
     return files
 
 
@@ -175,7 +225,20 @@ def read_runup(path: str | Path) -> RunupStudy:
             natural_frequencies=c["natural_frequencies"][()],
             families=tuple(_text(x) for x in c["families"][()]),
             critical=crit,
+            angular=_read_angular(g),
         )
+
+
+def _read_angular(g: h5py.Group) -> AngularVibration | None:
+    """/runup/angular back in rad (None in a file written before it existed)."""
+    from crankfe.core.dynamics.records import AngularVibration
+
+    if "angular" not in g:
+        return None
+    a = g["angular"]
+    channels = tuple(_text(c) for c in a.attrs["channels"])
+    return AngularVibration(channels, np.radians(a["rms"][()]),
+                            np.radians(a["order_amplitude"][()]))  # fmt: skip
 
 
 def _text(v: object) -> str:

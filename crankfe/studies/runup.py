@@ -9,6 +9,12 @@ journal channel c to order k is X_ck(n) = T_c(f) · F_k(n) (T from the FRF, as i
 LC3 is its vertical and lateral parts, whose mean squares add.  The modes come from the
 installed model once; the FRF is evaluated at all n_speeds × n_orders line frequencies
 in chunks.  Critical speeds: :mod:`crankfe.core.dynamics.campbell`.
+
+The torsional view: θx at the pulley (the nose), the flywheel (the flange) and the
+shaft's twist between them, Θ_k(n) = T_θ(f) · F_k(n) the same way — each order's
+amplitude |Θ_k| (√2 × its RMS) and the overall RMS sqrt(Σ_k ½ |Θ_k|²)
+(:class:`~crankfe.core.dynamics.records.AngularVibration`).  The torque comes from the
+load case's forces off the axis (the side thrust on a pin at the throw radius).
 """
 
 from __future__ import annotations
@@ -28,15 +34,24 @@ from crankfe.core.dynamics.loads import (
     pressure_orders,
 )
 from crankfe.core.dynamics.modal import ModalResult, ModalSettings
-from crankfe.core.dynamics.records import RunupStudy
+from crankfe.core.dynamics.records import AngularVibration, RunupStudy
 from crankfe.core.model.assembly import SystemMatrices
+from crankfe.core.model.dofmap import PointDof
 from crankfe.core.model.model import FEModel
 from crankfe.core.runtime.progress import stage
 
 from .inputs import CaseInputs, InputError
 from .response import QUANTITIES, Observation, journal_observation, receptance
 
-__all__ = ["RunupStudy", "run_runup", "runup_load_case", "runup_modes", "runup_settings"]
+__all__ = [
+    "ANGULAR_CHANNELS",
+    "RunupStudy",
+    "angular_observation",
+    "run_runup",
+    "runup_load_case",
+    "runup_modes",
+    "runup_settings",
+]
 
 _REF_RPM = 1000.0
 _CHUNK = 512
@@ -102,14 +117,15 @@ def _mean_squares(
     rpm: np.ndarray,
     obs: list[Observation],
     dofs: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray]:
-    """(n_q, n_r·n_o, n_ch) mean squares of every channel at every line, parts added."""
+) -> tuple[np.ndarray, list[np.ndarray]]:
+    """(orders, per observation (n_r·n_o, n_ch) mean squares of every channel at every
+    line, parts added)."""
     exc = loads.excitation
     assert isinstance(exc, HarmonicExcitation)
     orders = pressure_orders(exc)[0]
     f = (orders[None, :] * rpm[:, None] / 60.0).ravel()
     scale = ((rpm / _REF_RPM) ** 2)[:, None, None]
-    ms = np.zeros((len(obs), f.size, obs[0].A0.shape[0]))
+    ms = [np.zeros((f.size, o.A0.shape[0])) for o in obs]
     with stage("run-up", total=len(parts) * f.size, detail=f"{rpm.size} speeds") as s:
         for part in parts:
             inputs, g, h = _lines(part, loads, crank)
@@ -120,9 +136,29 @@ def _mean_squares(
                 H = receptance(model, mats, modes, f[sl], cols, dofs, damping).receptance
                 x = np.einsum("fdi,fi->fd", H, F[sl])
                 for q, m in enumerate(_channel_ms(obs, dofs, x, 2 * np.pi * f[sl])):
-                    ms[q, sl] += m
+                    ms[q][sl] += m
                 s.advance(sl.stop - sl.start)
     return orders, ms
+
+
+ANGULAR_CHANNELS = ("pulley", "flywheel", "twist")
+
+
+def angular_observation(model: FEModel) -> Observation:
+    """θx at the nose (the pulley), at the flange (the flywheel) and their difference
+    (the shaft's twist): channels :data:`ANGULAR_CHANNELS` [rad]."""
+    dofs = model.dofmap.indices([PointDof("nose", "rx"), PointDof("flange", "rx")])
+    order = np.argsort(dofs)
+    A0 = np.array([[1.0, 0.0], [0.0, 1.0], [1.0, -1.0]])[:, order]
+    zero = np.zeros_like(A0)
+    return Observation(dofs[order], ANGULAR_CHANNELS, A0, zero, zero)
+
+
+def _angular(ms: np.ndarray, n_rpm: int, n_orders: int) -> AngularVibration:
+    """The angular vibration from its mean squares (n_r·n_o, n_c) [rad²]."""
+    order_ms = ms.reshape(n_rpm, n_orders, -1)
+    return AngularVibration(ANGULAR_CHANNELS, np.sqrt(order_ms.sum(axis=1)),
+                            np.sqrt(2.0 * order_ms))  # fmt: skip
 
 
 def runup_settings(loads: LoadSet, rigid_tol: float = 1.0) -> ModalSettings:
@@ -164,15 +200,17 @@ def run_runup(
     rpm = runup.speeds()
     journals = journal_names(model)
     obs = [journal_observation(model, q, journals) for q in QUANTITIES]
+    obs.append(angular_observation(model))
     dofs = np.array(sorted(set().union(*(set(o.dofs.tolist()) for o in obs))))
     frf_modes = None if loads.method == "direct" else modes
-    orders, ms = _mean_squares(model, mats, frf_modes, case.damping, _parts(lc), loads,
-                               crank_info(case), rpm, obs, dofs)  # fmt: skip
-    ms = ms.reshape(len(obs), rpm.size, orders.size, len(journals), 2)
+    orders, per_obs = _mean_squares(model, mats, frf_modes, case.damping, _parts(lc), loads,
+                                    crank_info(case), rpm, obs, dofs)  # fmt: skip
+    angular = _angular(per_obs.pop(), rpm.size, orders.size)
+    ms = np.stack(per_obs).reshape(len(QUANTITIES), rpm.size, orders.size, len(journals), 2)
     order_ms = np.concatenate([ms, ms.sum(axis=-1, keepdims=True)], axis=-1)
     crit = critical_speeds(modes.frequencies, modes.families, orders, (rpm[0], rpm[-1]))
     label = (f"pressure trace at every speed, engine orders 0.5–{exc.max_order:g}"
              + (", inertia forces ∝ ω²" if exc.inertia is not None else ""))  # fmt: skip
     return RunupStudy(lc.name, label, loads.quantity, rpm, orders, journals, QUANTITIES,
                       np.sqrt(order_ms.sum(axis=2)), np.sqrt(order_ms), modes.frequencies,
-                      tuple(modes.families), crit)  # fmt: skip
+                      tuple(modes.families), crit, angular)  # fmt: skip

@@ -22,6 +22,7 @@ from crankfe.core.model.dofmap import PointDof
 from crankfe.core.requirements import Verdict
 
 __all__ = [
+    "AngularVibration",
     "FRFStudy",
     "FiringStudy",
     "JournalResponse",
@@ -209,12 +210,34 @@ class RankedVariant:
 
 
 @dataclass(frozen=True)
+class AngularVibration:
+    """Angular vibration θx about the crank axis over a run-up, the torsional view.
+
+    channels: "pulley" (the nose), "flywheel" (the flange) and "twist" (pulley − flywheel,
+    the shaft's wind-up); rms (n_r, n_c) the overall RMS sqrt(Σ_k ½ |Θ_k|²) [rad];
+    order_amplitude (n_r, n_o, n_c) each order's amplitude |Θ_k| = √2 × its RMS [rad]
+    (0-peak; an uncorrelated load case's parts added in mean square).
+    """
+
+    channels: tuple[str, ...]
+    rms: np.ndarray
+    order_amplitude: np.ndarray
+
+    def peak(self, channel: str) -> tuple[float, float]:
+        """(index of the speed, overall RMS [rad]) of the largest RMS of ``channel``."""
+        col = self.rms[:, self.channels.index(channel)]
+        r = int(np.argmax(col))
+        return r, float(col[r])
+
+
+@dataclass(frozen=True)
 class RunupStudy:
     """Run-up results.
 
     rpm (n_r,); orders (n_o,); rms (n_q, n_r, n_j, 3) in y, z, radial; order_rms
     (n_q, n_r, n_o, n_j, 3) each order's RMS ½|X|² (its "order cut"); natural
-    frequencies [Hz] and families of the installed modes; the critical speeds.
+    frequencies [Hz] and families of the installed modes; the critical speeds;
+    angular: the torsional vibration at pulley and flywheel (None in older files).
     """
 
     load_case: str
@@ -229,6 +252,7 @@ class RunupStudy:
     natural_frequencies: np.ndarray
     families: tuple[str, ...]
     critical: tuple[CriticalSpeed, ...]
+    angular: AngularVibration | None = None
 
     def table(self, quantity: str | None = None, component: str = "radial") -> np.ndarray:
         """(n_r, n_j) RMS of ``quantity`` (default: the ranking one) against speed."""
