@@ -138,7 +138,7 @@ GOLDEN: dict[str, dict[str, float | str]] = {
     "i4_runup": {  # crankfe runup cases/i4_runup.yaml
         "speeds": "229",
         "orders": "24",
-        "peak rms": 221.815793,  # [m/s²], relative acceleration, radial
+        "peak rms": 221.817427,  # [m/s²], relative acceleration, radial
         "peak journal": "J5",
         "peak rpm": "5775",
         "peak order": "6",
@@ -151,7 +151,7 @@ GOLDEN: dict[str, dict[str, float | str]] = {
     "v8_crossplane": {  # crankfe runup cases/v8_crossplane.yaml
         "speeds": "229",
         "orders": "24",
-        "peak rms": 182.541631,
+        "peak rms": 182.622091,
         "peak journal": "J5",
         "peak rpm": "6300",
         "peak order": "5.5",

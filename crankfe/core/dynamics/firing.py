@@ -92,11 +92,21 @@ def tdc_angles(
     return np.round(np.asarray(raw) % 360.0, 9) % 360.0
 
 
-def order_phases(order: Sequence[int], tdc: np.ndarray) -> np.ndarray | None:
-    """φ_c of a firing order: its first cylinder at its TDC, each next one at its first
-    TDC after the one before (at equal intervals 720°/n when the engine fires evenly);
-    None when the order does not fit in one 720° cycle."""
-    phases = np.zeros(len(order))
+def order_phases(
+    order: Sequence[int], tdc: np.ndarray, even_only: bool = True
+) -> np.ndarray | None:
+    """φ_c of a firing order: its first cylinder at its TDC and the others at equal
+    intervals 720°/n, each at one of its own TDCs; with ``even_only`` False (an engine
+    that cannot fire evenly) else each at its first TDC after the one before, within one
+    720° cycle.  None when the order does not fit."""
+    n = len(order)
+    phases = np.zeros(n)
+    for place, cyl in enumerate(order):
+        phases[cyl - 1] = tdc[order[0] - 1] + 720.0 * place / n
+    if _misses(phases, tdc).size == 0:
+        return phases
+    if even_only:
+        return None
     t = float(tdc[order[0] - 1])
     phases[order[0] - 1] = t
     for cyl in order[1:]:
@@ -150,7 +160,7 @@ def _most_even_order(tdc: np.ndarray) -> tuple[int, ...]:
     for late in itertools.product((0.0, 360.0), repeat=n - 1):
         t = (np.concatenate([[0.0], tdc[1:] - tdc[0] + np.asarray(late)])) % 720.0
         order = tuple(int(c) + 1 for c in np.argsort(t, kind="stable"))
-        phases = order_phases(order, tdc)
+        phases = order_phases(order, tdc, even_only=False)
         if phases is None:
             continue
         gaps = np.diff(np.append(np.sort(phases), phases[0] + 720.0))
@@ -197,7 +207,9 @@ def _sense(rotation: int) -> str:
 def _check_order(
     order: Sequence[int], tdc: np.ndarray, fit: tuple[int, ...], other: np.ndarray, rotation: int
 ) -> np.ndarray:
-    """The phases of a firing order the user gave (LoadError naming one that fits)."""
+    """The phases of a firing order the user gave (LoadError naming one that fits): at
+    even intervals when the engine can fire evenly (its default does), else each
+    cylinder at its first TDC after the one before."""
     n = tdc.size
     if sorted(order) != list(range(1, n + 1)):
         raise LoadError(
@@ -205,17 +217,18 @@ def _check_order(
             f"give each of the {n} cylinders once, got {_dash(order)} "
             f"(an order that fits the throws: {_dash(fit)})",
         )
-    phases = order_phases(order, tdc)
+    even = order_phases(fit, tdc) is not None
+    phases = order_phases(order, tdc, even_only=even)
     if phases is None:
-        also = order_phases(order, other) is not None
+        also = order_phases(order, other, even_only=even) is not None
         hint = f"; {_dash(order)} fits rotation: {_sense(-rotation)}" if also else ""
         tdcs = ", ".join(f"{c + 1}: {t:g}" for c, t in enumerate(tdc))
+        how = f"every {720.0 / n:g} deg" if even else "one after the other within 720 deg"
         raise LoadError(
             "firing_order",
             f"{_dash(order)} does not fit the throws with rotation: {_sense(rotation)} "
-            f"(each cylinder fires at its own top dead centre, one after the other within "
-            f"720 deg; TDCs mod 360 deg, cylinder: angle {tdcs}); an order that fits: "
-            f"{_dash(fit)}{hint}",
+            f"(each cylinder fires at its own top dead centre, {how}; TDCs mod 360 deg, "
+            f"cylinder: angle {tdcs}); an order that fits: {_dash(fit)}{hint}",
         )
     return phases
 
@@ -232,7 +245,7 @@ def _check_phases(
     if bad.size:
         c = int(bad[0])
         fit = fitting_order()
-        fitting = order_phases(fit, tdc)
+        fitting = order_phases(fit, tdc, even_only=False)
         assert fitting is not None
         good = ", ".join(f"{p:g}" for p in fitting % 720.0)
         raise LoadError(
@@ -252,8 +265,8 @@ def firing_phases(
     rotation: int = 1,
 ) -> np.ndarray:
     """Firing phase φ_c [deg] of every cylinder: ``exc.phases`` checked, else
-    ``exc.firing_order`` (None: :func:`default_firing_order`) at even intervals from its
-    first cylinder's TDC, checked.  ``exc``: anything with ``phases`` and ``firing_order``
+    ``exc.firing_order`` (None: :func:`default_firing_order`) from its first cylinder's
+    TDC (:func:`order_phases`), checked.  ``exc``: anything with ``phases`` and ``firing_order``
     (a :class:`crankfe.core.dynamics.loads.HarmonicExcitation`)."""
     tdc = tdc_angles(throw_angles, bank_angle, split_angle, rotation)
     given: Sequence[float] | None = getattr(exc, "phases", None)
@@ -263,7 +276,7 @@ def firing_phases(
             throw_angles, bank_angle, split_angle, rotation))  # fmt: skip
     fit = default_firing_order(throw_angles, bank_angle, split_angle, rotation)
     if order is None:
-        phases_fit = order_phases(fit, tdc)
+        phases_fit = order_phases(fit, tdc, even_only=False)
         assert phases_fit is not None  # the default order fits by construction
         return phases_fit
     other = tdc_angles(throw_angles, bank_angle, split_angle, -rotation)
