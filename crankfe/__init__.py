@@ -31,6 +31,7 @@ _API = (
     "FRFResults",
     "FiringResults",
     "ModalResults",
+    "OptimizeResults",
     "Result",
     "ResultFileError",
     "ResultInfo",
@@ -40,7 +41,9 @@ _API = (
     "SweepResults",
     "UpdateResults",
     "load_case",
+    "load_optimize",
     "load_sweep",
+    "optimize",
     "sweep",
     "use_cache",
 )

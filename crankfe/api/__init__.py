@@ -23,10 +23,13 @@ _WHERE = {
     "open_result": "crankfe.api.reopen",
     "load_sweep": "crankfe.api.sweep",
     "sweep": "crankfe.api.sweep",
+    "load_optimize": "crankfe.api.optimize",
+    "optimize": "crankfe.api.optimize",
     **{
         name: "crankfe.api.results"
         for name in (
-            "CorrelationResults", "FRFResults", "FiringResults", "ModalResults", "Result",
+            "CorrelationResults", "FRFResults", "FiringResults", "ModalResults",
+            "OptimizeResults", "Result",
             "ResultInfo", "RunResults", "RunupResults", "SweepResults", "UpdateResults",
         )
     },
@@ -47,6 +50,7 @@ __all__ = [
     "FRFResults",
     "FiringResults",
     "ModalResults",
+    "OptimizeResults",
     "Result",
     "ResultFileError",
     "ResultInfo",
@@ -56,8 +60,10 @@ __all__ = [
     "SweepResults",
     "UpdateResults",
     "load_case",
+    "load_optimize",
     "load_sweep",
     "open_result",
+    "optimize",
     "sweep",
     "use_cache",
 ]

@@ -20,6 +20,7 @@ from .results import (
     CorrelationResults,
     FiringResults,
     ModelResult,
+    OptimizeResults,
     Result,
     RunupResults,
     SweepResults,
@@ -49,6 +50,11 @@ def draw(result: Result, out: str | Path, stem: str | None = None) -> list[Path]
         from crankfe.plots.firing import plot_sweep
 
         written.append(plot_sweep(result.sweep, out / f"{stem}_fig10_variants.png"))
+    if isinstance(result, OptimizeResults):
+        from crankfe.plots.optimize import plot_convergence, plot_design_space
+
+        written.append(plot_convergence(result.run, out / f"{stem}_convergence.png"))
+        written.append(plot_design_space(result.run, out / f"{stem}_design_space.png"))
     if isinstance(result, CorrelationResults):
         written += _correlation_figures(result, out, stem)
     if isinstance(result, UpdateResults):

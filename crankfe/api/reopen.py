@@ -18,6 +18,7 @@ from .results import (
     FiringResults,
     FRFResults,
     ModalResults,
+    OptimizeResults,
     PairTable,
     Result,
     ResultInfo,
@@ -106,6 +107,17 @@ def _sweep(path: Path) -> SweepResults:
     return SweepResults(info, result)
 
 
+def _optimize(path: Path) -> OptimizeResults:
+    from crankfe.io.results_optimize import read_optimize
+
+    run, rows, attrs = read_optimize(path)
+    analysis = f"counterweight optimisation of {attrs.get('base_case', '?')}"
+    version, created = attrs.get("crankfe_version", ""), attrs.get("created_utc", "")
+    name = run.problem.name
+    info = ResultInfo("optimize", name, name, analysis, version, created, path)
+    return OptimizeResults(info, run, rows)
+
+
 def _study_info(path: Path, kind: str) -> tuple[ResultInfo, dict[str, object]]:
     a = read_group_attrs(path)
     info = ResultInfo(
@@ -169,6 +181,7 @@ READERS: dict[str, Callable[[Path], Result]] = {
     "sweep": _sweep,
     "correlation": _correlation,
     "update": _update,
+    "optimize": _optimize,
 }
 
 

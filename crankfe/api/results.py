@@ -31,6 +31,7 @@ if TYPE_CHECKING:
         RunupStudy,
         SweepResult,
     )
+    from crankfe.core.model.design import ComparisonRow, Evaluation, OptimizeRun
     from crankfe.core.model.model import FEModel
     from crankfe.core.requirements import RequirementsReport
     from crankfe.io.case import Case
@@ -44,6 +45,7 @@ __all__ = [
     "FRFResults",
     "FiringResults",
     "ModalResults",
+    "OptimizeResults",
     "Result",
     "ResultInfo",
     "RunResults",
@@ -263,6 +265,26 @@ class SweepResults(Result):
     def ranking(self) -> tuple[RankedVariant, ...]:
         """The rows of the Fig. 10 table (:meth:`crankfe.studies.sweep.SweepResult.ranking`)."""
         return self.sweep.ranking()
+
+
+@dataclass(frozen=True)
+class OptimizeResults(Result):
+    """A counterweight optimisation (``crankfe optimize``, issue 22): every evaluation,
+    the optimum and the base-against-optimum table."""
+
+    kind: ClassVar[str] = "optimize"
+    run: OptimizeRun
+    comparison: tuple[ComparisonRow, ...]
+
+    @property
+    def optimum(self) -> Evaluation:
+        """The feasible design of lowest objective (else the least infeasible)."""
+        return self.run.optimum
+
+    @property
+    def values(self) -> dict[str, float]:
+        """The optimum's variables by name (SI: m, rad, kg)."""
+        return {v.name: x for v, x in zip(self.run.problem.variables, self.run.optimum.x)}
 
 
 @dataclass(frozen=True)

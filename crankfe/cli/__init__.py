@@ -7,6 +7,7 @@
 * :mod:`crankfe.cli.runup`: ``runup``;
 * :mod:`crankfe.cli.export`: ``export`` (NASTRAN bulk data);
 * :mod:`crankfe.cli.diff`: ``diff``;
+* :mod:`crankfe.cli.optimize`: ``optimize``;
 * :mod:`crankfe.cli.progress`: the progress display on a terminal.
 
 Importing the package registers every command on :data:`app`.
@@ -17,10 +18,10 @@ from __future__ import annotations
 from . import model  # first: check, modal, show, schema lead the --help list
 
 # isort: split
-from . import diff, export, firing, frf, runup
+from . import diff, export, firing, frf, optimize, runup
 from ._app import EXIT_ANALYSIS, EXIT_INPUT, app, main
 
 __all__ = [
     "EXIT_ANALYSIS", "EXIT_INPUT", "app", "diff", "export", "firing", "frf", "main", "model",
-    "runup",
+    "optimize", "runup",
 ]  # fmt: skip

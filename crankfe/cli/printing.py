@@ -235,6 +235,12 @@ def _show_update(r: UpdateResults) -> None:
     console().print(r.report)
 
 
+def _show_optimize(r: Any) -> None:
+    from .optimize import print_optimize
+
+    print_optimize(r)
+
+
 def print_result(r: Result) -> None:
     """Everything ``crankfe show`` prints of a result, by its type."""
     from crankfe.api import results as res
@@ -243,7 +249,8 @@ def print_result(r: Result) -> None:
             res.RunResults: _show_firing, res.FiringResults: _show_firing,
             res.RunupResults: _show_runup, res.FRFResults: _show_model,
             res.ModalResults: _show_model, res.SweepResults: _show_sweep,
-            res.CorrelationResults: _show_correlation, res.UpdateResults: _show_update}  # fmt: skip
+            res.CorrelationResults: _show_correlation, res.UpdateResults: _show_update,
+            res.OptimizeResults: _show_optimize}  # fmt: skip
     show[type(r)](r)
     if r.requirements is not None:  # as judged when the file was written
         from .gate import print_requirements

@@ -75,7 +75,7 @@ __all__ = [
 #: The layout of every result file this version writes; a reader opens only files of
 #: a schema it knows (:func:`read_kind`), never guessing a kind from the groups present.
 SCHEMA_VERSION = 1
-KINDS = ("modal", "frf", "firing", "run", "runup", "sweep", "correlation", "update")
+KINDS = ("modal", "frf", "firing", "run", "runup", "sweep", "correlation", "update", "optimize")
 
 _STR = h5py.string_dtype()
 _MAX_ATTR = 60_000

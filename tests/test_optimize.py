@@ -1,0 +1,273 @@
+"""``crankfe optimize`` on problems the geometry alone answers (no model is built): the
+closed-form radius that zeroes a web's static unbalance, a constrained two-variable
+problem against a grid, resuming after an interruption, bad input, the file and its
+reopening (issue 22)."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+from crankfe.api.optimize import load_optimize, optimize
+from crankfe.io.errors import CaseError
+from crankfe.io.results_optimize import OptimizeStore
+from crankfe.studies.optimize_eval import evaluate_point
+
+ROOT = Path(__file__).resolve().parent.parent
+FAN = ROOT / "cases" / "i4_fan.yaml"  # free-free: no load cases
+RECT = ROOT / "cases" / "i4_installed.yaml"  # rectangular webs (cheap mass properties)
+M, RHO = 0.05, 0.07  # the fan case's piece on web 1: 50 g at 70 mm
+R0, ALPHA, T, RHO_M = 0.085, math.radians(70.0), 0.015, 7850.0  # web 1's counterweight
+M_R, RHO_R = 0.05, 0.04  # the rectangle case's piece on web 1: 50 g at 40 mm
+E0, T_R, W_R = 0.05, 0.019, 0.08  # its web: counterweight extent, thickness, width
+
+
+def _with_piece(tmp: Path, source: Path, name: str, m: float, rho: float) -> Path:
+    """``source`` with a piece m at ρ on web 1: the shaft's static unbalance is the
+    piece's m ρ (the bare shaft is balanced by symmetry)."""
+    text = source.read_text(encoding="utf-8")
+    piece = (
+        f"  counterweights: [{{web: 1, mass: {m * 1e3:g} g, centroid_radius: {rho * 1e3:g} mm}}]\n"
+    )
+    path = tmp / name
+    path.write_text(text.replace("  nose:", piece + "  nose:", 1), encoding="utf-8")
+    return path
+
+
+def _write(tmp: Path, text: str, name: str = "opt.yaml") -> Path:
+    _with_piece(tmp, FAN, "fan_piece.yaml", M, RHO)
+    _with_piece(tmp, RECT, "rect_piece.yaml", M_R, RHO_R)
+    path = tmp / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+CLOSED = """
+name: zero the static unbalance
+base_case: fan_piece.yaml
+variables:
+  - {name: r1, webs: [1], key: counterweight.radius, min: 75 mm, max: 95 mm}
+objective: {minimize: static_unbalance}
+search: {population: 5, generations: 1, local_evaluations: 40, tolerance: 1e-5}
+"""
+
+
+def test_closed_form_radius_zeroes_static_unbalance(tmp_path: Path) -> None:
+    """Reference: the first moment of web 1's fan counterweight, an annular sector beyond
+    the journal boss, grows with its radius r as ρ t (2 sin α)(r³ − r₀³)/3; the 50 g piece
+    at 70 mm on the same side is balanced (U_s = 0, ISO 21940-2) at
+    r* = (r₀³ − 3 m ρ / (2 ρ_m t sin α))^(1/3) = 82.75 mm.  Found to 1e-4 relative."""
+    exact = (R0**3 - 3.0 * M * RHO / (2.0 * RHO_M * T * math.sin(ALPHA))) ** (1.0 / 3.0)
+    res = optimize(_write(tmp_path, CLOSED), tmp_path / "out")
+    (r,) = res.optimum.x
+    assert abs(r / exact - 1.0) < 1e-4, (r, exact)
+    assert res.optimum.objective < 1e-5 * M * RHO
+    assert res.run.base.objective == pytest.approx(M * RHO, rel=1e-9)
+
+
+CLOSED_RECT = CLOSED.replace("fan_piece", "rect_piece").replace(
+    "{name: r1, webs: [1], key: counterweight.radius, min: 75 mm, max: 95 mm}",
+    "{name: e1, webs: [1], key: counterweight_extent, min: 35 mm, max: 60 mm}",
+)
+
+
+def test_closed_form_extent_zeroes_static_unbalance(tmp_path: Path) -> None:
+    """Reference: a rectangular web's first moment along its throw is ρ t w ((r + p)² − e²)/2
+    (a block from s = −e to r + p), so the 50 g piece at 40 mm on web 1's counterweight
+    side is balanced at e* = sqrt(e₀² − 2 m ρ / (ρ_m t w)) = 46.53 mm.  Found to 1e-4."""
+    exact = math.sqrt(E0**2 - 2.0 * M_R * RHO_R / (RHO_M * T_R * W_R))
+    res = optimize(_write(tmp_path, CLOSED_RECT), tmp_path / "out")
+    assert abs(res.optimum.x[0] / exact - 1.0) < 1e-4, (res.optimum.x, exact)
+
+
+def test_mass_properties_by_difference_match_the_whole_shaft(tmp_path: Path) -> None:
+    """The evaluation's shortcut (base shaft − changed webs + new webs) against the whole
+    shaft's exact mass properties (crankfe.core.geometry.crankmass), to round-off."""
+    from crankfe.core.geometry.crankmass import geometry_mass_properties
+    from crankfe.core.model.design import changes_at
+    from crankfe.core.model.variants import apply_changes
+    from crankfe.studies.optimize_eval import shaft_mass_properties
+
+    problem = load_optimize(_write(tmp_path, FAN2))
+    for x in ((0.08, 1.0), (0.093, 1.4)):
+        crank = apply_changes(problem.case.crankshaft, changes_at(problem, x))
+        a, b = shaft_mass_properties(problem, crank), geometry_mass_properties(crank)
+        assert a.mass == pytest.approx(b.mass, rel=1e-14)
+        assert np.abs(a.cg - b.cg).max() < 1e-15 and np.abs(a.inertia - b.inertia).max() < 1e-15
+
+
+FAN2 = """
+name: lightest balanced fan web 1
+base_case: fan_piece.yaml
+variables:
+  - {name: r1, webs: [1], key: counterweight.radius, min: 75 mm, max: 95 mm}
+  - {name: a1, webs: [1], key: counterweight.half_angle, min: 50, max: 85}
+objective: {minimize: mass}
+constraints:
+  static_unbalance: {max: 5e-4 kg m}
+"""
+
+GRID = """
+name: lightest balanced web 1
+base_case: rect_piece.yaml
+variables:
+  - {name: e1, webs: [1], key: counterweight_extent, min: 35 mm, max: 60 mm}
+  - {name: w1, webs: [1], key: width, min: 60 mm, max: 100 mm}
+objective: {minimize: mass}
+constraints:
+  static_unbalance: {max: 5e-4 kg m}
+search: {population: 12, generations: 3, local_evaluations: 40, tolerance: 1e-6}
+"""
+
+
+def test_two_variables_against_a_grid_with_the_constraint_holding(tmp_path: Path) -> None:
+    """Reference: a 31 × 31 grid of web 1's counterweight extent and width, each point
+    evaluated alone.  A narrower web or a shorter counterweight lightens the shaft, but
+    either moves the first moment against the piece, so the lightest design lies on the
+    curve U_s = 5e-4 kg m: the optimum is at most the grid's lightest feasible point and
+    meets the limit there."""
+    path = _write(tmp_path, GRID)
+    res = optimize(path, tmp_path / "out")
+    problem = load_optimize(path)
+    best = math.inf
+    for x in itertools.product(np.linspace(0.035, 0.06, 31), np.linspace(0.06, 0.1, 31)):
+        e = evaluate_point(problem, tuple(float(v) for v in x))
+        best = min(best, e.objective) if e.feasible else best
+    o = res.optimum
+    assert o.feasible and o.values[0] <= 5e-4
+    assert o.objective <= best, (o.objective, best)
+    assert o.values[0] == pytest.approx(5e-4, rel=1e-3)  # on the constraint, as reasoned
+
+
+def test_resumed_run_redoes_nothing_and_ends_at_the_same_optimum(tmp_path: Path) -> None:
+    """A run stopped after 7 evaluations (as by kill -9: the file holds what finished)
+    and run again evaluates only the rest, asks for the same vectors in the same order
+    (both phases are deterministic for a seed) and ends at the uninterrupted run's
+    optimum, bit for bit."""
+    path = _write(tmp_path, GRID)
+    whole = optimize(path, tmp_path / "a")
+
+    class StopError(Exception):
+        pass
+
+    seen: list[object] = []
+
+    def stop_after_7(e: object) -> None:
+        seen.append(e)
+        if len(seen) == 7:
+            raise StopError
+
+    with pytest.raises(StopError):
+        optimize(path, tmp_path / "b", on_evaluation=stop_after_7)
+    problem = load_optimize(path)
+    assert len(OptimizeStore(tmp_path / "b" / "opt.h5", problem).finished()) == 7
+    again: list[object] = []
+    resumed = optimize(path, tmp_path / "b", on_evaluation=again.append)
+    assert len(again) == len(whole.run.evaluations) - 7
+    assert resumed.optimum.x == whole.optimum.x
+    assert [e.x for e in resumed.run.evaluations] == [e.x for e in whole.run.evaluations]
+    replay: list[object] = []
+    optimize(path, tmp_path / "b", on_evaluation=replay.append)
+    assert replay == []  # a finished run replays every evaluation
+
+
+def test_file_holds_every_evaluation_with_units_and_reopens(tmp_path: Path) -> None:
+    """/optimize: every evaluation's variables, objective, limits, feasibility, the
+    optimum and the table, with ``units``; ``crankfe.open`` gives the same optimum."""
+    import crankfe
+
+    res = optimize(_write(tmp_path, GRID), tmp_path / "out")
+    h5 = tmp_path / "out" / "opt.h5"
+    with h5py.File(h5, "r") as f:
+        assert f.attrs["kind"] == "optimize" and f.attrs["status"] == "done"
+        ev = f["optimize/evaluations"]
+        assert ev["x"].shape == (len(res.run.evaluations), 2)
+        assert list(ev["x"].attrs["units"]) == ["m", "m"]
+        assert ev["objective"].attrs["units"] == "kg"
+        assert list(ev["values"].attrs["units"]) == ["kg m"]
+        assert ev["seconds"].attrs["units"] == "s"
+        assert f["optimize/optimum/x"][()].tolist() == list(res.optimum.x)
+    again = crankfe.open(h5)
+    assert isinstance(again, crankfe.OptimizeResults)
+    assert again.optimum == res.optimum and again.comparison == res.comparison
+
+
+@pytest.mark.parametrize(
+    ("change", "key", "what"),
+    [
+        (("webs: [1]", "webs: [2]"), "variables[0].key", "web 2 has no fan counterweight"),
+        (("key: counterweight.radius", "key: counterweight_extent"), "variables[0].key",
+         "is not a rectangular web"),
+        (("min: 75 mm", "min: 95 mm"), "variables[0].max", "must exceed min"),
+        (("min: 75 mm", "min: 75 mm, kee: 1"), "variables[0].kee", ""),
+        (("objective:", "objectve: 1\nobjective:"), "objectve", ""),
+        (("{minimize: mass}", "{minimize: rms, journal: J2, load_case: LC3}"),
+         "objective.minimize", "has no load_cases section"),
+        (("min: 75 mm", "min: 30 mm"), "variables[0].min", "at its min"),
+        (("key: counterweight.radius, min: 75 mm, max: 95 mm", "key: mass, min: 0 g, max: 1 kg"),
+         "variables[0].key", "fixed centroid_radius"),
+        (("webs: [1]", "webs: [1, 9]"), "variables[0].webs", "web 9 does not exist"),
+    ],
+)  # fmt: skip
+def test_bad_input_is_one_line_at_its_key(
+    tmp_path: Path, change: tuple[str, str], key: str, what: str
+) -> None:
+    """Bad input names the file, the line and the key, as every crankfe file does."""
+    text = FAN2.replace(*change)
+    assert text != FAN2
+    with pytest.raises(CaseError) as info:
+        load_optimize(_write(tmp_path, text))
+    exc = info.value
+    assert exc.key == key, str(exc)
+    assert what in exc.message and "\n" not in str(exc) and exc.line > 0
+
+
+def test_objective_and_requirements_the_file_cannot_judge(tmp_path: Path) -> None:
+    """A run-up peak or a Campbell margin is not computed per design: bad input, as in a
+    sweep file; so is a journal the crank does not have."""
+    req = "requirements:\n  - {name: c, quantity: campbell_margin, margin: 10 %, orders: [2]}\n"
+    with pytest.raises(CaseError, match="not judged by an optimisation"):
+        load_optimize(_write(tmp_path, FAN2 + req))
+    installed = FAN2.replace("fan_piece.yaml", str(ROOT / "cases" / "i4_fan_installed.yaml"))
+    bad = installed.replace("{minimize: mass}", "{minimize: rms, journal: J9}")
+    with pytest.raises(CaseError, match="'J9' is not a main journal") as info:
+        load_optimize(_write(tmp_path, bad))
+    assert info.value.key == "objective.journal"
+
+
+def test_command_writes_files_shows_and_plots(tmp_path: Path) -> None:
+    """`crankfe optimize` end to end: the HDF5 file, the optimum case (which reads back
+    to the optimum's radius), the table; `show` prints it again, `plot` redraws the
+    convergence and design-space figures; bad input is exit 2 with nothing written."""
+    from typer.testing import CliRunner
+
+    from crankfe import cli
+    from crankfe.io.case import load_case
+
+    path = _write(tmp_path, CLOSED_RECT)
+    out = tmp_path / "out"
+    runner = CliRunner()
+    res = runner.invoke(cli.app, ["optimize", str(path), "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    for name in ("opt.h5", "opt_optimum.yaml", "opt_optimize.md", "opt_convergence.png",
+                 "opt_design_space.png"):  # fmt: skip
+        assert f"wrote {out / name}" in res.stdout
+    case = load_case(out / "opt_optimum.yaml")
+    r = case.crankshaft.throws[0].front_web.counterweight_extent
+    import crankfe
+
+    assert r == pytest.approx(crankfe.open(out / "opt.h5").optimum.x[0], rel=1e-8)
+    shown = runner.invoke(cli.app, ["show", str(out / "opt.h5")])
+    assert shown.exit_code == 0 and "e1 (counterweight_extent)" in shown.stdout
+    redrawn = runner.invoke(cli.app, ["plot", str(out / "opt.h5"), "--out", str(tmp_path / "p")])
+    assert redrawn.exit_code == 0 and "opt_design_space.png" in redrawn.stdout
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(CLOSED_RECT.replace("min: 35 mm", "min: 61 mm"), encoding="utf-8")
+    failed = runner.invoke(cli.app, ["optimize", str(bad), "--out", str(tmp_path / "none")])
+    assert failed.exit_code == 2 and not (tmp_path / "none").exists()
+    assert failed.stderr.count("\n") == 1 and "variables[0].max" in failed.stderr
