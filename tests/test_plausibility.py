@@ -127,3 +127,40 @@ def test_a_tab_in_the_indentation_says_tab(tmp_path: Path) -> None:
     assert str(err.value) == (f"{tmp_path / 'case.yaml'}:{k}: (yaml): a tab in the indentation "
                               "(column 1): YAML indents with spaces only; replace the tab by "
                               "spaces")  # fmt: skip
+
+
+def _without(text: str, section: str) -> str:
+    """``text`` without its top-level ``section`` (the key, its indented lines and comments)."""
+    out, skip = [], False
+    for line in text.splitlines():
+        if line.startswith(f"{section}:"):
+            skip = True
+            continue
+        if skip and (line.startswith((" ", "#")) or not line.strip()):
+            continue
+        skip = False
+        out.append(line)
+    return "\n".join(out) + "\n"
+
+
+@pytest.mark.parametrize("section", ["material", "crankshaft"])
+def test_a_missing_section_says_what_to_add_and_the_example_works(
+    tmp_path: Path, section: str
+) -> None:
+    """A missing top-level section (no line of its own: the file's first) is one line with
+    an example; the example is valid for that section's schema (the bundled I4's values)."""
+    import yaml
+    from pydantic import TypeAdapter
+
+    from crankfe.io.schema import CaseSpec
+    from crankfe.io.suggest import EXAMPLES
+
+    text = _without(INSTALLED, section)
+    (tmp_path / "case.yaml").write_text(text, encoding="utf-8")
+    with pytest.raises(CaseError) as err:
+        load_case(tmp_path / "case.yaml")
+    example = EXAMPLES[(section,)]
+    assert (err.value.line, err.value.key) == (1, section)
+    assert err.value.message == f"missing required key: add e.g. {example}"
+    field = CaseSpec.model_fields[section]
+    TypeAdapter(field.annotation).validate_python(yaml.safe_load(example)[section])

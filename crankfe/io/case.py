@@ -174,7 +174,7 @@ def _validate_schema(src: Source) -> s.CaseSpec:
         return s.CaseSpec.model_validate(src.data)
     except ValidationError as exc:
         errors = [schema_error(src, e) for e in exc.errors()]
-    errors.sort(key=lambda e: (e.message == "missing required key", e.line))
+    errors.sort(key=lambda e: (e.message.startswith("missing required key"), e.line))
     first = errors[0]
     more = f" (and {len(errors) - 1} more problem{'s' * (len(errors) > 2)})" * (len(errors) > 1)
     raise CaseError(first.file, first.line, first.key, first.message + more) from None
@@ -227,7 +227,7 @@ def _internal(part: object) -> bool:
 
 def schema_error(src: Source, err: ErrorDetails, root: type | None = None) -> CaseError:
     """One pydantic error as a CaseError; ``root``: the schema model (default CaseSpec)."""
-    from .suggest import keys_at, suggestion
+    from .suggest import keys_at, missing, suggestion
 
     path = _resolve(src, tuple(err["loc"]), keep_last=err["type"] != "value_error")
     kind, msg = err["type"], str(err["msg"])
@@ -236,7 +236,7 @@ def schema_error(src: Source, err: ErrorDetails, root: type | None = None) -> Ca
         hint = suggestion(key, keys_at(root or s.CaseSpec, tuple(err["loc"])))
         msg = f"unknown key {key!r}" + (f" (did you mean {hint}?)" if hint else "")
     elif kind == "missing":
-        msg = "missing required key"
+        msg = missing(path)
     elif kind == "union_tag_not_found":
         disc = str(err.get("ctx", {}).get("discriminator", "type")).strip("'")
         msg = f"missing key {disc!r} ({_tags(err)})"

@@ -10,7 +10,7 @@ from typing import Any
 
 from pydantic import BaseModel
 
-__all__ = ["ALIASES", "keys_at", "suggestion"]
+__all__ = ["ALIASES", "EXAMPLES", "keys_at", "missing", "suggestion"]
 
 # common names → the schema key (offered only where that key is valid)
 ALIASES: dict[str, tuple[str, ...]] = {
@@ -22,6 +22,33 @@ ALIASES: dict[str, tuple[str, ...]] = {
     "num_modes": ("n_modes",), "element_length": ("max_element_length",),
     "element_size": ("web_element_size",), "diameter_mm": ("diameter",),
 }  # fmt: skip
+
+
+# a missing key or section → what to add (the bundled I4's values, docs/case-format.md)
+_WEBS = "{thickness: 19 mm, width: 80 mm, pin_extent: 30 mm, counterweight_extent: 50 mm}"
+EXAMPLES: dict[tuple[str, ...], str] = {
+    ("material",): "material: {E: 210 GPa, nu: 0.3, rho: 7850 kg/m^3}",
+    ("material", "E"): "E: 210 GPa",
+    ("material", "rho"): "rho: 7850 kg/m^3",
+    ("crankshaft",): "crankshaft: {crank_radius: 43 mm, throw_angles: [0, 180, 180, 0], "
+    "journals: {diameter: 55 mm, length: 24 mm}, pins: {diameter: 48 mm, length: 26 mm}, "
+    f"webs: {_WEBS}}}",
+    ("crankshaft", "crank_radius"): "crank_radius: 43 mm",
+    ("crankshaft", "throw_angles"): "throw_angles: [0, 180, 180, 0]",
+    ("crankshaft", "journals"): "journals: {diameter: 55 mm, length: 24 mm}",
+    ("crankshaft", "pins"): "pins: {diameter: 48 mm, length: 26 mm}",
+    ("crankshaft", "webs"): f"webs: {_WEBS}",
+    ("boundary", "bearings"): "bearings: {ky: 5e8 N/m, kz: 5e8 N/m}",
+    ("load_cases", "bore"): "bore: 86 mm",
+    ("load_cases", "excitation", "rpm"): "rpm: 3000 rpm",
+    ("load_cases", "runup", "rpm"): "rpm: {from: 800 rpm, to: 6500 rpm, step: 25 rpm}",
+}
+
+
+def missing(path: tuple[object, ...]) -> str:
+    """``missing required key``, with what to add where :data:`EXAMPLES` has it."""
+    example = EXAMPLES.get(tuple(p for p in path if isinstance(p, str)))
+    return "missing required key" + (f": add e.g. {example}" if example else "")
 
 
 def _step(tp: Any, part: object) -> list[Any]:
