@@ -395,6 +395,16 @@ CHECKS: dict[tuple[str, str], tuple[Code, Loaded | None]] = {
     ("", "frf"): (lambda: _frf_grid(FRFSettings()), lambda c: _frf_grid(c["bare"].frf)),
     ("", "engine"): (_engine, _layout),
     ("engine", ""): (_engine, _layout),
+    ("engine", "layout"): (spec(s.EngineSpec, "layout"), lambda c: _layout(c)["layout"]),
+    ("engine", "bank_angle"): (spec(s.EngineSpec, "bank_angle"),
+                               at("bare", "crankshaft.bank_angle")),
+    ("engine", "split_angle"): (spec(s.EngineSpec, "split_angle"),
+                                lambda c: c["bare"].crankshaft.split_angle or None),
+    ("engine", "flying_web"): (spec(s.EngineSpec, "flying_web"),
+                               at("bare", "crankshaft.flying_web")),
+    ("engine", "rotation"): (spec(s.EngineSpec, "rotation"),
+                             lambda c: "clockwise" if c["bare"].crankshaft.rotation > 0
+                             else "counterclockwise"),
     ("crankshaft", "counterweights"): (
         lambda: [w for side in ("front", "rear")
                  if (w := core_default(Throw, f"{side}_counterweight")) is not None],
