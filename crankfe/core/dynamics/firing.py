@@ -7,7 +7,9 @@ default), s = −1 the other way.  Cylinder c, on a pin at angle a_c with its ba
 γ_c from +y, is at top dead centre (TDC) when its pin lies on its axis:
 a_c + s θ ≡ γ_c, i.e. θ ≡ s (γ_c − a_c) (mod 360°).  A four-stroke cylinder fires at one
 of its two TDCs in the 720° cycle, so its firing phase φ_c (the crank angle θ at which it
-fires, 0 ≤ φ < 720°) must be ≡ s (γ_c − a_c) (mod 360°).
+fires, mod 720°) must be ≡ s (γ_c − a_c) (mod 360°).  A firing order's phases
+(:func:`order_phases`): its first cylinder at its TDC, the others every 720°/n when the
+engine can fire evenly, else each at its first TDC after the one before.
 
 Pins: inline, cylinder c on throw c at γ = 0.  V: cylinders 2t − 1 and 2t on throw t at
 γ = +bank/2 and −bank/2; with a split angle σ (split-pin V), the odd cylinder's half-pin

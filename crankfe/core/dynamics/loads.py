@@ -114,8 +114,9 @@ class HarmonicExcitation:
     """Cylinder pressure p(θ) [Pa] at crank angles θ [deg] over 0…720°, at ``rpm``.
 
     max_order: highest engine order kept; cylinders: 1-based cylinders that fire (None:
-    all); firing_order: e.g. (1, 3, 4, 2) (None: the usual one for the cylinder count);
-    phases: explicit firing phase per cylinder [deg] instead of the firing order.
+    all); firing_order: e.g. (1, 3, 4, 2) (None: derived from the throws); phases:
+    explicit firing phase per cylinder [deg] instead of the firing order, each checked
+    against its TDC (crankfe.core.dynamics.firing).
     """
 
     rpm: float
