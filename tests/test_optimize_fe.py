@@ -1,0 +1,82 @@
+"""``crankfe optimize`` on the model's response (issue 22): a one-variable weighted-sum
+problem on a coarse installed twin against a dense scan, evaluated on two worker
+processes, and its optimum case file run again as a case."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from crankfe.api.optimize import load_optimize, optimize
+from crankfe.studies.optimize_eval import evaluate_point
+
+ROOT = Path(__file__).resolve().parent.parent
+
+#: the installed I4 cut to two throws, coarse (about 0.2 s an evaluation)
+TWIN = {
+    "throw_angles: [0, 180, 180, 0]": "throw_angles: [0, 180]",
+    "overrides: {1: {length: 30 mm}, 3: {length: 26 mm}, 5: {length: 30 mm}}":
+        "overrides: {1: {length: 30 mm}, 3: {length: 30 mm}}",
+    "mesh: {max_element_length: 10 mm}":
+        "mesh: {max_element_length: 40 mm, web_element_size: 30 mm, interface_degree: 1}",
+    "excitation: {type: random, f_min: 1 Hz, f_max: 2000 Hz, df: 1 Hz}":
+        "excitation: {type: random, f_min: 1 Hz, f_max: 1000 Hz, df: 4 Hz}",
+}  # fmt: skip
+
+ONE = """
+name: a piece on the twin
+base_case: twin.yaml
+variables:
+  - {name: m, webs: [1, 4], key: mass, centroid_radius: 60 mm, min: 0 g, max: 3 kg}
+objective:
+  minimize: sum
+  sum:
+    - {minimize: rms, quantity: relative_acceleration, journal: J2, load_case: LC3}
+    - {minimize: mass, weight: 2}
+search: {population: 5, generations: 1, local_evaluations: 8, tolerance: 1e-3}
+"""
+
+
+@pytest.fixture(scope="module")
+def solved(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, object]:
+    tmp = tmp_path_factory.mktemp("opt_fe")
+    text = (ROOT / "cases" / "i4_installed.yaml").read_text(encoding="utf-8")
+    for old, new in TWIN.items():
+        assert old in text
+        text = text.replace(old, new)
+    (tmp / "twin.yaml").write_text(text, encoding="utf-8")
+    (tmp / "one.yaml").write_text(ONE, encoding="utf-8")
+    res = optimize(tmp / "one.yaml", tmp / "out", workers=2)
+    res.export(tmp / "out")  # the HDF5 file, <name>_optimum.yaml, the table
+    return tmp, res
+
+
+def test_one_variable_against_a_dense_scan(solved: tuple[Path, object]) -> None:
+    """Reference: 11 designs 0.3 kg apart, each evaluated alone.  The J2 response falls
+    as the pieces grow and the mass term rises, so the sum has its minimum inside the
+    range: the optimum is at most the scan's best and within one scan step of it."""
+    tmp, res = solved
+    problem = load_optimize(tmp / "one.yaml")
+    base = evaluate_point(problem, None)
+    xs = np.linspace(0.0, 3.0, 11)
+    values = [evaluate_point(problem, (float(x),), base.terms).objective for x in xs]
+    k = int(np.argmin(values))
+    assert 0 < k < len(xs) - 1  # an inside minimum: the test can tell a good search
+    assert res.optimum.objective <= values[k]
+    assert abs(res.optimum.x[0] - xs[k]) <= xs[1] - xs[0]
+
+
+def test_optimum_case_runs_and_gives_the_optimum(solved: tuple[Path, object]) -> None:
+    """The written ``<name>_optimum.yaml`` is a case whose firing study gives, at J2
+    under LC3, the RMS the optimiser recorded for its optimum (the table's row too)."""
+    import crankfe
+
+    tmp, res = solved
+    case = tmp / "out" / "one_optimum.yaml"
+    firing = crankfe.Study.from_file(case).firing()
+    rms = firing.table.value("LC3", "J2")
+    assert rms == pytest.approx(res.optimum.terms[0], rel=1e-6)
+    row = next(r for r in res.comparison if r.label == "RMS relative_acceleration LC3 J2")
+    assert row.optimum == pytest.approx(rms, rel=1e-9) and row.base > row.optimum
