@@ -108,6 +108,10 @@ def runup_figures(s: RunupStudy, out: Path, stem: str) -> list[Path]:
         from crankfe.plots.torsion import plot_angular
 
         written.append(plot_angular(s, out / f"{stem}_angular.png", stem))
+    if s.whirl is not None:  # runup.gyroscopic: the speed-dependent modes
+        from crankfe.plots.whirl import plot_whirl_campbell
+
+        written.append(plot_whirl_campbell(s, out / f"{stem}_whirl.png", stem))
     return written
 
 

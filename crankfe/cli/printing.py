@@ -114,6 +114,12 @@ def print_runup(title: str, s: RunupStudy) -> None:
         soft_wrap=True,
     )
     print_angular(s)
+    if s.whirl is not None:
+        by = {w: sum(c.family == w for c in s.whirl_critical) for w in ("forward", "backward")}
+        con.print(f"gyroscopic: {by['forward']} forward- and {by['backward']} backward-whirl "
+                  f"crossings up to {s.whirl.rpm[-1]:g} rpm (polar inertia covered "
+                  f"{s.whirl.covered:.3g} of the shaft's {s.whirl.total:.3g} kg m²)",
+                  soft_wrap=True)  # fmt: skip
 
 
 def print_angular(s: RunupStudy) -> None:

@@ -11,6 +11,10 @@
     /runup/angular     rms (r, c) overall RMS, order_amplitude (r, o, c) each order's
                        amplitude (0-peak), both in deg (units "deg"); attrs channels
                        (pulley = nose θx, flywheel = flange θx, twist = pulley − flywheel)
+    /runup/whirl       (``runup.gyroscopic``) rpm (s,), frequencies (s, m) Hz, whirl (s, m)
+                       +1 forward / −1 backward / 0 none, polar_inertia (2,) covered and
+                       whole [kg m^2]; /runup/whirl/critical: mode, frequency, whirl,
+                       order, rpm of every crossing with an engine order
 
 ``<case>_runup_rms.csv``: rpm, journal, quantity, unit, rms_y, rms_z, rms_radial, frame;
 ``<case>_critical_speeds.csv``: mode, frequency_Hz, family, order, rpm;
@@ -32,6 +36,8 @@ import numpy as np
 from .results import h5_strings, put, staged, write_h5_file
 
 if TYPE_CHECKING:
+    from crankfe.core.dynamics.campbell import CriticalSpeed
+    from crankfe.core.dynamics.gyroscopic import WhirlCampbell
     from crankfe.core.dynamics.modal import ModalResult
     from crankfe.core.dynamics.records import AngularVibration, RunupStudy
     from crankfe.core.model.model import FEModel
@@ -89,6 +95,25 @@ def write_runup_group(f: h5py.File, s: RunupStudy) -> None:
         a.attrs["channels"] = h5_strings(s.angular.channels)
         put(a, "rms", np.degrees(s.angular.rms), "deg")
         put(a, "order_amplitude", np.degrees(s.angular.order_amplitude), "deg")
+    if s.whirl is not None:
+        _write_whirl(g.create_group("whirl"), s)
+
+
+def _write_whirl(w: h5py.Group, s: RunupStudy) -> None:
+    """/runup/whirl: the speed-dependent modes and their crossings."""
+    c = s.whirl
+    assert c is not None
+    put(w, "rpm", c.rpm, "rpm")
+    put(w, "frequencies", c.frequencies, "Hz")
+    put(w, "whirl", c.whirl.astype(int), "1")
+    put(w, "polar_inertia", np.array([c.covered, c.total]), "kg m^2")
+    k = w.create_group("critical")
+    crit = s.whirl_critical
+    put(k, "mode", np.array([x.mode for x in crit], dtype=int), "1")
+    put(k, "frequency", np.array([x.frequency for x in crit], dtype=float), "Hz")
+    put(k, "whirl", h5_strings(x.family for x in crit), None)
+    put(k, "order", np.array([x.order for x in crit], dtype=float), "1")
+    put(k, "rpm", np.array([x.rpm for x in crit], dtype=float), "rpm")
 
 
 def angular_csv(s: RunupStudy) -> str:
@@ -226,7 +251,31 @@ def read_runup(path: str | Path) -> RunupStudy:
             families=tuple(_text(x) for x in c["families"][()]),
             critical=crit,
             angular=_read_angular(g),
+            whirl=_read_whirl(g),
+            whirl_critical=_read_whirl_critical(g),
         )
+
+
+def _read_whirl(g: h5py.Group) -> WhirlCampbell | None:
+    """/runup/whirl back (None without ``gyroscopic``)."""
+    from crankfe.core.dynamics.gyroscopic import WhirlCampbell
+
+    if "whirl" not in g:
+        return None
+    w = g["whirl"]
+    covered, total = (float(v) for v in w["polar_inertia"][()])
+    return WhirlCampbell(w["rpm"][()], w["frequencies"][()], w["whirl"][()], covered, total)
+
+
+def _read_whirl_critical(g: h5py.Group) -> tuple[CriticalSpeed, ...]:
+    from crankfe.core.dynamics.campbell import CriticalSpeed
+
+    if "whirl" not in g:
+        return ()
+    k = g["whirl/critical"]
+    return tuple(CriticalSpeed(int(m), float(fr), _text(wh), float(o), float(r)) for m, fr, wh, o, r
+                 in zip(k["mode"][()], k["frequency"][()], k["whirl"][()], k["order"][()],
+                        k["rpm"][()]))  # fmt: skip
 
 
 def _read_angular(g: h5py.Group) -> AngularVibration | None:

@@ -207,6 +207,10 @@ class RunupSpec(_Strict):
 
     rpm: SpeedRangeSpec
     load_case: str | None = None
+    gyroscopic: bool = Field(
+        core_default(ld.Runup, "gyroscopic"),
+        description="also the speed-dependent modes: forward and backward whirl",
+    )
 
 
 class LoadCasesSpec(_Strict):
@@ -327,7 +331,7 @@ def _runup(
     if r.load_case is not None and r.load_case not in names:
         raise src.error(("load_cases", "runup", "load_case"),
                         f"no load case {r.load_case!r} (have {', '.join(names)})")  # fmt: skip
-    return ld.Runup(r.rpm.from_, r.rpm.to, r.rpm.step, r.load_case)
+    return ld.Runup(r.rpm.from_, r.rpm.to, r.rpm.step, r.load_case, r.gyroscopic)
 
 
 def _case(name: str, c: LoadCaseSpec, spec: LoadCasesSpec, p: float) -> ld.LoadCase:

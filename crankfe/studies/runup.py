@@ -15,6 +15,10 @@ shaft's twist between them, Θ_k(n) = T_θ(f) · F_k(n) the same way — each or
 amplitude |Θ_k| (√2 × its RMS) and the overall RMS sqrt(Σ_k ½ |Θ_k|²)
 (:class:`~crankfe.core.dynamics.records.AngularVibration`).  The torque comes from the
 load case's forces off the axis (the side thrust on a pin at the throw radius).
+
+With ``runup.gyroscopic``, the speed-dependent natural frequencies on the same modes,
+their forward and backward whirl and the orders' crossings with them
+(:mod:`crankfe.core.dynamics.gyroscopic`); the responses stay those of the modes at rest.
 """
 
 from __future__ import annotations
@@ -25,6 +29,7 @@ import numpy as np
 
 from crankfe.core.dynamics.campbell import critical_speeds
 from crankfe.core.dynamics.frf import Damping, dof_index
+from crankfe.core.dynamics.gyroscopic import WhirlCampbell, whirl_campbell, whirl_critical_speeds
 from crankfe.core.dynamics.loads import (
     CrankInfo,
     HarmonicExcitation,
@@ -211,6 +216,23 @@ def run_runup(
     crit = critical_speeds(modes.frequencies, modes.families, orders, (rpm[0], rpm[-1]))
     label = (f"pressure trace at every speed, engine orders 0.5–{exc.max_order:g}"
              + (", inertia forces ∝ ω²" if exc.inertia is not None else ""))  # fmt: skip
+    whirl = _whirl(model, modes, rpm) if runup.gyroscopic else None
+    whirl_crit = (
+        ()
+        if whirl is None
+        else tuple(c for c in whirl_critical_speeds(whirl, orders) if rpm[0] <= c.rpm <= rpm[-1])
+    )
     return RunupStudy(lc.name, label, loads.quantity, rpm, orders, journals, QUANTITIES,
                       np.sqrt(order_ms.sum(axis=2)), np.sqrt(order_ms), modes.frequencies,
-                      tuple(modes.families), crit, angular)  # fmt: skip
+                      tuple(modes.families), crit, angular, whirl, whirl_crit)  # fmt: skip
+
+
+WHIRL_SPEEDS = 61  # speeds of the gyroscopic Campbell diagram over the run-up's range
+
+
+def _whirl(model: FEModel, modes: ModalResult, rpm: np.ndarray) -> WhirlCampbell:
+    """The speed-dependent modes on the run-up's modes at ``WHIRL_SPEEDS`` speeds from 0
+    to the top speed (:mod:`crankfe.core.dynamics.gyroscopic`)."""
+    grid = np.linspace(0.0, float(rpm[-1]), WHIRL_SPEEDS)
+    with stage("whirl", detail=f"{grid.size} speeds, {modes.n_modes} modes"):
+        return whirl_campbell(model, modes.frequencies, modes.shapes, grid)

@@ -165,12 +165,14 @@ class LoadCase:
 @dataclass(frozen=True)
 class Runup:
     """Engine speeds of a run-up [rpm], start … stop by step (inclusive), and the load
-    case it runs (None: LC3 if there is one, else the first)."""
+    case it runs (None: LC3 if there is one, else the first); gyroscopic: also the
+    speed-dependent modes, forward and backward whirl (crankfe.core.dynamics.gyroscopic)."""
 
     start: float
     stop: float
     step: float
     load_case: str | None = None
+    gyroscopic: bool = False
 
     def speeds(self) -> np.ndarray:
         """start, start + step, … ≤ stop (stop itself when it falls on the grid)."""

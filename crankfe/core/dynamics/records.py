@@ -14,6 +14,7 @@ import numpy as np
 
 from crankfe.core.dynamics.campbell import CriticalSpeed
 from crankfe.core.dynamics.frf import Damping, FRFResult
+from crankfe.core.dynamics.gyroscopic import WhirlCampbell
 from crankfe.core.dynamics.loads import ForceSpectrum, HarmonicExcitation, LoadSet, RandomSpectrum
 from crankfe.core.dynamics.modal import ModalResult
 from crankfe.core.dynamics.quantities import FRAMES
@@ -237,7 +238,9 @@ class RunupStudy:
     rpm (n_r,); orders (n_o,); rms (n_q, n_r, n_j, 3) in y, z, radial; order_rms
     (n_q, n_r, n_o, n_j, 3) each order's RMS ½|X|² (its "order cut"); natural
     frequencies [Hz] and families of the installed modes; the critical speeds;
-    angular: the torsional vibration at pulley and flywheel (None in older files).
+    angular: the torsional vibration at pulley and flywheel (None in older files);
+    whirl, whirl_critical: with ``runup.gyroscopic``, the speed-dependent modes and the
+    orders' crossings with them (family: their whirl, forward or backward).
     """
 
     load_case: str
@@ -253,6 +256,8 @@ class RunupStudy:
     families: tuple[str, ...]
     critical: tuple[CriticalSpeed, ...]
     angular: AngularVibration | None = None
+    whirl: WhirlCampbell | None = None
+    whirl_critical: tuple[CriticalSpeed, ...] = ()
 
     def table(self, quantity: str | None = None, component: str = "radial") -> np.ndarray:
         """(n_r, n_j) RMS of ``quantity`` (default: the ranking one) against speed."""
