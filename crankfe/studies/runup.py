@@ -27,7 +27,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from crankfe.core.dynamics.campbell import critical_speeds
+from crankfe.core.dynamics.campbell import CriticalSpeed, critical_speeds
 from crankfe.core.dynamics.frf import Damping, dof_index
 from crankfe.core.dynamics.gyroscopic import WhirlCampbell, whirl_campbell, whirl_critical_speeds
 from crankfe.core.dynamics.loads import (
@@ -216,12 +216,7 @@ def run_runup(
     crit = critical_speeds(modes.frequencies, modes.families, orders, (rpm[0], rpm[-1]))
     label = (f"pressure trace at every speed, engine orders 0.5–{exc.max_order:g}"
              + (", inertia forces ∝ ω²" if exc.inertia is not None else ""))  # fmt: skip
-    whirl = _whirl(model, modes, rpm) if runup.gyroscopic else None
-    whirl_crit = (
-        ()
-        if whirl is None
-        else tuple(c for c in whirl_critical_speeds(whirl, orders) if rpm[0] <= c.rpm <= rpm[-1])
-    )
+    whirl, whirl_crit = _whirl(model, modes, rpm, orders) if runup.gyroscopic else (None, ())
     return RunupStudy(lc.name, label, loads.quantity, rpm, orders, journals, QUANTITIES,
                       np.sqrt(order_ms.sum(axis=2)), np.sqrt(order_ms), modes.frequencies,
                       tuple(modes.families), crit, angular, whirl, whirl_crit)  # fmt: skip
@@ -230,9 +225,14 @@ def run_runup(
 WHIRL_SPEEDS = 61  # speeds of the gyroscopic Campbell diagram over the run-up's range
 
 
-def _whirl(model: FEModel, modes: ModalResult, rpm: np.ndarray) -> WhirlCampbell:
+def _whirl(
+    model: FEModel, modes: ModalResult, rpm: np.ndarray, orders: np.ndarray
+) -> tuple[WhirlCampbell, tuple[CriticalSpeed, ...]]:
     """The speed-dependent modes on the run-up's modes at ``WHIRL_SPEEDS`` speeds from 0
-    to the top speed (:mod:`crankfe.core.dynamics.gyroscopic`)."""
+    to the top speed (:mod:`crankfe.core.dynamics.gyroscopic`), and the orders' crossings
+    with them inside the run-up's range."""
     grid = np.linspace(0.0, float(rpm[-1]), WHIRL_SPEEDS)
     with stage("whirl", detail=f"{grid.size} speeds, {modes.n_modes} modes"):
-        return whirl_campbell(model, modes.frequencies, modes.shapes, grid)
+        c = whirl_campbell(model, modes.frequencies, modes.shapes, grid)
+    crossings = whirl_critical_speeds(c, orders)
+    return c, tuple(x for x in crossings if rpm[0] <= x.rpm <= rpm[-1])
