@@ -86,11 +86,13 @@ def test_draw_bad_out_exit_2(tmp_path: Path) -> None:
 
 def test_one_panel_per_distinct_fan_web(fan_crank: Crankshaft) -> None:
     """Two distinct fan webs (with and without counterweight): the side view plus two
-    panels, titled with their web numbers; the thinner counterweight's layer is noted."""
+    panels, titled with their web numbers, then the end view; the thinner
+    counterweight's layer is noted."""
     fig = plot_crank(fan_crank, "fan")
     titles = [ax.get_title() for ax in fig.axes]
     _close(fig)
-    assert len(titles) == 3 and titles[0].startswith("Side view")
+    assert len(titles) == 4 and titles[0].startswith("Side view")
+    assert titles[3].startswith("End view from the nose")
     assert titles[1].startswith("webs 1, 4, 5, 8: fan, t 19 mm")
     assert "dashed: counterweight layer, 15 mm thick" in titles[1]
     assert titles[2].startswith("webs 2, 3, 6, 7: fan, no counterweight")
@@ -123,11 +125,12 @@ def test_side_view_shows_projected_web_extents(fan_crank: Crankshaft) -> None:
 
 
 def test_rectangular_case_one_panel(reference: Crankshaft) -> None:
-    """The bundled rectangular case: all eight webs equal, so one panel."""
+    """The bundled rectangular case: all eight webs equal, so one panel (and the end
+    view)."""
     fig = plot_crank(reference)
     titles = [ax.get_title() for ax in fig.axes]
     _close(fig)
-    assert len(titles) == 2
+    assert len(titles) == 3
     assert titles[1].startswith("webs 1, 2, 3, 4, 5, 6, 7, 8: rectangle, t 19 mm")
 
 
@@ -143,7 +146,7 @@ def test_outline_web_gets_its_own_panel(reference: Crankshaft) -> None:
     fig = plot_crank(crank)
     titles = [ax.get_title() for ax in fig.axes]
     _close(fig)
-    assert len(titles) == 3
+    assert len(titles) == 4  # side view, two panels, end view
     assert titles[1].startswith("webs 1, 8: outline")
     assert titles[2].startswith("webs 2, 3, 4, 5, 6, 7: rectangle")
 

@@ -4,7 +4,8 @@ text datasets (labels) carry none.  The singular ``unit`` is no longer written.
 
 Reference: docs/results-format.md ("Units"), the rule each writer follows; the files are
 written by the commands themselves (``crankfe modal`` … ``crankfe update``) on the
-bundled cases, the run-up and sweep shortened."""
+bundled cases, the run-up and sweep shortened (tests/_result_files.py); a kind added
+there is walked here too."""
 
 from __future__ import annotations
 
@@ -12,64 +13,13 @@ from pathlib import Path
 
 import h5py
 import pytest
-from typer.testing import CliRunner
-
-from crankfe import cli
-
-ROOT = Path(__file__).resolve().parent.parent
-CASES = ROOT / "cases"
-runner = CliRunner()
-
-_SWEEP = """name: units
-base_case: {base}
-target: J2
-load_case: LC3
-steps:
-  - name: step1
-    change: [{{webs: [1, 4, 5, 8], mass: 80 g, centroid_radius: 60 mm}}]
-"""
-
-
-def _short_runup(tmp: Path) -> Path:
-    """The bundled run-up at 1000…6000 rpm by 2500 and orders to 2."""
-    text = (CASES / "i4_runup.yaml").read_text(encoding="utf-8")
-    for old, new in (("rpm: {from: 800 rpm, to: 6500 rpm, step: 25 rpm}",
-                      "rpm: {from: 1000 rpm, to: 6000 rpm, step: 2500 rpm}"),
-                     ("max_order: 12 ", "max_order: 2 "),
-                     ("pressure_file: i4_pressure_trace.csv",
-                      f"pressure_file: {CASES / 'i4_pressure_trace.csv'}")):  # fmt: skip
-        assert old in text
-        text = text.replace(old, new)
-    path = tmp / "runup.yaml"
-    path.write_text(text, encoding="utf-8")
-    return path
 
 
 @pytest.fixture(scope="module")
-def files(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
-    """One file of every kind, each written by its command."""
-    out = tmp_path_factory.mktemp("units")
-    ref, inst = str(CASES / "i4_reference.yaml"), str(CASES / "i4_installed.yaml")
-    test = str(CASES / "paper_table1.yaml")
-    sweep = out / "cw.yaml"
-    sweep.write_text(_SWEEP.format(base=inst), encoding="utf-8")
-    commands = {
-        "modal": ["modal", ref], "frf": ["frf", ref, "--no-plots"],
-        "firing": ["firing", inst, "--no-plots"], "run": ["run", inst, "--no-plots"],
-        "runup": ["runup", str(_short_runup(out)), "--no-plots"],
-        "correlation": ["correlate", ref, "--test", test, "--no-plots"],
-        "update": ["update", ref, "--test", test, "-p",
-                   "lumped_masses.flywheel.mass=0.5x:2x", "--max-evals", "2"],
-        "sweep": ["sweep", str(sweep), "--no-plots"],
-    }  # fmt: skip
-    for kind, args in commands.items():
-        res = runner.invoke(cli.app, [*args, "--out", str(out)])
-        assert res.exit_code == 0, (kind, res.output)
-    names = {"modal": "i4_reference.h5", "frf": "i4_reference_frf.h5",
-             "firing": "i4_installed_firing.h5", "run": "i4_installed.h5",
-             "runup": "runup_runup.h5", "correlation": "i4_reference_correlation.h5",
-             "update": "i4_reference_update.h5", "sweep": "cw.h5"}  # fmt: skip
-    return {k: out / v for k, v in names.items()}
+def files(result_files: dict[str, Path]) -> dict[str, Path]:
+    """One file of every kind, each written by its command (tests/_result_files.py,
+    written once per session)."""
+    return result_files
 
 
 def _walk(f: h5py.File) -> tuple[dict[str, h5py.Dataset], list[str]]:

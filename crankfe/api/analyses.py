@@ -252,7 +252,7 @@ def firing(study: Study) -> FiringResults:
         ResultInfo.of_case("firing", case, analysis),
         model_summary(case, study.model, modes, analysis),
         modes,
-        FiringData(s.table, tuple(s.responses)),
+        FiringData(s.table, tuple(s.responses), s.loads),
         _writer=_firing_writer(study, modes, s, "firing"),
         _export=lambda out: _paths(write_firing_outputs(out, case, study.model, modes, s)),
     )
@@ -283,7 +283,7 @@ def run(study: Study) -> RunResults:
         ResultInfo.of_case("run", case, analysis),
         model_summary(case, study.model, modes, analysis),
         modes,
-        FiringData(s.table, tuple(s.responses)),
+        FiringData(s.table, tuple(s.responses), s.loads),
         frf_data(frf_study),
         _writer=_firing_writer(study, modes, s, "run", frf_study),
         _export=lambda out: _paths(

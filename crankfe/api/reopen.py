@@ -52,7 +52,7 @@ def _firing_data(path: Path) -> FiringData:
     from crankfe.io.results_firing import read_firing
 
     stored = read_firing(path)
-    return FiringData(stored.table, stored.responses)
+    return FiringData(stored.table, stored.responses, stored.loads)
 
 
 def _firing(path: Path) -> FiringResults:

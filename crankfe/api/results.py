@@ -38,7 +38,7 @@ if TYPE_CHECKING:
     from crankfe.io.results import ResultSummary
     from crankfe.io.results_correlation import PairRow
     from crankfe.io.results_frf import FRFData
-    from crankfe.plots.firing import Spectra
+    from crankfe.plots.firing import LoadCases, Spectra
 
 __all__ = [
     "CorrelationResults",
@@ -205,10 +205,12 @@ class FRFResults(ModelResult):
 
 @dataclass(frozen=True)
 class FiringData:
-    """A firing study's RMS table (with its ranking) and each load case's spectra."""
+    """A firing study's RMS table (with its ranking), each load case's spectra and the
+    load cases (name, pin, direction)."""
 
     table: RmsTable
     responses: Sequence[Spectra]
+    loads: LoadCases
 
 
 @dataclass(frozen=True)
@@ -350,7 +352,7 @@ class UpdateResults(Result):
 
 def firing_data(study: FiringStudy) -> FiringData:
     """The data of a fresh firing study, as a reopened file gives it."""
-    return FiringData(study.table, tuple(study.responses))
+    return FiringData(study.table, tuple(study.responses), study.loads)
 
 
 def model_summary(case: Case, model: FEModel, modes: ModalResult, analysis: str) -> ResultSummary:

@@ -111,13 +111,14 @@ def skip_plots(exc: ImportError) -> list[Path]:
     return []
 
 
-def _plots(firing: FiringData, out: Path, stem: str) -> list[Path]:
-    """Figs. 7 and 8 (the caller has checked that matplotlib is there)."""
+def _plots(firing: FiringData, out: Path, stem: str, case: str = "") -> list[Path]:
+    """Figs. 7 and 8, titled with ``case`` (the caller has checked that matplotlib is
+    there)."""
     from crankfe.api.figures import firing_figures
     from crankfe.core.runtime.progress import stage
 
     with stage("plots"):
-        return firing_figures(firing, out, stem)
+        return firing_figures(firing, out, stem, case)
 
 
 @app.command()
@@ -142,7 +143,7 @@ def firing(
         with guard(case_file):
             result = study.firing()
         if draw:
-            drawing.start(_plots, result.firing, out, f"{study.case.name}_firing")
+            drawing.start(_plots, result.firing, out, f"{study.case.name}_firing", study.case.name)
         files = exported(result, out, case_file)
         files += _drawn(drawing) if draw else []
     finish("firing", study.case.name, result, result.requirements, files, ci,

@@ -18,7 +18,7 @@ if TYPE_CHECKING:
 PlotOpt = Annotated[bool, typer.Option("--plots/--no-plots", help="Write PNG figures.")]
 
 
-def _runup_plots(s: RunupStudy, out: Path, stem: str) -> list[Path]:
+def _runup_plots(s: RunupStudy, out: Path, stem: str, case: str = "") -> list[Path]:
     from crankfe.cli.firing import have_matplotlib
 
     if not have_matplotlib():
@@ -27,7 +27,7 @@ def _runup_plots(s: RunupStudy, out: Path, stem: str) -> list[Path]:
     from crankfe.core.runtime.progress import stage
 
     with stage("plots"):
-        return runup_figures(s, out, stem)
+        return runup_figures(s, out, stem, case)
 
 
 @app.command()
@@ -55,6 +55,7 @@ def runup(
     with guard(case_file):
         result = study.runup()
     files = exported(result, out, case_file)
-    files += _runup_plots(result.runup, out, f"{study.case.name}_runup") if plots else []
+    files += _runup_plots(result.runup, out, f"{study.case.name}_runup", study.case.name) \
+        if plots else []  # fmt: skip
     finish("runup", study.case.name, result, result.requirements, files, ci,
            lambda: print_runup(result.info.case_title, result.runup))  # fmt: skip

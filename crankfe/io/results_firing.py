@@ -311,12 +311,31 @@ class StoredResponse:
 
 
 @dataclass(frozen=True)
+class StoredLoadCase:
+    """A load case as written in /loads/<name>: its pin and direction."""
+
+    name: str
+    pin: int
+    direction: str
+
+
+@dataclass(frozen=True)
+class StoredLoads:
+    """The load cases of a firing file (as :class:`~crankfe.core.dynamics.loads.LoadSet`
+    names them)."""
+
+    cases: tuple[StoredLoadCase, ...]
+
+
+@dataclass(frozen=True)
 class StoredFiring:
     """A firing (or run) result read back: its RMS table (with the one ranking,
-    :class:`~crankfe.core.dynamics.ranking.RmsTable`) and each load case's spectra."""
+    :class:`~crankfe.core.dynamics.ranking.RmsTable`), each load case's spectra and
+    its load cases' pins and directions."""
 
     table: RmsTable
     responses: tuple[StoredResponse, ...]
+    loads: StoredLoads = StoredLoads(())
 
 
 def read_firing(path: str | Path) -> StoredFiring:
@@ -327,8 +346,10 @@ def read_firing(path: str | Path) -> StoredFiring:
         first = next(iter(rms_g.values()))
         names = tuple(_text(v) for v in first.attrs["load_cases"])
         journals = tuple(_text(v) for v in first.attrs["journals"])
-        responses = []
+        responses, cases = [], []
         for lc in names:
+            a = f["loads"][lc].attrs
+            cases.append(StoredLoadCase(lc, int(a.get("pin", 0)), _text(a.get("direction", ""))))
             g = resp_g[lc]
             qs = tuple(k for k in g if isinstance(g[k], h5py.Group))
             responses.append(StoredResponse(lc, _text(f["loads"][lc].attrs["kind"]),
@@ -338,7 +359,7 @@ def read_firing(path: str | Path) -> StoredFiring:
         table = RmsTable(_text(rms_g.attrs["quantity"]), _text(rms_g.attrs["compare_point"]),
                          journals, names, rms, frames, _text(rms_g.attrs.get("excitation", "")),
                          _text(resp_g.attrs["method"]))  # fmt: skip
-        return StoredFiring(table, tuple(responses))
+        return StoredFiring(table, tuple(responses), StoredLoads(tuple(cases)))
 
 
 def read_sweep(path: str | Path) -> tuple[dict[str, object], list[dict[str, Any]]]:
@@ -364,4 +385,5 @@ def _plain(v: object) -> object:
     return v
 
 
-__all__ += ["StoredFiring", "StoredResponse", "read_firing", "read_sweep"]
+__all__ += ["StoredFiring", "StoredLoadCase", "StoredLoads", "StoredResponse", "read_firing",
+            "read_sweep"]  # fmt: skip

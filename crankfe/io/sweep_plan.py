@@ -56,7 +56,7 @@ def _variants(spec: SweepSpec) -> tuple[Variant, ...]:
         webs = () if g.webs == "all" else tuple(g.webs)
         for m, r, e in itertools.product(g.mass, g.centroid_radius or [0.0],
                                          g.counterweight_extent):  # fmt: skip
-            name = f"m{m:g}_r{r * 1e3:g}mm_e{e * 1e3:+g}mm"
+            name = f"{m * 1e3:g}g_r{r * 1e3:g}mm_e{e * 1e3:+g}mm"  # every number with its unit
             out.append(Variant(name, (Change(webs, m, r, e),), "grid point"))
     return tuple(out)
 

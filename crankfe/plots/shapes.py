@@ -5,7 +5,9 @@ dead centre; z projected away), below it one panel per distinct web shape, seen 
 +x from the nose (τ = e_x × e_r to the right, the throw up), with its journal and pin
 circles, the crank axis and throw line and its dimensions in mm.  Webs of equal shape
 (and equal journal and pin) are drawn once, labelled with their numbers (1 … 2n, front
-to rear).  Fixed margins in inches, no tight_layout (it draws the figure twice).
+to rear).  The last panel is the end view from the nose (:mod:`.endview`): throws,
+banks and counterweights.  Nose and flange are labelled in the side view.  Fixed
+margins in inches, no tight_layout (it draws the figure twice).
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ import numpy as np
 from crankfe.core.geometry.geometry import Crankshaft, Web, web_placements
 from crankfe.core.geometry.webregion import Layer, web_layers, web_local_mass_properties
 from crankfe.core.geometry.webshape import FanWeb, OutlineWeb
+from crankfe.plots.endview import end_view, region_loops
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -65,11 +68,13 @@ def _plt() -> ModuleType:
 
 def plot_crank(crank: Crankshaft, title: str = "") -> Figure:
     """The figure (module docstring): axes[0] the side view, then one axes per distinct
-    web, titled with its web numbers, mass and CG."""
+    web, titled with its web numbers, mass and CG, and last the end view from the nose
+    (:func:`crankfe.plots.endview.end_view`)."""
     plt = _plt()
     webs = distinct_webs(crank)
-    cols = max(min(_PER_ROW, len(webs)), 3)  # a lone web is not stretched over the width
-    rows = math.ceil(len(webs) / cols)
+    n = len(webs) + 1  # the web panels, then the end view
+    cols = max(min(_PER_ROW, n), 3)  # a lone web is not stretched over the width
+    rows = math.ceil(n / cols)
     boxes = [_panel_box(d, crank.crank_radius) for d in webs]
     w = max(b[1] - b[0] for b in boxes)
     h = max(b[3] - b[2] for b in boxes)
@@ -91,12 +96,15 @@ def plot_crank(crank: Crankshaft, title: str = "") -> Figure:
     )
     _side_view(fig.add_subplot(grid[0, :]), crank)
     panels = []
-    for i, d in enumerate(webs):
+    for i in range(n):
         row, k = divmod(i, cols)
-        first = 2 * k + (cols - min(cols, len(webs) - row * cols))  # a short row centred
+        first = 2 * k + (cols - min(cols, n - row * cols))  # a short row centred
         ax = fig.add_subplot(grid[1 + row, first : first + 2])
-        _web_panel(ax, d, crank)
-        panels.append(ax)
+        if i < len(webs):
+            _web_panel(ax, webs[i], crank)
+            panels.append(ax)
+        else:
+            end_view(ax, crank)
     _same_scale(fig, panels, boxes)
     fig.suptitle(f"{title}: the crank as modelled" if title else "The crank as modelled")
     return fig
@@ -133,23 +141,6 @@ def _samples(region: Region, n: int = 40) -> np.ndarray:
     """Points (s, τ) along every boundary piece of ``region``."""
     u = np.linspace(0.0, 1.0, n)
     return np.vstack([p.at(u) for p in region.pieces])
-
-
-def _loops(region: Region, n: int = 40) -> list[np.ndarray]:
-    """The boundary as closed polylines (s, τ): pieces chained end to start."""
-    left = [p.at(np.linspace(0.0, 1.0, n)) for p in region.pieces]
-    tol = 1e-7 * max(region.extent, 1e-300)
-    loops: list[np.ndarray] = []
-    while left:
-        chain = [left.pop(0)]
-        while left:
-            gaps = [float(np.linalg.norm(c[0] - chain[-1][-1])) for c in left]
-            k = int(np.argmin(gaps))
-            if gaps[k] > tol:
-                break
-            chain.append(left.pop(k))
-        loops.append(np.vstack(chain))
-    return loops
 
 
 def _y_extent(layer: Layer, angle: float) -> tuple[float, float]:
@@ -200,10 +191,12 @@ def _side_view(ax: Axes, crank: Crankshaft) -> None:
     from crankfe.core.geometry.geometry import journal_spans, shaft_length
 
     jsp, length = journal_spans(crank), shaft_length(crank)
-    if crank.nose is not None:
-        _rect(ax, 0.0, jsp[0][0], -crank.nose.radius, crank.nose.radius)
-    if crank.flange is not None:
-        _rect(ax, jsp[-1][1], length, -crank.flange.radius, crank.flange.radius)
+    ends = ((crank.nose, 0.0, jsp[0][0], "nose"), (crank.flange, jsp[-1][1], length, "flange"))
+    for part, a, b, name in ends:
+        if part is not None:
+            _rect(ax, a, b, -part.radius, part.radius)
+            ax.text(MM * (a + b) / 2, MM * part.radius + 1.5, name, ha="center", va="bottom",
+                    fontsize=7, color="0.2")  # fmt: skip
     for k, ((a, b), j) in enumerate(zip(jsp, crank.journals)):
         _rect(ax, a, b, -j.radius, j.radius)
         ax.text(MM * (a + b) / 2, 0.0, f"J{k + 1}", ha="center", va="center", fontsize=7)
@@ -336,7 +329,7 @@ def _mm(v: float, scale: float) -> str:
 
 
 def _outline(ax: Axes, region: Region, fc: str, alpha: float, ls: str) -> None:
-    for loop in _loops(region):
+    for loop in region_loops(region):
         X, Y = _screen(loop)
         ax.fill(X, Y, fc=fc, alpha=alpha, lw=0)
         ax.plot(X, Y, color="0.1", lw=0.9, ls=ls)
