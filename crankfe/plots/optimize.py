@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from crankfe.plots.firing import pyplot, save_figure
+from crankfe.plots.style import legend_outside
 
 if TYPE_CHECKING:
     from crankfe.core.model.design import DesignVariable, OptimizeRun
@@ -49,7 +50,7 @@ def plot_convergence(run: OptimizeRun, path: Path) -> Path:
     ax.set_xlabel("evaluation")
     ax.set_ylabel(f"objective [{p.objective_unit}]" if p.objective_unit else "objective")
     ax.set_title(f"{p.name}: convergence", fontsize=10)
-    ax.legend(fontsize=8)
+    legend_outside(ax)
     return save_figure(fig, plt, path)
 
 

@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from crankfe.plots.firing import pyplot, save_figure
+from crankfe.plots.style import legend_outside
 
 if TYPE_CHECKING:
     from crankfe.core.dynamics.records import RunupStudy
@@ -33,13 +34,13 @@ def plot_angular(s: RunupStudy, path: Path, case: str = "", n_orders: int = 6) -
     top.set_title(f"{head}angular vibration about the crank axis (pulley = nose, flywheel = "
                   f"flange, twist = pulley − flywheel)\n{s.load_case}; {s.excitation}",
                   fontsize=9)  # fmt: skip
-    top.legend(fontsize=8)
+    legend_outside(top, title="channel")
     twist = np.degrees(a.order_amplitude[:, :, a.channels.index("twist")])
     for o in sorted(np.argsort(twist.max(axis=0))[::-1][:n_orders]):
         bottom.semilogy(s.rpm, twist[:, o], label=f"order {s.orders[o]:g}", lw=1.0)
     bottom.set_ylabel("twist, order amplitude [deg]")
     bottom.set_xlabel("engine speed [rpm]")
-    bottom.legend(fontsize=8, ncol=2)
+    legend_outside(bottom, title="twist")
     for ax in (top, bottom):
         ax.grid(True, which="both", alpha=0.3)
     return save_figure(fig, plt, path)

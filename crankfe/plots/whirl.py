@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from crankfe.plots.firing import pyplot, save_figure
+from crankfe.plots.style import legend_outside
 
 if TYPE_CHECKING:
     from crankfe.core.dynamics.records import RunupStudy
@@ -54,6 +55,6 @@ def plot_whirl_campbell(s: RunupStudy, path: Path, case: str = "") -> Path:
     ax.set_title(f"{head}Campbell diagram with gyroscopic terms (polar inertia covered "
                  f"{c.covered:.3g} of {c.total:.3g} kg m²), {len(s.whirl_critical)} "
                  "crossings", fontsize=9)  # fmt: skip
-    ax.legend(fontsize=8, loc="upper left")
+    legend_outside(ax)
     ax.grid(True, alpha=0.3)
     return save_figure(fig, plt, path)
