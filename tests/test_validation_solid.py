@@ -22,6 +22,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from crankfe.core.dynamics.modal import MIRROR_CLASS  # noqa: E402
 from validation.compare import compare, reference_names  # noqa: E402
 
 NAMES = reference_names()
@@ -35,8 +36,8 @@ def test_first_ten_modes_match_solid_reference(name: str) -> None:
     for r in rows:
         assert abs(r.error_best) < 0.03, f"{name} mode {r.mode}: {100 * r.error_best:+.2f} %"
         assert abs(r.error) < 0.03, f"{name} mode {r.mode} (uniform): {100 * r.error:+.2f} %"
-        if r.family_solid is not None:
-            assert r.family_beam == r.family_solid, f"{name} mode {r.mode}"
+        if r.family_solid is not None:  # the solid's family is a mirror class
+            assert MIRROR_CLASS[r.family_beam] == r.family_solid, f"{name} mode {r.mode}"
 
 
 def test_reference_set_is_not_empty() -> None:

@@ -22,7 +22,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from crankfe.core.dynamics.modal import ModalSettings, solve_modes  # noqa: E402
+from crankfe.core.dynamics.modal import MIRROR_CLASS, ModalSettings, solve_modes  # noqa: E402
 from crankfe.core.model.build import build_model  # noqa: E402
 from crankfe.core.model.supports import MeshControl, Supports  # noqa: E402
 from validation.geometries import GEOMETRIES  # noqa: E402
@@ -105,7 +105,8 @@ def edge_refined_frequencies(name: str, ref: dict) -> list[float] | None:
 def compare(name: str) -> tuple[ModeComparison, ...]:
     """First 10 solid modes paired with crankfe modes: within each family in order of
     frequency for a planar crank (close in-/out-plane pairs may swap order), else in
-    order."""
+    order.  The solid's family is a mirror class: it takes crankfe's torsion (axial)
+    modes as out-plane (in-plane), :data:`crankfe.core.dynamics.modal.MIRROR_CLASS`."""
     ref = json.loads((HERE / "reference" / f"{name}.json").read_text())
     model = build_model(GEOMETRIES[name], Supports(), MeshControl(max_element_length=0.01))
     res = solve_modes(model, ModalSettings(n_modes=N_MODES + 4), free=True)
@@ -117,7 +118,7 @@ def compare(name: str) -> tuple[ModeComparison, ...]:
         j = next(
             i
             for i in range(res.n_modes)
-            if i not in used and (fam is None or res.families[i] == fam)
+            if i not in used and (fam is None or MIRROR_CLASS[res.families[i]] == fam)
         )
         used.add(j)
         out.append(
