@@ -14,12 +14,33 @@ from pathlib import Path
 import h5py
 import pytest
 
+CASES = Path(__file__).resolve().parent.parent / "cases"
+
+
+_OPTIMIZE = """name: units
+base_case: {base}
+variables:
+  - {{name: e1, webs: [1], key: counterweight_extent, min: 45 mm, max: 55 mm}}
+objective: {{minimize: static_unbalance}}
+search: {{population: 5, generations: 1, local_evaluations: 5, tolerance: 1e-3}}
+"""
+
 
 @pytest.fixture(scope="module")
-def files(result_files: dict[str, Path]) -> dict[str, Path]:
+def files(result_files: dict[str, Path], tmp_path_factory: pytest.TempPathFactory
+          ) -> dict[str, Path]:  # fmt: skip
     """One file of every kind, each written by its command (tests/_result_files.py,
-    written once per session)."""
-    return result_files
+    written once per session), and an optimisation's (geometry only: no model built)."""
+    from typer.testing import CliRunner
+
+    from crankfe import cli
+
+    out = tmp_path_factory.mktemp("optimize")
+    problem = out / "opt.yaml"
+    problem.write_text(_OPTIMIZE.format(base=CASES / "i4_installed.yaml"), encoding="utf-8")
+    res = CliRunner().invoke(cli.app, ["optimize", str(problem), "--no-plots", "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    return {**result_files, "optimize": out / "opt.h5"}
 
 
 def _walk(f: h5py.File) -> tuple[dict[str, h5py.Dataset], list[str]]:

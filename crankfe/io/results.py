@@ -85,7 +85,10 @@ DOF_UNITS = "m (ux, uy, uz rows), rad (rx, ry, rz rows), 1 (generalised amplitud
 #: how /modal/shapes is scaled
 NORMALISATION = "mass: shapes.T @ M @ shapes = I (modal mass 1 in SI units)"
 #: what a row of /modal/energy_fractions is
-ENERGY_NOTE = "each component's share of the mode's kinetic energy; a row sums to 1"
+ENERGY_NOTE = (
+    "each component's share of the mode's kinetic energy, E_g / sum(E_g) with "
+    "E_g = phi_g' M_gg phi_g over the group's DOF alone: each in [0, 1], a row sums to 1"
+)
 _K_UNITS = "N/m, N/rad, N m/rad by row and column DOF (generalised amplitudes: their own)"
 _M_UNITS = "kg, kg m, kg m^2 by row and column DOF (generalised amplitudes: their own)"
 

@@ -170,7 +170,7 @@ def _write_evaluations(g: h5py.Group, p: OptimizeProblem, rows: list[Evaluation]
     term_units = h5_strings(_term_unit(p, t) for t in p.terms)
     for name, width, units in (("terms", len(p.terms), term_units),
                                ("values", len(p.limits), h5_strings(x.unit for x in p.limits)),
-                               ("margins", len(p.limits), None)):  # fmt: skip
+                               ("margins", len(p.limits), "1")):  # fmt: skip
         data = np.full((n, width), np.nan)
         for i, e in enumerate(rows):
             row = getattr(e, name)
@@ -179,11 +179,13 @@ def _write_evaluations(g: h5py.Group, p: OptimizeProblem, rows: list[Evaluation]
         ds = g.create_dataset(name, data=data)
         if units is not None:
             ds.attrs["units"] = units
-    g["feasible"] = np.array([e.feasible for e in rows], dtype=bool)
-    g["ok"] = np.array([e.ok for e in rows], dtype=bool)
+    for flag in ("feasible", "ok"):  # flags: dimensionless (docs/results-format.md, Units)
+        g.create_dataset(flag, data=np.array([getattr(e, flag) for e in rows], dtype=bool))
+        g[flag].attrs["units"] = "1"
     g["phase"], g["error"] = h5_strings(e.phase for e in rows), h5_strings(e.error for e in rows)
     g.create_dataset("seconds", data=np.array([e.seconds for e in rows])).attrs["units"] = "s"
-    g["index"] = np.array([e.index for e in rows], dtype=np.int64)
+    g.create_dataset("index", data=np.array([e.index for e in rows], dtype=np.int64))
+    g["index"].attrs["units"] = "1"
 
 
 def _term_unit(p: OptimizeProblem, t: Term) -> str:
