@@ -16,6 +16,7 @@ command line's ``--help`` stay fast.  The numerical core lives in :mod:`crankfe.
 
 from __future__ import annotations
 
+from types import ModuleType
 from typing import TYPE_CHECKING, Any
 
 from crankfe.version import __version__
@@ -57,7 +58,12 @@ def __getattr__(name: str) -> Any:
     if name == "open" or name in _API:
         import crankfe.api as api
 
-        return api.open_result if name == "open" else getattr(api, name)
+        if name == "open":
+            return api.open_result
+        value = getattr(api, name)
+        if isinstance(value, ModuleType):  # crankfe.api.sweep, once imported, hides sweep()
+            value = getattr(value, name)
+        return value
     raise AttributeError(f"module 'crankfe' has no attribute {name!r}")
 
 

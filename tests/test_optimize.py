@@ -271,3 +271,15 @@ def test_command_writes_files_shows_and_plots(tmp_path: Path) -> None:
     failed = runner.invoke(cli.app, ["optimize", str(bad), "--out", str(tmp_path / "none")])
     assert failed.exit_code == 2 and not (tmp_path / "none").exists()
     assert failed.stderr.count("\n") == 1 and "variables[0].max" in failed.stderr
+
+
+def test_front_door_names_stay_functions_once_their_modules_are_imported() -> None:
+    """``crankfe.optimize`` and ``crankfe.sweep`` are the functions even after
+    ``crankfe.api.optimize`` / ``crankfe.api.sweep`` (modules of the same names, which
+    then shadow them on ``crankfe.api``) have been imported."""
+    import crankfe
+    import crankfe.api.optimize
+    import crankfe.api.sweep  # noqa: F401
+
+    assert callable(crankfe.optimize) and callable(crankfe.sweep)
+    assert crankfe.optimize is crankfe.api.optimize.optimize

@@ -1,0 +1,155 @@
+"""Optimisation speed and memory on the installed fan I4 (issue 22 §5).
+
+    python benchmarks/bench_optimize.py [--evaluations 12] [--skip-cold] [--skip-sweep]
+
+* rate: new counterweight designs (radius, half-angle on webs 1, 4, 5, 8) evaluated per
+  second on 2 forked workers, warm cache (the base case's condensed webs in the cache
+  and its web cores kept), and recorded evaluations replayed per second;
+* cold: ``crankfe optimize cases/optimize_fan.yaml --workers 2`` with an empty cache
+  directory, wall time;
+* memory: the peak resident memory of the optimisation's process tree and of a
+  56-variant fan sweep (7 radii × 8 half-angles, ``crankfe sweep --workers 2``), the sum
+  over the parent and its workers sampled every 0.1 s from /proc (Linux), with each
+  process's own peak (``ru_maxrss``).
+
+Every figure is printed with the load average, which on a shared machine says how far
+from an idle one it was measured.
+"""
+
+from __future__ import annotations
+
+import os
+
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import argparse  # noqa: E402
+import dataclasses  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import tempfile  # noqa: E402
+import threading  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+FAN = ROOT / "cases" / "optimize_fan.yaml"
+
+
+def _load() -> str:
+    return f"load {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs"
+
+
+def rate(n: int) -> None:
+    """New designs per second on 2 workers after the base case, then replays per second."""
+    import crankfe
+    from crankfe.core.model.design import SearchSettings
+    from crankfe.io.webcache import setup_cache
+
+    setup_cache(None, None, False)  # the user's cache (or CRANKFE_CACHE_DIR): warm
+    problem = crankfe.load_optimize(FAN)
+    search = SearchSettings(seed=7, population=n, generations=0, local="none")
+    problem = dataclasses.replace(problem, search=search)
+    stamps: list[float] = []
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        res = crankfe.optimize(problem, tmp, workers=2, on_evaluation=lambda e: stamps.append(
+            time.perf_counter()))  # fmt: skip
+        t1 = time.perf_counter()
+        new = len(res.run.evaluations) - 1
+        span = stamps[-1] - stamps[0]
+        print(f"rate: base case {stamps[0] - t0:.1f} s, then {new} new designs in {span:.1f} s: "
+              f"{(new - 1) / span:.2f} evaluations/s on 2 workers ({_load()})")  # fmt: skip
+        t2 = time.perf_counter()
+        again = crankfe.optimize(problem, tmp, workers=2)
+        t3 = time.perf_counter()
+        print(f"replay: {len(again.run.evaluations)} recorded evaluations served in "
+              f"{t3 - t2:.2f} s, the first run {t1 - t0:.1f} s ({_load()})")  # fmt: skip
+
+
+def _tree_rss(pid: int) -> int:
+    """Resident memory [kB] of ``pid`` and its descendants (Linux /proc)."""
+    total, todo = 0, [pid]
+    while todo:
+        p = todo.pop()
+        try:
+            with open(f"/proc/{p}/status") as f:
+                total += next(int(x.split()[1]) for x in f if x.startswith("VmRSS:"))
+            with open(f"/proc/{p}/task/{p}/children") as f:
+                todo += [int(c) for c in f.read().split()]
+        except (OSError, StopIteration):
+            continue
+    return total
+
+
+def _measured(cmd: list[str], env: dict[str, str]) -> tuple[float, int, int]:
+    """(wall s, peak tree RSS kB, largest single process's ru_maxrss kB) of ``cmd``."""
+    import resource
+
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    peak = [0]
+
+    def sample() -> None:
+        while proc.poll() is None:
+            peak[0] = max(peak[0], _tree_rss(proc.pid))
+            time.sleep(0.1)
+
+    watcher = threading.Thread(target=sample, daemon=True)
+    watcher.start()
+    _, err = proc.communicate()
+    watcher.join()
+    if proc.returncode != 0:
+        sys.exit(f"{' '.join(cmd)} failed ({proc.returncode}): {err.decode()[-500:]}")
+    maxrss = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    return time.perf_counter() - t0, peak[0], maxrss
+
+
+def _sweep_file(tmp: Path) -> Path:
+    """56 fan variants: radius 75-95 mm in 7 steps, half-angle 50-85 deg in 8."""
+    lines = [f"base_case: {ROOT / 'cases' / 'i4_fan_installed.yaml'}", "target: J2",
+             "load_case: LC3", "quantity: relative_acceleration",
+             "limits: {static_unbalance: 1e-4 kg m, couple_unbalance: 2e-5 kg m^2}",
+             "variants:"]  # fmt: skip
+    for i in range(7):
+        for j in range(8):
+            r, a = 75 + 20 * i / 6, 50 + 5 * j
+            cw = f"{{radius: {r:.6g} mm, half_angle: {a}}}"
+            change = f"[{{webs: [1, 4, 5, 8], counterweight: {cw}}}]"
+            lines.append(f"  - {{name: r{r:.4g}_a{a}, change: {change}}}")
+    path = tmp / "fan56.yaml"
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--evaluations", type=int, default=12)
+    ap.add_argument("--skip-cold", action="store_true")
+    ap.add_argument("--skip-sweep", action="store_true")
+    ap.add_argument("--skip-rate", action="store_true")
+    args = ap.parse_args()
+    exe = [sys.executable, "-m", "crankfe"]
+    if not args.skip_rate:
+        rate(args.evaluations)
+    with tempfile.TemporaryDirectory() as tmp:
+        if not args.skip_cold:
+            env = {**os.environ, "CRANKFE_CACHE_DIR": str(Path(tmp) / "cold")}
+            cmd = [*exe, "optimize", str(FAN), "--workers", "2", "--no-plots", "--out", tmp]
+            wall, tree, own = _measured(cmd, env)
+            print(
+                f"cold optimisation: {wall:.1f} s wall; peak memory {tree / 1024:.0f} MB "
+                f"(parent + workers), largest process {own / 1024:.0f} MB"
+            )
+            print(f"  ({_load()})")
+        if not args.skip_sweep:
+            cmd = [*exe, "sweep", str(_sweep_file(Path(tmp))), "--workers", "2", "--no-plots",
+                   "--out", str(Path(tmp) / "sweep")]  # fmt: skip
+            wall, tree, own = _measured(cmd, dict(os.environ))
+            print(f"56-variant fan sweep (warm cache): {wall:.1f} s wall; peak memory "
+                  f"{tree / 1024:.0f} MB (parent + workers), largest process "
+                  f"{own / 1024:.0f} MB ({_load()})")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
