@@ -279,7 +279,7 @@ def test_front_door_names_stay_functions_once_their_modules_are_imported() -> No
     then shadow them on ``crankfe.api``) have been imported."""
     import crankfe
     import crankfe.api.optimize
-    import crankfe.api.sweep  # noqa: F401
+    import crankfe.api.sweep
 
     assert callable(crankfe.optimize) and callable(crankfe.sweep)
     assert crankfe.optimize is crankfe.api.optimize.optimize
