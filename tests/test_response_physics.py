@@ -237,7 +237,7 @@ def test_firing_phases_match_throws_and_reject_wrong_order() -> None:
     exc = ld.HarmonicExcitation(2000.0, angles, p)
     np.testing.assert_allclose(ld.firing_phases(exc, throws), [0, 540, 180, 360])
     bad = ld.HarmonicExcitation(2000.0, angles, p, firing_order=(1, 2, 3, 4))
-    with pytest.raises(ld.LoadError, match="does not match the throw angles"):
+    with pytest.raises(ld.LoadError, match="does not fit the throws"):
         ld.firing_phases(bad, throws)
 
 

@@ -63,8 +63,10 @@ def test_one_pressure_order_matches_the_oscillator_closed_form() -> None:
 
 
 def test_inertia_forces_grow_as_omega_squared() -> None:
-    """Zero gas pressure: order 1 is (m_r + m_o) r ω² and order 2 m_r r ω² λ along y, so
-    X_1 = (m_r + m_o) r ω² |H(ω)|, X_2 = m_r r λ ω² |H(2ω)| at every speed."""
+    """Zero gas pressure: order 1 is (m_r + m_o) r ω² and order 2 m_r r ω² A₂ along y, so
+    X_1 = (m_r + m_o) r ω² |H(ω)|, X_2 = m_r r A₂ ω² |H(2ω)| at every speed; A₂ the exact
+    slider-crank coefficient, here its binomial series λ + λ³/4 + 15λ⁵/128 + 35λ⁷/512
+    (remainder ~1e-6 relative at λ = 0.3; tests/test_inertia_orders.py)."""
     th = np.arange(0.0, 720.0, 2.0)
     inertia = ld.InertiaForces(conrod_length=0.143, rotating_mass=0.4)
     exc = ld.HarmonicExcitation(3000.0, tuple(th), tuple(np.ones_like(th)), max_order=2.0,
@@ -74,7 +76,8 @@ def test_inertia_forces_grow_as_omega_squared() -> None:
     w = 2 * np.pi * rpm / 60
     r, lam = 0.043, 0.043 / 0.143
     x1 = (0.3 + 0.4) * r * w**2 / np.abs(K * (1 + 1j * ETA) - w**2 * M)
-    x2 = 0.3 * r * lam * w**2 / np.abs(K * (1 + 1j * ETA) - (2 * w) ** 2 * M)
+    a2 = lam + lam**3 / 4 + 15 * lam**5 / 128 + 35 * lam**7 / 512
+    x2 = 0.3 * r * a2 * w**2 / np.abs(K * (1 + 1j * ETA) - (2 * w) ** 2 * M)
     np.testing.assert_allclose(np.sqrt(2 * ms[:, list(orders).index(1.0)]), x1, rtol=1e-9)
     np.testing.assert_allclose(np.sqrt(2 * ms[:, list(orders).index(2.0)]), x2, rtol=1e-9)
 

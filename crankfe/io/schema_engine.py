@@ -25,8 +25,9 @@ if TYPE_CHECKING:
 __all__ = ["ROTATION_SENSE", "EngineSpec", "FlyingWebSpec", "check_firing"]
 
 #: the ``rotation`` key's words → the sense s of crankfe.core.dynamics.firing
-ROTATION_SENSE = {"clockwise": 1, "counterclockwise": -1}
-_ROTATION_WORD = {v: k for k, v in ROTATION_SENSE.items()}
+Rotation = Literal["clockwise", "counterclockwise"]
+ROTATION_SENSE: dict[Rotation, int] = {"clockwise": 1, "counterclockwise": -1}
+_ROTATION_WORD: dict[int, Rotation] = {v: k for k, v in ROTATION_SENSE.items()}
 
 
 def _si(dim: u.Dimension, positive: bool = False) -> SIQuantity:
@@ -64,9 +65,7 @@ class EngineSpec(StrictModel):
     bank_angle: Angle | None = None
     split_angle: Angle | None = None
     flying_web: FlyingWebSpec | None = None
-    rotation: Literal["clockwise", "counterclockwise"] = _ROTATION_WORD[
-        core_default(Crankshaft, "rotation")
-    ]
+    rotation: Rotation = _ROTATION_WORD[core_default(Crankshaft, "rotation")]
 
     @model_validator(mode="after")
     def _bank(self) -> EngineSpec:
