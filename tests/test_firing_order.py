@@ -144,3 +144,31 @@ def test_rotation_mirrors_the_engine() -> None:
     ccw = fo.tdc_angles(a, bank, 0.0, -1)
     cw = fo.tdc_angles(mirrored, bank)
     np.testing.assert_allclose(ccw, cw.reshape(-1, 2)[:, ::-1].ravel())
+
+
+def test_counterclockwise_loads_are_the_mirror_image() -> None:
+    """An I4 0/90/270/180 turning counterclockwise is the mirror image (z → −z) of the one
+    with throws negated turning clockwise: every line along y is the same and every line
+    along z changes sign, and so do the moments about x and y (the gas torque of the side
+    thrust's line of action): gas force, conrod side thrust F_g tan β, rotating and
+    reciprocating inertia, and the reactions on an engine block whose CG is at z = 0."""
+    from crankfe.core.dynamics import loads as ld
+
+    th = np.arange(0.0, 720.0, 2.0)
+    p = 1e5 + 60e5 * np.exp(-(((th - 370.0) / 30.0) ** 2))
+    exc = ld.HarmonicExcitation(3000.0, tuple(th), tuple(p), max_order=6.0,
+                                inertia=ld.InertiaForces(0.143, rotating_mass=0.4))  # fmt: skip
+    lc = ld.LoadCase("LC3", "both", 1, 0.086, max(p))
+    loads = ld.LoadSet((lc,), exc, conrod_length=0.143)
+    a = _rad(0, 90, 270, 180)
+    x, cg = (0.05, 0.15, 0.25, 0.35), (0.2, 0.1, 0.0)  # a block: its reactions mirror too
+    ccw = ld.force_spectrum(lc, loads, ld.CrankInfo(0.043, a, (0.55,) * 4, x, cg, rotation=-1))
+    cw = ld.force_spectrum(lc, loads, ld.CrankInfo(0.043, tuple(-t for t in a), (0.55,) * 4, x, cg))
+    assert set(ccw.inputs) == set(cw.inputs)
+    scale = np.abs(cw.amplitudes).max()
+    for k, (pt, d) in enumerate(ccw.inputs):
+        sign = -1.0 if d in ("uz", "rx", "ry") else 1.0  # z → −z: u_z, θ_x, θ_y change sign
+        mirrored = sign * cw.amplitudes[:, cw.inputs.index((pt, d))]
+        np.testing.assert_allclose(ccw.amplitudes[:, k], mirrored, rtol=0, atol=1e-12 * scale)
+    for d in ("uz", "rx"):  # the check can fail: these lines are not zero
+        assert np.abs(ccw.amplitudes[:, ccw.inputs.index(("P2", d))]).max() > 1e-3 * scale
