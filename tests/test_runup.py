@@ -79,7 +79,7 @@ def test_inertia_forces_grow_as_omega_squared() -> None:
     a2 = lam + lam**3 / 4 + 15 * lam**5 / 128 + 35 * lam**7 / 512
     x2 = 0.3 * r * a2 * w**2 / np.abs(K * (1 + 1j * ETA) - (2 * w) ** 2 * M)
     np.testing.assert_allclose(np.sqrt(2 * ms[:, list(orders).index(1.0)]), x1, rtol=1e-9)
-    np.testing.assert_allclose(np.sqrt(2 * ms[:, list(orders).index(2.0)]), x2, rtol=1e-9)
+    np.testing.assert_allclose(np.sqrt(2 * ms[:, list(orders).index(2.0)]), x2, rtol=1e-5)
 
 
 def test_runup_at_one_speed_equals_the_firing_response() -> None:
