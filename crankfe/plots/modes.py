@@ -111,7 +111,7 @@ def plot_frf_set(
         ax.grid(True, which="both", lw=0.3)
     note = f"{dropped} below −{DYNAMIC_RANGE_DB:.0f} dB left out" if dropped else None
     legend_outside(ax_m, title=note)
-    fig.subplots_adjust(left=0.08, right=0.78, top=0.93, bottom=0.08, hspace=0.08)
+    fig.subplots_adjust(left=0.08, right=0.84, top=0.93, bottom=0.08, hspace=0.08)
     return fig
 
 
