@@ -393,3 +393,14 @@ def test_draw_has_an_end_view_with_banks_throws_and_labelled_ends() -> None:
     assert "nose" in side and "flange" in side
     inline = plot_crank(crank)
     assert "cylinders 1–4" in [t.get_text() for t in inline.axes[-1].texts]
+
+
+def test_end_view_of_split_pins_shows_each_half_at_its_angle() -> None:
+    """The bundled 60° V6 with split pins (throws at 0, 120, 240°, split 60°): each
+    half-pin at throw angle ∓ 30°, named as in the side view (P1 at 330°, P1b at 30°)."""
+    from crankfe.io.case import load_case
+    from crankfe.plots.shapes import plot_crank
+
+    fig = plot_crank(load_case(CASES / "v6_60.yaml").crankshaft)
+    texts = {t.get_text() for t in fig.axes[-1].texts}
+    assert {"P1\n330°", "P1b\n30°", "P2\n90°", "P2b\n150°", "P3\n210°", "P3b\n270°"} <= texts

@@ -107,19 +107,23 @@ def _circle(ax: Axes, centre: tuple[float, float], rad: float, colour: str) -> N
 
 
 def _throws(ax: Axes, crank: Crankshaft) -> None:
-    """Throw lines, pin circles and one label per pin angle ("P1, P4 0°")."""
+    """Throw lines, pin circles and one label per pin angle ("P1, P4 0°"); a split pin's
+    halves at their own angles ("P1" and "P1b", as in the side view)."""
+    from crankfe.core.geometry.geometry import pin_pieces
+
     r = crank.crank_radius
-    by_angle: dict[float, list[int]] = {}
-    for k, t in enumerate(crank.throws):
-        by_angle.setdefault(_deg(t.angle), []).append(k + 1)
-        z, y = MM * r * math.sin(t.angle), MM * r * math.cos(t.angle)
+    by_angle: dict[float, list[str]] = {}
+    for p in pin_pieces(crank):
+        name = f"P{p.throw + 1}" + ("b" if p.half == "b" else "")
+        by_angle.setdefault(_deg(p.angle), []).append(name)
+        z, y = MM * r * math.sin(p.angle), MM * r * math.cos(p.angle)
         ax.plot([0.0, z], [0.0, y], color=_PIN, lw=1.2)
-        _circle(ax, (z, y), MM * t.pin.radius, _PIN)
+        _circle(ax, (z, y), MM * crank.throws[p.throw].pin.radius, _PIN)
     for deg, pins in by_angle.items():
         a = math.radians(deg)
         z, y = MM * r * math.sin(a), MM * r * math.cos(a)
-        ax.text(z, y, f"P{', P'.join(map(str, pins))}\n{deg:.4g}°", ha="center",
-                va="center", fontsize=6.5, color=_PIN, fontweight="bold")  # fmt: skip
+        ax.text(z, y, f"{', '.join(pins)}\n{deg:.4g}°", ha="center", va="center",
+                fontsize=6.5, color=_PIN, fontweight="bold")  # fmt: skip
 
 
 def _counterweights(ax: Axes, crank: Crankshaft, cw_side: dict[float, list[int]]) -> None:
