@@ -21,7 +21,9 @@ ones and ends at the same optimum.
 from __future__ import annotations
 
 import contextlib
+import ctypes
 import math
+import sys
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from typing import Any, Protocol
 
@@ -39,7 +41,7 @@ from crankfe.core.runtime.progress import Stage, stage
 
 from .optimize_eval import context, evaluate_point
 
-__all__ = ["EvaluationStore", "budget", "point_key", "run_optimize"]
+__all__ = ["EvaluationStore", "budget", "evaluate_trimmed", "point_key", "run_optimize"]
 
 FAILED = 1e12
 INFEASIBLE = 1e9
@@ -62,6 +64,24 @@ def budget(problem: OptimizeProblem) -> int:
     return 1 + members * (s.generations + 1) + local
 
 
+def _trim() -> None:
+    """Give the heap a design freed back to the system (glibc ``malloc_trim``): a web's
+    condensation leaves some 100 MB of freed temporaries resident otherwise (measured on
+    the fan I4: 446 → 331 MB after one new counterweight)."""
+    if sys.platform.startswith("linux"):
+        with contextlib.suppress(OSError, AttributeError):
+            ctypes.CDLL(None).malloc_trim(0)
+
+
+def evaluate_trimmed(
+    problem: OptimizeProblem, x: tuple[float, ...], base: tuple[float, ...]
+) -> Evaluation:
+    """:func:`~crankfe.studies.optimize_eval.evaluate_point`, then :func:`_trim`."""
+    e = evaluate_point(problem, x, base)
+    _trim()
+    return e
+
+
 class _Backend:
     """Where evaluations run: here, on forked local workers (they inherit the base
     case's condensed webs and kept cores), or on a dask.distributed scheduler."""
@@ -76,15 +96,18 @@ class _Backend:
         return self
 
     def start(self) -> None:
-        """Open the workers (after the base case is evaluated here: they inherit it)."""
+        """Connect to the scheduler; local workers are forked on the first batch of
+        several designs, after its first design is evaluated here (they inherit the base
+        case, the condensed webs and the web cores that design reduced)."""
         if self.scheduler:
             from distributed import Client
 
             self.client = self.stack.enter_context(Client(self.scheduler))
-        elif self.workers > 1:
-            from crankfe.core.runtime.orphan import worker_pool
 
-            self.pool = self.stack.enter_context(worker_pool(self.workers))
+    def start_pool(self) -> None:
+        from crankfe.core.runtime.orphan import worker_pool
+
+        self.pool = self.stack.enter_context(worker_pool(self.workers))
 
     def __exit__(self, *exc: Any) -> None:
         self.stack.__exit__(*exc)
@@ -96,20 +119,24 @@ class _Backend:
         if self.client is not None:
             from distributed import as_completed
 
-            futures = {self.client.submit(evaluate_point, self.problem, x, base, pure=False): i
+            futures = {self.client.submit(evaluate_trimmed, self.problem, x, base, pure=False): i
                        for i, x in enumerate(xs)}  # fmt: skip
             for fut in as_completed(list(futures)):
                 yield futures[fut], fut.result()
+        elif self.workers > 1 and self.pool is None and len(xs) > 1:
+            yield 0, evaluate_trimmed(self.problem, xs[0], base)  # here: the workers inherit
+            self.start_pool()  # the web cores it reduced (shared pages, not copies)
+            yield from ((i + 1, e) for i, e in self.run(xs[1:], base))
         elif self.pool is not None:
             from concurrent.futures import as_completed as completed
 
-            jobs = {self.pool.submit(evaluate_point, self.problem, x, base): i
+            jobs = {self.pool.submit(evaluate_trimmed, self.problem, x, base): i
                     for i, x in enumerate(xs)}  # fmt: skip
             for job in completed(jobs):
                 yield jobs[job], job.result()
         else:
             for i, x in enumerate(xs):
-                yield i, evaluate_point(self.problem, x, base)
+                yield i, evaluate_trimmed(self.problem, x, base)
 
 
 class _Evaluator:
@@ -139,7 +166,9 @@ class _Evaluator:
         """The base case itself (the scales of a weighted sum, the table's left column)."""
         e = self.memo.get("base")
         if e is None:
-            e = self._record("base", evaluate_point(self.problem, None), "base")
+            e = evaluate_point(self.problem, None)
+            _trim()
+            e = self._record("base", e, "base")
         self.asked["base"]["base"] = e
         self.base_terms = e.terms
         self.scale = abs(e.objective) if e.ok and e.objective else 1.0
