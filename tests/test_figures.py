@@ -236,6 +236,37 @@ def test_runup_rms_order_cuts_and_waterfall_name_case_quantity_and_unit(
     assert fall[1].get_ylabel() == "RMS acceleration [m/s^2]"  # the colour bar
 
 
+def test_angular_and_whirl_figures_name_the_case_with_legends_outside(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    """The run-up's torsional view and its gyroscopic Campbell diagram: the case in the
+    title, the angle in degrees and the speed in rpm on the axes, every legend right of
+    its axes (each figure's own module draws it: plots/torsion.py, plots/whirl.py)."""
+    from matplotlib.figure import Figure
+
+    from crankfe.core.dynamics.gyroscopic import WhirlCampbell
+    from crankfe.core.dynamics.records import AngularVibration
+    from crankfe.plots import torsion, whirl
+
+    drawn: list[Figure] = []
+    for mod in (torsion, whirl):
+        monkeypatch.setattr(mod, "save_figure", lambda fig, plt, path, m=None: drawn.append(fig))
+    s = _runup()
+    n_r, n_o = s.rpm.size, s.orders.size
+    ang = AngularVibration(("pulley", "flywheel", "twist"), np.full((n_r, 3), 1e-3),
+                           np.full((n_r, n_o, 3), 1e-3))  # fmt: skip
+    freqs = np.tile([50.0, 100.0], (n_r, 1))
+    w = WhirlCampbell(s.rpm, freqs, np.tile([1, -1], (n_r, 1)), 0.1, 0.2)
+    s = replace(s, angular=ang, whirl=w)
+    torsion.plot_angular(s, tmp_path / "a.png", "my_case")
+    whirl.plot_whirl_campbell(s, tmp_path / "w.png", "my_case")
+    (top, bottom), (wax,) = drawn[0].axes, drawn[1].axes
+    assert top.get_title().startswith("my_case: ") and wax.get_title().startswith("my_case: ")
+    assert top.get_ylabel().endswith("[deg]") and wax.get_xlabel() == "engine speed [rpm]"
+    for ax in (top, bottom, wax):
+        assert _outside(ax.get_legend(), [ax])
+
+
 def test_one_colour_per_family_everywhere() -> None:
     """The family map is one: each family its own colour, torsion and axial included,
     an unknown family grey (not another family's colour)."""
