@@ -4,8 +4,9 @@ labels and colours), never its pixels.
 
 References: the figure's data, built here with known extremes (a peak and round-off
 terms 1e-20 below it), so each limit is the rule's closed form (80 dB under the peak);
-one installed-I4 FRF file (block on mounts) written once for the mode shapes and FRF
-sets; the bundled i4_reference crank (no model built) for ``crankfe draw``.
+the installed I4's run file (block on mounts, with /frf; the session's shared one) for
+the mode shapes and FRF sets; the bundled i4_reference and v6_60 cranks (no model built)
+for ``crankfe draw``.
 """
 
 from __future__ import annotations
@@ -23,9 +24,7 @@ import numpy as np
 import pytest
 from matplotlib.axes import Axes
 from matplotlib.legend import Legend
-from typer.testing import CliRunner
 
-from crankfe import cli
 from crankfe.core.dynamics.campbell import critical_speeds
 from crankfe.core.dynamics.ranking import RmsTable
 from crankfe.core.dynamics.records import RunupStudy, SweepResult, VariantResult
@@ -325,14 +324,10 @@ def test_mac_and_update_figures_have_titles_and_units() -> None:
 
 
 @pytest.fixture(scope="module")
-def installed_frf(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The installed I4's FRF file (block on its mounts: modes 1–6 are the block's),
-    written once by ``crankfe frf``."""
-    out = tmp_path_factory.mktemp("frf")
-    res = CliRunner().invoke(cli.app, ["frf", str(CASES / "i4_installed.yaml"), "--no-plots",
-                                       "--out", str(out)])  # fmt: skip
-    assert res.exit_code == 0, res.output
-    return out / "i4_installed_frf.h5"
+def installed_frf(result_files: dict[str, Path]) -> Path:
+    """The installed I4's ``crankfe run`` file (block on its mounts: modes 1–6 are the
+    block's), with /frf: the session's shared file (tests/_result_files.py)."""
+    return result_files["run"]
 
 
 def test_mode_shapes_of_an_installed_case_are_the_cranks_own(installed_frf: Path) -> None:
