@@ -1,6 +1,7 @@
 """What ``crankfe check`` reports of a case, as data: the model's counts from its layout
 (nothing condensed), the exact mass properties from the geometry, each web's shape and
-balance, the shaft's static and couple unbalance, the reciprocating masses."""
+balance, the shaft's static and couple unbalance, the crank train's reciprocating and
+rotating masses at the pins."""
 
 from __future__ import annotations
 
@@ -8,13 +9,16 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 if TYPE_CHECKING:
     from crankfe.core.geometry.geometry import AnyWeb, Crankshaft
     from crankfe.core.geometry.massprops import MassProperties
+    from crankfe.core.model.model import FEModel
 
     from .study import Study
 
-__all__ = ["CaseSummary", "WebSummary", "summarize"]
+__all__ = ["CaseSummary", "PinMass", "WebSummary", "summarize"]
 
 
 @dataclass(frozen=True)
@@ -32,11 +36,25 @@ class WebSummary:
 
 
 @dataclass(frozen=True)
+class PinMass:
+    """The crank-train masses of one body at one pin (or half-pin), as the model's point
+    masses hold them: the pin's point, their mass [kg] (each point mass once) and what
+    of it the mass matrix has along x, y and z [kg]."""
+
+    pin: str
+    mass: float
+    along: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
 class CaseSummary:
     """The layout's counts (parts by kind), the crankshaft's exact mass properties
     (solid and rigid attachments; ``attached``: how many lumped masses and added
     counterweights), the webs, the shaft's unbalance (round-off below 1e-12 m r as 0),
-    the reciprocating masses (pin, kg) and the named points by kind."""
+    the named points by kind; the crank train: ``cylinders`` and, per pin, the
+    ``reciprocating`` (pistons + small ends, along the cylinder axes) and ``rotating``
+    (con-rod big ends, radial) masses, which are in the model's mass matrix but not in
+    the crankshaft's mass properties."""
 
     boundary: str
     n_throws: int
@@ -51,8 +69,10 @@ class CaseSummary:
     webs: tuple[WebSummary, ...]
     static_unbalance: float
     couple_unbalance: float
-    reciprocating: tuple[tuple[str, float], ...]
+    reciprocating: tuple[PinMass, ...]
     points: dict[str, tuple[str, ...]]
+    rotating: tuple[PinMass, ...] = ()
+    cylinders: int = 0
 
 
 def web_shape(web: AnyWeb) -> str:
@@ -100,8 +120,6 @@ def summarize(study: Study) -> CaseSummary:
     points: dict[str, tuple[str, ...]] = {}
     for p in model.named_points:
         points[p.kind] = (*points.get(p.kind, ()), p.name)
-    recip = tuple((f"P{i + 1}", t.reciprocating_mass) for i, t in enumerate(crank.throws)
-                  if t.reciprocating_mass > 0.0)  # fmt: skip
     return CaseSummary(
         case.supports.kind, crank.n_throws, model.n_nodes, model.n_beams,
         dict(Counter(p.kind for p in model.parts)), len(model.point_masses),
@@ -109,5 +127,22 @@ def summarize(study: Study) -> CaseSummary:
         sum(p.part == "crankshaft" for p in model.point_masses),
         _webs(crank, float(exact.cg[0])),
         u.static if abs(u.static) > tiny else 0.0, u.couple if abs(u.couple) > tiny else 0.0,
-        recip, points,
+        _pin_masses(model, "reciprocating"), points, _pin_masses(model, "rotating"),
+        crank.n_throws * (1 if crank.bank_angle is None else 2),
     )  # fmt: skip
+
+
+def _pin_masses(model: FEModel, body: str) -> tuple[PinMass, ...]:
+    """The point masses of ``body`` grouped by their node (a pin's named point)."""
+    pins = {p.node: p.name for p in model.named_points if p.kind == "pin"}
+    out: dict[int, tuple[float, np.ndarray]] = {}
+    for pm in model.point_masses:
+        if pm.body != body:
+            continue
+        along = np.zeros(3)
+        along[list(pm.directions) if pm.directions is not None else [0, 1, 2]] = pm.mass
+        mass, have = out.get(pm.node, (0.0, np.zeros(3)))
+        out[pm.node] = (mass + pm.mass, have + along)
+    return tuple(PinMass(pins.get(node, f"node {node}"), float(m), (float(a[0]), float(a[1]),
+                                                                    float(a[2])))
+                 for node, (m, a) in out.items())  # fmt: skip

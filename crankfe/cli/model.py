@@ -30,7 +30,7 @@ from ._app import (
 )
 
 if TYPE_CHECKING:
-    from crankfe.api.check import CaseSummary
+    from crankfe.api.check import CaseSummary, PinMass
     from crankfe.io.case import Case
 
 
@@ -104,7 +104,7 @@ def _check_lines(case_file: Path, case: Case, s: CaseSummary) -> list[str]:
         f"  inertia at CG   {rows[0]} kg m²",
         *(f"                  {row}" for row in rows[1:]),
         *_web_lines(s),
-        *([f"  reciprocating   {_reciprocating(s.reciprocating)}"] if s.reciprocating else []),
+        *_crank_train(s),
         *(f"  {kind + ' points':15} {' '.join(names)}" for kind, names in s.points.items()),
     ]
     return lines  # printed by typer, not rich: its import alone is ~5 % of the budget
@@ -145,14 +145,36 @@ def _web_lines(s: CaseSummary) -> list[str]:
     return out
 
 
-def _reciprocating(at: tuple[tuple[str, float], ...]) -> str:
-    """The reciprocating masses at the pins, kept out of the crankshaft's mass properties."""
-    if len({m for _, m in at}) == 1:
-        where = f"{at[0][1]:.6g} kg at " + " ".join(pin for pin, _ in at)
-    else:
-        where = ", ".join(f"{m:.6g} kg at {pin}" for pin, m in at)
-    total = sum(m for _, m in at)
-    return f"{total:.6g} kg  ({where}, along y; not in the mass, CG, inertia above)"
+def _crank_train(s: CaseSummary) -> list[str]:
+    """The reciprocating and rotating masses at the pins (in the model's mass matrix,
+    not in the crankshaft's mass properties above)."""
+    lines = [f"  {body:15} {_pin_masses(rows, s.cylinders, what)}"
+             for body, rows, what in (("reciprocating", s.reciprocating, "pistons"),
+                                      ("rotating", s.rotating, "big ends")) if rows]  # fmt: skip
+    if lines:
+        lines.append(f"  {'':15} (in the model's mass matrix; not in the mass, CG, inertia above)")
+    return lines
+
+
+def _pin_masses(rows: tuple[PinMass, ...], cylinders: int, what: str) -> str:
+    """``2.2 kg  (0.55 kg at P1 P2 P3 P4, along y; 4 pistons)``: pins alike are grouped."""
+    groups: dict[tuple[float, tuple[float, float, float]], list[str]] = {}
+    for r in rows:
+        x, y, z = (round(a, 12) for a in r.along)
+        groups.setdefault((round(r.mass, 12), (x, y, z)), []).append(r.pin)
+    where = ", ".join(f"{m:.6g} kg at {' '.join(pins)}, {_along(m, along)}"
+                      for (m, along), pins in groups.items())  # fmt: skip
+    total = sum(r.mass for r in rows)
+    return f"{total:.6g} kg  ({where}; {cylinders} {what})"
+
+
+def _along(mass: float, along: tuple[float, float, float]) -> str:
+    """``along y``, ``0.55 kg along y + 0.55 kg along z`` or ``radial (y and z)``."""
+    axes = [(a, "xyz"[k]) for k, a in enumerate(along) if a > 0.0]
+    if all(abs(a - mass) <= 1e-9 * mass for a, _ in axes):
+        names = [n for _, n in axes]
+        return "radial (y and z)" if names == ["y", "z"] else "along " + " and ".join(names)
+    return " + ".join(f"{a:.6g} kg along {n}" for a, n in axes)
 
 
 @app.command()

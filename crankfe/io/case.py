@@ -316,6 +316,14 @@ def _reciprocating(c: s.CrankshaftSpec, n: int, src: Source) -> list[float]:
     return list(masses)
 
 
+def _rotating(spec: s.CaseSpec) -> float:
+    """The con-rod big end's rotating mass per cylinder [kg]: ``load_cases.excitation.
+    inertia_forces.rotating_mass`` (0 without it); the model carries it at every pin."""
+    exc = spec.load_cases.excitation if spec.load_cases is not None else None
+    inertia = getattr(exc, "inertia_forces", None)  # a random excitation has none
+    return 0.0 if inertia is None else float(inertia.rotating_mass)
+
+
 def _material(m: s.MaterialSpec) -> Material:
     if m.nu is not None:
         nu = m.nu
@@ -344,6 +352,7 @@ def _crankshaft(spec: s.CaseSpec, src: Source) -> Crankshaft:
             front_counterweight=cws.get(2 * i + 1),
             rear_counterweight=cws.get(2 * i + 2),
             reciprocating_mass=recip[i],
+            rotating_mass=_rotating(spec),
         )
         for i in range(n)
     )
@@ -526,4 +535,6 @@ def _throw_path(part: str, attr: str, i: int, c: s.CrankshaftSpec) -> tuple[KeyP
         for j, cw in enumerate(c.counterweights):
             if cw.web == k:
                 return ("crankshaft", "counterweights", j, attr), ""
+    if part == "rotating_mass":
+        return ("load_cases", "excitation", "inertia_forces", "rotating_mass"), ""
     return ("crankshaft", part if part == "reciprocating_mass" else "throw_angles"), ""

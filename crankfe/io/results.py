@@ -22,7 +22,7 @@ Layout of ``<case>.h5`` (all SI; frequencies in Hz)::
     /modal            frequencies, shapes (n_dof, n_modes), families, energy_fractions
                       (attr components), effective_mass (attr components), rigid_frequencies,
                       rigid_shapes (n_dof, n_rigid); attrs orthogonality_error, free
-    /modal/mass_properties   mass, cg, inertia
+    /modal/mass_properties   mass, cg, inertia of the crankshaft alone (attr covers)
 """
 
 from __future__ import annotations
@@ -84,6 +84,11 @@ _MAX_ATTR = 60_000
 DOF_UNITS = "m (ux, uy, uz rows), rad (rx, ry, rz rows), 1 (generalised amplitudes)"
 #: how /modal/shapes is scaled
 NORMALISATION = "mass: shapes.T @ M @ shapes = I (modal mass 1 in SI units)"
+#: what /modal/mass_properties covers (its attribute covers)
+MASS_PROPERTIES_COVER = (
+    "the crankshaft alone: its solid and rigid attachments (lumped masses, added "
+    "counterweights); not the reciprocating or rotating masses, nor the engine block"
+)
 #: what a row of /modal/energy_fractions is
 ENERGY_NOTE = (
     "each component's share of the mode's kinetic energy, E_g / sum(E_g) with "
@@ -342,6 +347,7 @@ def _write_modal(f: h5py.File, model: FEModel, result: ModalResult) -> None:
     rs = put(g, "rigid_shapes", _as_columns(result.rigid_shapes, model.n_dof), DOF_UNITS)
     rs.attrs["normalisation"] = NORMALISATION
     mp = g.create_group("mass_properties")
+    mp.attrs["covers"] = MASS_PROPERTIES_COVER
     put(mp, "mass", float(result.mass_properties.mass), "kg")
     put(mp, "cg", np.asarray(result.mass_properties.cg, dtype=float), "m")
     put(mp, "inertia", np.asarray(result.mass_properties.inertia, dtype=float), "kg m^2")

@@ -201,10 +201,14 @@ def receptance(
     outputs: np.ndarray,
     damping: Damping,
 ) -> FRFResult:
-    """Receptance by modal superposition with residual (``modes`` given) or direct."""
+    """Receptance by modal superposition (``modes`` given) or direct.  The modal basis:
+    the modes, their rigid-body modes and the residual vectors of the inputs and the
+    dashpots (:func:`~crankfe.core.dynamics.frf.residual_vectors`), coupled by the
+    dashpots: within 0.02 % of the direct solve on the bundled cases with the modes to
+    twice the band (docs/firing-and-sweep.md, tests/test_truncation.py)."""
     if modes is None:
         return frf_direct(model, mats, frequencies, inputs, outputs, damping)
-    return frf_modal(model, mats, modes, frequencies, inputs, outputs, damping, residual=True)
+    return frf_modal(model, mats, modes, frequencies, inputs, outputs, damping, vectors=True)
 
 
 def journal_response(

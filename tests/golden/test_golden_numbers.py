@@ -81,25 +81,25 @@ GOLDEN: dict[str, dict[str, float | str]] = {
     },
     "i4_installed": {  # crankfe firing cases/i4_installed.yaml
         # the README's table: relative acceleration RMS, radial [m/s²]
-        "LC1 J1 relative acceleration": 12685.9840,
-        "LC1 J2 relative acceleration": 13196.5693,
+        "LC1 J1 relative acceleration": 12686.9269,
+        "LC1 J2 relative acceleration": 13194.4522,
         "LC1 J3 relative acceleration": 3356.31445,
-        "LC1 J4 relative acceleration": 2544.00162,
-        "LC1 J5 relative acceleration": 6342.09394,
-        "LC2 J1 relative acceleration": 12325.2314,
-        "LC2 J2 relative acceleration": 5742.13739,
-        "LC2 J3 relative acceleration": 6060.36709,
-        "LC2 J4 relative acceleration": 10977.2438,
-        "LC2 J5 relative acceleration": 14120.4100,
-        "LC3 J1 relative acceleration": 17687.4396,
-        "LC3 J2 relative acceleration": 14391.7193,
-        "LC3 J3 relative acceleration": 6927.69052,
-        "LC3 J4 relative acceleration": 11268.1776,
-        "LC3 J5 relative acceleration": 15479.2808,
+        "LC1 J4 relative acceleration": 2546.06171,
+        "LC1 J5 relative acceleration": 6341.03307,
+        "LC2 J1 relative acceleration": 12342.1178,
+        "LC2 J2 relative acceleration": 5702.69922,
+        "LC2 J3 relative acceleration": 6032.82335,
+        "LC2 J4 relative acceleration": 10966.2652,
+        "LC2 J5 relative acceleration": 14124.2627,
+        "LC3 J1 relative acceleration": 17699.8866,
+        "LC3 J2 relative acceleration": 14374.086,
+        "LC3 J3 relative acceleration": 6903.35402,
+        "LC3 J4 relative acceleration": 11257.9484,
+        "LC3 J5 relative acceleration": 15482.3609,
         "LC3 most loaded journal": "J1",
         "LC1 most loaded journal": "J2",
-        "LC3 J5 below J1": 0.124843328,  # 1 − J5/J1, relative acceleration
-        "LC3 J2 below J1": 0.186331115,
+        "LC3 J5 below J1": 0.125284743,  # 1 − J5/J1, relative acceleration
+        "LC3 J2 below J1": 0.187899545,
         "gas force": 34852.8289,  # [N]
         "LC2 displacement first two": "J5 then J4",  # absolute, radial
         "LC3 displacement first two": "J5 then J4",
@@ -107,12 +107,12 @@ GOLDEN: dict[str, dict[str, float | str]] = {
         "LC3 bearing force first two": "J5 then J4",
         "LC3 J5 bearing force": 263534.756,  # [N], radial RMS
         "LC3 J4 bearing force": 220430.509,
-        "LC3 J2 bearing force": 88211.9547,
+        "LC3 J2 bearing force": 88118.4045,
         "LC1 J2 displacement": 8.35597117e-05,  # [m], absolute, radial RMS
         "LC2 J2 displacement": 3.31236260e-03,
         "LC3 J2 displacement": 3.31341639e-03,
-        "LC1 J2 acceleration": 10364.8443,  # [m/s²], absolute
-        "LC2 J2 relative displacement": 1.43640072e-04,  # [m]
+        "LC1 J2 acceleration": 10363.1101,  # [m/s²], absolute
+        "LC2 J2 relative displacement": 0.000143432781,  # [m]
         "LC2 J2 displacement share below 50 Hz": 0.985737545,  # of the mean square (y + z)
         "LC3 J2 displacement share below 50 Hz": 0.985112090,
         "LC2 J2 relative displacement PSD peak frequency": 577.0,  # on the band's 1 Hz grid
@@ -138,27 +138,27 @@ GOLDEN: dict[str, dict[str, float | str]] = {
     "i4_runup": {  # crankfe runup cases/i4_runup.yaml
         "speeds": "229",
         "orders": "24",
-        "peak rms": 221.817427,  # [m/s²], relative acceleration, radial
+        "peak rms": 196.645135,  # [m/s²], relative acceleration, radial
         "peak journal": "J5",
-        "peak rpm": "5775",
+        "peak rpm": "5650",
         "peak order": "6",
         "peak mode": "9",
-        "peak mode frequency": 577.289572,
+        "peak mode frequency": 565.077439,
         "peak mode family": "out-plane",
-        "peak critical rpm": 5772.89572,
-        "critical speeds": "80",
+        "peak critical rpm": 5650.77439,
+        "critical speeds": "82",
     },
     "v8_crossplane": {  # crankfe runup cases/v8_crossplane.yaml
         "speeds": "229",
         "orders": "24",
-        "peak rms": 182.622091,
+        "peak rms": 161.264451,
         "peak journal": "J5",
-        "peak rpm": "6300",
+        "peak rpm": "6175",
         "peak order": "5.5",
         "peak mode": "9",
-        "peak mode frequency": 578.622268,
+        "peak mode frequency": 565.489883,
         "peak mode family": "out-plane",
-        "peak critical rpm": 6312.24292,
+        "peak critical rpm": 6168.98054,
         "critical speeds": "82",
     },
 }
@@ -444,9 +444,9 @@ NOT_ASSERTED: list[tuple[str, str, str]] = [
     ),
     (
         FIRING,
-        r"the two agree within 0\.31 % at every journal",
-        "needs method: direct on the full band (~10x the modal run); the physics of modal vs "
-        "direct is tests/test_frf_physics.py",
+        r"0\.2 % of the direct solve; measured ≤ 0\.014 %\*\*",
+        "needs method: direct on the full band (~10x the modal run): tests/test_truncation.py "
+        "measures it against its 0.2 % bound",
     ),
     (
         README,

@@ -11,13 +11,19 @@ only the dashpots couple — :func:`frf_direct`), or by modal superposition
 
 with R the residual flexibility of the modes above the band at a small shift σ:
 R = [(K − σM)⁻¹ − Σ_r φ_r φ_rᵀ/(ω_r² − σ)]_oi (rigid-body modes included in the
-sum).  Mobility = iω H, accelerance = −ω² H.  Reference: D. J. Ewins, *Modal
-Testing*, 2nd ed. (2000), §2.6–2.7 (FRF forms, residual terms).
+sum).  Or, instead of R, residual vectors (``vectors=True``, :func:`residual_vectors`):
+the static shapes of the inputs and of the dashpots less the kept modes, appended to
+the basis as pseudo-modes, so that the dashpots couple them to the kept modes (what a
+static R cannot: on the installed cases it is most of the truncation error).
+Mobility = iω H, accelerance = −ω² H.  Reference: D. J. Ewins, *Modal Testing*, 2nd
+ed. (2000), §2.6–2.7 (FRF forms, residual terms); J. M. Dickens, J. M. Nakagawa,
+M. J. Wittbrodt, "A critique of mode acceleration and modal truncation augmentation
+methods", *Comput. Struct.* 62 (1997) 985–998; MSC Nastran's RESVEC (APPLOD, ADAMP).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.sparse as sp
@@ -28,7 +34,15 @@ from crankfe.core.model.dofmap import PointDof
 from crankfe.core.model.model import FEModel
 from crankfe.core.runtime.progress import stage
 
-__all__ = ["Damping", "FRFResult", "dof_index", "dof_label", "frf_direct", "frf_modal"]
+__all__ = [
+    "Damping",
+    "FRFResult",
+    "dof_index",
+    "dof_label",
+    "frf_direct",
+    "frf_modal",
+    "residual_vectors",
+]
 
 
 @dataclass(frozen=True)
@@ -276,6 +290,58 @@ def residual_flexibility(
     return full - kept
 
 
+def residual_vectors(
+    mats: SystemMatrices,
+    modes: ModalResult,
+    inputs: np.ndarray,
+    damping: Damping,
+    shift_hz: float = 1.0,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Pseudo-modes of the truncated modes: (frequencies [Hz], shapes (n, k)).
+
+    X = (K − σM)⁻¹ P [E, B]: the static shapes of unit loads at the inputs (E) and at
+    the dashpots (B, C = B Bᵀ, when ``damping.discrete``), P = 1 − M Φ₀ Φ₀ᵀ removing the
+    rigid modes from the load (inertia relief); X made M-orthogonal to the kept modes
+    (twice, classical Gram–Schmidt), then Rayleigh–Ritz in its span: Xᵀ K X y = λ Xᵀ M X y,
+    dependent directions dropped (:func:`_ritz`).
+    The pseudo-modes are M-orthonormal, K-orthogonal to each other and to the kept
+    modes (Φᵀ K X = Λ Φᵀ M X = 0), and lie above the kept ones (min-max theorem).
+    """
+    n = mats.K.shape[0]
+    E = np.zeros((n, np.size(inputs)))
+    E[np.atleast_1d(inputs), np.arange(np.size(inputs))] = 1.0
+    if damping.discrete and mats.C.nnz:
+        C = mats.C.tocsc()
+        s = np.flatnonzero(np.diff(C.indptr) > 0)
+        c, Q = np.linalg.eigh(C[s][:, s].toarray())
+        B = np.zeros((n, int(np.sum(c > 1e-12 * c.max()))))
+        B[s] = Q[:, c > 1e-12 * c.max()]
+        E = np.hstack([E, B])
+    basis = np.hstack([modes.rigid_shapes.reshape(n, -1), modes.shapes])
+    if modes.rigid_shapes.size:
+        rig = modes.rigid_shapes.reshape(n, -1)
+        E = E - mats.M @ (rig @ (rig.T @ E))
+    from scipy.sparse.linalg import splu
+
+    X = splu((mats.K + (2.0 * np.pi * shift_hz) ** 2 * mats.M).tocsc()).solve(E)
+    X = X / np.sqrt(np.maximum(np.einsum("ij,ij->j", X, mats.M @ X), 1e-300))
+    for _ in range(2):
+        X = X - basis @ (basis.T @ (mats.M @ X))
+    return _ritz(mats, X)
+
+
+def _ritz(mats: SystemMatrices, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Rayleigh–Ritz in span(X) (columns of M-norm 1 before the kept modes were taken
+    out): (frequencies [Hz], M-orthonormal shapes).  A direction that kept less than
+    1e-6 of its norm lay in the kept modes' span: dropped (round-off, not a shape)."""
+    mu, Q = np.linalg.eigh(X.T @ (mats.M @ X))
+    keep = mu > 1e-12
+    T = X @ (Q[:, keep] / np.sqrt(mu[keep]))
+    Kr = T.T @ (mats.K @ T)
+    lam, Y = np.linalg.eigh(0.5 * (Kr + Kr.T))
+    return np.sqrt(np.maximum(lam, 0.0)) / (2.0 * np.pi), T @ Y
+
+
 def _rigid_terms(
     mats: SystemMatrices,
     rig: np.ndarray,
@@ -305,8 +371,12 @@ def frf_modal(
     damping: Damping,
     residual: bool = True,
     coupled: bool = True,
+    vectors: bool = False,
 ) -> FRFResult:
     """FRF by modal superposition of the computed modes (+ rigid-body modes, + residual).
+
+    ``vectors``: the truncated modes as residual vectors (:func:`residual_vectors`) in
+    the basis, instead of the residual flexibility ``residual``.
 
     Discrete dashpots enter as the whole reduced matrix C_r = Ψᵀ C Ψ over the kept modes
     Ψ (rigid and elastic; ``coupled``, the default): per frequency the small dense solve
@@ -322,8 +392,14 @@ def frf_modal(
     with stage("FRF", detail=f"modal, {np.size(frequencies)} frequencies"):
         inputs, outputs = np.atleast_1d(inputs), np.atleast_1d(outputs)
         w = 2.0 * np.pi * frequencies
+        if vectors:
+            f_res, shapes = residual_vectors(mats, modes, inputs, damping)
+            modes = replace(modes, frequencies=np.concatenate([modes.frequencies, f_res]),
+                            shapes=np.hstack([modes.shapes, shapes]))  # fmt: skip
+            residual = False
         if coupled and damping.discrete and mats.C.nnz:
-            H = _coupled_sum(mats, modes, w, inputs, outputs, damping)
+            pick = _pole_sum if vectors else _coupled_sum
+            H = pick(mats, modes, w, inputs, outputs, damping)
         else:
             H = _diagonal_sum(mats, modes, w, inputs, outputs, damping)
         if residual:
@@ -359,6 +435,22 @@ def _diagonal_sum(
     return H
 
 
+def _reduced(
+    mats: SystemMatrices, modes: ModalResult, damping: Damping
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The basis Ψ = [Φ₀, Φ] and its Z(s) = s² 1 + s Ĉ + diag(κ) (s = iω): κ = (1 + iη) ω_r²
+    (rigid: 0), Ĉ = Ψᵀ C Ψ + diag(α, 2 ζ_r ω_r) (the dashpots, Rayleigh α and the modal
+    and Rayleigh ratios)."""
+    rig = modes.rigid_shapes.reshape(modes.shapes.shape[0], -1)
+    psi = np.hstack([rig, modes.shapes])
+    n0, wr = rig.shape[1], 2.0 * np.pi * modes.frequencies
+    Cr = psi.T @ (mats.C @ psi)
+    alpha = damping.rayleigh[0] if damping.rayleigh is not None else 0.0
+    visc = np.concatenate([np.full(n0, alpha), 2.0 * damping.ratios(wr) * wr])
+    kappa = np.concatenate([np.zeros(n0), (1.0 + 1j * damping.loss_factor) * wr**2])
+    return psi, kappa, 0.5 * (Cr + Cr.T) + np.diag(visc)
+
+
 def _coupled_sum(
     mats: SystemMatrices,
     modes: ModalResult,
@@ -367,24 +459,51 @@ def _coupled_sum(
     outputs: np.ndarray,
     damping: Damping,
 ) -> np.ndarray:
-    """Ψ_o [diag(d(ω)) + iω Ψᵀ C Ψ]⁻¹ Ψ_iᵀ over rigid + elastic modes, 64 frequencies
-    per batched dense solve."""
-    rig = modes.rigid_shapes.reshape(modes.shapes.shape[0], -1)
-    psi = np.hstack([rig, modes.shapes])
-    n0 = rig.shape[1]
-    wr = 2.0 * np.pi * modes.frequencies
-    Cr = psi.T @ (mats.C @ psi)
-    Cr = 0.5 * (Cr + Cr.T)
-    alpha = damping.rayleigh[0] if damping.rayleigh is not None else 0.0
-    lam = np.concatenate([np.zeros(n0), (1.0 + 1j * damping.loss_factor) * wr**2])
-    visc = np.concatenate([np.full(n0, alpha), 2.0 * damping.ratios(wr) * wr])
+    """Ψ_o Z(iω)⁻¹ Ψ_iᵀ over rigid + elastic modes (:func:`_reduced`), 64 frequencies per
+    batched dense solve."""
+    psi, kappa, Ct = _reduced(mats, modes, damping)
     po, pi = psi[outputs], psi[inputs]
     H = np.empty((w.size, outputs.size, inputs.size), dtype=complex)
     idx = np.arange(psi.shape[1])
     for k in range(0, w.size, 64):
         ww = w[k : k + 64, None, None]
-        Z = 1j * ww * Cr[None]
-        Z[:, idx, idx] += lam - ww[:, :, 0] ** 2 + 1j * ww[:, :, 0] * visc
+        Z = 1j * ww * Ct[None]
+        Z[:, idx, idx] += kappa - ww[:, :, 0] ** 2
         q = np.linalg.solve(Z, np.broadcast_to(pi.T.astype(complex), (Z.shape[0], *pi.T.shape)))
         H[k : k + 64] = po @ q
+    return H
+
+
+def _pole_sum(
+    mats: SystemMatrices,
+    modes: ModalResult,
+    w: np.ndarray,
+    inputs: np.ndarray,
+    outputs: np.ndarray,
+    damping: Damping,
+) -> np.ndarray:
+    """:func:`_coupled_sum` through the poles of Z(s): the companion matrix
+    A = [[0, 1], [−diag(κ), −Ĉ]] = V diag(s_k) V⁻¹ gives Z(s)⁻¹ = V₁ diag(1/(s − s_k)) W₂
+    (V₁ the top half of V, W₂ the right half of V⁻¹; Tisseur & Meerbergen, SIAM Rev. 43
+    (2001) §3), one eigensolution and then a product per frequency instead of a solve.
+    A rigid mode no damping reaches (κ = 0 and its row of Ĉ zero: a double pole at 0)
+    is the exact −ψψᵀ/ω².  Checked against the solve at the band's ends: where they
+    differ by more than 1e-8 (a near-defective A) the solve is used throughout."""
+    psi, kappa, Ct = _reduced(mats, modes, damping)
+    free = (kappa == 0) & (np.abs(Ct).max(axis=1) <= 1e-14 * max(np.abs(Ct).max(), 1e-300))
+    keep, m = np.flatnonzero(~free), int(np.sum(~free))
+    A = np.block([[np.zeros((m, m)), np.eye(m)],
+                  [-np.diag(kappa[keep]), -Ct[np.ix_(keep, keep)]]])  # fmt: skip
+    poles, V = np.linalg.eig(A)
+    L = psi[outputs][:, keep] @ V[:m]
+    R = np.linalg.solve(V, np.vstack([np.zeros((m, inputs.size)), psi[inputs][:, keep].T]))
+    P = (L.T[:, :, None] * R[:, None, :]).reshape(2 * m, -1)
+    H = (1.0 / (1j * w[:, None] - poles[None]) @ P).reshape(w.size, outputs.size, inputs.size)
+    if np.any(free):
+        pf_o, pf_i = psi[outputs][:, free], psi[inputs][:, free]
+        H -= (pf_o @ pf_i.T)[None] / (w**2)[:, None, None]
+    ends = np.array([0, w.size - 1])
+    exact = _coupled_sum(mats, modes, w[ends], inputs, outputs, damping)
+    if np.abs(H[ends] - exact).max() > 1e-8 * np.abs(exact).max():
+        return _coupled_sum(mats, modes, w, inputs, outputs, damping)
     return H

@@ -62,8 +62,9 @@ class ModalResult:
     non-planar crank with no clear family): :func:`classify`.
     effective_mass: (n_modes, 6) modal effective mass [kg] in x, y, z and
     effective inertia [kg m²] about x, y, z through the CG of the whole model (engine
-    block included); mass_properties: the crankshaft's own (with its rigid
-    attachments, without reciprocating masses and block).
+    block included; :func:`~crankfe.core.model.assembly.decoupled_rigid_fields`);
+    mass_properties: the crankshaft's own (with its rigid attachments, without the
+    reciprocating and rotating masses and the block).
     """
 
     frequencies: np.ndarray
@@ -353,9 +354,10 @@ def _shaft_mass(model: FEModel, M: sp.csc_matrix) -> sp.csc_matrix:
 
 
 def _effective_mass(model: FEModel, shapes: np.ndarray, M: sp.csc_matrix) -> np.ndarray:
-    """(n_modes, 6) Γ² with Γ = Φᵀ M R, R the rigid fields about the whole model's CG."""
-    from crankfe.core.model.assembly import model_mass_properties, rigid_body_fields
+    """(n_modes, 6) Γ² with Γ = Φᵀ M R, R the whole model's rigid fields (block
+    included), the rotations about its CG: with directional point masses, each about the
+    axis through which it moves no mass on the whole (the decoupled fields)."""
+    from crankfe.core.model.assembly import decoupled_rigid_fields
 
-    about = model_mass_properties(model, parts=None, M=M).cg  # whole model, block included
-    R = rigid_body_fields(model, about)
+    R = decoupled_rigid_fields(model, M)
     return (shapes.T @ (M @ R)) ** 2

@@ -101,7 +101,9 @@ class Throw:
     """One crank throw: pin angle [rad], pin, the webs in front of and behind it.
 
     reciprocating_mass [kg]: piston + small end, acting along the cylinder axis
-    (global y) at the pin centre.
+    (global y) at the pin centre.  rotating_mass [kg]: the con-rod's big end, which
+    turns with the pin: a radial (y and z) point mass at the pin centre; both per
+    cylinder (a V's pin carries two).
     """
 
     angle: float
@@ -111,6 +113,7 @@ class Throw:
     front_counterweight: AddedCounterweight | None = None
     rear_counterweight: AddedCounterweight | None = None
     reciprocating_mass: float = 0.0
+    rotating_mass: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -441,8 +444,9 @@ def _validate_throw(crank: Crankshaft, i: int, t: Throw) -> None:
     r = crank.crank_radius
     _positive((*p, "pin", "diameter"), t.pin.diameter)
     _positive((*p, "pin", "length"), t.pin.length)
-    if t.reciprocating_mass < 0.0:
-        raise GeometryError((*p, "reciprocating_mass"), "must not be negative")
+    for key in ("reciprocating_mass", "rotating_mass"):
+        if getattr(t, key) < 0.0:
+            raise GeometryError((*p, key), "must not be negative")
     for side, web, journal in (
         ("front_web", t.front_web, crank.journals[i]),
         ("rear_web", t.rear_web, crank.journals[i + 1]),

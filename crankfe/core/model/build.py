@@ -200,13 +200,19 @@ def _add_masses(b: ModelBuilder) -> None:
             PointMass(lm.name, node, lm.mass, np.asarray(lm.inertia, dtype=float), off)
         )
     for pc in pin_pieces(b.crank):
-        m = b.crank.throws[pc.throw].reciprocating_mass
+        throw = b.crank.throws[pc.throw]
+        node, off = b.anchor(pc.centre)
+        m = throw.reciprocating_mass
         if m > 0.0:
-            node, off = b.anchor(pc.centre)
             for name, mass, d in _reciprocating_parts(b.crank.bank_angle, m, pc.throw, pc.half):
                 b.add_point_mass(
                     PointMass(name, node, mass, np.zeros((3, 3)), off, (d,), "reciprocating")
                 )
+        if throw.rotating_mass > 0.0:  # the big ends on this pin: radial, y and z
+            n_rods = 1 if b.crank.bank_angle is None or pc.half else 2
+            b.add_point_mass(PointMass(f"rotating{pc.throw + 1}{pc.half}", node,
+                                       n_rods * throw.rotating_mass, np.zeros((3, 3)), off,
+                                       (1, 2), "rotating"))  # fmt: skip
 
 
 def _add_damper(b: ModelBuilder) -> None:

@@ -205,8 +205,9 @@ class PointMass:
     inertia: 3×3 tensor about the CG [kg m²], global axes.  ``directions`` limits the
     translational mass to some global directions (e.g. (1,) for a reciprocating mass
     acting along y only); None means all three.  part: the body it belongs to,
-    "crankshaft" (counted in the shaft's mass properties), "reciprocating" or "block"
-    (the engine block: kind "block").
+    "crankshaft" (counted in the shaft's mass properties), "reciprocating" (pistons,
+    along the cylinder axes), "rotating" (con-rod big ends, radial: directions (1, 2))
+    or "block" (the engine block: kind "block").
     """
 
     name: str
