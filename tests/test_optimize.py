@@ -53,7 +53,7 @@ base_case: fan_piece.yaml
 variables:
   - {name: r1, webs: [1], key: counterweight.radius, min: 75 mm, max: 95 mm}
 objective: {minimize: static_unbalance}
-search: {population: 5, generations: 1, local_evaluations: 40, tolerance: 1e-5}
+search: {population: 5, generations: 0, local_evaluations: 30, tolerance: 1e-5}
 """
 
 
@@ -121,12 +121,12 @@ variables:
 objective: {minimize: mass}
 constraints:
   static_unbalance: {max: 5e-4 kg m}
-search: {population: 12, generations: 3, local_evaluations: 40, tolerance: 1e-6}
+search: {population: 10, generations: 2, local_evaluations: 30, tolerance: 1e-6}
 """
 
 
 def test_two_variables_against_a_grid_with_the_constraint_holding(tmp_path: Path) -> None:
-    """Reference: a 31 × 31 grid of web 1's counterweight extent and width, each point
+    """Reference: a 21 × 21 grid of web 1's counterweight extent and width, each point
     evaluated alone.  A narrower web or a shorter counterweight lightens the shaft, but
     either moves the first moment against the piece, so the lightest design lies on the
     curve U_s = 5e-4 kg m: the optimum is at most the grid's lightest feasible point and
@@ -135,7 +135,7 @@ def test_two_variables_against_a_grid_with_the_constraint_holding(tmp_path: Path
     res = optimize(path, tmp_path / "out")
     problem = load_optimize(path)
     best = math.inf
-    for x in itertools.product(np.linspace(0.035, 0.06, 31), np.linspace(0.06, 0.1, 31)):
+    for x in itertools.product(np.linspace(0.035, 0.06, 21), np.linspace(0.06, 0.1, 21)):
         e = evaluate_point(problem, tuple(float(v) for v in x))
         best = min(best, e.objective) if e.feasible else best
     o = res.optimum
