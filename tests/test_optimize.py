@@ -283,3 +283,18 @@ def test_front_door_names_stay_functions_once_their_modules_are_imported() -> No
 
     assert callable(crankfe.optimize) and callable(crankfe.sweep)
     assert crankfe.optimize is crankfe.api.optimize.optimize
+
+
+def test_search_keys_are_not_part_of_an_evaluations_fingerprint(tmp_path: Path) -> None:
+    """What changes the path but not one design's value (seed, budget, reuse_cores) leaves
+    the fingerprint alone, so a rerun with more generations reuses every evaluation; the
+    objective and a limit change it."""
+    a = load_optimize(_write(tmp_path, GRID))
+    other = GRID.replace(
+        "search: {population: 10,", "search: {reuse_cores: false, seed: 5, population: 11,"
+    )
+    b = load_optimize(_write(tmp_path, other, "b.yaml"))
+    assert b.search.reuse_cores is False and b.search.seed == 5
+    assert a.fingerprint == b.fingerprint
+    c = load_optimize(_write(tmp_path, GRID.replace("max: 5e-4 kg m", "max: 6e-4 kg m"), "c.yaml"))
+    assert c.fingerprint != a.fingerprint

@@ -113,6 +113,7 @@ class SearchSpec(StrictModel):
     local_evaluations: Annotated[int, Field(ge=0, le=100_000)] = SearchSettings.local_evaluations
     tolerance: Annotated[float, Field(gt=0, lt=1)] = SearchSettings.tolerance
     initial_step: Annotated[float, Field(gt=0, le=1)] = SearchSettings.initial_step
+    reuse_cores: bool = SearchSettings.reuse_cores
 
 
 class OptimizeFileSpec(StrictModel):
@@ -146,7 +147,7 @@ def load_problem(path: str | Path) -> OptimizeProblem:
     limits = _limits(src, spec.constraints) + _requirements(src, case, spec, terms)
     s = spec.search
     search = SearchSettings(s.seed, s.population, s.generations, s.local, s.local_evaluations,
-                            s.tolerance, s.initial_step)  # fmt: skip
+                            s.tolerance, s.initial_step, s.reuse_cores)  # fmt: skip
     what = repr(([(v.key, v.webs, v.fixed) for v in variables], terms, limits))
     fingerprint = hashlib.sha256(base.read_bytes() + what.encode()).hexdigest()[:24]
     unit = "" if len(terms) > 1 else _term_unit(case, terms[0])

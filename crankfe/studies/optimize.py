@@ -260,7 +260,9 @@ def run_optimize(
     context(problem)  # errors surface here, and forked workers inherit it
     crank = problem.case.crankshaft
     base_x = tuple(v.base_value(crank) for v in problem.variables)
-    cores = any(v.key not in ("mass", "centroid_radius") for v in problem.variables)
+    cores = problem.search.reuse_cores and any(
+        v.key not in ("mass", "centroid_radius") for v in problem.variables
+    )
     if cores:
         keep_cores(_KEPT_HALVES, reduced=True)
     done = len(store.finished())

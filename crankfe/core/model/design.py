@@ -153,7 +153,9 @@ class SearchSettings:
     """The search: ``seed``; the global phase (differential evolution: ``population``
     members, ``generations`` after the first); the local phase (``local``: cobyla or
     none; at most ``local_evaluations``; ``tolerance``: its final step, as a fraction of
-    each variable's range)."""
+    each variable's range); ``reuse_cores``: keep the base webs' cores while it runs
+    (a counterweight variant then condenses only its counterweight side: faster, but a
+    fan web's kept cores hold some 240 MB a process)."""
 
     seed: int = 1
     population: int = 12
@@ -162,6 +164,7 @@ class SearchSettings:
     local_evaluations: int = 30
     tolerance: float = 1e-4
     initial_step: float = 0.1
+    reuse_cores: bool = True
 
 
 @dataclass(frozen=True)
