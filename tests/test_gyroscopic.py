@@ -5,10 +5,14 @@ References: a rigid disk (polar inertia I_p, diametral I_d) on a massless shaft 
 tilt stiffness is k_θ, spinning at Ω: its tilt mode whirls forward at
 ω_F = a + sqrt(a² + k_θ/I_d) and backward at ω_B = −a + sqrt(a² + k_θ/I_d), a = I_p Ω/(2 I_d),
 the roots of ω² ∓ (I_p/I_d) Ω ω − k_θ/I_d = 0 (G. Genta, *Dynamics of Rotating Systems*,
-2005, §4.2; M. I. Friswell et al., *Dynamics of Rotating Machines*, 2010, §3.5); its
+2005, the Jeffcott rotor with a gyroscopic disk; M. I. Friswell et al., *Dynamics of
+Rotating Machines*, 2010, rigid rotors); its
 translation (the Jeffcott mode of a centred disk) does not depend on Ω.  A centred disk
 on a simply supported massless Euler–Bernoulli shaft of length L: k = 48 EI/L³ in
 translation, k_θ = 12 EI/L in tilt (Roark, *Formulas for Stress and Strain*, table 8.1).
+A simply supported spinning Rayleigh beam (rotary inertia, no shear), mode n, κ = nπ/L:
+(ρA + ρI κ²) ω² ∓ ρ I_p Ω κ² ω − EI κ⁴ = 0, I_p = 2I (Friswell et al., the spinning
+Rayleigh beam; the disk's equation with I_d → ρI κ², I_p → ρ I_p κ², k_θ → EI κ⁴).
 """
 
 from __future__ import annotations
@@ -138,6 +142,38 @@ def test_centred_disk_on_a_massless_shaft() -> None:
     expect = 60 * math.sqrt(kt / (ID + IP)) / (2 * math.pi)
     assert any(abs(x.rpm / expect - 1) < 2e-3 for x in back), (expect, back)
     assert not any(x.family == "forward" and abs(x.frequency - trans) > 1 for x in crit)
+
+
+def test_spinning_rayleigh_beam() -> None:
+    """The lumped gyroscopic matrix of the beams (ρ I_p L per element, half to each
+    node): the first bending pair of a simply supported steel shaft (d = 0.1 m,
+    L = 0.5 m, 20 elements, shear made stiff) at 60 000 rpm splits into the closed-form
+    backward and forward whirl, the split (48.2 Hz) within 1e-3 and each frequency
+    within 1e-4; the torsion and axial modes neither move nor whirl."""
+    steel = Material(210e9, 0.3, 7850.0)
+    L, d, n = 0.5, 0.1, 20
+    sec = replace(round_section("s", d, 0.3), ky=1e9, kz=1e9)
+    x = np.linspace(0, L, n + 1)
+    nodes = np.column_stack([x, 0 * x, 0 * x])
+    beams = np.array([(i, i + 1) for i in range(n)])
+    springs = _grounded(0, np.zeros(3), 1e13, "xyz") + _grounded(n, np.zeros(3), 1e13, "yz")
+    for z in (0.1, -0.1):
+        springs += _grounded(0, np.array([0, 0, z]), 1e13, "y")
+    model = FEModel(steel, nodes, beams, np.zeros(n, int), np.tile([0, 1.0, 0], (n, 1)), (sec,),
+                    (), (), tuple(springs), (), planar=True, expected_rigid_modes=0)  # fmt: skip
+    modes = solve_modes(model, ModalSettings(n_modes=12), free=False)
+    c = whirl_campbell(model, modes.frequencies, modes.shapes, np.array([0.0, 60000.0]))
+    area, second = math.pi * d**2 / 4, math.pi * d**4 / 64
+    k, spin = math.pi / L, 2 * math.pi * 1000.0
+    a, b = steel.rho * (area + second * k * k), steel.rho * 2 * second * spin * k * k
+    e = steel.E * second * k**4
+    wb, wf = ((s * b + math.sqrt(b * b + 4 * a * e)) / (2 * a) / (2 * math.pi) for s in (-1, 1))
+    f, w = c.frequencies[1], c.whirl[1]
+    assert f[0] == pytest.approx(wb, rel=1e-4) and w[0] == -1
+    assert f[1] == pytest.approx(wf, rel=1e-4) and w[1] == 1
+    assert (f[1] - f[0]) == pytest.approx(wf - wb, rel=1e-3)
+    unmoved = np.abs(c.frequencies[1] / c.frequencies[0] - 1) < 1e-9
+    assert np.all(w[unmoved] == 0) and unmoved.sum() >= 2
 
 
 def test_runup_with_gyroscopic_terms(tmp_path: Path) -> None:

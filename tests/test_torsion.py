@@ -6,11 +6,11 @@ References:
   ω² = k (J1 + J2)/(J1 J2); three (J1 –k1– J2 –k2– J3): the roots λ = ω² of
   J1 J2 J3 λ² − (k1 J3 (J1 + J2) + k2 J1 (J2 + J3)) λ + k1 k2 (J1 + J2 + J3) = 0
   (W. Ker Wilson, *Practical Solution of Torsional Vibration Problems*, vol. 1, ch. 2;
-  Den Hartog, *Mechanical Vibrations*, 4th ed., 1956, §5.2);
-* the damped vibration absorber (Den Hartog §3.3): tuned to f = 1/(1 + μ) every response
+  Den Hartog, *Mechanical Vibrations*, 4th ed., 1956, ch. 5);
+* the damped vibration absorber (Den Hartog, ch. 3): tuned to f = 1/(1 + μ) every response
   curve |θ1/θst| passes through two fixed points of height sqrt(1 + 2/μ) at
   g² = (1 ± sqrt(μ/(2 + μ)))/(1 + μ), whatever the damping; the untuned viscous
-  (Houdaille) damper (§3.4): every curve passes through 1 + 2/μ at ω² = 2 k1/(2 J1 + J2).
+  (Houdaille) damper (ibid.): every curve passes through 1 + 2/μ at ω² = 2 k1/(2 J1 + J2).
   μ = J_ring/J1, g = ω/ω_n, ω_n² = k1/J1.
 """
 

@@ -7,10 +7,11 @@ has the angular momentum h = I_p Ω n + I_d (0, θ̇y, θ̇z) with n = (1, θz, 
 
 M q̈ + Ω G q̇ + K q = 0 with G skew, G[θy, θz] = I_p = −G[θz, θy] at every node that
 carries polar inertia (the structure of ROSS's ``DiskElement.G()``; M. I. Friswell et al.,
-*Dynamics of Rotating Machines*, 2010, §3.5 and §5.3).  For a rigid disk on a massless
+*Dynamics of Rotating Machines*, 2010: rigid rotors, and the rotor's finite elements).
+For a rigid disk on a massless
 shaft the tilt mode's frequencies solve ω² ∓ (I_p/I_d) Ω ω − k_θ/I_d = 0: forward whirl
-rises with speed, backward whirl falls (G. Genta, *Dynamics of Rotating Systems*, 2005,
-§4.2).
+rises with speed, backward whirl falls (G. Genta, *Dynamics of Rotating Systems*, 2005:
+the Jeffcott rotor with a gyroscopic disk).
 
 What carries polar inertia here: the point masses on the crank axis (pulley, gear,
 flywheel: their I_xx), a torsional damper's ring on its hub, and the beams on the axis
@@ -25,7 +26,8 @@ The speed-dependent modes are solved on the reduced basis of the elastic modes �
 eigenproblem of [[0, 1], [−Λ, −Ω G_r]] (eigenvalues ±iω, ω real: G_r skew).  A mode's
 whirl is the sense of its orbits: w = Σ_n Im(φ_y φ̄_z + φ_θy φ̄_θz) / Σ_n ½ (|φ_y|² + |φ_z|²
 + |φ_θy|² + |φ_θz|²) over the axis nodes, +1 a circular forward orbit (the sense of Ω),
-−1 backward; |w| < 0.1 (a torsional or axial mode, no orbit) is no whirl.  Numpy and
+−1 backward; |w| < 0.1, or lateral motion under 1e-6 of the axis nodes' (a torsional or
+axial mode, no orbit), is no whirl.  Numpy and
 scipy.sparse only.
 """
 
@@ -51,6 +53,7 @@ __all__ = [
 
 _ON_AXIS = 1e-9  # [m]: a node or offset this close to the crank axis is on it
 WHIRL_TOL = 0.1
+LATERAL_MIN = 1e-6  # lateral motion below this share of the axis nodes' is round-off
 WHIRL_NAMES = {1: "forward", -1: "backward", 0: "no whirl"}
 
 
@@ -102,11 +105,13 @@ def _whirl(shapes: np.ndarray, model: FEModel) -> np.ndarray:
     """(n,) +1 forward, −1 backward, 0 no whirl of complex shapes (n_dof, n)."""
     dm = model.dofmap
     nodes = [n for n in range(model.n_nodes) if not dm.generalised[n] and _on_axis(model.nodes[n])]
-    idx = {c: dm.dofs(nodes)[c::6] for c in (1, 2, 4, 5)}
+    idx = {c: dm.dofs(nodes)[c::6] for c in range(6)}
     num = sum(np.imag(shapes[idx[a]] * np.conj(shapes[idx[b]])).sum(axis=0)
               for a, b in ((1, 2), (4, 5)))  # fmt: skip
     den = 0.5 * sum((np.abs(shapes[idx[c]]) ** 2).sum(axis=0) for c in (1, 2, 4, 5))
-    w = np.divide(num, den, out=np.zeros_like(num), where=den > 0)
+    every = 0.5 * sum((np.abs(shapes[idx[c]]) ** 2).sum(axis=0) for c in range(6))
+    lateral = den > LATERAL_MIN * every  # else round-off: a torsional or axial mode
+    w = np.divide(num, den, out=np.zeros_like(num), where=lateral & (den > 0))
     return np.where(w > WHIRL_TOL, 1, np.where(w < -WHIRL_TOL, -1, 0))
 
 

@@ -310,8 +310,8 @@ class Damper:
 
     so K = k g gᵀ, C = c g gᵀ with g = (0, 0, 0, 1, 0, 0, −1).  A rigid spin turns the
     ring with the hub (``rigid_body_fields``): g·r = 0, no strain, no dissipation.
-    Reference: J. P. Den Hartog, *Mechanical Vibrations*, 4th ed. (1956), §3.3 (the
-    damped absorber), §3.4 (the untuned viscous damper).
+    Reference: J. P. Den Hartog, *Mechanical Vibrations*, 4th ed. (1956), ch. 3 (the
+    damped vibration absorber, tuned, and the untuned viscous damper).
     """
 
     name: str
