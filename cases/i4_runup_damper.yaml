@@ -3,8 +3,8 @@
 #
 # cases/i4_runup.yaml (the same shaft, bearings, block, mounts, pressure trace and speeds)
 # plus crankshaft.damper: a ring of 3.0e-3 kg m^2 on a rubber spring of 3.0e4 N m/rad,
-# sqrt(k/J)/2pi = 503 Hz, under the 577 Hz mode that winds the shaft up (the pulley
-# against the flywheel), with 4.7 N m s/rad (a damping ratio c/(2 J w) of 0.25).  Compare
+# sqrt(k/J)/2pi = 503 Hz, about the 507 and 565 Hz modes that wind the shaft up (the
+# pulley against the flywheel), with 4.7 N m s/rad (a damping ratio c/(2 J w) of 0.25).  Compare
 # the twist (pulley - flywheel) of the two run-ups: docs/firing-and-sweep.md.
 
 name: I4 crankshaft installed in the engine block, run-up, tuned torsional damper

@@ -147,6 +147,18 @@ GOLDEN: dict[str, dict[str, float | str]] = {
         "peak mode family": "out-plane",
         "peak critical rpm": 5650.77439,
         "critical speeds": "82",
+        "twist order 6 peak": 0.203304969,  # [deg], amplitude of pulley − flywheel
+        "twist order 6 peak rpm": "5050",
+    },
+    "i4_runup_damper": {  # crankfe runup cases/i4_runup_damper.yaml
+        "twist order 6 peak": 0.0352220839,  # [deg]
+        "twist order 6 peak rpm": "4400",
+        "twist order 6 change": -0.826752469,  # against i4_runup's
+        "first torsion mode frequency": 419.926536,
+        "second torsion mode frequency": 634.289801,
+        "peak rms": 97.6560328,  # [m/s²], relative acceleration, radial
+        "peak journal": "J1",
+        "peak rpm": "6025",
     },
     "v8_crossplane": {  # crankfe runup cases/v8_crossplane.yaml
         "speeds": "229",
@@ -372,6 +384,21 @@ QUOTES: list[Quote] = [
         "peak mode frequency",
     ),
     Quote(FIRING, r"out-of-plane mode \(critical at {N} rpm\)", "i4_runup", "peak critical rpm"),
+    Quote(FIRING, r"the twist's order 6 peaks at {N}° at \d+ rpm", "i4_runup", "twist order 6 peak"),
+    Quote(FIRING, r"the twist's order 6 peaks at [\d.]+° at (\d+) rpm", "i4_runup",
+          "twist order 6 peak rpm"),
+    Quote(FIRING, r"order 6's largest twist is {N}° \(at \d+ rpm\)", "i4_runup_damper",
+          "twist order 6 peak"),
+    Quote(FIRING, r"order 6's largest twist is [\d.]+° \(at (\d+) rpm\)", "i4_runup_damper",
+          "twist order 6 peak rpm"),
+    Quote(FIRING, r"\(at \d+ rpm\), {N} %;", "i4_runup_damper", "twist order 6 change", 100.0),
+    Quote(FIRING, r"two torsion modes \({N} and \d+ Hz\)", "i4_runup_damper",
+          "first torsion mode frequency"),
+    Quote(FIRING, r"two torsion modes \(\d+ and {N} Hz\)", "i4_runup_damper",
+          "second torsion mode frequency"),
+    Quote(FIRING, r"from 197 m/s² \(J5, 5650 rpm\) to {N} m/s²", "i4_runup_damper", "peak rms"),
+    Quote(FIRING, r"to \d+ m/s² \((J\d), \d+ rpm\), as the", "i4_runup_damper", "peak journal"),
+    Quote(FIRING, r"to \d+ m/s² \(J\d, (\d+) rpm\), as the", "i4_runup_damper", "peak rpm"),
     Quote(
         FIRING,
         r"\(critical at \d+ rpm\); (\d+) critical speeds in the range",
@@ -646,8 +673,31 @@ def _runup(case: Path, tmp: Path) -> dict[str, float | str]:
     return out
 
 
+def _twist_order6(h5: Path) -> dict[str, float | str]:
+    """The largest order-6 amplitude of the twist (pulley − flywheel) [deg], its speed."""
+    with h5py.File(h5) as f:
+        a, rpm = f["runup/angular"], f["runup/rpm"][()]
+        k = int(np.flatnonzero(f["runup/orders"][()] == 6.0)[0])
+        channel = [str(c) for c in a.attrs["channels"]].index("twist")
+        amp = a["order_amplitude"][()][:, k, channel]
+    return {"twist order 6 peak": float(amp.max()), "twist order 6 peak rpm": f"{rpm[amp.argmax()]:g}"}
+
+
 def _run_i4_runup(tmp: Path) -> dict[str, float | str]:
-    return _runup(CASES / "i4_runup.yaml", tmp)
+    return _runup(CASES / "i4_runup.yaml", tmp) | _twist_order6(tmp / "i4_runup_runup.h5")
+
+
+def _run_i4_runup_damper(tmp: Path) -> dict[str, float | str]:
+    out = _runup(CASES / "i4_runup_damper.yaml", tmp)
+    out = {k: out[k] for k in ("peak rms", "peak journal", "peak rpm")}
+    out |= _twist_order6(tmp / "i4_runup_damper_runup.h5")
+    out["twist order 6 change"] = float(out["twist order 6 peak"]) / float(
+        GOLDEN["i4_runup"]["twist order 6 peak"]) - 1.0  # fmt: skip
+    with h5py.File(tmp / "i4_runup_damper_runup.h5") as f:
+        fn, fam = f["modal/frequencies"][()], _families(f)
+    torsion = [float(x) for x, y in zip(fn, fam) if y == "torsion"]
+    out["first torsion mode frequency"], out["second torsion mode frequency"] = torsion[:2]
+    return out
 
 
 def _run_v8_crossplane(tmp: Path) -> dict[str, float | str]:
@@ -662,6 +712,7 @@ _RUNS: dict[str, Callable[[Path], dict[str, float | str]]] = {
     "i4_installed_modes": _run_i4_installed_modes,
     "i4_installed_band": _run_i4_installed_band,
     "i4_runup": _run_i4_runup,
+    "i4_runup_damper": _run_i4_runup_damper,
     "v8_crossplane": _run_v8_crossplane,
 }
 
