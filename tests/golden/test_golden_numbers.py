@@ -384,18 +384,40 @@ QUOTES: list[Quote] = [
         "peak mode frequency",
     ),
     Quote(FIRING, r"out-of-plane mode \(critical at {N} rpm\)", "i4_runup", "peak critical rpm"),
-    Quote(FIRING, r"the twist's order 6 peaks at {N}° at \d+ rpm", "i4_runup", "twist order 6 peak"),
-    Quote(FIRING, r"the twist's order 6 peaks at [\d.]+° at (\d+) rpm", "i4_runup",
-          "twist order 6 peak rpm"),
-    Quote(FIRING, r"order 6's largest twist is {N}° \(at \d+ rpm\)", "i4_runup_damper",
-          "twist order 6 peak"),
-    Quote(FIRING, r"order 6's largest twist is [\d.]+° \(at (\d+) rpm\)", "i4_runup_damper",
-          "twist order 6 peak rpm"),
+    Quote(
+        FIRING, r"the twist's order 6 peaks at {N}° at \d+ rpm", "i4_runup", "twist order 6 peak"
+    ),
+    Quote(
+        FIRING,
+        r"the twist's order 6 peaks at [\d.]+° at (\d+) rpm",
+        "i4_runup",
+        "twist order 6 peak rpm",
+    ),
+    Quote(
+        FIRING,
+        r"order 6's largest twist is {N}° \(at \d+ rpm\)",
+        "i4_runup_damper",
+        "twist order 6 peak",
+    ),
+    Quote(
+        FIRING,
+        r"order 6's largest twist is [\d.]+° \(at (\d+) rpm\)",
+        "i4_runup_damper",
+        "twist order 6 peak rpm",
+    ),
     Quote(FIRING, r"\(at \d+ rpm\), {N} %;", "i4_runup_damper", "twist order 6 change", 100.0),
-    Quote(FIRING, r"two torsion modes \({N} and \d+ Hz\)", "i4_runup_damper",
-          "first torsion mode frequency"),
-    Quote(FIRING, r"two torsion modes \(\d+ and {N} Hz\)", "i4_runup_damper",
-          "second torsion mode frequency"),
+    Quote(
+        FIRING,
+        r"two torsion modes \({N} and \d+ Hz\)",
+        "i4_runup_damper",
+        "first torsion mode frequency",
+    ),
+    Quote(
+        FIRING,
+        r"two torsion modes \(\d+ and {N} Hz\)",
+        "i4_runup_damper",
+        "second torsion mode frequency",
+    ),
     Quote(FIRING, r"from 197 m/s² \(J5, 5650 rpm\) to {N} m/s²", "i4_runup_damper", "peak rms"),
     Quote(FIRING, r"to \d+ m/s² \((J\d), \d+ rpm\), as the", "i4_runup_damper", "peak journal"),
     Quote(FIRING, r"to \d+ m/s² \(J\d, (\d+) rpm\), as the", "i4_runup_damper", "peak rpm"),
@@ -680,7 +702,8 @@ def _twist_order6(h5: Path) -> dict[str, float | str]:
         k = int(np.flatnonzero(f["runup/orders"][()] == 6.0)[0])
         channel = [str(c) for c in a.attrs["channels"]].index("twist")
         amp = a["order_amplitude"][()][:, k, channel]
-    return {"twist order 6 peak": float(amp.max()), "twist order 6 peak rpm": f"{rpm[amp.argmax()]:g}"}
+    return {"twist order 6 peak": float(amp.max()),
+            "twist order 6 peak rpm": f"{rpm[amp.argmax()]:g}"}  # fmt: skip
 
 
 def _run_i4_runup(tmp: Path) -> dict[str, float | str]:
