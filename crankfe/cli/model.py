@@ -105,6 +105,7 @@ def _check_lines(case_file: Path, case: Case, s: CaseSummary) -> list[str]:
         *(f"                  {row}" for row in rows[1:]),
         *_web_lines(s),
         *_crank_train(s),
+        *_damper_lines(case),
         *(f"  {kind + ' points':15} {' '.join(names)}" for kind, names in s.points.items()),
     ]
     return lines  # printed by typer, not rich: its import alone is ~5 % of the budget
@@ -154,6 +155,21 @@ def _crank_train(s: CaseSummary) -> list[str]:
     if lines:
         lines.append(f"  {'':15} (in the model's mass matrix; not in the mass, CG, inertia above)")
     return lines
+
+
+def _damper_lines(case: Case) -> list[str]:
+    """The torsional damper (``crankshaft.damper``), if any: its kind, tuning, ring."""
+    import math
+
+    d = case.crankshaft.damper
+    if d is None:
+        return []
+    tuned = math.sqrt(d.stiffness / d.ring_inertia) / (2 * math.pi)
+    kind = ("viscous" if d.stiffness == 0.0
+            else f"rubber {d.stiffness:.4g} N m/rad (tuned to {tuned:.4g} Hz)")  # fmt: skip
+    return [f"  {'damper':15} {kind}, {d.damping:.4g} N m s/rad, at x = {1e3 * d.x:.4g} mm",
+            f"  {'':15} ring {d.ring_inertia:.4g} kg m² polar, {d.ring_mass:.4g} kg "
+            "(in the mass, CG, inertia above)"]  # fmt: skip
 
 
 def _pin_masses(rows: tuple[PinMass, ...], cylinders: int, what: str) -> str:
