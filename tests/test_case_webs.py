@@ -54,7 +54,8 @@ def webs_of(case) -> list:  # type: ignore[no-untyped-def]
 
 
 def test_every_bundled_file_loads() -> None:
-    """Every case and sweep file in cases/ reads without error (test data excepted)."""
+    """Every case, sweep and optimisation file in cases/ reads without error (test data
+    excepted)."""
     from crankfe.io.sweep_plan import load_plan
 
     files = sorted(CASES.glob("*.yaml"))
@@ -65,7 +66,11 @@ def test_every_bundled_file_loads() -> None:
         text = path.read_text(encoding="utf-8")
         if re.search(r"^modes:", text, re.MULTILINE):  # measured frequencies (correlate)
             continue
-        if re.search(r"^base_case:", text, re.MULTILINE):
+        if re.search(r"^variables:", text, re.MULTILINE):  # an optimisation file
+            from crankfe.io.schema_optimize import load_problem
+
+            assert load_problem(path).variables
+        elif re.search(r"^base_case:", text, re.MULTILINE):
             assert len(load_plan(path).variants) > 1
         else:
             assert load_case(path).crankshaft.n_throws >= 1
