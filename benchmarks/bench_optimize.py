@@ -67,32 +67,37 @@ def rate(n: int) -> None:
               f"{t3 - t2:.2f} s, the first run {t1 - t0:.1f} s ({_load()})")  # fmt: skip
 
 
-def _tree_rss(pid: int) -> int:
-    """Resident memory [kB] of ``pid`` and its descendants (Linux /proc)."""
-    total, todo = 0, [pid]
+def _tree(pid: int) -> tuple[int, int]:
+    """(RSS, PSS) [kB] of ``pid`` and its descendants (Linux /proc): RSS counts a page
+    the forked workers share with the parent in each of them, PSS shares it out."""
+    rss = pss = 0
+    todo = [pid]
     while todo:
         p = todo.pop()
         try:
             with open(f"/proc/{p}/status") as f:
-                total += next(int(x.split()[1]) for x in f if x.startswith("VmRSS:"))
+                rss += next(int(x.split()[1]) for x in f if x.startswith("VmRSS:"))
+            with open(f"/proc/{p}/smaps_rollup") as f:
+                pss += next(int(x.split()[1]) for x in f if x.startswith("Pss:"))
             with open(f"/proc/{p}/task/{p}/children") as f:
                 todo += [int(c) for c in f.read().split()]
         except (OSError, StopIteration):
             continue
-    return total
+    return rss, pss
 
 
-def _measured(cmd: list[str], env: dict[str, str]) -> tuple[float, int, int]:
-    """(wall s, peak tree RSS kB, largest single process's ru_maxrss kB) of ``cmd``."""
+def _measured(cmd: list[str], env: dict[str, str]) -> tuple[float, int, int, int]:
+    """(wall s, peak tree RSS kB, peak tree PSS kB, largest process's ru_maxrss kB)."""
     import resource
 
     t0 = time.perf_counter()
     proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    peak = [0]
+    peak = [0, 0]
 
     def sample() -> None:
         while proc.poll() is None:
-            peak[0] = max(peak[0], _tree_rss(proc.pid))
+            rss, pss = _tree(proc.pid)
+            peak[:] = [max(peak[0], rss), max(peak[1], pss)]
             time.sleep(0.1)
 
     watcher = threading.Thread(target=sample, daemon=True)
@@ -102,7 +107,15 @@ def _measured(cmd: list[str], env: dict[str, str]) -> tuple[float, int, int]:
     if proc.returncode != 0:
         sys.exit(f"{' '.join(cmd)} failed ({proc.returncode}): {err.decode()[-500:]}")
     maxrss = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-    return time.perf_counter() - t0, peak[0], maxrss
+    return time.perf_counter() - t0, peak[0], peak[1], maxrss
+
+
+def _report(what: str, m: tuple[float, int, int, int]) -> None:
+    wall, rss, pss, own = m
+    print(
+        f"{what}: {wall:.1f} s wall; peak memory of the tree {rss / 1024:.0f} MB RSS, "
+        f"{pss / 1024:.0f} MB PSS; largest process {own / 1024:.0f} MB ({_load()})"
+    )
 
 
 def _sweep_file(tmp: Path) -> Path:
@@ -136,19 +149,12 @@ def main() -> None:
         if not args.skip_cold:
             env = {**os.environ, "CRANKFE_CACHE_DIR": str(Path(tmp) / "cold")}
             cmd = [*exe, "optimize", str(FAN), "--workers", "2", "--no-plots", "--out", tmp]
-            wall, tree, own = _measured(cmd, env)
-            print(
-                f"cold optimisation: {wall:.1f} s wall; peak memory {tree / 1024:.0f} MB "
-                f"(parent + workers), largest process {own / 1024:.0f} MB"
-            )
-            print(f"  ({_load()})")
+            _report("cold optimisation (2 workers)", _measured(cmd, env))
         if not args.skip_sweep:
             cmd = [*exe, "sweep", str(_sweep_file(Path(tmp))), "--workers", "2", "--no-plots",
                    "--out", str(Path(tmp) / "sweep")]  # fmt: skip
-            wall, tree, own = _measured(cmd, dict(os.environ))
-            print(f"56-variant fan sweep (warm cache): {wall:.1f} s wall; peak memory "
-                  f"{tree / 1024:.0f} MB (parent + workers), largest process "
-                  f"{own / 1024:.0f} MB ({_load()})")  # fmt: skip
+            m = _measured(cmd, dict(os.environ))
+            _report("56-variant fan sweep (2 workers, warm cache)", m)
 
 
 if __name__ == "__main__":
