@@ -236,4 +236,8 @@ def test_runup_angular_vibration_and_the_damper(tmp_path: Path) -> None:
         with h5py.File(path) as f:
             assert f["runup/angular/rms"].attrs["units"] == "deg"
             np.testing.assert_allclose(np.radians(f["runup/angular/rms"][()]), a.rms)
+            assert ("dampers" in f["model"]) == (name == "i4_runup_damper")
+            if name == "i4_runup_damper":  # the case's damper, in SI with its units
+                assert f["model/dampers/k"][0] == 3.0e4
+                assert f["model/dampers/k"].attrs["units"] == "N m/rad"
     assert peaks[1] < 0.5 * peaks[0], peaks

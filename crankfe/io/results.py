@@ -17,6 +17,7 @@ Layout of ``<case>.h5`` (all SI; frequencies in Hz)::
     /model/point_masses    name, node, mass, inertia (p,3,3), offset (p,3), directions (p,3)
     /model/springs         name, node_a, offset_a, node_b (-1 = ground), offset_b, direction,
                            k, c, role (bearing, mount, tie), journal (a bearing's: "J2")
+    /model/dampers         (a torsional damper only) name, hub, ring_dof, inertia, k, c, mass
     /model/parts           name, kind, dof_offsets, dofs (each part's global DOF)
     /model/named_points    name, node, kind, xyz (q,3)
     /modal            frequencies, shapes (n_dof, n_modes), families, energy_fractions
@@ -274,6 +275,26 @@ def _write_springs(g: h5py.Group, model: FEModel) -> None:
     _columns(g.create_group("springs"), cols, units)
 
 
+def _write_dampers(g: h5py.Group, model: FEModel) -> None:
+    """/model/dampers (only with one): the torsional dampers' hub node, ring DOF, ring
+    inertia, coupling stiffness and damping, ring mass."""
+    ds = model.dampers
+    if not ds:
+        return
+    cols: dict[str, object] = {
+        "name": h5_strings(d.name for d in ds),
+        "hub": np.array([d.hub for d in ds], dtype=int),
+        "ring_dof": np.array([d.ring_dof(model.dofmap) for d in ds], dtype=int),
+        "inertia": np.array([d.inertia for d in ds], dtype=float),
+        "k": np.array([d.k for d in ds], dtype=float),
+        "c": np.array([d.c for d in ds], dtype=float),
+        "mass": np.array([d.mass for d in ds], dtype=float),
+    }
+    units = {"hub": "1", "ring_dof": "1", "inertia": "kg m^2", "k": "N m/rad", "c": "N m s/rad",
+             "mass": "kg"}  # fmt: skip
+    _columns(g.create_group("dampers"), cols, units)
+
+
 def _write_parts(g: h5py.Group, model: FEModel) -> None:
     """/model/parts: every part's name, kind and the global DOF it acts on (its
     elements' DOF one after another: ``dofs[dof_offsets[i] : dof_offsets[i + 1]]``)."""
@@ -308,6 +329,7 @@ def _write_model(f: h5py.File, model: FEModel) -> None:
     _write_superelements(g, model)
     _write_point_masses(g, model)
     _write_springs(g, model)
+    _write_dampers(g, model)
     _write_parts(g, model)
     pts = model.named_points
     _columns(
