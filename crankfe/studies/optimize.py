@@ -180,8 +180,10 @@ class _Evaluator:
         self.store.write(e)
         best = pick_optimum([x for d in self.asked.values() for x in d.values()])
         feasible = best is not None and best.feasible
-        shown = f"best {best.objective:.6g}" if best is not None and feasible else "no feasible"
-        self.stage.advance(detail=f"({self.phase}: {shown})")
+        shown = f"best {best.objective:.5g}" if best is not None and feasible else "none feasible"
+        unit = f" {self.problem.objective_unit}" if feasible else ""
+        detail = "(the base case)" if phase == "base" else f"({self.phase}, {shown}{unit})"
+        self.stage.advance(detail=detail)
         if self.on_evaluation is not None:
             self.on_evaluation(e)
         return e
