@@ -110,6 +110,44 @@ _ACCEPTED = {
 }  # valid: a massless pulley, n_modes unset
 
 
+# --- the torsional damper (issue 24): every value on its typed keys, and bad couplings -------
+
+_NOSE = "  nose:  {diameter: 38 mm, length: 50 mm}   # front stub carrying pulley and gear\n"
+_DAMPER = ("  damper: {type: rubber, x: 20 mm, ring_inertia: 3e-3 kg m^2, stiffness: 3e4 N m/rad, "
+           "damping: 4.7 N m s/rad}\n")  # fmt: skip
+DAMPER_KEYS = {  # (text to replace, template with {v}, key path)
+    "ring_inertia": ("ring_inertia: 3e-3 kg m^2", "ring_inertia: {v}",
+                     "crankshaft.damper.ring_inertia"),
+    "stiffness": ("stiffness: 3e4 N m/rad", "stiffness: {v}", "crankshaft.damper.stiffness"),
+}  # fmt: skip
+DAMPER_TEXTS = {  # name → (replaced, replacement, key path)
+    "viscous-stiffness": ("type: rubber", "type: viscous", "crankshaft.damper"),
+    "rubber-no-stiffness": ("stiffness: 3e4 N m/rad, ", "", "crankshaft.damper"),
+    "type-typo": ("type: rubber", "type: rubbr", "crankshaft.damper.type"),
+    "off-the-axis": ("x: 20 mm", "x: 101 mm", "crankshaft.damper.x"),  # inside web 1
+    "linear-stiffness": ("stiffness: 3e4 N m/rad", "stiffness: 3e4 N/m",
+                         "crankshaft.damper.stiffness"),
+    "unknown-key": ("damping: 4.7", "dampng: 4.7", "crankshaft.damper.dampng"),
+}  # fmt: skip
+
+
+def damper_inputs() -> list[Hostile]:
+    """The damper on the reference case's nose: every value on its stiffness and ring
+    inertia (a stiffness of null is a rubber damper without one), bad couplings."""
+    commands = itertools.cycle(CASE_COMMANDS)
+    base = _sub(REFERENCE, _NOSE, _NOSE + _DAMPER)
+    out = []
+    for (kname, (old, tmpl, key)), (vname, v) in itertools.product(
+        DAMPER_KEYS.items(), VALUES.items()
+    ):
+        where = "crankshaft.damper" if (kname, vname) == ("stiffness", "null") else key
+        text = _sub(base, old, tmpl.format(v=v))
+        out.append(_case_input(f"damper-{kname}-{vname}", next(commands), text, where))
+    for name, (old, new, key) in DAMPER_TEXTS.items():
+        out.append(_case_input(f"damper-{name}", next(commands), _sub(base, old, new), key))
+    return out
+
+
 def value_inputs() -> list[Hostile]:
     commands = itertools.cycle(CASE_COMMANDS)
     out = []
@@ -644,8 +682,8 @@ def file_kind_inputs() -> list[Hostile]:
 
 def battery() -> list[Hostile]:
     """Every input of the battery."""
-    return [*value_inputs(), *shape_inputs(), *yaml_inputs(), *size_inputs(), *load_inputs(),
-            *valid_inputs(), *out_inputs(), *sweep_inputs(), *result_inputs(),
+    return [*value_inputs(), *damper_inputs(), *shape_inputs(), *yaml_inputs(), *size_inputs(),
+            *load_inputs(), *valid_inputs(), *out_inputs(), *sweep_inputs(), *result_inputs(),
             *test_file_inputs(), *file_kind_inputs(), *plausible_inputs()]  # fmt: skip
 
 
