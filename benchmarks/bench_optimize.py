@@ -3,8 +3,9 @@
     python benchmarks/bench_optimize.py [--evaluations 12] [--skip-cold] [--skip-sweep]
 
 * rate: new counterweight designs (radius, half-angle on webs 1, 4, 5, 8) evaluated per
-  second on 2 forked workers, warm cache (the base case's condensed webs in the cache
-  and its web cores kept), and recorded evaluations replayed per second;
+  second on 2 forked workers (the base case's condensed webs in the cache, its web cores
+  kept); the same designs again without their record (each new web served by the cache
+  of condensed parts: "warm cache"); the record replayed;
 * cold: ``crankfe optimize cases/optimize_fan.yaml --workers 2`` with an empty cache
   directory, wall time;
 * memory: the peak resident memory of the optimisation's process tree and of a
@@ -40,7 +41,7 @@ def _load() -> str:
     return f"load {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs"
 
 
-def rate(n: int) -> None:
+def rate(n: int, seed: int) -> None:
     """New designs per second on 2 workers after the base case, then replays per second."""
     import crankfe
     from crankfe.core.model.design import SearchSettings
@@ -48,7 +49,7 @@ def rate(n: int) -> None:
 
     setup_cache(None, None, False)  # the user's cache (or CRANKFE_CACHE_DIR): warm
     problem = crankfe.load_optimize(FAN)
-    search = SearchSettings(seed=7, population=n, generations=0, local="none")
+    search = SearchSettings(seed=seed, population=n, generations=0, local="none")
     problem = dataclasses.replace(problem, search=search)
     stamps: list[float] = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -60,6 +61,13 @@ def rate(n: int) -> None:
         span = stamps[-1] - stamps[0]
         print(f"rate: base case {stamps[0] - t0:.1f} s, then {new} new designs in {span:.1f} s: "
               f"{(new - 1) / span:.2f} evaluations/s on 2 workers ({_load()})")  # fmt: skip
+        with tempfile.TemporaryDirectory() as fresh:  # no record: the part cache serves
+            stamps.clear()
+            crankfe.optimize(problem, fresh, workers=2, on_evaluation=lambda e: stamps.append(
+                time.perf_counter()))  # fmt: skip
+            span = stamps[-1] - stamps[0]
+            print(f"warm part cache: the same {new} designs again, no record: "
+                  f"{(new - 1) / span:.2f} evaluations/s on 2 workers ({_load()})")  # fmt: skip
         t2 = time.perf_counter()
         again = crankfe.optimize(problem, tmp, workers=2)
         t3 = time.perf_counter()
@@ -141,10 +149,11 @@ def main() -> None:
     ap.add_argument("--skip-cold", action="store_true")
     ap.add_argument("--skip-sweep", action="store_true")
     ap.add_argument("--skip-rate", action="store_true")
+    ap.add_argument("--seed", type=int, default=11, help="another seed: designs not cached")
     args = ap.parse_args()
     exe = [sys.executable, "-m", "crankfe"]
     if not args.skip_rate:
-        rate(args.evaluations)
+        rate(args.evaluations, args.seed)
     with tempfile.TemporaryDirectory() as tmp:
         if not args.skip_cold:
             env = {**os.environ, "CRANKFE_CACHE_DIR": str(Path(tmp) / "cold")}
