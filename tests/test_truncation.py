@@ -120,3 +120,24 @@ def test_a_static_residual_alone_misses_the_bound(monkeypatch: pytest.MonkeyPatc
     assert worst == pytest.approx(0.0072, abs=0.0002), where
     assert where == "LC2 relative_acceleration J2"
     assert _worst(direct, default)[0] < 0.1 * worst
+
+
+def test_the_poles_give_the_reduced_solve() -> None:
+    """:func:`pole_basis` against Z(iω)⁻¹ solved at every frequency, Z = −ω² 1 + iω Ĉ + diag(κ)
+    (the companion linearisation is exact: Tisseur & Meerbergen 2001, §3), on a seeded
+    system of 7 coordinates: one rigid mode no damping reaches (κ = 0, its row of Ĉ zero:
+    the exact −ψψᵀ/ω²), one rigid mode a dashpot reaches, five with a loss factor."""
+    from crankfe.core.dynamics.truncation import pole_basis
+
+    rng = np.random.default_rng(24)
+    m = 7
+    B = rng.standard_normal((m, 3))
+    B[0] = 0.0  # the undamped rigid mode
+    Ct = 40.0 * B @ B.T + np.diag([0.0, 0.0, *(2 * 0.02 * rng.uniform(50, 900, m - 2))])
+    kappa = np.concatenate([[0.0, 0.0], (1 + 0.02j) * rng.uniform(50, 900, m - 2) ** 2])
+    po, pi = rng.standard_normal((4, m)), rng.standard_normal((3, m))
+    w = np.linspace(5.0, 1200.0, 50)
+    exact = np.stack([po @ np.linalg.solve(-(x**2) * np.eye(m) + 1j * x * Ct + np.diag(kappa),
+                                           pi.T) for x in w])  # fmt: skip
+    H = pole_basis(po, pi, kappa, Ct).receptance(w)
+    assert np.abs(H - exact).max() < 1e-10 * np.abs(exact).max()

@@ -26,7 +26,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from crankfe.core.dynamics.frf import Damping, FRFResult, dof_index, frf_direct, frf_modal
+from crankfe.core.dynamics.frf import (
+    Damping,
+    FRFResult,
+    ResponseBasis,
+    dof_index,
+    frf_direct,
+    response_basis,
+)
 from crankfe.core.dynamics.loads import ForceSpectrum
 from crankfe.core.dynamics.modal import ModalResult
 from crankfe.core.dynamics.quantities import FRAMES, KINEMATIC, QUANTITIES, RELATIVE, UNITS
@@ -203,12 +210,40 @@ def receptance(
 ) -> FRFResult:
     """Receptance by modal superposition (``modes`` given) or direct.  The modal basis:
     the modes, their rigid-body modes and the residual vectors of the inputs and the
-    dashpots (:func:`~crankfe.core.dynamics.frf.residual_vectors`), coupled by the
+    dashpots (:func:`~crankfe.core.dynamics.frf.response_basis`), coupled by the
     dashpots: within 0.02 % of the direct solve on the bundled cases with the modes to
     twice the band (docs/firing-and-sweep.md, tests/test_truncation.py)."""
     if modes is None:
         return frf_direct(model, mats, frequencies, inputs, outputs, damping)
-    return frf_modal(model, mats, modes, frequencies, inputs, outputs, damping, vectors=True)
+    inputs, outputs = np.atleast_1d(inputs), np.atleast_1d(outputs)
+    H = _basis(mats, modes, inputs, outputs, damping).receptance(2.0 * np.pi * frequencies)
+    labels = model.dofmap.labels(outputs), model.dofmap.labels(inputs)
+    return FRFResult(frequencies, H, *labels, "modal")
+
+
+_LAST: list[tuple[tuple[object, ...], ResponseBasis]] = []  # the last basis built
+
+
+def _basis(
+    mats: SystemMatrices,
+    modes: ModalResult,
+    inputs: np.ndarray,
+    outputs: np.ndarray,
+    damping: Damping,
+) -> ResponseBasis:
+    """:func:`response_basis`, or the last one built when it was of the same matrices
+    and modes (the same objects), inputs, outputs and damping: a run-up asks for it at
+    every chunk of its lines."""
+    key = (mats, modes, inputs.tobytes(), outputs.tobytes(), damping)
+    if (
+        _LAST
+        and all(a is b or a == b for a, b in zip(_LAST[0][0][2:], key[2:]))
+        and (_LAST[0][0][0] is mats and _LAST[0][0][1] is modes)
+    ):
+        return _LAST[0][1]
+    basis = response_basis(mats, modes, inputs, outputs, damping)
+    _LAST[:] = [(key, basis)]
+    return basis
 
 
 def journal_response(

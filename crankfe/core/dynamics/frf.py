@@ -29,6 +29,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from crankfe.core.dynamics.modal import ModalResult
+from crankfe.core.dynamics.truncation import PoleBasis, pole_basis, residual_vectors
 from crankfe.core.model.assembly import SystemMatrices
 from crankfe.core.model.dofmap import PointDof
 from crankfe.core.model.model import FEModel
@@ -37,11 +38,13 @@ from crankfe.core.runtime.progress import stage
 __all__ = [
     "Damping",
     "FRFResult",
+    "ResponseBasis",
     "dof_index",
     "dof_label",
     "frf_direct",
     "frf_modal",
     "residual_vectors",
+    "response_basis",
 ]
 
 
@@ -290,58 +293,6 @@ def residual_flexibility(
     return full - kept
 
 
-def residual_vectors(
-    mats: SystemMatrices,
-    modes: ModalResult,
-    inputs: np.ndarray,
-    damping: Damping,
-    shift_hz: float = 1.0,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Pseudo-modes of the truncated modes: (frequencies [Hz], shapes (n, k)).
-
-    X = (K − σM)⁻¹ P [E, B]: the static shapes of unit loads at the inputs (E) and at
-    the dashpots (B, C = B Bᵀ, when ``damping.discrete``), P = 1 − M Φ₀ Φ₀ᵀ removing the
-    rigid modes from the load (inertia relief); X made M-orthogonal to the kept modes
-    (twice, classical Gram–Schmidt), then Rayleigh–Ritz in its span: Xᵀ K X y = λ Xᵀ M X y,
-    dependent directions dropped (:func:`_ritz`).
-    The pseudo-modes are M-orthonormal, K-orthogonal to each other and to the kept
-    modes (Φᵀ K X = Λ Φᵀ M X = 0), and lie above the kept ones (min-max theorem).
-    """
-    n = mats.K.shape[0]
-    E = np.zeros((n, np.size(inputs)))
-    E[np.atleast_1d(inputs), np.arange(np.size(inputs))] = 1.0
-    if damping.discrete and mats.C.nnz:
-        C = mats.C.tocsc()
-        s = np.flatnonzero(np.diff(C.indptr) > 0)
-        c, Q = np.linalg.eigh(C[s][:, s].toarray())
-        B = np.zeros((n, int(np.sum(c > 1e-12 * c.max()))))
-        B[s] = Q[:, c > 1e-12 * c.max()]
-        E = np.hstack([E, B])
-    basis = np.hstack([modes.rigid_shapes.reshape(n, -1), modes.shapes])
-    if modes.rigid_shapes.size:
-        rig = modes.rigid_shapes.reshape(n, -1)
-        E = E - mats.M @ (rig @ (rig.T @ E))
-    from scipy.sparse.linalg import splu
-
-    X = splu((mats.K + (2.0 * np.pi * shift_hz) ** 2 * mats.M).tocsc()).solve(E)
-    X = X / np.sqrt(np.maximum(np.einsum("ij,ij->j", X, mats.M @ X), 1e-300))
-    for _ in range(2):
-        X = X - basis @ (basis.T @ (mats.M @ X))
-    return _ritz(mats, X)
-
-
-def _ritz(mats: SystemMatrices, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Rayleigh–Ritz in span(X) (columns of M-norm 1 before the kept modes were taken
-    out): (frequencies [Hz], M-orthonormal shapes).  A direction that kept less than
-    1e-6 of its norm lay in the kept modes' span: dropped (round-off, not a shape)."""
-    mu, Q = np.linalg.eigh(X.T @ (mats.M @ X))
-    keep = mu > 1e-12
-    T = X @ (Q[:, keep] / np.sqrt(mu[keep]))
-    Kr = T.T @ (mats.K @ T)
-    lam, Y = np.linalg.eigh(0.5 * (Kr + Kr.T))
-    return np.sqrt(np.maximum(lam, 0.0)) / (2.0 * np.pi), T @ Y
-
-
 def _rigid_terms(
     mats: SystemMatrices,
     rig: np.ndarray,
@@ -393,16 +344,12 @@ def frf_modal(
         inputs, outputs = np.atleast_1d(inputs), np.atleast_1d(outputs)
         w = 2.0 * np.pi * frequencies
         if vectors:
-            f_res, shapes = residual_vectors(mats, modes, inputs, damping)
-            modes = replace(modes, frequencies=np.concatenate([modes.frequencies, f_res]),
-                            shapes=np.hstack([modes.shapes, shapes]))  # fmt: skip
-            residual = False
-        if coupled and damping.discrete and mats.C.nnz:
-            pick = _pole_sum if vectors else _coupled_sum
-            H = pick(mats, modes, w, inputs, outputs, damping)
+            H = response_basis(mats, modes, inputs, outputs, damping).receptance(w)
+        elif coupled and damping.discrete and mats.C.nnz:
+            H = _coupled_sum(mats, modes, w, inputs, outputs, damping)
         else:
             H = _diagonal_sum(mats, modes, w, inputs, outputs, damping)
-        if residual:
+        if residual and not vectors:
             H += residual_flexibility(mats, modes, inputs, outputs)[None]
     labels = (_labels(model, outputs), _labels(model, inputs))
     return FRFResult(frequencies, H, *labels, "modal")
@@ -474,36 +421,53 @@ def _coupled_sum(
     return H
 
 
-def _pole_sum(
+@dataclass(frozen=True)
+class ResponseBasis:
+    """The modal basis of a response with residual vectors (:func:`response_basis`), at
+    chosen inputs and outputs: ``receptance(w)`` through its poles, or by the solve per
+    frequency where the poles are not to be trusted (``poles`` None)."""
+
+    mats: SystemMatrices
+    modes: ModalResult
+    inputs: np.ndarray
+    outputs: np.ndarray
+    damping: Damping
+    poles: PoleBasis | None
+
+    def receptance(self, w: np.ndarray) -> np.ndarray:
+        """H (f, n_out, n_in) at circular frequencies w > 0."""
+        if self.poles is not None:
+            return self.poles.receptance(w)
+        args = (self.mats, self.modes, w, self.inputs, self.outputs, self.damping)
+        if self.damping.discrete and self.mats.C.nnz:
+            return _coupled_sum(*args)
+        return _diagonal_sum(*args)
+
+
+def response_basis(
     mats: SystemMatrices,
     modes: ModalResult,
-    w: np.ndarray,
     inputs: np.ndarray,
     outputs: np.ndarray,
     damping: Damping,
-) -> np.ndarray:
-    """:func:`_coupled_sum` through the poles of Z(s): the companion matrix
-    A = [[0, 1], [−diag(κ), −Ĉ]] = V diag(s_k) V⁻¹ gives Z(s)⁻¹ = V₁ diag(1/(s − s_k)) W₂
-    (V₁ the top half of V, W₂ the right half of V⁻¹; Tisseur & Meerbergen, SIAM Rev. 43
-    (2001) §3), one eigensolution and then a product per frequency instead of a solve.
-    A rigid mode no damping reaches (κ = 0 and its row of Ĉ zero: a double pole at 0)
-    is the exact −ψψᵀ/ω².  Checked against the solve at the band's ends: where they
-    differ by more than 1e-8 (a near-defective A) the solve is used throughout."""
+) -> ResponseBasis:
+    """The modes, their rigid modes and the residual vectors of the inputs and dashpots
+    (:func:`residual_vectors`), coupled by the dashpots; with dashpots, the poles of the
+    reduced system (:mod:`crankfe.core.dynamics.poles`), checked against the solve at
+    half and all of the highest kept mode's frequency: where they differ by more than
+    1e-8 (a near-defective companion matrix) the solve is used."""
+    inputs, outputs = np.atleast_1d(inputs), np.atleast_1d(outputs)
+    f_res, shapes = residual_vectors(mats, modes, inputs, damping.discrete)
+    modes = replace(modes, frequencies=np.concatenate([modes.frequencies, f_res]),
+                    shapes=np.hstack([modes.shapes, shapes]))  # fmt: skip
+    basis = ResponseBasis(mats, modes, inputs, outputs, damping, None)
+    if not (damping.discrete and mats.C.nnz):
+        return basis
     psi, kappa, Ct = _reduced(mats, modes, damping)
-    free = (kappa == 0) & (np.abs(Ct).max(axis=1) <= 1e-14 * max(np.abs(Ct).max(), 1e-300))
-    keep, m = np.flatnonzero(~free), int(np.sum(~free))
-    A = np.block([[np.zeros((m, m)), np.eye(m)],
-                  [-np.diag(kappa[keep]), -Ct[np.ix_(keep, keep)]]])  # fmt: skip
-    poles, V = np.linalg.eig(A)
-    L = psi[outputs][:, keep] @ V[:m]
-    R = np.linalg.solve(V, np.vstack([np.zeros((m, inputs.size)), psi[inputs][:, keep].T]))
-    P = (L.T[:, :, None] * R[:, None, :]).reshape(2 * m, -1)
-    H = (1.0 / (1j * w[:, None] - poles[None]) @ P).reshape(w.size, outputs.size, inputs.size)
-    if np.any(free):
-        pf_o, pf_i = psi[outputs][:, free], psi[inputs][:, free]
-        H -= (pf_o @ pf_i.T)[None] / (w**2)[:, None, None]
-    ends = np.array([0, w.size - 1])
-    exact = _coupled_sum(mats, modes, w[ends], inputs, outputs, damping)
-    if np.abs(H[ends] - exact).max() > 1e-8 * np.abs(exact).max():
-        return _coupled_sum(mats, modes, w, inputs, outputs, damping)
-    return H
+    poles = pole_basis(psi[outputs], psi[inputs], kappa, Ct)
+    top = 2.0 * np.pi * max(float(modes.frequencies.max(initial=1.0)), 1.0)
+    probe = np.array([0.5 * top, top])
+    exact = basis.receptance(probe)
+    if np.abs(poles.receptance(probe) - exact).max() > 1e-8 * np.abs(exact).max():
+        return basis
+    return replace(basis, poles=poles)
