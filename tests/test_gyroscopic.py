@@ -181,7 +181,7 @@ def test_runup_with_gyroscopic_terms(tmp_path: Path) -> None:
     speed-dependent frequencies are the modes' (to 1e-9); the flywheel's tilt splits the
     pair around 500 Hz into a backward mode that falls and a forward one that rises; every
     crossing lies on its curve (f = k n/60 within the run-up's range); the file holds it
-    all and reads back the same."""
+    all and reads back the same; G's polar inertia is the spinning bodies' r^T M r."""
     from crankfe.api.study import Study, load_case
 
     case = load_case(ROOT / "cases" / "i4_runup.yaml")
@@ -193,6 +193,8 @@ def test_runup_with_gyroscopic_terms(tmp_path: Path) -> None:
     s = result.runup
     c = s.whirl
     assert c is not None and c.rpm[0] == 0.0 and c.rpm[-1] == 6500.0
+    # G holds all that spins: its shares add up to r^T M r, more than the lumped masses'
+    assert c.covered == pytest.approx(c.total, rel=1e-12) and c.covered > 0.09 + 3.5e-3 + 1.2e-4
     np.testing.assert_allclose(c.frequencies[0], s.natural_frequencies, rtol=1e-9)
     top = c.frequencies[-1]
     falls = (top < c.frequencies[0] * (1 - 1e-3)) & (c.whirl[-1] == -1)

@@ -117,8 +117,8 @@ def print_runup(title: str, s: RunupStudy) -> None:
     if s.whirl is not None:
         by = {w: sum(c.family == w for c in s.whirl_critical) for w in ("forward", "backward")}
         con.print(f"gyroscopic: {by['forward']} forward- and {by['backward']} backward-whirl "
-                  f"crossings up to {s.whirl.rpm[-1]:g} rpm (polar inertia covered "
-                  f"{s.whirl.covered:.3g} of the shaft's {s.whirl.total:.3g} kg m²)",
+                  f"crossings up to {s.whirl.rpm[-1]:g} rpm (polar inertia {s.whirl.covered:.3g} "
+                  "kg m²: the shaft, its attachments and the big ends)",
                   soft_wrap=True)  # fmt: skip
 
 

@@ -52,8 +52,8 @@ def plot_whirl_campbell(s: RunupStudy, path: Path, case: str = "") -> Path:
     ax.set_xlabel("engine speed [rpm]")
     ax.set_ylabel("frequency [Hz]")
     head = f"{case}: " if case else ""
-    ax.set_title(f"{head}Campbell diagram with gyroscopic terms (polar inertia covered "
-                 f"{c.covered:.3g} of {c.total:.3g} kg m²), {len(s.whirl_critical)} "
+    ax.set_title(f"{head}Campbell diagram with gyroscopic terms (polar inertia "
+                 f"{c.covered:.3g} kg m²), {len(s.whirl_critical)} "
                  "crossings", fontsize=9)  # fmt: skip
     legend_outside(ax)
     ax.grid(True, alpha=0.3)

@@ -13,13 +13,16 @@ shaft the tilt mode's frequencies solve ω² ∓ (I_p/I_d) Ω ω − k_θ/I_d = 
 rises with speed, backward whirl falls (G. Genta, *Dynamics of Rotating Systems*, 2005:
 the Jeffcott rotor with a gyroscopic disk).
 
-What carries polar inertia here: the point masses on the crank axis (pulley, gear,
-flywheel: their I_xx), a torsional damper's ring on its hub, and the beams on the axis
-(journals, nose, flange: ρ I_p L of each element lumped half to each end node — the
-consistent matrix of Nelson & McVaugh converges to the same as the elements shrink).
-The throws (pins, webs, counterweights) are not axisymmetric: their parametric terms are
-left out, and with them their share of the polar inertia (what :func:`polar_inertia`
-reports as the part covered).
+What spins: the crankshaft with its attachments (pulley, gear, flywheel, a damper's ring)
+and the con-rods' big ends (not the pistons, not the block).  Their polar inertia about
+the crank axis, I_xx = rᵀ M r (r the rigid spin field), is shared among the displacement
+nodes as p_n = Σ_{i∈n} r_i (M r)_i (a damper ring's share on its hub): an axis beam's
+ρ I_p L half to each end node (the consistent torsional mass's row sums; the consistent
+gyroscopic matrix of Nelson & McVaugh converges to the same as the elements shrink), a
+lumped mass's I_xx on its node, a throw's pins and webs their I_xx about the crank axis
+(m r² included) on their own nodes, whose rotations are the throw's tilt.  The throws are
+not axisymmetric: this is the time average of their gyroscopic moment, Ω I_xx; the
+parametric terms of I_yy ≠ I_zz in the rotating frame are left out.
 
 The speed-dependent modes are solved on the reduced basis of the elastic modes Φ
 (Φᵀ M Φ = 1, Φᵀ K Φ = Λ): q̈ + Ω G_r q̇ + Λ q = 0 with G_r = Φᵀ G Φ, as the first-order
@@ -57,24 +60,32 @@ LATERAL_MIN = 1e-6  # lateral motion below this share of the axis nodes' is roun
 WHIRL_NAMES = {1: "forward", -1: "backward", 0: "no whirl"}
 
 
+SPINNING = ("crankshaft", "rotating")  # the bodies that spin with the shaft
+
+
 def _on_axis(p: np.ndarray) -> bool:
     return bool(abs(p[1]) < _ON_AXIS and abs(p[2]) < _ON_AXIS)
 
 
+def _spin_energy(model: FEModel) -> tuple[np.ndarray, float]:
+    """(r ∘ (M r) per DOF, rᵀ M r) of the spinning bodies' mass M and the spin field r."""
+    from crankfe.core.model.assembly import assemble, rigid_body_fields
+
+    r = rigid_body_fields(model, np.zeros(3))[:, 3]
+    Mr = assemble(model, SPINNING).M @ r
+    return r * Mr, float(r @ Mr)
+
+
 def _axis_bodies(model: FEModel) -> list[tuple[int, float]]:
-    """(node, polar inertia I_p [kg m²]) of everything spinning on the crank axis."""
-    out: list[tuple[int, float]] = []
-    for pm in model.point_masses:
-        if pm.part == "crankshaft" and _on_axis(model.nodes[pm.node] + pm.offset):
-            out.append((pm.node, float(np.asarray(pm.inertia)[0, 0])))
-    out += [(d.hub, d.inertia) for d in model.dampers]
-    m = model.material
-    for (a, b), s in zip(model.beam_nodes, model.beam_section):
-        pa, pb = model.nodes[a], model.nodes[b]
-        if _on_axis(pa) and _on_axis(pb):
-            half = 0.5 * m.rho * model.sections[s].J * float(np.linalg.norm(pb - pa))
-            out += [(int(a), half), (int(b), half)]
-    return out
+    """(node, its share p_n [kg m²] of the spinning bodies' polar inertia) of every
+    displacement node with one (module docstring); a damper ring's on its hub."""
+    p, _ = _spin_energy(model)
+    dm = model.dofmap
+    nodes = [int(n) for n in np.flatnonzero(~dm.generalised)]
+    share = {n: float(p[dm.dofs([n])].sum()) for n in nodes}
+    for d in model.dampers:
+        share[d.hub] += float(p[d.ring_dof(dm)])
+    return [(int(n), v) for n, v in share.items() if v > 0.0]
 
 
 def gyroscopic_matrix(model: FEModel) -> sp.csc_matrix:
@@ -92,13 +103,9 @@ def gyroscopic_matrix(model: FEModel) -> sp.csc_matrix:
 
 
 def polar_inertia(model: FEModel) -> tuple[float, float]:
-    """(I_p the gyroscopic terms cover, the crankshaft's whole I_xx about the crank axis:
-    its own mass matrix, no pistons or block) [kg m²]."""
-    from crankfe.core.model.assembly import assemble, rigid_body_fields
-
-    r = rigid_body_fields(model, np.zeros(3))[:, 3]
-    M = assemble(model, ("crankshaft",)).M
-    return sum(ip for _, ip in _axis_bodies(model)), float(r @ (M @ r))
+    """(the polar inertia G holds, Σ p_n; the spinning bodies' I_xx about the crank
+    axis, rᵀ M r) [kg m²]: the same to round-off, all shares being ≥ 0."""
+    return sum(ip for _, ip in _axis_bodies(model)), _spin_energy(model)[1]
 
 
 def _whirl(shapes: np.ndarray, model: FEModel) -> np.ndarray:
@@ -134,7 +141,8 @@ def whirl_modes(
 class WhirlCampbell:
     """Speed-dependent natural frequencies: rpm (n_s,), frequencies (n_s, n_m) [Hz]
     ascending at each speed, whirl (n_s, n_m) +1 forward / −1 backward / 0 none;
-    covered / total: the polar inertia [kg m²] the gyroscopic terms hold and the shaft's."""
+    covered / total: the polar inertia [kg m²] the gyroscopic terms hold, and the spinning
+    bodies' (:func:`polar_inertia`)."""
 
     rpm: np.ndarray
     frequencies: np.ndarray
