@@ -112,7 +112,7 @@ def test_help_does_not_import_heavy_modules() -> None:
 
 
 COMMANDS = ("check", "draw", "modal", "show", "schema", "firing", "sweep", "run", "frf",
-            "plot", "correlate", "update", "runup", "diff", "export")  # fmt: skip
+            "plot", "correlate", "update", "runup", "diff", "export", "optimize")  # fmt: skip
 
 
 def test_help_lists_the_commands() -> None:

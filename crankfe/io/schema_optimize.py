@@ -34,7 +34,7 @@ from crankfe.core.model.design import (
 from . import units as u
 from .bounds import check_web_scale, mesh_problem
 from .case import Case, load_case, schema_error
-from .schema_base import StrictModel, check_booleans
+from .schema_base import StrictModel, check_booleans, core_default
 from .schema_loads import Quantity
 from .schema_requirements import RequirementSpec, requirements_from_spec
 from .schema_sweep import JUDGED
@@ -75,10 +75,10 @@ class TermSpec(StrictModel):
     minimize: Measure | Literal["sum"] | None = None
     maximize: Measure | None = None
     quantity: Quantity | None = None
-    journal: str = "max"
-    load_case: str = "max"
-    component: Literal["y", "z", "radial"] = "radial"
-    weight: float = 1.0
+    journal: str = core_default(Term, "journal")
+    load_case: str = core_default(Term, "load_case")
+    component: Literal["y", "z", "radial"] = core_default(Term, "component")
+    weight: float = core_default(Term, "weight")
     scale: float | None = Field(None, gt=0)
     sum: list[TermSpec] = Field(default_factory=list)
 
@@ -109,7 +109,7 @@ class SearchSpec(StrictModel):
     seed: Annotated[int, Field(ge=0)] = SearchSettings.seed
     population: Annotated[int, Field(ge=5, le=1000)] = SearchSettings.population
     generations: Annotated[int, Field(ge=0, le=1000)] = SearchSettings.generations
-    local: Literal["cobyla", "none"] = "cobyla"
+    local: Literal["cobyla", "none"] = core_default(SearchSettings, "local")
     local_evaluations: Annotated[int, Field(ge=0, le=100_000)] = SearchSettings.local_evaluations
     tolerance: Annotated[float, Field(gt=0, lt=1)] = SearchSettings.tolerance
     initial_step: Annotated[float, Field(gt=0, le=1)] = SearchSettings.initial_step

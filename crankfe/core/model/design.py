@@ -114,8 +114,8 @@ class Term:
 
     quantity: str
     response: str | None = None
-    journal: str = ""
-    load_case: str = ""
+    journal: str = "max"
+    load_case: str = "max"
     component: str = "radial"
     maximize: bool = False
     weight: float = 1.0
