@@ -19,6 +19,7 @@ from test_gasloads import _rigid_vectors
 from crankfe.core.dynamics import loads as ld
 from crankfe.core.dynamics.frf import dof_index
 from crankfe.core.model.build import _reciprocating_parts
+from crankfe.core.model.parts import PointMass
 from crankfe.studies.pipeline import crank_info
 
 THROWS = tuple(math.radians(a) for a in (0.0, 180.0, 180.0, 0.0))
@@ -55,17 +56,28 @@ def test_bank_angle_zero_is_the_inline_engine_with_two_cylinders_per_pin() -> No
                                    atol=1e-9 * np.abs(v.amplitudes).max())  # fmt: skip
 
 
+def _translational_yz(bank: float | None, m: float, half: str = "") -> np.ndarray:
+    """The (y, z) block of the summed translational mass of the pistons at one pin."""
+    total = np.zeros((3, 3))
+    for name, mass, directions, axis in _reciprocating_parts(bank, m, 0, half):
+        pm = PointMass(name, 0, mass, np.zeros((3, 3)), np.zeros(3), directions,
+                       "reciprocating", axis)  # fmt: skip
+        total += pm.M()[0][:3, :3]
+    assert np.all(total[0] == 0.0) and np.all(total[:, 0] == 0.0)  # no axial mass
+    return total[1:, 1:]
+
+
 @pytest.mark.parametrize("bank_deg", [0.0, 60.0, 90.0, 120.0])
 def test_reciprocating_masses_of_a_v(bank_deg: float) -> None:
-    """m (e₊e₊ᵀ + e₋e₋ᵀ) is diagonal in (y, z): 2m cos²α, 2m sin²α (bank 0: 2m in y)."""
+    """The pistons' kinetic energy ½ m (e·u̇)² on each bank axis e_± = (cos α, ±sin α):
+    m (e₊e₊ᵀ + e₋e₋ᵀ) = diag(2m cos²α, 2m sin²α) in (y, z) (bank 0: 2m in y); inline m
+    along y alone."""
     m, alpha = 0.55, math.radians(bank_deg) / 2
     e = [np.array([math.cos(alpha), s * math.sin(alpha)]) for s in (1.0, -1.0)]
     expected = m * sum(np.outer(v, v) for v in e)
-    got = np.zeros((2, 2))
-    for _, mass, d in _reciprocating_parts(math.radians(bank_deg), m, 0):
-        got[d - 1, d - 1] += mass
+    got = _translational_yz(math.radians(bank_deg), m)
     np.testing.assert_allclose(got, expected, atol=1e-15)
-    assert _reciprocating_parts(None, m, 0) == [("reciprocating1", m, 1)]
+    np.testing.assert_allclose(_translational_yz(None, m), [[m, 0.0], [0.0, 0.0]], atol=0)
 
 
 def test_v8_firing_order_is_checked_against_throws_and_banks() -> None:
@@ -283,18 +295,22 @@ def test_split_pin_v6_gas_loads_leave_the_free_engine_unloaded() -> None:
 
 
 @pytest.mark.parametrize("bank_deg", [60.0, 90.0])
-def test_half_pin_reciprocating_masses_sum_to_the_common_pins(bank_deg: float) -> None:
-    """Each half-pin carries its one piston's diag(m cos²α, m sin²α); the two of a throw
-    sum to the common pin's m (e₊e₊ᵀ + e₋e₋ᵀ) (whose cross terms cancel)."""
+def test_half_pin_pistons_move_along_their_own_bank_axis(bank_deg: float) -> None:
+    """A half-pin carries its one piston, m e eᵀ on its own node: half a the odd
+    cylinder's bank e = (cos α, +sin α), half b the even one's (cos α, −sin α), cross
+    terms ±m cos α sin α kept (motion across the bank axis carries no piston mass:
+    e⊥ᵀ M e⊥ = 0); the two halves sum to the common pin's m (e₊e₊ᵀ + e₋e₋ᵀ)."""
     m, bank = 0.55, math.radians(bank_deg)
-    total = np.zeros((2, 2))
-    for half in ("a", "b"):
-        for _, mass, d in _reciprocating_parts(bank, m, 0, half):
-            total[d - 1, d - 1] += mass
-    common = np.zeros((2, 2))
-    for _, mass, d in _reciprocating_parts(bank, m, 0):
-        common[d - 1, d - 1] += mass
-    np.testing.assert_allclose(total, common, atol=1e-15)
+    alpha = bank / 2
+    halves = {}
+    for half, sign in (("a", 1.0), ("b", -1.0)):
+        e = np.array([math.cos(alpha), sign * math.sin(alpha)])
+        got = _translational_yz(bank, m, half)
+        np.testing.assert_allclose(got, m * np.outer(e, e), atol=1e-15)
+        across = np.array([-e[1], e[0]])
+        assert abs(across @ got @ across) < 1e-15
+        halves[half] = got
+    np.testing.assert_allclose(halves["a"] + halves["b"], _translational_yz(bank, m), atol=1e-15)
 
 
 @pytest.mark.parametrize(

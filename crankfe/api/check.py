@@ -139,8 +139,7 @@ def _pin_masses(model: FEModel, body: str) -> tuple[PinMass, ...]:
     for pm in model.point_masses:
         if pm.body != body:
             continue
-        along = np.zeros(3)
-        along[list(pm.directions) if pm.directions is not None else [0, 1, 2]] = pm.mass
+        along = pm.along()
         mass, have = out.get(pm.node, (0.0, np.zeros(3)))
         out[pm.node] = (mass + pm.mass, have + along)
     return tuple(PinMass(pins.get(node, f"node {node}"), float(m), (float(a[0]), float(a[1]),

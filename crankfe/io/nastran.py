@@ -143,6 +143,9 @@ def _point_mass_cards(model: FEModel, pm: PointMass, ids: _Ids) -> Iterator[str]
         yield _grid(cg, model.nodes[pm.node] + pm.offset)
         yield _card("RBE2", [ids.new_element(), gid, 123456, cg])
         gid = cg
+    if pm.axis is not None:
+        yield from _axis_mass_cards(model, pm, gid, ids)
+        return
     if pm.directions is None:
         yield _conm2(ids.new_element(), gid, pm.mass, pm.inertia)
         return
@@ -153,6 +156,22 @@ def _point_mass_cards(model: FEModel, pm: PointMass, ids: _Ids) -> Iterator[str]
         yield _grid(g, model.nodes[pm.node] + pm.offset, held)
         yield _card("RBE2", [ids.new_element(), gid, d + 1, g])
         yield _conm2(ids.new_element(), g, float(pm.mass), np.zeros((3, 3)))
+
+
+def _axis_mass_cards(model: FEModel, pm: PointMass, gid: int, ids: _Ids) -> Iterator[str]:
+    """A mass moving along the unit vector e only (m e eᵀ): its inertia as a massless
+    CONM2 on ``gid``, its mass as a CONM2 on a grid that follows gid's translation along
+    e, u_k = e_k Σ_j e_j u_j(gid), by one MPC per component with e_k ≠ 0 (the others and
+    the rotations held, GRID PS)."""
+    e = np.asarray(pm.axis, dtype=float)
+    moving = [k for k in range(3) if e[k] != 0.0]
+    held = "".join(str(k + 1) for k in range(3) if k not in moving) + "456"
+    yield _conm2(ids.new_element(), gid, 0.0, pm.inertia)
+    g = ids.new_grid()
+    yield _grid(g, model.nodes[pm.node] + pm.offset, held)
+    yield _conm2(ids.new_element(), g, float(pm.mass), np.zeros((3, 3)))
+    for k in moving:
+        yield _mpc(g, k + 1, [(gid, j + 1, -float(e[k] * e[j])) for j in moving])
 
 
 def _spring_end(model: FEModel, node: int, offset: np.ndarray, ids: _Ids,
@@ -239,15 +258,22 @@ def _mpc_cards(sm: SolidMesh, grids: np.ndarray, columns: list[tuple[int, int]])
         lo, hi = C.indptr[r], C.indptr[r + 1]
         cols, vals = C.indices[lo:hi], C.data[lo:hi]
         small = np.abs(vals) <= 1e-13 * max(np.abs(vals).max(initial=0.0), 1.0)
-        terms: list[int | float | str] = [MPC_SET, int(grids[node]), comp, 1.0]
-        for j, v in zip(cols[~small], vals[~small]):
-            if len(terms) % 8 == 7:
-                terms.append("")
-            if len(terms) % 8 == 0:
-                terms.append("")
-            gid, c = columns[int(j)]
-            terms += [gid, c, -float(v)]
-        yield _card("MPC", terms)
+        terms = [(columns[int(j)][0], columns[int(j)][1], -float(v))
+                 for j, v in zip(cols[~small], vals[~small])]  # fmt: skip
+        yield _mpc(int(grids[node]), comp, terms)
+
+
+def _mpc(grid: int, comp: int, terms: list[tuple[int, int, float]]) -> str:
+    """MPC: 1.0 u(grid, comp) + Σ a_j u(g_j, c_j) = 0, each (g_j, c_j, a_j) in ``terms``
+    (the first on the card's first line, three a continuation line after a blank)."""
+    fields: list[int | float | str] = [MPC_SET, grid, comp, 1.0]
+    for gid, c, a in terms:
+        if len(fields) % 8 == 7:
+            fields.append("")
+        if len(fields) % 8 == 0:
+            fields.append("")
+        fields += [gid, c, a]
+    return _card("MPC", fields)
 
 
 def bulk_cards(model: FEModel, options: DeckOptions) -> Iterator[str]:

@@ -14,7 +14,8 @@ Layout of ``<case>.h5`` (all SI; frequencies in Hz)::
     /model/sections   name, shape, dims (s,2; NaN padded), A, Iy, Iz, J, ky, kz
     /model/superelements   name, kind (web, segment), node_offsets, nodes (flattened);
                            <i>/K, <i>/M
-    /model/point_masses    name, node, mass, inertia (p,3,3), offset (p,3), directions (p,3)
+    /model/point_masses    name, node, mass, inertia (p,3,3), offset (p,3), directions (p,3),
+                           axis (p,3: the unit vector of a mass moving along it only, else 0)
     /model/springs         name, node_a, offset_a, node_b (-1 = ground), offset_b, direction,
                            k, c, role (bearing, mount, tie), journal (a bearing's: "J2")
     /model/dampers         (a torsional damper only) name, hub, ring_dof, inertia, k, c, mass
@@ -236,10 +237,8 @@ def _write_superelements(g: h5py.Group, model: FEModel) -> None:
 
 def _write_point_masses(g: h5py.Group, model: FEModel) -> None:
     pms = model.point_masses
-    directions = np.ones((len(pms), 3), dtype=bool)
-    for i, pm in enumerate(pms):
-        if pm.directions is not None:
-            directions[i] = [d in pm.directions for d in range(3)]
+    directions = np.array([pm.along() > 0.0 for pm in pms], dtype=bool).reshape(-1, 3)
+    axis = np.array([pm.axis or (0.0, 0.0, 0.0) for pm in pms], dtype=float).reshape(-1, 3)
     cols: dict[str, object] = {
         "name": h5_strings(p.name for p in pms),
         "node": np.array([p.node for p in pms], dtype=int),
@@ -247,8 +246,10 @@ def _write_point_masses(g: h5py.Group, model: FEModel) -> None:
         "inertia": np.array([np.asarray(p.inertia) for p in pms], dtype=float).reshape(-1, 3, 3),
         "offset": np.array([np.asarray(p.offset) for p in pms], dtype=float).reshape(-1, 3),
         "directions": directions,
+        "axis": axis,
     }
-    units = {"node": "1", "mass": "kg", "inertia": "kg m^2", "offset": "m", "directions": "1"}
+    units = {"node": "1", "mass": "kg", "inertia": "kg m^2", "offset": "m", "directions": "1",
+             "axis": "1"}  # fmt: skip
     _columns(g.create_group("point_masses"), cols, units)
 
 

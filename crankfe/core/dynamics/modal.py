@@ -336,13 +336,13 @@ def solve_modes(
 def _shaft_mass(model: FEModel, M: sp.csc_matrix) -> sp.csc_matrix:
     """M without the point masses that are not the crankshaft's (reciprocating masses,
     engine block): ``assemble(model, ("crankshaft",)).M`` without a second assembly."""
-    from crankfe.core.model.assembly import node_dofs, point_mass_matrix
+    from crankfe.core.model.assembly import node_dofs
 
     rows, cols, vals = [], [], []
     for pm in model.point_masses:
         if pm.part != "crankshaft":
             d = node_dofs(model, np.array([[pm.node]]))[0]
-            block = point_mass_matrix(pm.mass, pm.inertia, pm.offset, pm.directions)
+            block = pm.M()[0]
             rows.append(np.repeat(d, d.size))
             cols.append(np.tile(d, d.size))
             vals.append(block.ravel())

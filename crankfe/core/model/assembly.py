@@ -143,7 +143,7 @@ def _directional(
     """The point masses of ``parts`` that act along some directions only, with their
     CG positions."""
     return [(pm, model.nodes[pm.node] + pm.offset) for pm in model.point_masses
-            if pm.directions is not None and (parts is None or pm.part in parts)]  # fmt: skip
+            if pm.directional and (parts is None or pm.part in parts)]  # fmt: skip
 
 
 def rigid_body_mass(
@@ -160,10 +160,10 @@ def rigid_body_mass(
     moments, masses = np.zeros((3, 3)), np.zeros(3)
     for pm, pos in _directional(model, parts):
         A = rigid_body_vectors(model.nodes[pm.node][None], np.zeros(3))
-        iso -= A.T @ point_mass_matrix(pm.mass, pm.inertia, pm.offset, pm.directions) @ A
-        for d in pm.directions or ():
-            masses[d] += pm.mass
-            moments[d] += pm.mass * pos
+        iso -= A.T @ pm.M()[0] @ A
+        along = pm.along()
+        masses += along
+        moments += along[:, None] * pos[None]
     m_iso = float(iso[0, 0])
     c_iso = _centre(iso) if m_iso > 0.0 else np.zeros(3)
     mj = np.diag(Mrb)[:3]

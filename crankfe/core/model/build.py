@@ -204,10 +204,10 @@ def _add_masses(b: ModelBuilder) -> None:
         node, off = b.anchor(pc.centre)
         m = throw.reciprocating_mass
         if m > 0.0:
-            for name, mass, d in _reciprocating_parts(b.crank.bank_angle, m, pc.throw, pc.half):
-                b.add_point_mass(
-                    PointMass(name, node, mass, np.zeros((3, 3)), off, (d,), "reciprocating")
-                )
+            for name, mass, d, axis in _reciprocating_parts(b.crank.bank_angle, m, pc.throw,
+                                                            pc.half):  # fmt: skip
+                b.add_point_mass(PointMass(name, node, mass, np.zeros((3, 3)), off, d,
+                                           "reciprocating", axis))  # fmt: skip
         if throw.rotating_mass > 0.0:  # the big ends on this pin: radial, y and z
             n_rods = 1 if b.crank.bank_angle is None or pc.half else 2
             b.add_point_mass(PointMass(f"rotating{pc.throw + 1}{pc.half}", node,
@@ -229,20 +229,25 @@ def _add_damper(b: ModelBuilder) -> None:
 
 def _reciprocating_parts(
     bank: float | None, m: float, i: int, half: str = ""
-) -> list[tuple[str, float, int]]:
-    """(name, mass, global direction) of the reciprocating masses at pin i.
+) -> list[tuple[str, float, tuple[int, ...] | None, tuple[float, float, float] | None]]:
+    """(name, mass, global directions, axis) of the reciprocating masses at pin i.
 
     Inline: m along y.  V: a piston m on each bank axis e_± = (cos α, ±sin α), α = bank/2;
     its kinetic energy ½ m (e·u̇)² summed over both gives m (e₊e₊ᵀ + e₋e₋ᵀ) =
     diag(2m cos²α, 2m sin²α) in (y, z): two directional masses.  On a half-pin (``half``
-    "a" or "b" of a split pin) its one piston's diag(m cos²α, m sin²α): the pair's cross
-    terms ±m cos α sin α cancel between the two half-pins, which the flying web joins.
+    "a" or "b" of a split pin, cylinders 2t − 1 and 2t on the banks +α and −α) its one
+    piston moves its own node: m e eᵀ along that bank's axis, cross terms ±m cos α sin α
+    kept (each half-pin has its own node; they cancel only over the pair's rigid motion).
     """
     if bank is None:
-        return [(f"reciprocating{i + 1}", m, 1)]
-    alpha, k = 0.5 * bank, 1 if half else 2
-    parts = [(f"reciprocating{i + 1}{half}_y", k * m * np.cos(alpha) ** 2, 1),
-             (f"reciprocating{i + 1}{half}_z", k * m * np.sin(alpha) ** 2, 2)]  # fmt: skip
+        return [(f"reciprocating{i + 1}", m, (1,), None)]
+    alpha = 0.5 * bank
+    if half:
+        sign = 1.0 if half == "a" else -1.0
+        axis = (0.0, float(np.cos(alpha)), float(sign * np.sin(alpha)))
+        return [(f"reciprocating{i + 1}{half}", m, None, axis)]
+    parts = [(f"reciprocating{i + 1}_y", 2 * m * np.cos(alpha) ** 2, (1,), None),
+             (f"reciprocating{i + 1}_z", 2 * m * np.sin(alpha) ** 2, (2,), None)]  # fmt: skip
     return [p for p in parts if p[1] > 1e-12 * m]
 
 

@@ -83,14 +83,31 @@ def skew(d: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -d[2], d[1]], [d[2], 0.0, -d[0]], [-d[1], d[0], 0.0]])
 
 
-def point_mass_matrix(
-    mass: float, inertia: np.ndarray, offset: np.ndarray, directions: tuple[int, ...] | None
+def translational_mass(
+    mass: float, directions: tuple[int, ...] | None, axis: tuple[float, float, float] | None
 ) -> np.ndarray:
-    """6×6 mass matrix of a rigid mass at ``offset`` from its node."""
-    A = np.hstack([np.eye(3), -skew(offset)])
+    """3×3 translational mass: m 1, m along some global ``directions`` only, or m e eᵀ
+    for a mass that moves along the unit vector ``axis`` e only (kinetic energy
+    ½ m (e·u̇)²: a piston on its cylinder axis)."""
+    if axis is not None:
+        e = np.asarray(axis, dtype=float)
+        return mass * np.outer(e, e)
     mask = np.zeros(3)
     mask[list(directions) if directions is not None else [0, 1, 2]] = 1.0
-    Mn = A.T @ (mass * np.diag(mask)) @ A
+    return mass * np.diag(mask)
+
+
+def point_mass_matrix(
+    mass: float,
+    inertia: np.ndarray,
+    offset: np.ndarray,
+    directions: tuple[int, ...] | None,
+    axis: tuple[float, float, float] | None = None,
+) -> np.ndarray:
+    """6×6 mass matrix of a rigid mass at ``offset`` from its node
+    (:func:`translational_mass` for ``directions`` and ``axis``)."""
+    A = np.hstack([np.eye(3), -skew(offset)])
+    Mn = A.T @ translational_mass(mass, directions, axis) @ A
     Mn[3:, 3:] += inertia
     return Mn
 
@@ -204,10 +221,12 @@ class PointMass:
 
     inertia: 3×3 tensor about the CG [kg m²], global axes.  ``directions`` limits the
     translational mass to some global directions (e.g. (1,) for a reciprocating mass
-    acting along y only); None means all three.  part: the body it belongs to,
-    "crankshaft" (counted in the shaft's mass properties), "reciprocating" (pistons,
-    along the cylinder axes), "rotating" (con-rod big ends, radial: directions (1, 2))
-    or "block" (the engine block: kind "block").
+    acting along y only); None means all three.  ``axis`` (a unit vector, with
+    ``directions`` None) instead lets it move along that one line only: m e eᵀ (a
+    piston on a split-pin V's half-pin, whose bank axis is neither y nor z).  part: the
+    body it belongs to, "crankshaft" (counted in the shaft's mass properties),
+    "reciprocating" (pistons, along the cylinder axes), "rotating" (con-rod big ends,
+    radial: directions (1, 2)) or "block" (the engine block: kind "block").
     """
 
     name: str
@@ -217,6 +236,25 @@ class PointMass:
     offset: np.ndarray
     directions: tuple[int, ...] | None = None
     part: str = "crankshaft"
+    axis: tuple[float, float, float] | None = None
+
+    def __post_init__(self) -> None:
+        if self.axis is not None and (
+            self.directions is not None or abs(float(np.linalg.norm(self.axis)) - 1.0) > 1e-12
+        ):
+            raise ValueError(
+                f"point mass {self.name}: an axis is a unit vector, without directions"
+            )
+
+    @property
+    def directional(self) -> bool:
+        """Whether the mass moves along some directions or one axis only."""
+        return self.directions is not None or self.axis is not None
+
+    def along(self) -> np.ndarray:
+        """(3,) [kg] the mass that moves along x, y, z: the diagonal of its
+        :func:`translational_mass`."""
+        return np.diag(translational_mass(self.mass, self.directions, self.axis)).copy()
 
     @property
     def kind(self) -> PartKind:
@@ -233,7 +271,8 @@ class PointMass:
         return None
 
     def M(self) -> np.ndarray:
-        return point_mass_matrix(self.mass, self.inertia, self.offset, self.directions)[None]
+        return point_mass_matrix(self.mass, self.inertia, self.offset, self.directions,
+                                 self.axis)[None]  # fmt: skip
 
     def C(self) -> None:
         return None
