@@ -345,3 +345,33 @@ def test_on_is_a_deprecated_alias_of_relative_to(tmp_path: Path) -> None:
     both = text.replace("relative_to: flange", "relative_to: flange\n    on: flange")
     with pytest.raises(CaseError, match=r"flywheel\.on: give relative_to only"):
         load_case(write(tmp_path, both, "both.yaml"))
+
+
+def test_inertia_forces_reciprocating_mass_must_be_the_one_the_model_carries(
+    tmp_path: Path,
+) -> None:
+    """One piston, one mass: ``inertia_forces.reciprocating_mass`` (the inertia forces'
+    m_r) differing from ``crankshaft.reciprocating_mass`` (the mass matrix's) is bad
+    input at its own key, naming both values; equal to it, the case loads."""
+    from crankfe.io.case import load_case
+    from crankfe.io.errors import CaseError
+
+    text = (CASES / "i4_runup.yaml").read_text(encoding="utf-8")
+    old = "inertia_forces: {conrod_length: 143 mm, rotating_mass: 0.4 kg}"
+    assert old in text
+    line = text[: text.index(old)].count("\n") + 1
+    for given, ok in (("0.6 kg", False), ("550 g", True)):
+        path = tmp_path / "case.yaml"
+        src = text.replace(old, old[:-1] + f", reciprocating_mass: {given}}}")
+        src = src.replace("pressure_file: i4_pressure_trace.csv",
+                          f"pressure_file: {CASES / 'i4_pressure_trace.csv'}")  # fmt: skip
+        path.write_text(src, encoding="utf-8")
+        if ok:
+            load_case(path)
+            continue
+        with pytest.raises(CaseError) as err:
+            load_case(path)
+        msg = str(err.value)
+        assert msg.startswith(f"{path}:{line}: load_cases.excitation.inertia_forces."
+                              "reciprocating_mass: 0.6 kg differs from "
+                              "crankshaft.reciprocating_mass (0.55 kg)"), msg  # fmt: skip

@@ -324,6 +324,22 @@ def _rotating(spec: s.CaseSpec) -> float:
     return 0.0 if inertia is None else float(inertia.rotating_mass)
 
 
+def _check_inertia_mass(spec: s.CaseSpec, recip: list[float], src: Source) -> None:
+    """``inertia_forces.reciprocating_mass``, where given, must be the mass the model
+    carries at the pins (``crankshaft.reciprocating_mass``): one piston, one mass in the
+    forces m_r r ω² Σ A_k cos kθ and in the mass matrix."""
+    exc = spec.load_cases.excitation if spec.load_cases is not None else None
+    inertia = getattr(exc, "inertia_forces", None)
+    given = None if inertia is None else inertia.reciprocating_mass
+    if given is None or all(abs(m - given) <= 1e-9 * max(abs(m), abs(given)) for m in recip):
+        return
+    carried = ", ".join(f"{m:g}" for m in dict.fromkeys(recip))
+    raise src.error(("load_cases", "excitation", "inertia_forces", "reciprocating_mass"),
+                    f"{given:g} kg differs from crankshaft.reciprocating_mass ({carried} kg), "
+                    "the piston mass the model carries at the pins: give it once, under "
+                    "crankshaft (the inertia forces then use it)")  # fmt: skip
+
+
 def _material(m: s.MaterialSpec) -> Material:
     if m.nu is not None:
         nu = m.nu
@@ -343,6 +359,7 @@ def _crankshaft(spec: s.CaseSpec, src: Source) -> Crankshaft:
     webs = build_webs(c.webs, 2 * n, src)
     cws = _counterweights(c, 2 * n, src)
     recip = _reciprocating(c, n, src)
+    _check_inertia_mass(spec, recip, src)
     throws = tuple(
         Throw(
             angle=c.throw_angles[i],
