@@ -261,6 +261,25 @@ def test_check_all_lists_every_problem(tmp_path: Path) -> None:
     assert invoke("check", "--all", tiny(tmp_path, ""))[0] == 0
 
 
+def test_check_all_lists_the_problems_past_the_schema(tmp_path: Path) -> None:
+    """check --all past the schema: problems of parts that do not depend on each other
+    each get their line (a measurement point beyond the shaft, a requirement on a journal
+    the crank does not have), in file order; without --all one of them alone."""
+    extra = ("measurement_points: [{name: far, x: 0.5 m}]\n"
+             "requirements:\n  - {name: J9 force, quantity: bearing_force, max: 1 kN, "
+             "journal: J9}\n")  # fmt: skip
+    path = tiny(tmp_path, extra, "semantic")
+    code, stdout, err = invoke("check", "--all", path)
+    lines = err.strip().splitlines()
+    assert code == 2 and not stdout, err
+    assert [line.split(": ")[1] for line in lines] == [
+        "measurement_points[0].x",
+        "requirements[0].journal",
+    ], err
+    code, _, err = invoke("check", path)
+    assert code == 2 and len(err.strip().splitlines()) == 1 and err.strip() in lines
+
+
 # --- (3) crankfe diff ---------------------------------------------------------------------
 
 

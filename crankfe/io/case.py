@@ -3,20 +3,18 @@
 from __future__ import annotations
 
 import re
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TypeVar
 
 import numpy as np
 from pydantic import ValidationError
-from pydantic_core import ErrorDetails
 
 from crankfe.core.dynamics.frf import Damping
 from crankfe.core.dynamics.modal import ModalSettings
 from crankfe.core.geometry.geometry import (
     AddedCounterweight,
-    CorePath,
     Crankshaft,
     Cylinder,
     FlyingWeb,
@@ -39,10 +37,12 @@ from crankfe.core.model.supports import (
 
 from . import schema as s
 from .bounds import case_problem, check_web_scale
-from .case_webs import build_webs, web_yaml_path
+from .case_paths import yaml_path
+from .case_webs import build_webs
 from .errors import CaseError
 from .lengths import check_lengths
 from .schema_base import check_booleans
+from .schema_errors import schema_error
 from .schema_frf import FRFSettings, damping_from_spec, frf_settings_from_spec
 from .schema_loads import load_set_from_spec
 from .schema_requirements import requirements_from_spec
@@ -53,6 +53,8 @@ if TYPE_CHECKING:  # a case without load cases never imports crankfe.core.dynami
     from crankfe.core.requirements import Requirement
 
 __all__ = ["Case", "CaseError", "load_case", "problems", "schema_error"]
+
+T = TypeVar("T")
 
 Tensor = tuple[tuple[float, float, float], ...]
 
@@ -92,14 +94,8 @@ class Case:
 
     def locate(self, error: GeometryError) -> CaseError:
         """Translate a core :class:`GeometryError` into a :class:`CaseError` on its YAML key."""
-        path, context = _yaml_path(error.path, self.spec, self.source)
+        path, context = yaml_path(error.path, self.spec, self.source)
         return self.source.error(path, context + error.message)
-
-
-def _tags(err: ErrorDetails) -> str:
-    """The allowed values of a tagged union's 'type' key, from pydantic's error."""
-    tags = re.findall(r"'([^']+)'", str(err.get("ctx", {}).get("expected_tags", "")))
-    return " or ".join(repr(t) for t in tags) if tags else "see docs/case-format.md"
 
 
 def _check_direct_damping(case: Case, src: Source) -> None:
@@ -112,14 +108,68 @@ def _check_direct_damping(case: Case, src: Source) -> None:
                         "damping or a loss factor")  # fmt: skip
 
 
+class _Problems:
+    """Where the checks of a load put their :class:`CaseError`: raised at once, or kept
+    (``crankfe check --all``) while the checks that do not depend on it go on."""
+
+    def __init__(self, collect: bool) -> None:
+        self.collect = collect
+        self.found: list[CaseError] = []
+
+    def attempt(self, check: Callable[..., T], *args: object) -> tuple[bool, T | None]:
+        """(passed, its value) of ``check(*args)``."""
+        try:
+            return True, check(*args)
+        except CaseError as exc:
+            if not self.collect:
+                raise
+            self.found.append(exc)
+            return False, None
+
+
 def load_case(path: str | Path) -> Case:
     """Read, validate and convert a case file (raises :class:`CaseError`)."""
+    case = _load(path, _Problems(collect=False))
+    assert case is not None  # a problem raised
+    return case
+
+
+def _load(path: str | Path, p: _Problems) -> Case | None:
+    """The case, or None when ``p`` kept a problem (each check that can run, runs)."""
     src = load_source(path)
     spec = _validate_schema(src)
-    check_lengths(spec, src)  # unit slips, before the geometry judges them
-    crank = _crankshaft(spec, src)
-    supports = _supports(spec, src, len(crank.journals))
-    case = Case(
+    if not p.attempt(check_lengths, spec, src)[0]:
+        return None  # a unit slip: the geometry checks would judge the same length again
+    _, crank = p.attempt(_crankshaft, spec, src)
+    _, supports = p.attempt(_supports, spec, src, len(spec.crankshaft.throw_angles) + 1)
+    if crank is None or supports is None:
+        return None
+    loads_ok, loads = p.attempt(load_set_from_spec, spec.load_cases, src, Path(path).parent,
+                                crank.throws, supports.block is not None, crank.bank_angle,
+                                crank.split_angle, crank.rotation)  # fmt: skip
+    case = _case(path, src, spec, crank, supports, loads)
+    reqs: tuple[Requirement, ...] | None = ()
+    if loads_ok:
+        names = None if loads is None else tuple(c.name for c in loads.cases)
+        _, reqs = p.attempt(requirements_from_spec, spec.requirements, src,
+                            len(crank.journals), names)  # fmt: skip
+        p.attempt(_check_direct_damping, case, src)
+    p.attempt(_check_geometry, case)
+    _, points = p.attempt(_points, spec, src, shaft_length(crank))
+    if p.found:
+        return None
+    case = Case(**{**case.__dict__, "points": points, "requirements": reqs})
+    too_big = case_problem(case)  # sizes that set array lengths: before any allocation
+    if too_big is not None:
+        raise too_big
+    return case
+
+
+def _case(path: str | Path, src: Source, spec: s.CaseSpec, crank: Crankshaft,
+          supports: Supports, loads: LoadSet | None) -> Case:  # fmt: skip
+    """The case of a checked crankshaft and supports, before its points and requirements."""
+    mesh = spec.mesh
+    return Case(
         name=Path(path).stem,
         title=spec.name,
         path=Path(path),
@@ -127,9 +177,7 @@ def load_case(path: str | Path) -> Case:
         crankshaft=crank,
         supports=supports,
         mesh=MeshControl(
-            spec.mesh.max_element_length,
-            spec.mesh.web_element_size,
-            interface_degree=spec.mesh.interface_degree,
+            mesh.max_element_length, mesh.web_element_size, interface_degree=mesh.interface_degree
         ),
         modal=spec.analysis.settings(),
         points=None,
@@ -137,32 +185,18 @@ def load_case(path: str | Path) -> Case:
         source=src,
         damping=damping_from_spec(spec.damping),
         frf=frf_settings_from_spec(spec.frf),
-        load_cases=load_set_from_spec(
-            spec.load_cases,
-            src,
-            Path(path).parent,
-            crank.throws,
-            supports.block is not None,
-            crank.bank_angle,
-            crank.split_angle,
-            crank.rotation,
-        ),
+        load_cases=loads,
         warnings=deprecations(spec, src),
     )
-    load_names = None if case.load_cases is None else tuple(c.name for c in case.load_cases.cases)
-    reqs = requirements_from_spec(spec.requirements, src, len(crank.journals), load_names)
+
+
+def _check_geometry(case: Case) -> None:
+    """The crankshaft's geometry (core :func:`validate`), located at its case key."""
     try:
-        check_web_scale(crank)  # before the plane geometry of validate squares a length
-        validate(crank)
+        check_web_scale(case.crankshaft)  # before the plane geometry squares a length
+        validate(case.crankshaft)
     except GeometryError as exc:
         raise case.locate(exc) from None
-    _check_direct_damping(case, src)
-    points = _points(spec, src, shaft_length(crank))
-    case = Case(**{**case.__dict__, "points": points, "requirements": reqs})
-    too_big = case_problem(case)  # sizes that set array lengths: before any allocation
-    if too_big is not None:
-        raise too_big
-    return case
 
 
 # --- schema errors -------------------------------------------------------------------
@@ -183,8 +217,8 @@ def _validate_schema(src: Source) -> s.CaseSpec:
 def problems(path: str | Path) -> list[str]:
     """Every problem of the case file at ``path``, one ``file:line: key: what`` line
     each, in file order (``crankfe check --all``); empty when the file is valid.  The
-    schema's problems all come at once; past the schema, the first problem (the checks
-    that follow need a valid schema)."""
+    schema's problems all come at once; past the schema, every check that does not need
+    a part already in error (load cases and requirements need the crankshaft, and so on)."""
     try:
         src = load_source(path)
         check_booleans(src)
@@ -194,62 +228,12 @@ def problems(path: str | Path) -> list[str]:
     except ValidationError as exc:
         found = sorted((schema_error(src, e) for e in exc.errors()), key=lambda e: e.line)
         return list(dict.fromkeys(str(e) for e in found))
+    kept = _Problems(collect=True)
     try:
-        load_case(path)
-    except CaseError as exc:
-        return [str(exc)]
-    return []
-
-
-def _resolve(src: Source, loc: tuple[str | int, ...], keep_last: bool = True) -> KeyPath:
-    """Map a pydantic loc onto the data, dropping union tags and ``[key]`` markers.
-
-    keep_last: keep a last part that is not in the data (an unknown or missing key);
-    False for a section's own validator, whose loc may end in a union tag."""
-    out: list[str | int] = []
-    node = src.data
-    for i, part in enumerate(loc):
-        last = i == len(loc) - 1
-        in_dict = isinstance(node, dict) and part in node
-        in_list = isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node)
-        if in_dict or in_list:
-            node = node[part]
-        elif not (last and keep_last) or part == "[key]" or _internal(part):
-            continue
-        out.append(part)
-    return tuple(out)
-
-
-def _internal(part: object) -> bool:
-    """A pydantic loc part naming a type, not a key: ``literal['all']``, ``list[int]``."""
-    return isinstance(part, str) and "[" in part and part.endswith("]")
-
-
-def schema_error(src: Source, err: ErrorDetails, root: type | None = None) -> CaseError:
-    """One pydantic error as a CaseError; ``root``: the schema model (default CaseSpec)."""
-    from .suggest import keys_at, missing, suggestion
-
-    path = _resolve(src, tuple(err["loc"]), keep_last=err["type"] != "value_error")
-    kind, msg = err["type"], str(err["msg"])
-    if kind == "extra_forbidden":
-        key = str(path[-1]) if path else ""
-        hint = suggestion(key, keys_at(root or s.CaseSpec, tuple(err["loc"])))
-        msg = f"unknown key {key!r}" + (f" (did you mean {hint}?)" if hint else "")
-    elif kind == "missing":
-        msg = missing(path)
-    elif kind == "union_tag_not_found":
-        disc = str(err.get("ctx", {}).get("discriminator", "type")).strip("'")
-        msg = f"missing key {disc!r} ({_tags(err)})"
-    elif kind == "union_tag_invalid":  # on the union's key: type, or a requirement's quantity
-        path = (*path, str(err["ctx"].get("discriminator", "type")).strip("'"))
-        msg = f"must be {_tags(err)}, got {err['ctx'].get('tag')!r}"
-    elif "[key]" in err["loc"]:
-        msg = f"override keys are numbers 1, 2, …; got {err['input']!r}"
-    elif msg.startswith("Value error, "):
-        msg = msg.removeprefix("Value error, ")
-    elif not isinstance(err["input"], (dict, list)):  # pydantic's errors() include the input
-        msg = f"{msg}, got {err['input']!r}"
-    return src.error(path, msg)
+        _load(path, kept)
+    except CaseError as exc:  # a size bound, judged on a whole case
+        kept.found.append(exc)
+    return list(dict.fromkeys(str(e) for e in sorted(kept.found, key=lambda e: e.line)))
 
 
 # --- conversion to core objects ----------------------------------------------------------
@@ -477,81 +461,3 @@ def _points(spec: s.CaseSpec, src: Source, length: float) -> tuple[MeasurementPo
             raise src.error((*path, "x"), f"{p.x:.6g} m lies beyond the shaft end ({length:.6g} m)")
         seen.add(p.name)
     return tuple(MeasurementPoint(p.name, p.x) for p in spec.measurement_points)
-
-
-# --- core paths → YAML paths -----------------------------------------------------------------
-
-
-def _override(base: KeyPath, overrides: Mapping[int, object], k: int, attr: str) -> KeyPath:
-    o = overrides.get(k)
-    if o is not None and getattr(o, attr, None) is not None:
-        return (*base, "overrides", k, attr)
-    return (*base, attr)
-
-
-def _parts(core_path: CorePath) -> list[tuple[str, int | None]]:
-    """``("throws", 1, "rear_web", "width")`` → [("throws", 1), ("rear_web", None), …]."""
-    out: list[tuple[str, int | None]] = []
-    for p in core_path:
-        if isinstance(p, int) and out and out[-1][1] is None:
-            out[-1] = (out[-1][0], p)
-        elif isinstance(p, str):
-            out.append((p, None))
-    return out
-
-
-def _yaml_path(core_path: CorePath, spec: s.CaseSpec, src: Source) -> tuple[KeyPath, str]:
-    """A core key path like ``("throws", 1, "rear_web", "width")`` → (YAML key path,
-    message prefix)."""
-    parts = _parts(core_path)
-    c = spec.crankshaft
-    head, idx = parts[0] if parts else ("", None)
-    attr = parts[-1][0] if len(parts) > 1 else ""
-    if head == "material":
-        use_g = attr == "nu" and spec.material.G is not None
-        return ("material", "G" if use_g else attr), ""
-    if head in ("crank_radius", "nose", "flange", "damper"):
-        return ("crankshaft", *(p[0] for p in parts)), ""
-    if head == "journals" and idx is not None and attr:
-        base: KeyPath = ("crankshaft", "journals")
-        return _override(base, c.journals.overrides, idx + 1, attr), f"journal {idx + 1}: "
-    if head == "journals" or (head == "throws" and idx is None):
-        return ("crankshaft", "throw_angles"), ""
-    if head == "lumped_masses" and idx is not None:
-        names = list(spec.lumped_masses)
-        return ("lumped_masses", names[idx], attr) if idx < len(names) else ("lumped_masses",), ""
-    if head == "throws" and idx is not None and len(parts) > 1:
-        side = parts[1][0]
-        if side in ("front_web", "rear_web"):
-            k = 2 * idx + (1 if side == "front_web" else 2)
-            return web_yaml_path(c.webs, k, tuple(core_path[3:]), src), f"web {k}: "
-        return _throw_path(side, attr, idx, c)
-    return _other_path(parts), ""
-
-
-def _other_path(parts: list[tuple[str, int | None]]) -> KeyPath:
-    """Paths outside the crankshaft: mesh, measurement points, bearings, block."""
-    if not parts:
-        return ("crankshaft",)
-    head, idx = parts[0]
-    rest = tuple(p[0] for p in parts[1:])
-    if head in ("points", "measurement_points") and idx is not None:
-        return ("measurement_points", idx, *rest)
-    if head == "mesh":
-        return ("mesh", *rest)
-    if head in ("bearings", "block"):
-        return ("boundary", head)
-    return ("crankshaft",)
-
-
-def _throw_path(part: str, attr: str, i: int, c: s.CrankshaftSpec) -> tuple[KeyPath, str]:
-    if part == "pin":
-        return _override(("crankshaft", "pins"), c.pins.overrides, i + 1, attr), f"pin {i + 1}: "
-    if part in ("front_counterweight", "rear_counterweight"):
-        k = 2 * i + (1 if part == "front_counterweight" else 2)
-        for j, cw in enumerate(c.counterweights):
-            if cw.web == k:
-                return ("crankshaft", "counterweights", j, attr), ""
-    if part == "rotating_mass":
-        return ("load_cases", "excitation", "inertia_forces", "rotating_mass"), ""
-    return ("crankshaft", part if part == "reciprocating_mass" else "throw_angles"), ""
