@@ -228,9 +228,13 @@ def test_bad_input_is_one_line_at_its_key(
 
 
 def test_objective_and_requirements_the_file_cannot_judge(tmp_path: Path) -> None:
-    """A run-up peak or a Campbell margin is not computed per design: bad input, as in a
-    sweep file; so is a journal the crank does not have."""
+    """A run-up peak is not computed per design, nor a Campbell margin without its rpm
+    (no run-up to take it from): bad input, as in a sweep file; so is a journal the crank
+    does not have."""
     req = "requirements:\n  - {name: c, quantity: campbell_margin, margin: 10 %, orders: [2]}\n"
+    with pytest.raises(CaseError, match="a Campbell margin needs its rpm"):
+        load_optimize(_write(tmp_path, FAN2 + req))
+    req = "requirements:\n  - {name: p, quantity: runup_peak, max: 10 m/s^2}\n"
     with pytest.raises(CaseError, match="not judged by an optimisation"):
         load_optimize(_write(tmp_path, FAN2 + req))
     installed = FAN2.replace("fan_piece.yaml", str(ROOT / "cases" / "i4_fan_installed.yaml"))

@@ -80,3 +80,30 @@ def test_optimum_case_runs_and_gives_the_optimum(solved: tuple[Path, object]) ->
     assert rms == pytest.approx(res.optimum.terms[0], rel=1e-6)
     row = next(r for r in res.comparison if r.label == "RMS relative_acceleration LC3 J2")
     assert row.optimum == pytest.approx(rms, rel=1e-9) and row.base > row.optimum
+
+
+def test_a_campbell_margin_is_judged_on_the_designs_own_modes(
+    solved: tuple[Path, object],
+) -> None:
+    """A ``campbell_margin`` requirement as a limit: its value for a design is the
+    separation of that design's modes from the orders' bands (core
+    ``campbell_separation``, the definition the case's requirement uses), computed from
+    an independent modal solve of the design's case (``crankfe.Study``, modes to 2 kHz)."""
+    import crankfe
+    from crankfe.core.requirements import campbell_separation
+
+    tmp, _ = solved
+    req = ("requirements:\n  - {name: clear, quantity: campbell_margin, margin: 5 %, "
+           "orders: [2, 4], rpm: [3000, 6000]}\n")  # fmt: skip
+    (tmp / "margin.yaml").write_text(ONE + req, encoding="utf-8")
+    problem = load_optimize(tmp / "margin.yaml")
+    base = evaluate_point(problem, None)
+    assert base.ok, base.error
+    study = crankfe.Study.from_file(tmp / "twin.yaml")
+    from crankfe.core.dynamics.modal import ModalSettings
+
+    modes = study.modes(ModalSettings(None, 2000.0, study.case.modal.rigid_tol))
+    want, mode, _ = campbell_separation(modes.frequencies, (2.0, 4.0), (3000.0, 6000.0))
+    assert mode == 7 and want > 5.0  # the first crank mode above order 4: not trivially 0
+    assert base.values[-1] == pytest.approx(want, rel=1e-6)
+    assert problem.limits[-1].margin(base.values[-1]) == pytest.approx(base.margins[-1], rel=1e-12)

@@ -324,9 +324,13 @@ def _requirements(
                    names[0] if names else None)  # fmt: skip
     out = []
     for i, r in enumerate(reqs):
-        if r.kind not in JUDGED:
+        if r.kind not in (*JUDGED, "campbell_margin"):
             raise src.error(("requirements", i, "quantity"), f"{r.kind} is not judged by an "
-                            f"optimisation (it judges {', '.join(JUDGED)})")  # fmt: skip
+                            f"optimisation (it judges {', '.join(JUDGED)}, "
+                            "campbell_margin)")  # fmt: skip
+        if r.kind == "campbell_margin" and r.rpm is None:
+            raise src.error(("requirements", i), "a Campbell margin needs its rpm: [from, to] "
+                            "(an optimisation runs no run-up to take the range from)")  # fmt: skip
         if r.kind in ("rms", "bearing_force") and r.load_case is None:
             if default is None:
                 raise src.error(("requirements", i), "the base case has no load cases")

@@ -41,7 +41,7 @@ from crankfe.core.model.design import (
 )
 from crankfe.core.model.variants import Unbalance, apply_changes, unbalance_of
 from crankfe.core.reduction.reuse import sharing_variant
-from crankfe.core.requirements import Requirement
+from crankfe.core.requirements import Requirement, campbell_separation
 from crankfe.studies.pipeline import band_limit, crank_info, firing_loads
 
 from .response import journal_response
@@ -51,7 +51,7 @@ __all__ = [
     "Detail", "Solved", "comparison", "context", "detail", "evaluate_point", "needs_model",
 ]  # fmt: skip
 
-FE_QUANTITIES = ("rms", "first_mode", "bearing_force")
+FE_QUANTITIES = ("rms", "first_mode", "bearing_force", "campbell_margin")
 N_MODES_SHOWN = 6
 
 
@@ -116,11 +116,22 @@ def _solve(problem: OptimizeProblem, crank: Crankshaft, journals: tuple[str, ...
     model = build_model(crank, case.supports, case.mesh, case.points)
     mats = assemble(model)
     f_max = 2.0 * band_limit(firing_loads(case)) if case.load_cases is not None else None
+    f_max = max(f_max or 0.0, _campbell_band(problem)) or None
     settings = ModalSettings(None if f_max else 10, f_max, case.modal.rigid_tol)
     modes = solve_modes(model, settings, case.free, mats)
     responses = {n: journal_response(model, mats, modes, f, case.damping, journals, ctx.quantities)
                  for n, f in ctx.forces.items()}  # fmt: skip
     return Solved(np.asarray(modes.frequencies), float(modes.mass_properties.mass), responses)
+
+
+def _campbell_band(problem: OptimizeProblem) -> float:
+    """[Hz] the modes a Campbell margin needs: up to the highest order's band,
+    k_max · rpm_max / 60, raised by the margin and 5 %; any mode above it is further
+    from every band than the margin asks (0: no Campbell margin)."""
+    margins = [r for r in _reqs(problem) if r.kind == "campbell_margin" and r.rpm and r.orders]
+    needs = [max(r.orders) * r.rpm[1] / 60.0 * (1.0 + r.limit / 100.0) * 1.05
+             for r in margins if r.rpm is not None]  # fmt: skip
+    return max(needs, default=0.0)
 
 
 def _rms(solved: Solved, response: str, journal: str, load_case: str, component: str) -> float:
@@ -212,6 +223,9 @@ def _values(problem: OptimizeProblem, crank: Crankshaft) -> tuple[tuple[float, .
             (verdict,) = judge((r,), solved.responses[r.load_case or ""], u, mp.mass,
                                solved.frequencies)  # fmt: skip
             limits.append(verdict.value)
+        elif r.kind == "campbell_margin" and r.rpm is not None:
+            assert solved is not None  # the problem solves the model
+            limits.append(campbell_separation(solved.frequencies, r.orders, r.rpm)[0])
         elif r.kind == "mass" and solved is not None:
             limits.append(solved.model_mass)  # a requirement's mass: the model's, as a sweep's
         else:
