@@ -7,8 +7,9 @@ numbers or strings with units (see :mod:`crankfe.io.units`).  ``crankfe schema``
 
 from __future__ import annotations
 
+import functools
 import json
-from typing import Annotated, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 from pydantic import (
     BaseModel,
@@ -16,10 +17,14 @@ from pydantic import (
     ConfigDict,
     Discriminator,
     Field,
+    PlainValidator,
     Tag,
+    TypeAdapter,
     WithJsonSchema,
+    create_model,
     model_validator,
 )
+from pydantic.fields import FieldInfo
 
 from crankfe.core.dynamics.modal import ModalSettings
 from crankfe.core.geometry.geometry import AddedCounterweight, NoseDamper, Throw
@@ -467,6 +472,39 @@ class PointSpec(_Strict):
     x: NonNegLength
 
 
+#: The sections a case may leave out, each validated by its own adapter built on first
+#: use: a modal case without them does not build their schema (~12 ms of every start).
+SECTIONS: dict[str, object] = {
+    "damping": DampingSpec | None,
+    "frf": FrfSpec | None,
+    "load_cases": LoadCasesSpec | None,
+    "requirements": list[RequirementSpec],
+}
+
+
+@functools.cache
+def _adapter(section: str) -> TypeAdapter[Any]:
+    return TypeAdapter(SECTIONS[section])
+
+
+def _lazy(section: str) -> PlainValidator:
+    """Validates the section with :func:`_adapter`; its errors keep their key paths (a
+    ValidationError raised in a validator is merged under the field's location)."""
+    return PlainValidator(lambda value: _adapter(section).validate_python(value))
+
+
+if TYPE_CHECKING:
+    LazyDamping = DampingSpec | None
+    LazyFrf = FrfSpec | None
+    LazyLoads = LoadCasesSpec | None
+    LazyRequirements = list[RequirementSpec]
+else:
+    LazyDamping = Annotated[object, _lazy("damping")]
+    LazyFrf = Annotated[object, _lazy("frf")]
+    LazyLoads = Annotated[object, _lazy("load_cases")]
+    LazyRequirements = Annotated[object, _lazy("requirements")]
+
+
 class CaseSpec(_Strict):
     """A crankfe case file."""
 
@@ -481,21 +519,33 @@ class CaseSpec(_Strict):
     )
     analysis: AnalysisSpec = AnalysisSpec()
     measurement_points: list[PointSpec] | None = None
-    damping: DampingSpec | None = None
-    frf: FrfSpec | None = None
-    load_cases: LoadCasesSpec | None = None
+    damping: LazyDamping = None
+    frf: LazyFrf = None
+    load_cases: LazyLoads = None
     engine: EngineSpec = EngineSpec()
-    requirements: list[RequirementSpec] = Field(
+    requirements: LazyRequirements = Field(
         default_factory=list, description="limits the design must meet (docs/case-format.md)"
     )
 
 
 def json_schema() -> str:
     """The JSON Schema of a case file, pretty-printed."""
-    schema = CaseSpec.model_json_schema()
+    schema = _described_case().model_json_schema()
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["title"] = "crankfe case file"
     return json.dumps(schema, indent=2, ensure_ascii=False)
+
+
+def _described_case() -> type[BaseModel]:
+    """CaseSpec with its lazy sections typed as their models, for the JSON schema only."""
+
+    def field(f: FieldInfo) -> Any:
+        if f.default_factory is not None:
+            return Field(default_factory=f.default_factory, description=f.description)
+        return Field(f.default, description=f.description)
+
+    fields: Any = {n: (t, field(CaseSpec.model_fields[n])) for n, t in SECTIONS.items()}
+    return create_model("CaseSpec", __base__=CaseSpec, __doc__=CaseSpec.__doc__, **fields)
 
 
 def field_names() -> frozenset[str]:
