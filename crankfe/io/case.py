@@ -6,7 +6,7 @@ import re
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import TYPE_CHECKING, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 from pydantic import ValidationError
@@ -44,13 +44,14 @@ from .lengths import check_lengths
 from .schema_base import check_booleans
 from .schema_errors import schema_error
 from .schema_frf import FRFSettings, damping_from_spec, frf_settings_from_spec
-from .schema_loads import load_set_from_spec
-from .schema_requirements import requirements_from_spec
 from .yamlsrc import KeyPath, Source, load_source
 
 if TYPE_CHECKING:  # a case without load cases never imports crankfe.core.dynamics.loads
     from crankfe.core.dynamics.loads import LoadSet
     from crankfe.core.requirements import Requirement
+
+    from .schema_loads import LoadCasesSpec
+    from .schema_requirements import AnyReq
 
 __all__ = ["Case", "CaseError", "load_case", "problems", "schema_error"]
 
@@ -144,14 +145,14 @@ def _load(path: str | Path, p: _Problems) -> Case | None:
     _, supports = p.attempt(_supports, spec, src, len(spec.crankshaft.throw_angles) + 1)
     if crank is None or supports is None:
         return None
-    loads_ok, loads = p.attempt(load_set_from_spec, spec.load_cases, src, Path(path).parent,
+    loads_ok, loads = p.attempt(_load_set, spec.load_cases, src, Path(path).parent,
                                 crank.throws, supports.block is not None, crank.bank_angle,
                                 crank.split_angle, crank.rotation)  # fmt: skip
     case = _case(path, src, spec, crank, supports, loads)
     reqs: tuple[Requirement, ...] | None = ()
     if loads_ok:
         names = None if loads is None else tuple(c.name for c in loads.cases)
-        _, reqs = p.attempt(requirements_from_spec, spec.requirements, src,
+        _, reqs = p.attempt(_requirements, spec.requirements, src,
                             len(crank.journals), names)  # fmt: skip
         p.attempt(_check_direct_damping, case, src)
     p.attempt(_check_geometry, case)
@@ -200,6 +201,24 @@ def _check_geometry(case: Case) -> None:
 
 
 # --- schema errors -------------------------------------------------------------------
+
+
+def _load_set(spec: LoadCasesSpec | None, *args: Any) -> LoadSet | None:
+    """The ``load_cases:`` section's load set; its module is imported only when present."""
+    if spec is None:
+        return None
+    from .schema_loads import load_set_from_spec
+
+    return load_set_from_spec(spec, *args)
+
+
+def _requirements(specs: list[AnyReq], *args: Any) -> tuple[Requirement, ...]:
+    """The ``requirements:`` section's; its module is imported only when present."""
+    if not specs:
+        return ()
+    from .schema_requirements import requirements_from_spec
+
+    return requirements_from_spec(specs, *args)
 
 
 def _validate_schema(src: Source) -> s.CaseSpec:

@@ -31,10 +31,13 @@ from crankfe.core.geometry.geometry import AddedCounterweight, NoseDamper, Throw
 from crankfe.core.model.supports import Bearing, MeshControl, Mount, Supports
 
 from . import units as u
-from .schema_base import SIQuantity, StrictModel, core_default
+from .schema_base import LAZY_MODELS, SIQuantity, StrictModel, core_default
+from .schema_engine import EngineSpec
 from .schema_frf import DampingSpec, FrfSpec
-from .schema_loads import EngineSpec, LoadCasesSpec
-from .schema_requirements import RequirementSpec
+
+if TYPE_CHECKING:  # imported with their section (a modal case has neither)
+    from .schema_loads import LoadCasesSpec
+    from .schema_requirements import RequirementSpec
 
 __all__ = ["CaseSpec", "json_schema"]
 
@@ -472,19 +475,41 @@ class PointSpec(_Strict):
     x: NonNegLength
 
 
-#: The sections a case may leave out, each validated by its own adapter built on first
-#: use: a modal case without them does not build their schema (~12 ms of every start).
-SECTIONS: dict[str, object] = {
-    "damping": DampingSpec | None,
-    "frf": FrfSpec | None,
-    "load_cases": LoadCasesSpec | None,
-    "requirements": list[RequirementSpec],
-}
+def __getattr__(name: str) -> object:
+    """``LoadCasesSpec`` and ``RequirementSpec``, imported on first use (PEP 562)."""
+    if name == "LoadCasesSpec":
+        from .schema_loads import LoadCasesSpec
+
+        return LoadCasesSpec
+    if name == "RequirementSpec":
+        from .schema_requirements import RequirementSpec
+
+        return RequirementSpec
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+@functools.cache
+def sections() -> dict[str, object]:
+    """The sections a case may leave out, each validated by its own adapter built on
+    first use: a modal case without them neither imports the load-case and requirement
+    schemas nor builds any of these (~7 ms of every start)."""
+    from .schema_loads import LoadCasesSpec
+    from .schema_requirements import RequirementSpec
+
+    return {
+        "damping": DampingSpec | None,
+        "frf": FrfSpec | None,
+        "load_cases": LoadCasesSpec | None,
+        "requirements": list[RequirementSpec],
+    }
+
+
+LAZY_MODELS.append(sections)  # their boolean keys (check_booleans) once they are loaded
 
 
 @functools.cache
 def _adapter(section: str) -> TypeAdapter[Any]:
-    return TypeAdapter(SECTIONS[section])
+    return TypeAdapter(sections()[section])
 
 
 def _lazy(section: str) -> PlainValidator:
@@ -544,7 +569,7 @@ def _described_case() -> type[BaseModel]:
             return Field(default_factory=f.default_factory, description=f.description)
         return Field(f.default, description=f.description)
 
-    fields: Any = {n: (t, field(CaseSpec.model_fields[n])) for n, t in SECTIONS.items()}
+    fields: Any = {n: (t, field(CaseSpec.model_fields[n])) for n, t in sections().items()}
     return create_model("CaseSpec", __base__=CaseSpec, __doc__=CaseSpec.__doc__, **fields)
 
 

@@ -19,7 +19,11 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, WithJsonSchema
 if TYPE_CHECKING:
     from .yamlsrc import KeyPath, Source
 
-__all__ = ["SIQuantity", "StrictModel", "check_booleans", "core_default"]
+__all__ = ["LAZY_MODELS", "SIQuantity", "StrictModel", "check_booleans", "core_default"]
+
+#: Imports of schema modules loaded only with their section (:mod:`crankfe.io.schema`
+#: registers them): run before a boolean under a key no loaded model knows is refused.
+LAZY_MODELS: list[Callable[[], object]] = []
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -89,6 +93,13 @@ def check_booleans(src: Source) -> None:
     a boolean: pydantic would read ``n_modes: true`` as 1 and ``f_max: yes`` as 1.0."""
     allowed = _bool_keys()
 
+    def refused(key: object) -> bool:
+        if key in allowed:
+            return False
+        for load in LAZY_MODELS:
+            load()
+        return key not in _bool_keys()
+
     def walk(node: object, path: KeyPath, key: object) -> None:
         if isinstance(node, dict):
             for k, v in node.items():
@@ -96,7 +107,7 @@ def check_booleans(src: Source) -> None:
         elif isinstance(node, list):
             for i, v in enumerate(node):
                 walk(v, (*path, i), key)
-        elif isinstance(node, bool) and key not in allowed:
+        elif isinstance(node, bool) and refused(key):
             word = str(node).lower()
             raise src.error(path, f"expected a number or text, got {word}: true/false (and "
                             "yes/no, on/off) are not numbers; quote text")  # fmt: skip
