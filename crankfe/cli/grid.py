@@ -46,6 +46,15 @@ class Grid:
             table.add_row(*row)
         return table
 
+    def width(self) -> int:
+        """The boxed table's natural width, as rich measures it (rendering it once more
+        cost ~5 ms): each column's widest cell plus one space each side, and the n + 1
+        rules of its edges and column separators."""
+        from rich.cells import cell_len
+
+        cols = zip(self.headers, *self.rows)
+        return sum(max(cell_len(c) for c in col) + 2 for col in cols) + len(self.headers) + 1
+
     def plain(self) -> list[str]:
         """The plain layout: title, header, rows, caption; cells padded, two spaces apart."""
         cols = list(zip(self.headers, *self.rows))
@@ -63,16 +72,12 @@ class Grid:
 
 def emit(grid: Grid) -> None:
     """Print ``grid``: boxed when it fits the console's width, else plain."""
-    from rich.measure import Measurement
-
     con = console()
-    table = grid.rich()
-    natural = Measurement.get(con, con.options.update_width(1_000_000), table).maximum
-    if natural > con.width:
+    if grid.width() > con.width:
         for text in grid.plain():
             con.print(text, soft_wrap=True)
         return
     con.print(grid.title)
-    con.print(table, soft_wrap=False)
+    con.print(grid.rich(), soft_wrap=False)
     if grid.caption:
         con.print(grid.caption)
