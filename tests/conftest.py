@@ -1,9 +1,10 @@
-"""Test-wide settings: one BLAS thread, and the suite never touches the user's cache of
-condensed parts."""
+"""Test-wide settings: one BLAS thread, the suite never touches the user's cache of
+condensed parts, the longest test files start first, and bytecode is kept between runs."""
 
 from __future__ import annotations
 
 import os
+import sys
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -19,6 +20,44 @@ _CACHE_VARIABLES = (
     "CRANKFE_NO_CACHE",
     "CRANKFE_CACHE_MAX_MB",
 )
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    """Where the environment forbids bytecode (``PYTHONDONTWRITEBYTECODE``), every worker
+    recompiled the package and re-rewrote the asserts of every test module on each run
+    (~5 s of CPU per worker) and so did every ``crankfe`` subprocess: the session writes
+    bytecode after all, but under pytest's own cache folder (``sys.pycache_prefix``, for
+    this process and, by ``PYTHONPYCACHEPREFIX``, its subprocesses), never beside the
+    sources.  Without that variable nothing changes."""
+    cache = getattr(config, "cache", None)  # None under `-p no:cacheprovider`
+    if not sys.dont_write_bytecode or cache is None:
+        return
+    prefix = str(cache.mkdir("pycache"))
+    sys.dont_write_bytecode, sys.pycache_prefix = False, prefix
+    os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
+    os.environ["PYTHONPYCACHEPREFIX"] = prefix
+
+
+#: test files by their total time, longest first (``pytest --durations=0``, 2026-12-24:
+#: 881 tests, 179 s of tests on 2 workers); mypy first, as a cold run takes 15-19 s
+LONGEST_FIRST = (
+    "test_types.py", "test_validation_solid.py", "test_api.py", "golden/test_golden_numbers.py",
+    "test_sweep.py", "test_shaped_web.py", "test_truncation.py", "test_sweep_requirements.py",
+    "test_optimize.py", "test_reuse.py", "test_hostile.py", "test_firing_cli.py",
+    "test_nastran.py", "test_ci.py", "test_progress.py", "test_api_docs.py",
+    "test_placement.py", "test_masses.py", "test_cli.py", "test_house.py",
+)  # fmt: skip
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Run the longest files first, each file's tests together and in their own order.
+
+    ``--dist worksteal`` gives each worker a half of this order and lets an idle one take
+    the tail of the other's queue, so the tail is made of short tests and no long test
+    starts last; a file kept in one piece builds its module fixtures once.  Both workers
+    sort the same collection the same way (xdist requires it)."""
+    rank = {f"tests/{name}": i for i, name in enumerate(LONGEST_FIRST)}
+    items.sort(key=lambda item: rank.get(item.nodeid.split("::")[0], len(rank)))
 
 
 @pytest.fixture(autouse=True, scope="session")
