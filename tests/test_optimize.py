@@ -227,16 +227,41 @@ def test_bad_input_is_one_line_at_its_key(
     assert what in exc.message and "\n" not in str(exc) and exc.line > 0
 
 
+HARMONIC = ("excitation: {type: harmonic, rpm: 3000, pressure_trace: [[0, 1 bar], "
+            "[90, 2 bar], [180, 60 bar], [360, 1 bar], [540, 1 bar]]}")  # fmt: skip
+
+
 def test_objective_and_requirements_the_file_cannot_judge(tmp_path: Path) -> None:
-    """A run-up peak is not computed per design, nor a Campbell margin without its rpm
-    (no run-up to take it from): bad input, as in a sweep file; so is a journal the crank
-    does not have."""
+    """A Campbell margin without its rpm (no run-up to take it from) is bad input, as in
+    a sweep file; so is a run-up peak (term or requirement) on a base case without a
+    pressure trace, or without ``load_cases.runup`` when the term gives no ``rpm``, or
+    with a key only an RMS takes; and a journal the crank does not have."""
     req = "requirements:\n  - {name: c, quantity: campbell_margin, margin: 10 %, orders: [2]}\n"
     with pytest.raises(CaseError, match="a Campbell margin needs its rpm"):
         load_optimize(_write(tmp_path, FAN2 + req))
     req = "requirements:\n  - {name: p, quantity: runup_peak, max: 10 m/s^2}\n"
-    with pytest.raises(CaseError, match="not judged by an optimisation"):
+    with pytest.raises(CaseError, match="no harmonic excitation") as info:
         load_optimize(_write(tmp_path, FAN2 + req))
+    assert info.value.key == "requirements[0]" and "\n" not in str(info.value)
+    term = (f"base_case: {RECT}\nvariables:\n  - {{name: e, webs: [2], key: "
+            "counterweight_extent, min: 40 mm, max: 60 mm}\n"
+            "objective: {minimize: runup_peak, journal: J2}\n")  # fmt: skip
+    with pytest.raises(CaseError, match="has no harmonic excitation") as info:
+        load_optimize(_write(tmp_path, term))
+    assert info.value.key == "objective.minimize"
+    text = RECT.read_text(encoding="utf-8")
+    text = text.replace("excitation: {type: random, f_min: 1 Hz, f_max: 2000 Hz, df: 1 Hz}",
+                        HARMONIC)  # fmt: skip
+    (tmp_path / "harmonic.yaml").write_text(text, encoding="utf-8")
+    term = term.replace(str(RECT), "harmonic.yaml")
+    with pytest.raises(CaseError, match=r"has no load_cases\.runup") as info:
+        load_optimize(_write(tmp_path, term))
+    assert info.value.key == "objective.minimize"
+    load_optimize(_write(tmp_path, term.replace("journal: J2", "rpm: {from: 1000, to: 2000, "
+                                                "step: 500}")))  # fmt: skip
+    with pytest.raises(CaseError, match="runup_peak term names its response") as info:
+        load_optimize(_write(tmp_path, term.replace("journal: J2", "quantity: velocity")))
+    assert info.value.key == "objective.quantity"
     installed = FAN2.replace("fan_piece.yaml", str(ROOT / "cases" / "i4_fan_installed.yaml"))
     bad = installed.replace("{minimize: mass}", "{minimize: rms, journal: J9}")
     with pytest.raises(CaseError, match="'J9' is not a main journal") as info:

@@ -107,3 +107,48 @@ def test_a_campbell_margin_is_judged_on_the_designs_own_modes(
     assert mode == 7 and want > 5.0  # the first crank mode above order 4: not trivially 0
     assert base.values[-1] == pytest.approx(want, rel=1e-6)
     assert problem.limits[-1].margin(base.values[-1]) == pytest.approx(base.margins[-1], rel=1e-12)
+
+
+HARMONIC = ("excitation: {type: harmonic, rpm: 3000, pressure_trace: [[0, 1 bar], "
+            "[90, 2 bar], [180, 60 bar], [360, 1 bar], [540, 1 bar]]}")  # fmt: skip
+RUNUP = """
+name: run-up on the twin
+base_case: hwin.yaml
+variables:
+  - {name: m, webs: [1, 4], key: mass, centroid_radius: 60 mm, min: 0 g, max: 3 kg}
+objective: {minimize: runup_peak, journal: J2, rpm: {from: 1000, to: 3000, step: 1000}}
+requirements:
+  - {name: quiet, quantity: runup_peak, max: 1 m/s^2}
+search: {population: 5, generations: 0, local: none}
+"""
+
+
+def test_a_runup_peak_is_the_designs_own_runup(tmp_path: Path) -> None:
+    """A ``runup_peak`` term (J2, its own speeds 1000–3000 by 1000 rpm) and requirement
+    (every journal, the base case's run-up, 1000–3000 by 500 rpm) for a design with 1.5 kg
+    pieces: their values are those of an independent ``crankfe.Study(...).runup()`` of
+    that design's case file (written as the optimum's would be): the requirement the
+    :meth:`RunupResults.peak`, the term the J2 column's largest at its own speeds (the
+    run-up at one speed does not depend on the others: same modes, same top speed)."""
+    import crankfe
+    from crankfe.io.optimum_case import optimum_case
+
+    text = (ROOT / "cases" / "i4_installed.yaml").read_text(encoding="utf-8")
+    for old, new in TWIN.items():
+        text = text.replace(old, new)
+    random = TWIN["excitation: {type: random, f_min: 1 Hz, f_max: 2000 Hz, df: 1 Hz}"]
+    runup = "\n  runup: {rpm: {from: 1000, to: 3000, step: 500}}"
+    (tmp_path / "hwin.yaml").write_text(text.replace(random, HARMONIC + runup), encoding="utf-8")
+    (tmp_path / "ru.yaml").write_text(RUNUP, encoding="utf-8")
+    problem = load_optimize(tmp_path / "ru.yaml")
+    design = evaluate_point(problem, (1.5,))
+    assert design.ok, design.error
+    (tmp_path / "design.yaml").write_text(optimum_case(problem, (1.5,)), encoding="utf-8")
+    res = crankfe.Study.from_file(tmp_path / "design.yaml").runup()
+    journal, _, peak = res.peak()
+    assert design.values[0] == pytest.approx(peak, rel=1e-6)
+    j2 = res.runup.table()[np.isin(res.runup.rpm, (1000.0, 2000.0, 3000.0)), 1]
+    # the limit's peak is not at J2, and the term's speeds skip J2's own peak (2500 rpm)
+    assert j2.size == 3 and journal != "J2" and j2.max() < res.runup.table()[:, 1].max()
+    assert design.terms[0] == pytest.approx(float(j2.max()), rel=1e-6)
+    assert design.margins[0] == pytest.approx(1.0 - peak, rel=1e-12)  # limit 1 m/s²

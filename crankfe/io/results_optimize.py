@@ -77,9 +77,15 @@ def _problem(text: str) -> OptimizeProblem:
 
     variables = tuple(DesignVariable(**{**v, "webs": tuple(v["webs"])}) for v in d["variables"])
     return OptimizeProblem(d["name"], Path(d["path"]), Path(d["base_case"]), variables,
-                           tuple(Term(**t) for t in d["terms"]),
+                           tuple(_term(t) for t in d["terms"]),
                            tuple(limit(a) for a in d["limits"]), SearchSettings(**d["search"]),
                            d["fingerprint"], d["objective_unit"])  # fmt: skip
+
+
+def _term(t: dict[str, Any]) -> Term:
+    """A term from its JSON (a run-up term's speeds back to a tuple)."""
+    rpm = t.pop("rpm", None)
+    return Term(**t, rpm=tuple(rpm) if rpm is not None else None)
 
 
 class OptimizeStore:
@@ -193,7 +199,7 @@ def _term_unit(p: OptimizeProblem, t: Term) -> str:
 
     fixed = {"static_unbalance": "kg m", "couple_unbalance": "kg m^2", "mass": "kg",
              "first_mode": "Hz"}  # fmt: skip
-    return UNITS[t.response or ""] if t.quantity == "rms" else fixed[t.quantity]
+    return UNITS[t.response or ""] if t.quantity in ("rms", "runup_peak") else fixed[t.quantity]
 
 
 def _write_comparison(g: h5py.Group, rows: tuple[ComparisonRow, ...]) -> None:

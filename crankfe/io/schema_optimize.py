@@ -4,10 +4,11 @@ case before anything is computed.  Errors are one line, ``file:line: key: what``
 
 Keys (docs/optimize.md): ``name``, ``base_case``, ``variables`` (``name``, ``webs``,
 ``key``, ``min``, ``max``; an added piece's fixed ``centroid_radius`` or ``mass``),
-``objective`` (``minimize:`` or ``maximize:`` one quantity, or ``sum:`` of weighted
-terms), ``constraints`` (``static_unbalance``, ``couple_unbalance``, ``mass``,
-``first_mode``: ``{max: …}`` and/or ``{min: …}``), ``requirements`` (the case's items
-a variant computes, as a sweep's) and ``search``.
+``objective`` (``minimize:`` or ``maximize:`` one quantity — an RMS, the run-up peak
+over a speed range, mass, unbalance, first mode — or ``sum:`` of weighted terms),
+``constraints`` (``static_unbalance``, ``couple_unbalance``, ``mass``, ``first_mode``:
+``{max: …}`` and/or ``{min: …}``), ``requirements`` (the case's items a variant
+computes, as a sweep's, and ``runup_peak``) and ``search``.
 """
 
 from __future__ import annotations
@@ -30,12 +31,13 @@ from crankfe.core.model.design import (
     Term,
     web_of,
 )
+from crankfe.core.requirements import Requirement
 
 from . import units as u
 from .bounds import check_web_scale, mesh_problem
 from .case import Case, load_case, schema_error
 from .schema_base import StrictModel, check_booleans, core_default
-from .schema_loads import Quantity
+from .schema_loads import Quantity, SpeedRangeSpec
 from .schema_requirements import RequirementSpec, requirements_from_spec
 from .schema_sweep import JUDGED
 from .yamlsrc import KeyPath, Source, load_source
@@ -56,7 +58,8 @@ QUANTITY_DIM = {"static_unbalance": STATIC, "couple_unbalance": u.INERTIA, "mass
                 "first_mode": u.FREQUENCY}  # fmt: skip
 QUANTITY_UNIT = {"static_unbalance": "kg m", "couple_unbalance": "kg m^2", "mass": "kg",
                  "first_mode": "Hz"}  # fmt: skip
-Measure = Literal["rms", "mass", "static_unbalance", "couple_unbalance", "first_mode"]
+Measure = Literal["rms", "runup_peak", "mass", "static_unbalance", "couple_unbalance",
+                  "first_mode"]  # fmt: skip
 
 
 class VariableSpec(StrictModel):
@@ -75,6 +78,8 @@ class TermSpec(StrictModel):
     minimize: Measure | Literal["sum"] | None = None
     maximize: Measure | None = None
     quantity: Quantity | None = None
+    response: Quantity | None = None
+    rpm: SpeedRangeSpec | None = None
     journal: str = core_default(Term, "journal")
     load_case: str = core_default(Term, "load_case")
     component: Literal["y", "z", "radial"] = core_default(Term, "component")
@@ -261,15 +266,18 @@ def _term(src: Source, case: Case, key: KeyPath, t: TermSpec) -> Term:
     measure = t.minimize or t.maximize
     assert measure is not None and measure != "sum"
     which = "minimize" if t.minimize else "maximize"
+    for extra in ("response", "rpm"):
+        if getattr(t, extra) is not None and measure != "runup_peak":
+            raise src.error((*key, extra), f"{extra} is a runup_peak term's key (the RMS "
+                            "names its response by quantity:)")  # fmt: skip
+    if measure == "runup_peak":
+        return _runup_term(src, case, key, which, t)
     if measure != "rms":
         return Term(measure, maximize=t.maximize is not None, weight=t.weight, scale=t.scale)
     if case.load_cases is None:
         raise src.error((*key, which), f"{case.path.name} has no load_cases section: the RMS "
                         "of a response cannot be computed")  # fmt: skip
-    journals = [f"J{k + 1}" for k in range(len(case.crankshaft.journals))]
-    if t.journal not in (*journals, "max"):
-        raise src.error((*key, "journal"), f"{t.journal!r} is not a main journal "
-                        f"({journals[0]} … {journals[-1]}) or max")  # fmt: skip
+    _check_journal(src, case, key, t.journal)
     names = _lc_names(case)
     if t.load_case not in (*names, "max"):
         raise src.error((*key, "load_case"), f"{t.load_case!r} is not a load case of "
@@ -279,6 +287,52 @@ def _term(src: Source, case: Case, key: KeyPath, t: TermSpec) -> Term:
                 t.weight, t.scale)  # fmt: skip
 
 
+def _check_journal(src: Source, case: Case, key: KeyPath, journal: str) -> None:
+    journals = [f"J{k + 1}" for k in range(len(case.crankshaft.journals))]
+    if journal not in (*journals, "max"):
+        raise src.error((*key, "journal"), f"{journal!r} is not a main journal "
+                        f"({journals[0]} … {journals[-1]}) or max")  # fmt: skip
+
+
+def _harmonic(src: Source, case: Case, key: KeyPath, what: str) -> None:
+    """A run-up needs the base case's pressure trace (an error at ``key`` if none)."""
+    from crankfe.core.dynamics.loads import HarmonicExcitation
+
+    loads = case.load_cases
+    if loads is None or not isinstance(loads.excitation, HarmonicExcitation):
+        raise src.error(key, f"{case.path.name} has no harmonic excitation (load_cases."
+                        f"excitation of type harmonic): {what} cannot be computed")  # fmt: skip
+
+
+def _runup_range(src: Source, case: Case, key: KeyPath, what: str) -> tuple[float, float, float]:
+    """The base case's run-up speeds (from, to, step) [rpm]; a case without a pressure
+    trace or without ``load_cases.runup`` is an error at ``key``."""
+    _harmonic(src, case, key, what)
+    runup = case.load_cases.runup if case.load_cases is not None else None
+    if runup is None:
+        raise src.error(key, f"{case.path.name} has no load_cases.runup: {what} cannot "
+                        "take its speeds from it")  # fmt: skip
+    return (runup.start, runup.stop, runup.step)
+
+
+def _runup_term(src: Source, case: Case, key: KeyPath, which: str, t: TermSpec) -> Term:
+    """A run-up peak term: over ``rpm`` (default the base case's run-up), the run-up's
+    quantity by default; the base case needs a harmonic excitation."""
+    if t.quantity is not None:
+        raise src.error((*key, "quantity"), "a runup_peak term names its response by response:")
+    _harmonic(src, case, (*key, which), "the run-up peak")
+    if t.rpm is not None:
+        rpm = (t.rpm.from_, t.rpm.to, t.rpm.step)
+    else:
+        rpm = _runup_range(src, case, (*key, which), "the run-up peak (give its rpm: {from, to, "
+                           "step})")  # fmt: skip
+    _check_journal(src, case, key, t.journal)
+    assert case.load_cases is not None
+    response = t.response or case.load_cases.quantity
+    return Term("runup_peak", response, t.journal, "", t.component, t.maximize is not None,
+                t.weight, t.scale, rpm)  # fmt: skip
+
+
 def _terms(src: Source, case: Case, o: TermSpec) -> tuple[Term, ...]:
     if o.minimize != "sum":
         return (_term(src, case, ("objective",), o),)
@@ -286,7 +340,7 @@ def _terms(src: Source, case: Case, o: TermSpec) -> tuple[Term, ...]:
 
 
 def _term_unit(case: Case, t: Term) -> str:
-    if t.quantity == "rms":
+    if t.quantity in ("rms", "runup_peak"):
         from crankfe.core.dynamics.quantities import UNITS
 
         return UNITS[t.response or ""]
@@ -324,10 +378,12 @@ def _requirements(
                    names[0] if names else None)  # fmt: skip
     out = []
     for i, r in enumerate(reqs):
-        if r.kind not in (*JUDGED, "campbell_margin"):
+        if r.kind not in (*JUDGED, "campbell_margin", "runup_peak"):
             raise src.error(("requirements", i, "quantity"), f"{r.kind} is not judged by an "
                             f"optimisation (it judges {', '.join(JUDGED)}, "
-                            "campbell_margin)")  # fmt: skip
+                            "campbell_margin, runup_peak)")  # fmt: skip
+        if r.kind == "runup_peak":
+            r = _runup_requirement(src, case, i, r)
         if r.kind == "campbell_margin" and r.rpm is None:
             raise src.error(("requirements", i), "a Campbell margin needs its rpm: [from, to] "
                             "(an optimisation runs no run-up to take the range from)")  # fmt: skip
@@ -344,3 +400,13 @@ def _requirements(
             unit = UNITS[r.response]
         out.append(Limit(r.name, r.kind, r.limit, r.sense, unit, r))
     return tuple(out)
+
+
+def _runup_requirement(src: Source, case: Case, i: int, r: Requirement) -> Requirement:
+    """A ``runup_peak`` item: over the base case's run-up speeds (its ``rpm``), of the
+    run-up's quantity unless it names its ``response``."""
+    import dataclasses
+
+    a, b, _ = _runup_range(src, case, ("requirements", i), "a runup_peak requirement")
+    assert case.load_cases is not None
+    return dataclasses.replace(r, rpm=(a, b), response=r.response or case.load_cases.quantity)

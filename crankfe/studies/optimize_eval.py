@@ -2,7 +2,9 @@
 changes, its unbalance and mass from the geometry, and, only when the objective or a
 limit asks for them, its modes and journal responses, as a sweep's variant
 (:func:`crankfe.studies.sweep.evaluate`: the same rebuild, modes up to twice the load
-band, response), reusing the webs' kept cores.
+band, response), reusing the webs' kept cores; a run-up peak term or limit runs
+``crankfe runup``'s study (:func:`crankfe.studies.runup.run_runup`, on its own modes,
+:func:`~crankfe.studies.runup.runup_settings`) on the design's model over its speeds.
 
 Unbalance (ISO 21940-2, :func:`crankfe.core.model.variants.unbalance`) and ``mass`` (the
 shaft's exact mass with its rigid attachments, reciprocating masses apart,
@@ -14,14 +16,15 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cache, lru_cache
 
 import numpy as np
 
-from crankfe.core.dynamics.loads import ForceSpectrum, force_spectrum
-from crankfe.core.dynamics.modal import ModalSettings, solve_modes
-from crankfe.core.dynamics.records import JournalResponse
+from crankfe.core.dynamics.loads import ForceSpectrum, Runup, force_spectrum
+from crankfe.core.dynamics.modal import ModalResult, ModalSettings, solve_modes
+from crankfe.core.dynamics.quantities import UNITS
+from crankfe.core.dynamics.records import JournalResponse, RunupStudy
 from crankfe.core.geometry.crankmass import geometry_mass_properties, placed_web_mass_properties
 from crankfe.core.geometry.geometry import (
     Crankshaft,
@@ -31,27 +34,35 @@ from crankfe.core.geometry.geometry import (
     web_placements,
 )
 from crankfe.core.geometry.massprops import MassProperties, combine
-from crankfe.core.model.assembly import assemble
+from crankfe.core.model.assembly import SystemMatrices, assemble
 from crankfe.core.model.design import (
     ComparisonRow,
     Evaluation,
     OptimizeProblem,
     OptimizeRun,
+    Term,
     changes_at,
 )
+from crankfe.core.model.model import FEModel
 from crankfe.core.model.variants import Unbalance, apply_changes, unbalance_of
 from crankfe.core.reduction.reuse import sharing_variant
 from crankfe.core.requirements import Requirement, campbell_separation
 from crankfe.studies.pipeline import band_limit, crank_info, firing_loads
 
 from .response import journal_response
+from .runup import run_runup, runup_settings
 from .sweep import judge
 
 __all__ = [
     "Detail", "Solved", "comparison", "context", "detail", "evaluate_point", "needs_model",
+    "runup_peak", "runup_speeds",
 ]  # fmt: skip
 
-FE_QUANTITIES = ("rms", "first_mode", "bearing_force", "campbell_margin")
+#: what needs the design's modes (solved up to twice the load band)
+MODE_QUANTITIES = ("rms", "first_mode", "bearing_force", "campbell_margin")
+FE_QUANTITIES = (*MODE_QUANTITIES, "runup_peak")
+#: a run-up's speeds (from, to, step) [rpm]
+Speeds = tuple[float, float, float]
 N_MODES_SHOWN = 6
 
 
@@ -101,27 +112,70 @@ def _reqs(problem: OptimizeProblem) -> list[Requirement]:
 
 @dataclass(frozen=True)
 class Solved:
-    """A design's model results: frequencies [Hz], model mass [kg], responses by load case."""
+    """A design's model results: frequencies [Hz], model mass [kg], responses by load
+    case, run-ups by their speeds."""
 
     frequencies: np.ndarray
     model_mass: float
     responses: dict[str, JournalResponse]
+    runups: dict[Speeds, RunupStudy]
 
 
 def _solve(problem: OptimizeProblem, crank: Crankshaft, journals: tuple[str, ...]) -> Solved:
-    """Build, solve and respond: the sweep's variant evaluation for every load case."""
+    """Build, solve and respond: the sweep's variant evaluation for every load case, and
+    each run-up a term or limit asks for (on the run-up's own modes)."""
     from crankfe.core.model.build import build_model
 
     case, ctx = problem.case, context(problem)
     model = build_model(crank, case.supports, case.mesh, case.points)
     mats = assemble(model)
+    runups = {rpm: _runup(problem, crank, model, mats, rpm) for rpm in runup_speeds(problem)}
+    kinds = [t.quantity for t in problem.terms] + [lim.quantity for lim in problem.limits]
+    if runups and not any(k in MODE_QUANTITIES for k in kinds):
+        modes = next(iter(runups.values()))[1]  # the model's mass: any solved set's
+        return Solved(np.asarray(modes.frequencies), float(modes.mass_properties.mass), {},
+                      {k: v[0] for k, v in runups.items()})  # fmt: skip
     f_max = 2.0 * band_limit(firing_loads(case)) if case.load_cases is not None else None
     f_max = max(f_max or 0.0, _campbell_band(problem)) or None
     settings = ModalSettings(None if f_max else 10, f_max, case.modal.rigid_tol)
     modes = solve_modes(model, settings, case.free, mats)
     responses = {n: journal_response(model, mats, modes, f, case.damping, journals, ctx.quantities)
                  for n, f in ctx.forces.items()}  # fmt: skip
-    return Solved(np.asarray(modes.frequencies), float(modes.mass_properties.mass), responses)
+    return Solved(np.asarray(modes.frequencies), float(modes.mass_properties.mass), responses,
+                  {k: v[0] for k, v in runups.items()})  # fmt: skip
+
+
+def runup_speeds(problem: OptimizeProblem) -> tuple[Speeds, ...]:
+    """The distinct run-ups the problem asks for: each run-up term's speeds, and the base
+    case's for a ``runup_peak`` requirement."""
+    keys = [t.rpm for t in problem.terms if t.quantity == "runup_peak" and t.rpm is not None]
+    base = problem.case.load_cases.runup if problem.case.load_cases is not None else None
+    if base is not None and any(r.kind == "runup_peak" for r in _reqs(problem)):
+        keys.append((base.start, base.stop, base.step))
+    return tuple(dict.fromkeys(keys))
+
+
+def _runup(
+    problem: OptimizeProblem, crank: Crankshaft, model: FEModel, mats: SystemMatrices, rpm: Speeds
+) -> tuple[RunupStudy, ModalResult]:
+    """``crankfe runup`` on the design (its crankshaft, ``model``) over ``rpm``: the
+    modes of :func:`runup_settings` for those speeds, then :func:`run_runup` — the
+    study :meth:`crankfe.Study.runup` runs (the whirl left out: it moves no RMS)."""
+    case = problem.case
+    base = case.load_cases.runup
+    runup = Runup(*rpm, load_case=base.load_case if base is not None else None)
+    loads = replace(case.load_cases, runup=runup)
+    design = replace(case, crankshaft=crank, load_cases=loads)
+    modes = solve_modes(model, runup_settings(loads, case.modal.rigid_tol), case.free, mats)
+    return run_runup(design, model, mats, modes), modes
+
+
+def runup_peak(study: RunupStudy, response: str, journal: str, component: str) -> float:
+    """The largest RMS of ``response`` in ``component`` over the run-up's speeds, at
+    ``journal`` (max: every journal) — :meth:`RunupStudy.peak`'s number."""
+    t = np.asarray(study.table(response, component))  # (speed, journal)
+    cols = [k for k, j in enumerate(study.journals) if journal in ("max", j)]
+    return float(t[:, cols].max())
 
 
 def _campbell_band(problem: OptimizeProblem) -> float:
@@ -201,17 +255,21 @@ def shaft_mass_properties(problem: OptimizeProblem, crank: Crankshaft) -> MassPr
     return combine(parts)
 
 
+def _term(t: Term, u: Unbalance, mass: float, solved: Solved | None) -> float:
+    """One objective term's value."""
+    if t.quantity == "rms" and solved is not None:
+        return _rms(solved, t.response or "", t.journal, t.load_case, t.component)
+    if t.quantity == "runup_peak" and solved is not None and t.rpm is not None:
+        return runup_peak(solved.runups[t.rpm], t.response or "", t.journal, t.component)
+    return _quantity(t.quantity, u, mass, solved)
+
+
 def _values(problem: OptimizeProblem, crank: Crankshaft) -> tuple[tuple[float, ...], ...]:
     """(terms' values, limits' values) of one design."""
     mp = shaft_mass_properties(problem, crank)
     u = unbalance_of(mp)
     solved = _solve(problem, crank, context(problem).journals) if needs_model(problem) else None
-    terms = tuple(
-        _rms(solved, t.response or "", t.journal, t.load_case, t.component)
-        if t.quantity == "rms" and solved is not None
-        else _quantity(t.quantity, u, mp.mass, solved)
-        for t in problem.terms
-    )
+    terms = tuple(_term(t, u, mp.mass, solved) for t in problem.terms)
     limits = []
     for lim in problem.limits:
         r = lim.requirement
@@ -226,6 +284,10 @@ def _values(problem: OptimizeProblem, crank: Crankshaft) -> tuple[tuple[float, .
         elif r.kind == "campbell_margin" and r.rpm is not None:
             assert solved is not None  # the problem solves the model
             limits.append(campbell_separation(solved.frequencies, r.orders, r.rpm)[0])
+        elif r.kind == "runup_peak" and solved is not None:
+            base = problem.case.load_cases.runup
+            study = solved.runups[base.start, base.stop, base.step]
+            limits.append(runup_peak(study, r.response or "", r.journal or "max", r.component))
         elif r.kind == "mass" and solved is not None:
             limits.append(solved.model_mass)  # a requirement's mass: the model's, as a sweep's
         else:
@@ -269,16 +331,19 @@ class Detail:
     couple_unbalance: float
     mass: float
     frequencies: tuple[float, ...]
+    runup: tuple[tuple[str, str, float], ...] = ()  # (label, unit, peak) of each run-up term
 
 
 def detail(problem: OptimizeProblem, x: tuple[float, ...] | None) -> Detail:
-    """The table's numbers of the design at ``x`` (None: the base case)."""
+    """The table's numbers of the design at ``x`` (None: the base case); a run-up
+    term's peak among them."""
     changes = changes_at(problem, x) if x is not None else ()
     crank = apply_changes(problem.case.crankshaft, changes)
     mp = geometry_mass_properties(crank)
     u = unbalance_of(mp)
     rms: dict[tuple[str, str, str], float] = {}
     freqs: tuple[float, ...] = ()
+    runup: tuple[tuple[str, str, float], ...] = ()
     if needs_model(problem):
         all_j = tuple(f"J{k + 1}" for k in range(len(crank.journals)))
         solved = _solve(problem, crank, all_j)
@@ -286,19 +351,21 @@ def detail(problem: OptimizeProblem, x: tuple[float, ...] | None) -> Detail:
         for lc, r in solved.responses.items():
             for q in r.quantities:
                 rms.update({(q, lc, j): r.value(q, j, "radial") for j in r.journals})
-    return Detail(rms, u.static, u.couple, mp.mass, freqs)
+        runup = tuple((t.label, UNITS[t.response or ""], _term(t, u, mp.mass, solved))
+                      for t in problem.terms if t.quantity == "runup_peak")  # fmt: skip
+    return Detail(rms, u.static, u.couple, mp.mass, freqs, runup)
 
 
 def comparison(problem: OptimizeProblem, run: OptimizeRun) -> tuple[ComparisonRow, ...]:
     """The base-against-optimum table: each variable, the RMS of the objective's
     responses at every journal under its load cases, unbalance, mass, the first modes."""
-    from crankfe.core.dynamics.quantities import UNITS
-
     a, b = detail(problem, None), detail(problem, run.optimum.x)
     rows = [ComparisonRow(f"{v.name} ({v.key})", v.unit, x0, x1)
             for v, x0, x1 in zip(problem.variables, run.base_x, run.optimum.x)]  # fmt: skip
     rows += [ComparisonRow(f"RMS {q} {lc} {j}", UNITS[q], a.rms[q, lc, j], b.rms[q, lc, j])
              for (q, lc, j) in a.rms if (q, lc, j) in b.rms]  # fmt: skip
+    rows += [ComparisonRow(label, unit, va, vb)
+             for (label, unit, va), (_, _, vb) in zip(a.runup, b.runup)]  # fmt: skip
     rows += [ComparisonRow("static unbalance", "kg m", a.static_unbalance, b.static_unbalance),
              ComparisonRow("couple unbalance", "kg m^2", a.couple_unbalance, b.couple_unbalance),
              ComparisonRow("mass", "kg", a.mass, b.mass)]  # fmt: skip

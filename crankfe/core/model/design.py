@@ -107,10 +107,12 @@ def _value(web: AnyWeb, key: str) -> float | None:
 
 @dataclass(frozen=True)
 class Term:
-    """One objective term: ``quantity`` (rms, mass, static_unbalance, couple_unbalance,
-    first_mode), for rms the ``response`` at ``journal`` under ``load_case`` ("max": the
-    worst) in ``component``; minimised (``maximize``: its negative); ``weight`` and
-    ``scale`` (None: its base value) of a weighted sum."""
+    """One objective term: ``quantity`` (rms, runup_peak, mass, static_unbalance,
+    couple_unbalance, first_mode), for rms the ``response`` at ``journal`` under
+    ``load_case`` ("max": the worst) in ``component``; for runup_peak the largest RMS of
+    ``response`` at ``journal`` over the speeds ``rpm`` (from, to, step); minimised
+    (``maximize``: its negative); ``weight`` and ``scale`` (None: its base value) of a
+    weighted sum."""
 
     quantity: str
     response: str | None = None
@@ -120,9 +122,13 @@ class Term:
     maximize: bool = False
     weight: float = 1.0
     scale: float | None = None
+    rpm: tuple[float, float, float] | None = None
 
     @property
     def label(self) -> str:
+        if self.quantity == "runup_peak" and self.rpm is not None:
+            a, b, _ = self.rpm
+            return f"runup_peak {self.response} {self.journal} {a:g}–{b:g} rpm ({self.component})"
         if self.quantity != "rms":
             return self.quantity
         return f"rms {self.response} {self.journal} {self.load_case} ({self.component})"
