@@ -489,7 +489,7 @@ def __getattr__(name: str) -> object:
 
 
 @functools.cache
-def sections() -> dict[str, object]:
+def sections() -> dict[str, Any]:
     """The sections a case may leave out, each validated by its own adapter built on
     first use: a modal case without them neither imports the load-case and requirement
     schemas nor builds any of these (~7 ms of every start)."""
