@@ -19,6 +19,7 @@ Fresh and reopened results compare by the same code; ``crankfe diff`` reopens bo
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -245,6 +246,17 @@ def _update(a: UpdateResults, b: UpdateResults) -> tuple[list[Change], list[str]
     return out + c, notes + n
 
 
+#: what each type of result adds to a comparison (a run is a model and a firing result)
+_COMPARERS: tuple[tuple[type, Callable[[Any, Any], tuple[list[Change], list[str]]]], ...] = (
+    (ModelResult, _modes),
+    (FiringResults, _rms),
+    (RunupResults, _runup),
+    (SweepResults, _sweep),
+    (CorrelationResults, lambda a, b: _paired(a.pairs, b.pairs)),
+    (UpdateResults, _update),
+)
+
+
 def compare(a: Result, b: Result) -> Diff:
     """The changes from ``a`` to ``b`` (:class:`DiffError` unless both are of one kind
     in :data:`COMPARED`)."""
@@ -255,22 +267,8 @@ def compare(a: Result, b: Result) -> Diff:
                         f"{', '.join(COMPARED)})")  # fmt: skip
     changes: list[Change] = []
     notes: list[str] = []
-    if isinstance(a, ModelResult) and isinstance(b, ModelResult):
-        c, n = _modes(a, b)
-        changes, notes = changes + c, notes + n
-    if isinstance(a, FiringResults) and isinstance(b, FiringResults):
-        c, n = _rms(a, b)
-        changes, notes = changes + c, notes + n
-    if isinstance(a, RunupResults) and isinstance(b, RunupResults):
-        c, n = _runup(a, b)
-        changes, notes = changes + c, notes + n
-    if isinstance(a, SweepResults) and isinstance(b, SweepResults):
-        c, n = _sweep(a, b)
-        changes, notes = changes + c, notes + n
-    if isinstance(a, CorrelationResults) and isinstance(b, CorrelationResults):
-        c, n = _paired(a.pairs, b.pairs)
-        changes, notes = changes + c, notes + n
-    if isinstance(a, UpdateResults) and isinstance(b, UpdateResults):
-        c, n = _update(a, b)
-        changes, notes = changes + c, notes + n
+    for kind, comparer in _COMPARERS:
+        if isinstance(a, kind) and isinstance(b, kind):
+            c, n = comparer(a, b)
+            changes, notes = changes + c, notes + n
     return Diff(a.kind, tuple(changes), tuple(notes))
