@@ -28,82 +28,49 @@ from pydantic.fields import FieldInfo
 
 from crankfe.core.dynamics.modal import ModalSettings
 from crankfe.core.geometry.geometry import AddedCounterweight, NoseDamper, Throw
-from crankfe.core.model.supports import Bearing, MeshControl, Mount, Supports
+from crankfe.core.model.supports import MeshControl, Supports
 
 from . import units as u
-from .schema_base import LAZY_MODELS, SIQuantity, StrictModel, core_default
+from .schema_base import LAZY_MODELS, StrictModel, core_default
+from .schema_boundary import (
+    BearingOverride,
+    BearingsSpec,
+    BlockSpec,
+    FreeBoundary,
+    InstalledBoundary,
+    MountSpec,
+)
 from .schema_engine import EngineSpec
 from .schema_frf import DampingSpec, FrfSpec
+from .schema_quantities import (
+    Angle,
+    Coordinate,
+    Density,
+    Frequency,
+    InertiaComponents,
+    InertiaSpec,
+    Mass,
+    MassPerThrow,
+    Modulus,
+    NonNegLength,
+    PosInertia,
+    PosLength,
+    Ratio,
+    Row3,
+    TorsionalDamping,
+    TorsionalStiffness,
+)
 
 if TYPE_CHECKING:  # imported with their section (a modal case has neither)
     from .schema_loads import LoadCasesSpec
     from .schema_requirements import RequirementSpec
 
-__all__ = ["CaseSpec", "json_schema"]
-
-
-def _quantity(dim: u.Dimension, bound: str = "any") -> SIQuantity:
-    """An SI float of dimension ``dim``; ``bound`` is "any", "positive" or "nonneg"."""
-
-    def parse(value: object) -> float:
-        si = u.to_si(value, dim)
-        if bound == "positive" and si <= 0.0:
-            raise ValueError(f"must be positive, got {value!r}")
-        if bound == "nonneg" and si < 0.0:
-            raise ValueError(f"must not be negative, got {value!r}")
-        return si
-
-    unit = f" [{dim.si_unit}]" if dim.si_unit else ""
-    limit = {"positive": ", > 0", "nonneg": ", >= 0"}.get(bound, "")
-    doc = f"{dim.name}{unit}{limit}: a number or a string with units"
-    if dim == u.ANGLE:
-        doc += f" ({u.ANGLE_DEFAULT})"
-    schema = {"anyOf": [{"type": "number"}, {"type": "string"}], "description": doc}
-    return SIQuantity(parse, schema)
-
-
-PosLength = Annotated[float, _quantity(u.LENGTH, "positive")]
-NonNegLength = Annotated[float, _quantity(u.LENGTH, "nonneg")]
-Coordinate = Annotated[float, _quantity(u.LENGTH)]
-Mass = Annotated[float, _quantity(u.MASS, "nonneg")]
-PosMass = Annotated[float, _quantity(u.MASS, "positive")]
-InertiaValue = Annotated[float, _quantity(u.INERTIA, "nonneg")]
-ProductOfInertia = Annotated[float, _quantity(u.INERTIA)]
-Stiffness = Annotated[float, _quantity(u.STIFFNESS, "nonneg")]
-Damping = Annotated[float, _quantity(u.DAMPING, "nonneg")]
-PosInertia = Annotated[float, _quantity(u.INERTIA, "positive")]
-TorsionalStiffness = Annotated[float, _quantity(u.TORSIONAL_STIFFNESS, "positive")]
-TorsionalDamping = Annotated[float, _quantity(u.TORSIONAL_DAMPING, "nonneg")]
-Modulus = Annotated[float, _quantity(u.MODULUS, "positive")]
-Density = Annotated[float, _quantity(u.DENSITY, "positive")]
-Frequency = Annotated[float, _quantity(u.FREQUENCY, "positive")]
-Angle = Annotated[float, _quantity(u.ANGLE)]
-Ratio = Annotated[float, _quantity(u.DIMENSIONLESS)]
-Point3 = tuple[Coordinate, Coordinate, Coordinate]
-
-
-def _mass_list(value: object) -> list[float]:
-    """A mass or a list of masses (one per throw) → list of SI floats."""
-    items = value if isinstance(value, list) else [value]
-    out = []
-    for i, item in enumerate(items):
-        si = u.to_si(item, u.MASS)
-        if si < 0.0:
-            raise ValueError(f"item {i + 1}: must not be negative, got {item!r}")
-        out.append(si)
-    return out
-
-
-MassPerThrow = Annotated[
-    list[float],
-    BeforeValidator(_mass_list),
-    WithJsonSchema(
-        {
-            "anyOf": [{"type": "number"}, {"type": "string"}, {"type": "array"}],
-            "description": "mass [kg] at every pin, or a list with one mass per throw",
-        }
-    ),
-]
+__all__ = [
+    # the case's own, and the section models of io/schema_boundary.py and
+    # io/schema_quantities.py that readers of a validated case meet as s.<name>
+    "BearingOverride", "BearingsSpec", "BlockSpec", "CaseSpec", "FreeBoundary",
+    "InertiaComponents", "InstalledBoundary", "MountSpec", "Row3", "json_schema",
+]  # fmt: skip
 
 
 class _Strict(StrictModel):
@@ -125,37 +92,6 @@ class MaterialSpec(_Strict):
         return self
 
 
-class InertiaComponents(_Strict):
-    """Inertia tensor about the CG by components; products default to 0."""
-
-    Ixx: InertiaValue = 0.0
-    Iyy: InertiaValue = 0.0
-    Izz: InertiaValue = 0.0
-    Ixy: ProductOfInertia = 0.0
-    Ixz: ProductOfInertia = 0.0
-    Iyz: ProductOfInertia = 0.0
-
-    def tensor(self) -> tuple[tuple[float, float, float], ...]:
-        """The symmetric 3×3 tensor."""
-        return (
-            (self.Ixx, self.Ixy, self.Ixz),
-            (self.Ixy, self.Iyy, self.Iyz),
-            (self.Ixz, self.Iyz, self.Izz),
-        )
-
-
-Row3 = tuple[ProductOfInertia, ProductOfInertia, ProductOfInertia]
-
-
-def _inertia_kind(value: object) -> str:
-    return "matrix" if isinstance(value, (list, tuple)) else "components"
-
-
-InertiaSpec = Annotated[
-    Annotated[InertiaComponents, Tag("components")]
-    | Annotated[tuple[Row3, Row3, Row3], Tag("matrix")],
-    Discriminator(_inertia_kind),
-]
 ZERO_INERTIA = InertiaComponents()  # a lumped mass's (the core LumpedMass has no default)
 
 
@@ -385,66 +321,6 @@ class MeshSpec(_Strict):
         core_default(MeshControl, "interface_degree"),
         description="polynomial degree of the shared sections inside journals and pins",
     )
-
-
-class BearingOverride(_Strict):
-    """Per-bearing values that replace the common ones."""
-
-    ky: Stiffness | None = None
-    kz: Stiffness | None = None
-    cy: Damping | None = None
-    cz: Damping | None = None
-    n_sets: int | None = Field(None, ge=1)
-
-
-class BearingsSpec(_Strict):
-    """Main bearings (one per journal): springs and dashpots in y and z."""
-
-    ky: Stiffness
-    kz: Stiffness
-    cy: Damping = core_default(Bearing, "cy")
-    cz: Damping = core_default(Bearing, "cz")
-    n_sets: int = Field(
-        core_default(Bearing, "n_sets"),
-        ge=1,
-        description="spring sets spread across the journal width",
-    )
-    overrides: dict[int, BearingOverride] = Field(default_factory=dict)
-
-
-class MountSpec(_Strict):
-    """Engine mount: a spring + dashpot in x, y and z from the block to ground."""
-
-    position: Point3
-    kx: Stiffness
-    ky: Stiffness
-    kz: Stiffness
-    cx: Damping = core_default(Mount, "cx")
-    cy: Damping = core_default(Mount, "cy")
-    cz: Damping = core_default(Mount, "cz")
-
-
-class BlockSpec(_Strict):
-    """The engine block as a rigid body on mounts."""
-
-    mass: PosMass
-    cg: Point3
-    inertia: InertiaSpec
-    mounts: list[MountSpec] = Field(min_length=1)
-
-
-class FreeBoundary(_Strict):
-    """Free-free (impact test on a sponge): 6 rigid-body modes."""
-
-    type: Literal["free"]
-
-
-class InstalledBoundary(_Strict):
-    """In the engine: bearings to ground, or to a rigid block on mounts."""
-
-    type: Literal["installed"]
-    bearings: BearingsSpec
-    block: BlockSpec | None = None
 
 
 class AnalysisSpec(_Strict):
