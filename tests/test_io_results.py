@@ -125,7 +125,7 @@ def test_failure_keeps_the_previous_result(
 ) -> None:
     files = res.write_outputs(tmp_path, case, fake_model(), fake_result(2))
     before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
-    monkeypatch.setattr(res, "_write_model", _boom)
+    monkeypatch.setattr(res, "write_model", _boom)  # the /model writer, as results calls it
     with pytest.raises(RuntimeError):
         res.write_outputs(tmp_path, case, fake_model(), fake_result(5))
     assert {p.name: p.read_bytes() for p in tmp_path.iterdir()} == before
