@@ -302,3 +302,43 @@ def test_a_store_of_pairs_only_keeps_no_arrays() -> None:
         assert store.stored_arrays("reduced-core", ("web", 1), ("a",)) is None
     finally:
         store.use_store(None)
+
+
+def test_a_part_the_study_does_not_change_keeps_no_core(one_process) -> None:
+    """keep_cores(varying=keys): a cut part whose key the study does not change is
+    condensed as it is, exactly the direct condensation, and keeps nothing (a reduced
+    fan web core costs ~5 s of CPU a half for no variant); with its key in ``varying``
+    both halves keep a core.  Reference: the same web condensed with nothing kept."""
+    K_direct, _ = web.condensed_web.__wrapped__(SPEC)
+    reuse.keep_cores(2, varying=frozenset())
+    K_plain, _ = web.condensed_web.__wrapped__(SPEC)
+    assert not reuse._KEPT and np.array_equal(K_plain, K_direct)
+    cut = web.sweep_cut(SPEC)
+    assert cut is not None
+    reuse.keep_cores(2, varying=frozenset({cut.key}))
+    web.condensed_web.__wrapped__(SPEC)
+    assert len(reuse._KEPT) == 2
+
+
+def test_varying_cut_keys_are_the_webs_the_variables_change() -> None:
+    """cases/optimize_fan.yaml changes the fan counterweights of webs 1, 4, 5, 8: the
+    cut key those webs share is the one varying key; the plain arms (webs 2, 3, 6, 7,
+    no counterweight, one spec in every design) are not, nor is anything in a study
+    whose designs are all the base."""
+    from pathlib import Path
+
+    import crankfe
+    from crankfe.core.model.design import changes_at
+    from crankfe.core.model.placement import varying_cut_keys, web_specs
+    from crankfe.core.model.variants import apply_changes
+
+    problem = crankfe.load_optimize(Path(__file__).parent.parent / "cases" / "optimize_fan.yaml")
+    crank, mesh = problem.case.crankshaft, problem.case.mesh
+    low = apply_changes(crank, changes_at(problem, tuple(v.lower for v in problem.variables)))
+    keys = varying_cut_keys([crank, low], mesh)
+    cuts = [web.sweep_cut(spec) for spec in web_specs(crank, mesh)]
+    assert all(c is not None for c in cuts)
+    changed = [c.key in keys for c in cuts if c is not None]
+    assert changed == [True, False, False, True, True, False, False, True]
+    assert len(keys) == 1
+    assert varying_cut_keys([crank, crank], mesh) == frozenset()

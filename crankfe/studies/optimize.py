@@ -249,6 +249,27 @@ def _local(ev: _Evaluator, start: Evaluation) -> None:
                       "maxiter": max(len(z0) + 2, s.local_evaluations)})  # fmt: skip
 
 
+def _varying_cores(problem: OptimizeProblem) -> frozenset[object] | None:
+    """The cut keys of the webs the variables change
+    (:func:`crankfe.core.model.placement.varying_cut_keys`, from the base design and the
+    designs at the lower and at the upper bounds); None (every cut part) when neither
+    bound is a valid geometry."""
+    from crankfe.core.geometry.geometry import GeometryError
+    from crankfe.core.model.design import changes_at
+    from crankfe.core.model.placement import varying_cut_keys
+    from crankfe.core.model.variants import apply_changes
+
+    crank = problem.case.crankshaft
+    cranks = [crank]
+    for bound in ("lower", "upper"):
+        x = tuple(float(getattr(v, bound)) for v in problem.variables)
+        try:
+            cranks.append(apply_changes(crank, changes_at(problem, x)))
+        except GeometryError:  # the search meets it as a failed design
+            continue
+    return varying_cut_keys(cranks, problem.case.mesh) if len(cranks) > 1 else None
+
+
 def run_optimize(
     problem: OptimizeProblem,
     store: EvaluationStore,
@@ -266,7 +287,8 @@ def run_optimize(
     )
     done = len(store.finished())
     if cores:  # the designs still to evaluate share the cores (at most)
-        keep_cores(_KEPT_HALVES, reduced=True, uses=budget(problem) - done)
+        keep_cores(_KEPT_HALVES, reduced=True, uses=budget(problem) - done,
+                   varying=_varying_cores(problem))  # fmt: skip
     try:
         with stage("evaluations", total=budget(problem), done=done) as s, \
                 _Backend(problem, workers, scheduler) as backend:  # fmt: skip

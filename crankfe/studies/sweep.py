@@ -222,6 +222,20 @@ def _sharing(todo: list[Variant]) -> int:
     return sharing + any(not any(c.changes_webs for c in v.changes) for v in todo)
 
 
+def _varying_cores(plan: SweepPlan, todo: list[Variant]) -> frozenset[object] | None:
+    """The cut keys of the webs the variants to evaluate change, the base among them
+    (:func:`crankfe.core.model.placement.varying_cut_keys`); None (every cut part) if a
+    variant's geometry is invalid (its evaluation reports it)."""
+    from crankfe.core.model.placement import varying_cut_keys
+
+    base = plan.case.crankshaft
+    try:
+        cranks = [base, *(apply_changes(base, v.changes) for v in todo)]
+    except GeometryError:
+        return None
+    return varying_cut_keys(cranks, plan.case.mesh)
+
+
 def _share_cores(todo: list[Variant]) -> bool:
     """Whether enough geometries share the cores for them to be kept reduced."""
     return _sharing(todo) >= _SHARED_USES
@@ -254,7 +268,8 @@ def run_sweep(
     if any(c.changes_webs for v in todo for c in v.changes):
         # the two halves of up to 4 distinct webs: variants redo only what changed
         uses = _sharing(todo)
-        keep_cores(_KEPT_HALVES, reduced=_share_cores(todo), uses=uses)
+        keep_cores(_KEPT_HALVES, reduced=_share_cores(todo), uses=uses,
+                   varying=_varying_cores(plan, todo))  # fmt: skip
     stream = _dask(plan, todo, scheduler) if scheduler else _local(plan, todo, workers)
     n = len(plan.variants)
     try:

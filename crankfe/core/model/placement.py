@@ -36,7 +36,7 @@ from crankfe.core.model.supports import MeshControl
 from crankfe.core.reduction.matscale import at_reference, scaled
 from crankfe.core.reduction.segment import CylinderSpec, condensed_cylinder
 from crankfe.core.reduction.store import condensed, lookup, remember
-from crankfe.core.reduction.web import WebSpec, condensed_web, tip_point
+from crankfe.core.reduction.web import WebSpec, condensed_web, sweep_cut, tip_point
 from crankfe.core.runtime.parallel import run_pair
 from crankfe.core.runtime.progress import stage
 
@@ -51,7 +51,9 @@ __all__ = [
     "part_dof",
     "reach_stations",
     "solid_lengths",
+    "varying_cut_keys",
     "web_size",
+    "web_specs",
     "web_stubs",
 ]
 
@@ -452,6 +454,28 @@ def add_solid_parts(b: ModelBuilder, mesh: MeshControl, condenser: Condenser | N
         cw = getattr(crank.throws[wp.throw], f"{wp.side}_counterweight")
         if cw is not None:
             _add_counterweight(b, part.name, part.nodes[0], wp, cw)
+
+
+def web_specs(crank: Crankshaft, mesh: MeshControl) -> list[WebSpec]:
+    """Every web's 3D model, as :func:`add_solid_parts` condenses it (reference material)."""
+    stubs = [(js[0], ps[0]) for js, ps in reach_stations(crank, mesh)]
+    return [at_reference(_web_spec(crank, wp, st, mesh))
+            for wp, st in zip(web_placements(crank), stubs)]  # fmt: skip
+
+
+def varying_cut_keys(cranks: Sequence[Crankshaft], mesh: MeshControl) -> frozenset[object]:
+    """The cores (:func:`crankfe.core.reduction.web.sweep_cut` keys) that the crankshafts
+    of a study share between webs that differ beyond the cut: the parts worth keeping a
+    core for (:func:`crankfe.core.reduction.reuse.keep_cores`).  A web the study never
+    changes (the plain arms of a fan crank) has one spec for its key and is left out: a
+    reduced fan web core costs ~5 s of CPU a half, used by no variant."""
+    specs: dict[object, set[WebSpec]] = {}
+    for crank in cranks:
+        for spec in web_specs(crank, mesh):
+            cut = sweep_cut(spec)
+            if cut is not None:
+                specs.setdefault(cut.key, set()).add(spec)
+    return frozenset(key for key, seen in specs.items() if len(seen) > 1)
 
 
 def _add_counterweight(

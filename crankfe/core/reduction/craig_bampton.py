@@ -48,6 +48,7 @@ from crankfe.core.reduction.reuse import (
     kept_half,
     padded,
     remember_half,
+    varies,
 )
 from crankfe.core.runtime.parallel import run_pair
 
@@ -407,7 +408,9 @@ def reduce_mirrored(
     weights = element_weights(X, conn) if mirrored else np.ones(conn.shape[0])
     bricks = _Bricks(conn, weights, K_u, M_u, inverse, scale)
     halves = mirror_halves(X, G, free, parity) if mirrored else [whole_part(X, G, free, parity)]
-    keeping = (cut, cut.touches(X[conn])) if cut is not None and keeps_cores() else None
+    keeping = None
+    if cut is not None and keeps_cores() and varies(cut.key):  # a part the study changes
+        keeping = (cut, cut.touches(X[conn]))
 
     def reduce(h: int) -> tuple[HalfReduction, KeptHalf | None]:
         if keeping is None:
@@ -433,8 +436,8 @@ def _reducing(cut: Cut | None) -> bool:
     keeps them reduced, and none is kept for this part yet): then one after the other,
     not on two processes, for the peak memory (~290 MB a fan web half's reduction,
     issue 22 §5) at the cost of ~3 s once."""
-    return (cut is not None and keeps_cores() and keeps_reduced(large=True)
-            and kept_half((cut.key, 0)) is None)  # fmt: skip
+    return (cut is not None and keeps_cores() and varies(cut.key)
+            and keeps_reduced(large=True) and kept_half((cut.key, 0)) is None)  # fmt: skip
 
 
 def _assembled(

@@ -64,6 +64,7 @@ __all__ = [
     "remember_half",
     "sharing_variant",
     "trim_heap",
+    "varies",
 ]
 
 
@@ -302,13 +303,16 @@ _KEPT: dict[object, KeptHalf] = {}
 _LIMIT = [0]
 _REDUCED = [True, True]  # the study's choice, the current variant's
 _USES = [0]  # how many variants of the study will share the cores
+_VARYING: list[frozenset[object] | None] = [None]  # the cut keys the study changes
 #: a core whose boundary is large (a fan web's, ~840 DOF) is kept reduced only by a study
 #: of at least this many sharing variants: reducing it costs ~3.5 s of CPU a half, and
 #: saves ~0.35 s a variant against a factored core (issue 22 §5, docs/optimize.md)
 MANY_USES = 20
 
 
-def keep_cores(n: int, reduced: bool = True, uses: int = 0) -> None:
+def keep_cores(
+    n: int, reduced: bool = True, uses: int = 0, varying: frozenset[object] | None = None
+) -> None:
     """Keep the cores of the last ``n`` cut part halves (0, the default: none; a reduced
     web half's holds some 10 MB (a fan web's 13 MB), a factored one 60 MB (110 MB)).
     While on, the parts that have a cut are condensed with their kept cores (module
@@ -316,8 +320,12 @@ def keep_cores(n: int, reduced: bool = True, uses: int = 0) -> None:
     rarely share a core: a reduced core pays off from its third use, a factored one
     costs what a direct condensation does; a reduced core in the persistent store is
     still used); ``uses``: how many variants will share the cores (from
-    :data:`MANY_USES` on, a core with a large boundary is kept reduced too)."""
+    :data:`MANY_USES` on, a core with a large boundary is kept reduced too); ``varying``:
+    the keys of the cuts (:attr:`Cut.key`) whose parts the study changes (None: every
+    cut part), the rest are condensed as they are
+    (:func:`crankfe.core.model.placement.varying_cut_keys`)."""
     was = keeps_cores()
+    _VARYING[0] = varying
     _LIMIT[0] = max(0, int(n))
     _REDUCED[:] = [bool(reduced), True]
     _USES[0] = int(uses)
@@ -343,6 +351,12 @@ def _forget_condensed_webs() -> None:
 
 def keeps_cores() -> bool:
     return _LIMIT[0] > 0
+
+
+def varies(key: object) -> bool:
+    """Whether the study changes the part cut under ``key`` (its core is worth keeping)."""
+    chosen = _VARYING[0]
+    return chosen is None or key in chosen
 
 
 def keeps_reduced(large: bool = False) -> bool:
