@@ -199,6 +199,40 @@ def test_cut_cells_integrate_moments_exactly() -> None:
     assert np.all(np.abs(tot - ref) <= 1e-10 * _scale(ref))
 
 
+def test_cut_cells_met_again_are_the_clipped_ones(monkeypatch) -> None:
+    """A counterweight variant's cells away from its counterweight's edge come from the
+    memo of clipped cells (crankfe.core.elements.cutcell._CELLS, keyed by the box, the
+    boundary pieces near it and whether its centre is inside); the variant's cells are
+    bit-identical to those clipped afresh with the memo empty, and cells were served."""
+    import dataclasses
+
+    from crankfe.core.elements import cutcell
+
+    s_e, t_e = np.linspace(-0.0851, 0.0765, 25), np.linspace(-0.081, 0.081, 25)
+    variant = dataclasses.replace(
+        FAN, counterweight=FanCounterweight(0.080, math.radians(60), 0.015)
+    )
+    monkeypatch.setattr(cutcell, "_CELLS", {})
+    cut_cells(fan_regions(FAN, R_CRANK)[1], s_e, t_e)
+    clipped = []
+    fresh = cutcell._clipped_cell
+
+    def spy(*args):
+        clipped.append(args[1])
+        return fresh(*args)
+
+    monkeypatch.setattr(cutcell, "_clipped_cell", spy)
+    warm = cut_cells(fan_regions(variant, R_CRANK)[1], s_e, t_e)
+    n_warm = len(clipped)
+    monkeypatch.setattr(cutcell, "_CELLS", {})
+    cold = cut_cells(fan_regions(variant, R_CRANK)[1], s_e, t_e)
+    n_cold = len(clipped) - n_warm  # every near cell (measured: 204, 102 of them served warm)
+    assert 0 < n_warm <= 0.75 * n_cold  # the edge's cells clipped anew, the rest served
+    for a, b in zip((warm.state, warm.cut, warm.points, warm.weights),
+                    (cold.state, cold.cut, cold.points, cold.weights)):  # fmt: skip
+        assert np.array_equal(a, b)
+
+
 @pytest.mark.parametrize(
     ("change", "key"),
     [({"pin_boss_radius": 0.020}, "pin_boss_radius"),

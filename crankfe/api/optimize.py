@@ -46,14 +46,12 @@ def optimize(
     recording every evaluation in ``out/<name>.h5`` as it finishes; a rerun replays the
     recorded ones.  ``on_evaluation`` sees each new evaluation."""
     from crankfe.io.results_optimize import OptimizeStore
-    from crankfe.studies.optimize import run_optimize
-    from crankfe.studies.optimize_eval import comparison
+    from crankfe.studies.optimize import run_compared
 
     problem = problem if isinstance(problem, OptimizeProblem) else load_optimize(problem)
     path = Path(out) / f"{problem.path.stem}.h5"
     store = OptimizeStore(path, problem)
-    run = run_optimize(problem, store, workers, scheduler, on_evaluation)
-    rows = comparison(problem, run)
+    run, rows = run_compared(problem, store, workers, scheduler, on_evaluation)
     store.finish(run, rows)
     analysis = f"counterweight optimisation of {problem.base_case}"
     info = ResultInfo("optimize", problem.name, problem.name, analysis, source=path)

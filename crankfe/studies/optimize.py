@@ -28,6 +28,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from crankfe.core.model.design import (
+    ComparisonRow,
     Evaluation,
     OptimizeProblem,
     OptimizeRun,
@@ -37,9 +38,11 @@ from crankfe.core.model.design import (
 from crankfe.core.reduction.reuse import any_kept, keep_cores, keeps_cores, trim_heap
 from crankfe.core.runtime.progress import Stage, stage
 
-from .optimize_eval import context, evaluate_point
+from .optimize_eval import comparison, context, evaluate_point
 
-__all__ = ["EvaluationStore", "budget", "evaluate_trimmed", "point_key", "run_optimize"]
+__all__ = [
+    "EvaluationStore", "budget", "evaluate_trimmed", "point_key", "run_compared", "run_optimize",
+]  # fmt: skip
 
 FAILED = 1e12
 INFEASIBLE = 1e9
@@ -126,6 +129,8 @@ class _Backend:
                 k += 1
             self.start_pool()  # the workers inherit the cores (shared pages, not copies)
             yield from ((i + k, e) for i, e in self.run(xs[k:], base))
+        elif self.pool is not None and len(xs) == 1:  # the local phase's one design: here,
+            yield 0, evaluate_trimmed(self.problem, xs[0], base)  # its web halves on 2 cores
         elif self.pool is not None:
             from concurrent.futures import as_completed as completed
 
@@ -279,9 +284,32 @@ def run_optimize(
 ) -> OptimizeRun:
     """Search ``problem`` (the base case, the global phase, the local one), recording
     every evaluation in ``store`` as it finishes and serving recorded ones from it."""
+    return _run(problem, store, workers, scheduler, on_evaluation, compare=False)[0]
+
+
+def run_compared(
+    problem: OptimizeProblem,
+    store: EvaluationStore,
+    workers: int = 1,
+    scheduler: str | None = None,
+    on_evaluation: Callable[[Evaluation], None] | None = None,
+) -> tuple[OptimizeRun, tuple[ComparisonRow, ...]]:
+    """:func:`run_optimize` and the base-against-optimum table
+    (:func:`~crankfe.studies.optimize_eval.comparison`), made while the web cores are
+    still kept: the base's webs are this process's, the optimum's coupled to the cores
+    as its evaluation was (its RMS the evaluation's), not condensed again directly."""
+    return _run(problem, store, workers, scheduler, on_evaluation, compare=True)
+
+
+def _run(
+    problem: OptimizeProblem,
+    store: EvaluationStore,
+    workers: int,
+    scheduler: str | None,
+    on_evaluation: Callable[[Evaluation], None] | None,
+    compare: bool,
+) -> tuple[OptimizeRun, tuple[ComparisonRow, ...]]:
     context(problem)  # errors surface here, and forked workers inherit it
-    crank = problem.case.crankshaft
-    base_x = tuple(v.base_value(crank) for v in problem.variables)
     cores = problem.search.reuse_cores and any(
         v.key not in ("mass", "centroid_radius") for v in problem.variables
     )
@@ -290,22 +318,36 @@ def run_optimize(
         keep_cores(_KEPT_HALVES, reduced=True, uses=budget(problem) - done,
                    varying=_varying_cores(problem))  # fmt: skip
     try:
-        with stage("evaluations", total=budget(problem), done=done) as s, \
-                _Backend(problem, workers, scheduler) as backend:  # fmt: skip
-            ev = _Evaluator(problem, store, backend, s, on_evaluation)
-            ev.phase = "base"
-            ev.base()
-            backend.start()
-            ev.phase = "global"
-            if problem.search.generations >= 0:
-                _global(ev, base_x)
-            start = pick_optimum(list(ev.asked["global"].values()))
-            ev.phase = "local"
-            if problem.search.local != "none" and start is not None:
-                _local(ev, start)
+        run = _search(problem, store, workers, scheduler, on_evaluation, done)
+        return run, (comparison(problem, run) if compare else ())
     finally:
         if cores:
             keep_cores(0)
+
+
+def _search(
+    problem: OptimizeProblem,
+    store: EvaluationStore,
+    workers: int,
+    scheduler: str | None,
+    on_evaluation: Callable[[Evaluation], None] | None,
+    done: int,
+) -> OptimizeRun:
+    """The three phases, then the optimum of every evaluation asked for."""
+    base_x = tuple(v.base_value(problem.case.crankshaft) for v in problem.variables)
+    with stage("evaluations", total=budget(problem), done=done) as s, \
+            _Backend(problem, workers, scheduler) as backend:  # fmt: skip
+        ev = _Evaluator(problem, store, backend, s, on_evaluation)
+        ev.phase = "base"
+        ev.base()
+        backend.start()
+        ev.phase = "global"
+        if problem.search.generations >= 0:
+            _global(ev, base_x)
+        start = pick_optimum(list(ev.asked["global"].values()))
+        ev.phase = "local"
+        if problem.search.local != "none" and start is not None:
+            _local(ev, start)
     asked = {k: e for d in ev.asked.values() for k, e in d.items()}
     evaluations = tuple(sorted(asked.values(), key=lambda e: e.index))
     optimum = pick_optimum(evaluations)

@@ -338,6 +338,7 @@ def detail(problem: OptimizeProblem, x: tuple[float, ...] | None) -> Detail:
     """The table's numbers of the design at ``x`` (None: the base case); a run-up
     term's peak among them."""
     changes = changes_at(problem, x) if x is not None else ()
+    sharing_variant(all(c.keeps_web_cores for c in changes))  # as evaluate_point says
     crank = apply_changes(problem.case.crankshaft, changes)
     mp = geometry_mass_properties(crank)
     u = unbalance_of(mp)

@@ -44,18 +44,26 @@ class CellQuadrature:
     weights: np.ndarray  # (n_cut, k)
 
 
-def _boundary_in_box(region: Region, box: tuple[float, ...], tol: float) -> list:
-    """Boundary pieces of box ∩ region, or [] when no boundary piece enters the box."""
+def _touching(region: Region, box: tuple[float, ...], tol: float) -> np.ndarray:
+    """Indices of the region's boundary pieces whose bounding boxes meet the box."""
     x0, x1, y0, y1 = box
-    corners = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
-    edges = [Line(corners[k], corners[(k + 1) % 4]) for k in range(4)]
     lo, hi = region.piece_boxes
-    touching = np.flatnonzero(
+    return np.flatnonzero(
         (lo[:, 0] < x1 + tol)
         & (hi[:, 0] > x0 - tol)
         & (lo[:, 1] < y1 + tol)
         & (hi[:, 1] > y0 - tol)
     )
+
+
+def _boundary_in_box(
+    region: Region, box: tuple[float, ...], tol: float, touching: np.ndarray
+) -> list:
+    """Boundary pieces of box ∩ region, or [] when no boundary piece enters the box
+    (``touching``: :func:`_touching`)."""
+    x0, x1, y0, y1 = box
+    corners = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
+    edges = [Line(corners[k], corners[(k + 1) % 4]) for k in range(4)]
     inner = []
     for p in (region.pieces[k] for k in touching):
         us = [u for e in edges for u, _ in crossings(p, e)]
@@ -187,37 +195,69 @@ def _fit(
 def cut_cells(region: Region, s_edges: np.ndarray, t_edges: np.ndarray) -> CellQuadrature:
     """State of every in-plane cell of the grid (s_edges × t_edges) and the quadrature
     of the cut ones.  Cells whose centre lies farther from the boundary than their
-    half-diagonal are whole; the others are clipped exactly."""
+    half-diagonal are whole; the others are clipped exactly (:func:`_clipped_cell`)."""
     S, T = np.meshgrid(
         0.5 * (s_edges[:-1] + s_edges[1:]), 0.5 * (t_edges[:-1] + t_edges[1:]), indexing="ij"
     )
     centres = np.column_stack([S.ravel(), T.ravel()])
     ds, dt = np.meshgrid(np.diff(s_edges), np.diff(t_edges), indexing="ij")
     half_diag = 0.5 * np.hypot(ds, dt).ravel()
-    state = np.where(region.contains(centres), 1, 0)
+    inside = region.contains(centres)
+    state = np.where(inside, 1, 0)
     near = np.flatnonzero(region.distance(centres) < half_diag * (1.0 + 1e-9))
-    tol = 1e-12 * region.extent
     cut, pts, wts = [], [], []
     n_t = t_edges.size - 1
     for k in near:
         i, j = divmod(int(k), n_t)
-        box = (s_edges[i], s_edges[i + 1], t_edges[j], t_edges[j + 1])
-        pieces = _boundary_in_box(region, box, tol)
-        if not pieces:
+        box = (float(s_edges[i]), float(s_edges[i + 1]), float(t_edges[j]), float(t_edges[j + 1]))
+        tol = 1e-11 * (box[1] - box[0] + box[3] - box[2])  # the cell's own: not the region's
+        touching = _touching(region, box, tol)
+        key = (box, tuple(region.pieces[m] for m in touching), bool(inside[k]))
+        cell = _CELLS.pop(key, _UNSEEN)
+        if cell is _UNSEEN:
+            cell = _clipped_cell(region, box, tol, touching)
+        _CELLS[key] = cell  # the most recently used last
+        if len(_CELLS) > _CELLS_KEPT:
+            _CELLS.pop(next(iter(_CELLS)))
+        if cell is None:
             continue
-        mono = clipped_moments(pieces, box)
-        if mono[0, 0] <= 1e-9 * 4.0:
-            state[k] = 0
-            continue
-        if mono[0, 0] >= 4.0 * (1.0 - 1e-12):
-            state[k] = 1
-            continue
-        state[k] = 2
-        p, w = _fit(region, box, pieces, _legendre_moments(mono))
-        cut.append(k)
-        pts.append(p)
-        wts.append(w)
+        state[k] = cell[0]
+        if cell[0] == 2:
+            cut.append(k)
+            pts.append(cell[1])
+            wts.append(cell[2])
     return _packed(state.reshape(S.shape), cut, pts, wts)
+
+
+_Cell = tuple[int, np.ndarray, np.ndarray] | None
+#: clipped cells by their box, the boundary pieces whose boxes meet it and whether its
+#: centre is inside (all the clipping reads): a counterweight variant's cells away from
+#: its counterweight's edge are its base's (~40 % of a fan web's near cells)
+_CELLS: dict[tuple[object, ...], _Cell] = {}
+_CELLS_KEPT = 4096  # ~3 MB
+_UNSEEN = (-1, np.zeros((0, 2)), np.zeros(0))
+
+
+def _clipped_cell(
+    region: Region, box: tuple[float, ...], tol: float, touching: np.ndarray
+) -> _Cell:
+    """(state, points, weights) of a cell the boundary may cross: None if no boundary
+    piece enters it (its centre says), 0 or 1 if the clipped part is empty or whole."""
+    pieces = _boundary_in_box(region, box, tol, touching)
+    if not pieces:
+        return None
+    mono = clipped_moments(pieces, box)
+    if mono[0, 0] <= 1e-9 * 4.0:
+        return 0, _NONE2, _NONE1
+    if mono[0, 0] >= 4.0 * (1.0 - 1e-12):
+        return 1, _NONE2, _NONE1
+    p, w = _fit(region, box, pieces, _legendre_moments(mono))
+    p.setflags(write=False)
+    w.setflags(write=False)
+    return 2, p, w
+
+
+_NONE2, _NONE1 = np.zeros((0, 2)), np.zeros(0)
 
 
 def _packed(state: np.ndarray, cut: list, pts: list, wts: list) -> CellQuadrature:

@@ -184,17 +184,16 @@ def assemble_half(
     coef = np.where(nnz == 1, T.data[first], 0.0)
     simple = np.all(nnz[dofs] <= 1, axis=1)
     w = weights * scale
-    parts = []
+    total = sp.csc_matrix((n, n))
     direct = np.flatnonzero(simple & (weights > 0.0))
     for e in np.array_split(direct, max(1, direct.size // _CHUNK)):
         c = coef[dofs[e]] * np.sqrt(w[e])[:, None]
-        parts.append(_triplets(col[dofs[e]], E(inverse[e]) * c[:, :, None] * c[:, None, :], lower))
+        r, cc, v = _triplets(col[dofs[e]], E(inverse[e]) * c[:, :, None] * c[:, None, :], lower)
+        total += sp.csc_matrix((v, (r, cc)), shape=(n, n))  # a chunk's triplets at a time
     tied = np.flatnonzero(~simple & (weights > 0.0))
     if tied.size:
         r, c, v = _triplets(dofs[tied], E(inverse[tied]) * w[tied, None, None], False)
-        Kt = (T.T @ (sp.csr_matrix((v, (r, c)), shape=(T.shape[0],) * 2) @ T)).tocoo()
-        keep = Kt.row >= Kt.col if lower else slice(None)
-        parts.append((Kt.row[keep], Kt.col[keep], Kt.data[keep]))
-    rows, cols, vals = (np.concatenate(x) for x in zip(*parts))
-    del parts
-    return sp.csc_matrix((vals, (rows, cols)), shape=(n, n))
+        Kt = (T.T @ (sp.csr_matrix((v, (r, c)), shape=(T.shape[0],) * 2) @ T)).tocsc()
+        total += sp.tril(Kt, format="csc") if lower else Kt
+    total.sort_indices()
+    return total

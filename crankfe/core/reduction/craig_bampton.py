@@ -87,19 +87,21 @@ class HalfReduction:
 
 
 def _m_orthonormal(
-    W: np.ndarray, MW: np.ndarray, V: np.ndarray, MV: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """(W, M W) with W made M-orthonormal and M-orthogonal to the M-orthonormal V
-    (classical Gram–Schmidt, twice, then Cholesky QR); M W is carried along."""
+    W: np.ndarray, images: list[np.ndarray], V: np.ndarray, V_images: list[np.ndarray]
+) -> tuple[np.ndarray, list[np.ndarray]]:
+    """W made M-orthonormal and M-orthogonal to the M-orthonormal V (classical
+    Gram–Schmidt, twice, then Cholesky QR), with its ``images`` A W under linear maps
+    (M W first, then K W: known from the solve) carried along, V's in ``V_images``."""
     for _ in range(2):
         if V.shape[1]:
-            c = V.T @ MW
-            W, MW = W - V @ c, MW - MV @ c
-        C = W.T @ MW
+            c = V.T @ images[0]
+            W = W - V @ c
+            images = [A - AV @ c for A, AV in zip(images, V_images)]
+        C = W.T @ images[0]
         R = cholesky(0.5 * (C + C.T), lower=False)
         W = solve_triangular(R, W.T, trans=1, lower=False).T
-        MW = solve_triangular(R, MW.T, trans=1, lower=False).T
-    return W, MW
+        images = [solve_triangular(R, A.T, trans=1, lower=False).T for A in images]
+    return W, images
 
 
 def lowest_modes(
@@ -117,20 +119,20 @@ def lowest_modes(
     b, N = n + 2, M.shape[0]
     if 20 * b >= N:  # too small for a Krylov space to pay off (or to exist): dense
         return _dense_modes(M, factor, n)
-    W = factor.solve(M @ np.random.default_rng(seed).standard_normal((N, b)))
+    KW = M @ np.random.default_rng(seed).standard_normal((N, b))
+    W = factor.solve(KW)  # K W = KW: each block is a solve, so K V needs no product
     # the basis V, M V and K V in place, room for the 6 blocks a web half needs (grown
     # 4 blocks at a time beyond): no copies per block, and K φ = (K V) Y for the
     # residuals without another product with K
     room = 6 * b
     Vs, MVs, KVs = np.empty((N, room)), np.empty((N, room)), np.empty((N, room))
-    W, MW = _m_orthonormal(W, M @ W, Vs[:, :0], MVs[:, :0])
+    W, (MW, KW) = _m_orthonormal(W, [M @ W, KW], Vs[:, :0], [MVs[:, :0], KVs[:, :0]])
     H = np.zeros((0, 0))  # Vᵀ K V
     for block in range(_MAX_BLOCKS):
         m = block * b
         if m + b > room:
             room += 4 * b
             Vs, MVs, KVs = (np.hstack([A, np.empty((N, 4 * b))]) for A in (Vs, MVs, KVs))
-        KW = factor.matvec(W)
         H = np.block([[H, Vs[:, :m].T @ KW], [KW.T @ Vs[:, :m], W.T @ KW]])
         Vs[:, m : m + b], MVs[:, m : m + b], KVs[:, m : m + b] = W, MW, KW
         V, MV, KV = Vs[:, : m + b], MVs[:, : m + b], KVs[:, : m + b]
@@ -140,7 +142,7 @@ def lowest_modes(
             idx = np.argmax(np.abs(phi), axis=0)
             return lam, phi * np.sign(phi[idx, np.arange(n)])  # largest entry positive
         W = factor.solve(MW)
-        W, MW = _m_orthonormal(W, M @ W, V, MV)
+        W, (MW, KW) = _m_orthonormal(W, [M @ W, MW], V, [MV, KV])
     raise np.linalg.LinAlgError("fixed-interface modes did not converge")
 
 

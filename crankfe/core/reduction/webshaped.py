@@ -277,19 +277,21 @@ def cut_matrices(
     M = np.empty((first.size, 27, 27))
     for k, name in enumerate(names):
         if name in _KEPT_BRICKS:
-            K[k], M[k] = _KEPT_BRICKS[name]
+            K[k], M[k] = _KEPT_BRICKS[name] = _KEPT_BRICKS.pop(name)  # the newest: used
     if todo:
         K[todo], M[todo] = _integrated(X[first[todo]], bricks, first[todo], (E, nu, rho))
     if keeps_cores():  # a sweep: the next variant's core cut bricks are the same
-        while len(_KEPT_BRICKS) > _KEPT_LIMIT:
-            _KEPT_BRICKS.pop(next(iter(_KEPT_BRICKS)))
         _KEPT_BRICKS.update({names[k]: (K[k].copy(), M[k].copy()) for k in todo})  # not views
+        while len(_KEPT_BRICKS) > _KEPT_LIMIT:  # the least recently used go
+            _KEPT_BRICKS.pop(next(iter(_KEPT_BRICKS)))
     return K, M, inverse.ravel()
 
 
 _KEPT_BRICKS: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
 # ~30 MB (each entry its own copy: a view kept a variant's whole array of cut bricks,
-# ~7 MB a fan web, alive); filled only while a sweep keeps cores (crankfe.core.reduction.reuse)
+# ~7 MB a fan web, alive); filled only while a sweep keeps cores (crankfe.core.reduction.reuse);
+# least recently used out: a core's cut bricks, used by every variant, stay, a variant's
+# counterweight edge (a continuous variable's: never met again) goes
 _KEPT_LIMIT = 512
 
 
