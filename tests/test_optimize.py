@@ -327,3 +327,23 @@ def test_search_keys_are_not_part_of_an_evaluations_fingerprint(tmp_path: Path) 
     assert a.fingerprint == b.fingerprint
     c = load_optimize(_write(tmp_path, GRID.replace("max: 5e-4 kg m", "max: 6e-4 kg m"), "c.yaml"))
     assert c.fingerprint != a.fingerprint
+
+
+def test_table_is_made_while_the_cores_are_kept(tmp_path: Path, monkeypatch) -> None:
+    """The base-against-optimum table (optimize_eval.comparison) is made before the web
+    cores are let go: the optimum's web is then coupled to the cores as its evaluation's
+    was (on the fan I4, session 13: the table's J2 RMS equal to the evaluation's, where a
+    direct re-condensation after the run gave 2e-9 apart), and the cores are let go
+    after it.  Here the keeping state is recorded by a stand-in for the table."""
+    from crankfe.core.reduction import reuse
+    from crankfe.studies import optimize as study
+
+    seen: list[bool] = []
+
+    def table(problem: object, run: object) -> tuple[()]:
+        seen.append(reuse.keeps_cores())
+        return ()
+
+    monkeypatch.setattr(study, "comparison", table)
+    optimize(_write(tmp_path, CLOSED), tmp_path / "out")
+    assert seen == [True] and not reuse.keeps_cores()
