@@ -98,13 +98,15 @@ def test_coupled_factor_solves_like_a_direct_one(monkeypatch) -> None:
     web.condensed_web.__wrapped__(BASE)
     monkeypatch.setattr(twolevel, "_free_factor", spy)
     web.condensed_web.__wrapped__(_spec(0.06, 1.4))
-    K, nm, nS, nD, coords_R = seen[0]
-    assert isinstance(K, sp.csr_matrix) and isinstance(nm, int) and isinstance(nD, int)
-    ff = K[nm:, nm:].tocsc()
+    entries, n, nS, nD, coords_R = seen[0]
+    assert isinstance(n, int) and isinstance(nS, int) and isinstance(nD, int)
+    rows, cols, vals = entries  # type: ignore[misc]
+    L = sp.csc_matrix((vals, (rows, cols)), shape=(n, n))  # the lower triangle's entries
+    ff = (L + L.T - sp.diags(L.diagonal())).tocsc()
     b = np.random.default_rng(3).standard_normal((ff.shape[0], 4))
     ref = sp.linalg.splu(ff).solve(b)
     split = free_factor(*seen[0])  # type: ignore[arg-type]
     assert nS < nD and all(f.update.size == 0 for f in split.fronts[-2:])
-    one = free_factor(K, nm, nD, nD, coords_R)  # type: ignore[arg-type]
+    one = free_factor(entries, n, nD, nD, coords_R)  # type: ignore[arg-type]
     for factor in (split, one):
         assert np.abs(factor.solve(b) - ref).max() <= 1e-10 * np.abs(ref).max()

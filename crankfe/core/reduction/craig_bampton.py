@@ -334,9 +334,9 @@ def _coupled(
     from crankfe.core.reduction.twolevel import couple
 
     nh = half.masters.size
-    K, M, factor = couple(kept.core, K_x, changing.mass(half.T), half.coords)
-    Kb, Mb = Blocks.split(K, nh, free=False), Blocks.split(M, nh)
-    del K, M  # peak memory: the factor holds K_ff, the blocks M
+    (fb, bb), M, factor = couple(kept.core, K_x, changing.mass(half.T), half.coords)
+    Kb, Mb = Blocks(sp.csr_matrix((0, 0)), fb, bb), Blocks.split(M, nh)
+    del M  # peak memory: the factor holds K_ff, the blocks M
     return reduce_half(factor, Kb, Mb, n_modes, 1e-4), kept
 
 

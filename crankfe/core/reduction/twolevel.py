@@ -41,6 +41,7 @@ coupled system is factorised with q apart from S (:func:`_free_factor`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
@@ -51,7 +52,6 @@ from crankfe.core.reduction.multifrontal import (
     cholesky,
     factorize,
     ordering,
-    permuted_lower,
 )
 
 __all__ = ["ReducedCore", "couple", "reduce_core", "separator"]
@@ -102,6 +102,12 @@ class ReducedCore:
             return sp.csr_matrix(parts, shape=(n, n))
 
         return cls(a["boundary"], n_masters, a["interior"], csr("K"), csr("M"), n_prefix)
+
+    @cached_property
+    def lower_entries(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(rows, cols, values) of K̂'s lower triangle (every variant's leading block)."""
+        L = sp.tril(self.K, format="coo")
+        return L.row.astype(np.int32), L.col.astype(np.int32), L.data  # int32: ~6 MB a fan half
 
     def serves(self, S: np.ndarray, n_prefix: int) -> bool:
         """Whether a variant whose changing bricks touch the core DOF ``S`` can be coupled
@@ -270,11 +276,13 @@ def _gram(G00: np.ndarray, G0r: np.ndarray, Grr: np.ndarray) -> np.ndarray:
 
 def couple(
     core: ReducedCore, K_lower: sp.spmatrix, M: sp.spmatrix, coords: np.ndarray
-) -> tuple[sp.csr_matrix, sp.csr_matrix, CholeskyFactor]:
-    """(K, M) of the half reduced to [b | S | q | R] with the changing bricks' matrices
-    (K's lower triangle, M: the half's numbering, n DOF) added to the core's, and the
-    Cholesky factor of its free block [S | q | R]; ``coords``: positions of the half's
-    free DOF (the nested dissection of R)."""
+) -> tuple[tuple[np.ndarray, np.ndarray], sp.csr_matrix, CholeskyFactor]:
+    """The half reduced to [b | S | q | R] with the changing bricks' matrices (K's lower
+    triangle, M: the half's numbering, n DOF) added to the core's: K's master blocks
+    (K_fb, K_bb) (dense), M, and the Cholesky factor of K's free block [S | q | R];
+    ``coords``: positions of the half's free DOF (the nested dissection of R).  K is
+    never assembled whole: its lower triangle's entries go straight to the blocks and
+    the factor (the core's dense S block alone is ~700 000 of them)."""
     n = K_lower.shape[0]
     nm, n_core = core.n_masters, core.K.shape[0]  # the core's coordinates: [b | S | q]
     rest = np.ones(n, dtype=bool)
@@ -285,10 +293,42 @@ def couple(
     where = np.full(n, -1)
     where[core.boundary] = np.arange(core.boundary.size)
     where[R] = n_core + np.arange(R.size)
-    K = _leading(core.K, N) + _renumbered(_full(K_lower), where, N)
+    rows, cols, vals = _lower_entries(core, K_lower, where)
     M_red = _leading(core.M, N) + _renumbered(sp.csr_matrix(M), where, N)
     nS = core.boundary.size - nm
-    return K, M_red, _free_factor(K, nm, nS, n_core - nm, coords[R - nm])
+    blocks = _master_blocks(rows, cols, vals, nm, N)
+    free = rows >= nm  # the lower triangle: a free row's columns may be masters
+    coupled = free & (cols >= nm)
+    entries = (rows[coupled] - nm, cols[coupled] - nm, vals[coupled])
+    return blocks, M_red, _free_factor(entries, N - nm, nS, n_core - nm, coords[R - nm])
+
+
+def _lower_entries(
+    core: ReducedCore, K_lower: sp.spmatrix, where: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The coupled K's lower triangle as entries (rows, cols, values) on [b | S | q | R],
+    the core's and the changing bricks' (renumbered by ``where``) side by side: a DOF
+    both touch appears twice, summed where the entries are assembled."""
+    A = sp.coo_matrix(K_lower)
+    r, c = where[A.row], where[A.col]
+    if (r < 0).any() or (c < 0).any():
+        raise ValueError("twolevel: the changing bricks reach the core's interior")
+    r, c = np.maximum(r, c), np.minimum(r, c)
+    cr, cc, cv = core.lower_entries
+    return np.concatenate([cr, r]), np.concatenate([cc, c]), np.concatenate([cv, A.data])
+
+
+def _master_blocks(
+    rows: np.ndarray, cols: np.ndarray, vals: np.ndarray, nm: int, n: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """(K_fb, K_bb) of the lower triangle's entries on n DOF, the first nm the masters."""
+    fb = np.zeros((n - nm, nm))
+    bb = np.zeros((nm, nm))
+    to_free = (rows >= nm) & (cols < nm)
+    np.add.at(fb, (rows[to_free] - nm, cols[to_free]), vals[to_free])
+    within = rows < nm
+    np.add.at(bb, (rows[within], cols[within]), vals[within])
+    return fb, bb + np.tril(bb, -1).T
 
 
 def _leading(A: sp.csr_matrix, N: int) -> sp.csr_matrix:
@@ -308,25 +348,39 @@ def _renumbered(A: sp.csr_matrix, where: np.ndarray, N: int) -> sp.csr_matrix:
 
 
 def _free_factor(
-    K: sp.csr_matrix, nm: int, nS: int, nD: int, coords_R: np.ndarray
+    entries: tuple[np.ndarray, np.ndarray, np.ndarray],
+    n: int,
+    nS: int,
+    nD: int,
+    coords_R: np.ndarray,
 ) -> CholeskyFactor:
-    """Multifrontal Cholesky of K's free block [D = S ∪ q | R]: R by nested dissection,
-    first, then S (dense) as its root front, then q: K̂ is diag(K_BB, Λ) and the
-    changing bricks reach no q, so K_qq = Λ couples to nothing and its fronts, blocks
-    of ``_Q_FRONT`` DOF, are roots with no update (on the fan web, |S| ~ 800 and |q| ~
-    900: a dense root front of S ∪ q cost ~10× the factorisation).  A q block that is
-    not diagonal (never, by construction) falls back to one root front of D."""
-    ff = K[nm:, nm:].tocsr()
-    nR = ff.shape[0] - nD
+    """Multifrontal Cholesky of K's free block [D = S ∪ q | R] (its lower triangle's
+    ``entries``, n DOF): R by nested dissection, first, then S (dense) as its root front,
+    then q: K̂ is diag(K_BB, Λ) and the changing bricks reach no q, so K_qq = Λ couples
+    to nothing and its fronts, blocks of ``_Q_FRONT`` DOF, are roots with no update (on
+    the fan web, |S| ~ 800 and |q| ~ 900: a dense root front of S ∪ q cost ~10× the
+    factorisation).  A q block that is not diagonal (never, by construction) falls back
+    to one root front of D."""
+    rows, cols, vals = entries
+    nR = n - nD
     if nR:
-        perm_R, tree = ordering(sp.tril(ff[nD:, nD:]).tocsr(), coords_R)
+        in_R = rows >= nD  # then cols ≥ nD too, or the entry couples R to D
+        in_R &= cols >= nD
+        shape = (nR, nR)
+        R_lower = sp.csr_matrix((vals[in_R], (rows[in_R] - nD, cols[in_R] - nD)), shape=shape)
+        perm_R, tree = ordering(R_lower, coords_R)
     else:
         perm_R, tree = np.zeros(0, dtype=np.int64), []
     children = set(range(len(tree))) - {c for _, _, kids in tree for c in kids}
-    q = ff[nS:nD]
-    if q.nnz != np.count_nonzero(q.diagonal(nS)):  # q coupled beyond its diagonal
+    in_q = ((rows >= nS) & (rows < nD)) | ((cols >= nS) & (cols < nD))
+    if np.any(in_q & (rows != cols)):  # q coupled beyond its diagonal
         nS = nD
     tree = [*tree, (nR, nR + nS, tuple(sorted(children)))]
     tree += [(a, min(a + _Q_FRONT, nR + nD), ()) for a in range(nR + nS, nR + nD, _Q_FRONT)]
     perm = np.concatenate([nD + perm_R, np.arange(nD)])
-    return factorize(permuted_lower(ff, perm), perm, tree)
+    inv = np.empty(n, dtype=np.int64)
+    inv[perm] = np.arange(n)
+    r, c = inv[rows], inv[cols]
+    lower = sp.csc_matrix((vals, (np.maximum(r, c), np.minimum(r, c))), shape=(n, n))
+    lower.sort_indices()
+    return factorize(lower, perm, tree)
