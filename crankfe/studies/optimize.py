@@ -258,7 +258,7 @@ def _varying_cores(problem: OptimizeProblem) -> frozenset[object] | None:
     """The cut keys of the webs the variables change
     (:func:`crankfe.core.model.placement.varying_cut_keys`, from the base design and the
     designs at the lower and at the upper bounds); None (every cut part) when neither
-    bound is a valid geometry."""
+    bound is a valid geometry or a web of one is not."""
     from crankfe.core.geometry.geometry import GeometryError
     from crankfe.core.model.design import changes_at
     from crankfe.core.model.placement import varying_cut_keys
@@ -272,7 +272,10 @@ def _varying_cores(problem: OptimizeProblem) -> frozenset[object] | None:
             cranks.append(apply_changes(crank, changes_at(problem, x)))
         except GeometryError:  # the search meets it as a failed design
             continue
-    return varying_cut_keys(cranks, problem.case.mesh) if len(cranks) > 1 else None
+    try:
+        return varying_cut_keys(cranks, problem.case.mesh) if len(cranks) > 1 else None
+    except GeometryError:
+        return None
 
 
 def run_optimize(

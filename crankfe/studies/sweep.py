@@ -230,10 +230,10 @@ def _varying_cores(plan: SweepPlan, todo: list[Variant]) -> frozenset[object] | 
 
     base = plan.case.crankshaft
     try:
-        cranks = [base, *(apply_changes(base, v.changes) for v in todo)]
+        return varying_cut_keys([base, *(apply_changes(base, v.changes) for v in todo)],
+                                plan.case.mesh)  # fmt: skip
     except GeometryError:
         return None
-    return varying_cut_keys(cranks, plan.case.mesh)
 
 
 def _share_cores(todo: list[Variant]) -> bool:

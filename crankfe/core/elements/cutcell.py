@@ -231,8 +231,11 @@ def cut_cells(region: Region, s_edges: np.ndarray, t_edges: np.ndarray) -> CellQ
 
 _Cell = tuple[int, np.ndarray, np.ndarray] | None
 #: clipped cells by their box, the boundary pieces whose boxes meet it and whether its
-#: centre is inside (all the clipping reads): a counterweight variant's cells away from
-#: its counterweight's edge are its base's (~40 % of a fan web's near cells)
+#: centre is inside: within the box the region's winding number changes only across
+#: those pieces, and the centre fixes its value, so that is what the clipping depends
+#: on (results bit-identical to clipping afresh: tests/test_shapes.py).  A counterweight
+#: variant's cells away from its counterweight's edge are its base's (~40 % of a fan
+#: web's near cells)
 _CELLS: dict[tuple[object, ...], _Cell] = {}
 _CELLS_KEPT = 4096  # ~3 MB
 _UNSEEN = (-1, np.zeros((0, 2)), np.zeros(0))
