@@ -86,10 +86,13 @@ def web_layers(web: Web | FanWeb | OutlineWeb, r: float) -> tuple[Layer, ...]:
     return (Layer(0.0, a, without), Layer(a, b, full), Layer(b, t, without))
 
 
+@lru_cache(maxsize=128)
 def web_local_mass_properties(
     web: Web | FanWeb | OutlineWeb, r: float, rho: float
 ) -> MassProperties:
-    """Exact mass, CG and inertia about the CG of a web in its local axes (ξ, s, τ)."""
+    """Exact mass, CG and inertia about the CG of a web in its local axes (ξ, s, τ); kept
+    (read-only) by shape: an optimisation's design asks for every web's, base and new,
+    some 16 times, the same few shapes (the region algebra ~2 ms each on a fan web)."""
     P = np.zeros((3, 3))  # ∫ x_i x_j dV
     S = np.zeros(3)
     V = 0.0
@@ -110,6 +113,8 @@ def web_local_mass_properties(
     cg = S / V
     second = rho * (P - V * np.outer(cg, cg))  # about the CG
     inertia = np.trace(second) * np.eye(3) - second
+    cg.setflags(write=False)
+    inertia.setflags(write=False)
     return MassProperties(rho * V, cg, inertia)
 
 
