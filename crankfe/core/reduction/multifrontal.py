@@ -195,7 +195,8 @@ class CholeskyFactor:
     def solve(self, b: np.ndarray) -> np.ndarray:
         """A⁻¹ b for b of shape (n,) or (n, k)."""
         vec = b.ndim == 1
-        y = np.array(b.reshape(b.shape[0], -1)[self.perm], dtype=np.float64, order="C")
+        # a fancy index copies already (a second copy was the core reduction's peak)
+        y = np.ascontiguousarray(b.reshape(b.shape[0], -1)[self.perm], dtype=np.float64)
         for f, l11, l21 in zip(self.fronts, self.L11, self.L21):
             yp = blas.dtrsm(1.0, l11, y[f.start : f.stop], lower=1)
             y[f.start : f.stop] = yp

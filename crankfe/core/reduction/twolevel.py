@@ -160,7 +160,10 @@ def reduce_core(
     core = _Core(cholesky(L_II, coords[interior - n_masters]), M_II, M_IB)
     del L_II, M_II, M_IB
     K_BB, M_BB, inertia = core.static(K_IB, K_BB, M_BB)
-    lam, C = _ritz_basis(core, inertia)
+    del K_IB
+    held = [inertia]
+    del inertia  # peak memory: _ritz_basis lets the (n_I, n_B) block go once it is used
+    lam, C = _ritz_basis(core, held)
     nb = boundary.size
     K_hat = np.zeros((nb + lam.size,) * 2)
     K_hat[:nb, :nb] = 0.5 * (K_BB + K_BB.T)
@@ -208,7 +211,8 @@ class _Core:
             Psi *= -1.0
             K_BB[:, c] += K_IB.T @ Psi
             A[:, c] = self.M_IB.T @ Psi
-            inertia[:, c] = self.M_II @ Psi + self.M_IB[:, c].toarray()
+            inertia[:, c] = self.M_IB[:, c].toarray()
+            inertia[:, c] += self.M_II @ Psi
             P[: c.stop, c] = inertia[:, : c.stop].T @ Psi
         Q = _symmetric_from_upper(P - A, chunks)  # Ψᵀ M_II Ψ
         return K_BB, M_BB + A + A.T + Q, inertia
@@ -227,13 +231,16 @@ class _Core:
         return _symmetric_from_upper(P, chunks)
 
 
-def _ritz_basis(core: _Core, inertia: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _ritz_basis(core: _Core, held: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     """(Λ, C = Vᵀ inertia) of the basis V with Vᵀ K V = Λ, Vᵀ M V = I on
-    span[K⁻¹ inertia, Krylov(K⁻¹ M, random)]; ``inertia`` is overwritten.
+    span[K⁻¹ inertia, Krylov(K⁻¹ M, random)]; the inertia, ``held`` alone (emptied), is
+    overwritten and let go once the Gram matrices are known (peak memory: ~89 MB a fan
+    half, with the Krylov blocks' ~31 MB, before the dense eigenproblems).
 
     Every column is a solve, K x = w, so K V is known without a product with K; V itself
     is never formed, only its Gram matrices (the core's interior motion is not needed)."""
     factor, M = core.factor, core.M_II
+    inertia = held.pop()
     H00 = core.solved_in_place(inertia)  # X₀ᵀ K X₀, X₀ = K⁻¹ inertia in its place
     s0 = _inverse_norms(inertia)
     V0 = inertia
@@ -253,18 +260,21 @@ def _ritz_basis(core: _Core, inertia: np.ndarray) -> tuple[np.ndarray, np.ndarra
         G00[:, c] = V0.T @ (M @ V0[:, c])
     G = _gram(G00, V0.T @ MVr, Vr.T @ MVr)
     H = _gram(H00 * s0[:, None] * s0[None, :], V0.T @ KVr, Vr.T @ KVr)
+    del V0, inertia, Vr, KVr, MVr, G00, H00  # only the Gram matrices are needed now
     w, U = np.linalg.eigh(G)
     keep = w > _DEPENDENT * w.max()
     A = U[:, keep] / np.sqrt(w[keep])
     lam, Y = eigh(A.T @ H @ A)
     # Vᵀ inertia = Vᵀ K X₀ = H[:, block 0] / s₀ (X₀ = K⁻¹ inertia; 0 where it is 0)
-    H0 = H[:, : V0.shape[1]]
+    H0 = H[:, : s0.size]
     return lam, (A @ Y).T @ np.divide(H0, s0, out=np.zeros_like(H0), where=s0 > 0.0)
 
 
 def _inverse_norms(X: np.ndarray) -> np.ndarray:
-    """1 / ‖column‖, 0 for a zero column (a boundary DOF no interior DOF is coupled to)."""
-    norm = np.linalg.norm(X, axis=0)
+    """1 / ‖column‖, 0 for a zero column (a boundary DOF no interior DOF is coupled to);
+    ``_CHUNK`` columns at a time (a whole (n_I, n_B) block's squares were the core
+    reduction's peak: 84 MB on a fan half)."""
+    norm = np.concatenate([np.linalg.norm(X[:, c], axis=0) for c in _chunks(X.shape[1])])
     return np.divide(1.0, norm, out=np.zeros_like(norm), where=norm > 0.0)
 
 
