@@ -170,15 +170,13 @@ class Blocks:
     bb: np.ndarray
 
     @classmethod
-    def split(cls, A: sp.spmatrix, nm: int, lower: bool = False, free: bool = True) -> Blocks:
-        """From A, or from its lower triangle if ``lower`` (ff then is one triangle too);
-        ``free`` False leaves ff empty (a stiffness whose factor holds it)."""
+    def split(cls, A: sp.spmatrix, nm: int, lower: bool = False) -> Blocks:
+        """From A, or from its lower triangle if ``lower`` (ff then is one triangle too)."""
         A = sp.csr_matrix(A)
         bb = A[:nm, :nm].toarray()
         if lower:
             bb = bb + np.tril(bb, -1).T
-        ff = A[nm:, nm:] if free else sp.csr_matrix((0, 0))
-        return cls(ff, A[nm:, :nm].toarray(), bb)
+        return cls(A[nm:, nm:], A[nm:, :nm].toarray(), bb)
 
 
 def _factor_free(
