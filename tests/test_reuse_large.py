@@ -91,8 +91,8 @@ def test_coupled_factor_solves_like_a_direct_one(monkeypatch) -> None:
     free_factor = twolevel._free_factor
 
     def spy(*args: object) -> object:
-        seen.append(args)
-        return free_factor(*args)  # type: ignore[arg-type]
+        seen.append((list(args[0]), *args[1:]))  # type: ignore[call-overload]
+        return free_factor(*args)  # type: ignore[arg-type]  # empties its list of entries
 
     reuse.keep_cores(2, uses=reuse.MANY_USES)
     web.condensed_web.__wrapped__(BASE)
@@ -105,8 +105,8 @@ def test_coupled_factor_solves_like_a_direct_one(monkeypatch) -> None:
     ff = (L + L.T - sp.diags(L.diagonal())).tocsc()
     b = np.random.default_rng(3).standard_normal((ff.shape[0], 4))
     ref = sp.linalg.splu(ff).solve(b)
-    split = free_factor(*seen[0])  # type: ignore[arg-type]
+    split = free_factor(list(entries), n, nS, nD, coords_R)  # type: ignore[arg-type]
     assert nS < nD and all(f.update.size == 0 for f in split.fronts[-2:])
-    one = free_factor(entries, n, nD, nD, coords_R)  # type: ignore[arg-type]
+    one = free_factor(list(entries), n, nD, nD, coords_R)  # type: ignore[arg-type]
     for factor in (split, one):
         assert np.abs(factor.solve(b) - ref).max() <= 1e-10 * np.abs(ref).max()

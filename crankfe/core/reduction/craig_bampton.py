@@ -22,6 +22,7 @@ stopping at 5e-2 (4 blocks) by 4e-5 %.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
@@ -207,30 +208,69 @@ def reduce_half(
     return HalfReduction(Kbb, Mbb, lam, phi.T @ (M.fb + MX))
 
 
+ElementArrays = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+"""(K_u, M_u, inverse, scale): distinct brick stiffnesses and masses (M_u (n_u, 27, 27)
+scalar, the mass being M_s ⊗ 1₃, or (n_u, 81, 81)), the matrix of each brick and its
+density factor."""
+ElementMatrices = Callable[[np.ndarray], ElementArrays]
+"""The :data:`ElementArrays` of the part's bricks ``which`` (ascending indices), in that
+order: a part's element matrices computed only for the bricks its reduction uses."""
+
+
+class _Matrices:
+    """A part's element matrices, computed for the bricks asked for and kept while the
+    part is reduced: a set of bricks within one already computed is served from it.  A
+    counterweight variant coupled to a kept core asks only for its changed bricks
+    (~1/4 of a fan web's); the core's are asked for only where a core is made."""
+
+    def __init__(self, compute: ElementMatrices) -> None:
+        self._compute = compute
+        self._known: list[tuple[np.ndarray, ElementArrays]] = []
+
+    def __call__(self, which: np.ndarray) -> ElementArrays:
+        for index, (K_u, M_u, inverse, scale) in self._known:
+            pos = np.minimum(np.searchsorted(index, which), max(index.size - 1, 0))
+            if index.size and np.array_equal(index[pos], which):
+                return K_u, M_u, inverse[pos], scale[pos]
+        arrays = self._compute(which)
+        self._known.append((which, arrays))
+        return arrays
+
+
+def given(element: ElementArrays) -> ElementMatrices:
+    """The :data:`ElementMatrices` of every brick's arrays, already computed."""
+    K_u, M_u, inverse, scale = element
+
+    def subset(which: np.ndarray) -> ElementArrays:
+        return K_u, M_u, inverse[which], scale[which]
+
+    return subset
+
+
 @dataclass(frozen=True)
 class _Bricks:
-    """Bricks of a part: connectivity, mirror weights, distinct matrices (K_u, scalar
-    M_u), the matrix of each brick and its density factor."""
+    """Bricks of a part: connectivity, mirror weights, their indices among the part's
+    bricks and the part's element matrices (:class:`_Matrices`)."""
 
     conn: np.ndarray
     weights: np.ndarray
-    K_u: np.ndarray
-    M_u: np.ndarray
-    inverse: np.ndarray
-    scale: np.ndarray
+    index: np.ndarray
+    matrices: _Matrices
 
     def subset(self, keep: np.ndarray) -> _Bricks:
         return replace(self, conn=self.conn[keep], weights=self.weights[keep],
-                       inverse=self.inverse[keep], scale=self.scale[keep])  # fmt: skip
+                       index=self.index[keep])  # fmt: skip
 
     def mass(self, T: sp.csr_matrix) -> sp.csc_matrix:
         """M of one half."""
-        return assemble_half(self.conn, self.weights, (self.M_u, self.inverse, self.scale), T)
+        _, M_u, inverse, scale = self.matrices(self.index)
+        return assemble_half(self.conn, self.weights, (M_u, inverse, scale), T)
 
     def stiffness(self, T: sp.csr_matrix) -> sp.csc_matrix:
         """Lower triangle of K of one half."""
-        ones = np.ones_like(self.scale)
-        return assemble_half(self.conn, self.weights, (self.K_u, self.inverse, ones), T, True)
+        K_u, _, inverse, scale = self.matrices(self.index)
+        return assemble_half(self.conn, self.weights, (K_u, inverse, np.ones_like(scale)), T,
+                             True)  # fmt: skip
 
 
 def _reduce_plain(bricks: _Bricks, half: MirrorHalf, n_modes: int) -> HalfReduction:
@@ -241,16 +281,37 @@ def _reduce_plain(bricks: _Bricks, half: MirrorHalf, n_modes: int) -> HalfReduct
     return reduce_half(factor, Kb, Mb, n_modes)
 
 
+def _changed_bricks(
+    bricks: _Bricks, changed: np.ndarray, half: MirrorHalf, cut: Cut
+) -> tuple[np.ndarray, int] | None:
+    """(the bricks a variant changes in this half, the DOF count before its changed DOF):
+    those reaching the changed part (``changed``) or a changed DOF through the half's
+    ties; None when the changed DOF are not a suffix of the half's numbering (nothing
+    to keep)."""
+    nh = half.masters.size
+    below = cut.below(half.coords)
+    first = nh + (int(np.argmax(below)) if below.any() else below.size)
+    if not np.all(below[first - nh :]):
+        return None
+    return changed | _reaching(bricks, half.T, first), first
+
+
 def _reduce_cut(
-    bricks: _Bricks, changed: np.ndarray, half: MirrorHalf, n_modes: int, cut: Cut, key: object
+    bricks: _Bricks,
+    split: tuple[np.ndarray, int] | None,
+    half: MirrorHalf,
+    n_modes: int,
+    cut: Cut,
+    key: object,
 ) -> tuple[HalfReduction, KeptHalf | None]:
-    """One half with its core (the bricks not ``changed``) kept, or reused from the
-    variant that kept one under ``key``; the changed DOF must come last in the half's
-    numbering.  A small boundary keeps the core reduced (:func:`_coupled`), a large
+    """One half with its core (the bricks not changed: ``split`` of
+    :func:`_changed_bricks`) kept, or reused from the variant that kept one under
+    ``key``.  A small boundary keeps the core reduced (:func:`_coupled`), a large
     one factored (:func:`_refactored`) unless the study has many variants (up to
     ``_LARGE_MAX_BOUNDARY``); see :mod:`crankfe.core.reduction.reuse`.  A core that an
     earlier process reduced is read from the persistent store (:func:`_stored_core`)
-    before anything is assembled.
+    before anything is assembled, and the core's element matrices are then never
+    computed.
 
     The core is every brick that reaches no changed DOF (through the half's ties too).
     A kept core serves when the DOF count before the counterweight and the core's
@@ -259,12 +320,11 @@ def _reduce_cut(
     condensation."""
     from crankfe.core.reduction.twolevel import separator
 
-    nh = half.masters.size
-    below = cut.below(half.coords)
-    first = nh + (int(np.argmax(below)) if below.any() else below.size)
-    if not np.all(below[first - nh :]):  # the changed DOF are not a suffix: nothing to keep
+    if split is None:
         return _reduce_plain(bricks, half, n_modes), None
-    changed = changed | _reaching(bricks, half.T, first)
+    nh = half.masters.size
+    changed, first = split
+    below = cut.below(half.coords)
     core, changing = bricks.subset(~changed), bricks.subset(changed)
     signature = _signature(core, half.coords[: first - nh])
     K_x = changing.stiffness(half.T)
@@ -370,14 +430,15 @@ def _reaching(bricks: _Bricks, T: sp.csr_matrix, first: int) -> np.ndarray:
 
 
 def _signature(bricks: _Bricks, coords: np.ndarray) -> bytes:
-    """Digest of the core: its bricks' nodes, mirror weights and density factors, and the
-    positions ``coords`` of the DOF before the counterweight (a kept core's assembled
-    matrices are reused only for the very same bricks on the very same nodes; their
-    element matrices follow from those and the key it was kept under)."""
+    """Digest of the core: its bricks' nodes and mirror weights, and the positions
+    ``coords`` of the DOF before the counterweight (a kept core's assembled matrices are
+    reused only for the very same bricks on the very same nodes; their element matrices
+    and density factors follow from those and the key it was kept under, and are not
+    computed to make it)."""
     import hashlib
 
     h = hashlib.sha1(np.ascontiguousarray(bricks.conn).tobytes())
-    for a in (bricks.weights, bricks.scale, np.round(coords, 12)):
+    for a in (bricks.weights, np.round(coords, 12)):
         h.update(np.ascontiguousarray(a).tobytes())
     return h.digest()
 
@@ -385,7 +446,7 @@ def _signature(bricks: _Bricks, coords: np.ndarray) -> bytes:
 def reduce_mirrored(
     X: np.ndarray,
     conn: np.ndarray,
-    element: tuple[np.ndarray, ...],
+    element: ElementArrays | ElementMatrices,
     ties: tuple[sp.spmatrix, np.ndarray, np.ndarray],
     n_modes: int,
     cut: Cut | None = None,
@@ -399,24 +460,30 @@ def reduce_mirrored(
     each half's unchanged core is reduced once, kept, and every variant's changed bricks
     are coupled to it (:mod:`crankfe.core.reduction.twolevel`).
 
-    element = (K_u, M_u, inverse, scale): distinct brick stiffnesses and scalar masses
-    (M_u (n_u, 27, 27), the mass being M_s ⊗ 1₃), the shape of each
-    brick and its density factor; ties = (G, free,
-    parity): u = G [q_master, u_free] and the masters' mirror parities."""
-    K_u, M_u, inverse, scale = element
+    element: the bricks' :data:`ElementArrays`, or the :data:`ElementMatrices` that
+    computes them for the bricks a half uses (a variant coupled to a kept core: its
+    changed bricks alone); ties = (G, free, parity): u = G [q_master, u_free] and the
+    masters' mirror parities."""
     G, free, parity = ties
     weights = element_weights(X, conn) if mirrored else np.ones(conn.shape[0])
-    bricks = _Bricks(conn, weights, K_u, M_u, inverse, scale)
+    matrices = _Matrices(given(element) if isinstance(element, tuple) else element)
+    bricks = _Bricks(conn, weights, np.arange(conn.shape[0]), matrices)
     halves = mirror_halves(X, G, free, parity) if mirrored else [whole_part(X, G, free, parity)]
-    keeping = None
+    splits: list[tuple[np.ndarray, int] | None] | None = None
     if cut is not None and keeps_cores() and varies(cut.key):  # a part the study changes
-        keeping = (cut, cut.touches(X[conn]))
+        touched = cut.touches(X[conn])
+        splits = [_changed_bricks(bricks, touched, half, cut) for half in halves]
+    # what every half will use, computed before the halves may go to two processes (a
+    # new core's bricks are computed where it is made: one process, _reducing)
+    if splits is None or any(s is None for s in splits):
+        matrices(bricks.index)
+    else:
+        matrices(np.flatnonzero(np.any([s[0] for s in splits if s is not None], axis=0)))
 
     def reduce(h: int) -> tuple[HalfReduction, KeptHalf | None]:
-        if keeping is None:
+        if splits is None or cut is None:
             return _reduce_plain(bricks, halves[h], n_modes), None
-        kept_cut, changed = keeping
-        return _reduce_cut(bricks, changed, halves[h], n_modes, kept_cut, (kept_cut.key, h))
+        return _reduce_cut(bricks, splits[h], halves[h], n_modes, cut, (cut.key, h))
 
     pair: tuple[tuple[HalfReduction, KeptHalf | None], ...]
     if len(halves) == 1:

@@ -38,6 +38,7 @@ __all__ = [
 ]
 
 _LEAF = 128  # DOF below which a region is not split further
+_MATVEC_MAX = 2000  # DOF up to which a factor keeps its matrix for products (CholeskyFactor.of)
 
 
 @dataclass(frozen=True)
@@ -169,8 +170,22 @@ class CholeskyFactor:
     fronts: tuple[_Front, ...]
     L11: tuple[np.ndarray, ...]
     L21: tuple[np.ndarray, ...]
-    lower: sp.csc_matrix  # lower triangle of P A Pᵀ, for products with A
+    lower: sp.csc_matrix | None  # lower triangle of P A Pᵀ, for products with A (small A)
     diagonal: np.ndarray  # its diagonal
+
+    @classmethod
+    def of(
+        cls,
+        perm: np.ndarray,
+        fronts: tuple[_Front, ...],
+        L: tuple[tuple[np.ndarray, ...], tuple[np.ndarray, ...]],
+        lower: sp.csc_matrix,
+    ) -> CholeskyFactor:
+        """The factor (L11, L21) = L of ``lower`` = tril(P A Pᵀ), which it keeps for
+        :meth:`matvec` only if A is small (a few MB a web half otherwise, never used:
+        products with a large A are not asked of its factor)."""
+        kept = lower if lower.shape[0] <= _MATVEC_MAX else None
+        return cls(perm, fronts, *L, kept, lower.diagonal())
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -182,7 +197,10 @@ class CholeskyFactor:
         return sum(a.size // 2 + b.size for a, b in zip(self.L11, self.L21))
 
     def matvec(self, v: np.ndarray) -> np.ndarray:
-        """A v for v of shape (n,) or (n, k), from the stored lower triangle."""
+        """A v for v of shape (n,) or (n, k), from the stored lower triangle (a small A's:
+        :meth:`of`)."""
+        if self.lower is None:
+            raise ValueError(f"a factor of {self.perm.size} DOF keeps no matrix for products")
         y = v[self.perm]
         out = self.lower @ y
         out += self.lower.T @ y
@@ -273,7 +291,7 @@ def factorize(
     :func:`permuted_lower`) along the elimination ``tree`` of :func:`ordering`."""
     fronts = symbolic_factor(lower, tree)
     L11, L21, _ = factor_range(lower, fronts, 0, len(fronts), {})
-    return CholeskyFactor(perm, tuple(fronts), tuple(L11), tuple(L21), lower, lower.diagonal())
+    return CholeskyFactor.of(perm, tuple(fronts), (tuple(L11), tuple(L21)), lower)
 
 
 def factor_range(

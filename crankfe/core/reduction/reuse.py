@@ -206,7 +206,7 @@ def factorize_cut(
         kept = _keep(coords[near], core_idx.size, order_c, tree_c, fronts[:k], L11, L21,
                      updates.get(k - 1), cols, shift)  # fmt: skip
     a, b, _ = factor_range(lower, fronts, k, len(fronts), updates)
-    factor = CholeskyFactor(perm, tuple(fronts), (*L11, *a), (*L21, *b), lower, lower.diagonal())
+    factor = CholeskyFactor.of(perm, tuple(fronts), ((*L11, *a), (*L21, *b)), lower)
     return factor, kept, reused
 
 

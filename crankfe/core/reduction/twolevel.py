@@ -303,13 +303,14 @@ def couple(
     where = np.full(n, -1)
     where[core.boundary] = np.arange(core.boundary.size)
     where[R] = n_core + np.arange(R.size)
-    rows, cols, vals = _lower_entries(core, K_lower, where)
+    entries = list(_lower_entries(core, K_lower, where))
     M_red = _leading(core.M, N) + _renumbered(sp.csr_matrix(M), where, N)
     nS = core.boundary.size - nm
+    rows, cols, vals = entries
     blocks = _master_blocks(rows, cols, vals, nm, N)
-    free = rows >= nm  # the lower triangle: a free row's columns may be masters
-    coupled = free & (cols >= nm)
-    entries = (rows[coupled] - nm, cols[coupled] - nm, vals[coupled])
+    coupled = (rows >= nm) & (cols >= nm)  # the lower triangle: a free row's columns may be masters
+    entries = [rows[coupled] - nm, cols[coupled] - nm, vals[coupled]]
+    del rows, cols, vals, coupled  # peak memory: the free block's entries alone go on
     return blocks, M_red, _free_factor(entries, N - nm, nS, n_core - nm, coords[R - nm])
 
 
@@ -320,6 +321,7 @@ def _lower_entries(
     the core's and the changing bricks' (renumbered by ``where``) side by side: a DOF
     both touch appears twice, summed where the entries are assembled."""
     A = sp.coo_matrix(K_lower)
+    where = where.astype(np.int32)  # int32 entries: ~1.5 M of them on a fan half
     r, c = where[A.row], where[A.col]
     if (r < 0).any() or (c < 0).any():
         raise ValueError("twolevel: the changing bricks reach the core's interior")
@@ -358,39 +360,45 @@ def _renumbered(A: sp.csr_matrix, where: np.ndarray, N: int) -> sp.csr_matrix:
 
 
 def _free_factor(
-    entries: tuple[np.ndarray, np.ndarray, np.ndarray],
+    entries: list[np.ndarray],
     n: int,
     nS: int,
     nD: int,
     coords_R: np.ndarray,
 ) -> CholeskyFactor:
     """Multifrontal Cholesky of K's free block [D = S ∪ q | R] (its lower triangle's
-    ``entries``, n DOF): R by nested dissection, first, then S (dense) as its root front,
-    then q: K̂ is diag(K_BB, Λ) and the changing bricks reach no q, so K_qq = Λ couples
-    to nothing and its fronts, blocks of ``_Q_FRONT`` DOF, are roots with no update (on
-    the fan web, |S| ~ 800 and |q| ~ 900: a dense root front of S ∪ q cost ~10× the
-    factorisation).  A q block that is not diagonal (never, by construction) falls back
-    to one root front of D."""
+    ``entries`` [rows, cols, values], n DOF; the list is emptied, peak memory): R by
+    nested dissection, first, then S (dense) as its root front, then q: K̂ is
+    diag(K_BB, Λ) and the changing bricks reach no q, so K_qq = Λ couples to nothing and
+    its fronts, blocks of ``_Q_FRONT`` DOF, are roots with no update (on the fan web,
+    |S| ~ 800 and |q| ~ 900: a dense root front of S ∪ q cost ~10× the factorisation).
+    A q block that is not diagonal (never, by construction) falls back to one root
+    front of D."""
     rows, cols, vals = entries
+    entries.clear()
     nR = n - nD
     if nR:
-        in_R = rows >= nD  # then cols ≥ nD too, or the entry couples R to D
-        in_R &= cols >= nD
+        in_R = (rows >= nD) & (cols >= nD)  # else the entry couples R to D, or is D's
         shape = (nR, nR)
         R_lower = sp.csr_matrix((vals[in_R], (rows[in_R] - nD, cols[in_R] - nD)), shape=shape)
+        del in_R
         perm_R, tree = ordering(R_lower, coords_R)
+        del R_lower
     else:
         perm_R, tree = np.zeros(0, dtype=np.int64), []
     children = set(range(len(tree))) - {c for _, _, kids in tree for c in kids}
     in_q = ((rows >= nS) & (rows < nD)) | ((cols >= nS) & (cols < nD))
     if np.any(in_q & (rows != cols)):  # q coupled beyond its diagonal
         nS = nD
+    del in_q
     tree = [*tree, (nR, nR + nS, tuple(sorted(children)))]
     tree += [(a, min(a + _Q_FRONT, nR + nD), ()) for a in range(nR + nS, nR + nD, _Q_FRONT)]
     perm = np.concatenate([nD + perm_R, np.arange(nD)])
-    inv = np.empty(n, dtype=np.int64)
-    inv[perm] = np.arange(n)
+    inv = np.empty(n, dtype=np.int32)
+    inv[perm] = np.arange(n, dtype=np.int32)
     r, c = inv[rows], inv[cols]
+    del rows, cols
     lower = sp.csc_matrix((vals, (np.maximum(r, c), np.minimum(r, c))), shape=(n, n))
+    del r, c, vals
     lower.sort_indices()
     return factorize(lower, perm, tree)

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import sys
 from dataclasses import dataclass, replace
-from functools import lru_cache
+from functools import lru_cache, partial
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -305,32 +305,46 @@ def _tip_patch(grid: BoxGrid, Xb: np.ndarray, s_tip: float) -> np.ndarray:
     return np.flatnonzero(on & (Xb[:, 2] >= lo - 1e-12) & (Xb[:, 2] <= hi + 1e-12))
 
 
-def _element_matrices(mesh: _WebMesh, spec: WebSpec) -> tuple[np.ndarray, ...]:
+def _element_matrices(
+    mesh: _WebMesh, spec: WebSpec, which: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Distinct brick matrices (K_u, scalar M_u), the shape of each brick, and each brick's
-    density factor: the mapped disk's curved edges miss the circle by ~1e-4 of the
-    area, so each stub's density is scaled to carry the exact mass of its cylinder.
-    A shaped web's cut bricks each have matrices of their own (:mod:`crankfe.core.
-    webshaped`)."""
+    density factor, of the bricks ``which`` (ascending; None: every brick): the mapped
+    disk's curved edges miss the circle by ~1e-4 of the area, so each stub's density is
+    scaled to carry the exact mass of its cylinder.  A shaped web's cut bricks each have
+    matrices of their own (:mod:`crankfe.core.reduction.webshaped`)."""
+    n = mesh.conn.shape[0]
+    which = np.arange(n) if which is None else which
     shaped = mesh.cut
-    cut = shaped.cut if shaped is not None else np.zeros(0, dtype=np.int64)
-    whole = np.ones(mesh.conn.shape[0], dtype=bool)
-    whole[cut] = False
+    rule = np.full(n, -1)
+    if shaped is not None:
+        rule[shaped.cut] = np.arange(shaped.cut.size)
+    is_cut = rule[which] >= 0
+    whole, cut = which[~is_cut], which[is_cut]
     K_u, M_u, of_whole = hex27_distinct(mesh.X[mesh.conn[whole]], spec.E, spec.nu, spec.rho)
     M_u = np.ascontiguousarray(M_u[:, 0::3, 0::3])  # scalar: M = M_s ⊗ 1₃ (1/9 the memory)
-    inverse = np.empty(mesh.conn.shape[0], dtype=np.int64)
-    inverse[whole] = of_whole
+    inverse = np.empty(which.size, dtype=np.int64)
+    inverse[~is_cut] = of_whole
     if shaped is not None and cut.size:
         from crankfe.core.reduction.webshaped import cut_matrices
 
-        K_c, M_c, of_cut = cut_matrices(mesh.X[mesh.conn[cut]], shaped, spec.E, spec.nu, spec.rho)
-        inverse[cut] = K_u.shape[0] + of_cut
+        rules = replace(shaped, cut=cut, points=shaped.points[rule[cut]],
+                        weights=shaped.weights[rule[cut]])  # fmt: skip
+        K_c, M_c, of_cut = cut_matrices(mesh.X[mesh.conn[cut]], rules, spec.E, spec.nu, spec.rho)
+        inverse[is_cut] = K_u.shape[0] + of_cut
         K_u, M_u = np.concatenate([K_u, K_c]), np.concatenate([M_u, M_c])
-    scale = np.ones(mesh.conn.shape[0])
-    volume_u = M_u.sum(axis=(1, 2)) / spec.rho
+    scale = np.ones(which.size)
     for elements, volume in mesh.stubs:
-        mesh_volume = volume_u[inverse[elements]].sum()
+        inside = (which >= elements.start) & (which < elements.stop)
+        if not inside.any():
+            continue
+        if np.count_nonzero(inside) == elements.stop - elements.start:  # the whole stub
+            mesh_volume = (M_u.sum(axis=(1, 2)) / spec.rho)[inverse[inside]].sum()
+        else:  # a part of it: its density follows from the whole stub's mesh
+            _, M_s, of_stub, _ = _element_matrices(mesh, spec, np.arange(n)[elements])
+            mesh_volume = (M_s.sum(axis=(1, 2)) / spec.rho)[of_stub].sum()
         if mesh_volume > 0.0:
-            scale[elements] = volume / mesh_volume
+            scale[inside] = volume / mesh_volume
     return K_u, M_u, inverse, scale
 
 
@@ -362,11 +376,10 @@ def condensed_web(spec: WebSpec) -> tuple[np.ndarray, np.ndarray]:
 
     mesh = web_mesh(spec)
     G, free = tie_matrix(mesh.X.shape[0], mesh.ties, mesh.slaves, mesh.n_master)
-    element = _element_matrices(mesh, spec)
     Kc, Mc = reduce_mirrored(
         mesh.X,
         mesh.conn,
-        element,
+        partial(_element_matrices, mesh, spec),  # the bricks each half uses
         (G, free, master_parity(spec)),
         spec.n_modes,
         sweep_cut(spec),

@@ -28,7 +28,6 @@ from crankfe.core.elements.solid import BoxGrid, graded_edges, hex27_quadrature
 from crankfe.core.geometry.region import Region, boundary_distance
 from crankfe.core.geometry.webregion import Layer, web_bounds, web_layers, web_tip
 from crankfe.core.geometry.webshape import FanCounterweight, FanWeb, OutlineWeb
-from crankfe.core.reduction.reuse import keeps_cores
 
 if TYPE_CHECKING:
     from crankfe.core.reduction.web import WebSpec
@@ -264,35 +263,15 @@ def cut_matrices(
     """Distinct (K, scalar M) of the cut bricks with nodes X (n, 27, 3), and the matrix
     of each: their quadrature, plus :data:`ALPHA` times the whole brick's stiffness
     (3 × 3 × 3 Gauss).  Bricks of the same shape and quadrature (a cell's bricks of
-    equal thickness) are integrated once."""
+    equal thickness) are integrated once.  Nothing is kept between calls: a variant
+    coupled to a kept core asks only for its changed bricks, whose edge moves with the
+    design (a memo of them served 4 % of a fan design's, for ~30 MB a process)."""
     rel = (X - X[:, :1, :]).reshape(X.shape[0], -1)
     key = np.column_stack([rel, bricks.points.reshape(X.shape[0], -1), bricks.weights])
     key = np.round(key / max(float(np.abs(key).max()), 1e-300), 12)
     _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
-    if not keeps_cores():
-        _KEPT_BRICKS.clear()  # kept only while a sweep runs
-    names = [key[i].tobytes() + np.array([E, nu, rho]).tobytes() for i in first]
-    todo = [k for k, name in enumerate(names) if name not in _KEPT_BRICKS]
-    K = np.empty((first.size, 81, 81))
-    M = np.empty((first.size, 27, 27))
-    for k, name in enumerate(names):
-        if name in _KEPT_BRICKS:
-            K[k], M[k] = _KEPT_BRICKS[name] = _KEPT_BRICKS.pop(name)  # the newest: used
-    if todo:
-        K[todo], M[todo] = _integrated(X[first[todo]], bricks, first[todo], (E, nu, rho))
-    if keeps_cores():  # a sweep: the next variant's core cut bricks are the same
-        _KEPT_BRICKS.update({names[k]: (K[k].copy(), M[k].copy()) for k in todo})  # not views
-        while len(_KEPT_BRICKS) > _KEPT_LIMIT:  # the least recently used go
-            _KEPT_BRICKS.pop(next(iter(_KEPT_BRICKS)))
+    K, M = _integrated(X[first], bricks, first, (E, nu, rho))
     return K, M, inverse.ravel()
-
-
-_KEPT_BRICKS: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
-# ~30 MB (each entry its own copy: a view kept a variant's whole array of cut bricks,
-# ~7 MB a fan web, alive); filled only while a sweep keeps cores (crankfe.core.reduction.reuse);
-# least recently used out: a core's cut bricks, used by every variant, stay, a variant's
-# counterweight edge (a continuous variable's: never met again) goes
-_KEPT_LIMIT = 512
 
 
 _BATCH = 32  # cut bricks integrated at once (the quadrature's temporaries: ~0.5 MB a brick)
