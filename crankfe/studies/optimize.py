@@ -35,7 +35,8 @@ from crankfe.core.model.design import (
     pick_optimum,
     point_key,
 )
-from crankfe.core.reduction.reuse import any_kept, keep_cores, keeps_cores, trim_heap
+from crankfe.core.reduction.reuse import any_kept, keep_cores, keeps_cores
+from crankfe.core.runtime.heap import map_large_blocks, trim_heap
 from crankfe.core.runtime.progress import Stage, stage
 
 from .optimize_eval import comparison, context, evaluate_point
@@ -68,7 +69,7 @@ def budget(problem: OptimizeProblem) -> int:
 
 def _trim() -> None:
     """Give the heap a design freed back to the system
-    (:func:`crankfe.core.reduction.reuse.trim_heap`)."""
+    (:func:`crankfe.core.runtime.heap.trim_heap`)."""
     trim_heap()
 
 
@@ -88,8 +89,11 @@ class _Backend:
     def __init__(self, problem: OptimizeProblem, workers: int, scheduler: str | None) -> None:
         self.problem, self.workers, self.scheduler = problem, workers, scheduler
         self.stack = contextlib.ExitStack()
+        self.pool_stack = contextlib.ExitStack()  # inside ``stack``: closed first
+        self.stack.enter_context(self.pool_stack)
         self.pool: Any = None
         self.client: Any = None
+        self.here = False  # every design here from now on (stop_pool)
 
     def __enter__(self) -> _Backend:
         return self
@@ -106,7 +110,14 @@ class _Backend:
     def start_pool(self) -> None:
         from crankfe.core.runtime.orphan import worker_pool
 
-        self.pool = self.stack.enter_context(worker_pool(self.workers))
+        self.pool = self.pool_stack.enter_context(worker_pool(self.workers))
+
+    def stop_pool(self) -> None:
+        """The local workers go, and every later design runs here (the local phase asks
+        for one at a time, its web halves on two processes): idle, they held ~60 MB of
+        private memory each (the fan I4), counted in the run's peak."""
+        self.pool_stack.close()
+        self.pool, self.here = None, self.client is None
 
     def __exit__(self, *exc: Any) -> None:
         self.stack.__exit__(*exc)
@@ -122,7 +133,7 @@ class _Backend:
                        for i, x in enumerate(xs)}  # fmt: skip
             for fut in as_completed(list(futures)):
                 yield futures[fut], fut.result()
-        elif self.workers > 1 and self.pool is None and len(xs) > 1:
+        elif self.workers > 1 and self.pool is None and len(xs) > 1 and not self.here:
             k = 0  # here until a design kept the web cores (the first may be the base's)
             while k == 0 or (k < min(_PRIMING, len(xs) - 1) and keeps_cores() and not any_kept()):
                 yield k, evaluate_trimmed(self.problem, xs[k], base)
@@ -313,6 +324,7 @@ def _run(
     compare: bool,
 ) -> tuple[OptimizeRun, tuple[ComparisonRow, ...]]:
     context(problem)  # errors surface here, and forked workers inherit it
+    map_large_blocks()  # many designs' arrays come and go: see crankfe.core.runtime.heap
     cores = problem.search.reuse_cores and any(
         v.key not in ("mass", "centroid_radius") for v in problem.variables
     )
@@ -349,6 +361,7 @@ def _search(
             _global(ev, base_x)
         start = pick_optimum(list(ev.asked["global"].values()))
         ev.phase = "local"
+        backend.stop_pool()
         if problem.search.local != "none" and start is not None:
             _local(ev, start)
     asked = {k: e for d in ev.asked.values() for k, e in d.items()}

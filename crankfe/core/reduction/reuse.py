@@ -63,7 +63,6 @@ __all__ = [
     "padded",
     "remember_half",
     "sharing_variant",
-    "trim_heap",
     "varies",
 ]
 
@@ -369,19 +368,6 @@ def sharing_variant(shares: bool) -> None:
     """Say whether the variant about to be condensed keeps the base webs' cores (a web
     whose thickness changes has a core of its own, used once: kept factored)."""
     _REDUCED[1] = bool(shares)
-
-
-def trim_heap() -> None:
-    """Give freed heap back to the system (glibc ``malloc_trim``; elsewhere nothing): a
-    web's condensation leaves some 100 MB of freed temporaries resident otherwise
-    (measured on the fan I4: 446 → 331 MB after one new counterweight), which a study's
-    next variant need not reuse."""
-    if sys.platform.startswith("linux"):
-        import contextlib
-        import ctypes
-
-        with contextlib.suppress(OSError, AttributeError):
-            ctypes.CDLL(None).malloc_trim(0)
 
 
 def any_kept() -> bool:

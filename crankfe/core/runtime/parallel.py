@@ -15,10 +15,11 @@ import multiprocessing
 import os
 import signal
 import sys
+import threading
 import warnings
 from collections.abc import Callable
 from multiprocessing.connection import Connection
-from typing import TypeVar
+from typing import Any, TypeVar
 
 from crankfe.core.runtime.orphan import die_with_parent
 
@@ -175,6 +176,37 @@ class Prepared:
             conn.close()
 
 
+class _Answer:
+    """The child's answer, received on a thread while this process works: a child that
+    finishes first would otherwise wait in ``send`` (a pipe holds 64 kB) until it is
+    read, holding its memory (the segments' child of a fan I4's base case: ~50 MB for
+    ~12 s, during the run's peak)."""
+
+    def __init__(self, conn: Connection) -> None:
+        self._conn = conn
+        self._value: tuple[bool, Any] | None = None
+        self._error: BaseException | None = None
+        self._thread = threading.Thread(target=self._receive, daemon=True, name="pair-answer")
+        self._thread.start()
+
+    def _receive(self) -> None:
+        try:
+            self._value = self._conn.recv()
+        except BaseException as exc:  # EOFError: the child died; OSError: closed here
+            self._error = exc
+
+    def join(self) -> None:
+        self._thread.join()
+
+    def get(self) -> tuple[bool, Any]:
+        """(ok, value) as :func:`_answer` sent it; EOFError if the child died."""
+        self._thread.join()
+        if self._error is not None:
+            raise self._error
+        assert self._value is not None
+        return self._value
+
+
 def run_pair(first: Callable[[], T], second: Callable[[], T]) -> tuple[T, T]:
     """(first(), second()), the second on a forked child when allowed."""
     if not _forkable():
@@ -184,15 +216,17 @@ def run_pair(first: Callable[[], T], second: Callable[[], T]) -> tuple[T, T]:
     child = ctx.Process(target=_child, args=(second, send, recv, os.getpid()), daemon=True)
     child.start()
     send.close()
+    answer = _Answer(recv)  # read as soon as it is sent: a child done first exits at once
     try:
         a = first()
     except BaseException:
         child.terminate()  # its result is not wanted any more
         child.join()
+        answer.join()
         recv.close()
         raise
     try:
-        ok, b = recv.recv()
+        ok, b = answer.get()
     except EOFError:  # the child died (killed, out of memory): do it here
         ok, b = True, second()
     finally:
