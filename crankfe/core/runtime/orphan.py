@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
-import gc
 import multiprocessing
 import os
 import signal
@@ -52,15 +51,7 @@ def die_with_parent(parent: int) -> None:
 @contextlib.contextmanager
 def worker_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
     """``workers`` forked processes that die with this one; if the block does not finish
-    (an exception, Ctrl-C, a consumer that stops early) they are killed, not awaited.
-
-    The objects this process holds are frozen out of the garbage collector while the
-    pool lives (``gc.freeze``; its documentation's advice before a fork): the workers
-    are forked at the first submit, and a collection in a worker would write to every
-    inherited object's header, copying the pages that hold them (the fan I4's workers
-    held ~60 MB of private memory each when idle)."""
-    gc.collect()
-    gc.freeze()
+    (an exception, Ctrl-C, a consumer that stops early) they are killed, not awaited."""
     pool = ProcessPoolExecutor(
         workers, mp_context=multiprocessing.get_context("fork"),
         initializer=die_with_parent, initargs=(os.getpid(),),
@@ -70,7 +61,6 @@ def worker_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
         yield pool
         finished = True
     finally:
-        gc.unfreeze()
         if finished:
             pool.shutdown()
         else:
