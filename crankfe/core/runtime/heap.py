@@ -9,9 +9,14 @@ each freed mapped block's size (up to 32 MB), so after a few designs most of the
 from the heap and its freed holes add to every process's peak.  A fixed threshold of
 :data:`MMAP_THRESHOLD` keeps the large ones mapped (mallopt(3), M_MMAP_THRESHOLD).
 Measured on a cold ``crankfe optimize cases/optimize_fan.yaml --workers 2`` (issue 22
-§5): the process tree's peak 430 → 352 MB PSS, 49.9 → 49.8 s; a threshold of 128 kB gave
-356 MB but took 68.6 s (every mid-size array a fresh mapping to fault in), 4 MB gave
-409 MB.  Elsewhere than glibc both functions do nothing.
+§5), set when the study starts: the process tree's peak 430 → 352 MB PSS, 49.9 → 49.8 s;
+a threshold of 128 kB gave 356 MB but took 68.6 s (every mid-size array a fresh mapping
+to fault in), 4 MB gave 409 MB.  Its cost is the base case's core reduction, whose
+13 MB column chunks are faulted in afresh each time (one process: 19 s instead of
+13–15 s, 2.0 M minor faults instead of 0.4 M; ~2 s of the cold run's wall); set only
+when the workers fork, after the base case, it left the tree's peak at 413 MB (the
+workers' designs peaked ~35 MB higher each).  Elsewhere than glibc both functions do
+nothing.
 """
 
 from __future__ import annotations
