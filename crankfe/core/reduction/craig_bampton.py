@@ -24,7 +24,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 import scipy.sparse as sp
@@ -76,6 +76,18 @@ _REDUCED_MAX_BOUNDARY = 500
 _LARGE_MAX_BOUNDARY = 2000
 
 
+class Operator(Protocol):
+    """A symmetric matrix applied to blocks of vectors: sparse, or a sum of sparse parts
+    (:class:`crankfe.core.reduction.twolevel.SparseSum`)."""
+
+    @property
+    def shape(self) -> tuple[int, int]: ...
+
+    def __matmul__(self, X: np.ndarray) -> np.ndarray: ...
+
+    def toarray(self) -> np.ndarray: ...
+
+
 @dataclass(frozen=True)
 class HalfReduction:
     """Kbb, Mbb (nm, nm): the Guyan part; lam (k,), Mqb (k, nm): the fixed-interface
@@ -106,7 +118,7 @@ def _m_orthonormal(
 
 
 def lowest_modes(
-    M: sp.spmatrix, factor: CholeskyFactor, n: int, seed: int = 0, residual: float | None = None
+    M: Operator, factor: CholeskyFactor, n: int, seed: int = 0, residual: float | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
     """Lowest n eigenpairs of K φ = λ M φ (K SPD, given by its factor): λ ascending,
     Φᵀ M Φ = I.
@@ -116,7 +128,8 @@ def lowest_modes(
     residuals of the n lowest Ritz pairs are below ``residual`` (default ``_RESIDUAL``).
     Small problems go to LAPACK.  Raises ``np.linalg.LinAlgError`` if they do not converge.
     """
-    M = sp.csr_matrix(M)
+    if sp.issparse(M):
+        M = sp.csr_matrix(M)
     b, N = n + 2, M.shape[0]
     if 20 * b >= N:  # too small for a Krylov space to pay off (or to exist): dense
         return _dense_modes(M, factor, n)
@@ -147,7 +160,7 @@ def lowest_modes(
     raise np.linalg.LinAlgError("fixed-interface modes did not converge")
 
 
-def _dense_modes(M: sp.spmatrix, factor: CholeskyFactor, n: int) -> tuple[np.ndarray, np.ndarray]:
+def _dense_modes(M: Operator, factor: CholeskyFactor, n: int) -> tuple[np.ndarray, np.ndarray]:
     """The same eigenpairs of a small problem by LAPACK, K rebuilt from the factor's
     stored triangle."""
     K = factor.matvec(np.eye(M.shape[0]))
@@ -164,9 +177,10 @@ def _converged(Mphi: np.ndarray, Kphi: np.ndarray, lam: np.ndarray, tol: float) 
 
 @dataclass(frozen=True)
 class Blocks:
-    """A symmetric matrix split at its first nm (master) DOF: ff sparse, fb and bb dense."""
+    """A symmetric matrix split at its first nm (master) DOF: ff sparse (or a sum of
+    sparse parts), fb and bb dense."""
 
-    ff: sp.csr_matrix
+    ff: Operator
     fb: np.ndarray
     bb: np.ndarray
 
@@ -391,10 +405,8 @@ def _coupled(
     system, small, converged to 1e-4 at little cost)."""
     from crankfe.core.reduction.twolevel import couple
 
-    nh = half.masters.size
     (fb, bb), M, factor = couple(kept.core, K_x, changing.mass(half.T), half.coords)
-    Kb, Mb = Blocks(sp.csr_matrix((0, 0)), fb, bb), Blocks.split(M, nh)
-    del M  # peak memory: the factor holds K_ff, the blocks M
+    Kb, Mb = Blocks(sp.csr_matrix((0, 0)), fb, bb), Blocks(*M)
     return reduce_half(factor, Kb, Mb, n_modes, 1e-4), kept
 
 

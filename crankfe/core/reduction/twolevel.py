@@ -54,7 +54,7 @@ from crankfe.core.reduction.multifrontal import (
     ordering,
 )
 
-__all__ = ["ReducedCore", "couple", "reduce_core", "separator"]
+__all__ = ["ReducedCore", "SparseSum", "couple", "reduce_core", "separator"]
 
 _RANDOM = 32  # columns of the random start block (the core's own low modes)
 _BLOCKS = 3  # its Krylov blocks
@@ -109,6 +109,18 @@ class ReducedCore:
         L = sp.tril(self.K, format="coo")
         return L.row.astype(np.int32), L.col.astype(np.int32), L.data  # int32: ~6 MB a fan half
 
+    @cached_property
+    def free_mass(self) -> sp.csr_matrix:
+        """M̂ without its masters' rows and columns (every variant's leading free block)."""
+        nm = self.n_masters
+        return sp.csr_matrix(self.M[nm:, nm:])
+
+    @cached_property
+    def master_mass(self) -> tuple[np.ndarray, np.ndarray]:
+        """M̂'s (free, master) and (master, master) blocks, dense."""
+        nm = self.n_masters
+        return self.M[nm:, :nm].toarray(), self.M[:nm, :nm].toarray()
+
     def serves(self, S: np.ndarray, n_prefix: int) -> bool:
         """Whether a variant whose changing bricks touch the core DOF ``S`` can be coupled
         to this core: the same prefix and S within the boundary (touching I would need
@@ -116,6 +128,29 @@ class ReducedCore:
         if n_prefix != self.n_prefix:
             return False
         return bool(np.isin(S, self.boundary[self.n_masters :], assume_unique=True).all())
+
+
+@dataclass(frozen=True)
+class SparseSum:
+    """A₁ + A₂ + … of sparse matrices of one shape, applied to blocks of vectors without
+    forming the sum: a variant's coupled M is the core's M̂, the same in every variant
+    (referenced, not copied: ~10 MB a fan half), plus its changing bricks'."""
+
+    parts: tuple[sp.csr_matrix, ...]
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        rows, cols = self.parts[0].shape
+        return rows, cols
+
+    def __matmul__(self, X: np.ndarray) -> np.ndarray:
+        out = np.asarray(self.parts[0] @ X)
+        for A in self.parts[1:]:
+            out += A @ X
+        return out
+
+    def toarray(self) -> np.ndarray:
+        return np.sum([A.toarray() for A in self.parts], axis=0)
 
 
 def separator(K_changing: sp.spmatrix, n_masters: int, n_prefix: int) -> np.ndarray:
@@ -286,10 +321,11 @@ def _gram(G00: np.ndarray, G0r: np.ndarray, Grr: np.ndarray) -> np.ndarray:
 
 def couple(
     core: ReducedCore, K_lower: sp.spmatrix, M: sp.spmatrix, coords: np.ndarray
-) -> tuple[tuple[np.ndarray, np.ndarray], sp.csr_matrix, CholeskyFactor]:
+) -> tuple[tuple[np.ndarray, np.ndarray], tuple[SparseSum, np.ndarray, np.ndarray], CholeskyFactor]:
     """The half reduced to [b | S | q | R] with the changing bricks' matrices (K's lower
     triangle, M: the half's numbering, n DOF) added to the core's: K's master blocks
-    (K_fb, K_bb) (dense), M, and the Cholesky factor of K's free block [S | q | R];
+    (K_fb, K_bb) (dense), M's (M_ff as the core's plus the bricks', M_fb, M_bb), and the
+    Cholesky factor of K's free block [S | q | R];
     ``coords``: positions of the half's free DOF (the nested dissection of R).  K is
     never assembled whole: its lower triangle's entries go straight to the blocks and
     the factor (the core's dense S block alone is ~700 000 of them)."""
@@ -304,14 +340,20 @@ def couple(
     where[core.boundary] = np.arange(core.boundary.size)
     where[R] = n_core + np.arange(R.size)
     entries = list(_lower_entries(core, K_lower, where))
-    M_red = _leading(core.M, N) + _renumbered(sp.csr_matrix(M), where, N)
+    M_x = _renumbered(sp.csr_matrix(M), where, N)
+    core_fb, core_bb = core.master_mass
+    M_fb = M_x[nm:, :nm].toarray()
+    M_fb[: n_core - nm] += core_fb
+    M_blocks = (SparseSum((_leading(core.free_mass, N - nm), M_x[nm:, nm:])), M_fb,
+                core_bb + M_x[:nm, :nm].toarray())  # fmt: skip
+    del M_x
     nS = core.boundary.size - nm
     rows, cols, vals = entries
     blocks = _master_blocks(rows, cols, vals, nm, N)
     coupled = (rows >= nm) & (cols >= nm)  # the lower triangle: a free row's columns may be masters
     entries = [rows[coupled] - nm, cols[coupled] - nm, vals[coupled]]
     del rows, cols, vals, coupled  # peak memory: the free block's entries alone go on
-    return blocks, M_red, _free_factor(entries, N - nm, nS, n_core - nm, coords[R - nm])
+    return blocks, M_blocks, _free_factor(entries, N - nm, nS, n_core - nm, coords[R - nm])
 
 
 def _lower_entries(
