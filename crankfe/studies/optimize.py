@@ -36,7 +36,7 @@ from crankfe.core.model.design import (
     point_key,
 )
 from crankfe.core.reduction.reuse import any_kept, keep_cores, keeps_cores
-from crankfe.core.runtime.heap import map_large_blocks, trim_heap
+from crankfe.core.runtime.heap import trim_heap
 from crankfe.core.runtime.progress import Stage, stage
 
 from .optimize_eval import comparison, context, evaluate_point
@@ -324,7 +324,6 @@ def _run(
     compare: bool,
 ) -> tuple[OptimizeRun, tuple[ComparisonRow, ...]]:
     context(problem)  # errors surface here, and forked workers inherit it
-    map_large_blocks()  # many designs' arrays come and go: see crankfe.core.runtime.heap
     cores = problem.search.reuse_cores and any(
         v.key not in ("mass", "centroid_radius") for v in problem.variables
     )

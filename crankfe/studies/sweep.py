@@ -52,7 +52,7 @@ from crankfe.core.model.variants import (
 from crankfe.core.reduction.reuse import keep_cores, sharing_variant
 from crankfe.core.requirements import UNITS as KIND_UNITS
 from crankfe.core.requirements import Requirement, Verdict
-from crankfe.core.runtime.heap import map_large_blocks, trim_heap
+from crankfe.core.runtime.heap import trim_heap
 from crankfe.core.runtime.progress import stage
 from crankfe.studies.pipeline import band_limit, crank_info, firing_loads
 
@@ -266,7 +266,6 @@ def run_sweep(
     todo = [v for v in plan.variants
             if not (v.name in done and done[v.name].key == v.key and done[v.name].ok)]  # fmt: skip
     context(plan)  # the base case: errors surface here, and forked workers inherit it
-    map_large_blocks()  # many variants' arrays come and go: see crankfe.core.runtime.heap
     if any(c.changes_webs for v in todo for c in v.changes):
         # the two halves of up to 4 distinct webs: variants redo only what changed
         uses = _sharing(todo)
