@@ -54,12 +54,12 @@ from crankfe.core.reduction.multifrontal import (
     ordering,
 )
 
-__all__ = ["ReducedCore", "SparseSum", "couple", "reduce_core", "separator"]
+__all__ = ["ReducedCore", "SparseSum", "TrailingBlock", "couple", "reduce_core", "separator"]
 
 _RANDOM = 32  # columns of the random start block (the core's own low modes)
 _BLOCKS = 3  # its Krylov blocks
 _DEPENDENT = 1e-12  # basis directions below this M-norm (relative) are dropped
-_CHUNK = 128  # boundary columns a pass of reduce_core solves at once
+_CHUNK = 64  # boundary columns a pass of reduce_core solves at once (128: +24 MB traced)
 _Q_FRONT = 64  # DOF of each front of the core's Ritz coordinates q (_free_factor)
 
 
@@ -109,11 +109,10 @@ class ReducedCore:
         L = sp.tril(self.K, format="coo")
         return L.row.astype(np.int32), L.col.astype(np.int32), L.data  # int32: ~6 MB a fan half
 
-    @cached_property
-    def free_mass(self) -> sp.csr_matrix:
-        """M̂ without its masters' rows and columns (every variant's leading free block)."""
-        nm = self.n_masters
-        return sp.csr_matrix(self.M[nm:, nm:])
+    def free_mass(self, n: int) -> TrailingBlock:
+        """M̂ without its masters' rows and columns, as the leading block of an (n, n)
+        free block (every variant's), on M̂'s own arrays (a copy was ~9 MB a fan half)."""
+        return TrailingBlock(self.M, self.n_masters, n)
 
     @cached_property
     def master_mass(self) -> tuple[np.ndarray, np.ndarray]:
@@ -131,12 +130,49 @@ class ReducedCore:
 
 
 @dataclass(frozen=True)
+class TrailingBlock:
+    """A[m:, m:] of a square CSR matrix A as the leading block of an (n, n) matrix,
+    applied as A's rows from m on (views of A's arrays) times [0; X]: the m leading
+    columns meet zeros, so each product is bit-identical to one with a copied block."""
+
+    A: sp.csr_matrix
+    m: int
+    n: int
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.n, self.n
+
+    @cached_property
+    def rows(self) -> sp.csr_matrix:
+        """A's rows from m on, every column (its data and indices are views of A's)."""
+        A, m = self.A, self.m
+        a = A.indptr[m]
+        parts = (A.data[a:], A.indices[a:], A.indptr[m:] - a)
+        return sp.csr_matrix(parts, shape=(A.shape[0] - m, A.shape[1]))
+
+    def __matmul__(self, X: np.ndarray) -> np.ndarray:
+        n_rows, n_cols = self.rows.shape
+        padded = np.zeros((n_cols, *X.shape[1:]))
+        padded[self.m :] = X[: n_cols - self.m]
+        out = np.zeros((self.n, *X.shape[1:]))
+        out[:n_rows] = self.rows @ padded
+        return out
+
+    def toarray(self) -> np.ndarray:
+        out = np.zeros((self.n, self.n))
+        k = self.A.shape[0] - self.m
+        out[:k, :k] = self.A[self.m :, self.m :].toarray()
+        return out
+
+
+@dataclass(frozen=True)
 class SparseSum:
     """A₁ + A₂ + … of sparse matrices of one shape, applied to blocks of vectors without
     forming the sum: a variant's coupled M is the core's M̂, the same in every variant
     (referenced, not copied: ~10 MB a fan half), plus its changing bricks'."""
 
-    parts: tuple[sp.csr_matrix, ...]
+    parts: tuple[sp.csr_matrix | TrailingBlock, ...]
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -269,33 +305,31 @@ class _Core:
 def _ritz_basis(core: _Core, held: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     """(Λ, C = Vᵀ inertia) of the basis V with Vᵀ K V = Λ, Vᵀ M V = I on
     span[K⁻¹ inertia, Krylov(K⁻¹ M, random)]; the inertia, ``held`` alone (emptied), is
-    overwritten and let go once the Gram matrices are known (peak memory: ~89 MB a fan
-    half, with the Krylov blocks' ~31 MB, before the dense eigenproblems).
+    overwritten and let go, with the Krylov blocks, once the products the Gram matrices
+    are made of are known (peak memory: ~89 MB a fan half, with the Krylov blocks'
+    ~21 MB, before the dense eigenproblems).
 
     Every column is a solve, K x = w, so K V is known without a product with K; V itself
     is never formed, only its Gram matrices (the core's interior motion is not needed)."""
-    factor, M = core.factor, core.M_II
+    M = core.M_II
     inertia = held.pop()
     H00 = core.solved_in_place(inertia)  # X₀ᵀ K X₀, X₀ = K⁻¹ inertia in its place
     s0 = _inverse_norms(inertia)
     V0 = inertia
     V0 *= s0  # KV0 = inertia s0 is not kept: H and G need only its products
-    W = M @ np.random.default_rng(0).standard_normal((M.shape[0], _RANDOM))
-    Vr, KVr, MVr = (np.empty((M.shape[0], _BLOCKS * _RANDOM)) for _ in range(3))
-    for k in range(_BLOCKS):
-        c = slice(k * _RANDOM, (k + 1) * _RANDOM)
-        X = factor.solve(W)
-        s = _inverse_norms(X)
-        Vr[:, c], KVr[:, c] = X * s, W * s
-        MVr[:, c] = M @ Vr[:, c]
-        W = MVr[:, c]
-    del X, W
+    Vr, MVr, KVr0, scales = _krylov(core)
     G00 = np.empty_like(H00)
     for c in _chunks(V0.shape[1]):
         G00[:, c] = V0.T @ (M @ V0[:, c])
-    G = _gram(G00, V0.T @ MVr, Vr.T @ MVr)
-    H = _gram(H00 * s0[:, None] * s0[None, :], V0.T @ KVr, Vr.T @ KVr)
-    del V0, inertia, Vr, KVr, MVr, G00, H00  # only the Gram matrices are needed now
+    G0r, Grr = V0.T @ MVr, Vr.T @ MVr
+    H0r, Hrr = (
+        _stiffness_products(G0r, V0.T @ KVr0, scales),
+        _stiffness_products(Grr, Vr.T @ KVr0, scales),
+    )
+    del V0, inertia, Vr, MVr, KVr0  # only the products are needed now
+    G = _gram(G00, G0r, Grr)
+    H = _gram(H00 * s0[:, None] * s0[None, :], H0r, Hrr)
+    del G00, H00
     w, U = np.linalg.eigh(G)
     keep = w > _DEPENDENT * w.max()
     A = U[:, keep] / np.sqrt(w[keep])
@@ -303,6 +337,38 @@ def _ritz_basis(core: _Core, held: list[np.ndarray]) -> tuple[np.ndarray, np.nda
     # Vᵀ inertia = Vᵀ K X₀ = H[:, block 0] / s₀ (X₀ = K⁻¹ inertia; 0 where it is 0)
     H0 = H[:, : s0.size]
     return lam, (A @ Y).T @ np.divide(H0, s0, out=np.zeros_like(H0), where=s0 > 0.0)
+
+
+def _krylov(core: _Core) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[np.ndarray]]:
+    """(V_r, M V_r, K V_r's first block, each block's column scales) of the Krylov space
+    of K⁻¹ M from a seeded random block, ``_BLOCKS`` blocks of ``_RANDOM`` columns, each
+    scaled to unit norm: V_k = K⁻¹ W_k s_k, W_0 = M R, W_k = M V_(k-1), so K V_k = W_k s_k
+    is M V_(k-1) s_k beyond the first (not kept: ~7 MB a fan half)."""
+    factor, M = core.factor, core.M_II
+    W = M @ np.random.default_rng(0).standard_normal((M.shape[0], _RANDOM))
+    Vr, MVr = (np.empty((M.shape[0], _BLOCKS * _RANDOM)) for _ in range(2))
+    KVr0, scales = W, []
+    for k in range(_BLOCKS):
+        c = slice(k * _RANDOM, (k + 1) * _RANDOM)
+        s = _inverse_norms(X := factor.solve(W))
+        Vr[:, c] = X * s
+        if k == 0:
+            KVr0 = W * s
+        scales.append(s)
+        MVr[:, c] = M @ Vr[:, c]
+        W = MVr[:, c]
+    return Vr, MVr, KVr0, scales
+
+
+def _stiffness_products(
+    MVr_products: np.ndarray, KVr0_products: np.ndarray, scales: list[np.ndarray]
+) -> np.ndarray:
+    """Uᵀ K V_r from Uᵀ K V_0 and Uᵀ M V_r (:func:`_krylov`): block k ≥ 1 is
+    (Uᵀ M V_(k-1)) s_k."""
+    blocks = [KVr0_products]
+    for k in range(1, len(scales)):
+        blocks.append(MVr_products[:, (k - 1) * _RANDOM : k * _RANDOM] * scales[k])
+    return np.hstack(blocks)
 
 
 def _inverse_norms(X: np.ndarray) -> np.ndarray:
@@ -344,7 +410,7 @@ def couple(
     core_fb, core_bb = core.master_mass
     M_fb = M_x[nm:, :nm].toarray()
     M_fb[: n_core - nm] += core_fb
-    M_blocks = (SparseSum((_leading(core.free_mass, N - nm), M_x[nm:, nm:])), M_fb,
+    M_blocks = (SparseSum((core.free_mass(N - nm), M_x[nm:, nm:])), M_fb,
                 core_bb + M_x[:nm, :nm].toarray())  # fmt: skip
     del M_x
     nS = core.boundary.size - nm
@@ -383,12 +449,6 @@ def _master_blocks(
     within = rows < nm
     np.add.at(bb, (rows[within], cols[within]), vals[within])
     return fb, bb + np.tril(bb, -1).T
-
-
-def _leading(A: sp.csr_matrix, N: int) -> sp.csr_matrix:
-    """A (m, m) as the leading block of an (N, N) matrix."""
-    indptr = np.concatenate([A.indptr, np.full(N - A.shape[0], A.indptr[-1], A.indptr.dtype)])
-    return sp.csr_matrix((A.data, A.indices, indptr), shape=(N, N))
 
 
 def _renumbered(A: sp.csr_matrix, where: np.ndarray, N: int) -> sp.csr_matrix:

@@ -21,6 +21,7 @@ from collections.abc import Callable
 from multiprocessing.connection import Connection
 from typing import Any, TypeVar
 
+from crankfe.core.runtime.heap import trim_heap
 from crankfe.core.runtime.orphan import die_with_parent
 
 __all__ = ["Prepared", "run_pair", "set_workers", "workers"]
@@ -211,6 +212,7 @@ def run_pair(first: Callable[[], T], second: Callable[[], T]) -> tuple[T, T]:
     """(first(), second()), the second on a forked child when allowed."""
     if not _forkable():
         return first(), second()
+    trim_heap()  # freed heap resident at the fork: the parent's, and the child's once written
     ctx = multiprocessing.get_context("fork")
     recv, send = ctx.Pipe(duplex=False)
     child = ctx.Process(target=_child, args=(second, send, recv, os.getpid()), daemon=True)
