@@ -37,6 +37,7 @@ from crankfe.core.model.design import (
 )
 from crankfe.core.reduction.reuse import any_kept, keep_cores, keeps_cores
 from crankfe.core.runtime.heap import trim_heap
+from crankfe.core.runtime.parallel import one_process
 from crankfe.core.runtime.progress import Stage, stage
 
 from .optimize_eval import comparison, context, evaluate_point
@@ -108,14 +109,16 @@ class _Backend:
             self.client = self.stack.enter_context(Client(self.scheduler))
 
     def start_pool(self) -> None:
+        """``workers`` − 1 forked processes: this one evaluates designs too
+        (:func:`_shared`)."""
         from crankfe.core.runtime.orphan import worker_pool
 
-        self.pool = self.pool_stack.enter_context(worker_pool(self.workers))
+        self.pool = self.pool_stack.enter_context(worker_pool(self.workers - 1))
 
     def stop_pool(self) -> None:
         """The local workers go, and every later design runs here (the local phase asks
-        for one at a time, its web halves on two processes): idle, they held ~60 MB of
-        private memory each (the fan I4), counted in the run's peak."""
+        for one at a time, :func:`_search` runs its web halves in turn): idle, they held
+        ~60 MB of private memory each (the fan I4), counted in the run's peak."""
         self.pool_stack.close()
         self.pool, self.here = None, self.client is None
 
@@ -143,15 +146,41 @@ class _Backend:
         elif self.pool is not None and len(xs) == 1:  # the local phase's one design: here,
             yield 0, evaluate_trimmed(self.problem, xs[0], base)  # its web halves on 2 cores
         elif self.pool is not None:
-            from concurrent.futures import as_completed as completed
-
-            jobs = {self.pool.submit(evaluate_trimmed, self.problem, x, base): i
-                    for i, x in enumerate(xs)}  # fmt: skip
-            for job in completed(jobs):
-                yield jobs[job], job.result()
+            yield from _shared(self.pool, self.workers - 1, self.problem, xs, base)
         else:
             for i, x in enumerate(xs):
                 yield i, evaluate_trimmed(self.problem, x, base)
+
+
+def _shared(
+    pool: Any,
+    n_pool: int,
+    problem: OptimizeProblem,
+    xs: list[tuple[float, ...]],
+    base: tuple[float, ...],
+) -> Iterator[tuple[int, Evaluation]]:
+    """(index into ``xs``, evaluation) of designs taken in turn by the pool's ``n_pool``
+    processes and by this one, its web halves here one after the other (the cores are
+    busy).  A pool of ``workers`` with this process idle held its ~170 MB beside theirs;
+    one worker fewer saves a worker's resting memory (its copied pages and heap, ~25–40
+    MB on the fan I4) at no cost in CPU.  Each worker has a second design queued, so it
+    does not wait while this one runs its own."""
+    from concurrent.futures import FIRST_COMPLETED, wait
+
+    todo = list(range(len(xs)))[::-1]  # popped from the end: in order
+    running: dict[Any, int] = {}
+    while todo or running:
+        while todo and len(running) < 2 * n_pool:
+            i = todo.pop()
+            running[pool.submit(evaluate_trimmed, problem, xs[i], base)] = i
+        if todo:
+            i = todo.pop()
+            with one_process():
+                here = evaluate_trimmed(problem, xs[i], base)
+            yield i, here
+        finished, _ = wait(list(running), 0 if todo else None, FIRST_COMPLETED)
+        for job in finished:
+            yield running.pop(job), job.result()
 
 
 class _Evaluator:
@@ -362,7 +391,8 @@ def _search(
         ev.phase = "local"
         backend.stop_pool()
         if problem.search.local != "none" and start is not None:
-            _local(ev, start)
+            with one_process():  # halves in turn: a second process ~120 MB (the fan I4)
+                _local(ev, start)
     asked = {k: e for d in ev.asked.values() for k, e in d.items()}
     evaluations = tuple(sorted(asked.values(), key=lambda e: e.index))
     optimum = pick_optimum(evaluations)

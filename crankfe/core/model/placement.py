@@ -34,6 +34,7 @@ from crankfe.core.model.model import PointMass, Superelement
 from crankfe.core.model.parts import SolidPlacement
 from crankfe.core.model.supports import MeshControl
 from crankfe.core.reduction.matscale import at_reference, scaled
+from crankfe.core.reduction.reuse import keeps_cores, varies
 from crankfe.core.reduction.segment import CylinderSpec, condensed_cylinder
 from crankfe.core.reduction.store import condensed, lookup, remember
 from crankfe.core.reduction.web import WebSpec, condensed_web, sweep_cut, tip_point
@@ -314,6 +315,18 @@ def _jobs(webs: list[WebSpec], segments: list[CylinderSpec]) -> list[_Job]:
     return jobs
 
 
+def _cores_last(jobs: list[_Job]) -> list[_Job]:
+    """The webs whose cores a study keeps (:func:`crankfe.core.reduction.reuse.varies`)
+    after the others, in order: the others' halves then fork from a parent that holds no
+    reduced core yet (the fan optimisation's base case: a peak ~40 MB lower)."""
+
+    def keeps(job: _Job) -> bool:
+        cut = sweep_cut(job[1]) if isinstance(job[1], WebSpec) else None
+        return keeps_cores() and cut is not None and varies(cut.key)
+
+    return sorted(jobs, key=keeps)
+
+
 def _condense_all(
     webs: list[WebSpec], segments: list[CylinderSpec], condenser: Condenser
 ) -> dict[_Spec, _Matrices]:
@@ -333,7 +346,7 @@ def _condense_all(
                 s.advance()
             return done
 
-        here = [j for j in jobs if isinstance(j[1], WebSpec)]
+        here = _cores_last([j for j in jobs if isinstance(j[1], WebSpec)])
         there = [j for j in jobs if not isinstance(j[1], WebSpec)]
         forkable = condenser is condensed and bool(here)
         if forkable:  # segments held already are taken here: no child for them

@@ -241,13 +241,15 @@ class _Matrices:
         self._compute = compute
         self._known: list[tuple[np.ndarray, ElementArrays]] = []
 
-    def __call__(self, which: np.ndarray) -> ElementArrays:
+    def __call__(self, which: np.ndarray, keep: bool = True) -> ElementArrays:
+        """The bricks ``which``'s arrays, kept for later calls unless ``keep`` is False."""
         for index, (K_u, M_u, inverse, scale) in self._known:
             pos = np.minimum(np.searchsorted(index, which), max(index.size - 1, 0))
             if index.size and np.array_equal(index[pos], which):
                 return K_u, M_u, inverse[pos], scale[pos]
         arrays = self._compute(which)
-        self._known.append((which, arrays))
+        if keep:
+            self._known.append((which, arrays))
         return arrays
 
 
@@ -285,6 +287,16 @@ class _Bricks:
         K_u, _, inverse, scale = self.matrices(self.index)
         return assemble_half(self.conn, self.weights, (K_u, inverse, np.ones_like(scale)), T,
                              True)  # fmt: skip
+
+    def once(self, T: sp.csr_matrix, first: int) -> list[sp.csc_matrix]:
+        """[lower triangle of K, M] of one half on its first ``first`` DOF, the element
+        matrices computed for this call alone (a core's: ~15 MB a fan half, not kept
+        while the core is reduced)."""
+        K_u, M_u, inverse, scale = self.matrices(self.index, keep=False)
+        M = assemble_half(self.conn, self.weights, (M_u, inverse, scale), T)[:first, :first]
+        del M_u
+        K = assemble_half(self.conn, self.weights, (K_u, inverse, np.ones_like(scale)), T, True)
+        return [K[:first, :first], M]
 
 
 def _reduce_plain(bricks: _Bricks, half: MirrorHalf, n_modes: int) -> HalfReduction:
@@ -357,10 +369,10 @@ def _reduce_cut(
     if stored is not None:  # an earlier sweep's, whatever this one chose: see _stored_core
         return _coupled(KeptReduced(stored, signature), changing, K_x, half, n_modes)
     if reducible and keeps_reduced(large=not small):
-        held = [core.stiffness(half.T)[:first, :first], core.mass(half.T)[:first, :first]]
+        held = core.once(half.T, first)
         kept = KeptReduced(_new_core(held, nh, S, half.coords, core_id), signature)
         return _coupled(kept, changing, K_x, half, n_modes)
-    K_c, M_c = core.stiffness(half.T)[:first, :first], core.mass(half.T)[:first, :first]
+    K_c, M_c = core.once(half.T, first)
     return _refactored(KeptFactor(None, K_c, M_c, signature), changing, K_x, half, below, n_modes)
 
 

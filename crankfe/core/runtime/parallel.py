@@ -17,14 +17,14 @@ import signal
 import sys
 import threading
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from multiprocessing.connection import Connection
 from typing import Any, TypeVar
 
 from crankfe.core.runtime.heap import trim_heap
 from crankfe.core.runtime.orphan import die_with_parent
 
-__all__ = ["Prepared", "run_pair", "set_workers", "workers"]
+__all__ = ["Prepared", "one_process", "run_pair", "set_workers", "workers"]
 
 T = TypeVar("T")
 _WORKERS = [1]
@@ -37,6 +37,18 @@ def set_workers(n: int) -> None:
 
 def workers() -> int:
     return _WORKERS[0]
+
+
+@contextlib.contextmanager
+def one_process() -> Iterator[None]:
+    """Everything in this process inside the block (its other cores are busy elsewhere:
+    a study's own workers), :func:`workers` restored after."""
+    before = _WORKERS[0]
+    _WORKERS[0] = 1
+    try:
+        yield
+    finally:
+        _WORKERS[0] = before
 
 
 def _forkable() -> bool:
