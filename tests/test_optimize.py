@@ -144,6 +144,36 @@ def test_two_variables_against_a_grid_with_the_constraint_holding(tmp_path: Path
     assert o.values[0] == pytest.approx(5e-4, rel=1e-3)  # on the constraint, as reasoned
 
 
+def test_this_process_and_its_worker_share_the_designs(tmp_path: Path, monkeypatch) -> None:
+    """With 2 workers the parent evaluates designs beside one pool process
+    (``optimize._shared``): designs are evaluated in both processes, and every evaluation
+    (vector, objective, margins) and the optimum equal a one-process run's bit for bit
+    (reference: ``workers=1``; each design is a function of its vector alone)."""
+    import functools
+    import os
+
+    import crankfe.studies.optimize as opt
+
+    where = tmp_path / "pids.txt"
+    original = opt.evaluate_trimmed
+
+    @functools.wraps(original)  # pickled by name: the forked worker resolves this one
+    def noted(*args: object, **kwargs: object) -> object:
+        with where.open("a", encoding="utf-8") as f:
+            f.write(f"{os.getpid()}\n")
+        return original(*args, **kwargs)
+
+    path = _write(tmp_path, GRID)
+    one = optimize(path, tmp_path / "one")
+    monkeypatch.setattr(opt, "evaluate_trimmed", noted)
+    two = optimize(path, tmp_path / "two", workers=2)
+    pids = where.read_text(encoding="utf-8").split()
+    assert str(os.getpid()) in pids and len(set(pids)) == 2
+    key = {e.x: (e.objective, e.values) for e in one.run.evaluations}
+    assert {e.x: (e.objective, e.values) for e in two.run.evaluations} == key
+    assert two.optimum.x == one.optimum.x
+
+
 def test_resumed_run_redoes_nothing_and_ends_at_the_same_optimum(tmp_path: Path) -> None:
     """A run stopped after 7 evaluations (as by kill -9: the file holds what finished)
     and run again evaluates only the rest, asks for the same vectors in the same order

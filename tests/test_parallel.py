@@ -24,6 +24,17 @@ def test_pair_results_and_pid(two_workers) -> None:
     assert a == os.getpid() and b != a  # the second ran on a child
 
 
+def test_one_process_runs_a_pair_here_and_restores_the_workers(two_workers) -> None:
+    """Inside ``one_process`` both pieces run in this process (a study's parent beside its
+    own workers); the worker count is back after, an exception too."""
+    with parallel.one_process():
+        assert parallel.run_pair(os.getpid, os.getpid) == (os.getpid(), os.getpid())
+    assert parallel.workers() == 2
+    with pytest.raises(KeyError), parallel.one_process():
+        raise KeyError("x")
+    assert parallel.workers() == 2
+
+
 def test_pair_child_exception_reaches_caller(two_workers) -> None:
     def fail() -> int:
         raise np.linalg.LinAlgError("not positive definite")
