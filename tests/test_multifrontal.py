@@ -3,7 +3,7 @@
 - multifrontal Cholesky (crankfe.core.reduction.multifrontal) against SciPy's SuperLU solve and a
   dense Cholesky, on a Q2 brick mesh and on a random SPD matrix with random positions
   (the ordering is only geometric: it must stay exact when the geometry says nothing);
-- the block-Krylov fixed-interface modes (crankfe.core.reduction.craig_bampton.lowest_modes)
+- the block-Krylov fixed-interface modes (crankfe.core.reduction.halfmodes.lowest_modes)
   against LAPACK's dense generalized eigensolver;
 - the half-by-half assembly (crankfe.core.elements.mirror) against Pᵀ K P of the fully assembled
   matrix (the definition of the symmetry halves), on a mirror-symmetric mesh with ties;
@@ -27,6 +27,7 @@ from crankfe.core.elements.solid import (
     structured_connectivity,
 )
 from crankfe.core.reduction import craig_bampton as cb
+from crankfe.core.reduction import halfmodes
 from crankfe.core.reduction import multifrontal as mf
 
 
@@ -91,7 +92,7 @@ def test_lowest_modes_match_dense_eigh() -> None:
     Φᵀ M Φ = I and Φᵀ K Φ = Λ exactly."""
     K, M, coords = _clamped_block()
     F = mf.cholesky(K, coords)
-    lam, phi = cb.lowest_modes(M, F, 6)
+    lam, phi = halfmodes.lowest_modes(M, F, 6)
     ref = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True, subset_by_index=[0, 5])
     Mphi = M @ phi
     res = np.linalg.norm(K @ phi - Mphi * lam, axis=0) / (lam * np.linalg.norm(Mphi, axis=0))
@@ -192,7 +193,7 @@ def test_lowest_modes_of_a_small_problem() -> None:
     K = sp.diags([2.0 * np.ones(n), -np.ones(n - 1), -np.ones(n - 1)], [0, 1, -1]).tocsr()
     M = sp.eye(n).tocsr()
     F = mf.cholesky(K, np.column_stack([np.arange(n), np.zeros(n), np.zeros(n)]), leaf=4)
-    lam, phi = cb.lowest_modes(M, F, 6)
+    lam, phi = halfmodes.lowest_modes(M, F, 6)
     ref = sla.eigh(K.toarray(), eigvals_only=True, subset_by_index=[0, 5])
     assert np.allclose(lam, ref, rtol=1e-12, atol=0)
     assert np.allclose(phi.T @ phi, np.eye(6), atol=1e-12)

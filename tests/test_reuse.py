@@ -23,7 +23,7 @@ import scipy.sparse.linalg as spla
 from scipy.linalg import eigh
 
 from crankfe.core.elements.solid import BoxGrid, assemble_grid
-from crankfe.core.reduction import craig_bampton, reuse, twolevel, web
+from crankfe.core.reduction import craig_bampton, halfmodes, reuse, twolevel, web
 from crankfe.core.runtime.parallel import set_workers
 
 SPEC = web.WebSpec(0.015, 0.045, -0.03, 0.05, 0.03, 0.02, 0.015, 0.008, 0.008, 0.01,
@@ -69,7 +69,7 @@ def reuse_spy(monkeypatch) -> list[bool]:
 def _tight(monkeypatch, spec: web.WebSpec) -> tuple[np.ndarray, np.ndarray]:
     """The direct condensation with its fixed-interface modes converged to 1e-9."""
     with monkeypatch.context() as m:
-        m.setattr(craig_bampton, "_RESIDUAL", 1e-9)
+        m.setattr(halfmodes, "_RESIDUAL", 1e-9)
         return web.condensed_web.__wrapped__(spec)
 
 

@@ -13,7 +13,7 @@ is reduced once onto B = b ∪ S, with the interior's motion
 
 and every variant adds its changing bricks' K and M on [b, S, R] to (K̂, M̂) and is
 condensed onto b by the ordinary Craig–Bampton reduction
-(:func:`crankfe.core.reduction.craig_bampton.reduce_half`) of that small system: some 2 000 DOF
+(:func:`crankfe.core.reduction.halfmodes.reduce_half`) of that small system: some 2 000 DOF
 where the half has 15 000.  This is automated multilevel substructuring with two levels
 (J. K. Bennighof, R. B. Lehoucq, "An automated multilevel substructuring method for
 eigenspace computation in linear elastodynamics", SIAM J. Sci. Comput. 25 (2004)
@@ -53,6 +53,7 @@ from crankfe.core.reduction.multifrontal import (
     factorize,
     ordering,
 )
+from crankfe.core.reduction.operators import SparseSum, TrailingBlock
 
 __all__ = ["ReducedCore", "SparseSum", "TrailingBlock", "couple", "reduce_core", "separator"]
 
@@ -127,66 +128,6 @@ class ReducedCore:
         if n_prefix != self.n_prefix:
             return False
         return bool(np.isin(S, self.boundary[self.n_masters :], assume_unique=True).all())
-
-
-@dataclass(frozen=True)
-class TrailingBlock:
-    """A[m:, m:] of a square CSR matrix A as the leading block of an (n, n) matrix,
-    applied as A's rows from m on (views of A's arrays) times [0; X]: the m leading
-    columns meet zeros, so each product is bit-identical to one with a copied block."""
-
-    A: sp.csr_matrix
-    m: int
-    n: int
-
-    @property
-    def shape(self) -> tuple[int, int]:
-        return self.n, self.n
-
-    @cached_property
-    def rows(self) -> sp.csr_matrix:
-        """A's rows from m on, every column (its data and indices are views of A's)."""
-        A, m = self.A, self.m
-        a = A.indptr[m]
-        parts = (A.data[a:], A.indices[a:], A.indptr[m:] - a)
-        return sp.csr_matrix(parts, shape=(A.shape[0] - m, A.shape[1]))
-
-    def __matmul__(self, X: np.ndarray) -> np.ndarray:
-        n_rows, n_cols = self.rows.shape
-        padded = np.zeros((n_cols, *X.shape[1:]))
-        padded[self.m :] = X[: n_cols - self.m]
-        out = np.zeros((self.n, *X.shape[1:]))
-        out[:n_rows] = self.rows @ padded
-        return out
-
-    def toarray(self) -> np.ndarray:
-        out = np.zeros((self.n, self.n))
-        k = self.A.shape[0] - self.m
-        out[:k, :k] = self.A[self.m :, self.m :].toarray()
-        return out
-
-
-@dataclass(frozen=True)
-class SparseSum:
-    """A₁ + A₂ + … of sparse matrices of one shape, applied to blocks of vectors without
-    forming the sum: a variant's coupled M is the core's M̂, the same in every variant
-    (referenced, not copied: ~10 MB a fan half), plus its changing bricks'."""
-
-    parts: tuple[sp.csr_matrix | TrailingBlock, ...]
-
-    @property
-    def shape(self) -> tuple[int, int]:
-        rows, cols = self.parts[0].shape
-        return rows, cols
-
-    def __matmul__(self, X: np.ndarray) -> np.ndarray:
-        out = np.asarray(self.parts[0] @ X)
-        for A in self.parts[1:]:
-            out += A @ X
-        return out
-
-    def toarray(self) -> np.ndarray:
-        return np.sum([A.toarray() for A in self.parts], axis=0)
 
 
 def separator(K_changing: sp.spmatrix, n_masters: int, n_prefix: int) -> np.ndarray:
