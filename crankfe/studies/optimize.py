@@ -164,7 +164,8 @@ def _shared(
     busy).  A pool of ``workers`` with this process idle held its ~170 MB beside theirs;
     one worker fewer saves a worker's resting memory (its copied pages and heap, ~25–40
     MB on the fan I4) at no cost in CPU.  Each worker has a second design queued, so it
-    does not wait while this one runs its own."""
+    does not wait while this one runs its own; what it finishes meanwhile is yielded
+    (recorded) once this one's is done."""
     from concurrent.futures import FIRST_COMPLETED, wait
 
     todo = list(range(len(xs)))[::-1]  # popped from the end: in order
