@@ -13,7 +13,7 @@
   directory, wall time;
 * memory: the peak resident memory of the optimisation's process tree and of a
   56-variant fan sweep (7 radii × 8 half-angles, ``crankfe sweep --workers 2``), the sum
-  over the parent and its workers sampled every 0.1 s from /proc (Linux), with each
+  over the parent and its workers sampled every 0.05 s from /proc (Linux), with each
   process's own peak (``ru_maxrss``).
 
 Every figure is printed with the load average, which on a shared machine says how far
@@ -137,7 +137,7 @@ def _measured(cmd: list[str], env: dict[str, str]) -> tuple[float, int, int, int
         while proc.poll() is None:
             rss, pss = _tree(proc.pid)
             peak[:] = [max(peak[0], rss), max(peak[1], pss)]
-            time.sleep(0.1)
+            time.sleep(0.05)  # 0.1 s missed peaks ~35 MB higher (issue 22 §5, session 15)
 
     watcher = threading.Thread(target=sample, daemon=True)
     watcher.start()

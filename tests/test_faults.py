@@ -39,7 +39,7 @@ def slow(*_):
 if sys.argv[1] == "sweep":  # the sweep's own pool: crankfe.studies.sweep._local
     from crankfe.studies import sweep
     sweep.evaluate = slow  # the workers inherit it (fork)
-    list(sweep._local(None, ["a", "b", "c"], 2))
+    list(sweep._local(None, ["a", "b", "c"], 3))  # 3: a pool of 2 beside this process
 else:  # the portable parent check alone, without prctl
     from crankfe.core.runtime import orphan
     sys.platform = "portable"
@@ -59,7 +59,7 @@ def _alive(pid: int) -> bool:
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
 def test_sweep_workers_die_with_a_killed_parent() -> None:
-    """kill -9 of a process running sweep workers (crankfe.studies.sweep._local, 2 workers):
+    """kill -9 of a process running sweep workers (crankfe.studies.sweep._local, 2 pool workers):
     both workers are gone within 3 s (before: alive minutes later, 100-150 MB each).
     Beside it, the worker pool with the Linux death signal disabled (the getppid() poll)."""
     procs = [subprocess.Popen([sys.executable, "-c", _ORPHANS, how], stdout=subprocess.PIPE,

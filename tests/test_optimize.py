@@ -146,8 +146,9 @@ def test_two_variables_against_a_grid_with_the_constraint_holding(tmp_path: Path
 
 def test_this_process_and_its_worker_share_the_designs(tmp_path: Path, monkeypatch) -> None:
     """With 2 workers the parent evaluates designs beside one pool process
-    (``optimize._shared``): designs are evaluated in both processes, and every evaluation
-    (vector, objective, margins) and the optimum equal a one-process run's bit for bit
+    (``crankfe.core.runtime.parallel.shared_map``): designs are evaluated in both
+    processes, and every evaluation (vector, objective, margins) and the optimum equal a
+    one-process run's bit for bit
     (reference: ``workers=1``; each design is a function of its vector alone)."""
     import functools
     import os

@@ -37,7 +37,7 @@ from crankfe.core.model.design import (
 )
 from crankfe.core.reduction.reuse import any_kept, keep_cores, keeps_cores
 from crankfe.core.runtime.heap import trim_heap
-from crankfe.core.runtime.parallel import one_process
+from crankfe.core.runtime.parallel import one_process, shared_map
 from crankfe.core.runtime.progress import Stage, stage
 
 from .optimize_eval import comparison, context, evaluate_point
@@ -110,7 +110,7 @@ class _Backend:
 
     def start_pool(self) -> None:
         """``workers`` − 1 forked processes: this one evaluates designs too
-        (:func:`_shared`)."""
+        (:func:`crankfe.core.runtime.parallel.shared_map`)."""
         from crankfe.core.runtime.orphan import worker_pool
 
         self.pool = self.pool_stack.enter_context(worker_pool(self.workers - 1))
@@ -146,42 +146,11 @@ class _Backend:
         elif self.pool is not None and len(xs) == 1:  # the local phase's one design: here,
             yield 0, evaluate_trimmed(self.problem, xs[0], base)  # its web halves on 2 cores
         elif self.pool is not None:
-            yield from _shared(self.pool, self.workers - 1, self.problem, xs, base)
+            calls = [(self.problem, x, base) for x in xs]  # here and on workers − 1
+            yield from shared_map(self.pool, self.workers - 1, evaluate_trimmed, calls)
         else:
             for i, x in enumerate(xs):
                 yield i, evaluate_trimmed(self.problem, x, base)
-
-
-def _shared(
-    pool: Any,
-    n_pool: int,
-    problem: OptimizeProblem,
-    xs: list[tuple[float, ...]],
-    base: tuple[float, ...],
-) -> Iterator[tuple[int, Evaluation]]:
-    """(index into ``xs``, evaluation) of designs taken in turn by the pool's ``n_pool``
-    processes and by this one, its web halves here one after the other (the cores are
-    busy).  A pool of ``workers`` with this process idle held its ~170 MB beside theirs;
-    one worker fewer saves a worker's resting memory (its copied pages and heap, ~25–40
-    MB on the fan I4) at no cost in CPU.  Each worker has a second design queued, so it
-    does not wait while this one runs its own; what it finishes meanwhile is yielded
-    (recorded) once this one's is done."""
-    from concurrent.futures import FIRST_COMPLETED, wait
-
-    todo = list(range(len(xs)))[::-1]  # popped from the end: in order
-    running: dict[Any, int] = {}
-    while todo or running:
-        while todo and len(running) < 2 * n_pool:
-            i = todo.pop()
-            running[pool.submit(evaluate_trimmed, problem, xs[i], base)] = i
-        if todo:
-            i = todo.pop()
-            with one_process():
-                here = evaluate_trimmed(problem, xs[i], base)
-            yield i, here
-        finished, _ = wait(list(running), 0 if todo else None, FIRST_COMPLETED)
-        for job in finished:
-            yield running.pop(job), job.result()
 
 
 class _Evaluator:

@@ -187,15 +187,13 @@ def _local(plan: SweepPlan, todo: list[Variant], workers: int) -> Iterator[Varia
     if workers <= 1 or len(todo) <= 1:
         yield from (evaluate(plan, v) for v in todo)
         return
-    from concurrent.futures import as_completed
-
     from crankfe.core.runtime.orphan import worker_pool
+    from crankfe.core.runtime.parallel import shared_map
 
     yield evaluate_trimmed(plan, todo[0])  # here, on all cores: the workers inherit its
-    with worker_pool(workers) as pool:  # kept cores; they die with it (kill -9, Ctrl-C)
-        futures = [pool.submit(evaluate_trimmed, plan, v) for v in todo[1:]]
-        for fut in as_completed(futures):
-            yield fut.result()
+    with worker_pool(workers - 1) as pool:  # kept cores; they die with it (kill -9, Ctrl-C)
+        calls = [(plan, v) for v in todo[1:]]  # here too (shared_map: a worker's memory less)
+        yield from (r for _, r in shared_map(pool, workers - 1, evaluate_trimmed, calls))
 
 
 def _dask(plan: SweepPlan, todo: list[Variant], scheduler: str) -> Iterator[VariantResult]:

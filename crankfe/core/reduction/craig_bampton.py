@@ -41,7 +41,7 @@ from crankfe.core.reduction.reuse import (
     remember_half,
     varies,
 )
-from crankfe.core.runtime.parallel import run_pair
+from crankfe.core.runtime.parallel import forkable, run_pair
 
 if TYPE_CHECKING:
     from crankfe.core.reduction.twolevel import ReducedCore
@@ -130,15 +130,18 @@ class _Bricks:
         return assemble_half(self.conn, self.weights, (K_u, inverse, np.ones_like(scale)), T,
                              True)  # fmt: skip
 
-    def once(self, T: sp.csr_matrix, first: int) -> list[sp.csc_matrix]:
-        """[lower triangle of K, M] of one half on its first ``first`` DOF, the element
-        matrices computed for this call alone (a core's: ~15 MB a fan half, not kept
-        while the core is reduced)."""
+    def once(self, T: sp.csr_matrix, first: int | None = None) -> list[sp.csc_matrix]:
+        """[lower triangle of K, M] of one half (on its first ``first`` DOF), the element
+        matrices computed for this call alone unless kept already (a core's: ~15 MB a fan
+        half, not kept while the core is reduced; a variant's changed bricks: ~4 MB a
+        half, not held while it is coupled)."""
         K_u, M_u, inverse, scale = self.matrices(self.index, keep=False)
-        M = assemble_half(self.conn, self.weights, (M_u, inverse, scale), T)[:first, :first]
+        M = assemble_half(self.conn, self.weights, (M_u, inverse, scale), T)
         del M_u
         K = assemble_half(self.conn, self.weights, (K_u, inverse, np.ones_like(scale)), T, True)
-        return [K[:first, :first], M]
+        if first is None:
+            return [K, M]
+        return [K[:first, :first], M[:first, :first]]
 
 
 def _reduce_plain(bricks: _Bricks, half: MirrorHalf, n_modes: int) -> HalfReduction:
@@ -195,27 +198,27 @@ def _reduce_cut(
     below = cut.below(half.coords)
     core, changing = bricks.subset(~changed), bricks.subset(changed)
     signature = _signature(core, half.coords[: first - nh])
-    K_x = changing.stiffness(half.T)
+    K_x, M_x = changing.once(half.T)
     S = separator(K_x, nh, first)
     previous = kept_half(key)
     if previous is not None and previous.signature != signature:
         previous = None
     if isinstance(previous, KeptReduced) and previous.core.serves(S, first):
-        return _coupled(previous, changing, K_x, half, n_modes)
+        return _coupled(previous, K_x, M_x, half, n_modes)
     if isinstance(previous, KeptFactor) and previous.n_prefix == first:
-        return _refactored(previous, changing, K_x, half, below, n_modes)
+        return _refactored(previous, K_x, M_x, half, below, n_modes)
     small = nh + S.size <= _REDUCED_MAX_BOUNDARY
     reducible = nh + S.size <= _LARGE_MAX_BOUNDARY
     core_id = (repr(key), signature, S, first)  # a reduced core's key in the store
     stored = _stored_core(core_id) if reducible else None
     if stored is not None:  # an earlier sweep's, whatever this one chose: see _stored_core
-        return _coupled(KeptReduced(stored, signature), changing, K_x, half, n_modes)
+        return _coupled(KeptReduced(stored, signature), K_x, M_x, half, n_modes)
     if reducible and keeps_reduced(large=not small):
         held = core.once(half.T, first)
         kept = KeptReduced(_new_core(held, nh, S, half.coords, core_id), signature)
-        return _coupled(kept, changing, K_x, half, n_modes)
+        return _coupled(kept, K_x, M_x, half, n_modes)
     K_c, M_c = core.once(half.T, first)
-    return _refactored(KeptFactor(None, K_c, M_c, signature), changing, K_x, half, below, n_modes)
+    return _refactored(KeptFactor(None, K_c, M_c, signature), K_x, M_x, half, below, n_modes)
 
 
 def _stored_core(core_id: tuple[object, ...]) -> ReducedCore | None:
@@ -253,21 +256,21 @@ def _new_core(
 
 
 def _coupled(
-    kept: KeptReduced, changing: _Bricks, K_x: sp.csc_matrix, half: MirrorHalf, n_modes: int
+    kept: KeptReduced, K_x: sp.csc_matrix, M_x: sp.csc_matrix, half: MirrorHalf, n_modes: int
 ) -> tuple[HalfReduction, KeptHalf]:
     """The half: its changed bricks coupled to the reduced core (modes of the coupled
     system, small, converged to 1e-4 at little cost)."""
     from crankfe.core.reduction.twolevel import couple
 
-    (fb, bb), M, factor = couple(kept.core, K_x, changing.mass(half.T), half.coords)
+    (fb, bb), M, factor = couple(kept.core, K_x, M_x, half.coords)
     Kb, Mb = Blocks(sp.csr_matrix((0, 0)), fb, bb), Blocks(*M)
     return reduce_half(factor, Kb, Mb, n_modes, 1e-4), kept
 
 
 def _refactored(
     kept: KeptFactor,
-    changing: _Bricks,
     K_x: sp.csc_matrix,
+    M_x: sp.csc_matrix,
     half: MirrorHalf,
     below: np.ndarray,
     n_modes: int,
@@ -276,7 +279,7 @@ def _refactored(
     (:func:`crankfe.core.reduction.reuse.factorize_cut`; ``kept.core`` None: a first variant),
     exact."""
     nh, n = half.masters.size, half.T.shape[1]
-    M = padded(kept.mass, n) + changing.mass(half.T)
+    M = padded(kept.mass, n) + M_x
     K = padded(kept.stiffness, n) + K_x
     blocks = Blocks.split(K, nh, lower=True)
     factor, core, _ = factorize_cut(blocks.ff, half.coords, below, kept.core)
@@ -339,11 +342,14 @@ def reduce_mirrored(
     if cut is not None and keeps_cores() and varies(cut.key):  # a part the study changes
         touched = cut.touches(X[conn])
         splits = [_changed_bricks(bricks, touched, half, cut) for half in halves]
+    forks = len(halves) > 1 and halves[0].T.shape[1] >= _FORK_DOF and not _reducing(cut)
     # what every half will use, computed before the halves may go to two processes (a
-    # new core's bricks are computed where it is made: one process, _reducing)
+    # new core's bricks are computed where it is made: one process, _reducing); a
+    # variant's halves in this process each compute their changed bricks', let go once
+    # assembled (_Bricks.once: not held while the half is coupled)
     if splits is None or any(s is None for s in splits):
         matrices(bricks.index)
-    else:
+    elif forks and forkable():
         matrices(np.flatnonzero(np.any([s[0] for s in splits if s is not None], axis=0)))
 
     def reduce(h: int) -> tuple[HalfReduction, KeptHalf | None]:
@@ -354,7 +360,7 @@ def reduce_mirrored(
     pair: tuple[tuple[HalfReduction, KeptHalf | None], ...]
     if len(halves) == 1:
         pair = (reduce(0),)
-    elif halves[0].T.shape[1] >= _FORK_DOF and not _reducing(cut):
+    elif forks:
         pair = run_pair(lambda: reduce(0), lambda: reduce(1))
     else:  # a fork costs more than a small half (a cylinder segment)
         pair = (reduce(0), reduce(1))

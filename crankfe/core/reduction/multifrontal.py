@@ -304,7 +304,10 @@ def factor_range(
         f = fronts[t]
         F = _front_matrix(lower, f, updates, fronts)
         p = f.stop - f.start
-        l11, info = lapack.dpotrf(F[:p, :p], lower=1, clean=1) if p else (F[:0, :0], 0)
+        if p and p == F.shape[0]:  # no update (a root): in place, F is its own factor
+            l11, info = lapack.dpotrf(F, lower=1, clean=1, overwrite_a=1)
+        else:
+            l11, info = lapack.dpotrf(F[:p, :p], lower=1, clean=1) if p else (F[:0, :0], 0)
         if info != 0:
             raise np.linalg.LinAlgError("multifrontal Cholesky: matrix not positive definite")
         l21 = blas.dtrsm(1.0, l11, F[p:, :p], side=1, lower=1, trans_a=1) if p else F[p:, :0]

@@ -17,14 +17,16 @@ import signal
 import sys
 import threading
 import warnings
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from multiprocessing.connection import Connection
 from typing import Any, TypeVar
 
 from crankfe.core.runtime.heap import trim_heap
 from crankfe.core.runtime.orphan import die_with_parent
 
-__all__ = ["Prepared", "one_process", "run_pair", "set_workers", "workers"]
+__all__ = [
+    "Prepared", "forkable", "one_process", "run_pair", "set_workers", "shared_map", "workers",
+]  # fmt: skip
 
 T = TypeVar("T")
 _WORKERS = [1]
@@ -49,6 +51,40 @@ def one_process() -> Iterator[None]:
         yield
     finally:
         _WORKERS[0] = before
+
+
+def shared_map(
+    pool: Any, n_pool: int, fn: Callable[..., T], calls: Sequence[tuple[Any, ...]]
+) -> Iterator[tuple[int, T]]:
+    """(index into ``calls``, ``fn(*call)``) as each finishes, the calls taken in turn by
+    the ``pool``'s ``n_pool`` processes (a ``concurrent.futures`` executor; ``fn``
+    picklable) and by this one, :func:`one_process` (its other cores are busy).  A pool
+    as large as the cores with this process idle held its memory beside theirs; one
+    worker fewer saves a worker's resting memory (its copied pages and heap: ~25–40 MB
+    on the fan I4, issue 22 §5) at no cost in CPU.  Each worker has a second call
+    queued, so it does not wait while this one runs its own; what it finishes meanwhile
+    is yielded once this one's is done."""
+    from concurrent.futures import FIRST_COMPLETED, wait
+
+    todo = list(range(len(calls)))[::-1]  # popped from the end: in order
+    running: dict[Any, int] = {}
+    while todo or running:
+        while todo and len(running) < 2 * n_pool:
+            i = todo.pop()
+            running[pool.submit(fn, *calls[i])] = i
+        if todo:
+            i = todo.pop()
+            with one_process():
+                here = fn(*calls[i])
+            yield i, here
+        finished, _ = wait(list(running), 0 if todo else None, FIRST_COMPLETED)
+        for job in finished:
+            yield running.pop(job), job.result()
+
+
+def forkable() -> bool:
+    """Whether :func:`run_pair` would run its second piece on a forked child."""
+    return _forkable()
 
 
 def _forkable() -> bool:
