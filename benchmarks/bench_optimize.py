@@ -12,7 +12,8 @@
 * cold: ``crankfe optimize cases/optimize_fan.yaml --workers 2`` with an empty cache
   directory, wall time;
 * memory: the peak resident memory of the optimisation's process tree and of a
-  56-variant fan sweep (7 radii × 8 half-angles, ``crankfe sweep --workers 2``), the sum
+  56-variant fan sweep (7 radii × 8 half-angles, ``crankfe sweep --workers 2``, on the
+  cold run's cache: its base webs and cores warm, every variant new), the sum
   over the parent and its workers sampled every 0.05 s from /proc (Linux), with each
   process's own peak (``ru_maxrss``).
 
@@ -186,15 +187,15 @@ def main() -> None:
     if not args.skip_rate:
         rate(args.evaluations, args.seed)
     with tempfile.TemporaryDirectory() as tmp:
+        env = {**os.environ, "CRANKFE_CACHE_DIR": str(Path(tmp) / "cold")}
         if not args.skip_cold:
-            env = {**os.environ, "CRANKFE_CACHE_DIR": str(Path(tmp) / "cold")}
             cmd = [*exe, "optimize", str(FAN), "--workers", "2", "--no-plots", "--out", tmp]
             _report("cold optimisation (2 workers)", _measured(cmd, env))
-        if not args.skip_sweep:
+        if not args.skip_sweep:  # the cold run's cache: the base webs and cores warm, its
             cmd = [*exe, "sweep", str(_sweep_file(Path(tmp))), "--workers", "2", "--no-plots",
-                   "--out", str(Path(tmp) / "sweep")]  # fmt: skip
-            m = _measured(cmd, dict(os.environ))
-            _report("56-variant fan sweep (2 workers, warm cache)", m)
+                   "--out", str(Path(tmp) / "sweep")]  # variants new  # fmt: skip
+            what = "warm cache" if not args.skip_cold else "empty cache"
+            _report(f"56-variant fan sweep (2 workers, {what})", _measured(cmd, env))
 
 
 if __name__ == "__main__":
