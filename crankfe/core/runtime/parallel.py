@@ -58,28 +58,37 @@ def shared_map(
 ) -> Iterator[tuple[int, T]]:
     """(index into ``calls``, ``fn(*call)``) as each finishes, the calls taken in turn by
     the ``pool``'s ``n_pool`` processes (a ``concurrent.futures`` executor; ``fn``
-    picklable) and by this one, :func:`one_process` (its other cores are busy).  A pool
-    as large as the cores with this process idle held its memory beside theirs; one
-    worker fewer saves a worker's resting memory (its copied pages and heap: ~25–40 MB
-    on the fan I4, issue 22 §5) at no cost in CPU.  Each worker has a second call
-    queued, so it does not wait while this one runs its own; what it finishes meanwhile
-    is yielded once this one's is done."""
-    from concurrent.futures import FIRST_COMPLETED, wait
+    picklable) and by this one, on a thread under :func:`one_process` (its other cores
+    are busy), so what a worker finishes is yielded at once, not after this one's call.
+    A pool as large as the cores with this process idle held its memory beside theirs;
+    one worker fewer saves a worker's resting memory (its copied pages and heap: ~25–40
+    MB on the fan I4, issue 22 §5) at no cost in CPU.  Each worker has a second call
+    queued, so it does not wait between calls.  The pool forks its workers at the first
+    submit, before the thread starts (a fork copies no running thread's locks)."""
+    from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
+
+    def here(call: tuple[Any, ...]) -> T:
+        with one_process():
+            return fn(*call)
 
     todo = list(range(len(calls)))[::-1]  # popped from the end: in order
-    running: dict[Any, int] = {}
-    while todo or running:
-        while todo and len(running) < 2 * n_pool:
-            i = todo.pop()
-            running[pool.submit(fn, *calls[i])] = i
-        if todo:
-            i = todo.pop()
-            with one_process():
-                here = fn(*calls[i])
-            yield i, here
-        finished, _ = wait(list(running), 0 if todo else None, FIRST_COMPLETED)
-        for job in finished:
-            yield running.pop(job), job.result()
+    pooled: dict[Any, int] = {}
+    mine: dict[Any, int] = {}
+    local = ThreadPoolExecutor(1, thread_name_prefix="crankfe-here")
+    try:
+        while todo or pooled or mine:
+            while todo and len(pooled) < 2 * n_pool:
+                i = todo.pop()
+                pooled[pool.submit(fn, *calls[i])] = i
+            if todo and not mine:
+                i = todo.pop()
+                mine[local.submit(here, calls[i])] = i
+            finished, _ = wait([*pooled, *mine], return_when=FIRST_COMPLETED)
+            for job in finished:
+                i = pooled.pop(job) if job in pooled else mine.pop(job)
+                yield i, job.result()
+    finally:
+        local.shutdown(wait=False, cancel_futures=True)
 
 
 def forkable() -> bool:
