@@ -35,6 +35,29 @@ def test_one_process_runs_a_pair_here_and_restores_the_workers(two_workers) -> N
     assert parallel.workers() == 2
 
 
+def _napping(i: int, nap: float) -> tuple[int, int]:
+    import time
+
+    time.sleep(nap)
+    return i, parallel.workers()
+
+
+def test_shared_map_yields_the_workers_results_as_they_come(two_workers) -> None:
+    """``shared_map``: every call once; the first 2 × n_pool calls go to the pool and the
+    next runs here, on a thread under ``one_process`` (workers() is 1 there); a pool
+    result is yielded while this process's own call still runs (a study records it at
+    once), so the long call here comes last."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    calls = [(0, 0.0), (1, 0.0), (2, 0.3), (3, 0.0)]
+    with ThreadPoolExecutor(1) as pool:  # a stand-in for the forked workers
+        out = list(parallel.shared_map(pool, 1, _napping, calls))
+    assert sorted(i for i, _ in out) == [0, 1, 2, 3]
+    assert [i for i, _ in out][:2] == [0, 1] and out[-1][0] == 2
+    assert dict(out)[2] == (2, 1)  # here: one process
+    assert parallel.workers() == 2
+
+
 def test_pair_child_exception_reaches_caller(two_workers) -> None:
     def fail() -> int:
         raise np.linalg.LinAlgError("not positive definite")
