@@ -119,14 +119,14 @@ class _Bricks:
         return replace(self, conn=self.conn[keep], weights=self.weights[keep],
                        index=self.index[keep])  # fmt: skip
 
-    def mass(self, T: sp.csr_matrix) -> sp.csc_matrix:
-        """M of one half."""
-        _, M_u, inverse, scale = self.matrices(self.index)
+    def mass(self, T: sp.csr_matrix, arrays: ElementArrays | None = None) -> sp.csc_matrix:
+        """M of one half (from ``arrays`` when given)."""
+        _, M_u, inverse, scale = arrays if arrays is not None else self.matrices(self.index)
         return assemble_half(self.conn, self.weights, (M_u, inverse, scale), T)
 
-    def stiffness(self, T: sp.csr_matrix) -> sp.csc_matrix:
-        """Lower triangle of K of one half."""
-        K_u, _, inverse, scale = self.matrices(self.index)
+    def stiffness(self, T: sp.csr_matrix, arrays: ElementArrays | None = None) -> sp.csc_matrix:
+        """Lower triangle of K of one half (from ``arrays`` when given)."""
+        K_u, _, inverse, scale = arrays if arrays is not None else self.matrices(self.index)
         return assemble_half(self.conn, self.weights, (K_u, inverse, np.ones_like(scale)), T,
                              True)  # fmt: skip
 
@@ -135,10 +135,9 @@ class _Bricks:
         matrices computed for this call alone unless kept already (a core's: ~15 MB a fan
         half, not kept while the core is reduced; a variant's changed bricks: ~4 MB a
         half, not held while it is coupled)."""
-        K_u, M_u, inverse, scale = self.matrices(self.index, keep=False)
-        M = assemble_half(self.conn, self.weights, (M_u, inverse, scale), T)
-        del M_u
-        K = assemble_half(self.conn, self.weights, (K_u, inverse, np.ones_like(scale)), T, True)
+        arrays = self.matrices(self.index, keep=False)
+        K, M = self.stiffness(T, arrays), self.mass(T, arrays)
+        del arrays
         if first is None:
             return [K, M]
         return [K[:first, :first], M[:first, :first]]
