@@ -46,7 +46,8 @@ def test_shared_map_yields_the_workers_results_as_they_come(two_workers) -> None
     """``shared_map``: every call once; the first 2 × n_pool calls go to the pool and the
     next runs here, on a thread under ``one_process`` (workers() is 1 there); a pool
     result is yielded while this process's own call still runs (a study records it at
-    once), so the long call here comes last."""
+    once), so the long call here comes last.  Calls that finish together are yielded in
+    their order (0 and 1 both done at one wait came out 1, 0 once: a set's order)."""
     from concurrent.futures import ThreadPoolExecutor
 
     calls = [(0, 0.0), (1, 0.0), (2, 0.3), (3, 0.0)]

@@ -84,8 +84,8 @@ def shared_map(
                 i = todo.pop()
                 mine[local.submit(here, calls[i])] = i
             finished, _ = wait([*pooled, *mine], return_when=FIRST_COMPLETED)
-            for job in finished:
-                i = pooled.pop(job) if job in pooled else mine.pop(job)
+            done = [(pooled.pop(j) if j in pooled else mine.pop(j), j) for j in finished]
+            for i, job in sorted(done, key=lambda pair: pair[0]):  # not the set's order
                 yield i, job.result()
     finally:
         local.shutdown(wait=False, cancel_futures=True)
