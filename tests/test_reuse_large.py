@@ -110,3 +110,67 @@ def test_coupled_factor_solves_like_a_direct_one(monkeypatch) -> None:
     one = free_factor(list(entries), n, nD, nD, coords_R)  # type: ignore[arg-type]
     for factor in (split, one):
         assert np.abs(factor.solve(b) - ref).max() <= 1e-10 * np.abs(ref).max()
+
+
+def test_a_variants_halves_share_their_bricks_matrices(monkeypatch) -> None:
+    """One process, the cores kept reduced: a variant's two symmetry halves are the same
+    bricks, so their element matrices are computed once for both (issue 22 §5: ~0.06 s of
+    a fan design's ~0.8 s of CPU), and each half's assembled matrices are handed to
+    ``couple``, which empties the list (they go before the factorisation, not held
+    through it).  Reference: the same variant with every request computed afresh (each
+    half its own, as before), bit for bit."""
+    variant = _spec(0.06, 1.4)
+    reuse.keep_cores(2, uses=reuse.MANY_USES)
+    web.condensed_web.__wrapped__(BASE)
+    computed: list[int] = []
+    handed: list[list[object]] = []
+    element_matrices, couple = web._element_matrices, twolevel.couple
+
+    def counting(mesh, spec, which=None):
+        computed.append(0 if which is None else len(which))
+        return element_matrices(mesh, spec, which)
+
+    def watching(core, held, coords):
+        handed.append(held)
+        return couple(core, held, coords)
+
+    monkeypatch.setattr(web, "_element_matrices", counting)
+    monkeypatch.setattr(twolevel, "couple", watching)
+    K, M = web.condensed_web.__wrapped__(variant)
+    shared = len(computed)
+    assert len(handed) == 2 and all(h == [] for h in handed)
+    computed.clear()
+    with monkeypatch.context() as m:
+        m.setattr(craig_bampton._Matrices, "__call__", lambda self, which, keep=True,
+                  uses=None: self._compute(which))  # fmt: skip
+        K_own, M_own = web.condensed_web.__wrapped__(variant)
+    # afresh: the union asked for up front, then each half (a stub's density check
+    # computes its bricks again inside each): three times what sharing computed
+    assert shared > 0 and len(computed) == 3 * shared
+    assert np.array_equal(K, K_own) and np.array_equal(M, M_own)
+
+
+def test_shared_bricks_matrices_go_after_their_last_use() -> None:
+    """``_Matrices``: arrays kept for ``uses`` calls serve those (a subset of the bricks
+    too) and are then let go, so the next request computes them again; arrays kept
+    without a count serve every call."""
+    calls: list[np.ndarray] = []
+
+    def compute(which: np.ndarray) -> craig_bampton.ElementArrays:
+        calls.append(which)
+        K = np.arange(which.size, dtype=float)[:, None, None] * np.ones((1, 81, 81))
+        return K, K[:, :27, :27], np.arange(which.size), np.ones(which.size)
+
+    shared = craig_bampton._Matrices(compute)
+    shared(np.arange(10), uses=2)
+    first = shared(np.array([2, 5]), keep=False)
+    assert len(calls) == 1 and np.array_equal(first[2], [2, 5])
+    shared(np.arange(10), keep=False)
+    assert len(calls) == 1
+    shared(np.arange(10), keep=False)  # the third: let go after two
+    assert len(calls) == 2
+    kept = craig_bampton._Matrices(compute)
+    kept(np.arange(4))
+    for _ in range(3):
+        kept(np.arange(4))
+    assert len(calls) == 3

@@ -81,17 +81,25 @@ class _Matrices:
 
     def __init__(self, compute: ElementMatrices) -> None:
         self._compute = compute
-        self._known: list[tuple[np.ndarray, ElementArrays]] = []
+        # (bricks, their arrays, the calls they still serve: None for as long as kept)
+        self._known: list[tuple[np.ndarray, ElementArrays, list[int] | None]] = []
 
-    def __call__(self, which: np.ndarray, keep: bool = True) -> ElementArrays:
-        """The bricks ``which``'s arrays, kept for later calls unless ``keep`` is False."""
-        for index, (K_u, M_u, inverse, scale) in self._known:
+    def __call__(
+        self, which: np.ndarray, keep: bool = True, uses: int | None = None
+    ) -> ElementArrays:
+        """The bricks ``which``'s arrays, kept for later calls unless ``keep`` is False
+        (for the next ``uses`` calls only, if given: then let go)."""
+        for k, (index, (K_u, M_u, inverse, scale), left) in enumerate(self._known):
             pos = np.minimum(np.searchsorted(index, which), max(index.size - 1, 0))
             if index.size and np.array_equal(index[pos], which):
+                if left is not None:
+                    left[0] -= 1
+                    if left[0] <= 0:
+                        del self._known[k]
                 return K_u, M_u, inverse[pos], scale[pos]
         arrays = self._compute(which)
         if keep:
-            self._known.append((which, arrays))
+            self._known.append((which, arrays, None if uses is None else [uses]))
         return arrays
 
 
@@ -133,8 +141,9 @@ class _Bricks:
     def once(self, T: sp.csr_matrix, first: int | None = None) -> list[sp.csc_matrix]:
         """[lower triangle of K, M] of one half (on its first ``first`` DOF), the element
         matrices computed for this call alone unless kept already (a core's: ~15 MB a fan
-        half, not kept while the core is reduced; a variant's changed bricks: ~4 MB a
-        half, not held while it is coupled)."""
+        half, not kept while the core is reduced; a variant's changed bricks, ~8 MB on a
+        fan web, are kept for both halves by :func:`reduce_mirrored`, until the second
+        has assembled its own)."""
         arrays = self.matrices(self.index, keep=False)
         K, M = self.stiffness(T, arrays), self.mass(T, arrays)
         del arrays
@@ -197,27 +206,28 @@ def _reduce_cut(
     below = cut.below(half.coords)
     core, changing = bricks.subset(~changed), bricks.subset(changed)
     signature = _signature(core, half.coords[: first - nh])
-    K_x, M_x = changing.once(half.T)
-    S = separator(K_x, nh, first)
+    held = changing.once(half.T)  # [K_x, M_x]: a coupled half lets them go once used
+    S = separator(held[0], nh, first)
     previous = kept_half(key)
     if previous is not None and previous.signature != signature:
         previous = None
     if isinstance(previous, KeptReduced) and previous.core.serves(S, first):
-        return _coupled(previous, K_x, M_x, half, n_modes)
+        return _coupled(previous, held, half, n_modes)
     if isinstance(previous, KeptFactor) and previous.n_prefix == first:
-        return _refactored(previous, K_x, M_x, half, below, n_modes)
+        return _refactored(previous, held[0], held[1], half, below, n_modes)
     small = nh + S.size <= _REDUCED_MAX_BOUNDARY
     reducible = nh + S.size <= _LARGE_MAX_BOUNDARY
     core_id = (repr(key), signature, S, first)  # a reduced core's key in the store
     stored = _stored_core(core_id) if reducible else None
     if stored is not None:  # an earlier sweep's, whatever this one chose: see _stored_core
-        return _coupled(KeptReduced(stored, signature), K_x, M_x, half, n_modes)
+        return _coupled(KeptReduced(stored, signature), held, half, n_modes)
     if reducible and keeps_reduced(large=not small):
-        held = core.once(half.T, first)
-        kept = KeptReduced(_new_core(held, nh, S, half.coords, core_id), signature)
-        return _coupled(kept, K_x, M_x, half, n_modes)
+        core_held = core.once(half.T, first)
+        kept = KeptReduced(_new_core(core_held, nh, S, half.coords, core_id), signature)
+        return _coupled(kept, held, half, n_modes)
     K_c, M_c = core.once(half.T, first)
-    return _refactored(KeptFactor(None, K_c, M_c, signature), K_x, M_x, half, below, n_modes)
+    first_variant = KeptFactor(None, K_c, M_c, signature)
+    return _refactored(first_variant, held[0], held[1], half, below, n_modes)
 
 
 def _stored_core(core_id: tuple[object, ...]) -> ReducedCore | None:
@@ -255,13 +265,14 @@ def _new_core(
 
 
 def _coupled(
-    kept: KeptReduced, K_x: sp.csc_matrix, M_x: sp.csc_matrix, half: MirrorHalf, n_modes: int
+    kept: KeptReduced, held: list[sp.csc_matrix], half: MirrorHalf, n_modes: int
 ) -> tuple[HalfReduction, KeptHalf]:
-    """The half: its changed bricks coupled to the reduced core (modes of the coupled
-    system, small, converged to 1e-4 at little cost)."""
+    """The half: its changed bricks (``held`` = [K_x, M_x], emptied: let go once
+    coupled, not held through the factorisation) coupled to the reduced core (modes of
+    the coupled system, small, converged to 1e-4 at little cost)."""
     from crankfe.core.reduction.twolevel import couple
 
-    (fb, bb), M, factor = couple(kept.core, K_x, M_x, half.coords)
+    (fb, bb), M, factor = couple(kept.core, held, half.coords)
     Kb, Mb = Blocks(sp.csr_matrix((0, 0)), fb, bb), Blocks(*M)
     return reduce_half(factor, Kb, Mb, n_modes, 1e-4), kept
 
@@ -342,14 +353,16 @@ def reduce_mirrored(
         touched = cut.touches(X[conn])
         splits = [_changed_bricks(bricks, touched, half, cut) for half in halves]
     forks = len(halves) > 1 and halves[0].T.shape[1] >= _FORK_DOF and not _reducing(cut)
-    # what every half will use, computed before the halves may go to two processes (a
-    # new core's bricks are computed where it is made: one process, _reducing); a
-    # variant's halves in this process each compute their changed bricks', let go once
-    # assembled (_Bricks.once: not held while the half is coupled)
+    # what every half will use, computed once, before the halves may go to two
+    # processes (a new core's bricks are computed where it is made: one process,
+    # _reducing); a variant's changed bricks (~8 MB on a fan web) serve both halves,
+    # where computing them for each half let them go while the first was coupled but
+    # cost ~0.06 s of a design's ~0.8 s of CPU (issue 22 §5, session 16)
     if splits is None or any(s is None for s in splits):
         matrices(bricks.index)
-    elif forks and forkable():
-        matrices(np.flatnonzero(np.any([s[0] for s in splits if s is not None], axis=0)))
+    elif len(halves) > 1 and not _reducing(cut):  # let go once the last half has its own
+        union = np.flatnonzero(np.any([s[0] for s in splits if s is not None], axis=0))
+        matrices(union, uses=None if forks and forkable() else len(halves))
 
     def reduce(h: int) -> tuple[HalfReduction, KeptHalf | None]:
         if splits is None or cut is None:

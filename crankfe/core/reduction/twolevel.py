@@ -14,7 +14,8 @@ is reduced once onto B = b ∪ S, with the interior's motion
 and every variant adds its changing bricks' K and M on [b, S, R] to (K̂, M̂) and is
 condensed onto b by the ordinary Craig–Bampton reduction
 (:func:`crankfe.core.reduction.halfmodes.reduce_half`) of that small system: some 2 000 DOF
-where the half has 15 000.  This is automated multilevel substructuring with two levels
+where the half has 15 000 (a block web; a fan web's: ~4 300 of ~16 500, S ~780 and q ~590
+of them).  This is automated multilevel substructuring with two levels
 (J. K. Bennighof, R. B. Lehoucq, "An automated multilevel substructuring method for
 eigenspace computation in linear elastodynamics", SIAM J. Sci. Comput. 25 (2004)
 2084–2106), the core's basis being Ψ plus Ritz vectors rather than its own eigenvectors.
@@ -327,15 +328,18 @@ def _gram(G00: np.ndarray, G0r: np.ndarray, Grr: np.ndarray) -> np.ndarray:
 
 
 def couple(
-    core: ReducedCore, K_lower: sp.spmatrix, M: sp.spmatrix, coords: np.ndarray
+    core: ReducedCore, held: list[sp.spmatrix], coords: np.ndarray
 ) -> tuple[tuple[np.ndarray, np.ndarray], tuple[SparseSum, np.ndarray, np.ndarray], CholeskyFactor]:
-    """The half reduced to [b | S | q | R] with the changing bricks' matrices (K's lower
-    triangle, M: the half's numbering, n DOF) added to the core's: K's master blocks
-    (K_fb, K_bb) (dense), M's (M_ff as the core's plus the bricks', M_fb, M_bb), and the
-    Cholesky factor of K's free block [S | q | R];
+    """The half reduced to [b | S | q | R] with the changing bricks' matrices ``held`` =
+    [K's lower triangle, M] (the half's numbering, n DOF; the list is emptied, so they
+    go once used, before the factorisation: ~8 MB a fan half) added to the core's: K's
+    master blocks (K_fb, K_bb) (dense), M's (M_ff as the core's plus the bricks', M_fb,
+    M_bb), and the Cholesky factor of K's free block [S | q | R];
     ``coords``: positions of the half's free DOF (the nested dissection of R).  K is
     never assembled whole: its lower triangle's entries go straight to the blocks and
     the factor (the core's dense S block alone is ~700 000 of them)."""
+    K_lower, M = held
+    held.clear()
     n = K_lower.shape[0]
     nm, n_core = core.n_masters, core.K.shape[0]  # the core's coordinates: [b | S | q]
     rest = np.ones(n, dtype=bool)
@@ -347,7 +351,9 @@ def couple(
     where[core.boundary] = np.arange(core.boundary.size)
     where[R] = n_core + np.arange(R.size)
     entries = list(_lower_entries(core, K_lower, where))
+    del K_lower
     M_x = _renumbered(sp.csr_matrix(M), where, N)
+    del M
     core_fb, core_bb = core.master_mass
     M_fb = M_x[nm:, :nm].toarray()
     M_fb[: n_core - nm] += core_fb
