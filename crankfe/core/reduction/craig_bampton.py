@@ -41,7 +41,7 @@ from crankfe.core.reduction.reuse import (
     remember_half,
     varies,
 )
-from crankfe.core.runtime.parallel import forkable, run_pair
+from crankfe.core.runtime.parallel import run_pair
 
 if TYPE_CHECKING:
     from crankfe.core.reduction.twolevel import ReducedCore
@@ -362,7 +362,7 @@ def reduce_mirrored(
         matrices(bricks.index)
     elif len(halves) > 1 and not _reducing(cut):  # let go once the last half has its own
         union = np.flatnonzero(np.any([s[0] for s in splits if s is not None], axis=0))
-        matrices(union, uses=None if forks and forkable() else len(halves))
+        matrices(union, uses=len(halves))  # (a forked half is served from the fork's copy)
 
     def reduce(h: int) -> tuple[HalfReduction, KeptHalf | None]:
         if splits is None or cut is None:
