@@ -53,18 +53,46 @@ def _cpu() -> float:
     return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
 
 
+def _tree_cpu() -> float:
+    """CPU seconds so far of this process and its descendants, live ones included (Linux
+    /proc: utime + stime + the reaped children's, fields 14–17 of ``stat``); NaN elsewhere.
+    The pool's workers are alive until the study ends, so ``_cpu`` sees them only then."""
+    tick = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
+    total, todo = 0, [os.getpid()]
+    while todo:
+        p = todo.pop()
+        try:
+            with open(f"/proc/{p}/stat") as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+            total += sum(int(x) for x in fields[11:15])  # utime stime cutime cstime
+            with open(f"/proc/{p}/task/{p}/children") as f:
+                todo += [int(c) for c in f.read().split()]
+        except (OSError, ValueError):
+            if p == os.getpid():
+                return float("nan")
+    return total / tick
+
+
 def _timed(problem: object, out: str) -> tuple[int, list[float]]:
     """(evaluations, the time each finished, the first the base case's), 2 workers; prints
-    the CPU time a design cost (all processes: on a loaded machine the steadier figure)."""
+    the CPU time a design cost (all processes: on a loaded machine the steadier figure),
+    with and without the base case's (its webs and, on a cold cache, the cores)."""
     import crankfe
 
     stamps: list[float] = []
+    cpu: list[float] = []
+
+    def seen(_: object) -> None:
+        stamps.append(time.perf_counter())
+        cpu.append(_tree_cpu())
+
     c0 = _cpu()
-    res = crankfe.optimize(problem, out, workers=2, on_evaluation=lambda e: stamps.append(
-        time.perf_counter()))  # fmt: skip
+    res = crankfe.optimize(problem, out, workers=2, on_evaluation=seen)
     n = len(res.run.evaluations)
+    after = (cpu[-1] - cpu[0]) / max(1, n - 1)
     print(f"  ({n - 1} designs after the base: {(_cpu() - c0) / max(1, n - 1):.2f} s CPU each, "
-          f"every process, the base case's and the core reductions included)")  # fmt: skip
+          f"every process, the base case's and the core reductions included; "
+          f"{after:.2f} s each from the base case's end)")  # fmt: skip
     return n, stamps
 
 
