@@ -58,19 +58,30 @@ def _tree_cpu() -> float:
     /proc: utime + stime + the reaped children's, fields 14–17 of ``stat``); NaN elsewhere.
     The pool's workers are alive until the study ends, so ``_cpu`` sees them only then."""
     tick = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
-    total, todo = 0, [os.getpid()]
-    while todo:
-        p = todo.pop()
+    total = 0
+    for p in _family(os.getpid()):
         try:
             with open(f"/proc/{p}/stat") as f:
                 fields = f.read().rsplit(")", 1)[1].split()
             total += sum(int(x) for x in fields[11:15])  # utime stime cutime cstime
-            with open(f"/proc/{p}/task/{p}/children") as f:
-                todo += [int(c) for c in f.read().split()]
         except (OSError, ValueError):
             if p == os.getpid():
                 return float("nan")
     return total / tick
+
+
+def _family(pid: int) -> list[int]:
+    """``pid`` and its descendants alive now (Linux /proc), parents first."""
+    out, todo = [], [pid]
+    while todo:
+        p = todo.pop()
+        out.append(p)
+        try:
+            with open(f"/proc/{p}/task/{p}/children") as f:
+                todo += [int(c) for c in f.read().split()]
+        except OSError:
+            continue
+    return out
 
 
 def _timed(problem: object, out: str) -> tuple[int, list[float]]:
@@ -139,16 +150,12 @@ def _tree(pid: int) -> tuple[int, int]:
     """(RSS, PSS) [kB] of ``pid`` and its descendants (Linux /proc): RSS counts a page
     the forked workers share with the parent in each of them, PSS shares it out."""
     rss = pss = 0
-    todo = [pid]
-    while todo:
-        p = todo.pop()
+    for p in _family(pid):
         try:
             with open(f"/proc/{p}/status") as f:
                 rss += next(int(x.split()[1]) for x in f if x.startswith("VmRSS:"))
             with open(f"/proc/{p}/smaps_rollup") as f:
                 pss += next(int(x.split()[1]) for x in f if x.startswith("Pss:"))
-            with open(f"/proc/{p}/task/{p}/children") as f:
-                todo += [int(c) for c in f.read().split()]
         except (OSError, StopIteration):
             continue
     return rss, pss
