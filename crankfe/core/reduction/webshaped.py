@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from crankfe.core.elements.cutcell import CellQuadrature, cut_cells, padded_rules
-from crankfe.core.elements.solid import BoxGrid, graded_edges, hex27_quadrature
+from crankfe.core.elements.solid import BoxGrid, graded_edges, hex27_distinct, hex27_quadrature
 from crankfe.core.geometry.region import Region, boundary_distance
 from crankfe.core.geometry.webregion import Layer, web_bounds, web_layers, web_tip
 from crankfe.core.geometry.webshape import FanCounterweight, FanWeb, OutlineWeb
@@ -281,19 +281,18 @@ def _integrated(
     X: np.ndarray, bricks: ShapedBricks, which: np.ndarray, material: tuple[float, float, float]
 ) -> tuple[np.ndarray, np.ndarray]:
     """(K + ALPHA K_whole, scalar M) of cut bricks X (n, 27, 3), rule ``which``, in
-    batches of ``_BATCH`` (peak memory)."""
-    x, w = np.polynomial.legendre.leggauss(3)
-    full = np.stack(np.meshgrid(x, x, x, indexing="ij"), axis=-1).reshape(1, 27, 3)
-    wf = np.einsum("a,b,c->abc", w, w, w).reshape(1, 27)
+    batches of ``_BATCH`` (peak memory).  K_whole (3 × 3 × 3 Gauss) depends on the
+    brick's shape alone, which a grid repeats (a fan design's ~200 cut bricks have ~10
+    shapes): each shape is integrated once (:func:`hex27_distinct`; it was a quadrature
+    per brick, ~30 ms of a fan design's ~0.75 s of CPU)."""
     n = X.shape[0]
+    K_whole, _, shape = hex27_distinct(X, *material)
     K, M = np.empty((n, 81, 81)), np.empty((n, 27, 27))
     for a in range(0, n, _BATCH):
         b = slice(a, min(a + _BATCH, n))
-        m = b.stop - a
         K[b], M[b] = _by_rule_size(X[b], bricks.points[which[b]], bricks.weights[which[b]],
                                    material)  # fmt: skip
-        K_full, _ = hex27_quadrature(X[b], np.repeat(full, m, 0), np.repeat(wf, m, 0), *material)
-        K[b] += ALPHA * K_full
+        K[b] += ALPHA * K_whole[shape[b]]
     return K, M
 
 
