@@ -86,6 +86,36 @@ def test_fan_web_carries_its_exact_mass_properties() -> None:
     assert _close(P[3:, 3:], i_o, 1e-9)
 
 
+def test_cut_bricks_matrices_are_their_own_quadratures() -> None:
+    """Each cut brick of a fan web: K = its cut-cell quadrature + ALPHA × its whole
+    brick's 3 × 3 × 3 Gauss stiffness, and its scalar M the cut quadrature's, as
+    integrated brick by brick with its own rule (``hex27_quadrature``, one brick a call),
+    to 1e-12 of the brick's K.  ``cut_matrices`` integrates each distinct (shape, rule)
+    once and the whole-brick stiffness once a shape (issue 22 §5): a brick given another
+    shape's void term would move no physics test (ALPHA = 1e-6) but fails here."""
+    from crankfe.core.elements.solid import hex27_quadrature
+    from crankfe.core.reduction import webshaped
+
+    spec = _shaped(FAN)
+    mesh = web.web_mesh(spec)
+    assert mesh.cut is not None
+    X = mesh.X[mesh.conn[mesh.cut.cut]]
+    K, M, of = webshaped.cut_matrices(X, mesh.cut, spec.E, spec.nu, spec.rho)
+    x, w = np.polynomial.legendre.leggauss(3)
+    gauss = np.stack(np.meshgrid(x, x, x, indexing="ij"), axis=-1).reshape(1, 27, 3)
+    w_gauss = np.einsum("a,b,c->abc", w, w, w).reshape(1, 27)
+    material = (spec.E, spec.nu, spec.rho)
+    shapes = {np.round(b - b[0], 12).tobytes() for b in X}
+    assert X.shape[0] > len(shapes) > 1  # bricks of a few shapes, more bricks than shapes
+    for i in range(X.shape[0]):
+        rule = (mesh.cut.points[i : i + 1], mesh.cut.weights[i : i + 1])
+        K_cut, M_cut = hex27_quadrature(X[i : i + 1], *rule, *material)
+        K_whole, _ = hex27_quadrature(X[i : i + 1], gauss, w_gauss, *material)
+        K_ref = K_cut[0] + webshaped.ALPHA * K_whole[0]
+        assert _close(K[of[i]], K_ref, 1e-12)
+        assert _close(M[of[i]], M_cut[0], 1e-12)
+
+
 def test_whole_part_equals_mirror_halves(monkeypatch) -> None:
     """The path for webs without mirror symmetry (solved whole), applied to a symmetric
     fan web, gives the mirror halves' K, M to 1e-9 (same Craig–Bampton reduction) and
