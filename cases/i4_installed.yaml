@@ -79,7 +79,7 @@ requirements:               # limits the design must meet: each command judges t
   # results for and exits 3 if one fails (docs/case-format.md, docs/ci.md)
   - {name: light enough, quantity: mass, max: 26 kg}                        # check, modal, …
   - {name: balanced, quantity: static_unbalance, max: 1e-4 kg m}           # check
-  - {name: block mode above 15 Hz, quantity: first_mode, min: 15 Hz}       # modal, firing, run
+  - {name: first crank mode, quantity: first_mode, min: 400 Hz}          # modal, firing, run
   - {name: journal acceleration, quantity: rms, response: relative_acceleration,
      max: 5e4 m/s^2}                                                       # firing, run
   - {name: bearing force, quantity: bearing_force, max: 400 kN}            # firing, run

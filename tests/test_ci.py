@@ -363,3 +363,29 @@ def test_ci_recipe_runs(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None
     first = commands[0].split()[1:]
     code, _, _ = invoke(*[("broken.yaml" if a.endswith("i4_installed.yaml") else a) for a in first])
     assert code == 3
+
+
+def test_first_mode_is_the_cranks_not_the_block_on_its_mounts(result_files) -> None:
+    """An installed crank's first six modes are the engine block on its mounts (each
+    with ≥ 50 % of its kinetic energy in the block, ~15–35 Hz); ``first_mode`` — the
+    requirement, the summary's ``first_mode_hz`` — is the crankshaft's first elastic
+    mode, the first with most of its energy in the shaft (reference: the result's own
+    energy fractions; the free-free crank of i4_reference, with no block, keeps mode 1)."""
+    import crankfe
+    from crankfe.api.requirements import evaluate
+    from crankfe.api.summary import key_results
+    from crankfe.core.dynamics.modal import BLOCK_SHARE, ENERGY_COMPONENTS
+    from crankfe.core.requirements import Requirement
+
+    block = ENERGY_COMPONENTS.index("block")
+    installed, free = crankfe.open(result_files["run"]), crankfe.open(result_files["modal"])
+    e = installed.modes.energy_fractions
+    k = next(j for j in range(e.shape[0]) if e[j, block] < BLOCK_SHARE)
+    assert k >= 1 and all(e[j, block] >= BLOCK_SHARE for j in range(k))  # block modes first
+    req = Requirement("stiff", "first_mode", 400.0)
+    (v,) = evaluate((req,), installed).verdicts
+    assert v.value == installed.frequencies[k] > 400.0 > installed.frequencies[k - 1]
+    assert v.where.startswith(f"mode {k + 1},") and "block" in v.where
+    assert key_results(installed)["first_mode_hz"] == v.value
+    (v_free,) = evaluate((req,), free).verdicts
+    assert v_free.value == free.frequencies[0] and v_free.where.startswith("mode 1,")

@@ -166,6 +166,7 @@ def mode_shapes_figure(f: h5py.File, case: str) -> Figure:
     """The crank's first ten modes along the shaft at the measurement points (else at
     every named point), each in its own component and family colour; an installed
     case's block-on-mount modes are left out, and the title says which."""
+    from crankfe.core.dynamics.modal import BLOCK_SHARE
     from crankfe.io.results import file_dofmap
     from crankfe.plots import modes as plots
 
@@ -190,24 +191,18 @@ def _text(v: object) -> str:
     return v.decode() if isinstance(v, bytes) else str(v)
 
 
-#: a mode with at least this share of its kinetic energy in the engine block is the
-#: block's (on its mounts), not the crank's: left out of the mode-shape figure
-BLOCK_SHARE = 0.5
-
-
 def crank_modes(energy_fractions: np.ndarray, n: int = 10) -> tuple[list[int], list[int]]:
     """(the first ``n`` modes of the crank, the block's modes before the last of them):
-    a block mode has ≥ :data:`BLOCK_SHARE` of its kinetic energy in the block.  When
-    every mode is the block's, the first ``n`` of them and none left out."""
-    from crankfe.io.tables import ENERGY_LABELS
+    a block mode has ≥ :data:`~crankfe.core.dynamics.modal.BLOCK_SHARE` of its kinetic
+    energy in the block (:func:`crankfe.core.dynamics.modal.crank_modes`).  When every
+    mode is the block's, the first ``n`` of them and none left out."""
+    from crankfe.core.dynamics.modal import crank_modes as of_crank
 
-    e = np.asarray(energy_fractions, dtype=float).reshape(len(energy_fractions), -1)
-    col = ENERGY_LABELS.index("block")
-    block = e[:, col] >= BLOCK_SHARE if e.shape[1] > col else np.zeros(e.shape[0], bool)
-    crank = [j for j in range(e.shape[0]) if not block[j]][:n]
+    is_crank = of_crank(energy_fractions)
+    crank = [j for j in range(is_crank.size) if is_crank[j]][:n]
     if not crank:  # every mode solved is the block's (a short solve): show them
-        return list(range(min(n, e.shape[0]))), []
-    return crank, [j for j in range(crank[-1] + 1) if block[j]]
+        return list(range(min(n, is_crank.size))), []
+    return crank, [j for j in range(crank[-1] + 1) if not is_crank[j]]
 
 
 def _ranges(modes: list[int]) -> str:

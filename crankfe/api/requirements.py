@@ -46,12 +46,17 @@ def _verdict(r: Requirement, value: float, unit: str, where: str = "") -> Verdic
 
 
 def _first_mode(r: Requirement, s: Subject) -> Verdict | None:
+    """The crankshaft's first elastic mode (an installed case's block modes left out)."""
     if not isinstance(s, ModelResult):
         return None
-    f = s.frequencies
-    if not f.size:
-        return _verdict(r, float("nan"), "Hz", "no elastic mode")
-    return _verdict(r, float(f[0]), "Hz", f"mode 1, {s.families[0]}")
+    first = s.modes.first_crank_mode()
+    if first is None:
+        return _verdict(r, float("nan"), "Hz", "no elastic mode of the crank")
+    k, f = first
+    where = f"mode {k + 1}, {s.families[k]}"
+    if k:
+        where += f" (modes 1–{k}: the block on its mounts)" if k > 1 else " (mode 1: the block)"
+    return _verdict(r, f, "Hz", where)
 
 
 def _campbell(r: Requirement, s: Subject) -> Verdict | None:

@@ -83,9 +83,10 @@ def key_results(subject: Result | CaseSummary) -> dict[str, Any]:
     out: dict[str, Any] = {}
     if isinstance(subject, ModelResult):
         f = subject.frequencies
+        first = subject.modes.first_crank_mode()  # the crank's: block modes left out
         out |= {
             "mass_kg": subject.summary.mass,
-            "first_mode_hz": float(f[0]) if f.size else None,
+            "first_mode_hz": first[1] if first is not None else None,
             "frequencies_hz": [float(x) for x in f],
             "families": list(subject.families),
         }

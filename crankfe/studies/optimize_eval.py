@@ -22,7 +22,7 @@ from functools import cache, lru_cache
 import numpy as np
 
 from crankfe.core.dynamics.loads import ForceSpectrum, Runup, force_spectrum
-from crankfe.core.dynamics.modal import ModalResult, ModalSettings, solve_modes
+from crankfe.core.dynamics.modal import ModalResult, ModalSettings, crank_modes, solve_modes
 from crankfe.core.dynamics.quantities import UNITS
 from crankfe.core.dynamics.records import JournalResponse, RunupStudy
 from crankfe.core.geometry.crankmass import geometry_mass_properties, placed_web_mass_properties
@@ -112,10 +112,12 @@ def _reqs(problem: OptimizeProblem) -> list[Requirement]:
 
 @dataclass(frozen=True)
 class Solved:
-    """A design's model results: frequencies [Hz], model mass [kg], responses by load
-    case, run-ups by their speeds."""
+    """A design's model results: frequencies [Hz] (every elastic mode), whether each is
+    the crank's (``modal.crank_modes``: an installed case's block modes are not), model
+    mass [kg], responses by load case, run-ups by their speeds."""
 
     frequencies: np.ndarray
+    crank: np.ndarray
     model_mass: float
     responses: dict[str, JournalResponse]
     runups: dict[Speeds, RunupStudy]
@@ -133,7 +135,8 @@ def _solve(problem: OptimizeProblem, crank: Crankshaft, journals: tuple[str, ...
     kinds = [t.quantity for t in problem.terms] + [lim.quantity for lim in problem.limits]
     if runups and not any(k in MODE_QUANTITIES for k in kinds):
         modes = next(iter(runups.values()))[1]  # the model's mass: any solved set's
-        return Solved(np.asarray(modes.frequencies), float(modes.mass_properties.mass), {},
+        return Solved(np.asarray(modes.frequencies), crank_modes(modes.energy_fractions),
+                      float(modes.mass_properties.mass), {},
                       {k: v[0] for k, v in runups.items()})  # fmt: skip
     f_max = 2.0 * band_limit(firing_loads(case)) if case.load_cases is not None else None
     f_max = max(f_max or 0.0, _campbell_band(problem)) or None
@@ -141,7 +144,8 @@ def _solve(problem: OptimizeProblem, crank: Crankshaft, journals: tuple[str, ...
     modes = solve_modes(model, settings, case.free, mats)
     responses = {n: journal_response(model, mats, modes, f, case.damping, journals, ctx.quantities)
                  for n, f in ctx.forces.items()}  # fmt: skip
-    return Solved(np.asarray(modes.frequencies), float(modes.mass_properties.mass), responses,
+    return Solved(np.asarray(modes.frequencies), crank_modes(modes.energy_fractions),
+                  float(modes.mass_properties.mass), responses,
                   {k: v[0] for k, v in runups.items()})  # fmt: skip
 
 
@@ -207,7 +211,14 @@ def _quantity(kind: str, u: Unbalance, mass: float, solved: Solved | None) -> fl
     if kind == "mass":
         return mass
     assert solved is not None  # first_mode: the problem solves the model
-    return float(solved.frequencies[0]) if solved.frequencies.size else math.nan
+    first = _first_crank(solved)
+    return first[1] if first is not None else math.nan
+
+
+def _first_crank(solved: Solved) -> tuple[int, float] | None:
+    """(index, frequency) of the design's first crank mode (block modes left out)."""
+    crank = np.flatnonzero(solved.crank)
+    return (int(crank[0]), float(solved.frequencies[crank[0]])) if crank.size else None
 
 
 @lru_cache(maxsize=256)
@@ -279,7 +290,7 @@ def _values(problem: OptimizeProblem, crank: Crankshaft) -> tuple[tuple[float, .
         if r.kind in ("rms", "bearing_force"):
             assert solved is not None  # the problem solves the model
             (verdict,) = judge((r,), solved.responses[r.load_case or ""], u, mp.mass,
-                               solved.frequencies)  # fmt: skip
+                               _first_crank(solved))  # fmt: skip
             limits.append(verdict.value)
         elif r.kind == "campbell_margin" and r.rpm is not None:
             assert solved is not None  # the problem solves the model
@@ -324,7 +335,7 @@ def evaluate_point(
 class Detail:
     """What the base-against-optimum table shows of one design: RMS of each response
     the objective names at every journal under each of its load cases, unbalance, mass,
-    the first modes."""
+    the crank's first modes."""
 
     rms: dict[tuple[str, str, str], float]  # (response, load case, journal) → RMS
     static_unbalance: float
@@ -348,7 +359,7 @@ def detail(problem: OptimizeProblem, x: tuple[float, ...] | None) -> Detail:
     if needs_model(problem):
         all_j = tuple(f"J{k + 1}" for k in range(len(crank.journals)))
         solved = _solve(problem, crank, all_j)
-        freqs = tuple(float(f) for f in solved.frequencies[:N_MODES_SHOWN])
+        freqs = tuple(float(f) for f in solved.frequencies[solved.crank][:N_MODES_SHOWN])
         for lc, r in solved.responses.items():
             for q in r.quantities:
                 rms.update({(q, lc, j): r.value(q, j, "radial") for j in r.journals})
@@ -359,7 +370,8 @@ def detail(problem: OptimizeProblem, x: tuple[float, ...] | None) -> Detail:
 
 def comparison(problem: OptimizeProblem, run: OptimizeRun) -> tuple[ComparisonRow, ...]:
     """The base-against-optimum table: each variable, the RMS of the objective's
-    responses at every journal under its load cases, unbalance, mass, the first modes."""
+    responses at every journal under its load cases, unbalance, mass, the crank's first
+    modes (an installed case's block modes left out)."""
     a, b = detail(problem, None), detail(problem, run.optimum.x)
     rows = [ComparisonRow(f"{v.name} ({v.key})", v.unit, x0, x1)
             for v, x0, x1 in zip(problem.variables, run.base_x, run.optimum.x)]  # fmt: skip
@@ -370,6 +382,6 @@ def comparison(problem: OptimizeProblem, run: OptimizeRun) -> tuple[ComparisonRo
     rows += [ComparisonRow("static unbalance", "kg m", a.static_unbalance, b.static_unbalance),
              ComparisonRow("couple unbalance", "kg m^2", a.couple_unbalance, b.couple_unbalance),
              ComparisonRow("mass", "kg", a.mass, b.mass)]  # fmt: skip
-    rows += [ComparisonRow(f"mode {k + 1}", "Hz", fa, fb)
+    rows += [ComparisonRow(f"crank mode {k + 1}", "Hz", fa, fb)
              for k, (fa, fb) in enumerate(zip(a.frequencies, b.frequencies))]  # fmt: skip
     return tuple(rows)

@@ -117,7 +117,7 @@ def evaluate(plan: SweepPlan, variant: Variant) -> VariantResult:
                              description=variant.description)  # fmt: skip
     rejected = (plan.max_static is not None and u.static > plan.max_static) or (
         plan.max_couple is not None and u.couple > plan.max_couple)  # fmt: skip
-    verdicts = judge(plan.requirements, r, u, modes.mass_properties.mass, modes.frequencies)
+    verdicts = judge(plan.requirements, r, u, modes.mass_properties.mass, modes.first_crank_mode())
     return VariantResult(variant.name, variant.key, True, rms, u.static, u.couple,
                          bool(rejected), "", t1 - t0, t2 - t1, t3 - t2,
                          variant.description, verdicts)  # fmt: skip
@@ -148,10 +148,11 @@ def _responses(
 
 def judge(
     requirements: tuple[Requirement, ...], response: JournalResponse, u: Unbalance, mass: float,
-    frequencies: np.ndarray,
+    first_mode: tuple[int, float] | None,
 ) -> tuple[Verdict, ...]:  # fmt: skip
     """The verdicts of a sweep's requirements (:data:`crankfe.io.schema_sweep.JUDGED`) on
-    one variant: its response to the sweep's load case, unbalance, mass and modes."""
+    one variant: its response to the sweep's load case, unbalance, mass and the (index,
+    frequency) of its crank's first elastic mode (``ModalResult.first_crank_mode``)."""
     from crankfe.core.dynamics.quantities import UNITS as RESPONSE_UNITS
 
     out = []
@@ -164,8 +165,8 @@ def judge(
             value, unit = values[k], RESPONSE_UNITS[q.response]
             where = f"{response.load_case} {js[k]} ({q.component})"
         elif q.kind == "first_mode":
-            value = float(frequencies[0]) if len(frequencies) else math.nan
-            where = "mode 1" if len(frequencies) else "no elastic mode"
+            value = first_mode[1] if first_mode is not None else math.nan
+            where = f"mode {first_mode[0] + 1}" if first_mode is not None else "no crank mode"
         elif q.kind in ("static_unbalance", "couple_unbalance"):
             value = u.static if q.kind == "static_unbalance" else u.couple
         else:  # mass (the sweep file admits no other kind)

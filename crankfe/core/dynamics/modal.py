@@ -21,19 +21,25 @@ if TYPE_CHECKING:
 from crankfe.core.runtime.progress import stage
 
 __all__ = [
+    "BLOCK_SHARE",
     "FAMILIES",
     "MIRROR_CLASS",
     "AnalysisError",
     "ModalResult",
     "ModalSettings",
     "classify",
+    "crank_modes",
     "energy_fractions",
+    "first_crank_mode",
     "rigid_shapes",
     "solve_modes",
 ]
 
 ENERGY_COMPONENTS = ("y-bending", "z-bending", "torsion", "axial", "block")
 _ENERGY_INDEX = {name: i for i, name in enumerate(ENERGY_COMPONENTS)}
+#: a mode with at least this share of its kinetic energy in the engine block is the
+#: block's own, on its mounts (installed cases: the first six, ~15–35 Hz), not the crank's
+BLOCK_SHARE = 0.5
 
 
 @dataclass(frozen=True)
@@ -81,6 +87,34 @@ class ModalResult:
     @property
     def n_modes(self) -> int:
         return int(self.frequencies.size)
+
+    def first_crank_mode(self) -> tuple[int, float] | None:
+        """(index, frequency [Hz]) of the crankshaft's first elastic mode
+        (:func:`first_crank_mode`), None if no mode solved is the crank's."""
+        return first_crank_mode(self.frequencies, self.energy_fractions)
+
+
+def crank_modes(energy_fractions: np.ndarray) -> np.ndarray:
+    """Whether each mode is the crankshaft's: less than :data:`BLOCK_SHARE` of its kinetic
+    energy in the engine block's motion (every mode of a model without a block)."""
+    e = np.asarray(energy_fractions, dtype=float).reshape(len(energy_fractions), -1)
+    col = _ENERGY_INDEX["block"]
+    if e.shape[1] <= col:
+        return np.ones(e.shape[0], dtype=bool)
+    return e[:, col] < BLOCK_SHARE
+
+
+def first_crank_mode(
+    frequencies: np.ndarray, energy_fractions: np.ndarray
+) -> tuple[int, float] | None:
+    """(index, frequency [Hz]) of the first elastic mode that is the crankshaft's
+    (:func:`crank_modes`): an installed crank's first modes are the engine block
+    rocking and bouncing on its mounts, which say nothing of the crank's stiffness."""
+    crank = np.flatnonzero(crank_modes(energy_fractions))
+    if not crank.size:
+        return None
+    k = int(crank[0])
+    return k, float(np.asarray(frequencies)[k])
 
 
 _GROUPS = {
