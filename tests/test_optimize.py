@@ -243,6 +243,10 @@ def test_file_holds_every_evaluation_with_units_and_reopens(tmp_path: Path) -> N
         (("key: counterweight.radius, min: 75 mm, max: 95 mm", "key: mass, min: 0 g, max: 1 kg"),
          "variables[0].key", "fixed centroid_radius"),
         (("webs: [1]", "webs: [1, 9]"), "variables[0].webs", "web 9 does not exist"),
+        (("{minimize: mass}", "{minimize: mass, weight: 2}"), "objective.weight",
+         "belongs to a term of a weighted sum"),
+        (("{max: 5e-4 kg m}", "{max: -1e-4 kg m}"), "constraints.static_unbalance.max",
+         "never below 0"),
     ],
 )  # fmt: skip
 def test_bad_input_is_one_line_at_its_key(
@@ -378,3 +382,53 @@ def test_table_is_made_while_the_cores_are_kept(tmp_path: Path, monkeypatch) -> 
     monkeypatch.setattr(study, "comparison", table)
     optimize(_write(tmp_path, CLOSED), tmp_path / "out")
     assert seen == [True] and not reuse.keeps_cores()
+
+
+def test_progress_row_shows_the_best_design_finished_so_far(tmp_path: Path) -> None:
+    """The progress row's detail after each evaluation names the best feasible design
+    finished so far in this run — the batch under way included (it was updated once a
+    generation, and said "none feasible" until the first generation ended) — and the base
+    case is no candidate: reference, the recorded evaluations in the order they finished."""
+    from crankfe.core.runtime.progress import Stage, reporting
+
+    details: list[tuple[int, str]] = []
+
+    class Rows:
+        def begin(self, s: Stage) -> None: ...
+
+        def update(self, s: Stage) -> None:
+            if s.label == "evaluations":
+                details.append((s.done, s.detail))
+
+        def end(self, s: Stage) -> None: ...
+
+    with reporting(Rows()):
+        res = optimize(_write(tmp_path, CLOSED), tmp_path / "out")
+    done = {d: text for d, text in details}
+    order = sorted(res.run.evaluations, key=lambda e: e.index)
+    assert order[0].phase == "base" and done[1] == "(the base case)"
+    for k in range(2, len(order) + 1):
+        feasible = [e.objective for e in order[1:k] if e.feasible]
+        assert feasible, "every design of this problem is feasible"
+        assert f"best {min(feasible):.5g} " in done[k] + " ", (k, done[k])
+
+
+def test_optimum_case_keeps_the_file_and_flags_the_changed_lines_comment() -> None:
+    """``<name>_optimum.yaml`` of cases/optimize_fan.yaml: the base case's text with the
+    two values replaced in place, every other line byte for byte, and the comment ending
+    the changed line (``# 140 deg sector``, which described the base's 70°) marked as the
+    base case's, after the keys the optimiser set (a review found it kept as it was)."""
+    from crankfe.io.optimum_case import optimum_case
+
+    problem = load_optimize(ROOT / "cases" / "optimize_fan.yaml")
+    base = (ROOT / "cases" / "i4_fan_installed.yaml").read_text(encoding="utf-8")
+    text = optimum_case(problem, (0.095, math.radians(56.25)))
+    old, new = base.splitlines(), text.splitlines()
+    changed = [(a, b) for a, b in zip(old, new[len(new) - len(old) :]) if a != b]
+    assert len(changed) == 1, changed  # the header above the base's first line aside
+    before, after = changed[0]
+    assert "radius: 85 mm" in before and "# 140 deg sector" in before
+    assert "radius: 95 mm" in after and "half_angle: 56.25 deg" in after
+    assert after.endswith(
+        "# radius, half_angle set by crankfe optimize (the base case's: 140 deg sector)"
+    )

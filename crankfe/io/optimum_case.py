@@ -3,7 +3,8 @@
 Where every web of a variable takes its value from one key of the base case file (the
 common ``crankshaft.webs`` section, or one override), that value is replaced in place
 (the rest of the file, comments and units included, kept byte for byte, as
-:func:`crankfe.io.update_case.case_with` does).  Otherwise (a key the file leaves at its
+:func:`crankfe.io.update_case.case_with` does, but for the comment that ends a changed
+value's line: it described the old value, and says so, after the keys set).  Otherwise (a key the file leaves at its
 default, webs that share a key with webs the variable does not move, an added piece) the
 case is written from its parsed data with per-web overrides and ``counterweights``
 entries, comments lost.  Either text is read back as a case and its crankshaft compared
@@ -51,6 +52,7 @@ def _spliced(case: Case, problem: OptimizeProblem, x: tuple[float, ...]) -> str 
     webs_spec = case.spec.crankshaft.webs
     n_webs = 2 * case.crankshaft.n_throws
     edits: dict[tuple[int, int], str] = {}
+    changed: dict[tuple[int, int], list[str]] = {}  # a line's comment: the keys set on it
     for v, value in zip(problem.variables, x, strict=True):
         if v.key in ("mass", "centroid_radius"):
             return None
@@ -66,10 +68,31 @@ def _spliced(case: Case, problem: OptimizeProblem, x: tuple[float, ...]) -> str 
         if others or span is None or path[-1] != rest[-1]:
             return None
         edits[span] = _text_of(v, value)
+        comment = _comment_after(case.text, span[1])
+        if comment is not None:
+            changed.setdefault(comment, []).append(rest[-1])
+    for (a, b), keys in changed.items():
+        note = case.text[a + 1 : b].strip()
+        was = f" (the base case's: {note})" if note else ""
+        edits[a, b] = f"# {', '.join(keys)} set by crankfe optimize{was}"
     text = case.text
     for (a, b), new in sorted(edits.items(), reverse=True):
         text = text[:a] + new + text[b:]
     return text
+
+
+def _comment_after(text: str, end: int) -> tuple[int, int] | None:
+    """The span of the comment that ends the line of a value ending at ``end`` (its
+    ``#`` to the line's end), None without one: it described the value replaced."""
+    stop = text.find("\n", end)
+    stop = len(text) if stop < 0 else stop
+    line = text[end:stop]
+    for i, ch in enumerate(line):
+        if ch == "#" and (i == 0 or line[i - 1] in " \t"):
+            return end + i, stop
+        if ch in "'\"":  # a quoted value after it: leave the line's comment alone
+            return None
+    return None
 
 
 def _dumped(case: Case, problem: OptimizeProblem, x: tuple[float, ...], goal: Crankshaft) -> str:

@@ -334,6 +334,10 @@ def _runup_term(src: Source, case: Case, key: KeyPath, which: str, t: TermSpec) 
 
 
 def _terms(src: Source, case: Case, o: TermSpec) -> tuple[Term, ...]:
+    for key in ("weight", "scale"):  # a weight scales a term against the sum's others
+        if key in o.model_fields_set:
+            what = "belongs to a term of a weighted sum (minimize: sum, terms under sum:)"
+            raise src.error(("objective", key), f"{key} {what}, not to the objective")
     if o.minimize != "sum":
         return (_term(src, case, ("objective",), o),)
     return tuple(_term(src, case, ("objective", "sum", i), t) for i, t in enumerate(o.sum))
@@ -359,6 +363,9 @@ def _limits(src: Source, c: ConstraintsSpec) -> tuple[Limit, ...]:
             raw = getattr(b, sense)
             if raw is not None:
                 limit = _si(src, ("constraints", name, sense), raw, dim)
+                if sense == "max" and limit <= 0.0:  # each is a magnitude (|U|, kg, Hz)
+                    raise src.error(("constraints", name, sense), f"{name} is never below 0: "
+                                    "a max at or below 0 no design can meet")  # fmt: skip
                 out.append(Limit(f"{name} {sense}", name, limit, sense, QUANTITY_UNIT[name]))
     return tuple(out)
 

@@ -169,6 +169,9 @@ class _Evaluator:
         #: what this run asked for, by phase (a resumed file may hold more: another
         #: run's local phase, other bounds), which alone decides where a phase starts
         self.asked: dict[str, dict[str, Evaluation]] = {"base": {}, "global": {}, "local": {}}
+        #: what this run has finished or been served so far, the batch under way included
+        #: (the progress row's best so far)
+        self.seen: dict[str, Evaluation] = {}
 
     def physical(self, z: np.ndarray) -> tuple[float, ...]:
         """Scaled variables (0…1) → SI values."""
@@ -191,20 +194,28 @@ class _Evaluator:
     def _record(self, key: str, e: Evaluation, phase: str) -> Evaluation:
         e = e.with_index(len(self.memo), phase)
         self.memo[key] = e
+        self.seen[key] = e
         self.store.write(e)
-        best = pick_optimum([x for d in self.asked.values() for x in d.values()])
-        feasible = best is not None and best.feasible
-        shown = f"best {best.objective:.5g}" if best is not None and feasible else "none feasible"
-        unit = f" {self.problem.objective_unit}" if feasible else ""
-        detail = "(the base case)" if phase == "base" else f"({self.phase}, {shown}{unit})"
+        detail = "(the base case)" if phase == "base" else f"({self.phase}, {self._best()})"
         self.stage.advance(detail=detail)
         if self.on_evaluation is not None:
             self.on_evaluation(e)
         return e
 
+    def _best(self) -> str:
+        """The progress row's best so far: of the designs finished or served in this run
+        (the base case is no candidate: :func:`pick_optimum`)."""
+        best = pick_optimum(list(self.seen.values()))
+        if best is None:
+            return "no design yet"
+        if not best.feasible:
+            return "none feasible"
+        return f"best {best.objective:.5g} {self.problem.objective_unit}".rstrip()
+
     def batch(self, xs: list[tuple[float, ...]]) -> list[Evaluation]:
         """The evaluations of ``xs`` (recorded ones served from the memo)."""
         keys = [point_key(x) for x in xs]
+        self.seen.update((k, self.memo[k]) for k in keys if k in self.memo)
         todo = list(dict.fromkeys(k for k in keys if k not in self.memo))
         points = [xs[keys.index(k)] for k in todo]
         for i, e in self.backend.run(points, self.base_terms):
