@@ -247,6 +247,8 @@ def test_file_holds_every_evaluation_with_units_and_reopens(tmp_path: Path) -> N
          "belongs to a term of a weighted sum"),
         (("{max: 5e-4 kg m}", "{max: -1e-4 kg m}"), "constraints.static_unbalance.max",
          "never below 0"),
+        (("webs: [1]", "webs: []"), "variables[0].webs", "list at least one web"),
+        (("base_case: fan_piece.yaml", "base_case: ."), "base_case", "a folder, not a case"),
     ],
 )  # fmt: skip
 def test_bad_input_is_one_line_at_its_key(
@@ -432,3 +434,66 @@ def test_optimum_case_keeps_the_file_and_flags_the_changed_lines_comment() -> No
     assert after.endswith(
         "# radius, half_angle set by crankfe optimize (the base case's: 140 deg sector)"
     )
+
+
+def test_reopened_result_exports_what_the_fresh_one_did(tmp_path: Path) -> None:
+    """``crankfe.open(...).export(dir)`` writes the HDF5 file, ``<name>_optimum.yaml`` and
+    ``<name>_optimize.md`` as the fresh result's export does (byte for byte: reference,
+    the fresh export) while the optimisation file still loads to the same problem; once
+    its base case has changed, the HDF5 file and the table alone, with a warning (an
+    optimum case from another base case would not be the optimum's)."""
+    import crankfe
+
+    path = _write(tmp_path, CLOSED)
+    fresh = optimize(path, tmp_path / "out").export(tmp_path / "fresh")
+    again = crankfe.open(tmp_path / "out" / "opt.h5").export(tmp_path / "again")
+    assert [p.name for p in again] == [p.name for p in fresh] == [
+        "opt.h5", "opt_optimum.yaml", "opt_optimize.md"]  # fmt: skip
+    for a, b in zip(fresh[1:], again[1:]):
+        assert a.read_bytes() == b.read_bytes(), a.name
+    base = tmp_path / "fan_piece.yaml"
+    base.write_text(base.read_text(encoding="utf-8") + "\n# edited\n", encoding="utf-8")
+    with pytest.warns(UserWarning, match="no optimum case written"):
+        later = crankfe.open(tmp_path / "out" / "opt.h5").export(tmp_path / "later")
+    assert [p.name for p in later] == ["opt.h5", "opt_optimize.md"]
+
+
+def test_a_stopped_run_can_be_inspected(tmp_path: Path) -> None:
+    """A file whose run stopped after 7 evaluations (status ``running``) reopens as a
+    result with its best design so far — the feasible one of lowest objective among the
+    6 designs recorded (reference: those records) — and no table; ``show`` says it is not
+    finished, ``plot`` draws its figures, ``export`` copies the HDF5 file alone (a review
+    found every one of them refusing it as "damaged")."""
+    from typer.testing import CliRunner
+
+    import crankfe
+    from crankfe import cli
+
+    path = _write(tmp_path, GRID)
+    seen: list[object] = []
+
+    class StopError(Exception):
+        pass
+
+    def stop_after_7(e: object) -> None:
+        seen.append(e)
+        if len(seen) == 7:
+            raise StopError
+
+    with pytest.raises(StopError):
+        optimize(path, tmp_path / "b", on_evaluation=stop_after_7)
+    h5 = tmp_path / "b" / "opt.h5"
+    part = crankfe.open(h5)
+    assert isinstance(part, crankfe.OptimizeResults) and part.status == "running"
+    designs = [e for e in part.run.evaluations if e.phase != "base" and e.feasible]
+    assert len(part.run.evaluations) == 7 and part.comparison == ()
+    assert part.optimum.objective == min(e.objective for e in designs)
+    assert "(running): 7 evaluations; best so far" in repr(part)
+    runner = CliRunner()
+    shown = runner.invoke(cli.app, ["show", str(h5)])
+    assert shown.exit_code == 0 and "not finished" in shown.stdout, shown.output
+    drawn = runner.invoke(cli.app, ["plot", str(h5), "--out", str(tmp_path / "p")])
+    assert drawn.exit_code == 0 and "opt_design_space.png" in drawn.stdout, drawn.output
+    with pytest.warns(UserWarning, match="has not finished"):
+        files = part.export(tmp_path / "e")
+    assert [p.name for p in files] == ["opt.h5"]

@@ -72,6 +72,36 @@ def _export(run: OptimizeRun, rows: tuple[ComparisonRow, ...], h5: Path, out: Pa
         with staged([copy]) as (tmp,):
             shutil.copyfile(h5, tmp)
     yml, md = out / f"{h5.stem}_optimum.yaml", out / f"{h5.stem}_optimize.md"
-    write_text(yml, optimum_case(run.problem, run.optimum.x))
     write_text(md, optimize_markdown(run, rows))
+    if run.problem.case is None:  # a reopened run whose base case is no longer the same
+        return [copy, md]
+    write_text(yml, optimum_case(run.problem, run.optimum.x))
     return [copy, yml, md]
+
+
+def reopened_export(
+    run: OptimizeRun, rows: tuple[ComparisonRow, ...], h5: Path, out: Path
+) -> list[Path]:
+    """A reopened result's files, as a fresh one's (:func:`_export`) when its
+    optimisation file still loads to the same problem (the fingerprint: the base case's
+    text, the variables' keys and webs, the objective, the limits); else the HDF5 file
+    and the table alone, and a warning says why no optimum case was written."""
+    import warnings
+    from dataclasses import replace
+
+    from crankfe.io.case import CaseError
+
+    if not rows:  # a run not finished: no table, no optimum yet
+        warnings.warn(f"{h5.name}: the run has not finished (status running): only its "
+                      "HDF5 file is copied", stacklevel=3)  # fmt: skip
+        return _export(replace(run, problem=replace(run.problem, case=None)), rows, h5, out)[:1]
+    try:
+        now = load_optimize(run.problem.path)
+        why = "" if now.fingerprint == run.problem.fingerprint else (
+            f"{run.problem.path.name} or its base case changed since the run")  # fmt: skip
+    except (CaseError, OSError) as exc:
+        now, why = None, str(exc)
+    if now is None or why:
+        warnings.warn(f"{h5.name}: no optimum case written: {why}", stacklevel=3)
+        return _export(run, rows, h5, out)
+    return _export(replace(run, problem=replace(run.problem, case=now.case)), rows, h5, out)

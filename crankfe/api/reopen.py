@@ -110,12 +110,16 @@ def _sweep(path: Path) -> SweepResults:
 def _optimize(path: Path) -> OptimizeResults:
     from crankfe.io.results_optimize import read_optimize
 
+    from .optimize import reopened_export
+
     run, rows, attrs = read_optimize(path)
     analysis = f"counterweight optimisation of {attrs.get('base_case', '?')}"
     version, created = attrs.get("crankfe_version", ""), attrs.get("created_utc", "")
     name = run.problem.name
     info = ResultInfo("optimize", name, name, analysis, version, created, path)
-    return OptimizeResults(info, run, rows)
+    status = attrs.get("status", "done")
+    return OptimizeResults(info, run, rows, status,
+                           _export=lambda o: reopened_export(run, rows, path, Path(o)))  # fmt: skip
 
 
 def _study_info(path: Path, kind: str) -> tuple[ResultInfo, dict[str, object]]:

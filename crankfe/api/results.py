@@ -111,7 +111,7 @@ class Result:
     def export(self, out_dir: str | Path) -> list[Path]:
         """Write the files its command writes into ``out_dir`` (the HDF5 file, CSV and
         Markdown tables, each staged and renamed when whole; a reopened result: a copy
-        of its file)."""
+        of its file, and an optimisation's table and optimum case too)."""
         out = Path(out_dir)
         if self._export is None:
             assert self.info.source is not None
@@ -277,6 +277,18 @@ class OptimizeResults(Result):
     kind: ClassVar[str] = "optimize"
     run: OptimizeRun
     comparison: tuple[ComparisonRow, ...]
+    #: "done", or "running" for a file reopened before its run finished (still going,
+    #: or killed): then ``optimum`` is the best design so far and ``comparison`` empty
+    status: str = "done"
+
+    def __repr__(self) -> str:
+        o, p = self.run.optimum, self.run.problem
+        values = ", ".join(f"{k}={v:.6g}" for k, v in self.values.items())
+        state = "" if o.feasible else ", infeasible"
+        best = "optimum" if self.status == "done" else "best so far"
+        return (f"<OptimizeResults {p.name!r} ({self.status}): {len(self.run.evaluations)} "
+                f"evaluations; {best} #{o.index}: {values}; objective {o.objective:.6g} "
+                f"{p.objective_unit}{state}>")  # fmt: skip
 
     @property
     def optimum(self) -> Evaluation:

@@ -102,19 +102,28 @@ def _figures(results: OptimizeResults, out: Path) -> list[Path]:
 
 
 def print_optimize(results: OptimizeResults) -> None:
-    """The base against the optimum, the limits at the optimum, the search's count."""
+    """The base against the optimum, the limits at the optimum, the search's count (a run
+    not finished: its best design so far, no table)."""
     from crankfe.io.results_optimize import comparison_lines
 
     run = results.run
     p, o = run.problem, run.optimum
-    grid = Grid(f"{p.name}: base case against the optimum",
-                ("", "unit", "base", "optimum", "Δ %"), left=frozenset({"", "unit"}))  # fmt: skip
-    for row in comparison_lines(results.comparison):
-        grid.add(*row)
-    emit(grid)
     con = console()
+    done = results.status == "done"
+    if done:
+        columns = ("", "unit", "base", "optimum", "Δ %")
+        grid = Grid(f"{p.name}: base case against the optimum", columns,
+                    left=frozenset({"", "unit"}))  # fmt: skip
+        for row in comparison_lines(results.comparison):
+            grid.add(*row)
+        emit(grid)
+    else:
+        con.print(f"{p.name}: not finished (status {results.status}: still running, or "
+                  f"stopped; a rerun resumes it): {len(run.evaluations)} evaluations "
+                  "recorded, the best so far below", soft_wrap=True)  # fmt: skip
+    best = "optimum" if done else "best so far"
     if p.limits:
-        limits = Grid("limits at the optimum", ("limit", "value", "bound", "margin %", ""),
+        limits = Grid(f"limits at the {best}", ("limit", "value", "bound", "margin %", ""),
                       left=frozenset({"limit", ""}))  # fmt: skip
         for lim, v, m in zip(p.limits, o.values, o.margins):
             limits.add(lim.name, f"{v:.6g} {lim.unit}", f"{lim.sense} {lim.limit:.6g}",
@@ -123,5 +132,5 @@ def print_optimize(results: OptimizeResults) -> None:
     phases = [e.phase for e in run.evaluations]
     counts = ", ".join(f"{phases.count(ph)} {ph}" for ph in ("global", "local"))
     state = "feasible" if o.feasible else "INFEASIBLE: no evaluated design meets every limit"
-    con.print(f"optimum: evaluation {o.index}, objective {o.objective:.6g} {p.objective_unit} "
+    con.print(f"{best}: evaluation {o.index}, objective {o.objective:.6g} {p.objective_unit} "
               f"({state}); evaluations: {counts}", soft_wrap=True)  # fmt: skip

@@ -4,11 +4,12 @@ Where every web of a variable takes its value from one key of the base case file
 common ``crankshaft.webs`` section, or one override), that value is replaced in place
 (the rest of the file, comments and units included, kept byte for byte, as
 :func:`crankfe.io.update_case.case_with` does, but for the comment that ends a changed
-value's line: it described the old value, and says so, after the keys set).  Otherwise (a key the file leaves at its
-default, webs that share a key with webs the variable does not move, an added piece) the
-case is written from its parsed data with per-web overrides and ``counterweights``
-entries, comments lost.  Either text is read back as a case and its crankshaft compared
-with the optimum's: a text that does not give the optimum is never written.
+value's line: it described the old value, and says so, after the keys set).  Otherwise
+(a key the file leaves at its default, webs that share a key with webs the variable does
+not move, an added piece) the case is written from its parsed data with per-web
+overrides and ``counterweights`` entries, comments lost.  Either text is read back as a
+case and its crankshaft compared with the optimum's: a text that does not give the
+optimum is never written.
 """
 
 from __future__ import annotations
@@ -70,7 +71,7 @@ def _spliced(case: Case, problem: OptimizeProblem, x: tuple[float, ...]) -> str 
         edits[span] = _text_of(v, value)
         comment = _comment_after(case.text, span[1])
         if comment is not None:
-            changed.setdefault(comment, []).append(rest[-1])
+            changed.setdefault(comment, []).append(str(rest[-1]))
     for (a, b), keys in changed.items():
         note = case.text[a + 1 : b].strip()
         was = f" (the base case's: {note})" if note else ""

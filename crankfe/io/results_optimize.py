@@ -41,6 +41,7 @@ from crankfe.core.model.design import (
     OptimizeRun,
     SearchSettings,
     Term,
+    pick_optimum,
     point_key,
 )
 from crankfe.core.requirements import Requirement
@@ -230,20 +231,28 @@ def _row(a: np.ndarray) -> tuple[float, ...]:
 def read_optimize(
     path: str | Path,
 ) -> tuple[OptimizeRun, tuple[ComparisonRow, ...], dict[str, str]]:
-    """(the run, the comparison rows, the root attributes as text) of a finished file."""
+    """(the run, the comparison rows, the root attributes as text) of a file; a run not
+    finished (status ``running``: still going, or killed) has its best design so far as
+    the optimum (:func:`pick_optimum`) and no comparison rows."""
     with h5py.File(path, "r") as f:
         attrs = {k: _text(v) for k, v in f.attrs.items()}
         problem = _problem(attrs["problem"])
         g = f["optimize"]
         evaluations = tuple(sorted(_evaluations(g["evaluations"]), key=lambda e: e.index))
         base_x = _row(g["variables/base"][()])
-        if "optimum" not in g:
-            raise ValueError("the optimisation did not finish (status running): rerun it")
-        index = int(g["optimum"].attrs["index"])
-        c = g["comparison"]
-        columns = zip(_strs(c["label"]), _strs(c["unit"]), c["base"][()], c["optimum"][()])
-        rows = tuple(ComparisonRow(lab, unit, float(b), float(o)) for lab, unit, b, o in columns)
-    optimum = next(e for e in evaluations if e.index == index)
+        rows: tuple[ComparisonRow, ...] = ()
+        if "optimum" in g:
+            index = int(g["optimum"].attrs["index"])
+            c = g["comparison"]
+            columns = zip(_strs(c["label"]), _strs(c["unit"]), c["base"][()], c["optimum"][()])
+            rows = tuple(ComparisonRow(lab, unit, float(b), float(o))
+                         for lab, unit, b, o in columns)  # fmt: skip
+            optimum = next(e for e in evaluations if e.index == index)
+        else:
+            best = pick_optimum(evaluations)
+            if best is None:
+                raise ValueError("the optimisation has evaluated no design yet (status running)")
+            optimum = best
     return OptimizeRun(problem, evaluations, base_x, optimum), rows, attrs
 
 

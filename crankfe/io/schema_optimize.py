@@ -143,7 +143,8 @@ def load_problem(path: str | Path) -> OptimizeProblem:
         raise schema_error(src, exc.errors()[0], OptimizeFileSpec) from None
     base = (Path(path).parent / spec.base_case).resolve()
     if not base.is_file():
-        raise src.error(("base_case",), f"no such file: {base}")
+        what = "a folder, not a case file" if base.is_dir() else "no such file"
+        raise src.error(("base_case",), f"{what}: {base}")
     case = load_case(base)  # its own errors name the base case file and line
     variables = tuple(_variable(src, case, i, v) for i, v in enumerate(spec.variables))
     _check_names(src, variables)
@@ -175,7 +176,8 @@ def _variable(src: Source, case: Case, i: int, v: VariableSpec) -> DesignVariabl
     webs = tuple(range(1, n_webs + 1)) if v.webs == "all" else tuple(v.webs)
     bad = [w for w in webs if w > n_webs]
     if bad or len(set(webs)) != len(webs) or not webs:
-        why = f"web {bad[0]} does not exist (webs 1 … {n_webs})" if bad else "list each web once"
+        why = (f"web {bad[0]} does not exist (webs 1 … {n_webs})" if bad
+               else "list at least one web" if not webs else "list each web once")  # fmt: skip
         raise src.error((*here, "webs"), why)
     dim = DIMENSION.get(v.key, u.LENGTH)
     lo, hi = _si(src, (*here, "min"), v.min, dim), _si(src, (*here, "max"), v.max, dim)

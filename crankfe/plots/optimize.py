@@ -85,8 +85,13 @@ def plot_design_space(run: OptimizeRun, path: Path) -> Path:
         b = run.base_x
         if all(math.isfinite(v) for v in b[:2]):
             ax.plot([b[0] * fx], [b[1] * fy], "x", ms=10, color="k", label="base case")
-        ax.set_xlim(vs[0].lower * fx, vs[0].upper * fx)
-        ax.set_ylim(vs[1].lower * fy, vs[1].upper * fy)
+        # the box dashed, and 4 % beyond it: an optimum on a bound shows whole
+        for v, f, line, lim in ((vs[0], fx, ax.axvline, ax.set_xlim),
+                                (vs[1], fy, ax.axhline, ax.set_ylim)):  # fmt: skip
+            lo, hi = v.lower * f, v.upper * f
+            for bound in (lo, hi):
+                line(bound, color="0.6", ls="--", lw=0.8, zorder=0)
+            lim(lo - 0.04 * (hi - lo), hi + 0.04 * (hi - lo))
         ax.set_ylabel(ly)
     ax.set_xlabel(lx)
     ax.set_title(f"{p.name}: design space ({len(es)} designs)", fontsize=10)
