@@ -17,9 +17,10 @@
   mass matrix read once at the memory rate.
 
 It prints what a design costs at the measured speed and what it would cost with every
-linear-algebra kernel of both halves at its floor (the other stages as measured): the
-rates on 2 processes that those allow, against the 5/s of the issue.  Speeds drift on a
-shared machine; the ratios within one run are what to compare.
+linear-algebra kernel of both halves at its floor (the coupling stage counted as its
+factorisation's floor alone, its assembly and renumbering free: optimistic; the other
+stages as measured): the rates on 2 processes that those allow, against the issue's 5/s.
+Speeds drift on a shared machine; the ratios within one run are what to compare.
 """
 
 from __future__ import annotations
@@ -161,7 +162,8 @@ def half_floor(captured: list, rates: dict[str, float]) -> dict[str, float]:
     core, held, coords = captured[0]
     core.lower_entries, core.master_mass  # noqa: B018  (cached once a process, as in a run)
     (fb, bb), M, factor = twolevel.couple(core, copy.deepcopy(held), coords)
-    t_couple = _best(lambda: twolevel.couple(core, copy.deepcopy(held), coords))
+    copies = [copy.deepcopy(held) for _ in range(5)]  # made before the clock runs
+    t_couple = _best(lambda: twolevel.couple(core, copies.pop(), coords))
     K_b, M_b = Blocks(sp.csr_matrix((0, 0)), fb, bb), Blocks(*M)
     counts: collections.Counter[str] = collections.Counter()
     widths: list[int] = []

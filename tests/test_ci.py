@@ -389,3 +389,23 @@ def test_first_mode_is_the_cranks_not_the_block_on_its_mounts(result_files) -> N
     assert key_results(installed)["first_mode_hz"] == v.value
     (v_free,) = evaluate((req,), free).verdicts
     assert v_free.value == free.frequencies[0] and v_free.where.startswith("mode 1,")
+
+
+def test_first_mode_of_a_result_with_no_elastic_mode(tmp_path: Path) -> None:
+    """A modal solve below the first mode (f_max 20 Hz on the one-throw TINY crank) has
+    no elastic mode: ``first_mode`` is judged NaN ("no elastic mode of the crank", a
+    failed limit) and the summary's ``first_mode_hz`` is None — no traceback (a review
+    found both crashing on the empty energy-fraction table)."""
+    import crankfe
+    from crankfe.api.requirements import evaluate
+    from crankfe.api.summary import key_results
+    from crankfe.core.requirements import Requirement
+
+    path = tiny(tmp_path, "", "none")
+    path.write_text(path.read_text(encoding="utf-8").replace(
+        "analysis: {n_modes: 4}", "analysis: {f_max: 20 Hz}"), encoding="utf-8")  # fmt: skip
+    res = crankfe.Study.from_file(path).modal()
+    assert res.frequencies.size == 0
+    (v,) = evaluate((Requirement("stiff", "first_mode", 1000.0),), res).verdicts
+    assert v.where == "no elastic mode of the crank" and v.value != v.value and not v.passed
+    assert key_results(res)["first_mode_hz"] is None

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import os
 from pathlib import Path
 
 import h5py
@@ -436,7 +437,7 @@ def test_optimum_case_keeps_the_file_and_flags_the_changed_lines_comment() -> No
     )
 
 
-def test_reopened_result_exports_what_the_fresh_one_did(tmp_path: Path) -> None:
+def test_reopened_result_exports_what_the_fresh_one_did(tmp_path: Path, monkeypatch) -> None:
     """``crankfe.open(...).export(dir)`` writes the HDF5 file, ``<name>_optimum.yaml`` and
     ``<name>_optimize.md`` as the fresh result's export does (byte for byte: reference,
     the fresh export) while the optimisation file still loads to the same problem; once
@@ -444,8 +445,11 @@ def test_reopened_result_exports_what_the_fresh_one_did(tmp_path: Path) -> None:
     optimum case from another base case would not be the optimum's)."""
     import crankfe
 
-    path = _write(tmp_path, CLOSED)
-    fresh = optimize(path, tmp_path / "out").export(tmp_path / "fresh")
+    _write(tmp_path, CLOSED)
+    monkeypatch.chdir(tmp_path)  # the run names its file relatively ...
+    fresh = optimize("opt.yaml", "out").export(tmp_path / "fresh")
+    (tmp_path / "elsewhere").mkdir()
+    monkeypatch.chdir(tmp_path / "elsewhere")  # ... and is reopened from another folder
     again = crankfe.open(tmp_path / "out" / "opt.h5").export(tmp_path / "again")
     assert [p.name for p in again] == [p.name for p in fresh] == [
         "opt.h5", "opt_optimum.yaml", "opt_optimize.md"]  # fmt: skip
@@ -496,4 +500,36 @@ def test_a_stopped_run_can_be_inspected(tmp_path: Path) -> None:
     assert drawn.exit_code == 0 and "opt_design_space.png" in drawn.stdout, drawn.output
     with pytest.warns(UserWarning, match="has not finished"):
         files = part.export(tmp_path / "e")
-    assert [p.name for p in files] == ["opt.h5"]
+    assert [p.name for p in files] == ["opt.h5"] == sorted(os.listdir(tmp_path / "e"))
+    assert part.run.base_x == (0.05, 0.08)  # the base case's values, while it runs too
+
+
+def test_a_changed_lines_comment_is_found_past_quoted_values() -> None:
+    """The comment ending a changed value's line is found whatever else the line holds:
+    a quoted value before it, a ``#`` inside quotes (no comment), a comment an earlier
+    optimum wrote (its base case's words kept, not nested)."""
+    from crankfe.io.optimum_case import _base_note, _comment_after
+
+    line = "cw: {radius: 85 mm, half_angle: \"70 deg\", t: '1 # 2'}   # 140 deg sector\nx: 1\n"
+    span = _comment_after(line, line.index("85 mm") + 5)
+    assert span is not None and line[span[0] : span[1]] == "# 140 deg sector"
+    assert _comment_after('name: "a # b"\n', 6) is None
+    again = "radius, half_angle set by crankfe optimize (the base case's: 140 deg sector)"
+    assert _base_note(again) == "140 deg sector" == _base_note("140 deg sector")
+
+
+def test_first_mode_objective_is_the_cranks_on_an_installed_case(tmp_path: Path) -> None:
+    """``maximize: first_mode`` on the installed I4 (a block on mounts): the base case's
+    objective is its crank's first elastic mode, the one a modal study of the same case
+    finds past the block's six on their mounts (reference: ``crankfe.Study(...).modal()``
+    and its energy fractions), not the 16.6 Hz block mode a review found there."""
+    import crankfe
+    from crankfe.core.dynamics.modal import crank_modes
+
+    text = CLOSED_RECT.replace("{minimize: static_unbalance}", "{maximize: first_mode}")
+    problem = load_optimize(_write(tmp_path, text))
+    e = evaluate_point(problem, None)
+    modal = crankfe.Study.from_file(tmp_path / "rect_piece.yaml").modal()
+    k = int(np.flatnonzero(crank_modes(modal.modes.energy_fractions))[0])
+    assert k == 6 and modal.frequencies[0] < 40.0
+    assert e.terms[0] == pytest.approx(modal.frequencies[k], rel=1e-9)  # objective: −it

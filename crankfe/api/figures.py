@@ -59,7 +59,8 @@ def draw(result: Result, out: str | Path, stem: str | None = None) -> list[Path]
         from crankfe.plots.optimize import plot_convergence, plot_design_space
 
         written.append(plot_convergence(result.run, out / f"{stem}_convergence.png"))
-        written.append(plot_design_space(result.run, out / f"{stem}_design_space.png"))
+        best = "optimum" if result.status == "done" else "best so far"
+        written.append(plot_design_space(result.run, out / f"{stem}_design_space.png", best))
     if isinstance(result, CorrelationResults):
         written += _correlation_figures(result, out, stem)
     if isinstance(result, UpdateResults):
@@ -166,7 +167,6 @@ def mode_shapes_figure(f: h5py.File, case: str) -> Figure:
     """The crank's first ten modes along the shaft at the measurement points (else at
     every named point), each in its own component and family colour; an installed
     case's block-on-mount modes are left out, and the title says which."""
-    from crankfe.core.dynamics.modal import BLOCK_SHARE
     from crankfe.io.results import file_dofmap
     from crankfe.plots import modes as plots
 
@@ -189,6 +189,9 @@ def mode_shapes_figure(f: h5py.File, case: str) -> Figure:
 
 def _text(v: object) -> str:
     return v.decode() if isinstance(v, bytes) else str(v)
+
+
+from crankfe.core.dynamics.modal import BLOCK_SHARE  # noqa: E402  (its home: the core)
 
 
 def crank_modes(energy_fractions: np.ndarray, n: int = 10) -> tuple[list[int], list[int]]:

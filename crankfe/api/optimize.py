@@ -63,20 +63,27 @@ def _export(run: OptimizeRun, rows: tuple[ComparisonRow, ...], h5: Path, out: Pa
     base case at the optimum, ready to run) and ``<name>_optimize.md`` (the table)."""
     from crankfe.core.runtime.atomic import write_text
     from crankfe.io.optimum_case import optimum_case
-    from crankfe.io.results import staged
     from crankfe.io.results_optimize import optimize_markdown
 
-    out.mkdir(parents=True, exist_ok=True)
-    copy = out / h5.name
-    if copy.resolve() != h5.resolve():
-        with staged([copy]) as (tmp,):
-            shutil.copyfile(h5, tmp)
+    copy = _copied(h5, out)
     yml, md = out / f"{h5.stem}_optimum.yaml", out / f"{h5.stem}_optimize.md"
     write_text(md, optimize_markdown(run, rows))
     if run.problem.case is None:  # a reopened run whose base case is no longer the same
         return [copy, md]
     write_text(yml, optimum_case(run.problem, run.optimum.x))
     return [copy, yml, md]
+
+
+def _copied(h5: Path, out: Path) -> Path:
+    """``h5`` copied into ``out`` (staged, renamed when whole), unless it is there."""
+    from crankfe.io.results import staged
+
+    out.mkdir(parents=True, exist_ok=True)
+    copy = out / h5.name
+    if copy.resolve() != h5.resolve():
+        with staged([copy]) as (tmp,):
+            shutil.copyfile(h5, tmp)
+    return copy
 
 
 def reopened_export(
@@ -93,8 +100,8 @@ def reopened_export(
 
     if not rows:  # a run not finished: no table, no optimum yet
         warnings.warn(f"{h5.name}: the run has not finished (status running): only its "
-                      "HDF5 file is copied", stacklevel=3)  # fmt: skip
-        return _export(replace(run, problem=replace(run.problem, case=None)), rows, h5, out)[:1]
+                      "HDF5 file is copied", stacklevel=4)  # fmt: skip
+        return [_copied(h5, out)]
     try:
         now = load_optimize(run.problem.path)
         why = "" if now.fingerprint == run.problem.fingerprint else (
@@ -102,6 +109,6 @@ def reopened_export(
     except (CaseError, OSError) as exc:
         now, why = None, str(exc)
     if now is None or why:
-        warnings.warn(f"{h5.name}: no optimum case written: {why}", stacklevel=3)
+        warnings.warn(f"{h5.name}: no optimum case written: {why}", stacklevel=4)
         return _export(run, rows, h5, out)
     return _export(replace(run, problem=replace(run.problem, case=now.case)), rows, h5, out)

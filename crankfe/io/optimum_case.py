@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import copy
 import math
+import re
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -73,7 +74,7 @@ def _spliced(case: Case, problem: OptimizeProblem, x: tuple[float, ...]) -> str 
         if comment is not None:
             changed.setdefault(comment, []).append(str(rest[-1]))
     for (a, b), keys in changed.items():
-        note = case.text[a + 1 : b].strip()
+        note = _base_note(case.text[a + 1 : b].strip())
         was = f" (the base case's: {note})" if note else ""
         edits[a, b] = f"# {', '.join(keys)} set by crankfe optimize{was}"
     text = case.text
@@ -84,16 +85,27 @@ def _spliced(case: Case, problem: OptimizeProblem, x: tuple[float, ...]) -> str 
 
 def _comment_after(text: str, end: int) -> tuple[int, int] | None:
     """The span of the comment that ends the line of a value ending at ``end`` (its
-    ``#`` to the line's end), None without one: it described the value replaced."""
+    ``#`` to the line's end; a ``#`` inside quotes is none), None without one: it
+    described the value replaced."""
+    start = text.rfind("\n", 0, end) + 1
     stop = text.find("\n", end)
     stop = len(text) if stop < 0 else stop
-    line = text[end:stop]
-    for i, ch in enumerate(line):
-        if ch == "#" and (i == 0 or line[i - 1] in " \t"):
-            return end + i, stop
-        if ch in "'\"":  # a quoted value after it: leave the line's comment alone
-            return None
+    quote = ""
+    for i in range(start, stop):
+        ch = text[i]
+        if quote:
+            quote = "" if ch == quote else quote
+        elif ch in "'\"":
+            quote = ch
+        elif ch == "#" and (i == start or text[i - 1] in " \t"):
+            return i, stop
     return None
+
+
+def _base_note(comment: str) -> str:
+    """The base case's own words of a line's comment (an optimum's: what it said)."""
+    found = re.fullmatch(r".* set by crankfe optimize \(the base case's: (.*)\)", comment)
+    return found.group(1) if found else comment
 
 
 def _dumped(case: Case, problem: OptimizeProblem, x: tuple[float, ...], goal: Crankshaft) -> str:

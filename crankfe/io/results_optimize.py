@@ -47,6 +47,7 @@ from crankfe.core.model.design import (
 from crankfe.core.requirements import Requirement
 from crankfe.core.runtime.atomic import finish
 
+from .errors import ResultFileError
 from .results import h5_strings, stamp
 
 __all__ = ["OptimizeStore", "problem_json", "read_optimize"]
@@ -160,8 +161,14 @@ def _write_variables(g: h5py.Group, p: OptimizeProblem, run: OptimizeRun | None)
     vs = p.variables
     v["name"], v["key"] = h5_strings(x.name for x in vs), h5_strings(x.key for x in vs)
     v["webs"] = h5_strings(",".join(map(str, x.webs)) for x in vs)
+    if run is not None:
+        base = list(run.base_x)
+    elif p.case is not None:  # while the run goes: the base case's own values
+        base = [x.base_value(p.case.crankshaft) for x in vs]
+    else:
+        base = [math.nan] * len(vs)
     for name, data in (("lower", [x.lower for x in vs]), ("upper", [x.upper for x in vs]),
-                       ("base", list(run.base_x) if run else [math.nan] * len(vs))):  # fmt: skip
+                       ("base", base)):  # fmt: skip
         v.create_dataset(name, data=np.array(data, dtype=float)).attrs["units"] = _units(p)
 
 
@@ -251,7 +258,8 @@ def read_optimize(
         else:
             best = pick_optimum(evaluations)
             if best is None:
-                raise ValueError("the optimisation has evaluated no design yet (status running)")
+                what = "not finished (status running), no design evaluated yet"
+                raise ResultFileError(path, f"an optimisation {what}: a rerun resumes it")
             optimum = best
     return OptimizeRun(problem, evaluations, base_x, optimum), rows, attrs
 

@@ -157,8 +157,9 @@ def load_problem(path: str | Path) -> OptimizeProblem:
     what = repr(([(v.key, v.webs, v.fixed) for v in variables], terms, limits))
     fingerprint = hashlib.sha256(base.read_bytes() + what.encode()).hexdigest()[:24]
     unit = "" if len(terms) > 1 else _term_unit(case, terms[0])
-    return OptimizeProblem(spec.name or Path(path).stem, Path(path), base, variables, terms,
-                           limits, search, fingerprint, unit, case)  # fmt: skip
+    where = Path(path).resolve()  # a reopened result finds its file from anywhere
+    return OptimizeProblem(spec.name or where.stem, where, base, variables, terms, limits,
+                           search, fingerprint, unit, case)  # fmt: skip
 
 
 def _si(src: Source, key: KeyPath, value: Value, dim: u.Dimension) -> float:

@@ -74,7 +74,8 @@ class _Requirement(StrictModel):
 
 
 class FirstModeReq(_Requirement):
-    """The first elastic mode at or above ``min``."""
+    """The crankshaft's first elastic mode (an installed case's block modes on their mounts
+    left out) at or above ``min``."""
 
     quantity: Literal["first_mode"]
     min: Annotated[float, _nonneg(u.FREQUENCY)]

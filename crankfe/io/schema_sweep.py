@@ -6,7 +6,7 @@ its journal responses, its unbalance and its mass; what it judges is limited to 
 
 * ``rms``, ``bearing_force``: at the sweep's load case (``load_case`` absent or the
   sweep's), at ``journal`` (absent: every main journal, the worst reported);
-* ``first_mode``: the variant's first elastic mode;
+* ``first_mode``: the variant's crank's first elastic mode (block modes left out);
 * ``static_unbalance``, ``couple_unbalance``, ``mass``.
 
 ``campbell_margin`` (a variant's modes are solved only up to twice the load case's band,

@@ -54,9 +54,10 @@ def plot_convergence(run: OptimizeRun, path: Path) -> Path:
     return save_figure(fig, plt, path)
 
 
-def plot_design_space(run: OptimizeRun, path: Path) -> Path:
+def plot_design_space(run: OptimizeRun, path: Path, best: str = "optimum") -> Path:
     """The evaluated designs on the first two variables (one variable: the objective
-    against it), coloured by objective; the optimum a star, the base a cross."""
+    against it), coloured by objective; the optimum a star (labelled ``best``: "best so
+    far" for a run not finished), the base a cross."""
     plt = pyplot()
     p, vs = run.problem, run.problem.variables
     es = [e for e in run.evaluations if e.phase != "base" and e.ok]
@@ -71,7 +72,7 @@ def plot_design_space(run: OptimizeRun, path: Path) -> Path:
         ax.plot(x[order], obj[order], "-", color="0.7", lw=0.8)
         ax.plot(x[feas], obj[feas], "o", ms=4, color="tab:blue", label="feasible")
         ax.plot(x[~feas], obj[~feas], "o", ms=4, mfc="none", color="tab:red", label="infeasible")
-        ax.plot([o.x[0] * fx], [o.objective], "*", ms=14, color="gold", mec="k", label="optimum")
+        ax.plot([o.x[0] * fx], [o.objective], "*", ms=14, color="gold", mec="k", label=best)
         ax.set_ylabel(f"objective [{p.objective_unit}]" if p.objective_unit else "objective")
     else:
         fy, ly = _axis(vs[1])
@@ -81,7 +82,7 @@ def plot_design_space(run: OptimizeRun, path: Path) -> Path:
                    label="infeasible")  # fmt: skip
         if feas.any():
             fig.colorbar(sc, ax=ax, label=f"objective [{p.objective_unit}]")
-        ax.plot([o.x[0] * fx], [o.x[1] * fy], "*", ms=16, color="gold", mec="k", label="optimum")
+        ax.plot([o.x[0] * fx], [o.x[1] * fy], "*", ms=16, color="gold", mec="k", label=best)
         b = run.base_x
         if all(math.isfinite(v) for v in b[:2]):
             ax.plot([b[0] * fx], [b[1] * fy], "x", ms=10, color="k", label="base case")

@@ -64,7 +64,7 @@ def budget(problem: OptimizeProblem) -> int:
     """Evaluations the search asks for at most: base, global, local."""
     s, n = problem.search, len(problem.variables)
     members = max(5, math.ceil(s.population / n) * n)
-    local = s.local_evaluations if s.local != "none" else 0
+    local = max(n + 2, s.local_evaluations) if s.local != "none" else 0  # as _local asks
     return 1 + members * (s.generations + 1) + local
 
 
@@ -207,7 +207,8 @@ class _Evaluator:
         (the base case is no candidate: :func:`pick_optimum`)."""
         best = pick_optimum(list(self.seen.values()))
         if best is None:
-            return "no design yet"
+            designs = any(e.phase != "base" for e in self.seen.values())
+            return "no design evaluated successfully" if designs else "no design yet"
         if not best.feasible:
             return "none feasible"
         return f"best {best.objective:.5g} {self.problem.objective_unit}".rstrip()

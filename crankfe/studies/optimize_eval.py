@@ -140,7 +140,8 @@ def _solve(problem: OptimizeProblem, crank: Crankshaft, journals: tuple[str, ...
                       {k: v[0] for k, v in runups.items()})  # fmt: skip
     f_max = 2.0 * band_limit(firing_loads(case)) if case.load_cases is not None else None
     f_max = max(f_max or 0.0, _campbell_band(problem)) or None
-    settings = ModalSettings(None if f_max else 10, f_max, case.modal.rigid_tol)
+    # no band: the table's crank modes, past an installed case's 6 block modes on mounts
+    settings = ModalSettings(None if f_max else N_MODES_SHOWN + 6, f_max, case.modal.rigid_tol)
     modes = solve_modes(model, settings, case.free, mats)
     responses = {n: journal_response(model, mats, modes, f, case.damping, journals, ctx.quantities)
                  for n, f in ctx.forces.items()}  # fmt: skip
@@ -382,6 +383,9 @@ def comparison(problem: OptimizeProblem, run: OptimizeRun) -> tuple[ComparisonRo
     rows += [ComparisonRow("static unbalance", "kg m", a.static_unbalance, b.static_unbalance),
              ComparisonRow("couple unbalance", "kg m^2", a.couple_unbalance, b.couple_unbalance),
              ComparisonRow("mass", "kg", a.mass, b.mass)]  # fmt: skip
-    rows += [ComparisonRow(f"crank mode {k + 1}", "Hz", fa, fb)
-             for k, (fa, fb) in enumerate(zip(a.frequencies, b.frequencies))]  # fmt: skip
+    n = max(len(a.frequencies), len(b.frequencies))  # one side's missing: NaN, not dropped
+    fa, fb = (np.pad(np.asarray(d.frequencies, float), (0, n - len(d.frequencies)),
+                     constant_values=np.nan) for d in (a, b))  # fmt: skip
+    rows += [ComparisonRow(f"crank mode {k + 1}", "Hz", float(fa[k]), float(fb[k]))
+             for k in range(n)]  # fmt: skip
     return tuple(rows)

@@ -97,7 +97,8 @@ class ModalResult:
 def crank_modes(energy_fractions: np.ndarray) -> np.ndarray:
     """Whether each mode is the crankshaft's: less than :data:`BLOCK_SHARE` of its kinetic
     energy in the engine block's motion (every mode of a model without a block)."""
-    e = np.asarray(energy_fractions, dtype=float).reshape(len(energy_fractions), -1)
+    e = np.asarray(energy_fractions, dtype=float)
+    e = e.reshape(e.shape[0], -1) if e.size else e.reshape(e.shape[0], len(ENERGY_COMPONENTS))
     col = _ENERGY_INDEX["block"]
     if e.shape[1] <= col:
         return np.ones(e.shape[0], dtype=bool)
