@@ -176,6 +176,24 @@ def test_this_process_and_its_worker_share_the_designs(tmp_path: Path, monkeypat
     assert two.optimum.x == one.optimum.x
 
 
+class _StopError(Exception):
+    pass
+
+
+def _stopped_after(n: int, path: Path, out: Path) -> None:
+    """The optimisation of ``path`` into ``out`` stopped after n evaluations (as by kill
+    -9: its file holds what finished)."""
+    seen: list[object] = []
+
+    def stop(e: object) -> None:
+        seen.append(e)
+        if len(seen) == n:
+            raise _StopError
+
+    with pytest.raises(_StopError):
+        optimize(path, out, on_evaluation=stop)
+
+
 def test_resumed_run_redoes_nothing_and_ends_at_the_same_optimum(tmp_path: Path) -> None:
     """A run stopped after 7 evaluations (as by kill -9: the file holds what finished)
     and run again evaluates only the rest, asks for the same vectors in the same order
@@ -183,19 +201,7 @@ def test_resumed_run_redoes_nothing_and_ends_at_the_same_optimum(tmp_path: Path)
     optimum, bit for bit."""
     path = _write(tmp_path, GRID)
     whole = optimize(path, tmp_path / "a")
-
-    class StopError(Exception):
-        pass
-
-    seen: list[object] = []
-
-    def stop_after_7(e: object) -> None:
-        seen.append(e)
-        if len(seen) == 7:
-            raise StopError
-
-    with pytest.raises(StopError):
-        optimize(path, tmp_path / "b", on_evaluation=stop_after_7)
+    _stopped_after(7, path, tmp_path / "b")
     problem = load_optimize(path)
     assert len(OptimizeStore(tmp_path / "b" / "opt.h5", problem).finished()) == 7
     again: list[object] = []
@@ -474,18 +480,7 @@ def test_a_stopped_run_can_be_inspected(tmp_path: Path) -> None:
     from crankfe import cli
 
     path = _write(tmp_path, GRID)
-    seen: list[object] = []
-
-    class StopError(Exception):
-        pass
-
-    def stop_after_7(e: object) -> None:
-        seen.append(e)
-        if len(seen) == 7:
-            raise StopError
-
-    with pytest.raises(StopError):
-        optimize(path, tmp_path / "b", on_evaluation=stop_after_7)
+    _stopped_after(7, path, tmp_path / "b")
     h5 = tmp_path / "b" / "opt.h5"
     part = crankfe.open(h5)
     assert isinstance(part, crankfe.OptimizeResults) and part.status == "running"
