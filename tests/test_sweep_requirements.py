@@ -106,7 +106,8 @@ def test_each_variant_is_judged_stored_and_resumed(tmp_path: Path) -> None:
         assert v["light"].value == pytest.approx(25.5, abs=1.0) and v["light"].unit == "kg"
         assert v["balanced"].value == pytest.approx(r.static_unbalance)
         assert v["first mode"].passed and v["first mode"].unit == "Hz"
-        # the crank's first mode (~450 Hz), past the block's 6 on its mounts (16-32 Hz)
+        # the crank's first mode (~450 Hz), past the block's 6 on its mounts (a rigid block
+        # has 6 rigid-body DOF, so 6 suspension modes, 16-32 Hz): mode 7, not mode 1
         assert 300.0 < v["first mode"].value < 600.0 and v["first mode"].where == "mode 7"
         assert v["J3 rms"].where == "LC3 J3 (radial)" and v["J3 rms"].value > 0
         assert v["bearing"].unit == "N" and v["bearing"].where.startswith("LC3 J")

@@ -15,6 +15,8 @@ from typing import TYPE_CHECKING
 import h5py
 import numpy as np
 
+from crankfe.core.dynamics.modal import BLOCK_SHARE
+from crankfe.core.dynamics.modal import crank_modes as _of_crank
 from crankfe.studies.correlate_run import CorrelationResult
 
 from .results import (
@@ -191,17 +193,12 @@ def _text(v: object) -> str:
     return v.decode() if isinstance(v, bytes) else str(v)
 
 
-from crankfe.core.dynamics.modal import BLOCK_SHARE  # noqa: E402  (its home: the core)
-
-
 def crank_modes(energy_fractions: np.ndarray, n: int = 10) -> tuple[list[int], list[int]]:
     """(the first ``n`` modes of the crank, the block's modes before the last of them):
     a block mode has ≥ :data:`~crankfe.core.dynamics.modal.BLOCK_SHARE` of its kinetic
     energy in the block (:func:`crankfe.core.dynamics.modal.crank_modes`).  When every
     mode is the block's, the first ``n`` of them and none left out."""
-    from crankfe.core.dynamics.modal import crank_modes as of_crank
-
-    is_crank = of_crank(energy_fractions)
+    is_crank = _of_crank(energy_fractions)
     crank = [j for j in range(is_crank.size) if is_crank[j]][:n]
     if not crank:  # every mode solved is the block's (a short solve): show them
         return list(range(min(n, is_crank.size))), []

@@ -113,11 +113,13 @@ def _reqs(problem: OptimizeProblem) -> list[Requirement]:
 @dataclass(frozen=True)
 class Solved:
     """A design's model results: frequencies [Hz] (every elastic mode), whether each is
-    the crank's (``modal.crank_modes``: an installed case's block modes are not), model
-    mass [kg], responses by load case, run-ups by their speeds."""
+    the crank's (``modal.crank_modes``: an installed case's block modes are not), the
+    crank's first mode (``ModalResult.first_crank_mode``: index, Hz), model mass [kg],
+    responses by load case, run-ups by their speeds."""
 
     frequencies: np.ndarray
     crank: np.ndarray
+    first_mode: tuple[int, float] | None
     model_mass: float
     responses: dict[str, JournalResponse]
     runups: dict[Speeds, RunupStudy]
@@ -136,7 +138,7 @@ def _solve(problem: OptimizeProblem, crank: Crankshaft, journals: tuple[str, ...
     if runups and not any(k in MODE_QUANTITIES for k in kinds):
         modes = next(iter(runups.values()))[1]  # the model's mass: any solved set's
         return Solved(np.asarray(modes.frequencies), crank_modes(modes.energy_fractions),
-                      float(modes.mass_properties.mass), {},
+                      modes.first_crank_mode(), float(modes.mass_properties.mass), {},
                       {k: v[0] for k, v in runups.items()})  # fmt: skip
     f_max = 2.0 * band_limit(firing_loads(case)) if case.load_cases is not None else None
     f_max = max(f_max or 0.0, _campbell_band(problem)) or None
@@ -146,7 +148,7 @@ def _solve(problem: OptimizeProblem, crank: Crankshaft, journals: tuple[str, ...
     responses = {n: journal_response(model, mats, modes, f, case.damping, journals, ctx.quantities)
                  for n, f in ctx.forces.items()}  # fmt: skip
     return Solved(np.asarray(modes.frequencies), crank_modes(modes.energy_fractions),
-                  float(modes.mass_properties.mass), responses,
+                  modes.first_crank_mode(), float(modes.mass_properties.mass), responses,
                   {k: v[0] for k, v in runups.items()})  # fmt: skip
 
 
@@ -212,14 +214,7 @@ def _quantity(kind: str, u: Unbalance, mass: float, solved: Solved | None) -> fl
     if kind == "mass":
         return mass
     assert solved is not None  # first_mode: the problem solves the model
-    first = _first_crank(solved)
-    return first[1] if first is not None else math.nan
-
-
-def _first_crank(solved: Solved) -> tuple[int, float] | None:
-    """(index, frequency) of the design's first crank mode (block modes left out)."""
-    crank = np.flatnonzero(solved.crank)
-    return (int(crank[0]), float(solved.frequencies[crank[0]])) if crank.size else None
+    return solved.first_mode[1] if solved.first_mode is not None else math.nan
 
 
 @lru_cache(maxsize=256)
@@ -291,7 +286,7 @@ def _values(problem: OptimizeProblem, crank: Crankshaft) -> tuple[tuple[float, .
         if r.kind in ("rms", "bearing_force"):
             assert solved is not None  # the problem solves the model
             (verdict,) = judge((r,), solved.responses[r.load_case or ""], u, mp.mass,
-                               _first_crank(solved))  # fmt: skip
+                               solved.first_mode)  # fmt: skip
             limits.append(verdict.value)
         elif r.kind == "campbell_margin" and r.rpm is not None:
             assert solved is not None  # the problem solves the model
